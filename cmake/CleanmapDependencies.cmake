@@ -1,0 +1,31 @@
+# All third-party dependencies, from Debian 12 packages (scripts/install-deps.sh installs them).
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SQLite3 REQUIRED)
+find_package(date CONFIG REQUIRED)  # Howard Hinnant's date/tz, built against the OS tzdb
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ml)
+find_package(octomap REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+# cpp-httplib ships only a pkg-config file on Debian 12.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+
+# libsvm ships neither a CMake config nor a pkg-config file.
+find_path(LIBSVM_INCLUDE_DIR svm.h PATH_SUFFIXES libsvm REQUIRED)
+find_library(LIBSVM_LIBRARY svm REQUIRED)
+add_library(libsvm::libsvm UNKNOWN IMPORTED)
+set_target_properties(libsvm::libsvm PROPERTIES IMPORTED_LOCATION ${LIBSVM_LIBRARY}
+                                                INTERFACE_INCLUDE_DIRECTORIES ${LIBSVM_INCLUDE_DIR})
+
+# octomap's config exports variables, not targets.
+add_library(octomap::octomap INTERFACE IMPORTED)
+set_target_properties(octomap::octomap PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${OCTOMAP_INCLUDE_DIRS}"
+                                                  INTERFACE_LINK_LIBRARIES "${OCTOMAP_LIBRARIES}")
+
+if(CLEANMAP_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(CLEANMAP_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

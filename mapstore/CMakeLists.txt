@@ -1,0 +1,21 @@
+add_library(cleanmap_mapstore STATIC
+  dirt_filter.cc
+  grid_geometry.cc
+  human_layers.cc
+  layers.cc
+  map_store.cc
+  schema.cc
+  sqlite_db.cc
+  tiled_layer.cc
+  time_format.cc
+  time_slots.cc)
+target_include_directories(cleanmap_mapstore PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cleanmap_mapstore PRIVATE SQLite::SQLite3 date::date-tz
+                      cleanmap_warnings)
+
+if(CLEANMAP_BUILD_TESTS)
+  cleanmap_test(mapstore_test
+    SOURCES dirt_filter_test.cc grid_geometry_test.cc human_layers_test.cc map_store_test.cc
+            tiled_layer_test.cc time_format_test.cc time_slots_test.cc
+    LIBS cleanmap_mapstore SQLite::SQLite3)
+endif()

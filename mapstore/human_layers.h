@@ -1,0 +1,70 @@
+// Accumulates trajectories and robot poses into the per-slot human layers:
+//   passes            distinct trajectories that entered a cell,
+//   person_seconds    time people spent in a cell,
+//   observed_seconds  time a cell was inside the robot's sensor footprint.
+// A segment between consecutive track samples is rasterised exactly (every cell it crosses gets
+// the share of the segment's time proportional to the length inside it), so fast walkers leave no
+// gaps; segments and pose intervals that cross a slot boundary are split between the slots.
+#pragma once
+
+#include <map>
+#include <vector>
+
+#include "mapstore/grid_geometry.h"
+#include "mapstore/tiled_layer.h"
+#include "mapstore/time_slots.h"
+#include "mapstore/types.h"
+
+namespace cleanmap::mapstore {
+
+struct HumanLayerConfig {
+  double footprint_radius_m = 10.0;  // cells whose centre is within this distance are observed
+  double max_track_gap_s = 10.0;     // a longer gap between track samples is not interpolated
+  double max_pose_gap_s = 10.0;      // a longer gap between poses is not counted as observation
+};
+
+struct HumanSlotLayers {
+  TiledLayer passes;
+  TiledLayer person_seconds;
+  TiledLayer observed_seconds;
+};
+using HumanLayersBySlot = std::map<int, HumanSlotLayers>;
+
+class HumanLayerAccumulator {
+ public:
+  HumanLayerAccumulator(GridGeometry geometry, SlotScheme slots, HumanLayerConfig config);
+
+  // points must be sorted by t with unique t (MapStore normalises tracks before this).
+  void AddTrack(const std::vector<TrackPoint>& points);
+  // poses must be sorted by t. Each interval [t_k, t_k+1) counts the footprint around pose k.
+  void AddFootprintPath(const std::vector<Pose>& poses);
+  // Every cell of the inclusive box [min, max] is observed during [t0, t1).
+  void AddObservedBox(CellIndex min, CellIndex max, double t0, double t1);
+
+  const HumanLayersBySlot& layers() const { return layers_; }
+  HumanLayersBySlot Release() { return std::move(layers_); }
+  // Seconds of track time that were rasterised (segments no longer than max_track_gap_s).
+  double rasterised_track_seconds() const { return rasterised_track_seconds_; }
+
+ private:
+  struct Visit {
+    int slot;
+    CellIndex cell;
+    auto operator<=>(const Visit&) const = default;
+  };
+
+  HumanSlotLayers& Slot(int slot);
+  void RasteriseSegment(int slot, Position a, Position b, double dt);
+  void StampDisc(int slot, Position centre, double dt);
+
+  GridGeometry geometry_;
+  SlotScheme slots_;
+  HumanLayerConfig config_;
+  HumanLayersBySlot layers_;
+  int cached_slot_ = -1;
+  HumanSlotLayers* cached_layers_ = nullptr;
+  std::vector<Visit> visits_;  // cells the current track entered, reused between tracks
+  double rasterised_track_seconds_ = 0.0;
+};
+
+}  // namespace cleanmap::mapstore

@@ -1,0 +1,36 @@
+#include "mapstore/layers.h"
+
+#include <array>
+#include <utility>
+
+namespace cleanmap::mapstore {
+namespace {
+
+constexpr std::array<std::pair<LayerName, std::string_view>, 8> kNames = {{
+    {LayerName::kPasses, "passes"},
+    {LayerName::kPersonSeconds, "person_seconds"},
+    {LayerName::kObservedSeconds, "observed_seconds"},
+    {LayerName::kPresence, "presence"},
+    {LayerName::kDirt, "dirt"},
+    {LayerName::kDirtObserved, "dirt_observed"},
+    {LayerName::kDirtDirty, "dirt_dirty"},
+    {LayerName::kDirtScore, "dirt_score"},
+}};
+
+}  // namespace
+
+std::optional<LayerName> ParseLayerName(std::string_view name) {
+  for (const auto& [layer, text] : kNames) {
+    if (text == name) return layer;
+  }
+  return std::nullopt;
+}
+
+std::string_view ToString(LayerName name) {
+  for (const auto& [layer, text] : kNames) {
+    if (layer == name) return text;
+  }
+  return "unknown";
+}
+
+}  // namespace cleanmap::mapstore

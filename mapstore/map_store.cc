@@ -1,0 +1,800 @@
+#include "mapstore/map_store.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "mapstore/dirt_filter.h"
+#include "mapstore/errors.h"
+#include "mapstore/schema.h"
+#include "mapstore/sqlite_db.h"
+#include "mapstore/time_slots.h"
+
+namespace cleanmap::mapstore {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr int kMissionOnlySlot = -1;
+
+double NowSeconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+bool Finite(double v) { return std::isfinite(v); }
+
+std::string PackTrackPoints(const std::vector<TrackPoint>& points) {
+  std::string blob(points.size() * 3 * sizeof(double), '\0');
+  char* out = blob.data();
+  for (const auto& p : points) {
+    const double v[3] = {p.t, p.x, p.y};
+    std::memcpy(out, v, sizeof v);
+    out += sizeof v;
+  }
+  return blob;
+}
+
+std::vector<TrackPoint> UnpackTrackPoints(std::string_view blob) {
+  if (blob.size() % (3 * sizeof(double)) != 0) {
+    throw StorageError("stored track has a truncated point blob");
+  }
+  std::vector<TrackPoint> points(blob.size() / (3 * sizeof(double)));
+  const char* in = blob.data();
+  for (auto& p : points) {
+    double v[3];
+    std::memcpy(v, in, sizeof v);
+    p = {v[0], v[1], v[2]};
+    in += sizeof v;
+  }
+  return points;
+}
+
+std::string PackPolygon(const std::vector<Position>& polygon) {
+  std::string blob(polygon.size() * 2 * sizeof(double), '\0');
+  for (size_t k = 0; k < polygon.size(); ++k) {
+    const double v[2] = {polygon[k].x, polygon[k].y};
+    std::memcpy(blob.data() + k * sizeof v, v, sizeof v);
+  }
+  return blob;
+}
+
+std::vector<Position> UnpackPolygon(std::string_view blob) {
+  std::vector<Position> polygon(blob.size() / (2 * sizeof(double)));
+  for (size_t k = 0; k < polygon.size(); ++k) {
+    double v[2];
+    std::memcpy(v, blob.data() + k * sizeof v, sizeof v);
+    polygon[k] = {v[0], v[1]};
+  }
+  return polygon;
+}
+
+// Sorted by t with one point per t (the first given wins, as for keyed rows).
+std::vector<TrackPoint> NormaliseTrack(std::vector<TrackPoint> points) {
+  std::stable_sort(points.begin(), points.end(),
+                   [](const TrackPoint& a, const TrackPoint& b) { return a.t < b.t; });
+  points.erase(std::unique(points.begin(), points.end(),
+                           [](const TrackPoint& a, const TrackPoint& b) { return a.t == b.t; }),
+               points.end());
+  return points;
+}
+
+void ValidateTracks(std::span<const Track> tracks) {
+  for (const Track& track : tracks) {
+    if (track.id.empty() || track.id.size() > 128) {
+      throw InvalidInput("track id must be 1..128 characters");
+    }
+    for (size_t k = 0; k < track.points.size(); ++k) {
+      const TrackPoint& p = track.points[k];
+      if (!Finite(p.t) || !Finite(p.x) || !Finite(p.y)) {
+        throw InvalidInput("track '" + track.id + "' point " + std::to_string(k) +
+                           " has a non-finite t, x or y");
+      }
+    }
+  }
+}
+
+void ValidatePoses(std::span<const Pose> poses) {
+  for (size_t k = 0; k < poses.size(); ++k) {
+    const Pose& p = poses[k];
+    if (!Finite(p.t) || !Finite(p.x) || !Finite(p.y) || !Finite(p.yaw)) {
+      throw InvalidInput("pose " + std::to_string(k) + " has a non-finite t, x, y or yaw");
+    }
+  }
+}
+
+void ValidateDirt(std::span<const DirtObservation> observations) {
+  for (size_t k = 0; k < observations.size(); ++k) {
+    const DirtObservation& o = observations[k];
+    if (!Finite(o.t) || !Finite(o.x) || !Finite(o.y) || !Finite(o.score)) {
+      throw InvalidInput("dirt observation " + std::to_string(k) +
+                         " has a non-finite t, x, y or score");
+    }
+  }
+}
+
+// Cell-wise combination of two fill-0 layers into a NaN-filled result over the union of tiles.
+template <typename F>
+TiledLayer Combine(const TiledLayer& a, const TiledLayer& b, F f) {
+  TiledLayer out(kNaN);
+  std::set<TileIndex> keys;
+  for (const auto& [t, tile] : a.tiles()) keys.insert(t);
+  for (const auto& [t, tile] : b.tiles()) keys.insert(t);
+  static const Tile kZero{};
+  for (const TileIndex& t : keys) {
+    const Tile* ta = a.FindTile(t);
+    const Tile* tb = b.FindTile(t);
+    const Tile& va = ta ? *ta : kZero;
+    const Tile& vb = tb ? *tb : kZero;
+    Tile& dst = out.MutableTile(t);
+    for (int k = 0; k < kCellsPerTile; ++k) dst[k] = f(va[k], vb[k]);
+  }
+  return out;
+}
+
+bool AllZero(const Tile& tile) {
+  return std::all_of(tile.begin(), tile.end(), [](double v) { return v == 0.0; });
+}
+
+Mission ReadMissionRow(Statement& s) {
+  Mission m;
+  m.id = s.ColumnText(0);
+  m.site_id = s.ColumnText(1);
+  m.robot = s.ColumnText(2);
+  if (!s.IsNull(3)) m.start_t = s.ColumnDouble(3);
+  if (!s.IsNull(4)) m.end_t = s.ColumnDouble(4);
+  m.ended = s.ColumnInt(5) != 0;
+  return m;
+}
+
+constexpr const char* kMissionColumns = "id, site_id, robot, start_t, end_t, ended";
+
+}  // namespace
+
+void ValidateId(const std::string& id, const char* what) {
+  const bool ok = !id.empty() && id.size() <= 64 && std::all_of(id.begin(), id.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+           c == '_' || c == '-';
+  });
+  if (!ok) {
+    throw InvalidInput(std::string(what) + " id '" + id +
+                       "' must be 1..64 characters of letters, digits, '.', '_' or '-'");
+  }
+}
+
+MapStore::MapStore(const MapStoreConfig& config) : config_(config) {
+  SqliteOptions options;
+  options.read_only = config.read_only;
+  options.synchronous_full = config.synchronous_full;
+  options.busy_timeout_ms = config.busy_timeout_ms;
+  db_ = std::make_unique<SqliteDb>(config.path, options);
+  if (config.read_only) {
+    if (db_->UserVersion() != kSchemaVersion) {
+      throw StorageError("database '" + config.path + "' has schema version " +
+                         std::to_string(db_->UserVersion()) + "; expected " +
+                         std::to_string(kSchemaVersion));
+    }
+  } else {
+    MigrateSchema(*db_);
+  }
+}
+
+MapStore::~MapStore() = default;
+
+// ---------------------------------------------------------------------------------- sites
+
+void MapStore::CreateSite(const Site& site) {
+  ValidateId(site.id, "site");
+  if (!(site.cell_size >= 0.01 && site.cell_size <= 10.0)) {
+    throw InvalidInput("cell size must be between 0.01 and 10 m");
+  }
+  const SlotScheme validated(site.timezone, site.slot_minutes);  // throws InvalidInput
+  (void)validated;
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  Statement exists = db_->Prepare("SELECT 1 FROM sites WHERE id = ?");
+  exists.Bind(1, site.id);
+  if (exists.Step()) throw Conflict("site '" + site.id + "' already exists");
+  db_->Prepare(
+         "INSERT INTO sites(id, name, timezone, cell_size, slot_minutes, created_at) "
+         "VALUES(?, ?, ?, ?, ?, ?)")
+      .Bind(1, site.id)
+      .Bind(2, site.name.empty() ? site.id : site.name)
+      .Bind(3, site.timezone)
+      .Bind(4, site.cell_size)
+      .Bind(5, site.slot_minutes)
+      .Bind(6, NowSeconds())
+      .Run();
+  tx.Commit();
+}
+
+std::optional<Site> MapStore::FindSite(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  Statement s =
+      db_->Prepare("SELECT id, name, timezone, cell_size, slot_minutes FROM sites WHERE id = ?");
+  s.Bind(1, id);
+  if (!s.Step()) return std::nullopt;
+  return Site{s.ColumnText(0), s.ColumnText(1), s.ColumnText(2), s.ColumnDouble(3),
+              static_cast<int>(s.ColumnInt(4))};
+}
+
+Site MapStore::GetSite(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  return GetSiteLocked(id);
+}
+
+Site MapStore::GetSiteLocked(const std::string& id) {
+  Statement s =
+      db_->Prepare("SELECT id, name, timezone, cell_size, slot_minutes FROM sites WHERE id = ?");
+  s.Bind(1, id);
+  if (!s.Step()) throw NotFound("no site '" + id + "'");
+  return Site{s.ColumnText(0), s.ColumnText(1), s.ColumnText(2), s.ColumnDouble(3),
+              static_cast<int>(s.ColumnInt(4))};
+}
+
+std::vector<Site> MapStore::ListSites() {
+  std::lock_guard lock(mutex_);
+  std::vector<Site> sites;
+  Statement s =
+      db_->Prepare("SELECT id, name, timezone, cell_size, slot_minutes FROM sites ORDER BY id");
+  while (s.Step()) {
+    sites.push_back(Site{s.ColumnText(0), s.ColumnText(1), s.ColumnText(2), s.ColumnDouble(3),
+                         static_cast<int>(s.ColumnInt(4))});
+  }
+  return sites;
+}
+
+// ------------------------------------------------------------------------------- missions
+
+Mission MapStore::GetMissionLocked(const std::string& id) {
+  Statement s =
+      db_->Prepare(std::string("SELECT ") + kMissionColumns + " FROM missions WHERE id = ?");
+  s.Bind(1, id);
+  if (!s.Step()) throw NotFound("no mission '" + id + "'");
+  return ReadMissionRow(s);
+}
+
+void MapStore::UpsertMissionRow(const Mission& m) {
+  Statement s = db_->Prepare(
+      "INSERT INTO missions(id, site_id, robot, start_t, end_t, ended) VALUES(?, ?, ?, ?, ?, ?) "
+      "ON CONFLICT(id) DO UPDATE SET robot = excluded.robot, start_t = excluded.start_t, "
+      "end_t = excluded.end_t, ended = excluded.ended");
+  s.Bind(1, m.id).Bind(2, m.site_id).Bind(3, m.robot);
+  m.start_t ? s.Bind(4, *m.start_t) : s.BindNull(4);
+  m.end_t ? s.Bind(5, *m.end_t) : s.BindNull(5);
+  s.Bind(6, m.ended ? 1 : 0).Run();
+}
+
+void MapStore::CreateMission(const Mission& mission) {
+  ValidateId(mission.id, "mission");
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  GetSiteLocked(mission.site_id);
+  Statement s = db_->Prepare("SELECT site_id FROM missions WHERE id = ?");
+  s.Bind(1, mission.id);
+  if (s.Step()) {
+    if (s.ColumnText(0) != mission.site_id) {
+      throw Conflict("mission '" + mission.id + "' belongs to site '" + s.ColumnText(0) + "'");
+    }
+    return;  // idempotent: the mission exists as asked
+  }
+  Mission m = mission;
+  m.ended = false;
+  m.end_t.reset();
+  UpsertMissionRow(m);
+  tx.Commit();
+}
+
+std::optional<Mission> MapStore::FindMission(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  Statement s =
+      db_->Prepare(std::string("SELECT ") + kMissionColumns + " FROM missions WHERE id = ?");
+  s.Bind(1, id);
+  if (!s.Step()) return std::nullopt;
+  return ReadMissionRow(s);
+}
+
+MissionSummary MapStore::GetMissionSummary(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  MissionSummary summary;
+  summary.mission = GetMissionLocked(id);
+  auto count = [&](const char* sql) {
+    Statement s = db_->Prepare(sql);
+    s.Bind(1, id);
+    s.Step();
+    return s.ColumnInt(0);
+  };
+  summary.pose_count = count("SELECT count(*) FROM poses WHERE mission_id = ?");
+  summary.track_count = count("SELECT count(*) FROM tracks WHERE mission_id = ?");
+  summary.track_point_count =
+      count("SELECT coalesce(sum(point_count), 0) FROM tracks WHERE mission_id = ?");
+  summary.dirt_observation_count =
+      count("SELECT count(*) FROM dirt_observations WHERE mission_id = ?");
+  return summary;
+}
+
+std::vector<Mission> MapStore::ListMissions(const std::string& site_id) {
+  std::lock_guard lock(mutex_);
+  GetSiteLocked(site_id);
+  std::vector<Mission> missions;
+  Statement s = db_->Prepare(std::string("SELECT ") + kMissionColumns +
+                             " FROM missions WHERE site_id = ? ORDER BY start_t, id");
+  s.Bind(1, site_id);
+  while (s.Step()) missions.push_back(ReadMissionRow(s));
+  return missions;
+}
+
+// ------------------------------------------------------------------------------ raw data
+
+void MapStore::InsertPoses(const std::string& mission_id, std::span<const Pose> poses) {
+  Statement s =
+      db_->Prepare("INSERT OR IGNORE INTO poses(mission_id, t, x, y, yaw) VALUES(?, ?, ?, ?, ?)");
+  for (const Pose& p : poses) {
+    s.Bind(1, mission_id).Bind(2, p.t).Bind(3, p.x).Bind(4, p.y).Bind(5, p.yaw).Run();
+    s.Reset();
+  }
+}
+
+void MapStore::MergeTracks(const std::string& mission_id, std::span<const Track> tracks) {
+  // Points of one track may arrive in several calls (or twice): merge by t, first stored wins.
+  std::map<std::string, std::vector<TrackPoint>> incoming;
+  for (const Track& track : tracks) {
+    auto& points = incoming[track.id];
+    points.insert(points.end(), track.points.begin(), track.points.end());
+  }
+  for (auto& [track_id, points] : incoming) {
+    std::vector<TrackPoint> merged;
+    {
+      Statement s = db_->Prepare("SELECT points FROM tracks WHERE mission_id = ? AND track_id = ?");
+      s.Bind(1, mission_id).Bind(2, track_id);
+      if (s.Step()) merged = UnpackTrackPoints(s.ColumnBlob(0));
+    }
+    merged.insert(merged.end(), points.begin(), points.end());
+    merged = NormaliseTrack(std::move(merged));
+    if (merged.empty()) continue;
+    db_->Prepare(
+           "INSERT OR REPLACE INTO tracks(mission_id, track_id, point_count, t_begin, t_end, "
+           "points) VALUES(?, ?, ?, ?, ?, ?)")
+        .Bind(1, mission_id)
+        .Bind(2, track_id)
+        .Bind(3, static_cast<int64_t>(merged.size()))
+        .Bind(4, merged.front().t)
+        .Bind(5, merged.back().t)
+        .BindBlob(6, PackTrackPoints(merged))
+        .Run();
+  }
+}
+
+void MapStore::InsertDirt(const std::string& mission_id,
+                          std::span<const DirtObservation> observations) {
+  Statement s = db_->Prepare(
+      "INSERT OR IGNORE INTO dirt_observations(mission_id, t, x, y, score, dirty) "
+      "VALUES(?, ?, ?, ?, ?, ?)");
+  for (const DirtObservation& o : observations) {
+    s.Bind(1, mission_id).Bind(2, o.t).Bind(3, o.x).Bind(4, o.y).Bind(5, o.score);
+    s.Bind(6, o.dirty ? 1 : 0).Run();
+    s.Reset();
+  }
+}
+
+namespace {
+
+void RequireOpen(const Mission& m) {
+  if (m.ended) {
+    throw Conflict("mission '" + m.id + "' has ended; re-import it to change its data");
+  }
+}
+
+}  // namespace
+
+void MapStore::AddPoses(const std::string& mission_id, std::span<const Pose> poses) {
+  ValidatePoses(poses);
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  RequireOpen(GetMissionLocked(mission_id));
+  InsertPoses(mission_id, poses);
+  tx.Commit();
+}
+
+void MapStore::AddTracks(const std::string& mission_id, std::span<const Track> tracks) {
+  ValidateTracks(tracks);
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  RequireOpen(GetMissionLocked(mission_id));
+  MergeTracks(mission_id, tracks);
+  tx.Commit();
+}
+
+void MapStore::AddDirtObservations(const std::string& mission_id,
+                                   std::span<const DirtObservation> observations) {
+  ValidateDirt(observations);
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  RequireOpen(GetMissionLocked(mission_id));
+  InsertDirt(mission_id, observations);
+  tx.Commit();
+}
+
+void MapStore::DeleteMissionData(const std::string& mission_id) {
+  for (const char* sql :
+       {"DELETE FROM poses WHERE mission_id = ?", "DELETE FROM tracks WHERE mission_id = ?",
+        "DELETE FROM dirt_observations WHERE mission_id = ?"}) {
+    db_->Prepare(sql).Bind(1, mission_id).Run();
+  }
+}
+
+void MapStore::EndMission(const std::string& mission_id, std::optional<double> end_t) {
+  if (end_t && !Finite(*end_t)) throw InvalidInput("mission end time must be finite");
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  Mission m = GetMissionLocked(mission_id);
+  if (!end_t) {
+    Statement s = db_->Prepare(
+        "SELECT max(v) FROM (SELECT max(t) AS v FROM poses WHERE mission_id = ?1 "
+        "UNION ALL SELECT max(t_end) FROM tracks WHERE mission_id = ?1 "
+        "UNION ALL SELECT max(t) FROM dirt_observations WHERE mission_id = ?1)");
+    s.Bind(1, mission_id);
+    if (s.Step() && !s.IsNull(0)) end_t = s.ColumnDouble(0);
+  }
+  if (!m.start_t) {
+    Statement s = db_->Prepare(
+        "SELECT min(v) FROM (SELECT min(t) AS v FROM poses WHERE mission_id = ?1 "
+        "UNION ALL SELECT min(t_begin) FROM tracks WHERE mission_id = ?1 "
+        "UNION ALL SELECT min(t) FROM dirt_observations WHERE mission_id = ?1)");
+    s.Bind(1, mission_id);
+    if (s.Step() && !s.IsNull(0)) m.start_t = s.ColumnDouble(0);
+  }
+  m.end_t = end_t ? end_t : m.end_t;
+  m.ended = true;
+  UpsertMissionRow(m);
+  RecomputeMission(mission_id);
+  tx.Commit();
+}
+
+void MapStore::ImportMission(const MissionData& data) {
+  ValidateId(data.mission.id, "mission");
+  ValidatePoses(data.poses);
+  ValidateTracks(data.tracks);
+  ValidateDirt(data.dirt);
+  Mission m = data.mission;
+  double t_min = std::numeric_limits<double>::infinity(), t_max = -t_min;
+  auto widen = [&](double t) {
+    t_min = std::min(t_min, t);
+    t_max = std::max(t_max, t);
+  };
+  for (const auto& p : data.poses) widen(p.t);
+  for (const auto& track : data.tracks) {
+    for (const auto& p : track.points) widen(p.t);
+  }
+  for (const auto& o : data.dirt) widen(o.t);
+  if (!m.start_t && t_min <= t_max) m.start_t = t_min;
+  if (!m.end_t && t_min <= t_max) m.end_t = t_max;
+  if (m.start_t && m.end_t && *m.end_t < *m.start_t) {
+    throw InvalidInput("mission '" + m.id + "' ends before it starts");
+  }
+  m.ended = true;
+
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  GetSiteLocked(m.site_id);
+  {
+    Statement s = db_->Prepare("SELECT site_id FROM missions WHERE id = ?");
+    s.Bind(1, m.id);
+    if (s.Step() && s.ColumnText(0) != m.site_id) {
+      throw Conflict("mission '" + m.id + "' belongs to site '" + s.ColumnText(0) + "'");
+    }
+  }
+  UpsertMissionRow(m);
+  DeleteMissionData(m.id);
+  InsertPoses(m.id, data.poses);
+  MergeTracks(m.id, data.tracks);
+  InsertDirt(m.id, data.dirt);
+  RecomputeMission(m.id);
+  tx.Commit();
+}
+
+// ------------------------------------------------------------------------- contributions
+
+void MapStore::RecomputeMission(const std::string& mission_id) {
+  const Mission m = GetMissionLocked(mission_id);
+  const Site site = GetSiteLocked(m.site_id);
+  const GridGeometry geometry(site.cell_size);
+  const SlotScheme slots(site.timezone, site.slot_minutes);
+
+  std::vector<Pose> poses;
+  {
+    Statement s = db_->Prepare("SELECT t, x, y, yaw FROM poses WHERE mission_id = ? ORDER BY t");
+    s.Bind(1, mission_id);
+    while (s.Step()) {
+      poses.push_back({s.ColumnDouble(0), s.ColumnDouble(1), s.ColumnDouble(2), s.ColumnDouble(3)});
+    }
+  }
+  HumanLayerAccumulator human(geometry, slots, config_.human);
+  CellIndex box_min{std::numeric_limits<int32_t>::max(), std::numeric_limits<int32_t>::max()};
+  CellIndex box_max{std::numeric_limits<int32_t>::min(), std::numeric_limits<int32_t>::min()};
+  double track_t0 = std::numeric_limits<double>::infinity(), track_t1 = -track_t0;
+  {
+    Statement s = db_->Prepare("SELECT points FROM tracks WHERE mission_id = ? ORDER BY track_id");
+    s.Bind(1, mission_id);
+    while (s.Step()) {
+      const std::vector<TrackPoint> points = UnpackTrackPoints(s.ColumnBlob(0));
+      human.AddTrack(points);
+      for (const auto& p : points) {
+        const CellIndex c = geometry.CellOf({p.x, p.y});
+        box_min = {std::min(box_min.i, c.i), std::min(box_min.j, c.j)};
+        box_max = {std::max(box_max.i, c.i), std::max(box_max.j, c.j)};
+        track_t0 = std::min(track_t0, p.t);
+        track_t1 = std::max(track_t1, p.t);
+      }
+    }
+  }
+  if (poses.size() >= 2) {
+    human.AddFootprintPath(poses);
+  } else if (track_t0 <= track_t1) {
+    // No robot path: the robot is taken to have watched the tracks' bounding box throughout.
+    human.AddObservedBox(box_min, box_max, m.start_t.value_or(track_t0),
+                         m.end_t.value_or(track_t1));
+  }
+
+  using Key = std::pair<int, int>;  // (stored layer, slot)
+  std::map<Key, TiledLayer> fresh;
+  for (auto& [slot, layers] : human.Release()) {
+    fresh.emplace(Key{static_cast<int>(StoredLayer::kPasses), slot}, std::move(layers.passes));
+    fresh.emplace(Key{static_cast<int>(StoredLayer::kPersonSeconds), slot},
+                  std::move(layers.person_seconds));
+    fresh.emplace(Key{static_cast<int>(StoredLayer::kObservedSeconds), slot},
+                  std::move(layers.observed_seconds));
+  }
+
+  std::vector<DirtObservation> dirt;
+  {
+    Statement s =
+        db_->Prepare("SELECT t, x, y, score, dirty FROM dirt_observations WHERE mission_id = ?");
+    s.Bind(1, mission_id);
+    while (s.Step()) {
+      dirt.push_back({s.ColumnDouble(0), s.ColumnDouble(1), s.ColumnDouble(2), s.ColumnDouble(3),
+                      s.ColumnInt(4) != 0});
+    }
+  }
+  if (!dirt.empty()) {
+    TiledLayer& state =
+        fresh.try_emplace(Key{static_cast<int>(StoredLayer::kDirtState), kMissionOnlySlot}, kNaN)
+            .first->second;
+    TiledLayer& score =
+        fresh.try_emplace(Key{static_cast<int>(StoredLayer::kDirtScore), kMissionOnlySlot}, kNaN)
+            .first->second;
+    for (const CellDirtState& cell : MedianFilterDirt(geometry, std::move(dirt))) {
+      state.At(cell.cell) = cell.dirty ? 1.0 : 0.0;
+      score.At(cell.cell) = cell.median_score;
+      const int slot = slots.SlotAt(cell.median_t);
+      fresh[Key{static_cast<int>(StoredLayer::kDirtObserved), slot}].At(cell.cell) += 1.0;
+      TiledLayer& dirty = fresh[Key{static_cast<int>(StoredLayer::kDirtDirty), slot}];
+      if (cell.dirty) dirty.At(cell.cell) += 1.0;
+    }
+  }
+
+  // delta = fresh - stored, per slot-layer tile; the aggregate moves by exactly the delta.
+  using TileKey = std::tuple<int, int, int32_t, int32_t>;  // layer, slot, ti, tj
+  std::map<TileKey, Tile> delta;
+  {
+    Statement s = db_->Prepare(
+        "SELECT layer, slot, ti, tj, data FROM mission_tiles WHERE mission_id = ? AND slot >= 0");
+    s.Bind(1, mission_id);
+    Tile old;
+    while (s.Step()) {
+      DecodeTile(s.ColumnBlob(4), &old);
+      Tile& d = delta
+                    .try_emplace(TileKey{
+                        static_cast<int>(s.ColumnInt(0)), static_cast<int>(s.ColumnInt(1)),
+                        static_cast<int32_t>(s.ColumnInt(2)), static_cast<int32_t>(s.ColumnInt(3))})
+                    .first->second;
+      for (int k = 0; k < kCellsPerTile; ++k) d[k] -= old[k];
+    }
+  }
+  for (const auto& [key, layer] : fresh) {
+    if (key.second == kMissionOnlySlot) continue;
+    for (const auto& [t, tile] : layer.tiles()) {
+      Tile& d = delta.try_emplace(TileKey{key.first, key.second, t.ti, t.tj}).first->second;
+      for (int k = 0; k < kCellsPerTile; ++k) d[k] += tile[k];
+    }
+  }
+  for (const auto& [key, d] : delta) {
+    if (AllZero(d)) continue;
+    const auto& [layer, slot, ti, tj] = key;
+    Tile aggregate{};
+    {
+      Statement s = db_->Prepare(
+          "SELECT data FROM slot_tiles WHERE site_id = ? AND layer = ? AND slot = ? AND ti = ? "
+          "AND tj = ?");
+      s.Bind(1, site.id).Bind(2, layer).Bind(3, slot).Bind(4, ti).Bind(5, tj);
+      if (s.Step()) DecodeTile(s.ColumnBlob(0), &aggregate);
+    }
+    for (int k = 0; k < kCellsPerTile; ++k) aggregate[k] += d[k];
+    db_->Prepare(
+           "INSERT OR REPLACE INTO slot_tiles(site_id, layer, slot, ti, tj, data) "
+           "VALUES(?, ?, ?, ?, ?, ?)")
+        .Bind(1, site.id)
+        .Bind(2, layer)
+        .Bind(3, slot)
+        .Bind(4, ti)
+        .Bind(5, tj)
+        .BindBlob(6, EncodeTile(aggregate))
+        .Run();
+  }
+
+  db_->Prepare("DELETE FROM mission_tiles WHERE mission_id = ?").Bind(1, mission_id).Run();
+  Statement insert = db_->Prepare(
+      "INSERT INTO mission_tiles(mission_id, layer, slot, ti, tj, data) VALUES(?, ?, ?, ?, ?, ?)");
+  for (const auto& [key, layer] : fresh) {
+    for (const auto& [t, tile] : layer.tiles()) {
+      if (key.second != kMissionOnlySlot && AllZero(tile)) continue;
+      insert.Bind(1, mission_id).Bind(2, key.first).Bind(3, key.second).Bind(4, t.ti);
+      insert.Bind(5, t.tj).BindBlob(6, EncodeTile(tile)).Run();
+      insert.Reset();
+    }
+  }
+}
+
+// -------------------------------------------------------------------------------- layers
+
+TiledLayer MapStore::ReadSlotLayer(const std::string& site_id, StoredLayer layer, int slot) {
+  std::lock_guard lock(mutex_);
+  TiledLayer out(0.0);
+  Statement s = db_->Prepare(
+      "SELECT ti, tj, data FROM slot_tiles WHERE site_id = ? AND layer = ? AND slot = ?");
+  s.Bind(1, site_id).Bind(2, static_cast<int>(layer)).Bind(3, slot);
+  while (s.Step()) {
+    DecodeTile(s.ColumnBlob(2), &out.MutableTile({static_cast<int32_t>(s.ColumnInt(0)),
+                                                  static_cast<int32_t>(s.ColumnInt(1))}));
+  }
+  return out;
+}
+
+TiledLayer MapStore::ReadMissionLayer(const std::string& mission_id, StoredLayer layer) {
+  std::lock_guard lock(mutex_);
+  const bool state_layer = !IsSlotLayer(layer);
+  TiledLayer out(state_layer ? kNaN : 0.0);
+  Statement s =
+      db_->Prepare("SELECT ti, tj, data FROM mission_tiles WHERE mission_id = ? AND layer = ?");
+  s.Bind(1, mission_id).Bind(2, static_cast<int>(layer));
+  Tile tile;
+  while (s.Step()) {
+    DecodeTile(s.ColumnBlob(2), &tile);
+    Tile& dst = out.MutableTile(
+        {static_cast<int32_t>(s.ColumnInt(0)), static_cast<int32_t>(s.ColumnInt(1))});
+    if (state_layer) {
+      dst = tile;  // one slot (-1) only
+    } else {
+      for (int k = 0; k < kCellsPerTile; ++k) dst[k] += tile[k];
+    }
+  }
+  return out;
+}
+
+TiledLayer MapStore::QueryLayer(const std::string& site_id, LayerName layer,
+                                const LayerSelector& which) {
+  if (which.slot.has_value() == which.mission_id.has_value()) {
+    throw InvalidInput("a layer query needs exactly one of a slot or a mission");
+  }
+  const Site site = GetSite(site_id);
+  if (which.slot) {
+    const int slot_count = kMinutesPerWeek / site.slot_minutes;
+    if (*which.slot < 0 || *which.slot >= slot_count) {
+      throw InvalidInput("slot " + std::to_string(*which.slot) + " is outside 0.." +
+                         std::to_string(slot_count - 1));
+    }
+  } else {
+    const auto m = FindMission(*which.mission_id);
+    if (!m || m->site_id != site_id) {
+      throw NotFound("no mission '" + *which.mission_id + "' at site '" + site_id + "'");
+    }
+  }
+  auto read = [&](StoredLayer l) {
+    return which.slot ? ReadSlotLayer(site_id, l, *which.slot)
+                      : ReadMissionLayer(*which.mission_id, l);
+  };
+  auto known_where_observed = [&](StoredLayer value_layer) {
+    return Combine(read(value_layer), read(StoredLayer::kObservedSeconds),
+                   [](double v, double observed) { return observed > 0 || v > 0 ? v : kNaN; });
+  };
+  switch (layer) {
+    case LayerName::kPasses:
+      return known_where_observed(StoredLayer::kPasses);
+    case LayerName::kPersonSeconds:
+      return known_where_observed(StoredLayer::kPersonSeconds);
+    case LayerName::kObservedSeconds:
+      return Combine(read(StoredLayer::kObservedSeconds), TiledLayer(),
+                     [](double v, double) { return v > 0 ? v : kNaN; });
+    case LayerName::kPresence:
+      return Combine(
+          read(StoredLayer::kPersonSeconds), read(StoredLayer::kObservedSeconds),
+          [](double ps, double observed) { return observed > 0 ? ps / observed : kNaN; });
+    case LayerName::kDirt:
+      if (which.mission_id) return read(StoredLayer::kDirtState);
+      return Combine(
+          read(StoredLayer::kDirtDirty), read(StoredLayer::kDirtObserved),
+          [](double dirty, double observed) { return observed > 0 ? dirty / observed : kNaN; });
+    case LayerName::kDirtObserved:
+      return Combine(read(StoredLayer::kDirtObserved), TiledLayer(),
+                     [](double v, double) { return v > 0 ? v : kNaN; });
+    case LayerName::kDirtDirty:
+      return Combine(read(StoredLayer::kDirtDirty), read(StoredLayer::kDirtObserved),
+                     [](double v, double observed) { return observed > 0 ? v : kNaN; });
+    case LayerName::kDirtScore:
+      if (!which.mission_id) {
+        throw InvalidInput("dirt_score is kept per mission only; ask with a mission");
+      }
+      return read(StoredLayer::kDirtScore);
+  }
+  throw InvalidInput("unknown layer");
+}
+
+// --------------------------------------------------------------------------------- zones
+
+void MapStore::PutZone(const std::string& site_id, const Zone& zone) {
+  if (zone.name.empty() || zone.name.size() > 128) {
+    throw InvalidInput("zone name must be 1..128 characters");
+  }
+  if (zone.polygon.size() < 3) {
+    throw InvalidInput("zone '" + zone.name + "' needs at least 3 vertices, got " +
+                       std::to_string(zone.polygon.size()));
+  }
+  double twice_area = 0.0;
+  for (size_t k = 0; k < zone.polygon.size(); ++k) {
+    const Position& a = zone.polygon[k];
+    const Position& b = zone.polygon[(k + 1) % zone.polygon.size()];
+    if (!Finite(a.x) || !Finite(a.y)) {
+      throw InvalidInput("zone '" + zone.name + "' vertex " + std::to_string(k) + " is not finite");
+    }
+    twice_area += a.x * b.y - b.x * a.y;
+  }
+  if (twice_area == 0.0) throw InvalidInput("zone '" + zone.name + "' has zero area");
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  GetSiteLocked(site_id);
+  db_->Prepare("INSERT OR REPLACE INTO zones(site_id, name, polygon) VALUES(?, ?, ?)")
+      .Bind(1, site_id)
+      .Bind(2, zone.name)
+      .BindBlob(3, PackPolygon(zone.polygon))
+      .Run();
+  tx.Commit();
+}
+
+std::vector<Zone> MapStore::ListZones(const std::string& site_id) {
+  std::lock_guard lock(mutex_);
+  GetSiteLocked(site_id);
+  std::vector<Zone> zones;
+  Statement s = db_->Prepare("SELECT name, polygon FROM zones WHERE site_id = ? ORDER BY name");
+  s.Bind(1, site_id);
+  while (s.Step()) zones.push_back({s.ColumnText(0), UnpackPolygon(s.ColumnBlob(1))});
+  return zones;
+}
+
+bool MapStore::DeleteZone(const std::string& site_id, const std::string& name) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  GetSiteLocked(site_id);
+  db_->Prepare("DELETE FROM zones WHERE site_id = ? AND name = ?")
+      .Bind(1, site_id)
+      .Bind(2, name)
+      .Run();
+  const bool deleted = db_->Changes() > 0;
+  tx.Commit();
+  return deleted;
+}
+
+std::string MapStore::IntegrityCheck() {
+  std::lock_guard lock(mutex_);
+  Statement s = db_->Prepare("PRAGMA integrity_check");
+  std::string report;
+  while (s.Step()) {
+    if (!report.empty()) report += "\n";
+    report += s.ColumnText(0);
+  }
+  return report;
+}
+
+}  // namespace cleanmap::mapstore

@@ -1,0 +1,119 @@
+// The map store: sites, missions and their raw data, and the tiled per-slot layers that
+// accumulate what missions saw, persisted in one SQLite file.
+//
+// Durability: every write method returns only after its transaction is committed (WAL mode,
+// synchronous=FULL by default), so an acknowledged write survives kill -9 and power loss.
+// Counting once: raw mission data is keyed (poses by t, track points by track id and t, dirt by
+// t and position), and each mission's contribution to the slot layers is stored beside the
+// aggregate; finishing or re-importing a mission replaces its old contribution by the new one in
+// the same transaction, so nothing is counted twice.
+// Threads: one writer; all methods are serialised by an internal mutex.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mapstore/human_layers.h"
+#include "mapstore/layers.h"
+#include "mapstore/tiled_layer.h"
+#include "mapstore/types.h"
+
+namespace cleanmap::mapstore {
+
+class SqliteDb;
+
+struct MapStoreConfig {
+  std::string path;              // SQLite file; created if missing
+  bool read_only = false;        // open for queries only
+  bool synchronous_full = true;  // fsync each commit (false: survives crashes, not power loss)
+  int busy_timeout_ms = 5000;    // wait this long for another process's write lock
+  HumanLayerConfig human;        // footprint and gap rules for the human layers
+};
+
+// Which data a layer query reads: one slot of the site's week, or one mission.
+struct LayerSelector {
+  std::optional<int> slot;
+  std::optional<std::string> mission_id;
+};
+
+struct MissionSummary {
+  Mission mission;
+  int64_t pose_count = 0;
+  int64_t track_count = 0;
+  int64_t track_point_count = 0;
+  int64_t dirt_observation_count = 0;
+};
+
+class MapStore {
+ public:
+  explicit MapStore(const MapStoreConfig& config);
+  ~MapStore();
+  MapStore(const MapStore&) = delete;
+  MapStore& operator=(const MapStore&) = delete;
+
+  const MapStoreConfig& config() const { return config_; }
+
+  // Sites. CreateSite validates the id, time zone, cell size and slot length (InvalidInput) and
+  // throws Conflict if the id exists.
+  void CreateSite(const Site& site);
+  std::optional<Site> FindSite(const std::string& id);
+  Site GetSite(const std::string& id);  // NotFound
+  std::vector<Site> ListSites();
+
+  // Missions. CreateMission is idempotent for the same id and site; Conflict for another site.
+  void CreateMission(const Mission& mission);
+  std::optional<Mission> FindMission(const std::string& id);
+  MissionSummary GetMissionSummary(const std::string& id);  // NotFound
+  std::vector<Mission> ListMissions(const std::string& site_id);
+
+  // Appends raw data to a mission (duplicates by key are ignored; a track's new points are merged
+  // into its stored points). Each call is one transaction. Layers update when the mission ends.
+  void AddPoses(const std::string& mission_id, std::span<const Pose> poses);
+  void AddTracks(const std::string& mission_id, std::span<const Track> tracks);
+  void AddDirtObservations(const std::string& mission_id,
+                           std::span<const DirtObservation> observations);
+  // Marks the mission ended (end_t defaults to its last sample) and recomputes its contribution.
+  void EndMission(const std::string& mission_id, std::optional<double> end_t = std::nullopt);
+
+  // Replaces everything stored for data.mission.id by `data` and recomputes its contribution,
+  // all in one transaction: importing the same mission twice stores it once.
+  void ImportMission(const MissionData& data);
+
+  // Layer queries. The result's NaN cells are unknown (never observed); see layers.h.
+  TiledLayer QueryLayer(const std::string& site_id, LayerName layer, const LayerSelector& which);
+  // The aggregate of one stored layer for one slot (fill 0).
+  TiledLayer ReadSlotLayer(const std::string& site_id, StoredLayer layer, int slot);
+  // A mission's contribution to a stored layer, summed over the slots it touched.
+  TiledLayer ReadMissionLayer(const std::string& mission_id, StoredLayer layer);
+
+  // Zones: named polygons per site. PutZone validates (>= 3 finite vertices) and replaces.
+  void PutZone(const std::string& site_id, const Zone& zone);
+  std::vector<Zone> ListZones(const std::string& site_id);
+  bool DeleteZone(const std::string& site_id, const std::string& name);
+
+  // Runs PRAGMA integrity_check; returns "ok" or SQLite's report.
+  std::string IntegrityCheck();
+
+ private:
+  Site GetSiteLocked(const std::string& id);
+  Mission GetMissionLocked(const std::string& id);
+  void InsertPoses(const std::string& mission_id, std::span<const Pose> poses);
+  void MergeTracks(const std::string& mission_id, std::span<const Track> tracks);
+  void InsertDirt(const std::string& mission_id, std::span<const DirtObservation> observations);
+  void DeleteMissionData(const std::string& mission_id);
+  void RecomputeMission(const std::string& mission_id);
+  void UpsertMissionRow(const Mission& mission);
+
+  MapStoreConfig config_;
+  std::mutex mutex_;
+  std::unique_ptr<SqliteDb> db_;
+};
+
+// Site and mission ids: 1..64 characters of [A-Za-z0-9._-]. Throws InvalidInput otherwise.
+void ValidateId(const std::string& id, const char* what);
+
+}  // namespace cleanmap::mapstore

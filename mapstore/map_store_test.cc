@@ -1,0 +1,265 @@
+#include "mapstore/map_store.h"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "mapstore/errors.h"
+#include "mapstore/time_format.h"
+
+namespace cleanmap::mapstore {
+namespace {
+
+double SumKnown(const TiledLayer& layer) {
+  double total = 0;
+  for (const auto& [t, tile] : layer.tiles()) {
+    for (double v : tile) {
+      if (!std::isnan(v)) total += v;
+    }
+  }
+  return total;
+}
+
+class MapStoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("cleanmap_store_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    config_.path = (dir_ / "map.db").string();
+    config_.synchronous_full = false;
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::unique_ptr<MapStore> Open() { return std::make_unique<MapStore>(config_); }
+
+  static Site Rome() {
+    Site s;
+    s.id = "mall";
+    s.name = "Shopping mall";
+    s.timezone = "Europe/Rome";
+    return s;
+  }
+
+  // Two people walking across a corridor on Monday 2026-12-07 around 10:00 Rome (09:00Z).
+  static MissionData CorridorMission(const std::string& id) {
+    MissionData data;
+    data.mission.id = id;
+    data.mission.site_id = "mall";
+    data.mission.robot = "flobot-1";
+    const double t0 = ParseRfc3339("2026-12-07T09:10:00Z").value();
+    for (int k = 0; k <= 600; ++k) data.poses.push_back({t0 + k, 0.0, 0.0, 0.0});
+    Track a{"a", {}}, b{"b", {}};
+    for (int k = 0; k <= 50; ++k) {
+      a.points.push_back({t0 + 100 + 0.4 * k, -5.0 + 0.2 * k, 1.05});
+      b.points.push_back({t0 + 200 + 0.4 * k, -5.0 + 0.2 * k, 1.05});
+    }
+    data.tracks = {a, b};
+    // A cell seen 3 times dirty, one seen once dirty among 3 (a highlight).
+    for (int k = 0; k < 3; ++k) {
+      data.dirt.push_back({t0 + 10 + k, 2.05, 2.05, 9.0, true});
+      data.dirt.push_back({t0 + 10 + k, 2.25, 2.05, k == 1 ? 9.0 : 1.0, k == 1});
+    }
+    return data;
+  }
+
+  std::filesystem::path dir_;
+  MapStoreConfig config_;
+  const int mon10_ = 10;  // slot mon-10
+};
+
+TEST_F(MapStoreTest, SitesAreValidatedAndUnique) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  EXPECT_THROW(store->CreateSite(Rome()), Conflict);
+  Site bad = Rome();
+  bad.id = "other";
+  bad.timezone = "Europe/Atlantis";
+  EXPECT_THROW(store->CreateSite(bad), InvalidInput);
+  bad.timezone = "UTC";
+  bad.slot_minutes = 7;
+  EXPECT_THROW(store->CreateSite(bad), InvalidInput);
+  bad.slot_minutes = 60;
+  bad.id = "no spaces";
+  EXPECT_THROW(store->CreateSite(bad), InvalidInput);
+  ASSERT_EQ(store->ListSites().size(), 1u);
+  EXPECT_EQ(store->GetSite("mall").timezone, "Europe/Rome");
+  EXPECT_THROW(store->GetSite("nowhere"), NotFound);
+}
+
+TEST_F(MapStoreTest, ImportedMissionFillsHumanLayersOfItsSlot) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  store->ImportMission(CorridorMission("m1"));
+  const TiledLayer ps = store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}});
+  EXPECT_NEAR(SumKnown(ps), 2 * 20.0, 1e-9);
+  const TiledLayer passes = store->QueryLayer("mall", LayerName::kPasses, {mon10_, {}});
+  const GridGeometry g(0.2);
+  EXPECT_DOUBLE_EQ(passes.Get(g.CellOf({0.0, 1.05})), 2.0);
+  const TiledLayer observed = store->QueryLayer("mall", LayerName::kObservedSeconds, {mon10_, {}});
+  EXPECT_DOUBLE_EQ(observed.Get(g.CellOf({0.1, 0.1})), 600.0);
+  EXPECT_TRUE(std::isnan(observed.Get(g.CellOf({30.0, 0.0}))));
+  const TiledLayer presence = store->QueryLayer("mall", LayerName::kPresence, {mon10_, {}});
+  const double cell_ps = ps.Get(g.CellOf({0.0, 1.05}));
+  EXPECT_NEAR(presence.Get(g.CellOf({0.0, 1.05})), cell_ps / 600.0, 1e-12);
+  EXPECT_DOUBLE_EQ(presence.Get(g.CellOf({-3.0, -3.0})), 0.0);  // observed, nobody there
+  // Another slot has nothing.
+  EXPECT_EQ(SumKnown(store->QueryLayer("mall", LayerName::kPersonSeconds, {11, {}})), 0.0);
+}
+
+TEST_F(MapStoreTest, ReimportDoesNotCountTwiceAndMissionsAddUp) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  store->ImportMission(CorridorMission("m1"));
+  const double once = SumKnown(store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}}));
+  store->ImportMission(CorridorMission("m1"));
+  EXPECT_DOUBLE_EQ(SumKnown(store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})),
+                   once);
+  store->ImportMission(CorridorMission("m2"));
+  EXPECT_DOUBLE_EQ(SumKnown(store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})),
+                   2 * once);
+  // A corrected re-import replaces the old contribution.
+  MissionData shorter = CorridorMission("m2");
+  shorter.tracks.pop_back();
+  store->ImportMission(shorter);
+  EXPECT_NEAR(SumKnown(store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})),
+              once * 1.5, 1e-9);
+  EXPECT_NEAR(SumKnown(store->QueryLayer("mall", LayerName::kPersonSeconds, {{}, "m2"})), 20.0,
+              1e-9);
+}
+
+TEST_F(MapStoreTest, IncrementalIngestEqualsImportAndIgnoresResentData) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  const MissionData data = CorridorMission("live");
+  Mission m = data.mission;
+  store->CreateMission(m);
+  store->CreateMission(m);  // idempotent
+  store->AddPoses("live", data.poses);
+  // Track "a" arrives in two halves, and the second half is sent twice.
+  Track first{"a", {data.tracks[0].points.begin(), data.tracks[0].points.begin() + 20}};
+  Track second{"a", {data.tracks[0].points.begin() + 19, data.tracks[0].points.end()}};
+  store->AddTracks("live", std::vector<Track>{first});
+  store->AddTracks("live", std::vector<Track>{second, data.tracks[1]});
+  store->AddTracks("live", std::vector<Track>{second});
+  store->AddDirtObservations("live", data.dirt);
+  store->AddDirtObservations("live", data.dirt);
+  store->EndMission("live");
+  EXPECT_THROW(store->AddPoses("live", data.poses), Conflict);
+  const MissionSummary summary = store->GetMissionSummary("live");
+  EXPECT_EQ(summary.track_count, 2);
+  EXPECT_EQ(summary.track_point_count, 102);
+  EXPECT_EQ(summary.pose_count, 601);
+  EXPECT_EQ(summary.dirt_observation_count, 6);
+  EXPECT_TRUE(summary.mission.ended);
+  EXPECT_DOUBLE_EQ(*summary.mission.end_t, data.poses.back().t);
+
+  store->ImportMission(CorridorMission("batch"));
+  for (LayerName layer : {LayerName::kPasses, LayerName::kPersonSeconds,
+                          LayerName::kObservedSeconds, LayerName::kDirt}) {
+    EXPECT_DOUBLE_EQ(SumKnown(store->QueryLayer("mall", layer, {{}, "live"})),
+                     SumKnown(store->QueryLayer("mall", layer, {{}, "batch"})))
+        << ToString(layer);
+  }
+}
+
+TEST_F(MapStoreTest, DirtIsMedianFilteredPerMissionAndCountedPerSlot) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  store->ImportMission(CorridorMission("m1"));
+  MissionData clean = CorridorMission("m2");
+  for (auto& o : clean.dirt) o.dirty = false;
+  store->ImportMission(clean);
+  const GridGeometry g(0.2);
+  const CellIndex spot = g.CellOf({2.05, 2.05}), highlight = g.CellOf({2.25, 2.05});
+  const TiledLayer m1 = store->QueryLayer("mall", LayerName::kDirt, {{}, "m1"});
+  EXPECT_EQ(m1.Get(spot), 1.0);
+  EXPECT_EQ(m1.Get(highlight), 0.0);
+  EXPECT_TRUE(std::isnan(m1.Get(g.CellOf({0, 0}))));
+  const TiledLayer score = store->QueryLayer("mall", LayerName::kDirtScore, {{}, "m1"});
+  EXPECT_EQ(score.Get(highlight), 1.0);
+  const TiledLayer frequency = store->QueryLayer("mall", LayerName::kDirt, {mon10_, {}});
+  EXPECT_DOUBLE_EQ(frequency.Get(spot), 0.5);  // dirty in one of two missions
+  EXPECT_DOUBLE_EQ(frequency.Get(highlight), 0.0);
+  EXPECT_DOUBLE_EQ(store->QueryLayer("mall", LayerName::kDirtObserved, {mon10_, {}}).Get(spot),
+                   2.0);
+  EXPECT_THROW(store->QueryLayer("mall", LayerName::kDirtScore, {mon10_, {}}), InvalidInput);
+}
+
+TEST_F(MapStoreTest, WithoutPosesTheTrackBoundingBoxIsObservedForTheMission) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  MissionData data = CorridorMission("m1");
+  data.poses.clear();
+  data.mission.start_t = ParseRfc3339("2026-12-07T09:00:00Z").value();
+  data.mission.end_t = ParseRfc3339("2026-12-07T09:30:00Z").value();
+  store->ImportMission(data);
+  const TiledLayer observed = store->QueryLayer("mall", LayerName::kObservedSeconds, {mon10_, {}});
+  const GridGeometry g(0.2);
+  EXPECT_DOUBLE_EQ(observed.Get(g.CellOf({-4.9, 1.05})), 1800.0);
+  EXPECT_DOUBLE_EQ(observed.Get(g.CellOf({5.0, 1.05})), 1800.0);
+  EXPECT_TRUE(std::isnan(observed.Get(g.CellOf({0.0, 0.0}))));  // outside the box (y)
+}
+
+TEST_F(MapStoreTest, DataSurvivesReopenAndSchemaIsVersioned) {
+  {
+    auto store = Open();
+    store->CreateSite(Rome());
+    store->ImportMission(CorridorMission("m1"));
+    store->PutZone("mall", {"entrance", {{0, 0}, {4, 0}, {4, 3}, {0, 3}}});
+  }
+  {
+    auto store = Open();
+    EXPECT_NEAR(SumKnown(store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})), 40.0,
+                1e-9);
+    ASSERT_EQ(store->ListZones("mall").size(), 1u);
+    EXPECT_EQ(store->ListZones("mall")[0].polygon[2], (Position{4, 3}));
+    EXPECT_EQ(store->IntegrityCheck(), "ok");
+  }
+  // A file written by a newer cleanmap is refused with a clear message.
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(config_.path.c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw, "PRAGMA user_version=99", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(raw);
+  try {
+    Open();
+    FAIL() << "expected StorageError";
+  } catch (const StorageError& e) {
+    EXPECT_NE(std::string(e.what()).find("newer than this cleanmap"), std::string::npos);
+  }
+}
+
+TEST_F(MapStoreTest, ZonesAreValidated) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  EXPECT_THROW(store->PutZone("mall", {"line", {{0, 0}, {1, 1}}}), InvalidInput);
+  EXPECT_THROW(store->PutZone("mall", {"flat", {{0, 0}, {1, 1}, {2, 2}}}), InvalidInput);
+  EXPECT_THROW(store->PutZone("mall", {"nan", {{0, 0}, {1, NAN}, {2, 0}}}), InvalidInput);
+  EXPECT_THROW(store->PutZone("nowhere", {"z", {{0, 0}, {1, 0}, {0, 1}}}), NotFound);
+  store->PutZone("mall", {"z", {{0, 0}, {1, 0}, {0, 1}}});
+  store->PutZone("mall", {"z", {{0, 0}, {2, 0}, {0, 2}}});  // replaces
+  EXPECT_EQ(store->ListZones("mall").size(), 1u);
+  EXPECT_TRUE(store->DeleteZone("mall", "z"));
+  EXPECT_FALSE(store->DeleteZone("mall", "z"));
+}
+
+TEST_F(MapStoreTest, BadMissionDataIsRejectedWholeAndNothingIsStored) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  MissionData data = CorridorMission("m1");
+  data.tracks[1].points[7].x = std::nan("");
+  EXPECT_THROW(store->ImportMission(data), InvalidInput);
+  EXPECT_FALSE(store->FindMission("m1"));
+  data = CorridorMission("m1");
+  data.mission.site_id = "nowhere";
+  EXPECT_THROW(store->ImportMission(data), NotFound);
+  EXPECT_EQ(store->IntegrityCheck(), "ok");
+}
+
+}  // namespace
+}  // namespace cleanmap::mapstore

@@ -1,0 +1,14 @@
+// The versioned SQLite schema. Each migration moves PRAGMA user_version up by one; opening a file
+// applies what is missing, in one transaction per step, and refuses files from a newer cleanmap.
+#pragma once
+
+namespace cleanmap::mapstore {
+
+class SqliteDb;
+
+inline constexpr int kSchemaVersion = 1;
+
+// Throws StorageError if the file's schema is newer than kSchemaVersion or a migration fails.
+void MigrateSchema(SqliteDb& db);
+
+}  // namespace cleanmap::mapstore

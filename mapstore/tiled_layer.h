@@ -1,0 +1,56 @@
+// A sparse, unbounded grid layer of doubles stored as fixed-size tiles (see grid_geometry.h for the
+// frame and index conventions). Cells that were never written read as the layer's fill value:
+// 0 for accumulators (counts, seconds) and NaN for state layers where "unknown" matters.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "mapstore/grid_geometry.h"
+
+namespace cleanmap::mapstore {
+
+using Tile = std::array<double, kCellsPerTile>;
+
+class TiledLayer {
+ public:
+  explicit TiledLayer(double fill = 0.0) : fill_(fill) {}
+
+  double fill() const { return fill_; }
+  bool empty() const { return tiles_.empty(); }
+  size_t tile_count() const { return tiles_.size(); }
+
+  double Get(CellIndex c) const;
+  // Reference to a cell, creating its tile (filled with fill()) if needed.
+  double& At(CellIndex c);
+  Tile& MutableTile(TileIndex t);
+  const Tile* FindTile(TileIndex t) const;
+
+  const std::unordered_map<TileIndex, Tile>& tiles() const { return tiles_; }
+
+  // this += sign * other, tile by tile (both must use fill 0).
+  void Add(const TiledLayer& other, double sign = 1.0);
+
+  // Inclusive cell bounds of all stored tiles; false if the layer is empty.
+  bool TileBounds(CellIndex* min_cell, CellIndex* max_cell) const;
+
+ private:
+  double fill_;
+  std::unordered_map<TileIndex, Tile> tiles_;
+};
+
+// Tile BLOB encoding (little-endian, self-describing so old files stay readable):
+//   bytes 0-3  magic "CMT1"
+//   bytes 4-5  uint16 format version (1)
+//   bytes 6-7  uint16 cells per tile side (kTileCells)
+//   then kCellsPerTile IEEE-754 float64 values in the row-major order of grid_geometry.h.
+std::string EncodeTile(const Tile& tile);
+// Throws StorageError if the blob is not a tile this build can read.
+void DecodeTile(std::string_view blob, Tile* tile);
+
+}  // namespace cleanmap::mapstore

@@ -1,0 +1,58 @@
+#include "mapstore/tiled_layer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mapstore/errors.h"
+
+namespace cleanmap::mapstore {
+namespace {
+
+TEST(TiledLayerTest, UnwrittenCellsReadAsFill) {
+  TiledLayer counts;
+  TiledLayer states(std::nan(""));
+  EXPECT_EQ(counts.Get({5, -5}), 0.0);
+  EXPECT_TRUE(std::isnan(states.Get({5, -5})));
+  states.At({5, -5}) = 1.0;
+  EXPECT_EQ(states.Get({5, -5}), 1.0);
+  EXPECT_TRUE(std::isnan(states.Get({6, -5})));  // same tile, other cell
+  EXPECT_EQ(states.tile_count(), 1u);
+}
+
+TEST(TiledLayerTest, SparseAcrossFarApartTiles) {
+  TiledLayer layer;
+  layer.At({-100000, 3}) += 2;
+  layer.At({100000, -3}) += 3;
+  EXPECT_EQ(layer.tile_count(), 2u);
+  CellIndex lo, hi;
+  ASSERT_TRUE(layer.TileBounds(&lo, &hi));
+  EXPECT_LE(lo.i, -100000);
+  EXPECT_GE(hi.i, 100000);
+  TiledLayer other;
+  other.At({-100000, 3}) = 5;
+  layer.Add(other, -1.0);
+  EXPECT_EQ(layer.Get({-100000, 3}), -3.0);
+}
+
+TEST(TiledLayerTest, EncodingRoundTripsAndRejectsForeignBlobs) {
+  Tile tile;
+  for (int k = 0; k < kCellsPerTile; ++k) tile[k] = k * 0.5 - 3.0;
+  tile[7] = std::nan("");
+  const std::string blob = EncodeTile(tile);
+  EXPECT_EQ(blob.substr(0, 4), "CMT1");
+  Tile decoded;
+  DecodeTile(blob, &decoded);
+  for (int k = 0; k < kCellsPerTile; ++k) {
+    if (k == 7) {
+      EXPECT_TRUE(std::isnan(decoded[k]));
+    } else {
+      EXPECT_EQ(decoded[k], tile[k]);
+    }
+  }
+  EXPECT_THROW(DecodeTile("nonsense", &decoded), StorageError);
+  EXPECT_THROW(DecodeTile(blob.substr(0, blob.size() - 8), &decoded), StorageError);
+}
+
+}  // namespace
+}  // namespace cleanmap::mapstore

@@ -1,0 +1,69 @@
+// Plain records the map store keeps. Times are UTC seconds since the Unix epoch; positions are
+// map-frame metres (grid_geometry.h).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mapstore/grid_geometry.h"
+
+namespace cleanmap::mapstore {
+
+struct Site {
+  std::string id;
+  std::string name;
+  std::string timezone = "UTC";  // IANA name, e.g. Europe/Rome
+  double cell_size = 0.2;        // metres
+  int slot_minutes = 60;         // slot length; the period is always one week
+};
+
+struct Pose {
+  double t = 0.0;
+  double x = 0.0;
+  double y = 0.0;
+  double yaw = 0.0;  // radians, counter-clockwise from +x
+};
+
+struct TrackPoint {
+  double t = 0.0;
+  double x = 0.0;
+  double y = 0.0;
+};
+
+struct Track {
+  std::string id;
+  std::vector<TrackPoint> points;  // any order on input; stored sorted by t, unique t
+};
+
+struct DirtObservation {
+  double t = 0.0;
+  double x = 0.0;
+  double y = 0.0;
+  double score = 0.0;  // detector novelty score (higher = more unusual)
+  bool dirty = false;  // the detector's decision for this observation
+};
+
+struct Mission {
+  std::string id;
+  std::string site_id;
+  std::string robot;
+  std::optional<double> start_t;
+  std::optional<double> end_t;
+  bool ended = false;
+};
+
+struct Zone {
+  std::string name;
+  std::vector<Position> polygon;  // map frame, at least 3 vertices, implicitly closed
+};
+
+// Everything recorded for one mission, as imported from files or replayed.
+struct MissionData {
+  Mission mission;
+  std::vector<Pose> poses;
+  std::vector<Track> tracks;
+  std::vector<DirtObservation> dirt;
+};
+
+}  // namespace cleanmap::mapstore

@@ -1,0 +1,5 @@
+# One static library per sensor pipeline; `cleanmap_perception` bundles them for the server.
+add_subdirectory(common)
+
+add_library(cleanmap_perception INTERFACE)
+target_link_libraries(cleanmap_perception INTERFACE cleanmap_perception_common)

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Configures and builds cleanmap into build/ (Ninja, ccache, -j2 by default).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build_dir=${CLEANMAP_BUILD_DIR:-$root/build}
+jobs=${CLEANMAP_JOBS:-2}
+export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
+if [[ ! -f "$build_dir/build.ninja" ]]; then
+  cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=${CLEANMAP_BUILD_TYPE:-RelWithDebInfo} >/dev/null
+fi
+cmake --build "$build_dir" -j "$jobs" "$@"

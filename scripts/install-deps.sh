@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs exactly the Debian 12 packages cleanmap needs that are not installed yet.
+# Idempotent and silent when everything is there. Needs root (or sudo) only when something is missing.
+#   scripts/install-deps.sh          build, run and test dependencies
+#   scripts/install-deps.sh --browser  also Chromium and playwright-core for browser tests
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config ccache clang-format
+  libeigen3-dev libpcl-dev libopencv-dev liboctomap-dev
+  libsqlite3-dev sqlite3 libcpp-httplib-dev nlohmann-json3-dev libsvm-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libhowardhinnant-date-dev tzdata
+)
+if [[ "${1:-}" == "--browser" ]]; then
+  packages+=(chromium nodejs npm)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]} > 0)); then
+  echo "install-deps: installing ${missing[*]}" >&2
+  sudo=""
+  if [[ $(id -u) -ne 0 ]]; then sudo="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# The README's test command: installs what is missing, builds, and runs every test through CTest.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+"$root/scripts/install-deps.sh"
+"$root/scripts/build.sh"
+cd "${CLEANMAP_BUILD_DIR:-$root/build}"
+ctest -j "${CLEANMAP_JOBS:-2}" --output-on-failure --no-tests=error "$@"

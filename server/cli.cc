@@ -1,0 +1,252 @@
+#include "server/cli.h"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "api/heatmap_png.h"
+#include "mapstore/errors.h"
+#include "mapstore/map_store.h"
+#include "mapstore/time_format.h"
+#include "mapstore/time_slots.h"
+#include "server/command_line.h"
+#include "server/demo_data.h"
+#include "server/mission_files.h"
+
+namespace cleanmap::server {
+namespace {
+
+using mapstore::MapStore;
+using mapstore::MapStoreConfig;
+
+constexpr const char* kUsage = R"(usage: cleanmap COMMAND [OPTIONS]
+
+commands:
+  site create --db DB --id SITE --timezone ZONE [--name NAME] [--slot-minutes N] [--cell-size M]
+  site list   --db DB
+  import      --db DB --site SITE --mission ID [--robot R] --tracks TRACKS.csv
+              [--poses POSES.csv] [--dirt DIRT.csv] [--footprint-radius M]
+  layer       --db DB --site SITE --layer LAYER (--slot SLOT | --mission ID) [--format csv|json]
+  heatmap     --db DB --site SITE --layer LAYER (--slot SLOT | --mission ID) --out FILE.png
+              [--scale N] [--min V] [--max V]
+  demo        --db DB [--site SITE] [--obsmat FILE]
+  help
+
+layers: passes, person_seconds, observed_seconds, presence, dirt, dirt_observed, dirt_dirty,
+        dirt_score (per mission only)
+slots:  mon-00 ... sun-23 for hourly slots (mon-00:30 style for shorter ones), in site local time
+times:  RFC 3339 (2026-12-07T10:15:00+01:00) or Unix seconds
+)";
+
+MapStoreConfig StoreConfig(const CommandLine& cl) {
+  MapStoreConfig config;
+  config.path = cl.Required("--db");
+  config.human.footprint_radius_m =
+      cl.Number("--footprint-radius", config.human.footprint_radius_m);
+  if (!(config.human.footprint_radius_m > 0.0 && config.human.footprint_radius_m <= 200.0)) {
+    throw InvalidInput("--footprint-radius must be in (0, 200] m");
+  }
+  return config;
+}
+
+int SiteCreate(const std::vector<std::string>& args, std::ostream& out) {
+  const CommandLine cl(args,
+                       {"--db", "--id", "--timezone", "--name", "--slot-minutes", "--cell-size"});
+  mapstore::Site site;
+  site.id = cl.Required("--id");
+  site.timezone = cl.Required("--timezone");
+  site.name = cl.Optional("--name").value_or(site.id);
+  site.slot_minutes = cl.Integer("--slot-minutes", site.slot_minutes);
+  site.cell_size = cl.Number("--cell-size", site.cell_size);
+  MapStore store(StoreConfig(cl));
+  store.CreateSite(site);
+  out << "created site " << site.id << " (" << site.timezone << ", " << site.slot_minutes
+      << "-minute slots, " << site.cell_size << " m cells)\n";
+  return 0;
+}
+
+int SiteList(const std::vector<std::string>& args, std::ostream& out) {
+  const CommandLine cl(args, {"--db"});
+  MapStore store(StoreConfig(cl));
+  out << "id,name,timezone,cell_size,slot_minutes\n";
+  for (const auto& s : store.ListSites()) {
+    out << s.id << "," << s.name << "," << s.timezone << "," << s.cell_size << "," << s.slot_minutes
+        << "\n";
+  }
+  return 0;
+}
+
+int Import(const std::vector<std::string>& args, std::ostream& out) {
+  const CommandLine cl(args, {"--db", "--site", "--mission", "--robot", "--tracks", "--poses",
+                              "--dirt", "--footprint-radius"});
+  mapstore::MissionData data;
+  data.mission.site_id = cl.Required("--site");
+  data.mission.id = cl.Required("--mission");
+  data.mission.robot = cl.Optional("--robot").value_or("");
+  // Parse everything first: a bad row anywhere stores nothing.
+  data.tracks = ReadTracksCsv(cl.Required("--tracks"));
+  if (const auto poses = cl.Optional("--poses")) data.poses = ReadPosesCsv(*poses);
+  if (const auto dirt = cl.Optional("--dirt")) data.dirt = ReadDirtCsv(*dirt);
+  MapStore store(StoreConfig(cl));
+  store.ImportMission(data);
+  size_t points = 0;
+  for (const auto& t : data.tracks) points += t.points.size();
+  out << "imported mission " << data.mission.id << " into site " << data.mission.site_id << ": "
+      << data.tracks.size() << " tracks, " << points << " track points, " << data.poses.size()
+      << " poses, " << data.dirt.size() << " dirt observations\n";
+  return 0;
+}
+
+struct LayerRequest {
+  mapstore::Site site;
+  mapstore::LayerName layer;
+  mapstore::LayerSelector selector;
+  std::string slot_label;
+};
+
+LayerRequest ParseLayerRequest(const CommandLine& cl, MapStore& store) {
+  LayerRequest r;
+  r.site = store.GetSite(cl.Required("--site"));
+  const std::string layer = cl.Required("--layer");
+  const auto name = mapstore::ParseLayerName(layer);
+  if (!name) throw InvalidInput("unknown layer '" + layer + "'");
+  r.layer = *name;
+  const auto slot = cl.Optional("--slot");
+  const auto mission = cl.Optional("--mission");
+  if (slot.has_value() == mission.has_value()) {
+    throw InvalidInput("give exactly one of --slot or --mission");
+  }
+  if (slot) {
+    const mapstore::SlotScheme scheme(r.site.timezone, r.site.slot_minutes);
+    const auto index = scheme.ParseLabel(*slot);
+    if (!index) {
+      throw InvalidInput("unknown slot '" + *slot + "' (expected e.g. " + scheme.Label(0) + ")");
+    }
+    r.selector.slot = *index;
+    r.slot_label = *slot;
+  } else {
+    r.selector.mission_id = *mission;
+  }
+  return r;
+}
+
+int Layer(const std::vector<std::string>& args, std::ostream& out) {
+  const CommandLine cl(args, {"--db", "--site", "--layer", "--slot", "--mission", "--format"});
+  const std::string format = cl.Optional("--format").value_or("csv");
+  if (format != "csv" && format != "json") throw InvalidInput("--format must be csv or json");
+  MapStore store(StoreConfig(cl));
+  const LayerRequest r = ParseLayerRequest(cl, store);
+  const mapstore::TiledLayer values = store.QueryLayer(r.site.id, r.layer, r.selector);
+  const mapstore::GridGeometry geometry(r.site.cell_size);
+  // Rows in a stable order: by cell row (y), then column (x).
+  std::map<std::pair<int32_t, int32_t>, double> cells;
+  for (const auto& [t, tile] : values.tiles()) {
+    for (int k = 0; k < mapstore::kCellsPerTile; ++k) {
+      if (std::isnan(tile[k])) continue;
+      const mapstore::CellIndex c = mapstore::GridGeometry::CellAt(t, k);
+      cells[{c.j, c.i}] = tile[k];
+    }
+  }
+  if (format == "csv") {
+    out << "x,y,value\n";
+    out.precision(10);
+    for (const auto& [ji, v] : cells) {
+      const mapstore::Position p = geometry.CellCentre({ji.second, ji.first});
+      out << p.x << "," << p.y << "," << v << "\n";
+    }
+  } else {
+    nlohmann::json j;
+    j["site"] = r.site.id;
+    j["layer"] = std::string(mapstore::ToString(r.layer));
+    if (r.selector.slot) j["slot"] = r.slot_label;
+    if (r.selector.mission_id) j["mission"] = *r.selector.mission_id;
+    j["cell_size"] = r.site.cell_size;
+    j["frame"] = "map";
+    j["cells"] = nlohmann::json::array();
+    for (const auto& [ji, v] : cells) {
+      const mapstore::Position p = geometry.CellCentre({ji.second, ji.first});
+      j["cells"].push_back({{"x", p.x}, {"y", p.y}, {"value", v}});
+    }
+    out << j.dump() << "\n";
+  }
+  return 0;
+}
+
+int Heatmap(const std::vector<std::string>& args, std::ostream& out) {
+  const CommandLine cl(args, {"--db", "--site", "--layer", "--slot", "--mission", "--out",
+                              "--scale", "--min", "--max"});
+  const std::string path = cl.Required("--out");
+  MapStore store(StoreConfig(cl));
+  const LayerRequest r = ParseLayerRequest(cl, store);
+  api::HeatmapOptions options;
+  options.scale = cl.Integer("--scale", 1);
+  if (cl.Optional("--min")) options.value_min = cl.Number("--min", 0);
+  if (cl.Optional("--max")) options.value_max = cl.Number("--max", 0);
+  const mapstore::GridGeometry geometry(r.site.cell_size);
+  const api::Heatmap map =
+      api::RenderHeatmap(store.QueryLayer(r.site.id, r.layer, r.selector), geometry, options);
+  std::ofstream file(path, std::ios::binary);
+  file.write(map.png.data(), static_cast<std::streamsize>(map.png.size()));
+  if (!file) throw InvalidInput(path + ": cannot write file");
+  const mapstore::Position origin = geometry.CellOrigin(map.min_cell);
+  out << "wrote " << path << ": " << map.width_cells << "x" << map.height_cells << " cells, "
+      << map.known_cells << " known, origin (" << origin.x << ", " << origin.y << ") m, values "
+      << map.value_min << ".." << map.value_max << "\n";
+  return 0;
+}
+
+int Demo(const std::vector<std::string>& args, std::ostream& out) {
+  const CommandLine cl(args, {"--db", "--site", "--obsmat"});
+  DemoConfig config;
+  config.site_id = cl.Optional("--site").value_or(config.site_id);
+  config.obsmat_path = cl.Optional("--obsmat").value_or("data/demo/zara01_obsmat.txt");
+  MapStore store(StoreConfig(cl));
+  const DemoSummary s = SeedDemo(store, config);
+  out << "seeded site " << config.site_id << ": " << s.missions << " missions, " << s.track_points
+      << " track points, " << s.dirt_observations << " dirt observations\n";
+  return 0;
+}
+
+}  // namespace
+
+int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
+    (args.empty() ? err : out) << kUsage;
+    return args.empty() ? 2 : 0;
+  }
+  using Command = std::function<int(const std::vector<std::string>&, std::ostream&)>;
+  const std::map<std::string, Command> commands = {
+      {"site create", SiteCreate}, {"site list", SiteList}, {"import", Import}, {"layer", Layer},
+      {"heatmap", Heatmap},        {"demo", Demo},
+  };
+  std::string name = args[0];
+  size_t consumed = 1;
+  if (args.size() > 1 && commands.count(name + " " + args[1])) {
+    name += " " + args[1];
+    consumed = 2;
+  }
+  const auto it = commands.find(name);
+  if (it == commands.end()) {
+    err << "cleanmap: unknown command '" << name << "'\n\n" << kUsage;
+    return 2;
+  }
+  try {
+    return it->second({args.begin() + static_cast<long>(consumed), args.end()}, out);
+  } catch (const InvalidInput& e) {
+    err << "cleanmap " << name << ": " << e.what() << "\n";
+    return 2;
+  } catch (const NotFound& e) {
+    err << "cleanmap " << name << ": " << e.what() << "\n";
+    return 3;
+  } catch (const Conflict& e) {
+    err << "cleanmap " << name << ": " << e.what() << "\n";
+    return 4;
+  } catch (const StorageError& e) {
+    err << "cleanmap " << name << ": database error: " << e.what() << "\n";
+    return 5;
+  }
+}
+
+}  // namespace cleanmap::server

@@ -1,0 +1,95 @@
+#include "server/cli.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace cleanmap::server {
+namespace {
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("cleanmap_cli_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    db_ = (dir_ / "map.db").string();
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  int Run(std::vector<std::string> args) {
+    out_.str("");
+    err_.str("");
+    return RunCli(args, out_, err_);
+  }
+  std::string Write(const std::string& name, const std::string& text) {
+    const auto path = (dir_ / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+
+  std::filesystem::path dir_;
+  std::string db_;
+  std::ostringstream out_, err_;
+};
+
+TEST_F(CliTest, CreateImportAndPrintALayer) {
+  ASSERT_EQ(Run({"site", "create", "--db", db_, "--id", "mall", "--timezone", "Europe/Rome"}), 0)
+      << err_.str();
+  EXPECT_EQ(Run({"site", "create", "--db", db_, "--id", "mall", "--timezone", "Europe/Rome"}), 4);
+  EXPECT_NE(err_.str().find("already exists"), std::string::npos);
+  // Monday 2026-12-07 10:00-10:00:02 Rome: one person walks 0.4 m along +x.
+  const auto tracks = Write("tracks.csv",
+                            "track_id,t,x,y\n1,2026-12-07T10:00:00+01:00,0.1,0.1\n"
+                            "1,2026-12-07T10:00:02+01:00,0.5,0.1\n");
+  ASSERT_EQ(Run({"import", "--db", db_, "--site", "mall", "--mission", "m1", "--tracks", tracks}),
+            0)
+      << err_.str();
+  EXPECT_NE(out_.str().find("1 tracks, 2 track points"), std::string::npos) << out_.str();
+  ASSERT_EQ(Run({"layer", "--db", db_, "--site", "mall", "--layer", "person_seconds", "--slot",
+                 "mon-10"}),
+            0)
+      << err_.str();
+  // Cells (0,0), (1,0), (2,0): 0.5 s, 1 s, 0.5 s.
+  EXPECT_EQ(out_.str(), "x,y,value\n0.1,0.1,0.5\n0.3,0.1,1\n0.5,0.1,0.5\n");
+  ASSERT_EQ(Run({"layer", "--db", db_, "--site", "mall", "--layer", "presence", "--mission", "m1",
+                 "--format", "json"}),
+            0);
+  EXPECT_NE(out_.str().find("\"layer\":\"presence\""), std::string::npos);
+  EXPECT_NE(out_.str().find("\"value\":0.5"), std::string::npos) << out_.str();  // 1 s of 2 s
+}
+
+TEST_F(CliTest, BadRowsNameFileAndLineAndStoreNothing) {
+  ASSERT_EQ(Run({"site", "create", "--db", db_, "--id", "s", "--timezone", "UTC"}), 0);
+  const auto tracks = Write("tracks.csv", "track_id,t,x,y\n1,10,0,0\n1,11,0,0\n");
+  const auto poses = Write("poses.csv", "t,x,y,yaw\n10,0,0,0\n11,zero,0,0\n");
+  EXPECT_EQ(Run({"import", "--db", db_, "--site", "s", "--mission", "m", "--tracks", tracks,
+                 "--poses", poses}),
+            2);
+  EXPECT_NE(err_.str().find("poses.csv:3: column x: 'zero' is not a number"), std::string::npos)
+      << err_.str();
+  ASSERT_EQ(Run({"layer", "--db", db_, "--site", "s", "--layer", "passes", "--mission", "m"}), 3);
+  EXPECT_NE(err_.str().find("no mission 'm'"), std::string::npos) << err_.str();
+}
+
+TEST_F(CliTest, ExplainsMistakes) {
+  EXPECT_EQ(Run({}), 2);
+  EXPECT_EQ(Run({"frobnicate"}), 2);
+  EXPECT_NE(err_.str().find("unknown command"), std::string::npos);
+  EXPECT_EQ(Run({"site", "create", "--db", db_, "--id", "s"}), 2);
+  EXPECT_NE(err_.str().find("missing required option --timezone"), std::string::npos);
+  ASSERT_EQ(Run({"site", "create", "--db", db_, "--id", "s", "--timezone", "UTC"}), 0);
+  EXPECT_EQ(Run({"layer", "--db", db_, "--site", "s", "--layer", "passes", "--slot", "noon"}), 2);
+  EXPECT_NE(err_.str().find("unknown slot 'noon' (expected e.g. mon-00)"), std::string::npos);
+  EXPECT_EQ(Run({"layer", "--db", db_, "--site", "s", "--layer", "smell", "--slot", "mon-00"}), 2);
+  EXPECT_EQ(Run({"layer", "--db", db_, "--site", "s", "--layer", "passes", "--bogus", "1"}), 2);
+  EXPECT_NE(err_.str().find("unknown option --bogus"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cleanmap::server
