@@ -10,7 +10,7 @@ add_library(cleanmap_mapstore STATIC
   time_format.cc
   time_slots.cc)
 target_include_directories(cleanmap_mapstore PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cleanmap_mapstore PRIVATE SQLite::SQLite3 date::date-tz
+target_link_libraries(cleanmap_mapstore PRIVATE SQLite::SQLite3 ZLIB::ZLIB date::date-tz
                       cleanmap_warnings)
 
 if(CLEANMAP_BUILD_TESTS)

@@ -168,6 +168,7 @@ void HumanLayerAccumulator::RasteriseSegment(int slot, Position a, Position b, d
 
 void HumanLayerAccumulator::AddFootprintPath(const std::vector<Pose>& poses) {
   SlotCursor cursor(slots_);
+  std::map<int, TiledLayer> row_diffs;  // per slot
   // Consecutive intervals that stay within half a cell of one anchor and in one slot are stamped
   // once with their summed time: the same cells, a fraction of the work.
   bool pending = false;
@@ -176,7 +177,9 @@ void HumanLayerAccumulator::AddFootprintPath(const std::vector<Pose>& poses) {
   double pending_dt = 0.0;
   const double merge_radius2 = 0.25 * geometry_.cell_size() * geometry_.cell_size();
   auto flush = [&] {
-    if (pending) StampDisc(pending_slot, anchor, pending_dt);
+    if (pending) {
+      StampDisc(row_diffs[pending_slot], anchor, std::llround(pending_dt * 1e6));
+    }
     pending = false;
   };
   for (size_t k = 0; k + 1 < poses.size(); ++k) {
@@ -200,14 +203,17 @@ void HumanLayerAccumulator::AddFootprintPath(const std::vector<Pose>& poses) {
     }
   }
   flush();
+  IntegrateRowDiffs(row_diffs);
 }
 
-void HumanLayerAccumulator::StampDisc(int slot, Position centre, double dt) {
-  CellAdder observed(Slot(slot).observed_seconds);
+void HumanLayerAccumulator::StampDisc(TiledLayer& row_diffs, Position centre, int64_t dt_us) {
+  if (dt_us <= 0) return;
+  const double dt = static_cast<double>(dt_us);
   const double s = geometry_.cell_size();
   const double r = config_.footprint_radius_m;
   const int32_t j0 = static_cast<int32_t>(std::ceil((centre.y - r) / s - 0.5));
   const int32_t j1 = static_cast<int32_t>(std::floor((centre.y + r) / s - 0.5));
+  CellAdder diffs(row_diffs);
   for (int32_t j = j0; j <= j1; ++j) {
     const double dy = (j + 0.5) * s - centre.y;
     const double half2 = r * r - dy * dy;
@@ -216,7 +222,39 @@ void HumanLayerAccumulator::StampDisc(int slot, Position centre, double dt) {
     // Cells whose centre (i + 0.5) * s lies in [x - half, x + half].
     const int32_t i0 = static_cast<int32_t>(std::ceil((centre.x - half) / s - 0.5));
     const int32_t i1 = static_cast<int32_t>(std::floor((centre.x + half) / s - 0.5));
-    observed.AddRow(j, i0, i1, dt);
+    if (i1 < i0) continue;
+    diffs.Add({i0, j}, dt);
+    diffs.Add({i1 + 1, j}, -dt);
+  }
+}
+
+void HumanLayerAccumulator::IntegrateRowDiffs(const std::map<int, TiledLayer>& row_diffs) {
+  for (const auto& [slot, diffs] : row_diffs) {
+    // Tile columns present per tile row: runs never leave the band between its first and last.
+    std::map<int32_t, std::pair<int32_t, int32_t>> bands;  // tj -> (min ti, max ti)
+    for (const auto& [t, tile] : diffs.tiles()) {
+      auto [it, inserted] = bands.try_emplace(t.tj, t.ti, t.ti);
+      if (!inserted) {
+        it->second.first = std::min(it->second.first, t.ti);
+        it->second.second = std::max(it->second.second, t.ti);
+      }
+    }
+    CellAdder observed(Slot(slot).observed_seconds);
+    for (const auto& [tj, range] : bands) {
+      for (int row = 0; row < kTileCells; ++row) {
+        const int32_t j = tj * kTileCells + row;
+        double running_us = 0.0;  // whole microseconds: exact in a double
+        for (int32_t ti = range.first; ti <= range.second; ++ti) {
+          const Tile* tile = diffs.FindTile({ti, tj});
+          for (int col = 0; col < kTileCells; ++col) {
+            if (tile != nullptr) running_us += (*tile)[row * kTileCells + col];
+            if (running_us != 0.0) {
+              observed.Add({ti * kTileCells + col, j}, running_us * 1e-6);
+            }
+          }
+        }
+      }
+    }
   }
 }
 

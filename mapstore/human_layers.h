@@ -55,7 +55,11 @@ class HumanLayerAccumulator {
 
   HumanSlotLayers& Slot(int slot);
   void RasteriseSegment(int slot, Position a, Position b, double dt);
-  void StampDisc(int slot, Position centre, double dt);
+  // Footprints are stamped as run starts and ends per row ("difference rows", in whole
+  // microseconds so +dt and -dt cancel exactly) and integrated once per path: the cost of a
+  // stamp is its row count, not its area.
+  void StampDisc(TiledLayer& row_diffs, Position centre, int64_t dt_us);
+  void IntegrateRowDiffs(const std::map<int, TiledLayer>& row_diffs);
 
   GridGeometry geometry_;
   SlotScheme slots_;

@@ -4,6 +4,8 @@
 #include <bit>
 #include <cstring>
 
+#include <zlib.h>
+
 #include "mapstore/errors.h"
 
 namespace cleanmap::mapstore {
@@ -11,8 +13,10 @@ namespace {
 
 constexpr char kMagic[4] = {'C', 'M', 'T', '1'};
 constexpr uint16_t kFormatVersion = 1;
-constexpr size_t kHeaderBytes = 8;
-constexpr size_t kTileBytes = kHeaderBytes + sizeof(double) * kCellsPerTile;
+constexpr size_t kHeaderBytes = 12;
+constexpr size_t kRawBytes = sizeof(double) * kCellsPerTile;
+constexpr uint8_t kCodecRaw = 0;
+constexpr uint8_t kCodecDeflate = 1;
 
 static_assert(std::endian::native == std::endian::little,
               "tile encoding assumes a little-endian host; add byte swapping for others");
@@ -60,12 +64,23 @@ bool TiledLayer::TileBounds(CellIndex* min_cell, CellIndex* max_cell) const {
 }
 
 std::string EncodeTile(const Tile& tile) {
-  std::string blob(kTileBytes, '\0');
+  uLongf packed_size = compressBound(kRawBytes);
+  std::string blob(kHeaderBytes + packed_size, '\0');
   std::memcpy(blob.data(), kMagic, 4);
   const uint16_t version = kFormatVersion, side = kTileCells;
   std::memcpy(blob.data() + 4, &version, 2);
   std::memcpy(blob.data() + 6, &side, 2);
-  std::memcpy(blob.data() + kHeaderBytes, tile.data(), sizeof(double) * kCellsPerTile);
+  // Level 1: nearly all of deflate's gain on these tiles, at a fraction of the time.
+  const int rc = compress2(reinterpret_cast<Bytef*>(blob.data() + kHeaderBytes), &packed_size,
+                           reinterpret_cast<const Bytef*>(tile.data()), kRawBytes, 1);
+  if (rc == Z_OK && packed_size < kRawBytes) {
+    blob[8] = static_cast<char>(kCodecDeflate);
+    blob.resize(kHeaderBytes + packed_size);
+  } else {
+    blob[8] = static_cast<char>(kCodecRaw);
+    blob.resize(kHeaderBytes + kRawBytes);
+    std::memcpy(blob.data() + kHeaderBytes, tile.data(), kRawBytes);
+  }
   return blob;
 }
 
@@ -76,12 +91,24 @@ void DecodeTile(std::string_view blob, Tile* tile) {
   uint16_t version = 0, side = 0;
   std::memcpy(&version, blob.data() + 4, 2);
   std::memcpy(&side, blob.data() + 6, 2);
-  if (version != kFormatVersion || side != kTileCells || blob.size() != kTileBytes) {
+  if (version != kFormatVersion || side != kTileCells) {
     throw StorageError("stored tile has format version " + std::to_string(version) + ", side " +
-                       std::to_string(side) + ", " + std::to_string(blob.size()) +
-                       " bytes; this build reads version 1, side 32");
+                       std::to_string(side) + "; this build reads version 1, side 32");
   }
-  std::memcpy(tile->data(), blob.data() + kHeaderBytes, sizeof(double) * kCellsPerTile);
+  const auto codec = static_cast<uint8_t>(blob[8]);
+  const std::string_view payload = blob.substr(kHeaderBytes);
+  if (codec == kCodecRaw && payload.size() == kRawBytes) {
+    std::memcpy(tile->data(), payload.data(), kRawBytes);
+    return;
+  }
+  if (codec == kCodecDeflate) {
+    uLongf size = kRawBytes;
+    const int rc = uncompress(reinterpret_cast<Bytef*>(tile->data()), &size,
+                              reinterpret_cast<const Bytef*>(payload.data()), payload.size());
+    if (rc == Z_OK && size == kRawBytes) return;
+  }
+  throw StorageError("stored tile payload is corrupt (codec " + std::to_string(codec) + ", " +
+                     std::to_string(payload.size()) + " bytes)");
 }
 
 }  // namespace cleanmap::mapstore

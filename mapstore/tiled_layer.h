@@ -45,10 +45,14 @@ class TiledLayer {
 };
 
 // Tile BLOB encoding (little-endian, self-describing so old files stay readable):
-//   bytes 0-3  magic "CMT1"
-//   bytes 4-5  uint16 format version (1)
-//   bytes 6-7  uint16 cells per tile side (kTileCells)
-//   then kCellsPerTile IEEE-754 float64 values in the row-major order of grid_geometry.h.
+//   bytes 0-3   magic "CMT1"
+//   bytes 4-5   uint16 format version (1)
+//   bytes 6-7   uint16 cells per tile side (kTileCells)
+//   byte  8     codec: 0 = raw, 1 = zlib deflate of the raw values
+//   bytes 9-11  reserved, 0
+//   then the payload: kCellsPerTile IEEE-754 float64 values in the row-major order of
+//   grid_geometry.h, raw or deflated. Layers are smooth or sparse, so deflate typically shrinks a
+//   tile from 8 KiB to a few hundred bytes.
 std::string EncodeTile(const Tile& tile);
 // Throws StorageError if the blob is not a tile this build can read.
 void DecodeTile(std::string_view blob, Tile* tile);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "mapstore/errors.h"
 
@@ -50,6 +51,17 @@ TEST(TiledLayerTest, EncodingRoundTripsAndRejectsForeignBlobs) {
       EXPECT_EQ(decoded[k], tile[k]);
     }
   }
+  EXPECT_LT(blob.size(), 2000u);  // smooth values deflate well
+  Tile noise;
+  uint64_t state = 88172645463325252ull;
+  for (double& v : noise) {
+    state ^= state << 13, state ^= state >> 7, state ^= state << 17;
+    std::memcpy(&v, &state, sizeof v);
+  }
+  const std::string raw = EncodeTile(noise);  // incompressible: stored raw
+  EXPECT_EQ(raw[8], 0);
+  DecodeTile(raw, &decoded);
+  EXPECT_EQ(std::memcmp(decoded.data(), noise.data(), sizeof noise), 0);
   EXPECT_THROW(DecodeTile("nonsense", &decoded), StorageError);
   EXPECT_THROW(DecodeTile(blob.substr(0, blob.size() - 8), &decoded), StorageError);
 }

@@ -1,1 +1,7 @@
-# integration tests
+# Integration tests: real data from ../shared/data, real child processes, the real binary.
+cleanmap_test(mapstore_integration_test
+  SOURCES mapstore/trajectory_import_test.cc mapstore/crash_safety_test.cc
+  LIBS cleanmap_server cleanmap_mapstore
+  LABELS integration
+  TIMEOUT 600)
+add_dependencies(mapstore_integration_test cleanmap)

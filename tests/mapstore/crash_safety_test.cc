@@ -1,0 +1,195 @@
+// kill -9 during ingest: a real child process imports missions and reports each one only after
+// ImportMission returned (the acknowledgement); the parent kills it with SIGKILL at a random
+// moment, reopens the database and checks that every acknowledged mission is there, whole, that
+// the aggregates equal the sum of the stored missions (nothing half-applied, nothing twice), and
+// that PRAGMA integrity_check passes. Repeated with different kill times.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <set>
+#include <thread>
+
+#include "mapstore/map_store.h"
+#include "mapstore/time_format.h"
+
+namespace cleanmap {
+namespace {
+
+using mapstore::LayerName;
+
+double SumKnown(const mapstore::TiledLayer& layer) {
+  double total = 0;
+  for (const auto& [t, tile] : layer.tiles()) {
+    for (double v : tile) {
+      if (!std::isnan(v)) total += v;
+    }
+  }
+  return total;
+}
+
+constexpr int kPeople = 40;
+constexpr int kSamples = 250;  // 100 s of walking per person at 0.4 s
+
+// A deterministic mission whose person-seconds total is known: kPeople * (kSamples-1) * 0.4 s.
+mapstore::MissionData MakeMission(int index) {
+  mapstore::MissionData data;
+  data.mission.id = "m" + std::to_string(index);
+  data.mission.site_id = "site";
+  const double t0 = mapstore::ParseRfc3339("2026-12-07T10:00:00Z").value() + index * 7.0;
+  std::mt19937 rng(static_cast<unsigned>(index));
+  std::normal_distribution<double> step(0.0, 0.3);
+  for (int p = 0; p < kPeople; ++p) {
+    mapstore::Track track{"p" + std::to_string(p), {}};
+    double x = p * 0.5, y = 0;
+    for (int k = 0; k < kSamples; ++k) {
+      track.points.push_back({t0 + 0.4 * k, x, y});
+      x += step(rng);
+      y += step(rng);
+    }
+    data.tracks.push_back(std::move(track));
+  }
+  for (int k = 0; k <= 100; ++k) data.poses.push_back({t0 + k, 10.0, 0.0, 0.0});
+  return data;
+}
+
+double ExpectedPersonSeconds(int index) {
+  const auto data = MakeMission(index);
+  double total = 0;
+  for (const auto& tr : data.tracks) total += tr.points.back().t - tr.points.front().t;
+  return total;
+}
+
+class CrashSafetyTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("cleanmap_crash_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    config_.path = (dir_ / "map.db").string();
+    config_.synchronous_full = true;  // the shipped default
+    mapstore::MapStore store(config_);
+    store.CreateSite({"site", "site", "UTC", 0.2, 60});
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  // Child: import missions first..first+count-1, writing each index to `fd` after it returns.
+  [[noreturn]] void RunWriter(int fd, int first, int count) {
+    try {
+      mapstore::MapStore store(config_);
+      for (int i = first; i < first + count; ++i) {
+        const auto data = MakeMission(i);
+        store.ImportMission(data);
+        const int32_t ack = i;
+        if (::write(fd, &ack, sizeof ack) != sizeof ack) ::_exit(3);
+      }
+    } catch (...) {
+      ::_exit(2);
+    }
+    ::_exit(0);
+  }
+
+  std::filesystem::path dir_;
+  mapstore::MapStoreConfig config_;
+};
+
+TEST_F(CrashSafetyTest, KillNineLosesNoAcknowledgedMission) {
+  std::mt19937 rng(2026);
+  // Each trial lets the writer acknowledge 0-2 missions, then kills it 0-60 ms later: usually in
+  // the middle of the next import's transaction, sometimes between two.
+  std::uniform_int_distribution<int> acks_before_kill(0, 2);
+  std::uniform_int_distribution<int> delay_ms(0, 60);
+  std::set<int> acknowledged;
+  int next = 0;
+  constexpr int kTrials = 25;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    int fds[2];
+    ASSERT_EQ(::pipe(fds), 0);
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      ::close(fds[0]);
+      RunWriter(fds[1], next, 1000);
+    }
+    ::close(fds[1]);
+    int32_t ack;
+    int last = next - 1;
+    for (int wanted = acks_before_kill(rng); wanted > 0; --wanted) {
+      ASSERT_EQ(::read(fds[0], &ack, sizeof ack), static_cast<ssize_t>(sizeof ack));
+      acknowledged.insert(ack);
+      last = ack;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+    ASSERT_EQ(::kill(child, SIGKILL), 0);
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "the writer exited by itself, status " << status;
+    while (::read(fds[0], &ack, sizeof ack) == sizeof ack) {
+      acknowledged.insert(ack);
+      last = ack;
+    }
+    ::close(fds[0]);
+    // The mission in flight when the child died may or may not have committed: skip its index.
+    next = last + 2;
+
+    mapstore::MapStore store(config_);
+    ASSERT_EQ(store.IntegrityCheck(), "ok") << "trial " << trial;
+    double stored_total = 0;
+    for (const auto& m : store.ListMissions("site")) {
+      const int index = std::stoi(m.id.substr(1));
+      const double ps =
+          SumKnown(store.QueryLayer("site", LayerName::kPersonSeconds, {{}, m.id}));
+      // A stored mission is whole: its contribution is exactly what its data gives.
+      ASSERT_NEAR(ps, ExpectedPersonSeconds(index), 1e-6) << m.id;
+      stored_total += ps;
+    }
+    for (int id : acknowledged) {
+      ASSERT_TRUE(store.FindMission("m" + std::to_string(id))) << "lost acknowledged m" << id;
+    }
+    // The aggregate equals the sum of the missions: nothing half-applied, nothing twice.
+    const double aggregate =
+        SumKnown(store.QueryLayer("site", LayerName::kPersonSeconds, {10, {}})) +
+        SumKnown(store.QueryLayer("site", LayerName::kPersonSeconds, {11, {}}));
+    ASSERT_NEAR(aggregate, stored_total, 1e-6 * std::max(1.0, stored_total)) << "trial " << trial;
+  }
+  EXPECT_GE(acknowledged.size(), 10u) << "the writer should get missions through";
+  RecordProperty("acknowledged_missions", static_cast<int>(acknowledged.size()));
+}
+
+TEST_F(CrashSafetyTest, ReimportAfterAKillDoesNotDoubleCount) {
+  // Kill a writer, then re-send everything it was given: the totals match one copy of each.
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::close(fds[0]);
+    RunWriter(fds[1], 0, 1000);
+  }
+  ::close(fds[1]);
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  ::kill(child, SIGKILL);
+  ::waitpid(child, nullptr, 0);
+  int32_t ack, last = -1;
+  while (::read(fds[0], &ack, sizeof ack) == sizeof ack) last = ack;
+  ::close(fds[0]);
+  mapstore::MapStore store(config_);
+  double expected = 0;
+  for (int i = 0; i <= last + 1; ++i) {
+    store.ImportMission(MakeMission(i));
+    expected += ExpectedPersonSeconds(i);
+  }
+  const double aggregate =
+      SumKnown(store.QueryLayer("site", LayerName::kPersonSeconds, {10, {}})) +
+      SumKnown(store.QueryLayer("site", LayerName::kPersonSeconds, {11, {}}));
+  EXPECT_NEAR(aggregate, expected, 1e-6 * expected);
+}
+
+}  // namespace
+}  // namespace cleanmap
