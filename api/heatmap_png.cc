@@ -25,10 +25,12 @@ Heatmap RenderHeatmap(const mapstore::TiledLayer& layer, const GridGeometry& /*g
   CellIndex hi{std::numeric_limits<int32_t>::min(), std::numeric_limits<int32_t>::min()};
   double data_min = std::numeric_limits<double>::infinity(), data_max = -data_min;
   Heatmap out;
+  std::vector<double> known;
   for (const auto& [t, tile] : layer.tiles()) {
     for (int k = 0; k < kCellsPerTile; ++k) {
       const double v = tile[k];
       if (std::isnan(v)) continue;
+      known.push_back(v);
       const CellIndex c = GridGeometry::CellAt(t, k);
       lo = {std::min(lo.i, c.i), std::min(lo.j, c.j)};
       hi = {std::max(hi.i, c.i), std::max(hi.j, c.j)};
@@ -54,7 +56,16 @@ Heatmap RenderHeatmap(const mapstore::TiledLayer& layer, const GridGeometry& /*g
                        std::to_string(options.max_pixels) + "-pixel limit");
   }
   out.value_min = options.value_min.value_or(std::min(0.0, data_min));
-  out.value_max = options.value_max.value_or(data_max);
+  if (options.value_max) {
+    out.value_max = *options.value_max;
+  } else if (!known.empty()) {
+    const size_t rank = static_cast<size_t>(0.99 * static_cast<double>(known.size() - 1));
+    std::nth_element(known.begin(), known.begin() + static_cast<long>(rank), known.end());
+    out.value_max = known[rank];
+    if (!(out.value_max > out.value_min)) out.value_max = data_max;
+  } else {
+    out.value_max = data_max;
+  }
   if (!(out.value_max > out.value_min)) out.value_max = out.value_min + 1.0;
 
   // Grey levels 0..255 for known cells; alpha 0 for unknown ones.

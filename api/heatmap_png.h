@@ -11,8 +11,11 @@
 namespace cleanmap::api {
 
 struct HeatmapOptions {
-  int scale = 1;                    // pixels per cell side, 1..32
-  std::optional<double> value_min;  // colour-scale ends; default min(0, data min) .. data max
+  int scale = 1;  // pixels per cell side, 1..32
+  // Colour-scale ends. Defaults: min(0, data min) and the 99th percentile of the known values, so
+  // that a few extreme cells (a person standing still for the whole slot) do not wash out the
+  // paths everybody walks; values beyond the ends are drawn at the end colours.
+  std::optional<double> value_min;
   std::optional<double> value_max;
   int max_pixels = 4096 * 4096;  // refuse larger images (InvalidInput)
 };

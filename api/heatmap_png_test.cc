@@ -44,6 +44,19 @@ TEST(HeatmapPngTest, OnePixelPerCellWithYUpAndTransparentUnknowns) {
   EXPECT_NEAR(top_right[1], 231, 3);
 }
 
+TEST(HeatmapPngTest, DefaultScaleIgnoresTheTopPercentOfOutliers) {
+  TiledLayer layer(std::nan(""));
+  for (int i = 0; i < 200; ++i) layer.At({i, 0}) = i % 10;  // a walked path, values 0..9
+  layer.At({0, 1}) = 500.0;                                 // somebody stood here all slot
+  layer.At({1, 1}) = 400.0;
+  const Heatmap map = RenderHeatmap(layer, GridGeometry(0.2));
+  EXPECT_DOUBLE_EQ(map.value_min, 0.0);
+  EXPECT_DOUBLE_EQ(map.value_max, 9.0);
+  HeatmapOptions fixed;
+  fixed.value_max = 1000.0;
+  EXPECT_DOUBLE_EQ(RenderHeatmap(layer, GridGeometry(0.2), fixed).value_max, 1000.0);
+}
+
 TEST(HeatmapPngTest, ScaleAndLimits) {
   TiledLayer layer(std::nan(""));
   layer.At({0, 0}) = 1.0;

@@ -1,10 +1,10 @@
 #include "mapstore/tiled_layer.h"
 
+#include <zlib.h>
+
 #include <algorithm>
 #include <bit>
 #include <cstring>
-
-#include <zlib.h>
 
 #include "mapstore/errors.h"
 

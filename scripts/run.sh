@@ -4,7 +4,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
-"$root/scripts/build.sh" cleanmap
+"$root/scripts/build.sh" --target cleanmap
 cleanmap="${CLEANMAP_BUILD_DIR:-$root/build}/server/cleanmap"
 db=${CLEANMAP_DB:-$root/demo/cleanmap.db}
 mkdir -p "$(dirname "$db")"

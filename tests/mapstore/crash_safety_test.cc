@@ -68,8 +68,8 @@ double ExpectedPersonSeconds(int index) {
 class CrashSafetyTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("cleanmap_crash_" + std::to_string(::getpid()));
+    dir_ =
+        std::filesystem::temp_directory_path() / ("cleanmap_crash_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
     config_.path = (dir_ / "map.db").string();
@@ -143,8 +143,7 @@ TEST_F(CrashSafetyTest, KillNineLosesNoAcknowledgedMission) {
     double stored_total = 0;
     for (const auto& m : store.ListMissions("site")) {
       const int index = std::stoi(m.id.substr(1));
-      const double ps =
-          SumKnown(store.QueryLayer("site", LayerName::kPersonSeconds, {{}, m.id}));
+      const double ps = SumKnown(store.QueryLayer("site", LayerName::kPersonSeconds, {{}, m.id}));
       // A stored mission is whole: its contribution is exactly what its data gives.
       ASSERT_NEAR(ps, ExpectedPersonSeconds(index), 1e-6) << m.id;
       stored_total += ps;
@@ -185,9 +184,8 @@ TEST_F(CrashSafetyTest, ReimportAfterAKillDoesNotDoubleCount) {
     store.ImportMission(MakeMission(i));
     expected += ExpectedPersonSeconds(i);
   }
-  const double aggregate =
-      SumKnown(store.QueryLayer("site", LayerName::kPersonSeconds, {10, {}})) +
-      SumKnown(store.QueryLayer("site", LayerName::kPersonSeconds, {11, {}}));
+  const double aggregate = SumKnown(store.QueryLayer("site", LayerName::kPersonSeconds, {10, {}})) +
+                           SumKnown(store.QueryLayer("site", LayerName::kPersonSeconds, {11, {}}));
   EXPECT_NEAR(aggregate, expected, 1e-6 * expected);
 }
 

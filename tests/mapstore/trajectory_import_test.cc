@@ -149,10 +149,10 @@ TEST_P(TrajectoryImportTest, InvariantsHoldOnRealTrajectories) {
   // Re-importing the same mission changes nothing.
   ASSERT_EQ(Cli({"import", "--db", db_, "--site", "plaza", "--mission", d.name, "--tracks", csv}),
             0);
-  EXPECT_DOUBLE_EQ(
-      SumKnown(store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun01, {}})), ps01);
-  EXPECT_DOUBLE_EQ(
-      SumKnown(store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun03, {}})), ps03);
+  EXPECT_DOUBLE_EQ(SumKnown(store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun01, {}})),
+                   ps01);
+  EXPECT_DOUBLE_EQ(SumKnown(store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun03, {}})),
+                   ps03);
   EXPECT_EQ(store.IntegrityCheck(), "ok");
 }
 
