@@ -213,7 +213,8 @@ void HumanLayerAccumulator::StampDisc(TiledLayer& row_diffs, Position centre, in
   const double r = config_.footprint_radius_m;
   const int32_t j0 = static_cast<int32_t>(std::ceil((centre.y - r) / s - 0.5));
   const int32_t j1 = static_cast<int32_t>(std::floor((centre.y + r) / s - 0.5));
-  CellAdder diffs(row_diffs);
+  // Two adders on one layer: run starts and run ends each stay in their own tile column.
+  CellAdder starts(row_diffs), ends(row_diffs);
   for (int32_t j = j0; j <= j1; ++j) {
     const double dy = (j + 0.5) * s - centre.y;
     const double half2 = r * r - dy * dy;
@@ -223,8 +224,8 @@ void HumanLayerAccumulator::StampDisc(TiledLayer& row_diffs, Position centre, in
     const int32_t i0 = static_cast<int32_t>(std::ceil((centre.x - half) / s - 0.5));
     const int32_t i1 = static_cast<int32_t>(std::floor((centre.x + half) / s - 0.5));
     if (i1 < i0) continue;
-    diffs.Add({i0, j}, dt);
-    diffs.Add({i1 + 1, j}, -dt);
+    starts.Add({i0, j}, dt);
+    ends.Add({i1 + 1, j}, -dt);
   }
 }
 

@@ -11,6 +11,7 @@
 
 #include "mapstore/dirt_filter.h"
 #include "mapstore/errors.h"
+#include "mapstore/record_blob.h"
 #include "mapstore/schema.h"
 #include "mapstore/sqlite_db.h"
 #include "mapstore/time_slots.h"
@@ -26,32 +27,6 @@ double NowSeconds() {
 }
 
 bool Finite(double v) { return std::isfinite(v); }
-
-std::string PackTrackPoints(const std::vector<TrackPoint>& points) {
-  std::string blob(points.size() * 3 * sizeof(double), '\0');
-  char* out = blob.data();
-  for (const auto& p : points) {
-    const double v[3] = {p.t, p.x, p.y};
-    std::memcpy(out, v, sizeof v);
-    out += sizeof v;
-  }
-  return blob;
-}
-
-std::vector<TrackPoint> UnpackTrackPoints(std::string_view blob) {
-  if (blob.size() % (3 * sizeof(double)) != 0) {
-    throw StorageError("stored track has a truncated point blob");
-  }
-  std::vector<TrackPoint> points(blob.size() / (3 * sizeof(double)));
-  const char* in = blob.data();
-  for (auto& p : points) {
-    double v[3];
-    std::memcpy(v, in, sizeof v);
-    p = {v[0], v[1], v[2]};
-    in += sizeof v;
-  }
-  return points;
-}
 
 std::string PackPolygon(const std::vector<Position>& polygon) {
   std::string blob(polygon.size() * 2 * sizeof(double), '\0');
@@ -72,13 +47,40 @@ std::vector<Position> UnpackPolygon(std::string_view blob) {
   return polygon;
 }
 
-// Sorted by t with one point per t (the first given wins, as for keyed rows).
+std::vector<TrackPoint> UnpackTrack(std::string_view blob) {
+  std::vector<TrackPoint> points;
+  UnpackRecords(blob, &points);
+  return points;
+}
+
+// Sorts samples by t and drops later duplicates of a key (the first stored wins); same(a, b) is
+// only asked for samples with equal t.
+template <typename T, typename SameKey>
+void SortUnique(std::vector<T>* records, SameKey same) {
+  std::stable_sort(records->begin(), records->end(),
+                   [](const T& a, const T& b) { return a.t < b.t; });
+  std::vector<T> kept;
+  kept.reserve(records->size());
+  size_t run_start = 0;  // first kept record with the current t
+  for (const T& r : *records) {
+    if (kept.empty() || kept.back().t != r.t) run_start = kept.size();
+    bool duplicate = false;
+    for (size_t k = run_start; k < kept.size() && !duplicate; ++k) duplicate = same(kept[k], r);
+    if (!duplicate) kept.push_back(r);
+  }
+  *records = std::move(kept);
+}
+
+bool SamePoseKey(const Pose&, const Pose&) { return true; }  // poses are keyed by t alone
+bool SameDirtKey(const DirtObservation& a, const DirtObservation& b) {
+  return a.x == b.x && a.y == b.y;  // one observation per (t, position)
+}
+
+constexpr size_t kChunkRecords = 4096;
+
+// Sorted by t with one point per t (the first given wins, as for every keyed sample).
 std::vector<TrackPoint> NormaliseTrack(std::vector<TrackPoint> points) {
-  std::stable_sort(points.begin(), points.end(),
-                   [](const TrackPoint& a, const TrackPoint& b) { return a.t < b.t; });
-  points.erase(std::unique(points.begin(), points.end(),
-                           [](const TrackPoint& a, const TrackPoint& b) { return a.t == b.t; }),
-               points.end());
+  SortUnique(&points, [](const TrackPoint&, const TrackPoint&) { return true; });
   return points;
 }
 
@@ -307,12 +309,11 @@ MissionSummary MapStore::GetMissionSummary(const std::string& id) {
     s.Step();
     return s.ColumnInt(0);
   };
-  summary.pose_count = count("SELECT count(*) FROM poses WHERE mission_id = ?");
+  summary.pose_count = static_cast<int64_t>(ReadPoses(id).size());
   summary.track_count = count("SELECT count(*) FROM tracks WHERE mission_id = ?");
   summary.track_point_count =
       count("SELECT coalesce(sum(point_count), 0) FROM tracks WHERE mission_id = ?");
-  summary.dirt_observation_count =
-      count("SELECT count(*) FROM dirt_observations WHERE mission_id = ?");
+  summary.dirt_observation_count = static_cast<int64_t>(ReadDirt(id).size());
   return summary;
 }
 
@@ -329,13 +330,46 @@ std::vector<Mission> MapStore::ListMissions(const std::string& site_id) {
 
 // ------------------------------------------------------------------------------ raw data
 
-void MapStore::InsertPoses(const std::string& mission_id, std::span<const Pose> poses) {
-  Statement s =
-      db_->Prepare("INSERT OR IGNORE INTO poses(mission_id, t, x, y, yaw) VALUES(?, ?, ?, ?, ?)");
-  for (const Pose& p : poses) {
-    s.Bind(1, mission_id).Bind(2, p.t).Bind(3, p.x).Bind(4, p.y).Bind(5, p.yaw).Run();
+template <typename T>
+void MapStore::InsertChunks(const char* table, const std::string& mission_id,
+                            std::span<const T> records) {
+  std::vector<T> sorted(records.begin(), records.end());
+  std::stable_sort(sorted.begin(), sorted.end(), [](const T& a, const T& b) { return a.t < b.t; });
+  Statement s = db_->Prepare(std::string("INSERT OR IGNORE INTO ") + table +
+                             "(mission_id, first_t, last_t, count, data) VALUES(?, ?, ?, ?, ?)");
+  for (size_t begin = 0; begin < sorted.size(); begin += kChunkRecords) {
+    const size_t n = std::min(kChunkRecords, sorted.size() - begin);
+    const std::span<const T> chunk(sorted.data() + begin, n);
+    s.Bind(1, mission_id).Bind(2, chunk.front().t).Bind(3, chunk.back().t);
+    s.Bind(4, static_cast<int64_t>(n)).BindBlob(5, PackRecords(chunk)).Run();
     s.Reset();
   }
+}
+
+template <typename T>
+std::vector<T> MapStore::ReadChunks(const char* table, const std::string& mission_id) {
+  std::vector<T> records;
+  Statement s = db_->Prepare(std::string("SELECT data FROM ") + table +
+                             " WHERE mission_id = ? ORDER BY first_t, last_t, count");
+  s.Bind(1, mission_id);
+  while (s.Step()) UnpackRecords(s.ColumnBlob(0), &records);
+  return records;
+}
+
+std::vector<Pose> MapStore::ReadPoses(const std::string& mission_id) {
+  std::vector<Pose> poses = ReadChunks<Pose>("pose_chunks", mission_id);
+  SortUnique(&poses, SamePoseKey);
+  return poses;
+}
+
+std::vector<DirtObservation> MapStore::ReadDirt(const std::string& mission_id) {
+  std::vector<DirtObservation> dirt = ReadChunks<DirtObservation>("dirt_chunks", mission_id);
+  SortUnique(&dirt, SameDirtKey);
+  return dirt;
+}
+
+void MapStore::InsertPoses(const std::string& mission_id, std::span<const Pose> poses) {
+  InsertChunks("pose_chunks", mission_id, poses);
 }
 
 void MapStore::MergeTracks(const std::string& mission_id, std::span<const Track> tracks) {
@@ -350,7 +384,7 @@ void MapStore::MergeTracks(const std::string& mission_id, std::span<const Track>
     {
       Statement s = db_->Prepare("SELECT points FROM tracks WHERE mission_id = ? AND track_id = ?");
       s.Bind(1, mission_id).Bind(2, track_id);
-      if (s.Step()) merged = UnpackTrackPoints(s.ColumnBlob(0));
+      if (s.Step()) merged = UnpackTrack(s.ColumnBlob(0));
     }
     merged.insert(merged.end(), points.begin(), points.end());
     merged = NormaliseTrack(std::move(merged));
@@ -363,21 +397,14 @@ void MapStore::MergeTracks(const std::string& mission_id, std::span<const Track>
         .Bind(3, static_cast<int64_t>(merged.size()))
         .Bind(4, merged.front().t)
         .Bind(5, merged.back().t)
-        .BindBlob(6, PackTrackPoints(merged))
+        .BindBlob(6, PackRecords<TrackPoint>(merged))
         .Run();
   }
 }
 
 void MapStore::InsertDirt(const std::string& mission_id,
                           std::span<const DirtObservation> observations) {
-  Statement s = db_->Prepare(
-      "INSERT OR IGNORE INTO dirt_observations(mission_id, t, x, y, score, dirty) "
-      "VALUES(?, ?, ?, ?, ?, ?)");
-  for (const DirtObservation& o : observations) {
-    s.Bind(1, mission_id).Bind(2, o.t).Bind(3, o.x).Bind(4, o.y).Bind(5, o.score);
-    s.Bind(6, o.dirty ? 1 : 0).Run();
-    s.Reset();
-  }
+  InsertChunks("dirt_chunks", mission_id, observations);
 }
 
 namespace {
@@ -420,8 +447,8 @@ void MapStore::AddDirtObservations(const std::string& mission_id,
 
 void MapStore::DeleteMissionData(const std::string& mission_id) {
   for (const char* sql :
-       {"DELETE FROM poses WHERE mission_id = ?", "DELETE FROM tracks WHERE mission_id = ?",
-        "DELETE FROM dirt_observations WHERE mission_id = ?"}) {
+       {"DELETE FROM pose_chunks WHERE mission_id = ?", "DELETE FROM tracks WHERE mission_id = ?",
+        "DELETE FROM dirt_chunks WHERE mission_id = ?"}) {
     db_->Prepare(sql).Bind(1, mission_id).Run();
   }
 }
@@ -433,17 +460,17 @@ void MapStore::EndMission(const std::string& mission_id, std::optional<double> e
   Mission m = GetMissionLocked(mission_id);
   if (!end_t) {
     Statement s = db_->Prepare(
-        "SELECT max(v) FROM (SELECT max(t) AS v FROM poses WHERE mission_id = ?1 "
+        "SELECT max(v) FROM (SELECT max(last_t) AS v FROM pose_chunks WHERE mission_id = ?1 "
         "UNION ALL SELECT max(t_end) FROM tracks WHERE mission_id = ?1 "
-        "UNION ALL SELECT max(t) FROM dirt_observations WHERE mission_id = ?1)");
+        "UNION ALL SELECT max(last_t) FROM dirt_chunks WHERE mission_id = ?1)");
     s.Bind(1, mission_id);
     if (s.Step() && !s.IsNull(0)) end_t = s.ColumnDouble(0);
   }
   if (!m.start_t) {
     Statement s = db_->Prepare(
-        "SELECT min(v) FROM (SELECT min(t) AS v FROM poses WHERE mission_id = ?1 "
+        "SELECT min(v) FROM (SELECT min(first_t) AS v FROM pose_chunks WHERE mission_id = ?1 "
         "UNION ALL SELECT min(t_begin) FROM tracks WHERE mission_id = ?1 "
-        "UNION ALL SELECT min(t) FROM dirt_observations WHERE mission_id = ?1)");
+        "UNION ALL SELECT min(first_t) FROM dirt_chunks WHERE mission_id = ?1)");
     s.Bind(1, mission_id);
     if (s.Step() && !s.IsNull(0)) m.start_t = s.ColumnDouble(0);
   }
@@ -504,14 +531,7 @@ void MapStore::RecomputeMission(const std::string& mission_id) {
   const GridGeometry geometry(site.cell_size);
   const SlotScheme slots(site.timezone, site.slot_minutes);
 
-  std::vector<Pose> poses;
-  {
-    Statement s = db_->Prepare("SELECT t, x, y, yaw FROM poses WHERE mission_id = ? ORDER BY t");
-    s.Bind(1, mission_id);
-    while (s.Step()) {
-      poses.push_back({s.ColumnDouble(0), s.ColumnDouble(1), s.ColumnDouble(2), s.ColumnDouble(3)});
-    }
-  }
+  const std::vector<Pose> poses = ReadPoses(mission_id);
   HumanLayerAccumulator human(geometry, slots, config_.human);
   CellIndex box_min{std::numeric_limits<int32_t>::max(), std::numeric_limits<int32_t>::max()};
   CellIndex box_max{std::numeric_limits<int32_t>::min(), std::numeric_limits<int32_t>::min()};
@@ -520,7 +540,7 @@ void MapStore::RecomputeMission(const std::string& mission_id) {
     Statement s = db_->Prepare("SELECT points FROM tracks WHERE mission_id = ? ORDER BY track_id");
     s.Bind(1, mission_id);
     while (s.Step()) {
-      const std::vector<TrackPoint> points = UnpackTrackPoints(s.ColumnBlob(0));
+      const std::vector<TrackPoint> points = UnpackTrack(s.ColumnBlob(0));
       human.AddTrack(points);
       for (const auto& p : points) {
         const CellIndex c = geometry.CellOf({p.x, p.y});
@@ -549,16 +569,7 @@ void MapStore::RecomputeMission(const std::string& mission_id) {
                   std::move(layers.observed_seconds));
   }
 
-  std::vector<DirtObservation> dirt;
-  {
-    Statement s =
-        db_->Prepare("SELECT t, x, y, score, dirty FROM dirt_observations WHERE mission_id = ?");
-    s.Bind(1, mission_id);
-    while (s.Step()) {
-      dirt.push_back({s.ColumnDouble(0), s.ColumnDouble(1), s.ColumnDouble(2), s.ColumnDouble(3),
-                      s.ColumnInt(4) != 0});
-    }
-  }
+  std::vector<DirtObservation> dirt = ReadDirt(mission_id);
   if (!dirt.empty()) {
     TiledLayer& state =
         fresh.try_emplace(Key{static_cast<int>(StoredLayer::kDirtState), kMissionOnlySlot}, kNaN)

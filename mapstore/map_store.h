@@ -101,6 +101,12 @@ class MapStore {
  private:
   Site GetSiteLocked(const std::string& id);
   Mission GetMissionLocked(const std::string& id);
+  template <typename T>
+  void InsertChunks(const char* table, const std::string& mission_id, std::span<const T> records);
+  template <typename T>
+  std::vector<T> ReadChunks(const char* table, const std::string& mission_id);
+  std::vector<Pose> ReadPoses(const std::string& mission_id);
+  std::vector<DirtObservation> ReadDirt(const std::string& mission_id);
   void InsertPoses(const std::string& mission_id, std::span<const Pose> poses);
   void MergeTracks(const std::string& mission_id, std::span<const Track> tracks);
   void InsertDirt(const std::string& mission_id, std::span<const DirtObservation> observations);

@@ -30,12 +30,16 @@ CREATE TABLE missions(
   ended INTEGER NOT NULL DEFAULT 0
 );
 CREATE INDEX missions_by_site ON missions(site_id, start_t);
-CREATE TABLE poses(
+-- Raw samples are stored in chunks of packed little-endian float64 records (record_blob.h),
+-- sorted by t: poses (t, x, y, yaw), dirt observations (t, x, y, score, dirty). A chunk sent twice
+-- has the same key and is stored once; samples repeated across chunks are dropped on read.
+CREATE TABLE pose_chunks(
   mission_id TEXT NOT NULL REFERENCES missions(id) ON DELETE CASCADE,
-  t REAL NOT NULL, x REAL NOT NULL, y REAL NOT NULL, yaw REAL NOT NULL,
-  PRIMARY KEY(mission_id, t)
+  first_t REAL NOT NULL, last_t REAL NOT NULL, count INTEGER NOT NULL,
+  data BLOB NOT NULL,
+  PRIMARY KEY(mission_id, first_t, last_t, count)
 ) WITHOUT ROWID;
--- One row per trajectory; points are packed little-endian float64 (t, x, y), sorted by t.
+-- One row per trajectory; points are packed records (t, x, y), sorted by t, unique t.
 CREATE TABLE tracks(
   mission_id TEXT NOT NULL REFERENCES missions(id) ON DELETE CASCADE,
   track_id TEXT NOT NULL,
@@ -45,11 +49,11 @@ CREATE TABLE tracks(
   points BLOB NOT NULL,
   PRIMARY KEY(mission_id, track_id)
 ) WITHOUT ROWID;
-CREATE TABLE dirt_observations(
+CREATE TABLE dirt_chunks(
   mission_id TEXT NOT NULL REFERENCES missions(id) ON DELETE CASCADE,
-  t REAL NOT NULL, x REAL NOT NULL, y REAL NOT NULL,
-  score REAL NOT NULL, dirty INTEGER NOT NULL,
-  PRIMARY KEY(mission_id, t, x, y)
+  first_t REAL NOT NULL, last_t REAL NOT NULL, count INTEGER NOT NULL,
+  data BLOB NOT NULL,
+  PRIMARY KEY(mission_id, first_t, last_t, count)
 ) WITHOUT ROWID;
 -- A mission's contribution to each slot layer (slot -1: mission-only layers).
 CREATE TABLE mission_tiles(

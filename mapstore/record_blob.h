@@ -1,0 +1,71 @@
+// Packs arrays of small records (track points, poses, dirt observations) into BLOBs of
+// little-endian float64 fields, the storage form of raw mission data: one row per chunk instead of
+// one per sample keeps ingest at hundreds of thousands of samples per second.
+#pragma once
+
+#include <array>
+#include <cstring>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mapstore/errors.h"
+#include "mapstore/types.h"
+
+namespace cleanmap::mapstore {
+
+template <typename T>
+struct RecordFields;
+
+template <>
+struct RecordFields<TrackPoint> {
+  static constexpr size_t kCount = 3;
+  static std::array<double, kCount> To(const TrackPoint& p) { return {p.t, p.x, p.y}; }
+  static TrackPoint From(const std::array<double, kCount>& v) { return {v[0], v[1], v[2]}; }
+};
+
+template <>
+struct RecordFields<Pose> {
+  static constexpr size_t kCount = 4;
+  static std::array<double, kCount> To(const Pose& p) { return {p.t, p.x, p.y, p.yaw}; }
+  static Pose From(const std::array<double, kCount>& v) { return {v[0], v[1], v[2], v[3]}; }
+};
+
+template <>
+struct RecordFields<DirtObservation> {
+  static constexpr size_t kCount = 5;
+  static std::array<double, kCount> To(const DirtObservation& o) {
+    return {o.t, o.x, o.y, o.score, o.dirty ? 1.0 : 0.0};
+  }
+  static DirtObservation From(const std::array<double, kCount>& v) {
+    return {v[0], v[1], v[2], v[3], v[4] != 0.0};
+  }
+};
+
+template <typename T>
+std::string PackRecords(std::span<const T> records) {
+  using F = RecordFields<T>;
+  constexpr size_t kBytes = F::kCount * sizeof(double);
+  std::string blob(records.size() * kBytes, '\0');
+  for (size_t k = 0; k < records.size(); ++k) {
+    const auto fields = F::To(records[k]);
+    std::memcpy(blob.data() + k * kBytes, fields.data(), kBytes);
+  }
+  return blob;
+}
+
+// Appends the records of one BLOB to `out`; StorageError if its size is not a whole number.
+template <typename T>
+void UnpackRecords(std::string_view blob, std::vector<T>* out) {
+  using F = RecordFields<T>;
+  constexpr size_t kBytes = F::kCount * sizeof(double);
+  if (blob.size() % kBytes != 0) throw StorageError("stored record chunk is truncated");
+  std::array<double, F::kCount> fields;
+  for (size_t offset = 0; offset < blob.size(); offset += kBytes) {
+    std::memcpy(fields.data(), blob.data() + offset, kBytes);
+    out->push_back(F::From(fields));
+  }
+}
+
+}  // namespace cleanmap::mapstore
