@@ -7,12 +7,12 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <filesystem>
 #include <random>
 
 #include "mapstore/human_layers.h"
 #include "mapstore/map_store.h"
 #include "mapstore/time_format.h"
+#include "tests/testing/temp_dir.h"
 
 namespace cleanmap::mapstore {
 namespace {
@@ -71,34 +71,15 @@ void BM_AccumulateInMemory(benchmark::State& state) {
 }
 BENCHMARK(BM_AccumulateInMemory)->Arg(200)->Arg(2000)->Unit(benchmark::kMillisecond);
 
-class TempDb {
- public:
-  TempDb() {
-    path_ = std::filesystem::temp_directory_path() /
-            ("cleanmap_bench_" + std::to_string(::getpid()) + ".db");
-    Remove();
-  }
-  ~TempDb() { Remove(); }
-  std::string path() const { return path_.string(); }
-  void Remove() {
-    for (const char* suffix : {"", "-wal", "-shm"}) {
-      std::filesystem::remove(path_.string() + suffix);
-    }
-  }
-
- private:
-  std::filesystem::path path_;
-};
-
 void BM_ImportCommitted(benchmark::State& state) {
   const auto tracks = WalkingCrowd(static_cast<int>(state.range(0)), 500, 2);
   MissionData data;
   data.mission.site_id = "hall";
   data.tracks = tracks;
   data.poses = RobotSweep(ParseRfc3339("2026-12-07T09:30:00Z").value(), 3600);
-  TempDb db;
+  testing::TempDir dir("bench");
   MapStoreConfig config;
-  config.path = db.path();
+  config.path = dir.File("bench.db");
   MapStore store(config);
   store.CreateSite({"hall", "hall", "Europe/Rome", 0.2, 60});
   int mission = 0;
@@ -113,9 +94,9 @@ BENCHMARK(BM_ImportCommitted)->Arg(200)->Arg(2000)->Unit(benchmark::kMillisecond
 void BM_StreamedCommitted(benchmark::State& state) {
   // 2000 people, sent as the tracker would: batches of 100 tracks, then EndMission.
   const auto tracks = WalkingCrowd(2000, 500, 3);
-  TempDb db;
+  testing::TempDir dir("bench");
   MapStoreConfig config;
-  config.path = db.path();
+  config.path = dir.File("bench.db");
   MapStore store(config);
   store.CreateSite({"hall", "hall", "Europe/Rome", 0.2, 60});
   int mission = 0;

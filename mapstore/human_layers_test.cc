@@ -10,14 +10,6 @@
 namespace cleanmap::mapstore {
 namespace {
 
-double Sum(const TiledLayer& layer) {
-  double total = 0;
-  for (const auto& [t, tile] : layer.tiles()) {
-    for (double v : tile) total += v;
-  }
-  return total;
-}
-
 int CountNonZero(const TiledLayer& layer) {
   int n = 0;
   for (const auto& [t, tile] : layer.tiles()) {
@@ -44,7 +36,7 @@ TEST_F(HumanLayersTest, SegmentTimeIsSharedByLengthInsideEachCell) {
   for (int i = 1; i <= 4; ++i) EXPECT_NEAR(l.person_seconds.Get({i, 0}), 2.0, 1e-9) << i;
   EXPECT_NEAR(l.person_seconds.Get({5, 0}), 1.0, 1e-9);
   EXPECT_EQ(CountNonZero(l.passes), 6);
-  EXPECT_DOUBLE_EQ(Sum(l.passes), 6.0);
+  EXPECT_DOUBLE_EQ(l.passes.SumKnown(), 6.0);
 }
 
 TEST_F(HumanLayersTest, FastWalkerLeavesNoGaps) {
@@ -56,7 +48,7 @@ TEST_F(HumanLayersTest, FastWalkerLeavesNoGaps) {
   const CellIndex a = g.CellOf({-3.05, -2.03}), b = g.CellOf({3.97, 1.51});
   // A 4-connected path from a to b visits |di| + |dj| + 1 cells.
   EXPECT_EQ(CountNonZero(l.passes), std::abs(b.i - a.i) + std::abs(b.j - a.j) + 1);
-  EXPECT_NEAR(Sum(l.person_seconds), (t0_ + 0.4) - t0_, 1e-12);
+  EXPECT_NEAR(l.person_seconds.SumKnown(), (t0_ + 0.4) - t0_, 1e-12);
   // Every sampled point of the segment lies in a cell with a pass.
   for (int k = 0; k <= 1000; ++k) {
     const double f = k / 1000.0;
@@ -85,8 +77,8 @@ TEST_F(HumanLayersTest, SegmentsCrossingASlotBoundaryAreSplit) {
   ASSERT_EQ(acc.layers().size(), 2u);
   const HumanSlotLayers& before = acc.layers().at(10);
   const HumanSlotLayers& after = acc.layers().at(11);
-  EXPECT_NEAR(Sum(before.person_seconds), 10.0, 1e-9);
-  EXPECT_NEAR(Sum(after.person_seconds), 30.0, 1e-9);
+  EXPECT_NEAR(before.person_seconds.SumKnown(), 10.0, 1e-9);
+  EXPECT_NEAR(after.person_seconds.SumKnown(), 30.0, 1e-9);
   // The split point (x = 1.1) is in cell 5: that cell is entered in both slots.
   EXPECT_DOUBLE_EQ(before.passes.Get({5, 0}), 1.0);
   EXPECT_DOUBLE_EQ(after.passes.Get({5, 0}), 1.0);
@@ -112,7 +104,7 @@ TEST_F(HumanLayersTest, PersonSecondsConserveTrackDurations) {
     acc.AddTrack(points);
   }
   double total = 0;
-  for (const auto& [slot, l] : acc.layers()) total += Sum(l.person_seconds);
+  for (const auto& [slot, l] : acc.layers()) total += l.person_seconds.SumKnown();
   EXPECT_NEAR(total, expected, 1e-6 * expected);
   EXPECT_NEAR(acc.rasterised_track_seconds(), expected, 1e-9 * expected);
 }
@@ -123,7 +115,7 @@ TEST_F(HumanLayersTest, LongGapsAreNotInterpolated) {
   auto acc = MakeAccumulator(config);
   acc.AddTrack({{t0_, 0.1, 0.1}, {t0_ + 1, 0.3, 0.1}, {t0_ + 60, 3.1, 0.1}});
   const HumanSlotLayers& l = acc.layers().at(mon10_);
-  EXPECT_NEAR(Sum(l.person_seconds), 1.0, 1e-12);
+  EXPECT_NEAR(l.person_seconds.SumKnown(), 1.0, 1e-12);
   EXPECT_DOUBLE_EQ(l.passes.Get({15, 0}), 1.0);  // the far sample's cell was entered
   EXPECT_DOUBLE_EQ(l.passes.Get({8, 0}), 0.0);   // but nothing in between
 }

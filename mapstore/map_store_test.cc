@@ -5,36 +5,20 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <filesystem>
 
 #include "mapstore/errors.h"
 #include "mapstore/time_format.h"
+#include "tests/testing/temp_dir.h"
 
 namespace cleanmap::mapstore {
 namespace {
 
-double SumKnown(const TiledLayer& layer) {
-  double total = 0;
-  for (const auto& [t, tile] : layer.tiles()) {
-    for (double v : tile) {
-      if (!std::isnan(v)) total += v;
-    }
-  }
-  return total;
-}
-
 class MapStoreTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("cleanmap_store_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-    config_.path = (dir_ / "map.db").string();
+    config_.path = dir_.File("map.db");
     config_.synchronous_full = false;
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
 
   std::unique_ptr<MapStore> Open() { return std::make_unique<MapStore>(config_); }
 
@@ -68,7 +52,7 @@ class MapStoreTest : public ::testing::Test {
     return data;
   }
 
-  std::filesystem::path dir_;
+  testing::TempDir dir_{"store_test"};
   MapStoreConfig config_;
   const int mon10_ = 10;  // slot mon-10
 };
@@ -97,7 +81,7 @@ TEST_F(MapStoreTest, ImportedMissionFillsHumanLayersOfItsSlot) {
   store->CreateSite(Rome());
   store->ImportMission(CorridorMission("m1"));
   const TiledLayer ps = store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}});
-  EXPECT_NEAR(SumKnown(ps), 2 * 20.0, 1e-9);
+  EXPECT_NEAR(ps.SumKnown(), 2 * 20.0, 1e-9);
   const TiledLayer passes = store->QueryLayer("mall", LayerName::kPasses, {mon10_, {}});
   const GridGeometry g(0.2);
   EXPECT_DOUBLE_EQ(passes.Get(g.CellOf({0.0, 1.05})), 2.0);
@@ -109,27 +93,28 @@ TEST_F(MapStoreTest, ImportedMissionFillsHumanLayersOfItsSlot) {
   EXPECT_NEAR(presence.Get(g.CellOf({0.0, 1.05})), cell_ps / 600.0, 1e-12);
   EXPECT_DOUBLE_EQ(presence.Get(g.CellOf({-3.0, -3.0})), 0.0);  // observed, nobody there
   // Another slot has nothing.
-  EXPECT_EQ(SumKnown(store->QueryLayer("mall", LayerName::kPersonSeconds, {11, {}})), 0.0);
+  EXPECT_EQ((store->QueryLayer("mall", LayerName::kPersonSeconds, {11, {}})).SumKnown(), 0.0);
 }
 
 TEST_F(MapStoreTest, ReimportDoesNotCountTwiceAndMissionsAddUp) {
   auto store = Open();
   store->CreateSite(Rome());
   store->ImportMission(CorridorMission("m1"));
-  const double once = SumKnown(store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}}));
+  const double once =
+      (store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})).SumKnown();
   store->ImportMission(CorridorMission("m1"));
-  EXPECT_DOUBLE_EQ(SumKnown(store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})),
+  EXPECT_DOUBLE_EQ((store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})).SumKnown(),
                    once);
   store->ImportMission(CorridorMission("m2"));
-  EXPECT_DOUBLE_EQ(SumKnown(store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})),
+  EXPECT_DOUBLE_EQ((store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})).SumKnown(),
                    2 * once);
   // A corrected re-import replaces the old contribution.
   MissionData shorter = CorridorMission("m2");
   shorter.tracks.pop_back();
   store->ImportMission(shorter);
-  EXPECT_NEAR(SumKnown(store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})),
+  EXPECT_NEAR((store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})).SumKnown(),
               once * 1.5, 1e-9);
-  EXPECT_NEAR(SumKnown(store->QueryLayer("mall", LayerName::kPersonSeconds, {{}, "m2"})), 20.0,
+  EXPECT_NEAR((store->QueryLayer("mall", LayerName::kPersonSeconds, {{}, "m2"})).SumKnown(), 20.0,
               1e-9);
 }
 
@@ -162,8 +147,8 @@ TEST_F(MapStoreTest, IncrementalIngestEqualsImportAndIgnoresResentData) {
   store->ImportMission(CorridorMission("batch"));
   for (LayerName layer : {LayerName::kPasses, LayerName::kPersonSeconds,
                           LayerName::kObservedSeconds, LayerName::kDirt}) {
-    EXPECT_DOUBLE_EQ(SumKnown(store->QueryLayer("mall", layer, {{}, "live"})),
-                     SumKnown(store->QueryLayer("mall", layer, {{}, "batch"})))
+    EXPECT_DOUBLE_EQ((store->QueryLayer("mall", layer, {{}, "live"})).SumKnown(),
+                     (store->QueryLayer("mall", layer, {{}, "batch"})).SumKnown())
         << ToString(layer);
   }
 }
@@ -215,8 +200,8 @@ TEST_F(MapStoreTest, DataSurvivesReopenAndSchemaIsVersioned) {
   }
   {
     auto store = Open();
-    EXPECT_NEAR(SumKnown(store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})), 40.0,
-                1e-9);
+    EXPECT_NEAR((store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})).SumKnown(),
+                40.0, 1e-9);
     ASSERT_EQ(store->ListZones("mall").size(), 1u);
     EXPECT_EQ(store->ListZones("mall")[0].polygon[2], (Position{4, 3}));
     EXPECT_EQ(store->IntegrityCheck(), "ok");

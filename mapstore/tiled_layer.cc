@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 
 #include "mapstore/errors.h"
@@ -42,6 +43,16 @@ Tile& TiledLayer::MutableTile(TileIndex t) {
 const Tile* TiledLayer::FindTile(TileIndex t) const {
   const auto it = tiles_.find(t);
   return it == tiles_.end() ? nullptr : &it->second;
+}
+
+double TiledLayer::SumKnown() const {
+  double total = 0.0;
+  for (const auto& [index, tile] : tiles_) {
+    for (double v : tile) {
+      if (!std::isnan(v)) total += v;
+    }
+  }
+  return total;
 }
 
 void TiledLayer::Add(const TiledLayer& other, double sign) {

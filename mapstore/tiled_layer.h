@@ -33,6 +33,9 @@ class TiledLayer {
 
   const std::unordered_map<TileIndex, Tile>& tiles() const { return tiles_; }
 
+  // Sum of all stored cells that are not NaN (unwritten cells of a fill-0 layer add nothing).
+  double SumKnown() const;
+
   // this += sign * other, tile by tile (both must use fill 0).
   void Add(const TiledLayer& other, double sign = 1.0);
 

@@ -3,38 +3,29 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "tests/testing/temp_dir.h"
 
 namespace cleanmap::server {
 namespace {
 
 class CliTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("cleanmap_cli_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-    db_ = (dir_ / "map.db").string();
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
   int Run(std::vector<std::string> args) {
     out_.str("");
     err_.str("");
     return RunCli(args, out_, err_);
   }
   std::string Write(const std::string& name, const std::string& text) {
-    const auto path = (dir_ / name).string();
+    const auto path = dir_.File(name);
     std::ofstream(path) << text;
     return path;
   }
 
-  std::filesystem::path dir_;
-  std::string db_;
+  testing::TempDir dir_{"cli_test"};
+  std::string db_ = dir_.File("map.db");
   std::ostringstream out_, err_;
 };
 

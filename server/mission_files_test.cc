@@ -3,28 +3,22 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <filesystem>
 #include <fstream>
 
 #include "mapstore/errors.h"
+#include "tests/testing/temp_dir.h"
 
 namespace cleanmap::server {
 namespace {
 
 class MissionFilesTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("cleanmap_files_test_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string Write(const std::string& name, const std::string& text) {
-    const auto path = (dir_ / name).string();
+    const auto path = dir_.File(name);
     std::ofstream(path) << text;
     return path;
   }
-  std::filesystem::path dir_;
+  testing::TempDir dir_{"files_test"};
 };
 
 TEST_F(MissionFilesTest, ReadsTheThreeImportFormats) {
@@ -41,7 +35,7 @@ TEST_F(MissionFilesTest, ReadsTheThreeImportFormats) {
   EXPECT_TRUE(dirt[0].dirty);
   EXPECT_FALSE(dirt[1].dirty);
   EXPECT_THROW(ReadDirtCsv(Write("bad.csv", "t,x,y,score,dirty\n1,0,0,3.5,maybe\n")), InvalidInput);
-  EXPECT_THROW(ReadTracksCsv((dir_ / "missing.csv").string()), InvalidInput);
+  EXPECT_THROW(ReadTracksCsv(dir_.File("missing.csv")), InvalidInput);
 }
 
 TEST_F(MissionFilesTest, ReadsRealEthObsmat) {

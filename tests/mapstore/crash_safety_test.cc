@@ -10,28 +10,18 @@
 
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <random>
 #include <set>
 #include <thread>
 
 #include "mapstore/map_store.h"
 #include "mapstore/time_format.h"
+#include "tests/testing/temp_dir.h"
 
 namespace cleanmap {
 namespace {
 
 using mapstore::LayerName;
-
-double SumKnown(const mapstore::TiledLayer& layer) {
-  double total = 0;
-  for (const auto& [t, tile] : layer.tiles()) {
-    for (double v : tile) {
-      if (!std::isnan(v)) total += v;
-    }
-  }
-  return total;
-}
 
 constexpr int kPeople = 40;
 constexpr int kSamples = 250;  // 100 s of walking per person at 0.4 s
@@ -68,16 +58,11 @@ double ExpectedPersonSeconds(int index) {
 class CrashSafetyTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ =
-        std::filesystem::temp_directory_path() / ("cleanmap_crash_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-    config_.path = (dir_ / "map.db").string();
+    config_.path = dir_.File("map.db");
     config_.synchronous_full = true;  // the shipped default
     mapstore::MapStore store(config_);
     store.CreateSite({"site", "site", "UTC", 0.2, 60});
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
 
   // Child: import missions first..first+count-1, writing each index to `fd` after it returns.
   [[noreturn]] void RunWriter(int fd, int first, int count) {
@@ -95,7 +80,24 @@ class CrashSafetyTest : public ::testing::Test {
     ::_exit(0);
   }
 
-  std::filesystem::path dir_;
+  struct Writer {
+    pid_t pid;
+    int acks;  // read end of the acknowledgement pipe
+  };
+  Writer StartWriter(int first) {
+    int fds[2];
+    EXPECT_EQ(::pipe(fds), 0);
+    const pid_t child = ::fork();
+    EXPECT_GE(child, 0);
+    if (child == 0) {
+      ::close(fds[0]);
+      RunWriter(fds[1], first, 1000);
+    }
+    ::close(fds[1]);
+    return {child, fds[0]};
+  }
+
+  testing::TempDir dir_{"crash_test"};
   mapstore::MapStoreConfig config_;
 };
 
@@ -109,19 +111,11 @@ TEST_F(CrashSafetyTest, KillNineLosesNoAcknowledgedMission) {
   int next = 0;
   constexpr int kTrials = 25;
   for (int trial = 0; trial < kTrials; ++trial) {
-    int fds[2];
-    ASSERT_EQ(::pipe(fds), 0);
-    const pid_t child = ::fork();
-    ASSERT_GE(child, 0);
-    if (child == 0) {
-      ::close(fds[0]);
-      RunWriter(fds[1], next, 1000);
-    }
-    ::close(fds[1]);
+    const auto [child, acks] = StartWriter(next);
     int32_t ack;
     int last = next - 1;
     for (int wanted = acks_before_kill(rng); wanted > 0; --wanted) {
-      ASSERT_EQ(::read(fds[0], &ack, sizeof ack), static_cast<ssize_t>(sizeof ack));
+      ASSERT_EQ(::read(acks, &ack, sizeof ack), static_cast<ssize_t>(sizeof ack));
       acknowledged.insert(ack);
       last = ack;
     }
@@ -130,11 +124,11 @@ TEST_F(CrashSafetyTest, KillNineLosesNoAcknowledgedMission) {
     int status = 0;
     ASSERT_EQ(::waitpid(child, &status, 0), child);
     ASSERT_TRUE(WIFSIGNALED(status)) << "the writer exited by itself, status " << status;
-    while (::read(fds[0], &ack, sizeof ack) == sizeof ack) {
+    while (::read(acks, &ack, sizeof ack) == sizeof ack) {
       acknowledged.insert(ack);
       last = ack;
     }
-    ::close(fds[0]);
+    ::close(acks);
     // The mission in flight when the child died may or may not have committed: skip its index.
     next = last + 2;
 
@@ -143,7 +137,8 @@ TEST_F(CrashSafetyTest, KillNineLosesNoAcknowledgedMission) {
     double stored_total = 0;
     for (const auto& m : store.ListMissions("site")) {
       const int index = std::stoi(m.id.substr(1));
-      const double ps = SumKnown(store.QueryLayer("site", LayerName::kPersonSeconds, {{}, m.id}));
+      const double ps =
+          (store.QueryLayer("site", LayerName::kPersonSeconds, {{}, m.id})).SumKnown();
       // A stored mission is whole: its contribution is exactly what its data gives.
       ASSERT_NEAR(ps, ExpectedPersonSeconds(index), 1e-6) << m.id;
       stored_total += ps;
@@ -153,8 +148,8 @@ TEST_F(CrashSafetyTest, KillNineLosesNoAcknowledgedMission) {
     }
     // The aggregate equals the sum of the missions: nothing half-applied, nothing twice.
     const double aggregate =
-        SumKnown(store.QueryLayer("site", LayerName::kPersonSeconds, {10, {}})) +
-        SumKnown(store.QueryLayer("site", LayerName::kPersonSeconds, {11, {}}));
+        (store.QueryLayer("site", LayerName::kPersonSeconds, {10, {}})).SumKnown() +
+        (store.QueryLayer("site", LayerName::kPersonSeconds, {11, {}})).SumKnown();
     ASSERT_NEAR(aggregate, stored_total, 1e-6 * std::max(1.0, stored_total)) << "trial " << trial;
   }
   EXPECT_GE(acknowledged.size(), 10u) << "the writer should get missions through";
@@ -163,29 +158,22 @@ TEST_F(CrashSafetyTest, KillNineLosesNoAcknowledgedMission) {
 
 TEST_F(CrashSafetyTest, ReimportAfterAKillDoesNotDoubleCount) {
   // Kill a writer, then re-send everything it was given: the totals match one copy of each.
-  int fds[2];
-  ASSERT_EQ(::pipe(fds), 0);
-  const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    ::close(fds[0]);
-    RunWriter(fds[1], 0, 1000);
-  }
-  ::close(fds[1]);
+  const auto [child, acks] = StartWriter(0);
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   ::kill(child, SIGKILL);
   ::waitpid(child, nullptr, 0);
   int32_t ack, last = -1;
-  while (::read(fds[0], &ack, sizeof ack) == sizeof ack) last = ack;
-  ::close(fds[0]);
+  while (::read(acks, &ack, sizeof ack) == sizeof ack) last = ack;
+  ::close(acks);
   mapstore::MapStore store(config_);
   double expected = 0;
   for (int i = 0; i <= last + 1; ++i) {
     store.ImportMission(MakeMission(i));
     expected += ExpectedPersonSeconds(i);
   }
-  const double aggregate = SumKnown(store.QueryLayer("site", LayerName::kPersonSeconds, {10, {}})) +
-                           SumKnown(store.QueryLayer("site", LayerName::kPersonSeconds, {11, {}}));
+  const double aggregate =
+      (store.QueryLayer("site", LayerName::kPersonSeconds, {10, {}})).SumKnown() +
+      (store.QueryLayer("site", LayerName::kPersonSeconds, {11, {}})).SumKnown();
   EXPECT_NEAR(aggregate, expected, 1e-6 * expected);
 }
 

@@ -6,7 +6,6 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -17,21 +16,12 @@
 #include "mapstore/time_slots.h"
 #include "server/cli.h"
 #include "server/mission_files.h"
+#include "tests/testing/temp_dir.h"
 
 namespace cleanmap {
 namespace {
 
 using mapstore::LayerName;
-
-double SumKnown(const mapstore::TiledLayer& layer) {
-  double total = 0;
-  for (const auto& [t, tile] : layer.tiles()) {
-    for (double v : tile) {
-      if (!std::isnan(v)) total += v;
-    }
-  }
-  return total;
-}
 
 struct Dataset {
   const char* name;
@@ -44,15 +34,6 @@ void PrintTo(const Dataset& d, std::ostream* os) { *os << d.name; }
 
 class TrajectoryImportTest : public ::testing::TestWithParam<Dataset> {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("cleanmap_traj_" + std::to_string(::getpid()) + "_" + GetParam().name);
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-    db_ = (dir_ / "map.db").string();
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
   int Cli(std::vector<std::string> args) {
     std::ostringstream out, err;
     const int rc = server::RunCli(args, out, err);
@@ -60,8 +41,8 @@ class TrajectoryImportTest : public ::testing::TestWithParam<Dataset> {
     return rc;
   }
 
-  std::filesystem::path dir_;
-  std::string db_;
+  testing::TempDir dir_{"trajectory_test"};
+  std::string db_ = dir_.File("map.db");
 };
 
 TEST_P(TrajectoryImportTest, InvariantsHoldOnRealTrajectories) {
@@ -77,7 +58,7 @@ TEST_P(TrajectoryImportTest, InvariantsHoldOnRealTrajectories) {
     for (const auto& p : tr.points) t_first = std::min(t_first, p.t);
   }
   // Write the tracks CSV with RFC 3339 times, as an integrator would.
-  const std::string csv = (dir_ / "tracks.csv").string();
+  const std::string csv = dir_.File("tracks.csv");
   {
     std::ofstream out(csv);
     out.precision(12);
@@ -116,13 +97,15 @@ TEST_P(TrajectoryImportTest, InvariantsHoldOnRealTrajectories) {
   const mapstore::SlotScheme slots("Europe/Rome", 60);
   const int sun01 = *slots.ParseLabel("sun-01"), sun02 = *slots.ParseLabel("sun-02"),
             sun03 = *slots.ParseLabel("sun-03");
-  const double ps01 = SumKnown(store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun01, {}}));
-  const double ps03 = SumKnown(store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun03, {}}));
-  EXPECT_EQ(SumKnown(store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun02, {}})), 0.0);
+  const double ps01 =
+      (store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun01, {}})).SumKnown();
+  const double ps03 =
+      (store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun03, {}})).SumKnown();
+  EXPECT_EQ((store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun02, {}})).SumKnown(), 0.0);
   // Invariant: summed person-seconds equal summed track durations, split at the slot boundary.
   EXPECT_NEAR(ps01 + ps03, total_duration, 1e-6 * total_duration);
   EXPECT_NEAR(ps01, before_jump, 1e-6 * total_duration);
-  EXPECT_NEAR(SumKnown(store.QueryLayer("plaza", LayerName::kPersonSeconds, {{}, d.name})),
+  EXPECT_NEAR((store.QueryLayer("plaza", LayerName::kPersonSeconds, {{}, d.name})).SumKnown(),
               total_duration, 1e-6 * total_duration);
 
   // Passes: every track enters at least one cell; no cell is entered by more tracks than exist.
@@ -134,7 +117,7 @@ TEST_P(TrajectoryImportTest, InvariantsHoldOnRealTrajectories) {
     }
   }
   EXPECT_LE(max_passes, static_cast<double>(2 * d.people));  // a track may count in both slots
-  EXPECT_GE(SumKnown(passes), static_cast<double>(d.people));
+  EXPECT_GE(passes.SumKnown(), static_cast<double>(d.people));
   const mapstore::GridGeometry g(0.2);
   for (const auto& tr : tracks) {
     const auto c = g.CellOf({tr.points.front().x, tr.points.front().y});
@@ -144,14 +127,14 @@ TEST_P(TrajectoryImportTest, InvariantsHoldOnRealTrajectories) {
   // Without poses the tracks' bounding box is observed for the whole recording, so presence
   // summed over cells is the mean number of people in view: total person-seconds / duration.
   const auto presence = store.QueryLayer("plaza", LayerName::kPresence, {{}, d.name});
-  EXPECT_NEAR(SumKnown(presence), total_duration / (t_max - t_min), 1e-6 * total_duration);
+  EXPECT_NEAR(presence.SumKnown(), total_duration / (t_max - t_min), 1e-6 * total_duration);
 
   // Re-importing the same mission changes nothing.
   ASSERT_EQ(Cli({"import", "--db", db_, "--site", "plaza", "--mission", d.name, "--tracks", csv}),
             0);
-  EXPECT_DOUBLE_EQ(SumKnown(store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun01, {}})),
+  EXPECT_DOUBLE_EQ((store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun01, {}})).SumKnown(),
                    ps01);
-  EXPECT_DOUBLE_EQ(SumKnown(store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun03, {}})),
+  EXPECT_DOUBLE_EQ((store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun03, {}})).SumKnown(),
                    ps03);
   EXPECT_EQ(store.IntegrityCheck(), "ok");
 }
