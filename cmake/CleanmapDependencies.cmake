@@ -7,6 +7,8 @@ find_package(date CONFIG REQUIRED)  # Howard Hinnant's date/tz, built against th
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ml)
 find_package(octomap REQUIRED)
+# PCL: only the modules the lidar pipeline uses (each extra module drags in more of VTK).
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search segmentation filters features)
 find_package(PkgConfig REQUIRED)
 
 # cpp-httplib ships only a pkg-config file on Debian 12.
