@@ -4,18 +4,20 @@ add_library(cleanmap_mapstore STATIC
   human_layers.cc
   layers.cc
   map_store.cc
+  planner.cc
   schema.cc
   sqlite_db.cc
   tiled_layer.cc
   time_format.cc
-  time_slots.cc)
+  time_slots.cc
+  zone_cells.cc)
 target_include_directories(cleanmap_mapstore PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cleanmap_mapstore PRIVATE SQLite::SQLite3 ZLIB::ZLIB date::date-tz
                       cleanmap_warnings)
 
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(mapstore_test
-    SOURCES dirt_filter_test.cc grid_geometry_test.cc human_layers_test.cc map_store_test.cc
+    SOURCES dirt_filter_test.cc grid_geometry_test.cc human_layers_test.cc map_store_test.cc planner_test.cc zone_cells_test.cc
             tiled_layer_test.cc time_format_test.cc time_slots_test.cc
     LIBS cleanmap_mapstore SQLite::SQLite3)
 endif()

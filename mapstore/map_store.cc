@@ -636,6 +636,7 @@ void MapStore::RecomputeMission(const std::string& mission_id) {
         .Run();
   }
 
+  BumpDataVersion(site.id);
   db_->Prepare("DELETE FROM mission_tiles WHERE mission_id = ?").Bind(1, mission_id).Run();
   Statement insert = db_->Prepare(
       "INSERT INTO mission_tiles(mission_id, layer, slot, ti, tj, data) VALUES(?, ?, ?, ?, ?, ?)");
@@ -771,6 +772,7 @@ void MapStore::PutZone(const std::string& site_id, const Zone& zone) {
       .Bind(2, zone.name)
       .BindBlob(3, PackPolygon(zone.polygon))
       .Run();
+  BumpDataVersion(site_id);
   tx.Commit();
 }
 
@@ -793,8 +795,85 @@ bool MapStore::DeleteZone(const std::string& site_id, const std::string& name) {
       .Bind(2, name)
       .Run();
   const bool deleted = db_->Changes() > 0;
+  if (deleted) BumpDataVersion(site_id);
   tx.Commit();
   return deleted;
+}
+
+void MapStore::BumpDataVersion(const std::string& site_id) {
+  db_->Prepare("UPDATE sites SET data_version = data_version + 1 WHERE id = ?")
+      .Bind(1, site_id)
+      .Run();
+}
+
+int64_t MapStore::DataVersion(const std::string& site_id) {
+  std::lock_guard lock(mutex_);
+  Statement s = db_->Prepare("SELECT data_version FROM sites WHERE id = ?");
+  s.Bind(1, site_id);
+  if (!s.Step()) throw NotFound("no site '" + site_id + "'");
+  return s.ColumnInt(0);
+}
+
+std::map<int, TiledLayer> MapStore::ReadSlotLayers(const std::string& site_id, StoredLayer layer,
+                                                   TileIndex min, TileIndex max) {
+  std::lock_guard lock(mutex_);
+  std::map<int, TiledLayer> layers;
+  Statement s = db_->Prepare(
+      "SELECT slot, ti, tj, data FROM slot_tiles WHERE site_id = ? AND layer = ? "
+      "AND ti BETWEEN ? AND ? AND tj BETWEEN ? AND ?");
+  s.Bind(1, site_id).Bind(2, static_cast<int>(layer)).Bind(3, min.ti).Bind(4, max.ti);
+  s.Bind(5, min.tj).Bind(6, max.tj);
+  while (s.Step()) {
+    TiledLayer& out = layers[static_cast<int>(s.ColumnInt(0))];
+    DecodeTile(s.ColumnBlob(3), &out.MutableTile({static_cast<int32_t>(s.ColumnInt(1)),
+                                                  static_cast<int32_t>(s.ColumnInt(2))}));
+  }
+  return layers;
+}
+
+void MapStore::CreateToken(const TokenRecord& token) {
+  if (token.name.empty() || token.name.size() > 128) {
+    throw InvalidInput("token name must be 1..128 characters");
+  }
+  if (token.role != "robot" && token.role != "operator" && token.role != "viewer") {
+    throw InvalidInput("token role must be robot, operator or viewer, not '" + token.role + "'");
+  }
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  Statement exists = db_->Prepare("SELECT 1 FROM tokens WHERE name = ?");
+  exists.Bind(1, token.name);
+  if (exists.Step()) throw Conflict("a token named '" + token.name + "' exists");
+  db_->Prepare("INSERT INTO tokens(name, role, hash, created_at) VALUES(?, ?, ?, ?)")
+      .Bind(1, token.name)
+      .Bind(2, token.role)
+      .BindBlob(3, token.hash)
+      .Bind(4, NowSeconds())
+      .Run();
+  tx.Commit();
+}
+
+bool MapStore::RevokeToken(const std::string& name) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  db_->Prepare("UPDATE tokens SET revoked_at = ? WHERE name = ? AND revoked_at IS NULL")
+      .Bind(1, NowSeconds())
+      .Bind(2, name)
+      .Run();
+  const bool revoked = db_->Changes() > 0;
+  tx.Commit();
+  return revoked;
+}
+
+std::vector<TokenRecord> MapStore::ListTokens() {
+  std::lock_guard lock(mutex_);
+  std::vector<TokenRecord> tokens;
+  Statement s =
+      db_->Prepare("SELECT name, role, hash, created_at, revoked_at FROM tokens ORDER BY name");
+  while (s.Step()) {
+    tokens.push_back({s.ColumnText(0), s.ColumnText(1), std::string(s.ColumnBlob(2)),
+                      s.ColumnDouble(3), !s.IsNull(4)});
+  }
+  return tokens;
 }
 
 std::string MapStore::IntegrityCheck() {

@@ -10,6 +10,7 @@
 // Threads: one writer; all methods are serialised by an internal mutex.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -90,10 +91,23 @@ class MapStore {
   // A mission's contribution to a stored layer, summed over the slots it touched.
   TiledLayer ReadMissionLayer(const std::string& mission_id, StoredLayer layer);
 
+  // Every slot's aggregate of one stored layer, restricted to tiles in [min, max] (inclusive).
+  std::map<int, TiledLayer> ReadSlotLayers(const std::string& site_id, StoredLayer layer,
+                                           TileIndex min, TileIndex max);
+
+  // Bumped in the same transaction as every change to the site's layers or zones: a cache
+  // keyed on it is never stale.
+  int64_t DataVersion(const std::string& site_id);
+
   // Zones: named polygons per site. PutZone validates (>= 3 finite vertices) and replaces.
   void PutZone(const std::string& site_id, const Zone& zone);
   std::vector<Zone> ListZones(const std::string& site_id);
   bool DeleteZone(const std::string& site_id, const std::string& name);
+
+  // API tokens. CreateToken throws Conflict if the name is taken (revoked names stay taken).
+  void CreateToken(const TokenRecord& token);
+  bool RevokeToken(const std::string& name);
+  std::vector<TokenRecord> ListTokens();
 
   // Runs PRAGMA integrity_check; returns "ok" or SQLite's report.
   std::string IntegrityCheck();
@@ -113,6 +127,7 @@ class MapStore {
   void DeleteMissionData(const std::string& mission_id);
   void RecomputeMission(const std::string& mission_id);
   void UpsertMissionRow(const Mission& mission);
+  void BumpDataVersion(const std::string& site_id);
 
   MapStoreConfig config_;
   std::mutex mutex_;

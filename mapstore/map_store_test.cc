@@ -7,6 +7,8 @@
 #include <cmath>
 
 #include "mapstore/errors.h"
+#include "mapstore/schema.h"
+#include "mapstore/sqlite_db.h"
 #include "mapstore/time_format.h"
 #include "tests/testing/temp_dir.h"
 
@@ -217,6 +219,36 @@ TEST_F(MapStoreTest, DataSurvivesReopenAndSchemaIsVersioned) {
   } catch (const StorageError& e) {
     EXPECT_NE(std::string(e.what()).find("newer than this cleanmap"), std::string::npos);
   }
+}
+
+TEST_F(MapStoreTest, OldSchemaIsMigratedKeepingItsData) {
+  {
+    SqliteDb db(config_.path, SqliteOptions{});
+    MigrateSchema(db, 1);
+    db.Exec(
+        "INSERT INTO sites(id, name, timezone, cell_size, slot_minutes, created_at) "
+        "VALUES('old', 'Old site', 'UTC', 0.5, 30, 0)");
+  }
+  auto store = Open();
+  const Site old = store->GetSite("old");
+  EXPECT_EQ(old.name, "Old site");
+  EXPECT_EQ(old.slot_minutes, 30);
+  EXPECT_EQ(store->DataVersion("old"), 0);
+  store->CreateToken({"robot-1", "robot", std::string(32, 'h'), 0, false});
+  EXPECT_EQ(store->ListTokens().size(), 1u);
+}
+
+TEST_F(MapStoreTest, TokensAreUniqueAndRevocable) {
+  auto store = Open();
+  store->CreateToken({"tablet", "viewer", std::string(32, 'a'), 0, false});
+  EXPECT_THROW(store->CreateToken({"tablet", "viewer", std::string(32, 'b'), 0, false}), Conflict);
+  EXPECT_THROW(store->CreateToken({"x", "admin", std::string(32, 'c'), 0, false}), InvalidInput);
+  EXPECT_TRUE(store->RevokeToken("tablet"));
+  EXPECT_FALSE(store->RevokeToken("tablet"));
+  const auto tokens = store->ListTokens();
+  ASSERT_EQ(tokens.size(), 1u);
+  EXPECT_TRUE(tokens[0].revoked);
+  EXPECT_EQ(tokens[0].hash, std::string(32, 'a'));
 }
 
 TEST_F(MapStoreTest, ZonesAreValidated) {

@@ -77,18 +77,30 @@ CREATE TABLE zones(
   PRIMARY KEY(site_id, name)
 ) WITHOUT ROWID;
 )sql",
+    // 1 -> 2: a per-site data version (bumped by every change that alters what the site's layers
+    // and zones answer, for ETags and caches) and API tokens (only a SHA-256 of each is kept).
+    R"sql(
+ALTER TABLE sites ADD COLUMN data_version INTEGER NOT NULL DEFAULT 0;
+CREATE TABLE tokens(
+  name TEXT PRIMARY KEY,
+  role TEXT NOT NULL CHECK(role IN ('robot', 'operator', 'viewer')),
+  hash BLOB NOT NULL UNIQUE,
+  created_at REAL NOT NULL,
+  revoked_at REAL
+) WITHOUT ROWID;
+)sql",
 };
 
 }  // namespace
 
-void MigrateSchema(SqliteDb& db) {
+void MigrateSchema(SqliteDb& db, int target_version) {
   const int version = db.UserVersion();
   if (version > kSchemaVersion) {
     throw StorageError("database '" + db.path() + "' has schema version " +
                        std::to_string(version) + ", newer than this cleanmap (" +
                        std::to_string(kSchemaVersion) + "); upgrade cleanmap");
   }
-  for (int v = version; v < kSchemaVersion; ++v) {
+  for (int v = version; v < target_version; ++v) {
     Transaction tx(db);
     db.Exec(kMigrations[v]);
     db.SetUserVersion(v + 1);

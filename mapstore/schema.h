@@ -6,9 +6,10 @@ namespace cleanmap::mapstore {
 
 class SqliteDb;
 
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;
 
 // Throws StorageError if the file's schema is newer than kSchemaVersion or a migration fails.
-void MigrateSchema(SqliteDb& db);
+// target_version < kSchemaVersion is for tests that need an old file.
+void MigrateSchema(SqliteDb& db, int target_version = kSchemaVersion);
 
 }  // namespace cleanmap::mapstore

@@ -58,6 +58,15 @@ struct Zone {
   std::vector<Position> polygon;  // map frame, at least 3 vertices, implicitly closed
 };
 
+// An API token as stored: never the token itself, only its SHA-256.
+struct TokenRecord {
+  std::string name;
+  std::string role;  // robot | operator | viewer
+  std::string hash;  // 32 raw bytes
+  double created_at = 0.0;
+  bool revoked = false;
+};
+
 // Everything recorded for one mission, as imported from files or replayed.
 struct MissionData {
   Mission mission;

@@ -1,0 +1,94 @@
+// When and where to clean, from the site's per-slot layers.
+//
+// A SiteModel condenses, for each zone and slot of the week, how many people are expected in the
+// zone and how well the robot has observed it; it is built once per data version of the site and
+// then answers queries in microseconds. Expected people in a zone for a slot is the sum of the
+// presence of its observed cells, scaled up to the whole zone by the observed fraction (people are
+// assumed as dense in the unobserved part as in the observed part). A slot the robot never
+// observed the zone in is not taken as empty: it gets the zone's mean over its observed slots
+// (the prior), and how much of a figure rests on observation travels with it.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mapstore/grid_geometry.h"
+#include "mapstore/time_slots.h"
+#include "mapstore/types.h"
+
+namespace cleanmap::mapstore {
+
+class MapStore;
+
+struct ZoneSlotStats {
+  double presence_sum = 0.0;          // sum over observed zone cells of expected people
+  int observed_cells = 0;             // zone cells with observed_seconds > 0
+  double observed_seconds_sum = 0.0;  // summed over the observed zone cells
+  int dirt_observed_cells = 0;        // zone cells some mission saw the floor of
+  double dirt_frequency_sum = 0.0;    // sum over those cells of dirty / observed missions
+};
+
+struct ZoneModel {
+  Zone zone;
+  double area_m2 = 0.0;
+  int cell_count = 0;
+  std::vector<ZoneSlotStats> by_slot;  // one per slot of the week
+  ZoneSlotStats dirt_all_slots;        // dirt pooled over the whole week (fallback)
+  double prior_people = 0.0;           // mean expected people over the observed slots
+};
+
+struct SiteModel {
+  Site site;
+  SlotScheme slots{"UTC", 60};
+  int64_t data_version = 0;
+  std::vector<ZoneModel> zones;
+
+  const ZoneModel* FindZone(const std::string& name) const;
+};
+
+// Reads the site's zones and slot layers. Throws NotFound for an unknown site.
+SiteModel BuildSiteModel(MapStore& store, const std::string& site_id);
+
+struct CleaningWindowQuery {
+  std::string zone;
+  double from = 0.0;         // earliest start (UTC seconds)
+  double to = 0.0;           // latest end
+  double duration_s = 3600;  // how long the cleaning takes
+  double step_s = 900;       // spacing of candidate starts
+  size_t limit = 10;         // best candidates returned
+};
+
+struct CleaningWindow {
+  double start = 0.0;
+  double end = 0.0;
+  double expected_person_seconds = 0.0;  // people x seconds in the zone during the cleaning
+  double assumed_seconds = 0.0;          // of the duration, time with no observation (prior used)
+  double expected_people = 0.0;          // mean number of people in the zone meanwhile
+  double observed_fraction = 0.0;        // time-weighted share of the zone's cells ever observed
+  double observed_seconds_per_cell = 0;  // mean observation behind the figures (per observed cell)
+  double confidence = 0.0;               // 0 (no data) .. 1 (well observed)
+  bool has_data = false;
+};
+
+// Ranked by expected person-seconds, then by how well observed, then earliest.
+// Throws InvalidInput for a bad window and NotFound for an unknown zone.
+std::vector<CleaningWindow> WhenToClean(const SiteModel& model, const CleaningWindowQuery& query);
+
+struct ZoneAdvice {
+  std::string zone;
+  double score = 0.0;           // expected dirty area / (1 + expected people); higher first
+  double dirty_fraction = 0.0;  // share of the zone's floor expected dirty
+  double expected_dirty_m2 = 0.0;
+  double expected_people = 0.0;
+  double observed_fraction = 0.0;  // of the zone, for the presence figure
+  bool dirt_known = false;
+  bool dirt_from_whole_week = false;  // no dirt data for these slots: pooled over the week
+  std::string reason;
+};
+
+// Zones ranked for cleaning during [at, at + duration_s): most expected dirt and fewest
+// expected people first; zones without dirt data last.
+std::vector<ZoneAdvice> WhereToClean(const SiteModel& model, double at, double duration_s);
+
+}  // namespace cleanmap::mapstore
