@@ -1,10 +1,33 @@
-add_library(cleanmap_api STATIC heatmap_png.cc)
+# The OpenAPI document is compiled in, so the binary always serves the spec it was built with.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/openapi.yaml CLEANMAP_OPENAPI_YAML)
+configure_file(openapi_spec.cc.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_spec.cc @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS openapi.yaml)
+
+add_library(cleanmap_api STATIC
+  api_context.cc
+  api_types.cc
+  auth.cc
+  heatmap_png.cc
+  http_server.cc
+  json_body.cc
+  layer_routes.cc
+  metrics.cc
+  router.cc
+  routes.cc
+  service_routes.cc
+  site_routes.cc
+  zone_routes.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/openapi_spec.cc)
 target_include_directories(cleanmap_api PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cleanmap_api PUBLIC cleanmap_mapstore
-                      PRIVATE opencv_core opencv_imgproc opencv_imgcodecs cleanmap_warnings)
+target_link_libraries(cleanmap_api
+  PUBLIC cleanmap_mapstore nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::HTTPLIB OpenSSL::Crypto opencv_core opencv_imgproc opencv_imgcodecs
+          Threads::Threads cleanmap_warnings)
 target_include_directories(cleanmap_api SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 if(CLEANMAP_BUILD_TESTS)
-  cleanmap_test(api_test SOURCES heatmap_png_test.cc LIBS cleanmap_api opencv_core opencv_imgcodecs)
+  cleanmap_test(api_test
+    SOURCES heatmap_png_test.cc router_test.cc routes_test.cc auth_test.cc
+    LIBS cleanmap_api opencv_core opencv_imgcodecs)
   target_include_directories(api_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()

@@ -10,6 +10,7 @@ find_package(octomap REQUIRED)
 # PCL: only the modules the lidar pipeline uses (each extra module drags in more of VTK).
 find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search segmentation filters features)
 find_package(PkgConfig REQUIRED)
+find_package(OpenSSL REQUIRED)
 
 # cpp-httplib ships only a pkg-config file on Debian 12.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)

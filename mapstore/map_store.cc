@@ -876,6 +876,12 @@ std::vector<TokenRecord> MapStore::ListTokens() {
   return tokens;
 }
 
+void MapStore::CheckWritable() {
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);  // BEGIN IMMEDIATE; rolled back on scope exit
+  db_->Exec("UPDATE sites SET data_version = data_version WHERE 0");
+}
+
 std::string MapStore::IntegrityCheck() {
   std::lock_guard lock(mutex_);
   Statement s = db_->Prepare("PRAGMA integrity_check");

@@ -109,6 +109,10 @@ class MapStore {
   bool RevokeToken(const std::string& name);
   std::vector<TokenRecord> ListTokens();
 
+  // Throws StorageError unless the database can take a write lock right now (read-only file,
+  // locked by another process, ...). Writes nothing.
+  void CheckWritable();
+
   // Runs PRAGMA integrity_check; returns "ok" or SQLite's report.
   std::string IntegrityCheck();
 

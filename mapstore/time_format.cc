@@ -108,6 +108,41 @@ std::optional<double> ParseInstant(std::string_view text) {
   return value;
 }
 
+std::optional<double> ParseIsoDuration(std::string_view s) {
+  if (s.size() < 3 || s[0] != 'P') return std::nullopt;
+  double total = 0.0;
+  bool in_time = false, any = false;
+  size_t pos = 1;
+  char last_unit = 0;
+  while (pos < s.size()) {
+    if (s[pos] == 'T') {
+      if (in_time) return std::nullopt;
+      in_time = true;
+      ++pos;
+      continue;
+    }
+    double value = 0.0;
+    const auto [ptr, ec] = std::from_chars(s.data() + pos, s.data() + s.size(), value);
+    if (ec != std::errc() || ptr == s.data() + s.size() || value < 0 || !std::isfinite(value)) {
+      return std::nullopt;
+    }
+    const char unit = *ptr;
+    pos = static_cast<size_t>(ptr - s.data()) + 1;
+    // Units must come in order D, then (after T) H, M, S.
+    static constexpr std::string_view kOrder = "DHMS";
+    if (kOrder.find(unit) == std::string_view::npos ||
+        (last_unit != 0 && kOrder.find(unit) <= kOrder.find(last_unit)) ||
+        (unit == 'D') == in_time) {
+      return std::nullopt;
+    }
+    last_unit = unit;
+    any = true;
+    total += value * (unit == 'D' ? 86400.0 : unit == 'H' ? 3600.0 : unit == 'M' ? 60.0 : 1.0);
+  }
+  if (!any) return std::nullopt;
+  return total;
+}
+
 std::string FormatRfc3339(double t) {
   const double whole = std::floor(t);
   int64_t seconds = static_cast<int64_t>(whole);

@@ -11,6 +11,8 @@ namespace cleanmap::mapstore {
 // nullopt if text is neither form (or a field is out of range, e.g. month 13).
 std::optional<double> ParseInstant(std::string_view text);
 std::optional<double> ParseRfc3339(std::string_view text);
+// ISO 8601 durations of days and time: `PT45M`, `PT1H30M`, `P1D`, `PT90S`, `PT0.5H`; seconds.
+std::optional<double> ParseIsoDuration(std::string_view text);
 // `YYYY-MM-DDTHH:MM:SS[.mmm]Z`; milliseconds only when t has a fractional part.
 std::string FormatRfc3339(double t);
 

@@ -31,6 +31,17 @@ TEST(TimeFormatTest, AcceptsUnixSeconds) {
   EXPECT_DOUBLE_EQ(*ParseInstant("2026-12-13T09:35:18Z"), 1797154518.0);
 }
 
+TEST(TimeFormatTest, ParsesIsoDurations) {
+  EXPECT_DOUBLE_EQ(*ParseIsoDuration("PT45M"), 2700);
+  EXPECT_DOUBLE_EQ(*ParseIsoDuration("PT1H30M"), 5400);
+  EXPECT_DOUBLE_EQ(*ParseIsoDuration("P1DT2H"), 93600);
+  EXPECT_DOUBLE_EQ(*ParseIsoDuration("PT90S"), 90);
+  EXPECT_DOUBLE_EQ(*ParseIsoDuration("PT0.5H"), 1800);
+  for (const char* bad : {"", "P", "PT", "45M", "PT45", "PT1M1H", "P1H", "PT1D", "PT-5M", "PTXM"}) {
+    EXPECT_FALSE(ParseIsoDuration(bad)) << bad;
+  }
+}
+
 TEST(TimeFormatTest, FormatsAndRoundTrips) {
   EXPECT_EQ(FormatRfc3339(1797154518.0), "2026-12-13T09:35:18Z");
   EXPECT_EQ(FormatRfc3339(1797154518.25), "2026-12-13T09:35:18.250Z");

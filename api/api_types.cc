@@ -1,0 +1,50 @@
+#include "api/api_types.h"
+
+#include <nlohmann/json.hpp>
+
+namespace cleanmap::api {
+
+const char* ToString(Role role) {
+  switch (role) {
+    case Role::kRobot:
+      return "robot";
+    case Role::kOperator:
+      return "operator";
+    case Role::kViewer:
+      return "viewer";
+  }
+  return "viewer";
+}
+
+std::optional<Role> ParseRole(const std::string& text) {
+  if (text == "robot") return Role::kRobot;
+  if (text == "operator") return Role::kOperator;
+  if (text == "viewer") return Role::kViewer;
+  return std::nullopt;
+}
+
+std::optional<std::string> ApiRequest::Query(const std::string& name) const {
+  const auto it = query.find(name);
+  if (it == query.end()) return std::nullopt;
+  return it->second;
+}
+
+std::optional<std::string> ApiRequest::Header(const std::string& lower_case_name) const {
+  const auto it = headers.find(lower_case_name);
+  if (it == headers.end()) return std::nullopt;
+  return it->second;
+}
+
+ApiResponse Problem(int status, const std::string& title, const std::string& detail,
+                    const std::string& instance) {
+  nlohmann::json j = {
+      {"type", "about:blank"}, {"title", title}, {"status", status}, {"detail", detail}};
+  if (!instance.empty()) j["instance"] = instance;
+  ApiResponse r;
+  r.status = status;
+  r.content_type = "application/problem+json";
+  r.body = j.dump();
+  return r;
+}
+
+}  // namespace cleanmap::api

@@ -1,0 +1,61 @@
+// Requests and responses as the route handlers see them: plain structs, so every handler can be
+// tested without a socket. http_server.cc is the only file that knows cpp-httplib.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cleanmap::api {
+
+enum class Role { kRobot, kOperator, kViewer };
+const char* ToString(Role role);
+std::optional<Role> ParseRole(const std::string& text);
+
+struct Principal {
+  std::string token_name;
+  Role role = Role::kViewer;
+};
+
+struct ApiRequest {
+  std::string method;  // GET, POST, DELETE, ...
+  std::string path;    // without the query string
+  std::multimap<std::string, std::string> query;
+  std::map<std::string, std::string> headers;  // names in lower case
+  std::string body;
+  // Filled by the router:
+  std::map<std::string, std::string> path_params;
+  std::optional<Principal> principal;
+
+  std::optional<std::string> Query(const std::string& name) const;
+  std::optional<std::string> Header(const std::string& lower_case_name) const;
+};
+
+struct ApiResponse {
+  int status = 200;
+  std::string content_type = "application/json";
+  std::string body;
+  std::vector<std::pair<std::string, std::string>> headers;
+};
+
+// Thrown by handlers for anything the client should hear about with a given status.
+class ApiError : public std::runtime_error {
+ public:
+  ApiError(int status, std::string title, const std::string& detail)
+      : std::runtime_error(detail), status_(status), title_(std::move(title)) {}
+  int status() const { return status_; }
+  const std::string& title() const { return title_; }
+
+ private:
+  int status_;
+  std::string title_;
+};
+
+// An RFC 9457 problem document: application/problem+json with type, title, status and detail.
+ApiResponse Problem(int status, const std::string& title, const std::string& detail,
+                    const std::string& instance = "");
+
+}  // namespace cleanmap::api

@@ -1,0 +1,92 @@
+#include "api/auth.h"
+
+#include <openssl/crypto.h>
+#include <openssl/evp.h>
+#include <openssl/rand.h>
+
+#include "mapstore/errors.h"
+#include "mapstore/map_store.h"
+
+namespace cleanmap::api {
+namespace {
+
+constexpr auto kMaxAge = std::chrono::seconds(2);
+constexpr auto kMinReloadGap = std::chrono::milliseconds(500);
+
+std::string Base64Url(const unsigned char* data, size_t size) {
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_";
+  std::string out;
+  uint32_t buffer = 0;
+  int bits = 0;
+  for (size_t k = 0; k < size; ++k) {
+    buffer = (buffer << 8) | data[k];
+    bits += 8;
+    while (bits >= 6) {
+      bits -= 6;
+      out += kAlphabet[(buffer >> bits) & 63];
+    }
+  }
+  if (bits > 0) out += kAlphabet[(buffer << (6 - bits)) & 63];
+  return out;
+}
+
+}  // namespace
+
+std::string GenerateToken() {
+  unsigned char bytes[32];
+  if (RAND_bytes(bytes, sizeof bytes) != 1)
+    throw std::runtime_error("no random bytes from OpenSSL");
+  return "cm_" + Base64Url(bytes, sizeof bytes);
+}
+
+std::string HashToken(const std::string& token) {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int size = 0;
+  if (EVP_Digest(token.data(), token.size(), digest, &size, EVP_sha256(), nullptr) != 1) {
+    throw std::runtime_error("SHA-256 failed");
+  }
+  return std::string(reinterpret_cast<const char*>(digest), size);
+}
+
+std::string IssueToken(mapstore::MapStore& store, const std::string& name, Role role) {
+  const std::string token = GenerateToken();
+  store.CreateToken({name, ToString(role), HashToken(token), 0.0, false});
+  return token;
+}
+
+void TokenAuthenticator::ReloadLocked() {
+  active_.clear();
+  for (auto& t : store_.ListTokens()) {
+    if (!t.revoked) active_.push_back(std::move(t));
+  }
+  loaded_at_ = std::chrono::steady_clock::now();
+  loaded_ = true;
+}
+
+std::optional<Principal> TokenAuthenticator::Authenticate(const std::string& token) {
+  if (token.empty() || token.size() > 256) return std::nullopt;
+  const std::string hash = HashToken(token);
+  std::lock_guard lock(mutex_);
+  const auto now = std::chrono::steady_clock::now();
+  if (!loaded_ || now - loaded_at_ > kMaxAge) ReloadLocked();
+  auto find = [&]() -> std::optional<Principal> {
+    std::optional<Principal> found;
+    for (const auto& t : active_) {  // no early exit: every comparison costs the same
+      if (t.hash.size() == hash.size() &&
+          CRYPTO_memcmp(t.hash.data(), hash.data(), hash.size()) == 0) {
+        found = Principal{t.name, ParseRole(t.role).value_or(Role::kViewer)};
+      }
+    }
+    return found;
+  };
+  auto principal = find();
+  // A token created moments ago by the CLI: look again, but not more often than twice a second.
+  if (!principal && now - loaded_at_ > kMinReloadGap) {
+    ReloadLocked();
+    principal = find();
+  }
+  return principal;
+}
+
+}  // namespace cleanmap::api

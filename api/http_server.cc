@@ -1,0 +1,126 @@
+#include "api/http_server.h"
+
+#include <httplib.h>
+
+#include <algorithm>
+#include <cctype>
+#include <stdexcept>
+
+#include "api/router.h"
+
+namespace cleanmap::api {
+namespace {
+
+std::string Lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+void Write(const ApiResponse& from, httplib::Response& to) {
+  to.status = from.status;
+  for (const auto& [name, value] : from.headers) to.set_header(name, value);
+  if (!from.content_type.empty()) {
+    to.set_content(from.body, from.content_type.c_str());
+  } else {
+    to.body = from.body;
+  }
+}
+
+}  // namespace
+
+struct HttpServer::Impl {
+  const Router& router;
+  HttpServerConfig config;
+  httplib::Server server;
+
+  Impl(const Router& r, const HttpServerConfig& c) : router(r), config(c) {}
+
+  void Handle(const httplib::Request& req, httplib::Response& res) {
+    ApiRequest request;
+    request.method = req.method;
+    request.path = req.path;
+    for (const auto& [name, value] : req.params) request.query.emplace(name, value);
+    for (const auto& [name, value] : req.headers) request.headers.emplace(Lower(name), value);
+    request.body = req.body;
+    Write(router.Dispatch(std::move(request)), res);
+  }
+};
+
+HttpServer::HttpServer(const Router& router, const HttpServerConfig& config)
+    : impl_(std::make_unique<Impl>(router, config)) {
+  httplib::Server& s = impl_->server;
+  const int threads = std::max(1, config.threads);
+  s.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  s.set_payload_max_length(config.max_upload_bytes);
+  s.set_read_timeout(config.read_timeout_s, 0);
+  s.set_write_timeout(config.write_timeout_s, 0);
+  s.set_keep_alive_max_count(static_cast<size_t>(std::max(1, config.keep_alive_max)));
+  s.set_keep_alive_timeout(config.keep_alive_timeout_s);
+  if (!config.web_root.empty() && !s.set_mount_point("/", config.web_root)) {
+    throw std::runtime_error("web root '" + config.web_root + "' is not a folder");
+  }
+
+  // Refuse an oversized body from its Content-Length, before reading it.
+  s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    if (req.has_header("Content-Length")) {
+      const std::string length = req.get_header_value("Content-Length");
+      const size_t limit = impl_->router.MaxBodyFor(req.method, req.path);
+      if (length.size() > 18 || std::stoull("0" + length) > limit) {
+        Write(Problem(413, "Payload too large",
+                      "Content-Length " + length + " exceeds this route's limit of " +
+                          std::to_string(limit) + " bytes"),
+              res);
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  auto handler = [this](const httplib::Request& req, httplib::Response& res) {
+    impl_->Handle(req, res);
+  };
+  for (const char* pattern : {".*"}) {
+    s.Get(pattern, handler);
+    s.Post(pattern, handler);
+    s.Put(pattern, handler);
+    s.Patch(pattern, handler);
+    s.Delete(pattern, handler);
+    s.Options(pattern, handler);
+  }
+  // Errors raised by httplib itself (malformed request line, body over the hard cap, ...).
+  s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    const char* title = res.status == 413   ? "Payload too large"
+                        : res.status == 400 ? "Bad request"
+                        : res.status == 404 ? "Not found"
+                                            : "Error";
+    Write(Problem(res.status, title, "the server could not process " + req.path), res);
+  });
+  s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
+    Write(Problem(500, "Internal error", "the server hit an unexpected error"), res);
+  });
+}
+
+HttpServer::~HttpServer() { Stop(); }
+
+int HttpServer::Bind() {
+  httplib::Server& s = impl_->server;
+  if (impl_->config.port == 0) {
+    const int port = s.bind_to_any_port(impl_->config.bind);
+    if (port < 0) throw std::runtime_error("cannot bind " + impl_->config.bind);
+    impl_->config.port = port;
+  } else if (!s.bind_to_port(impl_->config.bind, impl_->config.port)) {
+    throw std::runtime_error("cannot listen on " + impl_->config.bind + ":" +
+                             std::to_string(impl_->config.port) +
+                             " (in use, or the address is not on this machine)");
+  }
+  return impl_->config.port;
+}
+
+void HttpServer::Serve() { impl_->server.listen_after_bind(); }
+
+void HttpServer::Stop() {
+  if (impl_->server.is_running()) impl_->server.stop();
+}
+
+}  // namespace cleanmap::api

@@ -1,0 +1,201 @@
+#include "api/json_body.h"
+
+#include <cmath>
+
+#include "mapstore/errors.h"
+#include "mapstore/time_format.h"
+
+namespace cleanmap::api {
+
+using nlohmann::json;
+
+json ParseJsonBody(const ApiRequest& request) {
+  const std::string type = request.Header("content-type").value_or("");
+  if (type.rfind("application/json", 0) != 0) {
+    throw ApiError(415, "Unsupported media type",
+                   "send the body as Content-Type: application/json" +
+                       (type.empty() ? std::string() : " (got '" + type + "')"));
+  }
+  try {
+    return json::parse(request.body);
+  } catch (const json::parse_error& e) {
+    throw InvalidInput("the body is not valid JSON: parse error at byte " + std::to_string(e.byte));
+  } catch (const json::exception& e) {  // e.g. a number too large for a double
+    std::string what = e.what();
+    const size_t close = what.find("] ");
+    if (close != std::string::npos) what = what.substr(close + 2);
+    throw InvalidInput("the body is not valid JSON: " + what);
+  }
+}
+
+namespace {
+
+const json& Field(const json& object, const char* key, const std::string& where) {
+  if (!object.is_object()) throw InvalidInput(where + " must be an object");
+  const auto it = object.find(key);
+  if (it == object.end()) throw InvalidInput(where + "/" + key + " is missing");
+  return *it;
+}
+
+const json& RequireArray(const json& body, const std::string& where) {
+  if (!body.is_array())
+    throw InvalidInput((where.empty() ? "the body" : where) + " must be an array");
+  return body;
+}
+
+}  // namespace
+
+double RequireNumber(const json& object, const char* key, const std::string& where) {
+  const json& v = Field(object, key, where);
+  if (!v.is_number() || !std::isfinite(v.get<double>())) {
+    throw InvalidInput(where + "/" + key + " must be a finite number");
+  }
+  return v.get<double>();
+}
+
+double RequireInstant(const json& object, const char* key, const std::string& where) {
+  const json& v = Field(object, key, where);
+  if (v.is_number() && std::isfinite(v.get<double>())) return v.get<double>();
+  if (v.is_string()) {
+    if (const auto t = mapstore::ParseRfc3339(v.get<std::string>())) return *t;
+  }
+  throw InvalidInput(where + "/" + key + " must be an RFC 3339 time or Unix seconds");
+}
+
+std::optional<double> OptionalInstant(const json& object, const char* key,
+                                      const std::string& where) {
+  if (!object.is_object() || !object.contains(key) || object[key].is_null()) return std::nullopt;
+  return RequireInstant(object, key, where);
+}
+
+std::string RequireString(const json& object, const char* key, const std::string& where) {
+  const json& v = Field(object, key, where);
+  if (!v.is_string()) throw InvalidInput(where + "/" + key + " must be a string");
+  return v.get<std::string>();
+}
+
+std::vector<mapstore::Pose> ParsePoses(const json& body) {
+  std::vector<mapstore::Pose> poses;
+  for (size_t k = 0; k < RequireArray(body, "").size(); ++k) {
+    const std::string at = "/" + std::to_string(k);
+    const json& p = body[k];
+    poses.push_back({RequireInstant(p, "t", at), RequireNumber(p, "x", at),
+                     RequireNumber(p, "y", at), RequireNumber(p, "yaw", at)});
+  }
+  return poses;
+}
+
+std::vector<mapstore::Track> ParseTracks(const json& body) {
+  std::vector<mapstore::Track> tracks;
+  for (size_t k = 0; k < RequireArray(body, "").size(); ++k) {
+    const std::string at = "/" + std::to_string(k);
+    const json& t = body[k];
+    mapstore::Track track;
+    const json& id = Field(t, "track_id", at);
+    if (id.is_string()) {
+      track.id = id.get<std::string>();
+    } else if (id.is_number_integer()) {
+      track.id = std::to_string(id.get<int64_t>());
+    } else {
+      throw InvalidInput(at + "/track_id must be a string or an integer");
+    }
+    const json& points = RequireArray(Field(t, "points", at), at + "/points");
+    for (size_t n = 0; n < points.size(); ++n) {
+      const std::string pat = at + "/points/" + std::to_string(n);
+      track.points.push_back({RequireInstant(points[n], "t", pat),
+                              RequireNumber(points[n], "x", pat),
+                              RequireNumber(points[n], "y", pat)});
+    }
+    tracks.push_back(std::move(track));
+  }
+  return tracks;
+}
+
+std::vector<mapstore::DirtObservation> ParseDirt(const json& body) {
+  std::vector<mapstore::DirtObservation> dirt;
+  for (size_t k = 0; k < RequireArray(body, "").size(); ++k) {
+    const std::string at = "/" + std::to_string(k);
+    const json& o = body[k];
+    const json& dirty = Field(o, "dirty", at);
+    if (!dirty.is_boolean()) throw InvalidInput(at + "/dirty must be true or false");
+    dirt.push_back({RequireInstant(o, "t", at), RequireNumber(o, "x", at),
+                    RequireNumber(o, "y", at), RequireNumber(o, "score", at), dirty.get<bool>()});
+  }
+  return dirt;
+}
+
+mapstore::Zone ParseZone(const json& body) {
+  mapstore::Zone zone;
+  zone.name = RequireString(body, "name", "");
+  const json& polygon = RequireArray(Field(body, "polygon", ""), "/polygon");
+  for (size_t k = 0; k < polygon.size(); ++k) {
+    const json& v = polygon[k];
+    const std::string at = "/polygon/" + std::to_string(k);
+    if (v.is_array() && v.size() == 2 && v[0].is_number() && v[1].is_number()) {
+      zone.polygon.push_back({v[0].get<double>(), v[1].get<double>()});
+    } else if (v.is_object()) {
+      zone.polygon.push_back({RequireNumber(v, "x", at), RequireNumber(v, "y", at)});
+    } else {
+      throw InvalidInput(at + " must be [x, y] or {\"x\": .., \"y\": ..} in metres");
+    }
+    if (!std::isfinite(zone.polygon.back().x) || !std::isfinite(zone.polygon.back().y)) {
+      throw InvalidInput(at + " must be finite");
+    }
+  }
+  return zone;
+}
+
+mapstore::Site ParseSite(const json& body) {
+  mapstore::Site site;
+  site.id = RequireString(body, "id", "");
+  site.timezone = RequireString(body, "timezone", "");
+  if (body.contains("name")) site.name = RequireString(body, "name", "");
+  if (body.contains("cell_size")) site.cell_size = RequireNumber(body, "cell_size", "");
+  if (body.contains("slot_minutes")) {
+    const json& v = body["slot_minutes"];
+    if (!v.is_number_integer()) throw InvalidInput("/slot_minutes must be an integer");
+    site.slot_minutes = v.get<int>();
+  }
+  return site;
+}
+
+json InstantToJson(std::optional<double> t) {
+  return t ? json(mapstore::FormatRfc3339(*t)) : json(nullptr);
+}
+
+json SiteToJson(const mapstore::Site& site) {
+  return {{"id", site.id},
+          {"name", site.name},
+          {"timezone", site.timezone},
+          {"cell_size", site.cell_size},
+          {"slot_minutes", site.slot_minutes},
+          {"slot_count", mapstore::kMinutesPerWeek / site.slot_minutes}};
+}
+
+json MissionToJson(const mapstore::MissionSummary& s) {
+  return {{"id", s.mission.id},
+          {"site", s.mission.site_id},
+          {"robot", s.mission.robot},
+          {"start", InstantToJson(s.mission.start_t)},
+          {"end", InstantToJson(s.mission.end_t)},
+          {"ended", s.mission.ended},
+          {"poses", s.pose_count},
+          {"tracks", s.track_count},
+          {"track_points", s.track_point_count},
+          {"dirt_observations", s.dirt_observation_count}};
+}
+
+json ZoneToJson(const mapstore::Zone& zone) {
+  json polygon = json::array();
+  for (const auto& p : zone.polygon) polygon.push_back({p.x, p.y});
+  return {{"name", zone.name}, {"polygon", polygon}};
+}
+
+ApiResponse JsonResponse(const json& body, int status) {
+  ApiResponse r;
+  r.status = status;
+  r.body = body.dump();
+  return r;
+}
+
+}  // namespace cleanmap::api

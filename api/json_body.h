@@ -1,0 +1,38 @@
+// JSON request bodies to map-store records and map-store records to JSON. Every rejection names
+// the offending place as a JSON pointer (e.g. `/3/points/7/x must be a finite number`).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "api/api_types.h"
+#include "mapstore/map_store.h"
+#include "mapstore/types.h"
+
+namespace cleanmap::api {
+
+// 415 unless the body is declared JSON; 400 with the parser's position if it does not parse.
+nlohmann::json ParseJsonBody(const ApiRequest& request);
+
+double RequireNumber(const nlohmann::json& object, const char* key, const std::string& where);
+// A JSON number (Unix seconds) or an RFC 3339 string.
+double RequireInstant(const nlohmann::json& object, const char* key, const std::string& where);
+std::optional<double> OptionalInstant(const nlohmann::json& object, const char* key,
+                                      const std::string& where);
+std::string RequireString(const nlohmann::json& object, const char* key, const std::string& where);
+
+std::vector<mapstore::Pose> ParsePoses(const nlohmann::json& body);
+std::vector<mapstore::Track> ParseTracks(const nlohmann::json& body);
+std::vector<mapstore::DirtObservation> ParseDirt(const nlohmann::json& body);
+mapstore::Zone ParseZone(const nlohmann::json& body);
+mapstore::Site ParseSite(const nlohmann::json& body);
+
+nlohmann::json SiteToJson(const mapstore::Site& site);
+nlohmann::json MissionToJson(const mapstore::MissionSummary& summary);
+nlohmann::json ZoneToJson(const mapstore::Zone& zone);
+nlohmann::json InstantToJson(std::optional<double> t);
+
+// JSON body with status.
+ApiResponse JsonResponse(const nlohmann::json& body, int status = 200);
+
+}  // namespace cleanmap::api

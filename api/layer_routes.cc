@@ -1,0 +1,258 @@
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+
+#include "api/heatmap_png.h"
+#include "api/json_body.h"
+#include "api/routes.h"
+#include "mapstore/errors.h"
+#include "mapstore/time_slots.h"
+
+namespace cleanmap::api {
+namespace {
+
+using nlohmann::json;
+
+struct Selection {
+  mapstore::Site site;
+  mapstore::LayerName layer = mapstore::LayerName::kPresence;
+  mapstore::LayerSelector selector;
+  json selector_json;
+  std::string cache_key;  // identifies the selection (not the data version)
+};
+
+Selection Select(mapstore::MapStore& store, const ApiRequest& r) {
+  Selection s;
+  s.site = store.GetSite(r.path_params.at("site"));
+  const std::string& layer = r.path_params.at("layer");
+  const auto name = mapstore::ParseLayerName(layer);
+  if (!name) {
+    throw ApiError(404, "Not found",
+                   "no layer '" + layer +
+                       "'; layers are passes, person_seconds, observed_seconds, presence, dirt, "
+                       "dirt_observed, dirt_dirty, dirt_score");
+  }
+  s.layer = *name;
+  const auto slot = r.Query("slot");
+  const auto mission = r.Query("mission");
+  if (slot.has_value() == mission.has_value()) {
+    throw InvalidInput("give exactly one of ?slot=LABEL (e.g. mon-08, or now) or ?mission=ID");
+  }
+  if (slot) {
+    const mapstore::SlotScheme scheme(s.site.timezone, s.site.slot_minutes);
+    std::optional<int> index;
+    if (*slot == "now") {
+      const double now =
+          std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+              .count();
+      index = scheme.SlotAt(now);
+    } else {
+      index = scheme.ParseLabel(*slot);
+    }
+    if (!index) {
+      throw InvalidInput("unknown slot '" + *slot + "' for this site (expected e.g. " +
+                         scheme.Label(0) + " .. " + scheme.Label(scheme.slot_count() - 1) +
+                         ", or now)");
+    }
+    s.selector.slot = *index;
+    s.selector_json = {{"slot", scheme.Label(*index)}};
+    s.cache_key = "slot=" + std::to_string(*index);
+  } else {
+    s.selector.mission_id = *mission;
+    s.selector_json = {{"mission", *mission}};
+    s.cache_key = "mission=" + *mission;
+  }
+  return s;
+}
+
+std::optional<double> OptionalNumber(const ApiRequest& r, const std::string& name) {
+  const auto text = r.Query(name);
+  if (!text) return std::nullopt;
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(text->data(), text->data() + text->size(), v);
+  if (ec != std::errc() || ptr != text->data() + text->size() || !std::isfinite(v)) {
+    throw InvalidInput("?" + name + "= must be a finite number, got '" + *text + "'");
+  }
+  return v;
+}
+
+const char* UnitOf(mapstore::LayerName layer, bool per_mission) {
+  switch (layer) {
+    case mapstore::LayerName::kPasses:
+      return "trajectories";
+    case mapstore::LayerName::kPersonSeconds:
+    case mapstore::LayerName::kObservedSeconds:
+      return "s";
+    case mapstore::LayerName::kPresence:
+      return "people";
+    case mapstore::LayerName::kDirt:
+      return per_mission ? "state (1 dirty, 0 clean)" : "fraction of missions dirty";
+    case mapstore::LayerName::kDirtObserved:
+    case mapstore::LayerName::kDirtDirty:
+      return "missions";
+    case mapstore::LayerName::kDirtScore:
+      return "score";
+  }
+  return "";
+}
+
+json GridMetadata(const Selection& s, mapstore::CellIndex min_cell, int width, int height) {
+  const mapstore::GridGeometry geometry(s.site.cell_size);
+  const mapstore::Position origin = geometry.CellOrigin(min_cell);
+  json j = {{"site", s.site.id},
+            {"layer", std::string(mapstore::ToString(s.layer))},
+            {"unit", UnitOf(s.layer, s.selector.mission_id.has_value())},
+            {"frame", "map"},
+            {"cell_size", s.site.cell_size},
+            {"origin", {{"x", origin.x}, {"y", origin.y}}},
+            {"min_cell", {{"i", min_cell.i}, {"j", min_cell.j}}},
+            {"width", width},
+            {"height", height}};
+  j.update(s.selector_json);
+  return j;
+}
+
+std::string Hex64(uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+ApiResponse HeatmapResponse(ApiContext& context, const ApiRequest& r, bool want_png) {
+  const Selection s = Select(context.store, r);
+  api::HeatmapOptions options;
+  const auto scale = OptionalNumber(r, "scale");
+  if (scale) {
+    if (*scale != std::floor(*scale)) throw InvalidInput("?scale= must be a whole number");
+    options.scale = static_cast<int>(*scale);
+  }
+  options.value_min = OptionalNumber(r, "min");
+  options.value_max = OptionalNumber(r, "max");
+  options.max_pixels = static_cast<int>(context.config.max_heatmap_pixels);
+  const int64_t version = context.store.DataVersion(s.site.id);
+  const std::string key = s.site.id + "|" + std::string(mapstore::ToString(s.layer)) + "|" +
+                          s.cache_key + "|" + std::to_string(options.scale) + "|" +
+                          r.Query("min").value_or("") + "|" + r.Query("max").value_or("");
+  const std::string etag =
+      "\"v" + std::to_string(version) + "-" + Hex64(std::hash<std::string>{}(key)) + "\"";
+  auto rendered = context.heatmaps.Find(key);
+  if (!rendered || rendered->etag != etag) {
+    const mapstore::GridGeometry geometry(s.site.cell_size);
+    const Heatmap map =
+        RenderHeatmap(context.store.QueryLayer(s.site.id, s.layer, s.selector), geometry, options);
+    json meta = GridMetadata(s, map.min_cell, map.width_cells, map.height_cells);
+    meta["scale"] = options.scale;
+    meta["colormap"] = "viridis";
+    meta["value_min"] = map.value_min;
+    meta["value_max"] = map.value_max;
+    meta["known_cells"] = map.known_cells;
+    meta["rows"] = "row 0 of the image is the northernmost (largest y) row of cells";
+    auto fresh = std::make_shared<RenderedHeatmap>();
+    fresh->etag = etag;
+    fresh->png = map.png;
+    fresh->metadata_json = meta.dump();
+    const mapstore::Position origin = geometry.CellOrigin(map.min_cell);
+    fresh->headers = {{"X-Cleanmap-Origin-X", std::to_string(origin.x)},
+                      {"X-Cleanmap-Origin-Y", std::to_string(origin.y)},
+                      {"X-Cleanmap-Cell-Size", std::to_string(s.site.cell_size)},
+                      {"X-Cleanmap-Width", std::to_string(map.width_cells)},
+                      {"X-Cleanmap-Height", std::to_string(map.height_cells)},
+                      {"X-Cleanmap-Value-Min", std::to_string(map.value_min)},
+                      {"X-Cleanmap-Value-Max", std::to_string(map.value_max)}};
+    context.heatmaps.Put(key, fresh);
+    rendered = fresh;
+  }
+  ApiResponse response;
+  response.headers = rendered->headers;
+  response.headers.emplace_back("ETag", rendered->etag);
+  response.headers.emplace_back("Cache-Control", "private, max-age=0, must-revalidate");
+  const auto if_none_match = r.Header("if-none-match");
+  if (if_none_match && (*if_none_match == rendered->etag || *if_none_match == "*")) {
+    response.status = 304;
+    response.content_type.clear();
+    return response;
+  }
+  if (want_png) {
+    response.content_type = "image/png";
+    response.body = rendered->png;
+  } else {
+    response.body = rendered->metadata_json;
+  }
+  return response;
+}
+
+}  // namespace
+
+void AddLayerRoutes(Router& router, ApiContext& context) {
+  router.Add(
+      {"GET", "/api/v1/sites/{site}/layers/{layer}", kReaders, 0, [&context](const ApiRequest& r) {
+         const Selection s = Select(context.store, r);
+         const mapstore::TiledLayer values =
+             context.store.QueryLayer(s.site.id, s.layer, s.selector);
+         const mapstore::GridGeometry geometry(s.site.cell_size);
+         mapstore::CellIndex lo{std::numeric_limits<int32_t>::max(),
+                                std::numeric_limits<int32_t>::max()};
+         mapstore::CellIndex hi{std::numeric_limits<int32_t>::min(),
+                                std::numeric_limits<int32_t>::min()};
+         if (const auto bbox = r.Query("bbox")) {
+           double v[4];
+           int n = 0;
+           const char* p = bbox->data();
+           const char* end = bbox->data() + bbox->size();
+           while (n < 4 && p < end) {
+             const auto [next, ec] = std::from_chars(p, end, v[n]);
+             if (ec != std::errc() || !std::isfinite(v[n])) break;
+             ++n;
+             p = next < end && *next == ',' ? next + 1 : next;
+           }
+           if (n != 4 || p != end || v[2] <= v[0] || v[3] <= v[1]) {
+             throw InvalidInput("?bbox= must be xmin,ymin,xmax,ymax in metres");
+           }
+           lo = geometry.CellOf({v[0], v[1]});
+           hi = geometry.CellOf({v[2], v[3]});
+         } else {
+           for (const auto& [t, tile] : values.tiles()) {
+             for (int k = 0; k < mapstore::kCellsPerTile; ++k) {
+               if (std::isnan(tile[k])) continue;
+               const auto c = mapstore::GridGeometry::CellAt(t, k);
+               lo = {std::min(lo.i, c.i), std::min(lo.j, c.j)};
+               hi = {std::max(hi.i, c.i), std::max(hi.j, c.j)};
+             }
+           }
+           if (lo.i > hi.i) lo = hi = {0, 0};
+         }
+         const int64_t width = int64_t{hi.i} - lo.i + 1, height = int64_t{hi.j} - lo.j + 1;
+         if (width * height > context.config.max_layer_cells) {
+           throw ApiError(422, "Too many cells",
+                          "the layer spans " + std::to_string(width) + "x" +
+                              std::to_string(height) + " cells, more than " +
+                              std::to_string(context.config.max_layer_cells) +
+                              "; ask for a part with ?bbox=xmin,ymin,xmax,ymax");
+         }
+         json j = GridMetadata(s, lo, static_cast<int>(width), static_cast<int>(height));
+         j["rows"] =
+             "values[r][c] is cell (min_cell.i + c, min_cell.j + r): row 0 is the "
+             "southernmost";
+         json rows = json::array();
+         for (int64_t jj = 0; jj < height; ++jj) {
+           json row = json::array();
+           for (int64_t ii = 0; ii < width; ++ii) {
+             const double v =
+                 values.Get({static_cast<int32_t>(lo.i + ii), static_cast<int32_t>(lo.j + jj)});
+             row.push_back(std::isnan(v) ? json(nullptr) : json(v));
+           }
+           rows.push_back(std::move(row));
+         }
+         j["values"] = std::move(rows);
+         return JsonResponse(j);
+       }});
+  router.Add({"GET", "/api/v1/sites/{site}/heatmaps/{layer}.png", kReaders, 0,
+              [&context](const ApiRequest& r) { return HeatmapResponse(context, r, true); }});
+  router.Add({"GET", "/api/v1/sites/{site}/heatmaps/{layer}.json", kReaders, 0,
+              [&context](const ApiRequest& r) { return HeatmapResponse(context, r, false); }});
+}
+
+}  // namespace cleanmap::api

@@ -1,0 +1,395 @@
+openapi: 3.1.0
+info:
+  title: cleanmap
+  version: 0.1.0
+  description: |
+    Spatio-temporal environment map of a cleaning site: where and when people are, where dirt
+    appears, and when and where to clean. Positions are map-frame metres (x right, y up); times are
+    RFC 3339 (Unix seconds are accepted in bodies); time slots are site-local (`mon-00` .. `sun-23`
+    for hourly slots). Errors are RFC 9457 `application/problem+json`.
+servers:
+  - url: http://127.0.0.1:8080
+security:
+  - bearer: []
+components:
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+      description: "`cleanmap token create --role robot|operator|viewer --name NAME`"
+  parameters:
+    site: {name: site, in: path, required: true, schema: {type: string}}
+    mission: {name: mission, in: path, required: true, schema: {type: string}}
+    layer:
+      name: layer
+      in: path
+      required: true
+      schema:
+        type: string
+        enum: [passes, person_seconds, observed_seconds, presence, dirt, dirt_observed, dirt_dirty, dirt_score]
+    slot: {name: slot, in: query, description: "slot label (e.g. mon-08) or now; one of slot or mission", schema: {type: string}}
+    missionQuery: {name: mission, in: query, description: "a mission id; one of slot or mission", schema: {type: string}}
+  schemas:
+    Problem:
+      type: object
+      properties:
+        type: {type: string}
+        title: {type: string}
+        status: {type: integer}
+        detail: {type: string}
+        instance: {type: string}
+    Instant:
+      oneOf:
+        - {type: string, format: date-time}
+        - {type: number, description: Unix seconds}
+    Site:
+      type: object
+      required: [id, timezone]
+      properties:
+        id: {type: string, pattern: "^[A-Za-z0-9._-]{1,64}$"}
+        name: {type: string}
+        timezone: {type: string, description: IANA time zone, e.g. Europe/Rome}
+        cell_size: {type: number, default: 0.2, description: metres}
+        slot_minutes: {type: integer, default: 60}
+        slot_count: {type: integer, readOnly: true}
+        data_version: {type: integer, readOnly: true}
+    Mission:
+      type: object
+      properties:
+        id: {type: string}
+        site: {type: string}
+        robot: {type: string}
+        start: {$ref: "#/components/schemas/Instant"}
+        end: {$ref: "#/components/schemas/Instant"}
+        ended: {type: boolean}
+        poses: {type: integer}
+        tracks: {type: integer}
+        track_points: {type: integer}
+        dirt_observations: {type: integer}
+    Pose:
+      type: object
+      required: [t, x, y, yaw]
+      properties:
+        t: {$ref: "#/components/schemas/Instant"}
+        x: {type: number}
+        y: {type: number}
+        yaw: {type: number, description: radians, counter-clockwise from +x}
+    Track:
+      type: object
+      required: [track_id, points]
+      properties:
+        track_id: {oneOf: [{type: string}, {type: integer}]}
+        points:
+          type: array
+          items:
+            type: object
+            required: [t, x, y]
+            properties:
+              t: {$ref: "#/components/schemas/Instant"}
+              x: {type: number}
+              y: {type: number}
+    DirtObservation:
+      type: object
+      required: [t, x, y, score, dirty]
+      properties:
+        t: {$ref: "#/components/schemas/Instant"}
+        x: {type: number}
+        y: {type: number}
+        score: {type: number}
+        dirty: {type: boolean}
+    Zone:
+      type: object
+      required: [name, polygon]
+      properties:
+        name: {type: string}
+        polygon:
+          type: array
+          minItems: 3
+          items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+    Accepted:
+      type: object
+      properties:
+        mission: {type: string}
+        accepted: {type: integer}
+  responses:
+    Problem:
+      description: the request could not be served; see detail
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+paths:
+  /healthz:
+    get:
+      summary: liveness
+      security: []
+      responses:
+        "200": {description: the process is serving}
+  /readyz:
+    get:
+      summary: readiness (database open and writable)
+      security: []
+      responses:
+        "200": {description: ready}
+        "503": {$ref: "#/components/responses/Problem"}
+  /metrics:
+    get:
+      summary: Prometheus metrics (requests by route and status, latency histogram, ingest counters)
+      responses:
+        "200":
+          description: text exposition format
+          content:
+            text/plain: {}
+  /api/v1/openapi.yaml:
+    get:
+      summary: this document
+      security: []
+      responses:
+        "200":
+          description: OpenAPI 3.1
+          content:
+            application/yaml: {}
+  /api/v1/sites:
+    get:
+      summary: list sites (viewer, operator, robot)
+      responses:
+        "200":
+          description: sites
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  sites: {type: array, items: {$ref: "#/components/schemas/Site"}}
+        "401": {$ref: "#/components/responses/Problem"}
+    post:
+      summary: create a site (operator)
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/Site"}
+      responses:
+        "201":
+          description: created
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Site"}
+        "400": {$ref: "#/components/responses/Problem"}
+        "409": {$ref: "#/components/responses/Problem"}
+  /api/v1/sites/{site}:
+    get:
+      summary: one site
+      parameters: [{$ref: "#/components/parameters/site"}]
+      responses:
+        "200":
+          description: the site
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Site"}
+        "404": {$ref: "#/components/responses/Problem"}
+  /api/v1/sites/{site}/missions:
+    get:
+      summary: the site's missions
+      parameters: [{$ref: "#/components/parameters/site"}]
+      responses:
+        "200":
+          description: missions, oldest first
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  missions: {type: array, items: {$ref: "#/components/schemas/Mission"}}
+    post:
+      summary: start a mission (robot); idempotent for a given id
+      parameters: [{$ref: "#/components/parameters/site"}]
+      requestBody:
+        content:
+          application/json:
+            schema:
+              type: object
+              properties:
+                id: {type: string, description: optional; generated when absent}
+                robot: {type: string}
+                start: {$ref: "#/components/schemas/Instant"}
+      responses:
+        "201":
+          description: created
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Mission"}
+        "200": {description: the mission existed}
+        "409": {$ref: "#/components/responses/Problem"}
+  /api/v1/missions/{mission}:
+    get:
+      summary: a mission and what it holds
+      parameters: [{$ref: "#/components/parameters/mission"}]
+      responses:
+        "200":
+          description: the mission
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Mission"}
+        "404": {$ref: "#/components/responses/Problem"}
+  /api/v1/missions/{mission}/poses:
+    post:
+      summary: add robot poses (robot); acknowledged once committed, duplicates ignored
+      parameters: [{$ref: "#/components/parameters/mission"}]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {type: array, items: {$ref: "#/components/schemas/Pose"}}
+      responses:
+        "200":
+          description: committed
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Accepted"}
+        "400": {$ref: "#/components/responses/Problem"}
+        "409": {$ref: "#/components/responses/Problem"}
+        "413": {$ref: "#/components/responses/Problem"}
+  /api/v1/missions/{mission}/tracks:
+    post:
+      summary: add people trajectories in the map frame (robot); points merge by track and time
+      parameters: [{$ref: "#/components/parameters/mission"}]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {type: array, items: {$ref: "#/components/schemas/Track"}}
+      responses:
+        "200": {description: committed}
+        "400": {$ref: "#/components/responses/Problem"}
+  /api/v1/missions/{mission}/dirt:
+    post:
+      summary: add dirt observations, one per cell per frame (robot)
+      parameters: [{$ref: "#/components/parameters/mission"}]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {type: array, items: {$ref: "#/components/schemas/DirtObservation"}}
+      responses:
+        "200": {description: committed}
+        "400": {$ref: "#/components/responses/Problem"}
+  /api/v1/missions/{mission}/end:
+    post:
+      summary: end the mission (robot); its data enters the slot layers
+      parameters: [{$ref: "#/components/parameters/mission"}]
+      requestBody:
+        content:
+          application/json:
+            schema:
+              type: object
+              properties:
+                end: {$ref: "#/components/schemas/Instant"}
+      responses:
+        "200":
+          description: ended
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Mission"}
+  /api/v1/sites/{site}/layers/{layer}:
+    get:
+      summary: a layer as a grid of values (null = unknown)
+      parameters:
+        - {$ref: "#/components/parameters/site"}
+        - {$ref: "#/components/parameters/layer"}
+        - {$ref: "#/components/parameters/slot"}
+        - {$ref: "#/components/parameters/missionQuery"}
+        - {name: bbox, in: query, description: "xmin,ymin,xmax,ymax in metres", schema: {type: string}}
+      responses:
+        "200":
+          description: cell_size, origin, width, height, frame, slot or mission, values (rows south to north)
+        "400": {$ref: "#/components/responses/Problem"}
+        "422": {$ref: "#/components/responses/Problem"}
+  /api/v1/sites/{site}/heatmaps/{layer}.png:
+    get:
+      summary: a layer as a PNG (viridis, unknown transparent, +y up); metadata in X-Cleanmap-* headers
+      parameters:
+        - {$ref: "#/components/parameters/site"}
+        - {$ref: "#/components/parameters/layer"}
+        - {$ref: "#/components/parameters/slot"}
+        - {$ref: "#/components/parameters/missionQuery"}
+        - {name: scale, in: query, description: pixels per cell (1-32), schema: {type: integer}}
+        - {name: min, in: query, schema: {type: number}}
+        - {name: max, in: query, schema: {type: number}}
+        - {name: If-None-Match, in: header, schema: {type: string}}
+      responses:
+        "200":
+          description: the image; ETag for revalidation
+          content:
+            image/png: {}
+        "304": {description: unchanged since the ETag}
+  /api/v1/sites/{site}/heatmaps/{layer}.json:
+    get:
+      summary: the metadata of the same heatmap (origin, cell size, size, value range, colormap)
+      parameters:
+        - {$ref: "#/components/parameters/site"}
+        - {$ref: "#/components/parameters/layer"}
+        - {$ref: "#/components/parameters/slot"}
+        - {$ref: "#/components/parameters/missionQuery"}
+      responses:
+        "200": {description: metadata}
+  /api/v1/sites/{site}/zones:
+    get:
+      summary: the site's zones
+      parameters: [{$ref: "#/components/parameters/site"}]
+      responses:
+        "200":
+          description: zones
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  zones: {type: array, items: {$ref: "#/components/schemas/Zone"}}
+    post:
+      summary: create or replace a zone (operator)
+      parameters: [{$ref: "#/components/parameters/site"}]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/Zone"}
+      responses:
+        "201": {description: created}
+        "200": {description: replaced}
+        "400": {$ref: "#/components/responses/Problem"}
+  /api/v1/sites/{site}/zones/{zone}:
+    delete:
+      summary: delete a zone (operator)
+      parameters:
+        - {$ref: "#/components/parameters/site"}
+        - {name: zone, in: path, required: true, schema: {type: string}}
+      responses:
+        "204": {description: deleted}
+        "404": {$ref: "#/components/responses/Problem"}
+  /api/v1/sites/{site}/when-to-clean:
+    get:
+      summary: candidate start times for cleaning a zone, fewest expected people first
+      parameters:
+        - {$ref: "#/components/parameters/site"}
+        - {name: zone, in: query, required: true, schema: {type: string}}
+        - {name: duration, in: query, description: "ISO 8601, default PT1H", schema: {type: string}}
+        - {name: from, in: query, description: "RFC 3339, default now", schema: {type: string}}
+        - {name: to, in: query, description: "RFC 3339, default from + 24 h", schema: {type: string}}
+        - {name: step, in: query, description: "ISO 8601, default PT15M", schema: {type: string}}
+        - {name: limit, in: query, schema: {type: integer, default: 10}}
+      responses:
+        "200":
+          description: >-
+            candidates with start, end, slots, expected_people, expected_person_seconds,
+            observed_fraction, observed_seconds_per_cell, assumed_seconds, has_data, confidence
+        "400": {$ref: "#/components/responses/Problem"}
+        "404": {$ref: "#/components/responses/Problem"}
+  /api/v1/sites/{site}/where-to-clean:
+    get:
+      summary: zones ranked by expected dirt and few expected people, each with its reason
+      parameters:
+        - {$ref: "#/components/parameters/site"}
+        - {name: at, in: query, description: "RFC 3339, default now", schema: {type: string}}
+        - {name: duration, in: query, description: "ISO 8601, default PT1H", schema: {type: string}}
+      responses:
+        "200": {description: zones with score, dirty_fraction, expected_dirty_m2, expected_people, reason}

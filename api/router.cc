@@ -1,0 +1,153 @@
+#include "api/router.h"
+
+#include <chrono>
+#include <iostream>
+#include <string_view>
+
+#include "api/auth.h"
+#include "api/metrics.h"
+#include "mapstore/errors.h"
+
+namespace cleanmap::api {
+namespace {
+
+std::vector<std::string_view> Split(std::string_view path) {
+  std::vector<std::string_view> parts;
+  size_t start = 1;  // paths start with '/'
+  while (start <= path.size()) {
+    const size_t end = path.find('/', start);
+    parts.push_back(path.substr(start, end == std::string_view::npos ? end : end - start));
+    if (end == std::string_view::npos) break;
+    start = end + 1;
+  }
+  return parts;
+}
+
+bool MatchSegment(std::string_view pattern, std::string_view segment,
+                  std::map<std::string, std::string>* params) {
+  if (pattern.empty() || pattern.front() != '{') return pattern == segment;
+  const size_t close = pattern.find('}');
+  const std::string name(pattern.substr(1, close - 1));
+  const std::string_view suffix = pattern.substr(close + 1);
+  if (segment.size() <= suffix.size() || segment.substr(segment.size() - suffix.size()) != suffix) {
+    return false;
+  }
+  (*params)[name] = std::string(segment.substr(0, segment.size() - suffix.size()));
+  return true;
+}
+
+}  // namespace
+
+Router::Router(TokenAuthenticator* auth, Metrics* metrics, size_t default_max_body_bytes)
+    : auth_(auth), metrics_(metrics), default_max_body_bytes_(default_max_body_bytes) {}
+
+void Router::Add(Route route) {
+  if (route.max_body_bytes == 0) route.max_body_bytes = default_max_body_bytes_;
+  routes_.push_back(std::move(route));
+}
+
+const Route* Router::Match(const std::string& method, const std::string& path,
+                           std::map<std::string, std::string>* params, bool* path_known) const {
+  const auto parts = Split(path);
+  *path_known = false;
+  for (const Route& route : routes_) {
+    const auto pattern = Split(route.pattern);
+    if (pattern.size() != parts.size()) continue;
+    std::map<std::string, std::string> found;
+    bool ok = true;
+    for (size_t k = 0; k < parts.size() && ok; ++k) ok = MatchSegment(pattern[k], parts[k], &found);
+    if (!ok) continue;
+    *path_known = true;
+    if (route.method != method) continue;
+    *params = std::move(found);
+    return &route;
+  }
+  return nullptr;
+}
+
+size_t Router::MaxBodyFor(const std::string& method, const std::string& path) const {
+  std::map<std::string, std::string> params;
+  bool known = false;
+  const Route* route = Match(method, path, &params, &known);
+  return route ? route->max_body_bytes : default_max_body_bytes_;
+}
+
+ApiResponse Router::Dispatch(ApiRequest request) const {
+  const auto started = std::chrono::steady_clock::now();
+  bool path_known = false;
+  const Route* route = Match(request.method, request.path, &request.path_params, &path_known);
+  ApiResponse response;
+  try {
+    if (route == nullptr) {
+      if (path_known) {
+        std::string allowed;
+        for (const Route& r : routes_) {
+          std::map<std::string, std::string> ignored;
+          bool known = false;
+          if (Match(r.method, request.path, &ignored, &known) == &r) {
+            allowed += (allowed.empty() ? "" : ", ") + r.method;
+          }
+        }
+        response = Problem(405, "Method not allowed",
+                           request.method + " is not allowed here; use " + allowed, request.path);
+        response.headers.emplace_back("Allow", allowed);
+      } else {
+        response = Problem(404, "Not found", "no route for " + request.path, request.path);
+      }
+    } else if (request.body.size() > route->max_body_bytes) {
+      response = Problem(413, "Payload too large",
+                         "the body has " + std::to_string(request.body.size()) +
+                             " bytes; this route accepts at most " +
+                             std::to_string(route->max_body_bytes));
+    } else {
+      if (!route->roles.empty()) {
+        const auto header = request.Header("authorization");
+        if (!header || header->rfind("Bearer ", 0) != 0) {
+          throw ApiError(401, "Unauthorized", "send Authorization: Bearer TOKEN");
+        }
+        request.principal = auth_->Authenticate(header->substr(7));
+        if (!request.principal)
+          throw ApiError(401, "Unauthorized", "the token is unknown or revoked");
+        if (!route->roles.count(request.principal->role)) {
+          std::string allowed;
+          for (Role r : route->roles)
+            allowed += (allowed.empty() ? "" : " or ") + std::string(ToString(r));
+          throw ApiError(403, "Forbidden",
+                         std::string("this needs a ") + allowed + " token; '" +
+                             request.principal->token_name + "' is a " +
+                             ToString(request.principal->role) + " token");
+        }
+      }
+      response = route->handler(request);
+    }
+  } catch (const ApiError& e) {
+    response = Problem(e.status(), e.title(), e.what(), request.path);
+  } catch (const InvalidInput& e) {
+    response = Problem(400, "Bad request", e.what(), request.path);
+  } catch (const NotFound& e) {
+    response = Problem(404, "Not found", e.what(), request.path);
+  } catch (const Conflict& e) {
+    response = Problem(409, "Conflict", e.what(), request.path);
+  } catch (const StorageError& e) {
+    std::cerr << "cleanmap: storage error on " << request.method << " " << request.path << ": "
+              << e.what() << "\n";
+    response = Problem(503, "Storage unavailable", e.what(), request.path);
+  } catch (const std::exception& e) {
+    std::cerr << "cleanmap: internal error on " << request.method << " " << request.path << ": "
+              << e.what() << "\n";
+    response = Problem(500, "Internal error", "the server hit an unexpected error", request.path);
+  } catch (...) {
+    std::cerr << "cleanmap: internal error on " << request.method << " " << request.path << "\n";
+    response = Problem(500, "Internal error", "the server hit an unexpected error", request.path);
+  }
+  if (response.status == 401) response.headers.emplace_back("WWW-Authenticate", "Bearer");
+  if (metrics_ != nullptr) {
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    metrics_->RecordRequest(route ? route->pattern : "unmatched", request.method, response.status,
+                            seconds);
+  }
+  return response;
+}
+
+}  // namespace cleanmap::api

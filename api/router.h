@@ -1,0 +1,50 @@
+// Matches requests to routes, checks the caller's role and the body size, runs the handler and
+// turns every failure into a problem+json response. Patterns are paths with `{name}` segments
+// (optionally `{name}.ext`), e.g. /api/v1/sites/{site}/heatmaps/{layer}.png.
+#pragma once
+
+#include <functional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "api/api_types.h"
+
+namespace cleanmap::api {
+
+class Metrics;
+class TokenAuthenticator;
+
+using RouteHandler = std::function<ApiResponse(const ApiRequest&)>;
+
+struct Route {
+  std::string method;
+  std::string pattern;
+  std::set<Role> roles;       // empty: open to anyone
+  size_t max_body_bytes = 0;  // 0: the router's default
+  RouteHandler handler;
+};
+
+class Router {
+ public:
+  Router(TokenAuthenticator* auth, Metrics* metrics, size_t default_max_body_bytes);
+
+  void Add(Route route);
+  const std::vector<Route>& routes() const { return routes_; }
+
+  // The body limit that applies to a request, before its body is read (413 early).
+  size_t MaxBodyFor(const std::string& method, const std::string& path) const;
+
+  ApiResponse Dispatch(ApiRequest request) const;
+
+ private:
+  const Route* Match(const std::string& method, const std::string& path,
+                     std::map<std::string, std::string>* params, bool* path_known) const;
+
+  TokenAuthenticator* auth_;
+  Metrics* metrics_;
+  size_t default_max_body_bytes_;
+  std::vector<Route> routes_;
+};
+
+}  // namespace cleanmap::api

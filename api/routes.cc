@@ -1,0 +1,15 @@
+#include "api/routes.h"
+
+namespace cleanmap::api {
+
+std::unique_ptr<Router> BuildRouter(ApiContext& context) {
+  auto router =
+      std::make_unique<Router>(&context.auth, &context.metrics, context.config.max_body_bytes);
+  AddServiceRoutes(*router, context);
+  AddSiteRoutes(*router, context);
+  AddLayerRoutes(*router, context);
+  AddZoneRoutes(*router, context);
+  return router;
+}
+
+}  // namespace cleanmap::api

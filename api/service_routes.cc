@@ -1,0 +1,32 @@
+#include "api/json_body.h"
+#include "api/routes.h"
+
+namespace cleanmap::api {
+
+void AddServiceRoutes(Router& router, ApiContext& context) {
+  router.Add({"GET", "/healthz", {}, 0, [](const ApiRequest&) {
+                return JsonResponse({{"status", "ok"}});
+              }});
+  router.Add({"GET", "/readyz", {}, 0, [&context](const ApiRequest&) {
+                try {
+                  context.store.CheckWritable();
+                } catch (const std::exception& e) {
+                  return Problem(503, "Not ready", e.what());
+                }
+                return JsonResponse({{"status", "ready"}});
+              }});
+  router.Add({"GET", "/metrics", kReaders, 0, [&context](const ApiRequest&) {
+                ApiResponse r;
+                r.content_type = "text/plain; version=0.0.4";
+                r.body = context.metrics.RenderPrometheus();
+                return r;
+              }});
+  router.Add({"GET", "/api/v1/openapi.yaml", {}, 0, [](const ApiRequest&) {
+                ApiResponse r;
+                r.content_type = "application/yaml";
+                r.body = kOpenApiYaml;
+                return r;
+              }});
+}
+
+}  // namespace cleanmap::api

@@ -1,0 +1,129 @@
+#include <openssl/rand.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "api/json_body.h"
+#include "api/routes.h"
+#include "mapstore/errors.h"
+#include "mapstore/time_format.h"
+
+namespace cleanmap::api {
+namespace {
+
+using nlohmann::json;
+
+// m-YYYYMMDDTHHMMSSZ-xxxxxx: sortable by creation and unique without coordination.
+std::string NewMissionId() {
+  const double now =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  std::string stamp = mapstore::FormatRfc3339(std::floor(now));
+  std::string compact;
+  for (char c : stamp) {
+    if (c != '-' && c != ':') compact += c;
+  }
+  unsigned char bytes[3];
+  RAND_bytes(bytes, sizeof bytes);
+  char suffix[8];
+  std::snprintf(suffix, sizeof suffix, "%02x%02x%02x", bytes[0], bytes[1], bytes[2]);
+  return "m-" + compact + "-" + suffix;
+}
+
+json MissionRowToJson(const mapstore::Mission& m) {
+  return {{"id", m.id},
+          {"site", m.site_id},
+          {"robot", m.robot},
+          {"start", InstantToJson(m.start_t)},
+          {"end", InstantToJson(m.end_t)},
+          {"ended", m.ended}};
+}
+
+const std::string& MissionOf(const ApiRequest& r) { return r.path_params.at("mission"); }
+
+}  // namespace
+
+void AddSiteRoutes(Router& router, ApiContext& context) {
+  mapstore::MapStore& store = context.store;
+  Metrics& metrics = context.metrics;
+
+  router.Add({"GET", "/api/v1/sites", kReadersAndRobots, 0, [&store](const ApiRequest&) {
+                json sites = json::array();
+                for (const auto& s : store.ListSites()) sites.push_back(SiteToJson(s));
+                return JsonResponse({{"sites", sites}});
+              }});
+  router.Add({"POST", "/api/v1/sites", kOperators, 0, [&store](const ApiRequest& r) {
+                const mapstore::Site site = ParseSite(ParseJsonBody(r));
+                store.CreateSite(site);
+                ApiResponse response = JsonResponse(SiteToJson(store.GetSite(site.id)), 201);
+                response.headers.emplace_back("Location", "/api/v1/sites/" + site.id);
+                return response;
+              }});
+  router.Add({"GET", "/api/v1/sites/{site}", kReadersAndRobots, 0, [&store](const ApiRequest& r) {
+                const std::string& id = r.path_params.at("site");
+                json site = SiteToJson(store.GetSite(id));
+                site["data_version"] = store.DataVersion(id);
+                return JsonResponse(site);
+              }});
+  router.Add(
+      {"GET", "/api/v1/sites/{site}/missions", kReadersAndRobots, 0, [&store](const ApiRequest& r) {
+         json missions = json::array();
+         for (const auto& m : store.ListMissions(r.path_params.at("site"))) {
+           missions.push_back(MissionRowToJson(m));
+         }
+         return JsonResponse({{"missions", missions}});
+       }});
+  router.Add({"POST", "/api/v1/sites/{site}/missions", kRobots, 0, [&store](const ApiRequest& r) {
+                mapstore::Mission m;
+                m.site_id = r.path_params.at("site");
+                const json body = r.body.empty() ? json::object() : ParseJsonBody(r);
+                if (!body.is_object()) throw InvalidInput("the body must be an object");
+                m.id = body.contains("id") ? RequireString(body, "id", "") : NewMissionId();
+                if (body.contains("robot")) m.robot = RequireString(body, "robot", "");
+                m.start_t = OptionalInstant(body, "start", "");
+                const bool existed = store.FindMission(m.id).has_value();
+                store.CreateMission(m);  // idempotent for the same id and site
+                ApiResponse response =
+                    JsonResponse(MissionToJson(store.GetMissionSummary(m.id)), existed ? 200 : 201);
+                response.headers.emplace_back("Location", "/api/v1/missions/" + m.id);
+                return response;
+              }});
+  router.Add(
+      {"GET", "/api/v1/missions/{mission}", kReadersAndRobots, 0, [&store](const ApiRequest& r) {
+         return JsonResponse(MissionToJson(store.GetMissionSummary(MissionOf(r))));
+       }});
+  router.Add({"POST", "/api/v1/missions/{mission}/poses", kRobots, 0,
+              [&store, &metrics](const ApiRequest& r) {
+                const auto poses = ParsePoses(ParseJsonBody(r));
+                store.AddPoses(MissionOf(r), poses);  // returns once committed
+                metrics.CountIngest("poses", static_cast<double>(poses.size()));
+                return JsonResponse({{"mission", MissionOf(r)}, {"accepted", poses.size()}});
+              }});
+  router.Add({"POST", "/api/v1/missions/{mission}/tracks", kRobots, 0,
+              [&store, &metrics](const ApiRequest& r) {
+                const auto tracks = ParseTracks(ParseJsonBody(r));
+                store.AddTracks(MissionOf(r), tracks);
+                size_t points = 0;
+                for (const auto& t : tracks) points += t.points.size();
+                metrics.CountIngest("track_points", static_cast<double>(points));
+                return JsonResponse({{"mission", MissionOf(r)},
+                                     {"accepted_tracks", tracks.size()},
+                                     {"accepted_points", points}});
+              }});
+  router.Add({"POST", "/api/v1/missions/{mission}/dirt", kRobots, 0,
+              [&store, &metrics](const ApiRequest& r) {
+                const auto dirt = ParseDirt(ParseJsonBody(r));
+                store.AddDirtObservations(MissionOf(r), dirt);
+                metrics.CountIngest("dirt_observations", static_cast<double>(dirt.size()));
+                return JsonResponse({{"mission", MissionOf(r)}, {"accepted", dirt.size()}});
+              }});
+  router.Add({"POST", "/api/v1/missions/{mission}/end", kRobots, 0,
+              [&store, &metrics](const ApiRequest& r) {
+                const json body = r.body.empty() ? json::object() : ParseJsonBody(r);
+                store.EndMission(MissionOf(r), OptionalInstant(body, "end", ""));
+                metrics.CountIngest("missions_ended", 1);
+                return JsonResponse(MissionToJson(store.GetMissionSummary(MissionOf(r))));
+              }});
+}
+
+}  // namespace cleanmap::api

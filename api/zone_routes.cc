@@ -1,0 +1,148 @@
+#include <charconv>
+#include <chrono>
+
+#include "api/json_body.h"
+#include "api/routes.h"
+#include "mapstore/errors.h"
+#include "mapstore/time_format.h"
+
+namespace cleanmap::api {
+namespace {
+
+using nlohmann::json;
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+double QueryInstant(const ApiRequest& r, const std::string& name, double fallback) {
+  const auto text = r.Query(name);
+  if (!text) return fallback;
+  const auto t = mapstore::ParseInstant(*text);
+  if (!t) throw InvalidInput("?" + name + "= must be an RFC 3339 time, got '" + *text + "'");
+  return *t;
+}
+
+double QueryDuration(const ApiRequest& r, const std::string& name, double fallback) {
+  const auto text = r.Query(name);
+  if (!text) return fallback;
+  const auto d = mapstore::ParseIsoDuration(*text);
+  if (!d) {
+    throw InvalidInput("?" + name +
+                       "= must be an ISO 8601 duration such as PT45M or PT1H30M, got '" + *text +
+                       "'");
+  }
+  return *d;
+}
+
+std::string SlotLabels(const mapstore::SlotScheme& slots, double t0, double t1) {
+  std::string labels;
+  slots.ForEachPiece(t0, t1, [&](int slot, double, double) {
+    const std::string label = slots.Label(slot);
+    if (labels.empty() || labels.rfind(label) != labels.size() - label.size()) {
+      labels += (labels.empty() ? "" : ",") + label;
+    }
+  });
+  return labels;
+}
+
+}  // namespace
+
+void AddZoneRoutes(Router& router, ApiContext& context) {
+  mapstore::MapStore& store = context.store;
+
+  router.Add({"GET", "/api/v1/sites/{site}/zones", kReaders, 0, [&store](const ApiRequest& r) {
+                json zones = json::array();
+                for (const auto& z : store.ListZones(r.path_params.at("site"))) {
+                  zones.push_back(ZoneToJson(z));
+                }
+                return JsonResponse({{"zones", zones}});
+              }});
+  router.Add({"POST", "/api/v1/sites/{site}/zones", kOperators, 0, [&store](const ApiRequest& r) {
+                const std::string& site = r.path_params.at("site");
+                const mapstore::Zone zone = ParseZone(ParseJsonBody(r));
+                bool existed = false;
+                for (const auto& z : store.ListZones(site))
+                  existed = existed || z.name == zone.name;
+                store.PutZone(site, zone);
+                return JsonResponse(ZoneToJson(zone), existed ? 200 : 201);
+              }});
+  router.Add(
+      {"DELETE", "/api/v1/sites/{site}/zones/{zone}", kOperators, 0, [&store](const ApiRequest& r) {
+         const std::string& site = r.path_params.at("site");
+         const std::string& zone = r.path_params.at("zone");
+         if (!store.DeleteZone(site, zone)) {
+           throw NotFound("no zone '" + zone + "' at site '" + site + "'");
+         }
+         ApiResponse response;
+         response.status = 204;
+         response.content_type.clear();
+         return response;
+       }});
+
+  router.Add(
+      {"GET", "/api/v1/sites/{site}/when-to-clean", kReaders, 0, [&context](const ApiRequest& r) {
+         const auto model = context.models.Get(r.path_params.at("site"));
+         mapstore::CleaningWindowQuery q;
+         const auto zone = r.Query("zone");
+         if (!zone) throw InvalidInput("?zone=NAME is required");
+         q.zone = *zone;
+         q.duration_s = QueryDuration(r, "duration", 3600);
+         q.step_s = QueryDuration(r, "step", 900);
+         q.from = QueryInstant(r, "from", Now());
+         q.to = QueryInstant(r, "to", q.from + 86400);
+         if (const auto limit = r.Query("limit")) {
+           int n = 0;
+           const auto [p, ec] = std::from_chars(limit->data(), limit->data() + limit->size(), n);
+           if (ec != std::errc() || p != limit->data() + limit->size() || n < 1 || n > 1000) {
+             throw InvalidInput("?limit= must be an integer from 1 to 1000");
+           }
+           q.limit = static_cast<size_t>(n);
+         }
+         json candidates = json::array();
+         for (const auto& w : mapstore::WhenToClean(*model, q)) {
+           candidates.push_back({{"start", mapstore::FormatRfc3339(w.start)},
+                                 {"end", mapstore::FormatRfc3339(w.end)},
+                                 {"slots", SlotLabels(model->slots, w.start, w.end)},
+                                 {"expected_people", w.expected_people},
+                                 {"expected_person_seconds", w.expected_person_seconds},
+                                 {"observed_fraction", w.observed_fraction},
+                                 {"observed_seconds_per_cell", w.observed_seconds_per_cell},
+                                 {"assumed_seconds", w.assumed_seconds},
+                                 {"has_data", w.has_data},
+                                 {"confidence", w.confidence}});
+         }
+         return JsonResponse({{"site", model->site.id},
+                              {"zone", q.zone},
+                              {"duration_s", q.duration_s},
+                              {"from", mapstore::FormatRfc3339(q.from)},
+                              {"to", mapstore::FormatRfc3339(q.to)},
+                              {"model", "slot_histogram"},
+                              {"candidates", candidates}});
+       }});
+  router.Add(
+      {"GET", "/api/v1/sites/{site}/where-to-clean", kReaders, 0, [&context](const ApiRequest& r) {
+         const auto model = context.models.Get(r.path_params.at("site"));
+         const double at = QueryInstant(r, "at", Now());
+         const double duration = QueryDuration(r, "duration", 3600);
+         json zones = json::array();
+         for (const auto& a : mapstore::WhereToClean(*model, at, duration)) {
+           zones.push_back({{"zone", a.zone},
+                            {"score", a.score},
+                            {"dirty_fraction", a.dirty_fraction},
+                            {"expected_dirty_m2", a.expected_dirty_m2},
+                            {"expected_people", a.expected_people},
+                            {"observed_fraction", a.observed_fraction},
+                            {"dirt_known", a.dirt_known},
+                            {"dirt_from_whole_week", a.dirt_from_whole_week},
+                            {"reason", a.reason}});
+         }
+         return JsonResponse({{"site", model->site.id},
+                              {"at", mapstore::FormatRfc3339(at)},
+                              {"duration_s", duration},
+                              {"slots", SlotLabels(model->slots, at, at + duration)},
+                              {"zones", zones}});
+       }});
+}
+
+}  // namespace cleanmap::api
