@@ -60,12 +60,12 @@ class SiteModelCache {
 
 class ApiContext {
  public:
-  ApiContext(mapstore::MapStore& store, const ApiConfig& config)
-      : store(store),
-        config(config),
-        auth(store),
-        heatmaps(config.heatmap_cache_entries),
-        models(store) {}
+  ApiContext(mapstore::MapStore& map_store, const ApiConfig& api_config)
+      : store(map_store),
+        config(api_config),
+        auth(map_store),
+        heatmaps(api_config.heatmap_cache_entries),
+        models(map_store) {}
 
   mapstore::MapStore& store;
   ApiConfig config;

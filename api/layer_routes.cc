@@ -115,6 +115,12 @@ json GridMetadata(const Selection& s, mapstore::CellIndex min_cell, int width, i
   return j;
 }
 
+std::string Number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
 std::string Hex64(uint64_t v) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
@@ -155,13 +161,13 @@ ApiResponse HeatmapResponse(ApiContext& context, const ApiRequest& r, bool want_
     fresh->png = map.png;
     fresh->metadata_json = meta.dump();
     const mapstore::Position origin = geometry.CellOrigin(map.min_cell);
-    fresh->headers = {{"X-Cleanmap-Origin-X", std::to_string(origin.x)},
-                      {"X-Cleanmap-Origin-Y", std::to_string(origin.y)},
-                      {"X-Cleanmap-Cell-Size", std::to_string(s.site.cell_size)},
+    fresh->headers = {{"X-Cleanmap-Origin-X", Number(origin.x)},
+                      {"X-Cleanmap-Origin-Y", Number(origin.y)},
+                      {"X-Cleanmap-Cell-Size", Number(s.site.cell_size)},
                       {"X-Cleanmap-Width", std::to_string(map.width_cells)},
                       {"X-Cleanmap-Height", std::to_string(map.height_cells)},
-                      {"X-Cleanmap-Value-Min", std::to_string(map.value_min)},
-                      {"X-Cleanmap-Value-Max", std::to_string(map.value_max)}};
+                      {"X-Cleanmap-Value-Min", Number(map.value_min)},
+                      {"X-Cleanmap-Value-Max", Number(map.value_max)}};
     context.heatmaps.Put(key, fresh);
     rendered = fresh;
   }

@@ -113,7 +113,7 @@ ApiResponse Router::Dispatch(ApiRequest request) const {
           for (Role r : route->roles)
             allowed += (allowed.empty() ? "" : " or ") + std::string(ToString(r));
           throw ApiError(403, "Forbidden",
-                         std::string("this needs a ") + allowed + " token; '" +
+                         "this needs a token with role " + allowed + "; '" +
                              request.principal->token_name + "' is a " +
                              ToString(request.principal->role) + " token");
         }

@@ -79,7 +79,7 @@ TEST_F(RouterTest, AuthenticationComesBeforeTheHandler) {
   EXPECT_EQ(Call("GET", "/things/1.png", "", "cm_wrong").status, 401);
   const ApiResponse forbidden = Call("GET", "/things/1.png", "", robot_);
   EXPECT_EQ(forbidden.status, 403);
-  EXPECT_NE(Detail(forbidden).find("'robot' is a robot token"), std::string::npos);
+  EXPECT_NE(Detail(forbidden).find("role viewer; 'robot' is a robot token"), std::string::npos);
 }
 
 TEST_F(RouterTest, FailuresBecomeProblemsWithoutInternals) {

@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "api/auth.h"
 #include "api/heatmap_png.h"
 #include "mapstore/errors.h"
 #include "mapstore/map_store.h"
@@ -14,6 +15,8 @@
 #include "server/command_line.h"
 #include "server/demo_data.h"
 #include "server/mission_files.h"
+#include "server/serve.h"
+#include "server/server_config.h"
 
 namespace cleanmap::server {
 namespace {
@@ -32,6 +35,10 @@ commands:
   heatmap     --db DB --site SITE --layer LAYER (--slot SLOT | --mission ID) --out FILE.png
               [--scale N] [--min V] [--max V]
   demo        --db DB [--site SITE] [--obsmat FILE]
+  serve       --db DB [--port 8080] [--bind 127.0.0.1] [--config FILE] [--web DIR] [--threads N]
+  token create --db DB --role robot|operator|viewer --name NAME   (prints the token once)
+  token revoke --db DB --name NAME
+  token list   --db DB
   help
 
 layers: passes, person_seconds, observed_seconds, presence, dirt, dirt_observed, dirt_dirty,
@@ -209,6 +216,53 @@ int Demo(const std::vector<std::string>& args, std::ostream& out) {
   return 0;
 }
 
+int ServeCommand(const std::vector<std::string>& args, std::ostream& out) {
+  const CommandLine cl(
+      args, {"--db", "--port", "--bind", "--config", "--web", "--threads", "--footprint-radius"});
+  ServerConfig config;
+  if (const auto file = cl.Optional("--config")) ApplyConfigFile(*file, &config);
+  const MapStoreConfig store = StoreConfig(cl);
+  config.store.path = store.path;
+  if (cl.Optional("--footprint-radius")) config.store.human = store.human;
+  config.http.port = cl.Integer("--port", config.http.port);
+  config.http.bind = cl.Optional("--bind").value_or(config.http.bind);
+  config.http.threads = cl.Integer("--threads", config.http.threads);
+  config.http.web_root = cl.Optional("--web").value_or(config.http.web_root);
+  ValidateConfig(config);
+  return Serve(config, out);
+}
+
+int TokenCreate(const std::vector<std::string>& args, std::ostream& out) {
+  const CommandLine cl(args, {"--db", "--role", "--name"});
+  const std::string role_text = cl.Required("--role");
+  const auto role = api::ParseRole(role_text);
+  if (!role)
+    throw InvalidInput("--role must be robot, operator or viewer, not '" + role_text + "'");
+  MapStore store(StoreConfig(cl));
+  out << api::IssueToken(store, cl.Required("--name"), *role) << "\n";
+  return 0;
+}
+
+int TokenRevoke(const std::vector<std::string>& args, std::ostream& out) {
+  const CommandLine cl(args, {"--db", "--name"});
+  MapStore store(StoreConfig(cl));
+  const std::string name = cl.Required("--name");
+  if (!store.RevokeToken(name)) throw NotFound("no active token named '" + name + "'");
+  out << "revoked token " << name << "\n";
+  return 0;
+}
+
+int TokenList(const std::vector<std::string>& args, std::ostream& out) {
+  const CommandLine cl(args, {"--db"});
+  MapStore store(StoreConfig(cl));
+  out << "name,role,created,revoked\n";
+  for (const auto& t : store.ListTokens()) {
+    out << t.name << "," << t.role << "," << mapstore::FormatRfc3339(t.created_at) << ","
+        << (t.revoked ? "yes" : "no") << "\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -218,8 +272,16 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
   }
   using Command = std::function<int(const std::vector<std::string>&, std::ostream&)>;
   const std::map<std::string, Command> commands = {
-      {"site create", SiteCreate}, {"site list", SiteList}, {"import", Import}, {"layer", Layer},
-      {"heatmap", Heatmap},        {"demo", Demo},
+      {"site create", SiteCreate},
+      {"site list", SiteList},
+      {"import", Import},
+      {"layer", Layer},
+      {"heatmap", Heatmap},
+      {"demo", Demo},
+      {"serve", ServeCommand},
+      {"token create", TokenCreate},
+      {"token revoke", TokenRevoke},
+      {"token list", TokenList},
   };
   std::string name = args[0];
   size_t consumed = 1;

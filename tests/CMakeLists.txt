@@ -5,3 +5,10 @@ cleanmap_test(mapstore_integration_test
   LABELS integration
   TIMEOUT 600)
 add_dependencies(mapstore_integration_test cleanmap)
+
+cleanmap_test(server_integration_test
+  SOURCES api/server_integration_test.cc
+  LIBS cleanmap_api cleanmap_mapstore PkgConfig::HTTPLIB
+  LABELS integration
+  TIMEOUT 600)
+add_dependencies(server_integration_test cleanmap)

@@ -1,0 +1,14 @@
+// `cleanmap serve`: opens the store, builds the API and serves HTTP until SIGTERM or SIGINT,
+// then stops taking connections, lets in-flight requests finish (their writes are committed
+// before they are answered) and returns 0.
+#pragma once
+
+#include <ostream>
+
+#include "server/server_config.h"
+
+namespace cleanmap::server {
+
+int Serve(const ServerConfig& config, std::ostream& out);
+
+}  // namespace cleanmap::server

@@ -1,0 +1,117 @@
+#include "server/server_config.h"
+
+#include <fstream>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "mapstore/errors.h"
+
+namespace cleanmap::server {
+namespace {
+
+using nlohmann::json;
+using Setter = std::function<void(const json&, const std::string& key)>;
+
+template <typename T>
+Setter Integer(T* field) {
+  return [field](const json& v, const std::string& key) {
+    if (!v.is_number_integer()) throw InvalidInput("config " + key + " must be an integer");
+    *field = v.get<T>();
+  };
+}
+Setter Number(double* field) {
+  return [field](const json& v, const std::string& key) {
+    if (!v.is_number()) throw InvalidInput("config " + key + " must be a number");
+    *field = v.get<double>();
+  };
+}
+Setter Boolean(bool* field) {
+  return [field](const json& v, const std::string& key) {
+    if (!v.is_boolean()) throw InvalidInput("config " + key + " must be true or false");
+    *field = v.get<bool>();
+  };
+}
+Setter Text(std::string* field) {
+  return [field](const json& v, const std::string& key) {
+    if (!v.is_string()) throw InvalidInput("config " + key + " must be a string");
+    *field = v.get<std::string>();
+  };
+}
+
+void Require(bool ok, const std::string& what) {
+  if (!ok) throw InvalidInput("config " + what);
+}
+
+}  // namespace
+
+void ApplyConfigFile(const std::string& path, ServerConfig* c) {
+  std::ifstream in(path);
+  if (!in) throw InvalidInput("cannot read config file '" + path + "'");
+  json root;
+  try {
+    root = json::parse(in);
+  } catch (const json::exception& e) {
+    throw InvalidInput("config file '" + path + "' is not valid JSON: " + e.what());
+  }
+  const std::map<std::string, std::map<std::string, Setter>> keys = {
+      {"http",
+       {{"bind", Text(&c->http.bind)},
+        {"port", Integer(&c->http.port)},
+        {"threads", Integer(&c->http.threads)},
+        {"max_upload_bytes", Integer(&c->http.max_upload_bytes)},
+        {"read_timeout_s", Integer(&c->http.read_timeout_s)},
+        {"write_timeout_s", Integer(&c->http.write_timeout_s)},
+        {"keep_alive_max", Integer(&c->http.keep_alive_max)},
+        {"keep_alive_timeout_s", Integer(&c->http.keep_alive_timeout_s)},
+        {"web_root", Text(&c->http.web_root)}}},
+      {"api",
+       {{"max_body_bytes", Integer(&c->api.max_body_bytes)},
+        {"heatmap_cache_entries", Integer(&c->api.heatmap_cache_entries)},
+        {"max_layer_cells", Integer(&c->api.max_layer_cells)}}},
+      {"store",
+       {{"synchronous_full", Boolean(&c->store.synchronous_full)},
+        {"busy_timeout_ms", Integer(&c->store.busy_timeout_ms)}}},
+      {"human_layers",
+       {{"footprint_radius_m", Number(&c->store.human.footprint_radius_m)},
+        {"max_track_gap_s", Number(&c->store.human.max_track_gap_s)},
+        {"max_pose_gap_s", Number(&c->store.human.max_pose_gap_s)}}},
+  };
+  if (!root.is_object()) throw InvalidInput("config file '" + path + "' must hold an object");
+  for (const auto& [section, values] : root.items()) {
+    const auto s = keys.find(section);
+    if (s == keys.end()) throw InvalidInput("config: unknown section '" + section + "'");
+    if (!values.is_object()) throw InvalidInput("config " + section + " must be an object");
+    for (const auto& [key, value] : values.items()) {
+      const auto k = s->second.find(key);
+      if (k == s->second.end()) throw InvalidInput("config: unknown key " + section + "." + key);
+      k->second(value, section + "." + key);
+    }
+  }
+}
+
+void ValidateConfig(const ServerConfig& c) {
+  Require(!c.http.bind.empty(), "http.bind must name an address");
+  Require(c.http.port >= 0 && c.http.port <= 65535, "http.port must be 0..65535");
+  Require(c.http.threads >= 1 && c.http.threads <= 256, "http.threads must be 1..256");
+  Require(c.http.max_upload_bytes >= 1024 && c.http.max_upload_bytes <= (size_t{1} << 30),
+          "http.max_upload_bytes must be 1 KiB..1 GiB");
+  Require(c.http.read_timeout_s >= 1 && c.http.read_timeout_s <= 300,
+          "http.read_timeout_s must be 1..300");
+  Require(c.http.write_timeout_s >= 1 && c.http.write_timeout_s <= 300,
+          "http.write_timeout_s must be 1..300");
+  Require(c.http.keep_alive_max >= 1, "http.keep_alive_max must be at least 1");
+  Require(c.http.keep_alive_timeout_s >= 1 && c.http.keep_alive_timeout_s <= 300,
+          "http.keep_alive_timeout_s must be 1..300");
+  Require(c.api.max_body_bytes >= 1024 && c.api.max_body_bytes <= c.http.max_upload_bytes,
+          "api.max_body_bytes must be 1 KiB..http.max_upload_bytes");
+  Require(c.api.heatmap_cache_entries >= 1, "api.heatmap_cache_entries must be at least 1");
+  Require(c.api.max_layer_cells >= 1, "api.max_layer_cells must be at least 1");
+  Require(c.store.busy_timeout_ms >= 0, "store.busy_timeout_ms must be >= 0");
+  Require(c.store.human.footprint_radius_m > 0 && c.store.human.footprint_radius_m <= 200,
+          "human_layers.footprint_radius_m must be in (0, 200]");
+  Require(c.store.human.max_track_gap_s > 0, "human_layers.max_track_gap_s must be > 0");
+  Require(c.store.human.max_pose_gap_s > 0, "human_layers.max_pose_gap_s must be > 0");
+}
+
+}  // namespace cleanmap::server

@@ -1,0 +1,35 @@
+// The server's configuration: one JSON file mapped onto each component's Config struct, in this
+// one place, with every value validated. Command-line options override the file.
+//
+//   {
+//     "http":  {"bind": "127.0.0.1", "port": 8080, "threads": 8, "max_upload_bytes": 67108864,
+//               "read_timeout_s": 5, "write_timeout_s": 5, "keep_alive_max": 100,
+//               "keep_alive_timeout_s": 5, "web_root": "web"},
+//     "api":   {"max_body_bytes": 4194304, "heatmap_cache_entries": 512,
+//               "max_layer_cells": 1000000},
+//     "store": {"synchronous_full": true, "busy_timeout_ms": 5000},
+//     "human_layers": {"footprint_radius_m": 10, "max_track_gap_s": 10, "max_pose_gap_s": 10}
+//   }
+#pragma once
+
+#include <string>
+
+#include "api/api_context.h"
+#include "api/http_server.h"
+#include "mapstore/map_store.h"
+
+namespace cleanmap::server {
+
+struct ServerConfig {
+  api::HttpServerConfig http;
+  api::ApiConfig api;
+  mapstore::MapStoreConfig store;
+};
+
+// Applies a config file's values over `config`. Throws InvalidInput naming the key for an
+// unknown key, a wrong type or a value out of range.
+void ApplyConfigFile(const std::string& path, ServerConfig* config);
+// Checks the ranges of everything (also values set from the command line).
+void ValidateConfig(const ServerConfig& config);
+
+}  // namespace cleanmap::server

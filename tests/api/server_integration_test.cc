@@ -1,0 +1,228 @@
+// The real `cleanmap serve` process on a loopback port, spoken to over HTTP: routes and auth,
+// limits, restart, SIGTERM and kill -9 right after acknowledged writes.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "api/auth.h"
+#include "mapstore/map_store.h"
+#include "tests/testing/server_process.h"
+#include "tests/testing/temp_dir.h"
+
+namespace cleanmap {
+namespace {
+
+using nlohmann::json;
+
+class ServerIntegrationTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    db_ = dir_.File("map.db");
+    mapstore::MapStoreConfig config;
+    config.path = db_;
+    mapstore::MapStore store(config);
+    store.CreateSite({"shop", "Shop", "Europe/Rome", 0.2, 60});
+    robot_ = api::IssueToken(store, "robot", api::Role::kRobot);
+    operator_ = api::IssueToken(store, "operator", api::Role::kOperator);
+    viewer_ = api::IssueToken(store, "viewer", api::Role::kViewer);
+  }
+
+  static httplib::Headers Auth(const std::string& token) {
+    return {{"Authorization", "Bearer " + token}};
+  }
+
+  static json Poses(double t0, int n) {
+    json poses = json::array();
+    for (int k = 0; k < n; ++k) {
+      poses.push_back({{"t", t0 + k * 0.1}, {"x", 0.01 * k}, {"y", 1.0}, {"yaw", 0.0}});
+    }
+    return poses;
+  }
+
+  // Sends raw bytes and returns the status code of the reply (0 if none).
+  static int RawStatus(int port, const std::string& bytes) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(port));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) return 0;
+    for (size_t sent = 0; sent < bytes.size();) {
+      const ssize_t n = ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+      if (n <= 0) break;
+      sent += static_cast<size_t>(n);
+    }
+    char buf[512];
+    const ssize_t n = ::recv(fd, buf, sizeof buf - 1, 0);
+    ::close(fd);
+    if (n < 12) return 0;
+    return std::stoi(std::string(buf + 9, 3));
+  }
+
+  testing::TempDir dir_{"server_test"};
+  std::string db_, robot_, operator_, viewer_;
+};
+
+TEST_F(ServerIntegrationTest, ServesTheApiWithAuthAndProblems) {
+  testing::ServerProcess server(db_);
+  httplib::Client http("127.0.0.1", server.port());
+  ASSERT_EQ(http.Get("/healthz")->status, 200);
+  ASSERT_EQ(http.Get("/readyz")->status, 200);
+  auto unauthorized = http.Get("/api/v1/sites");
+  EXPECT_EQ(unauthorized->status, 401);
+  EXPECT_EQ(unauthorized->get_header_value("Content-Type"), "application/problem+json");
+  EXPECT_EQ(unauthorized->get_header_value("WWW-Authenticate"), "Bearer");
+  EXPECT_EQ(http.Get("/api/v1/sites", Auth(robot_ + "x"))->status, 401);
+  EXPECT_EQ(http.Post("/api/v1/sites", Auth(viewer_), R"({"id":"x","timezone":"UTC"})",
+                      "application/json")
+                ->status,
+            403);
+  EXPECT_EQ(json::parse(http.Get("/api/v1/sites", Auth(viewer_))->body)["sites"][0]["id"], "shop");
+
+  auto created =
+      http.Post("/api/v1/sites/shop/missions", Auth(robot_), R"({"id":"m1"})", "application/json");
+  ASSERT_EQ(created->status, 201) << created->body;
+  const double t0 = 1796634000;  // Monday 2026-12-07 10:00 in Rome
+  ASSERT_EQ(http.Post("/api/v1/missions/m1/poses", Auth(robot_), Poses(t0, 600).dump(),
+                      "application/json")
+                ->status,
+            200);
+  json track = {{"track_id", "p1"}, {"points", json::array()}};
+  for (int k = 0; k < 100; ++k) {
+    track["points"].push_back({{"t", t0 + k * 0.4}, {"x", 0.05 * k}, {"y", 1.0}});
+  }
+  ASSERT_EQ(http.Post("/api/v1/missions/m1/tracks", Auth(robot_), json::array({track}).dump(),
+                      "application/json")
+                ->status,
+            200);
+  ASSERT_EQ(http.Post("/api/v1/missions/m1/end", Auth(robot_), "", "application/json")->status,
+            200);
+  auto png = http.Get("/api/v1/sites/shop/heatmaps/passes.png?slot=mon-10", Auth(viewer_));
+  ASSERT_EQ(png->status, 200);
+  EXPECT_EQ(png->get_header_value("Content-Type"), "image/png");
+  const std::string etag = png->get_header_value("ETag");
+  ASSERT_FALSE(etag.empty());
+  httplib::Headers revalidate = Auth(viewer_);
+  revalidate.emplace("If-None-Match", etag);
+  EXPECT_EQ(http.Get("/api/v1/sites/shop/heatmaps/passes.png?slot=mon-10", revalidate)->status,
+            304);
+  auto missing = http.Get("/api/v1/nowhere", Auth(viewer_));
+  EXPECT_EQ(missing->status, 404);
+  EXPECT_EQ(missing->get_header_value("Content-Type"), "application/problem+json");
+  auto metrics = http.Get("/metrics", Auth(viewer_));
+  ASSERT_EQ(metrics->status, 200);
+  EXPECT_NE(metrics->body.find("cleanmap_ingested_total{kind=\"poses\"} 600"), std::string::npos)
+      << metrics->body;
+  EXPECT_NE(metrics->body.find("status=\"304\""), std::string::npos);
+  EXPECT_EQ(server.Terminate(), 0);
+}
+
+TEST_F(ServerIntegrationTest, LimitsRefuseOversizedAndMalformedRequests) {
+  testing::ServerProcess server(db_);
+  // A declared 100 MB body is refused from its headers, before a byte of it is read.
+  EXPECT_EQ(RawStatus(server.port(),
+                      "POST /api/v1/missions/m1/poses HTTP/1.1\r\nHost: x\r\n"
+                      "Content-Type: application/json\r\nContent-Length: 100000000\r\n\r\n[]"),
+            413);
+  EXPECT_EQ(RawStatus(server.port(), "NONSENSE\r\n\r\n"), 400);
+  // Without a Content-Length (chunked), the body is read and then refused: 5 MB > 4 MB.
+  const std::string five_mb(5 << 20, ' ');
+  char chunk_size[32];
+  std::snprintf(chunk_size, sizeof chunk_size, "%zx\r\n", five_mb.size());
+  EXPECT_EQ(RawStatus(server.port(),
+                      "POST /api/v1/missions/m1/poses HTTP/1.1\r\nHost: x\r\n"
+                      "Content-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n" +
+                          std::string(chunk_size) + five_mb + "\r\n0\r\n\r\n"),
+            413);
+  httplib::Client http("127.0.0.1", server.port());
+  EXPECT_EQ(http.Get("/healthz")->status, 200);  // and it keeps serving
+}
+
+TEST_F(ServerIntegrationTest, RestartKeepsData) {
+  {
+    testing::ServerProcess server(db_);
+    httplib::Client http("127.0.0.1", server.port());
+    ASSERT_EQ(
+        http.Post("/api/v1/sites/shop/zones", Auth(operator_),
+                  R"({"name":"entrance","polygon":[[0,0],[3,0],[3,2],[0,2]]})", "application/json")
+            ->status,
+        201);
+    EXPECT_EQ(server.Terminate(), 0);
+  }
+  testing::ServerProcess server(db_);
+  httplib::Client http("127.0.0.1", server.port());
+  const json zones = json::parse(http.Get("/api/v1/sites/shop/zones", Auth(viewer_))->body);
+  ASSERT_EQ(zones["zones"].size(), 1u);
+  EXPECT_EQ(zones["zones"][0]["name"], "entrance");
+}
+
+TEST_F(ServerIntegrationTest, KillNineRightAfterAcknowledgedWritesLosesNone) {
+  int acknowledged = 0;
+  for (int round = 0; round < 5; ++round) {
+    testing::ServerProcess server(db_);
+    httplib::Client http("127.0.0.1", server.port());
+    const std::string mission = "k" + std::to_string(round);
+    ASSERT_EQ(http.Post("/api/v1/sites/shop/missions", Auth(robot_), json{{"id", mission}}.dump(),
+                        "application/json")
+                  ->status,
+              201);
+    for (int batch = 0; batch < 10; ++batch) {
+      auto r =
+          http.Post("/api/v1/missions/" + mission + "/poses", Auth(robot_),
+                    Poses(1796634000 + round * 1000 + batch * 20, 200).dump(), "application/json");
+      ASSERT_EQ(r->status, 200);
+      acknowledged += 200;
+    }
+    server.Kill();  // no chance to flush anything after the last acknowledgement
+  }
+  testing::ServerProcess server(db_);
+  httplib::Client http("127.0.0.1", server.port());
+  int stored = 0;
+  for (int round = 0; round < 5; ++round) {
+    const auto r = http.Get("/api/v1/missions/k" + std::to_string(round), Auth(viewer_));
+    ASSERT_EQ(r->status, 200);
+    stored += json::parse(r->body)["poses"].get<int>();
+  }
+  EXPECT_EQ(stored, acknowledged);
+  server.Kill();
+  mapstore::MapStoreConfig config;
+  config.path = db_;
+  EXPECT_EQ(mapstore::MapStore(config).IntegrityCheck(), "ok");
+}
+
+TEST_F(ServerIntegrationTest, SigtermLetsAnInFlightWriteFinish) {
+  testing::ServerProcess server(db_);
+  httplib::Client http("127.0.0.1", server.port());
+  ASSERT_EQ(
+      http.Post("/api/v1/sites/shop/missions", Auth(robot_), R"({"id":"late"})", "application/json")
+          ->status,
+      201);
+  const std::string body = Poses(1796634000, 40000).dump();  // ~3 MB, some work to commit
+  int status = 0;
+  std::thread writer([&] {
+    httplib::Client client("127.0.0.1", server.port());
+    client.set_read_timeout(30, 0);
+    auto r = client.Post("/api/v1/missions/late/poses", Auth(robot_), body, "application/json");
+    status = r ? r->status : -1;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  EXPECT_EQ(server.Terminate(), 0);
+  writer.join();
+  testing::ServerProcess again(db_);
+  httplib::Client check("127.0.0.1", again.port());
+  const int poses =
+      json::parse(check.Get("/api/v1/missions/late", Auth(viewer_))->body)["poses"].get<int>();
+  if (status == 200) {
+    EXPECT_EQ(poses, 40000);  // acknowledged, so stored
+  } else {
+    EXPECT_TRUE(poses == 0 || poses == 40000) << "a write is all or nothing";
+  }
+}
+
+}  // namespace
+}  // namespace cleanmap
