@@ -8,6 +8,7 @@ add_library(cleanmap_api STATIC
   api_types.cc
   auth.cc
   heatmap_png.cc
+  png_writer.cc
   http_server.cc
   json_body.cc
   layer_routes.cc
@@ -21,13 +22,13 @@ add_library(cleanmap_api STATIC
 target_include_directories(cleanmap_api PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cleanmap_api
   PUBLIC cleanmap_mapstore nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::HTTPLIB OpenSSL::Crypto opencv_core opencv_imgproc opencv_imgcodecs
+  PRIVATE PkgConfig::HTTPLIB OpenSSL::Crypto ZLIB::ZLIB opencv_core opencv_imgproc
           Threads::Threads cleanmap_warnings)
 target_include_directories(cleanmap_api SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(api_test
-    SOURCES heatmap_png_test.cc router_test.cc routes_test.cc auth_test.cc
+    SOURCES heatmap_png_test.cc png_writer_test.cc router_test.cc routes_test.cc auth_test.cc
     LIBS cleanmap_api opencv_core opencv_imgcodecs)
   target_include_directories(api_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()

@@ -2,7 +2,7 @@
 # Builds and runs the benchmarks on one core, writing JSON results to build/bench-results/.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-"$root/scripts/install-deps.sh"
+"$root/scripts/install-deps.sh" --bench
 "$root/scripts/build.sh"
 build=${CLEANMAP_BUILD_DIR:-$root/build}
 results="$build/bench-results"
@@ -12,4 +12,5 @@ for bench in "$build"/bench/*_bench; do
   name=$(basename "$bench")
   taskset -c 0 "$bench" --benchmark_out="$results/$name.json" --benchmark_out_format=json "$@"
 done
+OUT="$results/http.json" "$root/bench/http_bench.sh"
 echo "results in $results"

@@ -2,7 +2,8 @@
 # Installs exactly the Debian 12 packages cleanmap needs that are not installed yet.
 # Idempotent and silent when everything is there. Needs root (or sudo) only when something is missing.
 #   scripts/install-deps.sh          build, run and test dependencies
-#   scripts/install-deps.sh --browser  also Chromium and playwright-core for browser tests
+#   scripts/install-deps.sh --bench    also wrk, for the HTTP benchmarks
+#   scripts/install-deps.sh --browser  also Chromium and Node.js for browser tests
 set -euo pipefail
 
 packages=(
@@ -11,9 +12,13 @@ packages=(
   libsqlite3-dev sqlite3 zlib1g-dev libcpp-httplib-dev libssl-dev nlohmann-json3-dev libsvm-dev
   libgtest-dev libgmock-dev libbenchmark-dev libhowardhinnant-date-dev tzdata
 )
-if [[ "${1:-}" == "--browser" ]]; then
-  packages+=(chromium nodejs npm)
-fi
+for option in "$@"; do
+  case "$option" in
+    --bench) packages+=(wrk util-linux) ;;
+    --browser) packages+=(chromium nodejs npm) ;;
+    *) echo "install-deps: unknown option $option" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

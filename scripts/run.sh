@@ -1,20 +1,28 @@
 #!/usr/bin/env bash
 # The README's run command: installs what is missing, builds, seeds a demo database on first run
-# (a week of missions with the real UCY zara01 pedestrians) and shows what the map store holds.
+# (a week of missions with the real UCY zara01 pedestrians), creates tokens for the tablet page and
+# serves the API and the page on http://127.0.0.1:${CLEANMAP_PORT:-8080}/ until Ctrl-C.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
 "$root/scripts/build.sh" --target cleanmap
 cleanmap="${CLEANMAP_BUILD_DIR:-$root/build}/server/cleanmap"
 db=${CLEANMAP_DB:-$root/demo/cleanmap.db}
+port=${CLEANMAP_PORT:-8080}
 mkdir -p "$(dirname "$db")"
 cd "$root"
 if ! "$cleanmap" site list --db "$db" | grep -q '^demo,'; then
   "$cleanmap" demo --db "$db"
 fi
-"$cleanmap" site list --db "$db"
-out=$(dirname "$db")
-"$cleanmap" heatmap --db "$db" --site demo --layer presence --slot sat-12 --scale 4 --out "$out/presence-sat-12.png"
-"$cleanmap" heatmap --db "$db" --site demo --layer dirt --slot tue-10 --scale 4 --out "$out/dirt-tue-10.png"
-echo "busiest cells on Saturday 12:00-13:00 (x, y in metres; expected people in the cell):"
-"$cleanmap" layer --db "$db" --site demo --layer presence --slot sat-12 | tail -n +2 | sort -t, -k3 -g -r | head -5
+stamp=$(date -u +%Y%m%dT%H%M%S)
+viewer=$("$cleanmap" token create --db "$db" --role viewer --name "demo-viewer-$stamp")
+operator=$("$cleanmap" token create --db "$db" --role operator --name "demo-operator-$stamp")
+cat <<MSG
+
+  cleanmap demo: open http://127.0.0.1:$port/ and sign in with a token.
+  viewer token:   $viewer
+  operator token: $operator
+  (tokens are shown once; list or revoke them with: $cleanmap token list|revoke --db $db)
+
+MSG
+exec "$cleanmap" serve --db "$db" --port "$port" --web "$root/web"

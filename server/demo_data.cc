@@ -33,6 +33,12 @@ DemoSummary SeedDemo(mapstore::MapStore& store, const DemoConfig& config) {
     site.timezone = "Europe/Rome";
     store.CreateSite(site);
   }
+  store.PutZone(config.site_id,
+                {"street-south", {{-5.0, 5.0}, {2.5, 5.0}, {2.5, 13.0}, {-5.0, 13.0}}});
+  store.PutZone(config.site_id,
+                {"street-north", {{-5.0, 13.0}, {2.5, 13.0}, {2.5, 21.0}, {-5.0, 21.0}}});
+  store.PutZone(config.site_id,
+                {"shop-front", {{2.5, 12.0}, {6.5, 12.0}, {6.5, 20.0}, {2.5, 20.0}}});
   // Local midnight in Rome in winter is 23:00Z the day before.
   const double week_start = mapstore::ParseRfc3339(config.week_start + "T00:00:00+01:00").value();
   const std::vector<mapstore::Track> crowd = ReadObsmat(config.obsmat_path, 0.0, 1.0 / 25.0);

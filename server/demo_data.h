@@ -23,8 +23,8 @@ struct DemoSummary {
   int64_t dirt_observations = 0;
 };
 
-// Creates the site if missing and imports the week (idempotent: re-running replaces the same
-// missions). Throws on a bad obsmat file.
+// Creates the site and its three zones if missing and imports the week (idempotent: re-running
+// replaces the same missions). Throws on a bad obsmat file.
 DemoSummary SeedDemo(mapstore::MapStore& store, const DemoConfig& config);
 
 }  // namespace cleanmap::server
