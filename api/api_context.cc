@@ -26,11 +26,32 @@ void HeatmapCache::Put(const std::string& key, std::shared_ptr<const RenderedHea
   }
 }
 
-std::shared_ptr<const mapstore::SiteModel> SiteModelCache::Get(const std::string& site_id) {
-  const int64_t version = store_.DataVersion(site_id);  // NotFound for an unknown site
+SiteSnapshot SiteCache::Get(const std::string& site_id) {
+  const uint64_t generation = store_.write_generation();  // before reading: errs towards re-reading
+  const auto now = std::chrono::steady_clock::now();
+  {
+    std::lock_guard lock(mutex_);
+    const auto it = entries_.find(site_id);
+    if (it != entries_.end() && it->second.generation == generation &&
+        now - it->second.checked < max_age_) {
+      return it->second.snapshot;
+    }
+  }
+  // Version first: if the site changes in between, the snapshot is older, never newer, than it
+  // claims, and the next generation change re-reads it.
+  SiteSnapshot snapshot;
+  snapshot.data_version = store_.DataVersion(site_id);
+  snapshot.site = store_.GetSite(site_id);
+  std::lock_guard lock(mutex_);
+  entries_[site_id] = {snapshot, generation, now};
+  return snapshot;
+}
+
+std::shared_ptr<const mapstore::SiteModel> SiteModelCache::Get(const std::string& site_id,
+                                                               int64_t version) {
   std::lock_guard lock(mutex_);
   const auto it = models_.find(site_id);
-  if (it != models_.end() && it->second->data_version == version) return it->second;
+  if (it != models_.end() && it->second->data_version >= version) return it->second;
   auto model = std::make_shared<const mapstore::SiteModel>(BuildSiteModel(store_, site_id));
   models_[site_id] = model;
   return model;

@@ -3,6 +3,7 @@
 // site's data version so they can never serve stale answers.
 #pragma once
 
+#include <chrono>
 #include <list>
 #include <map>
 #include <memory>
@@ -46,11 +47,38 @@ class HeatmapCache {
       entries_;
 };
 
+struct SiteSnapshot {
+  mapstore::Site site;
+  int64_t data_version = 0;
+};
+
+// Each site and its data version without a database round trip per request: re-read only after
+// this process committed something, or after max_age (for writes by other processes, e.g. a
+// `cleanmap import` next to the server). Hot read paths take no store lock.
+class SiteCache {
+ public:
+  explicit SiteCache(mapstore::MapStore& store,
+                     std::chrono::milliseconds max_age = std::chrono::milliseconds(1000))
+      : store_(store), max_age_(max_age) {}
+  SiteSnapshot Get(const std::string& site_id);  // NotFound for an unknown site
+
+ private:
+  struct Entry {
+    SiteSnapshot snapshot;
+    uint64_t generation = 0;
+    std::chrono::steady_clock::time_point checked;
+  };
+  mapstore::MapStore& store_;
+  std::chrono::milliseconds max_age_;
+  std::mutex mutex_;
+  std::unordered_map<std::string, Entry> entries_;
+};
+
 class SiteModelCache {
  public:
   explicit SiteModelCache(mapstore::MapStore& store) : store_(store) {}
-  // The model for the site's current data version, building it if needed.
-  std::shared_ptr<const mapstore::SiteModel> Get(const std::string& site_id);
+  // The model for the given data version of the site, building it if the cached one is older.
+  std::shared_ptr<const mapstore::SiteModel> Get(const std::string& site_id, int64_t version);
 
  private:
   mapstore::MapStore& store_;
@@ -65,6 +93,7 @@ class ApiContext {
         config(api_config),
         auth(map_store),
         heatmaps(api_config.heatmap_cache_entries),
+        sites(map_store),
         models(map_store) {}
 
   mapstore::MapStore& store;
@@ -72,6 +101,7 @@ class ApiContext {
   TokenAuthenticator auth;
   Metrics metrics;
   HeatmapCache heatmaps;
+  SiteCache sites;
   SiteModelCache models;
 };
 

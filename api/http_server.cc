@@ -1,6 +1,9 @@
 #include "api/http_server.h"
 
 #include <httplib.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
 
 #include <algorithm>
 #include <cctype>
@@ -33,6 +36,7 @@ struct HttpServer::Impl {
   const Router& router;
   HttpServerConfig config;
   httplib::Server server;
+  socket_t listen_socket = INVALID_SOCKET;
 
   Impl(const Router& r, const HttpServerConfig& c) : router(r), config(c) {}
 
@@ -57,6 +61,14 @@ HttpServer::HttpServer(const Router& router, const HttpServerConfig& config)
   s.set_write_timeout(config.write_timeout_s, 0);
   s.set_keep_alive_max_count(static_cast<size_t>(std::max(1, config.keep_alive_max)));
   s.set_keep_alive_timeout(config.keep_alive_timeout_s);
+  // TCP_NODELAY: a response goes out as headers then body; with Nagle's algorithm and the
+  // client's delayed ACK each kept-alive request would wait ~40 ms. Accepted sockets inherit it.
+  s.set_socket_options([this](socket_t sock) {
+    impl_->listen_socket = sock;
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    setsockopt(sock, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
+  });
   if (!config.web_root.empty() && !s.set_mount_point("/", config.web_root)) {
     throw std::runtime_error("web root '" + config.web_root + "' is not a folder");
   }
@@ -114,6 +126,9 @@ int HttpServer::Bind() {
                              std::to_string(impl_->config.port) +
                              " (in use, or the address is not on this machine)");
   }
+  // cpp-httplib listens with a backlog of 5: a burst of new clients overflows it and their SYNs
+  // are retried a second later. Listening again on the bound socket only raises the backlog.
+  if (impl_->listen_socket != INVALID_SOCKET) ::listen(impl_->listen_socket, SOMAXCONN);
   return impl_->config.port;
 }
 

@@ -10,9 +10,10 @@ namespace cleanmap::api {
 class Router;
 
 struct HttpServerConfig {
-  std::string bind = "127.0.0.1";      // loopback unless told otherwise
-  int port = 8080;                     // 0: any free port (see HttpServer::Bind)
-  int threads = 8;                     // worker pool; each open connection holds one worker
+  std::string bind = "127.0.0.1";  // loopback unless told otherwise
+  int port = 8080;                 // 0: any free port (see HttpServer::Bind)
+  int threads = 128;  // worker pool; each open connection holds one worker, so this is also
+                      // the number of clients served at once
   size_t max_upload_bytes = 64 << 20;  // hard cap for any body (routes may set less)
   int read_timeout_s = 5;              // to receive a request (headers and body)
   int write_timeout_s = 5;             // to send a response

@@ -22,11 +22,14 @@ struct Selection {
   mapstore::LayerSelector selector;
   json selector_json;
   std::string cache_key;  // identifies the selection (not the data version)
+  int64_t data_version = 0;
 };
 
-Selection Select(mapstore::MapStore& store, const ApiRequest& r) {
+Selection Select(ApiContext& context, const ApiRequest& r) {
   Selection s;
-  s.site = store.GetSite(r.path_params.at("site"));
+  const SiteSnapshot snapshot = context.sites.Get(r.path_params.at("site"));
+  s.site = snapshot.site;
+  s.data_version = snapshot.data_version;
   const std::string& layer = r.path_params.at("layer");
   const auto name = mapstore::ParseLayerName(layer);
   if (!name) {
@@ -128,7 +131,7 @@ std::string Hex64(uint64_t v) {
 }
 
 ApiResponse HeatmapResponse(ApiContext& context, const ApiRequest& r, bool want_png) {
-  const Selection s = Select(context.store, r);
+  const Selection s = Select(context, r);
   api::HeatmapOptions options;
   const auto scale = OptionalNumber(r, "scale");
   if (scale) {
@@ -138,7 +141,7 @@ ApiResponse HeatmapResponse(ApiContext& context, const ApiRequest& r, bool want_
   options.value_min = OptionalNumber(r, "min");
   options.value_max = OptionalNumber(r, "max");
   options.max_pixels = static_cast<int>(context.config.max_heatmap_pixels);
-  const int64_t version = context.store.DataVersion(s.site.id);
+  const int64_t version = s.data_version;
   const std::string key = s.site.id + "|" + std::string(mapstore::ToString(s.layer)) + "|" +
                           s.cache_key + "|" + std::to_string(options.scale) + "|" +
                           r.Query("min").value_or("") + "|" + r.Query("max").value_or("");
@@ -195,7 +198,7 @@ ApiResponse HeatmapResponse(ApiContext& context, const ApiRequest& r, bool want_
 void AddLayerRoutes(Router& router, ApiContext& context) {
   router.Add(
       {"GET", "/api/v1/sites/{site}/layers/{layer}", kReaders, 0, [&context](const ApiRequest& r) {
-         const Selection s = Select(context.store, r);
+         const Selection s = Select(context, r);
          const mapstore::TiledLayer values =
              context.store.QueryLayer(s.site.id, s.layer, s.selector);
          const mapstore::GridGeometry geometry(s.site.cell_size);

@@ -82,7 +82,8 @@ void AddZoneRoutes(Router& router, ApiContext& context) {
 
   router.Add(
       {"GET", "/api/v1/sites/{site}/when-to-clean", kReaders, 0, [&context](const ApiRequest& r) {
-         const auto model = context.models.Get(r.path_params.at("site"));
+         const std::string& site = r.path_params.at("site");
+         const auto model = context.models.Get(site, context.sites.Get(site).data_version);
          mapstore::CleaningWindowQuery q;
          const auto zone = r.Query("zone");
          if (!zone) throw InvalidInput("?zone=NAME is required");
@@ -122,7 +123,8 @@ void AddZoneRoutes(Router& router, ApiContext& context) {
        }});
   router.Add(
       {"GET", "/api/v1/sites/{site}/where-to-clean", kReaders, 0, [&context](const ApiRequest& r) {
-         const auto model = context.models.Get(r.path_params.at("site"));
+         const std::string& site = r.path_params.at("site");
+         const auto model = context.models.Get(site, context.sites.Get(site).data_version);
          const double at = QueryInstant(r, "at", Now());
          const double duration = QueryDuration(r, "duration", 3600);
          json zones = json::array();

@@ -17,15 +17,15 @@ cd "$root"
 "$cleanmap" demo --db "$work/bench.db" >/dev/null
 token=$("$cleanmap" token create --db "$work/bench.db" --role viewer --name bench)
 port=$((20000 + RANDOM % 20000))
-# The server gets core 1 and wrk core 0, so neither steals the other's time.
-taskset -c 1 "$cleanmap" serve --db "$work/bench.db" --port "$port" --threads 64 >"$work/server.log" 2>&1 &
+# Server and wrk share the machine's two cores, as a server and its clients would.
+"$cleanmap" serve --db "$work/bench.db" --port "$port" >"$work/server.log" 2>&1 &
 server=$!
 for _ in $(seq 100); do curl -sf "http://127.0.0.1:$port/healthz" >/dev/null && break; sleep 0.1; done
 
 run() {  # name path
   local name=$1 path=$2 url="http://127.0.0.1:$port$2"
   curl -sf -o /dev/null -H "Authorization: Bearer $token" "$url"  # warm the cache
-  taskset -c 0 wrk -t1 -c64 -d"${seconds}s" --latency -H "Authorization: Bearer $token" "$url" \
+  wrk -t1 -c64 -d"${seconds}s" --latency -H "Authorization: Bearer $token" "$url" \
     >"$work/$name.txt"
   local rps p50 p99 errors
   rps=$(awk '/Requests\/sec/ {print $2}' "$work/$name.txt")

@@ -210,7 +210,7 @@ void MapStore::CreateSite(const Site& site) {
       .Bind(5, site.slot_minutes)
       .Bind(6, NowSeconds())
       .Run();
-  tx.Commit();
+  Commit(tx);
 }
 
 std::optional<Site> MapStore::FindSite(const std::string& id) {
@@ -287,7 +287,7 @@ void MapStore::CreateMission(const Mission& mission) {
   m.ended = false;
   m.end_t.reset();
   UpsertMissionRow(m);
-  tx.Commit();
+  Commit(tx);
 }
 
 std::optional<Mission> MapStore::FindMission(const std::string& id) {
@@ -423,7 +423,7 @@ void MapStore::AddPoses(const std::string& mission_id, std::span<const Pose> pos
   Transaction tx(*db_);
   RequireOpen(GetMissionLocked(mission_id));
   InsertPoses(mission_id, poses);
-  tx.Commit();
+  Commit(tx);
 }
 
 void MapStore::AddTracks(const std::string& mission_id, std::span<const Track> tracks) {
@@ -432,7 +432,7 @@ void MapStore::AddTracks(const std::string& mission_id, std::span<const Track> t
   Transaction tx(*db_);
   RequireOpen(GetMissionLocked(mission_id));
   MergeTracks(mission_id, tracks);
-  tx.Commit();
+  Commit(tx);
 }
 
 void MapStore::AddDirtObservations(const std::string& mission_id,
@@ -442,7 +442,7 @@ void MapStore::AddDirtObservations(const std::string& mission_id,
   Transaction tx(*db_);
   RequireOpen(GetMissionLocked(mission_id));
   InsertDirt(mission_id, observations);
-  tx.Commit();
+  Commit(tx);
 }
 
 void MapStore::DeleteMissionData(const std::string& mission_id) {
@@ -478,7 +478,7 @@ void MapStore::EndMission(const std::string& mission_id, std::optional<double> e
   m.ended = true;
   UpsertMissionRow(m);
   RecomputeMission(mission_id);
-  tx.Commit();
+  Commit(tx);
 }
 
 void MapStore::ImportMission(const MissionData& data) {
@@ -520,7 +520,7 @@ void MapStore::ImportMission(const MissionData& data) {
   MergeTracks(m.id, data.tracks);
   InsertDirt(m.id, data.dirt);
   RecomputeMission(m.id);
-  tx.Commit();
+  Commit(tx);
 }
 
 // ------------------------------------------------------------------------- contributions
@@ -773,7 +773,7 @@ void MapStore::PutZone(const std::string& site_id, const Zone& zone) {
       .BindBlob(3, PackPolygon(zone.polygon))
       .Run();
   BumpDataVersion(site_id);
-  tx.Commit();
+  Commit(tx);
 }
 
 std::vector<Zone> MapStore::ListZones(const std::string& site_id) {
@@ -796,8 +796,13 @@ bool MapStore::DeleteZone(const std::string& site_id, const std::string& name) {
       .Run();
   const bool deleted = db_->Changes() > 0;
   if (deleted) BumpDataVersion(site_id);
-  tx.Commit();
+  Commit(tx);
   return deleted;
+}
+
+void MapStore::Commit(Transaction& tx) {
+  tx.Commit();
+  write_generation_.fetch_add(1, std::memory_order_release);
 }
 
 void MapStore::BumpDataVersion(const std::string& site_id) {
@@ -849,7 +854,7 @@ void MapStore::CreateToken(const TokenRecord& token) {
       .BindBlob(3, token.hash)
       .Bind(4, NowSeconds())
       .Run();
-  tx.Commit();
+  Commit(tx);
 }
 
 bool MapStore::RevokeToken(const std::string& name) {
@@ -860,7 +865,7 @@ bool MapStore::RevokeToken(const std::string& name) {
       .Bind(2, name)
       .Run();
   const bool revoked = db_->Changes() > 0;
-  tx.Commit();
+  Commit(tx);
   return revoked;
 }
 

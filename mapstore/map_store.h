@@ -10,6 +10,7 @@
 // Threads: one writer; all methods are serialised by an internal mutex.
 #pragma once
 
+#include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -26,6 +27,7 @@
 namespace cleanmap::mapstore {
 
 class SqliteDb;
+class Transaction;
 
 struct MapStoreConfig {
   std::string path;              // SQLite file; created if missing
@@ -98,6 +100,9 @@ class MapStore {
   // Bumped in the same transaction as every change to the site's layers or zones: a cache
   // keyed on it is never stale.
   int64_t DataVersion(const std::string& site_id);
+  // Counts this process's commits. A reader that remembers it can skip re-reading DataVersion
+  // while it is unchanged; writes by other processes are seen only through DataVersion.
+  uint64_t write_generation() const { return write_generation_.load(std::memory_order_acquire); }
 
   // Zones: named polygons per site. PutZone validates (>= 3 finite vertices) and replaces.
   void PutZone(const std::string& site_id, const Zone& zone);
@@ -132,10 +137,12 @@ class MapStore {
   void RecomputeMission(const std::string& mission_id);
   void UpsertMissionRow(const Mission& mission);
   void BumpDataVersion(const std::string& site_id);
+  void Commit(Transaction& tx);  // commits and counts the commit in write_generation_
 
   MapStoreConfig config_;
   std::mutex mutex_;
   std::unique_ptr<SqliteDb> db_;
+  std::atomic<uint64_t> write_generation_{0};
 };
 
 // Site and mission ids: 1..64 characters of [A-Za-z0-9._-]. Throws InvalidInput otherwise.

@@ -2,7 +2,7 @@
 // one place, with every value validated. Command-line options override the file.
 //
 //   {
-//     "http":  {"bind": "127.0.0.1", "port": 8080, "threads": 8, "max_upload_bytes": 67108864,
+//     "http":  {"bind": "127.0.0.1", "port": 8080, "threads": 128, "max_upload_bytes": 67108864,
 //               "read_timeout_s": 5, "write_timeout_s": 5, "keep_alive_max": 100,
 //               "keep_alive_timeout_s": 5, "web_root": "web"},
 //     "api":   {"max_body_bytes": 4194304, "heatmap_cache_entries": 512,
