@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "mapstore/time_format.h"
+#include "tests/testing/api_matrix.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap::api {
@@ -53,38 +54,18 @@ class RoutesTest : public ::testing::Test {
   }
   json Json(const ApiResponse& r) { return json::parse(r.body); }
 
-  // A site with a zone and one ended mission: someone stands in the aisle on Monday 10:00.
-  void Seed() {
-    ASSERT_EQ(Call("POST", "/api/v1/sites", operator_,
-                   R"({"id":"shop","timezone":"Europe/Rome","name":"Shop"})")
-                  .status,
-              201);
-    ASSERT_EQ(Call("POST", "/api/v1/sites/shop/zones", operator_,
-                   R"({"name":"aisle","polygon":[[0,0],[4,0],[4,2],[0,2]]})")
-                  .status,
-              201);
-    ASSERT_EQ(
-        Call("POST", "/api/v1/sites/shop/missions", robot_, R"({"id":"m1","robot":"r1"})").status,
-        201);
-    json poses = json::array(), points = json::array();
-    const double t0 = mapstore::ParseRfc3339("2026-12-07T10:00:00+01:00").value();
-    for (int k = 0; k <= 600; ++k) {
-      poses.push_back({{"t", t0 + k}, {"x", 2.0}, {"y", 1.0}, {"yaw", 0.0}});
-      points.push_back({{"t", mapstore::FormatRfc3339(t0 + k)}, {"x", 1.0}, {"y", 1.0}});
-    }
-    ASSERT_EQ(Call("POST", "/api/v1/missions/m1/poses", robot_, poses.dump()).status, 200);
-    ASSERT_EQ(Call("POST", "/api/v1/missions/m1/tracks", robot_,
-                   json::array({{{"track_id", 7}, {"points", points}}}).dump())
-                  .status,
-              200);
-    ASSERT_EQ(
-        Call("POST", "/api/v1/missions/m1/dirt", robot_,
-             json::array({{{"t", t0 + 5}, {"x", 3.1}, {"y", 1.1}, {"score", 9.5}, {"dirty", true}}})
-                 .dump())
-            .status,
-        200);
-    ASSERT_EQ(Call("POST", "/api/v1/missions/m1/end", robot_).status, 200);
+  testing::Send Sender() {
+    return [this](const std::string& method, const std::string& target, const std::string& role,
+                  const std::string& body, const std::string& type) {
+      const std::map<std::string, std::string> tokens = {
+          {"robot", robot_}, {"operator", operator_}, {"viewer", viewer_}, {"bogus", "cm_bogus"}};
+      const auto it = tokens.find(role);
+      const ApiResponse r = Call(method, target, it == tokens.end() ? "" : it->second, body,
+                                 type.empty() ? "application/json" : type);
+      return testing::Reply{r.status, r.content_type, r.body};
+    };
   }
+  void Seed() { ASSERT_TRUE(testing::SeedShop(Sender())); }
 
   testing::TempDir dir_{"routes_test"};
   std::unique_ptr<mapstore::MapStore> store_;
@@ -95,51 +76,7 @@ class RoutesTest : public ::testing::Test {
 
 TEST_F(RoutesTest, AuthMatrix) {
   Seed();
-  struct Case {
-    std::string method, target, body;
-    std::set<std::string> allowed;  // roles answered with something other than 401/403
-  };
-  const std::vector<Case> cases = {
-      {"GET", "/api/v1/sites", "", {"robot", "operator", "viewer"}},
-      {"POST", "/api/v1/sites", R"({"id":"s2","timezone":"UTC"})", {"operator"}},
-      {"GET", "/api/v1/sites/shop", "", {"robot", "operator", "viewer"}},
-      {"GET", "/api/v1/sites/shop/missions", "", {"robot", "operator", "viewer"}},
-      {"POST", "/api/v1/sites/shop/missions", R"({"id":"m9"})", {"robot"}},
-      {"GET", "/api/v1/missions/m1", "", {"robot", "operator", "viewer"}},
-      {"POST", "/api/v1/missions/m9/poses", "[]", {"robot"}},
-      {"POST", "/api/v1/missions/m9/tracks", "[]", {"robot"}},
-      {"POST", "/api/v1/missions/m9/dirt", "[]", {"robot"}},
-      {"POST", "/api/v1/missions/m9/end", "", {"robot"}},
-      {"GET", "/api/v1/sites/shop/layers/presence?slot=mon-10", "", {"operator", "viewer"}},
-      {"GET", "/api/v1/sites/shop/heatmaps/presence.png?slot=mon-10", "", {"operator", "viewer"}},
-      {"GET", "/api/v1/sites/shop/heatmaps/presence.json?slot=mon-10", "", {"operator", "viewer"}},
-      {"GET", "/api/v1/sites/shop/zones", "", {"operator", "viewer"}},
-      {"POST",
-       "/api/v1/sites/shop/zones",
-       R"({"name":"z","polygon":[[0,0],[1,0],[0,1]]})",
-       {"operator"}},
-      {"DELETE", "/api/v1/sites/shop/zones/z", "", {"operator"}},
-      {"GET", "/api/v1/sites/shop/when-to-clean?zone=aisle", "", {"operator", "viewer"}},
-      {"GET", "/api/v1/sites/shop/where-to-clean", "", {"operator", "viewer"}},
-      {"GET", "/metrics", "", {"operator", "viewer"}},
-  };
-  const std::map<std::string, std::string> tokens = {
-      {"robot", robot_}, {"operator", operator_}, {"viewer", viewer_}};
-  for (const Case& c : cases) {
-    EXPECT_EQ(Call(c.method, c.target, "", c.body).status, 401) << c.method << " " << c.target;
-    EXPECT_EQ(Call(c.method, c.target, "cm_not_a_token", c.body).status, 401) << c.target;
-    for (const auto& [role, token] : tokens) {
-      const int status = Call(c.method, c.target, token, c.body).status;
-      if (c.allowed.count(role)) {
-        EXPECT_LT(status, 400) << role << " " << c.method << " " << c.target;
-      } else {
-        EXPECT_EQ(status, 403) << role << " " << c.method << " " << c.target;
-      }
-    }
-  }
-  for (const char* open : {"/healthz", "/readyz", "/api/v1/openapi.yaml"}) {
-    EXPECT_EQ(Call("GET", open, "").status, 200) << open;
-  }
+  testing::RunAuthMatrix(Sender());
 }
 
 TEST_F(RoutesTest, IngestedMissionShowsInLayersAndHeatmaps) {
@@ -245,76 +182,9 @@ TEST_F(RoutesTest, PlanningAnswers) {
 
 TEST_F(RoutesTest, BadInputGetsClearProblemsAndStoresNothing) {
   Seed();
-  struct Case {
-    std::string method, target, token, body, type;
-    int status;
-    std::string detail;  // a fragment the detail must contain
-  };
-  const std::string r = robot_, o = operator_, v = viewer_;
-  const std::vector<Case> cases = {
-      {"POST", "/api/v1/sites", o, "{not json", "application/json", 400, "not valid JSON"},
-      {"POST", "/api/v1/sites", o, R"({"id":"x"})", "application/json", 400,
-       "/timezone is missing"},
-      {"POST", "/api/v1/sites", o, R"({"id":"x","timezone":"Mars/Base"})", "application/json", 400,
-       "unknown IANA time zone"},
-      {"POST", "/api/v1/sites", o, R"({"id":"shop","timezone":"UTC"})", "application/json", 409,
-       "already exists"},
-      {"POST", "/api/v1/sites", o, R"({"id":"x","timezone":"UTC"})", "text/plain", 415,
-       "application/json"},
-      {"POST", "/api/v1/sites/shop/missions", r, R"({"id":"m2"})", "application/json", 201, ""},
-      {"POST", "/api/v1/missions/m2/poses", r, R"([{"t":1,"x":"NaN","y":0,"yaw":0}])",
-       "application/json", 400, "/0/x must be a finite number"},
-      {"POST", "/api/v1/missions/m2/poses", r, R"([{"t":1,"x":1e999,"y":0,"yaw":0}])",
-       "application/json", 400, "number overflow"},
-      {"POST", "/api/v1/missions/m2/poses", r, R"({"t":1})", "application/json", 400,
-       "must be an array"},
-      {"POST", "/api/v1/missions/m2/tracks", r,
-       R"([{"track_id":1,"points":[{"t":"yesterday","x":0,"y":0}]}])", "application/json", 400,
-       "/0/points/0/t must be an RFC 3339 time"},
-      {"POST", "/api/v1/missions/m2/dirt", r, R"([{"t":1,"x":0,"y":0,"score":1,"dirty":"yes"}])",
-       "application/json", 400, "/0/dirty must be true or false"},
-      {"POST", "/api/v1/missions/nope/poses", r, "[]", "application/json", 404, "no mission"},
-      {"POST", "/api/v1/missions/m1/poses", r, R"([{"t":1,"x":0,"y":0,"yaw":0}])",
-       "application/json", 409, "has ended"},
-      {"GET", "/api/v1/sites/shop/layers/presence", v, "", "", 400, "exactly one of"},
-      {"GET", "/api/v1/sites/shop/layers/presence?slot=noon", v, "", "", 400,
-       "unknown slot 'noon'"},
-      {"GET", "/api/v1/sites/shop/layers/smell?slot=mon-10", v, "", "", 404, "no layer 'smell'"},
-      {"GET", "/api/v1/sites/nowhere/layers/presence?slot=mon-10", v, "", "", 404, "no site"},
-      {"GET", "/api/v1/sites/shop/layers/presence?slot=mon-10&bbox=0,0,1", v, "", "", 400, "bbox"},
-      {"GET", "/api/v1/sites/shop/layers/presence?slot=mon-10&bbox=-1e5,-1e5,1e5,1e5", v, "", "",
-       422, "more than"},
-      {"GET", "/api/v1/sites/shop/heatmaps/presence.png?slot=mon-10&scale=99", v, "", "", 400,
-       "scale"},
-      {"POST", "/api/v1/sites/shop/zones", o, R"({"name":"z","polygon":[[0,0],[1,1]]})",
-       "application/json", 400, "at least 3 vertices"},
-      {"POST", "/api/v1/sites/shop/zones", o, R"({"name":"z","polygon":[[0,0],[1,"a"],[2,0]]})",
-       "application/json", 400, "/polygon/1"},
-      {"DELETE", "/api/v1/sites/shop/zones/nothere", o, "", "", 404, "no zone"},
-      {"GET", "/api/v1/sites/shop/when-to-clean", v, "", "", 400, "?zone=NAME is required"},
-      {"GET", "/api/v1/sites/shop/when-to-clean?zone=roof", v, "", "", 404, "no zone 'roof'"},
-      {"GET", "/api/v1/sites/shop/when-to-clean?zone=aisle&duration=45min", v, "", "", 400,
-       "ISO 8601 duration"},
-      {"GET",
-       "/api/v1/sites/shop/"
-       "when-to-clean?zone=aisle&from=2026-12-07T10:00:00Z&to=2026-12-07T09:00:00Z",
-       v, "", "", 400, "end after it starts"},
-      {"GET", "/api/v1/sites/shop/where-to-clean?at=tomorrow", v, "", "", 400, "RFC 3339"},
-      {"GET", "/api/v1/nothing", v, "", "", 404, "no route"},
-  };
-  for (const Case& c : cases) {
-    const ApiResponse resp = Call(c.method, c.target, c.token, c.body, c.type);
-    EXPECT_EQ(resp.status, c.status) << c.method << " " << c.target << ": " << resp.body;
-    if (c.status >= 400) {
-      EXPECT_EQ(resp.content_type, "application/problem+json") << c.target;
-      const json problem = Json(resp);
-      EXPECT_EQ(problem["status"], c.status);
-      EXPECT_NE(problem["detail"].get<std::string>().find(c.detail), std::string::npos)
-          << c.target << ": " << problem["detail"];
-    }
-  }
+  testing::RunBadInputMatrix(Sender());
   // Nothing of the rejected pose batches was stored.
-  EXPECT_EQ(Json(Call("GET", "/api/v1/missions/m2", v))["poses"], 0);
+  EXPECT_EQ(Json(Call("GET", "/api/v1/missions/m2", viewer_))["poses"], 0);
 }
 
 TEST_F(RoutesTest, MissionCreationIsIdempotentAndIdsAreGenerated) {

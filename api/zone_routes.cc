@@ -91,7 +91,8 @@ void AddZoneRoutes(Router& router, ApiContext& context) {
          q.zone = *zone;
          q.duration_s = QueryDuration(r, "duration", 3600);
          q.step_s = QueryDuration(r, "step", 900);
-         q.from = QueryInstant(r, "from", std::ceil(Now() / q.step_s) * q.step_s);  // next whole step
+         q.from =
+             QueryInstant(r, "from", std::ceil(Now() / q.step_s) * q.step_s);  // next whole step
          q.to = QueryInstant(r, "to", q.from + 86400);
          if (const auto limit = r.Query("limit")) {
            int n = 0;

@@ -11,6 +11,7 @@
 
 #include "api/auth.h"
 #include "mapstore/map_store.h"
+#include "tests/testing/api_matrix.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/temp_dir.h"
 
@@ -222,6 +223,43 @@ TEST_F(ServerIntegrationTest, SigtermLetsAnInFlightWriteFinish) {
   } else {
     EXPECT_TRUE(poses == 0 || poses == 40000) << "a write is all or nothing";
   }
+}
+
+// The same auth and bad-input matrices as api/routes_test.cc, through the real HTTP stack.
+TEST(ServerMatrixTest, AuthAndBadInputMatricesOverHttp) {
+  testing::TempDir dir("server_matrix");
+  const std::string db = dir.File("map.db");
+  std::map<std::string, std::string> tokens;
+  {
+    mapstore::MapStoreConfig config;
+    config.path = db;
+    mapstore::MapStore store(config);
+    for (const auto& [name, role] : {std::pair{"robot", api::Role::kRobot},
+                                     {"operator", api::Role::kOperator},
+                                     {"viewer", api::Role::kViewer}}) {
+      tokens[name] = api::IssueToken(store, name, role);
+    }
+  }
+  tokens["bogus"] = "cm_bogus";
+  testing::ServerProcess server(db);
+  httplib::Client http("127.0.0.1", server.port());
+  const testing::Send send = [&](const std::string& method, const std::string& target,
+                                 const std::string& role, const std::string& body,
+                                 const std::string& type) {
+    httplib::Request request;
+    request.method = method;
+    request.path = target;
+    if (tokens.count(role)) request.set_header("Authorization", "Bearer " + tokens[role]);
+    if (!type.empty()) request.set_header("Content-Type", type);
+    request.body = body;
+    const auto result = http.send(request);
+    if (!result) return testing::Reply{};
+    return testing::Reply{result->status, result->get_header_value("Content-Type"), result->body};
+  };
+  ASSERT_TRUE(testing::SeedShop(send));
+  testing::RunAuthMatrix(send);
+  testing::RunBadInputMatrix(send);
+  EXPECT_EQ(server.Terminate(), 0);
 }
 
 }  // namespace
