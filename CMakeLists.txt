@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
-project(cleanmap VERSION 0.1.0 LANGUAGES CXX)
+# C too: PCL's VTK dependency looks for MPI::MPI_C.
+project(cleanmap VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

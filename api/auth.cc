@@ -4,7 +4,7 @@
 #include <openssl/evp.h>
 #include <openssl/rand.h>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 #include "mapstore/map_store.h"
 
 namespace cleanmap::api {

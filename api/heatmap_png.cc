@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "api/png_writer.h"
-#include "mapstore/errors.h"
+#include "common/errors.h"
 
 namespace cleanmap::api {
 

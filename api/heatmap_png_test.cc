@@ -5,7 +5,7 @@
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 
 namespace cleanmap::api {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 #include "mapstore/time_format.h"
 
 namespace cleanmap::api {

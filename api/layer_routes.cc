@@ -8,7 +8,7 @@
 #include "api/heatmap_png.h"
 #include "api/json_body.h"
 #include "api/routes.h"
-#include "mapstore/errors.h"
+#include "common/errors.h"
 #include "mapstore/time_slots.h"
 
 namespace cleanmap::api {

@@ -6,7 +6,7 @@
 
 #include "api/auth.h"
 #include "api/metrics.h"
-#include "mapstore/errors.h"
+#include "common/errors.h"
 
 namespace cleanmap::api {
 namespace {

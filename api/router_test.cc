@@ -6,7 +6,7 @@
 
 #include "api/auth.h"
 #include "api/metrics.h"
-#include "mapstore/errors.h"
+#include "common/errors.h"
 #include "mapstore/map_store.h"
 #include "tests/testing/temp_dir.h"
 

@@ -4,7 +4,7 @@
 
 #include "api/json_body.h"
 #include "api/routes.h"
-#include "mapstore/errors.h"
+#include "common/errors.h"
 #include "mapstore/time_format.h"
 
 namespace cleanmap::api {

@@ -9,8 +9,8 @@
 #include <set>
 #include <tuple>
 
+#include "common/errors.h"
 #include "mapstore/dirt_filter.h"
-#include "mapstore/errors.h"
 #include "mapstore/record_blob.h"
 #include "mapstore/schema.h"
 #include "mapstore/sqlite_db.h"

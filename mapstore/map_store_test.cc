@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 #include "mapstore/schema.h"
 #include "mapstore/sqlite_db.h"
 #include "mapstore/time_format.h"

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 #include "mapstore/map_store.h"
 #include "mapstore/zone_cells.h"
 

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 #include "mapstore/map_store.h"
 #include "mapstore/time_format.h"
 #include "tests/testing/temp_dir.h"

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 #include "mapstore/types.h"
 
 namespace cleanmap::mapstore {

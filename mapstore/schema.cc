@@ -3,7 +3,7 @@
 #include <array>
 #include <string>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 #include "mapstore/sqlite_db.h"
 
 namespace cleanmap::mapstore {

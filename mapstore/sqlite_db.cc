@@ -2,7 +2,7 @@
 
 #include <sqlite3.h>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 
 namespace cleanmap::mapstore {
 namespace {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 
 namespace cleanmap::mapstore {
 namespace {

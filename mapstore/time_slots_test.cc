@@ -4,7 +4,7 @@
 
 #include <map>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 #include "mapstore/time_format.h"
 
 namespace cleanmap::mapstore {

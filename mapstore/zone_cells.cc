@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 
 namespace cleanmap::mapstore {
 

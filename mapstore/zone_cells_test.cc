@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 
 namespace cleanmap::mapstore {
 namespace {

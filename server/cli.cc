@@ -8,7 +8,7 @@
 
 #include "api/auth.h"
 #include "api/heatmap_png.h"
-#include "mapstore/errors.h"
+#include "common/errors.h"
 #include "mapstore/map_store.h"
 #include "mapstore/time_format.h"
 #include "mapstore/time_slots.h"

@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 
 namespace cleanmap::server {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 #include "mapstore/time_format.h"
 
 namespace cleanmap::server {

@@ -4,7 +4,7 @@
 
 #include <sstream>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 
 namespace cleanmap::server {
 namespace {

@@ -4,7 +4,7 @@
 #include <map>
 #include <sstream>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 #include "server/csv_table.h"
 
 namespace cleanmap::server {

@@ -5,7 +5,7 @@
 
 #include <fstream>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap::server {

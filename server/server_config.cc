@@ -5,7 +5,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "mapstore/errors.h"
+#include "common/errors.h"
 
 namespace cleanmap::server {
 namespace {

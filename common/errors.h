@@ -1,4 +1,5 @@
-// Error types shared by the map store and everything above it. The API maps them onto HTTP
+// Error types shared by every library (perception, mapstore, api, server): each says what was
+// wrong in words a user can act on. The API maps them onto HTTP
 // statuses (InvalidInput -> 400/422, NotFound -> 404, Conflict -> 409); the CLI prints them.
 #pragma once
 
