@@ -5,3 +5,9 @@ target_link_libraries(mapstore_bench PRIVATE cleanmap_mapstore benchmark::benchm
 
 add_executable(api_bench api_bench.cc)
 target_link_libraries(api_bench PRIVATE cleanmap_api benchmark::benchmark cleanmap_warnings)
+
+add_executable(lidar_bench lidar_bench.cc)
+target_include_directories(lidar_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(lidar_bench PRIVATE cleanmap_perception_lidar benchmark::benchmark
+                      ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
+                      cleanmap_warnings)
