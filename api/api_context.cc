@@ -1,5 +1,7 @@
 #include "api/api_context.h"
 
+#include "api/api_types.h"
+
 namespace cleanmap::api {
 
 std::shared_ptr<const RenderedHeatmap> HeatmapCache::Find(const std::string& key) {
@@ -55,6 +57,19 @@ std::shared_ptr<const mapstore::SiteModel> SiteModelCache::Get(const std::string
   auto model = std::make_shared<const mapstore::SiteModel>(BuildSiteModel(store_, site_id));
   models_[site_id] = model;
   return model;
+}
+
+std::shared_ptr<const perception::HumanDetector> LidarDetectorHolder::Get() {
+  std::lock_guard lock(mutex_);
+  if (!detector_) {
+    try {
+      detector_ = std::make_shared<const perception::HumanDetector>(config_);
+    } catch (const std::exception& e) {
+      throw ApiError(503, "Detector unavailable",
+                     std::string("the lidar human detector could not load: ") + e.what());
+    }
+  }
+  return detector_;
 }
 
 }  // namespace cleanmap::api

@@ -15,13 +15,16 @@
 #include "api/metrics.h"
 #include "mapstore/map_store.h"
 #include "mapstore/planner.h"
+#include "perception/lidar/human_detector.h"
 
 namespace cleanmap::api {
 
 struct ApiConfig {
-  size_t max_body_bytes = 4 << 20;      // JSON bodies
-  size_t heatmap_cache_entries = 512;   // rendered PNGs kept in memory
-  int64_t max_layer_cells = 1'000'000;  // largest grid a layer request may return
+  size_t max_body_bytes = 4 << 20;        // JSON bodies
+  size_t max_frame_bytes = 32 << 20;      // sensor frames (clouds) on the perception routes
+  perception::HumanDetectorConfig lidar;  // model, threshold and clustering of the lidar route
+  size_t heatmap_cache_entries = 512;     // rendered PNGs kept in memory
+  int64_t max_layer_cells = 1'000'000;    // largest grid a layer request may return
   int64_t max_heatmap_pixels = 4096 * 4096;
 };
 
@@ -86,6 +89,19 @@ class SiteModelCache {
   std::map<std::string, std::shared_ptr<const mapstore::SiteModel>> models_;
 };
 
+// The lidar human detector, loaded on first use so that a server without the model files still
+// serves everything else (the perception routes then answer 503 with the reason).
+class LidarDetectorHolder {
+ public:
+  explicit LidarDetectorHolder(const perception::HumanDetectorConfig& config) : config_(config) {}
+  std::shared_ptr<const perception::HumanDetector> Get();
+
+ private:
+  perception::HumanDetectorConfig config_;
+  std::mutex mutex_;
+  std::shared_ptr<const perception::HumanDetector> detector_;
+};
+
 class ApiContext {
  public:
   ApiContext(mapstore::MapStore& map_store, const ApiConfig& api_config)
@@ -94,6 +110,7 @@ class ApiContext {
         auth(map_store),
         heatmaps(api_config.heatmap_cache_entries),
         sites(map_store),
+        lidar(api_config.lidar),
         models(map_store) {}
 
   mapstore::MapStore& store;
@@ -102,6 +119,7 @@ class ApiContext {
   Metrics metrics;
   HeatmapCache heatmaps;
   SiteCache sites;
+  LidarDetectorHolder lidar;
   SiteModelCache models;
 };
 

@@ -393,3 +393,24 @@ paths:
         - {name: duration, in: query, description: "ISO 8601, default PT1H", schema: {type: string}}
       responses:
         "200": {description: zones with score, dirty_fraction, expected_dirty_m2, expected_people, reason}
+  /api/v1/perception/lidar:
+    post:
+      summary: detect people in one lidar cloud (robot); stateless, nothing is stored
+      description: >-
+        The FLOBOT 3D-lidar detector: z pass-through, ring clustering, human-size volume filter,
+        71 features, the shipped SVM, probability threshold 0.7. Results are in the sensor frame.
+      parameters:
+        - {name: candidates, in: query, description: "true: every cluster that passed the volume filter, with features", schema: {type: boolean}}
+      requestBody:
+        required: true
+        content:
+          application/octet-stream:
+            schema: {type: string, format: binary, description: "float32 x, y, z, intensity records, little-endian"}
+          application/x-pcd:
+            schema: {type: string, format: binary, description: "a PCD file (ascii, binary or binary_compressed)"}
+      responses:
+        "200": {description: "detections: centroid, box, probability, person, points"}
+        "400": {$ref: "#/components/responses/Problem"}
+        "413": {$ref: "#/components/responses/Problem"}
+        "415": {$ref: "#/components/responses/Problem"}
+        "503": {$ref: "#/components/responses/Problem"}

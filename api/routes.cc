@@ -9,6 +9,7 @@ std::unique_ptr<Router> BuildRouter(ApiContext& context) {
   AddSiteRoutes(*router, context);
   AddLayerRoutes(*router, context);
   AddZoneRoutes(*router, context);
+  AddPerceptionRoutes(*router, context);
   return router;
 }
 

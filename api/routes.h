@@ -14,10 +14,11 @@ inline const std::set<Role> kReadersAndRobots = {Role::kViewer, Role::kOperator,
 inline const std::set<Role> kOperators = {Role::kOperator};
 inline const std::set<Role> kRobots = {Role::kRobot};
 
-void AddServiceRoutes(Router& router, ApiContext& context);  // health, readiness, metrics, spec
-void AddSiteRoutes(Router& router, ApiContext& context);     // sites, missions and ingest
-void AddLayerRoutes(Router& router, ApiContext& context);    // layer grids and heatmap PNGs
-void AddZoneRoutes(Router& router, ApiContext& context);     // zones, when and where to clean
+void AddServiceRoutes(Router& router, ApiContext& context);     // health, readiness, metrics, spec
+void AddSiteRoutes(Router& router, ApiContext& context);        // sites, missions and ingest
+void AddLayerRoutes(Router& router, ApiContext& context);       // layer grids and heatmap PNGs
+void AddZoneRoutes(Router& router, ApiContext& context);        // zones, when and where to clean
+void AddPerceptionRoutes(Router& router, ApiContext& context);  // stateless detectors
 
 std::unique_ptr<Router> BuildRouter(ApiContext& context);
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
@@ -197,6 +198,50 @@ TEST_F(RoutesTest, MissionCreationIsIdempotentAndIdsAreGenerated) {
   ASSERT_EQ(Call("POST", "/api/v1/sites", operator_, R"({"id":"other","timezone":"UTC"})").status,
             201);
   EXPECT_EQ(Call("POST", "/api/v1/sites/other/missions", robot_, R"({"id":"m1"})").status, 409);
+}
+
+std::string FileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST_F(RoutesTest, LidarPerceptionRouteDetectsInUploadedClouds) {
+  const std::string scan = FileBytes("../shared/data/pointclouds/fast_gicp/251370668.pcd");
+  const ApiResponse pcd =
+      Call("POST", "/api/v1/perception/lidar", robot_, scan, "application/x-pcd");
+  ASSERT_EQ(pcd.status, 200) << pcd.body;
+  const json found = Json(pcd);
+  EXPECT_EQ(found["frame"], "sensor");
+  EXPECT_EQ(found["points"], 69088 - 5032);
+  EXPECT_EQ(found["dropped_points"], 5032);
+  ASSERT_FALSE(found["detections"].empty());
+  for (const auto& d : found["detections"]) {
+    EXPECT_GE(d["probability"].get<double>(), 0.7);
+    EXPECT_TRUE(d["person"].get<bool>());
+  }
+  const ApiResponse all =
+      Call("POST", "/api/v1/perception/lidar?candidates=true", robot_, scan, "application/x-pcd");
+  EXPECT_GE(Json(all)["candidates"].size(), found["detections"].size());
+  EXPECT_EQ(Json(all)["candidates"][0]["features"].size(), 71u);
+  // The KITTI pedestrian as raw float32 records.
+  const std::string bin = FileBytes("../shared/data/pointclouds/kitti/000000_Pedestrian_0.bin");
+  const ApiResponse raw =
+      Call("POST", "/api/v1/perception/lidar", robot_, bin, "application/octet-stream");
+  ASSERT_EQ(raw.status, 200) << raw.body;
+  EXPECT_EQ(Json(raw)["points"], 377);
+  // Mistakes.
+  EXPECT_EQ(
+      Call("POST", "/api/v1/perception/lidar", viewer_, bin, "application/octet-stream").status,
+      403);
+  EXPECT_EQ(Call("POST", "/api/v1/perception/lidar", robot_, bin, "application/json").status, 415);
+  EXPECT_EQ(Call("POST", "/api/v1/perception/lidar", robot_, bin.substr(0, 10),
+                 "application/octet-stream")
+                .status,
+            400);
+  const ApiResponse junk =
+      Call("POST", "/api/v1/perception/lidar", robot_, "not a cloud", "application/x-pcd");
+  EXPECT_EQ(junk.status, 400);
+  EXPECT_NE(Json(junk)["detail"].get<std::string>().find("not a readable PCD"), std::string::npos);
 }
 
 TEST_F(RoutesTest, OpenApiDescribesEveryRegisteredRoute) {

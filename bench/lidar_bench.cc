@@ -127,12 +127,24 @@ void BM_PclSingleTolerance(benchmark::State& state) {
   state.counters["people"] = static_cast<double>(people);
 }
 
-BENCHMARK(BM_CleanmapDetector)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_PclReferenceRings)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)
-    ->Repetitions(3)->ReportAggregatesOnly(true);
-BENCHMARK(BM_PclSingleTolerance)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)
-    ->Repetitions(3)->ReportAggregatesOnly(true);
+BENCHMARK(BM_CleanmapDetector)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_PclReferenceRings)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_PclSingleTolerance)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace cleanmap::perception

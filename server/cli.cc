@@ -12,6 +12,9 @@
 #include "mapstore/map_store.h"
 #include "mapstore/time_format.h"
 #include "mapstore/time_slots.h"
+#include "perception/lidar/cloud_io.h"
+#include "perception/lidar/detection_json.h"
+#include "perception/lidar/human_detector.h"
 #include "server/command_line.h"
 #include "server/demo_data.h"
 #include "server/mission_files.h"
@@ -35,6 +38,8 @@ commands:
   heatmap     --db DB --site SITE --layer LAYER (--slot SLOT | --mission ID) --out FILE.png
               [--scale N] [--min V] [--max V]
   demo        --db DB [--site SITE] [--obsmat FILE]
+  detect-humans [--model M --range R] [--layout flobot71|online61] [--threshold P]
+              [--candidates] CLOUD.pcd|CLOUD.bin...   (JSON detections per file)
   serve       --db DB [--port 8080] [--bind 127.0.0.1] [--config FILE] [--web DIR] [--threads N]
   token create --db DB --role robot|operator|viewer --name NAME   (prints the token once)
   token revoke --db DB --name NAME
@@ -216,6 +221,42 @@ int Demo(const std::vector<std::string>& args, std::ostream& out) {
   return 0;
 }
 
+perception::HumanDetectorConfig DetectorConfig(const CommandLine& cl) {
+  perception::HumanDetectorConfig config;
+  config.model_path = cl.Optional("--model").value_or(config.model_path);
+  config.range_path = cl.Optional("--range").value_or(config.range_path);
+  const std::string layout = cl.Optional("--layout").value_or("flobot71");
+  if (layout == "online61") {
+    config.layout = perception::FeatureLayout::kOnline61;
+  } else if (layout != "flobot71") {
+    throw InvalidInput("--layout must be flobot71 or online61");
+  }
+  config.threshold = cl.Number("--threshold", config.threshold);
+  return config;
+}
+
+int DetectHumans(const std::vector<std::string>& args, std::ostream& out) {
+  const CommandLine cl(args, {"--model", "--range", "--layout", "--threshold"}, {"--candidates"});
+  if (cl.positional().empty()) throw InvalidInput("give one or more cloud files (.pcd or .bin)");
+  const perception::HumanDetector detector(DetectorConfig(cl));
+  const bool candidates = cl.Flag("--candidates");
+  for (const std::string& path : cl.positional()) {
+    perception::CloudReadStats stats;
+    const perception::LidarCloud cloud = perception::ReadCloudFile(path, &stats);
+    const auto found = detector.Candidates(cloud);
+    nlohmann::json j = {{"file", path},
+                        {"frame", "sensor"},
+                        {"points", cloud.size()},
+                        {"dropped_points", stats.dropped_non_finite + stats.dropped_zero},
+                        {"threshold", detector.config().threshold},
+                        {"layout", perception::ToString(detector.config().layout)}};
+    j[candidates ? "candidates" : "detections"] =
+        perception::DetectionsToJson(found, candidates, candidates);
+    out << j.dump() << "\n";
+  }
+  return 0;
+}
+
 int ServeCommand(const std::vector<std::string>& args, std::ostream& out) {
   const CommandLine cl(
       args, {"--db", "--port", "--bind", "--config", "--web", "--threads", "--footprint-radius"});
@@ -282,6 +323,7 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
       {"token create", TokenCreate},
       {"token revoke", TokenRevoke},
       {"token list", TokenList},
+      {"detect-humans", DetectHumans},
   };
   std::string name = args[0];
   size_t consumed = 1;

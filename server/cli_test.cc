@@ -68,6 +68,38 @@ TEST_F(CliTest, BadRowsNameFileAndLineAndStoreNothing) {
   EXPECT_NE(err_.str().find("no mission 'm'"), std::string::npos) << err_.str();
 }
 
+TEST_F(CliTest, DetectsHumansInCloudFiles) {
+  ASSERT_EQ(Run({"detect-humans", "../shared/data/pointclouds/fast_gicp/251370668.pcd",
+                 "../shared/data/pointclouds/kitti/000000_Pedestrian_0.bin"}),
+            0)
+      << err_.str();
+  std::istringstream lines(out_.str());
+  std::string first, second;
+  std::getline(lines, first);
+  std::getline(lines, second);
+  EXPECT_NE(first.find("\"detections\":[{"), std::string::npos) << first;
+  EXPECT_NE(first.find("\"layout\":\"flobot71\""), std::string::npos);
+  EXPECT_NE(second.find("\"points\":377"), std::string::npos) << second;
+  ASSERT_EQ(Run({"detect-humans", "--candidates", "--threshold", "0.9",
+                 "../shared/data/pointclouds/fast_gicp/251370668.pcd"}),
+            0);
+  EXPECT_NE(out_.str().find("\"features\":["), std::string::npos);
+  // The 61-feature model with its layout works; with the 71 layout it is refused.
+  const std::string online = "../shared/data/svm_pedestrian/online_learning/pedestrian.";
+  EXPECT_EQ(
+      Run({"detect-humans", "--model", online + "model", "--range", online + "range", "--layout",
+           "online61", "../shared/data/pointclouds/kitti/000000_Pedestrian_0.bin"}),
+      0)
+      << err_.str();
+  EXPECT_EQ(Run({"detect-humans", "--model", online + "model", "--range", online + "range",
+                 "../shared/data/pointclouds/kitti/000000_Pedestrian_0.bin"}),
+            2);
+  EXPECT_NE(err_.str().find("61 features, but the chosen feature layout has 71"),
+            std::string::npos);
+  EXPECT_EQ(Run({"detect-humans", Write("x.pcd", "garbage")}), 2);
+  EXPECT_NE(err_.str().find("not a PCD file"), std::string::npos) << err_.str();
+}
+
 TEST_F(CliTest, ExplainsMistakes) {
   EXPECT_EQ(Run({}), 2);
   EXPECT_EQ(Run({"frobnicate"}), 2);

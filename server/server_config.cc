@@ -67,8 +67,13 @@ void ApplyConfigFile(const std::string& path, ServerConfig* c) {
         {"web_root", Text(&c->http.web_root)}}},
       {"api",
        {{"max_body_bytes", Integer(&c->api.max_body_bytes)},
+        {"max_frame_bytes", Integer(&c->api.max_frame_bytes)},
         {"heatmap_cache_entries", Integer(&c->api.heatmap_cache_entries)},
         {"max_layer_cells", Integer(&c->api.max_layer_cells)}}},
+      {"lidar",
+       {{"model", Text(&c->api.lidar.model_path)},
+        {"range", Text(&c->api.lidar.range_path)},
+        {"threshold", Number(&c->api.lidar.threshold)}}},
       {"store",
        {{"synchronous_full", Boolean(&c->store.synchronous_full)},
         {"busy_timeout_ms", Integer(&c->store.busy_timeout_ms)}}},
@@ -105,6 +110,10 @@ void ValidateConfig(const ServerConfig& c) {
           "http.keep_alive_timeout_s must be 1..300");
   Require(c.api.max_body_bytes >= 1024 && c.api.max_body_bytes <= c.http.max_upload_bytes,
           "api.max_body_bytes must be 1 KiB..http.max_upload_bytes");
+  Require(c.api.max_frame_bytes >= 1024 && c.api.max_frame_bytes <= c.http.max_upload_bytes,
+          "api.max_frame_bytes must be 1 KiB..http.max_upload_bytes");
+  Require(c.api.lidar.threshold >= 0.0 && c.api.lidar.threshold <= 1.0,
+          "lidar.threshold must be within [0, 1]");
   Require(c.api.heatmap_cache_entries >= 1, "api.heatmap_cache_entries must be at least 1");
   Require(c.api.max_layer_cells >= 1, "api.max_layer_cells must be at least 1");
   Require(c.store.busy_timeout_ms >= 0, "store.busy_timeout_ms must be >= 0");

@@ -5,8 +5,10 @@
 //     "http":  {"bind": "127.0.0.1", "port": 8080, "threads": 128, "max_upload_bytes": 67108864,
 //               "read_timeout_s": 5, "write_timeout_s": 5, "keep_alive_max": 100,
 //               "keep_alive_timeout_s": 5, "web_root": "web"},
-//     "api":   {"max_body_bytes": 4194304, "heatmap_cache_entries": 512,
-//               "max_layer_cells": 1000000},
+//     "api":   {"max_body_bytes": 4194304, "max_frame_bytes": 33554432,
+//               "heatmap_cache_entries": 512, "max_layer_cells": 1000000},
+//     "lidar": {"model": "data/models/flobot/pedestrian.model",
+//               "range": "data/models/flobot/pedestrian.range", "threshold": 0.7},
 //     "store": {"synchronous_full": true, "busy_timeout_ms": 5000},
 //     "human_layers": {"footprint_radius_m": 10, "max_track_gap_s": 10, "max_pose_gap_s": 10}
 //   }

@@ -1,6 +1,7 @@
 add_library(cleanmap_perception_lidar STATIC
   cloud_io.cc
   cluster_features.cc
+  detection_json.cc
   human_detector.cc
   lidar_types.cc
   ring_clustering.cc
@@ -8,7 +9,7 @@ add_library(cleanmap_perception_lidar STATIC
 target_include_directories(cleanmap_perception_lidar PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(cleanmap_perception_lidar SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(cleanmap_perception_lidar
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES} libsvm::libsvm cleanmap_warnings)
 
 if(CLEANMAP_BUILD_TESTS)
