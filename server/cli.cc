@@ -1,10 +1,14 @@
 #include "server/cli.h"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <numeric>
+#include <sstream>
 
 #include "api/auth.h"
 #include "api/heatmap_png.h"
@@ -13,8 +17,10 @@
 #include "mapstore/time_format.h"
 #include "mapstore/time_slots.h"
 #include "perception/lidar/cloud_io.h"
+#include "perception/lidar/detection_eval.h"
 #include "perception/lidar/detection_json.h"
 #include "perception/lidar/human_detector.h"
+#include "perception/lidar/svm_training.h"
 #include "server/command_line.h"
 #include "server/demo_data.h"
 #include "server/mission_files.h"
@@ -40,6 +46,11 @@ commands:
   demo        --db DB [--site SITE] [--obsmat FILE]
   detect-humans [--model M --range R] [--layout flobot71|online61] [--threshold P]
               [--candidates] CLOUD.pcd|CLOUD.bin...   (JSON detections per file)
+  train-svm   (--positives P[,P...] --negatives N[,N...] | --features FILE.libsvm)
+              --out-model M --out-range R [--layout flobot71|online61] [--folds 5]
+              (P, N: cluster clouds, .pcd/.bin files or folders of them, one cluster per file)
+  eval-detector --clouds DIR|FILE[,...] (--labels DIR | --boxes BOXES.csv) [--model M --range R]
+              [--layout L] [--threshold P] [--iou 0.5]
   serve       --db DB [--port 8080] [--bind 127.0.0.1] [--config FILE] [--web DIR] [--threads N]
   token create --db DB --role robot|operator|viewer --name NAME   (prints the token once)
   token revoke --db DB --name NAME
@@ -257,6 +268,110 @@ int DetectHumans(const std::vector<std::string>& args, std::ostream& out) {
   return 0;
 }
 
+// Cloud files named by a comma-separated list of files and folders (folders: their .pcd and
+// .bin files, sorted).
+std::vector<std::string> CloudFiles(const std::string& list) {
+  std::vector<std::string> files;
+  std::stringstream entries(list);
+  std::string entry;
+  while (std::getline(entries, entry, ',')) {
+    if (std::filesystem::is_directory(entry)) {
+      std::vector<std::string> found;
+      for (const auto& f : std::filesystem::directory_iterator(entry)) {
+        const std::string ext = f.path().extension().string();
+        if (ext == ".pcd" || ext == ".bin") found.push_back(f.path().string());
+      }
+      std::sort(found.begin(), found.end());
+      files.insert(files.end(), found.begin(), found.end());
+    } else if (!entry.empty()) {
+      files.push_back(entry);
+    }
+  }
+  if (files.empty()) throw InvalidInput("no cloud files in '" + list + "'");
+  return files;
+}
+
+int TrainSvmCommand(const std::vector<std::string>& args, std::ostream& out) {
+  const CommandLine cl(args, {"--positives", "--negatives", "--features", "--out-model",
+                              "--out-range", "--layout", "--folds"});
+  const perception::HumanDetectorConfig layout_only = DetectorConfig(cl);
+  const int count = perception::FeatureCount(layout_only.layout);
+  perception::LabelledFeatures data;
+  if (const auto file = cl.Optional("--features")) {
+    data = perception::ReadLibsvmFile(*file, count);
+  } else {
+    for (const auto& [option, label] : {std::pair{"--positives", 1}, {"--negatives", -1}}) {
+      for (const std::string& path : CloudFiles(cl.Required(option))) {
+        const perception::LidarCloud cloud = perception::ReadCloudFile(path);
+        if (cloud.empty()) throw InvalidInput(path + ": the cluster has no points");
+        perception::ClusterIndices all(cloud.size());
+        std::iota(all.begin(), all.end(), 0);
+        data.features.push_back(perception::ComputeClusterFeatures(cloud, all, layout_only.layout));
+        data.labels.push_back(label);
+      }
+    }
+  }
+  perception::SvmTrainingConfig config;
+  config.folds = cl.Integer("--folds", config.folds);
+  if (config.folds < 2) throw InvalidInput("--folds must be at least 2");
+  const auto result =
+      perception::TrainSvm(data, config, cl.Required("--out-model"), cl.Required("--out-range"));
+  out << nlohmann::json{{"samples", result.samples},
+                        {"positives", result.positives},
+                        {"c", result.c},
+                        {"gamma", result.gamma},
+                        {"cross_validation_accuracy", result.cross_validation_accuracy},
+                        {"layout", perception::ToString(layout_only.layout)}}
+             .dump()
+      << "\n";
+  return 0;
+}
+
+int EvalDetector(const std::vector<std::string>& args, std::ostream& out) {
+  const CommandLine cl(args, {"--clouds", "--labels", "--boxes", "--model", "--range", "--layout",
+                              "--threshold", "--iou"});
+  const perception::HumanDetector detector(DetectorConfig(cl));
+  const double iou = cl.Number("--iou", 0.5);
+  const auto labels = cl.Optional("--labels");
+  const auto boxes = cl.Optional("--boxes");
+  if (labels.has_value() == boxes.has_value()) {
+    throw InvalidInput("give exactly one of --labels DIR (L-CAS .txt files) or --boxes CSV");
+  }
+  std::map<std::string, std::vector<perception::Box3>> csv;
+  if (boxes) csv = perception::ReadBoxCsv(*boxes);
+  perception::DetectionScore total;
+  int frames = 0;
+  for (const std::string& path : CloudFiles(cl.Required("--clouds"))) {
+    const std::string stem = std::filesystem::path(path).stem().string();
+    std::vector<perception::Box3> truth;
+    if (labels) {
+      truth =
+          perception::ReadLcasLabels((std::filesystem::path(*labels) / (stem + ".txt")).string());
+    } else if (const auto it = csv.find(stem); it != csv.end()) {
+      truth = it->second;
+    }
+    std::vector<perception::ScoredCandidate> scored;
+    for (const auto& c : detector.Candidates(perception::ReadCloudFile(path))) {
+      scored.push_back({c.box, c.is_person});
+    }
+    total.Add(perception::ScoreFrame(truth, scored, iou));
+    ++frames;
+  }
+  out << nlohmann::json{{"frames", frames},
+                        {"true_positives", total.true_positives},
+                        {"false_positives", total.false_positives},
+                        {"true_negatives", total.true_negatives},
+                        {"false_negatives", total.false_negatives},
+                        {"accuracy", total.accuracy()},
+                        {"precision", total.precision()},
+                        {"recall", total.recall()},
+                        {"f1", total.f1()},
+                        {"iou", iou}}
+             .dump()
+      << "\n";
+  return 0;
+}
+
 int ServeCommand(const std::vector<std::string>& args, std::ostream& out) {
   const CommandLine cl(
       args, {"--db", "--port", "--bind", "--config", "--web", "--threads", "--footprint-radius"});
@@ -324,6 +439,8 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
       {"token revoke", TokenRevoke},
       {"token list", TokenList},
       {"detect-humans", DetectHumans},
+      {"train-svm", TrainSvmCommand},
+      {"eval-detector", EvalDetector},
   };
   std::string name = args[0];
   size_t consumed = 1;

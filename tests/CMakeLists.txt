@@ -12,3 +12,8 @@ cleanmap_test(server_integration_test
   LABELS integration
   TIMEOUT 600)
 add_dependencies(server_integration_test cleanmap)
+
+cleanmap_test(perception_integration_test
+  SOURCES perception/train_eval_test.cc
+  LIBS cleanmap_server cleanmap_perception_lidar
+  LABELS integration)
