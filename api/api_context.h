@@ -15,16 +15,18 @@
 #include "api/metrics.h"
 #include "mapstore/map_store.h"
 #include "mapstore/planner.h"
+#include "perception/common/frames.h"
 #include "perception/lidar/human_detector.h"
 
 namespace cleanmap::api {
 
 struct ApiConfig {
-  size_t max_body_bytes = 4 << 20;        // JSON bodies
-  size_t max_frame_bytes = 32 << 20;      // sensor frames (clouds) on the perception routes
-  perception::HumanDetectorConfig lidar;  // model, threshold and clustering of the lidar route
-  size_t heatmap_cache_entries = 512;     // rendered PNGs kept in memory
-  int64_t max_layer_cells = 1'000'000;    // largest grid a layer request may return
+  size_t max_body_bytes = 4 << 20;          // JSON bodies
+  size_t max_frame_bytes = 32 << 20;        // sensor frames (clouds) on the perception routes
+  perception::HumanDetectorConfig lidar;    // model, threshold and clustering of the lidar route
+  perception::Extrinsics lidar_extrinsics;  // lidar pose in the robot frame (frames.h)
+  size_t heatmap_cache_entries = 512;       // rendered PNGs kept in memory
+  int64_t max_layer_cells = 1'000'000;      // largest grid a layer request may return
   int64_t max_heatmap_pixels = 4096 * 4096;
 };
 

@@ -182,7 +182,8 @@ json MissionToJson(const mapstore::MissionSummary& s) {
           {"poses", s.pose_count},
           {"tracks", s.track_count},
           {"track_points", s.track_point_count},
-          {"dirt_observations", s.dirt_observation_count}};
+          {"dirt_observations", s.dirt_observation_count},
+          {"detections", s.detection_count}};
 }
 
 json ZoneToJson(const mapstore::Zone& zone) {

@@ -414,3 +414,27 @@ paths:
         "413": {$ref: "#/components/responses/Problem"}
         "415": {$ref: "#/components/responses/Problem"}
         "503": {$ref: "#/components/responses/Problem"}
+  /api/v1/missions/{mission}/frames/lidar:
+    post:
+      summary: a lidar frame of the mission (robot); detected people are stored in the map frame
+      description: >-
+        The frame's time and the robot pose at that time come as query parameters; the lidar
+        extrinsics are the server's configuration. The pose is stored with the mission's poses.
+      parameters:
+        - {$ref: "#/components/parameters/mission"}
+        - {name: t, in: query, required: true, schema: {type: string, format: date-time}}
+        - {name: x, in: query, required: true, schema: {type: number}}
+        - {name: y, in: query, required: true, schema: {type: number}}
+        - {name: yaw, in: query, required: true, schema: {type: number}}
+      requestBody:
+        required: true
+        content:
+          application/octet-stream:
+            schema: {type: string, format: binary}
+          application/x-pcd:
+            schema: {type: string, format: binary}
+      responses:
+        "200": {description: "the detections in the map frame, committed"}
+        "400": {$ref: "#/components/responses/Problem"}
+        "404": {$ref: "#/components/responses/Problem"}
+        "409": {$ref: "#/components/responses/Problem"}

@@ -244,6 +244,42 @@ TEST_F(RoutesTest, LidarPerceptionRouteDetectsInUploadedClouds) {
   EXPECT_NE(Json(junk)["detail"].get<std::string>().find("not a readable PCD"), std::string::npos);
 }
 
+TEST_F(RoutesTest, LidarFramesOfAMissionStoreMapFrameDetections) {
+  Seed();
+  ASSERT_EQ(Call("POST", "/api/v1/sites/shop/missions", robot_, R"({"id":"scan"})").status, 201);
+  const std::string scan = FileBytes("../shared/data/pointclouds/fast_gicp/251370668.pcd");
+  // Robot at (100, 50) facing +y: a person at sensor (sx, sy) is at map (100 - sy, 50 + sx).
+  const ApiResponse r = Call("POST",
+                             "/api/v1/missions/scan/frames/lidar?t=2026-12-07T10:00:00Z&x=100&y=50&"
+                             "yaw=1.5707963267948966",
+                             robot_, scan, "application/x-pcd");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json sensor =
+      Json(Call("POST", "/api/v1/perception/lidar", robot_, scan, "application/x-pcd"));
+  const json map = Json(r);
+  ASSERT_EQ(map["detections"].size(), sensor["detections"].size());
+  ASSERT_FALSE(map["detections"].empty());
+  EXPECT_NEAR(map["detections"][0]["x"].get<double>(),
+              100.0 - sensor["detections"][0]["centroid"]["y"].get<double>(), 1e-4);
+  EXPECT_NEAR(map["detections"][0]["y"].get<double>(),
+              50.0 + sensor["detections"][0]["centroid"]["x"].get<double>(), 1e-4);
+  const json mission = Json(Call("GET", "/api/v1/missions/scan", viewer_));
+  EXPECT_EQ(mission["detections"], map["detections"].size());
+  EXPECT_EQ(mission["poses"], 1);
+  EXPECT_EQ(Call("POST", "/api/v1/missions/scan/frames/lidar?x=1&y=2&yaw=0", robot_, scan,
+                 "application/x-pcd")
+                .status,
+            400);
+  EXPECT_EQ(Call("POST", "/api/v1/missions/nope/frames/lidar?t=1&x=1&y=2&yaw=0", robot_, scan,
+                 "application/x-pcd")
+                .status,
+            404);
+  EXPECT_EQ(Call("POST", "/api/v1/missions/m1/frames/lidar?t=1&x=1&y=2&yaw=0", robot_, scan,
+                 "application/x-pcd")
+                .status,
+            409);  // m1 has ended
+}
+
 TEST_F(RoutesTest, OpenApiDescribesEveryRegisteredRoute) {
   std::map<std::string, std::set<std::string>> documented;  // path -> methods
   std::istringstream yaml(kOpenApiYaml);

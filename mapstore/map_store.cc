@@ -314,6 +314,8 @@ MissionSummary MapStore::GetMissionSummary(const std::string& id) {
   summary.track_point_count =
       count("SELECT coalesce(sum(point_count), 0) FROM tracks WHERE mission_id = ?");
   summary.dirt_observation_count = static_cast<int64_t>(ReadDirt(id).size());
+  summary.detection_count =
+      count("SELECT coalesce(sum(count), 0) FROM detection_chunks WHERE mission_id = ?");
   return summary;
 }
 
@@ -445,10 +447,56 @@ void MapStore::AddDirtObservations(const std::string& mission_id,
   Commit(tx);
 }
 
+void MapStore::AddDetections(const std::string& mission_id, const std::string& detector,
+                             std::span<const Detection> detections) {
+  if (detector.empty() || detector.size() > 64)
+    throw InvalidInput("detector name must be 1..64 characters");
+  for (size_t k = 0; k < detections.size(); ++k) {
+    const Detection& d = detections[k];
+    if (!Finite(d.t) || !Finite(d.x) || !Finite(d.y) || !Finite(d.z) ||
+        !(d.probability >= 0.0 && d.probability <= 1.0)) {
+      throw InvalidInput("detection " + std::to_string(k) +
+                         " needs finite t, x, y, z and a probability within [0, 1]");
+    }
+  }
+  std::vector<Detection> sorted(detections.begin(), detections.end());
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const Detection& a, const Detection& b) { return a.t < b.t; });
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  RequireOpen(GetMissionLocked(mission_id));
+  Statement s = db_->Prepare(
+      "INSERT OR IGNORE INTO detection_chunks(mission_id, detector, first_t, last_t, count, data) "
+      "VALUES(?, ?, ?, ?, ?, ?)");
+  for (size_t begin = 0; begin < sorted.size(); begin += kChunkRecords) {
+    const size_t n = std::min(kChunkRecords, sorted.size() - begin);
+    const std::span<const Detection> chunk(sorted.data() + begin, n);
+    s.Bind(1, mission_id).Bind(2, detector).Bind(3, chunk.front().t).Bind(4, chunk.back().t);
+    s.Bind(5, static_cast<int64_t>(n)).BindBlob(6, PackRecords(chunk)).Run();
+    s.Reset();
+  }
+  Commit(tx);
+}
+
+std::vector<Detection> MapStore::ReadDetections(const std::string& mission_id,
+                                                const std::string& detector) {
+  std::lock_guard lock(mutex_);
+  std::vector<Detection> detections;
+  Statement s = db_->Prepare(
+      "SELECT data FROM detection_chunks WHERE mission_id = ? AND detector = ? "
+      "ORDER BY first_t, last_t, count");
+  s.Bind(1, mission_id).Bind(2, detector);
+  while (s.Step()) UnpackRecords(s.ColumnBlob(0), &detections);
+  SortUnique(&detections,
+             [](const Detection& a, const Detection& b) { return a.x == b.x && a.y == b.y; });
+  return detections;
+}
+
 void MapStore::DeleteMissionData(const std::string& mission_id) {
   for (const char* sql :
        {"DELETE FROM pose_chunks WHERE mission_id = ?", "DELETE FROM tracks WHERE mission_id = ?",
-        "DELETE FROM dirt_chunks WHERE mission_id = ?"}) {
+        "DELETE FROM dirt_chunks WHERE mission_id = ?",
+        "DELETE FROM detection_chunks WHERE mission_id = ?"}) {
     db_->Prepare(sql).Bind(1, mission_id).Run();
   }
 }

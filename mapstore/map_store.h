@@ -49,6 +49,7 @@ struct MissionSummary {
   int64_t track_count = 0;
   int64_t track_point_count = 0;
   int64_t dirt_observation_count = 0;
+  int64_t detection_count = 0;
 };
 
 class MapStore {
@@ -79,6 +80,12 @@ class MapStore {
   void AddTracks(const std::string& mission_id, std::span<const Track> tracks);
   void AddDirtObservations(const std::string& mission_id,
                            std::span<const DirtObservation> observations);
+  // People detections of one detector (e.g. "lidar"), in the map frame. Duplicates of a
+  // (t, x, y) are dropped on read. Accepted while the mission is open, like the other samples.
+  void AddDetections(const std::string& mission_id, const std::string& detector,
+                     std::span<const Detection> detections);
+  std::vector<Detection> ReadDetections(const std::string& mission_id, const std::string& detector);
+
   // Marks the mission ended (end_t defaults to its last sample) and recomputes its contribution.
   void EndMission(const std::string& mission_id, std::optional<double> end_t = std::nullopt);
 

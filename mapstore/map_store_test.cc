@@ -251,6 +251,22 @@ TEST_F(MapStoreTest, TokensAreUniqueAndRevocable) {
   EXPECT_EQ(tokens[0].hash, std::string(32, 'a'));
 }
 
+TEST_F(MapStoreTest, DetectionsAreKeptPerDetectorAndDeduplicated) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  store->CreateMission({"live", "mall", "r", std::nullopt, std::nullopt, false});
+  const std::vector<Detection> frame = {{10.0, 1.0, 2.0, 0.9, 0.8}, {10.0, 4.0, 2.0, 0.8, 0.75}};
+  store->AddDetections("live", "lidar", frame);
+  store->AddDetections("live", "lidar", frame);  // re-sent
+  store->AddDetections("live", "legs", std::vector<Detection>{{10.1, 1.0, 2.1, 0.1, 1.0}});
+  EXPECT_EQ(store->ReadDetections("live", "lidar").size(), 2u);
+  EXPECT_EQ(store->ReadDetections("live", "legs").size(), 1u);
+  EXPECT_THROW(store->AddDetections("live", "lidar", std::vector<Detection>{{1, 0, 0, 0, 1.5}}),
+               InvalidInput);
+  store->EndMission("live");
+  EXPECT_THROW(store->AddDetections("live", "lidar", frame), Conflict);
+}
+
 TEST_F(MapStoreTest, ZonesAreValidated) {
   auto store = Open();
   store->CreateSite(Rome());

@@ -43,6 +43,17 @@ struct RecordFields<DirtObservation> {
   }
 };
 
+template <>
+struct RecordFields<Detection> {
+  static constexpr size_t kCount = 5;
+  static std::array<double, kCount> To(const Detection& d) {
+    return {d.t, d.x, d.y, d.z, d.probability};
+  }
+  static Detection From(const std::array<double, kCount>& v) {
+    return {v[0], v[1], v[2], v[3], v[4]};
+  }
+};
+
 template <typename T>
 std::string PackRecords(std::span<const T> records) {
   using F = RecordFields<T>;

@@ -89,6 +89,17 @@ CREATE TABLE tokens(
   revoked_at REAL
 ) WITHOUT ROWID;
 )sql",
+    // 2 -> 3: people detections per mission and detector, in the map frame, packed records
+    // (t, x, y, z, probability) like poses; the tracker turns them into trajectories.
+    R"sql(
+CREATE TABLE detection_chunks(
+  mission_id TEXT NOT NULL REFERENCES missions(id) ON DELETE CASCADE,
+  detector TEXT NOT NULL,
+  first_t REAL NOT NULL, last_t REAL NOT NULL, count INTEGER NOT NULL,
+  data BLOB NOT NULL,
+  PRIMARY KEY(mission_id, detector, first_t, last_t, count)
+) WITHOUT ROWID;
+)sql",
 };
 
 }  // namespace

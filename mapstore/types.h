@@ -44,6 +44,15 @@ struct DirtObservation {
   bool dirty = false;  // the detector's decision for this observation
 };
 
+// A person seen by one detector in one frame, in the map frame.
+struct Detection {
+  double t = 0.0;
+  double x = 0.0;
+  double y = 0.0;
+  double z = 0.0;
+  double probability = 1.0;
+};
+
 struct Mission {
   std::string id;
   std::string site_id;

@@ -8,7 +8,9 @@
 //     "api":   {"max_body_bytes": 4194304, "max_frame_bytes": 33554432,
 //               "heatmap_cache_entries": 512, "max_layer_cells": 1000000},
 //     "lidar": {"model": "data/models/flobot/pedestrian.model",
-//               "range": "data/models/flobot/pedestrian.range", "threshold": 0.7},
+//               "range": "data/models/flobot/pedestrian.range", "threshold": 0.7,
+//               "mount_x": 0, "mount_y": 0, "mount_z": 0,       // lidar in the robot frame, m
+//               "mount_roll": 0, "mount_pitch": 0, "mount_yaw": 0},  // radians
 //     "store": {"synchronous_full": true, "busy_timeout_ms": 5000},
 //     "human_layers": {"footprint_radius_m": 10, "max_track_gap_s": 10, "max_pose_gap_s": 10}
 //   }
