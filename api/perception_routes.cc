@@ -41,6 +41,7 @@ perception::LidarCloud ReadPcdBody(const std::string& body, perception::CloudRea
 }
 
 perception::LidarCloud ReadCloudBody(const ApiRequest& r, perception::CloudReadStats* stats) {
+  if (r.body.empty()) throw InvalidInput("the body is empty: send a point cloud");
   const std::string type = r.Header("content-type").value_or("");
   if (type.rfind("application/octet-stream", 0) == 0) {
     return perception::ParseBinCloud(r.body, "the body", stats);

@@ -44,7 +44,7 @@ commands:
   heatmap     --db DB --site SITE --layer LAYER (--slot SLOT | --mission ID) --out FILE.png
               [--scale N] [--min V] [--max V]
   demo        --db DB [--site SITE] [--obsmat FILE]
-  detect-humans [--model M --range R] [--layout flobot71|online61] [--threshold P]
+  detect-humans [--model M --range R] [--layout flobot71|online61] [--threshold P] [--config F]
               [--candidates] CLOUD.pcd|CLOUD.bin...   (JSON detections per file)
   train-svm   (--positives P[,P...] --negatives N[,N...] | --features FILE.libsvm)
               --out-model M --out-range R [--layout flobot71|online61] [--folds 5]
@@ -234,6 +234,12 @@ int Demo(const std::vector<std::string>& args, std::ostream& out) {
 
 perception::HumanDetectorConfig DetectorConfig(const CommandLine& cl) {
   perception::HumanDetectorConfig config;
+  if (const auto file = cl.Optional("--config")) {  // the server's config file, lidar section
+    ServerConfig server;
+    ApplyConfigFile(*file, &server);
+    ValidateConfig(server);
+    config = server.api.lidar;
+  }
   config.model_path = cl.Optional("--model").value_or(config.model_path);
   config.range_path = cl.Optional("--range").value_or(config.range_path);
   const std::string layout = cl.Optional("--layout").value_or("flobot71");
@@ -247,7 +253,8 @@ perception::HumanDetectorConfig DetectorConfig(const CommandLine& cl) {
 }
 
 int DetectHumans(const std::vector<std::string>& args, std::ostream& out) {
-  const CommandLine cl(args, {"--model", "--range", "--layout", "--threshold"}, {"--candidates"});
+  const CommandLine cl(args, {"--model", "--range", "--layout", "--threshold", "--config"},
+                       {"--candidates"});
   if (cl.positional().empty()) throw InvalidInput("give one or more cloud files (.pcd or .bin)");
   const perception::HumanDetector detector(DetectorConfig(cl));
   const bool candidates = cl.Flag("--candidates");
@@ -329,7 +336,7 @@ int TrainSvmCommand(const std::vector<std::string>& args, std::ostream& out) {
 
 int EvalDetector(const std::vector<std::string>& args, std::ostream& out) {
   const CommandLine cl(args, {"--clouds", "--labels", "--boxes", "--model", "--range", "--layout",
-                              "--threshold", "--iou"});
+                              "--threshold", "--iou", "--config"});
   const perception::HumanDetector detector(DetectorConfig(cl));
   const double iou = cl.Number("--iou", 0.5);
   const auto labels = cl.Optional("--labels");

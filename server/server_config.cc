@@ -26,6 +26,25 @@ Setter Number(double* field) {
     *field = v.get<double>();
   };
 }
+Setter Float(float* field) {
+  return [field](const json& v, const std::string& key) {
+    if (!v.is_number()) throw InvalidInput("config " + key + " must be a number");
+    *field = v.get<float>();
+  };
+}
+Setter Floats(std::vector<float>* field) {
+  return [field](const json& v, const std::string& key) {
+    if (!v.is_array() || v.empty())
+      throw InvalidInput("config " + key + " must be a list of numbers");
+    field->clear();
+    for (const json& x : v) {
+      if (!x.is_number() || !(x.get<float>() > 0.0f)) {
+        throw InvalidInput("config " + key + " must hold positive numbers");
+      }
+      field->push_back(x.get<float>());
+    }
+  };
+}
 Setter Boolean(bool* field) {
   return [field](const json& v, const std::string& key) {
     if (!v.is_boolean()) throw InvalidInput("config " + key + " must be true or false");
@@ -79,7 +98,18 @@ void ApplyConfigFile(const std::string& path, ServerConfig* c) {
         {"mount_z", Number(&c->api.lidar_extrinsics.translation.z())},
         {"mount_roll", Number(&c->api.lidar_extrinsics.roll)},
         {"mount_pitch", Number(&c->api.lidar_extrinsics.pitch)},
-        {"mount_yaw", Number(&c->api.lidar_extrinsics.yaw)}}},
+        {"mount_yaw", Number(&c->api.lidar_extrinsics.yaw)},
+        {"z_min", Float(&c->api.lidar.clustering.z_min)},
+        {"z_max", Float(&c->api.lidar.clustering.z_max)},
+        {"ring_widths", Floats(&c->api.lidar.clustering.ring_widths)},
+        {"tolerance_step", Float(&c->api.lidar.clustering.tolerance_step)},
+        {"min_cluster_points", Integer(&c->api.lidar.clustering.min_cluster_points)},
+        {"max_cluster_points", Integer(&c->api.lidar.clustering.max_cluster_points)},
+        {"volume_filter", Boolean(&c->api.lidar.volume.enabled)},
+        {"min_width", Float(&c->api.lidar.volume.min_width)},
+        {"max_width", Float(&c->api.lidar.volume.max_width)},
+        {"min_height", Float(&c->api.lidar.volume.min_height)},
+        {"max_height", Float(&c->api.lidar.volume.max_height)}}},
       {"store",
        {{"synchronous_full", Boolean(&c->store.synchronous_full)},
         {"busy_timeout_ms", Integer(&c->store.busy_timeout_ms)}}},
@@ -120,6 +150,14 @@ void ValidateConfig(const ServerConfig& c) {
           "api.max_frame_bytes must be 1 KiB..http.max_upload_bytes");
   Require(c.api.lidar.threshold >= 0.0 && c.api.lidar.threshold <= 1.0,
           "lidar.threshold must be within [0, 1]");
+  const auto& l = c.api.lidar;
+  Require(l.clustering.z_min < l.clustering.z_max, "lidar.z_min must be below lidar.z_max");
+  Require(l.clustering.tolerance_step > 0.0f, "lidar.tolerance_step must be > 0");
+  Require(l.clustering.min_cluster_points >= 1 &&
+              l.clustering.min_cluster_points <= l.clustering.max_cluster_points,
+          "lidar.min_cluster_points must be 1..lidar.max_cluster_points");
+  Require(l.volume.min_width <= l.volume.max_width && l.volume.min_height <= l.volume.max_height,
+          "lidar volume filter minimums must not exceed its maximums");
   Require(c.api.heatmap_cache_entries >= 1, "api.heatmap_cache_entries must be at least 1");
   Require(c.api.max_layer_cells >= 1, "api.max_layer_cells must be at least 1");
   Require(c.store.busy_timeout_ms >= 0, "store.busy_timeout_ms must be >= 0");

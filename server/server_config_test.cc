@@ -55,7 +55,12 @@ TEST_F(ServerConfigTest, RejectsUnknownKeysWrongTypesAndRanges) {
   EXPECT_EQ(ErrorOf(R"({"human_layers": {"footprint_radius_m": -1}})"),
             "config human_layers.footprint_radius_m must be in (0, 200]");
   EXPECT_NE(ErrorOf("{nope").find("not valid JSON"), std::string::npos);
-  EXPECT_EQ(ErrorOf(R"({"http": {"port": 8081}})"), "");
+  EXPECT_EQ(ErrorOf(R"({"lidar": {"ring_widths": [2, -1]}})"),
+            "config lidar.ring_widths must hold positive numbers");
+  EXPECT_EQ(ErrorOf(R"({"lidar": {"z_min": 3}})"), "config lidar.z_min must be below lidar.z_max");
+  EXPECT_EQ(
+      ErrorOf(R"({"http": {"port": 8081}, "lidar": {"ring_widths": [5, 5], "max_width": 1.2}})"),
+      "");
 }
 
 }  // namespace

@@ -96,6 +96,7 @@ LidarCloud ReadBinFile(const std::string& path, CloudReadStats* stats) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InvalidInput(path + ": cannot open file");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.empty()) throw InvalidInput(path + ": empty file (no points)");
   return ParseBinCloud(bytes, path, stats);
 }
 

@@ -69,6 +69,8 @@ TEST(CloudIoTest, BadFilesGiveClearErrors) {
   EXPECT_EQ(stats.dropped_non_finite, 1u);
   EXPECT_EQ(stats.dropped_zero, 1u);
   EXPECT_TRUE(ParseBinCloud("", "empty").empty());
+  std::ofstream(dir.File("empty.bin"));
+  EXPECT_THROW(ReadCloudFile(dir.File("empty.bin")), InvalidInput);
 }
 
 }  // namespace
