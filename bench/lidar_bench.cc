@@ -5,13 +5,10 @@
 // Target (issue 4): <= 10 ms per VLP-16 frame on one core, and faster than the baseline.
 // Run from the project root (the model is read from data/models/).
 #include <benchmark/benchmark.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
 
 #include "perception/lidar/cloud_io.h"
 #include "perception/lidar/human_detector.h"
+#include "tests/testing/pcl_reference_clustering.h"
 #include "tests/testing/vlp16_scene.h"
 
 namespace cleanmap::perception {
@@ -43,31 +40,6 @@ size_t Classify(const LidarCloud& cloud, std::vector<ClusterIndices>& clusters) 
   return people;
 }
 
-std::vector<ClusterIndices> PclEuclidean(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud,
-                                         const std::vector<int>& indices, float tolerance) {
-  auto subset = std::make_shared<std::vector<int>>(indices);
-  auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
-  tree->setInputCloud(cloud, subset);
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-  ec.setClusterTolerance(tolerance);
-  ec.setMinClusterSize(5);
-  ec.setMaxClusterSize(30000);
-  ec.setSearchMethod(tree);
-  ec.setInputCloud(cloud);
-  ec.setIndices(subset);
-  std::vector<pcl::PointIndices> found;
-  ec.extract(found);
-  std::vector<ClusterIndices> clusters;
-  for (auto& f : found) clusters.push_back(std::move(f.indices));
-  return clusters;
-}
-
-pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(const LidarCloud& cloud) {
-  auto out = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  for (const auto& p : cloud) out->emplace_back(p.x, p.y, p.z);
-  return out;
-}
-
 void BM_CleanmapDetector(benchmark::State& state) {
   const LidarCloud& cloud = Frame(static_cast<int>(state.range(0)));
   size_t people = 0;
@@ -82,7 +54,7 @@ void BM_PclReferenceRings(benchmark::State& state) {
   const RingClusteringConfig config;
   size_t people = 0;
   for (auto _ : state) {
-    const auto pcl_cloud = ToPcl(cloud);
+    const auto pcl_cloud = testing::ToPcl(cloud);
     std::vector<std::vector<int>> rings(config.ring_widths.size());
     for (size_t k = 0; k < cloud.size(); ++k) {
       const auto& p = cloud[k];
@@ -101,7 +73,8 @@ void BM_PclReferenceRings(benchmark::State& state) {
     std::vector<ClusterIndices> clusters;
     for (size_t r = 0; r < rings.size(); ++r) {
       if (rings[r].size() <= 5) continue;
-      for (auto& c : PclEuclidean(pcl_cloud, rings[r], 0.1f * static_cast<float>(r + 1))) {
+      for (auto& c : testing::PclEuclideanClusters(pcl_cloud, rings[r],
+                                                   0.1f * static_cast<float>(r + 1), 5, 30000)) {
         clusters.push_back(std::move(c));
       }
     }
@@ -115,12 +88,12 @@ void BM_PclSingleTolerance(benchmark::State& state) {
   const LidarCloud& cloud = Frame(static_cast<int>(state.range(0)));
   size_t people = 0;
   for (auto _ : state) {
-    const auto pcl_cloud = ToPcl(cloud);
+    const auto pcl_cloud = testing::ToPcl(cloud);
     std::vector<int> kept;
     for (size_t k = 0; k < cloud.size(); ++k) {
       if (cloud[k].z >= -0.8f && cloud[k].z <= 2.0f) kept.push_back(static_cast<int>(k));
     }
-    auto clusters = PclEuclidean(pcl_cloud, kept, 0.3f);
+    auto clusters = testing::PclEuclideanClusters(pcl_cloud, kept, 0.3f, 5, 30000);
     people = Classify(cloud, clusters);
   }
   state.SetLabel(FrameName(static_cast<int>(state.range(0))));

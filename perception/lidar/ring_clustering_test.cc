@@ -1,16 +1,13 @@
 #include "perception/lidar/ring_clustering.h"
 
 #include <gtest/gtest.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
 
 #include <algorithm>
 #include <set>
 
 #include "perception/lidar/cloud_io.h"
 #include "perception/lidar/human_detector.h"
+#include "tests/testing/pcl_reference_clustering.h"
 #include "tests/testing/vlp16_scene.h"
 
 namespace cleanmap::perception {
@@ -27,28 +24,6 @@ ClusterSet Canonical(std::vector<ClusterIndices> clusters) {
   return out;
 }
 
-// The reference: PCL's kd-tree EuclideanClusterExtraction on the same ring points.
-ClusterSet PclClusters(const LidarCloud& cloud, const ClusterIndices& indices, float tolerance,
-                       int min_points, int max_points) {
-  auto pcl_cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  for (const auto& p : cloud) pcl_cloud->emplace_back(p.x, p.y, p.z);
-  auto subset = std::make_shared<std::vector<int>>(indices);
-  auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
-  tree->setInputCloud(pcl_cloud, subset);
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-  ec.setClusterTolerance(tolerance);
-  ec.setMinClusterSize(min_points);
-  ec.setMaxClusterSize(max_points);
-  ec.setSearchMethod(tree);
-  ec.setInputCloud(pcl_cloud);
-  ec.setIndices(subset);
-  std::vector<pcl::PointIndices> found;
-  ec.extract(found);
-  std::vector<ClusterIndices> clusters;
-  for (const auto& f : found) clusters.push_back(f.indices);
-  return Canonical(clusters);
-}
-
 TEST(RingClusteringTest, SameClustersAsPclOnTheRealScan) {
   const LidarCloud scan = ReadCloudFile("../shared/data/pointclouds/fast_gicp/251370668.pcd");
   // Ring 2 of the reference scheme (5-8 m, tolerance 0.3 m), and a slab near the sensor.
@@ -63,7 +38,8 @@ TEST(RingClusteringTest, SameClustersAsPclOnTheRealScan) {
     }
     ASSERT_GT(ring.size(), 1000u);
     const ClusterSet ours = Canonical(EuclideanClusters(scan, ring, tolerance, 5, 30000));
-    const ClusterSet reference = PclClusters(scan, ring, tolerance, 5, 30000);
+    const ClusterSet reference =
+        Canonical(testing::PclEuclideanClusters(testing::ToPcl(scan), ring, tolerance, 5, 30000));
     EXPECT_GT(ours.size(), 3u);
     EXPECT_EQ(ours, reference) << "ring " << inner << "-" << outer << " m";
   }
