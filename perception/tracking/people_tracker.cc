@@ -1,0 +1,261 @@
+#include "perception/tracking/people_tracker.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <tuple>
+
+#include "common/errors.h"
+
+namespace cleanmap::perception {
+
+struct PeopleTracker::Track {
+  int id;
+  std::unique_ptr<TrackFilter> filter;
+  double last_update;
+  int updates = 0;
+  std::vector<TrackPointEstimate> points;
+};
+
+// A chain of unassociated detections that may become a track.
+struct PeopleTracker::Candidate {
+  std::vector<std::pair<double, Eigen::Vector2d>> hits;  // (t, position)
+};
+
+PeopleTracker::PeopleTracker(const TrackerConfig& config) : config_(config) {
+  if (!(config.gate_probability > 0 && config.gate_probability < 1)) {
+    throw InvalidInput("gate_probability must be within (0, 1)");
+  }
+  if (!(config.std_limit > 0)) throw InvalidInput("std_limit must be > 0");
+  if (config.detectors.empty()) throw InvalidInput("the tracker needs at least one detector");
+  for (const auto& d : config.detectors) {
+    if (d.seq_size < 1 || !(d.seq_time >= 0) || !(d.noise_std.minCoeff() > 0)) {
+      throw InvalidInput("detector '" + d.name + "' needs seq_size >= 1, seq_time >= 0, noise > 0");
+    }
+  }
+  // For 2 degrees of freedom the chi^2 quantile has a closed form: -2 ln(P).
+  gate_ = -2.0 * std::log(config.gate_probability);
+}
+
+PeopleTracker::~PeopleTracker() = default;
+
+void PeopleTracker::Predict(double t) {
+  if (t <= time_) return;  // dt = 0, or late data: applied at the current time
+  const double dt = time_ < -1e299 ? 0.0 : t - time_;
+  for (auto& track : tracks_) track->filter->Predict(dt);
+  time_ = t;
+}
+
+void PeopleTracker::Drop(bool all) {
+  const double limit2 = config_.std_limit * config_.std_limit;
+  for (auto it = tracks_.begin(); it != tracks_.end();) {
+    const TrackCovariance p = (*it)->filter->covariance();
+    if (all || p(0, 0) + p(2, 2) > limit2 || !p.allFinite()) {
+      finished_.push_back({(*it)->id, std::move((*it)->points)});
+      it = tracks_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+std::vector<int> PeopleTracker::AssociateNearest(const std::vector<std::vector<double>>& d2,
+                                                 size_t detections) const {
+  // Global nearest neighbour, greedy: the closest gated pair first.
+  std::vector<std::tuple<double, size_t, size_t>> pairs;
+  for (size_t i = 0; i < d2.size(); ++i) {
+    for (size_t j = 0; j < d2[i].size(); ++j) {
+      if (d2[i][j] <= gate_) pairs.emplace_back(d2[i][j], i, j);
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<int> track_of(detections, -1);
+  std::vector<bool> taken(d2.size(), false);
+  for (const auto& [d, i, j] : pairs) {
+    if (taken[i] || track_of[j] >= 0) continue;
+    taken[i] = true;
+    track_of[j] = static_cast<int>(i);
+  }
+  return track_of;
+}
+
+// NNJPDA: JPDA association probabilities, then each detection to the track with the highest
+// probability. The marginals use the cheap-JPDA approximation (Fitzgerald): polynomial in the
+// number of tracks and detections, so crowds cannot stall it as the exhaustive enumeration did.
+std::vector<int> PeopleTracker::AssociateNnJpda(const std::vector<std::vector<double>>& d2,
+                                                const std::vector<std::vector<double>>& likelihood,
+                                                size_t detections) const {
+  const size_t tracks = d2.size();
+  std::vector<double> track_sum(tracks, 0.0), detection_sum(detections, 0.0);
+  std::vector<std::vector<double>> g(tracks, std::vector<double>(detections, 0.0));
+  for (size_t i = 0; i < tracks; ++i) {
+    for (size_t j = 0; j < detections; ++j) {
+      if (d2[i][j] > gate_) continue;
+      g[i][j] = config_.detection_probability * likelihood[i][j];
+      track_sum[i] += g[i][j];
+      detection_sum[j] += g[i][j];
+    }
+  }
+  const double b = config_.clutter_density * (1.0 - config_.detection_probability);
+  std::vector<std::tuple<double, size_t, size_t>> pairs;
+  for (size_t i = 0; i < tracks; ++i) {
+    for (size_t j = 0; j < detections; ++j) {
+      if (g[i][j] <= 0) continue;
+      const double beta = g[i][j] / (track_sum[i] + detection_sum[j] - g[i][j] + b);
+      const double beta_none = b / (track_sum[i] + b);
+      if (beta > beta_none) pairs.emplace_back(-beta, i, j);
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<int> track_of(detections, -1);
+  std::vector<bool> taken(tracks, false);
+  for (const auto& [negative_beta, i, j] : pairs) {
+    if (taken[i] || track_of[j] >= 0) continue;
+    taken[i] = true;
+    track_of[j] = static_cast<int>(i);
+  }
+  return track_of;
+}
+
+void PeopleTracker::Initiate(const DetectorModel& model, double t,
+                             const std::vector<Eigen::Vector2d>& positions) {
+  auto& chains = candidates_[model.name];
+  // Forget chains that can no longer reach seq_size within seq_time.
+  chains.erase(
+      std::remove_if(chains.begin(), chains.end(),
+                     [&](const Candidate& c) { return t - c.hits.front().first > model.seq_time; }),
+      chains.end());
+  std::vector<bool> extended(chains.size(), false);
+  // Within one frame, detections closer than the noise allows are one person seen twice.
+  const double duplicate_radius =
+      3.0 * model.noise_std.maxCoeff() * (model.model == ObservationModel::kPolar ? 2.0 : 1.0) +
+      0.05;
+  std::vector<Eigen::Vector2d> used;
+  for (const Eigen::Vector2d& p : positions) {
+    if (std::any_of(used.begin(), used.end(),
+                    [&](const Eigen::Vector2d& q) { return (p - q).norm() < duplicate_radius; })) {
+      continue;
+    }
+    used.push_back(p);
+    // The chain whose last hit could have walked here, nearest first.
+    int best = -1;
+    double best_distance = 1e300;
+    for (size_t c = 0; c < chains.size(); ++c) {
+      if (extended[c]) continue;
+      const auto& [last_t, last_p] = chains[c].hits.back();
+      const double reach = config_.max_initiation_speed * std::max(0.0, t - last_t) +
+                           3.0 * model.noise_std.maxCoeff() + 0.1;
+      const double distance = (p - last_p).norm();
+      if (distance <= reach && distance < best_distance && t > last_t) {
+        best = static_cast<int>(c);
+        best_distance = distance;
+      }
+    }
+    if (best < 0) {
+      chains.push_back({{{t, p}}});
+      extended.push_back(true);
+      continue;
+    }
+    chains[static_cast<size_t>(best)].hits.emplace_back(t, p);
+    extended[static_cast<size_t>(best)] = true;
+  }
+  for (auto it = chains.begin(); it != chains.end();) {
+    if (static_cast<int>(it->hits.size()) < model.seq_size) {
+      ++it;
+      continue;
+    }
+    const auto& [t0, p0] = it->hits.front();
+    const auto& [t1, p1] = it->hits.back();
+    const Eigen::Vector2d v =
+        t1 > t0 ? Eigen::Vector2d((p1 - p0) / (t1 - t0)) : Eigen::Vector2d::Zero();
+    TrackState x(p1.x(), v.x(), p1.y(), v.y());
+    TrackCovariance cov = TrackCovariance::Zero();
+    const double pos_var = std::pow(model.noise_std.maxCoeff(), 2) *
+                           (model.model == ObservationModel::kPolar ? 4.0 : 1.0);
+    const double vel_var = config_.initial_velocity_std * config_.initial_velocity_std;
+    cov.diagonal() << pos_var, vel_var, pos_var, vel_var;
+    auto track = std::make_unique<Track>();
+    track->id = next_id_++;
+    track->filter = MakeFilter(config_.filter, config_.motion, x, cov, config_.particles,
+                               static_cast<unsigned>(track->id));
+    track->last_update = t;
+    track->updates = static_cast<int>(it->hits.size());
+    for (const auto& [ht, hp] : it->hits) track->points.push_back({ht, hp.x(), hp.y()});
+    tracks_.push_back(std::move(track));
+    it = chains.erase(it);
+  }
+}
+
+void PeopleTracker::Process(const std::string& detector, double t,
+                            const std::vector<Eigen::Vector2d>& z,
+                            const Eigen::Vector3d& sensor_pose) {
+  const auto model_it = std::find_if(config_.detectors.begin(), config_.detectors.end(),
+                                     [&](const DetectorModel& d) { return d.name == detector; });
+  if (model_it == config_.detectors.end())
+    throw InvalidInput("unknown detector '" + detector + "'");
+  if (!std::isfinite(t) || !sensor_pose.allFinite()) throw InvalidInput("non-finite time or pose");
+  for (const auto& v : z) {
+    if (!v.allFinite()) throw InvalidInput("non-finite detection");
+  }
+  const DetectorModel& model = *model_it;
+  Predict(t);
+  Drop(false);
+
+  std::vector<Observation> observations(z.size());
+  for (size_t j = 0; j < z.size(); ++j) {
+    observations[j].model = model.model;
+    observations[j].z = z[j];
+    observations[j].noise = model.noise_std.cwiseAbs2().asDiagonal();
+    observations[j].sensor = sensor_pose;
+  }
+  std::vector<std::vector<double>> d2(tracks_.size(), std::vector<double>(z.size(), 1e300));
+  std::vector<std::vector<double>> likelihood(tracks_.size(), std::vector<double>(z.size(), 0.0));
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    for (size_t j = 0; j < z.size(); ++j) {
+      Eigen::Vector2d nu;
+      Eigen::Matrix2d s;
+      tracks_[i]->filter->Innovation(observations[j], &nu, &s);
+      d2[i][j] = Mahalanobis2(nu, s);
+      likelihood[i][j] =
+          std::exp(-0.5 * d2[i][j]) / (2 * M_PI * std::sqrt(std::max(s.determinant(), 1e-12)));
+    }
+  }
+  const std::vector<int> track_of = model.association == Association::kNnJpda
+                                        ? AssociateNnJpda(d2, likelihood, z.size())
+                                        : AssociateNearest(d2, z.size());
+  std::vector<Eigen::Vector2d> unassociated;
+  for (size_t j = 0; j < z.size(); ++j) {
+    if (track_of[j] >= 0) {
+      Track& track = *tracks_[static_cast<size_t>(track_of[j])];
+      track.filter->Update(observations[j]);
+      track.last_update = t;
+      ++track.updates;
+      const TrackState x = track.filter->mean();
+      track.points.push_back({t, x(0), x(2)});
+      continue;
+    }
+    // A second detection of someone already tracked is a duplicate, not a new person.
+    bool inside_a_gate = false;
+    for (size_t i = 0; i < tracks_.size() && !inside_a_gate; ++i) inside_a_gate = d2[i][j] <= gate_;
+    if (!inside_a_gate) unassociated.push_back(ObservedPosition(observations[j]));
+  }
+  Initiate(model, t, unassociated);
+}
+
+std::vector<LiveTrack> PeopleTracker::live_tracks() const {
+  std::vector<LiveTrack> out;
+  for (const auto& t : tracks_) {
+    out.push_back({t->id, t->filter->mean(), t->filter->covariance(), t->last_update, t->updates});
+  }
+  return out;
+}
+
+std::vector<FinishedTrack> PeopleTracker::TakeFinished(bool all) {
+  if (all) Drop(true);
+  std::vector<FinishedTrack> out = std::move(finished_);
+  finished_.clear();
+  return out;
+}
+
+}  // namespace cleanmap::perception
