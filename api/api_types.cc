@@ -43,7 +43,8 @@ ApiResponse Problem(int status, const std::string& title, const std::string& det
   ApiResponse r;
   r.status = status;
   r.content_type = "application/problem+json";
-  r.body = j.dump();
+  // Invalid UTF-8 from a client (a percent-decoded path) is replaced, never a throw.
+  r.body = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   return r;
 }
 

@@ -71,16 +71,17 @@ Heatmap RenderHeatmap(const mapstore::TiledLayer& layer, const GridGeometry& /*g
     data_max = 1.0;
   }
   out.min_cell = lo;
-  out.width_cells = static_cast<int>(int64_t{hi.i} - lo.i + 1);
-  out.height_cells = static_cast<int>(int64_t{hi.j} - lo.j + 1);
-  const int64_t pixels =
-      int64_t{out.width_cells} * out.height_cells * options.scale * options.scale;
-  if (pixels > options.max_pixels) {
-    throw InvalidInput("heatmap would be " + std::to_string(out.width_cells) + "x" +
-                       std::to_string(out.height_cells) + " cells at scale " +
-                       std::to_string(options.scale) + ", over the " +
+  // In 64 bits before narrowing: a layer may span (nearly) the whole int32 cell range.
+  const int64_t width = int64_t{hi.i} - lo.i + 1, height = int64_t{hi.j} - lo.j + 1;
+  const int64_t side_limit = options.max_pixels / options.scale;
+  if (width > side_limit || height > side_limit ||
+      width * height * options.scale * options.scale > options.max_pixels) {
+    throw InvalidInput("heatmap would be " + std::to_string(width) + "x" + std::to_string(height) +
+                       " cells at scale " + std::to_string(options.scale) + ", over the " +
                        std::to_string(options.max_pixels) + "-pixel limit");
   }
+  out.width_cells = static_cast<int>(width);
+  out.height_cells = static_cast<int>(height);
   out.value_min = options.value_min.value_or(std::min(0.0, data_min));
   if (options.value_max) {
     out.value_max = *options.value_max;
@@ -116,7 +117,7 @@ Heatmap RenderHeatmap(const mapstore::TiledLayer& layer, const GridGeometry& /*g
     for (int r = 0; r < mapstore::kTileCells; ++r) {
       const int32_t j = t.tj * mapstore::kTileCells + r;
       if (j < lo.j || j > hi.j) continue;
-      const size_t top_row = size_t(hi.j - j) * size_t(scale);
+      const size_t top_row = size_t(int64_t{hi.j} - j) * size_t(scale);
       uint8_t* row = indices.data() + top_row * size_t(width_px);
       const double* values = tile.data() + r * mapstore::kTileCells;
       for (int c = 0; c < mapstore::kTileCells; ++c) {
@@ -124,7 +125,7 @@ Heatmap RenderHeatmap(const mapstore::TiledLayer& layer, const GridGeometry& /*g
         if (std::isnan(v)) continue;
         const double level = std::clamp((v - out.value_min) * to_level, 0.0, 254.0);
         const auto index = static_cast<uint8_t>(1 + static_cast<int>(level + 0.5));
-        const size_t col = size_t(t.ti * mapstore::kTileCells + c - lo.i) * size_t(scale);
+        const size_t col = size_t(int64_t{t.ti} * mapstore::kTileCells + c - lo.i) * size_t(scale);
         std::fill(row + col, row + col + scale, index);
       }
     }

@@ -73,6 +73,13 @@ TEST(HeatmapPngTest, ScaleAndLimits) {
   EXPECT_THROW(RenderHeatmap(layer, GridGeometry(0.2), options), InvalidInput);
 }
 
+TEST(HeatmapPngTest, LayersSpanningTheWholeIndexRangeAreRefusedNotRendered) {
+  TiledLayer layer(std::nan(""));
+  layer.At({-2'000'000'000, 0}) = 1.0;
+  layer.At({2'000'000'000, 0}) = 2.0;
+  EXPECT_THROW(RenderHeatmap(layer, GridGeometry(0.2)), InvalidInput);
+}
+
 TEST(HeatmapPngTest, EmptyLayerIsOneTransparentPixel) {
   const Heatmap map = RenderHeatmap(TiledLayer(std::nan("")), GridGeometry(0.2));
   const cv::Mat img = Decode(map.png);

@@ -153,8 +153,10 @@ mapstore::Site ParseSite(const json& body) {
   if (body.contains("cell_size")) site.cell_size = RequireNumber(body, "cell_size", "");
   if (body.contains("slot_minutes")) {
     const json& v = body["slot_minutes"];
-    if (!v.is_number_integer()) throw InvalidInput("/slot_minutes must be an integer");
-    site.slot_minutes = v.get<int>();
+    if (!v.is_number_integer() || v.get<int64_t>() < 1 || v.get<int64_t>() > 1440) {
+      throw InvalidInput("/slot_minutes must be an integer from 1 to 1440");
+    }
+    site.slot_minutes = static_cast<int>(v.get<int64_t>());
   }
   return site;
 }
@@ -195,7 +197,7 @@ json ZoneToJson(const mapstore::Zone& zone) {
 ApiResponse JsonResponse(const json& body, int status) {
   ApiResponse r;
   r.status = status;
-  r.body = body.dump();
+  r.body = body.dump(-1, ' ', false, json::error_handler_t::replace);
   return r;
 }
 

@@ -234,7 +234,9 @@ void AddLayerRoutes(Router& router, ApiContext& context) {
            if (lo.i > hi.i) lo = hi = {0, 0};
          }
          const int64_t width = int64_t{hi.i} - lo.i + 1, height = int64_t{hi.j} - lo.j + 1;
-         if (width * height > context.config.max_layer_cells) {
+         const int64_t limit = context.config.max_layer_cells;
+         // Each side first: a clamped bbox can span 2^32 cells, whose square overflows.
+         if (width > limit || height > limit || width * height > limit) {
            throw ApiError(422, "Too many cells",
                           "the layer spans " + std::to_string(width) + "x" +
                               std::to_string(height) + " cells, more than " +

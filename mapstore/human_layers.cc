@@ -94,7 +94,8 @@ void HumanLayerAccumulator::AddTrack(const std::vector<TrackPoint>& points) {
     const TrackPoint& p1 = points[k];
     const double dt = p1.t - p0.t;
     const Position a{p0.x, p0.y}, b{p1.x, p1.y};
-    if (!(dt > 0.0) || dt > config_.max_track_gap_s) {
+    const double length = std::hypot(b.x - a.x, b.y - a.y);
+    if (!(dt > 0.0) || dt > config_.max_track_gap_s || length > config_.max_track_speed_mps * dt) {
       // Not interpolated: the person was not seen in between, but did enter b's cell.
       visits_.push_back({cursor.At(p1.t, &piece_end), geometry_.CellOf(b)});
       continue;

@@ -18,9 +18,10 @@
 namespace cleanmap::mapstore {
 
 struct HumanLayerConfig {
-  double footprint_radius_m = 10.0;  // cells whose centre is within this distance are observed
-  double max_track_gap_s = 10.0;     // a longer gap between track samples is not interpolated
-  double max_pose_gap_s = 10.0;      // a longer gap between poses is not counted as observation
+  double footprint_radius_m = 10.0;   // cells whose centre is within this distance are observed
+  double max_track_gap_s = 10.0;      // a longer gap between track samples is not interpolated
+  double max_track_speed_mps = 15.0;  // nor is a faster one (a tracker glitch, not a person)
+  double max_pose_gap_s = 10.0;       // a longer gap between poses is not counted as observation
 };
 
 struct HumanSlotLayers {

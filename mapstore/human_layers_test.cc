@@ -40,7 +40,9 @@ TEST_F(HumanLayersTest, SegmentTimeIsSharedByLengthInsideEachCell) {
 }
 
 TEST_F(HumanLayersTest, FastWalkerLeavesNoGaps) {
-  auto acc = MakeAccumulator();
+  HumanLayerConfig config;
+  config.max_track_speed_mps = 50.0;  // 17.5 m/s below: a test of rasterisation, not of speed
+  auto acc = MakeAccumulator(config);
   // 7 m diagonal in one 0.4 s step: every crossed cell must be entered.
   acc.AddTrack({{t0_, -3.05, -2.03}, {t0_ + 0.4, 3.97, 1.51}});
   const HumanSlotLayers& l = acc.layers().at(mon10_);
@@ -107,6 +109,14 @@ TEST_F(HumanLayersTest, PersonSecondsConserveTrackDurations) {
   for (const auto& [slot, l] : acc.layers()) total += l.person_seconds.SumKnown();
   EXPECT_NEAR(total, expected, 1e-6 * expected);
   EXPECT_NEAR(acc.rasterised_track_seconds(), expected, 1e-9 * expected);
+}
+
+TEST_F(HumanLayersTest, ImplausiblySpeedySegmentsAreNotInterpolated) {
+  auto acc = MakeAccumulator();  // 15 m/s at most by default
+  acc.AddTrack({{t0_, 0.1, 0.1}, {t0_ + 1, 1000.1, 0.1}});
+  const HumanSlotLayers& l = acc.layers().at(mon10_);
+  EXPECT_EQ(l.person_seconds.SumKnown(), 0.0);
+  EXPECT_EQ(l.passes.SumKnown(), 2.0);  // both samples' cells, nothing between
 }
 
 TEST_F(HumanLayersTest, LongGapsAreNotInterpolated) {

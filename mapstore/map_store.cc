@@ -11,6 +11,7 @@
 
 #include "common/errors.h"
 #include "mapstore/dirt_filter.h"
+#include "mapstore/limits.h"
 #include "mapstore/record_blob.h"
 #include "mapstore/schema.h"
 #include "mapstore/sqlite_db.h"
@@ -84,6 +85,15 @@ std::vector<TrackPoint> NormaliseTrack(std::vector<TrackPoint> points) {
   return points;
 }
 
+// The message for a sample whose time or position is out of bounds (limits.h), or "".
+std::string SampleProblem(double t, double x, double y) {
+  if (!ValidInstant(t)) return "a time outside 1970-9999 (or not finite)";
+  if (!ValidCoordinate(x) || !ValidCoordinate(y)) {
+    return "a position more than 100 km from the map origin (or not finite)";
+  }
+  return "";
+}
+
 void ValidateTracks(std::span<const Track> tracks) {
   for (const Track& track : tracks) {
     if (track.id.empty() || track.id.size() > 128) {
@@ -91,9 +101,9 @@ void ValidateTracks(std::span<const Track> tracks) {
     }
     for (size_t k = 0; k < track.points.size(); ++k) {
       const TrackPoint& p = track.points[k];
-      if (!Finite(p.t) || !Finite(p.x) || !Finite(p.y)) {
-        throw InvalidInput("track '" + track.id + "' point " + std::to_string(k) +
-                           " has a non-finite t, x or y");
+      if (const std::string problem = SampleProblem(p.t, p.x, p.y); !problem.empty()) {
+        throw InvalidInput("track '" + track.id + "' point " + std::to_string(k) + " has " +
+                           problem);
       }
     }
   }
@@ -102,18 +112,30 @@ void ValidateTracks(std::span<const Track> tracks) {
 void ValidatePoses(std::span<const Pose> poses) {
   for (size_t k = 0; k < poses.size(); ++k) {
     const Pose& p = poses[k];
-    if (!Finite(p.t) || !Finite(p.x) || !Finite(p.y) || !Finite(p.yaw)) {
-      throw InvalidInput("pose " + std::to_string(k) + " has a non-finite t, x, y or yaw");
-    }
+    std::string problem = SampleProblem(p.t, p.x, p.y);
+    if (problem.empty() && !Finite(p.yaw)) problem = "a non-finite yaw";
+    if (!problem.empty()) throw InvalidInput("pose " + std::to_string(k) + " has " + problem);
   }
 }
 
 void ValidateDirt(std::span<const DirtObservation> observations) {
   for (size_t k = 0; k < observations.size(); ++k) {
     const DirtObservation& o = observations[k];
-    if (!Finite(o.t) || !Finite(o.x) || !Finite(o.y) || !Finite(o.score)) {
-      throw InvalidInput("dirt observation " + std::to_string(k) +
-                         " has a non-finite t, x, y or score");
+    std::string problem = SampleProblem(o.t, o.x, o.y);
+    if (problem.empty() && !Finite(o.score)) problem = "a non-finite score";
+    if (!problem.empty()) {
+      throw InvalidInput("dirt observation " + std::to_string(k) + " has " + problem);
+    }
+  }
+}
+
+void ValidateSpan(const Mission& m) {
+  if (m.start_t && m.end_t) {
+    if (*m.end_t < *m.start_t) throw InvalidInput("mission '" + m.id + "' ends before it starts");
+    if (*m.end_t - *m.start_t > kMaxMissionSeconds) {
+      throw InvalidInput("mission '" + m.id + "' spans " +
+                         std::to_string(static_cast<int64_t>((*m.end_t - *m.start_t) / 3600)) +
+                         " h; a mission may span at most 48 h");
     }
   }
 }
@@ -338,12 +360,14 @@ void MapStore::InsertChunks(const char* table, const std::string& mission_id,
   std::vector<T> sorted(records.begin(), records.end());
   std::stable_sort(sorted.begin(), sorted.end(), [](const T& a, const T& b) { return a.t < b.t; });
   Statement s = db_->Prepare(std::string("INSERT OR IGNORE INTO ") + table +
-                             "(mission_id, first_t, last_t, count, data) VALUES(?, ?, ?, ?, ?)");
+                             "(mission_id, first_t, last_t, count, digest, data) "
+                             "VALUES(?, ?, ?, ?, ?, ?)");
   for (size_t begin = 0; begin < sorted.size(); begin += kChunkRecords) {
     const size_t n = std::min(kChunkRecords, sorted.size() - begin);
     const std::span<const T> chunk(sorted.data() + begin, n);
+    const std::string blob = PackRecords(chunk);
     s.Bind(1, mission_id).Bind(2, chunk.front().t).Bind(3, chunk.back().t);
-    s.Bind(4, static_cast<int64_t>(n)).BindBlob(5, PackRecords(chunk)).Run();
+    s.Bind(4, static_cast<int64_t>(n)).Bind(5, ChunkDigest(blob)).BindBlob(6, blob).Run();
     s.Reset();
   }
 }
@@ -352,7 +376,7 @@ template <typename T>
 std::vector<T> MapStore::ReadChunks(const char* table, const std::string& mission_id) {
   std::vector<T> records;
   Statement s = db_->Prepare(std::string("SELECT data FROM ") + table +
-                             " WHERE mission_id = ? ORDER BY first_t, last_t, count");
+                             " WHERE mission_id = ? ORDER BY first_t, last_t, count, digest");
   s.Bind(1, mission_id);
   while (s.Step()) UnpackRecords(s.ColumnBlob(0), &records);
   return records;
@@ -447,34 +471,62 @@ void MapStore::AddDirtObservations(const std::string& mission_id,
   Commit(tx);
 }
 
-void MapStore::AddDetections(const std::string& mission_id, const std::string& detector,
-                             std::span<const Detection> detections) {
-  if (detector.empty() || detector.size() > 64)
+namespace {
+
+void ValidateDetections(const std::string& detector, std::span<const Detection> detections) {
+  if (detector.empty() || detector.size() > 64) {
     throw InvalidInput("detector name must be 1..64 characters");
+  }
   for (size_t k = 0; k < detections.size(); ++k) {
     const Detection& d = detections[k];
-    if (!Finite(d.t) || !Finite(d.x) || !Finite(d.y) || !Finite(d.z) ||
+    if (!SampleProblem(d.t, d.x, d.y).empty() || !Finite(d.z) ||
         !(d.probability >= 0.0 && d.probability <= 1.0)) {
       throw InvalidInput("detection " + std::to_string(k) +
-                         " needs finite t, x, y, z and a probability within [0, 1]");
+                         " needs a time in 1970-9999, a position within 100 km, a finite z and "
+                         "a probability within [0, 1]");
     }
   }
+}
+
+}  // namespace
+
+void MapStore::InsertDetections(const std::string& mission_id, const std::string& detector,
+                                std::span<const Detection> detections) {
   std::vector<Detection> sorted(detections.begin(), detections.end());
   std::stable_sort(sorted.begin(), sorted.end(),
                    [](const Detection& a, const Detection& b) { return a.t < b.t; });
-  std::lock_guard lock(mutex_);
-  Transaction tx(*db_);
-  RequireOpen(GetMissionLocked(mission_id));
   Statement s = db_->Prepare(
-      "INSERT OR IGNORE INTO detection_chunks(mission_id, detector, first_t, last_t, count, data) "
-      "VALUES(?, ?, ?, ?, ?, ?)");
+      "INSERT OR IGNORE INTO detection_chunks(mission_id, detector, first_t, last_t, count, "
+      "digest, data) VALUES(?, ?, ?, ?, ?, ?, ?)");
   for (size_t begin = 0; begin < sorted.size(); begin += kChunkRecords) {
     const size_t n = std::min(kChunkRecords, sorted.size() - begin);
     const std::span<const Detection> chunk(sorted.data() + begin, n);
+    const std::string blob = PackRecords(chunk);
     s.Bind(1, mission_id).Bind(2, detector).Bind(3, chunk.front().t).Bind(4, chunk.back().t);
-    s.Bind(5, static_cast<int64_t>(n)).BindBlob(6, PackRecords(chunk)).Run();
+    s.Bind(5, static_cast<int64_t>(n)).Bind(6, ChunkDigest(blob)).BindBlob(7, blob).Run();
     s.Reset();
   }
+}
+
+void MapStore::AddDetections(const std::string& mission_id, const std::string& detector,
+                             std::span<const Detection> detections) {
+  ValidateDetections(detector, detections);
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  RequireOpen(GetMissionLocked(mission_id));
+  InsertDetections(mission_id, detector, detections);
+  Commit(tx);
+}
+
+void MapStore::AddSensorFrame(const std::string& mission_id, const std::string& detector,
+                              const Pose& pose, std::span<const Detection> detections) {
+  ValidatePoses(std::span<const Pose>(&pose, 1));
+  ValidateDetections(detector, detections);
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  RequireOpen(GetMissionLocked(mission_id));
+  InsertPoses(mission_id, std::span<const Pose>(&pose, 1));
+  InsertDetections(mission_id, detector, detections);
   Commit(tx);
 }
 
@@ -484,7 +536,7 @@ std::vector<Detection> MapStore::ReadDetections(const std::string& mission_id,
   std::vector<Detection> detections;
   Statement s = db_->Prepare(
       "SELECT data FROM detection_chunks WHERE mission_id = ? AND detector = ? "
-      "ORDER BY first_t, last_t, count");
+      "ORDER BY first_t, last_t, count, digest");
   s.Bind(1, mission_id).Bind(2, detector);
   while (s.Step()) UnpackRecords(s.ColumnBlob(0), &detections);
   SortUnique(&detections,
@@ -502,7 +554,7 @@ void MapStore::DeleteMissionData(const std::string& mission_id) {
 }
 
 void MapStore::EndMission(const std::string& mission_id, std::optional<double> end_t) {
-  if (end_t && !Finite(*end_t)) throw InvalidInput("mission end time must be finite");
+  if (end_t && !ValidInstant(*end_t)) throw InvalidInput("mission end time must be in 1970-9999");
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
   Mission m = GetMissionLocked(mission_id);
@@ -523,6 +575,7 @@ void MapStore::EndMission(const std::string& mission_id, std::optional<double> e
     if (s.Step() && !s.IsNull(0)) m.start_t = s.ColumnDouble(0);
   }
   m.end_t = end_t ? end_t : m.end_t;
+  ValidateSpan(m);
   m.ended = true;
   UpsertMissionRow(m);
   RecomputeMission(mission_id);
@@ -547,9 +600,7 @@ void MapStore::ImportMission(const MissionData& data) {
   for (const auto& o : data.dirt) widen(o.t);
   if (!m.start_t && t_min <= t_max) m.start_t = t_min;
   if (!m.end_t && t_min <= t_max) m.end_t = t_max;
-  if (m.start_t && m.end_t && *m.end_t < *m.start_t) {
-    throw InvalidInput("mission '" + m.id + "' ends before it starts");
-  }
+  ValidateSpan(m);
   m.ended = true;
 
   std::lock_guard lock(mutex_);
@@ -603,6 +654,13 @@ void MapStore::RecomputeMission(const std::string& mission_id) {
     human.AddFootprintPath(poses);
   } else if (track_t0 <= track_t1) {
     // No robot path: the robot is taken to have watched the tracks' bounding box throughout.
+    const double cells = (double(box_max.i) - box_min.i + 1) * (double(box_max.j) - box_min.j + 1);
+    if (cells > kMaxObservedBoxCells) {
+      throw InvalidInput("mission '" + mission_id +
+                         "' has no robot poses and its tracks spread over " +
+                         std::to_string(static_cast<int64_t>(cells)) +
+                         " cells; send the robot's poses so the observed area is known");
+    }
     human.AddObservedBox(box_min, box_max, m.start_t.value_or(track_t0),
                          m.end_t.value_or(track_t1));
   }
@@ -671,7 +729,12 @@ void MapStore::RecomputeMission(const std::string& mission_id) {
       s.Bind(1, site.id).Bind(2, layer).Bind(3, slot).Bind(4, ti).Bind(5, tj);
       if (s.Step()) DecodeTile(s.ColumnBlob(0), &aggregate);
     }
-    for (int k = 0; k < kCellsPerTile; ++k) aggregate[k] += d[k];
+    for (int k = 0; k < kCellsPerTile; ++k) {
+      aggregate[k] += d[k];
+      // Removing a contribution can leave rounding residue where nothing remains: a cell
+      // must not look observed because of 1e-17 s.
+      if (std::abs(aggregate[k]) < 1e-9) aggregate[k] = 0.0;
+    }
     db_->Prepare(
            "INSERT OR REPLACE INTO slot_tiles(site_id, layer, slot, ti, tj, data) "
            "VALUES(?, ?, ?, ?, ?, ?)")

@@ -85,6 +85,9 @@ class MapStore {
   void AddDetections(const std::string& mission_id, const std::string& detector,
                      std::span<const Detection> detections);
   std::vector<Detection> ReadDetections(const std::string& mission_id, const std::string& detector);
+  // One sensor frame: the robot pose at its time and the people it showed, in one transaction.
+  void AddSensorFrame(const std::string& mission_id, const std::string& detector, const Pose& pose,
+                      std::span<const Detection> detections);
 
   // Marks the mission ended (end_t defaults to its last sample) and recomputes its contribution.
   void EndMission(const std::string& mission_id, std::optional<double> end_t = std::nullopt);
@@ -138,6 +141,8 @@ class MapStore {
   std::vector<Pose> ReadPoses(const std::string& mission_id);
   std::vector<DirtObservation> ReadDirt(const std::string& mission_id);
   void InsertPoses(const std::string& mission_id, std::span<const Pose> poses);
+  void InsertDetections(const std::string& mission_id, const std::string& detector,
+                        std::span<const Detection> detections);
   void MergeTracks(const std::string& mission_id, std::span<const Track> tracks);
   void InsertDirt(const std::string& mission_id, std::span<const DirtObservation> observations);
   void DeleteMissionData(const std::string& mission_id);

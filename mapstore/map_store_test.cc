@@ -251,6 +251,34 @@ TEST_F(MapStoreTest, TokensAreUniqueAndRevocable) {
   EXPECT_EQ(tokens[0].hash, std::string(32, 'a'));
 }
 
+TEST_F(MapStoreTest, InputThatWouldAskForUnboundedWorkIsRefused) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  MissionData long_mission = CorridorMission("long");
+  long_mission.mission.start_t = ParseRfc3339("2026-12-01T00:00:00Z").value();
+  long_mission.mission.end_t = ParseRfc3339("2026-12-05T00:00:00Z").value();
+  EXPECT_THROW(store->ImportMission(long_mission), InvalidInput);  // 96 h
+  MissionData spread = CorridorMission("spread");
+  spread.poses.clear();
+  spread.tracks = {{"a", {{1796634000, 0, 0}}}, {"b", {{1796634001, 900, 900}}}};
+  EXPECT_THROW(store->ImportMission(spread), InvalidInput);  // a 4500 x 4500-cell box
+  MissionData far = CorridorMission("far");
+  far.poses[3].x = 5e5;
+  EXPECT_THROW(store->ImportMission(far), InvalidInput);
+  EXPECT_FALSE(store->FindMission("long") || store->FindMission("spread") ||
+               store->FindMission("far"));
+}
+
+TEST_F(MapStoreTest, DifferentBatchesWithTheSameTimesAreBothKept) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  store->CreateMission({"m", "mall", "r", std::nullopt, std::nullopt, false});
+  store->AddDirtObservations("m", std::vector<DirtObservation>{{5, 1, 1, 1, true}});
+  store->AddDirtObservations("m", std::vector<DirtObservation>{{5, 2, 2, 1, true}});
+  store->AddDirtObservations("m", std::vector<DirtObservation>{{5, 2, 2, 1, true}});  // resent
+  EXPECT_EQ(store->GetMissionSummary("m").dirt_observation_count, 2);
+}
+
 TEST_F(MapStoreTest, DetectionsAreKeptPerDetectorAndDeduplicated) {
   auto store = Open();
   store->CreateSite(Rome());

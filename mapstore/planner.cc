@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "common/errors.h"
+#include "mapstore/limits.h"
 #include "mapstore/map_store.h"
 #include "mapstore/zone_cells.h"
 
@@ -117,6 +118,12 @@ std::vector<CleaningWindow> WhenToClean(const SiteModel& model, const CleaningWi
     throw InvalidInput("duration must be between 1 minute and 24 hours");
   }
   if (!(q.step_s >= 60.0)) throw InvalidInput("step must be at least 1 minute");
+  if (!ValidInstant(q.from) || !ValidInstant(q.to)) {
+    throw InvalidInput("the window must lie within the years 1970-9999");
+  }
+  if ((q.to - q.from) / q.step_s > 20000) {
+    throw InvalidInput("the window holds more than 20,000 candidate starts; use a longer step");
+  }
   if (!(q.to > q.from)) throw InvalidInput("the window must end after it starts");
   if (q.to - q.from > 14 * 86400.0) throw InvalidInput("the window may span at most 14 days");
   if (q.to - q.from < q.duration_s) {
@@ -172,6 +179,7 @@ std::vector<ZoneAdvice> WhereToClean(const SiteModel& model, double at, double d
   if (!(duration_s >= 60.0 && duration_s <= 86400.0)) {
     throw InvalidInput("duration must be between 1 minute and 24 hours");
   }
+  if (!ValidInstant(at)) throw InvalidInput("the time must lie within the years 1970-9999");
   std::vector<ZoneAdvice> advice;
   for (const ZoneModel& zone : model.zones) {
     ZoneAdvice a;

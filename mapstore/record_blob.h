@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <cstring>
 #include <span>
 #include <string>
@@ -53,6 +54,16 @@ struct RecordFields<Detection> {
     return {v[0], v[1], v[2], v[3], v[4]};
   }
 };
+
+// 64-bit FNV-1a: a stable digest of a chunk's bytes (its identity in the chunk tables).
+inline int64_t ChunkDigest(std::string_view bytes) {
+  uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return static_cast<int64_t>(h);
+}
 
 template <typename T>
 std::string PackRecords(std::span<const T> records) {

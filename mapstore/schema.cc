@@ -31,13 +31,15 @@ CREATE TABLE missions(
 );
 CREATE INDEX missions_by_site ON missions(site_id, start_t);
 -- Raw samples are stored in chunks of packed little-endian float64 records (record_blob.h),
--- sorted by t: poses (t, x, y, yaw), dirt observations (t, x, y, score, dirty). A chunk sent twice
--- has the same key and is stored once; samples repeated across chunks are dropped on read.
+-- sorted by t: poses (t, x, y, yaw), dirt observations (t, x, y, score, dirty). The key includes a
+-- 64-bit FNV-1a digest of the data: a chunk sent twice is stored once, a different chunk that
+-- happens to share times and count is kept; samples repeated across chunks are dropped on read.
 CREATE TABLE pose_chunks(
   mission_id TEXT NOT NULL REFERENCES missions(id) ON DELETE CASCADE,
   first_t REAL NOT NULL, last_t REAL NOT NULL, count INTEGER NOT NULL,
+  digest INTEGER NOT NULL,
   data BLOB NOT NULL,
-  PRIMARY KEY(mission_id, first_t, last_t, count)
+  PRIMARY KEY(mission_id, first_t, last_t, count, digest)
 ) WITHOUT ROWID;
 -- One row per trajectory; points are packed records (t, x, y), sorted by t, unique t.
 CREATE TABLE tracks(
@@ -52,8 +54,9 @@ CREATE TABLE tracks(
 CREATE TABLE dirt_chunks(
   mission_id TEXT NOT NULL REFERENCES missions(id) ON DELETE CASCADE,
   first_t REAL NOT NULL, last_t REAL NOT NULL, count INTEGER NOT NULL,
+  digest INTEGER NOT NULL,
   data BLOB NOT NULL,
-  PRIMARY KEY(mission_id, first_t, last_t, count)
+  PRIMARY KEY(mission_id, first_t, last_t, count, digest)
 ) WITHOUT ROWID;
 -- A mission's contribution to each slot layer (slot -1: mission-only layers).
 CREATE TABLE mission_tiles(
@@ -96,8 +99,9 @@ CREATE TABLE detection_chunks(
   mission_id TEXT NOT NULL REFERENCES missions(id) ON DELETE CASCADE,
   detector TEXT NOT NULL,
   first_t REAL NOT NULL, last_t REAL NOT NULL, count INTEGER NOT NULL,
+  digest INTEGER NOT NULL,
   data BLOB NOT NULL,
-  PRIMARY KEY(mission_id, detector, first_t, last_t, count)
+  PRIMARY KEY(mission_id, detector, first_t, last_t, count, digest)
 ) WITHOUT ROWID;
 )sql",
 };

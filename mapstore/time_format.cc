@@ -104,7 +104,11 @@ std::optional<double> ParseInstant(std::string_view text) {
   double value = 0.0;
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end || text.empty() || !std::isfinite(value)) return std::nullopt;
+  // Beyond +-1e11 s (about 3000 years) a number is no time anyone means.
+  if (ec != std::errc() || ptr != end || text.empty() || !std::isfinite(value) ||
+      std::abs(value) > 1e11) {
+    return std::nullopt;
+  }
   return value;
 }
 

@@ -71,9 +71,9 @@ TEST_P(TrackFiltersTest, ZeroTimeStepAndGatingDistances) {
 INSTANTIATE_TEST_SUITE_P(AllFilters, TrackFiltersTest,
                          ::testing::Values(FilterKind::kUkf, FilterKind::kEkf,
                                            FilterKind::kParticle),
-                         [](const auto& info) {
-                           return info.param == FilterKind::kUkf   ? std::string("Ukf")
-                                  : info.param == FilterKind::kEkf ? std::string("Ekf")
+                         [](const auto& test_info) {
+                           return test_info.param == FilterKind::kUkf   ? std::string("Ukf")
+                                  : test_info.param == FilterKind::kEkf ? std::string("Ekf")
                                                                    : std::string("Particle");
                          });
 

@@ -166,6 +166,20 @@ inline std::vector<BadInputCase> BadInputCases() {
        "viewer", "", "", 400, "end after it starts"},
       {"GET", "/api/v1/sites/shop/where-to-clean?at=tomorrow", "viewer", "", "", 400, "RFC 3339"},
       {"GET", "/api/v1/nothing", "viewer", "", "", 404, "no route"},
+      {"GET", "/api/v1/sites/\xff\xfe", "viewer", "", "", 404, "no site"},  // not UTF-8
+      {"POST", "/api/v1/missions/m2/poses", "robot", R"([{"t":1,"x":1e9,"y":0,"yaw":0}])",
+       "application/json", 400, "more than 100 km"},
+      {"POST", "/api/v1/missions/m2/poses", "robot", R"([{"t":1e15,"x":0,"y":0,"yaw":0}])",
+       "application/json", 400, "outside 1970-9999"},
+      {"GET", "/api/v1/sites/shop/layers/presence?slot=mon-10&bbox=-1e12,-1e12,1e12,1e12", "viewer",
+       "", "", 422, "more than"},
+      {"GET",
+       "/api/v1/sites/shop/when-to-clean?zone=aisle&from=576460752303423488&to=576460752303510000",
+       "viewer", "", "", 400, "must be an RFC 3339 time"},
+      {"GET",
+       "/api/v1/sites/shop/"
+       "when-to-clean?zone=aisle&from=2026-12-07T00:00:00Z&to=2026-12-21T00:00:00Z&step=PT1M",
+       "viewer", "", "", 400, "20,000 candidate starts"},
   };
 }
 
