@@ -11,3 +11,7 @@ target_include_directories(lidar_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(lidar_bench PRIVATE cleanmap_perception_lidar benchmark::benchmark
                       ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
                       cleanmap_warnings)
+
+add_executable(tracking_bench tracking_bench.cc)
+target_link_libraries(tracking_bench PRIVATE cleanmap_perception_tracking cleanmap_server
+                      benchmark::benchmark cleanmap_warnings)

@@ -17,3 +17,8 @@ cleanmap_test(perception_integration_test
   SOURCES perception/train_eval_test.cc
   LIBS cleanmap_server cleanmap_perception_lidar
   LABELS integration)
+
+cleanmap_test(tracking_integration_test
+  SOURCES perception/tracking_mota_test.cc
+  LIBS cleanmap_server cleanmap_perception_tracking
+  LABELS integration)

@@ -211,8 +211,24 @@ void PeopleTracker::Process(const std::string& detector, double t,
   }
   std::vector<std::vector<double>> d2(tracks_.size(), std::vector<double>(z.size(), 1e300));
   std::vector<std::vector<double>> likelihood(tracks_.size(), std::vector<double>(z.size(), 0.0));
+  // A cheap Euclidean pre-gate: pairs farther apart than twice the gate radius of the position
+  // uncertainty (track plus detection) cannot pass the Mahalanobis gate, so the (for UKF and
+  // particles, costly) innovation is skipped for them.
+  std::vector<Eigen::Vector2d> positions(z.size());
+  std::vector<double> detection_var(z.size());
+  for (size_t j = 0; j < z.size(); ++j) {
+    positions[j] = ObservedPosition(observations[j]);
+    detection_var[j] =
+        model.model == ObservationModel::kPolar
+            ? std::pow(model.noise_std(0), 2) + std::pow(z[j](0) * model.noise_std(1), 2)
+            : model.noise_std.squaredNorm();
+  }
   for (size_t i = 0; i < tracks_.size(); ++i) {
+    const TrackState x = tracks_[i]->filter->mean();
+    const TrackCovariance p = tracks_[i]->filter->covariance();
     for (size_t j = 0; j < z.size(); ++j) {
+      const double reach2 = 4.0 * gate_ * (p(0, 0) + p(2, 2) + detection_var[j]);
+      if ((positions[j] - Eigen::Vector2d(x(0), x(2))).squaredNorm() > reach2) continue;
       Eigen::Vector2d nu;
       Eigen::Matrix2d s;
       tracks_[i]->filter->Innovation(observations[j], &nu, &s);

@@ -74,7 +74,7 @@ INSTANTIATE_TEST_SUITE_P(AllFilters, TrackFiltersTest,
                          [](const auto& test_info) {
                            return test_info.param == FilterKind::kUkf   ? std::string("Ukf")
                                   : test_info.param == FilterKind::kEkf ? std::string("Ekf")
-                                                                   : std::string("Particle");
+                                                                        : std::string("Particle");
                          });
 
 }  // namespace

@@ -1,0 +1,80 @@
+// The tracker on real pedestrian trajectories (UCY zara01, ETH seq_eth): detections are the
+// annotated positions with 5 cm noise, 10 % misses and clutter; CLEAR-MOT against the annotation.
+//
+// Why the MOTA floor of 0.7: a track starts only after seq_size = 2 detections, so each of the
+// 148 (360) people is missed in about their first frame or two (3-8 % of the 5,024 (8,908)
+// instances; ETH's people are seen for fewer frames each); a detection miss (10 %) leaves a
+// coasting track that is not reported in that frame, which alone costs up to 10 %; clutter rarely
+// forms two detections within 1 s in one place; groups walking shoulder to shoulder cost some
+// identity switches. Measured: 0.81-0.82 on zara01 and 0.76-0.79 on ETH across the three
+// filters and two associations, so 0.7 fails only on a real regression.
+#include <gtest/gtest.h>
+
+#include "perception/tracking/clear_mot.h"
+#include "perception/tracking/people_tracker.h"
+#include "server/mission_files.h"
+#include "tests/testing/simulated_detections.h"
+
+namespace cleanmap {
+namespace {
+
+perception::ClearMot TrackAndScore(const testing::SimulatedSequence& seq,
+                                   perception::FilterKind filter,
+                                   perception::Association association) {
+  perception::TrackerConfig config;
+  config.filter = filter;
+  config.detectors[0].noise_std = {0.05, 0.05};
+  config.detectors[0].seq_size = 2;
+  config.detectors[0].seq_time = 1.0;
+  config.detectors[0].association = association;
+  perception::PeopleTracker tracker(config);
+  perception::MotFrames hypotheses;
+  for (const auto& [t, z] : seq.detections) {
+    tracker.Process("default", t, z);
+    auto& frame = hypotheses[t];
+    for (const auto& track : tracker.live_tracks()) {
+      if (track.last_update == t) frame.push_back({track.id, track.state(0), track.state(2)});
+    }
+  }
+  return perception::ScoreClearMot(seq.truth, hypotheses, 0.5);
+}
+
+struct Sequence {
+  const char* name;
+  const char* obsmat;
+  double seconds_per_frame;
+};
+
+class TrackingMotaTest : public ::testing::TestWithParam<Sequence> {};
+
+TEST_P(TrackingMotaTest, RealTrajectoriesAreTrackedWell) {
+  const auto tracks = server::ReadObsmat(GetParam().obsmat, 0.0, GetParam().seconds_per_frame);
+  const auto seq = testing::SimulateDetections(tracks, testing::DetectionNoise{});
+  for (auto filter : {perception::FilterKind::kUkf, perception::FilterKind::kEkf,
+                      perception::FilterKind::kParticle}) {
+    for (auto association :
+         {perception::Association::kNearestNeighbour, perception::Association::kNnJpda}) {
+      const auto score = TrackAndScore(seq, filter, association);
+      RecordProperty(std::string(GetParam().name) + "_mota_" + std::to_string(int(filter)) +
+                         std::to_string(int(association)),
+                     std::to_string(score.mota()));
+      EXPECT_GT(score.mota(), 0.7)
+          << "filter " << int(filter) << " association " << int(association) << ": misses "
+          << score.misses << " fp " << score.false_positives << " switches "
+          << score.identity_switches;
+      EXPECT_LT(score.motp(), 0.1);
+    }
+  }
+}
+
+void PrintTo(const Sequence& s, std::ostream* os) { *os << s.name; }
+
+INSTANTIATE_TEST_SUITE_P(
+    RealData, TrackingMotaTest,
+    ::testing::Values(
+        Sequence{"zara01", "../shared/data/trajectories/ucy/zara01/obsmat.txt", 1.0 / 25.0},
+        Sequence{"eth", "../shared/data/trajectories/eth/seq_eth/obsmat.txt", 1.0 / 15.0}),
+    [](const auto& test_info) { return std::string(test_info.param.name); });
+
+}  // namespace
+}  // namespace cleanmap
