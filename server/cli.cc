@@ -8,6 +8,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <set>
 #include <sstream>
 
 #include "api/auth.h"
@@ -21,7 +22,10 @@
 #include "perception/lidar/detection_json.h"
 #include "perception/lidar/human_detector.h"
 #include "perception/lidar/svm_training.h"
+#include "perception/tracking/clear_mot.h"
+#include "perception/tracking/people_tracker.h"
 #include "server/command_line.h"
+#include "server/csv_table.h"
 #include "server/demo_data.h"
 #include "server/mission_files.h"
 #include "server/serve.h"
@@ -51,6 +55,10 @@ commands:
               (P, N: cluster clouds, .pcd/.bin files or folders of them, one cluster per file)
   eval-detector --clouds DIR|FILE[,...] (--labels DIR | --boxes BOXES.csv) [--model M --range R]
               [--layout L] [--threshold P] [--iou 0.5]
+  track       --detections DET.csv --out TRACKS.csv [--filter ukf|ekf|pf]
+              [--association nn|nnjpda] [--noise M] [--seq-size N] [--seq-time S]
+              (DET.csv: t,detector,x,y in the map frame; TRACKS.csv: track_id,t,x,y)
+  eval-tracks --gt GT.csv --tracks TRACKS.csv [--threshold 0.5]   (CLEAR-MOT)
   serve       --db DB [--port 8080] [--bind 127.0.0.1] [--config FILE] [--web DIR] [--threads N]
   token create --db DB --role robot|operator|viewer --name NAME   (prints the token once)
   token revoke --db DB --name NAME
@@ -379,6 +387,99 @@ int EvalDetector(const std::vector<std::string>& args, std::ostream& out) {
   return 0;
 }
 
+int TrackCommand(const std::vector<std::string>& args, std::ostream& out) {
+  const CommandLine cl(args, {"--detections", "--out", "--filter", "--association", "--noise",
+                              "--seq-size", "--seq-time"});
+  const CsvTable csv = CsvTable::ReadFile(cl.Required("--detections"));
+  const size_t ct = csv.Column("t"), cd = csv.Column("detector"), cx = csv.Column("x"),
+               cy = csv.Column("y");
+  // Frames: detections of one detector at one time, in time order.
+  std::map<std::pair<double, std::string>, std::vector<Eigen::Vector2d>> frames;
+  std::set<std::string> detectors;
+  for (size_t r = 0; r < csv.row_count(); ++r) {
+    const std::string& detector = csv.Field(r, cd);
+    if (detector.empty()) csv.Fail(r, cd, "empty detector name");
+    detectors.insert(detector);
+    frames[{csv.Instant(r, ct), detector}].emplace_back(csv.Number(r, cx), csv.Number(r, cy));
+  }
+  perception::TrackerConfig config;
+  const std::string filter = cl.Optional("--filter").value_or("ukf");
+  if (filter == "ekf") {
+    config.filter = perception::FilterKind::kEkf;
+  } else if (filter == "pf") {
+    config.filter = perception::FilterKind::kParticle;
+  } else if (filter != "ukf") {
+    throw InvalidInput("--filter must be ukf, ekf or pf");
+  }
+  const std::string association = cl.Optional("--association").value_or("nn");
+  if (association != "nn" && association != "nnjpda") {
+    throw InvalidInput("--association must be nn or nnjpda");
+  }
+  config.detectors.clear();
+  for (const std::string& name : detectors) {
+    perception::DetectorModel d{name};
+    const double noise = cl.Number("--noise", 0.1);
+    if (!(noise > 0)) throw InvalidInput("--noise must be > 0");
+    d.noise_std = {noise, noise};
+    d.seq_size = cl.Integer("--seq-size", d.seq_size);
+    d.seq_time = cl.Number("--seq-time", d.seq_time);
+    d.association = association == "nnjpda" ? perception::Association::kNnJpda
+                                            : perception::Association::kNearestNeighbour;
+    config.detectors.push_back(d);
+  }
+  if (config.detectors.empty()) throw InvalidInput(csv.source() + ": no detections");
+  perception::PeopleTracker tracker(config);
+  for (const auto& [key, z] : frames) tracker.Process(key.second, key.first, z);
+  std::ofstream file(cl.Required("--out"));
+  file.precision(12);
+  file << "track_id,t,x,y\n";
+  int tracks = 0;
+  for (const auto& track : tracker.TakeFinished(true)) {
+    ++tracks;
+    for (const auto& p : track.points) {
+      file << track.id << "," << p.t << "," << p.x << "," << p.y << "\n";
+    }
+  }
+  if (!file) throw InvalidInput(cl.Required("--out") + ": cannot write");
+  out << nlohmann::json{{"frames", frames.size()},
+                        {"tracks", tracks},
+                        {"filter", filter},
+                        {"association", association}}
+             .dump()
+      << "\n";
+  return 0;
+}
+
+perception::MotFrames MotFramesOf(const std::vector<mapstore::Track>& tracks) {
+  perception::MotFrames frames;
+  std::map<std::string, int> ids;
+  for (const auto& track : tracks) {
+    const int id = ids.emplace(track.id, static_cast<int>(ids.size())).first->second;
+    for (const auto& p : track.points) frames[p.t].push_back({id, p.x, p.y});
+  }
+  return frames;
+}
+
+int EvalTracks(const std::vector<std::string>& args, std::ostream& out) {
+  const CommandLine cl(args, {"--gt", "--tracks", "--threshold"});
+  const double threshold = cl.Number("--threshold", 0.5);
+  if (!(threshold > 0)) throw InvalidInput("--threshold must be > 0");
+  const auto s =
+      perception::ScoreClearMot(MotFramesOf(ReadTracksCsv(cl.Required("--gt"))),
+                                MotFramesOf(ReadTracksCsv(cl.Required("--tracks"))), threshold);
+  out << nlohmann::json{{"frames", s.frames},
+                        {"ground_truth", s.ground_truth},
+                        {"mota", s.mota()},
+                        {"motp_m", s.motp()},
+                        {"misses", s.misses},
+                        {"false_positives", s.false_positives},
+                        {"identity_switches", s.identity_switches},
+                        {"threshold_m", threshold}}
+             .dump()
+      << "\n";
+  return 0;
+}
+
 int ServeCommand(const std::vector<std::string>& args, std::ostream& out) {
   const CommandLine cl(
       args, {"--db", "--port", "--bind", "--config", "--web", "--threads", "--footprint-radius"});
@@ -448,6 +549,8 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
       {"detect-humans", DetectHumans},
       {"train-svm", TrainSvmCommand},
       {"eval-detector", EvalDetector},
+      {"track", TrackCommand},
+      {"eval-tracks", EvalTracks},
   };
   std::string name = args[0];
   size_t consumed = 1;

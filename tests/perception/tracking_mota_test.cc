@@ -10,10 +10,16 @@
 // filters and two associations, so 0.7 fails only on a real regression.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
 #include "perception/tracking/clear_mot.h"
 #include "perception/tracking/people_tracker.h"
+#include "server/cli.h"
 #include "server/mission_files.h"
 #include "tests/testing/simulated_detections.h"
+#include "tests/testing/temp_dir.h"
 
 namespace cleanmap {
 namespace {
@@ -68,6 +74,46 @@ TEST_P(TrackingMotaTest, RealTrajectoriesAreTrackedWell) {
 }
 
 void PrintTo(const Sequence& s, std::ostream* os) { *os << s.name; }
+
+// `cleanmap track` and `cleanmap eval-tracks` through CSV files, as an integrator would use them.
+TEST(TrackingCliTest, TrackAndEvaluateFromCsvFiles) {
+  testing::TempDir dir("tracking_cli");
+  const auto tracks =
+      server::ReadObsmat("../shared/data/trajectories/ucy/zara01/obsmat.txt", 0.0, 1.0 / 25.0);
+  const auto seq = testing::SimulateDetections(tracks, testing::DetectionNoise{});
+  {
+    std::ofstream gt(dir.File("gt.csv")), det(dir.File("det.csv"));
+    gt.precision(12);
+    det.precision(12);
+    gt << "track_id,t,x,y\n";
+    for (const auto& [t, objects] : seq.truth) {
+      for (const auto& o : objects) gt << o.id << "," << t << "," << o.x << "," << o.y << "\n";
+    }
+    det << "t,detector,x,y\n";
+    for (const auto& [t, z] : seq.detections) {
+      for (const auto& p : z) det << t << ",lidar," << p.x() << "," << p.y() << "\n";
+    }
+  }
+  std::ostringstream out, err;
+  ASSERT_EQ(server::RunCli({"track", "--detections", dir.File("det.csv"), "--out",
+                            dir.File("tracks.csv"), "--noise", "0.05", "--seq-size", "2"},
+                           out, err),
+            0)
+      << err.str();
+  out.str("");
+  ASSERT_EQ(server::RunCli(
+                {"eval-tracks", "--gt", dir.File("gt.csv"), "--tracks", dir.File("tracks.csv")},
+                out, err),
+            0)
+      << err.str();
+  const auto score = nlohmann::json::parse(out.str());
+  EXPECT_GT(score["mota"].get<double>(), 0.7) << out.str();
+  EXPECT_EQ(score["ground_truth"], 5024);
+  EXPECT_EQ(
+      server::RunCli({"track", "--detections", dir.File("gt.csv"), "--out", dir.File("x.csv")}, out,
+                     err),
+      2);  // no detector column
+}
 
 INSTANTIATE_TEST_SUITE_P(
     RealData, TrackingMotaTest,
