@@ -71,17 +71,26 @@ void BM_AccumulateInMemory(benchmark::State& state) {
 }
 BENCHMARK(BM_AccumulateInMemory)->Arg(200)->Arg(2000)->Unit(benchmark::kMillisecond);
 
+// A fresh store with one site, in a folder removed afterwards.
+struct BenchStore {
+  testing::TempDir dir{"bench"};
+  MapStore store{Config(dir.File("bench.db"))};
+  BenchStore() { store.CreateSite({"hall", "hall", "Europe/Rome", 0.2, 60}); }
+  static MapStoreConfig Config(const std::string& path) {
+    MapStoreConfig config;
+    config.path = path;
+    return config;
+  }
+};
+
 void BM_ImportCommitted(benchmark::State& state) {
   const auto tracks = WalkingCrowd(static_cast<int>(state.range(0)), 500, 2);
   MissionData data;
   data.mission.site_id = "hall";
   data.tracks = tracks;
   data.poses = RobotSweep(ParseRfc3339("2026-12-07T09:30:00Z").value(), 3600);
-  testing::TempDir dir("bench");
-  MapStoreConfig config;
-  config.path = dir.File("bench.db");
-  MapStore store(config);
-  store.CreateSite({"hall", "hall", "Europe/Rome", 0.2, 60});
+  BenchStore bench;
+  MapStore& store = bench.store;
   int mission = 0;
   for (auto _ : state) {
     data.mission.id = "m" + std::to_string(mission++);
@@ -94,11 +103,8 @@ BENCHMARK(BM_ImportCommitted)->Arg(200)->Arg(2000)->Unit(benchmark::kMillisecond
 void BM_StreamedCommitted(benchmark::State& state) {
   // 2000 people, sent as the tracker would: batches of 100 tracks, then EndMission.
   const auto tracks = WalkingCrowd(2000, 500, 3);
-  testing::TempDir dir("bench");
-  MapStoreConfig config;
-  config.path = dir.File("bench.db");
-  MapStore store(config);
-  store.CreateSite({"hall", "hall", "Europe/Rome", 0.2, 60});
+  BenchStore bench;
+  MapStore& store = bench.store;
   int mission = 0;
   for (auto _ : state) {
     Mission m;

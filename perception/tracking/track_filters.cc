@@ -60,15 +60,19 @@ Eigen::Matrix<double, 2, 4> Jacobian(const TrackState& s, const Observation& o) 
 
 TrackCovariance Symmetric(const TrackCovariance& p) { return 0.5 * (p + p.transpose()); }
 
+// The Kalman prediction through the linear constant-velocity model. Shared by EKF and UKF: the
+// unscented transform of a linear model is exact, so the UKF needs no sigma points here.
+void PredictLinear(double dt, const MotionConfig& m, TrackState* x, TrackCovariance* p) {
+  if (!(dt > 0)) return;
+  const Eigen::Matrix4d f = Transition(dt);
+  *x = f * *x;
+  *p = Symmetric(f * *p * f.transpose() + ProcessNoise(dt, m.acceleration_noise));
+}
+
 class Ekf final : public TrackFilter {
  public:
   Ekf(const MotionConfig& m, const TrackState& x, const TrackCovariance& p) : m_(m), x_(x), p_(p) {}
-  void Predict(double dt) override {
-    if (!(dt > 0)) return;
-    const Eigen::Matrix4d f = Transition(dt);
-    x_ = f * x_;
-    p_ = Symmetric(f * p_ * f.transpose() + ProcessNoise(dt, m_.acceleration_noise));
-  }
+  void Predict(double dt) override { PredictLinear(dt, m_, &x_, &p_); }
   void Innovation(const Observation& o, Eigen::Vector2d* nu, Eigen::Matrix2d* s) const override {
     const auto h = Jacobian(x_, o);
     *nu = Residual(o.z, Measure(x_, o), o);
@@ -106,13 +110,7 @@ class Ukf final : public TrackFilter {
     wm_[0] = lambda_ / (n + lambda_);
     wc_[0] = wm_[0] + (1 - alpha * alpha + beta);
   }
-  void Predict(double dt) override {
-    if (!(dt > 0)) return;
-    // The motion model is linear: the unscented transform of it is exact, so use F directly.
-    const Eigen::Matrix4d f = Transition(dt);
-    x_ = f * x_;
-    p_ = Symmetric(f * p_ * f.transpose() + ProcessNoise(dt, m_.acceleration_noise));
-  }
+  void Predict(double dt) override { PredictLinear(dt, m_, &x_, &p_); }
   void Innovation(const Observation& o, Eigen::Vector2d* nu, Eigen::Matrix2d* s) const override {
     std::vector<TrackState> sigma;
     std::vector<Eigen::Vector2d> z;
