@@ -20,8 +20,23 @@ struct PeopleTracker::Track {
 
 // A chain of unassociated detections that may become a track.
 struct PeopleTracker::Candidate {
-  std::vector<std::pair<double, Eigen::Vector2d>> hits;  // (t, position)
+  struct Hit {
+    double t;
+    Eigen::Vector2d p;
+    int64_t tag;
+  };
+  std::vector<Hit> hits;
 };
+
+namespace {
+
+TrackPointEstimate Estimate(double t, const TrackFilter& filter, int64_t tag) {
+  const TrackState x = filter.mean();
+  const TrackCovariance p = filter.covariance();
+  return {t, x(0), x(2), x(1), x(3), p(0, 0) + p(2, 2), tag};
+}
+
+}  // namespace
 
 PeopleTracker::PeopleTracker(const TrackerConfig& config) : config_(config) {
   if (!(config.gate_probability > 0 && config.gate_probability < 1)) {
@@ -119,12 +134,12 @@ std::vector<int> PeopleTracker::AssociateNnJpda(const std::vector<std::vector<do
 }
 
 void PeopleTracker::Initiate(const DetectorModel& model, double t,
-                             const std::vector<Eigen::Vector2d>& positions) {
+                             const std::vector<std::pair<Eigen::Vector2d, int64_t>>& positions) {
   auto& chains = candidates_[model.name];
   // Forget chains that can no longer reach seq_size within seq_time.
   chains.erase(
       std::remove_if(chains.begin(), chains.end(),
-                     [&](const Candidate& c) { return t - c.hits.front().first > model.seq_time; }),
+                     [&](const Candidate& c) { return t - c.hits.front().t > model.seq_time; }),
       chains.end());
   std::vector<bool> extended(chains.size(), false);
   // Within one frame, detections closer than the noise allows are one person seen twice.
@@ -132,7 +147,7 @@ void PeopleTracker::Initiate(const DetectorModel& model, double t,
       3.0 * model.noise_std.maxCoeff() * (model.model == ObservationModel::kPolar ? 2.0 : 1.0) +
       0.05;
   std::vector<Eigen::Vector2d> used;
-  for (const Eigen::Vector2d& p : positions) {
+  for (const auto& [p, tag] : positions) {
     if (std::any_of(used.begin(), used.end(),
                     [&](const Eigen::Vector2d& q) { return (p - q).norm() < duplicate_radius; })) {
       continue;
@@ -143,7 +158,7 @@ void PeopleTracker::Initiate(const DetectorModel& model, double t,
     double best_distance = 1e300;
     for (size_t c = 0; c < chains.size(); ++c) {
       if (extended[c]) continue;
-      const auto& [last_t, last_p] = chains[c].hits.back();
+      const auto& [last_t, last_p, last_tag] = chains[c].hits.back();
       const double reach = config_.max_initiation_speed * std::max(0.0, t - last_t) +
                            3.0 * model.noise_std.maxCoeff() + 0.1;
       const double distance = (p - last_p).norm();
@@ -153,11 +168,11 @@ void PeopleTracker::Initiate(const DetectorModel& model, double t,
       }
     }
     if (best < 0) {
-      chains.push_back({{{t, p}}});
+      chains.push_back({{{t, p, tag}}});
       extended.push_back(true);
       continue;
     }
-    chains[static_cast<size_t>(best)].hits.emplace_back(t, p);
+    chains[static_cast<size_t>(best)].hits.push_back({t, p, tag});
     extended[static_cast<size_t>(best)] = true;
   }
   for (auto it = chains.begin(); it != chains.end();) {
@@ -165,8 +180,8 @@ void PeopleTracker::Initiate(const DetectorModel& model, double t,
       ++it;
       continue;
     }
-    const auto& [t0, p0] = it->hits.front();
-    const auto& [t1, p1] = it->hits.back();
+    const auto& [t0, p0, tag0] = it->hits.front();
+    const auto& [t1, p1, tag1] = it->hits.back();
     const Eigen::Vector2d v =
         t1 > t0 ? Eigen::Vector2d((p1 - p0) / (t1 - t0)) : Eigen::Vector2d::Zero();
     TrackState x(p1.x(), v.x(), p1.y(), v.y());
@@ -181,7 +196,10 @@ void PeopleTracker::Initiate(const DetectorModel& model, double t,
                                static_cast<unsigned>(track->id));
     track->last_update = t;
     track->updates = static_cast<int>(it->hits.size());
-    for (const auto& [ht, hp] : it->hits) track->points.push_back({ht, hp.x(), hp.y()});
+    // The chain's detections, with the new track's velocity and initial uncertainty.
+    for (const auto& hit : it->hits) {
+      track->points.push_back({hit.t, hit.p.x(), hit.p.y(), v.x(), v.y(), 2.0 * pos_var, hit.tag});
+    }
     tracks_.push_back(std::move(track));
     it = chains.erase(it);
   }
@@ -189,7 +207,7 @@ void PeopleTracker::Initiate(const DetectorModel& model, double t,
 
 void PeopleTracker::Process(const std::string& detector, double t,
                             const std::vector<Eigen::Vector2d>& z,
-                            const Eigen::Vector3d& sensor_pose) {
+                            const Eigen::Vector3d& sensor_pose, std::span<const int64_t> tags) {
   const auto model_it = std::find_if(config_.detectors.begin(), config_.detectors.end(),
                                      [&](const DetectorModel& d) { return d.name == detector; });
   if (model_it == config_.detectors.end())
@@ -198,6 +216,10 @@ void PeopleTracker::Process(const std::string& detector, double t,
   for (const auto& v : z) {
     if (!v.allFinite()) throw InvalidInput("non-finite detection");
   }
+  if (!tags.empty() && tags.size() != z.size()) {
+    throw InvalidInput("one tag per detection, or none");
+  }
+  const auto tag_of = [&](size_t j) { return tags.empty() ? int64_t{-1} : tags[j]; };
   const DetectorModel& model = *model_it;
   Predict(t);
   Drop(false);
@@ -240,21 +262,20 @@ void PeopleTracker::Process(const std::string& detector, double t,
   const std::vector<int> track_of = model.association == Association::kNnJpda
                                         ? AssociateNnJpda(d2, likelihood, z.size())
                                         : AssociateNearest(d2, z.size());
-  std::vector<Eigen::Vector2d> unassociated;
+  std::vector<std::pair<Eigen::Vector2d, int64_t>> unassociated;
   for (size_t j = 0; j < z.size(); ++j) {
     if (track_of[j] >= 0) {
       Track& track = *tracks_[static_cast<size_t>(track_of[j])];
       track.filter->Update(observations[j]);
       track.last_update = t;
       ++track.updates;
-      const TrackState x = track.filter->mean();
-      track.points.push_back({t, x(0), x(2)});
+      track.points.push_back(Estimate(t, *track.filter, tag_of(j)));
       continue;
     }
     // A second detection of someone already tracked is a duplicate, not a new person.
     bool inside_a_gate = false;
     for (size_t i = 0; i < tracks_.size() && !inside_a_gate; ++i) inside_a_gate = d2[i][j] <= gate_;
-    if (!inside_a_gate) unassociated.push_back(ObservedPosition(observations[j]));
+    if (!inside_a_gate) unassociated.emplace_back(ObservedPosition(observations[j]), tag_of(j));
   }
   Initiate(model, t, unassociated);
 }
@@ -263,6 +284,18 @@ std::vector<LiveTrack> PeopleTracker::live_tracks() const {
   std::vector<LiveTrack> out;
   for (const auto& t : tracks_) {
     out.push_back({t->id, t->filter->mean(), t->filter->covariance(), t->last_update, t->updates});
+  }
+  return out;
+}
+
+std::vector<FinishedTrack> PeopleTracker::TakeHistory(double min_span) {
+  std::vector<FinishedTrack> out;
+  for (auto& track : tracks_) {
+    if (track->points.empty() || track->points.back().t - track->points.front().t < min_span) {
+      continue;
+    }
+    out.push_back({track->id, std::move(track->points)});
+    track->points.clear();
   }
   return out;
 }

@@ -8,8 +8,10 @@
 // rewinding; association work is polynomial, so 50 people do not stall it.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -41,9 +43,13 @@ struct TrackerConfig {
   std::vector<DetectorModel> detectors = {DetectorModel{"default"}};
 };
 
+// The filter's estimate right after one associated detection.
 struct TrackPointEstimate {
-  double t;
-  double x, y;
+  double t = 0;
+  double x = 0, y = 0;
+  double vx = 0, vy = 0;
+  double variance = 0;  // var(x) + var(y), m^2
+  int64_t tag = -1;     // the caller's tag of the detection (Process), -1 if none
 };
 
 struct LiveTrack {
@@ -67,12 +73,18 @@ class PeopleTracker {
 
   // One frame of one detector at time t. Polar detections need the sensor pose (x, y, yaw).
   // Throws InvalidInput for an unknown detector or non-finite values.
+  // `tags`, if not empty, holds one caller-chosen tag per detection; each trajectory point
+  // carries the tag of the detection it was updated with (e.g. to find a cluster again).
   void Process(const std::string& detector, double t, const std::vector<Eigen::Vector2d>& z,
-               const Eigen::Vector3d& sensor_pose = Eigen::Vector3d::Zero());
+               const Eigen::Vector3d& sensor_pose = Eigen::Vector3d::Zero(),
+               std::span<const int64_t> tags = {});
 
   std::vector<LiveTrack> live_tracks() const;
   // Tracks dropped since the last call (and, with `all`, the live ones too, as at a mission end).
   std::vector<FinishedTrack> TakeFinished(bool all = false);
+  // The history of each live track that spans at least `min_span` seconds, moved out of the
+  // track (which keeps running): lets a caller look at long-lived tracks piece by piece.
+  std::vector<FinishedTrack> TakeHistory(double min_span);
   double time() const { return time_; }
 
  private:
@@ -87,7 +99,7 @@ class PeopleTracker {
                                    const std::vector<std::vector<double>>& likelihood,
                                    size_t detections) const;
   void Initiate(const DetectorModel& model, double t,
-                const std::vector<Eigen::Vector2d>& positions);
+                const std::vector<std::pair<Eigen::Vector2d, int64_t>>& positions);
 
   TrackerConfig config_;
   double gate_ = 0;  // chi^2 threshold, 2 degrees of freedom

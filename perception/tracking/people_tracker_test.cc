@@ -158,5 +158,36 @@ TEST(PeopleTrackerRobustnessTest, PolarDetectorsAndSeveralDetectorsTogether) {
   EXPECT_NEAR(live[0].state(1), 0.3, 0.2);
 }
 
+TEST(PeopleTrackerTagsTest, TrajectoryPointsCarryTheTagsOfTheirDetections) {
+  TrackerConfig config;
+  PeopleTracker tracker(config);
+  // Two people 4 m apart; tag = 1000 * person + frame.
+  for (int k = 0; k < 60; ++k) {
+    const double t = 0.1 * k;
+    const std::vector<Eigen::Vector2d> z = {{0.5 * t, 0.0}, {0.5 * t, 4.0}};
+    const std::vector<int64_t> tags = {k, 1000 + k};
+    tracker.Process("default", t, z, Eigen::Vector3d::Zero(), tags);
+  }
+  // History of at least 2 s leaves the live tracks, which keep running.
+  const auto history = tracker.TakeHistory(2.0);
+  ASSERT_EQ(history.size(), 2u);
+  EXPECT_EQ(tracker.live_tracks().size(), 2u);
+  EXPECT_TRUE(tracker.TakeHistory(2.0).empty());
+  for (const auto& track : history) {
+    const int64_t person = track.points.front().tag / 1000;
+    ASSERT_EQ(track.points.size(), 60u);  // seq_size hits from the chain, then one per frame
+    for (size_t k = 0; k < track.points.size(); ++k) {
+      EXPECT_EQ(track.points[k].tag, person * 1000 + static_cast<int64_t>(k));
+      EXPECT_GT(track.points[k].variance, 0.0);
+    }
+    EXPECT_NEAR(track.points.back().vx, 0.5, 0.1);
+    EXPECT_NEAR(track.points.back().vy, 0.0, 0.1);
+  }
+  const std::vector<Eigen::Vector2d> one = {{0, 0}};
+  const std::vector<int64_t> two_tags = {1, 2};
+  EXPECT_THROW(tracker.Process("default", 7.0, one, Eigen::Vector3d::Zero(), two_tags),
+               InvalidInput);
+}
+
 }  // namespace
 }  // namespace cleanmap::perception
