@@ -4,6 +4,7 @@ add_library(cleanmap_mapstore STATIC
   human_layers.cc
   layers.cc
   map_store.cc
+  map_store_models.cc
   planner.cc
   schema.cc
   sqlite_db.cc

@@ -485,6 +485,14 @@ void ValidateDetections(const std::string& detector, std::span<const Detection> 
                          " needs a time in 1970-9999, a position within 100 km, a finite z and "
                          "a probability within [0, 1]");
     }
+    const bool sensor_nan =
+        std::isnan(d.sensor_x) && std::isnan(d.sensor_y) && std::isnan(d.sensor_yaw);
+    if (!sensor_nan && (!SampleProblem(d.t, d.sensor_x, d.sensor_y).empty() ||
+                        !Finite(d.sensor_yaw) || std::abs(d.sensor_yaw) > 100.0)) {
+      throw InvalidInput("detection " + std::to_string(k) +
+                         " has a sensor pose that is not a position within 100 km and a finite "
+                         "yaw (radians)");
+    }
   }
 }
 
@@ -497,13 +505,14 @@ void MapStore::InsertDetections(const std::string& mission_id, const std::string
                    [](const Detection& a, const Detection& b) { return a.t < b.t; });
   Statement s = db_->Prepare(
       "INSERT OR IGNORE INTO detection_chunks(mission_id, detector, first_t, last_t, count, "
-      "digest, data) VALUES(?, ?, ?, ?, ?, ?, ?)");
+      "digest, data, record_fields) VALUES(?, ?, ?, ?, ?, ?, ?, ?)");
   for (size_t begin = 0; begin < sorted.size(); begin += kChunkRecords) {
     const size_t n = std::min(kChunkRecords, sorted.size() - begin);
     const std::span<const Detection> chunk(sorted.data() + begin, n);
     const std::string blob = PackRecords(chunk);
     s.Bind(1, mission_id).Bind(2, detector).Bind(3, chunk.front().t).Bind(4, chunk.back().t);
-    s.Bind(5, static_cast<int64_t>(n)).Bind(6, ChunkDigest(blob)).BindBlob(7, blob).Run();
+    s.Bind(5, static_cast<int64_t>(n)).Bind(6, ChunkDigest(blob)).BindBlob(7, blob);
+    s.Bind(8, static_cast<int64_t>(RecordFields<Detection>::kCount)).Run();
     s.Reset();
   }
 }
@@ -535,13 +544,34 @@ std::vector<Detection> MapStore::ReadDetections(const std::string& mission_id,
   std::lock_guard lock(mutex_);
   std::vector<Detection> detections;
   Statement s = db_->Prepare(
-      "SELECT data FROM detection_chunks WHERE mission_id = ? AND detector = ? "
+      "SELECT data, record_fields FROM detection_chunks WHERE mission_id = ? AND detector = ? "
       "ORDER BY first_t, last_t, count, digest");
   s.Bind(1, mission_id).Bind(2, detector);
-  while (s.Step()) UnpackRecords(s.ColumnBlob(0), &detections);
+  while (s.Step()) {
+    const int64_t fields = s.ColumnInt(1);
+    if (fields == static_cast<int64_t>(RecordFields<Detection>::kCount)) {
+      UnpackRecords(s.ColumnBlob(0), &detections);
+    } else if (fields == static_cast<int64_t>(RecordFields<DetectionV3>::kCount)) {
+      std::vector<DetectionV3> old;
+      UnpackRecords(s.ColumnBlob(0), &old);
+      for (const auto& d : old) detections.push_back(d.detection);
+    } else {
+      throw StorageError("detection chunk with " + std::to_string(fields) + " fields per record");
+    }
+  }
   SortUnique(&detections,
              [](const Detection& a, const Detection& b) { return a.x == b.x && a.y == b.y; });
   return detections;
+}
+
+std::vector<std::string> MapStore::ListDetectors(const std::string& mission_id) {
+  std::lock_guard lock(mutex_);
+  std::vector<std::string> names;
+  Statement s = db_->Prepare(
+      "SELECT DISTINCT detector FROM detection_chunks WHERE mission_id = ? ORDER BY detector");
+  s.Bind(1, mission_id);
+  while (s.Step()) names.push_back(s.ColumnText(0));
+  return names;
 }
 
 void MapStore::DeleteMissionData(const std::string& mission_id) {
@@ -553,16 +583,20 @@ void MapStore::DeleteMissionData(const std::string& mission_id) {
   }
 }
 
-void MapStore::EndMission(const std::string& mission_id, std::optional<double> end_t) {
+void MapStore::EndMission(const std::string& mission_id, std::optional<double> end_t,
+                          std::span<const Track> tracks) {
   if (end_t && !ValidInstant(*end_t)) throw InvalidInput("mission end time must be in 1970-9999");
+  ValidateTracks(tracks);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
   Mission m = GetMissionLocked(mission_id);
+  if (!tracks.empty()) MergeTracks(mission_id, tracks);
   if (!end_t) {
     Statement s = db_->Prepare(
         "SELECT max(v) FROM (SELECT max(last_t) AS v FROM pose_chunks WHERE mission_id = ?1 "
         "UNION ALL SELECT max(t_end) FROM tracks WHERE mission_id = ?1 "
-        "UNION ALL SELECT max(last_t) FROM dirt_chunks WHERE mission_id = ?1)");
+        "UNION ALL SELECT max(last_t) FROM dirt_chunks WHERE mission_id = ?1 "
+        "UNION ALL SELECT max(last_t) FROM detection_chunks WHERE mission_id = ?1)");
     s.Bind(1, mission_id);
     if (s.Step() && !s.IsNull(0)) end_t = s.ColumnDouble(0);
   }
@@ -570,7 +604,8 @@ void MapStore::EndMission(const std::string& mission_id, std::optional<double> e
     Statement s = db_->Prepare(
         "SELECT min(v) FROM (SELECT min(first_t) AS v FROM pose_chunks WHERE mission_id = ?1 "
         "UNION ALL SELECT min(t_begin) FROM tracks WHERE mission_id = ?1 "
-        "UNION ALL SELECT min(first_t) FROM dirt_chunks WHERE mission_id = ?1)");
+        "UNION ALL SELECT min(first_t) FROM dirt_chunks WHERE mission_id = ?1 "
+        "UNION ALL SELECT min(first_t) FROM detection_chunks WHERE mission_id = ?1)");
     s.Bind(1, mission_id);
     if (s.Step() && !s.IsNull(0)) m.start_t = s.ColumnDouble(0);
   }

@@ -85,12 +85,17 @@ class MapStore {
   void AddDetections(const std::string& mission_id, const std::string& detector,
                      std::span<const Detection> detections);
   std::vector<Detection> ReadDetections(const std::string& mission_id, const std::string& detector);
+  // The detectors with stored detections for the mission, by name.
+  std::vector<std::string> ListDetectors(const std::string& mission_id);
   // One sensor frame: the robot pose at its time and the people it showed, in one transaction.
   void AddSensorFrame(const std::string& mission_id, const std::string& detector, const Pose& pose,
                       std::span<const Detection> detections);
 
   // Marks the mission ended (end_t defaults to its last sample) and recomputes its contribution.
-  void EndMission(const std::string& mission_id, std::optional<double> end_t = std::nullopt);
+  // `tracks` (e.g. what the tracker made of the mission's detections) are merged in first, in the
+  // same transaction.
+  void EndMission(const std::string& mission_id, std::optional<double> end_t = std::nullopt,
+                  std::span<const Track> tracks = {});
 
   // Replaces everything stored for data.mission.id by `data` and recomputes its contribution,
   // all in one transaction: importing the same mission twice stores it once.
@@ -123,6 +128,17 @@ class MapStore {
   void CreateToken(const TokenRecord& token);
   bool RevokeToken(const std::string& name);
   std::vector<TokenRecord> ListTokens();
+
+  // Trained classifiers (map_store_models.cc). AddModel stores a new version (returned) of
+  // record.kind, inactive; ActivateModel makes one version the kind's only active one (NotFound
+  // if it does not exist); PruneModels deletes all but the newest `keep` versions and the active
+  // one. List returns metadata only (model and range left empty), newest first.
+  int64_t AddModel(const ModelRecord& record);
+  void ActivateModel(const std::string& kind, int64_t version);
+  std::optional<ModelRecord> FindModel(const std::string& kind, int64_t version);
+  std::optional<ModelRecord> ActiveModel(const std::string& kind);
+  std::vector<ModelRecord> ListModels(const std::string& kind);
+  int PruneModels(const std::string& kind, int keep);
 
   // Throws StorageError unless the database can take a write lock right now (read-only file,
   // locked by another process, ...). Writes nothing.

@@ -5,8 +5,10 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "common/errors.h"
+#include "mapstore/record_blob.h"
 #include "mapstore/schema.h"
 #include "mapstore/sqlite_db.h"
 #include "mapstore/time_format.h"
@@ -293,6 +295,87 @@ TEST_F(MapStoreTest, DetectionsAreKeptPerDetectorAndDeduplicated) {
                InvalidInput);
   store->EndMission("live");
   EXPECT_THROW(store->AddDetections("live", "lidar", frame), Conflict);
+}
+
+TEST_F(MapStoreTest, DetectionsKeepTheirSensorPoseAndV3ChunksStillRead) {
+  {
+    SqliteDb db(config_.path, SqliteOptions{});
+    MigrateSchema(db, 3);
+    db.Exec(
+        "INSERT INTO sites(id, name, timezone, cell_size, slot_minutes, created_at) "
+        "VALUES('old', 'Old', 'UTC', 0.2, 60, 0);"
+        "INSERT INTO missions(id, site_id, robot, ended) VALUES('m', 'old', 'r', 0)");
+    // One schema-3 chunk: a single (t, x, y, z, p) record.
+    std::string blob(5 * sizeof(double), '\0');
+    const double v3[5] = {100.0, 1.5, 2.5, 0.9, 0.8};
+    std::memcpy(blob.data(), v3, sizeof(v3));
+    Statement s = db.Prepare(
+        "INSERT INTO detection_chunks(mission_id, detector, first_t, last_t, count, digest, "
+        "data) VALUES('m', 'lidar', 100, 100, 1, 7, ?)");
+    s.BindBlob(1, blob).Run();
+  }
+  auto store = Open();
+  Detection polar{101.0, 3.0, 4.0, 0.0, 1.0};
+  polar.sensor_x = 1.0, polar.sensor_y = 2.0, polar.sensor_yaw = 0.5;
+  store->AddDetections("m", "legs", std::vector<Detection>{polar});
+  store->AddDetections("m", "lidar", std::vector<Detection>{{102.0, 1.6, 2.5, 0.9, 0.7}});
+  const auto lidar = store->ReadDetections("m", "lidar");
+  ASSERT_EQ(lidar.size(), 2u);
+  EXPECT_EQ(lidar[0].x, 1.5);
+  EXPECT_FALSE(lidar[0].has_sensor());
+  const auto legs = store->ReadDetections("m", "legs");
+  ASSERT_EQ(legs.size(), 1u);
+  EXPECT_TRUE(legs[0].has_sensor());
+  EXPECT_EQ(legs[0].sensor_yaw, 0.5);
+  EXPECT_EQ(store->ListDetectors("m"), (std::vector<std::string>{"legs", "lidar"}));
+  Detection half = polar;
+  half.sensor_yaw = std::nan("");
+  EXPECT_THROW(store->AddDetections("m", "legs", std::vector<Detection>{half}), InvalidInput);
+}
+
+TEST_F(MapStoreTest, EndingAMissionWithTrackerTracksCountsThemOnce) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  store->CreateMission({"m", "mall", "r", std::nullopt, std::nullopt, false});
+  const double t0 = ParseRfc3339("2026-12-01T10:00:00Z").value();
+  const std::vector<Pose> poses = {{t0, 0, 0, 0}, {t0 + 20, 1, 0, 0}};
+  store->AddPoses("m", poses);
+  const std::vector<Track> tracks = {{"tracker-1", {{t0, 0, 1}, {t0 + 10, 5, 1}}}};
+  store->EndMission("m", std::nullopt, tracks);
+  store->EndMission("m", std::nullopt, tracks);  // a retried end
+  const auto summary = store->GetMissionSummary("m");
+  EXPECT_EQ(summary.track_count, 1);
+  EXPECT_EQ(summary.track_point_count, 2);
+  EXPECT_TRUE(summary.mission.ended);
+}
+
+TEST_F(MapStoreTest, ModelsAreVersionedWithOneActive) {
+  auto store = Open();
+  EXPECT_FALSE(store->ActiveModel("lidar-person"));
+  const int64_t v1 = store->AddModel({"lidar-person", 0, 0, "model 1", "range 1", "{}", false});
+  const int64_t v2 = store->AddModel({"lidar-person", 0, 0, "model 2", "range 2", "", false});
+  EXPECT_EQ(v1, 1);
+  EXPECT_EQ(v2, 2);
+  EXPECT_EQ(store->AddModel({"other", 0, 0, "m", "r", "{}", false}), 1);
+  store->ActivateModel("lidar-person", v1);
+  store->ActivateModel("lidar-person", v2);
+  const auto active = store->ActiveModel("lidar-person");
+  ASSERT_TRUE(active);
+  EXPECT_EQ(active->version, 2);
+  EXPECT_EQ(active->model, "model 2");
+  EXPECT_EQ(active->metadata, "{}");
+  EXPECT_THROW(store->ActivateModel("lidar-person", 9), NotFound);
+  for (int k = 0; k < 5; ++k) store->AddModel({"lidar-person", 0, 0, "m", "r", "{}", false});
+  // Keep the newest 3 and the active version 2.
+  EXPECT_EQ(store->PruneModels("lidar-person", 3), 3);
+  const auto listed = store->ListModels("lidar-person");
+  ASSERT_EQ(listed.size(), 4u);
+  EXPECT_EQ(listed[0].version, 7);
+  EXPECT_TRUE(listed[0].model.empty());
+  EXPECT_EQ(listed[3].version, 2);
+  EXPECT_TRUE(listed[3].active);
+  EXPECT_EQ(store->FindModel("lidar-person", 7)->model, "m");
+  EXPECT_THROW(store->AddModel({"lidar-person", 0, 0, "", "r", "{}", false}), InvalidInput);
 }
 
 TEST_F(MapStoreTest, ZonesAreValidated) {

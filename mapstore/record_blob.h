@@ -46,12 +46,25 @@ struct RecordFields<DirtObservation> {
 
 template <>
 struct RecordFields<Detection> {
-  static constexpr size_t kCount = 5;
+  static constexpr size_t kCount = 8;
   static std::array<double, kCount> To(const Detection& d) {
-    return {d.t, d.x, d.y, d.z, d.probability};
+    return {d.t, d.x, d.y, d.z, d.probability, d.sensor_x, d.sensor_y, d.sensor_yaw};
   }
   static Detection From(const std::array<double, kCount>& v) {
-    return {v[0], v[1], v[2], v[3], v[4]};
+    return {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]};
+  }
+};
+
+// Detections as schema version 3 stored them: without a sensor pose.
+struct DetectionV3 {
+  Detection detection;
+};
+
+template <>
+struct RecordFields<DetectionV3> {
+  static constexpr size_t kCount = 5;
+  static DetectionV3 From(const std::array<double, kCount>& v) {
+    return {Detection{v[0], v[1], v[2], v[3], v[4]}};
   }
 };
 

@@ -104,6 +104,23 @@ CREATE TABLE detection_chunks(
   PRIMARY KEY(mission_id, detector, first_t, last_t, count, digest)
 ) WITHOUT ROWID;
 )sql",
+    // 3 -> 4: detections keep the sensor pose of range/bearing detectors (8 fields per record;
+    // rows written before keep their 5), and trained classifiers are stored, versioned, with at
+    // most one active per kind.
+    R"sql(
+ALTER TABLE detection_chunks ADD COLUMN record_fields INTEGER NOT NULL DEFAULT 5;
+CREATE TABLE models(
+  kind TEXT NOT NULL,
+  version INTEGER NOT NULL,
+  created_at REAL NOT NULL,
+  model BLOB NOT NULL,
+  range BLOB NOT NULL,
+  metadata TEXT NOT NULL,
+  active INTEGER NOT NULL DEFAULT 0,
+  PRIMARY KEY(kind, version)
+) WITHOUT ROWID;
+CREATE UNIQUE INDEX models_one_active ON models(kind) WHERE active = 1;
+)sql",
 };
 
 }  // namespace

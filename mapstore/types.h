@@ -2,6 +2,8 @@
 // map-frame metres (grid_geometry.h).
 #pragma once
 
+#include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,6 +53,12 @@ struct Detection {
   double y = 0.0;
   double z = 0.0;
   double probability = 1.0;
+  // For range/bearing detectors, the sensor pose (map frame) it was measured from, so that the
+  // tracker can apply the detector's polar noise model; NaN for detectors that report positions.
+  double sensor_x = std::numeric_limits<double>::quiet_NaN();
+  double sensor_y = std::numeric_limits<double>::quiet_NaN();
+  double sensor_yaw = std::numeric_limits<double>::quiet_NaN();
+  bool has_sensor() const { return sensor_x == sensor_x; }
 };
 
 struct Mission {
@@ -65,6 +73,18 @@ struct Mission {
 struct Zone {
   std::string name;
   std::vector<Position> polygon;  // map frame, at least 3 vertices, implicitly closed
+};
+
+// A trained classifier as stored: opaque model and range files plus JSON metadata. `kind` names
+// what it classifies (e.g. "lidar-person"); versions count up per kind from 1.
+struct ModelRecord {
+  std::string kind;
+  int64_t version = 0;
+  double created_at = 0.0;
+  std::string model;     // the model file's bytes
+  std::string range;     // the scaling file's bytes
+  std::string metadata;  // JSON object
+  bool active = false;
 };
 
 // An API token as stored: never the token itself, only its SHA-256.
