@@ -34,6 +34,7 @@ include(CleanmapHelpers)
 
 add_subdirectory(perception)
 add_subdirectory(mapstore)
+add_subdirectory(pipeline)
 add_subdirectory(api)
 add_subdirectory(server)
 if(CLEANMAP_BUILD_TESTS)

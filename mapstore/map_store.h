@@ -135,6 +135,7 @@ class MapStore {
   // one. List returns metadata only (model and range left empty), newest first.
   int64_t AddModel(const ModelRecord& record);
   void ActivateModel(const std::string& kind, int64_t version);
+  void DeactivateModels(const std::string& kind);  // none of the kind active
   std::optional<ModelRecord> FindModel(const std::string& kind, int64_t version);
   std::optional<ModelRecord> ActiveModel(const std::string& kind);
   std::vector<ModelRecord> ListModels(const std::string& kind);

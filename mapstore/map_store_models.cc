@@ -74,6 +74,13 @@ void MapStore::ActivateModel(const std::string& kind, int64_t version) {
   Commit(tx);
 }
 
+void MapStore::DeactivateModels(const std::string& kind) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  db_->Prepare("UPDATE models SET active = 0 WHERE kind = ? AND active = 1").Bind(1, kind).Run();
+  Commit(tx);
+}
+
 std::optional<ModelRecord> MapStore::FindModel(const std::string& kind, int64_t version) {
   std::lock_guard lock(mutex_);
   Statement s = db_->Prepare(

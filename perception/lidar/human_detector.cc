@@ -20,6 +20,19 @@ HumanDetector::HumanDetector(const HumanDetectorConfig& config)
   }
 }
 
+HumanDetector::HumanDetector(const HumanDetectorConfig& config,
+                             std::shared_ptr<const SvmClassifier> classifier)
+    : config_(config), classifier_(std::move(classifier)) {
+  if (!classifier_) throw InvalidInput("no classifier");
+  if (classifier_->feature_count() != FeatureCount(config.layout)) {
+    throw InvalidInput("the classifier expects " + std::to_string(classifier_->feature_count()) +
+                       " features; the layout has " + std::to_string(FeatureCount(config.layout)));
+  }
+  if (!(config.threshold >= 0.0 && config.threshold <= 1.0)) {
+    throw InvalidInput("the person probability threshold must be within [0, 1]");
+  }
+}
+
 std::vector<HumanCandidate> HumanDetector::Candidates(const LidarCloud& cloud) const {
   std::vector<HumanCandidate> candidates;
   for (ClusterIndices& cluster : ClusterInRings(cloud, config_.clustering)) {

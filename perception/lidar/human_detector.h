@@ -44,6 +44,8 @@ class HumanDetector {
  public:
   // Loads the model; throws InvalidInput (unreadable files, feature count not the layout's).
   explicit HumanDetector(const HumanDetectorConfig& config);
+  // With a classifier loaded elsewhere (e.g. a model trained online); config's paths unused.
+  HumanDetector(const HumanDetectorConfig& config, std::shared_ptr<const SvmClassifier> classifier);
 
   // Every cluster that passed the volume filter, classified.
   std::vector<HumanCandidate> Candidates(const LidarCloud& cloud) const;
@@ -51,6 +53,7 @@ class HumanDetector {
   std::vector<HumanCandidate> Detect(const LidarCloud& cloud) const;
 
   const HumanDetectorConfig& config() const { return config_; }
+  const SvmClassifier& classifier() const { return *classifier_; }
 
  private:
   HumanDetectorConfig config_;

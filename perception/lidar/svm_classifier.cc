@@ -1,7 +1,10 @@
 #include "perception/lidar/svm_classifier.h"
 
 #include <svm.h>
+#include <unistd.h>
 
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -85,6 +88,24 @@ SvmClassifier::SvmClassifier(const std::string& model_path, const std::string& r
 }
 
 SvmClassifier::~SvmClassifier() = default;
+
+std::shared_ptr<SvmClassifier> SvmClassifier::FromText(const std::string& model_text,
+                                                       const std::string& range_text,
+                                                       int expected_features) {
+  std::string folder = (std::filesystem::temp_directory_path() / "cleanmap-svm-XXXXXX").string();
+  if (::mkdtemp(folder.data()) == nullptr) throw std::runtime_error("cannot create a temp folder");
+  struct RemoveFolder {
+    std::string path;
+    ~RemoveFolder() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  } remove{folder};
+  const std::string model_path = folder + "/model", range_path = folder + "/range";
+  std::ofstream(model_path, std::ios::binary) << model_text;
+  std::ofstream(range_path, std::ios::binary) << range_text;
+  return std::make_shared<SvmClassifier>(model_path, range_path, expected_features);
+}
 
 std::vector<double> SvmClassifier::Scale(const std::vector<double>& features) const {
   if (features.size() != min_.size()) {

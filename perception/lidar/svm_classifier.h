@@ -19,6 +19,11 @@ class SvmClassifier {
   // `1` (person) label, or a range file whose feature count is not `expected_features`.
   SvmClassifier(const std::string& model_path, const std::string& range_path,
                 int expected_features);
+  // The same from the two files' contents (libsvm reads only files: they pass through a private
+  // temporary folder).
+  static std::shared_ptr<SvmClassifier> FromText(const std::string& model_text,
+                                                 const std::string& range_text,
+                                                 int expected_features);
   ~SvmClassifier();
   SvmClassifier(const SvmClassifier&) = delete;
   SvmClassifier& operator=(const SvmClassifier&) = delete;

@@ -126,7 +126,9 @@ SvmTrainingResult TrainSvm(const LabelledFeatures& data, const SvmTrainingConfig
       int correct = 0;
       for (size_t k = 0; k < n; ++k) correct += predicted[k] == p.labels[k];
       const double accuracy = static_cast<double>(correct) / static_cast<double>(n);
-      if (accuracy > best) {
+      // Among equally accurate points the least regularised (largest C) wins: on separable data
+      // every point of the grid is "accurate", and the smallest C gives flat probabilities.
+      if (accuracy > best || (accuracy == best && param.C > result.c)) {
         best = accuracy;
         result.c = param.C;
         result.gamma = param.gamma;

@@ -19,7 +19,7 @@ struct TrajectoryLabelConfig {
   double static_max_variance = 0.02;  // m^2, mean var(x) + var(y) of the filter, at most
   // The path is measured on the trajectory averaged over steps of this length, so that filter
   // jitter of a standing object does not add up to a walk (the reference summed raw steps).
-  double path_step_s = 1.0;
+  double path_step_s = 2.0;
 };
 
 enum class TrajectoryLabel { kUnknown, kHuman, kStatic };

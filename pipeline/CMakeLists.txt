@@ -1,0 +1,11 @@
+add_library(cleanmap_pipeline STATIC lidar_models.cc mission_tracking.cc online_learning.cc)
+target_include_directories(cleanmap_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cleanmap_pipeline
+  PUBLIC cleanmap_mapstore cleanmap_perception_lidar cleanmap_perception_tracking
+  PRIVATE nlohmann_json::nlohmann_json cleanmap_warnings)
+
+if(CLEANMAP_BUILD_TESTS)
+  cleanmap_test(pipeline_test
+    SOURCES mission_tracking_test.cc online_learning_test.cc
+    LIBS cleanmap_pipeline)
+endif()

@@ -1,0 +1,213 @@
+#include "pipeline/mission_tracking.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/errors.h"
+
+namespace cleanmap::pipeline {
+
+perception::TrackerConfig MissionTrackingConfig::DefaultTrackerConfig() {
+  perception::TrackerConfig c;
+  c.detectors.clear();
+  perception::DetectorModel lidar{"lidar"};
+  lidar.noise_std = {0.1, 0.1};
+  lidar.association = perception::Association::kNnJpda;
+  lidar.seq_size = 3;
+  lidar.seq_time = 1.0;
+  perception::DetectorModel legs{"legs"};
+  legs.model = perception::ObservationModel::kPolar;
+  legs.noise_std = {0.1, 0.05};  // m, rad
+  legs.seq_size = 4;
+  legs.seq_time = 1.0;
+  perception::DetectorModel upper_body{"upper_body"};
+  upper_body.noise_std = {0.2, 0.2};
+  upper_body.seq_size = 3;
+  upper_body.seq_time = 1.5;
+  c.detectors = {lidar, legs, upper_body};
+  return c;
+}
+
+void ValidateMissionTrackingConfig(const MissionTrackingConfig& c) {
+  perception::PeopleTracker probe(c.tracker);  // throws for an invalid tracker configuration
+  perception::ReorderBuffer reorder(c.reorder);
+  std::vector<std::string> names;
+  for (const auto& d : c.tracker.detectors) {
+    if (d.name.empty() || d.name.size() > 64) {
+      throw InvalidInput("tracker detector names must be 1..64 characters");
+    }
+    names.push_back(d.name);
+  }
+  std::sort(names.begin(), names.end());
+  if (std::adjacent_find(names.begin(), names.end()) != names.end()) {
+    throw InvalidInput("tracker detector names must be unique");
+  }
+  if (c.max_live_missions < 1) throw InvalidInput("tracker max_live_missions must be >= 1");
+  if (c.min_track_points < 2) throw InvalidInput("tracker min_track_points must be >= 2");
+}
+
+std::vector<perception::DetectionFrame> FramesOf(const perception::DetectorModel& model,
+                                                 std::span<const mapstore::Detection> detections) {
+  const bool polar = model.model == perception::ObservationModel::kPolar;
+  // Key: time and, for polar detectors, the sensor pose the frame was measured from.
+  std::map<std::tuple<double, double, double, double>, perception::DetectionFrame> frames;
+  for (const mapstore::Detection& d : detections) {
+    const auto key = polar ? std::make_tuple(d.t, d.sensor_x, d.sensor_y, d.sensor_yaw)
+                           : std::make_tuple(d.t, 0.0, 0.0, 0.0);
+    auto& frame = frames[key];
+    frame.detector = model.name;
+    frame.t = d.t;
+    if (polar) {
+      frame.sensor_pose = {d.sensor_x, d.sensor_y, d.sensor_yaw};
+      const double dx = d.x - d.sensor_x, dy = d.y - d.sensor_y;
+      frame.z.emplace_back(std::hypot(dx, dy),
+                           std::remainder(std::atan2(dy, dx) - d.sensor_yaw, 2 * M_PI));
+    } else {
+      frame.z.emplace_back(d.x, d.y);
+    }
+  }
+  std::vector<perception::DetectionFrame> out;
+  out.reserve(frames.size());
+  for (auto& [key, frame] : frames) out.push_back(std::move(frame));
+  return out;
+}
+
+namespace {
+
+const perception::DetectorModel* FindDetector(const perception::TrackerConfig& c,
+                                              const std::string& name) {
+  for (const auto& d : c.detectors) {
+    if (d.name == name) return &d;
+  }
+  return nullptr;
+}
+
+void Apply(perception::PeopleTracker& tracker, const perception::DetectionFrame& f) {
+  tracker.Process(f.detector, f.t, f.z, f.sensor_pose, f.tags);
+}
+
+}  // namespace
+
+struct MissionTracking::LiveMission {
+  explicit LiveMission(const MissionTrackingConfig& c) : reorder(c.reorder), tracker(c.tracker) {}
+  std::mutex mutex;
+  perception::ReorderBuffer reorder;
+  perception::PeopleTracker tracker;
+};
+
+MissionTracking::MissionTracking(mapstore::MapStore& store, const MissionTrackingConfig& config)
+    : store_(store), config_(config) {
+  ValidateMissionTrackingConfig(config);
+}
+
+MissionTracking::~MissionTracking() = default;
+
+void MissionTracking::Validate(const std::string& detector,
+                               std::span<const mapstore::Detection> detections) const {
+  const perception::DetectorModel* model = FindDetector(config_.tracker, detector);
+  if (model == nullptr) {
+    std::string names;
+    for (const auto& d : config_.tracker.detectors) names += (names.empty() ? "" : ", ") + d.name;
+    throw InvalidInput("unknown detector '" + detector +
+                       "'; the tracker is configured for: " + names);
+  }
+  if (model->model != perception::ObservationModel::kPolar) return;
+  for (size_t k = 0; k < detections.size(); ++k) {
+    if (!detections[k].has_sensor()) {
+      throw InvalidInput("detection " + std::to_string(k) + ": detector '" + detector +
+                         "' measures range and bearing, so each detection needs the sensor pose");
+    }
+  }
+}
+
+std::vector<perception::DetectionFrame> MissionTracking::StoredFrames(
+    const std::string& mission_id) {
+  std::vector<perception::DetectionFrame> frames;
+  for (const std::string& name : store_.ListDetectors(mission_id)) {
+    const perception::DetectorModel* model = FindDetector(config_.tracker, name);
+    if (model == nullptr) continue;  // stored before the configuration changed
+    const auto detections = store_.ReadDetections(mission_id, name);
+    for (auto& f : FramesOf(*model, detections)) frames.push_back(std::move(f));
+  }
+  std::stable_sort(frames.begin(), frames.end(),
+                   [](const auto& a, const auto& b) { return a.t < b.t; });
+  return frames;
+}
+
+std::shared_ptr<MissionTracking::LiveMission> MissionTracking::LiveFor(
+    const std::string& mission_id, bool* rebuilt) {
+  if (rebuilt) *rebuilt = false;
+  {
+    std::lock_guard lock(mutex_);
+    const auto it = live_.find(mission_id);
+    if (it != live_.end()) {
+      recent_.splice(recent_.begin(), recent_, it->second.second);
+      return it->second.first;
+    }
+  }
+  // Rebuilt from what is stored, outside the map's lock (reading can take a while).
+  auto live = std::make_shared<LiveMission>(config_);
+  for (const auto& frame : StoredFrames(mission_id)) Apply(live->tracker, frame);
+  std::lock_guard lock(mutex_);
+  const auto it = live_.find(mission_id);
+  if (it != live_.end()) return it->second.first;  // another request rebuilt it meanwhile
+  recent_.push_front(mission_id);
+  live_.emplace(mission_id, std::make_pair(live, recent_.begin()));
+  if (rebuilt) *rebuilt = true;
+  while (live_.size() > config_.max_live_missions) {
+    live_.erase(recent_.back());
+    recent_.pop_back();
+  }
+  return live;
+}
+
+void MissionTracking::OnDetections(const std::string& mission_id, const std::string& detector,
+                                   std::span<const mapstore::Detection> detections) {
+  const perception::DetectorModel* model = FindDetector(config_.tracker, detector);
+  if (model == nullptr || detections.empty()) return;
+  bool rebuilt = false;
+  const auto live = LiveFor(mission_id, &rebuilt);
+  if (rebuilt) return;  // the rebuild read these detections from the store already
+  std::lock_guard lock(live->mutex);
+  for (auto& frame : FramesOf(*model, detections)) {
+    for (const auto& due : live->reorder.Push(std::move(frame))) Apply(live->tracker, due);
+  }
+  live->tracker.TakeFinished();  // the kept trajectories come from the stored detections
+}
+
+LiveTracksView MissionTracking::Live(const std::string& mission_id) {
+  const auto live = LiveFor(mission_id);
+  std::lock_guard lock(live->mutex);
+  LiveTracksView view;
+  view.time = live->tracker.time() < -1e299 ? 0.0 : live->tracker.time();
+  view.tracks = live->tracker.live_tracks();
+  view.waiting_frames = live->reorder.waiting();
+  view.late_frames = live->reorder.late_frames();
+  return view;
+}
+
+std::vector<mapstore::Track> MissionTracking::Trajectories(const std::string& mission_id) {
+  perception::PeopleTracker tracker(config_.tracker);
+  for (const auto& frame : StoredFrames(mission_id)) Apply(tracker, frame);
+  std::vector<mapstore::Track> tracks;
+  for (const auto& finished : tracker.TakeFinished(true)) {
+    if (static_cast<int>(finished.points.size()) < config_.min_track_points) continue;
+    mapstore::Track track{"tracker-" + std::to_string(finished.id), {}};
+    for (const auto& p : finished.points) {
+      if (!track.points.empty() && p.t <= track.points.back().t) continue;  // one point per time
+      track.points.push_back({p.t, p.x, p.y});
+    }
+    tracks.push_back(std::move(track));
+  }
+  return tracks;
+}
+
+void MissionTracking::Forget(const std::string& mission_id) {
+  std::lock_guard lock(mutex_);
+  const auto it = live_.find(mission_id);
+  if (it == live_.end()) return;
+  recent_.erase(it->second.second);
+  live_.erase(it);
+}
+
+}  // namespace cleanmap::pipeline

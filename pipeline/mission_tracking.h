@@ -1,0 +1,86 @@
+// The trajectory pipeline of the server: people detections of every detector, per mission, go
+// through a reorder buffer into a live tracker (for GET .../tracks/live); when the mission ends,
+// a fresh tracker runs over the mission's stored detections in time order and its trajectories
+// go to the map store's human layers.
+//
+// Why two passes: the live tracker sees detections in arrival order and lives in memory; the
+// trajectories that are kept must not depend on either. The stored detections were acknowledged
+// only after they were committed, so after a crash the same trajectories come out, and a live
+// tracker that is missing (restart, eviction) is rebuilt from the store on demand.
+#pragma once
+
+#include <Eigen/Core>
+#include <list>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mapstore/map_store.h"
+#include "perception/tracking/people_tracker.h"
+#include "perception/tracking/reorder_buffer.h"
+
+namespace cleanmap::pipeline {
+
+struct MissionTrackingConfig {
+  perception::TrackerConfig tracker = DefaultTrackerConfig();
+  perception::ReorderConfig reorder;
+  size_t max_live_missions = 64;  // live trackers kept in memory; others are rebuilt on demand
+  int min_track_points = 5;       // shorter trajectories are not kept (a glimpse is not a walk)
+
+  // The FLOBOT detectors: the 3D lidar (positions, 10 Hz), the 2D-laser leg detector (range and
+  // bearing) and the RGB-D upper-body detector (positions, noisier).
+  static perception::TrackerConfig DefaultTrackerConfig();
+};
+
+// Throws InvalidInput naming the problem.
+void ValidateMissionTrackingConfig(const MissionTrackingConfig& config);
+
+struct LiveTracksView {
+  double time = 0;  // the tracker's clock: the newest detection it has applied
+  std::vector<perception::LiveTrack> tracks;
+  size_t waiting_frames = 0;  // in the reorder buffer
+  int64_t late_frames = 0;
+};
+
+class MissionTracking {
+ public:
+  MissionTracking(mapstore::MapStore& store, const MissionTrackingConfig& config);
+  ~MissionTracking();
+
+  const MissionTrackingConfig& config() const { return config_; }
+
+  // InvalidInput unless `detector` is configured and each detection suits its model (range and
+  // bearing detectors need the sensor pose). Call before storing the detections.
+  void Validate(const std::string& detector, std::span<const mapstore::Detection> detections) const;
+  // Detections that were committed to the mission: on to its live tracker.
+  void OnDetections(const std::string& mission_id, const std::string& detector,
+                    std::span<const mapstore::Detection> detections);
+  LiveTracksView Live(const std::string& mission_id);
+  // The mission's trajectories from its stored detections (ids "tracker-<n>").
+  std::vector<mapstore::Track> Trajectories(const std::string& mission_id);
+  // Drops the live tracker (after the mission ended).
+  void Forget(const std::string& mission_id);
+
+ private:
+  struct LiveMission;
+  // `rebuilt` tells whether this call built the tracker from the store.
+  std::shared_ptr<LiveMission> LiveFor(const std::string& mission_id, bool* rebuilt = nullptr);
+  std::vector<perception::DetectionFrame> StoredFrames(const std::string& mission_id);
+
+  mapstore::MapStore& store_;
+  MissionTrackingConfig config_;
+  std::mutex mutex_;
+  std::list<std::string> recent_;  // most recently used first
+  std::map<std::string, std::pair<std::shared_ptr<LiveMission>, std::list<std::string>::iterator>>
+      live_;
+};
+
+// Frames of one detector from its detections: one per (time, sensor pose), in the detector
+// model's form (positions, or range and bearing from the stored sensor pose).
+std::vector<perception::DetectionFrame> FramesOf(const perception::DetectorModel& model,
+                                                 std::span<const mapstore::Detection> detections);
+
+}  // namespace cleanmap::pipeline

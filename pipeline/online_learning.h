@@ -1,0 +1,121 @@
+// Online learning of the lidar person classifier, the FLOBOT framework: every candidate cluster
+// the detector sees is tracked; trajectories that walked like a person make their clusters
+// positive samples, trajectories that stood still like an object make theirs negative; once a
+// round has its quota (20 + 20 by default) the SVM is retrained on all samples so far, for a
+// bounded number of rounds. A new model is compared with the active one on held-back samples and
+// activated only if it is not worse. Training runs on a worker thread: ingest never waits.
+#pragma once
+
+#include <future>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "perception/lidar/svm_classifier.h"
+#include "perception/lidar/svm_training.h"
+#include "perception/tracking/people_tracker.h"
+#include "perception/tracking/trajectory_labels.h"
+
+namespace cleanmap::pipeline {
+
+struct OnlineLearningConfig {
+  bool enabled = false;
+  int positives_per_round = 20;
+  int negatives_per_round = 20;
+  int max_rounds = 3;                  // then the model stays as it is
+  int keep_models = 5;                 // stored versions kept (the active one always)
+  int samples_per_trajectory = 5;      // spread over a trajectory, so one walk cannot fill a round
+  int holdout_every = 4;               // every 4th labelled sample is held back for validation
+  double segment_s = 10.0;             // long-lived tracks are labelled in pieces this long
+  size_t max_pending_samples = 20000;  // clusters waiting for their trajectory's label
+  double threshold = 0.7;              // P(person) that counts as a person when scoring models
+  double cluster_noise_m = 0.1;        // the cluster tracker's detection noise
+  // m/s^2: lower than for tracking people, so that a standing object's estimate stays put
+  double cluster_acceleration_noise = 0.5;
+  perception::TrajectoryLabelConfig labels;
+  perception::SvmTrainingConfig svm = {{1, 3, 5, 7}, {-7, -5, -3, -1}, 4};
+};
+
+void ValidateOnlineLearningConfig(const OnlineLearningConfig& config);
+
+// One cluster of one frame: its features, its centroid in the map frame.
+struct LearningCandidate {
+  std::vector<double> features;
+  double x = 0, y = 0;
+};
+
+// What a round produced.
+struct TrainedModel {
+  int round = 0;  // 1-based
+  std::string model_text, range_text;
+  int train_samples = 0, train_positives = 0, holdout_samples = 0;
+  double holdout_f1 = 0;         // of this model
+  double active_holdout_f1 = 0;  // of the model that was active, on the same samples
+  double cross_validation_accuracy = 0, c = 0, gamma = 0;
+  bool activate = false;  // holdout_f1 >= active_holdout_f1
+};
+
+// Where models go and where the active one comes from (the server: the map store and the lidar
+// detector; tests: a fake).
+class ModelSink {
+ public:
+  virtual ~ModelSink() = default;
+  virtual std::shared_ptr<const perception::SvmClassifier> ActiveClassifier() = 0;
+  virtual void Publish(const TrainedModel& model) = 0;  // stores it; activates it if asked
+};
+
+struct LearningStatus {
+  bool enabled = false;
+  int rounds_done = 0, max_rounds = 0;
+  int round_positives = 0, round_negatives = 0;  // collected towards the next round
+  int train_samples = 0, holdout_samples = 0;
+  bool training = false;
+  std::string last_error;
+  std::vector<TrainedModel> rounds;  // without the model texts
+};
+
+double F1(const perception::SvmClassifier& classifier, const perception::LabelledFeatures& data,
+          double threshold);
+
+class OnlineLearner {
+ public:
+  // Throws InvalidInput for an invalid config.
+  OnlineLearner(const OnlineLearningConfig& config, int feature_count, ModelSink& sink);
+  ~OnlineLearner();  // waits for a running training round
+
+  // One lidar frame of a mission: every candidate cluster (after the volume filter).
+  void AddFrame(const std::string& mission_id, double t,
+                const std::vector<LearningCandidate>& candidates);
+  // Labels what the mission's tracks still hold and forgets the mission.
+  void EndMission(const std::string& mission_id);
+
+  LearningStatus Status();
+  void WaitIdle();  // until no round is training
+
+ private:
+  struct Sample {
+    std::vector<double> features;
+  };
+  void Label(const std::vector<perception::FinishedTrack>& trajectories);
+  void MaybeStartRound();  // with mutex_ held
+  void Train(perception::LabelledFeatures train, perception::LabelledFeatures holdout, int round);
+
+  OnlineLearningConfig config_;
+  int feature_count_;
+  ModelSink& sink_;
+  std::mutex mutex_;
+  std::map<std::string, std::unique_ptr<perception::PeopleTracker>> trackers_;
+  std::map<int64_t, Sample> pending_;  // by tag
+  int64_t next_tag_ = 0;
+  int64_t labelled_ = 0;  // samples labelled so far (every holdout_every-th is held back)
+  perception::LabelledFeatures train_, holdout_;
+  int round_positives_ = 0, round_negatives_ = 0;
+  int rounds_started_ = 0;
+  std::future<void> training_;
+  std::vector<TrainedModel> rounds_;
+  std::string last_error_;
+};
+
+}  // namespace cleanmap::pipeline
