@@ -13,16 +13,18 @@ add_library(cleanmap_api STATIC
   json_body.cc
   layer_routes.cc
   metrics.cc
+  model_routes.cc
   perception_routes.cc
   router.cc
   routes.cc
   service_routes.cc
   site_routes.cc
+  tracking_routes.cc
   zone_routes.cc
   ${CMAKE_CURRENT_BINARY_DIR}/openapi_spec.cc)
 target_include_directories(cleanmap_api PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cleanmap_api
-  PUBLIC cleanmap_mapstore cleanmap_perception_lidar cleanmap_perception_common
+  PUBLIC cleanmap_mapstore cleanmap_pipeline cleanmap_perception_lidar cleanmap_perception_common
          nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::HTTPLIB OpenSSL::Crypto ZLIB::ZLIB opencv_core opencv_imgproc
           Threads::Threads cleanmap_warnings)

@@ -59,17 +59,12 @@ std::shared_ptr<const mapstore::SiteModel> SiteModelCache::Get(const std::string
   return model;
 }
 
-std::shared_ptr<const perception::HumanDetector> LidarDetectorHolder::Get() {
-  std::lock_guard lock(mutex_);
-  if (!detector_) {
-    try {
-      detector_ = std::make_shared<const perception::HumanDetector>(config_);
-    } catch (const std::exception& e) {
-      throw ApiError(503, "Detector unavailable",
-                     std::string("the lidar human detector could not load: ") + e.what());
-    }
+std::shared_ptr<const perception::HumanDetector> ApiContext::LidarDetector() {
+  try {
+    return lidar.Detector();
+  } catch (const pipeline::ModelUnavailable& e) {
+    throw ApiError(503, "Detector unavailable", e.what());
   }
-  return detector_;
 }
 
 }  // namespace cleanmap::api

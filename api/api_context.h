@@ -17,6 +17,9 @@
 #include "mapstore/planner.h"
 #include "perception/common/frames.h"
 #include "perception/lidar/human_detector.h"
+#include "pipeline/lidar_models.h"
+#include "pipeline/mission_tracking.h"
+#include "pipeline/online_learning.h"
 
 namespace cleanmap::api {
 
@@ -28,6 +31,8 @@ struct ApiConfig {
   size_t heatmap_cache_entries = 512;       // rendered PNGs kept in memory
   int64_t max_layer_cells = 1'000'000;      // largest grid a layer request may return
   int64_t max_heatmap_pixels = 4096 * 4096;
+  pipeline::MissionTrackingConfig tracking;  // detectors and tracker of the trajectory pipeline
+  pipeline::OnlineLearningConfig learning;   // off unless configured
 };
 
 struct RenderedHeatmap {
@@ -91,19 +96,6 @@ class SiteModelCache {
   std::map<std::string, std::shared_ptr<const mapstore::SiteModel>> models_;
 };
 
-// The lidar human detector, loaded on first use so that a server without the model files still
-// serves everything else (the perception routes then answer 503 with the reason).
-class LidarDetectorHolder {
- public:
-  explicit LidarDetectorHolder(const perception::HumanDetectorConfig& config) : config_(config) {}
-  std::shared_ptr<const perception::HumanDetector> Get();
-
- private:
-  perception::HumanDetectorConfig config_;
-  std::mutex mutex_;
-  std::shared_ptr<const perception::HumanDetector> detector_;
-};
-
 class ApiContext {
  public:
   ApiContext(mapstore::MapStore& map_store, const ApiConfig& api_config)
@@ -112,8 +104,13 @@ class ApiContext {
         auth(map_store),
         heatmaps(api_config.heatmap_cache_entries),
         sites(map_store),
-        lidar(api_config.lidar),
-        models(map_store) {}
+        models(map_store),
+        lidar(map_store, api_config.lidar, api_config.learning.keep_models),
+        tracking(map_store, api_config.tracking),
+        learner(api_config.learning, perception::FeatureCount(api_config.lidar.layout), lidar) {}
+
+  // The active lidar detector; 503 problem when its model cannot be loaded.
+  std::shared_ptr<const perception::HumanDetector> LidarDetector();
 
   mapstore::MapStore& store;
   ApiConfig config;
@@ -121,8 +118,10 @@ class ApiContext {
   Metrics metrics;
   HeatmapCache heatmaps;
   SiteCache sites;
-  LidarDetectorHolder lidar;
   SiteModelCache models;
+  pipeline::LidarModels lidar;
+  pipeline::MissionTracking tracking;
+  pipeline::OnlineLearner learner;  // last: it trains models into `lidar`
 };
 
 }  // namespace cleanmap::api

@@ -85,6 +85,43 @@ std::vector<mapstore::Pose> ParsePoses(const json& body) {
   return poses;
 }
 
+DetectionBatch ParseDetections(const json& body) {
+  if (!body.is_object()) throw InvalidInput("the body must be an object");
+  DetectionBatch batch;
+  batch.detector = RequireString(body, "detector", "");
+  const json& list = Field(body, "detections", "");
+  if (!list.is_array()) throw InvalidInput("/detections must be an array");
+  for (size_t k = 0; k < list.size(); ++k) {
+    const std::string at = "/detections/" + std::to_string(k);
+    const json& d = list[k];
+    if (!d.is_object()) throw InvalidInput(at + " must be an object");
+    mapstore::Detection out;
+    out.t = RequireInstant(d, "t", at);
+    const bool polar = d.contains("range") || d.contains("bearing");
+    if (polar == (d.contains("x") || d.contains("y"))) {
+      throw InvalidInput(at + " needs either x and y (map frame) or range and bearing");
+    }
+    if (polar) {
+      const double range = RequireNumber(d, "range", at);
+      const double bearing = RequireNumber(d, "bearing", at);
+      if (range < 0) throw InvalidInput(at + "/range must be >= 0");
+      const json& sensor = Field(d, "sensor", at);
+      out.sensor_x = RequireNumber(sensor, "x", at + "/sensor");
+      out.sensor_y = RequireNumber(sensor, "y", at + "/sensor");
+      out.sensor_yaw = RequireNumber(sensor, "yaw", at + "/sensor");
+      out.x = out.sensor_x + range * std::cos(out.sensor_yaw + bearing);
+      out.y = out.sensor_y + range * std::sin(out.sensor_yaw + bearing);
+    } else {
+      out.x = RequireNumber(d, "x", at);
+      out.y = RequireNumber(d, "y", at);
+    }
+    if (d.contains("z")) out.z = RequireNumber(d, "z", at);
+    if (d.contains("probability")) out.probability = RequireNumber(d, "probability", at);
+    batch.detections.push_back(out);
+  }
+  return batch;
+}
+
 std::vector<mapstore::Track> ParseTracks(const json& body) {
   std::vector<mapstore::Track> tracks;
   for (size_t k = 0; k < RequireArray(body, "").size(); ++k) {

@@ -23,6 +23,15 @@ std::string RequireString(const nlohmann::json& object, const char* key, const s
 
 std::vector<mapstore::Pose> ParsePoses(const nlohmann::json& body);
 std::vector<mapstore::Track> ParseTracks(const nlohmann::json& body);
+
+// {"detector": name, "detections": [{t, x, y} | {t, range, bearing, sensor: {x, y, yaw}}, ...]}
+// with optional z and probability; range/bearing detections are placed in the map frame and keep
+// their sensor pose.
+struct DetectionBatch {
+  std::string detector;
+  std::vector<mapstore::Detection> detections;
+};
+DetectionBatch ParseDetections(const nlohmann::json& body);
 std::vector<mapstore::DirtObservation> ParseDirt(const nlohmann::json& body);
 mapstore::Zone ParseZone(const nlohmann::json& body);
 mapstore::Site ParseSite(const nlohmann::json& body);

@@ -438,3 +438,89 @@ paths:
         "400": {$ref: "#/components/responses/Problem"}
         "404": {$ref: "#/components/responses/Problem"}
         "409": {$ref: "#/components/responses/Problem"}
+        "415": {$ref: "#/components/responses/Problem"}
+        "503": {$ref: "#/components/responses/Problem"}
+  /api/v1/missions/{mission}/detections:
+    post:
+      summary: people detections of one configured detector (robot), on to the mission's tracker
+      description: >-
+        Each detection is either a position in the map frame (x, y) or a range and bearing
+        (metres, radians counter-clockwise from the sensor's heading) with the sensor's pose in
+        the map frame; detections of one detector at one time form one frame. Detectors and their
+        observation models are the server's `tracker` configuration (default lidar, legs,
+        upper_body); legs measures range and bearing, so its detections need `sensor`. Frames
+        may arrive out of order: they wait `tracker.reorder_window_s` to be put in time order.
+        Committed before the answer; when the mission ends, the tracker's trajectories of all
+        its stored detections go into its tracks and the human layers.
+      parameters:
+        - {$ref: "#/components/parameters/mission"}
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [detector, detections]
+              properties:
+                detector: {type: string}
+                detections:
+                  type: array
+                  items:
+                    type: object
+                    required: [t]
+                    properties:
+                      t: {$ref: "#/components/schemas/Instant"}
+                      x: {type: number}
+                      y: {type: number}
+                      range: {type: number, minimum: 0}
+                      bearing: {type: number}
+                      sensor:
+                        type: object
+                        required: [x, y, yaw]
+                        properties: {x: {type: number}, y: {type: number}, yaw: {type: number}}
+                      z: {type: number}
+                      probability: {type: number, minimum: 0, maximum: 1}
+      responses:
+        "200": {description: "the detections, committed"}
+        "400": {$ref: "#/components/responses/Problem"}
+        "404": {$ref: "#/components/responses/Problem"}
+        "409": {$ref: "#/components/responses/Problem"}
+        "415": {$ref: "#/components/responses/Problem"}
+  /api/v1/missions/{mission}/tracks/live:
+    get:
+      summary: the people the mission's tracker follows right now
+      description: >-
+        Each track's state in the map frame (x, y in m, vx, vy in m/s), its 4x4 covariance in the
+        order x, vx, y, vy, the time of its last update and how many detections it has taken.
+        `t` is the tracker's clock (the newest frame it applied); `waiting_frames` are in the
+        reorder buffer. An ended mission has no live tracks.
+      parameters:
+        - {$ref: "#/components/parameters/mission"}
+      responses:
+        "200": {description: the live tracks}
+        "404": {$ref: "#/components/responses/Problem"}
+  /api/v1/models/lidar:
+    get:
+      summary: the lidar person classifier versions, the active one, and online learning's state
+      description: >-
+        Version 0 is the model shipped in data/; higher versions were trained online and stored
+        in the database with their held-back F1 and whether they were accepted.
+      responses:
+        "200": {description: versions and learning status}
+  /api/v1/models/lidar/active:
+    post:
+      summary: switch the active lidar classifier (operator)
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [version]
+              properties:
+                version: {type: integer, minimum: 0}
+      responses:
+        "200": {description: versions and learning status after the switch}
+        "400": {$ref: "#/components/responses/Problem"}
+        "404": {$ref: "#/components/responses/Problem"}
+        "503": {$ref: "#/components/responses/Problem"}

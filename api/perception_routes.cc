@@ -84,20 +84,24 @@ void AddPerceptionRoutes(Router& router, ApiContext& context) {
          }
          perception::CloudReadStats stats;
          const perception::LidarCloud cloud = ReadCloudBody(r, &stats);
-         const auto people = context.lidar.Get()->Detect(cloud);
+         const auto candidates = context.LidarDetector()->Candidates(cloud);
          const Eigen::Isometry3d map_from_sensor =
              perception::MapFromSensor(pose, context.config.lidar_extrinsics);
          std::vector<mapstore::Detection> detections;
+         std::vector<pipeline::LearningCandidate> learning;
          nlohmann::json list = nlohmann::json::array();
-         for (const auto& person : people) {
-           const Eigen::Vector3d p = map_from_sensor * person.centroid.cast<double>();
-           detections.push_back({*t, p.x(), p.y(), p.z(), person.probability});
+         for (const auto& c : candidates) {
+           const Eigen::Vector3d p = map_from_sensor * c.centroid.cast<double>();
+           learning.push_back({c.features, p.x(), p.y()});
+           if (!c.is_person) continue;
+           detections.push_back({*t, p.x(), p.y(), p.z(), c.probability});
            list.push_back(
-               {{"x", p.x()}, {"y", p.y()}, {"z", p.z()}, {"probability", person.probability}});
+               {{"x", p.x()}, {"y", p.y()}, {"z", p.z()}, {"probability", c.probability}});
          }
          const mapstore::Pose robot{*t, pose.x, pose.y, pose.yaw};
-         context.store.AddPoses(mission, std::span<const mapstore::Pose>(&robot, 1));
-         context.store.AddDetections(mission, "lidar", detections);
+         context.store.AddSensorFrame(mission, "lidar", robot, detections);  // committed here
+         context.tracking.OnDetections(mission, "lidar", detections);
+         context.learner.AddFrame(mission, *t, learning);
          context.metrics.CountIngest("lidar_frames", 1);
          context.metrics.CountIngest("lidar_detections", static_cast<double>(detections.size()));
          return JsonResponse({{"mission", mission},
@@ -112,7 +116,7 @@ void AddPerceptionRoutes(Router& router, ApiContext& context) {
                 perception::CloudReadStats stats;
                 const perception::LidarCloud cloud = ReadCloudBody(r, &stats);
                 const bool candidates = r.Query("candidates").value_or("") == "true";
-                const auto detector = context.lidar.Get();
+                const auto detector = context.LidarDetector();
                 const auto found = detector->Candidates(cloud);
                 nlohmann::json j = {
                     {"frame", "sensor"},

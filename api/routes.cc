@@ -10,6 +10,8 @@ std::unique_ptr<Router> BuildRouter(ApiContext& context) {
   AddLayerRoutes(*router, context);
   AddZoneRoutes(*router, context);
   AddPerceptionRoutes(*router, context);
+  AddTrackingRoutes(*router, context);
+  AddModelRoutes(*router, context);
   return router;
 }
 

@@ -18,7 +18,9 @@ void AddServiceRoutes(Router& router, ApiContext& context);     // health, readi
 void AddSiteRoutes(Router& router, ApiContext& context);        // sites, missions and ingest
 void AddLayerRoutes(Router& router, ApiContext& context);       // layer grids and heatmap PNGs
 void AddZoneRoutes(Router& router, ApiContext& context);        // zones, when and where to clean
-void AddPerceptionRoutes(Router& router, ApiContext& context);  // stateless detectors
+void AddPerceptionRoutes(Router& router, ApiContext& context);  // lidar frames and detectors
+void AddTrackingRoutes(Router& router, ApiContext& context);    // detections and live tracks
+void AddModelRoutes(Router& router, ApiContext& context);       // classifier versions, learning
 
 std::unique_ptr<Router> BuildRouter(ApiContext& context);
 

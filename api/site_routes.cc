@@ -117,10 +117,20 @@ void AddSiteRoutes(Router& router, ApiContext& context) {
                 metrics.CountIngest("dirt_observations", static_cast<double>(dirt.size()));
                 return JsonResponse({{"mission", MissionOf(r)}, {"accepted", dirt.size()}});
               }});
+  // The tracker's trajectories of the mission's detections are stored with the end, in one
+  // transaction: an end that is retried after a crash stores the same trajectories once.
   router.Add({"POST", "/api/v1/missions/{mission}/end", kRobots, 0,
-              [&store, &metrics](const ApiRequest& r) {
+              [&store, &metrics, &context](const ApiRequest& r) {
                 const json body = r.body.empty() ? json::object() : ParseJsonBody(r);
-                store.EndMission(MissionOf(r), OptionalInstant(body, "end", ""));
+                const auto end = OptionalInstant(body, "end", "");
+                if (!store.FindMission(MissionOf(r))) {
+                  throw NotFound("no mission '" + MissionOf(r) + "'");
+                }
+                const auto tracks = context.tracking.Trajectories(MissionOf(r));
+                store.EndMission(MissionOf(r), end, tracks);
+                context.tracking.Forget(MissionOf(r));
+                context.learner.EndMission(MissionOf(r));
+                metrics.CountIngest("tracker_tracks", static_cast<double>(tracks.size()));
                 metrics.CountIngest("missions_ended", 1);
                 return JsonResponse(MissionToJson(store.GetMissionSummary(MissionOf(r))));
               }});

@@ -15,7 +15,9 @@ std::shared_ptr<const perception::HumanDetector> LidarModels::Load(int64_t versi
   try {
     if (version == 0) return std::make_shared<const perception::HumanDetector>(config_);
     const auto record = store_.FindModel(kLidarModelKind, version);
-    if (!record) throw NotFound("no lidar model version " + std::to_string(version));
+    if (!record)
+      throw NotFound("no " + std::string(kLidarModelKind) + " model version " +
+                     std::to_string(version));
     return std::make_shared<const perception::HumanDetector>(
         config_, perception::SvmClassifier::FromText(record->model, record->range,
                                                      perception::FeatureCount(config_.layout)));

@@ -21,7 +21,9 @@ struct Walker {
 class MissionTrackingTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    store_ = std::make_unique<mapstore::MapStore>(mapstore::MapStoreConfig{dir_.File("m.db")});
+    mapstore::MapStoreConfig config;
+    config.path = dir_.File("m.db");
+    store_ = std::make_unique<mapstore::MapStore>(config);
     store_->CreateSite({"shop", "Shop", "UTC", 0.2, 60});
     store_->CreateMission({"m1", "shop", "r1", std::nullopt, std::nullopt, false});
   }

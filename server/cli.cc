@@ -24,6 +24,7 @@
 #include "perception/lidar/svm_training.h"
 #include "perception/tracking/clear_mot.h"
 #include "perception/tracking/people_tracker.h"
+#include "pipeline/mission_tracking.h"
 #include "server/command_line.h"
 #include "server/csv_table.h"
 #include "server/demo_data.h"
@@ -388,48 +389,83 @@ int EvalDetector(const std::vector<std::string>& args, std::ostream& out) {
 }
 
 int TrackCommand(const std::vector<std::string>& args, std::ostream& out) {
-  const CommandLine cl(args, {"--detections", "--out", "--filter", "--association", "--noise",
-                              "--seq-size", "--seq-time"});
+  const CommandLine cl(args, {"--detections", "--out", "--config", "--filter", "--association",
+                              "--noise", "--seq-size", "--seq-time"});
   const CsvTable csv = CsvTable::ReadFile(cl.Required("--detections"));
   const size_t ct = csv.Column("t"), cd = csv.Column("detector"), cx = csv.Column("x"),
                cy = csv.Column("y");
-  // Frames: detections of one detector at one time, in time order.
-  std::map<std::pair<double, std::string>, std::vector<Eigen::Vector2d>> frames;
-  std::set<std::string> detectors;
+  // Range/bearing detectors also need the pose of the sensor that measured them.
+  std::optional<std::array<size_t, 3>> sensor_columns;
+  if (csv.FindColumn("sensor_x")) {
+    sensor_columns = {csv.Column("sensor_x"), csv.Column("sensor_y"), csv.Column("sensor_yaw")};
+  }
+  std::map<std::string, std::vector<mapstore::Detection>> by_detector;
   for (size_t r = 0; r < csv.row_count(); ++r) {
     const std::string& detector = csv.Field(r, cd);
     if (detector.empty()) csv.Fail(r, cd, "empty detector name");
-    detectors.insert(detector);
-    frames[{csv.Instant(r, ct), detector}].emplace_back(csv.Number(r, cx), csv.Number(r, cy));
+    mapstore::Detection d{csv.Instant(r, ct), csv.Number(r, cx), csv.Number(r, cy), 0.0, 1.0};
+    if (sensor_columns && !csv.Field(r, (*sensor_columns)[0]).empty()) {
+      d.sensor_x = csv.Number(r, (*sensor_columns)[0]);
+      d.sensor_y = csv.Number(r, (*sensor_columns)[1]);
+      d.sensor_yaw = csv.Number(r, (*sensor_columns)[2]);
+    }
+    by_detector[detector].push_back(d);
   }
+  if (by_detector.empty()) throw InvalidInput(csv.source() + ": no detections");
+  // The tracker: the server's `tracker` section of a config file, or the detectors found in the
+  // file, all with the options given here.
   perception::TrackerConfig config;
-  const std::string filter = cl.Optional("--filter").value_or("ukf");
-  if (filter == "ekf") {
-    config.filter = perception::FilterKind::kEkf;
-  } else if (filter == "pf") {
-    config.filter = perception::FilterKind::kParticle;
-  } else if (filter != "ukf") {
-    throw InvalidInput("--filter must be ukf, ekf or pf");
-  }
-  const std::string association = cl.Optional("--association").value_or("nn");
-  if (association != "nn" && association != "nnjpda") {
-    throw InvalidInput("--association must be nn or nnjpda");
-  }
-  config.detectors.clear();
-  for (const std::string& name : detectors) {
-    perception::DetectorModel d{name};
+  std::string filter = "ukf", association = "nn";
+  if (const auto path = cl.Optional("--config")) {
+    ServerConfig server;
+    ApplyConfigFile(*path, &server);
+    ValidateConfig(server);
+    config = server.api.tracking.tracker;
+  } else {
+    filter = cl.Optional("--filter").value_or("ukf");
+    if (filter == "ekf") {
+      config.filter = perception::FilterKind::kEkf;
+    } else if (filter == "pf") {
+      config.filter = perception::FilterKind::kParticle;
+    } else if (filter != "ukf") {
+      throw InvalidInput("--filter must be ukf, ekf or pf");
+    }
+    association = cl.Optional("--association").value_or("nn");
+    if (association != "nn" && association != "nnjpda") {
+      throw InvalidInput("--association must be nn or nnjpda");
+    }
+    config.detectors.clear();
     const double noise = cl.Number("--noise", 0.1);
     if (!(noise > 0)) throw InvalidInput("--noise must be > 0");
-    d.noise_std = {noise, noise};
-    d.seq_size = cl.Integer("--seq-size", d.seq_size);
-    d.seq_time = cl.Number("--seq-time", d.seq_time);
-    d.association = association == "nnjpda" ? perception::Association::kNnJpda
-                                            : perception::Association::kNearestNeighbour;
-    config.detectors.push_back(d);
+    for (const auto& [name, detections] : by_detector) {
+      perception::DetectorModel d{name};
+      d.noise_std = {noise, noise};
+      d.seq_size = cl.Integer("--seq-size", d.seq_size);
+      d.seq_time = cl.Number("--seq-time", d.seq_time);
+      d.association = association == "nnjpda" ? perception::Association::kNnJpda
+                                              : perception::Association::kNearestNeighbour;
+      config.detectors.push_back(d);
+    }
   }
-  if (config.detectors.empty()) throw InvalidInput(csv.source() + ": no detections");
+  std::vector<perception::DetectionFrame> frames;
+  for (const auto& [name, detections] : by_detector) {
+    const auto model = std::find_if(config.detectors.begin(), config.detectors.end(),
+                                    [&](const auto& d) { return d.name == name; });
+    if (model == config.detectors.end()) {
+      throw InvalidInput(csv.source() + ": detector '" + name + "' is not in the configuration");
+    }
+    for (const auto& d : detections) {
+      if (model->model == perception::ObservationModel::kPolar && !d.has_sensor()) {
+        throw InvalidInput(csv.source() + ": detector '" + name +
+                           "' measures range and bearing: give sensor_x, sensor_y, sensor_yaw");
+      }
+    }
+    for (auto& f : pipeline::FramesOf(*model, detections)) frames.push_back(std::move(f));
+  }
+  std::stable_sort(frames.begin(), frames.end(),
+                   [](const auto& a, const auto& b) { return a.t < b.t; });
   perception::PeopleTracker tracker(config);
-  for (const auto& [key, z] : frames) tracker.Process(key.second, key.first, z);
+  for (const auto& f : frames) tracker.Process(f.detector, f.t, f.z, f.sensor_pose);
   std::ofstream file(cl.Required("--out"));
   file.precision(12);
   file << "track_id,t,x,y\n";
@@ -443,6 +479,7 @@ int TrackCommand(const std::vector<std::string>& args, std::ostream& out) {
   if (!file) throw InvalidInput(cl.Required("--out") + ": cannot write");
   out << nlohmann::json{{"frames", frames.size()},
                         {"tracks", tracks},
+                        {"detectors", config.detectors.size()},
                         {"filter", filter},
                         {"association", association}}
              .dump()

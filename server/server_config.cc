@@ -58,6 +58,65 @@ Setter Text(std::string* field) {
   };
 }
 
+template <typename E>
+Setter Choice(E* field, std::map<std::string, E> names) {
+  return [field, names](const json& v, const std::string& key) {
+    std::string all;
+    for (const auto& [name, value] : names) all += (all.empty() ? "" : ", ") + name;
+    if (!v.is_string() || !names.count(v.get<std::string>())) {
+      throw InvalidInput("config " + key + " must be one of " + all);
+    }
+    *field = names.at(v.get<std::string>());
+  };
+}
+
+// Applies an object's keys through `keys`, naming unknown keys.
+void ApplyObject(const json& object, const std::string& where,
+                 const std::map<std::string, Setter>& keys) {
+  if (!object.is_object()) throw InvalidInput("config " + where + " must be an object");
+  for (const auto& [key, value] : object.items()) {
+    const auto k = keys.find(key);
+    if (k == keys.end()) throw InvalidInput("config: unknown key " + where + "." + key);
+    k->second(value, where + "." + key);
+  }
+}
+
+// tracker.detectors: [{"name", "model": cartesian|polar, "noise_std": [a, b], "association":
+// nn|nnjpda, "seq_size", "seq_time"}]
+Setter Detectors(std::vector<perception::DetectorModel>* field) {
+  return [field](const json& v, const std::string& key) {
+    if (!v.is_array() || v.empty()) throw InvalidInput("config " + key + " must be a list");
+    field->clear();
+    for (size_t k = 0; k < v.size(); ++k) {
+      perception::DetectorModel d;
+      const std::string where = key + "[" + std::to_string(k) + "]";
+      ApplyObject(
+          v[k], where,
+          {{"name", Text(&d.name)},
+           {"model", Choice(&d.model,
+                            std::map<std::string, perception::ObservationModel>{
+                                {"cartesian", perception::ObservationModel::kCartesian},
+                                {"polar", perception::ObservationModel::kPolar}})},
+           {"noise_std",
+            [&d](const json& n, const std::string& nkey) {
+              if (!n.is_array() || n.size() != 2 || !n[0].is_number() || !n[1].is_number()) {
+                throw InvalidInput("config " + nkey +
+                                   " must be two numbers (m, m; or m, rad for polar)");
+              }
+              d.noise_std = {n[0].get<double>(), n[1].get<double>()};
+            }},
+           {"association", Choice(&d.association,
+                                  std::map<std::string, perception::Association>{
+                                      {"nn", perception::Association::kNearestNeighbour},
+                                      {"nnjpda", perception::Association::kNnJpda}})},
+           {"seq_size", Integer(&d.seq_size)},
+           {"seq_time", Number(&d.seq_time)}});
+      if (d.name.empty()) throw InvalidInput("config " + where + ".name is required");
+      field->push_back(d);
+    }
+  };
+}
+
 void Require(bool ok, const std::string& what) {
   if (!ok) throw InvalidInput("config " + what);
 }
@@ -73,7 +132,7 @@ void ApplyConfigFile(const std::string& path, ServerConfig* c) {
   } catch (const json::exception& e) {
     throw InvalidInput("config file '" + path + "' is not valid JSON: " + e.what());
   }
-  const std::map<std::string, std::map<std::string, Setter>> keys = {
+  std::map<std::string, std::map<std::string, Setter>> keys = {
       {"http",
        {{"bind", Text(&c->http.bind)},
         {"port", Integer(&c->http.port)},
@@ -118,16 +177,46 @@ void ApplyConfigFile(const std::string& path, ServerConfig* c) {
         {"max_track_gap_s", Number(&c->store.human.max_track_gap_s)},
         {"max_pose_gap_s", Number(&c->store.human.max_pose_gap_s)}}},
   };
+  auto& t = c->api.tracking;
+  keys["tracker"] = {{"filter", Choice(&t.tracker.filter,
+                                       std::map<std::string, perception::FilterKind>{
+                                           {"ukf", perception::FilterKind::kUkf},
+                                           {"ekf", perception::FilterKind::kEkf},
+                                           {"pf", perception::FilterKind::kParticle}})},
+                     {"gate_probability", Number(&t.tracker.gate_probability)},
+                     {"std_limit", Number(&t.tracker.std_limit)},
+                     {"acceleration_noise", Number(&t.tracker.motion.acceleration_noise)},
+                     {"initial_velocity_std", Number(&t.tracker.initial_velocity_std)},
+                     {"max_initiation_speed", Number(&t.tracker.max_initiation_speed)},
+                     {"detection_probability", Number(&t.tracker.detection_probability)},
+                     {"clutter_density", Number(&t.tracker.clutter_density)},
+                     {"particles", Integer(&t.tracker.particles)},
+                     {"reorder_window_s", Number(&t.reorder.window_s)},
+                     {"max_live_missions", Integer(&t.max_live_missions)},
+                     {"min_track_points", Integer(&t.min_track_points)},
+                     {"detectors", Detectors(&t.tracker.detectors)}};
+  auto& l = c->api.learning;
+  keys["online_learning"] = {{"enabled", Boolean(&l.enabled)},
+                             {"positives_per_round", Integer(&l.positives_per_round)},
+                             {"negatives_per_round", Integer(&l.negatives_per_round)},
+                             {"max_rounds", Integer(&l.max_rounds)},
+                             {"keep_models", Integer(&l.keep_models)},
+                             {"samples_per_trajectory", Integer(&l.samples_per_trajectory)},
+                             {"holdout_every", Integer(&l.holdout_every)},
+                             {"segment_s", Number(&l.segment_s)},
+                             {"threshold", Number(&l.threshold)},
+                             {"human_min_path", Number(&l.labels.human_min_path)},
+                             {"human_min_speed", Number(&l.labels.human_min_speed)},
+                             {"human_max_speed", Number(&l.labels.human_max_speed)},
+                             {"static_max_path", Number(&l.labels.static_max_path)},
+                             {"static_max_speed", Number(&l.labels.static_max_speed)},
+                             {"static_max_variance", Number(&l.labels.static_max_variance)},
+                             {"path_step_s", Number(&l.labels.path_step_s)}};
   if (!root.is_object()) throw InvalidInput("config file '" + path + "' must hold an object");
   for (const auto& [section, values] : root.items()) {
     const auto s = keys.find(section);
     if (s == keys.end()) throw InvalidInput("config: unknown section '" + section + "'");
-    if (!values.is_object()) throw InvalidInput("config " + section + " must be an object");
-    for (const auto& [key, value] : values.items()) {
-      const auto k = s->second.find(key);
-      if (k == s->second.end()) throw InvalidInput("config: unknown key " + section + "." + key);
-      k->second(value, section + "." + key);
-    }
+    ApplyObject(values, section, s->second);
   }
 }
 
@@ -165,6 +254,12 @@ void ValidateConfig(const ServerConfig& c) {
           "human_layers.footprint_radius_m must be in (0, 200]");
   Require(c.store.human.max_track_gap_s > 0, "human_layers.max_track_gap_s must be > 0");
   Require(c.store.human.max_pose_gap_s > 0, "human_layers.max_pose_gap_s must be > 0");
+  try {
+    pipeline::ValidateMissionTrackingConfig(c.api.tracking);
+    pipeline::ValidateOnlineLearningConfig(c.api.learning);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(std::string("config tracker/online_learning: ") + e.what());
+  }
 }
 
 }  // namespace cleanmap::server

@@ -16,7 +16,23 @@
 //               "volume_filter": true, "min_width": 0.2, "max_width": 1.0,
 //               "min_height": 0.5, "max_height": 2.0},
 //     "store": {"synchronous_full": true, "busy_timeout_ms": 5000},
-//     "human_layers": {"footprint_radius_m": 10, "max_track_gap_s": 10, "max_pose_gap_s": 10}
+//     "human_layers": {"footprint_radius_m": 10, "max_track_gap_s": 10, "max_pose_gap_s": 10},
+//     "tracker": {"filter": "ukf", "gate_probability": 0.01, "std_limit": 1.0,  // std_limit in m
+//                 "acceleration_noise": 1.5, "initial_velocity_std": 1.0,     // m/s^2, m/s
+//                 "max_initiation_speed": 2.5, "detection_probability": 0.9,  // m/s, NNJPDA
+//                 "clutter_density": 0.05, "particles": 300,                  // per m^2, pf only
+//                 "reorder_window_s": 0.5, "max_live_missions": 64, "min_track_points": 5,
+//                 "detectors": [{"name": "lidar", "model": "cartesian", "noise_std": [0.1, 0.1],
+//                                "association": "nnjpda", "seq_size": 3, "seq_time": 1.0},
+//                               {"name": "legs", "model": "polar", "noise_std": [0.1, 0.05],
+//                                "association": "nn", "seq_size": 4, "seq_time": 1.0}, ...]},
+//     "online_learning": {"enabled": false, "positives_per_round": 20,
+//                         "negatives_per_round": 20, "max_rounds": 3, "keep_models": 5,
+//                         "samples_per_trajectory": 5, "holdout_every": 4, "segment_s": 10,
+//                         "threshold": 0.7, "human_min_path": 3.0, "human_min_speed": 0.3,
+//                         "human_max_speed": 1.0, "static_max_path": 0.2,
+//                         "static_max_speed": 0.2, "static_max_variance": 0.02,
+//                         "path_step_s": 2.0}
 //   }
 #pragma once
 

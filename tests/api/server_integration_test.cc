@@ -6,6 +6,7 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -120,6 +121,76 @@ TEST_F(ServerIntegrationTest, ServesTheApiWithAuthAndProblems) {
   EXPECT_NE(metrics->body.find("cleanmap_ingested_total{kind=\"poses\"} 600"), std::string::npos)
       << metrics->body;
   EXPECT_NE(metrics->body.find("status=\"304\""), std::string::npos);
+  EXPECT_EQ(server.Terminate(), 0);
+}
+
+// Detections from two detectors, posted out of order, become live tracks while the mission
+// runs and trajectories in the human layers when it ends.
+TEST_F(ServerIntegrationTest, DetectionsBecomeLiveTracksAndThenTrajectories) {
+  testing::ServerProcess server(db_);
+  httplib::Client http("127.0.0.1", server.port());
+  ASSERT_EQ(
+      http.Post("/api/v1/sites/shop/missions", Auth(robot_), R"({"id":"walk"})", "application/json")
+          ->status,
+      201);
+  const double t0 = 1796634000;  // Monday 2026-12-07 10:00 in Rome
+  ASSERT_EQ(http.Post("/api/v1/missions/walk/poses", Auth(robot_), Poses(t0, 200).dump(),
+                      "application/json")
+                ->status,
+            200);
+  // Two people walk along y = 3 and y = -3; the lidar sees them at 10 Hz in the map frame, the
+  // leg detector at 5 Hz as range and bearing from the robot at (1, 0) facing +y.
+  std::vector<std::pair<std::string, json>> frames;
+  for (int k = 0; k < 150; ++k) {
+    const double s = 0.1 * k;
+    json lidar = json::array();
+    for (double lane : {3.0, -3.0}) {
+      lidar.push_back({{"t", t0 + s}, {"x", -4.0 + 0.6 * s}, {"y", lane}});
+    }
+    frames.emplace_back("lidar", lidar);
+    if (k % 2 == 1) {
+      json legs = json::array();
+      for (double lane : {3.0, -3.0}) {
+        const double dx = -4.0 + 0.6 * s - 1.0, dy = lane;
+        legs.push_back({{"t", t0 + s + 0.03},
+                        {"range", std::hypot(dx, dy)},
+                        {"bearing", std::atan2(dy, dx) - M_PI / 2},
+                        {"sensor", {{"x", 1.0}, {"y", 0.0}, {"yaw", M_PI / 2}}}});
+      }
+      frames.emplace_back("legs", legs);
+    }
+  }
+  // Pairs of frames swap places: the reorder buffer puts them back.
+  for (size_t k = 0; k + 1 < frames.size(); k += 2) std::swap(frames[k], frames[k + 1]);
+  for (const auto& [detector, detections] : frames) {
+    const auto r = http.Post("/api/v1/missions/walk/detections", Auth(robot_),
+                             json{{"detector", detector}, {"detections", detections}}.dump(),
+                             "application/json");
+    ASSERT_EQ(r->status, 200) << r->body;
+  }
+  const auto live = http.Get("/api/v1/missions/walk/tracks/live", Auth(viewer_));
+  ASSERT_EQ(live->status, 200);
+  const json tracks = json::parse(live->body);
+  ASSERT_EQ(tracks["tracks"].size(), 2u) << live->body;
+  for (const auto& t : tracks["tracks"]) {
+    EXPECT_NEAR(std::abs(t["y"].get<double>()), 3.0, 0.2);
+    EXPECT_NEAR(t["vx"].get<double>(), 0.6, 0.15);
+    EXPECT_EQ(t["covariance"].size(), 4u);
+  }
+  EXPECT_EQ(tracks["frame"], "map");
+
+  const auto ended = http.Post("/api/v1/missions/walk/end", Auth(robot_), "", "application/json");
+  ASSERT_EQ(ended->status, 200) << ended->body;
+  const json mission = json::parse(ended->body);
+  EXPECT_EQ(mission["tracks"], 2) << ended->body;
+  EXPECT_TRUE(
+      json::parse(http.Get("/api/v1/missions/walk/tracks/live", Auth(viewer_))->body)["tracks"]
+          .empty());
+  // The walkers passed through the cells around (0, 3) and (0, -3) in mon-10.
+  const auto layer = http.Get("/api/v1/sites/shop/layers/passes?mission=walk&bbox=-0.1,2.9,0.1,3.1",
+                              Auth(viewer_));
+  ASSERT_EQ(layer->status, 200) << layer->body;
+  EXPECT_NE(layer->body.find("1"), std::string::npos) << layer->body;
   EXPECT_EQ(server.Terminate(), 0);
 }
 
