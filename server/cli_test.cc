@@ -114,5 +114,32 @@ TEST_F(CliTest, ExplainsMistakes) {
   EXPECT_NE(err_.str().find("unknown option --bogus"), std::string::npos);
 }
 
+TEST_F(CliTest, TrackWithAConfigUsesItsDetectorsIncludingRangeAndBearing) {
+  // One person walking along y = 2 at 0.5 m/s, seen by a position detector and by a range and
+  // bearing detector at the origin facing +x.
+  std::string csv = "t,detector,x,y,sensor_x,sensor_y,sensor_yaw\n";
+  for (int k = 0; k < 80; ++k) {
+    const double t = 1000 + 0.1 * k, x = 0.5 * 0.1 * k;
+    csv += std::to_string(t) + ",lidar," + std::to_string(x) + ",2,,,\n";
+    if (k % 2 == 0) csv += std::to_string(t + 0.05) + ",legs," + std::to_string(x) + ",2,0,0,0\n";
+  }
+  const auto detections = Write("det.csv", csv);
+  const auto config = Write("config.json", R"({"tracker": {"detectors": [
+      {"name": "lidar", "noise_std": [0.1, 0.1]},
+      {"name": "legs", "model": "polar", "noise_std": [0.1, 0.05]}]}})");
+  ASSERT_EQ(Run({"track", "--detections", detections, "--config", config, "--out",
+                 dir_.File("tracks.csv")}),
+            0)
+      << err_.str();
+  EXPECT_NE(out_.str().find("\"tracks\":1"), std::string::npos) << out_.str();
+  EXPECT_NE(out_.str().find("\"frames\":120"), std::string::npos) << out_.str();
+  // Without sensor columns the polar detector cannot be used.
+  const auto no_sensor = Write("det2.csv", "t,detector,x,y\n1000,legs,1,2\n");
+  EXPECT_NE(
+      Run({"track", "--detections", no_sensor, "--config", config, "--out", dir_.File("t2.csv")}),
+      0);
+  EXPECT_NE(err_.str().find("measures range and bearing"), std::string::npos) << err_.str();
+}
+
 }  // namespace
 }  // namespace cleanmap::server

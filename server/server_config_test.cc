@@ -63,5 +63,48 @@ TEST_F(ServerConfigTest, RejectsUnknownKeysWrongTypesAndRanges) {
       "");
 }
 
+TEST_F(ServerConfigTest, TrackerAndOnlineLearningSections) {
+  ServerConfig c;
+  ApplyConfigFile(Write(R"({"tracker": {"filter": "ekf", "std_limit": 1.5, "reorder_window_s": 0.2,
+                            "detectors": [
+                              {"name": "lidar", "noise_std": [0.08, 0.08], "association": "nnjpda",
+                               "seq_size": 2, "seq_time": 0.5},
+                              {"name": "legs", "model": "polar", "noise_std": [0.1, 0.04]}]},
+                            "online_learning": {"enabled": true, "max_rounds": 5,
+                                                "human_min_path": 2.5}})"),
+                  &c);
+  ValidateConfig(c);
+  const auto& t = c.api.tracking.tracker;
+  EXPECT_EQ(t.filter, perception::FilterKind::kEkf);
+  EXPECT_DOUBLE_EQ(t.std_limit, 1.5);
+  EXPECT_DOUBLE_EQ(c.api.tracking.reorder.window_s, 0.2);
+  ASSERT_EQ(t.detectors.size(), 2u);
+  EXPECT_EQ(t.detectors[0].association, perception::Association::kNnJpda);
+  EXPECT_EQ(t.detectors[0].seq_size, 2);
+  EXPECT_EQ(t.detectors[1].model, perception::ObservationModel::kPolar);
+  EXPECT_DOUBLE_EQ(t.detectors[1].noise_std(1), 0.04);
+  EXPECT_TRUE(c.api.learning.enabled);
+  EXPECT_EQ(c.api.learning.max_rounds, 5);
+  EXPECT_DOUBLE_EQ(c.api.learning.labels.human_min_path, 2.5);
+  // The defaults name the FLOBOT detectors.
+  EXPECT_EQ(ServerConfig{}.api.tracking.tracker.detectors.size(), 3u);
+
+  EXPECT_EQ(ErrorOf(R"({"tracker": {"filter": "kalman"}})"),
+            "config tracker.filter must be one of ekf, pf, ukf");
+  EXPECT_EQ(ErrorOf(R"({"tracker": {"detectors": [{"name": "a", "colour": 1}]}})"),
+            "config: unknown key tracker.detectors[0].colour");
+  EXPECT_EQ(ErrorOf(R"({"tracker": {"detectors": [{"noise_std": [1, 1]}]}})"),
+            "config tracker.detectors[0].name is required");
+  EXPECT_EQ(
+      ErrorOf(R"({"tracker": {"detectors": [{"name": "a", "noise_std": [1]}]}})"),
+      "config tracker.detectors[0].noise_std must be two numbers (m, m; or m, rad for polar)");
+  EXPECT_NE(ErrorOf(R"({"tracker": {"gate_probability": 2}})").find("gate_probability"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"online_learning": {"holdout_every": 1}})").find("holdout_every"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"online_learning": {"human_min_speed": 3}})").find("human_min_speed"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace cleanmap::server

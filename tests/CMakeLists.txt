@@ -22,3 +22,8 @@ cleanmap_test(tracking_integration_test
   SOURCES perception/tracking_mota_test.cc
   LIBS cleanmap_server cleanmap_perception_tracking
   LABELS integration)
+
+cleanmap_test(pipeline_integration_test
+  SOURCES pipeline/online_learning_scene_test.cc
+  LIBS cleanmap_pipeline cleanmap_perception_lidar
+  LABELS integration)
