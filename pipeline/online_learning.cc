@@ -1,13 +1,12 @@
 #include "pipeline/online_learning.h"
 
-#include <stdlib.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "common/errors.h"
+#include "common/temp_folder.h"
 
 namespace cleanmap::pipeline {
 namespace {
@@ -176,21 +175,13 @@ void OnlineLearner::Train(perception::LabelledFeatures train, perception::Labell
   TrainedModel model;
   model.round = round;
   try {
-    std::string folder =
-        (std::filesystem::temp_directory_path() / "cleanmap-learn-XXXXXX").string();
-    if (::mkdtemp(folder.data()) == nullptr) throw std::runtime_error("cannot create a folder");
-    struct RemoveFolder {
-      std::string path;
-      ~RemoveFolder() {
-        std::error_code ignored;
-        std::filesystem::remove_all(path, ignored);
-      }
-    } remove{folder};
+    const TempFolder folder("cleanmap-learn");
     const auto result =
-        perception::TrainSvm(train, config_.svm, folder + "/model", folder + "/range");
-    model.model_text = ReadWhole(folder + "/model");
-    model.range_text = ReadWhole(folder + "/range");
-    const perception::SvmClassifier candidate(folder + "/model", folder + "/range", feature_count_);
+        perception::TrainSvm(train, config_.svm, folder.File("model"), folder.File("range"));
+    model.model_text = ReadWhole(folder.File("model"));
+    model.range_text = ReadWhole(folder.File("range"));
+    const perception::SvmClassifier candidate(folder.File("model"), folder.File("range"),
+                                              feature_count_);
     model.train_samples = result.samples;
     model.train_positives = result.positives;
     model.holdout_samples = static_cast<int>(holdout.features.size());

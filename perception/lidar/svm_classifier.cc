@@ -1,15 +1,13 @@
 #include "perception/lidar/svm_classifier.h"
 
 #include <svm.h>
-#include <unistd.h>
 
-#include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include "common/errors.h"
+#include "common/temp_folder.h"
 
 namespace cleanmap::perception {
 
@@ -92,16 +90,8 @@ SvmClassifier::~SvmClassifier() = default;
 std::shared_ptr<SvmClassifier> SvmClassifier::FromText(const std::string& model_text,
                                                        const std::string& range_text,
                                                        int expected_features) {
-  std::string folder = (std::filesystem::temp_directory_path() / "cleanmap-svm-XXXXXX").string();
-  if (::mkdtemp(folder.data()) == nullptr) throw std::runtime_error("cannot create a temp folder");
-  struct RemoveFolder {
-    std::string path;
-    ~RemoveFolder() {
-      std::error_code ignored;
-      std::filesystem::remove_all(path, ignored);
-    }
-  } remove{folder};
-  const std::string model_path = folder + "/model", range_path = folder + "/range";
+  const TempFolder folder("cleanmap-svm");
+  const std::string model_path = folder.File("model"), range_path = folder.File("range");
   std::ofstream(model_path, std::ios::binary) << model_text;
   std::ofstream(range_path, std::ios::binary) << range_text;
   return std::make_shared<SvmClassifier>(model_path, range_path, expected_features);
