@@ -1,0 +1,18 @@
+add_library(cleanmap_perception_floor STATIC
+  dirt_detector.cc
+  dirt_eval.cc
+  floor_model.cc
+  floor_objects.cc
+  floor_pipeline.cc
+  image_io.cc)
+target_include_directories(cleanmap_perception_floor PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(cleanmap_perception_floor SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(cleanmap_perception_floor
+  PUBLIC Eigen3::Eigen cleanmap_perception_common
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_ml cleanmap_warnings)
+
+if(CLEANMAP_BUILD_TESTS)
+  cleanmap_test(perception_floor_test
+    SOURCES floor_model_test.cc floor_pipeline_test.cc dirt_eval_test.cc
+    LIBS cleanmap_perception_floor)
+endif()

@@ -1,0 +1,149 @@
+#include "perception/floor/floor_model.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <cmath>
+#include <random>
+
+#include "common/errors.h"
+
+namespace cleanmap::perception {
+namespace {
+
+struct Sample {
+  Eigen::Vector3d p;
+  double sigma;
+};
+
+Eigen::Matrix<double, 6, 1> QuadraticTerms(double s, double t) {
+  Eigen::Matrix<double, 6, 1> m;
+  m << 1, s, t, s * s, s * t, t * t;
+  return m;
+}
+
+// Least-squares plane through the points (PCA), oriented with the camera above it.
+void FitPlane(const std::vector<const Sample*>& points, FloorModel* model) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Sample* s : points) mean += s->p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Sample* s : points) scatter += (s->p - mean) * (s->p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter);
+  Eigen::Vector3d n = eigen.eigenvectors().col(0);
+  double d = n.dot(mean);
+  if (d > 0) n = -n, d = -d;  // the camera (origin) is on the positive side
+  model->normal = n;
+  model->offset = d;
+}
+
+void SetAxes(FloorModel* model) {
+  // Plane axes: s along the camera's x projected into the plane, t completes the frame.
+  Eigen::Vector3d s = Eigen::Vector3d::UnitX() - model->normal * model->normal.x();
+  if (s.norm() < 1e-6) s = Eigen::Vector3d::UnitZ() - model->normal * model->normal.z();
+  model->axis_s = s.normalized();
+  model->axis_t = model->normal.cross(model->axis_s).normalized();
+}
+
+}  // namespace
+
+double FloorModel::Height(const Eigen::Vector3d& p) const {
+  return normal.dot(p) - offset - quadratic.dot(QuadraticTerms(axis_s.dot(p), axis_t.dot(p)));
+}
+
+std::optional<Eigen::Vector3d> FloorModel::Intersect(const CameraIntrinsics& k, double u,
+                                                     double v) const {
+  const Eigen::Vector3d ray((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
+  const double along = normal.dot(ray);
+  if (std::abs(along) < 1e-9) return std::nullopt;
+  double lambda = offset / along;  // the plane first, then Newton steps onto the surface
+  for (int i = 0; i < 4 && lambda > 0; ++i) {
+    const double h = Height(lambda * ray);
+    const double dh = (Height((lambda + 1e-4) * ray) - h) / 1e-4;
+    if (std::abs(dh) < 1e-9) break;
+    lambda -= h / dh;
+  }
+  if (!(lambda > 0) || !std::isfinite(lambda)) return std::nullopt;
+  return lambda * ray;
+}
+
+FloorModel FitFloor(const DepthImage& depth, const CameraIntrinsics& k, const MaskImage& ignore,
+                    const FloorModelConfig& c) {
+  if (depth.empty()) throw InvalidInput("the depth image is empty");
+  if (!ignore.empty() && (ignore.width != depth.width || ignore.height != depth.height)) {
+    throw InvalidInput("the ignore mask must have the depth image's size");
+  }
+  const int stride = std::max(1, c.sample_stride_px);
+  std::vector<Sample> samples;
+  for (int v = stride / 2; v < depth.height; v += stride) {
+    for (int u = stride / 2; u < depth.width; u += stride) {
+      const uint16_t mm = depth.At(u, v);
+      if (mm == 0 || (!ignore.empty() && ignore.At(u, v) != 0)) continue;
+      const double z = mm / 1000.0;
+      if (z > c.max_range_m) continue;
+      samples.push_back({BackProject(k, u, v, z), c.noise.Sigma(z)});
+    }
+  }
+  if (samples.size() < 30) {
+    throw InvalidInput("the depth image has too few valid pixels within " +
+                       std::to_string(c.max_range_m) + " m to find the floor");
+  }
+  std::mt19937 rng(c.seed);
+  std::uniform_int_distribution<size_t> pick(0, samples.size() - 1);
+  FloorModel best;
+  int best_count = -1;
+  for (int it = 0; it < c.ransac_iterations; ++it) {
+    const Eigen::Vector3d a = samples[pick(rng)].p, b = samples[pick(rng)].p,
+                          e = samples[pick(rng)].p;
+    Eigen::Vector3d n = (b - a).cross(e - a);
+    if (n.norm() < 1e-9) continue;
+    n.normalize();
+    const double d = n.dot(a);
+    int count = 0;
+    for (const Sample& s : samples) count += std::abs(n.dot(s.p) - d) <= c.inlier_sigmas * s.sigma;
+    if (count > best_count) {
+      best_count = count;
+      best.normal = d > 0 ? Eigen::Vector3d(-n) : n;
+      best.offset = d > 0 ? -d : d;
+    }
+  }
+  // Refine: least squares on the inliers, then (curved) the quadratic correction, each time
+  // re-selecting the inliers against the current surface.
+  std::vector<const Sample*> inliers;
+  auto select = [&](const FloorModel& m) {
+    inliers.clear();
+    for (const Sample& s : samples) {
+      if (std::abs(m.Height(s.p)) <= c.inlier_sigmas * s.sigma) inliers.push_back(&s);
+    }
+  };
+  select(best);
+  for (int pass = 0; pass < 2 && inliers.size() >= 3; ++pass) {
+    FitPlane(inliers, &best);
+    best.quadratic.setZero();
+    select(best);
+  }
+  SetAxes(&best);
+  if (c.curved) {
+    for (int pass = 0; pass < 3 && inliers.size() >= 6; ++pass) {
+      Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
+      Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
+      for (const Sample* s : inliers) {
+        const auto m = QuadraticTerms(best.axis_s.dot(s->p), best.axis_t.dot(s->p));
+        const double w = 1.0 / (s->sigma * s->sigma);
+        ata += w * m * m.transpose();
+        atb += w * m * (best.normal.dot(s->p) - best.offset);
+      }
+      best.quadratic = ata.fullPivLu().solve(atb);
+      select(best);
+    }
+  }
+  best.inliers = static_cast<int>(inliers.size());
+  best.inlier_fraction = static_cast<double>(inliers.size()) / static_cast<double>(samples.size());
+  if (best.inlier_fraction < c.min_inlier_fraction) {
+    throw InvalidInput("no floor plane: only " +
+                       std::to_string(static_cast<int>(100 * best.inlier_fraction)) +
+                       " % of the depth pixels fit one");
+  }
+  return best;
+}
+
+}  // namespace cleanmap::perception

@@ -1,0 +1,109 @@
+#include "perception/floor/floor_objects.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+namespace cleanmap::perception {
+
+FloorSegmentation SegmentFloor(const DepthImage& depth, const CameraIntrinsics& k,
+                               const FloorModel& floor, const MaskImage& ignore,
+                               const DepthNoiseModel& noise, const FloorObjectConfig& c) {
+  const int w = depth.width, h = depth.height;
+  FloorSegmentation out;
+  out.floor = MaskImage(w, h);
+  out.excluded = MaskImage(w, h);
+  cv::Mat protruding(h, w, CV_8U, cv::Scalar(0));
+  cv::Mat height_map(h, w, CV_32F, cv::Scalar(0));
+  int floor_pixels = 0;
+  for (int v = 0; v < h; ++v) {
+    const uint16_t* d = depth.Row(v);
+    uint8_t* up = protruding.ptr<uint8_t>(v);
+    float* hp = height_map.ptr<float>(v);
+    for (int u = 0; u < w; ++u) {
+      if (d[u] == 0 || (!ignore.empty() && ignore.At(u, v) != 0)) {
+        out.excluded.At(u, v) = 255;
+        continue;
+      }
+      const double z = d[u] / 1000.0;
+      const double height = floor.Height(BackProject(k, u, v, z));
+      const double band = c.min_sigmas * noise.Sigma(z);
+      hp[u] = static_cast<float>(height);
+      if (std::abs(height) <= band) {
+        out.floor.At(u, v) = 255;
+        ++floor_pixels;
+      } else if (height > std::max(band, c.min_height_m)) {
+        up[u] = 255;
+      }
+    }
+  }
+  // An opening removes isolated noisy pixels before grouping.
+  cv::morphologyEx(protruding, protruding, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(protruding, labels, stats, centroids, 8, CV_32S);
+  cv::Mat objects(h, w, CV_8U, cv::Scalar(0));
+  std::vector<int> keep(static_cast<size_t>(n), 0);
+  for (int l = 1; l < n; ++l)
+    keep[static_cast<size_t>(l)] = stats.at<int>(l, cv::CC_STAT_AREA) >= c.min_pixels;
+  struct Accumulator {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double s0 = 1e300, s1 = -1e300, t0 = 1e300, t1 = -1e300, top = 0;
+    int pixels = 0;
+  };
+  std::vector<Accumulator> acc(static_cast<size_t>(n));
+  for (int v = 0; v < h; ++v) {
+    const int* lp = labels.ptr<int>(v);
+    for (int u = 0; u < w; ++u) {
+      const int l = lp[u];
+      if (l == 0 || !keep[static_cast<size_t>(l)]) continue;
+      objects.at<uint8_t>(v, u) = 255;
+      // The point's foot on the floor: the object point moved down along the normal.
+      const Eigen::Vector3d p = BackProject(k, u, v, depth.At(u, v) / 1000.0);
+      const double height = height_map.at<float>(v, u);
+      const Eigen::Vector3d foot = p - height * floor.normal;
+      Accumulator& a = acc[static_cast<size_t>(l)];
+      a.sum += foot;
+      const double s = floor.axis_s.dot(foot), t = floor.axis_t.dot(foot);
+      a.s0 = std::min(a.s0, s), a.s1 = std::max(a.s1, s);
+      a.t0 = std::min(a.t0, t), a.t1 = std::max(a.t1, t);
+      a.top = std::max(a.top, height);
+      ++a.pixels;
+    }
+  }
+  for (int l = 1; l < n; ++l) {
+    const Accumulator& a = acc[static_cast<size_t>(l)];
+    if (!keep[static_cast<size_t>(l)] || a.pixels == 0) continue;
+    FloorObject o;
+    o.centroid = a.sum / a.pixels;
+    o.width_m = a.s1 - a.s0;
+    o.length_m = a.t1 - a.t0;
+    o.height_m = a.top;
+    o.pixels = a.pixels;
+    o.u0 = stats.at<int>(l, cv::CC_STAT_LEFT);
+    o.v0 = stats.at<int>(l, cv::CC_STAT_TOP);
+    o.u1 = o.u0 + stats.at<int>(l, cv::CC_STAT_WIDTH) - 1;
+    o.v1 = o.v0 + stats.at<int>(l, cv::CC_STAT_HEIGHT) - 1;
+    out.objects.push_back(o);
+  }
+  if (c.exclusion_margin_px > 0 && !out.objects.empty()) {
+    const int size = 2 * c.exclusion_margin_px + 1;
+    cv::dilate(objects, objects,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(size, size)));
+  }
+  for (int v = 0; v < h; ++v) {
+    const uint8_t* op = objects.ptr<uint8_t>(v);
+    for (int u = 0; u < w; ++u) {
+      if (op[u] == 0) continue;
+      out.excluded.At(u, v) = 255;
+      if (out.floor.At(u, v) != 0) {
+        out.floor.At(u, v) = 0;
+        --floor_pixels;
+      }
+    }
+  }
+  out.floor_fraction = static_cast<double>(floor_pixels) / (static_cast<double>(w) * h);
+  return out;
+}
+
+}  // namespace cleanmap::perception

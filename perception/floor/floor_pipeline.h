@@ -1,0 +1,65 @@
+// One floor RGB-D frame end to end: the floor surface, the objects on it, dirt, and what the frame
+// says about each map cell it saw: one observation per cell per frame (dirty or clean), which the
+// map store's temporal median filter turns into the mission's dirt layer.
+#pragma once
+
+#include <vector>
+
+#include "perception/common/frames.h"
+#include "perception/floor/dirt_detector.h"
+#include "perception/floor/floor_model.h"
+#include "perception/floor/floor_objects.h"
+
+namespace cleanmap::perception {
+
+struct FloorPipelineConfig {
+  CameraIntrinsics intrinsics;
+  Extrinsics extrinsics;  // camera body frame (x forward, y left, z up) in the robot frame
+  FloorModelConfig floor;
+  FloorObjectConfig objects;
+  DirtDetectorConfig dirt;
+  double cell_size_m = 0.2;           // the site's grid
+  double cell_dirty_fraction = 0.25;  // a cell is dirty in a frame if this share of its pixels is
+  int min_cell_pixels = 20;           // fewer projected floor pixels: the cell was not seen
+  int projection_stride_px = 2;
+};
+
+struct FloorFrame {
+  ColorImage color;
+  DepthImage depth;
+  MaskImage ignore;  // optional: pixels to leave out (e.g. projected laser markings)
+  Pose2D pose;       // robot pose in the map frame at the frame's time
+};
+
+struct MapFloorObject {
+  double x = 0, y = 0;  // map frame, centre of the footprint
+  double width_m = 0, length_m = 0, height_m = 0;
+  int pixels = 0;
+};
+
+struct FloorCellObservation {
+  double x = 0, y = 0;  // map frame, the cell centre
+  double score = 0;     // mean dirt score of the cell's pixels
+  bool dirty = false;
+  int pixels = 0;
+};
+
+struct FloorFrameResult {
+  FloorModel floor;
+  FloorSegmentation segmentation;
+  DirtResult dirt;
+  std::vector<MapFloorObject> objects;
+  std::vector<FloorCellObservation> cells;
+};
+
+void ValidateFloorPipelineConfig(const FloorPipelineConfig& config);
+
+// Throws InvalidInput for empty images, colour and depth of different sizes, a depth image
+// without valid pixels, or no floor in view.
+FloorFrameResult ProcessFloorFrame(const FloorFrame& frame, const FloorPipelineConfig& config);
+
+// The map-frame point of a camera-frame point, for this config and robot pose.
+Eigen::Vector3d MapFromCamera(const FloorPipelineConfig& config, const Pose2D& pose,
+                              const Eigen::Vector3d& camera_point);
+
+}  // namespace cleanmap::perception
