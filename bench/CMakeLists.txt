@@ -15,3 +15,7 @@ target_link_libraries(lidar_bench PRIVATE cleanmap_perception_lidar benchmark::b
 add_executable(tracking_bench tracking_bench.cc)
 target_link_libraries(tracking_bench PRIVATE cleanmap_perception_tracking cleanmap_server
                       benchmark::benchmark cleanmap_warnings)
+
+add_executable(floor_bench floor_bench.cc)
+target_link_libraries(floor_bench PRIVATE cleanmap_perception_floor benchmark::benchmark
+                      cleanmap_warnings)

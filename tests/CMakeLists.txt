@@ -27,3 +27,9 @@ cleanmap_test(pipeline_integration_test
   SOURCES pipeline/online_learning_scene_test.cc
   LIBS cleanmap_pipeline cleanmap_perception_lidar
   LABELS integration)
+
+cleanmap_test(floor_integration_test
+  SOURCES perception/floor_dirt_map_test.cc
+  LIBS cleanmap_perception_floor cleanmap_mapstore ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
+  LABELS integration)
+target_include_directories(floor_integration_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

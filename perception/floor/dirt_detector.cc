@@ -1,6 +1,7 @@
 #include "perception/floor/dirt_detector.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -11,8 +12,8 @@
 namespace cleanmap::perception {
 
 void ValidateDirtDetectorConfig(const DirtDetectorConfig& c) {
-  if (c.block_px < 4 || c.step_px < 1 || c.step_px > c.block_px) {
-    throw InvalidInput("dirt blocks must be >= 4 px with a step of 1..block px");
+  if (c.block_px < 4 || c.step_px < 1 || c.block_px % c.step_px != 0) {
+    throw InvalidInput("dirt blocks must be >= 4 px, a whole number of steps");
   }
   if (!(c.min_floor_fraction > 0 && c.min_floor_fraction <= 1)) {
     throw InvalidInput("dirt min_floor_fraction must be within (0, 1]");
@@ -42,41 +43,58 @@ DirtResult DetectDirt(const ColorImage& color, const MaskImage& floor,
   cv::Mat lab;
   cv::cvtColor(rgb, lab, cv::COLOR_RGB2Lab);
   cv::GaussianBlur(lab, lab, cv::Size(5, 5), c.blur_sigma_px);
-  cv::Mat channels[3];
-  cv::split(lab, channels);
-  cv::Mat sums[3], squares[3];
-  for (int ch = 0; ch < 3; ++ch) {
-    cv::Mat gx, gy, magnitude;
-    cv::Sobel(channels[ch], gx, CV_32F, 1, 0, 3);
-    cv::Sobel(channels[ch], gy, CV_32F, 0, 1, 3);
-    cv::magnitude(gx, gy, magnitude);
-    cv::integral(magnitude, sums[ch], squares[ch], CV_64F, CV_64F);
+  // Per cell of step x step pixels: the sums of the gradient magnitude and its square per
+  // channel, and the number of floor pixels. A block is a square of cells, so its statistics
+  // are sums of cell sums: no full-size gradient or integral images are needed.
+  const int step = c.step_px, cells_x = w / step, cells_y = h / step;
+  std::vector<std::array<double, 6>> cell_sums(static_cast<size_t>(cells_x) * cells_y,
+                                               std::array<double, 6>{});
+  std::vector<int> cell_floor(static_cast<size_t>(cells_x) * cells_y, 0);
+  for (int y = 0; y < cells_y * step; ++y) {
+    const uint8_t* up = lab.ptr<uint8_t>(std::max(0, y - 1));
+    const uint8_t* mid = lab.ptr<uint8_t>(y);
+    const uint8_t* down = lab.ptr<uint8_t>(std::min(h - 1, y + 1));
+    const uint8_t* on_floor = floor.Row(y);
+    const size_t row = static_cast<size_t>(y / step) * cells_x;
+    for (int x = 0; x < cells_x * step; ++x) {
+      const int l = 3 * std::max(0, x - 1), r = 3 * std::min(w - 1, x + 1), m = 3 * x;
+      auto& sums = cell_sums[row + static_cast<size_t>(x / step)];
+      for (int ch = 0; ch < 3; ++ch) {
+        // 3x3 Sobel.
+        const float gx = static_cast<float>((up[r + ch] + 2 * mid[r + ch] + down[r + ch]) -
+                                            (up[l + ch] + 2 * mid[l + ch] + down[l + ch]));
+        const float gy = static_cast<float>((down[l + ch] + 2 * down[m + ch] + down[r + ch]) -
+                                            (up[l + ch] + 2 * up[m + ch] + up[r + ch]));
+        const float g = std::sqrt(gx * gx + gy * gy);
+        sums[2 * ch] += g;
+        sums[2 * ch + 1] += g * g;
+      }
+      cell_floor[row + static_cast<size_t>(x / step)] += on_floor[x] != 0;
+    }
   }
-  const cv::Mat floor_mat(h, w, CV_8U, const_cast<uint8_t*>(floor.data.data()));
-  cv::Mat floor_count;
-  cv::integral(floor_mat / 255, floor_count, CV_32S);
-
-  const auto box = [](const cv::Mat& integral, int x, int y, int b) {
-    return integral.at<double>(y + b, x + b) - integral.at<double>(y, x + b) -
-           integral.at<double>(y + b, x) + integral.at<double>(y, x);
-  };
+  const int span = c.block_px / step;  // cells per block side
   const double n = static_cast<double>(c.block_px) * c.block_px;
   std::vector<std::array<double, 6>> features;  // mean, std per channel
-  for (int y = 0; y + c.block_px <= h; y += c.step_px) {
-    for (int x = 0; x + c.block_px <= w; x += c.step_px) {
-      const int b = c.block_px;
-      const int on_floor = floor_count.at<int>(y + b, x + b) - floor_count.at<int>(y, x + b) -
-                           floor_count.at<int>(y + b, x) + floor_count.at<int>(y, x);
-      if (on_floor < c.min_floor_fraction * n) continue;
+  for (int cy = 0; cy + span <= cells_y; ++cy) {
+    for (int cx = 0; cx + span <= cells_x; ++cx) {
+      int on = 0;
+      std::array<double, 6> sum{};
+      for (int j = 0; j < span; ++j) {
+        for (int i = 0; i < span; ++i) {
+          const size_t k = static_cast<size_t>(cy + j) * cells_x + static_cast<size_t>(cx + i);
+          on += cell_floor[k];
+          for (int q = 0; q < 6; ++q) sum[q] += cell_sums[k][q];
+        }
+      }
+      if (on < c.min_floor_fraction * n) continue;
       std::array<double, 6> f;
       for (int ch = 0; ch < 3; ++ch) {
-        const double mean = box(sums[ch], x, y, b) / n;
-        const double var = std::max(0.0, box(squares[ch], x, y, b) / n - mean * mean);
+        const double mean = sum[2 * ch] / n;
         f[2 * ch] = mean;
-        f[2 * ch + 1] = std::sqrt(var);
+        f[2 * ch + 1] = std::sqrt(std::max(0.0, sum[2 * ch + 1] / n - mean * mean));
       }
       features.push_back(f);
-      out.blocks.push_back({x, y, 0.0, false});
+      out.blocks.push_back({cx * step, cy * step, 0.0, false});
     }
   }
   if (static_cast<int>(out.blocks.size()) < c.min_blocks) {
@@ -94,32 +112,92 @@ DirtResult DetectDirt(const ColorImage& color, const MaskImage& floor,
       samples.at<double>(static_cast<int>(k), 0) = features[from][2 * ch];
       samples.at<double>(static_cast<int>(k), 1) = features[from][2 * ch + 1];
     }
+    // Started from the data's quantiles (E-step first) instead of k-means: deterministic, and
+    // k-means would cost more than the rest of the pipeline.
+    std::vector<std::pair<double, int>> order;
+    for (int k = 0; k < samples.rows; ++k) order.emplace_back(samples.at<double>(k, 0), k);
+    std::sort(order.begin(), order.end());
+    cv::Scalar mean, stddev;
+    cv::Mat means(c.components, 2, CV_64F), weights(1, c.components, CV_64F);
+    std::vector<cv::Mat> covs;
+    for (int m = 0; m < c.components; ++m) {
+      const int row =
+          order[static_cast<size_t>((2 * m + 1) * samples.rows / (2 * c.components))].second;
+      samples.row(row).copyTo(means.row(m));
+      weights.at<double>(0, m) = 1.0 / c.components;
+    }
+    for (int d = 0; d < 2; ++d) {
+      cv::meanStdDev(samples.col(d), mean, stddev);
+      if (d == 0) covs.assign(static_cast<size_t>(c.components), cv::Mat::zeros(2, 2, CV_64F));
+      for (auto& cov : covs) {
+        if (d == 0) cov = cv::Mat::zeros(2, 2, CV_64F);
+        cov.at<double>(d, d) = std::max(1e-6, stddev[0] * stddev[0] / c.components);
+      }
+    }
     cv::Ptr<cv::ml::EM> em = cv::ml::EM::create();
     em->setClustersNumber(c.components);
     em->setCovarianceMatrixType(cv::ml::EM::COV_MAT_DIAGONAL);
     em->setTermCriteria(
         cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, c.em_iterations, 1e-3));
-    if (!em->trainEM(samples)) throw std::runtime_error("dirt mixture training failed");
-    cv::Mat one(1, 2, CV_64F);
+    if (!em->trainE(samples, means, covs, weights)) {
+      throw std::runtime_error("dirt mixture training failed");
+    }
+    // The mixture's log-density of every block, evaluated directly (predict2 per sample is slow).
+    const cv::Mat mu = em->getMeans(), mix_weights = em->getWeights();
+    std::vector<cv::Mat> sigma;
+    em->getCovs(sigma);
+    struct Component {
+      double log_weight, m0, m1, inv0, inv1, log_norm;
+    };
+    std::vector<Component> mixture;
+    for (int m = 0; m < c.components; ++m) {
+      const double v0 = std::max(1e-9, sigma[static_cast<size_t>(m)].at<double>(0, 0));
+      const double v1 = std::max(1e-9, sigma[static_cast<size_t>(m)].at<double>(1, 1));
+      mixture.push_back({std::log(std::max(1e-300, mix_weights.at<double>(0, m))),
+                         mu.at<double>(m, 0), mu.at<double>(m, 1), 1.0 / v0, 1.0 / v1,
+                         -std::log(2 * M_PI) - 0.5 * std::log(v0 * v1)});
+    }
     for (size_t k = 0; k < count; ++k) {
-      one.at<double>(0, 0) = features[k][2 * ch];
-      one.at<double>(0, 1) = features[k][2 * ch + 1];
-      const cv::Vec2d r = em->predict2(one, cv::noArray());
-      scores[k] -= r[0];
+      const double x0 = features[k][2 * ch], x1 = features[k][2 * ch + 1];
+      double best = -1e300;
+      std::vector<double> terms(mixture.size());
+      for (size_t m = 0; m < mixture.size(); ++m) {
+        const Component& q = mixture[m];
+        const double d0 = x0 - q.m0, d1 = x1 - q.m1;
+        terms[m] = q.log_weight + q.log_norm - 0.5 * (d0 * d0 * q.inv0 + d1 * d1 * q.inv1);
+        best = std::max(best, terms[m]);
+      }
+      double sum = 0;
+      for (double t : terms) sum += std::exp(t - best);
+      scores[k] -= best + std::log(sum);
     }
   }
+  // Scores and decisions per cell (the highest of the blocks covering it), then per pixel.
+  std::vector<float> cell_score(cell_floor.size(), DirtResult::kNoScore);
+  std::vector<uint8_t> cell_dirty(cell_floor.size(), 0);
   for (size_t k = 0; k < count; ++k) {
     DirtBlock& block = out.blocks[k];
     block.score = std::isfinite(scores[k]) ? scores[k] : 1e6;
     block.dirty = block.score > c.threshold;
-    const float s = static_cast<float>(block.score);
-    for (int y = block.y; y < block.y + c.block_px; ++y) {
-      for (int x = block.x; x < block.x + c.block_px; ++x) {
-        if (floor.At(x, y) == 0) continue;
-        float& p = out.pixel_score.At(x, y);
-        p = std::max(p, s);
-        if (block.dirty) out.mask.At(x, y) = 255;
+    for (int j = 0; j < span; ++j) {
+      for (int i = 0; i < span; ++i) {
+        const size_t cell = static_cast<size_t>(block.y / step + j) * cells_x +
+                            static_cast<size_t>(block.x / step + i);
+        cell_score[cell] = std::max(cell_score[cell], static_cast<float>(block.score));
+        cell_dirty[cell] |= block.dirty;
       }
+    }
+  }
+  for (int y = 0; y < cells_y * step; ++y) {
+    const uint8_t* on_floor = floor.Row(y);
+    float* score_row = out.pixel_score.Row(y);
+    uint8_t* mask_row = out.mask.Row(y);
+    const size_t row = static_cast<size_t>(y / step) * cells_x;
+    for (int x = 0; x < cells_x * step; ++x) {
+      if (on_floor[x] == 0) continue;
+      const size_t cell = row + static_cast<size_t>(x / step);
+      score_row[x] = cell_score[cell];
+      mask_row[x] = cell_dirty[cell] ? 255 : 0;
     }
   }
   return out;

@@ -14,12 +14,12 @@ namespace cleanmap::perception {
 
 struct DirtDetectorConfig {
   int block_px = 16;
-  int step_px = 8;
+  int step_px = 8;                   // block_px must be a multiple of it
   double min_floor_fraction = 0.97;  // of a block's pixels on the floor
   int components = 3;                // per channel
   double blur_sigma_px = 1.0;
-  int training_blocks = 600;  // the mixtures learn from at most this many blocks (spread evenly)
-  int em_iterations = 25;
+  int training_blocks = 150;  // the mixtures learn from at most this many blocks (spread evenly)
+  int em_iterations = 10;
   double threshold = 20.0;  // summed negative log-likelihood above which a block is dirt
   int min_blocks = 40;      // fewer usable blocks: no decision (too little floor in view)
 };

@@ -52,15 +52,22 @@ double FloorModel::Height(const Eigen::Vector3d& p) const {
 
 std::optional<Eigen::Vector3d> FloorModel::Intersect(const CameraIntrinsics& k, double u,
                                                      double v) const {
+  // Height(lambda r) is a quadratic in lambda: -a lambda^2 + b lambda - c = 0, solved exactly.
   const Eigen::Vector3d ray((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
-  const double along = normal.dot(ray);
-  if (std::abs(along) < 1e-9) return std::nullopt;
-  double lambda = offset / along;  // the plane first, then Newton steps onto the surface
-  for (int i = 0; i < 4 && lambda > 0; ++i) {
-    const double h = Height(lambda * ray);
-    const double dh = (Height((lambda + 1e-4) * ray) - h) / 1e-4;
-    if (std::abs(dh) < 1e-9) break;
-    lambda -= h / dh;
+  const double rs = axis_s.dot(ray), rt = axis_t.dot(ray);
+  const auto& q = quadratic;
+  const double a = q(3) * rs * rs + q(4) * rs * rt + q(5) * rt * rt;
+  const double b = normal.dot(ray) - q(1) * rs - q(2) * rt;
+  const double c = offset + q(0);
+  double lambda;
+  if (std::abs(a) < 1e-12) {
+    if (std::abs(b) < 1e-12) return std::nullopt;
+    lambda = c / b;
+  } else {
+    const double disc = b * b - 4 * a * c;
+    if (disc < 0) return std::nullopt;
+    // The root that tends to the plane's c / b as the curvature vanishes.
+    lambda = 2 * c / (b + std::copysign(std::sqrt(disc), b));
   }
   if (!(lambda > 0) || !std::isfinite(lambda)) return std::nullopt;
   return lambda * ray;

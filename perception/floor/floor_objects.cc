@@ -16,7 +16,14 @@ FloorSegmentation SegmentFloor(const DepthImage& depth, const CameraIntrinsics& 
   cv::Mat protruding(h, w, CV_8U, cv::Scalar(0));
   cv::Mat height_map(h, w, CV_32F, cv::Scalar(0));
   int floor_pixels = 0;
+  // Height(z r) = z (n.r) - d - q(z s.r, z t.r), with r = ((u - cx)/fx, (v - cy)/fy, 1): the dot
+  // products are affine in u for a row, so each pixel costs a few multiplications.
+  const auto& q = floor.quadratic;
   for (int v = 0; v < h; ++v) {
+    const double ry = (v - k.cy) / k.fy;
+    const double n_row = floor.normal.y() * ry + floor.normal.z();
+    const double s_row = floor.axis_s.y() * ry + floor.axis_s.z();
+    const double t_row = floor.axis_t.y() * ry + floor.axis_t.z();
     const uint16_t* d = depth.Row(v);
     uint8_t* up = protruding.ptr<uint8_t>(v);
     float* hp = height_map.ptr<float>(v);
@@ -26,7 +33,12 @@ FloorSegmentation SegmentFloor(const DepthImage& depth, const CameraIntrinsics& 
         continue;
       }
       const double z = d[u] / 1000.0;
-      const double height = floor.Height(BackProject(k, u, v, z));
+      const double rx = (u - k.cx) / k.fx;
+      const double ps = z * (floor.axis_s.x() * rx + s_row),
+                   pt = z * (floor.axis_t.x() * rx + t_row);
+      const double height =
+          z * (floor.normal.x() * rx + n_row) - floor.offset -
+          (q(0) + q(1) * ps + q(2) * pt + q(3) * ps * ps + q(4) * ps * pt + q(5) * pt * pt);
       const double band = c.min_sigmas * noise.Sigma(z);
       hp[u] = static_cast<float>(height);
       if (std::abs(height) <= band) {

@@ -13,7 +13,7 @@ struct FloorObjectConfig {
   double min_sigmas = 3.0;      // protrude more than k sigma(z)...
   double min_height_m = 0.008;  // ...and at least this much
   int min_pixels = 30;          // smaller components are noise
-  int exclusion_margin_px = 5;  // around objects, no dirt detection
+  int exclusion_margin_px = 8;  // around objects (their lowest centimetre reads as floor)
 };
 
 struct FloorObject {

@@ -1,7 +1,9 @@
 #include "perception/floor/floor_pipeline.h"
 
+#include <algorithm>
 #include <cmath>
-#include <map>
+#include <tuple>
+#include <unordered_map>
 
 #include "common/errors.h"
 
@@ -16,7 +18,7 @@ void ValidateFloorPipelineConfig(const FloorPipelineConfig& c) {
   if (!(c.cell_dirty_fraction > 0 && c.cell_dirty_fraction <= 1)) {
     throw InvalidInput("floor cell_dirty_fraction must be within (0, 1]");
   }
-  if (c.projection_stride_px < 1 || c.min_cell_pixels < 1) {
+  if (c.projection_stride_px < 1 || c.min_cell_pixels < 1 || c.min_cell_dirt_samples < 0) {
     throw InvalidInput("floor projection stride and min_cell_pixels must be >= 1");
   }
   if (!(c.floor.inlier_sigmas > 0) || c.floor.ransac_iterations < 1 || !(c.floor.max_range_m > 0)) {
@@ -58,7 +60,8 @@ FloorFrameResult ProcessFloorFrame(const FloorFrame& f, const FloorPipelineConfi
     int pixels = 0, dirty = 0;
     double score = 0;
   };
-  std::map<std::pair<int64_t, int64_t>, Cell> cells;
+  std::unordered_map<uint64_t, Cell> cells;  // key: (i, j) as two 32-bit halves
+  cells.reserve(256);
   const int stride = c.projection_stride_px;
   for (int v = stride / 2; v < f.depth.height; v += stride) {
     for (int u = stride / 2; u < f.depth.width; u += stride) {
@@ -66,8 +69,10 @@ FloorFrameResult ProcessFloorFrame(const FloorFrame& f, const FloorPipelineConfi
       const auto hit = r.floor.Intersect(c.intrinsics, u, v);
       if (!hit) continue;
       const Eigen::Vector3d p = map_from_sensor * (body_from_optical * *hit);
-      Cell& cell = cells[{static_cast<int64_t>(std::floor(p.x() / c.cell_size_m)),
-                          static_cast<int64_t>(std::floor(p.y() / c.cell_size_m))}];
+      const auto i = static_cast<int32_t>(std::floor(p.x() / c.cell_size_m));
+      const auto j = static_cast<int32_t>(std::floor(p.y() / c.cell_size_m));
+      Cell& cell =
+          cells[(static_cast<uint64_t>(static_cast<uint32_t>(i)) << 32) | static_cast<uint32_t>(j)];
       ++cell.pixels;
       cell.dirty += r.dirt.mask.At(u, v) != 0;
       const float s = r.dirt.pixel_score.At(u, v);
@@ -75,14 +80,19 @@ FloorFrameResult ProcessFloorFrame(const FloorFrame& f, const FloorPipelineConfi
     }
   }
   if (r.dirt.decided) {
-    for (const auto& [index, cell] : cells) {
+    for (const auto& [key, cell] : cells) {
       if (cell.pixels < c.min_cell_pixels) continue;
-      r.cells.push_back({(static_cast<double>(index.first) + 0.5) * c.cell_size_m,
-                         (static_cast<double>(index.second) + 0.5) * c.cell_size_m,
-                         cell.score / cell.pixels,
-                         cell.dirty >= c.cell_dirty_fraction * cell.pixels, cell.pixels});
+      const auto i = static_cast<int32_t>(static_cast<uint32_t>(key >> 32));
+      const auto j = static_cast<int32_t>(static_cast<uint32_t>(key));
+      r.cells.push_back({(static_cast<double>(i) + 0.5) * c.cell_size_m,
+                         (static_cast<double>(j) + 0.5) * c.cell_size_m, cell.score / cell.pixels,
+                         cell.dirty >= c.cell_dirty_fraction * cell.pixels &&
+                             cell.dirty >= c.min_cell_dirt_samples,
+                         cell.pixels});
     }
   }
+  std::sort(r.cells.begin(), r.cells.end(),
+            [](const auto& a, const auto& b) { return std::tie(a.x, a.y) < std::tie(b.x, b.y); });
   return r;
 }
 

@@ -19,9 +19,12 @@ struct FloorPipelineConfig {
   FloorObjectConfig objects;
   DirtDetectorConfig dirt;
   double cell_size_m = 0.2;           // the site's grid
-  double cell_dirty_fraction = 0.25;  // a cell is dirty in a frame if this share of its pixels is
-  int min_cell_pixels = 20;           // fewer projected floor pixels: the cell was not seen
-  int projection_stride_px = 2;
+  double cell_dirty_fraction = 0.05;  // a cell is dirty in a frame if this share of its pixels is
+  int min_cell_pixels = 30;           // fewer projected floor samples: the cell was not seen
+  // ...and at least this many of its samples must be dirt: one lone dirt block (16 x 16 px are
+  // 16 samples at stride 4), e.g. a grout crossing, does not make a cell dirty.
+  int min_cell_dirt_samples = 24;
+  int projection_stride_px = 4;  // project every n-th pixel in both directions
 };
 
 struct FloorFrame {

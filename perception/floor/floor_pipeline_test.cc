@@ -51,8 +51,9 @@ TEST(FloorPipelineTest, DirtScoresSeparateSpillsAndCrumbsFromTheFloor) {
   for (const auto& p : eval.Roc(10))
     std::cout << p.threshold << " " << p.tpr << " " << p.fpr << "\n";
   EXPECT_GT(eval.Auc(), 0.9);
-  // Block-sized decisions around 6 mm crumbs cap the pixel IoU.
-  EXPECT_GT(eval.Iou(), 0.25);
+  // Block-sized decisions around 6 mm crumbs cap the pixel IoU, and the lamp's reflection is a
+  // false positive in single frames (the map's temporal median removes it).
+  EXPECT_GT(eval.Iou(), 0.2);
 }
 
 TEST(FloorPipelineTest, DirtyCellsAreWhereTheSpillIs) {
@@ -61,16 +62,23 @@ TEST(FloorPipelineTest, DirtyCellsAreWhereTheSpillIs) {
   const FloorFrameResult r = Process(testing::RenderFloorScene(s));
   int spill_dirty = 0, clean_dirty = 0, clean = 0;
   for (const auto& c : r.cells) {
-    const bool spill = std::hypot(c.x - 1.1, c.y - 0.25) < 0.15;
+    // Cells with spill pixels; cells far from spill and crumbs are clean (blocks near dirt
+    // overlap a neighbouring cell by up to a block, hence the margin).
+    bool spill = false;  // a spill disc reaches into the cell (10 cm either side of its centre)
+    for (const auto& d : s.spills[0].discs) {
+      const double dx = std::max(0.0, std::abs(d.x() - c.x) - 0.1);
+      const double dy = std::max(0.0, std::abs(d.y() - c.y) - 0.1);
+      spill |= std::hypot(dx, dy) < d.z() - 0.02;
+    }
     if (spill) spill_dirty += c.dirty;
-    if (!spill && std::hypot(c.x - 0.95, c.y + 0.3) > 0.15) {
+    if (std::hypot(c.x - 1.1, c.y - 0.25) > 0.25 && std::hypot(c.x - 0.95, c.y + 0.3) > 0.25) {
       ++clean;
       clean_dirty += c.dirty;
     }
   }
   std::cout << "cells " << r.cells.size() << " spill dirty " << spill_dirty << " clean " << clean
             << " clean dirty " << clean_dirty << "\n";
-  EXPECT_GE(spill_dirty, 1);
+  EXPECT_GE(spill_dirty, 2);
   EXPECT_GT(clean, 10);
   EXPECT_LE(clean_dirty, clean / 10);
 }

@@ -33,7 +33,7 @@ struct FloorSceneConfig {
   std::vector<FloorBlob> spills;
   std::vector<Eigen::Vector3d> crumbs;  // x, y, radius: small dark dots
   std::vector<FloorBox> boxes;
-  std::optional<Eigen::Vector3d> highlight;  // image u, v, radius px
+  std::optional<Eigen::Vector3d> highlight;  // image u, v and half-length (px) of a lamp's streak
   bool shadow = true;
   bool depth_noise = true;
   unsigned seed = 1;
@@ -162,11 +162,13 @@ inline FloorSceneFrame RenderFloorScene(const FloorSceneConfig& s) {
       if (s.shadow) light *= 1.0 - 0.35 / (1.0 + std::exp((u - 0.22 * s.width) / 12.0));
       rgb *= light;
       if (s.highlight) {
+        // A ceiling lamp reflected by the glossy floor: a bright streak with a crisp edge.
         const double du = u - s.highlight->x(), dv = v - s.highlight->y();
-        // A glossy reflection: a saturated core with a quick fall-off.
-        const double g = std::min(
-            1.0, 1.8 * std::exp(-(du * du + dv * dv) / (2 * std::pow(s.highlight->z(), 2))));
-        rgb = (1 - g) * rgb + g * Vector3d(255, 255, 250);
+        const double a = s.highlight->z(), b = 0.25 * s.highlight->z();
+        const double along = 0.94 * du + 0.34 * dv, across = -0.34 * du + 0.94 * dv;
+        const double d = std::sqrt(along * along / (a * a) + across * across / (b * b));
+        const double g = std::clamp(0.5 + (1.0 - d) * b / 2.0, 0.0, 1.0);
+        rgb = (1 - g) * rgb + g * Vector3d(222, 236, 255);  // a cool LED against a warm floor
       }
       for (int c = 0; c < 3; ++c) {
         f.color.At(u, v, c) =
@@ -191,7 +193,7 @@ inline FloorSceneConfig StandardFloorScene(unsigned seed = 1) {
     s.crumbs.emplace_back(0.95 + jitter(rng), -0.30 + jitter(rng), 0.006);
   s.boxes.push_back({1.30, -0.05, 1.42, 0.07, 0.02});  // a 2 cm lid at ~1.3 m
   s.boxes.push_back({0.70, 0.15, 0.82, 0.27, 0.06});   // a 6 cm box
-  s.highlight = Eigen::Vector3d(430, 300, 22);
+  s.highlight = Eigen::Vector3d(430, 300, 40);
   return s;
 }
 
