@@ -16,6 +16,7 @@
 #include "mapstore/map_store.h"
 #include "mapstore/planner.h"
 #include "perception/common/frames.h"
+#include "perception/floor/floor_pipeline.h"
 #include "perception/lidar/human_detector.h"
 #include "pipeline/lidar_models.h"
 #include "pipeline/mission_tracking.h"
@@ -33,6 +34,7 @@ struct ApiConfig {
   int64_t max_heatmap_pixels = 4096 * 4096;
   pipeline::MissionTrackingConfig tracking;  // detectors and tracker of the trajectory pipeline
   pipeline::OnlineLearningConfig learning;   // off unless configured
+  perception::FloorPipelineConfig floor;     // the floor camera and its pipeline
 };
 
 struct RenderedHeatmap {

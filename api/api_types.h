@@ -20,12 +20,20 @@ struct Principal {
   Role role = Role::kViewer;
 };
 
+// One field of a multipart/form-data body.
+struct FormPart {
+  std::string filename;
+  std::string content_type;
+  std::string content;
+};
+
 struct ApiRequest {
   std::string method;  // GET, POST, DELETE, ...
   std::string path;    // without the query string
   std::multimap<std::string, std::string> query;
   std::map<std::string, std::string> headers;  // names in lower case
-  std::string body;
+  std::string body;                            // empty for multipart/form-data...
+  std::map<std::string, FormPart> parts;       // ...whose fields are here, by name
   // Filled by the router:
   std::map<std::string, std::string> path_params;
   std::optional<Principal> principal;

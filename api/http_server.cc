@@ -47,6 +47,9 @@ struct HttpServer::Impl {
     for (const auto& [name, value] : req.params) request.query.emplace(name, value);
     for (const auto& [name, value] : req.headers) request.headers.emplace(Lower(name), value);
     request.body = req.body;
+    for (const auto& [name, file] : req.files) {
+      request.parts.emplace(name, FormPart{file.filename, file.content_type, file.content});
+    }
     Write(router.Dispatch(std::move(request)), res);
   }
 };

@@ -222,6 +222,7 @@ json MissionToJson(const mapstore::MissionSummary& s) {
           {"tracks", s.track_count},
           {"track_points", s.track_point_count},
           {"dirt_observations", s.dirt_observation_count},
+          {"floor_objects", s.floor_object_count},
           {"detections", s.detection_count}};
 }
 

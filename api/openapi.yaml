@@ -524,3 +524,58 @@ paths:
         "400": {$ref: "#/components/responses/Problem"}
         "404": {$ref: "#/components/responses/Problem"}
         "503": {$ref: "#/components/responses/Problem"}
+  /api/v1/perception/floor:
+    post:
+      summary: one floor RGB-D frame through the floor pipeline, answered in the camera frame (robot)
+      description: >-
+        multipart/form-data with `color` (PNG, 8-bit), `depth` (PNG, 16-bit single channel,
+        millimetres, registered to colour, same size), optional `ignore` (PNG mask of pixels to
+        leave out) and optional `metadata` (JSON; `intrinsics` {fx, fy, cx, cy} overrides the
+        configured camera). Answers the floor surface (plane and quadratic correction), the
+        objects standing on it (position, footprint, height) and the dirty blocks.
+      requestBody:
+        required: true
+        content:
+          multipart/form-data:
+            schema:
+              type: object
+              required: [color, depth]
+              properties:
+                color: {type: string, format: binary}
+                depth: {type: string, format: binary}
+                ignore: {type: string, format: binary}
+                metadata: {type: string}
+      responses:
+        "200": {description: floor, objects and dirt of the frame}
+        "400": {$ref: "#/components/responses/Problem"}
+        "413": {$ref: "#/components/responses/Problem"}
+        "415": {$ref: "#/components/responses/Problem"}
+  /api/v1/missions/{mission}/frames/floor:
+    post:
+      summary: a floor RGB-D frame of the mission (robot); dirt per map cell and floor objects are stored
+      description: >-
+        As /perception/floor, with `metadata` required: `t` (RFC 3339 or Unix seconds) and `pose`
+        {x, y, yaw}, the robot pose in the map frame. Floor pixels are projected through the floor
+        surface into the site's cells; each cell seen gets one observation (dirty or clean) per
+        frame, and when the mission ends the temporal median of those observations is its dirt
+        layer. The pose, the observations and the floor objects are committed together.
+      parameters:
+        - {$ref: "#/components/parameters/mission"}
+      requestBody:
+        required: true
+        content:
+          multipart/form-data:
+            schema:
+              type: object
+              required: [color, depth, metadata]
+              properties:
+                color: {type: string, format: binary}
+                depth: {type: string, format: binary}
+                ignore: {type: string, format: binary}
+                metadata: {type: string}
+      responses:
+        "200": {description: "what the frame saw, committed"}
+        "400": {$ref: "#/components/responses/Problem"}
+        "404": {$ref: "#/components/responses/Problem"}
+        "409": {$ref: "#/components/responses/Problem"}
+        "415": {$ref: "#/components/responses/Problem"}

@@ -38,6 +38,16 @@ bool MatchSegment(std::string_view pattern, std::string_view segment,
 
 }  // namespace
 
+namespace {
+
+size_t BodyBytes(const ApiRequest& r) {
+  size_t bytes = r.body.size();
+  for (const auto& [name, part] : r.parts) bytes += part.content.size();
+  return bytes;
+}
+
+}  // namespace
+
 Router::Router(TokenAuthenticator* auth, Metrics* metrics, size_t default_max_body_bytes)
     : auth_(auth), metrics_(metrics), default_max_body_bytes_(default_max_body_bytes) {}
 
@@ -94,9 +104,9 @@ ApiResponse Router::Dispatch(ApiRequest request) const {
       } else {
         response = Problem(404, "Not found", "no route for " + request.path, request.path);
       }
-    } else if (request.body.size() > route->max_body_bytes) {
+    } else if (BodyBytes(request) > route->max_body_bytes) {
       response = Problem(413, "Payload too large",
-                         "the body has " + std::to_string(request.body.size()) +
+                         "the body has " + std::to_string(BodyBytes(request)) +
                              " bytes; this route accepts at most " +
                              std::to_string(route->max_body_bytes));
     } else {

@@ -11,6 +11,7 @@ std::unique_ptr<Router> BuildRouter(ApiContext& context) {
   AddZoneRoutes(*router, context);
   AddPerceptionRoutes(*router, context);
   AddTrackingRoutes(*router, context);
+  AddFloorRoutes(*router, context);
   AddModelRoutes(*router, context);
   return router;
 }

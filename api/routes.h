@@ -20,6 +20,7 @@ void AddLayerRoutes(Router& router, ApiContext& context);       // layer grids a
 void AddZoneRoutes(Router& router, ApiContext& context);        // zones, when and where to clean
 void AddPerceptionRoutes(Router& router, ApiContext& context);  // lidar frames and detectors
 void AddTrackingRoutes(Router& router, ApiContext& context);    // detections and live tracks
+void AddFloorRoutes(Router& router, ApiContext& context);       // floor RGB-D frames
 void AddModelRoutes(Router& router, ApiContext& context);       // classifier versions, learning
 
 std::unique_ptr<Router> BuildRouter(ApiContext& context);

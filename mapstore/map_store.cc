@@ -338,6 +338,8 @@ MissionSummary MapStore::GetMissionSummary(const std::string& id) {
   summary.dirt_observation_count = static_cast<int64_t>(ReadDirt(id).size());
   summary.detection_count =
       count("SELECT coalesce(sum(count), 0) FROM detection_chunks WHERE mission_id = ?");
+  summary.floor_object_count =
+      count("SELECT coalesce(sum(count), 0) FROM floor_object_chunks WHERE mission_id = ?");
   return summary;
 }
 
@@ -471,6 +473,33 @@ void MapStore::AddDirtObservations(const std::string& mission_id,
   Commit(tx);
 }
 
+void MapStore::AddFloorFrame(const std::string& mission_id, const Pose& pose,
+                             std::span<const DirtObservation> cells,
+                             std::span<const FloorObjectSighting> objects) {
+  ValidatePoses(std::span<const Pose>(&pose, 1));
+  ValidateDirt(cells);
+  for (size_t k = 0; k < objects.size(); ++k) {
+    const FloorObjectSighting& o = objects[k];
+    if (!SampleProblem(o.t, o.x, o.y).empty() || !(o.width >= 0 && o.width < 100) ||
+        !(o.length >= 0 && o.length < 100) || !(o.height >= 0 && o.height < 100)) {
+      throw InvalidInput("floor object " + std::to_string(k) +
+                         " needs a valid time and position and a size within [0, 100) m");
+    }
+  }
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  RequireOpen(GetMissionLocked(mission_id));
+  InsertPoses(mission_id, std::span<const Pose>(&pose, 1));
+  InsertDirt(mission_id, cells);
+  InsertChunks("floor_object_chunks", mission_id, objects);
+  Commit(tx);
+}
+
+std::vector<FloorObjectSighting> MapStore::ReadFloorObjects(const std::string& mission_id) {
+  std::lock_guard lock(mutex_);
+  return ReadChunks<FloorObjectSighting>("floor_object_chunks", mission_id);
+}
+
 namespace {
 
 void ValidateDetections(const std::string& detector, std::span<const Detection> detections) {
@@ -578,7 +607,8 @@ void MapStore::DeleteMissionData(const std::string& mission_id) {
   for (const char* sql :
        {"DELETE FROM pose_chunks WHERE mission_id = ?", "DELETE FROM tracks WHERE mission_id = ?",
         "DELETE FROM dirt_chunks WHERE mission_id = ?",
-        "DELETE FROM detection_chunks WHERE mission_id = ?"}) {
+        "DELETE FROM detection_chunks WHERE mission_id = ?",
+        "DELETE FROM floor_object_chunks WHERE mission_id = ?"}) {
     db_->Prepare(sql).Bind(1, mission_id).Run();
   }
 }

@@ -50,6 +50,7 @@ struct MissionSummary {
   int64_t track_point_count = 0;
   int64_t dirt_observation_count = 0;
   int64_t detection_count = 0;
+  int64_t floor_object_count = 0;
 };
 
 class MapStore {
@@ -87,6 +88,12 @@ class MapStore {
   std::vector<Detection> ReadDetections(const std::string& mission_id, const std::string& detector);
   // The detectors with stored detections for the mission, by name.
   std::vector<std::string> ListDetectors(const std::string& mission_id);
+  // One floor-camera frame: the robot pose, one dirt observation per map cell it saw and the
+  // objects on the floor, in one transaction.
+  void AddFloorFrame(const std::string& mission_id, const Pose& pose,
+                     std::span<const DirtObservation> cells,
+                     std::span<const FloorObjectSighting> objects);
+  std::vector<FloorObjectSighting> ReadFloorObjects(const std::string& mission_id);
   // One sensor frame: the robot pose at its time and the people it showed, in one transaction.
   void AddSensorFrame(const std::string& mission_id, const std::string& detector, const Pose& pose,
                       std::span<const Detection> detections);

@@ -349,6 +349,34 @@ TEST_F(MapStoreTest, EndingAMissionWithTrackerTracksCountsThemOnce) {
   EXPECT_TRUE(summary.mission.ended);
 }
 
+TEST_F(MapStoreTest, FloorFramesStoreCellsObjectsAndPoseTogether) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  store->CreateMission({"m", "mall", "r", std::nullopt, std::nullopt, false});
+  const double t0 = ParseRfc3339("2026-12-01T10:00:00Z").value();
+  for (int f = 0; f < 3; ++f) {
+    const double t = t0 + f;
+    // Cell (5, 5) dirty in frames 0 and 2, cell (6, 5) dirty only in frame 1.
+    const std::vector<DirtObservation> cells = {{t, 1.1, 1.1, 20, f != 1},
+                                                {t, 1.3, 1.1, 20, f == 1}};
+    const std::vector<FloorObjectSighting> objects = {{t, 1.5, 1.0, 0.1, 0.12, 0.02}};
+    store->AddFloorFrame("m", {t, 0.0, 1.0, 0.0}, cells, objects);
+  }
+  const auto summary = store->GetMissionSummary("m");
+  EXPECT_EQ(summary.pose_count, 3);
+  EXPECT_EQ(summary.dirt_observation_count, 6);
+  EXPECT_EQ(summary.floor_object_count, 3);
+  EXPECT_EQ(store->ReadFloorObjects("m")[0].height, 0.02);
+  store->EndMission("m");
+  const TiledLayer dirt = store->ReadMissionLayer("m", StoredLayer::kDirtState);
+  EXPECT_EQ(dirt.Get({5, 5}), 1.0f);  // 2 of 3: the median says dirty
+  EXPECT_EQ(dirt.Get({6, 5}), 0.0f);  // 1 of 3: clean
+  const std::vector<FloorObjectSighting> bad = {{t0, 1, 1, -1, 0, 0}};
+  store->CreateMission({"m2", "mall", "r", std::nullopt, std::nullopt, false});
+  EXPECT_THROW(store->AddFloorFrame("m2", {t0, 0, 0, 0}, {}, bad), InvalidInput);
+  EXPECT_EQ(store->GetMissionSummary("m2").pose_count, 0);  // nothing of it stored
+}
+
 TEST_F(MapStoreTest, ModelsAreVersionedWithOneActive) {
   auto store = Open();
   EXPECT_FALSE(store->ActiveModel("lidar-person"));

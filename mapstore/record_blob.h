@@ -55,6 +55,17 @@ struct RecordFields<Detection> {
   }
 };
 
+template <>
+struct RecordFields<FloorObjectSighting> {
+  static constexpr size_t kCount = 6;
+  static std::array<double, kCount> To(const FloorObjectSighting& o) {
+    return {o.t, o.x, o.y, o.width, o.length, o.height};
+  }
+  static FloorObjectSighting From(const std::array<double, kCount>& v) {
+    return {v[0], v[1], v[2], v[3], v[4], v[5]};
+  }
+};
+
 // Detections as schema version 3 stored them: without a sensor pose.
 struct DetectionV3 {
   Detection detection;

@@ -121,6 +121,17 @@ CREATE TABLE models(
 ) WITHOUT ROWID;
 CREATE UNIQUE INDEX models_one_active ON models(kind) WHERE active = 1;
 )sql",
+    // 4 -> 5: objects the floor camera saw on the floor, per mission, packed records
+    // (t, x, y, width, length, height).
+    R"sql(
+CREATE TABLE floor_object_chunks(
+  mission_id TEXT NOT NULL REFERENCES missions(id) ON DELETE CASCADE,
+  first_t REAL NOT NULL, last_t REAL NOT NULL, count INTEGER NOT NULL,
+  digest INTEGER NOT NULL,
+  data BLOB NOT NULL,
+  PRIMARY KEY(mission_id, first_t, last_t, count, digest)
+) WITHOUT ROWID;
+)sql",
 };
 
 }  // namespace

@@ -46,6 +46,15 @@ struct DirtObservation {
   bool dirty = false;  // the detector's decision for this observation
 };
 
+// An object on the floor seen by the floor camera in one frame (map frame; for reports).
+struct FloorObjectSighting {
+  double t = 0.0;
+  double x = 0.0;  // centre of its footprint
+  double y = 0.0;
+  double width = 0.0, length = 0.0;  // footprint along the floor camera's axes, m
+  double height = 0.0;               // m
+};
+
 // A person seen by one detector in one frame, in the map frame.
 struct Detection {
   double t = 0.0;

@@ -28,6 +28,7 @@
 #include "server/command_line.h"
 #include "server/csv_table.h"
 #include "server/demo_data.h"
+#include "server/floor_commands.h"
 #include "server/mission_files.h"
 #include "server/serve.h"
 #include "server/server_config.h"
@@ -56,10 +57,14 @@ commands:
               (P, N: cluster clouds, .pcd/.bin files or folders of them, one cluster per file)
   eval-detector --clouds DIR|FILE[,...] (--labels DIR | --boxes BOXES.csv) [--model M --range R]
               [--layout L] [--threshold P] [--iou 0.5]
-  track       --detections DET.csv --out TRACKS.csv [--filter ukf|ekf|pf]
+  track       --detections DET.csv --out TRACKS.csv [--config F] [--filter ukf|ekf|pf]
               [--association nn|nnjpda] [--noise M] [--seq-size N] [--seq-time S]
               (DET.csv: t,detector,x,y in the map frame; TRACKS.csv: track_id,t,x,y)
   eval-tracks --gt GT.csv --tracks TRACKS.csv [--threshold 0.5]   (CLEAR-MOT)
+  detect-floor --color C.png --depth D.png --intrinsics fx,fy,cx,cy [--config F]
+              [--ignore M.png] [--out-mask M.png]   (JSON: floor plane, objects, dirt blocks)
+  eval-dirt   --images DIR --masks DIR [--intrinsics fx,fy,cx,cy] [--config F] [--points 20]
+              (pixel TPR/FPR over thresholds, AUC, IoU; NAME.depth.png beside an image: full pipeline)
   serve       --db DB [--port 8080] [--bind 127.0.0.1] [--config FILE] [--web DIR] [--threads N]
   token create --db DB --role robot|operator|viewer --name NAME   (prints the token once)
   token revoke --db DB --name NAME
@@ -588,6 +593,8 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
       {"eval-detector", EvalDetector},
       {"track", TrackCommand},
       {"eval-tracks", EvalTracks},
+      {"detect-floor", DetectFloorCommand},
+      {"eval-dirt", EvalDirtCommand},
   };
   std::string name = args[0];
   size_t consumed = 1;

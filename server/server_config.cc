@@ -212,6 +212,39 @@ void ApplyConfigFile(const std::string& path, ServerConfig* c) {
                              {"static_max_speed", Number(&l.labels.static_max_speed)},
                              {"static_max_variance", Number(&l.labels.static_max_variance)},
                              {"path_step_s", Number(&l.labels.path_step_s)}};
+  auto& fl = c->api.floor;
+  keys["floor"] = {{"fx", Number(&fl.intrinsics.fx)},
+                   {"fy", Number(&fl.intrinsics.fy)},
+                   {"cx", Number(&fl.intrinsics.cx)},
+                   {"cy", Number(&fl.intrinsics.cy)},
+                   {"mount_x", Number(&fl.extrinsics.translation.x())},
+                   {"mount_y", Number(&fl.extrinsics.translation.y())},
+                   {"mount_z", Number(&fl.extrinsics.translation.z())},
+                   {"mount_roll", Number(&fl.extrinsics.roll)},
+                   {"mount_pitch", Number(&fl.extrinsics.pitch)},
+                   {"mount_yaw", Number(&fl.extrinsics.yaw)},
+                   {"noise_a", Number(&fl.floor.noise.a)},
+                   {"noise_b", Number(&fl.floor.noise.b)},
+                   {"noise_z0", Number(&fl.floor.noise.z0)},
+                   {"inlier_sigmas", Number(&fl.floor.inlier_sigmas)},
+                   {"max_range_m", Number(&fl.floor.max_range_m)},
+                   {"ransac_iterations", Integer(&fl.floor.ransac_iterations)},
+                   {"curved", Boolean(&fl.floor.curved)},
+                   {"object_min_sigmas", Number(&fl.objects.min_sigmas)},
+                   {"object_min_height_m", Number(&fl.objects.min_height_m)},
+                   {"object_min_pixels", Integer(&fl.objects.min_pixels)},
+                   {"object_margin_px", Integer(&fl.objects.exclusion_margin_px)},
+                   {"dirt_block_px", Integer(&fl.dirt.block_px)},
+                   {"dirt_step_px", Integer(&fl.dirt.step_px)},
+                   {"dirt_min_floor_fraction", Number(&fl.dirt.min_floor_fraction)},
+                   {"dirt_components", Integer(&fl.dirt.components)},
+                   {"dirt_training_blocks", Integer(&fl.dirt.training_blocks)},
+                   {"dirt_em_iterations", Integer(&fl.dirt.em_iterations)},
+                   {"dirt_threshold", Number(&fl.dirt.threshold)},
+                   {"cell_dirty_fraction", Number(&fl.cell_dirty_fraction)},
+                   {"min_cell_pixels", Integer(&fl.min_cell_pixels)},
+                   {"min_cell_dirt_samples", Integer(&fl.min_cell_dirt_samples)},
+                   {"projection_stride_px", Integer(&fl.projection_stride_px)}};
   if (!root.is_object()) throw InvalidInput("config file '" + path + "' must hold an object");
   for (const auto& [section, values] : root.items()) {
     const auto s = keys.find(section);
@@ -259,6 +292,11 @@ void ValidateConfig(const ServerConfig& c) {
     pipeline::ValidateOnlineLearningConfig(c.api.learning);
   } catch (const InvalidInput& e) {
     throw InvalidInput(std::string("config tracker/online_learning: ") + e.what());
+  }
+  try {
+    perception::ValidateFloorPipelineConfig(c.api.floor);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(std::string("config floor: ") + e.what());
   }
 }
 

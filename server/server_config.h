@@ -32,7 +32,18 @@
 //                         "threshold": 0.7, "human_min_path": 3.0, "human_min_speed": 0.3,
 //                         "human_max_speed": 1.0, "static_max_path": 0.2,
 //                         "static_max_speed": 0.2, "static_max_variance": 0.02,
-//                         "path_step_s": 2.0}
+//                         "path_step_s": 2.0},
+//     "floor": {"fx": 525, "fy": 525, "cx": 319.5, "cy": 239.5,      // pixels
+//               "mount_x": 0.3, "mount_y": 0, "mount_z": 0.55,       // camera body in robot, m
+//               "mount_roll": 0, "mount_pitch": 0.873, "mount_yaw": 0,  // rad
+//               "noise_a": 0.0012, "noise_b": 0.0019, "noise_z0": 0.4,  // sigma(z) = a + b(z-z0)^2
+//               "inlier_sigmas": 3, "max_range_m": 4, "ransac_iterations": 150, "curved": true,
+//               "object_min_sigmas": 3, "object_min_height_m": 0.008, "object_min_pixels": 30,
+//               "object_margin_px": 8, "dirt_block_px": 16, "dirt_step_px": 8,
+//               "dirt_min_floor_fraction": 0.97, "dirt_components": 3,
+//               "dirt_training_blocks": 150, "dirt_em_iterations": 10, "dirt_threshold": 20,
+//               "cell_dirty_fraction": 0.05, "min_cell_pixels": 30, "min_cell_dirt_samples": 24,
+//               "projection_stride_px": 4}
 //   }
 #pragma once
 

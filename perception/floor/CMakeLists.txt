@@ -1,6 +1,7 @@
 add_library(cleanmap_perception_floor STATIC
   dirt_detector.cc
   dirt_eval.cc
+  floor_json.cc
   floor_model.cc
   floor_objects.cc
   floor_pipeline.cc
@@ -8,7 +9,7 @@ add_library(cleanmap_perception_floor STATIC
 target_include_directories(cleanmap_perception_floor PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(cleanmap_perception_floor SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(cleanmap_perception_floor
-  PUBLIC Eigen3::Eigen cleanmap_perception_common
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json cleanmap_perception_common
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_ml cleanmap_warnings)
 
 if(CLEANMAP_BUILD_TESTS)

@@ -3,6 +3,7 @@
 // map store's temporal median filter turns into the mission's dirt layer.
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "perception/common/frames.h"
@@ -12,9 +13,18 @@
 
 namespace cleanmap::perception {
 
+inline Extrinsics DefaultFloorCameraMount() {
+  Extrinsics e;
+  e.translation = {0.3, 0.0, 0.55};
+  e.pitch = 50.0 * M_PI / 180.0;
+  return e;
+}
+
 struct FloorPipelineConfig {
   CameraIntrinsics intrinsics;
-  Extrinsics extrinsics;  // camera body frame (x forward, y left, z up) in the robot frame
+  // Camera body frame (x forward, y left, z up) in the robot frame; by default 0.55 m up at the
+  // robot's front, pitched 50 degrees down at the floor ahead.
+  Extrinsics extrinsics = DefaultFloorCameraMount();
   FloorModelConfig floor;
   FloorObjectConfig objects;
   DirtDetectorConfig dirt;

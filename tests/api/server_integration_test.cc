@@ -1,10 +1,15 @@
 // The real `cleanmap serve` process on a loopback port, spoken to over HTTP: routes and auth,
 // limits, restart, SIGTERM and kill -9 right after acknowledged writes.
+// Eigen before httplib.h: the resolver header httplib pulls in defines a macro `res`.
+#include "perception/floor/image_io.h"
+#include "tests/testing/floor_scene.h"
+// clang-format off
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
+// clang-format on
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -191,6 +196,79 @@ TEST_F(ServerIntegrationTest, DetectionsBecomeLiveTracksAndThenTrajectories) {
                               Auth(viewer_));
   ASSERT_EQ(layer->status, 200) << layer->body;
   EXPECT_NE(layer->body.find("1"), std::string::npos) << layer->body;
+  EXPECT_EQ(server.Terminate(), 0);
+}
+
+// Floor frames as multipart/form-data: three frames over a spill go into the mission's dirt
+// observations and floor objects; the mission's dirt layer shows the spill when it ends.
+TEST_F(ServerIntegrationTest, FloorFramesBecomeTheMissionsDirtLayer) {
+  testing::ServerProcess server(db_);
+  httplib::Client http("127.0.0.1", server.port());
+  ASSERT_EQ(http.Post("/api/v1/sites/shop/missions", Auth(robot_), R"({"id":"scrub"})",
+                      "application/json")
+                ->status,
+            201);
+  const double t0 = 1796634000;
+  for (int f = 0; f < 3; ++f) {
+    testing::FloorSceneConfig s = testing::StandardFloorScene(20 + f);
+    s.pose = {0.05 * f, 0.0, 0.0};
+    const auto scene = testing::RenderFloorScene(s);
+    const json metadata = {{"t", t0 + f}, {"pose", {{"x", s.pose.x}, {"y", 0.0}, {"yaw", 0.0}}}};
+    const httplib::MultipartFormDataItems items = {
+        {"color", perception::EncodePng(scene.frame.color), "c.png", "image/png"},
+        {"depth", perception::EncodePng(scene.frame.depth), "d.png", "image/png"},
+        {"metadata", metadata.dump(), "", "application/json"}};
+    const auto r = http.Post("/api/v1/missions/scrub/frames/floor", Auth(robot_), items);
+    ASSERT_EQ(r->status, 200) << r->body;
+    const json body = json::parse(r->body);
+    EXPECT_EQ(body["objects"].size(), 2u);
+    EXPECT_GT(body["cells_observed"].get<int>(), 20);
+  }
+  const auto summary = json::parse(http.Get("/api/v1/missions/scrub", Auth(viewer_))->body);
+  EXPECT_EQ(summary["floor_objects"], 6);
+  EXPECT_EQ(summary["poses"], 3);
+  ASSERT_EQ(http.Post("/api/v1/missions/scrub/end", Auth(robot_), "", "application/json")->status,
+            200);
+  // The spill around (1.1, 0.25): cell (5, 1) of 0.2 m cells is dirty in the mission's layer.
+  const auto layer = http.Get(
+      "/api/v1/sites/shop/layers/dirt?mission=scrub&bbox=1.05,0.25,1.15,0.35", Auth(viewer_));
+  ASSERT_EQ(layer->status, 200) << layer->body;
+  EXPECT_NE(layer->body.find("1"), std::string::npos) << layer->body;
+
+  // The stateless route, and bad frames.
+  const auto scene = testing::RenderFloorScene(testing::StandardFloorScene());
+  const std::string color = perception::EncodePng(scene.frame.color);
+  const auto ok = http.Post("/api/v1/perception/floor", Auth(robot_),
+                            httplib::MultipartFormDataItems{
+                                {"color", color, "c.png", "image/png"},
+                                {"depth", perception::EncodePng(scene.frame.depth), "d.png", ""}});
+  ASSERT_EQ(ok->status, 200) << ok->body;
+  EXPECT_EQ(json::parse(ok->body)["floor"]["frame"], "camera");
+  const auto eight_bit = http.Post(
+      "/api/v1/perception/floor", Auth(robot_),
+      httplib::MultipartFormDataItems{
+          {"color", color, "c.png", ""},
+          {"depth", perception::EncodePng(perception::MaskImage(640, 480, 7)), "d.png", ""}});
+  EXPECT_EQ(eight_bit->status, 400);
+  EXPECT_EQ(eight_bit->get_header_value("Content-Type"), "application/problem+json");
+  EXPECT_NE(eight_bit->body.find("16-bit single-channel"), std::string::npos) << eight_bit->body;
+  const auto zero = http.Post(
+      "/api/v1/perception/floor", Auth(robot_),
+      httplib::MultipartFormDataItems{
+          {"color", color, "c.png", ""},
+          {"depth", perception::EncodePng(perception::DepthImage(640, 480)), "d.png", ""}});
+  EXPECT_EQ(zero->status, 400);
+  EXPECT_NE(zero->body.find("all zero"), std::string::npos) << zero->body;
+  const auto missing = http.Post("/api/v1/perception/floor", Auth(robot_),
+                                 httplib::MultipartFormDataItems{{"color", color, "c.png", ""}});
+  EXPECT_EQ(missing->status, 400);
+  EXPECT_NE(missing->body.find("'depth' is missing"), std::string::npos);
+  EXPECT_EQ(http.Post("/api/v1/perception/floor", Auth(robot_), "{}", "application/json")->status,
+            415);
+  EXPECT_EQ(http.Post("/api/v1/perception/floor", Auth(viewer_),
+                      httplib::MultipartFormDataItems{{"color", color, "c.png", ""}})
+                ->status,
+            403);
   EXPECT_EQ(server.Terminate(), 0);
 }
 

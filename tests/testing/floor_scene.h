@@ -46,12 +46,7 @@ struct FloorSceneFrame {
 };
 
 // The default camera: 0.55 m above the floor at the robot's front, pitched 50 degrees down.
-inline perception::FloorPipelineConfig DefaultFloorCamera() {
-  perception::FloorPipelineConfig c;
-  c.extrinsics.translation = {0.3, 0.0, 0.55};
-  c.extrinsics.pitch = 50.0 * M_PI / 180.0;
-  return c;
-}
+inline perception::FloorPipelineConfig DefaultFloorCamera() { return {}; }
 
 inline double FloorHeightAt(const FloorSceneConfig& s, double x, double y) {
   (void)y;
