@@ -50,26 +50,40 @@ DirtResult DetectDirt(const ColorImage& color, const MaskImage& floor,
   std::vector<std::array<double, 6>> cell_sums(static_cast<size_t>(cells_x) * cells_y,
                                                std::array<double, 6>{});
   std::vector<int> cell_floor(static_cast<size_t>(cells_x) * cells_y, 0);
+  // Per row: the 3x3 Sobel magnitude of every channel into a row buffer (a plain loop the
+  // compiler vectorises; edge pixels take their inner neighbour), then into the cells.
+  const int row_values = 3 * w;
+  std::vector<float> magnitude(static_cast<size_t>(row_values), 0.0f);
   for (int y = 0; y < cells_y * step; ++y) {
     const uint8_t* up = lab.ptr<uint8_t>(std::max(0, y - 1));
     const uint8_t* mid = lab.ptr<uint8_t>(y);
     const uint8_t* down = lab.ptr<uint8_t>(std::min(h - 1, y + 1));
+    for (int e = 3; e < row_values - 3; ++e) {
+      const float gx = static_cast<float>((up[e + 3] + 2 * mid[e + 3] + down[e + 3]) -
+                                          (up[e - 3] + 2 * mid[e - 3] + down[e - 3]));
+      const float gy = static_cast<float>((down[e - 3] + 2 * down[e] + down[e + 3]) -
+                                          (up[e - 3] + 2 * up[e] + up[e + 3]));
+      magnitude[static_cast<size_t>(e)] = std::sqrt(gx * gx + gy * gy);
+    }
+    for (int ch = 0; ch < 3; ++ch) {
+      magnitude[static_cast<size_t>(ch)] = magnitude[static_cast<size_t>(3 + ch)];
+      magnitude[static_cast<size_t>(row_values - 3 + ch)] =
+          magnitude[static_cast<size_t>(row_values - 6 + ch)];
+    }
     const uint8_t* on_floor = floor.Row(y);
     const size_t row = static_cast<size_t>(y / step) * cells_x;
-    for (int x = 0; x < cells_x * step; ++x) {
-      const int l = 3 * std::max(0, x - 1), r = 3 * std::min(w - 1, x + 1), m = 3 * x;
-      auto& sums = cell_sums[row + static_cast<size_t>(x / step)];
-      for (int ch = 0; ch < 3; ++ch) {
-        // 3x3 Sobel.
-        const float gx = static_cast<float>((up[r + ch] + 2 * mid[r + ch] + down[r + ch]) -
-                                            (up[l + ch] + 2 * mid[l + ch] + down[l + ch]));
-        const float gy = static_cast<float>((down[l + ch] + 2 * down[m + ch] + down[r + ch]) -
-                                            (up[l + ch] + 2 * up[m + ch] + up[r + ch]));
-        const float g = std::sqrt(gx * gx + gy * gy);
-        sums[2 * ch] += g;
-        sums[2 * ch + 1] += g * g;
+    for (int cx = 0; cx < cells_x; ++cx) {
+      auto& sums = cell_sums[row + static_cast<size_t>(cx)];
+      int on = 0;
+      for (int x = cx * step; x < (cx + 1) * step; ++x) {
+        for (int ch = 0; ch < 3; ++ch) {
+          const float g = magnitude[static_cast<size_t>(3 * x + ch)];
+          sums[2 * ch] += g;
+          sums[2 * ch + 1] += g * g;
+        }
+        on += on_floor[x] != 0;
       }
-      cell_floor[row + static_cast<size_t>(x / step)] += on_floor[x] != 0;
+      cell_floor[row + static_cast<size_t>(cx)] += on;
     }
   }
   const int span = c.block_px / step;  // cells per block side

@@ -19,7 +19,7 @@ struct DirtDetectorConfig {
   int components = 3;                // per channel
   double blur_sigma_px = 1.0;
   int training_blocks = 150;  // the mixtures learn from at most this many blocks (spread evenly)
-  int em_iterations = 10;
+  int em_iterations = 6;
   double threshold = 20.0;  // summed negative log-likelihood above which a block is dirt
   int min_blocks = 40;      // fewer usable blocks: no decision (too little floor in view)
 };

@@ -98,7 +98,10 @@ FloorModel FitFloor(const DepthImage& depth, const CameraIntrinsics& k, const Ma
   std::uniform_int_distribution<size_t> pick(0, samples.size() - 1);
   FloorModel best;
   int best_count = -1;
-  for (int it = 0; it < c.ransac_iterations; ++it) {
+  // Adaptive: stop once enough samples were drawn to have found an all-inlier triple with 99.9 %
+  // confidence, given the best inlier share so far.
+  int needed = c.ransac_iterations;
+  for (int it = 0; it < std::min(needed, c.ransac_iterations); ++it) {
     const Eigen::Vector3d a = samples[pick(rng)].p, b = samples[pick(rng)].p,
                           e = samples[pick(rng)].p;
     Eigen::Vector3d n = (b - a).cross(e - a);
@@ -111,6 +114,11 @@ FloorModel FitFloor(const DepthImage& depth, const CameraIntrinsics& k, const Ma
       best_count = count;
       best.normal = d > 0 ? Eigen::Vector3d(-n) : n;
       best.offset = d > 0 ? -d : d;
+      const double w = static_cast<double>(count) / static_cast<double>(samples.size());
+      if (w > 0.05) {
+        needed = std::max(
+            20, static_cast<int>(std::ceil(std::log(1e-3) / std::log(1.0 - std::pow(w, 3)))));
+      }
     }
   }
   // Refine: least squares on the inliers, then (curved) the quadratic correction, each time

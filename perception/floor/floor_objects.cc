@@ -16,6 +16,7 @@ FloorSegmentation SegmentFloor(const DepthImage& depth, const CameraIntrinsics& 
   cv::Mat protruding(h, w, CV_8U, cv::Scalar(0));
   cv::Mat height_map(h, w, CV_32F, cv::Scalar(0));
   int floor_pixels = 0;
+  int u_min = w, u_max = -1, v_min = h, v_max = -1;  // where protruding pixels are
   // Height(z r) = z (n.r) - d - q(z s.r, z t.r), with r = ((u - cx)/fx, (v - cy)/fy, 1): the dot
   // products are affine in u for a row, so each pixel costs a few multiplications.
   const auto& q = floor.quadratic;
@@ -46,30 +47,43 @@ FloorSegmentation SegmentFloor(const DepthImage& depth, const CameraIntrinsics& 
         ++floor_pixels;
       } else if (height > std::max(band, c.min_height_m)) {
         up[u] = 255;
+        u_min = std::min(u_min, u), u_max = std::max(u_max, u);
+        v_min = std::min(v_min, v), v_max = std::max(v_max, v);
       }
     }
   }
+  out.floor_fraction = static_cast<double>(floor_pixels) / (static_cast<double>(w) * h);
+  if (u_max < 0) return out;
+  // Grouping runs on the region around the protruding pixels only (objects are small in view),
+  // widened so that the exclusion margin fits.
+  const int pad = c.exclusion_margin_px + 2;
+  const cv::Rect roi =
+      cv::Rect(u_min - pad, v_min - pad, u_max - u_min + 1 + 2 * pad, v_max - v_min + 1 + 2 * pad) &
+      cv::Rect(0, 0, w, h);
   // An opening removes isolated noisy pixels before grouping.
-  cv::morphologyEx(protruding, protruding, cv::MORPH_OPEN,
+  cv::Mat opened;
+  cv::morphologyEx(protruding(roi), opened, cv::MORPH_OPEN,
                    cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
   cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(protruding, labels, stats, centroids, 8, CV_32S);
-  cv::Mat objects(h, w, CV_8U, cv::Scalar(0));
+  const int n = cv::connectedComponentsWithStats(opened, labels, stats, centroids, 8, CV_32S);
+  cv::Mat objects(roi.size(), CV_8U, cv::Scalar(0));
   std::vector<int> keep(static_cast<size_t>(n), 0);
-  for (int l = 1; l < n; ++l)
+  for (int l = 1; l < n; ++l) {
     keep[static_cast<size_t>(l)] = stats.at<int>(l, cv::CC_STAT_AREA) >= c.min_pixels;
+  }
   struct Accumulator {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     double s0 = 1e300, s1 = -1e300, t0 = 1e300, t1 = -1e300, top = 0;
     int pixels = 0;
   };
   std::vector<Accumulator> acc(static_cast<size_t>(n));
-  for (int v = 0; v < h; ++v) {
-    const int* lp = labels.ptr<int>(v);
-    for (int u = 0; u < w; ++u) {
-      const int l = lp[u];
+  for (int y = 0; y < roi.height; ++y) {
+    const int* lp = labels.ptr<int>(y);
+    for (int x = 0; x < roi.width; ++x) {
+      const int l = lp[x];
       if (l == 0 || !keep[static_cast<size_t>(l)]) continue;
-      objects.at<uint8_t>(v, u) = 255;
+      const int u = roi.x + x, v = roi.y + y;
+      objects.at<uint8_t>(y, x) = 255;
       // The point's foot on the floor: the object point moved down along the normal.
       const Eigen::Vector3d p = BackProject(k, u, v, depth.At(u, v) / 1000.0);
       const double height = height_map.at<float>(v, u);
@@ -92,8 +106,8 @@ FloorSegmentation SegmentFloor(const DepthImage& depth, const CameraIntrinsics& 
     o.length_m = a.t1 - a.t0;
     o.height_m = a.top;
     o.pixels = a.pixels;
-    o.u0 = stats.at<int>(l, cv::CC_STAT_LEFT);
-    o.v0 = stats.at<int>(l, cv::CC_STAT_TOP);
+    o.u0 = roi.x + stats.at<int>(l, cv::CC_STAT_LEFT);
+    o.v0 = roi.y + stats.at<int>(l, cv::CC_STAT_TOP);
     o.u1 = o.u0 + stats.at<int>(l, cv::CC_STAT_WIDTH) - 1;
     o.v1 = o.v0 + stats.at<int>(l, cv::CC_STAT_HEIGHT) - 1;
     out.objects.push_back(o);
@@ -103,10 +117,11 @@ FloorSegmentation SegmentFloor(const DepthImage& depth, const CameraIntrinsics& 
     cv::dilate(objects, objects,
                cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(size, size)));
   }
-  for (int v = 0; v < h; ++v) {
-    const uint8_t* op = objects.ptr<uint8_t>(v);
-    for (int u = 0; u < w; ++u) {
-      if (op[u] == 0) continue;
+  for (int y = 0; y < roi.height; ++y) {
+    const uint8_t* op = objects.ptr<uint8_t>(y);
+    for (int x = 0; x < roi.width; ++x) {
+      if (op[x] == 0) continue;
+      const int u = roi.x + x, v = roi.y + y;
       out.excluded.At(u, v) = 255;
       if (out.floor.At(u, v) != 0) {
         out.floor.At(u, v) = 0;
