@@ -1,0 +1,121 @@
+#include "sim/crowd.h"
+
+#include <date/tz.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "common/errors.h"
+
+namespace cleanmap::sim {
+namespace {
+
+struct LocalTime {
+  int weekday;  // 0 = Monday
+  double hour;
+};
+
+LocalTime Local(const date::time_zone* zone, double t) {
+  using namespace std::chrono;
+  const auto sys = sys_seconds(seconds(static_cast<int64_t>(std::floor(t))));
+  const auto local = zone->to_local(sys);
+  const auto day = date::floor<date::days>(local);
+  const date::weekday wd{day};
+  const double hour = duration<double>(local - day).count() / 3600.0;
+  return {static_cast<int>((wd.c_encoding() + 6) % 7), hour};
+}
+
+}  // namespace
+
+std::vector<PersonTrack> SimulateCrowd(const SiteLayout& layout, double t0, double t1,
+                                       const std::string& timezone, const CrowdConfig& c,
+                                       unsigned seed) {
+  const date::time_zone* zone = nullptr;
+  try {
+    zone = date::locate_zone(timezone);
+  } catch (const std::exception&) {
+    throw InvalidInput("unknown time zone '" + timezone + "'");
+  }
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::discrete_distribution<int> pick_node(layout.attraction.begin(), layout.attraction.end());
+  std::vector<PersonTrack> people;
+  // Arrivals minute by minute; people who arrived up to an hour before t0 may still be inside.
+  const double start = t0 - 3600.0;
+  for (double minute = start; minute < t1; minute += 60.0) {
+    const LocalTime local = Local(zone, minute);
+    const double rate =
+        layout.arrivals_per_hour * layout.Busyness(local.weekday, local.hour) / 60.0;
+    std::poisson_distribution<int> arrivals(rate);
+    for (int a = arrivals(rng); a > 0; --a) {
+      PersonTrack p;
+      p.id = static_cast<int>(people.size()) + 1;
+      p.radius = 0.2 + 0.1 * unit(rng);
+      p.height = 1.55 + 0.35 * unit(rng);
+      const double speed = c.min_speed + (c.max_speed - c.min_speed) * unit(rng);
+      const double offset = c.lane_offset_m * (2 * unit(rng) - 1);
+      double t = minute + 60.0 * unit(rng);
+      const size_t door =
+          static_cast<size_t>(unit(rng) * static_cast<double>(layout.entrances.size()));
+      const int entrance = layout.entrances[std::min(door, layout.entrances.size() - 1)];
+      std::vector<int> stops;
+      const int n = c.min_stops + static_cast<int>(unit(rng) * (c.max_stops - c.min_stops + 1));
+      for (int k = 0; k < n; ++k) stops.push_back(pick_node(rng));
+      stops.push_back(entrance);
+      int at = entrance;
+      Eigen::Vector2d position = layout.nodes[static_cast<size_t>(entrance)];
+      auto sample_to = [&](const Eigen::Vector2d& target, double duration) {
+        // From `position` to `target` in `duration` seconds, sampled every sample_s.
+        const Eigen::Vector2d from = position;
+        for (double s = c.sample_s; s <= duration; s += c.sample_s) {
+          const Eigen::Vector2d q = from + (target - from) * (s / duration);
+          p.points.push_back({t + s, q.x(), q.y()});
+        }
+        t += duration;
+        position = target;
+      };
+      p.points.push_back({t, position.x(), position.y()});
+      for (int stop : stops) {
+        const std::vector<int> path = ShortestPath(layout, at, stop);
+        for (size_t k = 1; k < path.size(); ++k) {
+          const Eigen::Vector2d from = layout.nodes[static_cast<size_t>(path[k - 1])];
+          const Eigen::Vector2d to = layout.nodes[static_cast<size_t>(path[k])];
+          const Eigen::Vector2d along = (to - from).normalized();
+          const Eigen::Vector2d side(-along.y(), along.x());
+          const Eigen::Vector2d target = to + offset * side;
+          sample_to(target, std::max(c.sample_s, (target - position).norm() / speed));
+        }
+        at = stop;
+        if (stop != entrance) {  // a stop: standing, shifting a little
+          const double dwell = c.min_dwell_s + (c.max_dwell_s - c.min_dwell_s) * unit(rng);
+          for (double s = c.sample_s; s <= dwell; s += c.sample_s) {
+            p.points.push_back({t + s, position.x() + 0.03 * std::sin(s), position.y()});
+          }
+          t += dwell;
+        }
+      }
+      if (p.points.back().t < t0 || p.points.front().t >= t1) continue;
+      people.push_back(std::move(p));
+    }
+  }
+  for (size_t k = 0; k < people.size(); ++k) people[k].id = static_cast<int>(k) + 1;
+  return people;
+}
+
+World WorldAt(const SiteLayout& layout, const std::vector<PersonTrack>& people, double t) {
+  World w;
+  w.boxes = layout.boxes;
+  for (const PersonTrack& p : people) {
+    if (p.points.empty() || t < p.points.front().t || t > p.points.back().t) continue;
+    const auto it = std::lower_bound(p.points.begin(), p.points.end(), t,
+                                     [](const TruthPoint& q, double v) { return q.t < v; });
+    const TruthPoint& b = it == p.points.end() ? p.points.back() : *it;
+    const TruthPoint& a = it == p.points.begin() ? b : *(it - 1);
+    const double f = b.t > a.t ? (t - a.t) / (b.t - a.t) : 0.0;
+    w.people.push_back({p.id, a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), p.radius, p.height});
+  }
+  return w;
+}
+
+}  // namespace cleanmap::sim

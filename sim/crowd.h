@@ -1,0 +1,40 @@
+// Simulated people: they arrive at the site's entrances as a Poisson process whose rate follows
+// the site's busyness by local weekday and hour, walk the aisle graph to a few places they like
+// (stopping at each for a while), and leave. Their trajectories are the ground truth.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sim/site_layout.h"
+
+namespace cleanmap::sim {
+
+struct CrowdConfig {
+  double sample_s = 0.5;                    // trajectory sample period
+  double min_speed = 0.8, max_speed = 1.3;  // m/s walking
+  int min_stops = 3, max_stops = 8;
+  double min_dwell_s = 10, max_dwell_s = 120;  // standing at a stop
+  double lane_offset_m = 0.4;  // people walk off the aisle centre line by up to this
+};
+
+struct TruthPoint {
+  double t, x, y;
+};
+
+struct PersonTrack {
+  int id = 0;
+  double radius = 0.25, height = 1.75;
+  std::vector<TruthPoint> points;  // by time
+};
+
+// Everyone who is on site at some time in [t0, t1) (UTC seconds), with `timezone` the site's
+// IANA zone. Deterministic for a seed.
+std::vector<PersonTrack> SimulateCrowd(const SiteLayout& layout, double t0, double t1,
+                                       const std::string& timezone, const CrowdConfig& config,
+                                       unsigned seed);
+
+// The site's boxes and the people at time t.
+World WorldAt(const SiteLayout& layout, const std::vector<PersonTrack>& people, double t);
+
+}  // namespace cleanmap::sim

@@ -1,0 +1,98 @@
+#include "sim/lidar_sim.h"
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <random>
+
+namespace cleanmap::sim {
+namespace {
+
+std::optional<double> RayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                             const Eigen::Vector3d& inv, const WorldBox& box) {
+  double t0 = 0.0, t1 = std::numeric_limits<double>::max();
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-12) {
+      if (o[a] < box.min[a] || o[a] > box.max[a]) return std::nullopt;
+      continue;
+    }
+    double near = (box.min[a] - o[a]) * inv[a], far = (box.max[a] - o[a]) * inv[a];
+    if (near > far) std::swap(near, far);
+    t0 = std::max(t0, near);
+    t1 = std::min(t1, far);
+    if (t0 > t1) return std::nullopt;
+  }
+  return t0 > 1e-4 ? std::optional<double>(t0) : std::nullopt;
+}
+
+std::optional<double> RayCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                  const WorldPerson& p) {
+  const double ox = o.x() - p.x, oy = o.y() - p.y;
+  const double a = d.x() * d.x() + d.y() * d.y();
+  if (a < 1e-12) return std::nullopt;
+  const double b = 2 * (ox * d.x() + oy * d.y());
+  const double c = ox * ox + oy * oy - p.radius * p.radius;
+  const double disc = b * b - 4 * a * c;
+  if (disc < 0) return std::nullopt;
+  const double t = (-b - std::sqrt(disc)) / (2 * a);
+  if (t <= 1e-4) return std::nullopt;
+  const double z = o.z() + t * d.z();
+  if (z < 0 || z > p.height) return std::nullopt;
+  return t;
+}
+
+}  // namespace
+
+perception::LidarCloud RenderVlp16(const World& world, const Eigen::Isometry3d& map_from_sensor,
+                                   const Vlp16Config& config, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, config.range_noise_m);
+  std::uniform_real_distribution<double> jitter(-5.0, 5.0);
+  const Eigen::Vector3d origin = map_from_sensor.translation();
+  const Eigen::Matrix3d rotation = map_from_sensor.linear();
+  // Only what can be hit: boxes and people within range of the sensor.
+  std::vector<const WorldBox*> boxes;
+  for (const WorldBox& b : world.boxes) {
+    const Eigen::Vector3d nearest = origin.cwiseMax(b.min).cwiseMin(b.max);
+    if ((nearest - origin).norm() < config.max_range_m) boxes.push_back(&b);
+  }
+  perception::LidarCloud cloud;
+  const int firings = static_cast<int>(std::lround(360.0 / config.azimuth_step_deg));
+  cloud.reserve(static_cast<size_t>(firings) * 16);
+  for (int f = 0; f < firings; ++f) {
+    const double azimuth = f * config.azimuth_step_deg * M_PI / 180.0;
+    for (int beam = 0; beam < 16; ++beam) {
+      const double elevation = (-15.0 + 2.0 * beam) * M_PI / 180.0;
+      const Eigen::Vector3d local(std::cos(elevation) * std::cos(azimuth),
+                                  std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+      const Eigen::Vector3d d = rotation * local;
+      const Eigen::Vector3d inv = d.cwiseInverse();
+      double best = std::numeric_limits<double>::max();
+      double intensity = 0.0;
+      if (d.z() < -1e-9) {  // the floor
+        best = -origin.z() / d.z();
+        intensity = 8.0;
+      }
+      for (const WorldBox* b : boxes) {
+        if (const auto t = RayBox(origin, d, inv, *b); t && *t < best) {
+          best = *t;
+          intensity = b->intensity;
+        }
+      }
+      for (const WorldPerson& p : world.people) {
+        if (const auto t = RayCylinder(origin, d, p); t && *t < best) {
+          best = *t;
+          intensity = 25.0;  // clothes
+        }
+      }
+      if (best > config.max_range_m) continue;
+      const Eigen::Vector3d p = local * (best + noise(rng));
+      cloud.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()),
+                       static_cast<float>(p.z()),
+                       static_cast<float>(std::max(0.0, intensity + jitter(rng)))});
+    }
+  }
+  return cloud;
+}
+
+}  // namespace cleanmap::sim
