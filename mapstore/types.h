@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -111,6 +112,8 @@ struct MissionData {
   std::vector<Pose> poses;
   std::vector<Track> tracks;
   std::vector<DirtObservation> dirt;
+  std::map<std::string, std::vector<Detection>> detections;  // by detector
+  std::vector<FloorObjectSighting> floor_objects;
 };
 
 }  // namespace cleanmap::mapstore

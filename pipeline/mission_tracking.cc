@@ -187,11 +187,29 @@ LiveTracksView MissionTracking::Live(const std::string& mission_id) {
 }
 
 std::vector<mapstore::Track> MissionTracking::Trajectories(const std::string& mission_id) {
-  perception::PeopleTracker tracker(config_.tracker);
-  for (const auto& frame : StoredFrames(mission_id)) Apply(tracker, frame);
+  std::map<std::string, std::vector<mapstore::Detection>> detections;
+  for (const std::string& name : store_.ListDetectors(mission_id)) {
+    detections[name] = store_.ReadDetections(mission_id, name);
+  }
+  return TrackDetections(config_, detections);
+}
+
+std::vector<mapstore::Track> TrackDetections(
+    const MissionTrackingConfig& config,
+    const std::map<std::string, std::vector<mapstore::Detection>>& detections) {
+  std::vector<perception::DetectionFrame> frames;
+  for (const auto& [name, list] : detections) {
+    const perception::DetectorModel* model = FindDetector(config.tracker, name);
+    if (model == nullptr) continue;  // stored before the configuration changed
+    for (auto& f : FramesOf(*model, list)) frames.push_back(std::move(f));
+  }
+  std::stable_sort(frames.begin(), frames.end(),
+                   [](const auto& a, const auto& b) { return a.t < b.t; });
+  perception::PeopleTracker tracker(config.tracker);
+  for (const auto& frame : frames) Apply(tracker, frame);
   std::vector<mapstore::Track> tracks;
   for (const auto& finished : tracker.TakeFinished(true)) {
-    if (static_cast<int>(finished.points.size()) < config_.min_track_points) continue;
+    if (static_cast<int>(finished.points.size()) < config.min_track_points) continue;
     mapstore::Track track{"tracker-" + std::to_string(finished.id), {}};
     for (const auto& p : finished.points) {
       if (!track.points.empty() && p.t <= track.points.back().t) continue;  // one point per time

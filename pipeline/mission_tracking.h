@@ -78,6 +78,12 @@ class MissionTracking {
       live_;
 };
 
+// Trajectories of detections by detector: a fresh tracker over all of them in time order, ids
+// "tracker-<n>", shorter than min_track_points dropped. Detectors not configured are ignored.
+std::vector<mapstore::Track> TrackDetections(
+    const MissionTrackingConfig& config,
+    const std::map<std::string, std::vector<mapstore::Detection>>& detections);
+
 // Frames of one detector from its detections: one per (time, sensor pose), in the detector
 // model's form (positions, or range and bearing from the stored sensor pose).
 std::vector<perception::DetectionFrame> FramesOf(const perception::DetectorModel& model,

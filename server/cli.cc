@@ -30,8 +30,10 @@
 #include "server/demo_data.h"
 #include "server/floor_commands.h"
 #include "server/mission_files.h"
+#include "server/replay.h"
 #include "server/serve.h"
 #include "server/server_config.h"
+#include "server/simulate.h"
 
 namespace cleanmap::server {
 namespace {
@@ -65,6 +67,12 @@ commands:
               [--ignore M.png] [--out-mask M.png]   (JSON: floor plane, objects, dirt blocks)
   eval-dirt   --images DIR --masks DIR [--intrinsics fx,fy,cx,cy] [--config F] [--points 20]
               (pixel TPR/FPR over thresholds, AUC, IoU; NAME.depth.png beside an image: full pipeline)
+  sim         --site supermarket|airport|warehouse --days N --out DIR [--seed S] [--start DATE]
+              [--timezone Z] [--mission-hours 7,13] [--mission-minutes M] [--lidar-hz H]
+              [--floor-hz H] [--azimuth-step DEG] [--floor-width PX] [--spills N]
+              (mission logs with ground truth; docs/mission_log.md)
+  replay      --db DB [--config F] [--until TIME] [--frames N] DIR...
+              (mission logs through the perception and tracking pipeline into the store)
   serve       --db DB [--port 8080] [--bind 127.0.0.1] [--config FILE] [--web DIR] [--threads N]
   token create --db DB --role robot|operator|viewer --name NAME   (prints the token once)
   token revoke --db DB --name NAME
@@ -595,6 +603,8 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
       {"eval-tracks", EvalTracks},
       {"detect-floor", DetectFloorCommand},
       {"eval-dirt", EvalDirtCommand},
+      {"sim", SimCommand},
+      {"replay", ReplayCommand},
   };
   std::string name = args[0];
   size_t consumed = 1;

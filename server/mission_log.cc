@@ -1,0 +1,137 @@
+#include "server/mission_log.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "common/errors.h"
+#include "mapstore/time_format.h"
+#include "server/csv_table.h"
+
+namespace cleanmap::server {
+namespace {
+
+using nlohmann::json;
+
+json MountToJson(const perception::Extrinsics& e) {
+  return {{"x", e.translation.x()}, {"y", e.translation.y()}, {"z", e.translation.z()},
+          {"roll", e.roll},         {"pitch", e.pitch},       {"yaw", e.yaw}};
+}
+
+double Number(const json& j, const char* key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) {
+    throw InvalidInput(where + "." + key + " must be a number");
+  }
+  return j[key].get<double>();
+}
+
+perception::Extrinsics MountFromJson(const json& j, const std::string& where) {
+  perception::Extrinsics e;
+  e.translation = {Number(j, "x", where), Number(j, "y", where), Number(j, "z", where)};
+  e.roll = Number(j, "roll", where);
+  e.pitch = Number(j, "pitch", where);
+  e.yaw = Number(j, "yaw", where);
+  return e;
+}
+
+std::string Text(const json& j, const char* key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_string()) {
+    throw InvalidInput(where + "." + key + " must be a string");
+  }
+  return j[key].get<std::string>();
+}
+
+double Instant(const json& j, const char* key, const std::string& where) {
+  const auto t = mapstore::ParseRfc3339(Text(j, key, where));
+  if (!t) throw InvalidInput(where + "." + key + " must be an RFC 3339 time");
+  return *t;
+}
+
+}  // namespace
+
+void WriteMissionInfo(const std::filesystem::path& dir, const MissionLogInfo& i) {
+  const json j = {{"format", "cleanmap-mission-log"},
+                  {"version", 1},
+                  {"site",
+                   {{"id", i.site.id},
+                    {"name", i.site.name},
+                    {"timezone", i.site.timezone},
+                    {"cell_size", i.site.cell_size},
+                    {"slot_minutes", i.site.slot_minutes}}},
+                  {"mission",
+                   {{"id", i.mission_id},
+                    {"robot", i.robot},
+                    {"start", mapstore::FormatRfc3339(i.start_t)},
+                    {"end", mapstore::FormatRfc3339(i.end_t)}}},
+                  {"lidar", {{"mount", MountToJson(i.lidar_mount)}}},
+                  {"floor_camera",
+                   {{"mount", MountToJson(i.floor_mount)},
+                    {"intrinsics",
+                     {{"fx", i.floor_intrinsics.fx},
+                      {"fy", i.floor_intrinsics.fy},
+                      {"cx", i.floor_intrinsics.cx},
+                      {"cy", i.floor_intrinsics.cy}}}}}};
+  std::ofstream out(dir / "mission.json");
+  out << j.dump(2) << "\n";
+  if (!out) throw InvalidInput((dir / "mission.json").string() + ": cannot write");
+}
+
+MissionLog ReadMissionLog(const std::filesystem::path& dir) {
+  MissionLog log;
+  log.dir = dir;
+  const auto info_path = dir / "mission.json";
+  std::ifstream in(info_path);
+  if (!in) throw InvalidInput(info_path.string() + ": cannot read (not a mission log?)");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {
+    throw InvalidInput(info_path.string() + ": not valid JSON: " + e.what());
+  }
+  const std::string where = info_path.string();
+  if (!j.is_object() || j.value("format", "") != "cleanmap-mission-log") {
+    throw InvalidInput(where + ": \"format\" must be \"cleanmap-mission-log\"");
+  }
+  if (j.value("version", 0) != 1) throw InvalidInput(where + ": unsupported version");
+  MissionLogInfo& i = log.info;
+  const json& site = j["site"];
+  i.site.id = Text(site, "id", where + ": site");
+  i.site.name = site.value("name", i.site.id);
+  i.site.timezone = Text(site, "timezone", where + ": site");
+  i.site.cell_size = Number(site, "cell_size", where + ": site");
+  i.site.slot_minutes = static_cast<int>(Number(site, "slot_minutes", where + ": site"));
+  const json& mission = j["mission"];
+  i.mission_id = Text(mission, "id", where + ": mission");
+  i.robot = mission.value("robot", "");
+  i.start_t = Instant(mission, "start", where + ": mission");
+  i.end_t = Instant(mission, "end", where + ": mission");
+  i.lidar_mount = MountFromJson(j["lidar"]["mount"], where + ": lidar.mount");
+  i.floor_mount = MountFromJson(j["floor_camera"]["mount"], where + ": floor_camera.mount");
+  const json& k = j["floor_camera"]["intrinsics"];
+  i.floor_intrinsics = {Number(k, "fx", where), Number(k, "fy", where), Number(k, "cx", where),
+                        Number(k, "cy", where)};
+
+  const CsvTable poses = CsvTable::ReadFile((dir / "poses.csv").string());
+  const size_t pt = poses.Column("t"), px = poses.Column("x"), py = poses.Column("y"),
+               pyaw = poses.Column("yaw");
+  for (size_t r = 0; r < poses.row_count(); ++r) {
+    log.poses.push_back(
+        {poses.Instant(r, pt), poses.Number(r, px), poses.Number(r, py), poses.Number(r, pyaw)});
+  }
+  if (std::filesystem::exists(dir / "lidar" / "index.csv")) {
+    const CsvTable lidar = CsvTable::ReadFile((dir / "lidar" / "index.csv").string());
+    const size_t lt = lidar.Column("t"), lf = lidar.Column("file");
+    for (size_t r = 0; r < lidar.row_count(); ++r) {
+      log.lidar.push_back({lidar.Instant(r, lt), lidar.Field(r, lf)});
+    }
+  }
+  if (std::filesystem::exists(dir / "floor" / "index.csv")) {
+    const CsvTable floor = CsvTable::ReadFile((dir / "floor" / "index.csv").string());
+    const size_t ft = floor.Column("t"), fc = floor.Column("color"), fd = floor.Column("depth");
+    for (size_t r = 0; r < floor.row_count(); ++r) {
+      log.floor.push_back({floor.Instant(r, ft), floor.Field(r, fc), floor.Field(r, fd)});
+    }
+  }
+  return log;
+}
+
+}  // namespace cleanmap::server

@@ -1,0 +1,55 @@
+// The recorded-mission directory format (docs/mission_log.md): what `cleanmap sim` writes and
+// `cleanmap replay` reads.
+//
+//   DIR/mission.json      site, mission, sensor mounts and intrinsics (format version 1)
+//   DIR/poses.csv         t,x,y,yaw                         robot poses, map frame
+//   DIR/lidar/index.csv   t,file                            one .bin (float32 x y z i) or .pcd per
+//   frame DIR/floor/index.csv   t,color,depth                     PNG pairs (8-bit colour, 16-bit
+//   depth mm) DIR/truth/people.csv  track_id,t,x,y                    optional ground truth
+//   DIR/truth/dirt.csv    x,y,radius                        spills on the floor during the mission
+//   DIR/truth/walls.csv   min_x,min_y,max_x,max_y,height    fixed structure
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mapstore/types.h"
+#include "perception/common/frames.h"
+#include "perception/floor/floor_types.h"
+
+namespace cleanmap::server {
+
+struct MissionLogInfo {
+  mapstore::Site site;
+  std::string mission_id, robot;
+  double start_t = 0, end_t = 0;
+  perception::Extrinsics lidar_mount;
+  perception::Extrinsics floor_mount;
+  perception::CameraIntrinsics floor_intrinsics;
+};
+
+struct LidarFrameRef {
+  double t = 0;
+  std::string file;  // relative to lidar/
+};
+
+struct FloorFrameRef {
+  double t = 0;
+  std::string color, depth;  // relative to floor/
+};
+
+struct MissionLog {
+  std::filesystem::path dir;
+  MissionLogInfo info;
+  std::vector<mapstore::Pose> poses;
+  std::vector<LidarFrameRef> lidar;
+  std::vector<FloorFrameRef> floor;
+};
+
+// Reads the index files (not the frames). Throws InvalidInput naming the file and line.
+MissionLog ReadMissionLog(const std::filesystem::path& dir);
+
+void WriteMissionInfo(const std::filesystem::path& dir, const MissionLogInfo& info);
+
+}  // namespace cleanmap::server
