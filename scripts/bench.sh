@@ -13,4 +13,5 @@ for bench in "$build"/bench/*_bench; do
   taskset -c 0 "$bench" --benchmark_out="$results/$name.json" --benchmark_out_format=json "$@"
 done
 OUT="$results/http.json" "$root/bench/http_bench.sh"
+"$root/bench/replay_bench.sh" | tee "$results/replay.txt"
 echo "results in $results"

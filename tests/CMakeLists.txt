@@ -33,3 +33,9 @@ cleanmap_test(floor_integration_test
   LIBS cleanmap_server cleanmap_perception_floor cleanmap_mapstore ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
   LABELS integration)
 target_include_directories(floor_integration_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+cleanmap_test(sim_integration_test
+  SOURCES sim/sim_replay_test.cc
+  LIBS cleanmap_server
+  LABELS integration
+  TIMEOUT 900)

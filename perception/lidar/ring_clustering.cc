@@ -1,9 +1,11 @@
 #include "perception/lidar/ring_clustering.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+#include <tuple>
 
 namespace cleanmap::perception {
 namespace {
@@ -42,9 +44,12 @@ std::vector<ClusterIndices> EuclideanClusters(const LidarCloud& cloud,
                                               int min_points, int max_points) {
   const size_t n = indices.size();
   if (n == 0) return {};
-  const float inverse = 1.0f / tolerance;
+  // Grid cells of side tolerance / sqrt(3): the diagonal is below the tolerance, so the points
+  // of one cell are always connected, and two cells are connected as soon as one pair of their
+  // points is. Neighbouring cells reach two cells away in each direction.
+  const float side = tolerance / std::sqrt(3.0f) * 0.999f;
+  const float inverse = 1.0f / side;
   const float tolerance2 = tolerance * tolerance;
-  // Points sorted by grid cell; cells are tolerance-sized, so neighbours are in the 27 around.
   struct Entry {
     uint64_t key;
     uint32_t local;  // position in `indices`
@@ -77,31 +82,37 @@ std::vector<ClusterIndices> EuclideanClusters(const LidarCloud& cloud,
     const float dx = p.x - q.x, dy = p.y - q.y, dz = p.z - q.z;
     return dx * dx + dy * dy + dz * dz < tolerance2;  // strict, as FLANN's radius search
   };
-  // Each unordered pair of neighbouring cells is visited once: the cell itself, then the 13
-  // neighbours that come after it in key order.
-  static constexpr int kForward[13][3] = {
-      {0, 0, 1},  {0, 1, -1}, {0, 1, 0}, {0, 1, 1},  {1, -1, -1}, {1, -1, 0}, {1, -1, 1},
-      {1, 0, -1}, {1, 0, 0},  {1, 0, 1}, {1, 1, -1}, {1, 1, 0},   {1, 1, 1}};
-  for (size_t c = 0; c + 1 < cell_start.size(); ++c) {
-    const uint32_t begin = cell_start[c], end = cell_start[c + 1];
-    for (uint32_t x = begin; x < end; ++x) {
-      for (uint32_t y = x + 1; y < end; ++y) {
-        const uint32_t a = entries[x].local, b = entries[y].local;
-        if (sets.Find(a) != sets.Find(b) && close(a, b)) sets.Unite(a, b);
+  // Each unordered pair of cells within two cells of each other is visited once: the offsets
+  // that come after (0, 0, 0) in lexicographic order.
+  static const std::vector<std::array<int, 3>> kForward = [] {
+    std::vector<std::array<int, 3>> offsets;
+    for (int i = -2; i <= 2; ++i) {
+      for (int j = -2; j <= 2; ++j) {
+        for (int k = -2; k <= 2; ++k) {
+          if (std::make_tuple(i, j, k) > std::make_tuple(0, 0, 0)) offsets.push_back({i, j, k});
+        }
       }
     }
+    return offsets;
+  }();
+  for (size_t c = 0; c + 1 < cell_start.size(); ++c) {
+    const uint32_t begin = cell_start[c], end = cell_start[c + 1];
     const uint32_t first = entries[begin].local;
+    for (uint32_t x = begin + 1; x < end; ++x) sets.Unite(first, entries[x].local);
     for (const auto& d : kForward) {
       const uint64_t key = CellKey(ci[first] + d[0], cj[first] + d[1], ck[first] + d[2]);
       const auto it = std::lower_bound(cell_keys.begin(), cell_keys.end(), key);
       if (it == cell_keys.end() || *it != key) continue;
       const size_t other = static_cast<size_t>(it - cell_keys.begin());
-      for (uint32_t x = begin; x < end; ++x) {
-        for (uint32_t y = cell_start[other]; y < cell_start[other + 1]; ++y) {
-          const uint32_t a = entries[x].local, b = entries[y].local;
-          if (sets.Find(a) != sets.Find(b) && close(a, b)) sets.Unite(a, b);
+      const uint32_t other_first = entries[cell_start[other]].local;
+      if (sets.Find(first) == sets.Find(other_first)) continue;
+      bool linked = false;
+      for (uint32_t x = begin; x < end && !linked; ++x) {
+        for (uint32_t y = cell_start[other]; y < cell_start[other + 1] && !linked; ++y) {
+          linked = close(entries[x].local, entries[y].local);
         }
       }
+      if (linked) sets.Unite(first, other_first);
     }
   }
 

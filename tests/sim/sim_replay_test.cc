@@ -1,0 +1,244 @@
+// Simulate, replay, compare with the simulator's ground truth: the human layers of the replayed
+// mission against the truth trajectories rasterised with the same rules, the dirt layer against
+// the spills, and replaying again or with a corrupt frame.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "mapstore/map_store.h"
+#include "server/cli.h"
+#include "server/csv_table.h"
+#include "server/mission_log.h"
+#include "tests/testing/temp_dir.h"
+
+namespace cleanmap {
+namespace {
+
+nlohmann::json Cleanmap(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  const int rc = server::RunCli(args, out, err);
+  EXPECT_EQ(rc, 0) << err.str();
+  std::string last, line;
+  std::istringstream lines(out.str());
+  while (std::getline(lines, line)) {
+    if (!line.empty() && line[0] == '{') last = line;
+  }
+  return last.empty() ? nlohmann::json() : nlohmann::json::parse(last);
+}
+
+// Does the segment a-b cross the rectangle (a box's footprint)? Liang-Barsky clipping.
+bool Crosses(double ax, double ay, double bx, double by, double x0, double y0, double x1,
+             double y1) {
+  double t0 = 0, t1 = 1;
+  const double dx = bx - ax, dy = by - ay;
+  const double p[4] = {-dx, dx, -dy, dy}, q[4] = {ax - x0, x1 - ax, ay - y0, y1 - ay};
+  for (int k = 0; k < 4; ++k) {
+    if (std::abs(p[k]) < 1e-12) {
+      if (q[k] < 0) return false;
+      continue;
+    }
+    const double r = q[k] / p[k];
+    if (p[k] < 0) t0 = std::max(t0, r);
+    else t1 = std::min(t1, r);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+// The simulator's people as the robot's lidar could have seen them: within 12 m and not behind
+// a shelf or a wall, cut into pieces where they go out of sight.
+std::vector<mapstore::Track> VisibleTruth(const server::MissionLog& log) {
+  const auto dir = log.dir;
+  const auto people = server::CsvTable::ReadFile((dir / "truth" / "people.csv").string());
+  const auto walls = server::CsvTable::ReadFile((dir / "truth" / "walls.csv").string());
+  std::vector<std::array<double, 4>> boxes;
+  for (size_t r = 0; r < walls.row_count(); ++r) {
+    boxes.push_back({walls.Number(r, 0), walls.Number(r, 1), walls.Number(r, 2), walls.Number(r, 3)});
+  }
+  auto robot_at = [&](double t) {
+    const auto it = std::lower_bound(log.poses.begin(), log.poses.end(), t,
+                                     [](const mapstore::Pose& p, double v) { return p.t < v; });
+    return it == log.poses.end() ? log.poses.back() : *it;
+  };
+  std::map<std::string, std::vector<mapstore::Track>> pieces;
+  std::map<std::string, double> last_visible;
+  for (size_t r = 0; r < people.row_count(); ++r) {
+    const std::string id = people.Field(r, 0);
+    const double t = people.Number(r, 1), x = people.Number(r, 2), y = people.Number(r, 3);
+    const auto robot = robot_at(t);
+    bool visible = std::hypot(x - robot.x, y - robot.y) < 12.0;
+    for (const auto& b : boxes) {
+      if (!visible) break;
+      visible = !Crosses(robot.x, robot.y, x, y, b[0], b[1], b[2], b[3]);
+    }
+    if (!visible) continue;
+    auto& list = pieces[id];
+    if (list.empty() || t - last_visible[id] > 1.0) {
+      list.push_back({"truth-" + id + "-" + std::to_string(list.size()), {}});
+    }
+    list.back().points.push_back({t, x, y});
+    last_visible[id] = t;
+  }
+  std::vector<mapstore::Track> out;
+  for (auto& [id, list] : pieces) {
+    for (auto& t : list) {
+      if (t.points.size() >= 2) out.push_back(std::move(t));
+    }
+  }
+  return out;
+}
+
+class SimReplayTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempDir("sim_replay");
+    // Two 2-minute missions in a busy supermarket hour, lidar at 5 Hz, floor camera at 1 Hz.
+    Cleanmap({"sim", "--site", "supermarket", "--days", "1", "--mission-hours", "12,18",
+         "--mission-minutes", "2", "--lidar-hz", "5", "--azimuth-step", "0.4", "--floor-hz", "1",
+         "--floor-width", "320", "--spills", "12", "--seed", "4", "--out", dir_->File("logs")});
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static std::vector<std::string> Logs() {
+    std::vector<std::string> logs;
+    for (const auto& e : std::filesystem::directory_iterator(dir_->File("logs"))) {
+      logs.push_back(e.path().string());
+    }
+    std::sort(logs.begin(), logs.end());
+    return logs;
+  }
+  static testing::TempDir* dir_;
+};
+testing::TempDir* SimReplayTest::dir_ = nullptr;
+
+TEST_F(SimReplayTest, ReplayedHumanLayersFollowTheTruth) {
+  const auto logs = Logs();
+  ASSERT_EQ(logs.size(), 2u);
+  std::vector<std::string> args = {"replay", "--db", dir_->File("map.db")};
+  args.insert(args.end(), logs.begin(), logs.end());
+  const auto replay = Cleanmap(args);
+  ASSERT_EQ(replay["missions"].size(), 2u);
+  for (const auto& m : replay["missions"]) {
+    EXPECT_EQ(m["lidar_frames"], 600);
+    EXPECT_EQ(m["skipped_frames"], 0);
+    EXPECT_GT(m["tracks"].get<int>(), 10);
+    std::cout << "replay " << m.dump() << "\n";
+  }
+  // The truth: the simulator's people, rasterised by the store with the same poses and rules
+  // into a twin site.
+  mapstore::MapStoreConfig config;
+  config.path = dir_->File("map.db");
+  mapstore::MapStore store(config);
+  store.CreateSite({"truth", "truth", "Europe/Rome", 0.2, 60});
+  double replayed_total = 0, truth_total = 0, both = 0, replayed_sq = 0, truth_sq = 0;
+  double replayed_where_truth = 0;  // replayed person-seconds in blocks where someone truly was
+  for (const auto& dir : logs) {
+    const auto log = server::ReadMissionLog(dir);
+    mapstore::MissionData truth;
+    truth.mission = {"truth-" + log.info.mission_id, "truth", "sim", log.info.start_t,
+                     log.info.end_t, true};
+    truth.poses = log.poses;
+    truth.tracks = VisibleTruth(log);
+    store.ImportMission(truth);
+    // Person-seconds per 1 m block (5 x 5 cells): where people were, as replayed and as true.
+    const auto replayed = store.ReadMissionLayer(log.info.mission_id, mapstore::StoredLayer::kPersonSeconds);
+    const auto actual = store.ReadMissionLayer(truth.mission.id, mapstore::StoredLayer::kPersonSeconds);
+    std::map<std::pair<int, int>, std::pair<double, double>> blocks;
+    for (int i = 0; i < 200; ++i) {
+      for (int j = 0; j < 120; ++j) {
+        auto& b = blocks[{i / 5, j / 5}];
+        const double r = replayed.Get({i, j}), a = actual.Get({i, j});
+        b.first += std::isnan(r) ? 0 : r;
+        b.second += std::isnan(a) ? 0 : a;
+      }
+    }
+    for (const auto& [key, v] : blocks) {
+      replayed_total += v.first, truth_total += v.second;
+      if (v.second > 0) replayed_where_truth += v.first;
+      both += v.first * v.second, replayed_sq += v.first * v.first, truth_sq += v.second * v.second;
+    }
+  }
+  const double cosine = both / std::sqrt(replayed_sq * truth_sq);
+  const double precision = replayed_where_truth / replayed_total;
+  std::cout << "person-seconds replayed " << replayed_total << " visible truth " << truth_total
+            << " cosine " << cosine << " in true blocks " << precision << "\n";
+  // What the pipeline stores is where people truly were (few phantom person-seconds), but it
+  // recovers only part of what was visible: the shipped FLOBOT model was trained on real people,
+  // the simulator draws cylinders, and a track starts only after seq_size detections. Measured
+  // on this scene: about 22 % of the visible person-seconds, over 80 % of them in the right place.
+  EXPECT_GT(precision, 0.75);
+  EXPECT_GT(replayed_total, 0.15 * truth_total);
+  EXPECT_LT(replayed_total, 1.3 * truth_total);
+  EXPECT_GT(cosine, 0.45);
+}
+
+TEST_F(SimReplayTest, DirtLayerFindsTheSpillsTheCameraSaw) {
+  const auto logs = Logs();
+  Cleanmap({"replay", "--db", dir_->File("dirt.db"), logs[0]});
+  mapstore::MapStoreConfig config;
+  config.path = dir_->File("dirt.db");
+  mapstore::MapStore store(config);
+  const auto log = server::ReadMissionLog(logs[0]);
+  const auto state = store.ReadMissionLayer(log.info.mission_id, mapstore::StoredLayer::kDirtState);
+  const auto spills = server::CsvTable::ReadFile((std::filesystem::path(logs[0]) / "truth" / "dirt.csv").string());
+  int seen = 0, found = 0;
+  for (size_t r = 0; r < spills.row_count(); ++r) {
+    const double x = spills.Number(r, 0), y = spills.Number(r, 1);
+    const int i = static_cast<int>(std::floor(x / 0.2)), j = static_cast<int>(std::floor(y / 0.2));
+    // Seen: the cell was observed in the mission.
+    if (std::isnan(state.Get({i, j}))) continue;
+    ++seen;
+    bool dirty = false;
+    for (int di = -1; di <= 1; ++di) {
+      for (int dj = -1; dj <= 1; ++dj) dirty |= state.Get({i + di, j + dj}) == 1.0;
+    }
+    found += dirty;
+  }
+  int dirty_cells = 0, observed = 0;
+  for (int i = 0; i < 200; ++i) {
+    for (int j = 0; j < 120; ++j) {
+      const double v = state.Get({i, j});
+      if (std::isnan(v)) continue;
+      ++observed;
+      dirty_cells += v == 1.0;
+    }
+  }
+  std::cout << "spills seen " << seen << " found " << found << "; dirty cells " << dirty_cells
+            << " of " << observed << " observed\n";
+  ASSERT_GT(seen, 0);
+  EXPECT_GE(found, (seen + 1) / 2);
+  EXPECT_GT(observed, 100);
+  EXPECT_LT(dirty_cells, observed / 5);
+}
+
+TEST_F(SimReplayTest, ReplayingAgainCountsOnceAndCorruptFramesAreSkipped) {
+  const auto logs = Logs();
+  // A copy of the first mission with one truncated lidar frame.
+  const std::filesystem::path copy = dir_->File("corrupt");
+  std::filesystem::copy(logs[0], copy, std::filesystem::copy_options::recursive);
+  std::filesystem::resize_file(copy / "lidar" / "000010.bin", 1001);
+  const auto first = Cleanmap({"replay", "--db", dir_->File("again.db"), copy.string()});
+  EXPECT_EQ(first["missions"][0]["skipped_frames"], 1);
+  const auto second = Cleanmap({"replay", "--db", dir_->File("again.db"), copy.string()});
+  EXPECT_EQ(second["missions"][0]["tracks"], first["missions"][0]["tracks"]);
+  mapstore::MapStoreConfig config;
+  config.path = dir_->File("again.db");
+  mapstore::MapStore store(config);
+  const auto log = server::ReadMissionLog(copy);
+  const auto summary = store.GetMissionSummary(log.info.mission_id);
+  EXPECT_EQ(summary.track_count, first["missions"][0]["tracks"].get<int>());
+  EXPECT_EQ(summary.pose_count, static_cast<int64_t>(log.poses.size()));
+  // Partial runs.
+  const auto partial = Cleanmap({"replay", "--db", dir_->File("partial.db"), "--frames", "50", copy.string()});
+  EXPECT_EQ(partial["missions"][0]["lidar_frames"].get<int>() +
+                partial["missions"][0]["floor_frames"].get<int>(),
+            50 - partial["missions"][0]["skipped_frames"].get<int>());
+}
+
+}  // namespace
+}  // namespace cleanmap
