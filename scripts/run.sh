@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's run command: installs what is missing, builds, seeds a demo database on first run
-# (a week of missions with the real UCY zara01 pedestrians), creates tokens for the tablet page and
-# serves the API and the page on http://127.0.0.1:${CLEANMAP_PORT:-8080}/ until Ctrl-C.
+# (a week of missions with the real UCY zara01 pedestrians, and a simulated supermarket: three
+# missions recorded by `cleanmap sim` and replayed through the whole pipeline), creates tokens for
+# the tablet page and serves the API and the page on http://127.0.0.1:${CLEANMAP_PORT:-8080}/.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
@@ -13,6 +14,13 @@ mkdir -p "$(dirname "$db")"
 cd "$root"
 if ! "$cleanmap" site list --db "$db" | grep -q '^demo,'; then
   "$cleanmap" demo --db "$db"
+fi
+if ! "$cleanmap" site list --db "$db" | grep -q '^supermarket,'; then
+  logs=$(mktemp -d)
+  "$cleanmap" sim --site supermarket --days 1 --mission-hours 9,13,18 --mission-minutes 3 \
+    --lidar-hz 5 --azimuth-step 0.4 --floor-hz 0.5 --floor-width 320 --out "$logs" >/dev/null
+  "$cleanmap" replay --db "$db" "$logs"/* >/dev/null
+  rm -rf "$logs"
 fi
 stamp=$(date -u +%Y%m%dT%H%M%S)
 viewer=$("$cleanmap" token create --db "$db" --role viewer --name "demo-viewer-$stamp")

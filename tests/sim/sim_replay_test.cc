@@ -44,8 +44,10 @@ bool Crosses(double ax, double ay, double bx, double by, double x0, double y0, d
       continue;
     }
     const double r = q[k] / p[k];
-    if (p[k] < 0) t0 = std::max(t0, r);
-    else t1 = std::min(t1, r);
+    if (p[k] < 0)
+      t0 = std::max(t0, r);
+    else
+      t1 = std::min(t1, r);
     if (t0 > t1) return false;
   }
   return true;
@@ -59,7 +61,8 @@ std::vector<mapstore::Track> VisibleTruth(const server::MissionLog& log) {
   const auto walls = server::CsvTable::ReadFile((dir / "truth" / "walls.csv").string());
   std::vector<std::array<double, 4>> boxes;
   for (size_t r = 0; r < walls.row_count(); ++r) {
-    boxes.push_back({walls.Number(r, 0), walls.Number(r, 1), walls.Number(r, 2), walls.Number(r, 3)});
+    boxes.push_back(
+        {walls.Number(r, 0), walls.Number(r, 1), walls.Number(r, 2), walls.Number(r, 3)});
   }
   auto robot_at = [&](double t) {
     const auto it = std::lower_bound(log.poses.begin(), log.poses.end(), t,
@@ -99,9 +102,29 @@ class SimReplayTest : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new testing::TempDir("sim_replay");
     // Two 2-minute missions in a busy supermarket hour, lidar at 5 Hz, floor camera at 1 Hz.
-    Cleanmap({"sim", "--site", "supermarket", "--days", "1", "--mission-hours", "12,18",
-         "--mission-minutes", "2", "--lidar-hz", "5", "--azimuth-step", "0.4", "--floor-hz", "1",
-         "--floor-width", "320", "--spills", "12", "--seed", "4", "--out", dir_->File("logs")});
+    Cleanmap({"sim",
+              "--site",
+              "supermarket",
+              "--days",
+              "1",
+              "--mission-hours",
+              "12,18",
+              "--mission-minutes",
+              "2",
+              "--lidar-hz",
+              "5",
+              "--azimuth-step",
+              "0.4",
+              "--floor-hz",
+              "1",
+              "--floor-width",
+              "320",
+              "--spills",
+              "12",
+              "--seed",
+              "4",
+              "--out",
+              dir_->File("logs")});
   }
   static void TearDownTestSuite() { delete dir_; }
   static std::vector<std::string> Logs() {
@@ -140,14 +163,16 @@ TEST_F(SimReplayTest, ReplayedHumanLayersFollowTheTruth) {
   for (const auto& dir : logs) {
     const auto log = server::ReadMissionLog(dir);
     mapstore::MissionData truth;
-    truth.mission = {"truth-" + log.info.mission_id, "truth", "sim", log.info.start_t,
-                     log.info.end_t, true};
+    truth.mission = {
+        "truth-" + log.info.mission_id, "truth", "sim", log.info.start_t, log.info.end_t, true};
     truth.poses = log.poses;
     truth.tracks = VisibleTruth(log);
     store.ImportMission(truth);
     // Person-seconds per 1 m block (5 x 5 cells): where people were, as replayed and as true.
-    const auto replayed = store.ReadMissionLayer(log.info.mission_id, mapstore::StoredLayer::kPersonSeconds);
-    const auto actual = store.ReadMissionLayer(truth.mission.id, mapstore::StoredLayer::kPersonSeconds);
+    const auto replayed =
+        store.ReadMissionLayer(log.info.mission_id, mapstore::StoredLayer::kPersonSeconds);
+    const auto actual =
+        store.ReadMissionLayer(truth.mission.id, mapstore::StoredLayer::kPersonSeconds);
     std::map<std::pair<int, int>, std::pair<double, double>> blocks;
     for (int i = 0; i < 200; ++i) {
       for (int j = 0; j < 120; ++j) {
@@ -185,7 +210,8 @@ TEST_F(SimReplayTest, DirtLayerFindsTheSpillsTheCameraSaw) {
   mapstore::MapStore store(config);
   const auto log = server::ReadMissionLog(logs[0]);
   const auto state = store.ReadMissionLayer(log.info.mission_id, mapstore::StoredLayer::kDirtState);
-  const auto spills = server::CsvTable::ReadFile((std::filesystem::path(logs[0]) / "truth" / "dirt.csv").string());
+  const auto spills =
+      server::CsvTable::ReadFile((std::filesystem::path(logs[0]) / "truth" / "dirt.csv").string());
   int seen = 0, found = 0;
   for (size_t r = 0; r < spills.row_count(); ++r) {
     const double x = spills.Number(r, 0), y = spills.Number(r, 1);
@@ -234,7 +260,8 @@ TEST_F(SimReplayTest, ReplayingAgainCountsOnceAndCorruptFramesAreSkipped) {
   EXPECT_EQ(summary.track_count, first["missions"][0]["tracks"].get<int>());
   EXPECT_EQ(summary.pose_count, static_cast<int64_t>(log.poses.size()));
   // Partial runs.
-  const auto partial = Cleanmap({"replay", "--db", dir_->File("partial.db"), "--frames", "50", copy.string()});
+  const auto partial =
+      Cleanmap({"replay", "--db", dir_->File("partial.db"), "--frames", "50", copy.string()});
   EXPECT_EQ(partial["missions"][0]["lidar_frames"].get<int>() +
                 partial["missions"][0]["floor_frames"].get<int>(),
             50 - partial["missions"][0]["skipped_frames"].get<int>());
