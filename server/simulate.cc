@@ -3,6 +3,7 @@
 #include <date/tz.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -22,10 +23,15 @@ namespace cleanmap::server {
 namespace {
 
 double LocalToUtc(const std::string& timezone, const std::string& day, double hour) {
-  std::istringstream in(day);
-  date::local_days local;
-  in >> date::parse("%F", local);
-  if (in.fail()) throw InvalidInput("--start must be a date YYYY-MM-DD, got '" + day + "'");
+  int y = 0;
+  unsigned m = 0, d = 0;
+  char tail = 0;
+  if (std::sscanf(day.c_str(), "%d-%u-%u%c", &y, &m, &d, &tail) != 3) {
+    throw InvalidInput("--start must be a date YYYY-MM-DD, got '" + day + "'");
+  }
+  const date::year_month_day ymd{date::year{y}, date::month{m}, date::day{d}};
+  if (!ymd.ok()) throw InvalidInput("--start must be a valid date, got '" + day + "'");
+  const date::local_days local{ymd};
   const auto* zone = date::locate_zone(timezone);
   const auto at = local + std::chrono::seconds(static_cast<int64_t>(std::lround(hour * 3600)));
   const auto sys = zone->to_sys(at, date::choose::earliest);
