@@ -20,6 +20,7 @@ add_library(cleanmap_api STATIC
   routes.cc
   service_routes.cc
   site_routes.cc
+  static_map_routes.cc
   tracking_routes.cc
   zone_routes.cc
   ${CMAKE_CURRENT_BINARY_DIR}/openapi_spec.cc)

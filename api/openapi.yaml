@@ -579,3 +579,27 @@ paths:
         "404": {$ref: "#/components/responses/Problem"}
         "409": {$ref: "#/components/responses/Problem"}
         "415": {$ref: "#/components/responses/Problem"}
+  /api/v1/sites/{site}/static-map.png:
+    get:
+      summary: the site's static map (OctoMap projected to the site's cells), +y up
+      description: >-
+        Occupied cells black, free white, unknown transparent; one pixel per cell, the bottom-left
+        pixel is the cell at the origin given by static-map.json. Built from the lidar frames of
+        replayed missions.
+      parameters:
+        - {$ref: "#/components/parameters/site"}
+      responses:
+        "200":
+          description: PNG
+          content:
+            image/png:
+              schema: {type: string, format: binary}
+        "404": {$ref: "#/components/responses/Problem"}
+  /api/v1/sites/{site}/static-map.json:
+    get:
+      summary: the static map's frame, cell size, origin (m) and size
+      parameters:
+        - {$ref: "#/components/parameters/site"}
+      responses:
+        "200": {description: metadata}
+        "404": {$ref: "#/components/responses/Problem"}

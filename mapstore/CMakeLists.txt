@@ -5,15 +5,18 @@ add_library(cleanmap_mapstore STATIC
   layers.cc
   map_store.cc
   map_store_models.cc
+  map_store_static_map.cc
   planner.cc
   schema.cc
+  static_map.cc
   sqlite_db.cc
   tiled_layer.cc
   time_format.cc
   time_slots.cc
   zone_cells.cc)
 target_include_directories(cleanmap_mapstore PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cleanmap_mapstore PRIVATE SQLite::SQLite3 ZLIB::ZLIB date::date-tz
+target_link_libraries(cleanmap_mapstore PUBLIC Eigen3::Eigen
+                      PRIVATE SQLite::SQLite3 ZLIB::ZLIB date::date-tz octomap::octomap
                       cleanmap_warnings)
 
 if(CLEANMAP_BUILD_TESTS)

@@ -652,7 +652,8 @@ void MapStore::ImportMission(const MissionData& data) {
   ValidatePoses(data.poses);
   ValidateTracks(data.tracks);
   ValidateDirt(data.dirt);
-  for (const auto& [detector, detections] : data.detections) ValidateDetections(detector, detections);
+  for (const auto& [detector, detections] : data.detections)
+    ValidateDetections(detector, detections);
   Mission m = data.mission;
   double t_min = std::numeric_limits<double>::infinity(), t_max = -t_min;
   auto widen = [&](double t) {
@@ -687,7 +688,8 @@ void MapStore::ImportMission(const MissionData& data) {
   for (const auto& [detector, detections] : data.detections) {
     InsertDetections(m.id, detector, detections);
   }
-  InsertChunks("floor_object_chunks", m.id, std::span<const FloorObjectSighting>(data.floor_objects));
+  InsertChunks("floor_object_chunks", m.id,
+               std::span<const FloorObjectSighting>(data.floor_objects));
   RecomputeMission(m.id);
   Commit(tx);
 }

@@ -21,6 +21,7 @@
 
 #include "mapstore/human_layers.h"
 #include "mapstore/layers.h"
+#include "mapstore/static_map.h"
 #include "mapstore/tiled_layer.h"
 #include "mapstore/types.h"
 
@@ -135,6 +136,10 @@ class MapStore {
   void CreateToken(const TokenRecord& token);
   bool RevokeToken(const std::string& name);
   std::vector<TokenRecord> ListTokens();
+
+  // The site's static map (static_map.h), replaced as a whole; bumps the site's data version.
+  void PutStaticMap(const std::string& site_id, const StaticMap& map);
+  std::optional<StaticMap> GetStaticMap(const std::string& site_id);
 
   // Trained classifiers (map_store_models.cc). AddModel stores a new version (returned) of
   // record.kind, inactive; ActivateModel makes one version the kind's only active one (NotFound

@@ -132,6 +132,18 @@ CREATE TABLE floor_object_chunks(
   PRIMARY KEY(mission_id, first_t, last_t, count, digest)
 ) WITHOUT ROWID;
 )sql",
+    // 5 -> 6: the site's static map: the OctoMap (.bt) and its 2D projection (int8 cells,
+    // -1 unknown, 0 free, 100 occupied, rows from j0 upwards).
+    R"sql(
+CREATE TABLE static_maps(
+  site_id TEXT PRIMARY KEY REFERENCES sites(id),
+  cell_size REAL NOT NULL,
+  i0 INTEGER NOT NULL, j0 INTEGER NOT NULL, width INTEGER NOT NULL, height INTEGER NOT NULL,
+  cells BLOB NOT NULL,
+  octree BLOB NOT NULL,
+  updated_at REAL NOT NULL
+) WITHOUT ROWID;
+)sql",
 };
 
 }  // namespace

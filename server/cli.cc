@@ -29,6 +29,7 @@
 #include "server/csv_table.h"
 #include "server/demo_data.h"
 #include "server/floor_commands.h"
+#include "server/map_commands.h"
 #include "server/mission_files.h"
 #include "server/replay.h"
 #include "server/serve.h"
@@ -73,6 +74,7 @@ commands:
               (mission logs with ground truth; docs/mission_log.md)
   replay      --db DB [--config F] [--until TIME] [--frames N] DIR...
               (mission logs through the perception and tracking pipeline into the store)
+  export-map  --db DB --site SITE --out DIR   (static map: map.yaml + map.pgm for map_server, site.bt)
   serve       --db DB [--port 8080] [--bind 127.0.0.1] [--config FILE] [--web DIR] [--threads N]
   token create --db DB --role robot|operator|viewer --name NAME   (prints the token once)
   token revoke --db DB --name NAME
@@ -605,6 +607,7 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
       {"eval-dirt", EvalDirtCommand},
       {"sim", SimCommand},
       {"replay", ReplayCommand},
+      {"export-map", ExportMapCommand},
   };
   std::string name = args[0];
   size_t consumed = 1;

@@ -112,6 +112,11 @@ ReplayStats ReplayMission(const MissionLog& log, mapstore::MapStore& store,
   floor.extrinsics = info.floor_mount;
   floor.cell_size_m = site.cell_size;
 
+  // The static map grows with every replayed mission.
+  mapstore::OccupancyBuilder occupancy(config.static_map);
+  if (const auto stored = store.GetStaticMap(site.id)) occupancy.Load(stored->octree);
+  int lidar_seen = 0;
+
   mapstore::MissionData data;
   data.mission = {info.mission_id, site.id, info.robot, info.start_t, std::nullopt, true};
   data.poses = poses;
@@ -128,6 +133,15 @@ ReplayStats ReplayMission(const MissionLog& log, mapstore::MapStore& store,
         for (const auto& person : detector->Detect(cloud)) {
           const Eigen::Vector3d p = map_from_sensor * person.centroid.cast<double>();
           detections.push_back({frame.t, p.x(), p.y(), p.z(), person.probability});
+        }
+        if (config.static_map_every > 0 && lidar_seen++ % config.static_map_every == 0) {
+          std::vector<Eigen::Vector3f> points;
+          points.reserve(cloud.size() / 4 + 1);
+          const Eigen::Isometry3f to_map = map_from_sensor.cast<float>();
+          for (size_t k = 0; k < cloud.size(); k += 4) {
+            points.push_back(to_map * Eigen::Vector3f(cloud[k].x, cloud[k].y, cloud[k].z));
+          }
+          occupancy.AddScan(points, map_from_sensor.translation());
         }
         ++stats.lidar_frames;
       } else {
@@ -156,6 +170,7 @@ ReplayStats ReplayMission(const MissionLog& log, mapstore::MapStore& store,
   data.tracks = pipeline::TrackDetections(config.tracking, data.detections);
   data.mission.end_t = std::min(until, info.end_t);
   store.ImportMission(data);  // one transaction: all of the mission, or nothing
+  if (occupancy.scans() > 0) store.PutStaticMap(site.id, occupancy.Project(site.cell_size));
   stats.detections = static_cast<int>(detections.size());
   stats.tracks = static_cast<int>(data.tracks.size());
   stats.dirt_observations = static_cast<int>(data.dirt.size());

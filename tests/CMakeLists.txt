@@ -36,6 +36,7 @@ target_include_directories(floor_integration_test SYSTEM PRIVATE ${PCL_INCLUDE_D
 
 cleanmap_test(sim_integration_test
   SOURCES sim/sim_replay_test.cc
-  LIBS cleanmap_server
+  LIBS cleanmap_server opencv_core opencv_imgcodecs
   LABELS integration
   TIMEOUT 900)
+target_include_directories(sim_integration_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -9,8 +9,11 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "api/auth.h"
+#include "api/routes.h"
 #include "mapstore/map_store.h"
 #include "server/cli.h"
 #include "server/csv_table.h"
@@ -265,6 +268,86 @@ TEST_F(SimReplayTest, ReplayingAgainCountsOnceAndCorruptFramesAreSkipped) {
   EXPECT_EQ(partial["missions"][0]["lidar_frames"].get<int>() +
                 partial["missions"][0]["floor_frames"].get<int>(),
             50 - partial["missions"][0]["skipped_frames"].get<int>());
+}
+
+TEST_F(SimReplayTest, StaticMapMatchesTheWallsAndExportsForMapServer) {
+  const auto logs = Logs();
+  Cleanmap({"replay", "--db", dir_->File("static.db"), logs[0], logs[1]});
+  mapstore::MapStoreConfig config;
+  config.path = dir_->File("static.db");
+  auto store = std::make_unique<mapstore::MapStore>(config);
+  const auto map = store->GetStaticMap("supermarket");
+  ASSERT_TRUE(map);
+  const auto walls =
+      server::CsvTable::ReadFile((std::filesystem::path(logs[0]) / "truth" / "walls.csv").string());
+  // Occupied cells should lie on the true structure (within one cell of a box); cells inside the
+  // free aisles the robot drove should be free.
+  int occupied = 0, on_structure = 0, free = 0, free_in_structure = 0;
+  for (int32_t j = map->j0; j < map->j0 + map->height; ++j) {
+    for (int32_t i = map->i0; i < map->i0 + map->width; ++i) {
+      const int8_t v = map->At(i, j);
+      if (v < 0) continue;
+      const double x = (i + 0.5) * 0.2, y = (j + 0.5) * 0.2;
+      bool near = false, inside = false;
+      for (size_t r = 0; r < walls.row_count(); ++r) {
+        const double x0 = walls.Number(r, 0), y0 = walls.Number(r, 1), x1 = walls.Number(r, 2),
+                     y1 = walls.Number(r, 3);
+        near |= x > x0 - 0.25 && x < x1 + 0.25 && y > y0 - 0.25 && y < y1 + 0.25;
+        inside |= x > x0 + 0.15 && x < x1 - 0.15 && y > y0 + 0.15 && y < y1 - 0.15;
+      }
+      if (v > 0) {
+        ++occupied;
+        on_structure += near;
+      } else {
+        ++free;
+        free_in_structure += inside;
+      }
+    }
+  }
+  std::cout << "static map " << map->width << "x" << map->height << ": occupied " << occupied
+            << " (" << on_structure << " on walls or shelves), free " << free << " ("
+            << free_in_structure << " inside structure)\n";
+  EXPECT_GT(occupied, 200);
+  EXPECT_GT(on_structure, 0.85 * occupied);  // people are moving; they leave few marks
+  EXPECT_GT(free, 2000);
+  EXPECT_LT(free_in_structure, free / 50);
+  // Over the API: the PNG has one pixel per cell, the JSON says where it is.
+  {
+    api::ApiContext context(*store, api::ApiConfig{});
+    const auto router = api::BuildRouter(context);
+    const std::string token = api::IssueToken(*store, "viewer", api::Role::kViewer);
+    api::ApiRequest png;
+    png.method = "GET";
+    png.path = "/api/v1/sites/supermarket/static-map.png";
+    png.headers["authorization"] = "Bearer " + token;
+    const auto image = router->Dispatch(png);
+    ASSERT_EQ(image.status, 200) << image.body;
+    EXPECT_EQ(image.content_type, "image/png");
+    const auto decoded = cv::imdecode(cv::Mat(1, static_cast<int>(image.body.size()), CV_8U,
+                                              const_cast<char*>(image.body.data())),
+                                      cv::IMREAD_UNCHANGED);
+    EXPECT_EQ(decoded.cols, map->width);
+    EXPECT_EQ(decoded.rows, map->height);
+    api::ApiRequest meta = png;
+    meta.path = "/api/v1/sites/supermarket/static-map.json";
+    const auto json = nlohmann::json::parse(router->Dispatch(meta).body);
+    EXPECT_EQ(json["occupied_cells"], occupied);
+    api::ApiRequest none = png;
+    none.path = "/api/v1/sites/nowhere/static-map.png";
+    EXPECT_EQ(router->Dispatch(none).status, 404);
+  }
+  store.reset();
+  const auto exported = Cleanmap({"export-map", "--db", dir_->File("static.db"), "--site",
+                                  "supermarket", "--out", dir_->File("export")});
+  EXPECT_EQ(exported["width"], map->width);
+  std::ifstream yaml(dir_->File("export") + "/map.yaml");
+  std::stringstream text;
+  text << yaml.rdbuf();
+  EXPECT_NE(text.str().find("resolution: 0.2"), std::string::npos) << text.str();
+  const std::string header =
+      "P5\n" + std::to_string(map->width) + " " + std::to_string(map->height) + "\n255\n";
+  EXPECT_EQ(std::filesystem::file_size(dir_->File("export") + "/map.pgm"),
+            header.size() + static_cast<uintmax_t>(map->width) * map->height);
 }
 
 }  // namespace
