@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Replay throughput of the whole pipeline as a multiple of real time, and peak memory: simulates
 # a 5-minute supermarket mission with the real sensor rates (VLP-16 at 10 Hz, 0.2 degree steps;
-# floor camera 640x480 at 1 Hz), then replays it on one core.
+# floor camera 640x480 at 1 Hz), then replays it on this machine's two cores (detection on one,
+# OctoMap ray casting beside it).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${CLEANMAP_BUILD_DIR:-$root/build}
@@ -10,7 +11,7 @@ trap 'rm -rf "$work"' EXIT
 cd "$root"
 "$build/server/cleanmap" sim --site supermarket --days 1 --mission-hours 13 --mission-minutes 5 \
   --lidar-hz 10 --floor-hz 1 --seed 3 --out "$work/logs" >/dev/null
-/usr/bin/time -v taskset -c 0 "$build/server/cleanmap" replay --db "$work/map.db" "$work"/logs/* \
+/usr/bin/time -v "$build/server/cleanmap" replay --db "$work/map.db" "$work"/logs/* \
   >"$work/replay.json" 2>"$work/time.txt"
 python3 - "$work/replay.json" "$work/time.txt" <<'PY'
 import json, re, sys

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -116,6 +117,8 @@ ReplayStats ReplayMission(const MissionLog& log, mapstore::MapStore& store,
   mapstore::OccupancyBuilder occupancy(config.static_map);
   if (const auto stored = store.GetStaticMap(site.id)) occupancy.Load(stored->octree);
   int lidar_seen = 0;
+  // Ray casting into the OctoMap runs beside the detector, one scan at a time.
+  std::future<void> scan_in_flight;
 
   mapstore::MissionData data;
   data.mission = {info.mission_id, site.id, info.robot, info.start_t, std::nullopt, true};
@@ -141,7 +144,12 @@ ReplayStats ReplayMission(const MissionLog& log, mapstore::MapStore& store,
           for (size_t k = 0; k < cloud.size(); k += 4) {
             points.push_back(to_map * Eigen::Vector3f(cloud[k].x, cloud[k].y, cloud[k].z));
           }
-          occupancy.AddScan(points, map_from_sensor.translation());
+          if (scan_in_flight.valid()) scan_in_flight.get();
+          scan_in_flight = std::async(std::launch::async,
+                                      [&occupancy, scan = std::move(points),
+                                       origin = Eigen::Vector3d(map_from_sensor.translation())] {
+                                        occupancy.AddScan(scan, origin);
+                                      });
         }
         ++stats.lidar_frames;
       } else {
@@ -167,6 +175,7 @@ ReplayStats ReplayMission(const MissionLog& log, mapstore::MapStore& store,
     }
     progress.Update(++done);
   }
+  if (scan_in_flight.valid()) scan_in_flight.get();
   data.tracks = pipeline::TrackDetections(config.tracking, data.detections);
   data.mission.end_t = std::min(until, info.end_t);
   store.ImportMission(data);  // one transaction: all of the mission, or nothing

@@ -24,7 +24,7 @@ struct ReplayConfig {
   std::optional<double> until;            // replay frames up to this instant (UTC seconds)
   std::optional<int> max_frames;          // at most this many frames (lidar and floor)
   mapstore::StaticMapConfig static_map;   // the site's OctoMap
-  int static_map_every = 5;               // every n-th lidar frame goes into it (0: none)
+  int static_map_every = 10;              // every n-th lidar frame goes into it (0: none)
 };
 
 struct ReplayStats {
