@@ -8,7 +8,7 @@ target_link_libraries(api_bench PRIVATE cleanmap_api benchmark::benchmark cleanm
 
 add_executable(lidar_bench lidar_bench.cc)
 target_include_directories(lidar_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_link_libraries(lidar_bench PRIVATE cleanmap_perception_lidar benchmark::benchmark
+target_link_libraries(lidar_bench PRIVATE cleanmap_perception_lidar cleanmap_sim benchmark::benchmark
                       ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
                       cleanmap_warnings)
 

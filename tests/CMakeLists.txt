@@ -25,7 +25,7 @@ cleanmap_test(tracking_integration_test
 
 cleanmap_test(pipeline_integration_test
   SOURCES pipeline/online_learning_scene_test.cc
-  LIBS cleanmap_pipeline cleanmap_perception_lidar
+  LIBS cleanmap_pipeline cleanmap_perception_lidar cleanmap_sim
   LABELS integration)
 
 cleanmap_test(floor_integration_test

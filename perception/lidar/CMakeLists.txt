@@ -18,7 +18,7 @@ if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(perception_lidar_test
     SOURCES cloud_io_test.cc cluster_features_test.cc ring_clustering_test.cc
             svm_classifier_test.cc svm_training_test.cc detection_eval_test.cc
-    LIBS cleanmap_perception_lidar ${PCL_COMMON_LIBRARIES} ${PCL_SEARCH_LIBRARIES}
+    LIBS cleanmap_perception_lidar cleanmap_sim ${PCL_COMMON_LIBRARIES} ${PCL_SEARCH_LIBRARIES}
          ${PCL_KDTREE_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES} ${PCL_IO_LIBRARIES})
   target_include_directories(perception_lidar_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 endif()
