@@ -35,6 +35,8 @@ struct ApiConfig {
   pipeline::MissionTrackingConfig tracking;  // detectors and tracker of the trajectory pipeline
   pipeline::OnlineLearningConfig learning;   // off unless configured
   perception::FloorPipelineConfig floor;     // the floor camera and its pipeline
+  mapstore::StaticMapConfig static_map;      // the sites' OctoMaps from live lidar frames
+  int static_map_every = 10;                 // every n-th lidar frame of a site (0: none)
 };
 
 struct RenderedHeatmap {
@@ -98,6 +100,31 @@ class SiteModelCache {
   std::map<std::string, std::shared_ptr<const mapstore::SiteModel>> models_;
 };
 
+// Live lidar frames into each site's static map: every n-th frame of a site is ray-cast into an
+// in-memory OctoMap (continued from the stored one), which is stored when a mission ends.
+class StaticMapUpdater {
+ public:
+  StaticMapUpdater(mapstore::MapStore& store, const mapstore::StaticMapConfig& config, int every)
+      : store_(store), config_(config), every_(every) {}
+  void AddScan(const std::string& site_id, const std::vector<Eigen::Vector3f>& points,
+               const Eigen::Vector3d& origin);
+  bool WantsFrame(const std::string& site_id);  // counts the site's frames
+  void Store(const std::string& site_id);       // the site's map into the store, if it changed
+
+ private:
+  struct Site {
+    std::unique_ptr<mapstore::OccupancyBuilder> builder;
+    int64_t frames = 0;
+    size_t stored_scans = 0;
+  };
+  Site& SiteLocked(const std::string& site_id);
+  mapstore::MapStore& store_;
+  mapstore::StaticMapConfig config_;
+  int every_;
+  std::mutex mutex_;
+  std::map<std::string, Site> sites_;
+};
+
 class ApiContext {
  public:
   ApiContext(mapstore::MapStore& map_store, const ApiConfig& api_config)
@@ -109,7 +136,8 @@ class ApiContext {
         models(map_store),
         lidar(map_store, api_config.lidar, api_config.learning.keep_models),
         tracking(map_store, api_config.tracking),
-        learner(api_config.learning, perception::FeatureCount(api_config.lidar.layout), lidar) {}
+        learner(api_config.learning, perception::FeatureCount(api_config.lidar.layout), lidar),
+        static_maps(map_store, api_config.static_map, api_config.static_map_every) {}
 
   // The active lidar detector; 503 problem when its model cannot be loaded.
   std::shared_ptr<const perception::HumanDetector> LidarDetector();
@@ -123,7 +151,8 @@ class ApiContext {
   SiteModelCache models;
   pipeline::LidarModels lidar;
   pipeline::MissionTracking tracking;
-  pipeline::OnlineLearner learner;  // last: it trains models into `lidar`
+  pipeline::OnlineLearner learner;  // trains models into `lidar`
+  StaticMapUpdater static_maps;
 };
 
 }  // namespace cleanmap::api

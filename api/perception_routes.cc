@@ -100,6 +100,15 @@ void AddPerceptionRoutes(Router& router, ApiContext& context) {
          }
          const mapstore::Pose robot{*t, pose.x, pose.y, pose.yaw};
          context.store.AddSensorFrame(mission, "lidar", robot, detections);  // committed here
+         const std::string site = context.store.FindMission(mission)->site_id;
+         if (context.static_maps.WantsFrame(site)) {
+           std::vector<Eigen::Vector3f> points;
+           const Eigen::Isometry3f to_map = map_from_sensor.cast<float>();
+           for (size_t k = 0; k < cloud.size(); k += 4) {
+             points.push_back(to_map * Eigen::Vector3f(cloud[k].x, cloud[k].y, cloud[k].z));
+           }
+           context.static_maps.AddScan(site, points, map_from_sensor.translation());
+         }
          context.tracking.OnDetections(mission, "lidar", detections);
          context.learner.AddFrame(mission, *t, learning);
          context.metrics.CountIngest("lidar_frames", 1);

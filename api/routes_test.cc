@@ -266,7 +266,16 @@ TEST_F(RoutesTest, LidarFramesOfAMissionStoreMapFrameDetections) {
   const json mission = Json(Call("GET", "/api/v1/missions/scan", viewer_));
   EXPECT_EQ(mission["detections"], map["detections"].size());
   EXPECT_EQ(mission["poses"], 1);
-  EXPECT_EQ(Call("POST", "/api/v1/missions/scan/frames/lidar?x=1&y=2&yaw=0", robot_, scan,
+  // The frame went into the site's OctoMap; the static map is stored when the mission ends.
+  EXPECT_EQ(Call("GET", "/api/v1/sites/shop/static-map.json", viewer_).status, 404);
+  ASSERT_EQ(Call("POST", "/api/v1/missions/scan/end", robot_, "").status, 200);
+  const ApiResponse static_map = Call("GET", "/api/v1/sites/shop/static-map.json", viewer_);
+  ASSERT_EQ(static_map.status, 200) << static_map.body;
+  EXPECT_GT(Json(static_map)["occupied_cells"].get<int>(), 100);
+  EXPECT_GT(Json(static_map)["free_cells"].get<int>(), 1000);
+  EXPECT_EQ(Call("GET", "/api/v1/sites/shop/static-map.png", viewer_).content_type, "image/png");
+  ASSERT_EQ(Call("POST", "/api/v1/sites/shop/missions", robot_, R"({"id":"scan2"})").status, 201);
+  EXPECT_EQ(Call("POST", "/api/v1/missions/scan2/frames/lidar?x=1&y=2&yaw=0", robot_, scan,
                  "application/x-pcd")
                 .status,
             400);

@@ -129,6 +129,7 @@ void AddSiteRoutes(Router& router, ApiContext& context) {
                 const auto tracks = context.tracking.Trajectories(MissionOf(r));
                 store.EndMission(MissionOf(r), end, tracks);
                 context.tracking.Forget(MissionOf(r));
+                context.static_maps.Store(store.FindMission(MissionOf(r))->site_id);
                 context.learner.EndMission(MissionOf(r));
                 metrics.CountIngest("tracker_tracks", static_cast<double>(tracks.size()));
                 metrics.CountIngest("missions_ended", 1);

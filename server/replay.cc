@@ -200,6 +200,8 @@ int ReplayCommand(const std::vector<std::string>& args, std::ostream& out) {
   config.lidar = server.api.lidar;
   config.tracking = server.api.tracking;
   config.floor = server.api.floor;
+  config.static_map = server.api.static_map;
+  config.static_map_every = server.api.static_map_every;
   if (const auto until = cl.Optional("--until")) {
     const auto t = mapstore::ParseInstant(*until);
     if (!t) throw InvalidInput("--until must be an RFC 3339 time or Unix seconds");

@@ -245,6 +245,11 @@ void ApplyConfigFile(const std::string& path, ServerConfig* c) {
                    {"min_cell_pixels", Integer(&fl.min_cell_pixels)},
                    {"min_cell_dirt_samples", Integer(&fl.min_cell_dirt_samples)},
                    {"projection_stride_px", Integer(&fl.projection_stride_px)}};
+  keys["static_map"] = {{"resolution_m", Number(&c->api.static_map.resolution_m)},
+                        {"max_range_m", Number(&c->api.static_map.max_range_m)},
+                        {"z_min_m", Number(&c->api.static_map.z_min_m)},
+                        {"z_max_m", Number(&c->api.static_map.z_max_m)},
+                        {"every_nth_frame", Integer(&c->api.static_map_every)}};
   if (!root.is_object()) throw InvalidInput("config file '" + path + "' must hold an object");
   for (const auto& [section, values] : root.items()) {
     const auto s = keys.find(section);
@@ -293,6 +298,10 @@ void ValidateConfig(const ServerConfig& c) {
   } catch (const InvalidInput& e) {
     throw InvalidInput(std::string("config tracker/online_learning: ") + e.what());
   }
+  Require(c.api.static_map.resolution_m > 0.01 && c.api.static_map.max_range_m > 0 &&
+              c.api.static_map.z_min_m < c.api.static_map.z_max_m && c.api.static_map_every >= 0,
+          "static_map needs resolution_m > 0.01, max_range_m > 0, z_min_m < z_max_m and "
+          "every_nth_frame >= 0");
   try {
     perception::ValidateFloorPipelineConfig(c.api.floor);
   } catch (const InvalidInput& e) {

@@ -43,7 +43,9 @@
 //               "dirt_min_floor_fraction": 0.97, "dirt_components": 3,
 //               "dirt_training_blocks": 150, "dirt_em_iterations": 10, "dirt_threshold": 20,
 //               "cell_dirty_fraction": 0.05, "min_cell_pixels": 30, "min_cell_dirt_samples": 24,
-//               "projection_stride_px": 4}
+//               "projection_stride_px": 4},
+//     "static_map": {"resolution_m": 0.1, "max_range_m": 12, "z_min_m": 0.15, "z_max_m": 1.5,
+//                    "every_nth_frame": 10}   // lidar frames (live and replayed) into the OctoMap
 //   }
 #pragma once
 

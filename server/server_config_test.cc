@@ -104,6 +104,9 @@ TEST_F(ServerConfigTest, TrackerAndOnlineLearningSections) {
             std::string::npos);
   EXPECT_NE(ErrorOf(R"({"online_learning": {"human_min_speed": 3}})").find("human_min_speed"),
             std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"static_map": {"z_min_m": 2}})").find("z_min_m < z_max_m"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf(R"({"static_map": {"every_nth_frame": 5, "resolution_m": 0.2}})"), "");
 }
 
 }  // namespace
