@@ -82,6 +82,22 @@ const perception::DetectorModel* FindDetector(const perception::TrackerConfig& c
   return nullptr;
 }
 
+// The frames of every configured detector, in time order (detectors no longer configured are
+// skipped: their detections were stored before the configuration changed).
+std::vector<perception::DetectionFrame> TimeOrderedFrames(
+    const perception::TrackerConfig& config,
+    const std::map<std::string, std::vector<mapstore::Detection>>& detections) {
+  std::vector<perception::DetectionFrame> frames;
+  for (const auto& [name, list] : detections) {
+    const perception::DetectorModel* model = FindDetector(config, name);
+    if (model == nullptr) continue;
+    for (auto& f : FramesOf(*model, list)) frames.push_back(std::move(f));
+  }
+  std::stable_sort(frames.begin(), frames.end(),
+                   [](const auto& a, const auto& b) { return a.t < b.t; });
+  return frames;
+}
+
 void Apply(perception::PeopleTracker& tracker, const perception::DetectionFrame& f) {
   tracker.Process(f.detector, f.t, f.z, f.sensor_pose, f.tags);
 }
@@ -120,18 +136,13 @@ void MissionTracking::Validate(const std::string& detector,
   }
 }
 
-std::vector<perception::DetectionFrame> MissionTracking::StoredFrames(
+std::map<std::string, std::vector<mapstore::Detection>> MissionTracking::StoredDetections(
     const std::string& mission_id) {
-  std::vector<perception::DetectionFrame> frames;
+  std::map<std::string, std::vector<mapstore::Detection>> detections;
   for (const std::string& name : store_.ListDetectors(mission_id)) {
-    const perception::DetectorModel* model = FindDetector(config_.tracker, name);
-    if (model == nullptr) continue;  // stored before the configuration changed
-    const auto detections = store_.ReadDetections(mission_id, name);
-    for (auto& f : FramesOf(*model, detections)) frames.push_back(std::move(f));
+    detections[name] = store_.ReadDetections(mission_id, name);
   }
-  std::stable_sort(frames.begin(), frames.end(),
-                   [](const auto& a, const auto& b) { return a.t < b.t; });
-  return frames;
+  return detections;
 }
 
 std::shared_ptr<MissionTracking::LiveMission> MissionTracking::LiveFor(
@@ -147,7 +158,9 @@ std::shared_ptr<MissionTracking::LiveMission> MissionTracking::LiveFor(
   }
   // Rebuilt from what is stored, outside the map's lock (reading can take a while).
   auto live = std::make_shared<LiveMission>(config_);
-  for (const auto& frame : StoredFrames(mission_id)) Apply(live->tracker, frame);
+  for (const auto& frame : TimeOrderedFrames(config_.tracker, StoredDetections(mission_id))) {
+    Apply(live->tracker, frame);
+  }
   std::lock_guard lock(mutex_);
   const auto it = live_.find(mission_id);
   if (it != live_.end()) return it->second.first;  // another request rebuilt it meanwhile
@@ -187,26 +200,14 @@ LiveTracksView MissionTracking::Live(const std::string& mission_id) {
 }
 
 std::vector<mapstore::Track> MissionTracking::Trajectories(const std::string& mission_id) {
-  std::map<std::string, std::vector<mapstore::Detection>> detections;
-  for (const std::string& name : store_.ListDetectors(mission_id)) {
-    detections[name] = store_.ReadDetections(mission_id, name);
-  }
-  return TrackDetections(config_, detections);
+  return TrackDetections(config_, StoredDetections(mission_id));
 }
 
 std::vector<mapstore::Track> TrackDetections(
     const MissionTrackingConfig& config,
     const std::map<std::string, std::vector<mapstore::Detection>>& detections) {
-  std::vector<perception::DetectionFrame> frames;
-  for (const auto& [name, list] : detections) {
-    const perception::DetectorModel* model = FindDetector(config.tracker, name);
-    if (model == nullptr) continue;  // stored before the configuration changed
-    for (auto& f : FramesOf(*model, list)) frames.push_back(std::move(f));
-  }
-  std::stable_sort(frames.begin(), frames.end(),
-                   [](const auto& a, const auto& b) { return a.t < b.t; });
   perception::PeopleTracker tracker(config.tracker);
-  for (const auto& frame : frames) Apply(tracker, frame);
+  for (const auto& frame : TimeOrderedFrames(config.tracker, detections)) Apply(tracker, frame);
   std::vector<mapstore::Track> tracks;
   for (const auto& finished : tracker.TakeFinished(true)) {
     if (static_cast<int>(finished.points.size()) < config.min_track_points) continue;

@@ -68,7 +68,8 @@ class MissionTracking {
   struct LiveMission;
   // `rebuilt` tells whether this call built the tracker from the store.
   std::shared_ptr<LiveMission> LiveFor(const std::string& mission_id, bool* rebuilt = nullptr);
-  std::vector<perception::DetectionFrame> StoredFrames(const std::string& mission_id);
+  std::map<std::string, std::vector<mapstore::Detection>> StoredDetections(
+      const std::string& mission_id);
 
   mapstore::MapStore& store_;
   MissionTrackingConfig config_;
