@@ -127,9 +127,10 @@ void AddSiteRoutes(Router& router, ApiContext& context) {
                   throw NotFound("no mission '" + MissionOf(r) + "'");
                 }
                 const auto tracks = context.tracking.Trajectories(MissionOf(r));
+                // The static map first: the mission's layers see what its own scans mapped.
+                context.static_maps.Store(store.FindMission(MissionOf(r))->site_id);
                 store.EndMission(MissionOf(r), end, tracks);
                 context.tracking.Forget(MissionOf(r));
-                context.static_maps.Store(store.FindMission(MissionOf(r))->site_id);
                 context.learner.EndMission(MissionOf(r));
                 metrics.CountIngest("tracker_tracks", static_cast<double>(tracks.size()));
                 metrics.CountIngest("missions_ended", 1);

@@ -13,6 +13,7 @@ add_library(cleanmap_mapstore STATIC
   tiled_layer.cc
   time_format.cc
   time_slots.cc
+  visibility.cc
   zone_cells.cc)
 target_include_directories(cleanmap_mapstore PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cleanmap_mapstore PUBLIC Eigen3::Eigen
@@ -22,6 +23,6 @@ target_link_libraries(cleanmap_mapstore PUBLIC Eigen3::Eigen
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(mapstore_test
     SOURCES dirt_filter_test.cc grid_geometry_test.cc human_layers_test.cc map_store_test.cc planner_test.cc zone_cells_test.cc
-            tiled_layer_test.cc time_format_test.cc time_slots_test.cc
+            tiled_layer_test.cc time_format_test.cc time_slots_test.cc visibility_test.cc
     LIBS cleanmap_mapstore SQLite::SQLite3)
 endif()

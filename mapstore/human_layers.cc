@@ -5,6 +5,8 @@
 #include <limits>
 #include <optional>
 
+#include "mapstore/static_map.h"
+
 namespace cleanmap::mapstore {
 namespace {
 
@@ -207,9 +209,23 @@ void HumanLayerAccumulator::AddFootprintPath(const std::vector<Pose>& poses) {
   IntegrateRowDiffs(row_diffs);
 }
 
+bool HumanLayerAccumulator::UseStaticMap(const StaticMap& map) {
+  if (std::abs(map.cell_size - geometry_.cell_size()) > 1e-9 * geometry_.cell_size()) return false;
+  visibility_.emplace(map, config_.footprint_radius_m);
+  return true;
+}
+
 void HumanLayerAccumulator::StampDisc(TiledLayer& row_diffs, Position centre, int64_t dt_us) {
   if (dt_us <= 0) return;
   const double dt = static_cast<double>(dt_us);
+  if (visibility_) {
+    CellAdder starts(row_diffs), ends(row_diffs);
+    for (const CellRun& run : visibility_->VisibleRuns(geometry_.CellOf(centre))) {
+      starts.Add({run.i_begin, run.j}, dt);
+      ends.Add({run.i_end + 1, run.j}, -dt);
+    }
+    return;
+  }
   const double s = geometry_.cell_size();
   const double r = config_.footprint_radius_m;
   const int32_t j0 = static_cast<int32_t>(std::ceil((centre.y - r) / s - 0.5));

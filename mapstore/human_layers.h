@@ -8,12 +8,14 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "mapstore/grid_geometry.h"
 #include "mapstore/tiled_layer.h"
 #include "mapstore/time_slots.h"
 #include "mapstore/types.h"
+#include "mapstore/visibility.h"
 
 namespace cleanmap::mapstore {
 
@@ -37,6 +39,10 @@ class HumanLayerAccumulator {
 
   // points must be sorted by t with unique t (MapStore normalises tracks before this).
   void AddTrack(const std::vector<TrackPoint>& points);
+  // From now on footprints count only the cells the static map lets the robot see (see
+  // visibility.h). The map must outlive the accumulator; one with another cell size is ignored
+  // (returns false).
+  bool UseStaticMap(const StaticMap& map);
   // poses must be sorted by t. Each interval [t_k, t_k+1) counts the footprint around pose k.
   void AddFootprintPath(const std::vector<Pose>& poses);
   // Every cell of the inclusive box [min, max] is observed during [t0, t1).
@@ -70,6 +76,7 @@ class HumanLayerAccumulator {
   HumanSlotLayers* cached_layers_ = nullptr;
   std::vector<Visit> visits_;  // cells the current track entered, reused between tracks
   double rasterised_track_seconds_ = 0.0;
+  std::optional<VisibilityCalculator> visibility_;
 };
 
 }  // namespace cleanmap::mapstore

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "mapstore/static_map.h"
 #include "mapstore/time_format.h"
 
 namespace cleanmap::mapstore {
@@ -148,6 +149,37 @@ TEST_F(HumanLayersTest, FootprintCoversCellsWhoseCentreIsWithinTheRadius) {
     }
   }
   EXPECT_EQ(CountNonZero(observed), inside);
+}
+
+TEST_F(HumanLayersTest, WithAStaticMapOnlyVisibleCellsAreObserved) {
+  HumanLayerConfig config;
+  config.footprint_radius_m = 3.0;
+  auto acc = MakeAccumulator(config);
+  // A wall two cells thick at x in [1.0, 1.4), y in [-1, 1); free floor elsewhere.
+  StaticMap map;
+  map.i0 = -20;
+  map.j0 = -20;
+  map.width = map.height = 40;
+  map.cells.assign(1600, 0);
+  for (int32_t j = -5; j < 5; ++j) {
+    for (int32_t i = 5; i < 7; ++i) map.cells[static_cast<size_t>((j + 20) * 40 + i + 20)] = 100;
+  }
+  ASSERT_TRUE(acc.UseStaticMap(map));
+  acc.AddFootprintPath({{t0_, 0.1, 0.1, 0}, {t0_ + 4, 0.1, 0.1, 0}});
+  const TiledLayer& observed = acc.layers().at(mon10_).observed_seconds;
+  const GridGeometry g(0.2);
+  EXPECT_DOUBLE_EQ(observed.Get(g.CellOf({0.9, 0.1})), 4.0);   // before the wall
+  EXPECT_DOUBLE_EQ(observed.Get(g.CellOf({1.1, 0.1})), 4.0);   // its face
+  EXPECT_DOUBLE_EQ(observed.Get(g.CellOf({1.3, 0.1})), 0.0);   // its inside
+  EXPECT_DOUBLE_EQ(observed.Get(g.CellOf({2.5, 0.1})), 0.0);   // behind it
+  EXPECT_DOUBLE_EQ(observed.Get(g.CellOf({-2.5, 0.1})), 4.0);  // the other way
+  EXPECT_DOUBLE_EQ(observed.Get(g.CellOf({1.9, 2.3})), 4.0);   // past its end
+
+  // A map of another cell size is not used.
+  StaticMap coarse = map;
+  coarse.cell_size = 0.5;
+  auto other = MakeAccumulator(config);
+  EXPECT_FALSE(other.UseStaticMap(coarse));
 }
 
 TEST_F(HumanLayersTest, FootprintIntegratesAMovingRobotAndSkipsPoseGaps) {

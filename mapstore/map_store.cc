@@ -647,8 +647,9 @@ void MapStore::EndMission(const std::string& mission_id, std::optional<double> e
   Commit(tx);
 }
 
-void MapStore::ImportMission(const MissionData& data) {
+void MapStore::ImportMission(const MissionData& data, const StaticMap* static_map) {
   ValidateId(data.mission.id, "mission");
+  if (static_map) ValidateStaticMap(*static_map);
   ValidatePoses(data.poses);
   ValidateTracks(data.tracks);
   ValidateDirt(data.dirt);
@@ -690,6 +691,7 @@ void MapStore::ImportMission(const MissionData& data) {
   }
   InsertChunks("floor_object_chunks", m.id,
                std::span<const FloorObjectSighting>(data.floor_objects));
+  if (static_map) PutStaticMapLocked(m.site_id, *static_map);
   RecomputeMission(m.id);
   Commit(tx);
 }
@@ -722,6 +724,10 @@ void MapStore::RecomputeMission(const std::string& mission_id) {
       }
     }
   }
+  // The site's static map as it stands now decides what the robot could see; missions computed
+  // before the map existed keep their plain footprints until they are recomputed.
+  const std::optional<StaticMap> static_map = GetStaticMapLocked(m.site_id);
+  if (static_map) human.UseStaticMap(*static_map);
   if (poses.size() >= 2) {
     human.AddFootprintPath(poses);
   } else if (track_t0 <= track_t1) {

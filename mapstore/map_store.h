@@ -106,8 +106,10 @@ class MapStore {
                   std::span<const Track> tracks = {});
 
   // Replaces everything stored for data.mission.id by `data` and recomputes its contribution,
-  // all in one transaction: importing the same mission twice stores it once.
-  void ImportMission(const MissionData& data);
+  // all in one transaction: importing the same mission twice stores it once. A static map given
+  // with it replaces the site's in the same transaction, before the layers are computed, so the
+  // mission's own scans decide what it could see.
+  void ImportMission(const MissionData& data, const StaticMap* static_map = nullptr);
 
   // Layer queries. The result's NaN cells are unknown (never observed); see layers.h.
   TiledLayer QueryLayer(const std::string& site_id, LayerName layer, const LayerSelector& which);
@@ -163,6 +165,9 @@ class MapStore {
  private:
   Site GetSiteLocked(const std::string& id);
   Mission GetMissionLocked(const std::string& id);
+  std::optional<StaticMap> GetStaticMapLocked(const std::string& site_id);
+  void PutStaticMapLocked(const std::string& site_id, const StaticMap& map);
+  static void ValidateStaticMap(const StaticMap& map);
   template <typename T>
   void InsertChunks(const char* table, const std::string& mission_id, std::span<const T> records);
   template <typename T>

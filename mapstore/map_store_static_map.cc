@@ -15,12 +15,21 @@ double Now() {
 }  // namespace
 
 void MapStore::PutStaticMap(const std::string& site_id, const StaticMap& map) {
+  ValidateStaticMap(map);
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  PutStaticMapLocked(site_id, map);
+  Commit(tx);
+}
+
+void MapStore::ValidateStaticMap(const StaticMap& map) {
   if (map.width < 0 || map.height < 0 ||
       map.cells.size() != static_cast<size_t>(map.width) * static_cast<size_t>(map.height)) {
     throw InvalidInput("a static map needs width x height cells");
   }
-  std::lock_guard lock(mutex_);
-  Transaction tx(*db_);
+}
+
+void MapStore::PutStaticMapLocked(const std::string& site_id, const StaticMap& map) {
   GetSiteLocked(site_id);
   const std::string cells(reinterpret_cast<const char*>(map.cells.data()), map.cells.size());
   db_->Prepare(
@@ -37,11 +46,14 @@ void MapStore::PutStaticMap(const std::string& site_id, const StaticMap& map) {
       .Bind(9, Now())
       .Run();
   BumpDataVersion(site_id);
-  Commit(tx);
 }
 
 std::optional<StaticMap> MapStore::GetStaticMap(const std::string& site_id) {
   std::lock_guard lock(mutex_);
+  return GetStaticMapLocked(site_id);
+}
+
+std::optional<StaticMap> MapStore::GetStaticMapLocked(const std::string& site_id) {
   Statement s = db_->Prepare(
       "SELECT cell_size, i0, j0, width, height, cells, octree FROM static_maps WHERE site_id = ?");
   s.Bind(1, site_id);

@@ -178,8 +178,10 @@ ReplayStats ReplayMission(const MissionLog& log, mapstore::MapStore& store,
   if (scan_in_flight.valid()) scan_in_flight.get();
   data.tracks = pipeline::TrackDetections(config.tracking, data.detections);
   data.mission.end_t = std::min(until, info.end_t);
-  store.ImportMission(data);  // one transaction: all of the mission, or nothing
-  if (occupancy.scans() > 0) store.PutStaticMap(site.id, occupancy.Project(site.cell_size));
+  // One transaction: all of the mission and the static map it extended, or nothing.
+  std::optional<mapstore::StaticMap> static_map;
+  if (occupancy.scans() > 0) static_map = occupancy.Project(site.cell_size);
+  store.ImportMission(data, static_map ? &*static_map : nullptr);
   stats.detections = static_cast<int>(detections.size());
   stats.tracks = static_cast<int>(data.tracks.size());
   stats.dirt_observations = static_cast<int>(data.dirt.size());

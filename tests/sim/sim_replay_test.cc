@@ -311,6 +311,40 @@ TEST_F(SimReplayTest, StaticMapMatchesTheWallsAndExportsForMapServer) {
   EXPECT_GT(on_structure, 0.85 * occupied);  // people are moving; they leave few marks
   EXPECT_GT(free, 2000);
   EXPECT_LT(free_in_structure, free / 50);
+  // observed_seconds is honest: the second mission was computed with the static map, so the
+  // inside of shelves and walls (more than a cell behind their faces) was not observed, while
+  // the aisles around them were.
+  const auto log1 = server::ReadMissionLog(logs[1]);
+  const auto observed_layer =
+      store->ReadMissionLayer(log1.info.mission_id, mapstore::StoredLayer::kObservedSeconds);
+  int interior = 0, interior_observed = 0, open_floor = 0, open_observed = 0;
+  for (int32_t j = map->j0; j < map->j0 + map->height; ++j) {
+    for (int32_t i = map->i0; i < map->i0 + map->width; ++i) {
+      const double x = (i + 0.5) * 0.2, y = (j + 0.5) * 0.2;
+      bool deep_inside = false, clear = true;
+      for (size_t r = 0; r < walls.row_count(); ++r) {
+        const double x0 = walls.Number(r, 0), y0 = walls.Number(r, 1), x1 = walls.Number(r, 2),
+                     y1 = walls.Number(r, 3);
+        deep_inside |= x > x0 + 0.3 && x < x1 - 0.3 && y > y0 + 0.3 && y < y1 - 0.3;
+        clear &= !(x > x0 - 0.5 && x < x1 + 0.5 && y > y0 - 0.5 && y < y1 + 0.5);
+      }
+      const double seen = observed_layer.Get({i, j});
+      const bool was_observed = !std::isnan(seen) && seen > 0;
+      if (deep_inside) {
+        ++interior;
+        interior_observed += was_observed;
+      } else if (clear && map->At(i, j) == 0) {
+        ++open_floor;
+        open_observed += was_observed;
+      }
+    }
+  }
+  std::cout << "observed: " << interior_observed << " of " << interior
+            << " cells inside structure, " << open_observed << " of " << open_floor
+            << " mapped free cells\n";
+  ASSERT_GT(interior, 50);
+  EXPECT_LT(interior_observed, interior / 10);
+  EXPECT_GT(open_observed, open_floor / 2);
   // Over the API: the PNG has one pixel per cell, the JSON says where it is.
   {
     api::ApiContext context(*store, api::ApiConfig{});
