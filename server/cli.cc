@@ -29,6 +29,7 @@
 #include "server/csv_table.h"
 #include "server/demo_data.h"
 #include "server/floor_commands.h"
+#include "server/laser_commands.h"
 #include "server/map_commands.h"
 #include "server/mission_files.h"
 #include "server/replay.h"
@@ -68,6 +69,9 @@ commands:
               [--ignore M.png] [--out-mask M.png]   (JSON: floor plane, objects, dirt blocks)
   eval-dirt   --images DIR --masks DIR [--intrinsics fx,fy,cx,cy] [--config F] [--points 20]
               (pixel TPR/FPR over thresholds, AUC, IoU; NAME.depth.png beside an image: full pipeline)
+  train-legs  --positive LABELLED.csv[,...] --negative SCANS.csv[,...] --out FOREST.yml
+              [--trees 60] [--holdout LABELLED.csv]   (leg_tracker-style scan CSV)
+  detect-legs --scans SCANS.csv [--model FOREST.yml]   (JSON people per scan, laser frame)
   sim         --site supermarket|airport|warehouse --days N --out DIR [--seed S] [--start DATE]
               [--timezone Z] [--mission-hours 7,13] [--mission-minutes M] [--lidar-hz H]
               [--floor-hz H] [--azimuth-step DEG] [--floor-width PX] [--spills N]
@@ -605,6 +609,8 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
       {"eval-tracks", EvalTracks},
       {"detect-floor", DetectFloorCommand},
       {"eval-dirt", EvalDirtCommand},
+      {"train-legs", TrainLegsCommand},
+      {"detect-legs", DetectLegsCommand},
       {"sim", SimCommand},
       {"replay", ReplayCommand},
       {"export-map", ExportMapCommand},

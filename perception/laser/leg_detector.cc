@@ -8,6 +8,9 @@ namespace cleanmap::perception {
 LegDetector::LegDetector(LegClassifier classifier, LegDetectorConfig config)
     : classifier_(std::move(classifier)), config_(config) {}
 
+LegDetector::LegDetector(LegDetectorConfig config)
+    : LegDetector(LegClassifier::Load(config.model_path), config) {}
+
 std::vector<LegCandidate> LegDetector::DetectLegs(const LaserScan& scan) const {
   const std::vector<ScanSegment> segments = SegmentScan(scan, config_.segmentation);
   std::vector<LegFeatures> features;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "perception/laser/laser_scan.h"
@@ -13,6 +14,7 @@
 namespace cleanmap::perception {
 
 struct LegDetectorConfig {
+  std::string model_path = "data/models/legs/leg_forest.yml.gz";  // LegClassifier::Save output
   SegmentationConfig segmentation;
   double leg_threshold = 0.7;          // forest vote fraction for a leg (classes balanced)
   double max_pair_distance_m = 0.6;    // two legs this close belong to one person
@@ -33,6 +35,8 @@ struct LegPerson {
 class LegDetector {
  public:
   LegDetector(LegClassifier classifier, LegDetectorConfig config);
+  // Loads config.model_path (InvalidInput if it is not a leg forest).
+  explicit LegDetector(LegDetectorConfig config);
 
   std::vector<LegCandidate> DetectLegs(const LaserScan& scan) const;
   std::vector<LegPerson> DetectPeople(const LaserScan& scan) const;
