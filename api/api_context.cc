@@ -1,6 +1,7 @@
 #include "api/api_context.h"
 
 #include "api/api_types.h"
+#include "common/errors.h"
 
 namespace cleanmap::api {
 
@@ -65,6 +66,18 @@ std::shared_ptr<const perception::HumanDetector> ApiContext::LidarDetector() {
   } catch (const pipeline::ModelUnavailable& e) {
     throw ApiError(503, "Detector unavailable", e.what());
   }
+}
+
+std::shared_ptr<const perception::LegDetector> ApiContext::LegDetector() {
+  std::lock_guard lock(leg_detector_mutex_);
+  if (!leg_detector_) {
+    try {
+      leg_detector_ = std::make_shared<const perception::LegDetector>(config.legs);
+    } catch (const InvalidInput& e) {
+      throw ApiError(503, "Detector unavailable", e.what());
+    }
+  }
+  return leg_detector_;
 }
 
 StaticMapUpdater::Site& StaticMapUpdater::SiteLocked(const std::string& site_id) {

@@ -17,6 +17,7 @@
 #include "mapstore/planner.h"
 #include "perception/common/frames.h"
 #include "perception/floor/floor_pipeline.h"
+#include "perception/laser/leg_detector.h"
 #include "perception/lidar/human_detector.h"
 #include "pipeline/lidar_models.h"
 #include "pipeline/mission_tracking.h"
@@ -35,6 +36,8 @@ struct ApiConfig {
   pipeline::MissionTrackingConfig tracking;  // detectors and tracker of the trajectory pipeline
   pipeline::OnlineLearningConfig learning;   // off unless configured
   perception::FloorPipelineConfig floor;     // the floor camera and its pipeline
+  perception::LegDetectorConfig legs;        // the 2D laser's leg detector
+  perception::Extrinsics laser_extrinsics;   // 2D laser pose in the robot frame
   mapstore::StaticMapConfig static_map;      // the sites' OctoMaps from live lidar frames
   int static_map_every = 10;                 // every n-th lidar frame of a site (0: none)
 };
@@ -141,6 +144,8 @@ class ApiContext {
 
   // The active lidar detector; 503 problem when its model cannot be loaded.
   std::shared_ptr<const perception::HumanDetector> LidarDetector();
+  // The 2D laser's leg detector, loaded on first use; ApiError 503 if its model cannot be read.
+  std::shared_ptr<const perception::LegDetector> LegDetector();
 
   mapstore::MapStore& store;
   ApiConfig config;
@@ -153,6 +158,10 @@ class ApiContext {
   pipeline::MissionTracking tracking;
   pipeline::OnlineLearner learner;  // trains models into `lidar`
   StaticMapUpdater static_maps;
+
+ private:
+  std::mutex leg_detector_mutex_;
+  std::shared_ptr<const perception::LegDetector> leg_detector_;
 };
 
 }  // namespace cleanmap::api

@@ -30,6 +30,18 @@ components:
     slot: {name: slot, in: query, description: "slot label (e.g. mon-08) or now; one of slot or mission", schema: {type: string}}
     missionQuery: {name: mission, in: query, description: "a mission id; one of slot or mission", schema: {type: string}}
   schemas:
+    LaserScan:
+      type: object
+      required: [angle_min, angle_increment, range_min, range_max, ranges]
+      properties:
+        angle_min: {type: number}
+        angle_increment: {type: number, exclusiveMinimum: 0}
+        range_min: {type: number, minimum: 0}
+        range_max: {type: number}
+        ranges:
+          type: array
+          maxItems: 100000
+          items: {oneOf: [{type: number}, {type: "null"}]}
     Problem:
       type: object
       properties:
@@ -579,6 +591,57 @@ paths:
         "404": {$ref: "#/components/responses/Problem"}
         "409": {$ref: "#/components/responses/Problem"}
         "415": {$ref: "#/components/responses/Problem"}
+  /api/v1/perception/scan2d:
+    post:
+      summary: one 2D laser scan through the leg detector, answered in the laser frame (robot)
+      description: >-
+        JSON {angle_min, angle_increment (rad, > 0), range_min, range_max (m), ranges: [m or
+        null for no return]}; beam k points at angle_min + k * angle_increment, counter-clockwise
+        from the laser's x axis. Segments of the scan are classified as legs by a random forest;
+        two legs closer than 0.6 m are one person at their midpoint, a lone confident leg is a
+        person whose other leg is hidden.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/LaserScan"}
+      responses:
+        "200": {description: "people: x, y (laser frame, m), legs (1 or 2), probability"}
+        "400": {$ref: "#/components/responses/Problem"}
+        "415": {$ref: "#/components/responses/Problem"}
+        "503": {$ref: "#/components/responses/Problem"}
+  /api/v1/missions/{mission}/frames/scan2d:
+    post:
+      summary: a 2D laser scan of the mission (robot); people from legs become "legs" detections
+      description: >-
+        As /perception/scan2d, plus `t` (RFC 3339 or Unix seconds) and `pose` {x, y, yaw}, the
+        robot pose in the map frame; the laser's mount in the robot frame is configured (`legs`
+        section). The people are committed as detections of the "legs" detector with the laser's
+        map pose (the tracker's polar model), the pose as a robot pose, and they feed the
+        mission's live tracker.
+      parameters:
+        - {$ref: "#/components/parameters/mission"}
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              allOf:
+                - {$ref: "#/components/schemas/LaserScan"}
+                - type: object
+                  required: [t, pose]
+                  properties:
+                    t: {oneOf: [{type: string}, {type: number}]}
+                    pose:
+                      type: object
+                      properties: {x: {type: number}, y: {type: number}, yaw: {type: number}}
+      responses:
+        "200": {description: "people in the map frame, committed"}
+        "400": {$ref: "#/components/responses/Problem"}
+        "404": {$ref: "#/components/responses/Problem"}
+        "409": {$ref: "#/components/responses/Problem"}
+        "415": {$ref: "#/components/responses/Problem"}
+        "503": {$ref: "#/components/responses/Problem"}
   /api/v1/sites/{site}/static-map.png:
     get:
       summary: the site's static map (OctoMap projected to the site's cells), +y up

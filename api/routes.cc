@@ -12,6 +12,7 @@ std::unique_ptr<Router> BuildRouter(ApiContext& context) {
   AddPerceptionRoutes(*router, context);
   AddTrackingRoutes(*router, context);
   AddFloorRoutes(*router, context);
+  AddLaserRoutes(*router, context);
   AddStaticMapRoutes(*router, context);
   AddModelRoutes(*router, context);
   return router;

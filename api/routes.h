@@ -21,6 +21,7 @@ void AddZoneRoutes(Router& router, ApiContext& context);        // zones, when a
 void AddPerceptionRoutes(Router& router, ApiContext& context);  // lidar frames and detectors
 void AddTrackingRoutes(Router& router, ApiContext& context);    // detections and live tracks
 void AddFloorRoutes(Router& router, ApiContext& context);       // floor RGB-D frames
+void AddLaserRoutes(Router& router, ApiContext& context);       // 2D laser scans (legs)
 void AddStaticMapRoutes(Router& router, ApiContext& context);   // the site's static map
 void AddModelRoutes(Router& router, ApiContext& context);       // classifier versions, learning
 

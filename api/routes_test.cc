@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -287,6 +288,56 @@ TEST_F(RoutesTest, LidarFramesOfAMissionStoreMapFrameDetections) {
                  "application/x-pcd")
                 .status,
             409);  // m1 has ended
+}
+
+TEST_F(RoutesTest, LaserScansOfAMissionBecomeLegDetectionsAndLiveTracks) {
+  ASSERT_EQ(Call("POST", "/api/v1/sites", operator_, R"({"id":"hall","timezone":"UTC"})").status,
+            201);
+  ASSERT_EQ(Call("POST", "/api/v1/sites/hall/missions", robot_, R"({"id":"walk"})").status, 201);
+  // A person (two legs 0.22 m apart) walking across in front of the robot at (5, 5) facing +x,
+  // a wall 6 m ahead; 10 scans at 10 Hz.
+  const double t0 = 1796637600;
+  int people_seen = 0;
+  for (int k = 0; k < 10; ++k) {
+    const double px = 2.5, py = -0.5 + 0.1 * k;
+    json scan = {{"t", t0 + 0.1 * k},      {"pose", {{"x", 5.0}, {"y", 5.0}, {"yaw", 0.0}}},
+                 {"angle_min", -M_PI / 2}, {"angle_increment", 0.00613592},
+                 {"range_min", 0.02},      {"range_max", 11.0}};
+    json ranges = json::array();
+    for (int b = 0; b < 512; ++b) {
+      const double a = -M_PI / 2 + b * 0.00613592, dx = std::cos(a), dy = std::sin(a);
+      double best = dx > 1e-6 ? 6.0 / dx : 1e9;
+      for (const double ly : {py - 0.11, py + 0.11}) {
+        const double bb = -(px * dx + ly * dy), c = px * px + ly * ly - 0.07 * 0.07;
+        const double disc = bb * bb - c;
+        if (disc >= 0 && -bb - std::sqrt(disc) > 0) best = std::min(best, -bb - std::sqrt(disc));
+      }
+      ranges.push_back(best <= 11.0 ? json(best) : json(nullptr));
+    }
+    scan["ranges"] = ranges;
+    const ApiResponse r = Call("POST", "/api/v1/missions/walk/frames/scan2d", robot_, scan.dump());
+    ASSERT_EQ(r.status, 200) << r.body;
+    const json answer = Json(r);
+    for (const auto& p : answer["people"]) {
+      EXPECT_NEAR(p["x"].get<double>(), 5.0 + px, 0.1);
+      EXPECT_NEAR(p["y"].get<double>(), 5.0 + py, 0.1);
+      ++people_seen;
+    }
+  }
+  EXPECT_GE(people_seen, 8);
+  EXPECT_EQ(Json(Call("GET", "/api/v1/missions/walk", viewer_))["detections"], people_seen);
+  const json live = Json(Call("GET", "/api/v1/missions/walk/tracks/live", viewer_));
+  ASSERT_EQ(live["tracks"].size(), 1u) << live.dump();
+  // Stateless: the same scan answers in the laser frame.
+  json last = {{"angle_min", -0.5},
+               {"angle_increment", 0.01},
+               {"range_min", 0.02},
+               {"range_max", 11.0},
+               {"ranges", json::array({1.0, nullptr, 2.0})}};
+  const ApiResponse stateless = Call("POST", "/api/v1/perception/scan2d", robot_, last.dump());
+  ASSERT_EQ(stateless.status, 200) << stateless.body;
+  EXPECT_EQ(Json(stateless)["frame"], "laser");
+  EXPECT_TRUE(Json(stateless)["people"].empty());
 }
 
 TEST_F(RoutesTest, OpenApiDescribesEveryRegisteredRoute) {

@@ -74,7 +74,8 @@ commands:
   detect-legs --scans SCANS.csv [--model FOREST.yml]   (JSON people per scan, laser frame)
   sim         --site supermarket|airport|warehouse --days N --out DIR [--seed S] [--start DATE]
               [--timezone Z] [--mission-hours 7,13] [--mission-minutes M] [--lidar-hz H]
-              [--floor-hz H] [--azimuth-step DEG] [--floor-width PX] [--spills N]
+              [--floor-hz H] [--scan-hz H] [--azimuth-step DEG] [--floor-width PX] [--spills N]
+              [--objects N]
               (mission logs with ground truth; docs/mission_log.md)
   replay      --db DB [--config F] [--until TIME] [--frames N] DIR...
               (mission logs through the perception and tracking pipeline into the store)

@@ -34,31 +34,31 @@ int TrainLegsCommand(const std::vector<std::string>& args, std::ostream& out) {
   const auto holdout = cl.Optional("--holdout");
   perception::LegTrainingSet train, test;
   for (const std::string& path : SplitList(cl.Required("--positive"))) {
-    train.Append(perception::LegSamplesFromPositiveScans(
-        perception::ReadScanCsvFile(path, true), segmentation));
+    train.Append(perception::LegSamplesFromPositiveScans(perception::ReadScanCsvFile(path, true),
+                                                         segmentation));
   }
   for (const std::string& path : SplitList(cl.Required("--negative"))) {
     auto scans = perception::ReadScanCsvFile(path, false);
-    const auto split = holdout ? scans.begin() + static_cast<std::ptrdiff_t>(scans.size() * 3 / 4)
-                               : scans.end();
+    const auto split =
+        holdout ? scans.begin() + static_cast<std::ptrdiff_t>(scans.size() * 3 / 4) : scans.end();
     train.Append(perception::LegSamplesFromNegativeScans({scans.begin(), split}, segmentation));
     test.Append(perception::LegSamplesFromNegativeScans({split, scans.end()}, segmentation));
   }
   if (holdout) {
-    test.Append(perception::LegSamplesFromPositiveScans(
-        perception::ReadScanCsvFile(*holdout, true), segmentation));
+    test.Append(perception::LegSamplesFromPositiveScans(perception::ReadScanCsvFile(*holdout, true),
+                                                        segmentation));
   }
   const auto classifier = perception::LegClassifier::Train(train.samples, train.labels, forest);
   classifier.Save(cl.Required("--out"));
   int legs = 0;
   for (int l : train.labels) legs += l;
-  nlohmann::json result = {{"samples", train.samples.size()}, {"legs", legs}, {"trees", forest.trees}};
+  nlohmann::json result = {
+      {"samples", train.samples.size()}, {"legs", legs}, {"trees", forest.trees}};
   if (holdout) {
     const auto score = perception::EvaluateLegClassifier(
         classifier, test, perception::LegDetectorConfig{}.leg_threshold);
-    result["holdout"] = {{"precision", score.precision()},
-                         {"recall", score.recall()},
-                         {"f1", score.f1()}};
+    result["holdout"] = {
+        {"precision", score.precision()}, {"recall", score.recall()}, {"f1", score.f1()}};
   }
   out << result.dump() << "\n";
   return 0;

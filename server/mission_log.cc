@@ -1,10 +1,13 @@
 #include "server/mission_log.h"
 
+#include <charconv>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "common/errors.h"
 #include "mapstore/time_format.h"
+#include "perception/laser/scan_csv.h"
 #include "server/csv_table.h"
 
 namespace cleanmap::server {
@@ -49,27 +52,28 @@ double Instant(const json& j, const char* key, const std::string& where) {
 }  // namespace
 
 void WriteMissionInfo(const std::filesystem::path& dir, const MissionLogInfo& i) {
-  const json j = {{"format", "cleanmap-mission-log"},
-                  {"version", 1},
-                  {"site",
-                   {{"id", i.site.id},
-                    {"name", i.site.name},
-                    {"timezone", i.site.timezone},
-                    {"cell_size", i.site.cell_size},
-                    {"slot_minutes", i.site.slot_minutes}}},
-                  {"mission",
-                   {{"id", i.mission_id},
-                    {"robot", i.robot},
-                    {"start", mapstore::FormatRfc3339(i.start_t)},
-                    {"end", mapstore::FormatRfc3339(i.end_t)}}},
-                  {"lidar", {{"mount", MountToJson(i.lidar_mount)}}},
-                  {"floor_camera",
-                   {{"mount", MountToJson(i.floor_mount)},
-                    {"intrinsics",
-                     {{"fx", i.floor_intrinsics.fx},
-                      {"fy", i.floor_intrinsics.fy},
-                      {"cx", i.floor_intrinsics.cx},
-                      {"cy", i.floor_intrinsics.cy}}}}}};
+  json j = {{"format", "cleanmap-mission-log"},
+            {"version", 1},
+            {"site",
+             {{"id", i.site.id},
+              {"name", i.site.name},
+              {"timezone", i.site.timezone},
+              {"cell_size", i.site.cell_size},
+              {"slot_minutes", i.site.slot_minutes}}},
+            {"mission",
+             {{"id", i.mission_id},
+              {"robot", i.robot},
+              {"start", mapstore::FormatRfc3339(i.start_t)},
+              {"end", mapstore::FormatRfc3339(i.end_t)}}},
+            {"lidar", {{"mount", MountToJson(i.lidar_mount)}}},
+            {"floor_camera",
+             {{"mount", MountToJson(i.floor_mount)},
+              {"intrinsics",
+               {{"fx", i.floor_intrinsics.fx},
+                {"fy", i.floor_intrinsics.fy},
+                {"cx", i.floor_intrinsics.cx},
+                {"cy", i.floor_intrinsics.cy}}}}}};
+  if (i.laser_mount) j["laser2d"] = {{"mount", MountToJson(*i.laser_mount)}};
   std::ofstream out(dir / "mission.json");
   out << j.dump(2) << "\n";
   if (!out) throw InvalidInput((dir / "mission.json").string() + ": cannot write");
@@ -110,6 +114,10 @@ MissionLog ReadMissionLog(const std::filesystem::path& dir) {
   i.floor_intrinsics = {Number(k, "fx", where), Number(k, "fy", where), Number(k, "cx", where),
                         Number(k, "cy", where)};
 
+  if (j.contains("laser2d")) {
+    i.laser_mount = MountFromJson(j["laser2d"]["mount"], where + ": laser2d.mount");
+  }
+
   const CsvTable poses = CsvTable::ReadFile((dir / "poses.csv").string());
   const size_t pt = poses.Column("t"), px = poses.Column("x"), py = poses.Column("y"),
                pyaw = poses.Column("yaw");
@@ -131,7 +139,44 @@ MissionLog ReadMissionLog(const std::filesystem::path& dir) {
       log.floor.push_back({floor.Instant(r, ft), floor.Field(r, fc), floor.Field(r, fd)});
     }
   }
+  if (std::filesystem::exists(dir / "scan2d.csv")) {
+    if (!i.laser_mount) throw InvalidInput(where + ": scan2d.csv needs laser2d.mount");
+    // Only each row's time here: the scans themselves are read when they are replayed.
+    std::ifstream scans(dir / "scan2d.csv");
+    std::string line;
+    size_t number = 0;
+    while (true) {
+      const std::streamoff offset = scans.tellg();
+      if (!std::getline(scans, line)) break;
+      ++number;
+      if (line.empty() || line[0] == '#') continue;
+      const size_t c1 = line.find(','), c2 = line.find(',', c1 + 1);
+      int64_t sec = 0, nsec = 0;
+      const char* b = line.data();
+      if (c1 == std::string::npos || c2 == std::string::npos ||
+          std::from_chars(b, b + c1, sec).ptr != b + c1 ||
+          std::from_chars(b + c1 + 1, b + c2, nsec).ptr != b + c2) {
+        throw InvalidInput((dir / "scan2d.csv").string() + " line " + std::to_string(number) +
+                           ": a row starts with stamp_sec,stamp_nsec");
+      }
+      log.scans.push_back({static_cast<double>(sec) + static_cast<double>(nsec) * 1e-9, offset});
+    }
+  }
   return log;
+}
+
+Scan2dReader::Scan2dReader(const MissionLog& log)
+    : in_(log.dir / "scan2d.csv"), path_((log.dir / "scan2d.csv").string()) {}
+
+perception::LaserScan Scan2dReader::Read(const Scan2dRef& ref) {
+  in_.clear();
+  in_.seekg(ref.offset);
+  std::string line;
+  if (!std::getline(in_, line)) throw InvalidInput(path_ + ": cannot read the scan row");
+  std::istringstream row(line);
+  auto scans = perception::ReadScanCsv(row, false);
+  if (scans.size() != 1) throw InvalidInput(path_ + ": not a scan row");
+  return std::move(scans[0].scan);
 }
 
 }  // namespace cleanmap::server

@@ -11,12 +11,15 @@
 #pragma once
 
 #include <filesystem>
+#include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "mapstore/types.h"
 #include "perception/common/frames.h"
 #include "perception/floor/floor_types.h"
+#include "perception/laser/laser_scan.h"
 
 namespace cleanmap::server {
 
@@ -27,6 +30,7 @@ struct MissionLogInfo {
   perception::Extrinsics lidar_mount;
   perception::Extrinsics floor_mount;
   perception::CameraIntrinsics floor_intrinsics;
+  std::optional<perception::Extrinsics> laser_mount;  // the 2D laser, when the log has scans
 };
 
 struct LidarFrameRef {
@@ -39,16 +43,35 @@ struct FloorFrameRef {
   std::string color, depth;  // relative to floor/
 };
 
+// A scan's row in scan2d.csv: read when it is replayed, so a long mission's scans are never all
+// in memory.
+struct Scan2dRef {
+  double t = 0;
+  std::streamoff offset = 0;  // of the row in scan2d.csv
+};
+
 struct MissionLog {
   std::filesystem::path dir;
   MissionLogInfo info;
   std::vector<mapstore::Pose> poses;
   std::vector<LidarFrameRef> lidar;
   std::vector<FloorFrameRef> floor;
+  std::vector<Scan2dRef> scans;
 };
 
 // Reads the index files (not the frames). Throws InvalidInput naming the file and line.
 MissionLog ReadMissionLog(const std::filesystem::path& dir);
+
+// Reads scans of a log's scan2d.csv by reference; InvalidInput for a corrupt row.
+class Scan2dReader {
+ public:
+  explicit Scan2dReader(const MissionLog& log);
+  perception::LaserScan Read(const Scan2dRef& ref);
+
+ private:
+  std::ifstream in_;
+  std::string path_;
+};
 
 void WriteMissionInfo(const std::filesystem::path& dir, const MissionLogInfo& info);
 

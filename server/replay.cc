@@ -89,11 +89,12 @@ ReplayStats ReplayMission(const MissionLog& log, mapstore::MapStore& store,
             [](const mapstore::Pose& a, const mapstore::Pose& b) { return a.t < b.t; });
   if (poses.empty()) throw InvalidInput(log.dir.string() + ": no robot poses before --until");
 
-  // Frames of both sensors, in time order.
+  // Frames of all sensors, in time order.
   struct Frame {
     double t;
     const LidarFrameRef* lidar;
     const FloorFrameRef* floor;
+    const Scan2dRef* scan = nullptr;
   };
   std::vector<Frame> frames;
   for (const auto& f : log.lidar) {
@@ -102,12 +103,21 @@ ReplayStats ReplayMission(const MissionLog& log, mapstore::MapStore& store,
   for (const auto& f : log.floor) {
     if (f.t <= until) frames.push_back({f.t, nullptr, &f});
   }
+  for (const auto& f : log.scans) {
+    if (f.t <= until) frames.push_back({f.t, nullptr, nullptr, &f});
+  }
   std::stable_sort(frames.begin(), frames.end(),
                    [](const Frame& a, const Frame& b) { return a.t < b.t; });
   if (static_cast<int>(frames.size()) > max_frames) frames.resize(static_cast<size_t>(max_frames));
 
   std::optional<perception::HumanDetector> detector;
   if (!log.lidar.empty()) detector.emplace(config.lidar);
+  std::optional<perception::LegDetector> leg_detector;
+  std::optional<Scan2dReader> scan_reader;
+  if (!log.scans.empty()) {
+    leg_detector.emplace(config.legs);
+    scan_reader.emplace(log);
+  }
   perception::FloorPipelineConfig floor = config.floor;
   floor.intrinsics = info.floor_intrinsics;
   floor.extrinsics = info.floor_mount;
@@ -124,6 +134,7 @@ ReplayStats ReplayMission(const MissionLog& log, mapstore::MapStore& store,
   data.mission = {info.mission_id, site.id, info.robot, info.start_t, std::nullopt, true};
   data.poses = poses;
   auto& detections = data.detections["lidar"];
+  std::vector<mapstore::Detection> leg_detections;
   Progress progress(progress_out, progress_bar, info.mission_id, frames.size());
   size_t done = 0;
   for (const Frame& frame : frames) {
@@ -152,6 +163,23 @@ ReplayStats ReplayMission(const MissionLog& log, mapstore::MapStore& store,
                                       });
         }
         ++stats.lidar_frames;
+      } else if (frame.scan) {
+        const perception::LaserScan scan = scan_reader->Read(*frame.scan);
+        // The legs detector's polar model needs where the laser stood: its map-frame pose.
+        const Eigen::Isometry3d map_from_laser = perception::MapFromSensor(pose, *info.laser_mount);
+        const Eigen::Vector3d origin = map_from_laser.translation();
+        const Eigen::Vector3d axis = map_from_laser.linear().col(0);
+        const double laser_yaw = std::atan2(axis.y(), axis.x());
+        for (const auto& person : leg_detector->DetectPeople(scan)) {
+          const Eigen::Vector3d p =
+              map_from_laser * Eigen::Vector3d(person.position.x(), person.position.y(), 0.0);
+          mapstore::Detection d{frame.t, p.x(), p.y(), 0.0, person.probability};
+          d.sensor_x = origin.x();
+          d.sensor_y = origin.y();
+          d.sensor_yaw = laser_yaw;
+          leg_detections.push_back(d);
+        }
+        ++stats.laser_scans;
       } else {
         perception::FloorFrame f;
         const auto color = (log.dir / "floor" / frame.floor->color).string();
@@ -176,6 +204,8 @@ ReplayStats ReplayMission(const MissionLog& log, mapstore::MapStore& store,
     progress.Update(++done);
   }
   if (scan_in_flight.valid()) scan_in_flight.get();
+  stats.leg_detections = static_cast<int>(leg_detections.size());
+  if (!leg_detections.empty()) data.detections["legs"] = std::move(leg_detections);
   data.tracks = pipeline::TrackDetections(config.tracking, data.detections);
   data.mission.end_t = std::min(until, info.end_t);
   // One transaction: all of the mission and the static map it extended, or nothing.
@@ -202,6 +232,7 @@ int ReplayCommand(const std::vector<std::string>& args, std::ostream& out) {
   config.lidar = server.api.lidar;
   config.tracking = server.api.tracking;
   config.floor = server.api.floor;
+  config.legs = server.api.legs;
   config.static_map = server.api.static_map;
   config.static_map_every = server.api.static_map_every;
   if (const auto until = cl.Optional("--until")) {
@@ -225,8 +256,10 @@ int ReplayCommand(const std::vector<std::string>& args, std::ostream& out) {
         {{"mission", s.mission},
          {"lidar_frames", s.lidar_frames},
          {"floor_frames", s.floor_frames},
+         {"laser_scans", s.laser_scans},
          {"skipped_frames", s.skipped_frames},
          {"detections", s.detections},
+         {"leg_detections", s.leg_detections},
          {"tracks", s.tracks},
          {"dirt_observations", s.dirt_observations},
          {"floor_objects", s.floor_objects},

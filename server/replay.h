@@ -11,6 +11,7 @@
 
 #include "mapstore/map_store.h"
 #include "perception/floor/floor_pipeline.h"
+#include "perception/laser/leg_detector.h"
 #include "perception/lidar/human_detector.h"
 #include "pipeline/mission_tracking.h"
 #include "server/mission_log.h"
@@ -21,16 +22,17 @@ struct ReplayConfig {
   perception::HumanDetectorConfig lidar;
   pipeline::MissionTrackingConfig tracking;
   perception::FloorPipelineConfig floor;  // camera intrinsics and mount come from the log
+  perception::LegDetectorConfig legs;     // the 2D laser's people; its mount comes from the log
   std::optional<double> until;            // replay frames up to this instant (UTC seconds)
-  std::optional<int> max_frames;          // at most this many frames (lidar and floor)
+  std::optional<int> max_frames;          // at most this many frames (lidar, laser and floor)
   mapstore::StaticMapConfig static_map;   // the site's OctoMap
   int static_map_every = 10;              // every n-th lidar frame goes into it (0: none)
 };
 
 struct ReplayStats {
   std::string mission;
-  int lidar_frames = 0, floor_frames = 0, skipped_frames = 0;
-  int detections = 0, tracks = 0, dirt_observations = 0, floor_objects = 0;
+  int lidar_frames = 0, floor_frames = 0, laser_scans = 0, skipped_frames = 0;
+  int detections = 0, leg_detections = 0, tracks = 0, dirt_observations = 0, floor_objects = 0;
   double mission_seconds = 0, wall_seconds = 0;
   std::vector<std::string> problems;  // one line per skipped frame
 };

@@ -212,6 +212,21 @@ void ApplyConfigFile(const std::string& path, ServerConfig* c) {
                              {"static_max_speed", Number(&l.labels.static_max_speed)},
                              {"static_max_variance", Number(&l.labels.static_max_variance)},
                              {"path_step_s", Number(&l.labels.path_step_s)}};
+  auto& lg = c->api.legs;
+  auto& lm = c->api.laser_extrinsics;
+  keys["legs"] = {{"model", Text(&lg.model_path)},
+                  {"leg_threshold", Number(&lg.leg_threshold)},
+                  {"single_leg_threshold", Number(&lg.single_leg_threshold)},
+                  {"max_pair_distance_m", Number(&lg.max_pair_distance_m)},
+                  {"jump_distance_m", Number(&lg.segmentation.jump_distance_m)},
+                  {"min_points", Integer(&lg.segmentation.min_points)},
+                  {"max_width_m", Number(&lg.segmentation.max_width_m)},
+                  {"mount_x", Number(&lm.translation.x())},
+                  {"mount_y", Number(&lm.translation.y())},
+                  {"mount_z", Number(&lm.translation.z())},
+                  {"mount_roll", Number(&lm.roll)},
+                  {"mount_pitch", Number(&lm.pitch)},
+                  {"mount_yaw", Number(&lm.yaw)}};
   auto& fl = c->api.floor;
   keys["floor"] = {{"fx", Number(&fl.intrinsics.fx)},
                    {"fy", Number(&fl.intrinsics.fy)},
@@ -302,6 +317,14 @@ void ValidateConfig(const ServerConfig& c) {
               c.api.static_map.z_min_m < c.api.static_map.z_max_m && c.api.static_map_every >= 0,
           "static_map needs resolution_m > 0.01, max_range_m > 0, z_min_m < z_max_m and "
           "every_nth_frame >= 0");
+  const auto& lg = c.api.legs;
+  Require(lg.leg_threshold >= 0 && lg.leg_threshold <= 1 && lg.single_leg_threshold >= 0 &&
+              lg.single_leg_threshold <= 1,
+          "legs thresholds must be within [0, 1]");
+  Require(lg.max_pair_distance_m > 0 && lg.segmentation.jump_distance_m > 0 &&
+              lg.segmentation.min_points >= 3 && lg.segmentation.max_width_m > 0,
+          "legs needs max_pair_distance_m > 0, jump_distance_m > 0, min_points >= 3 and "
+          "max_width_m > 0");
   try {
     perception::ValidateFloorPipelineConfig(c.api.floor);
   } catch (const InvalidInput& e) {

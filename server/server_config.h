@@ -44,6 +44,10 @@
 //               "dirt_training_blocks": 150, "dirt_em_iterations": 10, "dirt_threshold": 20,
 //               "cell_dirty_fraction": 0.05, "min_cell_pixels": 30, "min_cell_dirt_samples": 24,
 //               "projection_stride_px": 4},
+//     "legs":  {"model": "data/models/legs/leg_forest.yml.gz", "leg_threshold": 0.7,
+//               "single_leg_threshold": 0.75, "max_pair_distance_m": 0.6,
+//               "jump_distance_m": 0.13, "min_points": 3, "max_width_m": 0.8,
+//               "mount_x": 0, ..., "mount_yaw": 0},   // 2D laser in the robot frame (scan2d route)
 //     "static_map": {"resolution_m": 0.1, "max_range_m": 12, "z_min_m": 0.15, "z_max_m": 1.5,
 //                    "every_nth_frame": 10}   // lidar frames (live and replayed) into the OctoMap
 //   }

@@ -21,14 +21,16 @@ struct SimulationConfig {
   double lidar_hz = 10;           // 0: no lidar frames
   double azimuth_step_deg = 0.2;  // VLP-16 firing step
   double floor_hz = 1;            // 0: no floor frames
+  double scan2d_hz = 10;          // 2D laser scans (0: none)
   int floor_width = 640;          // px; height is 3/4 of it, intrinsics scale with it
-  int spills_per_mission = 4;     // new spills near the cleaning route before each mission
+  int spills_per_mission = 4;     // spills near the cleaning route, before or during a mission
+  int objects_per_mission = 3;    // things left on the floor near the route, later picked up
   unsigned seed = 1;
 };
 
 struct SimulationSummary {
   std::vector<std::filesystem::path> missions;
-  int lidar_frames = 0, floor_frames = 0, people = 0;
+  int lidar_frames = 0, floor_frames = 0, scans = 0, people = 0;
 };
 
 // Writes one mission log directory per mission under `out`. Throws InvalidInput for a bad config.

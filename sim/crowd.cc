@@ -40,6 +40,8 @@ std::vector<PersonTrack> SimulateCrowd(const SiteLayout& layout, double t0, doub
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::discrete_distribution<int> pick_node(layout.attraction.begin(), layout.attraction.end());
+  // Its own stream, so adding what people carry did not move anyone's routine.
+  std::mt19937 carry_rng(seed ^ 0x5bd1e995u);
   std::vector<PersonTrack> people;
   // Arrivals minute by minute; people who arrived up to an hour before t0 may still be inside.
   const double start = t0 - 3600.0;
@@ -53,6 +55,12 @@ std::vector<PersonTrack> SimulateCrowd(const SiteLayout& layout, double t0, doub
       p.id = static_cast<int>(people.size()) + 1;
       p.radius = 0.2 + 0.1 * unit(rng);
       p.height = 1.55 + 0.35 * unit(rng);
+      const double carry = unit(carry_rng);
+      if (carry < layout.trolley_share) {
+        p.carrying = Carrying::kTrolley;
+      } else if (carry < layout.trolley_share + layout.luggage_share) {
+        p.carrying = Carrying::kLuggage;
+      }
       const double speed = c.min_speed + (c.max_speed - c.min_speed) * unit(rng);
       const double offset = c.lane_offset_m * (2 * unit(rng) - 1);
       double t = minute + 60.0 * unit(rng);
@@ -103,17 +111,69 @@ std::vector<PersonTrack> SimulateCrowd(const SiteLayout& layout, double t0, doub
   return people;
 }
 
+const char* ToString(Carrying c) {
+  switch (c) {
+    case Carrying::kTrolley:
+      return "trolley";
+    case Carrying::kLuggage:
+      return "luggage";
+    case Carrying::kNothing:
+      break;
+  }
+  return "nothing";
+}
+
+namespace {
+
+// An axis-aligned box around a rectangle of `along` x `across` metres centred at c, turned to
+// `heading` (the world's boxes are axis-aligned).
+WorldBox TurnedBox(const Eigen::Vector2d& c, double heading, double along, double across, double z0,
+                   double z1, float intensity) {
+  const double cs = std::abs(std::cos(heading)), sn = std::abs(std::sin(heading));
+  const double hx = 0.5 * (cs * along + sn * across), hy = 0.5 * (sn * along + cs * across);
+  return {{c.x() - hx, c.y() - hy, z0}, {c.x() + hx, c.y() + hy, z1}, intensity, false};
+}
+
+}  // namespace
+
 World WorldAt(const SiteLayout& layout, const std::vector<PersonTrack>& people, double t) {
+  constexpr double kStep = 1.1;  // s per gait cycle
   World w;
   w.boxes = layout.boxes;
   for (const PersonTrack& p : people) {
     if (p.points.empty() || t < p.points.front().t || t > p.points.back().t) continue;
     const auto it = std::lower_bound(p.points.begin(), p.points.end(), t,
                                      [](const TruthPoint& q, double v) { return q.t < v; });
-    const TruthPoint& b = it == p.points.end() ? p.points.back() : *it;
-    const TruthPoint& a = it == p.points.begin() ? b : *(it - 1);
+    const auto b_it = it == p.points.end() ? p.points.end() - 1 : it;
+    const auto a_it = b_it == p.points.begin() ? b_it : b_it - 1;
+    const TruthPoint& a = *a_it;
+    const TruthPoint& b = *b_it;
     const double f = b.t > a.t ? (t - a.t) / (b.t - a.t) : 0.0;
-    w.people.push_back({p.id, a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), p.radius, p.height});
+    const Eigen::Vector2d at(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y));
+    // Facing where they last walked (standing people keep their heading).
+    double heading = 0.0, speed = 0.0;
+    for (auto k = b_it; k != p.points.begin(); --k) {
+      const auto& q0 = *(k - 1);
+      const auto& q1 = *k;
+      const double dx = q1.x - q0.x, dy = q1.y - q0.y;
+      if (dx * dx + dy * dy > 1e-4) {
+        heading = std::atan2(dy, dx);
+        if (k == b_it) speed = std::hypot(dx, dy) / std::max(1e-6, q1.t - q0.t);
+        break;
+      }
+      if (b_it - k > 240) break;
+    }
+    const double swing = speed > 0.3 ? 0.3 * std::sin(2 * M_PI * t / kStep) : 0.0;
+    w.people.push_back(PersonWithLegs(p.id, at.x(), at.y(), heading, p.radius, p.height,
+                                      speed > 0.3 ? 0.2 : 0.24, swing));
+    const Eigen::Vector2d forward(std::cos(heading), std::sin(heading));
+    const Eigen::Vector2d left(-forward.y(), forward.x());
+    if (p.carrying == Carrying::kTrolley) {
+      w.boxes.push_back(TurnedBox(at + 0.8 * forward, heading, 0.9, 0.55, 0.1, 1.0, 90.0f));
+    } else if (p.carrying == Carrying::kLuggage) {
+      w.boxes.push_back(
+          TurnedBox(at - 0.55 * forward + 0.15 * left, heading, 0.4, 0.25, 0.05, 0.7, 40.0f));
+    }
   }
   return w;
 }

@@ -22,9 +22,13 @@ struct TruthPoint {
   double t, x, y;
 };
 
+enum class Carrying { kNothing, kTrolley, kLuggage };
+const char* ToString(Carrying c);
+
 struct PersonTrack {
   int id = 0;
   double radius = 0.25, height = 1.75;
+  Carrying carrying = Carrying::kNothing;
   std::vector<TruthPoint> points;  // by time
 };
 
@@ -34,7 +38,8 @@ std::vector<PersonTrack> SimulateCrowd(const SiteLayout& layout, double t0, doub
                                        const std::string& timezone, const CrowdConfig& config,
                                        unsigned seed);
 
-// The site's boxes and the people at time t.
+// The site's boxes and the people at time t: legs apart and swinging while they walk, a
+// trolley pushed ahead or a suitcase pulled behind (as boxes, wall = false).
 World WorldAt(const SiteLayout& layout, const std::vector<PersonTrack>& people, double t);
 
 }  // namespace cleanmap::sim

@@ -63,7 +63,42 @@ TEST(CrowdTest, WorldAtPlacesPeopleAlongTheirTracks) {
   const auto it = std::find_if(w.people.begin(), w.people.end(),
                                [&](const WorldPerson& q) { return q.id == p.id; });
   ASSERT_NE(it, w.people.end());
-  EXPECT_EQ(w.boxes.size(), airport.boxes.size());
+  EXPECT_GE(w.boxes.size(), airport.boxes.size());
+  int walls = 0;
+  for (const auto& b : w.boxes) walls += b.wall;
+  int layout_walls = 0;
+  for (const auto& b : airport.boxes) layout_walls += b.wall;
+  EXPECT_EQ(walls, layout_walls);  // luggage is not structure
+  EXPECT_TRUE(it->legs);
+  EXPECT_NEAR((it->left_leg - it->right_leg).norm(), 0.2, 0.2);
+}
+
+TEST(CrowdTest, PeopleCarryWhatTheSiteSuggests) {
+  const double t0 = kMonday0000 + 12 * 3600;
+  auto share = [&](const char* site, Carrying what) {
+    const auto people = SimulateCrowd(MakeSiteLayout(site), t0, t0 + 3600, "Europe/Rome", {}, 9);
+    int n = 0;
+    for (const auto& p : people) n += p.carrying == what;
+    return static_cast<double>(n) / static_cast<double>(people.size());
+  };
+  EXPECT_NEAR(share("airport", Carrying::kLuggage), 0.6, 0.12);
+  EXPECT_NEAR(share("supermarket", Carrying::kTrolley), 0.35, 0.12);
+  EXPECT_EQ(share("supermarket", Carrying::kLuggage), 0.0);
+  // A trolley is pushed ahead of its walker, off the structure's truth.
+  const SiteLayout shop = MakeSiteLayout("supermarket");
+  const auto people = SimulateCrowd(shop, t0, t0 + 600, "Europe/Rome", {}, 9);
+  const auto pusher = std::find_if(people.begin(), people.end(), [](const PersonTrack& p) {
+    return p.carrying == Carrying::kTrolley;
+  });
+  ASSERT_NE(pusher, people.end());
+  const World w = WorldAt(shop, people, pusher->points[pusher->points.size() / 2].t);
+  EXPECT_EQ(w.boxes.size(),
+            shop.boxes.size() + static_cast<size_t>(std::count_if(
+                                    people.begin(), people.end(), [&](const PersonTrack& p) {
+                                      const double t = pusher->points[pusher->points.size() / 2].t;
+                                      return p.carrying != Carrying::kNothing &&
+                                             p.points.front().t <= t && t <= p.points.back().t;
+                                    })));
 }
 
 }  // namespace

@@ -5,43 +5,9 @@
 #include <optional>
 #include <random>
 
+#include "sim/ray_cast.h"
+
 namespace cleanmap::sim {
-namespace {
-
-std::optional<double> RayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                             const Eigen::Vector3d& inv, const WorldBox& box) {
-  double t0 = 0.0, t1 = std::numeric_limits<double>::max();
-  for (int a = 0; a < 3; ++a) {
-    if (std::abs(d[a]) < 1e-12) {
-      if (o[a] < box.min[a] || o[a] > box.max[a]) return std::nullopt;
-      continue;
-    }
-    double near = (box.min[a] - o[a]) * inv[a], far = (box.max[a] - o[a]) * inv[a];
-    if (near > far) std::swap(near, far);
-    t0 = std::max(t0, near);
-    t1 = std::min(t1, far);
-    if (t0 > t1) return std::nullopt;
-  }
-  return t0 > 1e-4 ? std::optional<double>(t0) : std::nullopt;
-}
-
-std::optional<double> RayCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                                  const WorldPerson& p) {
-  const double ox = o.x() - p.x, oy = o.y() - p.y;
-  const double a = d.x() * d.x() + d.y() * d.y();
-  if (a < 1e-12) return std::nullopt;
-  const double b = 2 * (ox * d.x() + oy * d.y());
-  const double c = ox * ox + oy * oy - p.radius * p.radius;
-  const double disc = b * b - 4 * a * c;
-  if (disc < 0) return std::nullopt;
-  const double t = (-b - std::sqrt(disc)) / (2 * a);
-  if (t <= 1e-4) return std::nullopt;
-  const double z = o.z() + t * d.z();
-  if (z < 0 || z > p.height) return std::nullopt;
-  return t;
-}
-
-}  // namespace
 
 perception::LidarCloud RenderVlp16(const World& world, const Eigen::Isometry3d& map_from_sensor,
                                    const Vlp16Config& config, unsigned seed) {
@@ -66,7 +32,6 @@ perception::LidarCloud RenderVlp16(const World& world, const Eigen::Isometry3d& 
       const Eigen::Vector3d local(std::cos(elevation) * std::cos(azimuth),
                                   std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
       const Eigen::Vector3d d = rotation * local;
-      const Eigen::Vector3d inv = d.cwiseInverse();
       double best = std::numeric_limits<double>::max();
       double intensity = 0.0;
       if (d.z() < -1e-9) {  // the floor
@@ -74,13 +39,13 @@ perception::LidarCloud RenderVlp16(const World& world, const Eigen::Isometry3d& 
         intensity = 8.0;
       }
       for (const WorldBox* b : boxes) {
-        if (const auto t = RayBox(origin, d, inv, *b); t && *t < best) {
+        if (const auto t = RayBox(origin, d, *b); t && *t < best) {
           best = *t;
           intensity = b->intensity;
         }
       }
       for (const WorldPerson& p : world.people) {
-        if (const auto t = RayCylinder(origin, d, p); t && *t < best) {
+        if (const auto t = RayPerson(origin, d, p); t && *t < best) {
           best = *t;
           intensity = 25.0;  // clothes
         }

@@ -109,6 +109,7 @@ SiteLayout MakeSiteLayout(const std::string& kind) {
             {3.0, 1.0, 2.0, 1.2, 0.8, 0.4});
     s.entrances = {0};
     s.arrivals_per_hour = 150;
+    s.trolley_share = 0.35;
   } else if (kind == "airport") {
     s.width = 60, s.depth = 30;
     AddWalls(&s, 6.0);
@@ -117,6 +118,8 @@ SiteLayout MakeSiteLayout(const std::string& kind) {
     AddGrid(&s, {5, 15, 19, 26}, {4, 18, 30, 42, 56}, {4, 18, 30, 42, 56}, {1.0, 0.8, 2.5, 1.5});
     s.entrances = {0, 4};
     s.arrivals_per_hour = 240;
+    s.luggage_share = 0.6;
+    s.trolley_share = 0.1;  // baggage trolleys
   } else if (kind == "warehouse") {
     s.width = 50, s.depth = 30;
     AddWalls(&s, 8.0);
@@ -129,6 +132,7 @@ SiteLayout MakeSiteLayout(const std::string& kind) {
             {1.5, 1.0, 1.0, 1.0, 1.0, 0.6});
     s.entrances = {0};
     s.arrivals_per_hour = 30;
+    s.trolley_share = 0.25;  // pallet trucks and carts
   } else {
     throw InvalidInput("unknown site kind '" + kind + "': supermarket, airport or warehouse");
   }

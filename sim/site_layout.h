@@ -15,12 +15,13 @@ struct SiteLayout {
   std::string kind;             // supermarket | airport | warehouse
   double width = 0, depth = 0;  // the hall: x in [0, width], y in [0, depth]
   std::vector<WorldBox> boxes;
-  std::vector<Eigen::Vector2d> nodes;        // aisle graph, map frame
-  std::vector<std::vector<int>> edges;       // adjacency
-  std::vector<double> attraction;            // per node: how likely people go there
-  std::vector<int> entrances;                // nodes where people enter and leave
-  std::vector<Eigen::Vector2d> robot_route;  // a closed cleaning loop along the aisles
-  double arrivals_per_hour = 60;             // at busyness 1
+  std::vector<Eigen::Vector2d> nodes;           // aisle graph, map frame
+  std::vector<std::vector<int>> edges;          // adjacency
+  std::vector<double> attraction;               // per node: how likely people go there
+  std::vector<int> entrances;                   // nodes where people enter and leave
+  std::vector<Eigen::Vector2d> robot_route;     // a closed cleaning loop along the aisles
+  double arrivals_per_hour = 60;                // at busyness 1
+  double trolley_share = 0, luggage_share = 0;  // of people pushing a trolley / pulling luggage
   // Busyness (multiplier of arrivals) by local weekday (0 = Monday) and hour; 0 = closed.
   double Busyness(int weekday, double hour) const;
 };

@@ -18,7 +18,7 @@ struct LegDetectorConfig {
   SegmentationConfig segmentation;
   double leg_threshold = 0.7;          // forest vote fraction for a leg (classes balanced)
   double max_pair_distance_m = 0.6;    // two legs this close belong to one person
-  double single_leg_threshold = 0.85;  // a lone leg this sure is still a person
+  double single_leg_threshold = 0.75;  // a lone leg this sure is still a person
 };
 
 struct LegCandidate {

@@ -124,6 +124,8 @@ class SimReplayTest : public ::testing::Test {
               "320",
               "--spills",
               "12",
+              "--objects",
+              "12",
               "--seed",
               "4",
               "--out",
@@ -196,16 +198,18 @@ TEST_F(SimReplayTest, ReplayedHumanLayersFollowTheTruth) {
   std::cout << "person-seconds replayed " << replayed_total << " visible truth " << truth_total
             << " cosine " << cosine << " in true blocks " << precision << "\n";
   // What the pipeline stores is where people truly were (few phantom person-seconds), but it
-  // recovers only part of what was visible: the shipped FLOBOT model was trained on real people,
-  // the simulator draws cylinders, and a track starts only after seq_size detections. Measured
-  // on this scene: about 22 % of the visible person-seconds, over 80 % of them in the right place.
+  // recovers only part of what was visible: the shipped FLOBOT model was trained on real people
+  // and the simulator draws cylinders, the leg detector finds about half of the people in the
+  // laser's sight per scan, and a track starts only after seq_size detections. Measured on this
+  // scene with lidar and legs: about 35-40 % of the visible person-seconds, about 80 % of them
+  // in the right place (lidar alone: 22 % and 83 %).
   EXPECT_GT(precision, 0.75);
-  EXPECT_GT(replayed_total, 0.15 * truth_total);
+  EXPECT_GT(replayed_total, 0.25 * truth_total);
   EXPECT_LT(replayed_total, 1.3 * truth_total);
   EXPECT_GT(cosine, 0.45);
 }
 
-TEST_F(SimReplayTest, DirtLayerFindsTheSpillsTheCameraSaw) {
+TEST_F(SimReplayTest, DirtLayerAndFloorObjectsFollowTheTruth) {
   const auto logs = Logs();
   Cleanmap({"replay", "--db", dir_->File("dirt.db"), logs[0]});
   mapstore::MapStoreConfig config;
@@ -215,12 +219,15 @@ TEST_F(SimReplayTest, DirtLayerFindsTheSpillsTheCameraSaw) {
   const auto state = store.ReadMissionLayer(log.info.mission_id, mapstore::StoredLayer::kDirtState);
   const auto spills =
       server::CsvTable::ReadFile((std::filesystem::path(logs[0]) / "truth" / "dirt.csv").string());
+  // Spills the robot drove over (and so scrubbed away) at least 3 s after they appeared: the
+  // floor camera, a metre ahead, saw them first.
   int seen = 0, found = 0;
   for (size_t r = 0; r < spills.row_count(); ++r) {
     const double x = spills.Number(r, 0), y = spills.Number(r, 1);
+    const double appear = spills.Number(r, 3), cleaned = spills.Number(r, 4);
+    if (!(cleaned <= log.info.end_t && cleaned - std::max(appear, log.info.start_t) > 3.0))
+      continue;
     const int i = static_cast<int>(std::floor(x / 0.2)), j = static_cast<int>(std::floor(y / 0.2));
-    // Seen: the cell was observed in the mission.
-    if (std::isnan(state.Get({i, j}))) continue;
     ++seen;
     bool dirty = false;
     for (int di = -1; di <= 1; ++di) {
@@ -243,6 +250,50 @@ TEST_F(SimReplayTest, DirtLayerFindsTheSpillsTheCameraSaw) {
   EXPECT_GE(found, (seen + 1) / 2);
   EXPECT_GT(observed, 100);
   EXPECT_LT(dirty_cells, observed / 5);
+
+  // Floor objects: every sighting is of a true object that was on the floor at the time, and
+  // the objects that stood in the camera's view (about 0.6-1.4 m ahead, within 0.5 m of its
+  // axis) for at least two frames were sighted.
+  const auto truth = server::CsvTable::ReadFile(
+      (std::filesystem::path(logs[0]) / "truth" / "floor_objects.csv").string());
+  const auto sightings = store.ReadFloorObjects(log.info.mission_id);
+  int true_sightings = 0;
+  for (const auto& o : sightings) {
+    bool matches = false;
+    for (size_t r = 0; r < truth.row_count(); ++r) {
+      const double cx = 0.5 * (truth.Number(r, 0) + truth.Number(r, 2));
+      const double cy = 0.5 * (truth.Number(r, 1) + truth.Number(r, 3));
+      matches |= std::hypot(o.x - cx, o.y - cy) < 0.3 && truth.Number(r, 5) <= o.t &&
+                 o.t < truth.Number(r, 6);
+    }
+    true_sightings += matches;
+  }
+  int in_view = 0, sighted = 0;
+  for (size_t r = 0; r < truth.row_count(); ++r) {
+    const double cx = 0.5 * (truth.Number(r, 0) + truth.Number(r, 2));
+    const double cy = 0.5 * (truth.Number(r, 1) + truth.Number(r, 3));
+    int frames = 0;
+    for (const auto& f : log.floor) {
+      if (f.t < truth.Number(r, 5) || f.t >= truth.Number(r, 6)) continue;
+      const auto it = std::lower_bound(log.poses.begin(), log.poses.end(), f.t,
+                                       [](const mapstore::Pose& p, double v) { return p.t < v; });
+      if (it == log.poses.end()) continue;
+      const double dx = cx - it->x, dy = cy - it->y;
+      const double ahead = std::cos(it->yaw) * dx + std::sin(it->yaw) * dy;
+      const double side = -std::sin(it->yaw) * dx + std::cos(it->yaw) * dy;
+      frames += ahead > 0.6 && ahead < 1.4 && std::abs(side) < 0.5;
+    }
+    if (frames < 2) continue;
+    ++in_view;
+    bool found_it = false;
+    for (const auto& o : sightings) found_it |= std::hypot(o.x - cx, o.y - cy) < 0.3;
+    sighted += found_it;
+  }
+  std::cout << "floor objects: " << sightings.size() << " sightings, " << true_sightings
+            << " of true objects; " << sighted << " of " << in_view << " objects in view sighted\n";
+  EXPECT_GE(true_sightings, static_cast<int>(sightings.size()) * 9 / 10);
+  ASSERT_GT(in_view, 0);
+  EXPECT_GE(sighted, in_view * 3 / 4);
 }
 
 TEST_F(SimReplayTest, ReplayingAgainCountsOnceAndCorruptFramesAreSkipped) {
@@ -266,7 +317,8 @@ TEST_F(SimReplayTest, ReplayingAgainCountsOnceAndCorruptFramesAreSkipped) {
   const auto partial =
       Cleanmap({"replay", "--db", dir_->File("partial.db"), "--frames", "50", copy.string()});
   EXPECT_EQ(partial["missions"][0]["lidar_frames"].get<int>() +
-                partial["missions"][0]["floor_frames"].get<int>(),
+                partial["missions"][0]["floor_frames"].get<int>() +
+                partial["missions"][0]["laser_scans"].get<int>(),
             50 - partial["missions"][0]["skipped_frames"].get<int>());
 }
 
@@ -308,7 +360,8 @@ TEST_F(SimReplayTest, StaticMapMatchesTheWallsAndExportsForMapServer) {
             << " (" << on_structure << " on walls or shelves), free " << free << " ("
             << free_in_structure << " inside structure)\n";
   EXPECT_GT(occupied, 200);
-  EXPECT_GT(on_structure, 0.85 * occupied);  // people are moving; they leave few marks
+  // People move on and leave few marks, but trolleys and luggage parked for a minute or two do.
+  EXPECT_GT(on_structure, 0.75 * occupied);
   EXPECT_GT(free, 2000);
   EXPECT_LT(free_in_structure, free / 50);
   // observed_seconds is honest: the second mission was computed with the static map, so the
@@ -317,7 +370,8 @@ TEST_F(SimReplayTest, StaticMapMatchesTheWallsAndExportsForMapServer) {
   const auto log1 = server::ReadMissionLog(logs[1]);
   const auto observed_layer =
       store->ReadMissionLayer(log1.info.mission_id, mapstore::StoredLayer::kObservedSeconds);
-  int interior = 0, interior_observed = 0, open_floor = 0, open_observed = 0;
+  int interior = 0, interior_observed = 0, open_floor = 0, open_observed = 0, far = 0,
+      far_observed = 0;
   for (int32_t j = map->j0; j < map->j0 + map->height; ++j) {
     for (int32_t i = map->i0; i < map->i0 + map->width; ++i) {
       const double x = (i + 0.5) * 0.2, y = (j + 0.5) * 0.2;
@@ -328,23 +382,33 @@ TEST_F(SimReplayTest, StaticMapMatchesTheWallsAndExportsForMapServer) {
         deep_inside |= x > x0 + 0.3 && x < x1 - 0.3 && y > y0 + 0.3 && y < y1 - 0.3;
         clear &= !(x > x0 - 0.5 && x < x1 + 0.5 && y > y0 - 0.5 && y < y1 + 0.5);
       }
+      double nearest = 1e9;  // to the mission's path
+      for (size_t k = 0; k < log1.poses.size(); k += 10) {
+        nearest = std::min(nearest, std::hypot(log1.poses[k].x - x, log1.poses[k].y - y));
+      }
       const double seen = observed_layer.Get({i, j});
       const bool was_observed = !std::isnan(seen) && seen > 0;
       if (deep_inside) {
         ++interior;
         interior_observed += was_observed;
-      } else if (clear && map->At(i, j) == 0) {
+      } else if (clear && map->At(i, j) == 0 && nearest < 9.5) {
         ++open_floor;
         open_observed += was_observed;
+      } else if (nearest > 10.5) {
+        ++far;
+        far_observed += was_observed;
       }
     }
   }
   std::cout << "observed: " << interior_observed << " of " << interior
             << " cells inside structure, " << open_observed << " of " << open_floor
-            << " mapped free cells\n";
+            << " mapped free cells within range, " << far_observed << " of " << far
+            << " cells out of range\n";
   ASSERT_GT(interior, 50);
   EXPECT_LT(interior_observed, interior / 10);
-  EXPECT_GT(open_observed, open_floor / 2);
+  // Shelves hide the neighbouring aisles, so only part of what is in range is in sight.
+  EXPECT_GT(open_observed, open_floor * 3 / 5);
+  EXPECT_EQ(far_observed, 0);
   // Over the API: the PNG has one pixel per cell, the JSON says where it is.
   {
     api::ApiContext context(*store, api::ApiConfig{});

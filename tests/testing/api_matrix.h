@@ -96,6 +96,11 @@ inline std::vector<AuthCase> AuthCases() {
        "/api/v1/missions/m9/detections",
        R"({"detector":"lidar","detections":[]})",
        {"robot"}},
+      {"POST",
+       "/api/v1/missions/m9/frames/scan2d",
+       R"({"t":1796637600,"pose":{"x":1,"y":1,"yaw":0},"angle_min":-1,"angle_increment":0.01,)"
+       R"("range_min":0.02,"range_max":10,"ranges":[1,1,null]})",
+       {"robot"}},
       {"POST", "/api/v1/missions/m9/end", "", {"robot"}},
       {"GET", "/api/v1/sites/shop/layers/presence?slot=mon-10", "", {"operator", "viewer"}},
       {"GET", "/api/v1/sites/shop/heatmaps/presence.png?slot=mon-10", "", {"operator", "viewer"}},
@@ -112,6 +117,10 @@ inline std::vector<AuthCase> AuthCases() {
       {"GET", "/api/v1/missions/m1/tracks/live", "", {"robot", "operator", "viewer"}},
       {"GET", "/api/v1/models/lidar", "", {"robot", "operator", "viewer"}},
       {"POST", "/api/v1/models/lidar/active", R"({"version":0})", {"operator"}},
+      {"POST",
+       "/api/v1/perception/scan2d",
+       R"({"angle_min":-1,"angle_increment":0.01,"range_min":0.02,"range_max":10,"ranges":[]})",
+       {"robot"}},
   };
 }
 
@@ -195,6 +204,26 @@ inline std::vector<BadInputCase> BadInputCases() {
        404, "no lidar-person model version 99"},
       {"POST", "/api/v1/models/lidar/active", "operator", R"({"version":"new"})",
        "application/json", 400, "/version must be a model version"},
+      {"POST", "/api/v1/perception/scan2d", "robot",
+       R"({"angle_min":-1,"angle_increment":0,"range_min":0,"range_max":10,"ranges":[]})",
+       "application/json", 400, "/angle_increment must be positive"},
+      {"POST", "/api/v1/perception/scan2d", "robot",
+       R"({"angle_min":-1,"angle_increment":0.1,"range_min":0,"range_max":10,"ranges":[1,"x"]})",
+       "application/json", 400, "/ranges/1 must be a number or null"},
+      {"POST", "/api/v1/perception/scan2d", "robot",
+       R"({"angle_min":-1,"angle_increment":0.1,"range_min":0,"range_max":10,"ranges":{}})",
+       "application/json", 400, "/ranges must be an array"},
+      {"POST", "/api/v1/perception/scan2d", "robot",
+       R"({"angle_min":-1,"angle_increment":0.1,"range_min":5,"range_max":1,"ranges":[]})",
+       "application/json", 400, "/range_max must be above"},
+      {"POST", "/api/v1/missions/m2/frames/scan2d", "robot",
+       R"({"t":1796637600,"angle_min":-1,"angle_increment":0.1,"range_min":0,"range_max":9,)"
+       R"("ranges":[]})",
+       "application/json", 400, "/pose must be an object"},
+      {"POST", "/api/v1/missions/nope/frames/scan2d", "robot",
+       R"({"t":1796637600,"pose":{"x":0,"y":0,"yaw":0},"angle_min":-1,"angle_increment":0.1,)"
+       R"("range_min":0,"range_max":9,"ranges":[]})",
+       "application/json", 404, "no mission 'nope'"},
       {"GET", "/api/v1/nothing", "viewer", "", "", 404, "no route"},
       {"GET", "/api/v1/sites/\xff\xfe", "viewer", "", "", 404, "no site"},  // not UTF-8
       {"POST", "/api/v1/missions/m2/poses", "robot", R"([{"t":1,"x":1e9,"y":0,"yaw":0}])",

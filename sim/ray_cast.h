@@ -1,0 +1,21 @@
+// Ray-casting primitives of the simulator's sensors: rays from o along d (not necessarily unit
+// length), the hit parameter t > 0 of the first surface, if any.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+
+#include "sim/world.h"
+
+namespace cleanmap::sim {
+
+std::optional<double> RayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                             const WorldBox& box);
+// A vertical cylinder of radius r around (cx, cy) between heights z0 and z1.
+std::optional<double> RayVerticalCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                          double cx, double cy, double r, double z0, double z1);
+// A person: one cylinder, or torso and two legs.
+std::optional<double> RayPerson(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                const WorldPerson& p);
+
+}  // namespace cleanmap::sim
