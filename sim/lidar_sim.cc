@@ -22,11 +22,21 @@ perception::LidarCloud RenderVlp16(const World& world, const Eigen::Isometry3d& 
     const Eigen::Vector3d nearest = origin.cwiseMax(b.min).cwiseMin(b.max);
     if ((nearest - origin).norm() < config.max_range_m) boxes.push_back(&b);
   }
+  // A level sensor's beams of one firing share their horizontal direction, so the people they
+  // might hit are found once per firing.
+  const bool level = std::abs(rotation(2, 0)) < 1e-9 && std::abs(rotation(2, 1)) < 1e-9;
+  std::vector<const WorldPerson*> people;
   perception::LidarCloud cloud;
   const int firings = static_cast<int>(std::lround(360.0 / config.azimuth_step_deg));
   cloud.reserve(static_cast<size_t>(firings) * 16);
   for (int f = 0; f < firings; ++f) {
     const double azimuth = f * config.azimuth_step_deg * M_PI / 180.0;
+    people.clear();
+    const Eigen::Vector3d horizontal =
+        rotation * Eigen::Vector3d(std::cos(azimuth), std::sin(azimuth), 0);
+    for (const WorldPerson& p : world.people) {
+      if (!level || RayMayHitPerson(origin, horizontal, p)) people.push_back(&p);
+    }
     for (int beam = 0; beam < 16; ++beam) {
       const double elevation = (-15.0 + 2.0 * beam) * M_PI / 180.0;
       const Eigen::Vector3d local(std::cos(elevation) * std::cos(azimuth),
@@ -44,8 +54,8 @@ perception::LidarCloud RenderVlp16(const World& world, const Eigen::Isometry3d& 
           intensity = b->intensity;
         }
       }
-      for (const WorldPerson& p : world.people) {
-        if (const auto t = RayPerson(origin, d, p); t && *t < best) {
+      for (const WorldPerson* p : people) {
+        if (const auto t = RayPerson(origin, d, *p); t && *t < best) {
           best = *t;
           intensity = 25.0;  // clothes
         }

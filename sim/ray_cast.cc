@@ -16,6 +16,7 @@ WorldPerson PersonWithLegs(int id, double x, double y, double heading, double ra
   const Eigen::Vector2d centre(x, y);
   p.left_leg = centre + 0.5 * stance * left + 0.5 * swing * forward;
   p.right_leg = centre - 0.5 * stance * left - 0.5 * swing * forward;
+  p.reach = std::max(radius, 0.5 * std::hypot(stance, swing) + p.leg_radius);
   return p;
 }
 
@@ -52,8 +53,19 @@ std::optional<double> RayVerticalCylinder(const Eigen::Vector3d& o, const Eigen:
   return t;
 }
 
+bool RayMayHitPerson(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const WorldPerson& p) {
+  const double bound = p.legs ? p.reach : p.radius;
+  const double cx = p.x - o.x(), cy = p.y - o.y();
+  const double planar2 = d.x() * d.x() + d.y() * d.y();
+  if (planar2 < 1e-12) return false;
+  const double cross = d.x() * cy - d.y() * cx;
+  if (cross * cross > bound * bound * planar2) return false;
+  return d.x() * cx + d.y() * cy >= -bound * std::sqrt(planar2);
+}
+
 std::optional<double> RayPerson(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                                 const WorldPerson& p) {
+  if (!RayMayHitPerson(o, d, p)) return std::nullopt;
   if (!p.legs) return RayVerticalCylinder(o, d, p.x, p.y, p.radius, 0.0, p.height);
   std::optional<double> best =
       RayVerticalCylinder(o, d, p.x, p.y, p.radius, p.hip_height, p.height);

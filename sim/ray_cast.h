@@ -14,6 +14,9 @@ std::optional<double> RayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
 // A vertical cylinder of radius r around (cx, cy) between heights z0 and z1.
 std::optional<double> RayVerticalCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                                           double cx, double cy, double r, double z0, double z1);
+// False if the ray's ground projection passes outside the vertical cylinder that holds all of
+// the person: then it cannot hit them (cheap; rays with the same horizontal direction share it).
+bool RayMayHitPerson(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const WorldPerson& p);
 // A person: one cylinder, or torso and two legs.
 std::optional<double> RayPerson(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                                 const WorldPerson& p);

@@ -24,6 +24,7 @@ struct WorldPerson {
   bool legs = false;
   double hip_height = 0.8, leg_radius = 0.07;
   Eigen::Vector2d left_leg = Eigen::Vector2d::Zero(), right_leg = Eigen::Vector2d::Zero();
+  double reach = 0.0;  // with legs: how far from (x, y) any part of the body extends
 };
 
 // The person standing at (x, y) facing `heading` (rad), legs apart sideways by `stance` and
