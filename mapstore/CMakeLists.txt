@@ -1,5 +1,6 @@
 add_library(cleanmap_mapstore STATIC
   dirt_filter.cc
+  fremen.cc
   grid_geometry.cc
   human_layers.cc
   layers.cc
@@ -22,7 +23,7 @@ target_link_libraries(cleanmap_mapstore PUBLIC Eigen3::Eigen
 
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(mapstore_test
-    SOURCES dirt_filter_test.cc grid_geometry_test.cc human_layers_test.cc map_store_test.cc planner_test.cc zone_cells_test.cc
+    SOURCES dirt_filter_test.cc fremen_test.cc grid_geometry_test.cc human_layers_test.cc map_store_test.cc planner_test.cc zone_cells_test.cc
             tiled_layer_test.cc time_format_test.cc time_slots_test.cc visibility_test.cc
     LIBS cleanmap_mapstore SQLite::SQLite3)
 endif()
