@@ -40,6 +40,13 @@ struct ApiConfig {
   perception::Extrinsics laser_extrinsics;   // 2D laser pose in the robot frame
   mapstore::StaticMapConfig static_map;      // the sites' OctoMaps from live lidar frames
   int static_map_every = 10;                 // every n-th lidar frame of a site (0: none)
+  mapstore::CleaningRules cleaning;          // wet or dry, for sites without their own rules
+  std::map<std::string, mapstore::CleaningRules> site_cleaning;  // by site id
+
+  const mapstore::CleaningRules& RulesFor(const std::string& site) const {
+    const auto it = site_cleaning.find(site);
+    return it == site_cleaning.end() ? cleaning : it->second;
+  }
 };
 
 struct RenderedHeatmap {

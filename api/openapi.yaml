@@ -381,6 +381,11 @@ paths:
   /api/v1/sites/{site}/when-to-clean:
     get:
       summary: candidate start times for cleaning a zone, fewest expected people first
+      description: >-
+        People are predicted by the zone's best presence model (`model`): the slot histogram,
+        FreMEn or the static mean, whichever predicted the zone's latest quarter of samples best
+        from the earlier ones (`model_scores`); the histogram unless another is clearly better.
+        `confidence` shrinks where the zone was observed little.
       parameters:
         - {$ref: "#/components/parameters/site"}
         - {name: zone, in: query, required: true, schema: {type: string}}
@@ -404,7 +409,12 @@ paths:
         - {name: at, in: query, description: "RFC 3339, default now", schema: {type: string}}
         - {name: duration, in: query, description: "ISO 8601, default PT1H", schema: {type: string}}
       responses:
-        "200": {description: zones with score, dirty_fraction, expected_dirty_m2, expected_people, reason}
+        "200":
+          description: >-
+            zones with score, dirty_fraction, expected_dirty_m2, expected_people, model (the
+            presence model that predicted the people: histogram, fremen or static), method (wet or
+            dry: wet only where at most the site's `cleaning.wet_max_people` are expected) and
+            reason
   /api/v1/perception/lidar:
     post:
       summary: detect people in one lidar cloud (robot); stateless, nothing is stored

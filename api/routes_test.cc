@@ -180,6 +180,16 @@ TEST_F(RoutesTest, PlanningAnswers) {
   EXPECT_EQ(where["zones"][0]["zone"], "aisle");
   EXPECT_TRUE(where["zones"][0]["dirt_known"].get<bool>());
   EXPECT_FALSE(where["zones"][0]["reason"].get<std::string>().empty());
+  // Two missions are too few to hold any out: the slot histogram answers, and says so.
+  EXPECT_EQ(when["model"], "histogram");
+  EXPECT_EQ(when["candidates"][0]["model"], "histogram");
+  EXPECT_EQ(where["zones"][0]["model"], "histogram");
+  // A person in the aisle all of 09:10-09:30: more than the default 0.2 people, so dry only.
+  EXPECT_EQ(where["zones"][0]["method"], "dry");
+  EXPECT_NE(where["zones"][0]["reason"].get<std::string>().find("slip hazard"), std::string::npos);
+  const json quiet = Json(Call(
+      "GET", "/api/v1/sites/shop/where-to-clean?at=2026-12-07T10:10:00Z&duration=PT20M", viewer_));
+  EXPECT_EQ(quiet["zones"][0]["method"], "wet");
 }
 
 TEST_F(RoutesTest, BadInputGetsClearProblemsAndStoresNothing) {

@@ -12,6 +12,15 @@ namespace {
 
 using nlohmann::json;
 
+json ScoresToJson(const mapstore::PresenceModelScores& s) {
+  auto error = [](const mapstore::PredictionError& e) {
+    return json{{"mae", e.mae}, {"rmse", e.rmse}};
+  };
+  return {{"train_samples", s.train_samples}, {"held_out_samples", s.test_samples},
+          {"static", error(s.static_mean)},   {"histogram", error(s.histogram)},
+          {"fremen", error(s.fremen)},        {"fremen_order", s.fremen_order}};
+}
+
 double Now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
@@ -103,7 +112,9 @@ void AddZoneRoutes(Router& router, ApiContext& context) {
            q.limit = static_cast<size_t>(n);
          }
          json candidates = json::array();
-         for (const auto& w : mapstore::WhenToClean(*model, q)) {
+         const auto windows = mapstore::WhenToClean(*model, q);  // NotFound for an unknown zone
+         const mapstore::ZoneModel* zone_model = model->FindZone(q.zone);
+         for (const auto& w : windows) {
            candidates.push_back({{"start", mapstore::FormatRfc3339(w.start)},
                                  {"end", mapstore::FormatRfc3339(w.end)},
                                  {"slots", SlotLabels(model->slots, w.start, w.end)},
@@ -113,14 +124,16 @@ void AddZoneRoutes(Router& router, ApiContext& context) {
                                  {"observed_seconds_per_cell", w.observed_seconds_per_cell},
                                  {"assumed_seconds", w.assumed_seconds},
                                  {"has_data", w.has_data},
-                                 {"confidence", w.confidence}});
+                                 {"confidence", w.confidence},
+                                 {"model", mapstore::ToString(w.model)}});
          }
          return JsonResponse({{"site", model->site.id},
                               {"zone", q.zone},
                               {"duration_s", q.duration_s},
                               {"from", mapstore::FormatRfc3339(q.from)},
                               {"to", mapstore::FormatRfc3339(q.to)},
-                              {"model", "slot_histogram"},
+                              {"model", mapstore::ToString(zone_model->presence_model)},
+                              {"model_scores", ScoresToJson(zone_model->scores)},
                               {"candidates", candidates}});
        }});
   router.Add(
@@ -130,7 +143,8 @@ void AddZoneRoutes(Router& router, ApiContext& context) {
          const double at = QueryInstant(r, "at", Now());
          const double duration = QueryDuration(r, "duration", 3600);
          json zones = json::array();
-         for (const auto& a : mapstore::WhereToClean(*model, at, duration)) {
+         for (const auto& a :
+              mapstore::WhereToClean(*model, at, duration, context.config.RulesFor(site))) {
            zones.push_back({{"zone", a.zone},
                             {"score", a.score},
                             {"dirty_fraction", a.dirty_fraction},
@@ -139,6 +153,8 @@ void AddZoneRoutes(Router& router, ApiContext& context) {
                             {"observed_fraction", a.observed_fraction},
                             {"dirt_known", a.dirt_known},
                             {"dirt_from_whole_week", a.dirt_from_whole_week},
+                            {"model", mapstore::ToString(a.model)},
+                            {"method", a.wet ? "wet" : "dry"},
                             {"reason", a.reason}});
          }
          return JsonResponse({{"site", model->site.id},

@@ -1,5 +1,6 @@
 #include "mapstore/fremen.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -48,12 +49,11 @@ void FremenModel::SetOrder(int order) {
   Refresh();
 }
 
-double FremenModel::mean() const { return weight_ > 0 ? weighted_sum_ / weight_ : 0.0; }
-
 void FremenModel::Refresh() {
   components_.clear();
+  mean_ = weight_ > 0 ? weighted_sum_ / weight_ : 0.0;
   if (order_ == 0 || weight_ <= 0) return;
-  const double m = mean();
+  const double m = mean_;
   std::vector<std::pair<double, FremenComponent>> all;
   for (int k = 1; k <= config_.harmonics; ++k) {
     // The mean's own leakage through the sampling pattern is removed: a robot that only comes at
@@ -68,6 +68,70 @@ void FremenModel::Refresh() {
   std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(n), all.end(),
                     [](const auto& a, const auto& b) { return a.first > b.first; });
   for (size_t i = 0; i < n; ++i) components_.push_back(all[i].second);
+}
+
+void FremenModel::FitLeastSquares(const std::vector<PresenceSample>& samples, int order) {
+  order = std::clamp(order, 0, config_.max_order);
+  std::vector<PresenceSample> used;
+  for (const auto& s : samples) {
+    if (s.weight > 0 && std::isfinite(s.value) && std::isfinite(s.t)) used.push_back(s);
+  }
+  order_ = order;
+  Refresh();  // the spectral answer, kept if there is too little data for more
+  if (used.empty()) return;
+  const auto n = static_cast<Eigen::Index>(used.size());
+  Eigen::VectorXd y(n), w(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    y(i) = used[static_cast<size_t>(i)].value;
+    w(i) = used[static_cast<size_t>(i)].weight;
+  }
+  std::vector<int> chosen;  // harmonics k
+  Eigen::VectorXd beta = Eigen::VectorXd::Constant(1, y.dot(w) / w.sum());
+  auto design = [&](const std::vector<int>& ks) {
+    Eigen::MatrixXd x(n, 1 + 2 * static_cast<Eigen::Index>(ks.size()));
+    for (Eigen::Index i = 0; i < n; ++i) {
+      x(i, 0) = 1.0;
+      for (size_t c = 0; c < ks.size(); ++c) {
+        const std::complex<double> r =
+            Rotor(used[static_cast<size_t>(i)].t, config_.base_period_s, ks[c]);
+        x(i, 1 + 2 * static_cast<Eigen::Index>(c)) = r.real();   // cos
+        x(i, 2 + 2 * static_cast<Eigen::Index>(c)) = -r.imag();  // sin
+      }
+    }
+    return x;
+  };
+  for (int step = 0; step < order; ++step) {
+    const Eigen::VectorXd residual = y - design(chosen) * beta;
+    int best_k = 0;
+    double best = 0.0;
+    for (int k = 1; k <= config_.harmonics; ++k) {
+      if (std::find(chosen.begin(), chosen.end(), k) != chosen.end()) continue;
+      std::complex<double> sum = 0.0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        sum += w(i) * residual(i) * Rotor(used[static_cast<size_t>(i)].t, config_.base_period_s, k);
+      }
+      if (std::abs(sum) > best) {
+        best = std::abs(sum);
+        best_k = k;
+      }
+    }
+    if (best_k == 0) break;
+    chosen.push_back(best_k);
+    const Eigen::MatrixXd x = design(chosen);
+    // A little ridge keeps hours the robot never saw from swinging wildly.
+    Eigen::MatrixXd normal = x.transpose() * w.asDiagonal() * x;
+    const double ridge = 1e-3 * w.sum();
+    for (Eigen::Index d = 1; d < normal.rows(); ++d) normal(d, d) += ridge;
+    beta = normal.ldlt().solve(x.transpose() * (w.asDiagonal() * y));
+  }
+  mean_ = beta(0);
+  components_.clear();
+  for (size_t c = 0; c < chosen.size(); ++c) {
+    const double a = beta(1 + 2 * static_cast<Eigen::Index>(c));
+    const double b = beta(2 + 2 * static_cast<Eigen::Index>(c));
+    // a cos(wt) + b sin(wt) = A cos(wt + phase) with A = |(a, b)|, phase = atan2(-b, a).
+    components_.push_back({config_.base_period_s / chosen[c], std::hypot(a, b), std::atan2(-b, a)});
+  }
 }
 
 double FremenModel::Predict(double t) const {
@@ -89,12 +153,13 @@ FremenModel FitFremen(std::vector<PresenceSample> samples, const FremenConfig& c
       std::floor(static_cast<double>(samples.size()) * (1.0 - holdout_fraction)));
   int best_order = 0;
   if (split > 0 && split < static_cast<std::ptrdiff_t>(samples.size())) {
+    const std::vector<PresenceSample> fit(samples.begin(), samples.begin() + split);
     FremenModel train(config);
-    train.Add(std::vector<PresenceSample>(samples.begin(), samples.begin() + split));
+    train.Add(fit);
     const std::vector<PresenceSample> test(samples.begin() + split, samples.end());
     double best = std::numeric_limits<double>::infinity();
     for (int order = 0; order <= config.max_order; ++order) {
-      train.SetOrder(order);
+      train.FitLeastSquares(fit, order);
       const double rmse = Evaluate([&](double t) { return train.Predict(t); }, test).rmse;
       if (rmse < best - 1e-12) {
         best = rmse;
@@ -104,7 +169,7 @@ FremenModel FitFremen(std::vector<PresenceSample> samples, const FremenConfig& c
   }
   FremenModel model(config);
   model.Add(samples);
-  model.SetOrder(best_order);
+  model.FitLeastSquares(samples, best_order);
   return model;
 }
 

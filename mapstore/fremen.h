@@ -1,7 +1,7 @@
 // FreMEn (Frequency Map Enhancement; Krajnik et al., "FreMEn: Frequency Map Enhancement for
 // Long-Term Mobile Robot Autonomy in Changing Environments", T-RO 2017): a state observed at
 // irregular times is modelled as its mean plus the few periodic components with the largest
-// amplitudes, from candidate periods base/1, base/2, ..., base/N (a week down to an hour by
+// amplitudes, from candidate periods base/1, base/2, ..., base/N (a week down to 4 hours by
 // default). The spectrum is kept as running sums, so samples are added one at a time and the
 // model never needs the history; irregular sampling is corrected for (the sampling pattern's own
 // spectrum is subtracted), which matters for a robot that only looks at certain hours.
@@ -21,8 +21,10 @@ struct PresenceSample {
 
 struct FremenConfig {
   double base_period_s = 7 * 86400.0;
-  int harmonics = 168;  // candidate periods base/1 .. base/harmonics
-  int max_order = 6;    // at most this many components are used
+  // Candidate periods base/1 .. base/harmonics: a week down to 4 hours. Shorter periods alias
+  // with a robot that comes at regular hours (every 2 h looks the same as 1.2 h rhythms).
+  int harmonics = 42;
+  int max_order = 6;  // at most this many components are used
 };
 
 struct FremenComponent {
@@ -37,12 +39,18 @@ class FremenModel {
 
   void Add(const PresenceSample& sample);
   void Add(const std::vector<PresenceSample>& samples);
-  // How many components Predict uses (clamped to [0, max_order]); 0 is the static mean.
+  // How many components Predict uses (clamped to [0, max_order]); 0 is the static mean. The
+  // components are the strongest of the running spectrum.
   void SetOrder(int order);
+  // Refines the model on its samples (the running sums cannot do this): components chosen one at
+  // a time as the strongest period of what the previous ones left unexplained, and the mean and
+  // all amplitudes refitted by weighted least squares after each choice. With a robot that only
+  // sees certain hours, the plain spectrum's components leak into each other; this does not.
+  void FitLeastSquares(const std::vector<PresenceSample>& samples, int order);
   int order() const { return order_; }
 
   double Predict(double t) const;  // never negative
-  double mean() const;
+  double mean() const { return mean_; }
   double total_weight() const { return weight_; }
   size_t sample_count() const { return samples_; }
   // The components in use, strongest first.
@@ -57,6 +65,7 @@ class FremenModel {
   std::vector<std::complex<double>> value_spectrum_;     // sum w s e^{-i w_k t}
   std::vector<std::complex<double>> sampling_spectrum_;  // sum w e^{-i w_k t}
   int order_ = 0;
+  double mean_ = 0.0;
   std::vector<FremenComponent> components_;
 };
 

@@ -53,9 +53,9 @@ TEST(FremenTest, FindsTheDailyRhythmFromIrregularSamples) {
   std::cout << "FreMEn order " << model.order() << " RMSE " << fremen.rmse << ", static mean "
             << mean.rmse << "\n";
   EXPECT_LT(fremen.rmse, 0.75 * mean.rmse);
-  // Lunch time beats the night.
+  // Lunch time beats the early morning (the night was never observed: no claim about it).
   EXPECT_GT(model.Predict(kMonday + 28 * kDay + 12.5 * 3600),
-            model.Predict(kMonday + 28 * kDay + 3 * 3600) + 1.0);
+            model.Predict(kMonday + 28 * kDay + 8 * 3600) + 1.0);
 }
 
 TEST(FremenTest, IncrementalEqualsBatchAndNeverNegative) {

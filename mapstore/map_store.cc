@@ -1025,6 +1025,24 @@ std::map<int, TiledLayer> MapStore::ReadSlotLayers(const std::string& site_id, S
   return layers;
 }
 
+std::map<std::pair<std::string, int>, TiledLayer> MapStore::ReadMissionSlotLayers(
+    const std::string& site_id, StoredLayer layer, TileIndex min, TileIndex max) {
+  std::lock_guard lock(mutex_);
+  std::map<std::pair<std::string, int>, TiledLayer> layers;
+  Statement s = db_->Prepare(
+      "SELECT t.mission_id, t.slot, t.ti, t.tj, t.data FROM mission_tiles t "
+      "JOIN missions m ON m.id = t.mission_id WHERE m.site_id = ? AND t.layer = ? "
+      "AND t.slot >= 0 AND t.ti BETWEEN ? AND ? AND t.tj BETWEEN ? AND ?");
+  s.Bind(1, site_id).Bind(2, static_cast<int>(layer)).Bind(3, min.ti).Bind(4, max.ti);
+  s.Bind(5, min.tj).Bind(6, max.tj);
+  while (s.Step()) {
+    TiledLayer& out = layers[{s.ColumnText(0), static_cast<int>(s.ColumnInt(1))}];
+    DecodeTile(s.ColumnBlob(4), &out.MutableTile({static_cast<int32_t>(s.ColumnInt(2)),
+                                                  static_cast<int32_t>(s.ColumnInt(3))}));
+  }
+  return layers;
+}
+
 void MapStore::CreateToken(const TokenRecord& token) {
   if (token.name.empty() || token.name.size() > 128) {
     throw InvalidInput("token name must be 1..128 characters");

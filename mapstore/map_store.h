@@ -119,6 +119,10 @@ class MapStore {
   TiledLayer ReadMissionLayer(const std::string& mission_id, StoredLayer layer);
 
   // Every slot's aggregate of one stored layer, restricted to tiles in [min, max] (inclusive).
+  // The per-mission contributions to one slot layer over the tile box, by (mission id, slot):
+  // what the temporal models learn from (each mission's slot is one sample at one time).
+  std::map<std::pair<std::string, int>, TiledLayer> ReadMissionSlotLayers(
+      const std::string& site_id, StoredLayer layer, TileIndex min, TileIndex max);
   std::map<int, TiledLayer> ReadSlotLayers(const std::string& site_id, StoredLayer layer,
                                            TileIndex min, TileIndex max);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 
 #include "common/errors.h"
@@ -21,7 +22,96 @@ double ExpectedPeople(const ZoneSlotStats& s, int cell_count) {
   return s.presence_sum * static_cast<double>(cell_count) / s.observed_cells;
 }
 
+// The slot histogram as a predictor over samples: weighted mean per slot of the week.
+class SlotHistogram {
+ public:
+  SlotHistogram(const std::vector<PresenceSample>& samples, const SlotScheme& slots)
+      : slots_(slots),
+        sums_(static_cast<size_t>(slots.slot_count())),
+        weights_(static_cast<size_t>(slots.slot_count())) {
+    double w = 0, v = 0;
+    for (const auto& s : samples) {
+      const auto k = static_cast<size_t>(slots.SlotAt(s.t));
+      sums_[k] += s.weight * s.value;
+      weights_[k] += s.weight;
+      v += s.weight * s.value;
+      w += s.weight;
+    }
+    mean_ = w > 0 ? v / w : 0.0;
+  }
+  double operator()(double t) const {
+    const auto k = static_cast<size_t>(slots_.SlotAt(t));
+    return weights_[k] > 0 ? sums_[k] / weights_[k] : mean_;
+  }
+
+ private:
+  const SlotScheme& slots_;
+  std::vector<double> sums_, weights_;
+  double mean_ = 0.0;
+};
+
+constexpr size_t kMinTestSamples = 4;
+
+// Person-seconds expected in the zone over [a, b) (one slot), nullopt if the chosen model has
+// nothing to say (histogram, slot never observed). A spectral model is integrated in steps of at
+// most 10 minutes.
+std::optional<double> ExpectedPersonSeconds(const ZoneModel& zone, int slot, double a, double b) {
+  if (zone.presence_model == PresenceModel::kHistogram) {
+    const auto people = zone.ExpectedPeopleAt(slot, a);
+    if (!people) return std::nullopt;
+    return *people * (b - a);
+  }
+  const int steps = std::max(1, static_cast<int>(std::ceil((b - a) / 600.0)));
+  const double h = (b - a) / steps;
+  double sum = 0.0;
+  for (int k = 0; k < steps; ++k) sum += *zone.ExpectedPeopleAt(slot, a + (k + 0.5) * h) * h;
+  return sum;
+}
+
 }  // namespace
+
+const char* ToString(PresenceModel model) {
+  switch (model) {
+    case PresenceModel::kStatic:
+      return "static";
+    case PresenceModel::kFremen:
+      return "fremen";
+    case PresenceModel::kHistogram:
+      break;
+  }
+  return "histogram";
+}
+
+PresenceModelScores ScorePresenceModels(const std::vector<PresenceSample>& train,
+                                        const std::vector<PresenceSample>& test,
+                                        const SlotScheme& slots, const FremenConfig& fremen) {
+  PresenceModelScores scores;
+  scores.train_samples = train.size();
+  scores.test_samples = test.size();
+  FremenModel flat(fremen);
+  flat.Add(train);
+  scores.static_mean = Evaluate([&](double t) { return flat.Predict(t); }, test);
+  const SlotHistogram histogram(train, slots);
+  scores.histogram = Evaluate(histogram, test);
+  const FremenModel model = FitFremen(train, fremen);
+  scores.fremen_order = model.order();
+  scores.fremen = Evaluate([&](double t) { return model.Predict(t); }, test);
+  return scores;
+}
+
+std::optional<double> ZoneModel::ExpectedPeopleAt(int slot, double t) const {
+  switch (presence_model) {
+    case PresenceModel::kFremen:
+      return fremen.Predict(t);
+    case PresenceModel::kStatic:
+      return fremen.mean();
+    case PresenceModel::kHistogram:
+      break;
+  }
+  const ZoneSlotStats& s = by_slot[static_cast<size_t>(slot)];
+  if (s.observed_cells == 0) return std::nullopt;
+  return ExpectedPeople(s, cell_count);
+}
 
 const ZoneModel* SiteModel::FindZone(const std::string& name) const {
   for (const ZoneModel& z : zones) {
@@ -55,6 +145,25 @@ SiteModel BuildSiteModel(MapStore& store, const std::string& site_id) {
   }
   if (model.zones.empty() || lo.ti > hi.ti) return model;
 
+  const auto mission_person_seconds =
+      store.ReadMissionSlotLayers(site_id, StoredLayer::kPersonSeconds, lo, hi);
+  const auto mission_observed =
+      store.ReadMissionSlotLayers(site_id, StoredLayer::kObservedSeconds, lo, hi);
+  // Where in absolute time each (mission, slot) sample lies: the middle of the mission's time in
+  // that slot.
+  std::map<std::pair<std::string, int>, double> sample_time;
+  for (const Mission& m : store.ListMissions(site_id)) {
+    if (!m.start_t || !m.end_t || !(*m.end_t > *m.start_t)) continue;
+    std::map<int, std::pair<double, double>> spans;  // slot -> (weighted time sum, length)
+    model.slots.ForEachPiece(*m.start_t, *m.end_t, [&](int slot, double a, double b) {
+      auto& span = spans[slot];
+      span.first += 0.5 * (a + b) * (b - a);
+      span.second += b - a;
+    });
+    for (const auto& [slot, span] : spans) {
+      if (span.second > 0) sample_time[{m.id, slot}] = span.first / span.second;
+    }
+  }
   const auto person_seconds = store.ReadSlotLayers(site_id, StoredLayer::kPersonSeconds, lo, hi);
   const auto observed = store.ReadSlotLayers(site_id, StoredLayer::kObservedSeconds, lo, hi);
   const auto dirt_observed = store.ReadSlotLayers(site_id, StoredLayer::kDirtObserved, lo, hi);
@@ -103,6 +212,43 @@ SiteModel BuildSiteModel(MapStore& store, const std::string& site_id) {
       ++observed_slots;
     }
     if (observed_slots > 0) zm.prior_people /= observed_slots;
+    // One sample per mission and slot, then the model choice on the latest quarter.
+    for (const auto& [key, obs_layer] : mission_observed) {
+      const auto when = sample_time.find(key);
+      if (when == sample_time.end()) continue;
+      const auto ps_it = mission_person_seconds.find(key);
+      const TiledLayer& ps_layer = ps_it == mission_person_seconds.end() ? kEmpty : ps_it->second;
+      ZoneSlotStats s;
+      for (const CellIndex& c : cells) {
+        const double obs = obs_layer.Get(c);
+        if (!(obs > 0.0)) continue;
+        ++s.observed_cells;
+        s.observed_seconds_sum += obs;
+        s.presence_sum += ps_layer.Get(c) / obs;
+      }
+      if (s.observed_cells == 0 || zm.cell_count == 0) continue;
+      zm.samples.push_back(
+          {when->second, ExpectedPeople(s, zm.cell_count), s.observed_seconds_sum / zm.cell_count});
+    }
+    std::sort(zm.samples.begin(), zm.samples.end(),
+              [](const PresenceSample& a, const PresenceSample& b) { return a.t < b.t; });
+    const size_t split = zm.samples.size() - zm.samples.size() / 4;
+    if (zm.samples.size() - split >= kMinTestSamples) {
+      const std::vector<PresenceSample> train(
+          zm.samples.begin(), zm.samples.begin() + static_cast<std::ptrdiff_t>(split));
+      const std::vector<PresenceSample> test(
+          zm.samples.begin() + static_cast<std::ptrdiff_t>(split), zm.samples.end());
+      zm.scores = ScorePresenceModels(train, test, model.slots, FremenConfig{});
+      // The histogram stays unless another model is clearly better (5 %): it is the one whose
+      // figures can be traced back to observed cells.
+      const double h = zm.scores.histogram.rmse;
+      if (zm.scores.fremen.rmse < 0.95 * h && zm.scores.fremen.rmse <= zm.scores.static_mean.rmse) {
+        zm.presence_model = PresenceModel::kFremen;
+      } else if (zm.scores.static_mean.rmse < 0.95 * h) {
+        zm.presence_model = PresenceModel::kStatic;
+      }
+    }
+    zm.fremen = FitFremen(zm.samples, FremenConfig{});
     for (size_t k = 0; k < cells.size(); ++k) {
       if (pooled_observed[k] > 0.0) {
         ++zm.dirt_all_slots.dirt_observed_cells;
@@ -111,6 +257,18 @@ SiteModel BuildSiteModel(MapStore& store, const std::string& site_id) {
     }
   }
   return model;
+}
+
+std::vector<ZonePresenceEvaluation> EvaluatePresenceModels(const SiteModel& model,
+                                                           double holdout_from) {
+  std::vector<ZonePresenceEvaluation> out;
+  for (const ZoneModel& zone : model.zones) {
+    std::vector<PresenceSample> train, test;
+    for (const PresenceSample& s : zone.samples) (s.t < holdout_from ? train : test).push_back(s);
+    if (train.empty() || test.empty()) continue;
+    out.push_back({zone.zone.name, ScorePresenceModels(train, test, model.slots, FremenConfig{})});
+  }
+  return out;
 }
 
 std::vector<CleaningWindow> WhenToClean(const SiteModel& model, const CleaningWindowQuery& q) {
@@ -138,15 +296,16 @@ std::vector<CleaningWindow> WhenToClean(const SiteModel& model, const CleaningWi
     w.start = start;
     w.end = start + q.duration_s;
     double observed_time = 0.0, observed_seconds_weighted = 0.0, confidence = 0.0;
+    w.model = zone->presence_model;
     model.slots.ForEachPiece(w.start, w.end, [&](int slot, double a, double b) {
       const ZoneSlotStats& s = zone->by_slot[static_cast<size_t>(slot)];
       const double len = b - a;
-      if (s.observed_cells == 0) {
-        w.expected_person_seconds += zone->prior_people * len;
+      const auto person_seconds = ExpectedPersonSeconds(*zone, slot, a, b);
+      w.expected_person_seconds += person_seconds.value_or(zone->prior_people * len);
+      if (s.observed_cells == 0) {  // no observation behind this piece: no confidence from it
         w.assumed_seconds += len;
         return;
       }
-      w.expected_person_seconds += ExpectedPeople(s, zone->cell_count) * len;
       if (zone->cell_count > 0) {
         const double fraction = static_cast<double>(s.observed_cells) / zone->cell_count;
         const double per_cell = s.observed_seconds_sum / s.observed_cells;
@@ -175,7 +334,8 @@ std::vector<CleaningWindow> WhenToClean(const SiteModel& model, const CleaningWi
   return windows;
 }
 
-std::vector<ZoneAdvice> WhereToClean(const SiteModel& model, double at, double duration_s) {
+std::vector<ZoneAdvice> WhereToClean(const SiteModel& model, double at, double duration_s,
+                                     const CleaningRules& rules) {
   if (!(duration_s >= 60.0 && duration_s <= 86400.0)) {
     throw InvalidInput("duration must be between 1 minute and 24 hours");
   }
@@ -184,13 +344,13 @@ std::vector<ZoneAdvice> WhereToClean(const SiteModel& model, double at, double d
   for (const ZoneModel& zone : model.zones) {
     ZoneAdvice a;
     a.zone = zone.zone.name;
+    a.model = zone.presence_model;
     double dirt_time = 0.0, dirt_weighted = 0.0;
     model.slots.ForEachPiece(at, at + duration_s, [&](int slot, double t0, double t1) {
       const ZoneSlotStats& s = zone.by_slot[static_cast<size_t>(slot)];
       const double len = t1 - t0;
-      const double people =
-          s.observed_cells > 0 ? ExpectedPeople(s, zone.cell_count) : zone.prior_people;
-      a.expected_people += people * len / duration_s;
+      a.expected_people +=
+          ExpectedPersonSeconds(zone, slot, t0, t1).value_or(zone.prior_people * len) / duration_s;
       if (zone.cell_count > 0) {
         a.observed_fraction += len / duration_s * s.observed_cells / zone.cell_count;
       }
@@ -210,7 +370,7 @@ std::vector<ZoneAdvice> WhereToClean(const SiteModel& model, double at, double d
     }
     a.expected_dirty_m2 = a.dirty_fraction * zone.area_m2;
     a.score = a.expected_dirty_m2 / (1.0 + a.expected_people);
-    char buf[256];
+    char buf[512];
     if (!a.dirt_known) {
       std::snprintf(buf, sizeof buf,
                     "no dirt observations in this zone yet; %.2f people expected (%.0f%% of the "
@@ -224,6 +384,12 @@ std::vector<ZoneAdvice> WhereToClean(const SiteModel& model, double at, double d
                     a.dirt_from_whole_week ? "over the week" : "at this time of the week",
                     a.expected_people, 100.0 * a.observed_fraction);
     }
+    a.wet = a.expected_people <= rules.wet_max_people;
+    std::snprintf(buf + std::strlen(buf), sizeof buf - std::strlen(buf),
+                  a.wet ? "; wet scrubbing: at most %.2f people expected"
+                        : "; dry only: more than %.2f people expected, a wet floor would be a slip "
+                          "hazard",
+                  rules.wet_max_people);
     a.reason = buf;
     advice.push_back(std::move(a));
   }

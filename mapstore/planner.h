@@ -7,12 +7,17 @@
 // assumed as dense in the unobserved part as in the observed part). A slot the robot never
 // observed the zone in is not taken as empty: it gets the zone's mean over its observed slots
 // (the prior), and how much of a figure rests on observation travels with it.
+//
+// Besides that slot histogram, each zone has a FreMEn model (fremen.h) of its expected people
+// over absolute time, learnt from one sample per mission and slot; the model that predicted the
+// zone's latest quarter of samples best (from the earlier ones) answers its queries.
 #pragma once
 
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "mapstore/fremen.h"
 #include "mapstore/grid_geometry.h"
 #include "mapstore/time_slots.h"
 #include "mapstore/types.h"
@@ -29,6 +34,22 @@ struct ZoneSlotStats {
   double dirt_frequency_sum = 0.0;    // sum over those cells of dirty / observed missions
 };
 
+enum class PresenceModel { kStatic, kHistogram, kFremen };
+const char* ToString(PresenceModel model);
+
+struct PresenceModelScores {
+  PredictionError static_mean, histogram, fremen;  // on the held-out samples
+  size_t train_samples = 0, test_samples = 0;
+  int fremen_order = 0;
+};
+
+// Trains the three models on `train` and scores them on `test`: the static mean, the slot
+// histogram (weighted mean per slot of the week; slots without training samples get the mean)
+// and FreMEn.
+PresenceModelScores ScorePresenceModels(const std::vector<PresenceSample>& train,
+                                        const std::vector<PresenceSample>& test,
+                                        const SlotScheme& slots, const FremenConfig& fremen);
+
 struct ZoneModel {
   Zone zone;
   double area_m2 = 0.0;
@@ -36,6 +57,16 @@ struct ZoneModel {
   std::vector<ZoneSlotStats> by_slot;  // one per slot of the week
   ZoneSlotStats dirt_all_slots;        // dirt pooled over the whole week (fallback)
   double prior_people = 0.0;           // mean expected people over the observed slots
+  // Expected people in the zone per mission and slot it observed: t is the middle of the
+  // mission's time in the slot, weight the observed seconds per zone cell.
+  std::vector<PresenceSample> samples;
+  FremenModel fremen;  // on all samples
+  PresenceModel presence_model = PresenceModel::kHistogram;
+  PresenceModelScores scores;  // how the choice was made (latest quarter held out)
+
+  // Expected people at t (in slot `slot`) by the chosen model; nullopt when the histogram is
+  // chosen and the slot was never observed (the caller uses the prior).
+  std::optional<double> ExpectedPeopleAt(int slot, double t) const;
 };
 
 struct SiteModel {
@@ -49,6 +80,15 @@ struct SiteModel {
 
 // Reads the site's zones and slot layers. Throws NotFound for an unknown site.
 SiteModel BuildSiteModel(MapStore& store, const std::string& site_id);
+
+// Per zone: the three presence models trained on the samples before `holdout_from` and scored on
+// those from it on (`cleanmap eval-presence`). Zones without samples on both sides are left out.
+struct ZonePresenceEvaluation {
+  std::string zone;
+  PresenceModelScores scores;
+};
+std::vector<ZonePresenceEvaluation> EvaluatePresenceModels(const SiteModel& model,
+                                                           double holdout_from);
 
 struct CleaningWindowQuery {
   std::string zone;
@@ -69,6 +109,7 @@ struct CleaningWindow {
   double observed_seconds_per_cell = 0;  // mean observation behind the figures (per observed cell)
   double confidence = 0.0;               // 0 (no data) .. 1 (well observed)
   bool has_data = false;
+  PresenceModel model = PresenceModel::kHistogram;  // what predicted the people
 };
 
 // Ranked by expected person-seconds, then by how well observed, then earliest.
@@ -84,11 +125,20 @@ struct ZoneAdvice {
   double observed_fraction = 0.0;  // of the zone, for the presence figure
   bool dirt_known = false;
   bool dirt_from_whole_week = false;  // no dirt data for these slots: pooled over the week
+  PresenceModel model = PresenceModel::kHistogram;
+  bool wet = false;  // wet scrubbing advised (few people expected), else dry
   std::string reason;
 };
 
+// How a site wants its floors treated. Wet scrubbing leaves the floor wet for a while: where
+// people are expected it is a slip hazard, so it is advised only below `wet_max_people`.
+struct CleaningRules {
+  double wet_max_people = 0.2;  // expected people in the zone during the cleaning
+};
+
 // Zones ranked for cleaning during [at, at + duration_s): most expected dirt and fewest
-// expected people first; zones without dirt data last.
-std::vector<ZoneAdvice> WhereToClean(const SiteModel& model, double at, double duration_s);
+// expected people first; zones without dirt data last. Each says wet or dry by `rules`.
+std::vector<ZoneAdvice> WhereToClean(const SiteModel& model, double at, double duration_s,
+                                     const CleaningRules& rules = {});
 
 }  // namespace cleanmap::mapstore

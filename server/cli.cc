@@ -32,6 +32,7 @@
 #include "server/laser_commands.h"
 #include "server/map_commands.h"
 #include "server/mission_files.h"
+#include "server/planning_commands.h"
 #include "server/replay.h"
 #include "server/serve.h"
 #include "server/server_config.h"
@@ -79,6 +80,9 @@ commands:
               (mission logs with ground truth; docs/mission_log.md)
   replay      --db DB [--config F] [--until TIME] [--frames N] DIR...
               (mission logs through the perception and tracking pipeline into the store)
+  eval-presence --db DB --site SITE [--holdout-days 3]
+              (per zone: error of the static, slot-histogram and FreMEn presence models on the
+              last days, trained on the days before)
   export-map  --db DB --site SITE --out DIR   (static map: map.yaml + map.pgm for map_server, site.bt)
   serve       --db DB [--port 8080] [--bind 127.0.0.1] [--config FILE] [--web DIR] [--threads N]
   token create --db DB --role robot|operator|viewer --name NAME   (prints the token once)
@@ -615,6 +619,7 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
       {"sim", SimCommand},
       {"replay", ReplayCommand},
       {"export-map", ExportMapCommand},
+      {"eval-presence", EvalPresenceCommand},
   };
   std::string name = args[0];
   size_t consumed = 1;

@@ -212,6 +212,21 @@ void ApplyConfigFile(const std::string& path, ServerConfig* c) {
                              {"static_max_speed", Number(&l.labels.static_max_speed)},
                              {"static_max_variance", Number(&l.labels.static_max_variance)},
                              {"path_step_s", Number(&l.labels.path_step_s)}};
+  auto* cleaning = &c->api;
+  keys["cleaning"] = {
+      {"wet_max_people", Number(&c->api.cleaning.wet_max_people)},
+      // {"SITE": {"wet_max_people": N}, ...}: a site's own rule.
+      {"sites", [cleaning](const json& v, const std::string& key) {
+         if (!v.is_object()) throw InvalidInput("config " + key + " must be an object by site id");
+         for (const auto& [site, rules] : v.items()) {
+           if (!rules.is_object() || rules.size() != 1 || !rules.contains("wet_max_people") ||
+               !rules["wet_max_people"].is_number()) {
+             throw InvalidInput("config " + key + "." + site +
+                                " must be {\"wet_max_people\": number}");
+           }
+           cleaning->site_cleaning[site].wet_max_people = rules["wet_max_people"].get<double>();
+         }
+       }}};
   auto& lg = c->api.legs;
   auto& lm = c->api.laser_extrinsics;
   keys["legs"] = {{"model", Text(&lg.model_path)},
@@ -317,6 +332,10 @@ void ValidateConfig(const ServerConfig& c) {
               c.api.static_map.z_min_m < c.api.static_map.z_max_m && c.api.static_map_every >= 0,
           "static_map needs resolution_m > 0.01, max_range_m > 0, z_min_m < z_max_m and "
           "every_nth_frame >= 0");
+  Require(c.api.cleaning.wet_max_people >= 0, "cleaning.wet_max_people must be >= 0");
+  for (const auto& [site, rules] : c.api.site_cleaning) {
+    Require(rules.wet_max_people >= 0, "cleaning.sites." + site + ".wet_max_people must be >= 0");
+  }
   const auto& lg = c.api.legs;
   Require(lg.leg_threshold >= 0 && lg.leg_threshold <= 1 && lg.single_leg_threshold >= 0 &&
               lg.single_leg_threshold <= 1,

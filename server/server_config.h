@@ -44,6 +44,8 @@
 //               "dirt_training_blocks": 150, "dirt_em_iterations": 10, "dirt_threshold": 20,
 //               "cell_dirty_fraction": 0.05, "min_cell_pixels": 30, "min_cell_dirt_samples": 24,
 //               "projection_stride_px": 4},
+//     "cleaning": {"wet_max_people": 0.2,                      // wet scrubbing only below this
+//                  "sites": {"airport": {"wet_max_people": 0.05}}},  // per-site rules
 //     "legs":  {"model": "data/models/legs/leg_forest.yml.gz", "leg_threshold": 0.7,
 //               "single_leg_threshold": 0.75, "max_pair_distance_m": 0.6,
 //               "jump_distance_m": 0.13, "min_points": 3, "max_width_m": 0.8,

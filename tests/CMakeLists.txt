@@ -40,3 +40,9 @@ cleanmap_test(sim_integration_test
   LABELS integration
   TIMEOUT 900)
 target_include_directories(sim_integration_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+cleanmap_test(planning_integration_test
+  SOURCES planning/presence_models_test.cc
+  LIBS cleanmap_server cleanmap_sim
+  LABELS integration
+  TIMEOUT 600)

@@ -1,0 +1,135 @@
+// The temporal presence models on simulated weeks with known routines: a supermarket's crowd
+// (quiet mornings, lunch and evening peaks, a busier Saturday) watched by a robot that either
+// comes often (every slot seen several times) or rarely (two visits a day at random hours).
+// Trajectories are the simulator's truth, so this measures the models, not the detectors.
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <random>
+#include <sstream>
+
+#include "mapstore/map_store.h"
+#include "mapstore/planner.h"
+#include "server/cli.h"
+#include "sim/crowd.h"
+#include "tests/testing/temp_dir.h"
+
+namespace cleanmap {
+namespace {
+
+constexpr double kMonday = 1796598000;  // 2026-12-07 00:00 Europe/Rome
+constexpr double kDay = 86400;
+constexpr int kDays = 14;
+
+void ImportMissions(mapstore::MapStore& store, const std::string& site,
+                    const std::vector<sim::PersonTrack>& people, const std::vector<double>& starts,
+                    double minutes, const sim::SiteLayout& layout) {
+  int n = 0;
+  for (const double t0 : starts) {
+    const double t1 = t0 + 60 * minutes;
+    mapstore::MissionData m;
+    m.mission = {site + "-" + std::to_string(n++), site, "sim", t0, t1, true};
+    for (double t = t0; t <= t1; t += 10)
+      m.poses.push_back({t, layout.width / 2, layout.depth / 2, 0});
+    for (const auto& p : people) {
+      mapstore::Track track{std::to_string(p.id), {}};
+      for (size_t k = 0; k < p.points.size(); k += 4) {
+        const auto& q = p.points[k];
+        if (q.t >= t0 && q.t <= t1) track.points.push_back({q.t, q.x, q.y});
+      }
+      if (track.points.size() >= 2) m.tracks.push_back(std::move(track));
+    }
+    store.ImportMission(m);
+  }
+}
+
+class PresenceModelsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempDir("presence_models");
+    mapstore::MapStoreConfig config;
+    config.path = dir_->File("map.db");
+    config.synchronous_full = false;
+    config.human.footprint_radius_m = 40;  // the robot in the middle sees the whole shop
+    mapstore::MapStore store(config);
+    const sim::SiteLayout shop = sim::MakeSiteLayout("supermarket");
+    const auto people =
+        sim::SimulateCrowd(shop, kMonday, kMonday + kDays * kDay, "Europe/Rome", {}, 21);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> hour(8.0, 21.0);
+    std::vector<double> often, rarely;
+    for (int d = 0; d < kDays; ++d) {
+      for (int h = 8; h <= 20; h += 2) often.push_back(kMonday + d * kDay + h * 3600 + 1200);
+      for (int k = 0; k < 2; ++k) rarely.push_back(kMonday + d * kDay + hour(rng) * 3600);
+    }
+    for (const auto& [site, starts] : {std::pair{"often", often}, {"rarely", rarely}}) {
+      store.CreateSite({site, site, "Europe/Rome", 0.2, 60});
+      // Four strips across the shop, entrance side to the back.
+      for (int z = 0; z < 4; ++z) {
+        const double x0 = shop.width * z / 4, x1 = shop.width * (z + 1) / 4;
+        store.PutZone(site, {"strip" + std::to_string(z),
+                             {{x0, 0}, {x1, 0}, {x1, shop.depth}, {x0, shop.depth}}});
+      }
+      ImportMissions(store, site, people, starts, 20, shop);
+    }
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  static std::vector<mapstore::ZonePresenceEvaluation> Evaluate(const std::string& site) {
+    mapstore::MapStoreConfig config;
+    config.path = dir_->File("map.db");
+    mapstore::MapStore store(config);
+    return mapstore::EvaluatePresenceModels(mapstore::BuildSiteModel(store, site),
+                                            kMonday + 10 * kDay);
+  }
+  static std::array<double, 3> MeanRmse(const std::vector<mapstore::ZonePresenceEvaluation>& e) {
+    std::array<double, 3> r{0, 0, 0};
+    for (const auto& z : e) {
+      r[0] += z.scores.static_mean.rmse / static_cast<double>(e.size());
+      r[1] += z.scores.histogram.rmse / static_cast<double>(e.size());
+      r[2] += z.scores.fremen.rmse / static_cast<double>(e.size());
+    }
+    return r;
+  }
+  static testing::TempDir* dir_;
+};
+testing::TempDir* PresenceModelsTest::dir_ = nullptr;
+
+TEST_F(PresenceModelsTest, WithManyVisitsHistogramAndFremenBeatTheStaticModel) {
+  const auto e = Evaluate("often");
+  ASSERT_EQ(e.size(), 4u);
+  const auto r = MeanRmse(e);
+  std::cout << "often (7 missions a day): RMSE static " << r[0] << " histogram " << r[1]
+            << " FreMEn " << r[2] << " (people per zone, 4 held-out days)\n";
+  EXPECT_GT(e[0].scores.test_samples, 20u);
+  EXPECT_LT(r[1], 0.9 * r[0]);
+  EXPECT_LT(r[2], 0.9 * r[0]);
+}
+
+TEST_F(PresenceModelsTest, WithFewVisitsFremenBeatsTheHistogram) {
+  const auto e = Evaluate("rarely");
+  ASSERT_EQ(e.size(), 4u);
+  const auto r = MeanRmse(e);
+  std::cout << "rarely (2 missions a day at random hours): RMSE static " << r[0] << " histogram "
+            << r[1] << " FreMEn " << r[2] << "\n";
+  EXPECT_LT(r[2], r[1]);
+  EXPECT_LT(r[2], r[0]);
+}
+
+TEST_F(PresenceModelsTest, EvalPresencePrintsEveryZoneAndTheBestModel) {
+  std::ostringstream out, err;
+  ASSERT_EQ(server::RunCli({"eval-presence", "--db", dir_->File("map.db"), "--site", "rarely",
+                            "--holdout-days", "4"},
+                           out, err),
+            0)
+      << err.str();
+  EXPECT_NE(out.str().find("\"zone\":\"strip3\""), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("\"best\":\"fremen\""), std::string::npos) << out.str();
+  std::ostringstream none_out, none_err;
+  EXPECT_EQ(server::RunCli({"eval-presence", "--db", dir_->File("map.db"), "--site", "nowhere"},
+                           none_out, none_err),
+            3);
+}
+
+}  // namespace
+}  // namespace cleanmap
