@@ -9,6 +9,7 @@ add_library(cleanmap_api STATIC
   auth.cc
   floor_routes.cc laser_routes.cc
   heatmap_png.cc
+  icalendar.cc
   png_writer.cc
   http_server.cc
   json_body.cc

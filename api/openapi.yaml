@@ -415,6 +415,30 @@ paths:
             presence model that predicted the people: histogram, fremen or static), method (wet or
             dry: wet only where at most the site's `cleaning.wet_max_people` are expected) and
             reason
+  /api/v1/sites/{site}/schedule:
+    get:
+      summary: a day's cleaning plan for one robot, a window per zone (JSON or iCalendar)
+      description: >-
+        Each zone gets one window of `duration` inside the site's cleaning hours and outside its
+        excluded periods (config `cleaning`), where its presence model expects the fewest people;
+        windows do not overlap; zones are placed by regret (the one that loses most if pushed off
+        its best window first). `format=ics` or `Accept: text/calendar` answers RFC 5545
+        iCalendar with one VEVENT per window (UTC times, stable UIDs per site, day and zone).
+      parameters:
+        - {$ref: "#/components/parameters/site"}
+        - {name: date, in: query, required: true, description: "the site's local day, YYYY-MM-DD", schema: {type: string}}
+        - {name: zones, in: query, description: "comma-separated zone names; default every zone", schema: {type: string}}
+        - {name: duration, in: query, description: "ISO 8601 per zone, default PT30M", schema: {type: string}}
+        - {name: step, in: query, description: "ISO 8601, default PT15M", schema: {type: string}}
+        - {name: format, in: query, schema: {type: string, enum: [json, ics]}}
+      responses:
+        "200":
+          description: windows (zone, start, end, expected_people, confidence, model), unscheduled zones
+          content:
+            application/json: {}
+            text/calendar: {}
+        "400": {$ref: "#/components/responses/Problem"}
+        "404": {$ref: "#/components/responses/Problem"}
   /api/v1/perception/lidar:
     post:
       summary: detect people in one lidar cloud (robot); stateless, nothing is stored

@@ -190,6 +190,28 @@ TEST_F(RoutesTest, PlanningAnswers) {
   const json quiet = Json(Call(
       "GET", "/api/v1/sites/shop/where-to-clean?at=2026-12-07T10:10:00Z&duration=PT20M", viewer_));
   EXPECT_EQ(quiet["zones"][0]["method"], "wet");
+  // The day's schedule: the aisle goes where it was seen empty (mon-11 local = 10:00Z).
+  const json plan =
+      Json(Call("GET", "/api/v1/sites/shop/schedule?date=2026-12-07&duration=PT1H", viewer_));
+  ASSERT_EQ(plan["windows"].size(), 1u) << plan.dump();
+  EXPECT_EQ(plan["windows"][0]["zone"], "aisle");
+  EXPECT_DOUBLE_EQ(plan["windows"][0]["expected_people"].get<double>(), 0.0);
+  EXPECT_EQ(plan["windows"][0]["start"], "2026-12-07T10:00:00Z");
+  // As iCalendar for fleet schedulers (asked by format or by Accept).
+  const ApiResponse ics =
+      Call("GET", "/api/v1/sites/shop/schedule?date=2026-12-07&duration=PT1H&format=ics", viewer_);
+  ASSERT_EQ(ics.status, 200);
+  EXPECT_EQ(ics.content_type, "text/calendar; charset=utf-8");
+  EXPECT_EQ(ics.body.rfind("BEGIN:VCALENDAR\r\nVERSION:2.0\r\n", 0), 0u) << ics.body;
+  EXPECT_NE(ics.body.find("DTSTART:20261207T100000Z\r\nDTEND:20261207T110000Z\r\n"),
+            std::string::npos)
+      << ics.body;
+  EXPECT_NE(ics.body.find("UID:shop-20261207-aisle@cleanmap"), std::string::npos) << ics.body;
+  EXPECT_EQ(ics.body.substr(ics.body.size() - 15), "END:VCALENDAR\r\n");
+  for (size_t at = 0, next; (next = ics.body.find("\r\n", at)) != std::string::npos;
+       at = next + 2) {
+    EXPECT_LE(next - at, 75u);
+  }
 }
 
 TEST_F(RoutesTest, BadInputGetsClearProblemsAndStoresNothing) {

@@ -1,10 +1,13 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
+#include "api/icalendar.h"
 #include "api/json_body.h"
 #include "api/routes.h"
 #include "common/errors.h"
+#include "mapstore/schedule.h"
 #include "mapstore/time_format.h"
 
 namespace cleanmap::api {
@@ -163,6 +166,66 @@ void AddZoneRoutes(Router& router, ApiContext& context) {
                               {"slots", SlotLabels(model->slots, at, at + duration)},
                               {"zones", zones}});
        }});
+
+  // A day's plan for one robot: a window per zone, as JSON or iCalendar for fleet schedulers.
+  router.Add({"GET", "/api/v1/sites/{site}/schedule", kReaders, 0, [&context](const ApiRequest& r) {
+                const std::string& site = r.path_params.at("site");
+                const auto model = context.models.Get(site, context.sites.Get(site).data_version);
+                mapstore::ScheduleRequest q;
+                const auto date = r.Query("date");
+                if (!date)
+                  throw InvalidInput("?date=YYYY-MM-DD (the site's local day) is required");
+                const auto day = mapstore::ParseLocalDate(*date);
+                if (!day)
+                  throw InvalidInput("?date= must be a date YYYY-MM-DD, got '" + *date + "'");
+                q.date = *day;
+                if (const auto zones = r.Query("zones")) {
+                  std::stringstream list(*zones);
+                  for (std::string name; std::getline(list, name, ',');) {
+                    if (!name.empty()) q.zones.push_back(name);
+                  }
+                  if (q.zones.size() > 100)
+                    throw InvalidInput("?zones= may name at most 100 zones");
+                }
+                q.duration_s = QueryDuration(r, "duration", 1800);
+                q.step_s = QueryDuration(r, "step", 900);
+                const mapstore::DaySchedule plan =
+                    mapstore::PlanDay(*model, context.config.RulesFor(site), q);
+                const std::string format = r.Query("format").value_or(
+                    r.Header("accept").value_or("").find("text/calendar") != std::string::npos
+                        ? "ics"
+                        : "json");
+                if (format == "ics") {
+                  ApiResponse response;
+                  response.content_type = "text/calendar; charset=utf-8";
+                  response.body = ScheduleToICalendar(site, plan, Now());
+                  return response;
+                }
+                if (format != "json") throw InvalidInput("?format= must be json or ics");
+                json windows = json::array();
+                for (const auto& w : plan.windows) {
+                  windows.push_back({{"zone", w.zone},
+                                     {"start", mapstore::FormatRfc3339(w.window.start)},
+                                     {"end", mapstore::FormatRfc3339(w.window.end)},
+                                     {"expected_people", w.window.expected_people},
+                                     {"confidence", w.window.confidence},
+                                     {"has_data", w.window.has_data},
+                                     {"model", mapstore::ToString(w.window.model)}});
+                }
+                json allowed = json::array();
+                for (const auto& [a, b] : plan.allowed) {
+                  allowed.push_back(
+                      {{"start", mapstore::FormatRfc3339(a)}, {"end", mapstore::FormatRfc3339(b)}});
+                }
+                return JsonResponse({{"site", site},
+                                     {"date", *date},
+                                     {"duration_s", q.duration_s},
+                                     {"cleaning_time", allowed},
+                                     {"windows", windows},
+                                     {"unscheduled", q.zones.empty() && plan.unscheduled.empty()
+                                                         ? json::array()
+                                                         : json(plan.unscheduled)}});
+              }});
 }
 
 }  // namespace cleanmap::api

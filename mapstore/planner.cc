@@ -271,6 +271,40 @@ std::vector<ZonePresenceEvaluation> EvaluatePresenceModels(const SiteModel& mode
   return out;
 }
 
+CleaningWindow EvaluateWindow(const SiteModel& model, const ZoneModel& zone, double start,
+                              double end) {
+  const double duration = end - start;
+  CleaningWindow w;
+  w.start = start;
+  w.end = end;
+  double observed_time = 0.0, observed_seconds_weighted = 0.0, confidence = 0.0;
+  w.model = zone.presence_model;
+  model.slots.ForEachPiece(w.start, w.end, [&](int slot, double a, double b) {
+    const ZoneSlotStats& s = zone.by_slot[static_cast<size_t>(slot)];
+    const double len = b - a;
+    const auto person_seconds = ExpectedPersonSeconds(zone, slot, a, b);
+    w.expected_person_seconds += person_seconds.value_or(zone.prior_people * len);
+    if (s.observed_cells == 0) {  // no observation behind this piece: no confidence from it
+      w.assumed_seconds += len;
+      return;
+    }
+    if (zone.cell_count > 0) {
+      const double fraction = static_cast<double>(s.observed_cells) / zone.cell_count;
+      const double per_cell = s.observed_seconds_sum / s.observed_cells;
+      w.observed_fraction += fraction * len;
+      observed_time += len;
+      observed_seconds_weighted += per_cell * len;
+      confidence += len * fraction * (1.0 - std::exp(-per_cell / kWellObservedSeconds));
+    }
+  });
+  w.observed_fraction /= duration;
+  w.expected_people = w.expected_person_seconds / duration;
+  w.observed_seconds_per_cell = observed_time > 0 ? observed_seconds_weighted / observed_time : 0;
+  w.confidence = confidence / duration;
+  w.has_data = observed_time > 0.0;
+  return w;
+}
+
 std::vector<CleaningWindow> WhenToClean(const SiteModel& model, const CleaningWindowQuery& q) {
   if (!(q.duration_s >= 60.0 && q.duration_s <= 86400.0)) {
     throw InvalidInput("duration must be between 1 minute and 24 hours");
@@ -292,35 +326,7 @@ std::vector<CleaningWindow> WhenToClean(const SiteModel& model, const CleaningWi
 
   std::vector<CleaningWindow> windows;
   for (double start = q.from; start + q.duration_s <= q.to + 1e-6; start += q.step_s) {
-    CleaningWindow w;
-    w.start = start;
-    w.end = start + q.duration_s;
-    double observed_time = 0.0, observed_seconds_weighted = 0.0, confidence = 0.0;
-    w.model = zone->presence_model;
-    model.slots.ForEachPiece(w.start, w.end, [&](int slot, double a, double b) {
-      const ZoneSlotStats& s = zone->by_slot[static_cast<size_t>(slot)];
-      const double len = b - a;
-      const auto person_seconds = ExpectedPersonSeconds(*zone, slot, a, b);
-      w.expected_person_seconds += person_seconds.value_or(zone->prior_people * len);
-      if (s.observed_cells == 0) {  // no observation behind this piece: no confidence from it
-        w.assumed_seconds += len;
-        return;
-      }
-      if (zone->cell_count > 0) {
-        const double fraction = static_cast<double>(s.observed_cells) / zone->cell_count;
-        const double per_cell = s.observed_seconds_sum / s.observed_cells;
-        w.observed_fraction += fraction * len;
-        observed_time += len;
-        observed_seconds_weighted += per_cell * len;
-        confidence += len * fraction * (1.0 - std::exp(-per_cell / kWellObservedSeconds));
-      }
-    });
-    w.observed_fraction /= q.duration_s;
-    w.expected_people = w.expected_person_seconds / q.duration_s;
-    w.observed_seconds_per_cell = observed_time > 0 ? observed_seconds_weighted / observed_time : 0;
-    w.confidence = confidence / q.duration_s;
-    w.has_data = observed_time > 0.0;
-    windows.push_back(w);
+    windows.push_back(EvaluateWindow(model, *zone, start, start + q.duration_s));
   }
   std::stable_sort(windows.begin(), windows.end(),
                    [](const CleaningWindow& a, const CleaningWindow& b) {

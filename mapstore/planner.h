@@ -13,6 +13,7 @@
 // zone's latest quarter of samples best (from the earlier ones) answers its queries.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -112,6 +113,10 @@ struct CleaningWindow {
   PresenceModel model = PresenceModel::kHistogram;  // what predicted the people
 };
 
+// The figures of cleaning `zone` during [start, end).
+CleaningWindow EvaluateWindow(const SiteModel& model, const ZoneModel& zone, double start,
+                              double end);
+
 // Ranked by expected person-seconds, then by how well observed, then earliest.
 // Throws InvalidInput for a bad window and NotFound for an unknown zone.
 std::vector<CleaningWindow> WhenToClean(const SiteModel& model, const CleaningWindowQuery& query);
@@ -134,6 +139,17 @@ struct ZoneAdvice {
 // people are expected it is a slip hazard, so it is advised only below `wet_max_people`.
 struct CleaningRules {
   double wet_max_people = 0.2;  // expected people in the zone during the cleaning
+  // When the robot may clean, per local weekday (0 = Monday), as [begin, end) seconds of the
+  // day; a day without windows is closed. Default: all day, every day.
+  std::array<std::vector<std::pair<double, double>>, 7> hours = AllDay();
+  std::vector<std::pair<double, double>> excluded_daily;  // local [begin, end) every day
+  std::vector<std::pair<double, double>> excluded;        // UTC [begin, end) periods
+
+  static std::array<std::vector<std::pair<double, double>>, 7> AllDay() {
+    std::array<std::vector<std::pair<double, double>>, 7> a;
+    for (auto& day : a) day = {{0.0, 86400.0}};
+    return a;
+  }
 };
 
 // Zones ranked for cleaning during [at, at + duration_s): most expected dirt and fewest

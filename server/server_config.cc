@@ -1,11 +1,14 @@
 #include "server/server_config.h"
 
+#include <algorithm>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 
 #include "common/errors.h"
+#include "mapstore/local_time.h"
+#include "mapstore/time_format.h"
 
 namespace cleanmap::server {
 namespace {
@@ -67,6 +70,64 @@ Setter Choice(E* field, std::map<std::string, E> names) {
       throw InvalidInput("config " + key + " must be one of " + all);
     }
     *field = names.at(v.get<std::string>());
+  };
+}
+
+// {"mon": ["06:00-09:00", ...], ...}: the days named replace the default (all day); a day given
+// an empty list is closed.
+Setter CleaningHours(mapstore::CleaningRules* rules) {
+  return [rules](const json& v, const std::string& key) {
+    static const char* kDays[] = {"mon", "tue", "wed", "thu", "fri", "sat", "sun"};
+    if (!v.is_object()) throw InvalidInput("config " + key + " must be an object by weekday");
+    for (const auto& [day, windows] : v.items()) {
+      const auto* it = std::find(std::begin(kDays), std::end(kDays), day);
+      if (it == std::end(kDays)) {
+        throw InvalidInput("config " + key + "." + day + ": weekdays are mon..sun");
+      }
+      if (!windows.is_array()) {
+        throw InvalidInput("config " + key + "." + day + " must be a list of \"HH:MM-HH:MM\"");
+      }
+      auto& list = rules->hours[static_cast<size_t>(it - std::begin(kDays))];
+      list.clear();
+      for (const json& w : windows) {
+        const auto window =
+            w.is_string() ? mapstore::ParseDailyWindow(w.get<std::string>()) : std::nullopt;
+        if (!window) {
+          throw InvalidInput("config " + key + "." + day + ": \"" + w.dump() +
+                             "\" is not HH:MM-HH:MM with start before end");
+        }
+        list.push_back(*window);
+      }
+      std::sort(list.begin(), list.end());
+    }
+  };
+}
+
+// ["12:00-13:00" (every day, local), "2026-12-24T00:00:00Z/2026-12-27T00:00:00Z" (a period)]
+Setter CleaningExclusions(mapstore::CleaningRules* rules) {
+  return [rules](const json& v, const std::string& key) {
+    if (!v.is_array()) throw InvalidInput("config " + key + " must be a list");
+    rules->excluded_daily.clear();
+    rules->excluded.clear();
+    for (const json& item : v) {
+      const std::string text = item.is_string() ? item.get<std::string>() : "";
+      if (const auto daily = mapstore::ParseDailyWindow(text)) {
+        rules->excluded_daily.push_back(*daily);
+        continue;
+      }
+      const size_t slash = text.find('/');
+      const auto a = slash == std::string::npos
+                         ? std::nullopt
+                         : mapstore::ParseRfc3339(std::string_view(text).substr(0, slash));
+      const auto b = slash == std::string::npos
+                         ? std::nullopt
+                         : mapstore::ParseRfc3339(std::string_view(text).substr(slash + 1));
+      if (!a || !b || !(*a < *b)) {
+        throw InvalidInput("config " + key + ": \"" + item.dump() +
+                           "\" is neither HH:MM-HH:MM nor START/END in RFC 3339");
+      }
+      rules->excluded.push_back({*a, *b});
+    }
   };
 }
 
@@ -212,21 +273,24 @@ void ApplyConfigFile(const std::string& path, ServerConfig* c) {
                              {"static_max_speed", Number(&l.labels.static_max_speed)},
                              {"static_max_variance", Number(&l.labels.static_max_variance)},
                              {"path_step_s", Number(&l.labels.path_step_s)}};
-  auto* cleaning = &c->api;
-  keys["cleaning"] = {
-      {"wet_max_people", Number(&c->api.cleaning.wet_max_people)},
-      // {"SITE": {"wet_max_people": N}, ...}: a site's own rule.
-      {"sites", [cleaning](const json& v, const std::string& key) {
-         if (!v.is_object()) throw InvalidInput("config " + key + " must be an object by site id");
-         for (const auto& [site, rules] : v.items()) {
-           if (!rules.is_object() || rules.size() != 1 || !rules.contains("wet_max_people") ||
-               !rules["wet_max_people"].is_number()) {
-             throw InvalidInput("config " + key + "." + site +
-                                " must be {\"wet_max_people\": number}");
-           }
-           cleaning->site_cleaning[site].wet_max_people = rules["wet_max_people"].get<double>();
-         }
-       }}};
+  keys["cleaning"] = {{"wet_max_people", Number(&c->api.cleaning.wet_max_people)},
+                      {"hours", CleaningHours(&c->api.cleaning)},
+                      {"excluded", CleaningExclusions(&c->api.cleaning)},
+                      // {"SITE": {"wet_max_people", "hours", "excluded"}, ...}: a site's own rules;
+                      // what a site leaves out is the built-in default, not the values above.
+                      {"sites", [api = &c->api](const json& v, const std::string& key) {
+                         if (!v.is_object())
+                           throw InvalidInput("config " + key + " must be an object by site id");
+                         for (const auto& [site, rules] : v.items()) {
+                           mapstore::CleaningRules r;
+                           const std::map<std::string, Setter> site_keys = {
+                               {"wet_max_people", Number(&r.wet_max_people)},
+                               {"hours", CleaningHours(&r)},
+                               {"excluded", CleaningExclusions(&r)}};
+                           ApplyObject(rules, key + "." + site, site_keys);
+                           api->site_cleaning[site] = r;
+                         }
+                       }}};
   auto& lg = c->api.legs;
   auto& lm = c->api.laser_extrinsics;
   keys["legs"] = {{"model", Text(&lg.model_path)},

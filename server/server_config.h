@@ -45,7 +45,10 @@
 //               "cell_dirty_fraction": 0.05, "min_cell_pixels": 30, "min_cell_dirt_samples": 24,
 //               "projection_stride_px": 4},
 //     "cleaning": {"wet_max_people": 0.2,                      // wet scrubbing only below this
-//                  "sites": {"airport": {"wet_max_people": 0.05}}},  // per-site rules
+//                  "hours": {"mon": ["06:00-09:00", "20:00-23:00"], "sun": []},  // local; default
+//                                                            // all day; [] closed
+//                  "excluded": ["12:00-13:00", "2026-12-24T00:00:00Z/2026-12-27T00:00:00Z"],
+//                  "sites": {"airport": {"wet_max_people": 0.05, "hours": {...}}}},  // per site
 //     "legs":  {"model": "data/models/legs/leg_forest.yml.gz", "leg_threshold": 0.7,
 //               "single_leg_threshold": 0.75, "max_pair_distance_m": 0.6,
 //               "jump_distance_m": 0.13, "min_points": 3, "max_width_m": 0.8,

@@ -10,6 +10,8 @@
 
 #include "mapstore/map_store.h"
 #include "mapstore/planner.h"
+#include "mapstore/schedule.h"
+#include "mapstore/time_format.h"
 #include "server/cli.h"
 #include "sim/crowd.h"
 #include "tests/testing/temp_dir.h"
@@ -53,8 +55,10 @@ class PresenceModelsTest : public ::testing::Test {
     config.human.footprint_radius_m = 40;  // the robot in the middle sees the whole shop
     mapstore::MapStore store(config);
     const sim::SiteLayout shop = sim::MakeSiteLayout("supermarket");
-    const auto people =
-        sim::SimulateCrowd(shop, kMonday, kMonday + kDays * kDay, "Europe/Rome", {}, 21);
+    // One day more than the missions cover: the truth for a planned day.
+    people_ = new std::vector<sim::PersonTrack>(
+        sim::SimulateCrowd(shop, kMonday, kMonday + (kDays + 1) * kDay, "Europe/Rome", {}, 21));
+    const auto& people = *people_;
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> hour(8.0, 21.0);
     std::vector<double> often, rarely;
@@ -73,7 +77,10 @@ class PresenceModelsTest : public ::testing::Test {
       ImportMissions(store, site, people, starts, 20, shop);
     }
   }
-  static void TearDownTestSuite() { delete dir_; }
+  static void TearDownTestSuite() {
+    delete dir_;
+    delete people_;
+  }
 
   static std::vector<mapstore::ZonePresenceEvaluation> Evaluate(const std::string& site) {
     mapstore::MapStoreConfig config;
@@ -92,8 +99,10 @@ class PresenceModelsTest : public ::testing::Test {
     return r;
   }
   static testing::TempDir* dir_;
+  static std::vector<sim::PersonTrack>* people_;
 };
 testing::TempDir* PresenceModelsTest::dir_ = nullptr;
+std::vector<sim::PersonTrack>* PresenceModelsTest::people_ = nullptr;
 
 TEST_F(PresenceModelsTest, WithManyVisitsHistogramAndFremenBeatTheStaticModel) {
   const auto e = Evaluate("often");
@@ -114,6 +123,48 @@ TEST_F(PresenceModelsTest, WithFewVisitsFremenBeatsTheHistogram) {
             << r[1] << " FreMEn " << r[2] << "\n";
   EXPECT_LT(r[2], r[1]);
   EXPECT_LT(r[2], r[0]);
+}
+
+TEST_F(PresenceModelsTest, ScheduleAvoidsTheBusyHoursOfTheNextDay) {
+  mapstore::MapStoreConfig config;
+  config.path = dir_->File("map.db");
+  mapstore::MapStore store(config);
+  const auto model = mapstore::BuildSiteModel(store, "often");
+  mapstore::CleaningRules rules;  // the shop is open 8-21: the robot cleans while it is open
+  for (auto& day : rules.hours) day = {{8 * 3600.0, 21 * 3600.0}};
+  mapstore::ScheduleRequest q;
+  q.date = *mapstore::ParseLocalDate("2026-12-21");  // the day after the last mission
+  q.duration_s = 1800;
+  const auto plan = mapstore::PlanDay(model, rules, q);
+  ASSERT_EQ(plan.windows.size(), 4u);
+  // The truth of that day: people in each zone, minute by minute, from the simulator.
+  const sim::SiteLayout shop = sim::MakeSiteLayout("supermarket");
+  auto true_people = [&](const std::string& zone, double t0, double t1) {
+    const int z = zone.back() - '0';
+    const double x0 = shop.width * z / 4, x1 = shop.width * (z + 1) / 4;
+    double sum = 0;
+    int n = 0;
+    for (double t = t0; t < t1; t += 60, ++n) {
+      for (const auto& p : sim::WorldAt(shop, *people_, t).people) sum += p.x >= x0 && p.x < x1;
+    }
+    return sum / n;
+  };
+  double ratio = 0;
+  for (const auto& w : plan.windows) {
+    const double in_window = true_people(w.zone, w.window.start, w.window.end);
+    const double all_day = true_people(w.zone, plan.allowed[0].first, plan.allowed[0].second);
+    std::cout << w.zone << " " << mapstore::FormatRfc3339(w.window.start) << ": truly " << in_window
+              << " people vs " << all_day << " on average while open (predicted "
+              << w.window.expected_people << ", " << mapstore::ToString(w.window.model) << ")\n";
+    EXPECT_LT(in_window, all_day) << w.zone;
+    ratio += in_window / all_day / 4;
+  }
+  // Four half-hours for one robot: two in the quiet morning, two in the afternoon lull (measured
+  // 60 % of the zones' mean while open); lunch and evening peaks are avoided.
+  EXPECT_LT(ratio, 0.7);
+  for (size_t k = 1; k < plan.windows.size(); ++k) {
+    EXPECT_LE(plan.windows[k - 1].window.end, plan.windows[k].window.start);
+  }
 }
 
 TEST_F(PresenceModelsTest, EvalPresencePrintsEveryZoneAndTheBestModel) {
