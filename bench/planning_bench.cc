@@ -1,0 +1,108 @@
+// Planning latency on a site with two weeks of missions (4 a day, 20 minutes, 30 people walking a
+// 60 x 40 m hall, the robot watching all of it):
+//   BM_WhenToCleanWeek  when-to-clean over a 7-day window (15-minute steps, 30-minute cleaning)
+//                       for a 400 m2 zone, by the slot histogram (arg 0) or FreMEn (arg 1);
+//   BM_BuildSiteModel   the per-data-version model the queries run on (zones, slot layers,
+//                       per-mission samples, model choice);
+//   BM_PlanDay          a day's schedule for 4 zones.
+// Target (issue 8): when-to-clean <= 20 ms.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "mapstore/map_store.h"
+#include "mapstore/planner.h"
+#include "mapstore/schedule.h"
+#include "mapstore/time_format.h"
+#include "tests/testing/temp_dir.h"
+
+namespace cleanmap::mapstore {
+namespace {
+
+struct Fixture {
+  testing::TempDir dir{"planning_bench"};
+  std::unique_ptr<MapStore> store;
+  Fixture() {
+    MapStoreConfig config;
+    config.path = dir.File("map.db");
+    config.synchronous_full = false;
+    config.human.footprint_radius_m = 40;
+    store = std::make_unique<MapStore>(config);
+    store->CreateSite({"hall", "hall", "Europe/Rome", 0.2, 60});
+    for (int z = 0; z < 4; ++z) {  // 20 x 20 m zones
+      const double x0 = -30 + 15 * z;
+      store->PutZone(
+          "hall", {"z" + std::to_string(z), {{x0, -10}, {x0 + 20, -10}, {x0 + 20, 10}, {x0, 10}}});
+    }
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const double monday = *ParseRfc3339("2026-12-06T23:00:00Z");
+    int n = 0;
+    for (int d = 0; d < 14; ++d) {
+      for (double h : {8.0, 11.0, 14.0, 18.0}) {
+        const double t0 = monday + d * 86400 + h * 3600, t1 = t0 + 1200;
+        MissionData m;
+        m.mission = {"m" + std::to_string(n++), "hall", "r", t0, t1, true};
+        for (double t = t0; t <= t1; t += 5) m.poses.push_back({t, 0, 0, 0});
+        const int people = static_cast<int>(10 + 20 * std::sin(M_PI * (h - 6) / 14));
+        for (int p = 0; p < people; ++p) {
+          Track track{"p" + std::to_string(p), {}};
+          double x = u(rng) * 60 - 30, y = u(rng) * 40 - 20, heading = u(rng) * 2 * M_PI;
+          for (double t = t0; t <= t1; t += 2) {
+            track.points.push_back({t, x, y});
+            x = std::clamp(x + 2.0 * std::cos(heading), -30.0, 30.0);
+            y = std::clamp(y + 2.0 * std::sin(heading), -20.0, 20.0);
+            heading += 0.3 * (u(rng) - 0.5);
+          }
+          m.tracks.push_back(std::move(track));
+        }
+        store->ImportMission(m);
+      }
+    }
+  }
+};
+
+Fixture& Shared() {
+  static Fixture f;
+  return f;
+}
+
+void BM_WhenToCleanWeek(benchmark::State& state) {
+  SiteModel model = BuildSiteModel(*Shared().store, "hall");
+  for (auto& z : model.zones) {
+    z.presence_model = state.range(0) == 0 ? PresenceModel::kHistogram : PresenceModel::kFremen;
+  }
+  CleaningWindowQuery q;
+  q.zone = "z1";
+  q.from = *ParseRfc3339("2026-12-21T00:00:00Z");
+  q.to = q.from + 7 * 86400;
+  q.duration_s = 1800;
+  q.step_s = 900;
+  for (auto _ : state) benchmark::DoNotOptimize(WhenToClean(model, q));
+  state.SetLabel(std::string(ToString(model.zones[1].presence_model)) + ", 400 m2, " +
+                 std::to_string(model.zones[1].cell_count) + " cells, 672 candidate starts");
+}
+BENCHMARK(BM_WhenToCleanWeek)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_BuildSiteModel(benchmark::State& state) {
+  Fixture& f = Shared();
+  for (auto _ : state) benchmark::DoNotOptimize(BuildSiteModel(*f.store, "hall"));
+  state.SetLabel("4 zones, 56 missions");
+}
+BENCHMARK(BM_BuildSiteModel)->Unit(benchmark::kMillisecond);
+
+void BM_PlanDay(benchmark::State& state) {
+  const SiteModel model = BuildSiteModel(*Shared().store, "hall");
+  ScheduleRequest q;
+  q.date = *ParseLocalDate("2026-12-21");
+  for (auto _ : state) benchmark::DoNotOptimize(PlanDay(model, CleaningRules{}, q));
+  state.SetLabel("4 zones x 30 min, 15-minute steps");
+}
+BENCHMARK(BM_PlanDay)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace cleanmap::mapstore
+
+BENCHMARK_MAIN();
