@@ -52,6 +52,18 @@ class SlotHistogram {
 
 constexpr size_t kMinTestSamples = 4;
 
+// The zone cells' presence (person-seconds over observed seconds) of one slot layer pair.
+void AddPresence(const std::vector<CellIndex>& cells, const TiledLayer& observed,
+                 const TiledLayer& person_seconds, ZoneSlotStats* s) {
+  for (const CellIndex& c : cells) {
+    const double obs = observed.Get(c);
+    if (!(obs > 0.0)) continue;
+    ++s->observed_cells;
+    s->observed_seconds_sum += obs;
+    s->presence_sum += person_seconds.Get(c) / obs;
+  }
+}
+
 // Person-seconds expected in the zone over [a, b) (one slot), nullopt if the chosen model has
 // nothing to say (histogram, slot never observed). A spectral model is integrated in steps of at
 // most 10 minutes.
@@ -181,13 +193,7 @@ SiteModel BuildSiteModel(MapStore& store, const std::string& site_id) {
       if (slot < 0 || slot >= model.slots.slot_count()) continue;
       const TiledLayer& ps_layer = layer_of(person_seconds, slot);
       ZoneSlotStats& s = zm.by_slot[static_cast<size_t>(slot)];
-      for (const CellIndex& c : cells) {
-        const double obs = obs_layer.Get(c);
-        if (!(obs > 0.0)) continue;
-        ++s.observed_cells;
-        s.observed_seconds_sum += obs;
-        s.presence_sum += ps_layer.Get(c) / obs;
-      }
+      AddPresence(cells, obs_layer, ps_layer, &s);
     }
     // Dirt: per slot, and pooled over the week per cell.
     std::vector<double> pooled_observed(cells.size(), 0.0), pooled_dirty(cells.size(), 0.0);
@@ -219,13 +225,7 @@ SiteModel BuildSiteModel(MapStore& store, const std::string& site_id) {
       const auto ps_it = mission_person_seconds.find(key);
       const TiledLayer& ps_layer = ps_it == mission_person_seconds.end() ? kEmpty : ps_it->second;
       ZoneSlotStats s;
-      for (const CellIndex& c : cells) {
-        const double obs = obs_layer.Get(c);
-        if (!(obs > 0.0)) continue;
-        ++s.observed_cells;
-        s.observed_seconds_sum += obs;
-        s.presence_sum += ps_layer.Get(c) / obs;
-      }
+      AddPresence(cells, obs_layer, ps_layer, &s);
       if (s.observed_cells == 0 || zm.cell_count == 0) continue;
       zm.samples.push_back(
           {when->second, ExpectedPeople(s, zm.cell_count), s.observed_seconds_sum / zm.cell_count});
