@@ -439,6 +439,20 @@ paths:
             text/calendar: {}
         "400": {$ref: "#/components/responses/Problem"}
         "404": {$ref: "#/components/responses/Problem"}
+  /api/v1/missions/{mission}/report.json:
+    get:
+      summary: what the mission did and found
+      description: >-
+        Duration, path length, the area the cleaning deck (0.7 m) swept and what each zone
+        missed, dirt spots (4-connected dirty cells of the mission's median dirt layer:
+        centroid, area, mean score), floor objects met (sightings within 0.3 m merged), people
+        met (trajectories) and the closest any came to the robot, and the site's figures over
+        the 30 days up to the mission's end.
+      parameters:
+        - {$ref: "#/components/parameters/mission"}
+      responses:
+        "200": {description: the report}
+        "404": {$ref: "#/components/responses/Problem"}
   /api/v1/perception/lidar:
     post:
       summary: detect people in one lidar cloud (robot); stateless, nothing is stored

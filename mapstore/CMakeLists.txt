@@ -8,6 +8,7 @@ add_library(cleanmap_mapstore STATIC
   map_store.cc
   map_store_models.cc
   map_store_static_map.cc
+  mission_report.cc
   planner.cc
   schedule.cc
   schema.cc

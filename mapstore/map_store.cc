@@ -500,6 +500,21 @@ std::vector<FloorObjectSighting> MapStore::ReadFloorObjects(const std::string& m
   return ReadChunks<FloorObjectSighting>("floor_object_chunks", mission_id);
 }
 
+std::vector<Pose> MapStore::ReadMissionPoses(const std::string& mission_id) {
+  std::lock_guard lock(mutex_);
+  return ReadPoses(mission_id);
+}
+
+std::vector<Track> MapStore::ReadMissionTracks(const std::string& mission_id) {
+  std::lock_guard lock(mutex_);
+  std::vector<Track> tracks;
+  Statement s =
+      db_->Prepare("SELECT track_id, points FROM tracks WHERE mission_id = ? ORDER BY track_id");
+  s.Bind(1, mission_id);
+  while (s.Step()) tracks.push_back({s.ColumnText(0), UnpackTrack(s.ColumnBlob(1))});
+  return tracks;
+}
+
 namespace {
 
 void ValidateDetections(const std::string& detector, std::span<const Detection> detections) {

@@ -95,6 +95,9 @@ class MapStore {
                      std::span<const DirtObservation> cells,
                      std::span<const FloorObjectSighting> objects);
   std::vector<FloorObjectSighting> ReadFloorObjects(const std::string& mission_id);
+  // The mission's robot poses (by time) and stored trajectories (by track id).
+  std::vector<Pose> ReadMissionPoses(const std::string& mission_id);
+  std::vector<Track> ReadMissionTracks(const std::string& mission_id);
   // One sensor frame: the robot pose at its time and the people it showed, in one transaction.
   void AddSensorFrame(const std::string& mission_id, const std::string& detector, const Pose& pose,
                       std::span<const Detection> detections);

@@ -15,6 +15,7 @@
 #include "api/auth.h"
 #include "api/routes.h"
 #include "mapstore/map_store.h"
+#include "mapstore/mission_report.h"
 #include "server/cli.h"
 #include "server/csv_table.h"
 #include "server/mission_log.h"
@@ -294,6 +295,44 @@ TEST_F(SimReplayTest, DirtLayerAndFloorObjectsFollowTheTruth) {
   EXPECT_GE(true_sightings, static_cast<int>(sightings.size()) * 9 / 10);
   ASSERT_GT(in_view, 0);
   EXPECT_GE(sighted, in_view * 3 / 4);
+
+  // The mission's report, against the same truth.
+  const auto report = mapstore::BuildMissionReport(store, log.info.mission_id);
+  double path = 0;
+  for (size_t k = 1; k < log.poses.size(); ++k) {
+    path += std::hypot(log.poses[k].x - log.poses[k - 1].x, log.poses[k].y - log.poses[k - 1].y);
+  }
+  std::cout << "report: path " << report.path_length_m << " m (truth " << path << "), swept "
+            << report.covered_m2 << " m2, " << report.dirt_spots.size() << " dirt spots, "
+            << report.objects.size() << " floor objects, " << report.people_met
+            << " people met, closest " << report.closest_approach_m << " m\n";
+  EXPECT_NEAR(report.path_length_m, path, 1e-6 * path + 1e-6);
+  EXPECT_GT(report.covered_m2, 0.8 * 0.7 * path);
+  EXPECT_LT(report.covered_m2, 1.3 * 0.7 * path);
+  int spills_with_spot = 0;
+  for (size_t r = 0; r < spills.row_count(); ++r) {
+    const double appear = spills.Number(r, 3), cleaned = spills.Number(r, 4);
+    if (!(cleaned <= log.info.end_t && cleaned - std::max(appear, log.info.start_t) > 3.0))
+      continue;
+    bool near = false;
+    for (const auto& spot : report.dirt_spots) {
+      near |= std::hypot(spot.x - spills.Number(r, 0), spot.y - spills.Number(r, 1)) < 0.4;
+    }
+    spills_with_spot += near;
+  }
+  EXPECT_GE(spills_with_spot, (seen + 1) / 2);
+  for (const auto& o : report.objects) {
+    bool matches = false;
+    for (size_t r = 0; r < truth.row_count(); ++r) {
+      matches |= std::hypot(o.x - 0.5 * (truth.Number(r, 0) + truth.Number(r, 2)),
+                            o.y - 0.5 * (truth.Number(r, 1) + truth.Number(r, 3))) < 0.3;
+    }
+    EXPECT_TRUE(matches) << o.x << "," << o.y;
+  }
+  EXPECT_LE(report.objects.size(), truth.row_count());
+  EXPECT_EQ(report.people_met, store.GetMissionSummary(log.info.mission_id).track_count);
+  EXPECT_TRUE(std::isfinite(report.closest_approach_m));
+  EXPECT_EQ(report.rolling.missions, 1);
 }
 
 TEST_F(SimReplayTest, ReplayingAgainCountsOnceAndCorruptFramesAreSkipped) {
