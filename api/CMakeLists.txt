@@ -7,7 +7,7 @@ add_library(cleanmap_api STATIC
   api_context.cc
   api_types.cc
   auth.cc
-  floor_routes.cc laser_routes.cc report_routes.cc
+  floor_routes.cc laser_routes.cc report_html.cc report_json.cc report_routes.cc
   heatmap_png.cc
   icalendar.cc
   png_writer.cc

@@ -453,6 +453,17 @@ paths:
       responses:
         "200": {description: the report}
         "404": {$ref: "#/components/responses/Problem"}
+  /api/v1/missions/{mission}/report.html:
+    get:
+      summary: the mission report as one self-contained page (images embedded, prints well)
+      parameters:
+        - {$ref: "#/components/parameters/mission"}
+      responses:
+        "200":
+          description: HTML with the coverage map, dirt spots, zones, floor objects, people and the site's 30 days
+          content:
+            text/html: {}
+        "404": {$ref: "#/components/responses/Problem"}
   /api/v1/perception/lidar:
     post:
       summary: detect people in one lidar cloud (robot); stateless, nothing is stored

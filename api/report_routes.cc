@@ -1,64 +1,15 @@
-// Mission reports: what a mission did and found (mapstore/mission_report.h), as JSON.
+// Mission reports: what a mission did and found (mapstore/mission_report.h), as JSON or HTML.
 #include <cmath>
 
 #include "api/json_body.h"
+#include "api/report_html.h"
+#include "api/report_json.h"
 #include "api/routes.h"
 #include "common/errors.h"
 #include "mapstore/mission_report.h"
 #include "mapstore/time_format.h"
 
 namespace cleanmap::api {
-namespace {
-
-using nlohmann::json;
-
-json NumberOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-json MissionReportToJson(const mapstore::MissionReport& r) {
-  json zones = json::array();
-  for (const auto& z : r.zones) {
-    zones.push_back({{"zone", z.zone},
-                     {"area_m2", z.area_m2},
-                     {"covered_m2", z.covered_m2},
-                     {"missed_m2", z.missed_m2},
-                     {"covered_fraction", z.area_m2 > 0 ? z.covered_m2 / z.area_m2 : 0.0}});
-  }
-  json spots = json::array();
-  for (const auto& s : r.dirt_spots) {
-    spots.push_back({{"x", s.x}, {"y", s.y}, {"area_m2", s.area_m2}, {"score", s.score}});
-  }
-  json objects = json::array();
-  for (const auto& o : r.objects) {
-    objects.push_back({{"x", o.x},
-                       {"y", o.y},
-                       {"width_m", o.width},
-                       {"length_m", o.length},
-                       {"height_m", o.height},
-                       {"sightings", o.sightings},
-                       {"first_seen", mapstore::FormatRfc3339(o.first_t)}});
-  }
-  const auto& m = r.summary.mission;
-  return {{"mission", m.id},
-          {"site", m.site_id},
-          {"robot", m.robot},
-          {"start", InstantToJson(m.start_t)},
-          {"end", InstantToJson(m.end_t)},
-          {"duration_s", r.duration_s},
-          {"path_length_m", r.path_length_m},
-          {"covered_m2", r.covered_m2},
-          {"zones", zones},
-          {"dirt_spots", spots},
-          {"floor_objects", objects},
-          {"people",
-           {{"met", r.people_met}, {"closest_approach_m", NumberOrNull(r.closest_approach_m)}}},
-          {"site_last_30_days",
-           {{"missions", r.rolling.missions},
-            {"covered_m2", r.rolling.covered_m2},
-            {"dirt_spots", r.rolling.dirt_spots},
-            {"people_met", r.rolling.people_met}}}};
-}
-
-}  // namespace
 
 void AddReportRoutes(Router& router, ApiContext& context) {
   router.Add({"GET", "/api/v1/missions/{mission}/report.json", kReaders, 0,
@@ -69,6 +20,18 @@ void AddReportRoutes(Router& router, ApiContext& context) {
                 }
                 return JsonResponse(
                     MissionReportToJson(mapstore::BuildMissionReport(context.store, mission)));
+              }});
+  router.Add({"GET", "/api/v1/missions/{mission}/report.html", kReaders, 0,
+              [&context](const ApiRequest& r) {
+                const std::string& mission = r.path_params.at("mission");
+                if (!context.store.FindMission(mission)) {
+                  throw NotFound("no mission '" + mission + "'");
+                }
+                ApiResponse response;
+                response.content_type = "text/html; charset=utf-8";
+                response.body = MissionReportHtml(
+                    context.store, mapstore::BuildMissionReport(context.store, mission));
+                return response;
               }});
 }
 

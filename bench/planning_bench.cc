@@ -4,7 +4,9 @@
 //                       for a 400 m2 zone, by the slot histogram (arg 0) or FreMEn (arg 1);
 //   BM_BuildSiteModel   the per-data-version model the queries run on (zones, slot layers,
 //                       per-mission samples, model choice);
-//   BM_PlanDay          a day's schedule for 4 zones.
+//   BM_PlanDay          a day's schedule for 4 zones;
+//   BM_MissionReport    one mission's report (JSON figures, with the site's last 30 days: every
+//                       other mission's coverage, dirt and people are read too).
 // Target (issue 8): when-to-clean <= 20 ms.
 #include <benchmark/benchmark.h>
 
@@ -13,6 +15,7 @@
 #include <random>
 
 #include "mapstore/map_store.h"
+#include "mapstore/mission_report.h"
 #include "mapstore/planner.h"
 #include "mapstore/schedule.h"
 #include "mapstore/time_format.h"
@@ -101,6 +104,13 @@ void BM_PlanDay(benchmark::State& state) {
   state.SetLabel("4 zones x 30 min, 15-minute steps");
 }
 BENCHMARK(BM_PlanDay)->Unit(benchmark::kMillisecond);
+
+void BM_MissionReport(benchmark::State& state) {
+  Fixture& f = Shared();
+  for (auto _ : state) benchmark::DoNotOptimize(BuildMissionReport(*f.store, "m55"));
+  state.SetLabel("the 56th mission, 55 others in its 30 days");
+}
+BENCHMARK(BM_MissionReport)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace cleanmap::mapstore

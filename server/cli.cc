@@ -83,6 +83,8 @@ commands:
   eval-presence --db DB --site SITE [--holdout-days 3]
               (per zone: error of the static, slot-histogram and FreMEn presence models on the
               last days, trained on the days before)
+  report      --db DB --site SITE --date YYYY-MM-DD --out DIR
+              (every mission of that local day: MISSION.html + MISSION.json, and index.html)
   export-map  --db DB --site SITE --out DIR   (static map: map.yaml + map.pgm for map_server, site.bt)
   serve       --db DB [--port 8080] [--bind 127.0.0.1] [--config FILE] [--web DIR] [--threads N]
   token create --db DB --role robot|operator|viewer --name NAME   (prints the token once)
@@ -620,6 +622,7 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
       {"replay", ReplayCommand},
       {"export-map", ExportMapCommand},
       {"eval-presence", EvalPresenceCommand},
+      {"report", ReportCommand},
   };
   std::string name = args[0];
   size_t consumed = 1;

@@ -2,11 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
+#include "api/report_html.h"
+#include "api/report_json.h"
 #include "common/errors.h"
+#include "mapstore/local_time.h"
 #include "mapstore/map_store.h"
+#include "mapstore/mission_report.h"
 #include "mapstore/planner.h"
 #include "mapstore/time_format.h"
 #include "server/command_line.h"
@@ -66,6 +73,60 @@ int EvalPresenceCommand(const std::vector<std::string>& args, std::ostream& out)
                           {"histogram", rmse[1] / n},
                           {"fremen", rmse[2] / n}}},
                         {"best", names[best]}}
+             .dump()
+      << "\n";
+  return 0;
+}
+
+int ReportCommand(const std::vector<std::string>& args, std::ostream& out) {
+  const CommandLine cl(args, {"--db", "--site", "--date", "--out"});
+  mapstore::MapStoreConfig config;
+  config.path = cl.Required("--db");
+  config.read_only = true;
+  mapstore::MapStore store(config);
+  const std::string site_id = cl.Required("--site");
+  const mapstore::Site site = store.GetSite(site_id);  // NotFound for an unknown site
+  const std::string date_text = cl.Required("--date");
+  const auto date = mapstore::ParseLocalDate(date_text);
+  if (!date) throw InvalidInput("--date must be YYYY-MM-DD, got '" + date_text + "'");
+  const double day_start = mapstore::LocalToUtc(site.timezone, *date, 0);
+  const double day_end = mapstore::LocalToUtc(site.timezone, *date, 86400);
+  const std::filesystem::path dir = cl.Required("--out");
+  std::filesystem::create_directories(dir);
+  auto write = [](const std::filesystem::path& path, const std::string& text) {
+    // Written beside and renamed: a crash never leaves half a report behind.
+    const auto partial = path.string() + ".partial";
+    std::ofstream(partial, std::ios::binary) << text;
+    std::filesystem::rename(partial, path);
+  };
+  std::ostringstream rows;
+  int reports = 0;
+  for (const mapstore::Mission& m : store.ListMissions(site_id)) {
+    if (!m.start_t || *m.start_t < day_start || *m.start_t >= day_end || !m.ended) continue;
+    const auto report = mapstore::BuildMissionReport(store, m.id);
+    write(dir / (m.id + ".json"), api::MissionReportToJson(report).dump(2) + "\n");
+    write(dir / (m.id + ".html"), api::MissionReportHtml(store, report));
+    rows << "<tr><td><a href=\"" << m.id << ".html\">" << m.id << "</a></td><td>"
+         << mapstore::FormatRfc3339(*m.start_t) << "</td><td>"
+         << static_cast<int>(report.covered_m2) << "</td><td>" << report.dirt_spots.size()
+         << "</td><td>" << report.people_met << "</td></tr>\n";
+    ++reports;
+  }
+  write(
+      dir / "index.html",
+      "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + site.name + " " +
+          date_text +
+          "</title><style>body{font:15px/1.4 system-ui,sans-serif;margin:2em}td,th{border:1px "
+          "solid #ccc;padding:.2em .6em}table{border-collapse:collapse}</style></head><body><h1>" +
+          site.name + ", " + date_text +
+          "</h1><table><tr><th>mission</th><th>start</th>"
+          "<th>swept m&sup2;</th><th>dirt spots</th><th>people met</th></tr>\n" +
+          rows.str() + "</table>" + (reports == 0 ? "<p>No missions ended that day.</p>" : "") +
+          "</body></html>\n");
+  out << nlohmann::json{{"site", site_id},
+                        {"date", date_text},
+                        {"reports", reports},
+                        {"out", dir.string()}}
              .dump()
       << "\n";
   return 0;

@@ -16,6 +16,7 @@
 #include "api/routes.h"
 #include "mapstore/map_store.h"
 #include "mapstore/mission_report.h"
+#include "mapstore/time_format.h"
 #include "server/cli.h"
 #include "server/csv_table.h"
 #include "server/mission_log.h"
@@ -333,6 +334,24 @@ TEST_F(SimReplayTest, DirtLayerAndFloorObjectsFollowTheTruth) {
   EXPECT_EQ(report.people_met, store.GetMissionSummary(log.info.mission_id).track_count);
   EXPECT_TRUE(std::isfinite(report.closest_approach_m));
   EXPECT_EQ(report.rolling.missions, 1);
+
+  // The nightly files for that day: one page and one JSON per mission, and an index.
+  const std::string day = mapstore::FormatRfc3339(log.info.start_t).substr(0, 10);
+  const auto files = Cleanmap({"report", "--db", dir_->File("dirt.db"), "--site", "supermarket",
+                               "--date", day, "--out", dir_->File("reports")});
+  EXPECT_EQ(files["reports"], 1);
+  std::ifstream page(dir_->File("reports") + "/" + log.info.mission_id + ".html");
+  std::stringstream html;
+  html << page.rdbuf();
+  EXPECT_NE(html.str().find("data:image/png;base64,"), std::string::npos);
+  EXPECT_NE(html.str().find("Dirt spots"), std::string::npos);
+  std::ifstream index(dir_->File("reports") + "/index.html");
+  std::stringstream listing;
+  listing << index.rdbuf();
+  EXPECT_NE(listing.str().find(log.info.mission_id + ".html"), std::string::npos);
+  const auto json_report = nlohmann::json::parse(
+      std::ifstream(dir_->File("reports") + "/" + log.info.mission_id + ".json"));
+  EXPECT_EQ(json_report["dirt_spots"].size(), report.dirt_spots.size());
 }
 
 TEST_F(SimReplayTest, ReplayingAgainCountsOnceAndCorruptFramesAreSkipped) {

@@ -117,6 +117,7 @@ inline std::vector<AuthCase> AuthCases() {
       {"GET", "/metrics", "", {"operator", "viewer"}},
       {"GET", "/api/v1/missions/m1/tracks/live", "", {"robot", "operator", "viewer"}},
       {"GET", "/api/v1/missions/m1/report.json", "", {"operator", "viewer"}},
+      {"GET", "/api/v1/missions/m1/report.html", "", {"operator", "viewer"}},
       {"GET", "/api/v1/models/lidar", "", {"robot", "operator", "viewer"}},
       {"POST", "/api/v1/models/lidar/active", R"({"version":0})", {"operator"}},
       {"POST",

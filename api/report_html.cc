@@ -1,0 +1,165 @@
+#include "api/report_html.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "api/heatmap_png.h"
+#include "mapstore/time_format.h"
+
+namespace cleanmap::api {
+namespace {
+
+std::string Base64(const std::string& bytes) {
+  static const char* kDigits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    const uint32_t b0 = static_cast<unsigned char>(bytes[i]);
+    const uint32_t b1 = i + 1 < bytes.size() ? static_cast<unsigned char>(bytes[i + 1]) : 0;
+    const uint32_t b2 = i + 2 < bytes.size() ? static_cast<unsigned char>(bytes[i + 2]) : 0;
+    const uint32_t v = (b0 << 16) | (b1 << 8) | b2;
+    out += kDigits[(v >> 18) & 63];
+    out += kDigits[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? kDigits[(v >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? kDigits[v & 63] : '=';
+  }
+  return out;
+}
+
+std::string Escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string Fixed(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string Image(const std::string& png, const std::string& alt) {
+  if (png.empty()) return "<p class=\"none\">" + Escape(alt) + ": nothing to show</p>";
+  return "<img alt=\"" + Escape(alt) + "\" src=\"data:image/png;base64," + Base64(png) + "\">";
+}
+
+}  // namespace
+
+std::string MissionReportHtml(mapstore::MapStore& store, const mapstore::MissionReport& r) {
+  const auto& m = r.summary.mission;
+  const mapstore::Site site = store.GetSite(m.site_id);
+  const mapstore::GridGeometry geometry(site.cell_size);
+  // Coverage map: walls and shelves 0.5, swept floor 0, dirt spots 1 (viridis: teal, purple,
+  // yellow), the rest transparent.
+  mapstore::TiledLayer map(std::numeric_limits<double>::quiet_NaN());
+  if (const auto walls = store.GetStaticMap(m.site_id)) {
+    for (int32_t j = walls->j0; j < walls->j0 + walls->height; ++j) {
+      for (int32_t i = walls->i0; i < walls->i0 + walls->width; ++i) {
+        if (walls->At(i, j) > 0) map.At({i, j}) = 0.5;
+      }
+    }
+  }
+  for (const auto& [t, tile] : r.coverage.tiles()) {
+    for (int k = 0; k < mapstore::kCellsPerTile; ++k) {
+      if (!std::isnan(tile[static_cast<size_t>(k)])) {
+        map.At({t.ti * mapstore::kTileCells + k % mapstore::kTileCells,
+                t.tj * mapstore::kTileCells + k / mapstore::kTileCells}) = 0.0;
+      }
+    }
+  }
+  const auto dirt = store.ReadMissionLayer(m.id, mapstore::StoredLayer::kDirtState);
+  for (const auto& [t, tile] : dirt.tiles()) {
+    for (int k = 0; k < mapstore::kCellsPerTile; ++k) {
+      if (tile[static_cast<size_t>(k)] == 1.0) {
+        map.At({t.ti * mapstore::kTileCells + k % mapstore::kTileCells,
+                t.tj * mapstore::kTileCells + k / mapstore::kTileCells}) = 1.0;
+      }
+    }
+  }
+  HeatmapOptions fixed;
+  fixed.scale = 3;
+  fixed.value_min = 0.0;
+  fixed.value_max = 1.0;
+  fixed.max_pixels = 2048 * 2048;
+  const std::string coverage_png =
+      map.tiles().empty() ? "" : RenderHeatmap(map, geometry, fixed).png;
+  HeatmapOptions people;
+  people.scale = 3;
+  people.max_pixels = 2048 * 2048;
+  const auto person_seconds = store.ReadMissionLayer(m.id, mapstore::StoredLayer::kPersonSeconds);
+  const std::string people_png =
+      person_seconds.tiles().empty() ? "" : RenderHeatmap(person_seconds, geometry, people).png;
+
+  std::ostringstream h;
+  h << "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+    << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
+    << "<title>Mission " << Escape(m.id) << "</title><style>"
+    << "body{font:15px/1.4 system-ui,sans-serif;margin:2em;color:#222}"
+    << "table{border-collapse:collapse;margin:.5em 0 1.5em}td,th{border:1px solid #ccc;"
+    << "padding:.2em .6em;text-align:left}img{max-width:100%;image-rendering:pixelated;"
+    << "border:1px solid #ccc}.none{color:#777}h2{margin-top:1.5em}"
+    << "@media print{body{margin:0}h2{break-after:avoid}img{max-height:45vh}}"
+    << "</style></head><body>\n";
+  h << "<h1>Mission " << Escape(m.id) << "</h1>\n<table>"
+    << "<tr><th>site</th><td>" << Escape(site.name) << "</td></tr>"
+    << "<tr><th>robot</th><td>" << Escape(m.robot) << "</td></tr>"
+    << "<tr><th>start</th><td>" << (m.start_t ? mapstore::FormatRfc3339(*m.start_t) : "-")
+    << "</td></tr><tr><th>end</th><td>" << (m.end_t ? mapstore::FormatRfc3339(*m.end_t) : "-")
+    << "</td></tr><tr><th>duration</th><td>" << Fixed(r.duration_s / 60, 1) << " min</td></tr>"
+    << "<tr><th>path</th><td>" << Fixed(r.path_length_m, 1) << " m</td></tr>"
+    << "<tr><th>area swept</th><td>" << Fixed(r.covered_m2, 1) << " m&sup2;</td></tr>"
+    << "<tr><th>people met</th><td>" << r.people_met << " (closest "
+    << Fixed(r.closest_approach_m, 2) << " m)</td></tr></table>\n";
+  h << "<h2>Coverage and dirt</h2>" << Image(coverage_png, "coverage map")
+    << "<p>Purple: floor the deck swept; yellow: dirt found; teal: walls and shelves. North up, "
+    << Fixed(site.cell_size, 2) << " m per cell.</p>\n";
+  h << "<h2>Zones</h2><table><tr><th>zone</th><th>area m&sup2;</th><th>swept m&sup2;</th>"
+    << "<th>missed m&sup2;</th></tr>";
+  for (const auto& z : r.zones) {
+    h << "<tr><td>" << Escape(z.zone) << "</td><td>" << Fixed(z.area_m2, 1) << "</td><td>"
+      << Fixed(z.covered_m2, 1) << "</td><td>" << Fixed(z.missed_m2, 1) << "</td></tr>";
+  }
+  h << "</table>\n<h2>Dirt spots</h2><table><tr><th>x m</th><th>y m</th><th>area m&sup2;</th>"
+    << "<th>score</th></tr>";
+  for (const auto& s : r.dirt_spots) {
+    h << "<tr><td>" << Fixed(s.x, 2) << "</td><td>" << Fixed(s.y, 2) << "</td><td>"
+      << Fixed(s.area_m2, 2) << "</td><td>" << Fixed(s.score, 1) << "</td></tr>";
+  }
+  h << "</table>\n<h2>Floor objects met</h2><table><tr><th>x m</th><th>y m</th>"
+    << "<th>footprint m</th><th>height m</th><th>sightings</th></tr>";
+  for (const auto& o : r.objects) {
+    h << "<tr><td>" << Fixed(o.x, 2) << "</td><td>" << Fixed(o.y, 2) << "</td><td>"
+      << Fixed(o.width, 2) << " x " << Fixed(o.length, 2) << "</td><td>" << Fixed(o.height, 2)
+      << "</td><td>" << o.sightings << "</td></tr>";
+  }
+  h << "</table>\n<h2>People during the mission</h2>" << Image(people_png, "person-seconds")
+    << "<p>Person-seconds per cell (viridis, brighter is more).</p>\n";
+  h << "<h2>" << Escape(site.name) << ", last 30 days</h2><table>"
+    << "<tr><th>missions</th><td>" << r.rolling.missions << "</td></tr>"
+    << "<tr><th>area swept</th><td>" << Fixed(r.rolling.covered_m2, 0) << " m&sup2;</td></tr>"
+    << "<tr><th>dirt spots found</th><td>" << r.rolling.dirt_spots << "</td></tr>"
+    << "<tr><th>people met</th><td>" << r.rolling.people_met << "</td></tr></table>\n";
+  h << "</body></html>\n";
+  return h.str();
+}
+
+}  // namespace cleanmap::api

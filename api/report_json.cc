@@ -1,0 +1,61 @@
+#include "api/report_json.h"
+
+#include <cmath>
+
+#include "api/json_body.h"
+#include "mapstore/time_format.h"
+
+namespace cleanmap::api {
+namespace {
+
+using nlohmann::json;
+
+json NumberOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+}  // namespace
+
+json MissionReportToJson(const mapstore::MissionReport& r) {
+  json zones = json::array();
+  for (const auto& z : r.zones) {
+    zones.push_back({{"zone", z.zone},
+                     {"area_m2", z.area_m2},
+                     {"covered_m2", z.covered_m2},
+                     {"missed_m2", z.missed_m2},
+                     {"covered_fraction", z.area_m2 > 0 ? z.covered_m2 / z.area_m2 : 0.0}});
+  }
+  json spots = json::array();
+  for (const auto& s : r.dirt_spots) {
+    spots.push_back({{"x", s.x}, {"y", s.y}, {"area_m2", s.area_m2}, {"score", s.score}});
+  }
+  json objects = json::array();
+  for (const auto& o : r.objects) {
+    objects.push_back({{"x", o.x},
+                       {"y", o.y},
+                       {"width_m", o.width},
+                       {"length_m", o.length},
+                       {"height_m", o.height},
+                       {"sightings", o.sightings},
+                       {"first_seen", mapstore::FormatRfc3339(o.first_t)}});
+  }
+  const auto& m = r.summary.mission;
+  return {{"mission", m.id},
+          {"site", m.site_id},
+          {"robot", m.robot},
+          {"start", InstantToJson(m.start_t)},
+          {"end", InstantToJson(m.end_t)},
+          {"duration_s", r.duration_s},
+          {"path_length_m", r.path_length_m},
+          {"covered_m2", r.covered_m2},
+          {"zones", zones},
+          {"dirt_spots", spots},
+          {"floor_objects", objects},
+          {"people",
+           {{"met", r.people_met}, {"closest_approach_m", NumberOrNull(r.closest_approach_m)}}},
+          {"site_last_30_days",
+           {{"missions", r.rolling.missions},
+            {"covered_m2", r.rolling.covered_m2},
+            {"dirt_spots", r.rolling.dirt_spots},
+            {"people_met", r.rolling.people_met}}}};
+}
+
+}  // namespace cleanmap::api
