@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "mapstore/local_time.h"
 #include "mapstore/time_format.h"
 #include "perception/floor/image_io.h"
 #include "perception/laser/scan_csv.h"
@@ -25,20 +26,11 @@
 namespace cleanmap::server {
 namespace {
 
+// `hour` hours after local midnight of `day` (hours beyond 24 run into the following days).
 double LocalToUtc(const std::string& timezone, const std::string& day, double hour) {
-  int y = 0;
-  unsigned m = 0, d = 0;
-  char tail = 0;
-  if (std::sscanf(day.c_str(), "%d-%u-%u%c", &y, &m, &d, &tail) != 3) {
-    throw InvalidInput("--start must be a date YYYY-MM-DD, got '" + day + "'");
-  }
-  const date::year_month_day ymd{date::year{y}, date::month{m}, date::day{d}};
-  if (!ymd.ok()) throw InvalidInput("--start must be a valid date, got '" + day + "'");
-  const date::local_days local{ymd};
-  const auto* zone = date::locate_zone(timezone);
-  const auto at = local + std::chrono::seconds(static_cast<int64_t>(std::lround(hour * 3600)));
-  const auto sys = zone->to_sys(at, date::choose::earliest);
-  return static_cast<double>(sys.time_since_epoch().count());
+  const auto date = mapstore::ParseLocalDate(day);
+  if (!date) throw InvalidInput("--start must be a valid date YYYY-MM-DD, got '" + day + "'");
+  return mapstore::LocalToUtc(timezone, *date, std::round(hour * 3600));
 }
 
 // The robot's pose at distance s along the closed route, facing along it.
