@@ -1,6 +1,5 @@
 // 2D laser scans: people from leg pairs, for a mission (into its detections and live tracks) or
 // stateless.
-#include <cmath>
 #include <limits>
 
 #include "api/json_body.h"
@@ -8,6 +7,7 @@
 #include "common/errors.h"
 #include "mapstore/time_format.h"
 #include "perception/common/frames.h"
+#include "pipeline/leg_detections.h"
 
 namespace cleanmap::api {
 namespace {
@@ -80,17 +80,8 @@ void AddLaserRoutes(Router& router, ApiContext& context) {
                 const auto people = context.LegDetector()->DetectPeople(scan);
                 const Eigen::Isometry3d map_from_laser =
                     perception::MapFromSensor(pose, context.config.laser_extrinsics);
-                const Eigen::Vector3d axis = map_from_laser.linear().col(0);
-                std::vector<mapstore::Detection> detections;
-                for (const auto& p : people) {
-                  const Eigen::Vector3d q =
-                      map_from_laser * Eigen::Vector3d(p.position.x(), p.position.y(), 0.0);
-                  mapstore::Detection d{t, q.x(), q.y(), 0.0, p.probability};
-                  d.sensor_x = map_from_laser.translation().x();
-                  d.sensor_y = map_from_laser.translation().y();
-                  d.sensor_yaw = std::atan2(axis.y(), axis.x());
-                  detections.push_back(d);
-                }
+                const std::vector<mapstore::Detection> detections =
+                    pipeline::LegDetectionsInMap(people, map_from_laser, t);
                 const mapstore::Pose robot{t, pose.x, pose.y, pose.yaw};
                 context.store.AddSensorFrame(mission, "legs", robot, detections);  // committed
                 context.tracking.OnDetections(mission, "legs", detections);

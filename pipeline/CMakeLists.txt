@@ -1,7 +1,9 @@
-add_library(cleanmap_pipeline STATIC lidar_models.cc mission_tracking.cc online_learning.cc)
+add_library(cleanmap_pipeline STATIC leg_detections.cc lidar_models.cc mission_tracking.cc
+  online_learning.cc)
 target_include_directories(cleanmap_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cleanmap_pipeline
-  PUBLIC cleanmap_mapstore cleanmap_perception_lidar cleanmap_perception_tracking
+  PUBLIC cleanmap_mapstore cleanmap_perception_laser cleanmap_perception_lidar
+         cleanmap_perception_tracking
   PRIVATE nlohmann_json::nlohmann_json cleanmap_warnings)
 
 if(CLEANMAP_BUILD_TESTS)

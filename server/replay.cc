@@ -13,6 +13,7 @@
 #include "mapstore/time_format.h"
 #include "perception/floor/image_io.h"
 #include "perception/lidar/cloud_io.h"
+#include "pipeline/leg_detections.h"
 #include "server/command_line.h"
 #include "server/server_config.h"
 
@@ -165,20 +166,10 @@ ReplayStats ReplayMission(const MissionLog& log, mapstore::MapStore& store,
         ++stats.lidar_frames;
       } else if (frame.scan) {
         const perception::LaserScan scan = scan_reader->Read(*frame.scan);
-        // The legs detector's polar model needs where the laser stood: its map-frame pose.
-        const Eigen::Isometry3d map_from_laser = perception::MapFromSensor(pose, *info.laser_mount);
-        const Eigen::Vector3d origin = map_from_laser.translation();
-        const Eigen::Vector3d axis = map_from_laser.linear().col(0);
-        const double laser_yaw = std::atan2(axis.y(), axis.x());
-        for (const auto& person : leg_detector->DetectPeople(scan)) {
-          const Eigen::Vector3d p =
-              map_from_laser * Eigen::Vector3d(person.position.x(), person.position.y(), 0.0);
-          mapstore::Detection d{frame.t, p.x(), p.y(), 0.0, person.probability};
-          d.sensor_x = origin.x();
-          d.sensor_y = origin.y();
-          d.sensor_yaw = laser_yaw;
-          leg_detections.push_back(d);
-        }
+        const auto found = pipeline::LegDetectionsInMap(
+            leg_detector->DetectPeople(scan), perception::MapFromSensor(pose, *info.laser_mount),
+            frame.t);
+        leg_detections.insert(leg_detections.end(), found.begin(), found.end());
         ++stats.laser_scans;
       } else {
         perception::FloorFrame f;
