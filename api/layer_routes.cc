@@ -9,6 +9,8 @@
 #include "api/json_body.h"
 #include "api/routes.h"
 #include "common/errors.h"
+#include "mapstore/limits.h"
+#include "mapstore/time_format.h"
 #include "mapstore/time_slots.h"
 
 namespace cleanmap::api {
@@ -41,8 +43,33 @@ Selection Select(ApiContext& context, const ApiRequest& r) {
   s.layer = *name;
   const auto slot = r.Query("slot");
   const auto mission = r.Query("mission");
-  if (slot.has_value() == mission.has_value()) {
-    throw InvalidInput("give exactly one of ?slot=LABEL (e.g. mon-08, or now) or ?mission=ID");
+  const auto at = r.Query("at");
+  if (slot.has_value() + mission.has_value() + at.has_value() != 1) {
+    throw InvalidInput(
+        "give exactly one of ?slot=LABEL (e.g. mon-08, or now), ?mission=ID or ?at=TIME "
+        "(a prediction of the presence layer)");
+  }
+  const auto model_name = r.Query("model");
+  if (model_name && !at) throw InvalidInput("?model= goes with ?at=");
+  if (at) {
+    const auto t = mapstore::ParseInstant(*at);
+    if (!t || !mapstore::ValidInstant(*t)) {
+      throw InvalidInput("?at= must be an RFC 3339 time or Unix seconds, got '" + *at + "'");
+    }
+    if (s.layer != mapstore::LayerName::kPresence) {
+      throw InvalidInput("?at= predicts the presence layer only");
+    }
+    s.selector.at = *t;
+    if (model_name) {
+      const auto model = mapstore::ParseCellPresenceModel(*model_name);
+      if (!model)
+        throw InvalidInput("?model= is histogram, fremen or best, not '" + *model_name + "'");
+      s.selector.model = *model;
+    }
+    const char* model = mapstore::ToString(s.selector.model);
+    s.selector_json = {{"at", mapstore::FormatRfc3339(*t)}, {"model", model}};
+    s.cache_key = "at=" + std::to_string(*t) + "&model=" + model;
+    return s;
   }
   if (slot) {
     const mapstore::SlotScheme scheme(s.site.timezone, s.site.slot_minutes);

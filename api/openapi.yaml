@@ -27,8 +27,10 @@ components:
       schema:
         type: string
         enum: [passes, person_seconds, observed_seconds, presence, dirt, dirt_observed, dirt_dirty, dirt_score]
-    slot: {name: slot, in: query, description: "slot label (e.g. mon-08) or now; one of slot or mission", schema: {type: string}}
-    missionQuery: {name: mission, in: query, description: "a mission id; one of slot or mission", schema: {type: string}}
+    slot: {name: slot, in: query, description: "slot label (e.g. mon-08) or now; one of slot, mission or at", schema: {type: string}}
+    missionQuery: {name: mission, in: query, description: "a mission id; one of slot, mission or at", schema: {type: string}}
+    at: {name: at, in: query, description: "presence only; an instant (RFC 3339 or Unix seconds) to predict the expected people per cell for; one of slot, mission or at", schema: {type: string}}
+    cellModel: {name: model, in: query, description: "with at; histogram (the slot's observations), fremen (each cell's spectral model) or best (default; per cell whichever predicted its held-out missions better, FreMEn where the slot was never observed)", schema: {type: string, enum: [histogram, fremen, best]}}
   schemas:
     LaserScan:
       type: object
@@ -310,6 +312,8 @@ paths:
         - {$ref: "#/components/parameters/layer"}
         - {$ref: "#/components/parameters/slot"}
         - {$ref: "#/components/parameters/missionQuery"}
+        - {$ref: "#/components/parameters/at"}
+        - {$ref: "#/components/parameters/cellModel"}
         - {name: bbox, in: query, description: "xmin,ymin,xmax,ymax in metres", schema: {type: string}}
       responses:
         "200":
@@ -324,6 +328,8 @@ paths:
         - {$ref: "#/components/parameters/layer"}
         - {$ref: "#/components/parameters/slot"}
         - {$ref: "#/components/parameters/missionQuery"}
+        - {$ref: "#/components/parameters/at"}
+        - {$ref: "#/components/parameters/cellModel"}
         - {name: scale, in: query, description: pixels per cell (1-32), schema: {type: integer}}
         - {name: min, in: query, schema: {type: number}}
         - {name: max, in: query, schema: {type: number}}
@@ -342,6 +348,8 @@ paths:
         - {$ref: "#/components/parameters/layer"}
         - {$ref: "#/components/parameters/slot"}
         - {$ref: "#/components/parameters/missionQuery"}
+        - {$ref: "#/components/parameters/at"}
+        - {$ref: "#/components/parameters/cellModel"}
       responses:
         "200": {description: metadata}
   /api/v1/sites/{site}/zones:

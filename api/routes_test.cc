@@ -113,6 +113,30 @@ TEST_F(RoutesTest, IngestedMissionShowsInLayersAndHeatmaps) {
   EXPECT_EQ(slot_layer["min_cell"]["i"], 4);
   EXPECT_DOUBLE_EQ(slot_layer["values"][0][0].get<double>(), 0.0);   // cell (4,4): nobody
   EXPECT_NEAR(slot_layer["values"][1][1].get<double>(), 1.0, 1e-9);  // cell (5,5): always occupied
+  // Tuesday was never observed: the slot histogram has nothing, each cell's FreMEn its rhythm (here
+  // one mission: the cell's mean).
+  const json predicted =
+      Json(Call("GET",
+                "/api/v1/sites/shop/layers/"
+                "presence?at=2026-12-08T09:30:00Z&model=fremen&bbox=0.9,0.9,1.1,1.1",
+                viewer_));
+  EXPECT_EQ(predicted["at"], "2026-12-08T09:30:00Z");
+  EXPECT_EQ(predicted["model"], "fremen");
+  EXPECT_NEAR(predicted["values"][0][0].get<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(predicted["values"][1][1].get<double>(), 1.0, 1e-4);
+  const json histogram =
+      Json(Call("GET",
+                "/api/v1/sites/shop/layers/"
+                "presence?at=2026-12-08T09:30:00Z&model=histogram&bbox=0.9,0.9,1.1,1.1",
+                viewer_));
+  EXPECT_TRUE(histogram["values"][1][1].is_null());
+  for (const char* bad : {"presence?at=soon", "presence?at=2026-12-08T09:30:00Z&model=magic",
+                          "presence?slot=mon-10&model=fremen", "dirt?at=2026-12-08T09:30:00Z",
+                          "presence?slot=mon-10&at=2026-12-08T09:30:00Z"}) {
+    const ApiResponse r = Call("GET", std::string("/api/v1/sites/shop/layers/") + bad, viewer_);
+    EXPECT_EQ(r.status, 400) << bad;
+    EXPECT_EQ(r.content_type, "application/problem+json") << bad;
+  }
 
   const ApiResponse png =
       Call("GET", "/api/v1/sites/shop/heatmaps/presence.png?slot=mon-10&scale=2", viewer_);

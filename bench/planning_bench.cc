@@ -5,6 +5,10 @@
 //   BM_BuildSiteModel   the per-data-version model the queries run on (zones, slot layers,
 //                       per-mission samples, model choice);
 //   BM_PlanDay          a day's schedule for 4 zones;
+//   BM_BuildCellSpectra the cells' FreMEn models of the whole hall from its slot layers, orders
+//                       chosen leaving each slot out (once per data version);
+//   BM_PredictCellPresence  expected people per 0.2 m cell of the whole hall at an instant from
+//                       built spectra: what ?at= on the presence layer costs;
 //   BM_MissionReport    one mission's report (JSON figures, with the site's last 30 days: every
 //                       other mission's coverage, dirt and people are read too).
 // Target (issue 8): when-to-clean <= 20 ms.
@@ -104,6 +108,31 @@ void BM_PlanDay(benchmark::State& state) {
   state.SetLabel("4 zones x 30 min, 15-minute steps");
 }
 BENCHMARK(BM_PlanDay)->Unit(benchmark::kMillisecond);
+
+void BM_BuildCellSpectra(benchmark::State& state) {
+  Fixture& f = Shared();
+  size_t cells = 0;
+  for (auto _ : state) {
+    const auto spectra = f.store->BuildCellSpectra("hall");
+    cells = 0;
+    for (const auto& [t, tile] : spectra) {
+      for (int o = 0; o < kCellsPerTile; ++o) cells += tile.Observed(o);
+    }
+  }
+  state.SetLabel(std::to_string(cells) + " cells");
+}
+BENCHMARK(BM_BuildCellSpectra)->Unit(benchmark::kMillisecond);
+
+void BM_PredictCellPresence(benchmark::State& state) {
+  Fixture& f = Shared();
+  LayerSelector at;
+  at.at = *ParseRfc3339("2026-12-15T12:30:00Z");
+  f.store->QueryLayer("hall", LayerName::kPresence, at);  // builds the spectra
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.store->QueryLayer("hall", LayerName::kPresence, at));
+  }
+}
+BENCHMARK(BM_PredictCellPresence)->Unit(benchmark::kMillisecond);
 
 void BM_MissionReport(benchmark::State& state) {
   Fixture& f = Shared();

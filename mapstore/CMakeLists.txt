@@ -1,4 +1,5 @@
 add_library(cleanmap_mapstore STATIC
+  cell_presence.cc
   dirt_filter.cc
   fremen.cc
   grid_geometry.cc
@@ -6,6 +7,7 @@ add_library(cleanmap_mapstore STATIC
   layers.cc
   local_time.cc
   map_store.cc
+  map_store_cells.cc
   map_store_models.cc
   map_store_static_map.cc
   mission_report.cc
@@ -26,7 +28,7 @@ target_link_libraries(cleanmap_mapstore PUBLIC Eigen3::Eigen
 
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(mapstore_test
-    SOURCES dirt_filter_test.cc fremen_test.cc schedule_test.cc grid_geometry_test.cc human_layers_test.cc map_store_test.cc planner_test.cc zone_cells_test.cc
+    SOURCES cell_presence_test.cc dirt_filter_test.cc fremen_test.cc schedule_test.cc grid_geometry_test.cc human_layers_test.cc map_store_test.cc planner_test.cc zone_cells_test.cc
             tiled_layer_test.cc time_format_test.cc time_slots_test.cc visibility_test.cc
     LIBS cleanmap_mapstore SQLite::SQLite3)
 endif()

@@ -6,17 +6,53 @@
 #include <limits>
 
 namespace cleanmap::mapstore {
-namespace {
 
-// e^{-i 2 pi k t / P}, with t reduced modulo P first so that the phase stays exact for Unix
-// times (k t / P would lose digits at t ~ 1.8e9 s).
-std::complex<double> Rotor(double t, double period, int k) {
+// t is reduced modulo the period first so that the phase stays exact for Unix times (k t / P
+// would lose digits at t ~ 1.8e9 s).
+std::complex<double> FremenRotor(double t, double period, int k) {
   const double cycle = std::fmod(std::fmod(t, period) + period, period) / period;
   const double angle = 2.0 * M_PI * std::fmod(cycle * k, 1.0);
   return {std::cos(angle), -std::sin(angle)};
 }
 
-}  // namespace
+std::vector<FremenComponent> StrongestComponents(
+    double base_period_s, double weight, double mean,
+    std::span<const std::complex<double>> value_spectrum,
+    std::span<const std::complex<double>> sampling_spectrum, int order) {
+  std::vector<FremenComponent> out;
+  if (order <= 0 || !(weight > 0)) return out;
+  // Ranked by squared amplitude; amplitude and phase only for the chosen (a heatmap ranks the
+  // harmonics of every cell).
+  std::vector<std::pair<double, size_t>> all;
+  std::vector<std::complex<double>> gammas(value_spectrum.size());
+  for (size_t k = 1; k <= value_spectrum.size(); ++k) {
+    // The mean's own leakage through the sampling pattern is removed: a robot that only comes at
+    // 9:00 sees a "daily rhythm" in any constant.
+    gammas[k - 1] = (value_spectrum[k - 1] - mean * sampling_spectrum[k - 1]) / weight;
+    all.push_back({std::norm(gammas[k - 1]), k});
+  }
+  const size_t n = std::min(all.size(), static_cast<size_t>(order));
+  std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(n), all.end(),
+                    [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (size_t i = 0; i < n; ++i) {
+    const size_t k = all[i].second;
+    out.push_back({base_period_s / static_cast<double>(k), 2.0 * std::abs(gammas[k - 1]),
+                   std::arg(gammas[k - 1])});
+  }
+  return out;
+}
+
+double PredictComponents(double base_period_s, double mean,
+                         std::span<const FremenComponent> components, double t) {
+  double p = mean;
+  for (const FremenComponent& c : components) {
+    // gamma e^{+i w t}: the conjugate rotor of the one the sums used.
+    const int k = static_cast<int>(std::lround(base_period_s / c.period_s));
+    const std::complex<double> r = std::conj(FremenRotor(t, base_period_s, k));
+    p += c.amplitude * std::real(std::polar(1.0, c.phase) * r);
+  }
+  return std::max(0.0, p);
+}
 
 FremenModel::FremenModel(FremenConfig config)
     : config_(config),
@@ -29,7 +65,7 @@ void FremenModel::Add(const PresenceSample& s) {
   weighted_sum_ += s.weight * s.value;
   ++samples_;
   for (int k = 1; k <= config_.harmonics; ++k) {
-    const std::complex<double> r = Rotor(s.t, config_.base_period_s, k);
+    const std::complex<double> r = FremenRotor(s.t, config_.base_period_s, k);
     value_spectrum_[static_cast<size_t>(k - 1)] += s.weight * s.value * r;
     sampling_spectrum_[static_cast<size_t>(k - 1)] += s.weight * r;
   }
@@ -50,24 +86,9 @@ void FremenModel::SetOrder(int order) {
 }
 
 void FremenModel::Refresh() {
-  components_.clear();
   mean_ = weight_ > 0 ? weighted_sum_ / weight_ : 0.0;
-  if (order_ == 0 || weight_ <= 0) return;
-  const double m = mean_;
-  std::vector<std::pair<double, FremenComponent>> all;
-  for (int k = 1; k <= config_.harmonics; ++k) {
-    // The mean's own leakage through the sampling pattern is removed: a robot that only comes at
-    // 9:00 sees a "daily rhythm" in any constant.
-    const std::complex<double> gamma = (value_spectrum_[static_cast<size_t>(k - 1)] -
-                                        m * sampling_spectrum_[static_cast<size_t>(k - 1)]) /
-                                       weight_;
-    const double amplitude = 2.0 * std::abs(gamma);
-    all.push_back({amplitude, {config_.base_period_s / k, amplitude, std::arg(gamma)}});
-  }
-  const size_t n = std::min(all.size(), static_cast<size_t>(order_));
-  std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(n), all.end(),
-                    [](const auto& a, const auto& b) { return a.first > b.first; });
-  for (size_t i = 0; i < n; ++i) components_.push_back(all[i].second);
+  components_ = StrongestComponents(config_.base_period_s, weight_, mean_, value_spectrum_,
+                                    sampling_spectrum_, order_);
 }
 
 void FremenModel::FitLeastSquares(const std::vector<PresenceSample>& samples, int order) {
@@ -93,7 +114,7 @@ void FremenModel::FitLeastSquares(const std::vector<PresenceSample>& samples, in
       x(i, 0) = 1.0;
       for (size_t c = 0; c < ks.size(); ++c) {
         const std::complex<double> r =
-            Rotor(used[static_cast<size_t>(i)].t, config_.base_period_s, ks[c]);
+            FremenRotor(used[static_cast<size_t>(i)].t, config_.base_period_s, ks[c]);
         x(i, 1 + 2 * static_cast<Eigen::Index>(c)) = r.real();   // cos
         x(i, 2 + 2 * static_cast<Eigen::Index>(c)) = -r.imag();  // sin
       }
@@ -108,7 +129,8 @@ void FremenModel::FitLeastSquares(const std::vector<PresenceSample>& samples, in
       if (std::find(chosen.begin(), chosen.end(), k) != chosen.end()) continue;
       std::complex<double> sum = 0.0;
       for (Eigen::Index i = 0; i < n; ++i) {
-        sum += w(i) * residual(i) * Rotor(used[static_cast<size_t>(i)].t, config_.base_period_s, k);
+        sum += w(i) * residual(i) *
+               FremenRotor(used[static_cast<size_t>(i)].t, config_.base_period_s, k);
       }
       if (std::abs(sum) > best) {
         best = std::abs(sum);
@@ -135,14 +157,7 @@ void FremenModel::FitLeastSquares(const std::vector<PresenceSample>& samples, in
 }
 
 double FremenModel::Predict(double t) const {
-  double p = mean();
-  for (const FremenComponent& c : components_) {
-    // gamma e^{+i w t}: the conjugate rotor of the one the sums used.
-    const int k = static_cast<int>(std::lround(config_.base_period_s / c.period_s));
-    const std::complex<double> r = std::conj(Rotor(t, config_.base_period_s, k));
-    p += c.amplitude * std::real(std::polar(1.0, c.phase) * r);
-  }
-  return std::max(0.0, p);
+  return PredictComponents(config_.base_period_s, mean_, components_, t);
 }
 
 FremenModel FitFremen(std::vector<PresenceSample> samples, const FremenConfig& config,

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <complex>
+#include <span>
 #include <vector>
 
 namespace cleanmap::mapstore {
@@ -32,6 +33,20 @@ struct FremenComponent {
   double amplitude = 0.0;  // of the cosine
   double phase = 0.0;      // radians: value(t) includes amplitude * cos(omega t + phase)
 };
+
+// e^{-i 2 pi k t / period}: the rotor the running sums use for harmonic k.
+std::complex<double> FremenRotor(double t, double period_s, int k);
+
+// The `order` strongest components of running sums over harmonics 1..value_spectrum.size() of
+// base_period_s, with the sampling pattern's leakage of the mean removed.
+std::vector<FremenComponent> StrongestComponents(
+    double base_period_s, double weight, double mean,
+    std::span<const std::complex<double>> value_spectrum,
+    std::span<const std::complex<double>> sampling_spectrum, int order);
+
+// mean + sum of the components at t, never negative.
+double PredictComponents(double base_period_s, double mean,
+                         std::span<const FremenComponent> components, double t);
 
 class FremenModel {
  public:

@@ -892,10 +892,16 @@ TiledLayer MapStore::ReadMissionLayer(const std::string& mission_id, StoredLayer
 
 TiledLayer MapStore::QueryLayer(const std::string& site_id, LayerName layer,
                                 const LayerSelector& which) {
-  if (which.slot.has_value() == which.mission_id.has_value()) {
-    throw InvalidInput("a layer query needs exactly one of a slot or a mission");
+  if (which.slot.has_value() + which.mission_id.has_value() + which.at.has_value() != 1) {
+    throw InvalidInput("a layer query needs exactly one of a slot, a mission or an instant");
   }
   const Site site = GetSite(site_id);
+  if (which.at) {
+    if (layer != LayerName::kPresence) {
+      throw InvalidInput("only the presence layer is predicted for an instant");
+    }
+    return PredictPresence(site, *which.at, which.model);
+  }
   if (which.slot) {
     const int slot_count = kMinutesPerWeek / site.slot_minutes;
     if (*which.slot < 0 || *which.slot >= slot_count) {

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "mapstore/cell_presence.h"
 #include "mapstore/human_layers.h"
 #include "mapstore/layers.h"
 #include "mapstore/static_map.h"
@@ -38,10 +39,24 @@ struct MapStoreConfig {
   HumanLayerConfig human;        // footprint and gap rules for the human layers
 };
 
-// Which data a layer query reads: one slot of the site's week, or one mission.
+// Which data a layer query reads: one slot of the site's week, one mission, or (presence only) a
+// prediction for an instant by a per-cell model (cell_presence.h).
 struct LayerSelector {
   std::optional<int> slot;
   std::optional<std::string> mission_id;
+  std::optional<double> at;                            // UTC seconds
+  CellPresenceModel model = CellPresenceModel::kBest;  // with `at`
+
+  static LayerSelector Slot(int slot) {
+    LayerSelector s;
+    s.slot = slot;
+    return s;
+  }
+  static LayerSelector Mission(std::string mission_id) {
+    LayerSelector s;
+    s.mission_id = std::move(mission_id);
+    return s;
+  }
 };
 
 struct MissionSummary {
@@ -129,6 +144,13 @@ class MapStore {
   std::map<int, TiledLayer> ReadSlotLayers(const std::string& site_id, StoredLayer layer,
                                            TileIndex min, TileIndex max);
 
+  // Per-cell models (cell_presence.h) built from the site's slot layers, and how they do on the
+  // missions that started from `holdout_from` on when trained on those before (map_store_cells.cc).
+  std::map<TileIndex, CellSpectrumTile> BuildCellSpectra(const std::string& site_id,
+                                                         const CellPresenceConfig& config = {});
+  CellPresenceEvaluation EvaluateCellPresence(const std::string& site_id, double holdout_from,
+                                              const CellPresenceConfig& config = {});
+
   // Bumped in the same transaction as every change to the site's layers or zones: a cache
   // keyed on it is never stale.
   int64_t DataVersion(const std::string& site_id);
@@ -188,12 +210,21 @@ class MapStore {
   void InsertDirt(const std::string& mission_id, std::span<const DirtObservation> observations);
   void DeleteMissionData(const std::string& mission_id);
   void RecomputeMission(const std::string& mission_id);
+  TiledLayer PredictPresence(const Site& site, double at, CellPresenceModel model);
   void UpsertMissionRow(const Mission& mission);
   void BumpDataVersion(const std::string& site_id);
   void Commit(Transaction& tx);  // commits and counts the commit in write_generation_
 
   MapStoreConfig config_;
   std::mutex mutex_;
+  // The last BuildCellSpectra per site, by data version: building costs seconds on a big site,
+  // a prediction from built spectra milliseconds.
+  struct BuiltCellSpectra {
+    int64_t data_version = -1;
+    std::shared_ptr<const std::map<TileIndex, CellSpectrumTile>> spectra;
+  };
+  std::mutex cell_spectra_mutex_;
+  std::map<std::string, BuiltCellSpectra> cell_spectra_;
   std::unique_ptr<SqliteDb> db_;
   std::atomic<uint64_t> write_generation_{0};
 };

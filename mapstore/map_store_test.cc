@@ -84,20 +84,26 @@ TEST_F(MapStoreTest, ImportedMissionFillsHumanLayersOfItsSlot) {
   auto store = Open();
   store->CreateSite(Rome());
   store->ImportMission(CorridorMission("m1"));
-  const TiledLayer ps = store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}});
+  const TiledLayer ps =
+      store->QueryLayer("mall", LayerName::kPersonSeconds, LayerSelector::Slot(mon10_));
   EXPECT_NEAR(ps.SumKnown(), 2 * 20.0, 1e-9);
-  const TiledLayer passes = store->QueryLayer("mall", LayerName::kPasses, {mon10_, {}});
+  const TiledLayer passes =
+      store->QueryLayer("mall", LayerName::kPasses, LayerSelector::Slot(mon10_));
   const GridGeometry g(0.2);
   EXPECT_DOUBLE_EQ(passes.Get(g.CellOf({0.0, 1.05})), 2.0);
-  const TiledLayer observed = store->QueryLayer("mall", LayerName::kObservedSeconds, {mon10_, {}});
+  const TiledLayer observed =
+      store->QueryLayer("mall", LayerName::kObservedSeconds, LayerSelector::Slot(mon10_));
   EXPECT_DOUBLE_EQ(observed.Get(g.CellOf({0.1, 0.1})), 600.0);
   EXPECT_TRUE(std::isnan(observed.Get(g.CellOf({30.0, 0.0}))));
-  const TiledLayer presence = store->QueryLayer("mall", LayerName::kPresence, {mon10_, {}});
+  const TiledLayer presence =
+      store->QueryLayer("mall", LayerName::kPresence, LayerSelector::Slot(mon10_));
   const double cell_ps = ps.Get(g.CellOf({0.0, 1.05}));
   EXPECT_NEAR(presence.Get(g.CellOf({0.0, 1.05})), cell_ps / 600.0, 1e-12);
   EXPECT_DOUBLE_EQ(presence.Get(g.CellOf({-3.0, -3.0})), 0.0);  // observed, nobody there
   // Another slot has nothing.
-  EXPECT_EQ((store->QueryLayer("mall", LayerName::kPersonSeconds, {11, {}})).SumKnown(), 0.0);
+  EXPECT_EQ(
+      (store->QueryLayer("mall", LayerName::kPersonSeconds, LayerSelector::Slot(11))).SumKnown(),
+      0.0);
 }
 
 TEST_F(MapStoreTest, ReimportDoesNotCountTwiceAndMissionsAddUp) {
@@ -105,21 +111,28 @@ TEST_F(MapStoreTest, ReimportDoesNotCountTwiceAndMissionsAddUp) {
   store->CreateSite(Rome());
   store->ImportMission(CorridorMission("m1"));
   const double once =
-      (store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})).SumKnown();
+      (store->QueryLayer("mall", LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
+          .SumKnown();
   store->ImportMission(CorridorMission("m1"));
-  EXPECT_DOUBLE_EQ((store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})).SumKnown(),
-                   once);
+  EXPECT_DOUBLE_EQ(
+      (store->QueryLayer("mall", LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
+          .SumKnown(),
+      once);
   store->ImportMission(CorridorMission("m2"));
-  EXPECT_DOUBLE_EQ((store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})).SumKnown(),
-                   2 * once);
+  EXPECT_DOUBLE_EQ(
+      (store->QueryLayer("mall", LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
+          .SumKnown(),
+      2 * once);
   // A corrected re-import replaces the old contribution.
   MissionData shorter = CorridorMission("m2");
   shorter.tracks.pop_back();
   store->ImportMission(shorter);
-  EXPECT_NEAR((store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})).SumKnown(),
+  EXPECT_NEAR((store->QueryLayer("mall", LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
+                  .SumKnown(),
               once * 1.5, 1e-9);
-  EXPECT_NEAR((store->QueryLayer("mall", LayerName::kPersonSeconds, {{}, "m2"})).SumKnown(), 20.0,
-              1e-9);
+  EXPECT_NEAR((store->QueryLayer("mall", LayerName::kPersonSeconds, LayerSelector::Mission("m2")))
+                  .SumKnown(),
+              20.0, 1e-9);
 }
 
 TEST_F(MapStoreTest, IncrementalIngestEqualsImportAndIgnoresResentData) {
@@ -151,8 +164,8 @@ TEST_F(MapStoreTest, IncrementalIngestEqualsImportAndIgnoresResentData) {
   store->ImportMission(CorridorMission("batch"));
   for (LayerName layer : {LayerName::kPasses, LayerName::kPersonSeconds,
                           LayerName::kObservedSeconds, LayerName::kDirt}) {
-    EXPECT_DOUBLE_EQ((store->QueryLayer("mall", layer, {{}, "live"})).SumKnown(),
-                     (store->QueryLayer("mall", layer, {{}, "batch"})).SumKnown())
+    EXPECT_DOUBLE_EQ((store->QueryLayer("mall", layer, LayerSelector::Mission("live"))).SumKnown(),
+                     (store->QueryLayer("mall", layer, LayerSelector::Mission("batch"))).SumKnown())
         << ToString(layer);
   }
 }
@@ -166,18 +179,22 @@ TEST_F(MapStoreTest, DirtIsMedianFilteredPerMissionAndCountedPerSlot) {
   store->ImportMission(clean);
   const GridGeometry g(0.2);
   const CellIndex spot = g.CellOf({2.05, 2.05}), highlight = g.CellOf({2.25, 2.05});
-  const TiledLayer m1 = store->QueryLayer("mall", LayerName::kDirt, {{}, "m1"});
+  const TiledLayer m1 = store->QueryLayer("mall", LayerName::kDirt, LayerSelector::Mission("m1"));
   EXPECT_EQ(m1.Get(spot), 1.0);
   EXPECT_EQ(m1.Get(highlight), 0.0);
   EXPECT_TRUE(std::isnan(m1.Get(g.CellOf({0, 0}))));
-  const TiledLayer score = store->QueryLayer("mall", LayerName::kDirtScore, {{}, "m1"});
+  const TiledLayer score =
+      store->QueryLayer("mall", LayerName::kDirtScore, LayerSelector::Mission("m1"));
   EXPECT_EQ(score.Get(highlight), 1.0);
-  const TiledLayer frequency = store->QueryLayer("mall", LayerName::kDirt, {mon10_, {}});
+  const TiledLayer frequency =
+      store->QueryLayer("mall", LayerName::kDirt, LayerSelector::Slot(mon10_));
   EXPECT_DOUBLE_EQ(frequency.Get(spot), 0.5);  // dirty in one of two missions
   EXPECT_DOUBLE_EQ(frequency.Get(highlight), 0.0);
-  EXPECT_DOUBLE_EQ(store->QueryLayer("mall", LayerName::kDirtObserved, {mon10_, {}}).Get(spot),
-                   2.0);
-  EXPECT_THROW(store->QueryLayer("mall", LayerName::kDirtScore, {mon10_, {}}), InvalidInput);
+  EXPECT_DOUBLE_EQ(
+      store->QueryLayer("mall", LayerName::kDirtObserved, LayerSelector::Slot(mon10_)).Get(spot),
+      2.0);
+  EXPECT_THROW(store->QueryLayer("mall", LayerName::kDirtScore, LayerSelector::Slot(mon10_)),
+               InvalidInput);
 }
 
 TEST_F(MapStoreTest, WithoutPosesTheTrackBoundingBoxIsObservedForTheMission) {
@@ -188,7 +205,8 @@ TEST_F(MapStoreTest, WithoutPosesTheTrackBoundingBoxIsObservedForTheMission) {
   data.mission.start_t = ParseRfc3339("2026-12-07T09:00:00Z").value();
   data.mission.end_t = ParseRfc3339("2026-12-07T09:30:00Z").value();
   store->ImportMission(data);
-  const TiledLayer observed = store->QueryLayer("mall", LayerName::kObservedSeconds, {mon10_, {}});
+  const TiledLayer observed =
+      store->QueryLayer("mall", LayerName::kObservedSeconds, LayerSelector::Slot(mon10_));
   const GridGeometry g(0.2);
   EXPECT_DOUBLE_EQ(observed.Get(g.CellOf({-4.9, 1.05})), 1800.0);
   EXPECT_DOUBLE_EQ(observed.Get(g.CellOf({5.0, 1.05})), 1800.0);
@@ -204,7 +222,8 @@ TEST_F(MapStoreTest, DataSurvivesReopenAndSchemaIsVersioned) {
   }
   {
     auto store = Open();
-    EXPECT_NEAR((store->QueryLayer("mall", LayerName::kPersonSeconds, {mon10_, {}})).SumKnown(),
+    EXPECT_NEAR((store->QueryLayer("mall", LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
+                    .SumKnown(),
                 40.0, 1e-9);
     ASSERT_EQ(store->ListZones("mall").size(), 1u);
     EXPECT_EQ(store->ListZones("mall")[0].polygon[2], (Position{4, 3}));
@@ -238,6 +257,61 @@ TEST_F(MapStoreTest, OldSchemaIsMigratedKeepingItsData) {
   EXPECT_EQ(store->DataVersion("old"), 0);
   store->CreateToken({"robot-1", "robot", std::string(32, 'h'), 0, false});
   EXPECT_EQ(store->ListTokens().size(), 1u);
+}
+
+TEST_F(MapStoreTest, CellPresenceIsPredictedForAnInstantFromTheSlotLayers) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  store->ImportMission(CorridorMission("m1"));
+  MissionData later = CorridorMission("m2");
+  for (auto& p : later.poses) p.t += 86400 + 3600;  // Tuesday 11:00
+  for (auto& track : later.tracks) {
+    for (auto& p : track.points) p.t += 86400 + 3600;
+  }
+  later.tracks.pop_back();
+  store->ImportMission(later);
+  // The spectra hold exactly the slot layers: each cell's mean is its aggregate mean.
+  const auto spectra = store->BuildCellSpectra("mall");
+  const TiledLayer mon_ps = store->ReadSlotLayer("mall", StoredLayer::kPersonSeconds, mon10_);
+  const TiledLayer mon_obs = store->ReadSlotLayer("mall", StoredLayer::kObservedSeconds, mon10_);
+  const int tue11 = 24 + 11;
+  const TiledLayer tue_ps = store->ReadSlotLayer("mall", StoredLayer::kPersonSeconds, tue11);
+  const TiledLayer tue_obs = store->ReadSlotLayer("mall", StoredLayer::kObservedSeconds, tue11);
+  const GridGeometry geometry(0.2);
+  const CellIndex walked = geometry.CellOf({-2.0, 1.05});
+  const TileIndex tile = GridGeometry::TileOf(walked);
+  ASSERT_TRUE(spectra.count(tile));
+  const int offset = GridGeometry::OffsetInTile(walked);
+  EXPECT_NEAR(
+      spectra.at(tile).Mean(offset),
+      (mon_ps.Get(walked) + tue_ps.Get(walked)) / (mon_obs.Get(walked) + tue_obs.Get(walked)),
+      1e-6);
+
+  // A slot never observed: the histogram does not know, the cells' FreMEn does.
+  LayerSelector at;
+  at.at = ParseRfc3339("2026-12-09T09:30:00Z").value();  // Wednesday 10:30 in Rome
+  at.model = CellPresenceModel::kHistogram;
+  EXPECT_EQ(store->QueryLayer("mall", LayerName::kPresence, at).SumKnown(), 0.0);
+  at.model = CellPresenceModel::kFremen;
+  const TiledLayer predicted = store->QueryLayer("mall", LayerName::kPresence, at);
+  EXPECT_GT(predicted.Get(walked), 0.0);
+  EXPECT_TRUE(std::isnan(predicted.Get({100, 100})));
+  at.model = CellPresenceModel::kBest;  // nothing watched on Wednesdays: FreMEn everywhere
+  EXPECT_NEAR(store->QueryLayer("mall", LayerName::kPresence, at).SumKnown(), predicted.SumKnown(),
+              1e-9);
+  // Monday 10:00 watched for ten minutes: a glimpse, FreMEn answers; after an hour of looking
+  // the slot's own mean does.
+  at.at = ParseRfc3339("2026-12-14T09:15:00Z").value();
+  EXPECT_NEAR(store->QueryLayer("mall", LayerName::kPresence, at).Get(walked),
+              *store->BuildCellSpectra("mall").at(tile).Predict(offset, 10.25 * 3600), 1e-9);
+  for (int k = 3; k <= 8; ++k) store->ImportMission(CorridorMission("m" + std::to_string(k)));
+  ASSERT_GE(store->ReadSlotLayer("mall", StoredLayer::kObservedSeconds, mon10_).Get(walked),
+            CellPresenceConfig{}.min_histogram_seconds);
+  EXPECT_NEAR(store->QueryLayer("mall", LayerName::kPresence, at).Get(walked),
+              mon_ps.Get(walked) / mon_obs.Get(walked), 1e-9);
+  EXPECT_THROW(store->QueryLayer("mall", LayerName::kDirt, at), InvalidInput);
+  at.slot = mon10_;
+  EXPECT_THROW(store->QueryLayer("mall", LayerName::kPresence, at), InvalidInput);
 }
 
 TEST_F(MapStoreTest, TokensAreUniqueAndRevocable) {

@@ -70,6 +70,16 @@ int SlotScheme::SlotAt(double t) const {
   return static_cast<int>(minute_of_week / slot_minutes_);
 }
 
+double SlotScheme::LocalSecondsOfWeek(double t) const {
+  const double whole = std::floor(t);
+  const date::sys_seconds utc{std::chrono::seconds{static_cast<int64_t>(whole)}};
+  const int64_t local = utc.time_since_epoch().count() + zone_->tz->get_info(utc).offset.count();
+  const int64_t day = FloorDiv64(local, kSecondsPerDay);
+  const int64_t weekday = ((day + 3) % 7 + 7) % 7;
+  return static_cast<double>(weekday * kSecondsPerDay + (local - day * kSecondsPerDay)) +
+         (t - whole);
+}
+
 double SlotScheme::NextBoundary(double t) const {
   const int64_t whole = static_cast<int64_t>(std::floor(t));
   const date::sys_seconds utc{std::chrono::seconds{whole}};

@@ -33,6 +33,8 @@ class SlotScheme {
 
   // The slot that contains instant t.
   int SlotAt(double t) const;
+  // Seconds since Monday 00:00 local time at instant t, in [0, 7 days).
+  double LocalSecondsOfWeek(double t) const;
   // The smallest instant > t at which the slot can change (a local slot boundary or a UTC-offset
   // change of the zone, whichever comes first). The slot is constant on [t, NextBoundary(t)).
   double NextBoundary(double t) const;

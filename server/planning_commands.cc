@@ -66,6 +66,19 @@ int EvalPresenceCommand(const std::vector<std::string>& args, std::ostream& out)
   const double n = static_cast<double>(evaluations.size());
   const char* names[3] = {"static", "histogram", "fremen"};
   const int best = static_cast<int>(std::min_element(rmse, rmse + 3) - rmse);
+  // Per cell: each (mission, slot, cell) of the held-out days is one sample.
+  const mapstore::CellPresenceEvaluation cells = store.EvaluateCellPresence(site, holdout_from);
+  out << nlohmann::json{{"cells",
+                         {{"held_out_samples", cells.scored_cells},
+                          {"unseen_in_training", cells.unscored_cells},
+                          {"static", error(cells.static_mean)},
+                          {"histogram", error(cells.histogram)},
+                          {"fremen", error(cells.fremen)},
+                          {"best", error(cells.best)},
+                          {"fremen_chosen_share", cells.fremen_chosen_share},
+                          {"fremen_mean_order", cells.mean_order}}}}
+             .dump()
+      << "\n";
   out << nlohmann::json{{"zones", evaluations.size()},
                         {"held_out_from", mapstore::FormatRfc3339(holdout_from)},
                         {"mean_rmse",

@@ -22,6 +22,7 @@ namespace cleanmap {
 namespace {
 
 using mapstore::LayerName;
+using mapstore::LayerSelector;
 
 constexpr int kPeople = 40;
 constexpr int kSamples = 250;  // 100 s of walking per person at 0.4 s
@@ -138,7 +139,8 @@ TEST_F(CrashSafetyTest, KillNineLosesNoAcknowledgedMission) {
     for (const auto& m : store.ListMissions("site")) {
       const int index = std::stoi(m.id.substr(1));
       const double ps =
-          (store.QueryLayer("site", LayerName::kPersonSeconds, {{}, m.id})).SumKnown();
+          (store.QueryLayer("site", LayerName::kPersonSeconds, LayerSelector::Mission(m.id)))
+              .SumKnown();
       // A stored mission is whole: its contribution is exactly what its data gives.
       ASSERT_NEAR(ps, ExpectedPersonSeconds(index), 1e-6) << m.id;
       stored_total += ps;
@@ -148,8 +150,8 @@ TEST_F(CrashSafetyTest, KillNineLosesNoAcknowledgedMission) {
     }
     // The aggregate equals the sum of the missions: nothing half-applied, nothing twice.
     const double aggregate =
-        (store.QueryLayer("site", LayerName::kPersonSeconds, {10, {}})).SumKnown() +
-        (store.QueryLayer("site", LayerName::kPersonSeconds, {11, {}})).SumKnown();
+        (store.QueryLayer("site", LayerName::kPersonSeconds, LayerSelector::Slot(10))).SumKnown() +
+        (store.QueryLayer("site", LayerName::kPersonSeconds, LayerSelector::Slot(11))).SumKnown();
     ASSERT_NEAR(aggregate, stored_total, 1e-6 * std::max(1.0, stored_total)) << "trial " << trial;
   }
   EXPECT_GE(acknowledged.size(), 10u) << "the writer should get missions through";
@@ -172,8 +174,8 @@ TEST_F(CrashSafetyTest, ReimportAfterAKillDoesNotDoubleCount) {
     expected += ExpectedPersonSeconds(i);
   }
   const double aggregate =
-      (store.QueryLayer("site", LayerName::kPersonSeconds, {10, {}})).SumKnown() +
-      (store.QueryLayer("site", LayerName::kPersonSeconds, {11, {}})).SumKnown();
+      (store.QueryLayer("site", LayerName::kPersonSeconds, LayerSelector::Slot(10))).SumKnown() +
+      (store.QueryLayer("site", LayerName::kPersonSeconds, LayerSelector::Slot(11))).SumKnown();
   EXPECT_NEAR(aggregate, expected, 1e-6 * expected);
 }
 

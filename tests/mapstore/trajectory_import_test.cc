@@ -22,6 +22,7 @@ namespace cleanmap {
 namespace {
 
 using mapstore::LayerName;
+using mapstore::LayerSelector;
 
 struct Dataset {
   const char* name;
@@ -98,18 +99,21 @@ TEST_P(TrajectoryImportTest, InvariantsHoldOnRealTrajectories) {
   const int sun01 = *slots.ParseLabel("sun-01"), sun02 = *slots.ParseLabel("sun-02"),
             sun03 = *slots.ParseLabel("sun-03");
   const double ps01 =
-      (store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun01, {}})).SumKnown();
+      (store.QueryLayer("plaza", LayerName::kPersonSeconds, LayerSelector::Slot(sun01))).SumKnown();
   const double ps03 =
-      (store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun03, {}})).SumKnown();
-  EXPECT_EQ((store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun02, {}})).SumKnown(), 0.0);
+      (store.QueryLayer("plaza", LayerName::kPersonSeconds, LayerSelector::Slot(sun03))).SumKnown();
+  EXPECT_EQ(
+      (store.QueryLayer("plaza", LayerName::kPersonSeconds, LayerSelector::Slot(sun02))).SumKnown(),
+      0.0);
   // Invariant: summed person-seconds equal summed track durations, split at the slot boundary.
   EXPECT_NEAR(ps01 + ps03, total_duration, 1e-6 * total_duration);
   EXPECT_NEAR(ps01, before_jump, 1e-6 * total_duration);
-  EXPECT_NEAR((store.QueryLayer("plaza", LayerName::kPersonSeconds, {{}, d.name})).SumKnown(),
+  EXPECT_NEAR((store.QueryLayer("plaza", LayerName::kPersonSeconds, LayerSelector::Mission(d.name)))
+                  .SumKnown(),
               total_duration, 1e-6 * total_duration);
 
   // Passes: every track enters at least one cell; no cell is entered by more tracks than exist.
-  const auto passes = store.QueryLayer("plaza", LayerName::kPasses, {{}, d.name});
+  const auto passes = store.QueryLayer("plaza", LayerName::kPasses, LayerSelector::Mission(d.name));
   double max_passes = 0;
   for (const auto& [t, tile] : passes.tiles()) {
     for (double v : tile) {
@@ -126,16 +130,19 @@ TEST_P(TrajectoryImportTest, InvariantsHoldOnRealTrajectories) {
 
   // Without poses the tracks' bounding box is observed for the whole recording, so presence
   // summed over cells is the mean number of people in view: total person-seconds / duration.
-  const auto presence = store.QueryLayer("plaza", LayerName::kPresence, {{}, d.name});
+  const auto presence =
+      store.QueryLayer("plaza", LayerName::kPresence, LayerSelector::Mission(d.name));
   EXPECT_NEAR(presence.SumKnown(), total_duration / (t_max - t_min), 1e-6 * total_duration);
 
   // Re-importing the same mission changes nothing.
   ASSERT_EQ(Cli({"import", "--db", db_, "--site", "plaza", "--mission", d.name, "--tracks", csv}),
             0);
-  EXPECT_DOUBLE_EQ((store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun01, {}})).SumKnown(),
-                   ps01);
-  EXPECT_DOUBLE_EQ((store.QueryLayer("plaza", LayerName::kPersonSeconds, {sun03, {}})).SumKnown(),
-                   ps03);
+  EXPECT_DOUBLE_EQ(
+      (store.QueryLayer("plaza", LayerName::kPersonSeconds, LayerSelector::Slot(sun01))).SumKnown(),
+      ps01);
+  EXPECT_DOUBLE_EQ(
+      (store.QueryLayer("plaza", LayerName::kPersonSeconds, LayerSelector::Slot(sun03))).SumKnown(),
+      ps03);
   EXPECT_EQ(store.IntegrityCheck(), "ok");
 }
 

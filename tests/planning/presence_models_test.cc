@@ -167,6 +167,30 @@ TEST_F(PresenceModelsTest, ScheduleAvoidsTheBusyHoursOfTheNextDay) {
   }
 }
 
+// Per cell, on the same held-out days: each (mission, slot, cell) is a sample of the people in
+// a 0.2 m cell.
+TEST_F(PresenceModelsTest, CellModelsBeatTheStaticModelAndFremenHelpsWhereSlotsAreRare) {
+  mapstore::MapStoreConfig config;
+  config.path = dir_->File("map.db");
+  mapstore::MapStore store(config);
+  for (const char* site : {"often", "rarely"}) {
+    const auto e = store.EvaluateCellPresence(site, kMonday + 10 * kDay);
+    std::cout << site << " cells: " << e.scored_cells << " samples, RMSE static "
+              << e.static_mean.rmse << " histogram " << e.histogram.rmse << " fremen "
+              << e.fremen.rmse << " best " << e.best.rmse << " (FreMEn chosen for "
+              << 100 * e.fremen_chosen_share << " %, mean order " << e.mean_order << ")\n";
+    ASSERT_GT(e.scored_cells, 10000u);
+    EXPECT_LT(e.fremen.rmse, e.static_mean.rmse) << site;
+    EXPECT_LT(e.histogram.rmse, e.static_mean.rmse) << site;
+    EXPECT_LE(e.best.rmse, e.histogram.rmse) << site;
+    // A cell's slot mean is a few passers-by even after 40 minutes of looking: its rhythm over
+    // the week predicts better (measured 7 % lower RMSE with 14 looks per slot, a tie with 2).
+    if (std::string(site) == "often") {
+      EXPECT_LT(e.fremen.rmse, 0.97 * e.histogram.rmse);
+    }
+  }
+}
+
 TEST_F(PresenceModelsTest, EvalPresencePrintsEveryZoneAndTheBestModel) {
   std::ostringstream out, err;
   ASSERT_EQ(server::RunCli({"eval-presence", "--db", dir_->File("map.db"), "--site", "rarely",
@@ -176,6 +200,7 @@ TEST_F(PresenceModelsTest, EvalPresencePrintsEveryZoneAndTheBestModel) {
       << err.str();
   EXPECT_NE(out.str().find("\"zone\":\"strip3\""), std::string::npos) << out.str();
   EXPECT_NE(out.str().find("\"best\":\"fremen\""), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("{\"cells\":{"), std::string::npos) << out.str();
   std::ostringstream none_out, none_err;
   EXPECT_EQ(server::RunCli({"eval-presence", "--db", dir_->File("map.db"), "--site", "nowhere"},
                            none_out, none_err),
