@@ -46,3 +46,10 @@ cleanmap_test(planning_integration_test
   LIBS cleanmap_server cleanmap_sim
   LABELS integration
   TIMEOUT 600)
+
+cleanmap_test(web_browser_test
+  SOURCES web/tablet_browser_test.cc
+  LIBS cleanmap_api cleanmap_mapstore cleanmap_sim
+  LABELS integration
+  TIMEOUT 300)
+add_dependencies(web_browser_test cleanmap)
