@@ -15,7 +15,12 @@ packages=(
 for option in "$@"; do
   case "$option" in
     --bench) packages+=(wrk util-linux) ;;
-    --browser) packages+=(chromium nodejs npm) ;;
+    --browser)
+      # A machine may carry its own Node.js (npm bundled): Debian's nodejs/npm only when the
+      # commands are missing, since they conflict with such an install.
+      packages+=(chromium)
+      if ! command -v node >/dev/null || ! command -v npm >/dev/null; then packages+=(nodejs npm); fi
+      ;;
     *) echo "install-deps: unknown option $option" >&2; exit 2 ;;
   esac
 done
