@@ -1,4 +1,5 @@
 add_library(cleanmap_mapstore STATIC
+  backup.cc
   cell_presence.cc
   dirt_filter.cc
   fremen.cc

@@ -1,6 +1,9 @@
 #include "mapstore/sqlite_db.h"
 
 #include <sqlite3.h>
+#include <unistd.h>
+
+#include <cerrno>
 
 #include "common/errors.h"
 
@@ -106,7 +109,24 @@ std::string_view Statement::ColumnBlob(int column) const {
                          : std::string_view(static_cast<const char*>(data), size);
 }
 
+// For a store opened to write: a read-only file or folder is named as such, up front (SQLite would
+// only say it cannot open its journal).
+static void RequireWritable(const std::string& path) {
+  std::string folder = path.substr(0, path.find_last_of('/') + 1);
+  if (folder.empty()) folder = ".";
+  for (const std::string& target : {path, folder}) {
+    if (::access(target.c_str(), F_OK) != 0) continue;  // a file not created yet
+    if (::access(target.c_str(), W_OK) != 0) {
+      const int error = errno;
+      throw StorageError("database '" + path + "' cannot be written: '" + target + "' is " +
+                         (error == EROFS ? "on a read-only file system" : "read-only") +
+                         "; cleanmap needs to write the file and its journal beside it");
+    }
+  }
+}
+
 SqliteDb::SqliteDb(const std::string& path, const SqliteOptions& options) : path_(path) {
+  if (!options.read_only && path != ":memory:") RequireWritable(path);
   const int flags =
       options.read_only ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   const int rc = sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr);

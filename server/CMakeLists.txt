@@ -1,5 +1,5 @@
 add_library(cleanmap_server STATIC cli.cc command_line.cc csv_table.cc demo_data.cc floor_commands.cc
-  laser_commands.cc map_commands.cc mission_files.cc mission_log.cc planning_commands.cc replay.cc serve.cc server_config.cc simulate.cc)
+  backup_commands.cc laser_commands.cc map_commands.cc mission_files.cc mission_log.cc planning_commands.cc replay.cc serve.cc server_config.cc simulate.cc)
 target_include_directories(cleanmap_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cleanmap_server PUBLIC cleanmap_api cleanmap_mapstore cleanmap_perception
                       cleanmap_sim

@@ -25,6 +25,7 @@
 #include "perception/tracking/clear_mot.h"
 #include "perception/tracking/people_tracker.h"
 #include "pipeline/mission_tracking.h"
+#include "server/backup_commands.h"
 #include "server/command_line.h"
 #include "server/csv_table.h"
 #include "server/demo_data.h"
@@ -84,6 +85,8 @@ commands:
               (per zone: error of the static, slot-histogram and FreMEn presence models on the
               last days, trained on the days before)
   report      --db DB --site SITE --date YYYY-MM-DD --out DIR
+  backup      --db DB --out FILE      (a checked copy; safe while the server runs)
+  restore     --backup FILE --db DB   (stop the server first)
               (every mission of that local day: MISSION.html + MISSION.json, and index.html)
   export-map  --db DB --site SITE --out DIR   (static map: map.yaml + map.pgm for map_server, site.bt)
   serve       --db DB [--port 8080] [--bind 127.0.0.1] [--config FILE] [--web DIR] [--threads N]
@@ -623,6 +626,8 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
       {"export-map", ExportMapCommand},
       {"eval-presence", EvalPresenceCommand},
       {"report", ReportCommand},
+      {"backup", BackupCommand},
+      {"restore", RestoreCommand},
   };
   std::string name = args[0];
   size_t consumed = 1;

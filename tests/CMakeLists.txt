@@ -53,3 +53,10 @@ cleanmap_test(web_browser_test
   LABELS integration
   TIMEOUT 300)
 add_dependencies(web_browser_test cleanmap)
+
+cleanmap_test(faults_integration_test
+  SOURCES api/faults_test.cc
+  LIBS cleanmap_api cleanmap_mapstore PkgConfig::HTTPLIB SQLite::SQLite3
+  LABELS integration
+  TIMEOUT 300)
+add_dependencies(faults_integration_test cleanmap)

@@ -10,12 +10,15 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <random>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "mapstore/map_store.h"
 #include "mapstore/time_format.h"
+#include "server/cli.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap {
@@ -110,7 +113,7 @@ TEST_F(CrashSafetyTest, KillNineLosesNoAcknowledgedMission) {
   std::uniform_int_distribution<int> delay_ms(0, 60);
   std::set<int> acknowledged;
   int next = 0;
-  constexpr int kTrials = 25;
+  constexpr int kTrials = 50;
   for (int trial = 0; trial < kTrials; ++trial) {
     const auto [child, acks] = StartWriter(next);
     int32_t ack;
@@ -177,6 +180,79 @@ TEST_F(CrashSafetyTest, ReimportAfterAKillDoesNotDoubleCount) {
       (store.QueryLayer("site", LayerName::kPersonSeconds, LayerSelector::Slot(10))).SumKnown() +
       (store.QueryLayer("site", LayerName::kPersonSeconds, LayerSelector::Slot(11))).SumKnown();
   EXPECT_NEAR(aggregate, expected, 1e-6 * expected);
+}
+
+// cleanmap backup while a writer imports missions: every copy is a sound database holding at least
+// every mission acknowledged before it started; a restore brings the copy back whole.
+TEST_F(CrashSafetyTest, OnlineBackupWhileWritingAndRestore) {
+  const auto [child, acks] = StartWriter(0);
+  int32_t ack = -1;
+  int acknowledged = 0;
+  std::string last_backup;
+  size_t last_backup_missions = 0;
+  for (int round = 0; round < 3; ++round) {
+    for (int k = 0; k < 2; ++k) {
+      ASSERT_EQ(::read(acks, &ack, sizeof ack), static_cast<ssize_t>(sizeof ack));
+      acknowledged = ack + 1;
+    }
+    const int before = acknowledged;
+    last_backup = dir_.File("backup-" + std::to_string(round) + ".db");
+    std::ostringstream out, err;
+    ASSERT_EQ(server::RunCli({"backup", "--db", config_.path, "--out", last_backup}, out, err), 0)
+        << err.str();
+    EXPECT_NE(out.str().find("\"integrity\":\"ok\""), std::string::npos) << out.str();
+    mapstore::MapStoreConfig copy;
+    copy.path = last_backup;
+    copy.read_only = true;
+    mapstore::MapStore store(copy);
+    EXPECT_EQ(store.IntegrityCheck(), "ok");
+    last_backup_missions = store.ListMissions("site").size();
+    for (int i = 0; i < before; ++i) {
+      ASSERT_TRUE(store.FindMission("m" + std::to_string(i))) << "backup lacks acknowledged m" << i;
+    }
+    // Each mission in the copy is whole.
+    for (const auto& m : store.ListMissions("site")) {
+      ASSERT_NEAR(store.QueryLayer("site", LayerName::kPersonSeconds, LayerSelector::Mission(m.id))
+                      .SumKnown(),
+                  ExpectedPersonSeconds(std::stoi(m.id.substr(1))), 1e-6);
+    }
+  }
+  ::kill(child, SIGKILL);
+  ::waitpid(child, nullptr, 0);
+  ::close(acks);
+
+  // The live database moved on; restoring puts the last copy back, exactly.
+  {
+    mapstore::MapStore store(config_);
+    ASSERT_GT(store.ListMissions("site").size(), last_backup_missions);
+  }
+  std::ostringstream out, err;
+  ASSERT_EQ(server::RunCli({"restore", "--backup", last_backup, "--db", config_.path}, out, err), 0)
+      << err.str();
+  {
+    mapstore::MapStore store(config_);
+    EXPECT_EQ(store.IntegrityCheck(), "ok");
+    EXPECT_EQ(store.ListMissions("site").size(), last_backup_missions);
+    store.ImportMission(MakeMission(5000));  // and it takes writes again
+  }
+
+  // A file that is not a database is refused and the database is left as it was.
+  const std::string junk = dir_.File("junk.db");
+  {
+    std::ofstream f(junk, std::ios::binary);
+    f << std::string(8192, 'x');
+  }
+  std::ostringstream bad_out, bad_err;
+  EXPECT_NE(server::RunCli({"restore", "--backup", junk, "--db", config_.path}, bad_out, bad_err),
+            0);
+  EXPECT_NE(bad_err.str().find("not a valid cleanmap database"), std::string::npos)
+      << bad_err.str();
+  std::ostringstream none_out, none_err;
+  EXPECT_NE(server::RunCli({"backup", "--db", dir_.File("missing.db"), "--out", junk}, none_out,
+                           none_err),
+            0);
+  mapstore::MapStore store(config_);
+  EXPECT_EQ(store.ListMissions("site").size(), last_backup_missions + 1);
 }
 
 }  // namespace
