@@ -11,6 +11,7 @@ add_library(cleanmap_api STATIC
   heatmap_png.cc
   icalendar.cc
   png_writer.cc
+  connection_reaper.cc
   http_server.cc
   json_body.cc
   layer_routes.cc

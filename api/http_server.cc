@@ -9,6 +9,7 @@
 #include <cctype>
 #include <stdexcept>
 
+#include "api/connection_reaper.h"
 #include "api/router.h"
 
 namespace cleanmap::api {
@@ -135,7 +136,10 @@ int HttpServer::Bind() {
   return impl_->config.port;
 }
 
-void HttpServer::Serve() { impl_->server.listen_after_bind(); }
+void HttpServer::Serve() {
+  const ConnectionReaper reaper(impl_->config.port, impl_->config.max_connection_s);
+  impl_->server.listen_after_bind();
+}
 
 void HttpServer::Stop() {
   if (impl_->server.is_running()) impl_->server.stop();

@@ -19,6 +19,9 @@ struct HttpServerConfig {
   int write_timeout_s = 5;             // to send a response
   int keep_alive_max = 100;            // requests per connection
   int keep_alive_timeout_s = 5;        // idle time before a kept-alive connection is closed
+  // A connection's whole life: bounds a client that trickles bytes just inside the read timeout
+  // (connection_reaper.h). Long enough for a 64 MiB upload at 2 MB/s.
+  int max_connection_s = 60;
   std::string web_root;                // static files served at / (empty: none)
 };
 

@@ -23,3 +23,9 @@ target_link_libraries(floor_bench PRIVATE cleanmap_perception_floor benchmark::b
 add_executable(planning_bench planning_bench.cc)
 target_link_libraries(planning_bench PRIVATE cleanmap_mapstore benchmark::benchmark
                       cleanmap_warnings)
+
+# Slow clients and mixed load against the real server (prints its figures; not Google Benchmark).
+add_executable(load_bench load_bench.cc)
+target_link_libraries(load_bench PRIVATE cleanmap_api cleanmap_mapstore PkgConfig::HTTPLIB
+                      cleanmap_warnings)
+add_dependencies(load_bench cleanmap)

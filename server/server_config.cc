@@ -203,6 +203,7 @@ void ApplyConfigFile(const std::string& path, ServerConfig* c) {
         {"write_timeout_s", Integer(&c->http.write_timeout_s)},
         {"keep_alive_max", Integer(&c->http.keep_alive_max)},
         {"keep_alive_timeout_s", Integer(&c->http.keep_alive_timeout_s)},
+        {"max_connection_s", Integer(&c->http.max_connection_s)},
         {"web_root", Text(&c->http.web_root)}}},
       {"api",
        {{"max_body_bytes", Integer(&c->api.max_body_bytes)},
@@ -365,6 +366,8 @@ void ValidateConfig(const ServerConfig& c) {
   Require(c.http.keep_alive_max >= 1, "http.keep_alive_max must be at least 1");
   Require(c.http.keep_alive_timeout_s >= 1 && c.http.keep_alive_timeout_s <= 300,
           "http.keep_alive_timeout_s must be 1..300");
+  Require(c.http.max_connection_s >= 2 && c.http.max_connection_s <= 86400,
+          "http.max_connection_s must be 2..86400");
   Require(c.api.max_body_bytes >= 1024 && c.api.max_body_bytes <= c.http.max_upload_bytes,
           "api.max_body_bytes must be 1 KiB..http.max_upload_bytes");
   Require(c.api.max_frame_bytes >= 1024 && c.api.max_frame_bytes <= c.http.max_upload_bytes,

@@ -4,7 +4,7 @@
 //   {
 //     "http":  {"bind": "127.0.0.1", "port": 8080, "threads": 128, "max_upload_bytes": 67108864,
 //               "read_timeout_s": 5, "write_timeout_s": 5, "keep_alive_max": 100,
-//               "keep_alive_timeout_s": 5, "web_root": "web"},
+//               "keep_alive_timeout_s": 5, "max_connection_s": 60, "web_root": "web"},
 //     "api":   {"max_body_bytes": 4194304, "max_frame_bytes": 33554432,
 //               "heatmap_cache_entries": 512, "max_layer_cells": 1000000},
 //     "lidar": {"model": "data/models/flobot/pedestrian.model",

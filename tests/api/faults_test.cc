@@ -3,10 +3,13 @@
 // two need root, as CI has, and are skipped otherwise). Each time the client gets a clear
 // problem+json 503, nothing acknowledged is lost, the server keeps answering reads, and it
 // recovers by itself when the fault goes away.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <signal.h>
 #include <sqlite3.h>
 #include <sys/mount.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <Eigen/Core>
@@ -14,6 +17,8 @@
 // clang-format off
 #include <httplib.h>
 // clang-format on
+#include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -202,6 +207,63 @@ TEST(FaultsTest, KillNineDuringHttpIngestLosesNothingAcknowledged) {
   RecordProperty("acknowledged_batches", acknowledged);
   std::cout << "kill -9 during ingest: 50 trials survived, " << acknowledged
             << " batches acknowledged\n";
+}
+
+// 16 slow clients (headers a byte at a time, or a body announced and never sent) do not keep a
+// normal client from being served while they hang, and the server cuts every one of them off.
+TEST(FaultsTest, SlowClientsAreCutOffAndDoNotBlockOthers) {
+  testing::TempDir dir("faults_slow");
+  const std::string db = dir.File("map.db");
+  SeedDatabase(db);
+  const std::string config = dir.File("config.json");
+  std::ofstream(config) << R"({"http": {"max_connection_s": 4}})";
+  testing::ServerProcess server(db, {"--config", config});
+  std::vector<int> sockets;
+  std::atomic<bool> stop{false};
+  std::vector<std::thread> tricklers;
+  for (int k = 0; k < 16; ++k) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(server.port()));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    sockets.push_back(fd);
+    if (k % 2 == 0) {
+      tricklers.emplace_back([fd, &stop] {
+        const std::string request =
+            "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Pad: " + std::string(100, 'p') + "\r\n\r\n";
+        for (char c : request) {
+          if (stop || ::send(fd, &c, 1, MSG_NOSIGNAL) != 1) return;
+          std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        }
+      });
+    } else {
+      const std::string head =
+          "POST /api/v1/sites/shop/missions HTTP/1.1\r\nHost: x\r\nContent-Length: 100000\r\n\r\n{";
+      ASSERT_EQ(::send(fd, head.data(), head.size(), MSG_NOSIGNAL),
+                static_cast<ssize_t>(head.size()));
+    }
+  }
+  httplib::Client http("127.0.0.1", server.port());
+  for (int k = 0; k < 100; ++k) ASSERT_TRUE(Healthy(http)) << "request " << k;
+  // Every slow connection is closed by the server (reads as end of stream, or an error reply
+  // then end of stream) well before a trickler could finish its request (22 s).
+  int closed = 0;
+  for (int fd : sockets) {
+    timeval timeout{15, 0};
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+    char buf[512];
+    ssize_t n = 0;
+    while ((n = ::recv(fd, buf, sizeof buf, 0)) > 0) {
+    }
+    if (n == 0 || errno == ECONNRESET) ++closed;
+  }
+  stop = true;
+  for (auto& t : tricklers) t.join();
+  for (int fd : sockets) ::close(fd);
+  EXPECT_EQ(closed, 16);
+  EXPECT_TRUE(Healthy(http));
 }
 
 // A small tmpfs the test owns; unmounted when done. Needs root (CAP_SYS_ADMIN).
