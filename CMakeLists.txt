@@ -44,3 +44,25 @@ endif()
 if(CLEANMAP_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# libFuzzer targets (fuzz/), built by clang with ASan + UBSan as an external project and run for
+# a bounded time by CTest (label fuzz). scripts/install-deps.sh installs clang.
+option(CLEANMAP_BUILD_FUZZERS "Build and run the libFuzzer targets (needs clang)" ON)
+set(CLEANMAP_FUZZ_SECONDS 15 CACHE STRING "How long CTest runs each fuzzer")
+find_program(CLEANMAP_CLANGXX clang++)
+if(CLEANMAP_BUILD_TESTS AND CLEANMAP_BUILD_FUZZERS AND CLEANMAP_CLANGXX)
+  include(ExternalProject)
+  ExternalProject_Add(fuzzers
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}/fuzz
+    BINARY_DIR ${PROJECT_BINARY_DIR}/fuzz
+    CMAKE_ARGS -DCMAKE_CXX_COMPILER=${CLEANMAP_CLANGXX} -DCMAKE_BUILD_TYPE=RelWithDebInfo
+    CMAKE_GENERATOR ${CMAKE_GENERATOR}
+    BUILD_ALWAYS ON
+    INSTALL_COMMAND "")
+  foreach(target fuzz_time_strings fuzz_json_bodies fuzz_stored_blobs fuzz_csv_imports)
+    add_test(NAME ${target}
+             COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${PROJECT_BINARY_DIR}/fuzz/${target}
+                     ${CLEANMAP_FUZZ_SECONDS})
+    set_tests_properties(${target} PROPERTIES LABELS fuzz TIMEOUT 300)
+  endforeach()
+endif()
