@@ -26,6 +26,14 @@ add_library(cleanmap_warnings INTERFACE)
 target_compile_options(cleanmap_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                                                    -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
 
+# scripts/sanitize.sh: the whole suite under AddressSanitizer and UndefinedBehaviorSanitizer.
+option(CLEANMAP_SANITIZE "Build everything with ASan and UBSan" OFF)
+if(CLEANMAP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 if(CLEANMAP_BUILD_TESTS)
   enable_testing()
   include(GoogleTest)
