@@ -58,16 +58,19 @@ endif()
 option(CLEANMAP_BUILD_FUZZERS "Build and run the libFuzzer targets (needs clang)" ON)
 set(CLEANMAP_FUZZ_SECONDS 15 CACHE STRING "How long CTest runs each fuzzer")
 find_program(CLEANMAP_CLANGXX clang++)
-if(CLEANMAP_BUILD_TESTS AND CLEANMAP_BUILD_FUZZERS AND CLEANMAP_CLANGXX)
+find_program(CLEANMAP_CLANG clang)
+if(CLEANMAP_BUILD_TESTS AND CLEANMAP_BUILD_FUZZERS AND CLEANMAP_CLANGXX AND CLEANMAP_CLANG)
   include(ExternalProject)
   ExternalProject_Add(fuzzers
     SOURCE_DIR ${PROJECT_SOURCE_DIR}/fuzz
     BINARY_DIR ${PROJECT_BINARY_DIR}/fuzz
-    CMAKE_ARGS -DCMAKE_CXX_COMPILER=${CLEANMAP_CLANGXX} -DCMAKE_BUILD_TYPE=RelWithDebInfo
+    CMAKE_ARGS -DCMAKE_CXX_COMPILER=${CLEANMAP_CLANGXX} -DCMAKE_C_COMPILER=${CLEANMAP_CLANG}
+               -DCMAKE_BUILD_TYPE=RelWithDebInfo
     CMAKE_GENERATOR ${CMAKE_GENERATOR}
     BUILD_ALWAYS ON
     INSTALL_COMMAND "")
-  foreach(target fuzz_time_strings fuzz_json_bodies fuzz_stored_blobs fuzz_csv_imports)
+  foreach(target fuzz_time_strings fuzz_json_bodies fuzz_stored_blobs fuzz_csv_imports
+                 fuzz_clouds fuzz_images)
     add_test(NAME ${target}
              COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${PROJECT_BINARY_DIR}/fuzz/${target}
                      ${CLEANMAP_FUZZ_SECONDS})

@@ -14,39 +14,19 @@
 namespace cleanmap::api {
 namespace {
 
-// PCL reads PCD only from files: the body goes through a private temporary file.
-perception::LidarCloud ReadPcdBody(const std::string& body, perception::CloudReadStats* stats) {
-  char path[] = "/tmp/cleanmap-cloud-XXXXXX";
-  const int fd = ::mkstemp(path);
-  if (fd < 0) throw std::runtime_error("cannot create a temporary file");
-  ::close(fd);
-  struct Remove {
-    const char* p;
-    ~Remove() { ::unlink(p); }
-  } remove{path};
-  std::ofstream(path, std::ios::binary)
-      .write(body.data(), static_cast<std::streamsize>(body.size()));
-  const std::string renamed = std::string(path) + ".pcd";
-  if (std::rename(path, renamed.c_str()) != 0)
-    throw std::runtime_error("cannot rename a temporary file");
-  struct RemoveRenamed {
-    std::string p;
-    ~RemoveRenamed() { ::unlink(p.c_str()); }
-  } remove_renamed{renamed};
-  try {
-    return perception::ReadPcdFile(renamed, stats);
-  } catch (const InvalidInput&) {
-    throw InvalidInput("the body is not a readable PCD cloud");
-  }
-}
-
 perception::LidarCloud ReadCloudBody(const ApiRequest& r, perception::CloudReadStats* stats) {
   if (r.body.empty()) throw InvalidInput("the body is empty: send a point cloud");
   const std::string type = r.Header("content-type").value_or("");
   if (type.rfind("application/octet-stream", 0) == 0) {
     return perception::ParseBinCloud(r.body, "the body", stats);
   }
-  if (type.rfind("application/x-pcd", 0) == 0) return ReadPcdBody(r.body, stats);
+  if (type.rfind("application/x-pcd", 0) == 0) {
+    try {
+      return perception::ParsePcdCloud(r.body, "the body", stats);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(std::string("the body is not a readable PCD cloud: ") + e.what());
+    }
+  }
   throw ApiError(415, "Unsupported media type",
                  "send the cloud as application/octet-stream (float32 x, y, z, intensity "
                  "records, little-endian) or application/x-pcd");

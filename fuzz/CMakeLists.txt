@@ -35,3 +35,14 @@ foreach(target fuzz_time_strings fuzz_json_bodies fuzz_stored_blobs fuzz_csv_imp
   add_executable(${target} ${target}.cc)
   target_link_libraries(${target} PRIVATE fuzzed_parsers -fsanitize=fuzzer)
 endforeach()
+
+# Images: our code instrumented, OpenCV's decoders as shipped.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+add_executable(fuzz_clouds fuzz_clouds.cc ${ROOT}/perception/lidar/cloud_io.cc
+               ${ROOT}/perception/lidar/pcd_parser.cc)
+target_include_directories(fuzz_clouds PRIVATE ${ROOT})
+target_link_libraries(fuzz_clouds PRIVATE Eigen3::Eigen -fsanitize=fuzzer)
+add_executable(fuzz_images fuzz_images.cc ${ROOT}/perception/floor/image_io.cc)
+target_include_directories(fuzz_images PRIVATE ${ROOT})
+target_link_libraries(fuzz_images PRIVATE opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen
+                      -fsanitize=fuzzer)

@@ -1,5 +1,6 @@
 add_library(cleanmap_perception_lidar STATIC
   cloud_io.cc
+  pcd_parser.cc
   cluster_features.cc
   detection_eval.cc
   detection_json.cc

@@ -1,14 +1,14 @@
 #include "perception/lidar/cloud_io.h"
 
-#include <pcl/io/pcd_io.h>
-#include <pcl/point_types.h>
-
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <stdexcept>
 
 #include "common/errors.h"
+#include "perception/lidar/pcd_parser.h"
 
 namespace cleanmap::perception {
 namespace {
@@ -33,43 +33,25 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 
 }  // namespace
 
-LidarCloud ReadPcdFile(const std::string& path, CloudReadStats* stats) {
+LidarCloud ParsePcdCloud(std::string_view bytes, const std::string& source, CloudReadStats* stats) {
   CloudReadStats local;
   if (stats == nullptr) stats = &local;
-  pcl::PCLPointCloud2 blob;
-  pcl::PCDReader reader;
-  // The header first: PCL 1.13's read() dereferences a bad header and crashes on junk files.
-  {
-    Eigen::Vector4f origin;
-    Eigen::Quaternionf orientation;
-    int version = 0, data_type = 0;
-    unsigned int data_index = 0;
-    if (reader.readHeader(path, blob, origin, orientation, version, data_type, data_index) != 0 ||
-        blob.fields.empty()) {
-      throw InvalidInput(path + ": not a PCD file (no valid header)");
-    }
-    if (blob.width * blob.height == 0) return {};
-  }
-  // PCL prints its own complaints to stderr; the exception below says what matters.
-  if (reader.read(path, blob) != 0) {
-    throw InvalidInput(path + ": not a readable PCD file (missing, truncated or malformed)");
-  }
-  bool has_x = false, has_intensity = false;
-  for (const auto& field : blob.fields) {
-    has_x = has_x || field.name == "x";
-    has_intensity = has_intensity || field.name == "intensity";
-  }
-  if (!has_x) throw InvalidInput(path + ": the PCD file has no x/y/z fields");
-  pcl::PointCloud<pcl::PointXYZI> cloud;
-  pcl::fromPCLPointCloud2(blob, cloud);  // a missing intensity field reads as 0
-  stats->points_in_file = cloud.size();
+  const std::vector<PcdPoint> points = ParsePcd(bytes, source);
+  stats->points_in_file = points.size();
   LidarCloud out;
-  out.reserve(cloud.size());
-  for (const auto& p : cloud.points) {
-    const LidarPoint q{p.x, p.y, p.z, has_intensity ? p.intensity : 0.0f};
+  out.reserve(points.size());
+  for (const PcdPoint& p : points) {
+    const LidarPoint q{p.x, p.y, p.z, p.intensity};  // a missing intensity field reads as 0
     if (Keep(q, stats)) out.push_back(q);
   }
   return out;
+}
+
+LidarCloud ReadPcdFile(const std::string& path, CloudReadStats* stats) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InvalidInput(path + ": cannot open the file");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return ParsePcdCloud(bytes, path, stats);
 }
 
 LidarCloud ParseBinCloud(std::string_view bytes, const std::string& source, CloudReadStats* stats) {

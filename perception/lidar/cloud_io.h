@@ -1,5 +1,5 @@
-// Reading lidar clouds: PCD files in all three encodings (ascii, binary, binary_compressed) via
-// PCL, KITTI-style `.bin` files (little-endian float32 x, y, z, intensity), and the same `.bin`
+// Reading lidar clouds: PCD files in all three encodings (ascii, binary, binary_compressed) by
+// our own checked parser (pcd_parser.h), KITTI-style `.bin` files (little-endian float32 x, y, z, intensity), and the same `.bin`
 // layout from memory (an HTTP body). Returns only finite points; zero returns (a point exactly at
 // the sensor origin, how some drivers mark "no echo") are dropped too. Throws InvalidInput with the
 // reason for an unreadable file.
@@ -21,6 +21,8 @@ struct CloudReadStats {
 LidarCloud ReadCloudFile(const std::string& path, CloudReadStats* stats = nullptr);
 LidarCloud ReadPcdFile(const std::string& path, CloudReadStats* stats = nullptr);
 LidarCloud ReadBinFile(const std::string& path, CloudReadStats* stats = nullptr);
+LidarCloud ParsePcdCloud(std::string_view bytes, const std::string& source,
+                         CloudReadStats* stats = nullptr);
 LidarCloud ParseBinCloud(std::string_view bytes, const std::string& source,
                          CloudReadStats* stats = nullptr);
 

@@ -53,6 +53,16 @@ TEST(CloudIoTest, BadFilesGiveClearErrors) {
   std::ofstream(dir.File("junk.pcd")) << "not a point cloud\n";
   EXPECT_THROW(ReadCloudFile(dir.File("junk.pcd")), InvalidInput);
   EXPECT_THROW(ReadCloudFile(dir.File("missing.pcd")), InvalidInput);
+  // Found by fuzz/fuzz_clouds.cc against PCL's reader (an exception through us, a heap overflow
+  // and heap corruption from a crafted header): our parser refuses them all.
+  for (const char* name : {"regression-pcd-header-throw", "regression-pcd-field-overflow",
+                           "regression-pcd-count-zero"}) {
+    std::ifstream f(std::string("fuzz/corpus/fuzz_clouds/") + name, std::ios::binary);
+    ASSERT_TRUE(f) << name;
+    const std::string crafted((std::istreambuf_iterator<char>(f)),
+                              std::istreambuf_iterator<char>());
+    EXPECT_THROW(ParsePcdCloud(crafted, name), InvalidInput) << name;
+  }
   EXPECT_THROW(ReadCloudFile(dir.File("cloud.las")), InvalidInput);
   try {
     ParseBinCloud(std::string(10, '\0'), "body");

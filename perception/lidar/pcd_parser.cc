@@ -1,0 +1,231 @@
+#include "perception/lidar/pcd_parser.h"
+
+#include <cctype>
+#include <charconv>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <sstream>
+
+#include "common/errors.h"
+
+namespace cleanmap::perception {
+namespace {
+
+constexpr uint64_t kMaxPoints = uint64_t{1} << 26;  // 67 M points: far beyond any lidar scan
+
+struct Field {
+  std::string name;
+  int size = 4;
+  char type = 'F';
+  int count = 1;
+};
+
+std::vector<std::string> Words(std::string_view line) {
+  std::vector<std::string> words;
+  std::istringstream in{std::string(line)};
+  for (std::string w; in >> w;) words.push_back(w);
+  return words;
+}
+
+uint64_t Unsigned(const std::string& text, const std::string& what) {
+  uint64_t v = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || ptr != text.data() + text.size()) throw InvalidInput(what);
+  return v;
+}
+
+// One value of `field` at `p` (little-endian, as PCL writes) as float.
+float Value(const Field& field, const char* p) {
+  auto load = [p](auto v) {
+    std::memcpy(&v, p, sizeof v);
+    return static_cast<float>(v);
+  };
+  switch (field.type) {
+    case 'F':
+      return field.size == 8 ? load(double{}) : load(float{});
+    case 'I':
+      return field.size == 1   ? load(int8_t{})
+             : field.size == 2 ? load(int16_t{})
+             : field.size == 4 ? load(int32_t{})
+                               : load(int64_t{});
+    default:
+      return field.size == 1   ? load(uint8_t{})
+             : field.size == 2 ? load(uint16_t{})
+             : field.size == 4 ? load(uint32_t{})
+                               : load(uint64_t{});
+  }
+}
+
+}  // namespace
+
+std::string LzfDecompress(std::string_view in, size_t size, const std::string& source) {
+  std::string out;
+  out.reserve(size);
+  size_t ip = 0;
+  auto bad = [&source] { return InvalidInput(source + ": corrupt LZF data in the PCD"); };
+  while (ip < in.size()) {
+    const unsigned ctrl = static_cast<unsigned char>(in[ip++]);
+    if (ctrl < 32) {  // a literal run of ctrl + 1 bytes
+      const size_t length = ctrl + 1;
+      if (ip + length > in.size() || out.size() + length > size) throw bad();
+      out.append(in.substr(ip, length));
+      ip += length;
+      continue;
+    }
+    size_t length = ctrl >> 5;  // a back reference
+    if (length == 7) {
+      if (ip >= in.size()) throw bad();
+      length += static_cast<unsigned char>(in[ip++]);
+    }
+    if (ip >= in.size()) throw bad();
+    const size_t distance = ((ctrl & 0x1f) << 8) + static_cast<unsigned char>(in[ip++]) + 1;
+    length += 2;
+    if (distance > out.size() || out.size() + length > size) throw bad();
+    const size_t from = out.size() - distance;
+    for (size_t k = 0; k < length; ++k) out.push_back(out[from + k]);  // may overlap itself
+  }
+  if (out.size() != size) throw bad();
+  return out;
+}
+
+std::vector<PcdPoint> ParsePcd(std::string_view bytes, const std::string& source) {
+  auto fail = [&source](const std::string& why) {
+    return InvalidInput(source + ": not a PCD file (" + why + ")");
+  };
+  std::vector<Field> fields;
+  uint64_t width = 0, height = 1, points = 0;
+  bool have_points = false;
+  std::string data;
+  size_t pos = 0;
+  while (data.empty()) {
+    if (pos >= bytes.size()) throw fail("not a PCD file (no DATA line)");
+    size_t end = bytes.find('\n', pos);
+    if (end == std::string_view::npos) end = bytes.size();
+    const std::string_view line = bytes.substr(pos, end - pos);
+    pos = end + 1;
+    const std::vector<std::string> w = Words(line);
+    if (w.empty() || w[0][0] == '#') continue;
+    const std::string& key = w[0];
+    const size_t n = w.size() - 1;
+    if (key == "VERSION" || key == "VIEWPOINT") continue;
+    if (key == "FIELDS") {
+      fields.assign(n, Field{});
+      for (size_t k = 0; k < n; ++k) fields[k].name = w[k + 1];
+    } else if (key == "SIZE" || key == "TYPE" || key == "COUNT") {
+      if (n != fields.size()) throw fail(key + " does not list one value per field");
+      for (size_t k = 0; k < n; ++k) {
+        if (key == "TYPE") {
+          if (w[k + 1].size() != 1 || std::string("FIU").find(w[k + 1][0]) == std::string::npos)
+            throw fail("TYPE must be F, I or U");
+          fields[k].type = w[k + 1][0];
+        } else {
+          const uint64_t v = Unsigned(w[k + 1], source + ": bad " + key);
+          if (key == "SIZE" && v != 1 && v != 2 && v != 4 && v != 8) throw fail("bad SIZE");
+          if (key == "COUNT" && (v < 1 || v > 4096)) throw fail("bad COUNT");
+          (key == "SIZE" ? fields[k].size : fields[k].count) = static_cast<int>(v);
+        }
+      }
+    } else if (key == "WIDTH" && n == 1) {
+      width = Unsigned(w[1], source + ": bad WIDTH");
+    } else if (key == "HEIGHT" && n == 1) {
+      height = Unsigned(w[1], source + ": bad HEIGHT");
+    } else if (key == "POINTS" && n == 1) {
+      points = Unsigned(w[1], source + ": bad POINTS");
+      have_points = true;
+    } else if (key == "DATA" && n == 1) {
+      data = w[1];
+    } else {
+      throw fail("unexpected header line '" + std::string(line.substr(0, 40)) + "'");
+    }
+  }
+  if (fields.empty()) throw fail("the PCD header has no FIELDS");
+  if (!have_points) points = width * height;
+  if (width > kMaxPoints || height > kMaxPoints || points != width * height || points > kMaxPoints)
+    throw fail("the PCD header's WIDTH x HEIGHT and POINTS disagree or are too large");
+  for (const Field& f : fields) {
+    if (f.type == 'F' && f.size != 4 && f.size != 8) throw fail("float fields are 4 or 8 bytes");
+  }
+  // x, y, z (and intensity) by field index; the first element of each.
+  int ix = -1, iy = -1, iz = -1, ii = -1;
+  for (size_t k = 0; k < fields.size(); ++k) {
+    const std::string& name = fields[k].name;
+    const int index = static_cast<int>(k);
+    if (name == "x") ix = index;
+    if (name == "y") iy = index;
+    if (name == "z") iz = index;
+    if (name == "intensity") ii = index;
+  }
+  if (ix < 0 || iy < 0 || iz < 0) throw fail("the PCD file has no x/y/z fields");
+  size_t step = 0;
+  std::vector<size_t> offset(fields.size());
+  for (size_t k = 0; k < fields.size(); ++k) {
+    offset[k] = step;
+    step += static_cast<size_t>(fields[k].size) * static_cast<size_t>(fields[k].count);
+  }
+  const std::string_view body = pos <= bytes.size() ? bytes.substr(pos) : std::string_view();
+  std::vector<PcdPoint> out(points);
+  auto set = [&](size_t point, int field, float v) {
+    PcdPoint& p = out[point];
+    if (field == ix) p.x = v;
+    if (field == iy) p.y = v;
+    if (field == iz) p.z = v;
+    if (field == ii) p.intensity = v;
+  };
+
+  if (data == "ascii") {
+    size_t at = 0;
+    for (size_t i = 0; i < points; ++i) {
+      for (size_t k = 0; k < fields.size(); ++k) {
+        for (int c = 0; c < fields[k].count; ++c) {
+          while (at < body.size() && std::isspace(static_cast<unsigned char>(body[at]))) ++at;
+          size_t end = at;
+          while (end < body.size() && !std::isspace(static_cast<unsigned char>(body[end]))) ++end;
+          if (end == at) throw fail("the PCD data ends before point " + std::to_string(i));
+          float v = 0;
+          const auto [ptr, ec] = std::from_chars(body.data() + at, body.data() + end, v);
+          if (ec == std::errc::result_out_of_range) {
+            v = std::numeric_limits<float>::infinity();
+          } else if (ec != std::errc() || ptr != body.data() + end) {
+            throw fail("a PCD value of point " + std::to_string(i) + " is not a number");
+          }
+          if (c == 0) set(i, static_cast<int>(k), v);
+          at = end;
+        }
+      }
+    }
+  } else if (data == "binary") {
+    if (body.size() < points * step) throw fail("the PCD data is shorter than its header says");
+    for (size_t i = 0; i < points; ++i) {
+      for (const int k : {ix, iy, iz, ii}) {
+        if (k < 0) continue;
+        const auto f = static_cast<size_t>(k);
+        set(i, k, Value(fields[f], body.data() + i * step + offset[f]));
+      }
+    }
+  } else if (data == "binary_compressed") {
+    if (body.size() < 8) throw fail("the compressed PCD data has no sizes");
+    uint32_t compressed = 0, uncompressed = 0;
+    std::memcpy(&compressed, body.data(), 4);
+    std::memcpy(&uncompressed, body.data() + 4, 4);
+    if (uncompressed != points * step || compressed > body.size() - 8)
+      throw fail("the compressed PCD sizes do not match its header");
+    const std::string raw = LzfDecompress(body.substr(8, compressed), uncompressed, source);
+    // Field by field: all points' values of a field are stored together.
+    size_t field_start = 0;
+    for (size_t f = 0; f < fields.size(); ++f) {
+      const size_t stride = static_cast<size_t>(fields[f].size) * fields[f].count;
+      const int k = static_cast<int>(f);
+      if (k == ix || k == iy || k == iz || k == ii) {
+        for (size_t i = 0; i < points; ++i)
+          set(i, k, Value(fields[f], raw.data() + field_start + i * stride));
+      }
+      field_start += stride * points;
+    }
+  } else {
+    throw fail("unknown PCD DATA encoding '" + data + "'");
+  }
+  return out;
+}
+
+}  // namespace cleanmap::perception
