@@ -35,11 +35,12 @@ cleanmap_test(floor_integration_test
 target_include_directories(floor_integration_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 cleanmap_test(sim_integration_test
-  SOURCES sim/sim_replay_test.cc
+  SOURCES sim/sim_replay_test.cc sim/replay_kill_test.cc
   LIBS cleanmap_server opencv_core opencv_imgcodecs
   LABELS integration
   TIMEOUT 900)
 target_include_directories(sim_integration_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+add_dependencies(sim_integration_test cleanmap)
 
 cleanmap_test(planning_integration_test
   SOURCES planning/presence_models_test.cc
