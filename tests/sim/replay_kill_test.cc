@@ -44,6 +44,7 @@ Snapshot Read(const std::string& db) {
   mapstore::MapStore store(config);
   Snapshot s;
   s.integrity = store.IntegrityCheck();
+  if (!store.FindSite("supermarket")) return s;  // killed before the replay created the site
   for (const auto& m : store.ListMissions("supermarket")) {
     s.missions[m.id] = {
         store.QueryLayer("supermarket", LayerName::kPersonSeconds, LayerSelector::Mission(m.id))
