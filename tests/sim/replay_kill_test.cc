@@ -119,26 +119,42 @@ TEST(ReplayKillTest, KillNineDuringReplayLeavesWholeMissionsAndReplaysOnce) {
   const Snapshot reference = Read(reference_db);
   ASSERT_EQ(reference.missions.size(), 2u);
 
+  // 50 kills that land while the replay runs. The machine's load changes how long a replay
+  // takes, so a replay that finished before its kill does not count, and the window shrinks to
+  // the shortest replay seen.
   const std::string db = dir.File("killed.db");
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> when(0.0, full_ms);
+  double window_ms = full_ms;
   int killed_mid_run = 0;
-  for (int trial = 0; trial < 50; ++trial) {
+  int trials = 0;
+  while (killed_mid_run < 50 && trials < 150) {
+    ++trials;
+    const auto trial_started = std::chrono::steady_clock::now();
     const pid_t pid = StartReplay(db, logs);
-    std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(when(rng)));
+    std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(
+        std::uniform_real_distribution<double>(0.0, window_ms)(rng)));
     ::kill(pid, SIGKILL);
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-    if (WIFSIGNALED(status)) ++killed_mid_run;
+    if (WIFSIGNALED(status)) {
+      ++killed_mid_run;
+    } else {
+      ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "trial " << trials;
+      const double took = std::chrono::duration<double, std::milli>(
+                              std::chrono::steady_clock::now() - trial_started)
+                              .count();
+      window_ms = std::min(window_ms, 0.9 * took);
+    }
     const Snapshot after = Read(db);
-    ASSERT_EQ(after.integrity, "ok") << "trial " << trial;
+    ASSERT_EQ(after.integrity, "ok") << "trial " << trials;
     for (const auto& [id, figures] : after.missions) {
       ASSERT_TRUE(reference.missions.count(id)) << id;
       // Whole: exactly what the uninterrupted replay stored for it, never a part or twice.
-      EXPECT_NEAR(figures.first, reference.missions.at(id).first, 1e-6) << id << " trial " << trial;
+      EXPECT_NEAR(figures.first, reference.missions.at(id).first, 1e-6)
+          << id << " trial " << trials;
       EXPECT_NEAR(figures.second, reference.missions.at(id).second, 1e-6) << id;
     }
   }
-  EXPECT_GE(killed_mid_run, 40);
+  EXPECT_EQ(killed_mid_run, 50) << "in " << trials << " trials";
   const pid_t again = StartReplay(db, logs);
   ASSERT_EQ(::waitpid(again, &status, 0), again);
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
@@ -150,6 +166,7 @@ TEST(ReplayKillTest, KillNineDuringReplayLeavesWholeMissionsAndReplaysOnce) {
     EXPECT_NEAR(final_state.missions.at(id).second, figures.second, 1e-6) << id;
   }
   RecordProperty("killed_mid_run", killed_mid_run);
+  RecordProperty("trials", trials);
 }
 
 }  // namespace
