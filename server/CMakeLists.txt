@@ -10,6 +10,7 @@ add_executable(cleanmap cleanmap_main.cc)
 target_link_libraries(cleanmap PRIVATE cleanmap_server cleanmap_warnings)
 
 if(CLEANMAP_BUILD_TESTS)
-  cleanmap_test(server_test SOURCES csv_table_test.cc mission_files_test.cc cli_test.cc server_config_test.cc
+  cleanmap_test(server_test SOURCES csv_table_test.cc mission_files_test.cc mission_log_test.cc
+                cli_test.cc server_config_test.cc
                 LIBS cleanmap_server)
 endif()

@@ -1,6 +1,7 @@
 #include "server/mission_log.h"
 
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -21,8 +22,9 @@ json MountToJson(const perception::Extrinsics& e) {
 }
 
 double Number(const json& j, const char* key, const std::string& where) {
-  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) {
-    throw InvalidInput(where + "." + key + " must be a number");
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number() ||
+      !std::isfinite(j[key].get<double>())) {
+    throw InvalidInput(where + "." + key + " must be a finite number");
   }
   return j[key].get<double>();
 }
@@ -41,6 +43,20 @@ std::string Text(const json& j, const char* key, const std::string& where) {
     throw InvalidInput(where + "." + key + " must be a string");
   }
   return j[key].get<std::string>();
+}
+
+// An optional string member; a member of another type is an error, not a json exception.
+std::string OptionalText(const json& j, const char* key, const std::string& fallback,
+                         const std::string& where) {
+  if (!j.contains(key)) return fallback;
+  if (!j[key].is_string()) throw InvalidInput(where + "." + key + " must be a string");
+  return j[key].get<std::string>();
+}
+
+// j[key] for an object, or null: the member accessors above then name what is missing.
+const json& Member(const json& j, const char* key) {
+  static const json kNull;
+  return j.is_object() && j.contains(key) ? j[key] : kNull;
 }
 
 double Instant(const json& j, const char* key, const std::string& where) {
@@ -92,30 +108,39 @@ MissionLog ReadMissionLog(const std::filesystem::path& dir) {
     throw InvalidInput(info_path.string() + ": not valid JSON: " + e.what());
   }
   const std::string where = info_path.string();
-  if (!j.is_object() || j.value("format", "") != "cleanmap-mission-log") {
+  if (!j.is_object() || !j.contains("format") || j["format"] != "cleanmap-mission-log") {
     throw InvalidInput(where + ": \"format\" must be \"cleanmap-mission-log\"");
   }
-  if (j.value("version", 0) != 1) throw InvalidInput(where + ": unsupported version");
+  if (!j.contains("version") || j["version"] != 1) {
+    throw InvalidInput(where + ": unsupported version (this reader reads version 1)");
+  }
   MissionLogInfo& i = log.info;
-  const json& site = j["site"];
+  const json& site = Member(j, "site");
   i.site.id = Text(site, "id", where + ": site");
-  i.site.name = site.value("name", i.site.id);
+  i.site.name = OptionalText(site, "name", i.site.id, where + ": site");
   i.site.timezone = Text(site, "timezone", where + ": site");
   i.site.cell_size = Number(site, "cell_size", where + ": site");
-  i.site.slot_minutes = static_cast<int>(Number(site, "slot_minutes", where + ": site"));
-  const json& mission = j["mission"];
+  const double slot_minutes = Number(site, "slot_minutes", where + ": site");
+  // Range-checked before the conversion; the site's own validation follows on import.
+  if (!(slot_minutes >= 1 && slot_minutes <= 1440) || slot_minutes != std::floor(slot_minutes)) {
+    throw InvalidInput(where + ": site.slot_minutes must be a whole number of minutes, 1..1440");
+  }
+  i.site.slot_minutes = static_cast<int>(slot_minutes);
+  const json& mission = Member(j, "mission");
   i.mission_id = Text(mission, "id", where + ": mission");
-  i.robot = mission.value("robot", "");
+  i.robot = OptionalText(mission, "robot", "", where + ": mission");
   i.start_t = Instant(mission, "start", where + ": mission");
   i.end_t = Instant(mission, "end", where + ": mission");
-  i.lidar_mount = MountFromJson(j["lidar"]["mount"], where + ": lidar.mount");
-  i.floor_mount = MountFromJson(j["floor_camera"]["mount"], where + ": floor_camera.mount");
-  const json& k = j["floor_camera"]["intrinsics"];
-  i.floor_intrinsics = {Number(k, "fx", where), Number(k, "fy", where), Number(k, "cx", where),
-                        Number(k, "cy", where)};
+  i.lidar_mount = MountFromJson(Member(Member(j, "lidar"), "mount"), where + ": lidar.mount");
+  const json& camera = Member(j, "floor_camera");
+  i.floor_mount = MountFromJson(Member(camera, "mount"), where + ": floor_camera.mount");
+  const json& k = Member(camera, "intrinsics");
+  const std::string intrinsics = where + ": floor_camera.intrinsics";
+  i.floor_intrinsics = {Number(k, "fx", intrinsics), Number(k, "fy", intrinsics),
+                        Number(k, "cx", intrinsics), Number(k, "cy", intrinsics)};
 
   if (j.contains("laser2d")) {
-    i.laser_mount = MountFromJson(j["laser2d"]["mount"], where + ": laser2d.mount");
+    i.laser_mount = MountFromJson(Member(j["laser2d"], "mount"), where + ": laser2d.mount");
   }
 
   const CsvTable poses = CsvTable::ReadFile((dir / "poses.csv").string());
