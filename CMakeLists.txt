@@ -70,7 +70,7 @@ if(CLEANMAP_BUILD_TESTS AND CLEANMAP_BUILD_FUZZERS AND CLEANMAP_CLANGXX AND CLEA
     BUILD_ALWAYS ON
     INSTALL_COMMAND "")
   foreach(target fuzz_time_strings fuzz_json_bodies fuzz_stored_blobs fuzz_csv_imports
-                 fuzz_clouds fuzz_images)
+                 fuzz_clouds fuzz_images fuzz_frame_uploads fuzz_mission_logs)
     add_test(NAME ${target}
              COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${PROJECT_BINARY_DIR}/fuzz/${target}
                      ${CLEANMAP_FUZZ_SECONDS})

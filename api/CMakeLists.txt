@@ -7,15 +7,17 @@ add_library(cleanmap_api STATIC
   api_context.cc
   api_types.cc
   auth.cc
-  floor_routes.cc laser_routes.cc report_html.cc report_json.cc report_routes.cc
+  floor_routes.cc floor_upload.cc laser_routes.cc report_html.cc report_json.cc report_routes.cc
   heatmap_png.cc
   icalendar.cc
   png_writer.cc
   connection_reaper.cc
   http_server.cc
+  httplib_request.cc
   json_body.cc
   layer_routes.cc
   metrics.cc
+  multipart.cc
   model_routes.cc
   perception_routes.cc
   router.cc
@@ -38,6 +40,7 @@ target_include_directories(cleanmap_api SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(api_test
     SOURCES heatmap_png_test.cc png_writer_test.cc router_test.cc routes_test.cc auth_test.cc
+            multipart_test.cc
     LIBS cleanmap_api opencv_core opencv_imgcodecs)
   target_include_directories(api_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()

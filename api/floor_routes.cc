@@ -1,74 +1,21 @@
 // The floor RGB-D pipeline over HTTP: a stateless route that answers for one frame in the camera
 // frame, and the mission route that stores what a frame saw (dirt per map cell, floor objects,
-// the robot pose) in one transaction. Frames are multipart/form-data: `color` (PNG, 8-bit),
-// `depth` (PNG, 16-bit millimetres, registered to colour), optional `ignore` (PNG mask) and
-// `metadata` (JSON).
+// the robot pose) in one transaction. What a frame upload holds: api/floor_upload.h.
+#include "api/floor_upload.h"
 #include "api/json_body.h"
 #include "api/routes.h"
 #include "common/errors.h"
 #include "mapstore/time_format.h"
 #include "perception/floor/floor_json.h"
-#include "perception/floor/image_io.h"
 
 namespace cleanmap::api {
-namespace {
 
 using nlohmann::json;
-
-const FormPart& RequirePart(const ApiRequest& r, const std::string& name) {
-  const auto it = r.parts.find(name);
-  if (it == r.parts.end()) {
-    throw InvalidInput("multipart field '" + name +
-                       "' is missing: send color, depth (and metadata) as multipart/form-data");
-  }
-  return it->second;
-}
-
-struct FloorRequest {
-  perception::FloorFrame frame;
-  perception::FloorPipelineConfig config;
-  json metadata = json::object();
-};
-
-FloorRequest ParseFloorRequest(const ApiRequest& r, const perception::FloorPipelineConfig& base) {
-  if (r.Header("content-type").value_or("").rfind("multipart/form-data", 0) != 0) {
-    throw ApiError(415, "Unsupported media type",
-                   "send the frame as multipart/form-data with fields color, depth and metadata");
-  }
-  FloorRequest out;
-  out.config = base;
-  if (const auto it = r.parts.find("metadata"); it != r.parts.end()) {
-    try {
-      out.metadata = json::parse(it->second.content);
-    } catch (const json::exception& e) {
-      throw InvalidInput(std::string("metadata is not valid JSON: ") + e.what());
-    }
-    if (!out.metadata.is_object()) throw InvalidInput("metadata must be a JSON object");
-    if (out.metadata.contains("intrinsics")) {
-      const json& k = out.metadata["intrinsics"];
-      out.config.intrinsics = {
-          RequireNumber(k, "fx", "/intrinsics"), RequireNumber(k, "fy", "/intrinsics"),
-          RequireNumber(k, "cx", "/intrinsics"), RequireNumber(k, "cy", "/intrinsics")};
-    }
-  }
-  out.frame.color = perception::DecodeColor(RequirePart(r, "color").content, "color");
-  out.frame.depth = perception::DecodeDepth(RequirePart(r, "depth").content, "depth");
-  if (const auto it = r.parts.find("ignore"); it != r.parts.end()) {
-    out.frame.ignore = perception::DecodeMask(it->second.content, "ignore");
-    if (out.frame.ignore.width != out.frame.depth.width ||
-        out.frame.ignore.height != out.frame.depth.height) {
-      throw InvalidInput("the ignore mask must have the depth image's size");
-    }
-  }
-  return out;
-}
-
-}  // namespace
 
 void AddFloorRoutes(Router& router, ApiContext& context) {
   router.Add({"POST", "/api/v1/perception/floor", kRobots, context.config.max_frame_bytes,
               [&context](const ApiRequest& r) {
-                const FloorRequest f = ParseFloorRequest(r, context.config.floor);
+                const FloorUpload f = ParseFloorUpload(r, context.config.floor);
                 const auto result = perception::ProcessFloorFrame(f.frame, f.config);
                 return JsonResponse(
                     perception::FloorResultToJson(result, f.config.dirt, /*in_map=*/false));
@@ -77,7 +24,7 @@ void AddFloorRoutes(Router& router, ApiContext& context) {
   router.Add({"POST", "/api/v1/missions/{mission}/frames/floor", kRobots,
               context.config.max_frame_bytes, [&context](const ApiRequest& r) {
                 const std::string& mission = r.path_params.at("mission");
-                FloorRequest f = ParseFloorRequest(r, context.config.floor);
+                FloorUpload f = ParseFloorUpload(r, context.config.floor);
                 const double t = RequireInstant(f.metadata, "t", "/metadata");
                 if (!f.metadata.contains("pose")) throw InvalidInput("/metadata/pose is missing");
                 const json& pose = f.metadata["pose"];

@@ -6,20 +6,14 @@
 #include <sys/socket.h>
 
 #include <algorithm>
-#include <cctype>
 #include <stdexcept>
 
 #include "api/connection_reaper.h"
+#include "api/httplib_request.h"
 #include "api/router.h"
 
 namespace cleanmap::api {
 namespace {
-
-std::string Lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
 
 void Write(const ApiResponse& from, httplib::Response& to) {
   to.status = from.status;
@@ -29,6 +23,21 @@ void Write(const ApiResponse& from, httplib::Response& to) {
   } else {
     to.body = from.body;
   }
+}
+
+// cpp-httplib 0.11.4 parses multipart/form-data while reading and rejects valid bodies that
+// arrive in small segments, so it must not see such a body as multipart: the Content-Type moves
+// to kRawMultipartHeader before the body is read (httplib then reads it raw), ToApiRequest moves
+// it back, and the router parses the parts (api/multipart.h). The pre-routing hook sees the
+// request as const, but httplib's Request object itself is not const.
+void HandMultipartThroughRaw(const httplib::Request& const_req) {
+  auto& req = const_cast<httplib::Request&>(const_req);
+  req.headers.erase(kRawMultipartHeader);  // never taken from the client
+  const auto it = req.headers.find("Content-Type");
+  if (it == req.headers.end() || !req.is_multipart_form_data()) return;
+  std::string content_type = it->second;
+  req.headers.erase(it);
+  req.headers.emplace(kRawMultipartHeader, std::move(content_type));
 }
 
 }  // namespace
@@ -42,16 +51,7 @@ struct HttpServer::Impl {
   Impl(const Router& r, const HttpServerConfig& c) : router(r), config(c) {}
 
   void Handle(const httplib::Request& req, httplib::Response& res) {
-    ApiRequest request;
-    request.method = req.method;
-    request.path = req.path;
-    for (const auto& [name, value] : req.params) request.query.emplace(name, value);
-    for (const auto& [name, value] : req.headers) request.headers.emplace(Lower(name), value);
-    request.body = req.body;
-    for (const auto& [name, file] : req.files) {
-      request.parts.emplace(name, FormPart{file.filename, file.content_type, file.content});
-    }
-    Write(router.Dispatch(std::move(request)), res);
+    Write(router.Dispatch(ToApiRequest(req)), res);
   }
 };
 
@@ -79,6 +79,7 @@ HttpServer::HttpServer(const Router& router, const HttpServerConfig& config)
 
   // Refuse an oversized body from its Content-Length, before reading it.
   s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    HandMultipartThroughRaw(req);
     if (req.has_header("Content-Length")) {
       const std::string length = req.get_header_value("Content-Length");
       const size_t limit = impl_->router.MaxBodyFor(req.method, req.path);

@@ -22,7 +22,7 @@ struct HttpServerConfig {
   // A connection's whole life: bounds a client that trickles bytes just inside the read timeout
   // (connection_reaper.h). Long enough for a 64 MiB upload at 2 MB/s.
   int max_connection_s = 60;
-  std::string web_root;                // static files served at / (empty: none)
+  std::string web_root;  // static files served at / (empty: none)
 };
 
 class HttpServer {

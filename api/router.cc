@@ -6,6 +6,7 @@
 
 #include "api/auth.h"
 #include "api/metrics.h"
+#include "api/multipart.h"
 #include "common/errors.h"
 
 namespace cleanmap::api {
@@ -127,6 +128,16 @@ ApiResponse Router::Dispatch(ApiRequest request) const {
                              request.principal->token_name + "' is a " +
                              ToString(request.principal->role) + " token");
         }
+      }
+      // Multipart bodies arrive raw (api/multipart.h) and are split only for a caller allowed
+      // to send them.
+      const std::string content_type = request.Header("content-type").value_or("");
+      if (const auto boundary = MultipartBoundary(content_type);
+          boundary && request.parts.empty()) {
+        request.parts = ParseMultipartFormData(request.body, *boundary);
+        request.body.clear();
+      } else if (!boundary && content_type.rfind("multipart/form-data", 0) == 0) {
+        throw InvalidInput("multipart/form-data needs a boundary parameter of 1-70 characters");
       }
       response = route->handler(request);
     }

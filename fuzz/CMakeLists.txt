@@ -46,3 +46,12 @@ add_executable(fuzz_images fuzz_images.cc ${ROOT}/perception/floor/image_io.cc)
 target_include_directories(fuzz_images PRIVATE ${ROOT})
 target_link_libraries(fuzz_images PRIVATE opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen
                       -fsanitize=fuzzer)
+
+# Frame uploads: our multipart parser and the floor routes' frame parser.
+add_executable(fuzz_frame_uploads fuzz_frame_uploads.cc ${ROOT}/api/multipart.cc
+               ${ROOT}/api/floor_upload.cc ${ROOT}/perception/floor/image_io.cc)
+target_link_libraries(fuzz_frame_uploads PRIVATE fuzzed_parsers opencv_core opencv_imgproc
+                      opencv_imgcodecs -fsanitize=fuzzer)
+
+add_executable(fuzz_mission_logs fuzz_mission_logs.cc ${ROOT}/server/mission_log.cc)
+target_link_libraries(fuzz_mission_logs PRIVATE fuzzed_parsers -fsanitize=fuzzer)

@@ -8,9 +8,12 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <sys/socket.h>
 // clang-format on
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -51,24 +54,37 @@ class ServerIntegrationTest : public ::testing::Test {
     return poses;
   }
 
-  // Sends raw bytes and returns the status code of the reply (0 if none).
-  static int RawStatus(int port, const std::string& bytes) {
+  // Sends raw bytes, in pieces of `segment` bytes 1 ms apart if given (each its own TCP
+  // segment), and returns what the server answered before closing.
+  static std::string RawReply(int port, const std::string& bytes, size_t segment = 0) {
     const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
     addr.sin_port = htons(static_cast<uint16_t>(port));
     addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) return 0;
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) return "";
+    const int yes = 1;
+    ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
     for (size_t sent = 0; sent < bytes.size();) {
-      const ssize_t n = ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+      const size_t piece =
+          segment > 0 ? std::min(segment, bytes.size() - sent) : bytes.size() - sent;
+      const ssize_t n = ::send(fd, bytes.data() + sent, piece, MSG_NOSIGNAL);
       if (n <= 0) break;
       sent += static_cast<size_t>(n);
+      if (segment > 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    char buf[512];
-    const ssize_t n = ::recv(fd, buf, sizeof buf - 1, 0);
+    std::string reply;
+    char buf[4096];
+    for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;)
+      reply.append(buf, static_cast<size_t>(n));
     ::close(fd);
-    if (n < 12) return 0;
-    return std::stoi(std::string(buf + 9, 3));
+    return reply;
+  }
+  // The status code of the reply (0 if none).
+  static int RawStatus(int port, const std::string& bytes) {
+    const std::string reply = RawReply(port, bytes);
+    if (reply.size() < 12) return 0;
+    return std::stoi(reply.substr(9, 3));
   }
 
   testing::TempDir dir_{"server_test"};
@@ -269,6 +285,48 @@ TEST_F(ServerIntegrationTest, FloorFramesBecomeTheMissionsDirtLayer) {
                       httplib::MultipartFormDataItems{{"color", color, "c.png", ""}})
                 ->status,
             403);
+  EXPECT_EQ(server.Terminate(), 0);
+}
+
+// A robot on a poor link delivers an upload in small TCP segments. cpp-httplib 0.11.4's own
+// multipart parser refused such bodies ("could not process"); cleanmap parses them itself
+// (api/multipart.h), so the answer is the same however the bytes arrive.
+TEST_F(ServerIntegrationTest, AFrameUploadInSmallSegmentsGetsTheSameAnswer) {
+  testing::ServerProcess server(db_);
+  // Small images keep 8-byte segments quick; the floor pipeline answers for them with a 400.
+  const perception::DepthImage depth(16, 12, 1500);
+  const perception::ColorImage color(16, 12, 90);
+  const std::string boundary = "cleanmap-test-boundary";
+  auto part = [&](const std::string& name, const std::string& content) {
+    return "--" + boundary + "\r\nContent-Disposition: form-data; name=\"" + name +
+           "\"; filename=\"" + name + ".png\"\r\nContent-Type: image/png\r\n\r\n" + content +
+           "\r\n";
+  };
+  const std::string body = part("color", perception::EncodePng(color)) +
+                           part("depth", perception::EncodePng(depth)) + "--" + boundary + "--\r\n";
+  const std::string request =
+      "POST /api/v1/perception/floor HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n"
+      "Authorization: Bearer " +
+      robot_ + "\r\nContent-Type: multipart/form-data; boundary=" + boundary +
+      "\r\nContent-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
+  const std::string at_once = RawReply(server.port(), request);
+  const std::string trickled = RawReply(server.port(), request, 8);
+  auto detail = [](const std::string& reply) {
+    const size_t at = reply.find("\r\n\r\n");
+    return at == std::string::npos ? "" : json::parse(reply.substr(at + 4)).value("detail", "");
+  };
+  ASSERT_EQ(at_once.substr(0, 12), "HTTP/1.1 400") << at_once;
+  // The floor pipeline got both images: the parts were split and decoded.
+  EXPECT_NE(detail(at_once).find("depth image"), std::string::npos) << at_once;
+  EXPECT_EQ(trickled.substr(0, 12), "HTTP/1.1 400") << trickled;
+  EXPECT_EQ(detail(trickled), detail(at_once)) << trickled;
+  // A body cut short says so.
+  const std::string cut = request.substr(0, request.size() - 30);
+  const std::string cut_request = cut.substr(0, cut.find("Content-Length: ")) +
+                                  "Content-Length: " + std::to_string(body.size() - 30) +
+                                  cut.substr(cut.find("\r\n\r\n"));
+  const std::string cut_reply = RawReply(server.port(), cut_request, 64);
+  EXPECT_NE(detail(cut_reply).find("cut short"), std::string::npos) << cut_reply;
   EXPECT_EQ(server.Terminate(), 0);
 }
 

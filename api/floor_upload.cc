@@ -1,0 +1,56 @@
+#include "api/floor_upload.h"
+
+#include "api/json_body.h"
+#include "common/errors.h"
+#include "perception/floor/image_io.h"
+
+namespace cleanmap::api {
+namespace {
+
+using nlohmann::json;
+
+const FormPart& RequirePart(const ApiRequest& r, const std::string& name) {
+  const auto it = r.parts.find(name);
+  if (it == r.parts.end()) {
+    throw InvalidInput("multipart field '" + name +
+                       "' is missing: send color, depth (and metadata) as multipart/form-data");
+  }
+  return it->second;
+}
+
+}  // namespace
+
+FloorUpload ParseFloorUpload(const ApiRequest& r, const perception::FloorPipelineConfig& base) {
+  if (r.Header("content-type").value_or("").rfind("multipart/form-data", 0) != 0) {
+    throw ApiError(415, "Unsupported media type",
+                   "send the frame as multipart/form-data with fields color, depth and metadata");
+  }
+  FloorUpload out;
+  out.config = base;
+  if (const auto it = r.parts.find("metadata"); it != r.parts.end()) {
+    try {
+      out.metadata = json::parse(it->second.content);
+    } catch (const json::exception& e) {
+      throw InvalidInput(std::string("metadata is not valid JSON: ") + e.what());
+    }
+    if (!out.metadata.is_object()) throw InvalidInput("metadata must be a JSON object");
+    if (out.metadata.contains("intrinsics")) {
+      const json& k = out.metadata["intrinsics"];
+      out.config.intrinsics = {
+          RequireNumber(k, "fx", "/intrinsics"), RequireNumber(k, "fy", "/intrinsics"),
+          RequireNumber(k, "cx", "/intrinsics"), RequireNumber(k, "cy", "/intrinsics")};
+    }
+  }
+  out.frame.color = perception::DecodeColor(RequirePart(r, "color").content, "color");
+  out.frame.depth = perception::DecodeDepth(RequirePart(r, "depth").content, "depth");
+  if (const auto it = r.parts.find("ignore"); it != r.parts.end()) {
+    out.frame.ignore = perception::DecodeMask(it->second.content, "ignore");
+    if (out.frame.ignore.width != out.frame.depth.width ||
+        out.frame.ignore.height != out.frame.depth.height) {
+      throw InvalidInput("the ignore mask must have the depth image's size");
+    }
+  }
+  return out;
+}
+
+}  // namespace cleanmap::api

@@ -1,0 +1,19 @@
+// What the router sees of a request cpp-httplib parsed: header names in lower case, query
+// parameters, the body, and multipart/form-data fields by name.
+#pragma once
+
+#include "api/api_types.h"
+
+namespace httplib {
+struct Request;
+}
+
+namespace cleanmap::api {
+
+// Where the HTTP server keeps a multipart Content-Type while cpp-httplib reads the body raw
+// (http_server.cc); ToApiRequest restores it as content-type.
+inline constexpr char kRawMultipartHeader[] = "Cleanmap-Raw-Multipart-Content-Type";
+
+ApiRequest ToApiRequest(const httplib::Request& request);
+
+}  // namespace cleanmap::api

@@ -1,0 +1,167 @@
+#include "api/multipart.h"
+
+#include <algorithm>
+#include <cctype>
+#include <vector>
+
+#include "common/errors.h"
+
+namespace cleanmap::api {
+namespace {
+
+constexpr std::string_view kCrlf = "\r\n";
+
+std::string Lower(std::string_view s) {
+  std::string out(s);
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
+}
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+// `type; key=value; key="quoted \" value"`: the type (lower case) and the parameters (keys in
+// lower case). Semicolons inside quotes do not split.
+struct HeaderValue {
+  std::string type;
+  std::map<std::string, std::string> params;
+};
+
+HeaderValue ParseParameters(std::string_view value) {
+  HeaderValue out;
+  std::vector<std::string_view> pieces;
+  bool quoted = false;
+  size_t start = 0;
+  for (size_t k = 0; k < value.size(); ++k) {
+    if (quoted && value[k] == '\\') {
+      ++k;
+    } else if (value[k] == '"') {
+      quoted = !quoted;
+    } else if (value[k] == ';' && !quoted) {
+      pieces.push_back(value.substr(start, k - start));
+      start = k + 1;
+    }
+  }
+  pieces.push_back(value.substr(std::min(start, value.size())));
+  out.type = Lower(Trim(pieces[0]));
+  for (size_t p = 1; p < pieces.size(); ++p) {
+    const std::string_view piece = Trim(pieces[p]);
+    const size_t eq = piece.find('=');
+    if (eq == std::string_view::npos) continue;
+    const std::string key = Lower(Trim(piece.substr(0, eq)));
+    std::string_view raw = Trim(piece.substr(eq + 1));
+    std::string text;
+    if (raw.size() >= 2 && raw.front() == '"' && raw.back() == '"') {
+      raw = raw.substr(1, raw.size() - 2);
+      for (size_t k = 0; k < raw.size(); ++k) {
+        if (raw[k] == '\\' && k + 1 < raw.size()) ++k;
+        text += raw[k];
+      }
+    } else {
+      text = std::string(raw);
+    }
+    out.params.emplace(key, std::move(text));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<std::string> MultipartBoundary(std::string_view content_type) {
+  const HeaderValue v = ParseParameters(content_type);
+  if (v.type != "multipart/form-data") return std::nullopt;
+  const auto it = v.params.find("boundary");
+  if (it == v.params.end() || it->second.empty() || it->second.size() > 70) return std::nullopt;
+  for (const char c : it->second) {
+    if (c == '\r' || c == '\n' || static_cast<unsigned char>(c) < 0x20) return std::nullopt;
+  }
+  return it->second;
+}
+
+std::map<std::string, FormPart> ParseMultipartFormData(std::string_view body,
+                                                       std::string_view boundary,
+                                                       const MultipartLimits& limits) {
+  const std::string dash = "--" + std::string(boundary);
+  const std::string delimiter = std::string(kCrlf) + dash;  // before every boundary but the first
+  size_t at = 0;
+  if (body.substr(0, dash.size()) != dash) {
+    const size_t found = body.find(delimiter);
+    if (found == std::string_view::npos) {
+      throw InvalidInput("the multipart body does not contain its boundary '" +
+                         std::string(boundary) + "'");
+    }
+    at = found + kCrlf.size();  // a preamble before the first boundary is ignored
+  }
+  std::map<std::string, FormPart> parts;
+  while (true) {
+    at += dash.size();
+    if (body.substr(at, 2) == "--") return parts;  // the closing boundary; an epilogue is ignored
+    while (at < body.size() && (body[at] == ' ' || body[at] == '\t')) ++at;
+    if (body.substr(at, 2) != kCrlf) {
+      throw InvalidInput("a multipart boundary line must end with CRLF");
+    }
+    at += 2;
+    if (parts.size() == limits.max_parts) {
+      throw InvalidInput("the multipart body has more than " + std::to_string(limits.max_parts) +
+                         " parts");
+    }
+    // The part's headers, up to an empty line.
+    const bool no_headers = body.substr(at, 2) == kCrlf;
+    const size_t blank = no_headers ? at : body.find("\r\n\r\n", at);
+    if (blank == std::string_view::npos || blank - at > limits.max_header_bytes) {
+      throw InvalidInput("a multipart part's headers do not end within " +
+                         std::to_string(limits.max_header_bytes) + " bytes");
+    }
+    FormPart part;
+    std::optional<std::string> name;
+    const std::string_view headers = body.substr(at, blank - at);
+    size_t line_start = 0;
+    while (line_start < headers.size()) {
+      size_t line_end = headers.find(kCrlf, line_start);
+      if (line_end == std::string_view::npos) line_end = headers.size();
+      const std::string_view line = headers.substr(line_start, line_end - line_start);
+      line_start = line_end + kCrlf.size();
+      const size_t colon = line.find(':');
+      if (colon == std::string_view::npos) {
+        throw InvalidInput("a multipart part header has no ':'");
+      }
+      const std::string header = Lower(Trim(line.substr(0, colon)));
+      const std::string_view value = Trim(line.substr(colon + 1));
+      if (header == "content-disposition") {
+        const HeaderValue disposition = ParseParameters(value);
+        if (disposition.type != "form-data") {
+          throw InvalidInput("a multipart part's Content-Disposition must be form-data");
+        }
+        if (const auto n = disposition.params.find("name"); n != disposition.params.end()) {
+          name = n->second;
+        }
+        if (const auto f = disposition.params.find("filename"); f != disposition.params.end()) {
+          part.filename = f->second;
+        }
+      } else if (header == "content-type") {
+        part.content_type = std::string(value);
+      }
+    }
+    if (!name) {
+      throw InvalidInput("a multipart part has no Content-Disposition: form-data; name=...");
+    }
+    // The content, up to CRLF and the next boundary.
+    const size_t content_start = blank + (no_headers ? 1 : 2) * kCrlf.size();
+    const size_t next = body.find(delimiter, content_start);
+    if (next == std::string_view::npos) {
+      throw InvalidInput("multipart field '" + *name +
+                         "' is cut short: the body ends before its closing boundary");
+    }
+    part.content = std::string(body.substr(content_start, next - content_start));
+    if (!parts.emplace(*name, std::move(part)).second) {
+      throw InvalidInput("multipart field '" + *name + "' is sent twice");
+    }
+    at = next + kCrlf.size();
+  }
+}
+
+}  // namespace cleanmap::api
