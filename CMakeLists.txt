@@ -26,7 +26,7 @@ add_library(cleanmap_warnings INTERFACE)
 target_compile_options(cleanmap_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                                                    -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
 
-# scripts/sanitize.sh: the whole suite under AddressSanitizer and UndefinedBehaviorSanitizer.
+# scripts/test.sh builds with this on: the whole suite under AddressSanitizer and UBSan.
 option(CLEANMAP_SANITIZE "Build everything with ASan and UBSan" OFF)
 if(CLEANMAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined

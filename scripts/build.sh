@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Configures and builds cleanmap into build/ (Ninja, ccache, -j2 by default).
+# CLEANMAP_BUILD_DIR picks another tree; CLEANMAP_CMAKE_ARGS adds options when it is configured.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build_dir=${CLEANMAP_BUILD_DIR:-$root/build}
@@ -8,7 +9,10 @@ export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
 # Paths under the checkout are hashed relative to it, so another clone (CI's) reuses the cache.
 export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$root}
 export CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}  # -g builds would otherwise hash the folder too
+export CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-12G}     # room for the plain and the sanitized tree
 if [[ ! -f "$build_dir/build.ninja" ]]; then
-  cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=${CLEANMAP_BUILD_TYPE:-RelWithDebInfo} >/dev/null
+  # shellcheck disable=SC2086  # the options are words
+  cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=${CLEANMAP_BUILD_TYPE:-RelWithDebInfo} \
+    ${CLEANMAP_CMAKE_ARGS:-} >/dev/null
 fi
 cmake --build "$build_dir" -j "$jobs" "$@"

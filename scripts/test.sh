@@ -1,11 +1,24 @@
 #!/usr/bin/env bash
-# The README's test command: installs what is missing, builds, and runs every test through CTest.
+# The README's test command: installs what is missing, builds cleanmap with AddressSanitizer and
+# UndefinedBehaviorSanitizer into build-sanitize/ and runs every test through CTest there, so a
+# memory error, leak or undefined behaviour anywhere in the suite fails the test that hit it.
+# The fuzzers (fuzz/, clang) run in the same CTest run. Benchmarks are not built here: their
+# figures come from the plain build (scripts/bench.sh).
+#   scripts/test.sh [ctest options]
+#   CLEANMAP_SANITIZE=0 scripts/test.sh   the same tests on the plain build/ tree (faster)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh" --browser
 # playwright-core drives Debian's chromium in the tablet page's browser test (tests/web).
 if [[ ! -d "$root/tests/web/node_modules/playwright-core" ]]; then
   (cd "$root/tests/web" && npm install --no-audit --no-fund --silent)
+fi
+if [[ ${CLEANMAP_SANITIZE:-1} != 0 ]]; then
+  export CLEANMAP_BUILD_DIR=${CLEANMAP_SANITIZE_DIR:-$root/build-sanitize}
+  export CLEANMAP_CMAKE_ARGS="-DCLEANMAP_SANITIZE=ON -DCLEANMAP_BUILD_BENCH=OFF"
+  # Leaks are reported when each process exits; any report fails the test that caused it.
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 fi
 "$root/scripts/build.sh"
 cd "${CLEANMAP_BUILD_DIR:-$root/build}"
