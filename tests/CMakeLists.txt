@@ -38,7 +38,8 @@ cleanmap_test(sim_integration_test
   SOURCES sim/sim_replay_test.cc sim/replay_kill_test.cc
   LIBS cleanmap_server opencv_core opencv_imgcodecs
   LABELS integration
-  TIMEOUT 900)
+  TIMEOUT 900
+  COST 100)
 target_include_directories(sim_integration_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 add_dependencies(sim_integration_test cleanmap)
 
@@ -46,7 +47,8 @@ cleanmap_test(planning_integration_test
   SOURCES planning/presence_models_test.cc
   LIBS cleanmap_server cleanmap_sim
   LABELS integration
-  TIMEOUT 600)
+  TIMEOUT 600
+  COST 50)
 
 cleanmap_test(web_browser_test
   SOURCES web/tablet_browser_test.cc
