@@ -1,6 +1,7 @@
 #include "api/floor_upload.h"
 
 #include "api/json_body.h"
+#include "api/multipart.h"
 #include "common/errors.h"
 #include "perception/floor/image_io.h"
 
@@ -21,7 +22,7 @@ const FormPart& RequirePart(const ApiRequest& r, const std::string& name) {
 }  // namespace
 
 FloorUpload ParseFloorUpload(const ApiRequest& r, const perception::FloorPipelineConfig& base) {
-  if (r.Header("content-type").value_or("").rfind("multipart/form-data", 0) != 0) {
+  if (!IsMultipartFormData(r.Header("content-type").value_or(""))) {
     throw ApiError(415, "Unsupported media type",
                    "send the frame as multipart/form-data with fields color, depth and metadata");
   }

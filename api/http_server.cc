@@ -10,6 +10,7 @@
 
 #include "api/connection_reaper.h"
 #include "api/httplib_request.h"
+#include "api/multipart.h"
 #include "api/router.h"
 
 namespace cleanmap::api {
@@ -30,14 +31,18 @@ void Write(const ApiResponse& from, httplib::Response& to) {
 // to kRawMultipartHeader before the body is read (httplib then reads it raw), ToApiRequest moves
 // it back, and the router parses the parts (api/multipart.h). The pre-routing hook sees the
 // request as const, but httplib's Request object itself is not const.
-void HandMultipartThroughRaw(const httplib::Request& const_req) {
+// False for a request with more than one Content-Type: which would hold is unclear, and httplib
+// would parse the one left behind.
+bool HandMultipartThroughRaw(const httplib::Request& const_req) {
   auto& req = const_cast<httplib::Request&>(const_req);
   req.headers.erase(kRawMultipartHeader);  // never taken from the client
+  if (req.headers.count("Content-Type") > 1) return false;
   const auto it = req.headers.find("Content-Type");
-  if (it == req.headers.end() || !req.is_multipart_form_data()) return;
+  if (it == req.headers.end() || !IsMultipartFormData(it->second)) return true;
   std::string content_type = it->second;
   req.headers.erase(it);
   req.headers.emplace(kRawMultipartHeader, std::move(content_type));
+  return true;
 }
 
 }  // namespace
@@ -79,7 +84,10 @@ HttpServer::HttpServer(const Router& router, const HttpServerConfig& config)
 
   // Refuse an oversized body from its Content-Length, before reading it.
   s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
-    HandMultipartThroughRaw(req);
+    if (!HandMultipartThroughRaw(req)) {
+      Write(Problem(400, "Bad request", "send one Content-Type header, not several"), res);
+      return httplib::Server::HandlerResponse::Handled;
+    }
     if (req.has_header("Content-Length")) {
       const std::string length = req.get_header_value("Content-Length");
       const size_t limit = impl_->router.MaxBodyFor(req.method, req.path);

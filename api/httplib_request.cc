@@ -28,10 +28,6 @@ ApiRequest ToApiRequest(const httplib::Request& req) {
     request.headers.erase(raw);
   }
   request.body = req.body;
-  // A repeated field name keeps its first part, as the routes read one part per name.
-  for (const auto& [name, file] : req.files) {
-    request.parts.emplace(name, FormPart{file.filename, file.content_type, file.content});
-  }
   return request;
 }
 

@@ -1,5 +1,5 @@
 // What the router sees of a request cpp-httplib parsed: header names in lower case, query
-// parameters, the body, and multipart/form-data fields by name.
+// parameters and the body (multipart bodies raw: the router splits them, api/multipart.h).
 #pragma once
 
 #include "api/api_types.h"

@@ -31,13 +31,19 @@ struct HeaderValue {
   std::map<std::string, std::string> params;
 };
 
+// In a quoted string only \" and \\ are taken as escapes: browsers and curl percent-encode
+// quotes and send a backslash as it is (a Windows path in a filename).
+bool IsEscape(std::string_view s, size_t k) {
+  return s[k] == '\\' && k + 1 < s.size() && (s[k + 1] == '"' || s[k + 1] == '\\');
+}
+
 HeaderValue ParseParameters(std::string_view value) {
   HeaderValue out;
   std::vector<std::string_view> pieces;
   bool quoted = false;
   size_t start = 0;
   for (size_t k = 0; k < value.size(); ++k) {
-    if (quoted && value[k] == '\\') {
+    if (quoted && IsEscape(value, k)) {
       ++k;
     } else if (value[k] == '"') {
       quoted = !quoted;
@@ -58,7 +64,7 @@ HeaderValue ParseParameters(std::string_view value) {
     if (raw.size() >= 2 && raw.front() == '"' && raw.back() == '"') {
       raw = raw.substr(1, raw.size() - 2);
       for (size_t k = 0; k < raw.size(); ++k) {
-        if (raw[k] == '\\' && k + 1 < raw.size()) ++k;
+        if (IsEscape(raw, k)) ++k;
         text += raw[k];
       }
     } else {
@@ -70,6 +76,10 @@ HeaderValue ParseParameters(std::string_view value) {
 }
 
 }  // namespace
+
+bool IsMultipartFormData(std::string_view content_type) {
+  return ParseParameters(content_type).type == "multipart/form-data";
+}
 
 std::optional<std::string> MultipartBoundary(std::string_view content_type) {
   const HeaderValue v = ParseParameters(content_type);
@@ -96,11 +106,16 @@ std::map<std::string, FormPart> ParseMultipartFormData(std::string_view body,
     }
     at = found + kCrlf.size();  // a preamble before the first boundary is ignored
   }
+  const auto cut_short = [&] {
+    return InvalidInput("the multipart body ends before its closing boundary '--" +
+                        std::string(boundary) + "--' (cut short?)");
+  };
   std::map<std::string, FormPart> parts;
   while (true) {
     at += dash.size();
     if (body.substr(at, 2) == "--") return parts;  // the closing boundary; an epilogue is ignored
     while (at < body.size() && (body[at] == ' ' || body[at] == '\t')) ++at;
+    if (at + kCrlf.size() > body.size()) throw cut_short();
     if (body.substr(at, 2) != kCrlf) {
       throw InvalidInput("a multipart boundary line must end with CRLF");
     }
@@ -109,12 +124,31 @@ std::map<std::string, FormPart> ParseMultipartFormData(std::string_view body,
       throw InvalidInput("the multipart body has more than " + std::to_string(limits.max_parts) +
                          " parts");
     }
-    // The part's headers, up to an empty line.
+    // The part's headers, up to an empty line that comes within the limit and before the next
+    // boundary (else a part without one would swallow the next part's headers).
     const bool no_headers = body.substr(at, 2) == kCrlf;
-    const size_t blank = no_headers ? at : body.find("\r\n\r\n", at);
-    if (blank == std::string_view::npos || blank - at > limits.max_header_bytes) {
-      throw InvalidInput("a multipart part's headers do not end within " +
-                         std::to_string(limits.max_header_bytes) + " bytes");
+    size_t blank = at;
+    if (!no_headers) {
+      const std::string_view window = body.substr(at, limits.max_header_bytes + 4);
+      const size_t found = window.find("\r\n\r\n");
+      if (found == std::string_view::npos) {
+        if (at + window.size() == body.size() && window.find(delimiter) == std::string_view::npos) {
+          throw cut_short();
+        }
+        throw InvalidInput(window.find(delimiter) != std::string_view::npos
+                               ? "a multipart part has no empty line after its headers"
+                               : "a multipart part's headers do not end within " +
+                                     std::to_string(limits.max_header_bytes) + " bytes");
+      }
+      blank = at + found;
+      const size_t next_boundary = window.find(delimiter);
+      if (next_boundary != std::string_view::npos && next_boundary < found) {
+        throw InvalidInput("a multipart part has no empty line after its headers");
+      }
+      if (found > limits.max_header_bytes) {
+        throw InvalidInput("a multipart part's headers do not end within " +
+                           std::to_string(limits.max_header_bytes) + " bytes");
+      }
     }
     FormPart part;
     std::optional<std::string> name;
@@ -153,8 +187,8 @@ std::map<std::string, FormPart> ParseMultipartFormData(std::string_view body,
     const size_t content_start = blank + (no_headers ? 1 : 2) * kCrlf.size();
     const size_t next = body.find(delimiter, content_start);
     if (next == std::string_view::npos) {
-      throw InvalidInput("multipart field '" + *name +
-                         "' is cut short: the body ends before its closing boundary");
+      throw InvalidInput("multipart field '" + *name + "' is cut short: the body ends before its " +
+                         "closing boundary '--" + std::string(boundary) + "--'");
     }
     part.content = std::string(body.substr(content_start, next - content_start));
     if (!parts.emplace(*name, std::move(part)).second) {

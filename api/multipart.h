@@ -19,6 +19,9 @@ struct MultipartLimits {
   size_t max_header_bytes = 8192;  // of one part's header block
 };
 
+// Whether a Content-Type value is multipart/form-data (media types are case-insensitive).
+bool IsMultipartFormData(std::string_view content_type);
+
 // The boundary parameter of a `multipart/form-data` Content-Type value (token or quoted
 // string, 1..70 characters); nullopt for another type or a missing or bad boundary.
 std::optional<std::string> MultipartBoundary(std::string_view content_type);

@@ -35,6 +35,8 @@ TEST(MultipartTest, BoundaryFromTheContentType) {
   EXPECT_FALSE(MultipartBoundary("multipart/form-data; boundary="));
   EXPECT_FALSE(MultipartBoundary("multipart/form-data; boundary=" + std::string(71, 'x')));
   EXPECT_FALSE(MultipartBoundary("multipart/mixed; boundary=abc"));
+  EXPECT_TRUE(IsMultipartFormData("Multipart/Form-Data ; boundary=x"));
+  EXPECT_FALSE(IsMultipartFormData("multipart/form-datax"));
 }
 
 TEST(MultipartTest, SplitsPartsWithBinaryContentIntact) {
@@ -51,15 +53,21 @@ TEST(MultipartTest, SplitsPartsWithBinaryContentIntact) {
   EXPECT_EQ(parts.at("metadata").content, "{\"t\":1}");
 }
 
-TEST(MultipartTest, FilenamesQuotedNamesAndEmptyParts) {
-  const std::string body = std::string("--") + kBoundary +
-                           "\r\ncontent-disposition: form-data; name=\"a;b\"; "
-                           "filename=\"C:\\\\robot\\\\frame.png\"\r\n\r\n\r\n" +
+TEST(MultipartTest, FilenamesQuotedNamesPaddingAndEmptyParts) {
+  // Browsers and curl send a backslash as it is; only \\ and \" are escapes.
+  const std::string body = "\r\n--" + std::string(kBoundary) +
+                           " \t\r\ncontent-disposition: form-data; name=\"a;b\"; "
+                           "filename=\"C:\\robot\\frame.png\"\r\n\r\n\r\n" +
+                           "--" + kBoundary +
+                           "\r\nContent-Disposition: form-data; name=\"q\\\"x\"; "
+                           "filename=\"C:\\\\d\\f.png\"\r\n\r\nv\r\n" +
                            Part("empty", "") + Close();
   const auto parts = ParseMultipartFormData(body, kBoundary);
-  ASSERT_EQ(parts.size(), 2u);
+  ASSERT_EQ(parts.size(), 3u);
   EXPECT_EQ(parts.at("a;b").filename, "C:\\robot\\frame.png");
   EXPECT_EQ(parts.at("a;b").content, "");
+  EXPECT_EQ(parts.at("q\"x").filename, "C:\\d\\f.png");
+  EXPECT_EQ(parts.at("q\"x").content, "v");
   EXPECT_EQ(parts.at("empty").content, "");
 }
 
@@ -68,7 +76,21 @@ TEST(MultipartTest, MalformedBodiesSayWhatIsWrong) {
   const std::string truncated = Part("color", "abc").substr(0, 60);
   EXPECT_NE(ErrorOf(Part("color", "abcdef")).find("'color' is cut short"), std::string::npos)
       << ErrorOf(Part("color", "abcdef"));
-  EXPECT_NE(ErrorOf(truncated).find("headers do not end"), std::string::npos) << ErrorOf(truncated);
+  EXPECT_NE(ErrorOf(truncated).find("ends before its closing boundary"), std::string::npos)
+      << ErrorOf(truncated);
+  // Cut right after a boundary, or after its line.
+  for (const std::string& cut :
+       {std::string("--") + kBoundary, std::string("--") + kBoundary + "\r\n",
+        Part("a", "1") + "--" + kBoundary}) {
+    EXPECT_NE(ErrorOf(cut).find("ends before its closing boundary"), std::string::npos)
+        << ErrorOf(cut);
+  }
+  // A part without the empty line after its headers does not swallow the next part.
+  const std::string no_blank = std::string("--") + kBoundary +
+                               "\r\nContent-Disposition: form-data; name=\"a\"\r\n" +
+                               Part("b", "2") + Close();
+  EXPECT_NE(ErrorOf(no_blank).find("no empty line after its headers"), std::string::npos)
+      << ErrorOf(no_blank);
   EXPECT_NE(ErrorOf(Part("a", "1") + Part("a", "2") + Close()).find("'a' is sent twice"),
             std::string::npos);
   const std::string no_name =

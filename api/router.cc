@@ -134,9 +134,11 @@ ApiResponse Router::Dispatch(ApiRequest request) const {
       const std::string content_type = request.Header("content-type").value_or("");
       if (const auto boundary = MultipartBoundary(content_type);
           boundary && request.parts.empty()) {
-        request.parts = ParseMultipartFormData(request.body, *boundary);
+        // The raw body goes once the parts are split, before the handler runs.
+        const std::string raw = std::move(request.body);
         request.body.clear();
-      } else if (!boundary && content_type.rfind("multipart/form-data", 0) == 0) {
+        request.parts = ParseMultipartFormData(raw, *boundary);
+      } else if (!boundary && IsMultipartFormData(content_type)) {
         throw InvalidInput("multipart/form-data needs a boundary parameter of 1-70 characters");
       }
       response = route->handler(request);

@@ -327,6 +327,12 @@ TEST_F(ServerIntegrationTest, AFrameUploadInSmallSegmentsGetsTheSameAnswer) {
                                   cut.substr(cut.find("\r\n\r\n"));
   const std::string cut_reply = RawReply(server.port(), cut_request, 64);
   EXPECT_NE(detail(cut_reply).find("cut short"), std::string::npos) << cut_reply;
+  // Two Content-Types are refused rather than guessing which one holds.
+  std::string twice = request;
+  twice.insert(twice.find("Content-Type:"), "Content-Type: multipart/form-data; boundary=x\r\n");
+  const std::string twice_reply = RawReply(server.port(), twice);
+  EXPECT_EQ(twice_reply.substr(0, 12), "HTTP/1.1 400") << twice_reply;
+  EXPECT_NE(detail(twice_reply).find("one Content-Type"), std::string::npos) << twice_reply;
   EXPECT_EQ(server.Terminate(), 0);
 }
 
