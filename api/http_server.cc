@@ -31,8 +31,9 @@ void Write(const ApiResponse& from, httplib::Response& to) {
 // to kRawMultipartHeader before the body is read (httplib then reads it raw), ToApiRequest moves
 // it back, and the router parses the parts (api/multipart.h). The pre-routing hook sees the
 // request as const, but httplib's Request object itself is not const.
-// False for a request with more than one Content-Type: which would hold is unclear, and httplib
-// would parse the one left behind.
+//
+// Returns false for a request with more than one Content-Type: which one holds is unclear, and
+// httplib would parse the one left behind.
 bool HandMultipartThroughRaw(const httplib::Request& const_req) {
   auto& req = const_cast<httplib::Request&>(const_req);
   req.headers.erase(kRawMultipartHeader);  // never taken from the client
