@@ -25,6 +25,11 @@ include(CleanmapDependencies)
 add_library(cleanmap_warnings INTERFACE)
 target_compile_options(cleanmap_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                                                    -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
+# scripts/test.sh turns this on: a warning in the project's own code fails the build.
+option(CLEANMAP_WERROR "Treat warnings in cleanmap's own targets as errors" OFF)
+if(CLEANMAP_WERROR)
+  target_compile_options(cleanmap_warnings INTERFACE -Werror)
+endif()
 
 # scripts/test.sh builds with this on: the whole suite under AddressSanitizer and UBSan.
 option(CLEANMAP_SANITIZE "Build everything with ASan and UBSan" OFF)
@@ -40,10 +45,15 @@ if(CLEANMAP_BUILD_TESTS)
 endif()
 include(CleanmapHelpers)
 
+add_subdirectory(common)
+add_subdirectory(geometry)
 add_subdirectory(perception)
+add_subdirectory(maps)
 add_subdirectory(mapstore)
-add_subdirectory(pipeline)
+add_subdirectory(planning)
+add_subdirectory(missionlog)
 add_subdirectory(sim)
+add_subdirectory(pipeline)
 add_subdirectory(api)
 add_subdirectory(server)
 if(CLEANMAP_BUILD_TESTS)

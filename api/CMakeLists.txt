@@ -30,8 +30,8 @@ add_library(cleanmap_api STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/openapi_spec.cc)
 target_include_directories(cleanmap_api PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cleanmap_api
-  PUBLIC cleanmap_mapstore cleanmap_pipeline cleanmap_perception_lidar cleanmap_perception_floor
-         cleanmap_perception_laser cleanmap_perception_common
+  PUBLIC cleanmap_mapstore cleanmap_planning cleanmap_pipeline cleanmap_perception_lidar cleanmap_perception_floor
+         cleanmap_perception_laser cleanmap_geometry
          nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::HTTPLIB OpenSSL::Crypto ZLIB::ZLIB opencv_core opencv_imgproc
           Threads::Threads cleanmap_warnings)

@@ -50,68 +50,15 @@ SiteSnapshot SiteCache::Get(const std::string& site_id) {
   return snapshot;
 }
 
-std::shared_ptr<const mapstore::SiteModel> SiteModelCache::Get(const std::string& site_id,
+std::shared_ptr<const planning::SiteModel> SiteModelCache::Get(const std::string& site_id,
                                                                int64_t version) {
   std::lock_guard lock(mutex_);
   const auto it = models_.find(site_id);
   if (it != models_.end() && it->second->data_version >= version) return it->second;
-  auto model = std::make_shared<const mapstore::SiteModel>(BuildSiteModel(store_, site_id));
+  auto model =
+      std::make_shared<const planning::SiteModel>(planning::BuildSiteModel(store_, site_id));
   models_[site_id] = model;
   return model;
-}
-
-std::shared_ptr<const perception::HumanDetector> ApiContext::LidarDetector() {
-  try {
-    return lidar.Detector();
-  } catch (const pipeline::ModelUnavailable& e) {
-    throw ApiError(503, "Detector unavailable", e.what());
-  }
-}
-
-std::shared_ptr<const perception::LegDetector> ApiContext::LegDetector() {
-  std::lock_guard lock(leg_detector_mutex_);
-  if (!leg_detector_) {
-    try {
-      leg_detector_ = std::make_shared<const perception::LegDetector>(config.legs);
-    } catch (const InvalidInput& e) {
-      throw ApiError(503, "Detector unavailable", e.what());
-    }
-  }
-  return leg_detector_;
-}
-
-StaticMapUpdater::Site& StaticMapUpdater::SiteLocked(const std::string& site_id) {
-  Site& site = sites_[site_id];
-  if (!site.builder) {
-    site.builder = std::make_unique<mapstore::OccupancyBuilder>(config_);
-    if (const auto stored = store_.GetStaticMap(site_id)) site.builder->Load(stored->octree);
-  }
-  return site;
-}
-
-bool StaticMapUpdater::WantsFrame(const std::string& site_id) {
-  if (every_ <= 0) return false;
-  std::lock_guard lock(mutex_);
-  return sites_[site_id].frames++ % every_ == 0;
-}
-
-void StaticMapUpdater::AddScan(const std::string& site_id,
-                               const std::vector<Eigen::Vector3f>& points,
-                               const Eigen::Vector3d& origin) {
-  std::lock_guard lock(mutex_);
-  SiteLocked(site_id).builder->AddScan(points, origin);
-}
-
-void StaticMapUpdater::Store(const std::string& site_id) {
-  std::lock_guard lock(mutex_);
-  const auto it = sites_.find(site_id);
-  if (it == sites_.end() || !it->second.builder ||
-      it->second.builder->scans() == it->second.stored_scans) {
-    return;
-  }
-  const double cell_size = store_.GetSite(site_id).cell_size;
-  store_.PutStaticMap(site_id, it->second.builder->Project(cell_size));
-  it->second.stored_scans = it->second.builder->scans();
 }
 
 }  // namespace cleanmap::api

@@ -14,36 +14,23 @@
 #include "api/auth.h"
 #include "api/metrics.h"
 #include "mapstore/map_store.h"
-#include "mapstore/planner.h"
-#include "perception/common/frames.h"
-#include "perception/floor/floor_pipeline.h"
-#include "perception/laser/leg_detector.h"
-#include "perception/lidar/human_detector.h"
-#include "pipeline/lidar_models.h"
-#include "pipeline/mission_tracking.h"
-#include "pipeline/online_learning.h"
+#include "pipeline/frame_ingest.h"
+#include "pipeline/mission_writer.h"
+#include "planning/cell_presence_layers.h"
+#include "planning/planner.h"
 
 namespace cleanmap::api {
 
 struct ApiConfig {
-  size_t max_body_bytes = 4 << 20;          // JSON bodies
-  size_t max_frame_bytes = 32 << 20;        // sensor frames (clouds) on the perception routes
-  perception::HumanDetectorConfig lidar;    // model, threshold and clustering of the lidar route
-  perception::Extrinsics lidar_extrinsics;  // lidar pose in the robot frame (frames.h)
-  size_t heatmap_cache_entries = 512;       // rendered PNGs kept in memory
-  int64_t max_layer_cells = 1'000'000;      // largest grid a layer request may return
+  size_t max_body_bytes = 4 << 20;      // JSON bodies
+  size_t max_frame_bytes = 32 << 20;    // sensor frames (clouds) on the perception routes
+  size_t heatmap_cache_entries = 512;   // rendered PNGs kept in memory
+  int64_t max_layer_cells = 1'000'000;  // largest grid a layer request may return
   int64_t max_heatmap_pixels = 4096 * 4096;
-  pipeline::MissionTrackingConfig tracking;  // detectors and tracker of the trajectory pipeline
-  pipeline::OnlineLearningConfig learning;   // off unless configured
-  perception::FloorPipelineConfig floor;     // the floor camera and its pipeline
-  perception::LegDetectorConfig legs;        // the 2D laser's leg detector
-  perception::Extrinsics laser_extrinsics;   // 2D laser pose in the robot frame
-  mapstore::StaticMapConfig static_map;      // the sites' OctoMaps from live lidar frames
-  int static_map_every = 10;                 // every n-th lidar frame of a site (0: none)
-  mapstore::CleaningRules cleaning;          // wet or dry, for sites without their own rules
-  std::map<std::string, mapstore::CleaningRules> site_cleaning;  // by site id
+  planning::CleaningRules cleaning;  // wet or dry, for sites without their own rules
+  std::map<std::string, planning::CleaningRules> site_cleaning;  // by site id
 
-  const mapstore::CleaningRules& RulesFor(const std::string& site) const {
+  const planning::CleaningRules& RulesFor(const std::string& site) const {
     const auto it = site_cleaning.find(site);
     return it == site_cleaning.end() ? cleaning : it->second;
   }
@@ -72,7 +59,7 @@ class HeatmapCache {
 };
 
 struct SiteSnapshot {
-  mapstore::Site site;
+  maps::Site site;
   int64_t data_version = 0;
 };
 
@@ -102,57 +89,29 @@ class SiteModelCache {
  public:
   explicit SiteModelCache(mapstore::MapStore& store) : store_(store) {}
   // The model for the given data version of the site, building it if the cached one is older.
-  std::shared_ptr<const mapstore::SiteModel> Get(const std::string& site_id, int64_t version);
+  std::shared_ptr<const planning::SiteModel> Get(const std::string& site_id, int64_t version);
 
  private:
   mapstore::MapStore& store_;
   std::mutex mutex_;
-  std::map<std::string, std::shared_ptr<const mapstore::SiteModel>> models_;
-};
-
-// Live lidar frames into each site's static map: every n-th frame of a site is ray-cast into an
-// in-memory OctoMap (continued from the stored one), which is stored when a mission ends.
-class StaticMapUpdater {
- public:
-  StaticMapUpdater(mapstore::MapStore& store, const mapstore::StaticMapConfig& config, int every)
-      : store_(store), config_(config), every_(every) {}
-  void AddScan(const std::string& site_id, const std::vector<Eigen::Vector3f>& points,
-               const Eigen::Vector3d& origin);
-  bool WantsFrame(const std::string& site_id);  // counts the site's frames
-  void Store(const std::string& site_id);       // the site's map into the store, if it changed
-
- private:
-  struct Site {
-    std::unique_ptr<mapstore::OccupancyBuilder> builder;
-    int64_t frames = 0;
-    size_t stored_scans = 0;
-  };
-  Site& SiteLocked(const std::string& site_id);
-  mapstore::MapStore& store_;
-  mapstore::StaticMapConfig config_;
-  int every_;
-  std::mutex mutex_;
-  std::map<std::string, Site> sites_;
+  std::map<std::string, std::shared_ptr<const planning::SiteModel>> models_;
 };
 
 class ApiContext {
  public:
-  ApiContext(mapstore::MapStore& map_store, const ApiConfig& api_config)
+  // Throws InvalidInput for an invalid pipeline config.
+  ApiContext(mapstore::MapStore& map_store, const ApiConfig& api_config,
+             const pipeline::PipelineConfig& pipeline_config = {})
       : store(map_store),
         config(api_config),
         auth(map_store),
         heatmaps(api_config.heatmap_cache_entries),
         sites(map_store),
         models(map_store),
-        lidar(map_store, api_config.lidar, api_config.learning.keep_models),
-        tracking(map_store, api_config.tracking),
-        learner(api_config.learning, perception::FeatureCount(api_config.lidar.layout), lidar),
-        static_maps(map_store, api_config.static_map, api_config.static_map_every) {}
-
-  // The active lidar detector; 503 problem when its model cannot be loaded.
-  std::shared_ptr<const perception::HumanDetector> LidarDetector();
-  // The 2D laser's leg detector, loaded on first use; ApiError 503 if its model cannot be read.
-  std::shared_ptr<const perception::LegDetector> LegDetector();
+        writer(map_store),
+        ingest(map_store, writer, pipeline_config),
+        presence(map_store),
+        clock(map_store.config().clock) {}
 
   mapstore::MapStore& store;
   ApiConfig config;
@@ -161,14 +120,10 @@ class ApiContext {
   HeatmapCache heatmaps;
   SiteCache sites;
   SiteModelCache models;
-  pipeline::LidarModels lidar;
-  pipeline::MissionTracking tracking;
-  pipeline::OnlineLearner learner;  // trains models into `lidar`
-  StaticMapUpdater static_maps;
-
- private:
-  std::mutex leg_detector_mutex_;
-  std::shared_ptr<const perception::LegDetector> leg_detector_;
+  pipeline::StoreMissionWriter writer;    // every frame committed before it is acknowledged
+  pipeline::FrameIngest ingest;           // the one pipeline, shared with replay
+  planning::CellPresenceLayers presence;  // layer queries, with presence predicted for instants
+  std::shared_ptr<const Clock> clock;     // the store's: one "now" for the whole process
 };
 
 }  // namespace cleanmap::api

@@ -12,9 +12,9 @@
 
 namespace cleanmap::api {
 
-using mapstore::CellIndex;
-using mapstore::GridGeometry;
-using mapstore::kCellsPerTile;
+using geometry::CellIndex;
+using geometry::GridGeometry;
+using geometry::kCellsPerTile;
 
 namespace {
 
@@ -43,7 +43,7 @@ constexpr size_t kPercentileSample = 1 << 14;
 
 }  // namespace
 
-Heatmap RenderHeatmap(const mapstore::TiledLayer& layer, const GridGeometry& /*geometry*/,
+Heatmap RenderHeatmap(const maps::TiledLayer& layer, const GridGeometry& /*geometry*/,
                       const HeatmapOptions& options) {
   if (options.scale < 1 || options.scale > 32) {
     throw InvalidInput("scale must be between 1 and 32 pixels per cell");
@@ -114,18 +114,18 @@ Heatmap RenderHeatmap(const mapstore::TiledLayer& layer, const GridGeometry& /*g
   std::vector<uint8_t> indices(size_t(width_px) * size_t(height_px), 0);
   const double to_level = 254.0 / (out.value_max - out.value_min);
   for (const auto& [t, tile] : layer.tiles()) {
-    for (int r = 0; r < mapstore::kTileCells; ++r) {
-      const int32_t j = t.tj * mapstore::kTileCells + r;
+    for (int r = 0; r < geometry::kTileCells; ++r) {
+      const int32_t j = t.tj * geometry::kTileCells + r;
       if (j < lo.j || j > hi.j) continue;
       const size_t top_row = size_t(int64_t{hi.j} - j) * size_t(scale);
       uint8_t* row = indices.data() + top_row * size_t(width_px);
-      const double* values = tile.data() + r * mapstore::kTileCells;
-      for (int c = 0; c < mapstore::kTileCells; ++c) {
+      const double* values = tile.data() + r * geometry::kTileCells;
+      for (int c = 0; c < geometry::kTileCells; ++c) {
         const double v = values[c];
         if (std::isnan(v)) continue;
         const double level = std::clamp((v - out.value_min) * to_level, 0.0, 254.0);
         const auto index = static_cast<uint8_t>(1 + static_cast<int>(level + 0.5));
-        const size_t col = size_t(int64_t{t.ti} * mapstore::kTileCells + c - lo.i) * size_t(scale);
+        const size_t col = size_t(int64_t{t.ti} * geometry::kTileCells + c - lo.i) * size_t(scale);
         std::fill(row + col, row + col + scale, index);
       }
     }

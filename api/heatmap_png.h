@@ -5,8 +5,8 @@
 #include <optional>
 #include <string>
 
-#include "mapstore/grid_geometry.h"
-#include "mapstore/tiled_layer.h"
+#include "geometry/grid_geometry.h"
+#include "maps/tiled_layer.h"
 
 namespace cleanmap::api {
 
@@ -22,7 +22,7 @@ struct HeatmapOptions {
 
 struct Heatmap {
   std::string png;
-  mapstore::CellIndex min_cell;  // cell at the image's bottom-left
+  geometry::CellIndex min_cell;  // cell at the image's bottom-left
   int width_cells = 0;
   int height_cells = 0;
   double value_min = 0.0;  // value drawn as the darkest viridis colour
@@ -30,7 +30,7 @@ struct Heatmap {
   int known_cells = 0;
 };
 
-Heatmap RenderHeatmap(const mapstore::TiledLayer& layer, const mapstore::GridGeometry& geometry,
+Heatmap RenderHeatmap(const maps::TiledLayer& layer, const geometry::GridGeometry& geometry,
                       const HeatmapOptions& options = {});
 
 }  // namespace cleanmap::api

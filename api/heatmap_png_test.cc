@@ -10,8 +10,8 @@
 namespace cleanmap::api {
 namespace {
 
-using mapstore::GridGeometry;
-using mapstore::TiledLayer;
+using geometry::GridGeometry;
+using maps::TiledLayer;
 
 cv::Mat Decode(const std::string& png) {
   std::vector<uint8_t> bytes(png.begin(), png.end());
@@ -26,7 +26,7 @@ TEST(HeatmapPngTest, OnePixelPerCellWithYUpAndTransparentUnknowns) {
   const Heatmap map = RenderHeatmap(layer, GridGeometry(0.2));
   EXPECT_EQ(map.width_cells, 4);
   EXPECT_EQ(map.height_cells, 5);
-  EXPECT_EQ(map.min_cell, (mapstore::CellIndex{-2, -1}));
+  EXPECT_EQ(map.min_cell, (geometry::CellIndex{-2, -1}));
   EXPECT_EQ(map.known_cells, 3);
   const cv::Mat img = Decode(map.png);
   ASSERT_EQ(img.type(), CV_8UC4);

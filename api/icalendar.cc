@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "mapstore/time_format.h"
+#include "common/time_format.h"
 
 namespace cleanmap::api {
 namespace {
@@ -11,7 +11,7 @@ namespace {
 // 20261207T093000Z
 std::string IcalTime(double t) {
   std::string out;
-  for (char c : mapstore::FormatRfc3339(std::floor(t))) {
+  for (char c : FormatRfc3339(std::floor(t))) {
     if (c != '-' && c != ':') out += c;
   }
   return out;
@@ -49,7 +49,7 @@ void AddLine(std::string* out, const std::string& line) {
 
 }  // namespace
 
-std::string ScheduleToICalendar(const std::string& site_id, const mapstore::DaySchedule& plan,
+std::string ScheduleToICalendar(const std::string& site_id, const planning::DaySchedule& plan,
                                 double stamp) {
   std::string out;
   AddLine(&out, "BEGIN:VCALENDAR");
@@ -71,7 +71,7 @@ std::string ScheduleToICalendar(const std::string& site_id, const mapstore::DayS
     AddLine(&out, "SUMMARY:" + EscapeText("Clean " + w.zone + " (" + site_id + ")"));
     AddLine(&out,
             "DESCRIPTION:" + EscapeText(std::string(people) + " people expected (model: " +
-                                        mapstore::ToString(w.window.model) + ", confidence " +
+                                        ToString(w.window.model) + ", confidence " +
                                         std::to_string(w.window.confidence).substr(0, 4) + ")"));
     AddLine(&out, "CATEGORIES:CLEANING");
     AddLine(&out, "TRANSP:OPAQUE");

@@ -4,13 +4,13 @@
 
 #include <string>
 
-#include "mapstore/schedule.h"
+#include "planning/schedule.h"
 
 namespace cleanmap::api {
 
 // `stamp` is the DTSTAMP (when the calendar was made); UIDs are stable for a site, day and zone
 // so that a re-planned day replaces its events in the receiving calendar.
-std::string ScheduleToICalendar(const std::string& site_id, const mapstore::DaySchedule& plan,
+std::string ScheduleToICalendar(const std::string& site_id, const planning::DaySchedule& plan,
                                 double stamp);
 
 }  // namespace cleanmap::api

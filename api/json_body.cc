@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "common/errors.h"
-#include "mapstore/time_format.h"
+#include "common/time_format.h"
 
 namespace cleanmap::api {
 
@@ -57,7 +57,7 @@ double RequireInstant(const json& object, const char* key, const std::string& wh
   const json& v = Field(object, key, where);
   if (v.is_number() && std::isfinite(v.get<double>())) return v.get<double>();
   if (v.is_string()) {
-    if (const auto t = mapstore::ParseRfc3339(v.get<std::string>())) return *t;
+    if (const auto t = ParseRfc3339(v.get<std::string>())) return *t;
   }
   throw InvalidInput(where + "/" + key + " must be an RFC 3339 time or Unix seconds");
 }
@@ -74,8 +74,8 @@ std::string RequireString(const json& object, const char* key, const std::string
   return v.get<std::string>();
 }
 
-std::vector<mapstore::Pose> ParsePoses(const json& body) {
-  std::vector<mapstore::Pose> poses;
+std::vector<maps::Pose> ParsePoses(const json& body) {
+  std::vector<maps::Pose> poses;
   for (size_t k = 0; k < RequireArray(body, "").size(); ++k) {
     const std::string at = "/" + std::to_string(k);
     const json& p = body[k];
@@ -95,7 +95,7 @@ DetectionBatch ParseDetections(const json& body) {
     const std::string at = "/detections/" + std::to_string(k);
     const json& d = list[k];
     if (!d.is_object()) throw InvalidInput(at + " must be an object");
-    mapstore::Detection out;
+    maps::Detection out;
     out.t = RequireInstant(d, "t", at);
     const bool polar = d.contains("range") || d.contains("bearing");
     if (polar == (d.contains("x") || d.contains("y"))) {
@@ -122,12 +122,12 @@ DetectionBatch ParseDetections(const json& body) {
   return batch;
 }
 
-std::vector<mapstore::Track> ParseTracks(const json& body) {
-  std::vector<mapstore::Track> tracks;
+std::vector<maps::Track> ParseTracks(const json& body) {
+  std::vector<maps::Track> tracks;
   for (size_t k = 0; k < RequireArray(body, "").size(); ++k) {
     const std::string at = "/" + std::to_string(k);
     const json& t = body[k];
-    mapstore::Track track;
+    maps::Track track;
     const json& id = Field(t, "track_id", at);
     if (id.is_string()) {
       track.id = id.get<std::string>();
@@ -148,8 +148,8 @@ std::vector<mapstore::Track> ParseTracks(const json& body) {
   return tracks;
 }
 
-std::vector<mapstore::DirtObservation> ParseDirt(const json& body) {
-  std::vector<mapstore::DirtObservation> dirt;
+std::vector<maps::DirtObservation> ParseDirt(const json& body) {
+  std::vector<maps::DirtObservation> dirt;
   for (size_t k = 0; k < RequireArray(body, "").size(); ++k) {
     const std::string at = "/" + std::to_string(k);
     const json& o = body[k];
@@ -161,8 +161,8 @@ std::vector<mapstore::DirtObservation> ParseDirt(const json& body) {
   return dirt;
 }
 
-mapstore::Zone ParseZone(const json& body) {
-  mapstore::Zone zone;
+maps::Zone ParseZone(const json& body) {
+  maps::Zone zone;
   zone.name = RequireString(body, "name", "");
   const json& polygon = RequireArray(Field(body, "polygon", ""), "/polygon");
   for (size_t k = 0; k < polygon.size(); ++k) {
@@ -182,8 +182,8 @@ mapstore::Zone ParseZone(const json& body) {
   return zone;
 }
 
-mapstore::Site ParseSite(const json& body) {
-  mapstore::Site site;
+maps::Site ParseSite(const json& body) {
+  maps::Site site;
   site.id = RequireString(body, "id", "");
   site.timezone = RequireString(body, "timezone", "");
   if (body.contains("name")) site.name = RequireString(body, "name", "");
@@ -198,17 +198,15 @@ mapstore::Site ParseSite(const json& body) {
   return site;
 }
 
-json InstantToJson(std::optional<double> t) {
-  return t ? json(mapstore::FormatRfc3339(*t)) : json(nullptr);
-}
+json InstantToJson(std::optional<double> t) { return t ? json(FormatRfc3339(*t)) : json(nullptr); }
 
-json SiteToJson(const mapstore::Site& site) {
+json SiteToJson(const maps::Site& site) {
   return {{"id", site.id},
           {"name", site.name},
           {"timezone", site.timezone},
           {"cell_size", site.cell_size},
           {"slot_minutes", site.slot_minutes},
-          {"slot_count", mapstore::kMinutesPerWeek / site.slot_minutes}};
+          {"slot_count", maps::kMinutesPerWeek / site.slot_minutes}};
 }
 
 json MissionToJson(const mapstore::MissionSummary& s) {
@@ -226,7 +224,7 @@ json MissionToJson(const mapstore::MissionSummary& s) {
           {"detections", s.detection_count}};
 }
 
-json ZoneToJson(const mapstore::Zone& zone) {
+json ZoneToJson(const maps::Zone& zone) {
   json polygon = json::array();
   for (const auto& p : zone.polygon) polygon.push_back({p.x, p.y});
   return {{"name", zone.name}, {"polygon", polygon}};

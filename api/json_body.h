@@ -21,24 +21,24 @@ std::optional<double> OptionalInstant(const nlohmann::json& object, const char* 
                                       const std::string& where);
 std::string RequireString(const nlohmann::json& object, const char* key, const std::string& where);
 
-std::vector<mapstore::Pose> ParsePoses(const nlohmann::json& body);
-std::vector<mapstore::Track> ParseTracks(const nlohmann::json& body);
+std::vector<maps::Pose> ParsePoses(const nlohmann::json& body);
+std::vector<maps::Track> ParseTracks(const nlohmann::json& body);
 
 // {"detector": name, "detections": [{t, x, y} | {t, range, bearing, sensor: {x, y, yaw}}, ...]}
 // with optional z and probability; range/bearing detections are placed in the map frame and keep
 // their sensor pose.
 struct DetectionBatch {
   std::string detector;
-  std::vector<mapstore::Detection> detections;
+  std::vector<maps::Detection> detections;
 };
 DetectionBatch ParseDetections(const nlohmann::json& body);
-std::vector<mapstore::DirtObservation> ParseDirt(const nlohmann::json& body);
-mapstore::Zone ParseZone(const nlohmann::json& body);
-mapstore::Site ParseSite(const nlohmann::json& body);
+std::vector<maps::DirtObservation> ParseDirt(const nlohmann::json& body);
+maps::Zone ParseZone(const nlohmann::json& body);
+maps::Site ParseSite(const nlohmann::json& body);
 
-nlohmann::json SiteToJson(const mapstore::Site& site);
+nlohmann::json SiteToJson(const maps::Site& site);
 nlohmann::json MissionToJson(const mapstore::MissionSummary& summary);
-nlohmann::json ZoneToJson(const mapstore::Zone& zone);
+nlohmann::json ZoneToJson(const maps::Zone& zone);
 nlohmann::json InstantToJson(std::optional<double> t);
 
 // JSON body with status.

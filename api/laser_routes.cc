@@ -5,9 +5,8 @@
 #include "api/json_body.h"
 #include "api/routes.h"
 #include "common/errors.h"
-#include "mapstore/time_format.h"
-#include "perception/common/frames.h"
-#include "pipeline/leg_detections.h"
+#include "common/time_format.h"
+#include "geometry/frames.h"
 
 namespace cleanmap::api {
 namespace {
@@ -69,37 +68,28 @@ void AddLaserRoutes(Router& router, ApiContext& context) {
                 if (!body.contains("pose") || !body["pose"].is_object()) {
                   throw InvalidInput("/pose must be an object {x, y, yaw}: the robot's pose");
                 }
-                const perception::Pose2D pose{RequireNumber(body["pose"], "x", "/pose"),
-                                              RequireNumber(body["pose"], "y", "/pose"),
-                                              RequireNumber(body["pose"], "yaw", "/pose")};
+                const geometry::Pose2D pose{RequireNumber(body["pose"], "x", "/pose"),
+                                            RequireNumber(body["pose"], "y", "/pose"),
+                                            RequireNumber(body["pose"], "yaw", "/pose")};
                 perception::LaserScan scan = ParseScan(body);
                 scan.t = t;
-                if (!context.store.FindMission(mission)) {
-                  throw NotFound("no mission '" + mission + "'");
-                }
-                const auto people = context.LegDetector()->DetectPeople(scan);
-                const Eigen::Isometry3d map_from_laser =
-                    perception::MapFromSensor(pose, context.config.laser_extrinsics);
-                const std::vector<mapstore::Detection> detections =
-                    pipeline::LegDetectionsInMap(people, map_from_laser, t);
-                const mapstore::Pose robot{t, pose.x, pose.y, pose.yaw};
-                context.store.AddSensorFrame(mission, "legs", robot, detections);  // committed
-                context.tracking.OnDetections(mission, "legs", detections);
+                const pipeline::PerceivedScan found =
+                    context.ingest.LaserScanFrame(mission, t, pose, scan);
                 context.metrics.CountIngest("laser_scans", 1);
                 context.metrics.CountIngest("leg_detections",
-                                            static_cast<double>(detections.size()));
+                                            static_cast<double>(found.detections.size()));
                 return JsonResponse({{"mission", mission},
-                                     {"t", mapstore::FormatRfc3339(t)},
+                                     {"t", FormatRfc3339(t)},
                                      {"frame", "map"},
                                      {"beams", scan.ranges.size()},
-                                     {"people", PeopleToJson(people, map_from_laser)}});
+                                     {"people", PeopleToJson(found.people, found.map_from_laser)}});
               }});
 
   // Stateless: people in the laser frame.
   router.Add({"POST", "/api/v1/perception/scan2d", kRobots, context.config.max_body_bytes,
               [&context](const ApiRequest& r) {
                 const perception::LaserScan scan = ParseScan(ParseJsonBody(r));
-                const auto people = context.LegDetector()->DetectPeople(scan);
+                const auto people = context.ingest.LegDetector()->DetectPeople(scan);
                 return JsonResponse(
                     {{"frame", "laser"},
                      {"beams", scan.ranges.size()},

@@ -9,9 +9,9 @@
 #include "api/json_body.h"
 #include "api/routes.h"
 #include "common/errors.h"
+#include "common/time_format.h"
+#include "maps/time_slots.h"
 #include "mapstore/limits.h"
-#include "mapstore/time_format.h"
-#include "mapstore/time_slots.h"
 
 namespace cleanmap::api {
 namespace {
@@ -19,8 +19,8 @@ namespace {
 using nlohmann::json;
 
 struct Selection {
-  mapstore::Site site;
-  mapstore::LayerName layer = mapstore::LayerName::kPresence;
+  maps::Site site;
+  maps::LayerName layer = maps::LayerName::kPresence;
   mapstore::LayerSelector selector;
   json selector_json;
   std::string cache_key;  // identifies the selection (not the data version)
@@ -33,7 +33,7 @@ Selection Select(ApiContext& context, const ApiRequest& r) {
   s.site = snapshot.site;
   s.data_version = snapshot.data_version;
   const std::string& layer = r.path_params.at("layer");
-  const auto name = mapstore::ParseLayerName(layer);
+  const auto name = maps::ParseLayerName(layer);
   if (!name) {
     throw ApiError(404, "Not found",
                    "no layer '" + layer +
@@ -52,33 +52,31 @@ Selection Select(ApiContext& context, const ApiRequest& r) {
   const auto model_name = r.Query("model");
   if (model_name && !at) throw InvalidInput("?model= goes with ?at=");
   if (at) {
-    const auto t = mapstore::ParseInstant(*at);
+    const auto t = ParseInstant(*at);
     if (!t || !mapstore::ValidInstant(*t)) {
       throw InvalidInput("?at= must be an RFC 3339 time or Unix seconds, got '" + *at + "'");
     }
-    if (s.layer != mapstore::LayerName::kPresence) {
+    if (s.layer != maps::LayerName::kPresence) {
       throw InvalidInput("?at= predicts the presence layer only");
     }
-    s.selector.at = *t;
+    auto model_kind = maps::CellPresenceModel::kBest;
     if (model_name) {
-      const auto model = mapstore::ParseCellPresenceModel(*model_name);
-      if (!model)
+      const auto parsed = maps::ParseCellPresenceModel(*model_name);
+      if (!parsed)
         throw InvalidInput("?model= is histogram, fremen or best, not '" + *model_name + "'");
-      s.selector.model = *model;
+      model_kind = *parsed;
     }
-    const char* model = mapstore::ToString(s.selector.model);
-    s.selector_json = {{"at", mapstore::FormatRfc3339(*t)}, {"model", model}};
+    s.selector = mapstore::LayerSelector::At(*t, model_kind);
+    const char* model = ToString(model_kind);
+    s.selector_json = {{"at", FormatRfc3339(*t)}, {"model", model}};
     s.cache_key = "at=" + std::to_string(*t) + "&model=" + model;
     return s;
   }
   if (slot) {
-    const mapstore::SlotScheme scheme(s.site.timezone, s.site.slot_minutes);
+    const maps::SlotScheme scheme(s.site.timezone, s.site.slot_minutes);
     std::optional<int> index;
     if (*slot == "now") {
-      const double now =
-          std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-              .count();
-      index = scheme.SlotAt(now);
+      index = scheme.SlotAt(context.clock->Now());
     } else {
       index = scheme.ParseLabel(*slot);
     }
@@ -87,11 +85,11 @@ Selection Select(ApiContext& context, const ApiRequest& r) {
                          scheme.Label(0) + " .. " + scheme.Label(scheme.slot_count() - 1) +
                          ", or now)");
     }
-    s.selector.slot = *index;
+    s.selector = mapstore::LayerSelector::Slot(*index);
     s.selector_json = {{"slot", scheme.Label(*index)}};
     s.cache_key = "slot=" + std::to_string(*index);
   } else {
-    s.selector.mission_id = *mission;
+    s.selector = mapstore::LayerSelector::Mission(*mission);
     s.selector_json = {{"mission", *mission}};
     s.cache_key = "mission=" + *mission;
   }
@@ -109,32 +107,32 @@ std::optional<double> OptionalNumber(const ApiRequest& r, const std::string& nam
   return v;
 }
 
-const char* UnitOf(mapstore::LayerName layer, bool per_mission) {
+const char* UnitOf(maps::LayerName layer, bool per_mission) {
   switch (layer) {
-    case mapstore::LayerName::kPasses:
+    case maps::LayerName::kPasses:
       return "trajectories";
-    case mapstore::LayerName::kPersonSeconds:
-    case mapstore::LayerName::kObservedSeconds:
+    case maps::LayerName::kPersonSeconds:
+    case maps::LayerName::kObservedSeconds:
       return "s";
-    case mapstore::LayerName::kPresence:
+    case maps::LayerName::kPresence:
       return "people";
-    case mapstore::LayerName::kDirt:
+    case maps::LayerName::kDirt:
       return per_mission ? "state (1 dirty, 0 clean)" : "fraction of missions dirty";
-    case mapstore::LayerName::kDirtObserved:
-    case mapstore::LayerName::kDirtDirty:
+    case maps::LayerName::kDirtObserved:
+    case maps::LayerName::kDirtDirty:
       return "missions";
-    case mapstore::LayerName::kDirtScore:
+    case maps::LayerName::kDirtScore:
       return "score";
   }
   return "";
 }
 
-json GridMetadata(const Selection& s, mapstore::CellIndex min_cell, int width, int height) {
-  const mapstore::GridGeometry geometry(s.site.cell_size);
-  const mapstore::Position origin = geometry.CellOrigin(min_cell);
+json GridMetadata(const Selection& s, geometry::CellIndex min_cell, int width, int height) {
+  const geometry::GridGeometry geometry(s.site.cell_size);
+  const geometry::Position origin = geometry.CellOrigin(min_cell);
   json j = {{"site", s.site.id},
-            {"layer", std::string(mapstore::ToString(s.layer))},
-            {"unit", UnitOf(s.layer, s.selector.mission_id.has_value())},
+            {"layer", std::string(ToString(s.layer))},
+            {"unit", UnitOf(s.layer, s.selector.mission_id() != nullptr)},
             {"frame", "map"},
             {"cell_size", s.site.cell_size},
             {"origin", {{"x", origin.x}, {"y", origin.y}}},
@@ -169,16 +167,16 @@ ApiResponse HeatmapResponse(ApiContext& context, const ApiRequest& r, bool want_
   options.value_max = OptionalNumber(r, "max");
   options.max_pixels = static_cast<int>(context.config.max_heatmap_pixels);
   const int64_t version = s.data_version;
-  const std::string key = s.site.id + "|" + std::string(mapstore::ToString(s.layer)) + "|" +
-                          s.cache_key + "|" + std::to_string(options.scale) + "|" +
-                          r.Query("min").value_or("") + "|" + r.Query("max").value_or("");
+  const std::string key = s.site.id + "|" + std::string(ToString(s.layer)) + "|" + s.cache_key +
+                          "|" + std::to_string(options.scale) + "|" + r.Query("min").value_or("") +
+                          "|" + r.Query("max").value_or("");
   const std::string etag =
       "\"v" + std::to_string(version) + "-" + Hex64(std::hash<std::string>{}(key)) + "\"";
   auto rendered = context.heatmaps.Find(key);
   if (!rendered || rendered->etag != etag) {
-    const mapstore::GridGeometry geometry(s.site.cell_size);
+    const geometry::GridGeometry geometry(s.site.cell_size);
     const Heatmap map =
-        RenderHeatmap(context.store.QueryLayer(s.site.id, s.layer, s.selector), geometry, options);
+        RenderHeatmap(context.presence.Query(s.site.id, s.layer, s.selector), geometry, options);
     json meta = GridMetadata(s, map.min_cell, map.width_cells, map.height_cells);
     meta["scale"] = options.scale;
     meta["colormap"] = "viridis";
@@ -190,7 +188,7 @@ ApiResponse HeatmapResponse(ApiContext& context, const ApiRequest& r, bool want_
     fresh->etag = etag;
     fresh->png = map.png;
     fresh->metadata_json = meta.dump();
-    const mapstore::Position origin = geometry.CellOrigin(map.min_cell);
+    const geometry::Position origin = geometry.CellOrigin(map.min_cell);
     fresh->headers = {{"X-Cleanmap-Origin-X", Number(origin.x)},
                       {"X-Cleanmap-Origin-Y", Number(origin.y)},
                       {"X-Cleanmap-Cell-Size", Number(s.site.cell_size)},
@@ -226,12 +224,11 @@ void AddLayerRoutes(Router& router, ApiContext& context) {
   router.Add(
       {"GET", "/api/v1/sites/{site}/layers/{layer}", kReaders, 0, [&context](const ApiRequest& r) {
          const Selection s = Select(context, r);
-         const mapstore::TiledLayer values =
-             context.store.QueryLayer(s.site.id, s.layer, s.selector);
-         const mapstore::GridGeometry geometry(s.site.cell_size);
-         mapstore::CellIndex lo{std::numeric_limits<int32_t>::max(),
+         const maps::TiledLayer values = context.presence.Query(s.site.id, s.layer, s.selector);
+         const geometry::GridGeometry geometry(s.site.cell_size);
+         geometry::CellIndex lo{std::numeric_limits<int32_t>::max(),
                                 std::numeric_limits<int32_t>::max()};
-         mapstore::CellIndex hi{std::numeric_limits<int32_t>::min(),
+         geometry::CellIndex hi{std::numeric_limits<int32_t>::min(),
                                 std::numeric_limits<int32_t>::min()};
          if (const auto bbox = r.Query("bbox")) {
            double v[4];
@@ -251,9 +248,9 @@ void AddLayerRoutes(Router& router, ApiContext& context) {
            hi = geometry.CellOf({v[2], v[3]});
          } else {
            for (const auto& [t, tile] : values.tiles()) {
-             for (int k = 0; k < mapstore::kCellsPerTile; ++k) {
+             for (int k = 0; k < geometry::kCellsPerTile; ++k) {
                if (std::isnan(tile[k])) continue;
-               const auto c = mapstore::GridGeometry::CellAt(t, k);
+               const auto c = geometry::GridGeometry::CellAt(t, k);
                lo = {std::min(lo.i, c.i), std::min(lo.j, c.j)};
                hi = {std::max(hi.i, c.i), std::max(hi.j, c.j)};
              }

@@ -3,7 +3,7 @@
 #include "api/json_body.h"
 #include "api/routes.h"
 #include "common/errors.h"
-#include "mapstore/time_format.h"
+#include "common/time_format.h"
 
 namespace cleanmap::api {
 namespace {
@@ -11,21 +11,21 @@ namespace {
 using nlohmann::json;
 
 json ModelsToJson(ApiContext& context) {
-  const int64_t active = context.lidar.active_version();
+  const int64_t active = context.ingest.lidar_models().active_version();
   json versions = json::array();
   versions.push_back({{"version", 0},
                       {"active", active == 0},
                       {"source", "shipped"},
-                      {"model", context.config.lidar.model_path}});
+                      {"model", context.ingest.config().lidar.model_path}});
   for (const auto& m : context.store.ListModels(pipeline::kLidarModelKind)) {
     json v = {{"version", m.version},
               {"active", m.version == active},
-              {"created", mapstore::FormatRfc3339(m.created_at)}};
+              {"created", FormatRfc3339(m.created_at)}};
     const json metadata = json::parse(m.metadata, nullptr, false);
     if (metadata.is_object()) v.update(metadata);
     versions.push_back(v);
   }
-  const pipeline::LearningStatus s = context.learner.Status();
+  const pipeline::LearningStatus s = context.ingest.learner().Status();
   json rounds = json::array();
   for (const auto& round : s.rounds) {
     rounds.push_back({{"round", round.round},
@@ -63,11 +63,7 @@ void AddModelRoutes(Router& router, ApiContext& context) {
              !body["version"].is_number_integer() || body["version"].get<int64_t>() < 0) {
            throw InvalidInput("/version must be a model version (0: the shipped model)");
          }
-         try {
-           context.lidar.Activate(body["version"].get<int64_t>());
-         } catch (const pipeline::ModelUnavailable& e) {
-           throw ApiError(503, "Detector unavailable", e.what());
-         }
+         context.ingest.lidar_models().Activate(body["version"].get<int64_t>());
          return JsonResponse(ModelsToJson(context));
        }});
 }

@@ -7,7 +7,7 @@
 #include "api/json_body.h"
 #include "api/routes.h"
 #include "common/errors.h"
-#include "mapstore/time_format.h"
+#include "common/time_format.h"
 #include "perception/lidar/cloud_io.h"
 #include "perception/lidar/detection_json.h"
 
@@ -55,48 +55,24 @@ void AddPerceptionRoutes(Router& router, ApiContext& context) {
          const std::string& mission = r.path_params.at("mission");
          const auto t_text = r.Query("t");
          if (!t_text) throw InvalidInput("?t= (the frame's time, RFC 3339) is required");
-         const auto t = mapstore::ParseInstant(*t_text);
+         const auto t = ParseInstant(*t_text);
          if (!t) throw InvalidInput("?t= must be an RFC 3339 time, got '" + *t_text + "'");
-         const perception::Pose2D pose{RequireQueryNumber(r, "x"), RequireQueryNumber(r, "y"),
-                                       RequireQueryNumber(r, "yaw")};
-         if (!context.store.FindMission(mission)) {
-           throw NotFound("no mission '" + mission + "'");
-         }
+         const geometry::Pose2D pose{RequireQueryNumber(r, "x"), RequireQueryNumber(r, "y"),
+                                     RequireQueryNumber(r, "yaw")};
          perception::CloudReadStats stats;
-         const perception::LidarCloud cloud = ReadCloudBody(r, &stats);
-         const auto candidates = context.LidarDetector()->Candidates(cloud);
-         const Eigen::Isometry3d map_from_sensor =
-             perception::MapFromSensor(pose, context.config.lidar_extrinsics);
-         std::vector<mapstore::Detection> detections;
-         std::vector<pipeline::LearningCandidate> learning;
+         perception::LidarCloud cloud = ReadCloudBody(r, &stats);
+         const size_t points = cloud.size();
+         const auto frame = context.ingest.LidarFrame(mission, *t, pose, std::move(cloud));
          nlohmann::json list = nlohmann::json::array();
-         for (const auto& c : candidates) {
-           const Eigen::Vector3d p = map_from_sensor * c.centroid.cast<double>();
-           learning.push_back({c.features, p.x(), p.y()});
-           if (!c.is_person) continue;
-           detections.push_back({*t, p.x(), p.y(), p.z(), c.probability});
-           list.push_back(
-               {{"x", p.x()}, {"y", p.y()}, {"z", p.z()}, {"probability", c.probability}});
+         for (const auto& p : frame.people) {
+           list.push_back({{"x", p.x}, {"y", p.y}, {"z", p.z}, {"probability", p.probability}});
          }
-         const mapstore::Pose robot{*t, pose.x, pose.y, pose.yaw};
-         context.store.AddSensorFrame(mission, "lidar", robot, detections);  // committed here
-         const std::string site = context.store.FindMission(mission)->site_id;
-         if (context.static_maps.WantsFrame(site)) {
-           std::vector<Eigen::Vector3f> points;
-           const Eigen::Isometry3f to_map = map_from_sensor.cast<float>();
-           for (size_t k = 0; k < cloud.size(); k += 4) {
-             points.push_back(to_map * Eigen::Vector3f(cloud[k].x, cloud[k].y, cloud[k].z));
-           }
-           context.static_maps.AddScan(site, points, map_from_sensor.translation());
-         }
-         context.tracking.OnDetections(mission, "lidar", detections);
-         context.learner.AddFrame(mission, *t, learning);
          context.metrics.CountIngest("lidar_frames", 1);
-         context.metrics.CountIngest("lidar_detections", static_cast<double>(detections.size()));
+         context.metrics.CountIngest("lidar_detections", static_cast<double>(frame.people.size()));
          return JsonResponse({{"mission", mission},
-                              {"t", mapstore::FormatRfc3339(*t)},
+                              {"t", FormatRfc3339(*t)},
                               {"frame", "map"},
-                              {"points", cloud.size()},
+                              {"points", points},
                               {"detections", list}});
        }});
 
@@ -105,7 +81,7 @@ void AddPerceptionRoutes(Router& router, ApiContext& context) {
                 perception::CloudReadStats stats;
                 const perception::LidarCloud cloud = ReadCloudBody(r, &stats);
                 const bool candidates = r.Query("candidates").value_or("") == "true";
-                const auto detector = context.LidarDetector();
+                const auto detector = context.ingest.LidarDetector();
                 const auto found = detector->Candidates(cloud);
                 nlohmann::json j = {
                     {"frame", "sensor"},

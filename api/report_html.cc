@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "api/heatmap_png.h"
-#include "mapstore/time_format.h"
+#include "common/time_format.h"
 
 namespace cleanmap::api {
 namespace {
@@ -64,13 +64,13 @@ std::string Image(const std::string& png, const std::string& alt) {
 
 }  // namespace
 
-std::string MissionReportHtml(mapstore::MapStore& store, const mapstore::MissionReport& r) {
+std::string MissionReportHtml(mapstore::MapStore& store, const planning::MissionReport& r) {
   const auto& m = r.summary.mission;
-  const mapstore::Site site = store.GetSite(m.site_id);
-  const mapstore::GridGeometry geometry(site.cell_size);
+  const maps::Site site = store.GetSite(m.site_id);
+  const geometry::GridGeometry geometry(site.cell_size);
   // Coverage map: walls and shelves 0.5, swept floor 0, dirt spots 1 (viridis: teal, purple,
   // yellow), the rest transparent.
-  mapstore::TiledLayer map(std::numeric_limits<double>::quiet_NaN());
+  maps::TiledLayer map(std::numeric_limits<double>::quiet_NaN());
   if (const auto walls = store.GetStaticMap(m.site_id)) {
     for (int32_t j = walls->j0; j < walls->j0 + walls->height; ++j) {
       for (int32_t i = walls->i0; i < walls->i0 + walls->width; ++i) {
@@ -79,19 +79,19 @@ std::string MissionReportHtml(mapstore::MapStore& store, const mapstore::Mission
     }
   }
   for (const auto& [t, tile] : r.coverage.tiles()) {
-    for (int k = 0; k < mapstore::kCellsPerTile; ++k) {
+    for (int k = 0; k < geometry::kCellsPerTile; ++k) {
       if (!std::isnan(tile[static_cast<size_t>(k)])) {
-        map.At({t.ti * mapstore::kTileCells + k % mapstore::kTileCells,
-                t.tj * mapstore::kTileCells + k / mapstore::kTileCells}) = 0.0;
+        map.At({t.ti * geometry::kTileCells + k % geometry::kTileCells,
+                t.tj * geometry::kTileCells + k / geometry::kTileCells}) = 0.0;
       }
     }
   }
-  const auto dirt = store.ReadMissionLayer(m.id, mapstore::StoredLayer::kDirtState);
+  const auto dirt = store.ReadMissionLayer(m.id, maps::StoredLayer::kDirtState);
   for (const auto& [t, tile] : dirt.tiles()) {
-    for (int k = 0; k < mapstore::kCellsPerTile; ++k) {
+    for (int k = 0; k < geometry::kCellsPerTile; ++k) {
       if (tile[static_cast<size_t>(k)] == 1.0) {
-        map.At({t.ti * mapstore::kTileCells + k % mapstore::kTileCells,
-                t.tj * mapstore::kTileCells + k / mapstore::kTileCells}) = 1.0;
+        map.At({t.ti * geometry::kTileCells + k % geometry::kTileCells,
+                t.tj * geometry::kTileCells + k / geometry::kTileCells}) = 1.0;
       }
     }
   }
@@ -105,7 +105,7 @@ std::string MissionReportHtml(mapstore::MapStore& store, const mapstore::Mission
   HeatmapOptions people;
   people.scale = 3;
   people.max_pixels = 2048 * 2048;
-  const auto person_seconds = store.ReadMissionLayer(m.id, mapstore::StoredLayer::kPersonSeconds);
+  const auto person_seconds = store.ReadMissionLayer(m.id, maps::StoredLayer::kPersonSeconds);
   const std::string people_png =
       person_seconds.tiles().empty() ? "" : RenderHeatmap(person_seconds, geometry, people).png;
 
@@ -122,8 +122,8 @@ std::string MissionReportHtml(mapstore::MapStore& store, const mapstore::Mission
   h << "<h1>Mission " << Escape(m.id) << "</h1>\n<table>"
     << "<tr><th>site</th><td>" << Escape(site.name) << "</td></tr>"
     << "<tr><th>robot</th><td>" << Escape(m.robot) << "</td></tr>"
-    << "<tr><th>start</th><td>" << (m.start_t ? mapstore::FormatRfc3339(*m.start_t) : "-")
-    << "</td></tr><tr><th>end</th><td>" << (m.end_t ? mapstore::FormatRfc3339(*m.end_t) : "-")
+    << "<tr><th>start</th><td>" << (m.start_t ? FormatRfc3339(*m.start_t) : "-")
+    << "</td></tr><tr><th>end</th><td>" << (m.end_t ? FormatRfc3339(*m.end_t) : "-")
     << "</td></tr><tr><th>duration</th><td>" << Fixed(r.duration_s / 60, 1) << " min</td></tr>"
     << "<tr><th>path</th><td>" << Fixed(r.path_length_m, 1) << " m</td></tr>"
     << "<tr><th>area swept</th><td>" << Fixed(r.covered_m2, 1) << " m&sup2;</td></tr>"

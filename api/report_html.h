@@ -5,12 +5,12 @@
 #include <string>
 
 #include "mapstore/map_store.h"
-#include "mapstore/mission_report.h"
+#include "planning/mission_report.h"
 
 namespace cleanmap::api {
 
 // Renders the coverage map (swept cells over the site's static map, dirt spots) and the
 // mission's person-seconds heatmap from the store, and the page around them.
-std::string MissionReportHtml(mapstore::MapStore& store, const mapstore::MissionReport& report);
+std::string MissionReportHtml(mapstore::MapStore& store, const planning::MissionReport& report);
 
 }  // namespace cleanmap::api

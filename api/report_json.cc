@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "api/json_body.h"
-#include "mapstore/time_format.h"
+#include "common/time_format.h"
 
 namespace cleanmap::api {
 namespace {
@@ -14,7 +14,7 @@ json NumberOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr);
 
 }  // namespace
 
-json MissionReportToJson(const mapstore::MissionReport& r) {
+json MissionReportToJson(const planning::MissionReport& r) {
   json zones = json::array();
   for (const auto& z : r.zones) {
     zones.push_back({{"zone", z.zone},
@@ -35,7 +35,7 @@ json MissionReportToJson(const mapstore::MissionReport& r) {
                        {"length_m", o.length},
                        {"height_m", o.height},
                        {"sightings", o.sightings},
-                       {"first_seen", mapstore::FormatRfc3339(o.first_t)}});
+                       {"first_seen", FormatRfc3339(o.first_t)}});
   }
   const auto& m = r.summary.mission;
   return {{"mission", m.id},

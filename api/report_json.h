@@ -4,10 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "mapstore/mission_report.h"
+#include "planning/mission_report.h"
 
 namespace cleanmap::api {
 
-nlohmann::json MissionReportToJson(const mapstore::MissionReport& report);
+nlohmann::json MissionReportToJson(const planning::MissionReport& report);
 
 }  // namespace cleanmap::api

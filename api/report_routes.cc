@@ -6,8 +6,8 @@
 #include "api/report_json.h"
 #include "api/routes.h"
 #include "common/errors.h"
-#include "mapstore/mission_report.h"
-#include "mapstore/time_format.h"
+#include "common/time_format.h"
+#include "planning/mission_report.h"
 
 namespace cleanmap::api {
 
@@ -19,7 +19,7 @@ void AddReportRoutes(Router& router, ApiContext& context) {
                   throw NotFound("no mission '" + mission + "'");
                 }
                 return JsonResponse(
-                    MissionReportToJson(mapstore::BuildMissionReport(context.store, mission)));
+                    MissionReportToJson(planning::BuildMissionReport(context.store, mission)));
               }});
   router.Add({"GET", "/api/v1/missions/{mission}/report.html", kReaders, 0,
               [&context](const ApiRequest& r) {
@@ -30,7 +30,7 @@ void AddReportRoutes(Router& router, ApiContext& context) {
                 ApiResponse response;
                 response.content_type = "text/html; charset=utf-8";
                 response.body = MissionReportHtml(
-                    context.store, mapstore::BuildMissionReport(context.store, mission));
+                    context.store, planning::BuildMissionReport(context.store, mission));
                 return response;
               }});
 }

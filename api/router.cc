@@ -151,6 +151,8 @@ ApiResponse Router::Dispatch(ApiRequest request) const {
     response = Problem(404, "Not found", e.what(), request.path);
   } catch (const Conflict& e) {
     response = Problem(409, "Conflict", e.what(), request.path);
+  } catch (const ModelUnavailable& e) {
+    response = Problem(503, "Detector unavailable", e.what(), request.path);
   } catch (const StorageError& e) {
     std::cerr << "cleanmap: storage error on " << request.method << " " << request.path << ": "
               << e.what() << "\n";

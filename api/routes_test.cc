@@ -8,12 +8,14 @@
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <set>
 #include <sstream>
 
-#include "mapstore/time_format.h"
+#include "common/clock.h"
+#include "common/time_format.h"
+#include "maps/time_slots.h"
 #include "tests/testing/api_matrix.h"
+#include "tests/testing/api_request.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap::api {
@@ -27,6 +29,7 @@ class RoutesTest : public ::testing::Test {
     mapstore::MapStoreConfig config;
     config.path = dir_.File("map.db");
     config.synchronous_full = false;
+    config.clock = clock_;
     store_ = std::make_unique<mapstore::MapStore>(config);
     context_ = std::make_unique<ApiContext>(*store_, ApiConfig{});
     router_ = BuildRouter(*context_);
@@ -37,22 +40,7 @@ class RoutesTest : public ::testing::Test {
 
   ApiResponse Call(const std::string& method, const std::string& target, const std::string& token,
                    const std::string& body = "", const std::string& type = "application/json") {
-    ApiRequest r;
-    r.method = method;
-    const size_t q = target.find('?');
-    r.path = target.substr(0, q);
-    if (q != std::string::npos) {
-      std::stringstream query(target.substr(q + 1));
-      std::string pair;
-      while (std::getline(query, pair, '&')) {
-        const size_t eq = pair.find('=');
-        r.query.emplace(pair.substr(0, eq), eq == std::string::npos ? "" : pair.substr(eq + 1));
-      }
-    }
-    if (!token.empty()) r.headers["authorization"] = "Bearer " + token;
-    if (!body.empty()) r.headers["content-type"] = type;
-    r.body = body;
-    return router_->Dispatch(r);
+    return router_->Dispatch(testing::MakeRequest(method, target, token, body, type));
   }
   json Json(const ApiResponse& r) { return json::parse(r.body); }
 
@@ -70,6 +58,9 @@ class RoutesTest : public ::testing::Test {
   void Seed() { ASSERT_TRUE(testing::SeedShop(Sender())); }
 
   testing::TempDir dir_{"routes_test"};
+  // Monday 2026-12-07 08:10 UTC for every "now" of the store and the routes.
+  std::shared_ptr<FakeClock> clock_ =
+      std::make_shared<FakeClock>(ParseRfc3339("2026-12-07T08:10:00Z").value());
   std::unique_ptr<mapstore::MapStore> store_;
   std::unique_ptr<ApiContext> context_;
   std::unique_ptr<Router> router_;
@@ -173,7 +164,7 @@ TEST_F(RoutesTest, PlanningAnswers) {
   ASSERT_EQ(Call("POST", "/api/v1/sites/shop/missions", robot_, R"({"id":"quiet"})").status, 201);
   json poses = json::array();
   for (int k = 0; k <= 600; ++k) {
-    poses.push_back({{"t", mapstore::ParseRfc3339("2026-12-07T10:00:00Z").value() + k},
+    poses.push_back({{"t", ParseRfc3339("2026-12-07T10:00:00Z").value() + k},
                      {"x", 2.0},
                      {"y", 1.0},
                      {"yaw", 0.0}});
@@ -243,6 +234,27 @@ TEST_F(RoutesTest, BadInputGetsClearProblemsAndStoresNothing) {
   testing::RunBadInputMatrix(Sender());
   // Nothing of the rejected pose batches was stored.
   EXPECT_EQ(Json(Call("GET", "/api/v1/missions/m2", viewer_))["poses"], 0);
+}
+
+TEST_F(RoutesTest, DefaultsThatMeanNowReadTheInjectedClock) {
+  Seed();
+  // when-to-clean without ?from= starts at the next whole step after now (08:10 -> 08:30).
+  const json when = Json(Call(
+      "GET", "/api/v1/sites/shop/when-to-clean?zone=aisle&duration=PT30M&step=PT30M", viewer_));
+  ASSERT_FALSE(when["candidates"].empty()) << when.dump();
+  std::string earliest = "9999";
+  for (const json& c : when["candidates"])
+    earliest = std::min(earliest, c["start"].get<std::string>());
+  EXPECT_EQ(earliest, "2026-12-07T08:30:00Z");
+  // ?slot=now is the slot the clock is in, in the site's time zone.
+  clock_->Set(ParseRfc3339("2026-12-08T17:45:00Z").value());
+  const json now = Json(Call("GET", "/api/v1/sites/shop/layers/presence?slot=now", viewer_));
+  const maps::SlotScheme scheme(store_->GetSite("shop").timezone, 60);
+  EXPECT_EQ(now["slot"], scheme.Label(scheme.SlotAt(clock_->Now())));
+  // A generated mission id carries the clock's time; a site's creation time is the clock's.
+  const json generated = Json(Call("POST", "/api/v1/sites/shop/missions", robot_));
+  EXPECT_EQ(generated["id"].get<std::string>().rfind("m-20261208T174500Z-", 0), 0u)
+      << generated.dump();
 }
 
 TEST_F(RoutesTest, MissionCreationIsIdempotentAndIdsAreGenerated) {
@@ -401,19 +413,28 @@ TEST_F(RoutesTest, OpenApiDescribesEveryRegisteredRoute) {
   std::istringstream yaml(kOpenApiYaml);
   std::string line, current;
   bool in_paths = false;
-  const std::regex path_line(R"(^  (/\S*):\s*$)"),
-      method_line(R"(^    (get|post|put|patch|delete):)");
-  std::smatch m;
+  // "  /path:" opens a path, "    get:" (post, put, patch, delete) names one of its methods.
+  auto path_of = [](std::string l) -> std::string {
+    while (!l.empty() && (l.back() == ' ' || l.back() == '\t')) l.pop_back();
+    if (l.rfind("  /", 0) != 0 || l.back() != ':') return "";
+    const std::string path = l.substr(2, l.size() - 3);
+    return path.find_first_of(" \t") == std::string::npos ? path : "";
+  };
+  auto method_of = [](const std::string& l) -> std::string {
+    for (const char* m : {"get", "post", "put", "patch", "delete"}) {
+      if (l.rfind(std::string("    ") + m + ":", 0) == 0) return m;
+    }
+    return "";
+  };
   while (std::getline(yaml, line)) {
     if (line == "paths:") {
       in_paths = true;
       continue;
     }
     if (!in_paths) continue;
-    if (std::regex_match(line, m, path_line)) {
-      current = m[1];
-    } else if (std::regex_search(line, m, method_line) && !current.empty()) {
-      std::string method = m[1];
+    if (const std::string path = path_of(line); !path.empty()) {
+      current = path;
+    } else if (std::string method = method_of(line); !method.empty() && !current.empty()) {
       for (char& ch : method) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
       documented[current].insert(method);
     }

@@ -10,6 +10,7 @@ void AddServiceRoutes(Router& router, ApiContext& context) {
   router.Add({"GET", "/readyz", {}, 0, [&context](const ApiRequest&) {
                 try {
                   context.store.CheckWritable();
+                  context.ingest.CheckDetectors();  // loaded once; a frame would need them
                 } catch (const std::exception& e) {
                   return Problem(503, "Not ready", e.what());
                 }

@@ -7,7 +7,7 @@
 #include "api/json_body.h"
 #include "api/routes.h"
 #include "common/errors.h"
-#include "mapstore/time_format.h"
+#include "common/time_format.h"
 
 namespace cleanmap::api {
 namespace {
@@ -15,10 +15,8 @@ namespace {
 using nlohmann::json;
 
 // m-YYYYMMDDTHHMMSSZ-xxxxxx: sortable by creation and unique without coordination.
-std::string NewMissionId() {
-  const double now =
-      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-  std::string stamp = mapstore::FormatRfc3339(std::floor(now));
+std::string NewMissionId(double now) {
+  std::string stamp = FormatRfc3339(std::floor(now));
   std::string compact;
   for (char c : stamp) {
     if (c != '-' && c != ':') compact += c;
@@ -30,7 +28,7 @@ std::string NewMissionId() {
   return "m-" + compact + "-" + suffix;
 }
 
-json MissionRowToJson(const mapstore::Mission& m) {
+json MissionRowToJson(const maps::Mission& m) {
   return {{"id", m.id},
           {"site", m.site_id},
           {"robot", m.robot},
@@ -53,7 +51,7 @@ void AddSiteRoutes(Router& router, ApiContext& context) {
                 return JsonResponse({{"sites", sites}});
               }});
   router.Add({"POST", "/api/v1/sites", kOperators, 0, [&store](const ApiRequest& r) {
-                const mapstore::Site site = ParseSite(ParseJsonBody(r));
+                const maps::Site site = ParseSite(ParseJsonBody(r));
                 store.CreateSite(site);
                 ApiResponse response = JsonResponse(SiteToJson(store.GetSite(site.id)), 201);
                 response.headers.emplace_back("Location", "/api/v1/sites/" + site.id);
@@ -73,12 +71,14 @@ void AddSiteRoutes(Router& router, ApiContext& context) {
          }
          return JsonResponse({{"missions", missions}});
        }});
-  router.Add({"POST", "/api/v1/sites/{site}/missions", kRobots, 0, [&store](const ApiRequest& r) {
-                mapstore::Mission m;
+  router.Add({"POST", "/api/v1/sites/{site}/missions", kRobots, 0,
+              [&store, &context](const ApiRequest& r) {
+                maps::Mission m;
                 m.site_id = r.path_params.at("site");
                 const json body = r.body.empty() ? json::object() : ParseJsonBody(r);
                 if (!body.is_object()) throw InvalidInput("the body must be an object");
-                m.id = body.contains("id") ? RequireString(body, "id", "") : NewMissionId();
+                m.id = body.contains("id") ? RequireString(body, "id", "")
+                                           : NewMissionId(context.clock->Now());
                 if (body.contains("robot")) m.robot = RequireString(body, "robot", "");
                 m.start_t = OptionalInstant(body, "start", "");
                 const bool existed = store.FindMission(m.id).has_value();
@@ -93,16 +93,16 @@ void AddSiteRoutes(Router& router, ApiContext& context) {
          return JsonResponse(MissionToJson(store.GetMissionSummary(MissionOf(r))));
        }});
   router.Add({"POST", "/api/v1/missions/{mission}/poses", kRobots, 0,
-              [&store, &metrics](const ApiRequest& r) {
+              [&context, &metrics](const ApiRequest& r) {
                 const auto poses = ParsePoses(ParseJsonBody(r));
-                store.AddPoses(MissionOf(r), poses);  // returns once committed
+                context.ingest.AddPoses(MissionOf(r), poses);  // returns once committed
                 metrics.CountIngest("poses", static_cast<double>(poses.size()));
                 return JsonResponse({{"mission", MissionOf(r)}, {"accepted", poses.size()}});
               }});
   router.Add({"POST", "/api/v1/missions/{mission}/tracks", kRobots, 0,
-              [&store, &metrics](const ApiRequest& r) {
+              [&context, &metrics](const ApiRequest& r) {
                 const auto tracks = ParseTracks(ParseJsonBody(r));
-                store.AddTracks(MissionOf(r), tracks);
+                context.ingest.AddTracks(MissionOf(r), tracks);
                 size_t points = 0;
                 for (const auto& t : tracks) points += t.points.size();
                 metrics.CountIngest("track_points", static_cast<double>(points));
@@ -111,14 +111,15 @@ void AddSiteRoutes(Router& router, ApiContext& context) {
                                      {"accepted_points", points}});
               }});
   router.Add({"POST", "/api/v1/missions/{mission}/dirt", kRobots, 0,
-              [&store, &metrics](const ApiRequest& r) {
+              [&context, &metrics](const ApiRequest& r) {
                 const auto dirt = ParseDirt(ParseJsonBody(r));
-                store.AddDirtObservations(MissionOf(r), dirt);
+                context.ingest.AddDirt(MissionOf(r), dirt);
                 metrics.CountIngest("dirt_observations", static_cast<double>(dirt.size()));
                 return JsonResponse({{"mission", MissionOf(r)}, {"accepted", dirt.size()}});
               }});
-  // The tracker's trajectories of the mission's detections are stored with the end, in one
-  // transaction: an end that is retried after a crash stores the same trajectories once.
+  // The tracker's trajectories of the mission's detections and the static map its scans extended
+  // are stored with the end, in one transaction: an end that is retried after a crash stores the
+  // same trajectories once.
   router.Add({"POST", "/api/v1/missions/{mission}/end", kRobots, 0,
               [&store, &metrics, &context](const ApiRequest& r) {
                 const json body = r.body.empty() ? json::object() : ParseJsonBody(r);
@@ -126,12 +127,7 @@ void AddSiteRoutes(Router& router, ApiContext& context) {
                 if (!store.FindMission(MissionOf(r))) {
                   throw NotFound("no mission '" + MissionOf(r) + "'");
                 }
-                const auto tracks = context.tracking.Trajectories(MissionOf(r));
-                // The static map first: the mission's layers see what its own scans mapped.
-                context.static_maps.Store(store.FindMission(MissionOf(r))->site_id);
-                store.EndMission(MissionOf(r), end, tracks);
-                context.tracking.Forget(MissionOf(r));
-                context.learner.EndMission(MissionOf(r));
+                const auto tracks = context.ingest.EndMission(MissionOf(r), end);
                 metrics.CountIngest("tracker_tracks", static_cast<double>(tracks.size()));
                 metrics.CountIngest("missions_ended", 1);
                 return JsonResponse(MissionToJson(store.GetMissionSummary(MissionOf(r))));

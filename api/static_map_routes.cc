@@ -8,7 +8,7 @@
 namespace cleanmap::api {
 namespace {
 
-mapstore::StaticMap RequireStaticMap(ApiContext& context, const std::string& site) {
+maps::StaticMap RequireStaticMap(ApiContext& context, const std::string& site) {
   context.sites.Get(site);  // NotFound for an unknown site
   auto map = context.store.GetStaticMap(site);
   if (!map || map->width == 0) throw NotFound("site '" + site + "' has no static map yet");

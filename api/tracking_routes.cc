@@ -5,7 +5,7 @@
 #include "api/json_body.h"
 #include "api/routes.h"
 #include "common/errors.h"
-#include "mapstore/time_format.h"
+#include "common/time_format.h"
 
 namespace cleanmap::api {
 namespace {
@@ -26,7 +26,7 @@ json LiveTrackToJson(const perception::LiveTrack& t) {
           {"vy", t.state(3)},
           {"position_std", std::sqrt(t.covariance(0, 0) + t.covariance(2, 2))},
           {"covariance", covariance},
-          {"last_update", mapstore::FormatRfc3339(t.last_update)},
+          {"last_update", FormatRfc3339(t.last_update)},
           {"updates", t.updates}};
 }
 
@@ -37,9 +37,7 @@ void AddTrackingRoutes(Router& router, ApiContext& context) {
               [&context](const ApiRequest& r) {
                 const std::string& mission = r.path_params.at("mission");
                 const DetectionBatch batch = ParseDetections(ParseJsonBody(r));
-                context.tracking.Validate(batch.detector, batch.detections);
-                context.store.AddDetections(mission, batch.detector, batch.detections);
-                context.tracking.OnDetections(mission, batch.detector, batch.detections);
+                context.ingest.AddDetections(mission, batch.detector, batch.detections);
                 context.metrics.CountIngest("detections",
                                             static_cast<double>(batch.detections.size()));
                 return JsonResponse({{"mission", mission},
@@ -60,11 +58,10 @@ void AddTrackingRoutes(Router& router, ApiContext& context) {
                   body["tracks"] = tracks;
                   return JsonResponse(body);
                 }
-                const auto live = context.tracking.Live(mission);
+                const auto live = context.ingest.tracking().Live(mission);
                 for (const auto& t : live.tracks) tracks.push_back(LiveTrackToJson(t));
-                body["t"] = live.tracks.empty() && live.time == 0
-                                ? json(nullptr)
-                                : json(mapstore::FormatRfc3339(live.time));
+                body["t"] = live.tracks.empty() && live.time == 0 ? json(nullptr)
+                                                                  : json(FormatRfc3339(live.time));
                 body["tracks"] = tracks;
                 body["waiting_frames"] = live.waiting_frames;
                 body["late_frames"] = live.late_frames;

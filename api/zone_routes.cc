@@ -7,16 +7,16 @@
 #include "api/json_body.h"
 #include "api/routes.h"
 #include "common/errors.h"
-#include "mapstore/schedule.h"
-#include "mapstore/time_format.h"
+#include "common/time_format.h"
+#include "planning/schedule.h"
 
 namespace cleanmap::api {
 namespace {
 
 using nlohmann::json;
 
-json ScoresToJson(const mapstore::PresenceModelScores& s) {
-  auto error = [](const mapstore::PredictionError& e) {
+json ScoresToJson(const planning::PresenceModelScores& s) {
+  auto error = [](const planning::PredictionError& e) {
     return json{{"mae", e.mae}, {"rmse", e.rmse}};
   };
   return {{"train_samples", s.train_samples}, {"held_out_samples", s.test_samples},
@@ -24,14 +24,10 @@ json ScoresToJson(const mapstore::PresenceModelScores& s) {
           {"fremen", error(s.fremen)},        {"fremen_order", s.fremen_order}};
 }
 
-double Now() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
 double QueryInstant(const ApiRequest& r, const std::string& name, double fallback) {
   const auto text = r.Query(name);
   if (!text) return fallback;
-  const auto t = mapstore::ParseInstant(*text);
+  const auto t = ParseInstant(*text);
   if (!t) throw InvalidInput("?" + name + "= must be an RFC 3339 time, got '" + *text + "'");
   return *t;
 }
@@ -39,7 +35,7 @@ double QueryInstant(const ApiRequest& r, const std::string& name, double fallbac
 double QueryDuration(const ApiRequest& r, const std::string& name, double fallback) {
   const auto text = r.Query(name);
   if (!text) return fallback;
-  const auto d = mapstore::ParseIsoDuration(*text);
+  const auto d = ParseIsoDuration(*text);
   if (!d) {
     throw InvalidInput("?" + name +
                        "= must be an ISO 8601 duration such as PT45M or PT1H30M, got '" + *text +
@@ -48,7 +44,7 @@ double QueryDuration(const ApiRequest& r, const std::string& name, double fallba
   return *d;
 }
 
-std::string SlotLabels(const mapstore::SlotScheme& slots, double t0, double t1) {
+std::string SlotLabels(const maps::SlotScheme& slots, double t0, double t1) {
   std::string labels;
   slots.ForEachPiece(t0, t1, [&](int slot, double, double) {
     const std::string label = slots.Label(slot);
@@ -57,6 +53,134 @@ std::string SlotLabels(const mapstore::SlotScheme& slots, double t0, double t1) 
     }
   });
   return labels;
+}
+
+// Start times for cleaning a zone, ranked by the people expected then.
+ApiResponse WhenToCleanRoute(ApiContext& context, const ApiRequest& r) {
+  const std::string& site = r.path_params.at("site");
+  const auto model = context.models.Get(site, context.sites.Get(site).data_version);
+  planning::CleaningWindowQuery q;
+  const auto zone = r.Query("zone");
+  if (!zone) throw InvalidInput("?zone=NAME is required");
+  q.zone = *zone;
+  q.duration_s = QueryDuration(r, "duration", 3600);
+  q.step_s = QueryDuration(r, "step", 900);
+  q.from = QueryInstant(r, "from",
+                        std::ceil(context.clock->Now() / q.step_s) * q.step_s);  // next whole step
+  q.to = QueryInstant(r, "to", q.from + 86400);
+  if (const auto limit = r.Query("limit")) {
+    int n = 0;
+    const auto [p, ec] = std::from_chars(limit->data(), limit->data() + limit->size(), n);
+    if (ec != std::errc() || p != limit->data() + limit->size() || n < 1 || n > 1000) {
+      throw InvalidInput("?limit= must be an integer from 1 to 1000");
+    }
+    q.limit = static_cast<size_t>(n);
+  }
+  json candidates = json::array();
+  const auto windows = planning::WhenToClean(*model, q);  // NotFound for an unknown zone
+  const planning::ZoneModel* zone_model = model->FindZone(q.zone);
+  for (const auto& w : windows) {
+    candidates.push_back({{"start", FormatRfc3339(w.start)},
+                          {"end", FormatRfc3339(w.end)},
+                          {"slots", SlotLabels(model->slots, w.start, w.end)},
+                          {"expected_people", w.expected_people},
+                          {"expected_person_seconds", w.expected_person_seconds},
+                          {"observed_fraction", w.observed_fraction},
+                          {"observed_seconds_per_cell", w.observed_seconds_per_cell},
+                          {"assumed_seconds", w.assumed_seconds},
+                          {"has_data", w.has_data},
+                          {"confidence", w.confidence},
+                          {"model", ToString(w.model)}});
+  }
+  return JsonResponse({{"site", model->site.id},
+                       {"zone", q.zone},
+                       {"duration_s", q.duration_s},
+                       {"from", FormatRfc3339(q.from)},
+                       {"to", FormatRfc3339(q.to)},
+                       {"model", ToString(zone_model->presence_model)},
+                       {"model_scores", ScoresToJson(zone_model->scores)},
+                       {"candidates", candidates}});
+}
+
+// Zones ranked by expected dirt and few people, wet or dry.
+ApiResponse WhereToCleanRoute(ApiContext& context, const ApiRequest& r) {
+  const std::string& site = r.path_params.at("site");
+  const auto model = context.models.Get(site, context.sites.Get(site).data_version);
+  const double at = QueryInstant(r, "at", context.clock->Now());
+  const double duration = QueryDuration(r, "duration", 3600);
+  json zones = json::array();
+  for (const auto& a :
+       planning::WhereToClean(*model, at, duration, context.config.RulesFor(site))) {
+    zones.push_back({{"zone", a.zone},
+                     {"score", a.score},
+                     {"dirty_fraction", a.dirty_fraction},
+                     {"expected_dirty_m2", a.expected_dirty_m2},
+                     {"expected_people", a.expected_people},
+                     {"observed_fraction", a.observed_fraction},
+                     {"dirt_known", a.dirt_known},
+                     {"dirt_from_whole_week", a.dirt_from_whole_week},
+                     {"model", ToString(a.model)},
+                     {"method", a.wet ? "wet" : "dry"},
+                     {"reason", a.reason}});
+  }
+  return JsonResponse({{"site", model->site.id},
+                       {"at", FormatRfc3339(at)},
+                       {"duration_s", duration},
+                       {"slots", SlotLabels(model->slots, at, at + duration)},
+                       {"zones", zones}});
+}
+
+// A day's plan for one robot: a window per zone, as JSON or iCalendar for fleet schedulers.
+ApiResponse ScheduleRoute(ApiContext& context, const ApiRequest& r) {
+  const std::string& site = r.path_params.at("site");
+  const auto model = context.models.Get(site, context.sites.Get(site).data_version);
+  planning::ScheduleRequest q;
+  const auto date = r.Query("date");
+  if (!date) throw InvalidInput("?date=YYYY-MM-DD (the site's local day) is required");
+  const auto day = maps::ParseLocalDate(*date);
+  if (!day) throw InvalidInput("?date= must be a date YYYY-MM-DD, got '" + *date + "'");
+  q.date = *day;
+  if (const auto zones = r.Query("zones")) {
+    std::stringstream list(*zones);
+    for (std::string name; std::getline(list, name, ',');) {
+      if (!name.empty()) q.zones.push_back(name);
+    }
+    if (q.zones.size() > 100) throw InvalidInput("?zones= may name at most 100 zones");
+  }
+  q.duration_s = QueryDuration(r, "duration", 1800);
+  q.step_s = QueryDuration(r, "step", 900);
+  const planning::DaySchedule plan = planning::PlanDay(*model, context.config.RulesFor(site), q);
+  const std::string format = r.Query("format").value_or(
+      r.Header("accept").value_or("").find("text/calendar") != std::string::npos ? "ics" : "json");
+  if (format == "ics") {
+    ApiResponse response;
+    response.content_type = "text/calendar; charset=utf-8";
+    response.body = ScheduleToICalendar(site, plan, context.clock->Now());
+    return response;
+  }
+  if (format != "json") throw InvalidInput("?format= must be json or ics");
+  json windows = json::array();
+  for (const auto& w : plan.windows) {
+    windows.push_back({{"zone", w.zone},
+                       {"start", FormatRfc3339(w.window.start)},
+                       {"end", FormatRfc3339(w.window.end)},
+                       {"expected_people", w.window.expected_people},
+                       {"confidence", w.window.confidence},
+                       {"has_data", w.window.has_data},
+                       {"model", ToString(w.window.model)}});
+  }
+  json allowed = json::array();
+  for (const auto& [a, b] : plan.allowed) {
+    allowed.push_back({{"start", FormatRfc3339(a)}, {"end", FormatRfc3339(b)}});
+  }
+  return JsonResponse(
+      {{"site", site},
+       {"date", *date},
+       {"duration_s", q.duration_s},
+       {"cleaning_time", allowed},
+       {"windows", windows},
+       {"unscheduled",
+        q.zones.empty() && plan.unscheduled.empty() ? json::array() : json(plan.unscheduled)}});
 }
 
 }  // namespace
@@ -73,7 +197,7 @@ void AddZoneRoutes(Router& router, ApiContext& context) {
               }});
   router.Add({"POST", "/api/v1/sites/{site}/zones", kOperators, 0, [&store](const ApiRequest& r) {
                 const std::string& site = r.path_params.at("site");
-                const mapstore::Zone zone = ParseZone(ParseJsonBody(r));
+                const maps::Zone zone = ParseZone(ParseJsonBody(r));
                 bool existed = false;
                 for (const auto& z : store.ListZones(site))
                   existed = existed || z.name == zone.name;
@@ -93,139 +217,12 @@ void AddZoneRoutes(Router& router, ApiContext& context) {
          return response;
        }});
 
-  router.Add(
-      {"GET", "/api/v1/sites/{site}/when-to-clean", kReaders, 0, [&context](const ApiRequest& r) {
-         const std::string& site = r.path_params.at("site");
-         const auto model = context.models.Get(site, context.sites.Get(site).data_version);
-         mapstore::CleaningWindowQuery q;
-         const auto zone = r.Query("zone");
-         if (!zone) throw InvalidInput("?zone=NAME is required");
-         q.zone = *zone;
-         q.duration_s = QueryDuration(r, "duration", 3600);
-         q.step_s = QueryDuration(r, "step", 900);
-         q.from =
-             QueryInstant(r, "from", std::ceil(Now() / q.step_s) * q.step_s);  // next whole step
-         q.to = QueryInstant(r, "to", q.from + 86400);
-         if (const auto limit = r.Query("limit")) {
-           int n = 0;
-           const auto [p, ec] = std::from_chars(limit->data(), limit->data() + limit->size(), n);
-           if (ec != std::errc() || p != limit->data() + limit->size() || n < 1 || n > 1000) {
-             throw InvalidInput("?limit= must be an integer from 1 to 1000");
-           }
-           q.limit = static_cast<size_t>(n);
-         }
-         json candidates = json::array();
-         const auto windows = mapstore::WhenToClean(*model, q);  // NotFound for an unknown zone
-         const mapstore::ZoneModel* zone_model = model->FindZone(q.zone);
-         for (const auto& w : windows) {
-           candidates.push_back({{"start", mapstore::FormatRfc3339(w.start)},
-                                 {"end", mapstore::FormatRfc3339(w.end)},
-                                 {"slots", SlotLabels(model->slots, w.start, w.end)},
-                                 {"expected_people", w.expected_people},
-                                 {"expected_person_seconds", w.expected_person_seconds},
-                                 {"observed_fraction", w.observed_fraction},
-                                 {"observed_seconds_per_cell", w.observed_seconds_per_cell},
-                                 {"assumed_seconds", w.assumed_seconds},
-                                 {"has_data", w.has_data},
-                                 {"confidence", w.confidence},
-                                 {"model", mapstore::ToString(w.model)}});
-         }
-         return JsonResponse({{"site", model->site.id},
-                              {"zone", q.zone},
-                              {"duration_s", q.duration_s},
-                              {"from", mapstore::FormatRfc3339(q.from)},
-                              {"to", mapstore::FormatRfc3339(q.to)},
-                              {"model", mapstore::ToString(zone_model->presence_model)},
-                              {"model_scores", ScoresToJson(zone_model->scores)},
-                              {"candidates", candidates}});
-       }});
-  router.Add(
-      {"GET", "/api/v1/sites/{site}/where-to-clean", kReaders, 0, [&context](const ApiRequest& r) {
-         const std::string& site = r.path_params.at("site");
-         const auto model = context.models.Get(site, context.sites.Get(site).data_version);
-         const double at = QueryInstant(r, "at", Now());
-         const double duration = QueryDuration(r, "duration", 3600);
-         json zones = json::array();
-         for (const auto& a :
-              mapstore::WhereToClean(*model, at, duration, context.config.RulesFor(site))) {
-           zones.push_back({{"zone", a.zone},
-                            {"score", a.score},
-                            {"dirty_fraction", a.dirty_fraction},
-                            {"expected_dirty_m2", a.expected_dirty_m2},
-                            {"expected_people", a.expected_people},
-                            {"observed_fraction", a.observed_fraction},
-                            {"dirt_known", a.dirt_known},
-                            {"dirt_from_whole_week", a.dirt_from_whole_week},
-                            {"model", mapstore::ToString(a.model)},
-                            {"method", a.wet ? "wet" : "dry"},
-                            {"reason", a.reason}});
-         }
-         return JsonResponse({{"site", model->site.id},
-                              {"at", mapstore::FormatRfc3339(at)},
-                              {"duration_s", duration},
-                              {"slots", SlotLabels(model->slots, at, at + duration)},
-                              {"zones", zones}});
-       }});
-
-  // A day's plan for one robot: a window per zone, as JSON or iCalendar for fleet schedulers.
-  router.Add({"GET", "/api/v1/sites/{site}/schedule", kReaders, 0, [&context](const ApiRequest& r) {
-                const std::string& site = r.path_params.at("site");
-                const auto model = context.models.Get(site, context.sites.Get(site).data_version);
-                mapstore::ScheduleRequest q;
-                const auto date = r.Query("date");
-                if (!date)
-                  throw InvalidInput("?date=YYYY-MM-DD (the site's local day) is required");
-                const auto day = mapstore::ParseLocalDate(*date);
-                if (!day)
-                  throw InvalidInput("?date= must be a date YYYY-MM-DD, got '" + *date + "'");
-                q.date = *day;
-                if (const auto zones = r.Query("zones")) {
-                  std::stringstream list(*zones);
-                  for (std::string name; std::getline(list, name, ',');) {
-                    if (!name.empty()) q.zones.push_back(name);
-                  }
-                  if (q.zones.size() > 100)
-                    throw InvalidInput("?zones= may name at most 100 zones");
-                }
-                q.duration_s = QueryDuration(r, "duration", 1800);
-                q.step_s = QueryDuration(r, "step", 900);
-                const mapstore::DaySchedule plan =
-                    mapstore::PlanDay(*model, context.config.RulesFor(site), q);
-                const std::string format = r.Query("format").value_or(
-                    r.Header("accept").value_or("").find("text/calendar") != std::string::npos
-                        ? "ics"
-                        : "json");
-                if (format == "ics") {
-                  ApiResponse response;
-                  response.content_type = "text/calendar; charset=utf-8";
-                  response.body = ScheduleToICalendar(site, plan, Now());
-                  return response;
-                }
-                if (format != "json") throw InvalidInput("?format= must be json or ics");
-                json windows = json::array();
-                for (const auto& w : plan.windows) {
-                  windows.push_back({{"zone", w.zone},
-                                     {"start", mapstore::FormatRfc3339(w.window.start)},
-                                     {"end", mapstore::FormatRfc3339(w.window.end)},
-                                     {"expected_people", w.window.expected_people},
-                                     {"confidence", w.window.confidence},
-                                     {"has_data", w.window.has_data},
-                                     {"model", mapstore::ToString(w.window.model)}});
-                }
-                json allowed = json::array();
-                for (const auto& [a, b] : plan.allowed) {
-                  allowed.push_back(
-                      {{"start", mapstore::FormatRfc3339(a)}, {"end", mapstore::FormatRfc3339(b)}});
-                }
-                return JsonResponse({{"site", site},
-                                     {"date", *date},
-                                     {"duration_s", q.duration_s},
-                                     {"cleaning_time", allowed},
-                                     {"windows", windows},
-                                     {"unscheduled", q.zones.empty() && plan.unscheduled.empty()
-                                                         ? json::array()
-                                                         : json(plan.unscheduled)}});
-              }});
+  router.Add({"GET", "/api/v1/sites/{site}/when-to-clean", kReaders, 0,
+              [&context](const ApiRequest& r) { return WhenToCleanRoute(context, r); }});
+  router.Add({"GET", "/api/v1/sites/{site}/where-to-clean", kReaders, 0,
+              [&context](const ApiRequest& r) { return WhereToCleanRoute(context, r); }});
+  router.Add({"GET", "/api/v1/sites/{site}/schedule", kReaders, 0,
+              [&context](const ApiRequest& r) { return ScheduleRoute(context, r); }});
 }
 
 }  // namespace cleanmap::api

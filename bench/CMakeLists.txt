@@ -21,7 +21,7 @@ target_link_libraries(floor_bench PRIVATE cleanmap_perception_floor benchmark::b
                       cleanmap_warnings)
 
 add_executable(planning_bench planning_bench.cc)
-target_link_libraries(planning_bench PRIVATE cleanmap_mapstore benchmark::benchmark
+target_link_libraries(planning_bench PRIVATE cleanmap_planning benchmark::benchmark
                       cleanmap_warnings)
 
 # Slow clients and mixed load against the real server (prints its figures; not Google Benchmark).

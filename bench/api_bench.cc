@@ -11,8 +11,8 @@ namespace cleanmap::api {
 namespace {
 
 // Smooth presence-like values with walkways, some unknown cells, like a real slot layer.
-mapstore::TiledLayer PresenceLike(int side) {
-  mapstore::TiledLayer layer(std::nan(""));
+maps::TiledLayer PresenceLike(int side) {
+  maps::TiledLayer layer(std::nan(""));
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> noise(0.0, 0.01);
   for (int j = 0; j < side; ++j) {
@@ -27,8 +27,8 @@ mapstore::TiledLayer PresenceLike(int side) {
 
 void BM_RenderUncachedHeatmap(benchmark::State& state) {
   const int side = static_cast<int>(state.range(0));
-  const mapstore::TiledLayer layer = PresenceLike(side);
-  const mapstore::GridGeometry geometry(0.2);
+  const maps::TiledLayer layer = PresenceLike(side);
+  const geometry::GridGeometry geometry(0.2);
   size_t bytes = 0;
   for (auto _ : state) {
     const Heatmap map = RenderHeatmap(layer, geometry);

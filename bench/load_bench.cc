@@ -87,11 +87,11 @@ void Seed(const std::string& db, std::string* robot, std::string* viewer) {
   for (int d = 0; d < 14; ++d) {
     for (double h : {8.0, 11.0, 14.0, 18.0}) {
       const double t0 = kMonday + d * 86400 + h * 3600, t1 = t0 + 1200;
-      mapstore::MissionData m;
+      maps::MissionData m;
       m.mission = {"seed" + std::to_string(n++), "shop", "r", t0, t1, true};
       for (double t = t0; t <= t1; t += 5) m.poses.push_back({t, 0, 0, 0});
       for (int p = 0; p < 20; ++p) {
-        mapstore::Track track{"p" + std::to_string(p), {}};
+        maps::Track track{"p" + std::to_string(p), {}};
         double x = u(rng) * 40 - 20, y = u(rng) * 20 - 10, heading = u(rng) * 2 * M_PI;
         for (double t = t0 + u(rng) * 600; t <= t1; t += 2) {
           track.points.push_back({t, x, y});

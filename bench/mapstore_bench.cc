@@ -9,9 +9,9 @@
 #include <cmath>
 #include <random>
 
-#include "mapstore/human_layers.h"
+#include "common/time_format.h"
+#include "maps/human_layers.h"
 #include "mapstore/map_store.h"
-#include "mapstore/time_format.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap::mapstore {
@@ -19,14 +19,14 @@ namespace {
 
 // People walking at about 1.3 m/s through a 60 x 40 m hall, sampled every 0.4 s (the ETH/UCY
 // annotation rate), for an hour starting at 09:30 so tracks cross a slot boundary.
-std::vector<Track> WalkingCrowd(int people, int samples, unsigned seed) {
+std::vector<maps::Track> WalkingCrowd(int people, int samples, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   std::normal_distribution<double> turn(0.0, 0.15);
   const double t0 = ParseRfc3339("2026-12-07T09:30:00Z").value();
-  std::vector<Track> tracks;
+  std::vector<maps::Track> tracks;
   for (int p = 0; p < people; ++p) {
-    Track track{"p" + std::to_string(p), {}};
+    maps::Track track{"p" + std::to_string(p), {}};
     double x = uniform(rng) * 60 - 30, y = uniform(rng) * 40 - 20;
     double heading = uniform(rng) * 2 * M_PI, t = t0 + uniform(rng) * 3600;
     for (int k = 0; k < samples; ++k) {
@@ -43,8 +43,8 @@ std::vector<Track> WalkingCrowd(int people, int samples, unsigned seed) {
   return tracks;
 }
 
-std::vector<Pose> RobotSweep(double t0, double seconds) {
-  std::vector<Pose> poses;
+std::vector<maps::Pose> RobotSweep(double t0, double seconds) {
+  std::vector<maps::Pose> poses;
   for (int k = 0; k <= static_cast<int>(seconds * 10); ++k) {
     const double s = k * 0.1;
     poses.push_back({t0 + s, std::fmod(s * 0.5, 60.0) - 30.0, 10 * std::sin(s / 60.0), 0.0});
@@ -52,7 +52,7 @@ std::vector<Pose> RobotSweep(double t0, double seconds) {
   return poses;
 }
 
-int64_t CountPoints(const std::vector<Track>& tracks) {
+int64_t CountPoints(const std::vector<maps::Track>& tracks) {
   int64_t n = 0;
   for (const auto& t : tracks) n += static_cast<int64_t>(t.points.size());
   return n;
@@ -60,9 +60,9 @@ int64_t CountPoints(const std::vector<Track>& tracks) {
 
 void BM_AccumulateInMemory(benchmark::State& state) {
   const auto tracks = WalkingCrowd(static_cast<int>(state.range(0)), 500, 1);
-  const SlotScheme slots("Europe/Rome", 60);
+  const maps::SlotScheme slots("Europe/Rome", 60);
   for (auto _ : state) {
-    HumanLayerAccumulator acc(GridGeometry(0.2), slots, HumanLayerConfig{});
+    maps::HumanLayerAccumulator acc(geometry::GridGeometry(0.2), slots, maps::HumanLayerConfig{});
     for (const auto& t : tracks) acc.AddTrack(t.points);
     benchmark::DoNotOptimize(acc.layers().size());
   }
@@ -85,7 +85,7 @@ struct BenchStore {
 
 void BM_ImportCommitted(benchmark::State& state) {
   const auto tracks = WalkingCrowd(static_cast<int>(state.range(0)), 500, 2);
-  MissionData data;
+  maps::MissionData data;
   data.mission.site_id = "hall";
   data.tracks = tracks;
   data.poses = RobotSweep(ParseRfc3339("2026-12-07T09:30:00Z").value(), 3600);
@@ -107,13 +107,13 @@ void BM_StreamedCommitted(benchmark::State& state) {
   MapStore& store = bench.store;
   int mission = 0;
   for (auto _ : state) {
-    Mission m;
+    maps::Mission m;
     m.id = "s" + std::to_string(mission++);
     m.site_id = "hall";
     store.CreateMission(m);
     for (size_t k = 0; k < tracks.size(); k += 100) {
       const size_t n = std::min<size_t>(100, tracks.size() - k);
-      store.AddTracks(m.id, std::span<const Track>(tracks.data() + k, n));
+      store.AddTracks(m.id, std::span<const maps::Track>(tracks.data() + k, n));
     }
     store.EndMission(m.id);
   }

@@ -18,11 +18,12 @@
 #include <memory>
 #include <random>
 
+#include "common/time_format.h"
 #include "mapstore/map_store.h"
-#include "mapstore/mission_report.h"
-#include "mapstore/planner.h"
-#include "mapstore/schedule.h"
-#include "mapstore/time_format.h"
+#include "planning/cell_presence_layers.h"
+#include "planning/mission_report.h"
+#include "planning/planner.h"
+#include "planning/schedule.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap::mapstore {
@@ -50,12 +51,12 @@ struct Fixture {
     for (int d = 0; d < 14; ++d) {
       for (double h : {8.0, 11.0, 14.0, 18.0}) {
         const double t0 = monday + d * 86400 + h * 3600, t1 = t0 + 1200;
-        MissionData m;
+        maps::MissionData m;
         m.mission = {"m" + std::to_string(n++), "hall", "r", t0, t1, true};
         for (double t = t0; t <= t1; t += 5) m.poses.push_back({t, 0, 0, 0});
         const int people = static_cast<int>(10 + 20 * std::sin(M_PI * (h - 6) / 14));
         for (int p = 0; p < people; ++p) {
-          Track track{"p" + std::to_string(p), {}};
+          maps::Track track{"p" + std::to_string(p), {}};
           double x = u(rng) * 60 - 30, y = u(rng) * 40 - 20, heading = u(rng) * 2 * M_PI;
           for (double t = t0; t <= t1; t += 2) {
             track.points.push_back({t, x, y});
@@ -77,17 +78,18 @@ Fixture& Shared() {
 }
 
 void BM_WhenToCleanWeek(benchmark::State& state) {
-  SiteModel model = BuildSiteModel(*Shared().store, "hall");
+  planning::SiteModel model = planning::BuildSiteModel(*Shared().store, "hall");
   for (auto& z : model.zones) {
-    z.presence_model = state.range(0) == 0 ? PresenceModel::kHistogram : PresenceModel::kFremen;
+    z.presence_model = state.range(0) == 0 ? planning::PresenceModel::kHistogram
+                                           : planning::PresenceModel::kFremen;
   }
-  CleaningWindowQuery q;
+  planning::CleaningWindowQuery q;
   q.zone = "z1";
   q.from = *ParseRfc3339("2026-12-21T00:00:00Z");
   q.to = q.from + 7 * 86400;
   q.duration_s = 1800;
   q.step_s = 900;
-  for (auto _ : state) benchmark::DoNotOptimize(WhenToClean(model, q));
+  for (auto _ : state) benchmark::DoNotOptimize(planning::WhenToClean(model, q));
   state.SetLabel(std::string(ToString(model.zones[1].presence_model)) + ", 400 m2, " +
                  std::to_string(model.zones[1].cell_count) + " cells, 672 candidate starts");
 }
@@ -95,16 +97,17 @@ BENCHMARK(BM_WhenToCleanWeek)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_BuildSiteModel(benchmark::State& state) {
   Fixture& f = Shared();
-  for (auto _ : state) benchmark::DoNotOptimize(BuildSiteModel(*f.store, "hall"));
+  for (auto _ : state) benchmark::DoNotOptimize(planning::BuildSiteModel(*f.store, "hall"));
   state.SetLabel("4 zones, 56 missions");
 }
 BENCHMARK(BM_BuildSiteModel)->Unit(benchmark::kMillisecond);
 
 void BM_PlanDay(benchmark::State& state) {
-  const SiteModel model = BuildSiteModel(*Shared().store, "hall");
-  ScheduleRequest q;
-  q.date = *ParseLocalDate("2026-12-21");
-  for (auto _ : state) benchmark::DoNotOptimize(PlanDay(model, CleaningRules{}, q));
+  const planning::SiteModel model = planning::BuildSiteModel(*Shared().store, "hall");
+  planning::ScheduleRequest q;
+  q.date = *maps::ParseLocalDate("2026-12-21");
+  for (auto _ : state)
+    benchmark::DoNotOptimize(planning::PlanDay(model, planning::CleaningRules{}, q));
   state.SetLabel("4 zones x 30 min, 15-minute steps");
 }
 BENCHMARK(BM_PlanDay)->Unit(benchmark::kMillisecond);
@@ -113,10 +116,10 @@ void BM_BuildCellSpectra(benchmark::State& state) {
   Fixture& f = Shared();
   size_t cells = 0;
   for (auto _ : state) {
-    const auto spectra = f.store->BuildCellSpectra("hall");
+    const auto spectra = planning::CellPresenceLayers(*f.store).BuildCellSpectra("hall");
     cells = 0;
     for (const auto& [t, tile] : spectra) {
-      for (int o = 0; o < kCellsPerTile; ++o) cells += tile.Observed(o);
+      for (int o = 0; o < geometry::kCellsPerTile; ++o) cells += tile.Observed(o);
     }
   }
   state.SetLabel(std::to_string(cells) + " cells");
@@ -125,18 +128,18 @@ BENCHMARK(BM_BuildCellSpectra)->Unit(benchmark::kMillisecond);
 
 void BM_PredictCellPresence(benchmark::State& state) {
   Fixture& f = Shared();
-  LayerSelector at;
-  at.at = *ParseRfc3339("2026-12-15T12:30:00Z");
-  f.store->QueryLayer("hall", LayerName::kPresence, at);  // builds the spectra
+  const LayerSelector at = LayerSelector::At(*ParseRfc3339("2026-12-15T12:30:00Z"));
+  planning::CellPresenceLayers presence(*f.store);
+  presence.Query("hall", maps::LayerName::kPresence, at);  // builds the spectra
   for (auto _ : state) {
-    benchmark::DoNotOptimize(f.store->QueryLayer("hall", LayerName::kPresence, at));
+    benchmark::DoNotOptimize(presence.Query("hall", maps::LayerName::kPresence, at));
   }
 }
 BENCHMARK(BM_PredictCellPresence)->Unit(benchmark::kMillisecond);
 
 void BM_MissionReport(benchmark::State& state) {
   Fixture& f = Shared();
-  for (auto _ : state) benchmark::DoNotOptimize(BuildMissionReport(*f.store, "m55"));
+  for (auto _ : state) benchmark::DoNotOptimize(planning::BuildMissionReport(*f.store, "m55"));
   state.SetLabel("the 56th mission, 55 others in its 30 days");
 }
 BENCHMARK(BM_MissionReport)->Unit(benchmark::kMillisecond);

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <random>
 
+#include "missionlog/mission_files.h"
 #include "perception/tracking/clear_mot.h"
 #include "perception/tracking/people_tracker.h"
-#include "server/mission_files.h"
 #include "tests/testing/simulated_detections.h"
 
 namespace cleanmap::perception {
@@ -56,7 +56,7 @@ BENCHMARK(BM_TrackerUpdate50People3Detectors)
 
 void BM_MotaOnUcyZara01(benchmark::State& state) {
   const auto tracks =
-      server::ReadObsmat("../shared/data/trajectories/ucy/zara01/obsmat.txt", 0.0, 1.0 / 25.0);
+      missionlog::ReadObsmat("../shared/data/trajectories/ucy/zara01/obsmat.txt", 0.0, 1.0 / 25.0);
   const auto seq = testing::SimulateDetections(tracks, testing::DetectionNoise{});
   ClearMot score;
   for (auto _ : state) {

@@ -32,4 +32,11 @@ class StorageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A detector's model cannot be loaded (missing or broken model files): the server cannot do
+// what needs it, through no fault of the caller.
+class ModelUnavailable : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace cleanmap

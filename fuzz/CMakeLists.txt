@@ -19,13 +19,13 @@ add_link_options(${SANITIZE})
 
 # The parsers under test, instrumented for coverage.
 add_library(fuzzed_parsers STATIC
-  ${ROOT}/mapstore/time_format.cc
-  ${ROOT}/mapstore/local_time.cc
-  ${ROOT}/mapstore/time_slots.cc
-  ${ROOT}/mapstore/tiled_layer.cc
+  ${ROOT}/common/time_format.cc
+  ${ROOT}/maps/local_time.cc
+  ${ROOT}/maps/time_slots.cc
+  ${ROOT}/maps/tiled_layer.cc
   ${ROOT}/api/json_body.cc
   ${ROOT}/api/api_types.cc
-  ${ROOT}/server/csv_table.cc
+  ${ROOT}/missionlog/csv_table.cc
   ${ROOT}/perception/laser/scan_csv.cc)
 target_include_directories(fuzzed_parsers PUBLIC ${ROOT})
 target_link_libraries(fuzzed_parsers PUBLIC ZLIB::ZLIB nlohmann_json::nlohmann_json ${DATE_TZ}
@@ -53,5 +53,5 @@ add_executable(fuzz_frame_uploads fuzz_frame_uploads.cc ${ROOT}/api/multipart.cc
 target_link_libraries(fuzz_frame_uploads PRIVATE fuzzed_parsers opencv_core opencv_imgproc
                       opencv_imgcodecs -fsanitize=fuzzer)
 
-add_executable(fuzz_mission_logs fuzz_mission_logs.cc ${ROOT}/server/mission_log.cc)
+add_executable(fuzz_mission_logs fuzz_mission_logs.cc ${ROOT}/missionlog/mission_log.cc)
 target_link_libraries(fuzz_mission_logs PRIVATE fuzzed_parsers -fsanitize=fuzzer)

@@ -1,4 +1,4 @@
-// CSV imports: trajectory and table files (server/csv_table.h) and labelled 2D laser scans
+// CSV imports: trajectory and table files (missionlog/csv_table.h) and labelled 2D laser scans
 // (perception/laser/scan_csv.h). Bad files must throw InvalidInput with a line number, never
 // crash.
 #include <cstddef>
@@ -7,15 +7,15 @@
 #include <string>
 
 #include "common/errors.h"
+#include "missionlog/csv_table.h"
 #include "perception/laser/scan_csv.h"
-#include "server/csv_table.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace cleanmap;
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     std::istringstream in(text);
-    const server::CsvTable table = server::CsvTable::Read(in, "fuzz.csv");
+    const missionlog::CsvTable table = missionlog::CsvTable::Read(in, "fuzz.csv");
     for (size_t r = 0; r < table.row_count(); ++r) (void)table.Line(r);
   } catch (const InvalidInput&) {
   }

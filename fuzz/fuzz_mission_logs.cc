@@ -1,4 +1,4 @@
-// Recorded mission logs (server/mission_log.h) as `cleanmap replay` reads them from a folder:
+// Recorded mission logs (missionlog/mission_log.h) as `cleanmap replay` reads them from a folder:
 // mission.json, poses.csv, lidar/index.csv, floor/index.csv and scan2d.csv, then every 2D scan
 // row by reference. The input holds the files in that order, split by a line "%%%%"; a missing
 // piece is a missing file (all but the first two are optional). Bad logs must throw
@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "common/errors.h"
-#include "server/mission_log.h"
+#include "missionlog/mission_log.h"
 
 namespace {
 
@@ -74,8 +74,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     Write(dir / files[k], present ? &pieces[k] : nullptr);
   }
   try {
-    const server::MissionLog log = server::ReadMissionLog(dir);
-    server::Scan2dReader scans(log);
+    const missionlog::MissionLog log = missionlog::ReadMissionLog(dir);
+    missionlog::Scan2dReader scans(log);
     for (const auto& ref : log.scans) {
       try {
         (void)scans.Read(ref);

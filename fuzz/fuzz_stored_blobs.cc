@@ -6,24 +6,24 @@
 #include <vector>
 
 #include "common/errors.h"
+#include "maps/tiled_layer.h"
 #include "mapstore/record_blob.h"
-#include "mapstore/tiled_layer.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace cleanmap;
   const std::string_view blob(reinterpret_cast<const char*>(data), size);
   try {
-    mapstore::Tile tile;
-    mapstore::DecodeTile(blob, &tile);
+    maps::Tile tile;
+    maps::DecodeTile(blob, &tile);
   } catch (const StorageError&) {
   }
   try {
-    std::vector<mapstore::Pose> poses;
+    std::vector<maps::Pose> poses;
     mapstore::UnpackRecords(blob, &poses);
   } catch (const StorageError&) {
   }
   try {
-    std::vector<mapstore::DirtObservation> dirt;
+    std::vector<maps::DirtObservation> dirt;
     mapstore::UnpackRecords(blob, &dirt);
   } catch (const StorageError&) {
   }

@@ -5,12 +5,13 @@
 #include <cstdint>
 #include <string_view>
 
-#include "mapstore/local_time.h"
-#include "mapstore/time_format.h"
-#include "mapstore/time_slots.h"
+#include "common/time_format.h"
+#include "maps/local_time.h"
+#include "maps/time_slots.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace cleanmap::mapstore;
+  using namespace cleanmap;
+  using namespace cleanmap::maps;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   if (const auto t = ParseRfc3339(text)) {
     if (*t > -1e12 && *t < 1e12) (void)FormatRfc3339(*t);

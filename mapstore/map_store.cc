@@ -10,26 +10,21 @@
 #include <tuple>
 
 #include "common/errors.h"
-#include "mapstore/dirt_filter.h"
+#include "maps/dirt_filter.h"
+#include "maps/time_slots.h"
 #include "mapstore/limits.h"
 #include "mapstore/record_blob.h"
 #include "mapstore/schema.h"
 #include "mapstore/sqlite_db.h"
-#include "mapstore/time_slots.h"
 
 namespace cleanmap::mapstore {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kMissionOnlySlot = -1;
-
-double NowSeconds() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
 
 bool Finite(double v) { return std::isfinite(v); }
 
-std::string PackPolygon(const std::vector<Position>& polygon) {
+std::string PackPolygon(const std::vector<geometry::Position>& polygon) {
   std::string blob(polygon.size() * 2 * sizeof(double), '\0');
   for (size_t k = 0; k < polygon.size(); ++k) {
     const double v[2] = {polygon[k].x, polygon[k].y};
@@ -38,8 +33,8 @@ std::string PackPolygon(const std::vector<Position>& polygon) {
   return blob;
 }
 
-std::vector<Position> UnpackPolygon(std::string_view blob) {
-  std::vector<Position> polygon(blob.size() / (2 * sizeof(double)));
+std::vector<geometry::Position> UnpackPolygon(std::string_view blob) {
+  std::vector<geometry::Position> polygon(blob.size() / (2 * sizeof(double)));
   for (size_t k = 0; k < polygon.size(); ++k) {
     double v[2];
     std::memcpy(v, blob.data() + k * sizeof v, sizeof v);
@@ -48,8 +43,8 @@ std::vector<Position> UnpackPolygon(std::string_view blob) {
   return polygon;
 }
 
-std::vector<TrackPoint> UnpackTrack(std::string_view blob) {
-  std::vector<TrackPoint> points;
+std::vector<maps::TrackPoint> UnpackTrack(std::string_view blob) {
+  std::vector<maps::TrackPoint> points;
   UnpackRecords(blob, &points);
   return points;
 }
@@ -72,16 +67,18 @@ void SortUnique(std::vector<T>* records, SameKey same) {
   *records = std::move(kept);
 }
 
-bool SamePoseKey(const Pose&, const Pose&) { return true; }  // poses are keyed by t alone
-bool SameDirtKey(const DirtObservation& a, const DirtObservation& b) {
+bool SamePoseKey(const maps::Pose&, const maps::Pose&) {
+  return true;
+}  // poses are keyed by t alone
+bool SameDirtKey(const maps::DirtObservation& a, const maps::DirtObservation& b) {
   return a.x == b.x && a.y == b.y;  // one observation per (t, position)
 }
 
 constexpr size_t kChunkRecords = 4096;
 
 // Sorted by t with one point per t (the first given wins, as for every keyed sample).
-std::vector<TrackPoint> NormaliseTrack(std::vector<TrackPoint> points) {
-  SortUnique(&points, [](const TrackPoint&, const TrackPoint&) { return true; });
+std::vector<maps::TrackPoint> NormaliseTrack(std::vector<maps::TrackPoint> points) {
+  SortUnique(&points, [](const maps::TrackPoint&, const maps::TrackPoint&) { return true; });
   return points;
 }
 
@@ -94,13 +91,13 @@ std::string SampleProblem(double t, double x, double y) {
   return "";
 }
 
-void ValidateTracks(std::span<const Track> tracks) {
-  for (const Track& track : tracks) {
+void ValidateTracks(std::span<const maps::Track> tracks) {
+  for (const maps::Track& track : tracks) {
     if (track.id.empty() || track.id.size() > 128) {
       throw InvalidInput("track id must be 1..128 characters");
     }
     for (size_t k = 0; k < track.points.size(); ++k) {
-      const TrackPoint& p = track.points[k];
+      const maps::TrackPoint& p = track.points[k];
       if (const std::string problem = SampleProblem(p.t, p.x, p.y); !problem.empty()) {
         throw InvalidInput("track '" + track.id + "' point " + std::to_string(k) + " has " +
                            problem);
@@ -109,18 +106,18 @@ void ValidateTracks(std::span<const Track> tracks) {
   }
 }
 
-void ValidatePoses(std::span<const Pose> poses) {
+void ValidatePoses(std::span<const maps::Pose> poses) {
   for (size_t k = 0; k < poses.size(); ++k) {
-    const Pose& p = poses[k];
+    const maps::Pose& p = poses[k];
     std::string problem = SampleProblem(p.t, p.x, p.y);
     if (problem.empty() && !Finite(p.yaw)) problem = "a non-finite yaw";
     if (!problem.empty()) throw InvalidInput("pose " + std::to_string(k) + " has " + problem);
   }
 }
 
-void ValidateDirt(std::span<const DirtObservation> observations) {
+void ValidateDirt(std::span<const maps::DirtObservation> observations) {
   for (size_t k = 0; k < observations.size(); ++k) {
-    const DirtObservation& o = observations[k];
+    const maps::DirtObservation& o = observations[k];
     std::string problem = SampleProblem(o.t, o.x, o.y);
     if (problem.empty() && !Finite(o.score)) problem = "a non-finite score";
     if (!problem.empty()) {
@@ -129,7 +126,7 @@ void ValidateDirt(std::span<const DirtObservation> observations) {
   }
 }
 
-void ValidateSpan(const Mission& m) {
+void ValidateSpan(const maps::Mission& m) {
   if (m.start_t && m.end_t) {
     if (*m.end_t < *m.start_t) throw InvalidInput("mission '" + m.id + "' ends before it starts");
     if (*m.end_t - *m.start_t > kMaxMissionSeconds) {
@@ -142,29 +139,29 @@ void ValidateSpan(const Mission& m) {
 
 // Cell-wise combination of two fill-0 layers into a NaN-filled result over the union of tiles.
 template <typename F>
-TiledLayer Combine(const TiledLayer& a, const TiledLayer& b, F f) {
-  TiledLayer out(kNaN);
-  std::set<TileIndex> keys;
+maps::TiledLayer Combine(const maps::TiledLayer& a, const maps::TiledLayer& b, F f) {
+  maps::TiledLayer out(kNaN);
+  std::set<geometry::TileIndex> keys;
   for (const auto& [t, tile] : a.tiles()) keys.insert(t);
   for (const auto& [t, tile] : b.tiles()) keys.insert(t);
-  static const Tile kZero{};
-  for (const TileIndex& t : keys) {
-    const Tile* ta = a.FindTile(t);
-    const Tile* tb = b.FindTile(t);
-    const Tile& va = ta ? *ta : kZero;
-    const Tile& vb = tb ? *tb : kZero;
-    Tile& dst = out.MutableTile(t);
-    for (int k = 0; k < kCellsPerTile; ++k) dst[k] = f(va[k], vb[k]);
+  static const maps::Tile kZero{};
+  for (const geometry::TileIndex& t : keys) {
+    const maps::Tile* ta = a.FindTile(t);
+    const maps::Tile* tb = b.FindTile(t);
+    const maps::Tile& va = ta ? *ta : kZero;
+    const maps::Tile& vb = tb ? *tb : kZero;
+    maps::Tile& dst = out.MutableTile(t);
+    for (int k = 0; k < geometry::kCellsPerTile; ++k) dst[k] = f(va[k], vb[k]);
   }
   return out;
 }
 
-bool AllZero(const Tile& tile) {
+bool AllZero(const maps::Tile& tile) {
   return std::all_of(tile.begin(), tile.end(), [](double v) { return v == 0.0; });
 }
 
-Mission ReadMissionRow(Statement& s) {
-  Mission m;
+maps::Mission ReadMissionRow(Statement& s) {
+  maps::Mission m;
   m.id = s.ColumnText(0);
   m.site_id = s.ColumnText(1);
   m.robot = s.ColumnText(2);
@@ -210,12 +207,12 @@ MapStore::~MapStore() = default;
 
 // ---------------------------------------------------------------------------------- sites
 
-void MapStore::CreateSite(const Site& site) {
+void MapStore::CreateSite(const maps::Site& site) {
   ValidateId(site.id, "site");
   if (!(site.cell_size >= 0.01 && site.cell_size <= 10.0)) {
     throw InvalidInput("cell size must be between 0.01 and 10 m");
   }
-  const SlotScheme validated(site.timezone, site.slot_minutes);  // throws InvalidInput
+  const maps::SlotScheme validated(site.timezone, site.slot_minutes);  // throws InvalidInput
   (void)validated;
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
@@ -230,50 +227,50 @@ void MapStore::CreateSite(const Site& site) {
       .Bind(3, site.timezone)
       .Bind(4, site.cell_size)
       .Bind(5, site.slot_minutes)
-      .Bind(6, NowSeconds())
+      .Bind(6, config_.clock->Now())
       .Run();
   Commit(tx);
 }
 
-std::optional<Site> MapStore::FindSite(const std::string& id) {
+std::optional<maps::Site> MapStore::FindSite(const std::string& id) {
   std::lock_guard lock(mutex_);
   Statement s =
       db_->Prepare("SELECT id, name, timezone, cell_size, slot_minutes FROM sites WHERE id = ?");
   s.Bind(1, id);
   if (!s.Step()) return std::nullopt;
-  return Site{s.ColumnText(0), s.ColumnText(1), s.ColumnText(2), s.ColumnDouble(3),
-              static_cast<int>(s.ColumnInt(4))};
+  return maps::Site{s.ColumnText(0), s.ColumnText(1), s.ColumnText(2), s.ColumnDouble(3),
+                    static_cast<int>(s.ColumnInt(4))};
 }
 
-Site MapStore::GetSite(const std::string& id) {
+maps::Site MapStore::GetSite(const std::string& id) {
   std::lock_guard lock(mutex_);
   return GetSiteLocked(id);
 }
 
-Site MapStore::GetSiteLocked(const std::string& id) {
+maps::Site MapStore::GetSiteLocked(const std::string& id) {
   Statement s =
       db_->Prepare("SELECT id, name, timezone, cell_size, slot_minutes FROM sites WHERE id = ?");
   s.Bind(1, id);
   if (!s.Step()) throw NotFound("no site '" + id + "'");
-  return Site{s.ColumnText(0), s.ColumnText(1), s.ColumnText(2), s.ColumnDouble(3),
-              static_cast<int>(s.ColumnInt(4))};
+  return maps::Site{s.ColumnText(0), s.ColumnText(1), s.ColumnText(2), s.ColumnDouble(3),
+                    static_cast<int>(s.ColumnInt(4))};
 }
 
-std::vector<Site> MapStore::ListSites() {
+std::vector<maps::Site> MapStore::ListSites() {
   std::lock_guard lock(mutex_);
-  std::vector<Site> sites;
+  std::vector<maps::Site> sites;
   Statement s =
       db_->Prepare("SELECT id, name, timezone, cell_size, slot_minutes FROM sites ORDER BY id");
   while (s.Step()) {
-    sites.push_back(Site{s.ColumnText(0), s.ColumnText(1), s.ColumnText(2), s.ColumnDouble(3),
-                         static_cast<int>(s.ColumnInt(4))});
+    sites.push_back(maps::Site{s.ColumnText(0), s.ColumnText(1), s.ColumnText(2), s.ColumnDouble(3),
+                               static_cast<int>(s.ColumnInt(4))});
   }
   return sites;
 }
 
 // ------------------------------------------------------------------------------- missions
 
-Mission MapStore::GetMissionLocked(const std::string& id) {
+maps::Mission MapStore::GetMissionLocked(const std::string& id) {
   Statement s =
       db_->Prepare(std::string("SELECT ") + kMissionColumns + " FROM missions WHERE id = ?");
   s.Bind(1, id);
@@ -281,7 +278,7 @@ Mission MapStore::GetMissionLocked(const std::string& id) {
   return ReadMissionRow(s);
 }
 
-void MapStore::UpsertMissionRow(const Mission& m) {
+void MapStore::UpsertMissionRow(const maps::Mission& m) {
   Statement s = db_->Prepare(
       "INSERT INTO missions(id, site_id, robot, start_t, end_t, ended) VALUES(?, ?, ?, ?, ?, ?) "
       "ON CONFLICT(id) DO UPDATE SET robot = excluded.robot, start_t = excluded.start_t, "
@@ -292,7 +289,7 @@ void MapStore::UpsertMissionRow(const Mission& m) {
   s.Bind(6, m.ended ? 1 : 0).Run();
 }
 
-void MapStore::CreateMission(const Mission& mission) {
+void MapStore::CreateMission(const maps::Mission& mission) {
   ValidateId(mission.id, "mission");
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
@@ -305,14 +302,14 @@ void MapStore::CreateMission(const Mission& mission) {
     }
     return;  // idempotent: the mission exists as asked
   }
-  Mission m = mission;
+  maps::Mission m = mission;
   m.ended = false;
   m.end_t.reset();
   UpsertMissionRow(m);
   Commit(tx);
 }
 
-std::optional<Mission> MapStore::FindMission(const std::string& id) {
+std::optional<maps::Mission> MapStore::FindMission(const std::string& id) {
   std::lock_guard lock(mutex_);
   Statement s =
       db_->Prepare(std::string("SELECT ") + kMissionColumns + " FROM missions WHERE id = ?");
@@ -343,10 +340,10 @@ MissionSummary MapStore::GetMissionSummary(const std::string& id) {
   return summary;
 }
 
-std::vector<Mission> MapStore::ListMissions(const std::string& site_id) {
+std::vector<maps::Mission> MapStore::ListMissions(const std::string& site_id) {
   std::lock_guard lock(mutex_);
   GetSiteLocked(site_id);
-  std::vector<Mission> missions;
+  std::vector<maps::Mission> missions;
   Statement s = db_->Prepare(std::string("SELECT ") + kMissionColumns +
                              " FROM missions WHERE site_id = ? ORDER BY start_t, id");
   s.Bind(1, site_id);
@@ -384,31 +381,32 @@ std::vector<T> MapStore::ReadChunks(const char* table, const std::string& missio
   return records;
 }
 
-std::vector<Pose> MapStore::ReadPoses(const std::string& mission_id) {
-  std::vector<Pose> poses = ReadChunks<Pose>("pose_chunks", mission_id);
+std::vector<maps::Pose> MapStore::ReadPoses(const std::string& mission_id) {
+  std::vector<maps::Pose> poses = ReadChunks<maps::Pose>("pose_chunks", mission_id);
   SortUnique(&poses, SamePoseKey);
   return poses;
 }
 
-std::vector<DirtObservation> MapStore::ReadDirt(const std::string& mission_id) {
-  std::vector<DirtObservation> dirt = ReadChunks<DirtObservation>("dirt_chunks", mission_id);
+std::vector<maps::DirtObservation> MapStore::ReadDirt(const std::string& mission_id) {
+  std::vector<maps::DirtObservation> dirt =
+      ReadChunks<maps::DirtObservation>("dirt_chunks", mission_id);
   SortUnique(&dirt, SameDirtKey);
   return dirt;
 }
 
-void MapStore::InsertPoses(const std::string& mission_id, std::span<const Pose> poses) {
+void MapStore::InsertPoses(const std::string& mission_id, std::span<const maps::Pose> poses) {
   InsertChunks("pose_chunks", mission_id, poses);
 }
 
-void MapStore::MergeTracks(const std::string& mission_id, std::span<const Track> tracks) {
+void MapStore::MergeTracks(const std::string& mission_id, std::span<const maps::Track> tracks) {
   // Points of one track may arrive in several calls (or twice): merge by t, first stored wins.
-  std::map<std::string, std::vector<TrackPoint>> incoming;
-  for (const Track& track : tracks) {
+  std::map<std::string, std::vector<maps::TrackPoint>> incoming;
+  for (const maps::Track& track : tracks) {
     auto& points = incoming[track.id];
     points.insert(points.end(), track.points.begin(), track.points.end());
   }
   for (auto& [track_id, points] : incoming) {
-    std::vector<TrackPoint> merged;
+    std::vector<maps::TrackPoint> merged;
     {
       Statement s = db_->Prepare("SELECT points FROM tracks WHERE mission_id = ? AND track_id = ?");
       s.Bind(1, mission_id).Bind(2, track_id);
@@ -425,19 +423,19 @@ void MapStore::MergeTracks(const std::string& mission_id, std::span<const Track>
         .Bind(3, static_cast<int64_t>(merged.size()))
         .Bind(4, merged.front().t)
         .Bind(5, merged.back().t)
-        .BindBlob(6, PackRecords<TrackPoint>(merged))
+        .BindBlob(6, PackRecords<maps::TrackPoint>(merged))
         .Run();
   }
 }
 
 void MapStore::InsertDirt(const std::string& mission_id,
-                          std::span<const DirtObservation> observations) {
+                          std::span<const maps::DirtObservation> observations) {
   InsertChunks("dirt_chunks", mission_id, observations);
 }
 
 namespace {
 
-void RequireOpen(const Mission& m) {
+void RequireOpen(const maps::Mission& m) {
   if (m.ended) {
     throw Conflict("mission '" + m.id + "' has ended; re-import it to change its data");
   }
@@ -445,7 +443,7 @@ void RequireOpen(const Mission& m) {
 
 }  // namespace
 
-void MapStore::AddPoses(const std::string& mission_id, std::span<const Pose> poses) {
+void MapStore::AddPoses(const std::string& mission_id, std::span<const maps::Pose> poses) {
   ValidatePoses(poses);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
@@ -454,7 +452,7 @@ void MapStore::AddPoses(const std::string& mission_id, std::span<const Pose> pos
   Commit(tx);
 }
 
-void MapStore::AddTracks(const std::string& mission_id, std::span<const Track> tracks) {
+void MapStore::AddTracks(const std::string& mission_id, std::span<const maps::Track> tracks) {
   ValidateTracks(tracks);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
@@ -464,7 +462,7 @@ void MapStore::AddTracks(const std::string& mission_id, std::span<const Track> t
 }
 
 void MapStore::AddDirtObservations(const std::string& mission_id,
-                                   std::span<const DirtObservation> observations) {
+                                   std::span<const maps::DirtObservation> observations) {
   ValidateDirt(observations);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
@@ -473,13 +471,13 @@ void MapStore::AddDirtObservations(const std::string& mission_id,
   Commit(tx);
 }
 
-void MapStore::AddFloorFrame(const std::string& mission_id, const Pose& pose,
-                             std::span<const DirtObservation> cells,
-                             std::span<const FloorObjectSighting> objects) {
-  ValidatePoses(std::span<const Pose>(&pose, 1));
+void MapStore::AddFloorFrame(const std::string& mission_id, const maps::Pose& pose,
+                             std::span<const maps::DirtObservation> cells,
+                             std::span<const maps::FloorObjectSighting> objects) {
+  ValidatePoses(std::span<const maps::Pose>(&pose, 1));
   ValidateDirt(cells);
   for (size_t k = 0; k < objects.size(); ++k) {
-    const FloorObjectSighting& o = objects[k];
+    const maps::FloorObjectSighting& o = objects[k];
     if (!SampleProblem(o.t, o.x, o.y).empty() || !(o.width >= 0 && o.width < 100) ||
         !(o.length >= 0 && o.length < 100) || !(o.height >= 0 && o.height < 100)) {
       throw InvalidInput("floor object " + std::to_string(k) +
@@ -489,25 +487,25 @@ void MapStore::AddFloorFrame(const std::string& mission_id, const Pose& pose,
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
   RequireOpen(GetMissionLocked(mission_id));
-  InsertPoses(mission_id, std::span<const Pose>(&pose, 1));
+  InsertPoses(mission_id, std::span<const maps::Pose>(&pose, 1));
   InsertDirt(mission_id, cells);
   InsertChunks("floor_object_chunks", mission_id, objects);
   Commit(tx);
 }
 
-std::vector<FloorObjectSighting> MapStore::ReadFloorObjects(const std::string& mission_id) {
+std::vector<maps::FloorObjectSighting> MapStore::ReadFloorObjects(const std::string& mission_id) {
   std::lock_guard lock(mutex_);
-  return ReadChunks<FloorObjectSighting>("floor_object_chunks", mission_id);
+  return ReadChunks<maps::FloorObjectSighting>("floor_object_chunks", mission_id);
 }
 
-std::vector<Pose> MapStore::ReadMissionPoses(const std::string& mission_id) {
+std::vector<maps::Pose> MapStore::ReadMissionPoses(const std::string& mission_id) {
   std::lock_guard lock(mutex_);
   return ReadPoses(mission_id);
 }
 
-std::vector<Track> MapStore::ReadMissionTracks(const std::string& mission_id) {
+std::vector<maps::Track> MapStore::ReadMissionTracks(const std::string& mission_id) {
   std::lock_guard lock(mutex_);
-  std::vector<Track> tracks;
+  std::vector<maps::Track> tracks;
   Statement s =
       db_->Prepare("SELECT track_id, points FROM tracks WHERE mission_id = ? ORDER BY track_id");
   s.Bind(1, mission_id);
@@ -517,12 +515,12 @@ std::vector<Track> MapStore::ReadMissionTracks(const std::string& mission_id) {
 
 namespace {
 
-void ValidateDetections(const std::string& detector, std::span<const Detection> detections) {
+void ValidateDetections(const std::string& detector, std::span<const maps::Detection> detections) {
   if (detector.empty() || detector.size() > 64) {
     throw InvalidInput("detector name must be 1..64 characters");
   }
   for (size_t k = 0; k < detections.size(); ++k) {
-    const Detection& d = detections[k];
+    const maps::Detection& d = detections[k];
     if (!SampleProblem(d.t, d.x, d.y).empty() || !Finite(d.z) ||
         !(d.probability >= 0.0 && d.probability <= 1.0)) {
       throw InvalidInput("detection " + std::to_string(k) +
@@ -543,26 +541,26 @@ void ValidateDetections(const std::string& detector, std::span<const Detection> 
 }  // namespace
 
 void MapStore::InsertDetections(const std::string& mission_id, const std::string& detector,
-                                std::span<const Detection> detections) {
-  std::vector<Detection> sorted(detections.begin(), detections.end());
+                                std::span<const maps::Detection> detections) {
+  std::vector<maps::Detection> sorted(detections.begin(), detections.end());
   std::stable_sort(sorted.begin(), sorted.end(),
-                   [](const Detection& a, const Detection& b) { return a.t < b.t; });
+                   [](const maps::Detection& a, const maps::Detection& b) { return a.t < b.t; });
   Statement s = db_->Prepare(
       "INSERT OR IGNORE INTO detection_chunks(mission_id, detector, first_t, last_t, count, "
       "digest, data, record_fields) VALUES(?, ?, ?, ?, ?, ?, ?, ?)");
   for (size_t begin = 0; begin < sorted.size(); begin += kChunkRecords) {
     const size_t n = std::min(kChunkRecords, sorted.size() - begin);
-    const std::span<const Detection> chunk(sorted.data() + begin, n);
+    const std::span<const maps::Detection> chunk(sorted.data() + begin, n);
     const std::string blob = PackRecords(chunk);
     s.Bind(1, mission_id).Bind(2, detector).Bind(3, chunk.front().t).Bind(4, chunk.back().t);
     s.Bind(5, static_cast<int64_t>(n)).Bind(6, ChunkDigest(blob)).BindBlob(7, blob);
-    s.Bind(8, static_cast<int64_t>(RecordFields<Detection>::kCount)).Run();
+    s.Bind(8, static_cast<int64_t>(RecordFields<maps::Detection>::kCount)).Run();
     s.Reset();
   }
 }
 
 void MapStore::AddDetections(const std::string& mission_id, const std::string& detector,
-                             std::span<const Detection> detections) {
+                             std::span<const maps::Detection> detections) {
   ValidateDetections(detector, detections);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
@@ -572,28 +570,28 @@ void MapStore::AddDetections(const std::string& mission_id, const std::string& d
 }
 
 void MapStore::AddSensorFrame(const std::string& mission_id, const std::string& detector,
-                              const Pose& pose, std::span<const Detection> detections) {
-  ValidatePoses(std::span<const Pose>(&pose, 1));
+                              const maps::Pose& pose, std::span<const maps::Detection> detections) {
+  ValidatePoses(std::span<const maps::Pose>(&pose, 1));
   ValidateDetections(detector, detections);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
   RequireOpen(GetMissionLocked(mission_id));
-  InsertPoses(mission_id, std::span<const Pose>(&pose, 1));
+  InsertPoses(mission_id, std::span<const maps::Pose>(&pose, 1));
   InsertDetections(mission_id, detector, detections);
   Commit(tx);
 }
 
-std::vector<Detection> MapStore::ReadDetections(const std::string& mission_id,
-                                                const std::string& detector) {
+std::vector<maps::Detection> MapStore::ReadDetections(const std::string& mission_id,
+                                                      const std::string& detector) {
   std::lock_guard lock(mutex_);
-  std::vector<Detection> detections;
+  std::vector<maps::Detection> detections;
   Statement s = db_->Prepare(
       "SELECT data, record_fields FROM detection_chunks WHERE mission_id = ? AND detector = ? "
       "ORDER BY first_t, last_t, count, digest");
   s.Bind(1, mission_id).Bind(2, detector);
   while (s.Step()) {
     const int64_t fields = s.ColumnInt(1);
-    if (fields == static_cast<int64_t>(RecordFields<Detection>::kCount)) {
+    if (fields == static_cast<int64_t>(RecordFields<maps::Detection>::kCount)) {
       UnpackRecords(s.ColumnBlob(0), &detections);
     } else if (fields == static_cast<int64_t>(RecordFields<DetectionV3>::kCount)) {
       std::vector<DetectionV3> old;
@@ -603,8 +601,9 @@ std::vector<Detection> MapStore::ReadDetections(const std::string& mission_id,
       throw StorageError("detection chunk with " + std::to_string(fields) + " fields per record");
     }
   }
-  SortUnique(&detections,
-             [](const Detection& a, const Detection& b) { return a.x == b.x && a.y == b.y; });
+  SortUnique(&detections, [](const maps::Detection& a, const maps::Detection& b) {
+    return a.x == b.x && a.y == b.y;
+  });
   return detections;
 }
 
@@ -629,12 +628,13 @@ void MapStore::DeleteMissionData(const std::string& mission_id) {
 }
 
 void MapStore::EndMission(const std::string& mission_id, std::optional<double> end_t,
-                          std::span<const Track> tracks) {
+                          std::span<const maps::Track> tracks, const maps::StaticMap* static_map) {
   if (end_t && !ValidInstant(*end_t)) throw InvalidInput("mission end time must be in 1970-9999");
   ValidateTracks(tracks);
+  if (static_map) ValidateStaticMap(*static_map);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
-  Mission m = GetMissionLocked(mission_id);
+  maps::Mission m = GetMissionLocked(mission_id);
   if (!tracks.empty()) MergeTracks(mission_id, tracks);
   if (!end_t) {
     Statement s = db_->Prepare(
@@ -658,11 +658,12 @@ void MapStore::EndMission(const std::string& mission_id, std::optional<double> e
   ValidateSpan(m);
   m.ended = true;
   UpsertMissionRow(m);
+  if (static_map) PutStaticMapLocked(m.site_id, *static_map);
   RecomputeMission(mission_id);
   Commit(tx);
 }
 
-void MapStore::ImportMission(const MissionData& data, const StaticMap* static_map) {
+void MapStore::ImportMission(const maps::MissionData& data, const maps::StaticMap* static_map) {
   ValidateId(data.mission.id, "mission");
   if (static_map) ValidateStaticMap(*static_map);
   ValidatePoses(data.poses);
@@ -670,7 +671,7 @@ void MapStore::ImportMission(const MissionData& data, const StaticMap* static_ma
   ValidateDirt(data.dirt);
   for (const auto& [detector, detections] : data.detections)
     ValidateDetections(detector, detections);
-  Mission m = data.mission;
+  maps::Mission m = data.mission;
   double t_min = std::numeric_limits<double>::infinity(), t_max = -t_min;
   auto widen = [&](double t) {
     t_min = std::min(t_min, t);
@@ -705,7 +706,7 @@ void MapStore::ImportMission(const MissionData& data, const StaticMap* static_ma
     InsertDetections(m.id, detector, detections);
   }
   InsertChunks("floor_object_chunks", m.id,
-               std::span<const FloorObjectSighting>(data.floor_objects));
+               std::span<const maps::FloorObjectSighting>(data.floor_objects));
   if (static_map) PutStaticMapLocked(m.site_id, *static_map);
   RecomputeMission(m.id);
   Commit(tx);
@@ -714,115 +715,72 @@ void MapStore::ImportMission(const MissionData& data, const StaticMap* static_ma
 // ------------------------------------------------------------------------- contributions
 
 void MapStore::RecomputeMission(const std::string& mission_id) {
-  const Mission m = GetMissionLocked(mission_id);
-  const Site site = GetSiteLocked(m.site_id);
-  const GridGeometry geometry(site.cell_size);
-  const SlotScheme slots(site.timezone, site.slot_minutes);
-
-  const std::vector<Pose> poses = ReadPoses(mission_id);
-  HumanLayerAccumulator human(geometry, slots, config_.human);
-  CellIndex box_min{std::numeric_limits<int32_t>::max(), std::numeric_limits<int32_t>::max()};
-  CellIndex box_max{std::numeric_limits<int32_t>::min(), std::numeric_limits<int32_t>::min()};
-  double track_t0 = std::numeric_limits<double>::infinity(), track_t1 = -track_t0;
+  const maps::Mission m = GetMissionLocked(mission_id);
+  const maps::Site site = GetSiteLocked(m.site_id);
+  maps::MissionRecord record;
+  record.site = &site;
+  record.start_t = m.start_t;
+  record.end_t = m.end_t;
+  record.poses = ReadPoses(mission_id);
   {
     Statement s = db_->Prepare("SELECT points FROM tracks WHERE mission_id = ? ORDER BY track_id");
     s.Bind(1, mission_id);
-    while (s.Step()) {
-      const std::vector<TrackPoint> points = UnpackTrack(s.ColumnBlob(0));
-      human.AddTrack(points);
-      for (const auto& p : points) {
-        const CellIndex c = geometry.CellOf({p.x, p.y});
-        box_min = {std::min(box_min.i, c.i), std::min(box_min.j, c.j)};
-        box_max = {std::max(box_max.i, c.i), std::max(box_max.j, c.j)};
-        track_t0 = std::min(track_t0, p.t);
-        track_t1 = std::max(track_t1, p.t);
-      }
-    }
+    while (s.Step()) record.tracks.push_back(UnpackTrack(s.ColumnBlob(0)));
   }
+  record.dirt = ReadDirt(mission_id);
   // The site's static map as it stands now decides what the robot could see; missions computed
   // before the map existed keep their plain footprints until they are recomputed.
-  const std::optional<StaticMap> static_map = GetStaticMapLocked(m.site_id);
-  if (static_map) human.UseStaticMap(*static_map);
-  if (poses.size() >= 2) {
-    human.AddFootprintPath(poses);
-  } else if (track_t0 <= track_t1) {
-    // No robot path: the robot is taken to have watched the tracks' bounding box throughout.
-    const double cells = (double(box_max.i) - box_min.i + 1) * (double(box_max.j) - box_min.j + 1);
-    if (cells > kMaxObservedBoxCells) {
-      throw InvalidInput("mission '" + mission_id +
-                         "' has no robot poses and its tracks spread over " +
-                         std::to_string(static_cast<int64_t>(cells)) +
-                         " cells; send the robot's poses so the observed area is known");
-    }
-    human.AddObservedBox(box_min, box_max, m.start_t.value_or(track_t0),
-                         m.end_t.value_or(track_t1));
-  }
+  const std::optional<maps::StaticMap> static_map = GetStaticMapLocked(m.site_id);
+  if (static_map) record.static_map = &*static_map;
+  const maps::MissionContribution fresh =
+      maps::ComputeMissionContribution(mission_id, record, config_.human);
+  StoreContribution(site.id, mission_id, fresh);
+}
 
-  using Key = std::pair<int, int>;  // (stored layer, slot)
-  std::map<Key, TiledLayer> fresh;
-  for (auto& [slot, layers] : human.Release()) {
-    fresh.emplace(Key{static_cast<int>(StoredLayer::kPasses), slot}, std::move(layers.passes));
-    fresh.emplace(Key{static_cast<int>(StoredLayer::kPersonSeconds), slot},
-                  std::move(layers.person_seconds));
-    fresh.emplace(Key{static_cast<int>(StoredLayer::kObservedSeconds), slot},
-                  std::move(layers.observed_seconds));
-  }
-
-  std::vector<DirtObservation> dirt = ReadDirt(mission_id);
-  if (!dirt.empty()) {
-    TiledLayer& state =
-        fresh.try_emplace(Key{static_cast<int>(StoredLayer::kDirtState), kMissionOnlySlot}, kNaN)
-            .first->second;
-    TiledLayer& score =
-        fresh.try_emplace(Key{static_cast<int>(StoredLayer::kDirtScore), kMissionOnlySlot}, kNaN)
-            .first->second;
-    for (const CellDirtState& cell : MedianFilterDirt(geometry, std::move(dirt))) {
-      state.At(cell.cell) = cell.dirty ? 1.0 : 0.0;
-      score.At(cell.cell) = cell.median_score;
-      const int slot = slots.SlotAt(cell.median_t);
-      fresh[Key{static_cast<int>(StoredLayer::kDirtObserved), slot}].At(cell.cell) += 1.0;
-      TiledLayer& dirty = fresh[Key{static_cast<int>(StoredLayer::kDirtDirty), slot}];
-      if (cell.dirty) dirty.At(cell.cell) += 1.0;
-    }
-  }
-
+// Replaces the mission's stored contribution by `fresh`; the slot aggregates move by exactly the
+// difference.
+void MapStore::StoreContribution(const std::string& site_id, const std::string& mission_id,
+                                 const maps::MissionContribution& fresh) {
   // delta = fresh - stored, per slot-layer tile; the aggregate moves by exactly the delta.
   using TileKey = std::tuple<int, int, int32_t, int32_t>;  // layer, slot, ti, tj
-  std::map<TileKey, Tile> delta;
+  std::map<TileKey, maps::Tile> delta;
   {
     Statement s = db_->Prepare(
         "SELECT layer, slot, ti, tj, data FROM mission_tiles WHERE mission_id = ? AND slot >= 0");
     s.Bind(1, mission_id);
-    Tile old;
+    maps::Tile old;
     while (s.Step()) {
-      DecodeTile(s.ColumnBlob(4), &old);
-      Tile& d = delta
-                    .try_emplace(TileKey{
-                        static_cast<int>(s.ColumnInt(0)), static_cast<int>(s.ColumnInt(1)),
-                        static_cast<int32_t>(s.ColumnInt(2)), static_cast<int32_t>(s.ColumnInt(3))})
-                    .first->second;
-      for (int k = 0; k < kCellsPerTile; ++k) d[k] -= old[k];
+      maps::DecodeTile(s.ColumnBlob(4), &old);
+      maps::Tile& d =
+          delta
+              .try_emplace(TileKey{
+                  static_cast<int>(s.ColumnInt(0)), static_cast<int>(s.ColumnInt(1)),
+                  static_cast<int32_t>(s.ColumnInt(2)), static_cast<int32_t>(s.ColumnInt(3))})
+              .first->second;
+      for (int k = 0; k < geometry::kCellsPerTile; ++k) d[k] -= old[k];
     }
   }
   for (const auto& [key, layer] : fresh) {
-    if (key.second == kMissionOnlySlot) continue;
+    if (key.second == maps::kMissionOnlySlot) continue;
     for (const auto& [t, tile] : layer.tiles()) {
-      Tile& d = delta.try_emplace(TileKey{key.first, key.second, t.ti, t.tj}).first->second;
-      for (int k = 0; k < kCellsPerTile; ++k) d[k] += tile[k];
+      maps::Tile& d =
+          delta.try_emplace(TileKey{static_cast<int>(key.first), key.second, t.ti, t.tj})
+              .first->second;
+      for (int k = 0; k < geometry::kCellsPerTile; ++k) d[k] += tile[k];
     }
   }
   for (const auto& [key, d] : delta) {
     if (AllZero(d)) continue;
     const auto& [layer, slot, ti, tj] = key;
-    Tile aggregate{};
+    maps::Tile aggregate{};
     {
       Statement s = db_->Prepare(
           "SELECT data FROM slot_tiles WHERE site_id = ? AND layer = ? AND slot = ? AND ti = ? "
           "AND tj = ?");
-      s.Bind(1, site.id).Bind(2, layer).Bind(3, slot).Bind(4, ti).Bind(5, tj);
-      if (s.Step()) DecodeTile(s.ColumnBlob(0), &aggregate);
+      s.Bind(1, site_id).Bind(2, layer).Bind(3, slot).Bind(4, ti).Bind(5, tj);
+      if (s.Step()) maps::DecodeTile(s.ColumnBlob(0), &aggregate);
     }
-    for (int k = 0; k < kCellsPerTile; ++k) {
+    for (int k = 0; k < geometry::kCellsPerTile; ++k) {
       aggregate[k] += d[k];
       // Removing a contribution can leave rounding residue where nothing remains: a cell
       // must not look observed because of 1e-17 s.
@@ -831,24 +789,25 @@ void MapStore::RecomputeMission(const std::string& mission_id) {
     db_->Prepare(
            "INSERT OR REPLACE INTO slot_tiles(site_id, layer, slot, ti, tj, data) "
            "VALUES(?, ?, ?, ?, ?, ?)")
-        .Bind(1, site.id)
+        .Bind(1, site_id)
         .Bind(2, layer)
         .Bind(3, slot)
         .Bind(4, ti)
         .Bind(5, tj)
-        .BindBlob(6, EncodeTile(aggregate))
+        .BindBlob(6, maps::EncodeTile(aggregate))
         .Run();
   }
 
-  BumpDataVersion(site.id);
+  BumpDataVersion(site_id);
   db_->Prepare("DELETE FROM mission_tiles WHERE mission_id = ?").Bind(1, mission_id).Run();
   Statement insert = db_->Prepare(
       "INSERT INTO mission_tiles(mission_id, layer, slot, ti, tj, data) VALUES(?, ?, ?, ?, ?, ?)");
   for (const auto& [key, layer] : fresh) {
     for (const auto& [t, tile] : layer.tiles()) {
-      if (key.second != kMissionOnlySlot && AllZero(tile)) continue;
-      insert.Bind(1, mission_id).Bind(2, key.first).Bind(3, key.second).Bind(4, t.ti);
-      insert.Bind(5, t.tj).BindBlob(6, EncodeTile(tile)).Run();
+      if (key.second != maps::kMissionOnlySlot && AllZero(tile)) continue;
+      insert.Bind(1, mission_id).Bind(2, static_cast<int>(key.first)).Bind(3, key.second);
+      insert.Bind(4, t.ti);
+      insert.Bind(5, t.tj).BindBlob(6, maps::EncodeTile(tile)).Run();
       insert.Reset();
     }
   }
@@ -856,107 +815,106 @@ void MapStore::RecomputeMission(const std::string& mission_id) {
 
 // -------------------------------------------------------------------------------- layers
 
-TiledLayer MapStore::ReadSlotLayer(const std::string& site_id, StoredLayer layer, int slot) {
+maps::TiledLayer MapStore::ReadSlotLayer(const std::string& site_id, maps::StoredLayer layer,
+                                         int slot) {
   std::lock_guard lock(mutex_);
-  TiledLayer out(0.0);
+  maps::TiledLayer out(0.0);
   Statement s = db_->Prepare(
       "SELECT ti, tj, data FROM slot_tiles WHERE site_id = ? AND layer = ? AND slot = ?");
   s.Bind(1, site_id).Bind(2, static_cast<int>(layer)).Bind(3, slot);
   while (s.Step()) {
-    DecodeTile(s.ColumnBlob(2), &out.MutableTile({static_cast<int32_t>(s.ColumnInt(0)),
-                                                  static_cast<int32_t>(s.ColumnInt(1))}));
+    maps::DecodeTile(s.ColumnBlob(2), &out.MutableTile({static_cast<int32_t>(s.ColumnInt(0)),
+                                                        static_cast<int32_t>(s.ColumnInt(1))}));
   }
   return out;
 }
 
-TiledLayer MapStore::ReadMissionLayer(const std::string& mission_id, StoredLayer layer) {
+maps::TiledLayer MapStore::ReadMissionLayer(const std::string& mission_id,
+                                            maps::StoredLayer layer) {
   std::lock_guard lock(mutex_);
-  const bool state_layer = !IsSlotLayer(layer);
-  TiledLayer out(state_layer ? kNaN : 0.0);
+  const bool state_layer = !maps::IsSlotLayer(layer);
+  maps::TiledLayer out(state_layer ? kNaN : 0.0);
   Statement s =
       db_->Prepare("SELECT ti, tj, data FROM mission_tiles WHERE mission_id = ? AND layer = ?");
   s.Bind(1, mission_id).Bind(2, static_cast<int>(layer));
-  Tile tile;
+  maps::Tile tile;
   while (s.Step()) {
-    DecodeTile(s.ColumnBlob(2), &tile);
-    Tile& dst = out.MutableTile(
+    maps::DecodeTile(s.ColumnBlob(2), &tile);
+    maps::Tile& dst = out.MutableTile(
         {static_cast<int32_t>(s.ColumnInt(0)), static_cast<int32_t>(s.ColumnInt(1))});
     if (state_layer) {
       dst = tile;  // one slot (-1) only
     } else {
-      for (int k = 0; k < kCellsPerTile; ++k) dst[k] += tile[k];
+      for (int k = 0; k < geometry::kCellsPerTile; ++k) dst[k] += tile[k];
     }
   }
   return out;
 }
 
-TiledLayer MapStore::QueryLayer(const std::string& site_id, LayerName layer,
-                                const LayerSelector& which) {
-  if (which.slot.has_value() + which.mission_id.has_value() + which.at.has_value() != 1) {
-    throw InvalidInput("a layer query needs exactly one of a slot, a mission or an instant");
+maps::TiledLayer MapStore::QueryLayer(const std::string& site_id, maps::LayerName layer,
+                                      const LayerSelector& which) {
+  const maps::Site site = GetSite(site_id);
+  if (which.instant()) {
+    throw InvalidInput(
+        "the presence layer for an instant is predicted by planning::CellPresenceLayers, not "
+        "stored");
   }
-  const Site site = GetSite(site_id);
-  if (which.at) {
-    if (layer != LayerName::kPresence) {
-      throw InvalidInput("only the presence layer is predicted for an instant");
-    }
-    return PredictPresence(site, *which.at, which.model);
-  }
-  if (which.slot) {
-    const int slot_count = kMinutesPerWeek / site.slot_minutes;
-    if (*which.slot < 0 || *which.slot >= slot_count) {
-      throw InvalidInput("slot " + std::to_string(*which.slot) + " is outside 0.." +
+  const int* slot = which.slot();
+  const std::string* mission_id = which.mission_id();
+  if (slot) {
+    const int slot_count = maps::kMinutesPerWeek / site.slot_minutes;
+    if (*slot < 0 || *slot >= slot_count) {
+      throw InvalidInput("slot " + std::to_string(*slot) + " is outside 0.." +
                          std::to_string(slot_count - 1));
     }
   } else {
-    const auto m = FindMission(*which.mission_id);
+    const auto m = FindMission(*mission_id);
     if (!m || m->site_id != site_id) {
-      throw NotFound("no mission '" + *which.mission_id + "' at site '" + site_id + "'");
+      throw NotFound("no mission '" + *mission_id + "' at site '" + site_id + "'");
     }
   }
-  auto read = [&](StoredLayer l) {
-    return which.slot ? ReadSlotLayer(site_id, l, *which.slot)
-                      : ReadMissionLayer(*which.mission_id, l);
+  auto read = [&](maps::StoredLayer l) {
+    return slot ? ReadSlotLayer(site_id, l, *slot) : ReadMissionLayer(*mission_id, l);
   };
-  auto known_where_observed = [&](StoredLayer value_layer) {
-    return Combine(read(value_layer), read(StoredLayer::kObservedSeconds),
+  auto known_where_observed = [&](maps::StoredLayer value_layer) {
+    return Combine(read(value_layer), read(maps::StoredLayer::kObservedSeconds),
                    [](double v, double observed) { return observed > 0 || v > 0 ? v : kNaN; });
   };
   switch (layer) {
-    case LayerName::kPasses:
-      return known_where_observed(StoredLayer::kPasses);
-    case LayerName::kPersonSeconds:
-      return known_where_observed(StoredLayer::kPersonSeconds);
-    case LayerName::kObservedSeconds:
-      return Combine(read(StoredLayer::kObservedSeconds), TiledLayer(),
+    case maps::LayerName::kPasses:
+      return known_where_observed(maps::StoredLayer::kPasses);
+    case maps::LayerName::kPersonSeconds:
+      return known_where_observed(maps::StoredLayer::kPersonSeconds);
+    case maps::LayerName::kObservedSeconds:
+      return Combine(read(maps::StoredLayer::kObservedSeconds), maps::TiledLayer(),
                      [](double v, double) { return v > 0 ? v : kNaN; });
-    case LayerName::kPresence:
+    case maps::LayerName::kPresence:
       return Combine(
-          read(StoredLayer::kPersonSeconds), read(StoredLayer::kObservedSeconds),
+          read(maps::StoredLayer::kPersonSeconds), read(maps::StoredLayer::kObservedSeconds),
           [](double ps, double observed) { return observed > 0 ? ps / observed : kNaN; });
-    case LayerName::kDirt:
-      if (which.mission_id) return read(StoredLayer::kDirtState);
+    case maps::LayerName::kDirt:
+      if (mission_id) return read(maps::StoredLayer::kDirtState);
       return Combine(
-          read(StoredLayer::kDirtDirty), read(StoredLayer::kDirtObserved),
+          read(maps::StoredLayer::kDirtDirty), read(maps::StoredLayer::kDirtObserved),
           [](double dirty, double observed) { return observed > 0 ? dirty / observed : kNaN; });
-    case LayerName::kDirtObserved:
-      return Combine(read(StoredLayer::kDirtObserved), TiledLayer(),
+    case maps::LayerName::kDirtObserved:
+      return Combine(read(maps::StoredLayer::kDirtObserved), maps::TiledLayer(),
                      [](double v, double) { return v > 0 ? v : kNaN; });
-    case LayerName::kDirtDirty:
-      return Combine(read(StoredLayer::kDirtDirty), read(StoredLayer::kDirtObserved),
+    case maps::LayerName::kDirtDirty:
+      return Combine(read(maps::StoredLayer::kDirtDirty), read(maps::StoredLayer::kDirtObserved),
                      [](double v, double observed) { return observed > 0 ? v : kNaN; });
-    case LayerName::kDirtScore:
-      if (!which.mission_id) {
+    case maps::LayerName::kDirtScore:
+      if (!mission_id) {
         throw InvalidInput("dirt_score is kept per mission only; ask with a mission");
       }
-      return read(StoredLayer::kDirtScore);
+      return read(maps::StoredLayer::kDirtScore);
   }
   throw InvalidInput("unknown layer");
 }
 
 // --------------------------------------------------------------------------------- zones
 
-void MapStore::PutZone(const std::string& site_id, const Zone& zone) {
+void MapStore::PutZone(const std::string& site_id, const maps::Zone& zone) {
   if (zone.name.empty() || zone.name.size() > 128) {
     throw InvalidInput("zone name must be 1..128 characters");
   }
@@ -966,8 +924,8 @@ void MapStore::PutZone(const std::string& site_id, const Zone& zone) {
   }
   double twice_area = 0.0;
   for (size_t k = 0; k < zone.polygon.size(); ++k) {
-    const Position& a = zone.polygon[k];
-    const Position& b = zone.polygon[(k + 1) % zone.polygon.size()];
+    const geometry::Position& a = zone.polygon[k];
+    const geometry::Position& b = zone.polygon[(k + 1) % zone.polygon.size()];
     if (!Finite(a.x) || !Finite(a.y)) {
       throw InvalidInput("zone '" + zone.name + "' vertex " + std::to_string(k) + " is not finite");
     }
@@ -986,10 +944,10 @@ void MapStore::PutZone(const std::string& site_id, const Zone& zone) {
   Commit(tx);
 }
 
-std::vector<Zone> MapStore::ListZones(const std::string& site_id) {
+std::vector<maps::Zone> MapStore::ListZones(const std::string& site_id) {
   std::lock_guard lock(mutex_);
   GetSiteLocked(site_id);
-  std::vector<Zone> zones;
+  std::vector<maps::Zone> zones;
   Statement s = db_->Prepare("SELECT name, polygon FROM zones WHERE site_id = ? ORDER BY name");
   s.Bind(1, site_id);
   while (s.Step()) zones.push_back({s.ColumnText(0), UnpackPolygon(s.ColumnBlob(1))});
@@ -1029,27 +987,30 @@ int64_t MapStore::DataVersion(const std::string& site_id) {
   return s.ColumnInt(0);
 }
 
-std::map<int, TiledLayer> MapStore::ReadSlotLayers(const std::string& site_id, StoredLayer layer,
-                                                   TileIndex min, TileIndex max) {
+std::map<int, maps::TiledLayer> MapStore::ReadSlotLayers(const std::string& site_id,
+                                                         maps::StoredLayer layer,
+                                                         geometry::TileIndex min,
+                                                         geometry::TileIndex max) {
   std::lock_guard lock(mutex_);
-  std::map<int, TiledLayer> layers;
+  std::map<int, maps::TiledLayer> layers;
   Statement s = db_->Prepare(
       "SELECT slot, ti, tj, data FROM slot_tiles WHERE site_id = ? AND layer = ? "
       "AND ti BETWEEN ? AND ? AND tj BETWEEN ? AND ?");
   s.Bind(1, site_id).Bind(2, static_cast<int>(layer)).Bind(3, min.ti).Bind(4, max.ti);
   s.Bind(5, min.tj).Bind(6, max.tj);
   while (s.Step()) {
-    TiledLayer& out = layers[static_cast<int>(s.ColumnInt(0))];
-    DecodeTile(s.ColumnBlob(3), &out.MutableTile({static_cast<int32_t>(s.ColumnInt(1)),
-                                                  static_cast<int32_t>(s.ColumnInt(2))}));
+    maps::TiledLayer& out = layers[static_cast<int>(s.ColumnInt(0))];
+    maps::DecodeTile(s.ColumnBlob(3), &out.MutableTile({static_cast<int32_t>(s.ColumnInt(1)),
+                                                        static_cast<int32_t>(s.ColumnInt(2))}));
   }
   return layers;
 }
 
-std::map<std::pair<std::string, int>, TiledLayer> MapStore::ReadMissionSlotLayers(
-    const std::string& site_id, StoredLayer layer, TileIndex min, TileIndex max) {
+std::map<std::pair<std::string, int>, maps::TiledLayer> MapStore::ReadMissionSlotLayers(
+    const std::string& site_id, maps::StoredLayer layer, geometry::TileIndex min,
+    geometry::TileIndex max) {
   std::lock_guard lock(mutex_);
-  std::map<std::pair<std::string, int>, TiledLayer> layers;
+  std::map<std::pair<std::string, int>, maps::TiledLayer> layers;
   Statement s = db_->Prepare(
       "SELECT t.mission_id, t.slot, t.ti, t.tj, t.data FROM mission_tiles t "
       "JOIN missions m ON m.id = t.mission_id WHERE m.site_id = ? AND t.layer = ? "
@@ -1057,9 +1018,9 @@ std::map<std::pair<std::string, int>, TiledLayer> MapStore::ReadMissionSlotLayer
   s.Bind(1, site_id).Bind(2, static_cast<int>(layer)).Bind(3, min.ti).Bind(4, max.ti);
   s.Bind(5, min.tj).Bind(6, max.tj);
   while (s.Step()) {
-    TiledLayer& out = layers[{s.ColumnText(0), static_cast<int>(s.ColumnInt(1))}];
-    DecodeTile(s.ColumnBlob(4), &out.MutableTile({static_cast<int32_t>(s.ColumnInt(2)),
-                                                  static_cast<int32_t>(s.ColumnInt(3))}));
+    maps::TiledLayer& out = layers[{s.ColumnText(0), static_cast<int>(s.ColumnInt(1))}];
+    maps::DecodeTile(s.ColumnBlob(4), &out.MutableTile({static_cast<int32_t>(s.ColumnInt(2)),
+                                                        static_cast<int32_t>(s.ColumnInt(3))}));
   }
   return layers;
 }
@@ -1080,7 +1041,7 @@ void MapStore::CreateToken(const TokenRecord& token) {
       .Bind(1, token.name)
       .Bind(2, token.role)
       .BindBlob(3, token.hash)
-      .Bind(4, NowSeconds())
+      .Bind(4, config_.clock->Now())
       .Run();
   Commit(tx);
 }
@@ -1089,7 +1050,7 @@ bool MapStore::RevokeToken(const std::string& name) {
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
   db_->Prepare("UPDATE tokens SET revoked_at = ? WHERE name = ? AND revoked_at IS NULL")
-      .Bind(1, NowSeconds())
+      .Bind(1, config_.clock->Now())
       .Bind(2, name)
       .Run();
   const bool revoked = db_->Changes() > 0;

@@ -17,13 +17,15 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <variant>
 #include <vector>
 
-#include "mapstore/cell_presence.h"
-#include "mapstore/human_layers.h"
-#include "mapstore/layers.h"
-#include "mapstore/static_map.h"
-#include "mapstore/tiled_layer.h"
+#include "common/clock.h"
+#include "maps/human_layers.h"
+#include "maps/layers.h"
+#include "maps/mission_contribution.h"
+#include "maps/static_map.h"
+#include "maps/tiled_layer.h"
 #include "mapstore/types.h"
 
 namespace cleanmap::mapstore {
@@ -36,31 +38,58 @@ struct MapStoreConfig {
   bool read_only = false;        // open for queries only
   bool synchronous_full = true;  // fsync each commit (false: survives crashes, not power loss)
   int busy_timeout_ms = 5000;    // wait this long for another process's write lock
-  HumanLayerConfig human;        // footprint and gap rules for the human layers
+  maps::HumanLayerConfig human;  // footprint and gap rules for the human layers
+  std::shared_ptr<const Clock> clock = DefaultClock();  // stamps created_at / updated_at
 };
 
 // Which data a layer query reads: one slot of the site's week, one mission, or (presence only) a
-// prediction for an instant by a per-cell model (cell_presence.h).
-struct LayerSelector {
-  std::optional<int> slot;
-  std::optional<std::string> mission_id;
-  std::optional<double> at;                            // UTC seconds
-  CellPresenceModel model = CellPresenceModel::kBest;  // with `at`
+// prediction for an instant by a per-cell model (planning/cell_presence_layers.h answers those).
+// Exactly one, by construction.
+struct SlotOfWeek {
+  int slot = 0;
+};
+struct OfMission {
+  std::string mission_id;
+};
+struct AtInstant {
+  double t = 0;  // UTC seconds
+  maps::CellPresenceModel model = maps::CellPresenceModel::kBest;
+};
 
-  static LayerSelector Slot(int slot) {
-    LayerSelector s;
-    s.slot = slot;
-    return s;
+class LayerSelector {
+ public:
+  using Which = std::variant<SlotOfWeek, OfMission, AtInstant>;
+
+  LayerSelector() = default;  // slot 0
+  // In place: GCC 12 warns of an uninitialised string when a whole variant is moved in.
+  LayerSelector(SlotOfWeek s) : which_(std::in_place_type<SlotOfWeek>, s) {}           // NOLINT
+  LayerSelector(OfMission m) : which_(std::in_place_type<OfMission>, std::move(m)) {}  // NOLINT
+  LayerSelector(AtInstant a) : which_(std::in_place_type<AtInstant>, a) {}             // NOLINT
+  static LayerSelector Slot(int slot) { return {SlotOfWeek{slot}}; }
+  static LayerSelector Mission(std::string id) { return {OfMission{std::move(id)}}; }
+  static LayerSelector At(double t,
+                          maps::CellPresenceModel model = maps::CellPresenceModel::kBest) {
+    return {AtInstant{t, model}};
   }
-  static LayerSelector Mission(std::string mission_id) {
-    LayerSelector s;
-    s.mission_id = std::move(mission_id);
-    return s;
+
+  // The one that is set, or nullptr for the others.
+  const int* slot() const {
+    const auto* s = std::get_if<SlotOfWeek>(&which_);
+    return s ? &s->slot : nullptr;
   }
+  const std::string* mission_id() const {
+    const auto* m = std::get_if<OfMission>(&which_);
+    return m ? &m->mission_id : nullptr;
+  }
+  const AtInstant* instant() const { return std::get_if<AtInstant>(&which_); }
+  const Which& which() const { return which_; }
+
+ private:
+  Which which_;
 };
 
 struct MissionSummary {
-  Mission mission;
+  maps::Mission mission;
   int64_t pose_count = 0;
   int64_t track_count = 0;
   int64_t track_point_count = 0;
@@ -80,76 +109,75 @@ class MapStore {
 
   // Sites. CreateSite validates the id, time zone, cell size and slot length (InvalidInput) and
   // throws Conflict if the id exists.
-  void CreateSite(const Site& site);
-  std::optional<Site> FindSite(const std::string& id);
-  Site GetSite(const std::string& id);  // NotFound
-  std::vector<Site> ListSites();
+  void CreateSite(const maps::Site& site);
+  std::optional<maps::Site> FindSite(const std::string& id);
+  maps::Site GetSite(const std::string& id);  // NotFound
+  std::vector<maps::Site> ListSites();
 
   // Missions. CreateMission is idempotent for the same id and site; Conflict for another site.
-  void CreateMission(const Mission& mission);
-  std::optional<Mission> FindMission(const std::string& id);
+  void CreateMission(const maps::Mission& mission);
+  std::optional<maps::Mission> FindMission(const std::string& id);
   MissionSummary GetMissionSummary(const std::string& id);  // NotFound
-  std::vector<Mission> ListMissions(const std::string& site_id);
+  std::vector<maps::Mission> ListMissions(const std::string& site_id);
 
   // Appends raw data to a mission (duplicates by key are ignored; a track's new points are merged
   // into its stored points). Each call is one transaction. Layers update when the mission ends.
-  void AddPoses(const std::string& mission_id, std::span<const Pose> poses);
-  void AddTracks(const std::string& mission_id, std::span<const Track> tracks);
+  void AddPoses(const std::string& mission_id, std::span<const maps::Pose> poses);
+  void AddTracks(const std::string& mission_id, std::span<const maps::Track> tracks);
   void AddDirtObservations(const std::string& mission_id,
-                           std::span<const DirtObservation> observations);
+                           std::span<const maps::DirtObservation> observations);
   // People detections of one detector (e.g. "lidar"), in the map frame. Duplicates of a
   // (t, x, y) are dropped on read. Accepted while the mission is open, like the other samples.
   void AddDetections(const std::string& mission_id, const std::string& detector,
-                     std::span<const Detection> detections);
-  std::vector<Detection> ReadDetections(const std::string& mission_id, const std::string& detector);
+                     std::span<const maps::Detection> detections);
+  std::vector<maps::Detection> ReadDetections(const std::string& mission_id,
+                                              const std::string& detector);
   // The detectors with stored detections for the mission, by name.
   std::vector<std::string> ListDetectors(const std::string& mission_id);
   // One floor-camera frame: the robot pose, one dirt observation per map cell it saw and the
   // objects on the floor, in one transaction.
-  void AddFloorFrame(const std::string& mission_id, const Pose& pose,
-                     std::span<const DirtObservation> cells,
-                     std::span<const FloorObjectSighting> objects);
-  std::vector<FloorObjectSighting> ReadFloorObjects(const std::string& mission_id);
+  void AddFloorFrame(const std::string& mission_id, const maps::Pose& pose,
+                     std::span<const maps::DirtObservation> cells,
+                     std::span<const maps::FloorObjectSighting> objects);
+  std::vector<maps::FloorObjectSighting> ReadFloorObjects(const std::string& mission_id);
   // The mission's robot poses (by time) and stored trajectories (by track id).
-  std::vector<Pose> ReadMissionPoses(const std::string& mission_id);
-  std::vector<Track> ReadMissionTracks(const std::string& mission_id);
+  std::vector<maps::Pose> ReadMissionPoses(const std::string& mission_id);
+  std::vector<maps::Track> ReadMissionTracks(const std::string& mission_id);
   // One sensor frame: the robot pose at its time and the people it showed, in one transaction.
-  void AddSensorFrame(const std::string& mission_id, const std::string& detector, const Pose& pose,
-                      std::span<const Detection> detections);
+  void AddSensorFrame(const std::string& mission_id, const std::string& detector,
+                      const maps::Pose& pose, std::span<const maps::Detection> detections);
 
   // Marks the mission ended (end_t defaults to its last sample) and recomputes its contribution.
-  // `tracks` (e.g. what the tracker made of the mission's detections) are merged in first, in the
-  // same transaction.
+  // `tracks` (e.g. what the tracker made of the mission's detections) are merged in first, and a
+  // static map given with it replaces the site's before the layers are computed, all in the same
+  // transaction.
   void EndMission(const std::string& mission_id, std::optional<double> end_t = std::nullopt,
-                  std::span<const Track> tracks = {});
+                  std::span<const maps::Track> tracks = {},
+                  const maps::StaticMap* static_map = nullptr);
 
   // Replaces everything stored for data.mission.id by `data` and recomputes its contribution,
   // all in one transaction: importing the same mission twice stores it once. A static map given
   // with it replaces the site's in the same transaction, before the layers are computed, so the
   // mission's own scans decide what it could see.
-  void ImportMission(const MissionData& data, const StaticMap* static_map = nullptr);
+  void ImportMission(const maps::MissionData& data, const maps::StaticMap* static_map = nullptr);
 
   // Layer queries. The result's NaN cells are unknown (never observed); see layers.h.
-  TiledLayer QueryLayer(const std::string& site_id, LayerName layer, const LayerSelector& which);
+  maps::TiledLayer QueryLayer(const std::string& site_id, maps::LayerName layer,
+                              const LayerSelector& which);
   // The aggregate of one stored layer for one slot (fill 0).
-  TiledLayer ReadSlotLayer(const std::string& site_id, StoredLayer layer, int slot);
+  maps::TiledLayer ReadSlotLayer(const std::string& site_id, maps::StoredLayer layer, int slot);
   // A mission's contribution to a stored layer, summed over the slots it touched.
-  TiledLayer ReadMissionLayer(const std::string& mission_id, StoredLayer layer);
+  maps::TiledLayer ReadMissionLayer(const std::string& mission_id, maps::StoredLayer layer);
 
   // Every slot's aggregate of one stored layer, restricted to tiles in [min, max] (inclusive).
   // The per-mission contributions to one slot layer over the tile box, by (mission id, slot):
   // what the temporal models learn from (each mission's slot is one sample at one time).
-  std::map<std::pair<std::string, int>, TiledLayer> ReadMissionSlotLayers(
-      const std::string& site_id, StoredLayer layer, TileIndex min, TileIndex max);
-  std::map<int, TiledLayer> ReadSlotLayers(const std::string& site_id, StoredLayer layer,
-                                           TileIndex min, TileIndex max);
-
-  // Per-cell models (cell_presence.h) built from the site's slot layers, and how they do on the
-  // missions that started from `holdout_from` on when trained on those before (map_store_cells.cc).
-  std::map<TileIndex, CellSpectrumTile> BuildCellSpectra(const std::string& site_id,
-                                                         const CellPresenceConfig& config = {});
-  CellPresenceEvaluation EvaluateCellPresence(const std::string& site_id, double holdout_from,
-                                              const CellPresenceConfig& config = {});
+  std::map<std::pair<std::string, int>, maps::TiledLayer> ReadMissionSlotLayers(
+      const std::string& site_id, maps::StoredLayer layer, geometry::TileIndex min,
+      geometry::TileIndex max);
+  std::map<int, maps::TiledLayer> ReadSlotLayers(const std::string& site_id,
+                                                 maps::StoredLayer layer, geometry::TileIndex min,
+                                                 geometry::TileIndex max);
 
   // Bumped in the same transaction as every change to the site's layers or zones: a cache
   // keyed on it is never stale.
@@ -159,8 +187,8 @@ class MapStore {
   uint64_t write_generation() const { return write_generation_.load(std::memory_order_acquire); }
 
   // Zones: named polygons per site. PutZone validates (>= 3 finite vertices) and replaces.
-  void PutZone(const std::string& site_id, const Zone& zone);
-  std::vector<Zone> ListZones(const std::string& site_id);
+  void PutZone(const std::string& site_id, const maps::Zone& zone);
+  std::vector<maps::Zone> ListZones(const std::string& site_id);
   bool DeleteZone(const std::string& site_id, const std::string& name);
 
   // API tokens. CreateToken throws Conflict if the name is taken (revoked names stay taken).
@@ -169,8 +197,8 @@ class MapStore {
   std::vector<TokenRecord> ListTokens();
 
   // The site's static map (static_map.h), replaced as a whole; bumps the site's data version.
-  void PutStaticMap(const std::string& site_id, const StaticMap& map);
-  std::optional<StaticMap> GetStaticMap(const std::string& site_id);
+  void PutStaticMap(const std::string& site_id, const maps::StaticMap& map);
+  std::optional<maps::StaticMap> GetStaticMap(const std::string& site_id);
 
   // Trained classifiers (map_store_models.cc). AddModel stores a new version (returned) of
   // record.kind, inactive; ActivateModel makes one version the kind's only active one (NotFound
@@ -192,39 +220,33 @@ class MapStore {
   std::string IntegrityCheck();
 
  private:
-  Site GetSiteLocked(const std::string& id);
-  Mission GetMissionLocked(const std::string& id);
-  std::optional<StaticMap> GetStaticMapLocked(const std::string& site_id);
-  void PutStaticMapLocked(const std::string& site_id, const StaticMap& map);
-  static void ValidateStaticMap(const StaticMap& map);
+  maps::Site GetSiteLocked(const std::string& id);
+  maps::Mission GetMissionLocked(const std::string& id);
+  std::optional<maps::StaticMap> GetStaticMapLocked(const std::string& site_id);
+  void PutStaticMapLocked(const std::string& site_id, const maps::StaticMap& map);
+  static void ValidateStaticMap(const maps::StaticMap& map);
   template <typename T>
   void InsertChunks(const char* table, const std::string& mission_id, std::span<const T> records);
   template <typename T>
   std::vector<T> ReadChunks(const char* table, const std::string& mission_id);
-  std::vector<Pose> ReadPoses(const std::string& mission_id);
-  std::vector<DirtObservation> ReadDirt(const std::string& mission_id);
-  void InsertPoses(const std::string& mission_id, std::span<const Pose> poses);
+  std::vector<maps::Pose> ReadPoses(const std::string& mission_id);
+  std::vector<maps::DirtObservation> ReadDirt(const std::string& mission_id);
+  void InsertPoses(const std::string& mission_id, std::span<const maps::Pose> poses);
   void InsertDetections(const std::string& mission_id, const std::string& detector,
-                        std::span<const Detection> detections);
-  void MergeTracks(const std::string& mission_id, std::span<const Track> tracks);
-  void InsertDirt(const std::string& mission_id, std::span<const DirtObservation> observations);
+                        std::span<const maps::Detection> detections);
+  void MergeTracks(const std::string& mission_id, std::span<const maps::Track> tracks);
+  void InsertDirt(const std::string& mission_id,
+                  std::span<const maps::DirtObservation> observations);
   void DeleteMissionData(const std::string& mission_id);
   void RecomputeMission(const std::string& mission_id);
-  TiledLayer PredictPresence(const Site& site, double at, CellPresenceModel model);
-  void UpsertMissionRow(const Mission& mission);
+  void StoreContribution(const std::string& site_id, const std::string& mission_id,
+                         const maps::MissionContribution& fresh);
+  void UpsertMissionRow(const maps::Mission& mission);
   void BumpDataVersion(const std::string& site_id);
   void Commit(Transaction& tx);  // commits and counts the commit in write_generation_
 
   MapStoreConfig config_;
   std::mutex mutex_;
-  // The last BuildCellSpectra per site, by data version: building costs seconds on a big site,
-  // a prediction from built spectra milliseconds.
-  struct BuiltCellSpectra {
-    int64_t data_version = -1;
-    std::shared_ptr<const std::map<TileIndex, CellSpectrumTile>> spectra;
-  };
-  std::mutex cell_spectra_mutex_;
-  std::map<std::string, BuiltCellSpectra> cell_spectra_;
   std::unique_ptr<SqliteDb> db_;
   std::atomic<uint64_t> write_generation_{0};
 };

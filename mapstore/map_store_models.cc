@@ -10,10 +10,6 @@ namespace {
 
 constexpr size_t kMaxModelBytes = 64 << 20;
 
-double Now() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
 ModelRecord ReadModelRow(const Statement& s, bool with_files) {
   ModelRecord r;
   r.kind = s.ColumnText(0);
@@ -49,7 +45,7 @@ int64_t MapStore::AddModel(const ModelRecord& record) {
          "VALUES(?, ?, ?, ?, ?, ?)")
       .Bind(1, record.kind)
       .Bind(2, version)
-      .Bind(3, record.created_at > 0 ? record.created_at : Now())
+      .Bind(3, record.created_at > 0 ? record.created_at : config_.clock->Now())
       .BindBlob(4, record.model)
       .BindBlob(5, record.range)
       .Bind(6, record.metadata.empty() ? std::string("{}") : record.metadata)

@@ -6,15 +6,9 @@
 #include "mapstore/sqlite_db.h"
 
 namespace cleanmap::mapstore {
-namespace {
+namespace {}  // namespace
 
-double Now() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
-}  // namespace
-
-void MapStore::PutStaticMap(const std::string& site_id, const StaticMap& map) {
+void MapStore::PutStaticMap(const std::string& site_id, const maps::StaticMap& map) {
   ValidateStaticMap(map);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
@@ -22,14 +16,14 @@ void MapStore::PutStaticMap(const std::string& site_id, const StaticMap& map) {
   Commit(tx);
 }
 
-void MapStore::ValidateStaticMap(const StaticMap& map) {
+void MapStore::ValidateStaticMap(const maps::StaticMap& map) {
   if (map.width < 0 || map.height < 0 ||
       map.cells.size() != static_cast<size_t>(map.width) * static_cast<size_t>(map.height)) {
     throw InvalidInput("a static map needs width x height cells");
   }
 }
 
-void MapStore::PutStaticMapLocked(const std::string& site_id, const StaticMap& map) {
+void MapStore::PutStaticMapLocked(const std::string& site_id, const maps::StaticMap& map) {
   GetSiteLocked(site_id);
   const std::string cells(reinterpret_cast<const char*>(map.cells.data()), map.cells.size());
   db_->Prepare(
@@ -43,22 +37,22 @@ void MapStore::PutStaticMapLocked(const std::string& site_id, const StaticMap& m
       .Bind(6, map.height)
       .BindBlob(7, cells)
       .BindBlob(8, map.octree)
-      .Bind(9, Now())
+      .Bind(9, config_.clock->Now())
       .Run();
   BumpDataVersion(site_id);
 }
 
-std::optional<StaticMap> MapStore::GetStaticMap(const std::string& site_id) {
+std::optional<maps::StaticMap> MapStore::GetStaticMap(const std::string& site_id) {
   std::lock_guard lock(mutex_);
   return GetStaticMapLocked(site_id);
 }
 
-std::optional<StaticMap> MapStore::GetStaticMapLocked(const std::string& site_id) {
+std::optional<maps::StaticMap> MapStore::GetStaticMapLocked(const std::string& site_id) {
   Statement s = db_->Prepare(
       "SELECT cell_size, i0, j0, width, height, cells, octree FROM static_maps WHERE site_id = ?");
   s.Bind(1, site_id);
   if (!s.Step()) return std::nullopt;
-  StaticMap map;
+  maps::StaticMap map;
   map.cell_size = s.ColumnDouble(0);
   map.i0 = static_cast<int32_t>(s.ColumnInt(1));
   map.j0 = static_cast<int32_t>(s.ColumnInt(2));

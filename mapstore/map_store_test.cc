@@ -8,10 +8,11 @@
 #include <cstring>
 
 #include "common/errors.h"
+#include "common/time_format.h"
 #include "mapstore/record_blob.h"
 #include "mapstore/schema.h"
 #include "mapstore/sqlite_db.h"
-#include "mapstore/time_format.h"
+#include "tests/testing/corridor_mission.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap::mapstore {
@@ -26,34 +27,9 @@ class MapStoreTest : public ::testing::Test {
 
   std::unique_ptr<MapStore> Open() { return std::make_unique<MapStore>(config_); }
 
-  static Site Rome() {
-    Site s;
-    s.id = "mall";
-    s.name = "Shopping mall";
-    s.timezone = "Europe/Rome";
-    return s;
-  }
-
-  // Two people walking across a corridor on Monday 2026-12-07 around 10:00 Rome (09:00Z).
-  static MissionData CorridorMission(const std::string& id) {
-    MissionData data;
-    data.mission.id = id;
-    data.mission.site_id = "mall";
-    data.mission.robot = "flobot-1";
-    const double t0 = ParseRfc3339("2026-12-07T09:10:00Z").value();
-    for (int k = 0; k <= 600; ++k) data.poses.push_back({t0 + k, 0.0, 0.0, 0.0});
-    Track a{"a", {}}, b{"b", {}};
-    for (int k = 0; k <= 50; ++k) {
-      a.points.push_back({t0 + 100 + 0.4 * k, -5.0 + 0.2 * k, 1.05});
-      b.points.push_back({t0 + 200 + 0.4 * k, -5.0 + 0.2 * k, 1.05});
-    }
-    data.tracks = {a, b};
-    // A cell seen 3 times dirty, one seen once dirty among 3 (a highlight).
-    for (int k = 0; k < 3; ++k) {
-      data.dirt.push_back({t0 + 10 + k, 2.05, 2.05, 9.0, true});
-      data.dirt.push_back({t0 + 10 + k, 2.25, 2.05, k == 1 ? 9.0 : 1.0, k == 1});
-    }
-    return data;
+  static maps::Site Rome() { return testing::RomeMall(); }
+  static maps::MissionData CorridorMission(const std::string& id) {
+    return testing::CorridorMission(id);
   }
 
   testing::TempDir dir_{"store_test"};
@@ -65,7 +41,7 @@ TEST_F(MapStoreTest, SitesAreValidatedAndUnique) {
   auto store = Open();
   store->CreateSite(Rome());
   EXPECT_THROW(store->CreateSite(Rome()), Conflict);
-  Site bad = Rome();
+  maps::Site bad = Rome();
   bad.id = "other";
   bad.timezone = "Europe/Atlantis";
   EXPECT_THROW(store->CreateSite(bad), InvalidInput);
@@ -84,26 +60,26 @@ TEST_F(MapStoreTest, ImportedMissionFillsHumanLayersOfItsSlot) {
   auto store = Open();
   store->CreateSite(Rome());
   store->ImportMission(CorridorMission("m1"));
-  const TiledLayer ps =
-      store->QueryLayer("mall", LayerName::kPersonSeconds, LayerSelector::Slot(mon10_));
+  const maps::TiledLayer ps =
+      store->QueryLayer("mall", maps::LayerName::kPersonSeconds, LayerSelector::Slot(mon10_));
   EXPECT_NEAR(ps.SumKnown(), 2 * 20.0, 1e-9);
-  const TiledLayer passes =
-      store->QueryLayer("mall", LayerName::kPasses, LayerSelector::Slot(mon10_));
-  const GridGeometry g(0.2);
+  const maps::TiledLayer passes =
+      store->QueryLayer("mall", maps::LayerName::kPasses, LayerSelector::Slot(mon10_));
+  const geometry::GridGeometry g(0.2);
   EXPECT_DOUBLE_EQ(passes.Get(g.CellOf({0.0, 1.05})), 2.0);
-  const TiledLayer observed =
-      store->QueryLayer("mall", LayerName::kObservedSeconds, LayerSelector::Slot(mon10_));
+  const maps::TiledLayer observed =
+      store->QueryLayer("mall", maps::LayerName::kObservedSeconds, LayerSelector::Slot(mon10_));
   EXPECT_DOUBLE_EQ(observed.Get(g.CellOf({0.1, 0.1})), 600.0);
   EXPECT_TRUE(std::isnan(observed.Get(g.CellOf({30.0, 0.0}))));
-  const TiledLayer presence =
-      store->QueryLayer("mall", LayerName::kPresence, LayerSelector::Slot(mon10_));
+  const maps::TiledLayer presence =
+      store->QueryLayer("mall", maps::LayerName::kPresence, LayerSelector::Slot(mon10_));
   const double cell_ps = ps.Get(g.CellOf({0.0, 1.05}));
   EXPECT_NEAR(presence.Get(g.CellOf({0.0, 1.05})), cell_ps / 600.0, 1e-12);
   EXPECT_DOUBLE_EQ(presence.Get(g.CellOf({-3.0, -3.0})), 0.0);  // observed, nobody there
   // Another slot has nothing.
-  EXPECT_EQ(
-      (store->QueryLayer("mall", LayerName::kPersonSeconds, LayerSelector::Slot(11))).SumKnown(),
-      0.0);
+  EXPECT_EQ((store->QueryLayer("mall", maps::LayerName::kPersonSeconds, LayerSelector::Slot(11)))
+                .SumKnown(),
+            0.0);
 }
 
 TEST_F(MapStoreTest, ReimportDoesNotCountTwiceAndMissionsAddUp) {
@@ -111,44 +87,46 @@ TEST_F(MapStoreTest, ReimportDoesNotCountTwiceAndMissionsAddUp) {
   store->CreateSite(Rome());
   store->ImportMission(CorridorMission("m1"));
   const double once =
-      (store->QueryLayer("mall", LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
+      (store->QueryLayer("mall", maps::LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
           .SumKnown();
   store->ImportMission(CorridorMission("m1"));
   EXPECT_DOUBLE_EQ(
-      (store->QueryLayer("mall", LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
+      (store->QueryLayer("mall", maps::LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
           .SumKnown(),
       once);
   store->ImportMission(CorridorMission("m2"));
   EXPECT_DOUBLE_EQ(
-      (store->QueryLayer("mall", LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
+      (store->QueryLayer("mall", maps::LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
           .SumKnown(),
       2 * once);
   // A corrected re-import replaces the old contribution.
-  MissionData shorter = CorridorMission("m2");
+  maps::MissionData shorter = CorridorMission("m2");
   shorter.tracks.pop_back();
   store->ImportMission(shorter);
-  EXPECT_NEAR((store->QueryLayer("mall", LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
-                  .SumKnown(),
-              once * 1.5, 1e-9);
-  EXPECT_NEAR((store->QueryLayer("mall", LayerName::kPersonSeconds, LayerSelector::Mission("m2")))
-                  .SumKnown(),
-              20.0, 1e-9);
+  EXPECT_NEAR(
+      (store->QueryLayer("mall", maps::LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
+          .SumKnown(),
+      once * 1.5, 1e-9);
+  EXPECT_NEAR(
+      (store->QueryLayer("mall", maps::LayerName::kPersonSeconds, LayerSelector::Mission("m2")))
+          .SumKnown(),
+      20.0, 1e-9);
 }
 
 TEST_F(MapStoreTest, IncrementalIngestEqualsImportAndIgnoresResentData) {
   auto store = Open();
   store->CreateSite(Rome());
-  const MissionData data = CorridorMission("live");
-  Mission m = data.mission;
+  const maps::MissionData data = CorridorMission("live");
+  maps::Mission m = data.mission;
   store->CreateMission(m);
   store->CreateMission(m);  // idempotent
   store->AddPoses("live", data.poses);
   // Track "a" arrives in two halves, and the second half is sent twice.
-  Track first{"a", {data.tracks[0].points.begin(), data.tracks[0].points.begin() + 20}};
-  Track second{"a", {data.tracks[0].points.begin() + 19, data.tracks[0].points.end()}};
-  store->AddTracks("live", std::vector<Track>{first});
-  store->AddTracks("live", std::vector<Track>{second, data.tracks[1]});
-  store->AddTracks("live", std::vector<Track>{second});
+  maps::Track first{"a", {data.tracks[0].points.begin(), data.tracks[0].points.begin() + 20}};
+  maps::Track second{"a", {data.tracks[0].points.begin() + 19, data.tracks[0].points.end()}};
+  store->AddTracks("live", std::vector<maps::Track>{first});
+  store->AddTracks("live", std::vector<maps::Track>{second, data.tracks[1]});
+  store->AddTracks("live", std::vector<maps::Track>{second});
   store->AddDirtObservations("live", data.dirt);
   store->AddDirtObservations("live", data.dirt);
   store->EndMission("live");
@@ -162,8 +140,8 @@ TEST_F(MapStoreTest, IncrementalIngestEqualsImportAndIgnoresResentData) {
   EXPECT_DOUBLE_EQ(*summary.mission.end_t, data.poses.back().t);
 
   store->ImportMission(CorridorMission("batch"));
-  for (LayerName layer : {LayerName::kPasses, LayerName::kPersonSeconds,
-                          LayerName::kObservedSeconds, LayerName::kDirt}) {
+  for (maps::LayerName layer : {maps::LayerName::kPasses, maps::LayerName::kPersonSeconds,
+                                maps::LayerName::kObservedSeconds, maps::LayerName::kDirt}) {
     EXPECT_DOUBLE_EQ((store->QueryLayer("mall", layer, LayerSelector::Mission("live"))).SumKnown(),
                      (store->QueryLayer("mall", layer, LayerSelector::Mission("batch"))).SumKnown())
         << ToString(layer);
@@ -174,40 +152,42 @@ TEST_F(MapStoreTest, DirtIsMedianFilteredPerMissionAndCountedPerSlot) {
   auto store = Open();
   store->CreateSite(Rome());
   store->ImportMission(CorridorMission("m1"));
-  MissionData clean = CorridorMission("m2");
+  maps::MissionData clean = CorridorMission("m2");
   for (auto& o : clean.dirt) o.dirty = false;
   store->ImportMission(clean);
-  const GridGeometry g(0.2);
-  const CellIndex spot = g.CellOf({2.05, 2.05}), highlight = g.CellOf({2.25, 2.05});
-  const TiledLayer m1 = store->QueryLayer("mall", LayerName::kDirt, LayerSelector::Mission("m1"));
+  const geometry::GridGeometry g(0.2);
+  const geometry::CellIndex spot = g.CellOf({2.05, 2.05}), highlight = g.CellOf({2.25, 2.05});
+  const maps::TiledLayer m1 =
+      store->QueryLayer("mall", maps::LayerName::kDirt, LayerSelector::Mission("m1"));
   EXPECT_EQ(m1.Get(spot), 1.0);
   EXPECT_EQ(m1.Get(highlight), 0.0);
   EXPECT_TRUE(std::isnan(m1.Get(g.CellOf({0, 0}))));
-  const TiledLayer score =
-      store->QueryLayer("mall", LayerName::kDirtScore, LayerSelector::Mission("m1"));
+  const maps::TiledLayer score =
+      store->QueryLayer("mall", maps::LayerName::kDirtScore, LayerSelector::Mission("m1"));
   EXPECT_EQ(score.Get(highlight), 1.0);
-  const TiledLayer frequency =
-      store->QueryLayer("mall", LayerName::kDirt, LayerSelector::Slot(mon10_));
+  const maps::TiledLayer frequency =
+      store->QueryLayer("mall", maps::LayerName::kDirt, LayerSelector::Slot(mon10_));
   EXPECT_DOUBLE_EQ(frequency.Get(spot), 0.5);  // dirty in one of two missions
   EXPECT_DOUBLE_EQ(frequency.Get(highlight), 0.0);
   EXPECT_DOUBLE_EQ(
-      store->QueryLayer("mall", LayerName::kDirtObserved, LayerSelector::Slot(mon10_)).Get(spot),
+      store->QueryLayer("mall", maps::LayerName::kDirtObserved, LayerSelector::Slot(mon10_))
+          .Get(spot),
       2.0);
-  EXPECT_THROW(store->QueryLayer("mall", LayerName::kDirtScore, LayerSelector::Slot(mon10_)),
+  EXPECT_THROW(store->QueryLayer("mall", maps::LayerName::kDirtScore, LayerSelector::Slot(mon10_)),
                InvalidInput);
 }
 
 TEST_F(MapStoreTest, WithoutPosesTheTrackBoundingBoxIsObservedForTheMission) {
   auto store = Open();
   store->CreateSite(Rome());
-  MissionData data = CorridorMission("m1");
+  maps::MissionData data = CorridorMission("m1");
   data.poses.clear();
   data.mission.start_t = ParseRfc3339("2026-12-07T09:00:00Z").value();
   data.mission.end_t = ParseRfc3339("2026-12-07T09:30:00Z").value();
   store->ImportMission(data);
-  const TiledLayer observed =
-      store->QueryLayer("mall", LayerName::kObservedSeconds, LayerSelector::Slot(mon10_));
-  const GridGeometry g(0.2);
+  const maps::TiledLayer observed =
+      store->QueryLayer("mall", maps::LayerName::kObservedSeconds, LayerSelector::Slot(mon10_));
+  const geometry::GridGeometry g(0.2);
   EXPECT_DOUBLE_EQ(observed.Get(g.CellOf({-4.9, 1.05})), 1800.0);
   EXPECT_DOUBLE_EQ(observed.Get(g.CellOf({5.0, 1.05})), 1800.0);
   EXPECT_TRUE(std::isnan(observed.Get(g.CellOf({0.0, 0.0}))));  // outside the box (y)
@@ -222,11 +202,12 @@ TEST_F(MapStoreTest, DataSurvivesReopenAndSchemaIsVersioned) {
   }
   {
     auto store = Open();
-    EXPECT_NEAR((store->QueryLayer("mall", LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
-                    .SumKnown(),
-                40.0, 1e-9);
+    EXPECT_NEAR(
+        (store->QueryLayer("mall", maps::LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
+            .SumKnown(),
+        40.0, 1e-9);
     ASSERT_EQ(store->ListZones("mall").size(), 1u);
-    EXPECT_EQ(store->ListZones("mall")[0].polygon[2], (Position{4, 3}));
+    EXPECT_EQ(store->ListZones("mall")[0].polygon[2], (geometry::Position{4, 3}));
     EXPECT_EQ(store->IntegrityCheck(), "ok");
   }
   // A file written by a newer cleanmap is refused with a clear message.
@@ -251,67 +232,12 @@ TEST_F(MapStoreTest, OldSchemaIsMigratedKeepingItsData) {
         "VALUES('old', 'Old site', 'UTC', 0.5, 30, 0)");
   }
   auto store = Open();
-  const Site old = store->GetSite("old");
+  const maps::Site old = store->GetSite("old");
   EXPECT_EQ(old.name, "Old site");
   EXPECT_EQ(old.slot_minutes, 30);
   EXPECT_EQ(store->DataVersion("old"), 0);
   store->CreateToken({"robot-1", "robot", std::string(32, 'h'), 0, false});
   EXPECT_EQ(store->ListTokens().size(), 1u);
-}
-
-TEST_F(MapStoreTest, CellPresenceIsPredictedForAnInstantFromTheSlotLayers) {
-  auto store = Open();
-  store->CreateSite(Rome());
-  store->ImportMission(CorridorMission("m1"));
-  MissionData later = CorridorMission("m2");
-  for (auto& p : later.poses) p.t += 86400 + 3600;  // Tuesday 11:00
-  for (auto& track : later.tracks) {
-    for (auto& p : track.points) p.t += 86400 + 3600;
-  }
-  later.tracks.pop_back();
-  store->ImportMission(later);
-  // The spectra hold exactly the slot layers: each cell's mean is its aggregate mean.
-  const auto spectra = store->BuildCellSpectra("mall");
-  const TiledLayer mon_ps = store->ReadSlotLayer("mall", StoredLayer::kPersonSeconds, mon10_);
-  const TiledLayer mon_obs = store->ReadSlotLayer("mall", StoredLayer::kObservedSeconds, mon10_);
-  const int tue11 = 24 + 11;
-  const TiledLayer tue_ps = store->ReadSlotLayer("mall", StoredLayer::kPersonSeconds, tue11);
-  const TiledLayer tue_obs = store->ReadSlotLayer("mall", StoredLayer::kObservedSeconds, tue11);
-  const GridGeometry geometry(0.2);
-  const CellIndex walked = geometry.CellOf({-2.0, 1.05});
-  const TileIndex tile = GridGeometry::TileOf(walked);
-  ASSERT_TRUE(spectra.count(tile));
-  const int offset = GridGeometry::OffsetInTile(walked);
-  EXPECT_NEAR(
-      spectra.at(tile).Mean(offset),
-      (mon_ps.Get(walked) + tue_ps.Get(walked)) / (mon_obs.Get(walked) + tue_obs.Get(walked)),
-      1e-6);
-
-  // A slot never observed: the histogram does not know, the cells' FreMEn does.
-  LayerSelector at;
-  at.at = ParseRfc3339("2026-12-09T09:30:00Z").value();  // Wednesday 10:30 in Rome
-  at.model = CellPresenceModel::kHistogram;
-  EXPECT_EQ(store->QueryLayer("mall", LayerName::kPresence, at).SumKnown(), 0.0);
-  at.model = CellPresenceModel::kFremen;
-  const TiledLayer predicted = store->QueryLayer("mall", LayerName::kPresence, at);
-  EXPECT_GT(predicted.Get(walked), 0.0);
-  EXPECT_TRUE(std::isnan(predicted.Get({100, 100})));
-  at.model = CellPresenceModel::kBest;  // nothing watched on Wednesdays: FreMEn everywhere
-  EXPECT_NEAR(store->QueryLayer("mall", LayerName::kPresence, at).SumKnown(), predicted.SumKnown(),
-              1e-9);
-  // Monday 10:00 watched for ten minutes: a glimpse, FreMEn answers; after an hour of looking
-  // the slot's own mean does.
-  at.at = ParseRfc3339("2026-12-14T09:15:00Z").value();
-  EXPECT_NEAR(store->QueryLayer("mall", LayerName::kPresence, at).Get(walked),
-              *store->BuildCellSpectra("mall").at(tile).Predict(offset, 10.25 * 3600), 1e-9);
-  for (int k = 3; k <= 8; ++k) store->ImportMission(CorridorMission("m" + std::to_string(k)));
-  ASSERT_GE(store->ReadSlotLayer("mall", StoredLayer::kObservedSeconds, mon10_).Get(walked),
-            CellPresenceConfig{}.min_histogram_seconds);
-  EXPECT_NEAR(store->QueryLayer("mall", LayerName::kPresence, at).Get(walked),
-              mon_ps.Get(walked) / mon_obs.Get(walked), 1e-9);
-  EXPECT_THROW(store->QueryLayer("mall", LayerName::kDirt, at), InvalidInput);
-  at.slot = mon10_;
-  EXPECT_THROW(store->QueryLayer("mall", LayerName::kPresence, at), InvalidInput);
 }
 
 TEST_F(MapStoreTest, TokensAreUniqueAndRevocable) {
@@ -330,15 +256,15 @@ TEST_F(MapStoreTest, TokensAreUniqueAndRevocable) {
 TEST_F(MapStoreTest, InputThatWouldAskForUnboundedWorkIsRefused) {
   auto store = Open();
   store->CreateSite(Rome());
-  MissionData long_mission = CorridorMission("long");
+  maps::MissionData long_mission = CorridorMission("long");
   long_mission.mission.start_t = ParseRfc3339("2026-12-01T00:00:00Z").value();
   long_mission.mission.end_t = ParseRfc3339("2026-12-05T00:00:00Z").value();
   EXPECT_THROW(store->ImportMission(long_mission), InvalidInput);  // 96 h
-  MissionData spread = CorridorMission("spread");
+  maps::MissionData spread = CorridorMission("spread");
   spread.poses.clear();
   spread.tracks = {{"a", {{1796634000, 0, 0}}}, {"b", {{1796634001, 900, 900}}}};
   EXPECT_THROW(store->ImportMission(spread), InvalidInput);  // a 4500 x 4500-cell box
-  MissionData far = CorridorMission("far");
+  maps::MissionData far = CorridorMission("far");
   far.poses[3].x = 5e5;
   EXPECT_THROW(store->ImportMission(far), InvalidInput);
   EXPECT_FALSE(store->FindMission("long") || store->FindMission("spread") ||
@@ -349,9 +275,10 @@ TEST_F(MapStoreTest, DifferentBatchesWithTheSameTimesAreBothKept) {
   auto store = Open();
   store->CreateSite(Rome());
   store->CreateMission({"m", "mall", "r", std::nullopt, std::nullopt, false});
-  store->AddDirtObservations("m", std::vector<DirtObservation>{{5, 1, 1, 1, true}});
-  store->AddDirtObservations("m", std::vector<DirtObservation>{{5, 2, 2, 1, true}});
-  store->AddDirtObservations("m", std::vector<DirtObservation>{{5, 2, 2, 1, true}});  // resent
+  store->AddDirtObservations("m", std::vector<maps::DirtObservation>{{5, 1, 1, 1, true}});
+  store->AddDirtObservations("m", std::vector<maps::DirtObservation>{{5, 2, 2, 1, true}});
+  store->AddDirtObservations("m",
+                             std::vector<maps::DirtObservation>{{5, 2, 2, 1, true}});  // resent
   EXPECT_EQ(store->GetMissionSummary("m").dirt_observation_count, 2);
 }
 
@@ -359,14 +286,16 @@ TEST_F(MapStoreTest, DetectionsAreKeptPerDetectorAndDeduplicated) {
   auto store = Open();
   store->CreateSite(Rome());
   store->CreateMission({"live", "mall", "r", std::nullopt, std::nullopt, false});
-  const std::vector<Detection> frame = {{10.0, 1.0, 2.0, 0.9, 0.8}, {10.0, 4.0, 2.0, 0.8, 0.75}};
+  const std::vector<maps::Detection> frame = {{10.0, 1.0, 2.0, 0.9, 0.8},
+                                              {10.0, 4.0, 2.0, 0.8, 0.75}};
   store->AddDetections("live", "lidar", frame);
   store->AddDetections("live", "lidar", frame);  // re-sent
-  store->AddDetections("live", "legs", std::vector<Detection>{{10.1, 1.0, 2.1, 0.1, 1.0}});
+  store->AddDetections("live", "legs", std::vector<maps::Detection>{{10.1, 1.0, 2.1, 0.1, 1.0}});
   EXPECT_EQ(store->ReadDetections("live", "lidar").size(), 2u);
   EXPECT_EQ(store->ReadDetections("live", "legs").size(), 1u);
-  EXPECT_THROW(store->AddDetections("live", "lidar", std::vector<Detection>{{1, 0, 0, 0, 1.5}}),
-               InvalidInput);
+  EXPECT_THROW(
+      store->AddDetections("live", "lidar", std::vector<maps::Detection>{{1, 0, 0, 0, 1.5}}),
+      InvalidInput);
   store->EndMission("live");
   EXPECT_THROW(store->AddDetections("live", "lidar", frame), Conflict);
 }
@@ -389,10 +318,10 @@ TEST_F(MapStoreTest, DetectionsKeepTheirSensorPoseAndV3ChunksStillRead) {
     s.BindBlob(1, blob).Run();
   }
   auto store = Open();
-  Detection polar{101.0, 3.0, 4.0, 0.0, 1.0};
+  maps::Detection polar{101.0, 3.0, 4.0, 0.0, 1.0};
   polar.sensor_x = 1.0, polar.sensor_y = 2.0, polar.sensor_yaw = 0.5;
-  store->AddDetections("m", "legs", std::vector<Detection>{polar});
-  store->AddDetections("m", "lidar", std::vector<Detection>{{102.0, 1.6, 2.5, 0.9, 0.7}});
+  store->AddDetections("m", "legs", std::vector<maps::Detection>{polar});
+  store->AddDetections("m", "lidar", std::vector<maps::Detection>{{102.0, 1.6, 2.5, 0.9, 0.7}});
   const auto lidar = store->ReadDetections("m", "lidar");
   ASSERT_EQ(lidar.size(), 2u);
   EXPECT_EQ(lidar[0].x, 1.5);
@@ -402,9 +331,9 @@ TEST_F(MapStoreTest, DetectionsKeepTheirSensorPoseAndV3ChunksStillRead) {
   EXPECT_TRUE(legs[0].has_sensor());
   EXPECT_EQ(legs[0].sensor_yaw, 0.5);
   EXPECT_EQ(store->ListDetectors("m"), (std::vector<std::string>{"legs", "lidar"}));
-  Detection half = polar;
+  maps::Detection half = polar;
   half.sensor_yaw = std::nan("");
-  EXPECT_THROW(store->AddDetections("m", "legs", std::vector<Detection>{half}), InvalidInput);
+  EXPECT_THROW(store->AddDetections("m", "legs", std::vector<maps::Detection>{half}), InvalidInput);
 }
 
 TEST_F(MapStoreTest, EndingAMissionWithTrackerTracksCountsThemOnce) {
@@ -412,9 +341,9 @@ TEST_F(MapStoreTest, EndingAMissionWithTrackerTracksCountsThemOnce) {
   store->CreateSite(Rome());
   store->CreateMission({"m", "mall", "r", std::nullopt, std::nullopt, false});
   const double t0 = ParseRfc3339("2026-12-01T10:00:00Z").value();
-  const std::vector<Pose> poses = {{t0, 0, 0, 0}, {t0 + 20, 1, 0, 0}};
+  const std::vector<maps::Pose> poses = {{t0, 0, 0, 0}, {t0 + 20, 1, 0, 0}};
   store->AddPoses("m", poses);
-  const std::vector<Track> tracks = {{"tracker-1", {{t0, 0, 1}, {t0 + 10, 5, 1}}}};
+  const std::vector<maps::Track> tracks = {{"tracker-1", {{t0, 0, 1}, {t0 + 10, 5, 1}}}};
   store->EndMission("m", std::nullopt, tracks);
   store->EndMission("m", std::nullopt, tracks);  // a retried end
   const auto summary = store->GetMissionSummary("m");
@@ -431,9 +360,9 @@ TEST_F(MapStoreTest, FloorFramesStoreCellsObjectsAndPoseTogether) {
   for (int f = 0; f < 3; ++f) {
     const double t = t0 + f;
     // Cell (5, 5) dirty in frames 0 and 2, cell (6, 5) dirty only in frame 1.
-    const std::vector<DirtObservation> cells = {{t, 1.1, 1.1, 20, f != 1},
-                                                {t, 1.3, 1.1, 20, f == 1}};
-    const std::vector<FloorObjectSighting> objects = {{t, 1.5, 1.0, 0.1, 0.12, 0.02}};
+    const std::vector<maps::DirtObservation> cells = {{t, 1.1, 1.1, 20, f != 1},
+                                                      {t, 1.3, 1.1, 20, f == 1}};
+    const std::vector<maps::FloorObjectSighting> objects = {{t, 1.5, 1.0, 0.1, 0.12, 0.02}};
     store->AddFloorFrame("m", {t, 0.0, 1.0, 0.0}, cells, objects);
   }
   const auto summary = store->GetMissionSummary("m");
@@ -442,10 +371,10 @@ TEST_F(MapStoreTest, FloorFramesStoreCellsObjectsAndPoseTogether) {
   EXPECT_EQ(summary.floor_object_count, 3);
   EXPECT_EQ(store->ReadFloorObjects("m")[0].height, 0.02);
   store->EndMission("m");
-  const TiledLayer dirt = store->ReadMissionLayer("m", StoredLayer::kDirtState);
+  const maps::TiledLayer dirt = store->ReadMissionLayer("m", maps::StoredLayer::kDirtState);
   EXPECT_EQ(dirt.Get({5, 5}), 1.0f);  // 2 of 3: the median says dirty
   EXPECT_EQ(dirt.Get({6, 5}), 0.0f);  // 1 of 3: clean
-  const std::vector<FloorObjectSighting> bad = {{t0, 1, 1, -1, 0, 0}};
+  const std::vector<maps::FloorObjectSighting> bad = {{t0, 1, 1, -1, 0, 0}};
   store->CreateMission({"m2", "mall", "r", std::nullopt, std::nullopt, false});
   EXPECT_THROW(store->AddFloorFrame("m2", {t0, 0, 0, 0}, {}, bad), InvalidInput);
   EXPECT_EQ(store->GetMissionSummary("m2").pose_count, 0);  // nothing of it stored
@@ -497,7 +426,7 @@ TEST_F(MapStoreTest, ZonesAreValidated) {
 TEST_F(MapStoreTest, BadMissionDataIsRejectedWholeAndNothingIsStored) {
   auto store = Open();
   store->CreateSite(Rome());
-  MissionData data = CorridorMission("m1");
+  maps::MissionData data = CorridorMission("m1");
   data.tracks[1].points[7].x = std::nan("");
   EXPECT_THROW(store->ImportMission(data), InvalidInput);
   EXPECT_FALSE(store->FindMission("m1"));

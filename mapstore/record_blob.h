@@ -20,62 +20,62 @@ template <typename T>
 struct RecordFields;
 
 template <>
-struct RecordFields<TrackPoint> {
+struct RecordFields<maps::TrackPoint> {
   static constexpr size_t kCount = 3;
-  static std::array<double, kCount> To(const TrackPoint& p) { return {p.t, p.x, p.y}; }
-  static TrackPoint From(const std::array<double, kCount>& v) { return {v[0], v[1], v[2]}; }
+  static std::array<double, kCount> To(const maps::TrackPoint& p) { return {p.t, p.x, p.y}; }
+  static maps::TrackPoint From(const std::array<double, kCount>& v) { return {v[0], v[1], v[2]}; }
 };
 
 template <>
-struct RecordFields<Pose> {
+struct RecordFields<maps::Pose> {
   static constexpr size_t kCount = 4;
-  static std::array<double, kCount> To(const Pose& p) { return {p.t, p.x, p.y, p.yaw}; }
-  static Pose From(const std::array<double, kCount>& v) { return {v[0], v[1], v[2], v[3]}; }
+  static std::array<double, kCount> To(const maps::Pose& p) { return {p.t, p.x, p.y, p.yaw}; }
+  static maps::Pose From(const std::array<double, kCount>& v) { return {v[0], v[1], v[2], v[3]}; }
 };
 
 template <>
-struct RecordFields<DirtObservation> {
+struct RecordFields<maps::DirtObservation> {
   static constexpr size_t kCount = 5;
-  static std::array<double, kCount> To(const DirtObservation& o) {
+  static std::array<double, kCount> To(const maps::DirtObservation& o) {
     return {o.t, o.x, o.y, o.score, o.dirty ? 1.0 : 0.0};
   }
-  static DirtObservation From(const std::array<double, kCount>& v) {
+  static maps::DirtObservation From(const std::array<double, kCount>& v) {
     return {v[0], v[1], v[2], v[3], v[4] != 0.0};
   }
 };
 
 template <>
-struct RecordFields<Detection> {
+struct RecordFields<maps::Detection> {
   static constexpr size_t kCount = 8;
-  static std::array<double, kCount> To(const Detection& d) {
+  static std::array<double, kCount> To(const maps::Detection& d) {
     return {d.t, d.x, d.y, d.z, d.probability, d.sensor_x, d.sensor_y, d.sensor_yaw};
   }
-  static Detection From(const std::array<double, kCount>& v) {
+  static maps::Detection From(const std::array<double, kCount>& v) {
     return {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]};
   }
 };
 
 template <>
-struct RecordFields<FloorObjectSighting> {
+struct RecordFields<maps::FloorObjectSighting> {
   static constexpr size_t kCount = 6;
-  static std::array<double, kCount> To(const FloorObjectSighting& o) {
+  static std::array<double, kCount> To(const maps::FloorObjectSighting& o) {
     return {o.t, o.x, o.y, o.width, o.length, o.height};
   }
-  static FloorObjectSighting From(const std::array<double, kCount>& v) {
+  static maps::FloorObjectSighting From(const std::array<double, kCount>& v) {
     return {v[0], v[1], v[2], v[3], v[4], v[5]};
   }
 };
 
 // Detections as schema version 3 stored them: without a sensor pose.
 struct DetectionV3 {
-  Detection detection;
+  maps::Detection detection;
 };
 
 template <>
 struct RecordFields<DetectionV3> {
   static constexpr size_t kCount = 5;
   static DetectionV3 From(const std::array<double, kCount>& v) {
-    return {Detection{v[0], v[1], v[2], v[3], v[4]}};
+    return {maps::Detection{v[0], v[1], v[2], v[3], v[4]}};
   }
 };
 

@@ -1,89 +1,13 @@
-// Plain records the map store keeps. Times are UTC seconds since the Unix epoch; positions are
-// map-frame metres (grid_geometry.h).
+// Records only the map store keeps: trained models and API tokens. The mission records are in
+// maps/mission_data.h.
 #pragma once
 
 #include <cstdint>
-#include <limits>
-#include <map>
-#include <optional>
 #include <string>
-#include <vector>
 
-#include "mapstore/grid_geometry.h"
+#include "maps/mission_data.h"
 
 namespace cleanmap::mapstore {
-
-struct Site {
-  std::string id;
-  std::string name;
-  std::string timezone = "UTC";  // IANA name, e.g. Europe/Rome
-  double cell_size = 0.2;        // metres
-  int slot_minutes = 60;         // slot length; the period is always one week
-};
-
-struct Pose {
-  double t = 0.0;
-  double x = 0.0;
-  double y = 0.0;
-  double yaw = 0.0;  // radians, counter-clockwise from +x
-};
-
-struct TrackPoint {
-  double t = 0.0;
-  double x = 0.0;
-  double y = 0.0;
-};
-
-struct Track {
-  std::string id;
-  std::vector<TrackPoint> points;  // any order on input; stored sorted by t, unique t
-};
-
-struct DirtObservation {
-  double t = 0.0;
-  double x = 0.0;
-  double y = 0.0;
-  double score = 0.0;  // detector novelty score (higher = more unusual)
-  bool dirty = false;  // the detector's decision for this observation
-};
-
-// An object on the floor seen by the floor camera in one frame (map frame; for reports).
-struct FloorObjectSighting {
-  double t = 0.0;
-  double x = 0.0;  // centre of its footprint
-  double y = 0.0;
-  double width = 0.0, length = 0.0;  // footprint along the floor camera's axes, m
-  double height = 0.0;               // m
-};
-
-// A person seen by one detector in one frame, in the map frame.
-struct Detection {
-  double t = 0.0;
-  double x = 0.0;
-  double y = 0.0;
-  double z = 0.0;
-  double probability = 1.0;
-  // For range/bearing detectors, the sensor pose (map frame) it was measured from, so that the
-  // tracker can apply the detector's polar noise model; NaN for detectors that report positions.
-  double sensor_x = std::numeric_limits<double>::quiet_NaN();
-  double sensor_y = std::numeric_limits<double>::quiet_NaN();
-  double sensor_yaw = std::numeric_limits<double>::quiet_NaN();
-  bool has_sensor() const { return sensor_x == sensor_x; }
-};
-
-struct Mission {
-  std::string id;
-  std::string site_id;
-  std::string robot;
-  std::optional<double> start_t;
-  std::optional<double> end_t;
-  bool ended = false;
-};
-
-struct Zone {
-  std::string name;
-  std::vector<Position> polygon;  // map frame, at least 3 vertices, implicitly closed
-};
 
 // A trained classifier as stored: opaque model and range files plus JSON metadata. `kind` names
 // what it classifies (e.g. "lidar-person"); versions count up per kind from 1.
@@ -104,16 +28,6 @@ struct TokenRecord {
   std::string hash;  // 32 raw bytes
   double created_at = 0.0;
   bool revoked = false;
-};
-
-// Everything recorded for one mission, as imported from files or replayed.
-struct MissionData {
-  Mission mission;
-  std::vector<Pose> poses;
-  std::vector<Track> tracks;
-  std::vector<DirtObservation> dirt;
-  std::map<std::string, std::vector<Detection>> detections;  // by detector
-  std::vector<FloorObjectSighting> floor_objects;
 };
 
 }  // namespace cleanmap::mapstore

@@ -10,8 +10,7 @@
 
 namespace cleanmap::pipeline {
 
-std::vector<mapstore::Detection> LegDetectionsInMap(
-    const std::vector<perception::LegPerson>& people, const Eigen::Isometry3d& map_from_laser,
-    double t);
+std::vector<maps::Detection> LegDetectionsInMap(const std::vector<perception::LegPerson>& people,
+                                                const Eigen::Isometry3d& map_from_laser, double t);
 
 }  // namespace cleanmap::pipeline

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <string>
 
+#include "common/errors.h"
 #include "mapstore/map_store.h"
 #include "perception/lidar/human_detector.h"
 #include "pipeline/online_learning.h"
@@ -41,12 +42,6 @@ class LidarModels : public ModelSink {
   bool loaded_ = false;
   int64_t active_version_ = 0;
   std::shared_ptr<const perception::HumanDetector> detector_;
-};
-
-// The detector cannot be loaded (missing or broken model files).
-class ModelUnavailable : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 }  // namespace cleanmap::pipeline

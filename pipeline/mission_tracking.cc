@@ -47,11 +47,11 @@ void ValidateMissionTrackingConfig(const MissionTrackingConfig& c) {
 }
 
 std::vector<perception::DetectionFrame> FramesOf(const perception::DetectorModel& model,
-                                                 std::span<const mapstore::Detection> detections) {
+                                                 std::span<const maps::Detection> detections) {
   const bool polar = model.model == perception::ObservationModel::kPolar;
   // Key: time and, for polar detectors, the sensor pose the frame was measured from.
   std::map<std::tuple<double, double, double, double>, perception::DetectionFrame> frames;
-  for (const mapstore::Detection& d : detections) {
+  for (const maps::Detection& d : detections) {
     const auto key = polar ? std::make_tuple(d.t, d.sensor_x, d.sensor_y, d.sensor_yaw)
                            : std::make_tuple(d.t, 0.0, 0.0, 0.0);
     auto& frame = frames[key];
@@ -86,7 +86,7 @@ const perception::DetectorModel* FindDetector(const perception::TrackerConfig& c
 // skipped: their detections were stored before the configuration changed).
 std::vector<perception::DetectionFrame> TimeOrderedFrames(
     const perception::TrackerConfig& config,
-    const std::map<std::string, std::vector<mapstore::Detection>>& detections) {
+    const std::map<std::string, std::vector<maps::Detection>>& detections) {
   std::vector<perception::DetectionFrame> frames;
   for (const auto& [name, list] : detections) {
     const perception::DetectorModel* model = FindDetector(config, name);
@@ -111,15 +111,15 @@ struct MissionTracking::LiveMission {
   perception::PeopleTracker tracker;
 };
 
-MissionTracking::MissionTracking(mapstore::MapStore& store, const MissionTrackingConfig& config)
-    : store_(store), config_(config) {
+MissionTracking::MissionTracking(MissionWriter& writer, const MissionTrackingConfig& config)
+    : writer_(writer), config_(config) {
   ValidateMissionTrackingConfig(config);
 }
 
 MissionTracking::~MissionTracking() = default;
 
 void MissionTracking::Validate(const std::string& detector,
-                               std::span<const mapstore::Detection> detections) const {
+                               std::span<const maps::Detection> detections) const {
   const perception::DetectorModel* model = FindDetector(config_.tracker, detector);
   if (model == nullptr) {
     std::string names;
@@ -136,13 +136,9 @@ void MissionTracking::Validate(const std::string& detector,
   }
 }
 
-std::map<std::string, std::vector<mapstore::Detection>> MissionTracking::StoredDetections(
+std::map<std::string, std::vector<maps::Detection>> MissionTracking::StoredDetections(
     const std::string& mission_id) {
-  std::map<std::string, std::vector<mapstore::Detection>> detections;
-  for (const std::string& name : store_.ListDetectors(mission_id)) {
-    detections[name] = store_.ReadDetections(mission_id, name);
-  }
-  return detections;
+  return writer_.ReadDetections(mission_id);
 }
 
 std::shared_ptr<MissionTracking::LiveMission> MissionTracking::LiveFor(
@@ -175,7 +171,7 @@ std::shared_ptr<MissionTracking::LiveMission> MissionTracking::LiveFor(
 }
 
 void MissionTracking::OnDetections(const std::string& mission_id, const std::string& detector,
-                                   std::span<const mapstore::Detection> detections) {
+                                   std::span<const maps::Detection> detections) {
   const perception::DetectorModel* model = FindDetector(config_.tracker, detector);
   if (model == nullptr || detections.empty()) return;
   bool rebuilt = false;
@@ -199,19 +195,19 @@ LiveTracksView MissionTracking::Live(const std::string& mission_id) {
   return view;
 }
 
-std::vector<mapstore::Track> MissionTracking::Trajectories(const std::string& mission_id) {
+std::vector<maps::Track> MissionTracking::Trajectories(const std::string& mission_id) {
   return TrackDetections(config_, StoredDetections(mission_id));
 }
 
-std::vector<mapstore::Track> TrackDetections(
+std::vector<maps::Track> TrackDetections(
     const MissionTrackingConfig& config,
-    const std::map<std::string, std::vector<mapstore::Detection>>& detections) {
+    const std::map<std::string, std::vector<maps::Detection>>& detections) {
   perception::PeopleTracker tracker(config.tracker);
   for (const auto& frame : TimeOrderedFrames(config.tracker, detections)) Apply(tracker, frame);
-  std::vector<mapstore::Track> tracks;
+  std::vector<maps::Track> tracks;
   for (const auto& finished : tracker.TakeFinished(true)) {
     if (static_cast<int>(finished.points.size()) < config.min_track_points) continue;
-    mapstore::Track track{"tracker-" + std::to_string(finished.id), {}};
+    maps::Track track{"tracker-" + std::to_string(finished.id), {}};
     for (const auto& p : finished.points) {
       if (!track.points.empty() && p.t <= track.points.back().t) continue;  // one point per time
       track.points.push_back({p.t, p.x, p.y});

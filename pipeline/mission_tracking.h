@@ -21,6 +21,7 @@
 #include "mapstore/map_store.h"
 #include "perception/tracking/people_tracker.h"
 #include "perception/tracking/reorder_buffer.h"
+#include "pipeline/mission_writer.h"
 
 namespace cleanmap::pipeline {
 
@@ -47,20 +48,21 @@ struct LiveTracksView {
 
 class MissionTracking {
  public:
-  MissionTracking(mapstore::MapStore& store, const MissionTrackingConfig& config);
+  // Stored detections are read back through `writer`, where they were written.
+  MissionTracking(MissionWriter& writer, const MissionTrackingConfig& config);
   ~MissionTracking();
 
   const MissionTrackingConfig& config() const { return config_; }
 
   // InvalidInput unless `detector` is configured and each detection suits its model (range and
   // bearing detectors need the sensor pose). Call before storing the detections.
-  void Validate(const std::string& detector, std::span<const mapstore::Detection> detections) const;
+  void Validate(const std::string& detector, std::span<const maps::Detection> detections) const;
   // Detections that were committed to the mission: on to its live tracker.
   void OnDetections(const std::string& mission_id, const std::string& detector,
-                    std::span<const mapstore::Detection> detections);
+                    std::span<const maps::Detection> detections);
   LiveTracksView Live(const std::string& mission_id);
   // The mission's trajectories from its stored detections (ids "tracker-<n>").
-  std::vector<mapstore::Track> Trajectories(const std::string& mission_id);
+  std::vector<maps::Track> Trajectories(const std::string& mission_id);
   // Drops the live tracker (after the mission ended).
   void Forget(const std::string& mission_id);
 
@@ -68,10 +70,10 @@ class MissionTracking {
   struct LiveMission;
   // `rebuilt` tells whether this call built the tracker from the store.
   std::shared_ptr<LiveMission> LiveFor(const std::string& mission_id, bool* rebuilt = nullptr);
-  std::map<std::string, std::vector<mapstore::Detection>> StoredDetections(
+  std::map<std::string, std::vector<maps::Detection>> StoredDetections(
       const std::string& mission_id);
 
-  mapstore::MapStore& store_;
+  MissionWriter& writer_;
   MissionTrackingConfig config_;
   std::mutex mutex_;
   std::list<std::string> recent_;  // most recently used first
@@ -81,13 +83,13 @@ class MissionTracking {
 
 // Trajectories of detections by detector: a fresh tracker over all of them in time order, ids
 // "tracker-<n>", shorter than min_track_points dropped. Detectors not configured are ignored.
-std::vector<mapstore::Track> TrackDetections(
+std::vector<maps::Track> TrackDetections(
     const MissionTrackingConfig& config,
-    const std::map<std::string, std::vector<mapstore::Detection>>& detections);
+    const std::map<std::string, std::vector<maps::Detection>>& detections);
 
 // Frames of one detector from its detections: one per (time, sensor pose), in the detector
 // model's form (positions, or range and bearing from the stored sensor pose).
 std::vector<perception::DetectionFrame> FramesOf(const perception::DetectorModel& model,
-                                                 std::span<const mapstore::Detection> detections);
+                                                 std::span<const maps::Detection> detections);
 
 }  // namespace cleanmap::pipeline

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "common/errors.h"
-#include "mapstore/time_format.h"
+#include "common/time_format.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap::pipeline {
@@ -24,19 +24,20 @@ class MissionTrackingTest : public ::testing::Test {
     mapstore::MapStoreConfig config;
     config.path = dir_.File("m.db");
     store_ = std::make_unique<mapstore::MapStore>(config);
+    writer_ = std::make_unique<StoreMissionWriter>(*store_);
     store_->CreateSite({"shop", "Shop", "UTC", 0.2, 60});
     store_->CreateMission({"m1", "shop", "r1", std::nullopt, std::nullopt, false});
   }
 
   // Lidar detections at 10 Hz and leg detections (range and bearing from a robot driving along
   // x) at 8 Hz of three walkers, as batches in a shuffled arrival order.
-  std::vector<std::pair<std::string, std::vector<mapstore::Detection>>> Batches(double seconds) {
+  std::vector<std::pair<std::string, std::vector<maps::Detection>>> Batches(double seconds) {
     std::mt19937 rng(5);
     std::normal_distribution<double> n(0.0, 0.05);
-    std::vector<std::pair<std::string, std::vector<mapstore::Detection>>> batches;
+    std::vector<std::pair<std::string, std::vector<maps::Detection>>> batches;
     for (int k = 0; k < seconds * 10; ++k) {
       const double s = 0.1 * k;
-      std::vector<mapstore::Detection> frame;
+      std::vector<maps::Detection> frame;
       for (const Walker& w : walkers_) {
         const Eigen::Vector2d p = w.At(s);
         frame.push_back({t0_ + s, p.x() + n(rng), p.y() + n(rng), 1.0, 0.9});
@@ -46,10 +47,10 @@ class MissionTrackingTest : public ::testing::Test {
     for (int k = 0; k < seconds * 8; ++k) {
       const double s = 0.125 * k + 0.01;
       const Eigen::Vector3d robot(0.3 * s, -1.0, 0.1);
-      std::vector<mapstore::Detection> frame;
+      std::vector<maps::Detection> frame;
       for (const Walker& w : walkers_) {
         const Eigen::Vector2d p = w.At(s);
-        mapstore::Detection d{t0_ + s, p.x() + n(rng), p.y() + n(rng), 0.0, 1.0};
+        maps::Detection d{t0_ + s, p.x() + n(rng), p.y() + n(rng), 0.0, 1.0};
         d.sensor_x = robot.x(), d.sensor_y = robot.y(), d.sensor_yaw = robot.z();
         frame.push_back(d);
       }
@@ -62,7 +63,7 @@ class MissionTrackingTest : public ::testing::Test {
       order.emplace_back(batches[b].second[0].t + delay(rng), b);
     }
     std::sort(order.begin(), order.end());
-    std::vector<std::pair<std::string, std::vector<mapstore::Detection>>> arrived;
+    std::vector<std::pair<std::string, std::vector<maps::Detection>>> arrived;
     for (const auto& [at, b] : order) arrived.push_back(batches[b]);
     return arrived;
   }
@@ -77,13 +78,14 @@ class MissionTrackingTest : public ::testing::Test {
 
   testing::TempDir dir_{"mission_tracking"};
   std::unique_ptr<mapstore::MapStore> store_;
-  const double t0_ = mapstore::ParseRfc3339("2026-12-01T10:00:00Z").value();
+  std::unique_ptr<StoreMissionWriter> writer_;
+  const double t0_ = ParseRfc3339("2026-12-01T10:00:00Z").value();
   const std::vector<Walker> walkers_ = {
       {{0, 0}, {0.8, 0.3}}, {{10, 5}, {-0.6, 0.0}}, {{2, 8}, {0.2, -0.7}}};
 };
 
 TEST_F(MissionTrackingTest, LiveTracksFollowThePeopleFromTwoDetectorsOutOfOrder) {
-  MissionTracking tracking(*store_, {});
+  MissionTracking tracking(*writer_, {});
   Ingest(tracking, 10.0);
   const LiveTracksView live = tracking.Live("m1");
   ASSERT_EQ(live.tracks.size(), 3u);
@@ -103,9 +105,9 @@ TEST_F(MissionTrackingTest, LiveTracksFollowThePeopleFromTwoDetectorsOutOfOrder)
 }
 
 TEST_F(MissionTrackingTest, TrajectoriesComeFromTheStoreAndSurviveARestart) {
-  std::vector<mapstore::Track> first;
+  std::vector<maps::Track> first;
   {
-    MissionTracking tracking(*store_, {});
+    MissionTracking tracking(*writer_, {});
     Ingest(tracking, 10.0);
     first = tracking.Trajectories("m1");
   }
@@ -124,7 +126,7 @@ TEST_F(MissionTrackingTest, TrajectoriesComeFromTheStoreAndSurviveARestart) {
   }
   // A new process: the live tracker is rebuilt from the stored detections, and the kept
   // trajectories are the same.
-  MissionTracking restarted(*store_, {});
+  MissionTracking restarted(*writer_, {});
   EXPECT_EQ(restarted.Live("m1").tracks.size(), 3u);
   const auto again = restarted.Trajectories("m1");
   ASSERT_EQ(again.size(), first.size());
@@ -135,8 +137,8 @@ TEST_F(MissionTrackingTest, TrajectoriesComeFromTheStoreAndSurviveARestart) {
 }
 
 TEST_F(MissionTrackingTest, DetectionsAreCheckedAgainstTheConfiguredDetectors) {
-  MissionTracking tracking(*store_, {});
-  const std::vector<mapstore::Detection> plain = {{t0_, 1, 1, 0, 1}};
+  MissionTracking tracking(*writer_, {});
+  const std::vector<maps::Detection> plain = {{t0_, 1, 1, 0, 1}};
   EXPECT_NO_THROW(tracking.Validate("lidar", plain));
   try {
     tracking.Validate("lidr", plain);
@@ -149,11 +151,11 @@ TEST_F(MissionTrackingTest, DetectionsAreCheckedAgainstTheConfiguredDetectors) {
 
 TEST(FramesOfTest, RangeAndBearingFromTheStoredSensorPose) {
   perception::DetectorModel legs{"legs", perception::ObservationModel::kPolar};
-  mapstore::Detection d{100.0, 3.0, 4.0, 0, 1};
+  maps::Detection d{100.0, 3.0, 4.0, 0, 1};
   d.sensor_x = 1.0, d.sensor_y = 2.0, d.sensor_yaw = M_PI / 2;
-  mapstore::Detection same_frame = d;
+  maps::Detection same_frame = d;
   same_frame.x = 1.0, same_frame.y = 0.0;
-  const auto frames = FramesOf(legs, std::vector<mapstore::Detection>{d, same_frame});
+  const auto frames = FramesOf(legs, std::vector<maps::Detection>{d, same_frame});
   ASSERT_EQ(frames.size(), 1u);
   ASSERT_EQ(frames[0].z.size(), 2u);
   EXPECT_NEAR(frames[0].z[0](0), std::hypot(2.0, 2.0), 1e-12);
@@ -163,7 +165,7 @@ TEST(FramesOfTest, RangeAndBearingFromTheStoredSensorPose) {
   EXPECT_EQ(frames[0].sensor_pose, Eigen::Vector3d(1.0, 2.0, M_PI / 2));
   perception::ObservationModel cartesian = perception::ObservationModel::kCartesian;
   perception::DetectorModel lidar{"lidar", cartesian};
-  const auto positions = FramesOf(lidar, std::vector<mapstore::Detection>{d, same_frame});
+  const auto positions = FramesOf(lidar, std::vector<maps::Detection>{d, same_frame});
   ASSERT_EQ(positions.size(), 1u);
   EXPECT_EQ(positions[0].z[0], Eigen::Vector2d(3.0, 4.0));
 }

@@ -10,9 +10,13 @@ export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
 export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$root}
 export CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}  # -g builds would otherwise hash the folder too
 export CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-12G}     # room for the plain and the sanitized tree
-if [[ ! -f "$build_dir/build.ninja" ]]; then
+# -Werror changes no object file: a tree built without it shares the cache with one built with it.
+export CCACHE_IGNOREOPTIONS=${CCACHE_IGNOREOPTIONS:--Werror}
+# Configured when new, and again when asked for other options than last time.
+options="-DCMAKE_BUILD_TYPE=${CLEANMAP_BUILD_TYPE:-RelWithDebInfo} ${CLEANMAP_CMAKE_ARGS:-}"
+if [[ ! -f "$build_dir/build.ninja" || "$(cat "$build_dir/.cleanmap-options" 2>/dev/null)" != "$options" ]]; then
   # shellcheck disable=SC2086  # the options are words
-  cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=${CLEANMAP_BUILD_TYPE:-RelWithDebInfo} \
-    ${CLEANMAP_CMAKE_ARGS:-} >/dev/null
+  cmake -S "$root" -B "$build_dir" -G Ninja $options >/dev/null
+  echo "$options" >"$build_dir/.cleanmap-options"
 fi
 cmake --build "$build_dir" -j "$jobs" "$@"

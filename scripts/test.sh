@@ -13,12 +13,17 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 if [[ ! -d "$root/tests/web/node_modules/playwright-core" ]]; then
   (cd "$root/tests/web" && npm install --no-audit --no-fund --silent)
 fi
+# The rules are gated: a file clang-format would change, or any compiler warning in the project's
+# own code (-Werror), fails the run before a test starts.
+"$root/scripts/check-format.sh"
 if [[ ${CLEANMAP_SANITIZE:-1} != 0 ]]; then
   export CLEANMAP_BUILD_DIR=${CLEANMAP_SANITIZE_DIR:-$root/build-sanitize}
-  export CLEANMAP_CMAKE_ARGS="-DCLEANMAP_SANITIZE=ON -DCLEANMAP_BUILD_BENCH=OFF"
+  export CLEANMAP_CMAKE_ARGS="-DCLEANMAP_SANITIZE=ON -DCLEANMAP_BUILD_BENCH=OFF -DCLEANMAP_WERROR=ON"
   # Leaks are reported when each process exits; any report fails the test that caused it.
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+else
+  export CLEANMAP_CMAKE_ARGS="-DCLEANMAP_WERROR=ON"
 fi
 "$root/scripts/build.sh"
 cd "${CLEANMAP_BUILD_DIR:-$root/build}"

@@ -1,16 +1,27 @@
-add_library(cleanmap_server STATIC cli.cc command_line.cc csv_table.cc demo_data.cc floor_commands.cc
-  backup_commands.cc laser_commands.cc map_commands.cc mission_files.cc mission_log.cc planning_commands.cc replay.cc serve.cc server_config.cc simulate.cc)
+add_library(cleanmap_server STATIC cli.cc command_line.cc data_paths.cc demo_data.cc floor_commands.cc
+  backup_commands.cc laser_commands.cc map_commands.cc planning_commands.cc replay.cc serve.cc server_config.cc simulate.cc)
 target_include_directories(cleanmap_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cleanmap_server PUBLIC cleanmap_api cleanmap_mapstore cleanmap_perception
-                      cleanmap_sim
+                      cleanmap_sim cleanmap_missionlog
                       PRIVATE nlohmann_json::nlohmann_json date::date-tz Threads::Threads
                       cleanmap_warnings)
+
+# Only this file knows where the source tree is: other objects stay the same in every clone.
+include(GNUInstallDirs)
+set_source_files_properties(data_paths.cc PROPERTIES COMPILE_DEFINITIONS
+  "CLEANMAP_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";CLEANMAP_INSTALL_DATADIR=\"${CMAKE_INSTALL_DATADIR}/cleanmap\"")
 
 add_executable(cleanmap cleanmap_main.cc)
 target_link_libraries(cleanmap PRIVATE cleanmap_server cleanmap_warnings)
 
+# cmake --install BUILD [--prefix P]: P/bin/cleanmap, and under P/share/cleanmap the tablet page
+# (web/), the shipped models with their NOTICE files (data/models/) and the demo data.
+install(TARGETS cleanmap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/web/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cleanmap/web)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/models ${PROJECT_SOURCE_DIR}/data/demo
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/cleanmap/data)
+
 if(CLEANMAP_BUILD_TESTS)
-  cleanmap_test(server_test SOURCES csv_table_test.cc mission_files_test.cc mission_log_test.cc
-                cli_test.cc server_config_test.cc
+  cleanmap_test(server_test SOURCES cli_test.cc server_config_test.cc
                 LIBS cleanmap_server)
 endif()

@@ -14,9 +14,11 @@
 #include "api/auth.h"
 #include "api/heatmap_png.h"
 #include "common/errors.h"
+#include "common/time_format.h"
+#include "maps/time_slots.h"
 #include "mapstore/map_store.h"
-#include "mapstore/time_format.h"
-#include "mapstore/time_slots.h"
+#include "missionlog/csv_table.h"
+#include "missionlog/mission_files.h"
 #include "perception/lidar/cloud_io.h"
 #include "perception/lidar/detection_eval.h"
 #include "perception/lidar/detection_json.h"
@@ -27,12 +29,10 @@
 #include "pipeline/mission_tracking.h"
 #include "server/backup_commands.h"
 #include "server/command_line.h"
-#include "server/csv_table.h"
 #include "server/demo_data.h"
 #include "server/floor_commands.h"
 #include "server/laser_commands.h"
 #include "server/map_commands.h"
-#include "server/mission_files.h"
 #include "server/planning_commands.h"
 #include "server/replay.h"
 #include "server/serve.h"
@@ -115,7 +115,7 @@ MapStoreConfig StoreConfig(const CommandLine& cl) {
 int SiteCreate(const std::vector<std::string>& args, std::ostream& out) {
   const CommandLine cl(args,
                        {"--db", "--id", "--timezone", "--name", "--slot-minutes", "--cell-size"});
-  mapstore::Site site;
+  maps::Site site;
   site.id = cl.Required("--id");
   site.timezone = cl.Required("--timezone");
   site.name = cl.Optional("--name").value_or(site.id);
@@ -142,14 +142,14 @@ int SiteList(const std::vector<std::string>& args, std::ostream& out) {
 int Import(const std::vector<std::string>& args, std::ostream& out) {
   const CommandLine cl(args, {"--db", "--site", "--mission", "--robot", "--tracks", "--poses",
                               "--dirt", "--footprint-radius"});
-  mapstore::MissionData data;
+  maps::MissionData data;
   data.mission.site_id = cl.Required("--site");
   data.mission.id = cl.Required("--mission");
   data.mission.robot = cl.Optional("--robot").value_or("");
   // Parse everything first: a bad row anywhere stores nothing.
-  data.tracks = ReadTracksCsv(cl.Required("--tracks"));
-  if (const auto poses = cl.Optional("--poses")) data.poses = ReadPosesCsv(*poses);
-  if (const auto dirt = cl.Optional("--dirt")) data.dirt = ReadDirtCsv(*dirt);
+  data.tracks = missionlog::ReadTracksCsv(cl.Required("--tracks"));
+  if (const auto poses = cl.Optional("--poses")) data.poses = missionlog::ReadPosesCsv(*poses);
+  if (const auto dirt = cl.Optional("--dirt")) data.dirt = missionlog::ReadDirtCsv(*dirt);
   MapStore store(StoreConfig(cl));
   store.ImportMission(data);
   size_t points = 0;
@@ -161,8 +161,8 @@ int Import(const std::vector<std::string>& args, std::ostream& out) {
 }
 
 struct LayerRequest {
-  mapstore::Site site;
-  mapstore::LayerName layer;
+  maps::Site site;
+  maps::LayerName layer;
   mapstore::LayerSelector selector;
   std::string slot_label;
 };
@@ -171,7 +171,7 @@ LayerRequest ParseLayerRequest(const CommandLine& cl, MapStore& store) {
   LayerRequest r;
   r.site = store.GetSite(cl.Required("--site"));
   const std::string layer = cl.Required("--layer");
-  const auto name = mapstore::ParseLayerName(layer);
+  const auto name = maps::ParseLayerName(layer);
   if (!name) throw InvalidInput("unknown layer '" + layer + "'");
   r.layer = *name;
   const auto slot = cl.Optional("--slot");
@@ -180,15 +180,15 @@ LayerRequest ParseLayerRequest(const CommandLine& cl, MapStore& store) {
     throw InvalidInput("give exactly one of --slot or --mission");
   }
   if (slot) {
-    const mapstore::SlotScheme scheme(r.site.timezone, r.site.slot_minutes);
+    const maps::SlotScheme scheme(r.site.timezone, r.site.slot_minutes);
     const auto index = scheme.ParseLabel(*slot);
     if (!index) {
       throw InvalidInput("unknown slot '" + *slot + "' (expected e.g. " + scheme.Label(0) + ")");
     }
-    r.selector.slot = *index;
+    r.selector = mapstore::LayerSelector::Slot(*index);
     r.slot_label = *slot;
   } else {
-    r.selector.mission_id = *mission;
+    r.selector = mapstore::LayerSelector::Mission(*mission);
   }
   return r;
 }
@@ -199,14 +199,14 @@ int Layer(const std::vector<std::string>& args, std::ostream& out) {
   if (format != "csv" && format != "json") throw InvalidInput("--format must be csv or json");
   MapStore store(StoreConfig(cl));
   const LayerRequest r = ParseLayerRequest(cl, store);
-  const mapstore::TiledLayer values = store.QueryLayer(r.site.id, r.layer, r.selector);
-  const mapstore::GridGeometry geometry(r.site.cell_size);
+  const maps::TiledLayer values = store.QueryLayer(r.site.id, r.layer, r.selector);
+  const geometry::GridGeometry geometry(r.site.cell_size);
   // Rows in a stable order: by cell row (y), then column (x).
   std::map<std::pair<int32_t, int32_t>, double> cells;
   for (const auto& [t, tile] : values.tiles()) {
-    for (int k = 0; k < mapstore::kCellsPerTile; ++k) {
+    for (int k = 0; k < geometry::kCellsPerTile; ++k) {
       if (std::isnan(tile[k])) continue;
-      const mapstore::CellIndex c = mapstore::GridGeometry::CellAt(t, k);
+      const geometry::CellIndex c = geometry::GridGeometry::CellAt(t, k);
       cells[{c.j, c.i}] = tile[k];
     }
   }
@@ -214,20 +214,20 @@ int Layer(const std::vector<std::string>& args, std::ostream& out) {
     out << "x,y,value\n";
     out.precision(10);
     for (const auto& [ji, v] : cells) {
-      const mapstore::Position p = geometry.CellCentre({ji.second, ji.first});
+      const geometry::Position p = geometry.CellCentre({ji.second, ji.first});
       out << p.x << "," << p.y << "," << v << "\n";
     }
   } else {
     nlohmann::json j;
     j["site"] = r.site.id;
-    j["layer"] = std::string(mapstore::ToString(r.layer));
-    if (r.selector.slot) j["slot"] = r.slot_label;
-    if (r.selector.mission_id) j["mission"] = *r.selector.mission_id;
+    j["layer"] = std::string(ToString(r.layer));
+    if (r.selector.slot()) j["slot"] = r.slot_label;
+    if (const auto* mission = r.selector.mission_id()) j["mission"] = *mission;
     j["cell_size"] = r.site.cell_size;
     j["frame"] = "map";
     j["cells"] = nlohmann::json::array();
     for (const auto& [ji, v] : cells) {
-      const mapstore::Position p = geometry.CellCentre({ji.second, ji.first});
+      const geometry::Position p = geometry.CellCentre({ji.second, ji.first});
       j["cells"].push_back({{"x", p.x}, {"y", p.y}, {"value", v}});
     }
     out << j.dump() << "\n";
@@ -245,13 +245,13 @@ int Heatmap(const std::vector<std::string>& args, std::ostream& out) {
   options.scale = cl.Integer("--scale", 1);
   if (cl.Optional("--min")) options.value_min = cl.Number("--min", 0);
   if (cl.Optional("--max")) options.value_max = cl.Number("--max", 0);
-  const mapstore::GridGeometry geometry(r.site.cell_size);
+  const geometry::GridGeometry geometry(r.site.cell_size);
   const api::Heatmap map =
       api::RenderHeatmap(store.QueryLayer(r.site.id, r.layer, r.selector), geometry, options);
   std::ofstream file(path, std::ios::binary);
   file.write(map.png.data(), static_cast<std::streamsize>(map.png.size()));
   if (!file) throw InvalidInput(path + ": cannot write file");
-  const mapstore::Position origin = geometry.CellOrigin(map.min_cell);
+  const geometry::Position origin = geometry.CellOrigin(map.min_cell);
   out << "wrote " << path << ": " << map.width_cells << "x" << map.height_cells << " cells, "
       << map.known_cells << " known, origin (" << origin.x << ", " << origin.y << ") m, values "
       << map.value_min << ".." << map.value_max << "\n";
@@ -276,7 +276,7 @@ perception::HumanDetectorConfig DetectorConfig(const CommandLine& cl) {
     ServerConfig server;
     ApplyConfigFile(*file, &server);
     ValidateConfig(server);
-    config = server.api.lidar;
+    config = server.pipeline.lidar;
   }
   config.model_path = cl.Optional("--model").value_or(config.model_path);
   config.range_path = cl.Optional("--range").value_or(config.range_path);
@@ -420,7 +420,7 @@ int EvalDetector(const std::vector<std::string>& args, std::ostream& out) {
 int TrackCommand(const std::vector<std::string>& args, std::ostream& out) {
   const CommandLine cl(args, {"--detections", "--out", "--config", "--filter", "--association",
                               "--noise", "--seq-size", "--seq-time"});
-  const CsvTable csv = CsvTable::ReadFile(cl.Required("--detections"));
+  const missionlog::CsvTable csv = missionlog::CsvTable::ReadFile(cl.Required("--detections"));
   const size_t ct = csv.Column("t"), cd = csv.Column("detector"), cx = csv.Column("x"),
                cy = csv.Column("y");
   // Range/bearing detectors also need the pose of the sensor that measured them.
@@ -428,11 +428,11 @@ int TrackCommand(const std::vector<std::string>& args, std::ostream& out) {
   if (csv.FindColumn("sensor_x")) {
     sensor_columns = {csv.Column("sensor_x"), csv.Column("sensor_y"), csv.Column("sensor_yaw")};
   }
-  std::map<std::string, std::vector<mapstore::Detection>> by_detector;
+  std::map<std::string, std::vector<maps::Detection>> by_detector;
   for (size_t r = 0; r < csv.row_count(); ++r) {
     const std::string& detector = csv.Field(r, cd);
     if (detector.empty()) csv.Fail(r, cd, "empty detector name");
-    mapstore::Detection d{csv.Instant(r, ct), csv.Number(r, cx), csv.Number(r, cy), 0.0, 1.0};
+    maps::Detection d{csv.Instant(r, ct), csv.Number(r, cx), csv.Number(r, cy), 0.0, 1.0};
     if (sensor_columns && !csv.Field(r, (*sensor_columns)[0]).empty()) {
       d.sensor_x = csv.Number(r, (*sensor_columns)[0]);
       d.sensor_y = csv.Number(r, (*sensor_columns)[1]);
@@ -449,7 +449,7 @@ int TrackCommand(const std::vector<std::string>& args, std::ostream& out) {
     ServerConfig server;
     ApplyConfigFile(*path, &server);
     ValidateConfig(server);
-    config = server.api.tracking.tracker;
+    config = server.pipeline.tracking.tracker;
   } else {
     filter = cl.Optional("--filter").value_or("ukf");
     if (filter == "ekf") {
@@ -516,7 +516,7 @@ int TrackCommand(const std::vector<std::string>& args, std::ostream& out) {
   return 0;
 }
 
-perception::MotFrames MotFramesOf(const std::vector<mapstore::Track>& tracks) {
+perception::MotFrames MotFramesOf(const std::vector<maps::Track>& tracks) {
   perception::MotFrames frames;
   std::map<std::string, int> ids;
   for (const auto& track : tracks) {
@@ -530,9 +530,9 @@ int EvalTracks(const std::vector<std::string>& args, std::ostream& out) {
   const CommandLine cl(args, {"--gt", "--tracks", "--threshold"});
   const double threshold = cl.Number("--threshold", 0.5);
   if (!(threshold > 0)) throw InvalidInput("--threshold must be > 0");
-  const auto s =
-      perception::ScoreClearMot(MotFramesOf(ReadTracksCsv(cl.Required("--gt"))),
-                                MotFramesOf(ReadTracksCsv(cl.Required("--tracks"))), threshold);
+  const auto s = perception::ScoreClearMot(
+      MotFramesOf(missionlog::ReadTracksCsv(cl.Required("--gt"))),
+      MotFramesOf(missionlog::ReadTracksCsv(cl.Required("--tracks"))), threshold);
   out << nlohmann::json{{"frames", s.frames},
                         {"ground_truth", s.ground_truth},
                         {"mota", s.mota()},
@@ -587,7 +587,7 @@ int TokenList(const std::vector<std::string>& args, std::ostream& out) {
   MapStore store(StoreConfig(cl));
   out << "name,role,created,revoked\n";
   for (const auto& t : store.ListTokens()) {
-    out << t.name << "," << t.role << "," << mapstore::FormatRfc3339(t.created_at) << ","
+    out << t.name << "," << t.role << "," << FormatRfc3339(t.created_at) << ","
         << (t.revoked ? "yes" : "no") << "\n";
   }
   return 0;

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <random>
 
-#include "mapstore/time_format.h"
-#include "server/mission_files.h"
+#include "common/time_format.h"
+#include "missionlog/mission_files.h"
 
 namespace cleanmap::server {
 namespace {
@@ -27,7 +27,7 @@ double Busyness(int weekday, int hour) {
 
 DemoSummary SeedDemo(mapstore::MapStore& store, const DemoConfig& config) {
   if (!store.FindSite(config.site_id)) {
-    mapstore::Site site;
+    maps::Site site;
     site.id = config.site_id;
     site.name = "Shopping street (UCY zara01 pedestrians)";
     site.timezone = "Europe/Rome";
@@ -40,8 +40,9 @@ DemoSummary SeedDemo(mapstore::MapStore& store, const DemoConfig& config) {
   store.PutZone(config.site_id,
                 {"shop-front", {{2.5, 12.0}, {6.5, 12.0}, {6.5, 20.0}, {2.5, 20.0}}});
   // Local midnight in Rome in winter is 23:00Z the day before.
-  const double week_start = mapstore::ParseRfc3339(config.week_start + "T00:00:00+01:00").value();
-  const std::vector<mapstore::Track> crowd = ReadObsmat(config.obsmat_path, 0.0, 1.0 / 25.0);
+  const double week_start = ParseRfc3339(config.week_start + "T00:00:00+01:00").value();
+  const std::vector<maps::Track> crowd =
+      missionlog::ReadObsmat(config.obsmat_path, 0.0, 1.0 / 25.0);
   std::mt19937 rng(config.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   // Persistent dirt spots on the street (x, y, radius in m).
@@ -51,7 +52,7 @@ DemoSummary SeedDemo(mapstore::MapStore& store, const DemoConfig& config) {
   for (int day = 0; day < 7; ++day) {
     for (int hour = 8; hour <= 20; hour += 2) {
       const double share = Busyness(day, hour);
-      mapstore::MissionData m;
+      maps::MissionData m;
       m.mission.id = config.site_id + "-" + std::to_string(day) + "-" + std::to_string(hour);
       m.mission.site_id = config.site_id;
       m.mission.robot = "flobot-demo";
@@ -60,7 +61,7 @@ DemoSummary SeedDemo(mapstore::MapStore& store, const DemoConfig& config) {
       m.mission.end_t = t0 + 420.0;
       for (const auto& track : crowd) {
         if (unit(rng) >= share) continue;
-        mapstore::Track shifted{track.id, {}};
+        maps::Track shifted{track.id, {}};
         for (const auto& p : track.points) shifted.points.push_back({t0 + p.t, p.x, p.y});
         summary.track_points += static_cast<int64_t>(shifted.points.size());
         m.tracks.push_back(std::move(shifted));

@@ -37,9 +37,10 @@ perception::CameraIntrinsics ParseIntrinsics(const std::string& text) {
 perception::FloorPipelineConfig FloorConfig(const CommandLine& cl) {
   ServerConfig server;
   if (const auto path = cl.Optional("--config")) ApplyConfigFile(*path, &server);
-  if (const auto k = cl.Optional("--intrinsics")) server.api.floor.intrinsics = ParseIntrinsics(*k);
+  if (const auto k = cl.Optional("--intrinsics"))
+    server.pipeline.floor.intrinsics = ParseIntrinsics(*k);
   ValidateConfig(server);
-  return server.api.floor;
+  return server.pipeline.floor;
 }
 
 void WriteBytes(const std::string& path, const std::string& bytes) {

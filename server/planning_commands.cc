@@ -11,11 +11,12 @@
 #include "api/report_html.h"
 #include "api/report_json.h"
 #include "common/errors.h"
-#include "mapstore/local_time.h"
+#include "common/time_format.h"
+#include "maps/local_time.h"
 #include "mapstore/map_store.h"
-#include "mapstore/mission_report.h"
-#include "mapstore/planner.h"
-#include "mapstore/time_format.h"
+#include "planning/cell_presence_layers.h"
+#include "planning/mission_report.h"
+#include "planning/planner.h"
 #include "server/command_line.h"
 
 namespace cleanmap::server {
@@ -29,7 +30,7 @@ int EvalPresenceCommand(const std::vector<std::string>& args, std::ostream& out)
   config.read_only = true;
   mapstore::MapStore store(config);
   const std::string site = cl.Required("--site");
-  const mapstore::SiteModel model = mapstore::BuildSiteModel(store, site);
+  const planning::SiteModel model = planning::BuildSiteModel(store, site);
   if (model.zones.empty()) {
     throw InvalidInput("site '" + site + "' has no zones: presence is evaluated per zone");
   }
@@ -40,12 +41,11 @@ int EvalPresenceCommand(const std::vector<std::string>& args, std::ostream& out)
   if (!std::isfinite(last)) throw InvalidInput("site '" + site + "' has no observed missions");
   // The held-out days: the last `holdout_days` whole days before the latest sample.
   const double holdout_from = std::floor(last / 86400.0 - holdout_days + 1) * 86400.0;
-  const auto evaluations = mapstore::EvaluatePresenceModels(model, holdout_from);
+  const auto evaluations = planning::EvaluatePresenceModels(model, holdout_from);
   if (evaluations.empty()) {
-    throw InvalidInput("no zone has samples both before and after " +
-                       mapstore::FormatRfc3339(holdout_from));
+    throw InvalidInput("no zone has samples both before and after " + FormatRfc3339(holdout_from));
   }
-  auto error = [](const mapstore::PredictionError& e) {
+  auto error = [](const planning::PredictionError& e) {
     return nlohmann::json{{"mae", e.mae}, {"rmse", e.rmse}};
   };
   double rmse[3] = {0, 0, 0};
@@ -67,7 +67,8 @@ int EvalPresenceCommand(const std::vector<std::string>& args, std::ostream& out)
   const char* names[3] = {"static", "histogram", "fremen"};
   const int best = static_cast<int>(std::min_element(rmse, rmse + 3) - rmse);
   // Per cell: each (mission, slot, cell) of the held-out days is one sample.
-  const mapstore::CellPresenceEvaluation cells = store.EvaluateCellPresence(site, holdout_from);
+  const planning::CellPresenceEvaluation cells =
+      planning::CellPresenceLayers(store).Evaluate(site, holdout_from);
   out << nlohmann::json{{"cells",
                          {{"held_out_samples", cells.scored_cells},
                           {"unseen_in_training", cells.unscored_cells},
@@ -80,7 +81,7 @@ int EvalPresenceCommand(const std::vector<std::string>& args, std::ostream& out)
              .dump()
       << "\n";
   out << nlohmann::json{{"zones", evaluations.size()},
-                        {"held_out_from", mapstore::FormatRfc3339(holdout_from)},
+                        {"held_out_from", FormatRfc3339(holdout_from)},
                         {"mean_rmse",
                          {{"static", rmse[0] / n},
                           {"histogram", rmse[1] / n},
@@ -98,12 +99,12 @@ int ReportCommand(const std::vector<std::string>& args, std::ostream& out) {
   config.read_only = true;
   mapstore::MapStore store(config);
   const std::string site_id = cl.Required("--site");
-  const mapstore::Site site = store.GetSite(site_id);  // NotFound for an unknown site
+  const maps::Site site = store.GetSite(site_id);  // NotFound for an unknown site
   const std::string date_text = cl.Required("--date");
-  const auto date = mapstore::ParseLocalDate(date_text);
+  const auto date = maps::ParseLocalDate(date_text);
   if (!date) throw InvalidInput("--date must be YYYY-MM-DD, got '" + date_text + "'");
-  const double day_start = mapstore::LocalToUtc(site.timezone, *date, 0);
-  const double day_end = mapstore::LocalToUtc(site.timezone, *date, 86400);
+  const double day_start = maps::LocalToUtc(site.timezone, *date, 0);
+  const double day_end = maps::LocalToUtc(site.timezone, *date, 86400);
   const std::filesystem::path dir = cl.Required("--out");
   std::filesystem::create_directories(dir);
   auto write = [](const std::filesystem::path& path, const std::string& text) {
@@ -114,15 +115,15 @@ int ReportCommand(const std::vector<std::string>& args, std::ostream& out) {
   };
   std::ostringstream rows;
   int reports = 0;
-  for (const mapstore::Mission& m : store.ListMissions(site_id)) {
+  for (const maps::Mission& m : store.ListMissions(site_id)) {
     if (!m.start_t || *m.start_t < day_start || *m.start_t >= day_end || !m.ended) continue;
-    const auto report = mapstore::BuildMissionReport(store, m.id);
+    const auto report = planning::BuildMissionReport(store, m.id);
     write(dir / (m.id + ".json"), api::MissionReportToJson(report).dump(2) + "\n");
     write(dir / (m.id + ".html"), api::MissionReportHtml(store, report));
     rows << "<tr><td><a href=\"" << m.id << ".html\">" << m.id << "</a></td><td>"
-         << mapstore::FormatRfc3339(*m.start_t) << "</td><td>"
-         << static_cast<int>(report.covered_m2) << "</td><td>" << report.dirt_spots.size()
-         << "</td><td>" << report.people_met << "</td></tr>\n";
+         << FormatRfc3339(*m.start_t) << "</td><td>" << static_cast<int>(report.covered_m2)
+         << "</td><td>" << report.dirt_spots.size() << "</td><td>" << report.people_met
+         << "</td></tr>\n";
     ++reports;
   }
   write(

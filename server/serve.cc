@@ -5,9 +5,12 @@
 
 #include <atomic>
 #include <chrono>
+#include <iostream>
 #include <thread>
 
 #include "api/routes.h"
+#include "common/errors.h"
+#include "server/data_paths.h"
 
 namespace cleanmap::server {
 
@@ -23,12 +26,19 @@ int Serve(const ServerConfig& config, std::ostream& out) {
   signal(SIGPIPE, SIG_IGN);
 
   mapstore::MapStore store(config.store);
-  api::ApiContext context(store, config.api);
+  api::ApiContext context(store, config.api, config.pipeline);
+  try {
+    // A detector that cannot load fails the start, not every frame after it.
+    context.ingest.CheckDetectors();
+  } catch (const ModelUnavailable& e) {
+    std::cerr << "cleanmap serve: cannot start: " << e.what() << std::endl;
+    return 6;
+  }
   const auto router = api::BuildRouter(context);
   api::HttpServer http(*router, config.http);
   const int port = http.Bind();
   out << "cleanmap serving http://" << config.http.bind << ":" << port << "/ (database "
-      << config.store.path << ")" << std::endl;
+      << config.store.path << ", data " << DataRoot().string() << ")" << std::endl;
 
   std::atomic<int> received{0};
   std::atomic<bool> serving_done{false};

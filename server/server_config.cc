@@ -1,20 +1,24 @@
 #include "server/server_config.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 
 #include "common/errors.h"
-#include "mapstore/local_time.h"
-#include "mapstore/time_format.h"
+#include "common/time_format.h"
+#include "maps/local_time.h"
+#include "server/data_paths.h"
 
 namespace cleanmap::server {
 namespace {
 
 using nlohmann::json;
 using Setter = std::function<void(const json&, const std::string& key)>;
+using Keys = std::map<std::string, Setter>;
+namespace fs = std::filesystem;
 
 template <typename T>
 Setter Integer(T* field) {
@@ -61,6 +65,15 @@ Setter Text(std::string* field) {
   };
 }
 
+// A file or folder: relative to `base` (the config file's folder) unless absolute.
+Setter Path(std::string* field, const fs::path& base) {
+  return [field, base](const json& v, const std::string& key) {
+    if (!v.is_string()) throw InvalidInput("config " + key + " must be a string");
+    const fs::path given = v.get<std::string>();
+    *field = given.empty() || given.is_absolute() ? given.string() : (base / given).string();
+  };
+}
+
 template <typename E>
 Setter Choice(E* field, std::map<std::string, E> names) {
   return [field, names](const json& v, const std::string& key) {
@@ -75,7 +88,7 @@ Setter Choice(E* field, std::map<std::string, E> names) {
 
 // {"mon": ["06:00-09:00", ...], ...}: the days named replace the default (all day); a day given
 // an empty list is closed.
-Setter CleaningHours(mapstore::CleaningRules* rules) {
+Setter CleaningHours(planning::CleaningRules* rules) {
   return [rules](const json& v, const std::string& key) {
     static const char* kDays[] = {"mon", "tue", "wed", "thu", "fri", "sat", "sun"};
     if (!v.is_object()) throw InvalidInput("config " + key + " must be an object by weekday");
@@ -91,7 +104,7 @@ Setter CleaningHours(mapstore::CleaningRules* rules) {
       list.clear();
       for (const json& w : windows) {
         const auto window =
-            w.is_string() ? mapstore::ParseDailyWindow(w.get<std::string>()) : std::nullopt;
+            w.is_string() ? maps::ParseDailyWindow(w.get<std::string>()) : std::nullopt;
         if (!window) {
           throw InvalidInput("config " + key + "." + day + ": \"" + w.dump() +
                              "\" is not HH:MM-HH:MM with start before end");
@@ -104,24 +117,24 @@ Setter CleaningHours(mapstore::CleaningRules* rules) {
 }
 
 // ["12:00-13:00" (every day, local), "2026-12-24T00:00:00Z/2026-12-27T00:00:00Z" (a period)]
-Setter CleaningExclusions(mapstore::CleaningRules* rules) {
+Setter CleaningExclusions(planning::CleaningRules* rules) {
   return [rules](const json& v, const std::string& key) {
     if (!v.is_array()) throw InvalidInput("config " + key + " must be a list");
     rules->excluded_daily.clear();
     rules->excluded.clear();
     for (const json& item : v) {
       const std::string text = item.is_string() ? item.get<std::string>() : "";
-      if (const auto daily = mapstore::ParseDailyWindow(text)) {
+      if (const auto daily = maps::ParseDailyWindow(text)) {
         rules->excluded_daily.push_back(*daily);
         continue;
       }
       const size_t slash = text.find('/');
       const auto a = slash == std::string::npos
                          ? std::nullopt
-                         : mapstore::ParseRfc3339(std::string_view(text).substr(0, slash));
+                         : ParseRfc3339(std::string_view(text).substr(0, slash));
       const auto b = slash == std::string::npos
                          ? std::nullopt
-                         : mapstore::ParseRfc3339(std::string_view(text).substr(slash + 1));
+                         : ParseRfc3339(std::string_view(text).substr(slash + 1));
       if (!a || !b || !(*a < *b)) {
         throw InvalidInput("config " + key + ": \"" + item.dump() +
                            "\" is neither HH:MM-HH:MM nor START/END in RFC 3339");
@@ -182,7 +195,205 @@ void Require(bool ok, const std::string& what) {
   if (!ok) throw InvalidInput("config " + what);
 }
 
+Keys HttpKeys(ServerConfig* c, const fs::path& base) {
+  return {{"bind", Text(&c->http.bind)},
+          {"port", Integer(&c->http.port)},
+          {"threads", Integer(&c->http.threads)},
+          {"max_upload_bytes", Integer(&c->http.max_upload_bytes)},
+          {"read_timeout_s", Integer(&c->http.read_timeout_s)},
+          {"write_timeout_s", Integer(&c->http.write_timeout_s)},
+          {"keep_alive_max", Integer(&c->http.keep_alive_max)},
+          {"keep_alive_timeout_s", Integer(&c->http.keep_alive_timeout_s)},
+          {"max_connection_s", Integer(&c->http.max_connection_s)},
+          {"web_root", Path(&c->http.web_root, base)}};
+}
+
+Keys ApiKeys(ServerConfig* c) {
+  return {{"max_body_bytes", Integer(&c->api.max_body_bytes)},
+          {"max_frame_bytes", Integer(&c->api.max_frame_bytes)},
+          {"heatmap_cache_entries", Integer(&c->api.heatmap_cache_entries)},
+          {"max_layer_cells", Integer(&c->api.max_layer_cells)}};
+}
+
+Keys LidarKeys(ServerConfig* c, const fs::path& base) {
+  return {{"model", Path(&c->pipeline.lidar.model_path, base)},
+          {"range", Path(&c->pipeline.lidar.range_path, base)},
+          {"threshold", Number(&c->pipeline.lidar.threshold)},
+          {"mount_x", Number(&c->pipeline.lidar_mount.translation.x())},
+          {"mount_y", Number(&c->pipeline.lidar_mount.translation.y())},
+          {"mount_z", Number(&c->pipeline.lidar_mount.translation.z())},
+          {"mount_roll", Number(&c->pipeline.lidar_mount.roll)},
+          {"mount_pitch", Number(&c->pipeline.lidar_mount.pitch)},
+          {"mount_yaw", Number(&c->pipeline.lidar_mount.yaw)},
+          {"z_min", Float(&c->pipeline.lidar.clustering.z_min)},
+          {"z_max", Float(&c->pipeline.lidar.clustering.z_max)},
+          {"ring_widths", Floats(&c->pipeline.lidar.clustering.ring_widths)},
+          {"tolerance_step", Float(&c->pipeline.lidar.clustering.tolerance_step)},
+          {"min_cluster_points", Integer(&c->pipeline.lidar.clustering.min_cluster_points)},
+          {"max_cluster_points", Integer(&c->pipeline.lidar.clustering.max_cluster_points)},
+          {"volume_filter", Boolean(&c->pipeline.lidar.volume.enabled)},
+          {"min_width", Float(&c->pipeline.lidar.volume.min_width)},
+          {"max_width", Float(&c->pipeline.lidar.volume.max_width)},
+          {"min_height", Float(&c->pipeline.lidar.volume.min_height)},
+          {"max_height", Float(&c->pipeline.lidar.volume.max_height)}};
+}
+
+Keys StoreKeys(ServerConfig* c) {
+  return {{"synchronous_full", Boolean(&c->store.synchronous_full)},
+          {"busy_timeout_ms", Integer(&c->store.busy_timeout_ms)}};
+}
+
+Keys HumanLayerKeys(ServerConfig* c) {
+  return {{"footprint_radius_m", Number(&c->store.human.footprint_radius_m)},
+          {"max_track_gap_s", Number(&c->store.human.max_track_gap_s)},
+          {"max_pose_gap_s", Number(&c->store.human.max_pose_gap_s)}};
+}
+
+Keys TrackerKeys(ServerConfig* c) {
+  auto& t = c->pipeline.tracking;
+  return {{"filter", Choice(&t.tracker.filter,
+                            std::map<std::string, perception::FilterKind>{
+                                {"ukf", perception::FilterKind::kUkf},
+                                {"ekf", perception::FilterKind::kEkf},
+                                {"pf", perception::FilterKind::kParticle}})},
+          {"gate_probability", Number(&t.tracker.gate_probability)},
+          {"std_limit", Number(&t.tracker.std_limit)},
+          {"acceleration_noise", Number(&t.tracker.motion.acceleration_noise)},
+          {"initial_velocity_std", Number(&t.tracker.initial_velocity_std)},
+          {"max_initiation_speed", Number(&t.tracker.max_initiation_speed)},
+          {"detection_probability", Number(&t.tracker.detection_probability)},
+          {"clutter_density", Number(&t.tracker.clutter_density)},
+          {"particles", Integer(&t.tracker.particles)},
+          {"reorder_window_s", Number(&t.reorder.window_s)},
+          {"max_live_missions", Integer(&t.max_live_missions)},
+          {"min_track_points", Integer(&t.min_track_points)},
+          {"detectors", Detectors(&t.tracker.detectors)}};
+}
+
+Keys LearningKeys(ServerConfig* c) {
+  auto& l = c->pipeline.learning;
+  return {{"enabled", Boolean(&l.enabled)},
+          {"positives_per_round", Integer(&l.positives_per_round)},
+          {"negatives_per_round", Integer(&l.negatives_per_round)},
+          {"max_rounds", Integer(&l.max_rounds)},
+          {"keep_models", Integer(&l.keep_models)},
+          {"samples_per_trajectory", Integer(&l.samples_per_trajectory)},
+          {"holdout_every", Integer(&l.holdout_every)},
+          {"segment_s", Number(&l.segment_s)},
+          {"threshold", Number(&l.threshold)},
+          {"human_min_path", Number(&l.labels.human_min_path)},
+          {"human_min_speed", Number(&l.labels.human_min_speed)},
+          {"human_max_speed", Number(&l.labels.human_max_speed)},
+          {"static_max_path", Number(&l.labels.static_max_path)},
+          {"static_max_speed", Number(&l.labels.static_max_speed)},
+          {"static_max_variance", Number(&l.labels.static_max_variance)},
+          {"path_step_s", Number(&l.labels.path_step_s)}};
+}
+
+Keys CleaningKeys(ServerConfig* c) {
+  return {{"wet_max_people", Number(&c->api.cleaning.wet_max_people)},
+          {"hours", CleaningHours(&c->api.cleaning)},
+          {"excluded", CleaningExclusions(&c->api.cleaning)},
+          // {"SITE": {"wet_max_people", "hours", "excluded"}, ...}: a site's own rules;
+          // what a site leaves out is the built-in default, not the values above.
+          {"sites", [api = &c->api](const json& v, const std::string& key) {
+             if (!v.is_object())
+               throw InvalidInput("config " + key + " must be an object by site id");
+             for (const auto& [site, rules] : v.items()) {
+               planning::CleaningRules r;
+               const std::map<std::string, Setter> site_keys = {
+                   {"wet_max_people", Number(&r.wet_max_people)},
+                   {"hours", CleaningHours(&r)},
+                   {"excluded", CleaningExclusions(&r)}};
+               ApplyObject(rules, key + "." + site, site_keys);
+               api->site_cleaning[site] = r;
+             }
+           }}};
+}
+
+Keys LegsKeys(ServerConfig* c, const fs::path& base) {
+  auto& lg = c->pipeline.legs;
+  auto& lm = c->pipeline.laser_mount;
+  return {{"model", Path(&lg.model_path, base)},
+          {"leg_threshold", Number(&lg.leg_threshold)},
+          {"single_leg_threshold", Number(&lg.single_leg_threshold)},
+          {"max_pair_distance_m", Number(&lg.max_pair_distance_m)},
+          {"jump_distance_m", Number(&lg.segmentation.jump_distance_m)},
+          {"min_points", Integer(&lg.segmentation.min_points)},
+          {"max_width_m", Number(&lg.segmentation.max_width_m)},
+          {"mount_x", Number(&lm.translation.x())},
+          {"mount_y", Number(&lm.translation.y())},
+          {"mount_z", Number(&lm.translation.z())},
+          {"mount_roll", Number(&lm.roll)},
+          {"mount_pitch", Number(&lm.pitch)},
+          {"mount_yaw", Number(&lm.yaw)}};
+}
+
+Keys FloorKeys(ServerConfig* c) {
+  auto& fl = c->pipeline.floor;
+  return {{"fx", Number(&fl.intrinsics.fx)},
+          {"fy", Number(&fl.intrinsics.fy)},
+          {"cx", Number(&fl.intrinsics.cx)},
+          {"cy", Number(&fl.intrinsics.cy)},
+          {"mount_x", Number(&fl.extrinsics.translation.x())},
+          {"mount_y", Number(&fl.extrinsics.translation.y())},
+          {"mount_z", Number(&fl.extrinsics.translation.z())},
+          {"mount_roll", Number(&fl.extrinsics.roll)},
+          {"mount_pitch", Number(&fl.extrinsics.pitch)},
+          {"mount_yaw", Number(&fl.extrinsics.yaw)},
+          {"noise_a", Number(&fl.floor.noise.a)},
+          {"noise_b", Number(&fl.floor.noise.b)},
+          {"noise_z0", Number(&fl.floor.noise.z0)},
+          {"inlier_sigmas", Number(&fl.floor.inlier_sigmas)},
+          {"max_range_m", Number(&fl.floor.max_range_m)},
+          {"ransac_iterations", Integer(&fl.floor.ransac_iterations)},
+          {"curved", Boolean(&fl.floor.curved)},
+          {"object_min_sigmas", Number(&fl.objects.min_sigmas)},
+          {"object_min_height_m", Number(&fl.objects.min_height_m)},
+          {"object_min_pixels", Integer(&fl.objects.min_pixels)},
+          {"object_margin_px", Integer(&fl.objects.exclusion_margin_px)},
+          {"dirt_block_px", Integer(&fl.dirt.block_px)},
+          {"dirt_step_px", Integer(&fl.dirt.step_px)},
+          {"dirt_min_floor_fraction", Number(&fl.dirt.min_floor_fraction)},
+          {"dirt_components", Integer(&fl.dirt.components)},
+          {"dirt_training_blocks", Integer(&fl.dirt.training_blocks)},
+          {"dirt_em_iterations", Integer(&fl.dirt.em_iterations)},
+          {"dirt_threshold", Number(&fl.dirt.threshold)},
+          {"cell_dirty_fraction", Number(&fl.cell_dirty_fraction)},
+          {"min_cell_pixels", Integer(&fl.min_cell_pixels)},
+          {"min_cell_dirt_samples", Integer(&fl.min_cell_dirt_samples)},
+          {"projection_stride_px", Integer(&fl.projection_stride_px)}};
+}
+
+Keys StaticMapKeys(ServerConfig* c) {
+  return {{"resolution_m", Number(&c->pipeline.static_map.resolution_m)},
+          {"max_range_m", Number(&c->pipeline.static_map.max_range_m)},
+          {"z_min_m", Number(&c->pipeline.static_map.z_min_m)},
+          {"z_max_m", Number(&c->pipeline.static_map.z_max_m)},
+          {"every_nth_frame", Integer(&c->pipeline.static_map_every)}};
+}
+
+// Every section of the file and the keys it may hold. Relative paths in the file are taken
+// relative to the file's folder (`base`), so a config works from any working directory.
+std::map<std::string, Keys> ConfigKeys(ServerConfig* c, const fs::path& base) {
+  return {{"http", HttpKeys(c, base)},          {"api", ApiKeys(c)},
+          {"lidar", LidarKeys(c, base)},        {"store", StoreKeys(c)},
+          {"human_layers", HumanLayerKeys(c)},  {"tracker", TrackerKeys(c)},
+          {"online_learning", LearningKeys(c)}, {"cleaning", CleaningKeys(c)},
+          {"legs", LegsKeys(c, base)},          {"floor", FloorKeys(c)},
+          {"static_map", StaticMapKeys(c)}};
+}
+
 }  // namespace
+
+ServerConfig DefaultServerConfig() {
+  ServerConfig c;
+  c.pipeline.lidar.model_path = ShippedPath(c.pipeline.lidar.model_path);
+  c.pipeline.lidar.range_path = ShippedPath(c.pipeline.lidar.range_path);
+  c.pipeline.legs.model_path = ShippedPath(c.pipeline.legs.model_path);
+  c.http.web_root = ShippedPath("web");
+  return c;
+}
 
 void ApplyConfigFile(const std::string& path, ServerConfig* c) {
   std::ifstream in(path);
@@ -193,159 +404,8 @@ void ApplyConfigFile(const std::string& path, ServerConfig* c) {
   } catch (const json::exception& e) {
     throw InvalidInput("config file '" + path + "' is not valid JSON: " + e.what());
   }
-  std::map<std::string, std::map<std::string, Setter>> keys = {
-      {"http",
-       {{"bind", Text(&c->http.bind)},
-        {"port", Integer(&c->http.port)},
-        {"threads", Integer(&c->http.threads)},
-        {"max_upload_bytes", Integer(&c->http.max_upload_bytes)},
-        {"read_timeout_s", Integer(&c->http.read_timeout_s)},
-        {"write_timeout_s", Integer(&c->http.write_timeout_s)},
-        {"keep_alive_max", Integer(&c->http.keep_alive_max)},
-        {"keep_alive_timeout_s", Integer(&c->http.keep_alive_timeout_s)},
-        {"max_connection_s", Integer(&c->http.max_connection_s)},
-        {"web_root", Text(&c->http.web_root)}}},
-      {"api",
-       {{"max_body_bytes", Integer(&c->api.max_body_bytes)},
-        {"max_frame_bytes", Integer(&c->api.max_frame_bytes)},
-        {"heatmap_cache_entries", Integer(&c->api.heatmap_cache_entries)},
-        {"max_layer_cells", Integer(&c->api.max_layer_cells)}}},
-      {"lidar",
-       {{"model", Text(&c->api.lidar.model_path)},
-        {"range", Text(&c->api.lidar.range_path)},
-        {"threshold", Number(&c->api.lidar.threshold)},
-        {"mount_x", Number(&c->api.lidar_extrinsics.translation.x())},
-        {"mount_y", Number(&c->api.lidar_extrinsics.translation.y())},
-        {"mount_z", Number(&c->api.lidar_extrinsics.translation.z())},
-        {"mount_roll", Number(&c->api.lidar_extrinsics.roll)},
-        {"mount_pitch", Number(&c->api.lidar_extrinsics.pitch)},
-        {"mount_yaw", Number(&c->api.lidar_extrinsics.yaw)},
-        {"z_min", Float(&c->api.lidar.clustering.z_min)},
-        {"z_max", Float(&c->api.lidar.clustering.z_max)},
-        {"ring_widths", Floats(&c->api.lidar.clustering.ring_widths)},
-        {"tolerance_step", Float(&c->api.lidar.clustering.tolerance_step)},
-        {"min_cluster_points", Integer(&c->api.lidar.clustering.min_cluster_points)},
-        {"max_cluster_points", Integer(&c->api.lidar.clustering.max_cluster_points)},
-        {"volume_filter", Boolean(&c->api.lidar.volume.enabled)},
-        {"min_width", Float(&c->api.lidar.volume.min_width)},
-        {"max_width", Float(&c->api.lidar.volume.max_width)},
-        {"min_height", Float(&c->api.lidar.volume.min_height)},
-        {"max_height", Float(&c->api.lidar.volume.max_height)}}},
-      {"store",
-       {{"synchronous_full", Boolean(&c->store.synchronous_full)},
-        {"busy_timeout_ms", Integer(&c->store.busy_timeout_ms)}}},
-      {"human_layers",
-       {{"footprint_radius_m", Number(&c->store.human.footprint_radius_m)},
-        {"max_track_gap_s", Number(&c->store.human.max_track_gap_s)},
-        {"max_pose_gap_s", Number(&c->store.human.max_pose_gap_s)}}},
-  };
-  auto& t = c->api.tracking;
-  keys["tracker"] = {{"filter", Choice(&t.tracker.filter,
-                                       std::map<std::string, perception::FilterKind>{
-                                           {"ukf", perception::FilterKind::kUkf},
-                                           {"ekf", perception::FilterKind::kEkf},
-                                           {"pf", perception::FilterKind::kParticle}})},
-                     {"gate_probability", Number(&t.tracker.gate_probability)},
-                     {"std_limit", Number(&t.tracker.std_limit)},
-                     {"acceleration_noise", Number(&t.tracker.motion.acceleration_noise)},
-                     {"initial_velocity_std", Number(&t.tracker.initial_velocity_std)},
-                     {"max_initiation_speed", Number(&t.tracker.max_initiation_speed)},
-                     {"detection_probability", Number(&t.tracker.detection_probability)},
-                     {"clutter_density", Number(&t.tracker.clutter_density)},
-                     {"particles", Integer(&t.tracker.particles)},
-                     {"reorder_window_s", Number(&t.reorder.window_s)},
-                     {"max_live_missions", Integer(&t.max_live_missions)},
-                     {"min_track_points", Integer(&t.min_track_points)},
-                     {"detectors", Detectors(&t.tracker.detectors)}};
-  auto& l = c->api.learning;
-  keys["online_learning"] = {{"enabled", Boolean(&l.enabled)},
-                             {"positives_per_round", Integer(&l.positives_per_round)},
-                             {"negatives_per_round", Integer(&l.negatives_per_round)},
-                             {"max_rounds", Integer(&l.max_rounds)},
-                             {"keep_models", Integer(&l.keep_models)},
-                             {"samples_per_trajectory", Integer(&l.samples_per_trajectory)},
-                             {"holdout_every", Integer(&l.holdout_every)},
-                             {"segment_s", Number(&l.segment_s)},
-                             {"threshold", Number(&l.threshold)},
-                             {"human_min_path", Number(&l.labels.human_min_path)},
-                             {"human_min_speed", Number(&l.labels.human_min_speed)},
-                             {"human_max_speed", Number(&l.labels.human_max_speed)},
-                             {"static_max_path", Number(&l.labels.static_max_path)},
-                             {"static_max_speed", Number(&l.labels.static_max_speed)},
-                             {"static_max_variance", Number(&l.labels.static_max_variance)},
-                             {"path_step_s", Number(&l.labels.path_step_s)}};
-  keys["cleaning"] = {{"wet_max_people", Number(&c->api.cleaning.wet_max_people)},
-                      {"hours", CleaningHours(&c->api.cleaning)},
-                      {"excluded", CleaningExclusions(&c->api.cleaning)},
-                      // {"SITE": {"wet_max_people", "hours", "excluded"}, ...}: a site's own rules;
-                      // what a site leaves out is the built-in default, not the values above.
-                      {"sites", [api = &c->api](const json& v, const std::string& key) {
-                         if (!v.is_object())
-                           throw InvalidInput("config " + key + " must be an object by site id");
-                         for (const auto& [site, rules] : v.items()) {
-                           mapstore::CleaningRules r;
-                           const std::map<std::string, Setter> site_keys = {
-                               {"wet_max_people", Number(&r.wet_max_people)},
-                               {"hours", CleaningHours(&r)},
-                               {"excluded", CleaningExclusions(&r)}};
-                           ApplyObject(rules, key + "." + site, site_keys);
-                           api->site_cleaning[site] = r;
-                         }
-                       }}};
-  auto& lg = c->api.legs;
-  auto& lm = c->api.laser_extrinsics;
-  keys["legs"] = {{"model", Text(&lg.model_path)},
-                  {"leg_threshold", Number(&lg.leg_threshold)},
-                  {"single_leg_threshold", Number(&lg.single_leg_threshold)},
-                  {"max_pair_distance_m", Number(&lg.max_pair_distance_m)},
-                  {"jump_distance_m", Number(&lg.segmentation.jump_distance_m)},
-                  {"min_points", Integer(&lg.segmentation.min_points)},
-                  {"max_width_m", Number(&lg.segmentation.max_width_m)},
-                  {"mount_x", Number(&lm.translation.x())},
-                  {"mount_y", Number(&lm.translation.y())},
-                  {"mount_z", Number(&lm.translation.z())},
-                  {"mount_roll", Number(&lm.roll)},
-                  {"mount_pitch", Number(&lm.pitch)},
-                  {"mount_yaw", Number(&lm.yaw)}};
-  auto& fl = c->api.floor;
-  keys["floor"] = {{"fx", Number(&fl.intrinsics.fx)},
-                   {"fy", Number(&fl.intrinsics.fy)},
-                   {"cx", Number(&fl.intrinsics.cx)},
-                   {"cy", Number(&fl.intrinsics.cy)},
-                   {"mount_x", Number(&fl.extrinsics.translation.x())},
-                   {"mount_y", Number(&fl.extrinsics.translation.y())},
-                   {"mount_z", Number(&fl.extrinsics.translation.z())},
-                   {"mount_roll", Number(&fl.extrinsics.roll)},
-                   {"mount_pitch", Number(&fl.extrinsics.pitch)},
-                   {"mount_yaw", Number(&fl.extrinsics.yaw)},
-                   {"noise_a", Number(&fl.floor.noise.a)},
-                   {"noise_b", Number(&fl.floor.noise.b)},
-                   {"noise_z0", Number(&fl.floor.noise.z0)},
-                   {"inlier_sigmas", Number(&fl.floor.inlier_sigmas)},
-                   {"max_range_m", Number(&fl.floor.max_range_m)},
-                   {"ransac_iterations", Integer(&fl.floor.ransac_iterations)},
-                   {"curved", Boolean(&fl.floor.curved)},
-                   {"object_min_sigmas", Number(&fl.objects.min_sigmas)},
-                   {"object_min_height_m", Number(&fl.objects.min_height_m)},
-                   {"object_min_pixels", Integer(&fl.objects.min_pixels)},
-                   {"object_margin_px", Integer(&fl.objects.exclusion_margin_px)},
-                   {"dirt_block_px", Integer(&fl.dirt.block_px)},
-                   {"dirt_step_px", Integer(&fl.dirt.step_px)},
-                   {"dirt_min_floor_fraction", Number(&fl.dirt.min_floor_fraction)},
-                   {"dirt_components", Integer(&fl.dirt.components)},
-                   {"dirt_training_blocks", Integer(&fl.dirt.training_blocks)},
-                   {"dirt_em_iterations", Integer(&fl.dirt.em_iterations)},
-                   {"dirt_threshold", Number(&fl.dirt.threshold)},
-                   {"cell_dirty_fraction", Number(&fl.cell_dirty_fraction)},
-                   {"min_cell_pixels", Integer(&fl.min_cell_pixels)},
-                   {"min_cell_dirt_samples", Integer(&fl.min_cell_dirt_samples)},
-                   {"projection_stride_px", Integer(&fl.projection_stride_px)}};
-  keys["static_map"] = {{"resolution_m", Number(&c->api.static_map.resolution_m)},
-                        {"max_range_m", Number(&c->api.static_map.max_range_m)},
-                        {"z_min_m", Number(&c->api.static_map.z_min_m)},
-                        {"z_max_m", Number(&c->api.static_map.z_max_m)},
-                        {"every_nth_frame", Integer(&c->api.static_map_every)}};
   if (!root.is_object()) throw InvalidInput("config file '" + path + "' must hold an object");
+  const auto keys = ConfigKeys(c, fs::absolute(path).parent_path());
   for (const auto& [section, values] : root.items()) {
     const auto s = keys.find(section);
     if (s == keys.end()) throw InvalidInput("config: unknown section '" + section + "'");
@@ -372,9 +432,9 @@ void ValidateConfig(const ServerConfig& c) {
           "api.max_body_bytes must be 1 KiB..http.max_upload_bytes");
   Require(c.api.max_frame_bytes >= 1024 && c.api.max_frame_bytes <= c.http.max_upload_bytes,
           "api.max_frame_bytes must be 1 KiB..http.max_upload_bytes");
-  Require(c.api.lidar.threshold >= 0.0 && c.api.lidar.threshold <= 1.0,
+  Require(c.pipeline.lidar.threshold >= 0.0 && c.pipeline.lidar.threshold <= 1.0,
           "lidar.threshold must be within [0, 1]");
-  const auto& l = c.api.lidar;
+  const auto& l = c.pipeline.lidar;
   Require(l.clustering.z_min < l.clustering.z_max, "lidar.z_min must be below lidar.z_max");
   Require(l.clustering.tolerance_step > 0.0f, "lidar.tolerance_step must be > 0");
   Require(l.clustering.min_cluster_points >= 1 &&
@@ -390,20 +450,21 @@ void ValidateConfig(const ServerConfig& c) {
   Require(c.store.human.max_track_gap_s > 0, "human_layers.max_track_gap_s must be > 0");
   Require(c.store.human.max_pose_gap_s > 0, "human_layers.max_pose_gap_s must be > 0");
   try {
-    pipeline::ValidateMissionTrackingConfig(c.api.tracking);
-    pipeline::ValidateOnlineLearningConfig(c.api.learning);
+    pipeline::ValidateMissionTrackingConfig(c.pipeline.tracking);
+    pipeline::ValidateOnlineLearningConfig(c.pipeline.learning);
   } catch (const InvalidInput& e) {
     throw InvalidInput(std::string("config tracker/online_learning: ") + e.what());
   }
-  Require(c.api.static_map.resolution_m > 0.01 && c.api.static_map.max_range_m > 0 &&
-              c.api.static_map.z_min_m < c.api.static_map.z_max_m && c.api.static_map_every >= 0,
+  Require(c.pipeline.static_map.resolution_m > 0.01 && c.pipeline.static_map.max_range_m > 0 &&
+              c.pipeline.static_map.z_min_m < c.pipeline.static_map.z_max_m &&
+              c.pipeline.static_map_every >= 0,
           "static_map needs resolution_m > 0.01, max_range_m > 0, z_min_m < z_max_m and "
           "every_nth_frame >= 0");
   Require(c.api.cleaning.wet_max_people >= 0, "cleaning.wet_max_people must be >= 0");
   for (const auto& [site, rules] : c.api.site_cleaning) {
     Require(rules.wet_max_people >= 0, "cleaning.sites." + site + ".wet_max_people must be >= 0");
   }
-  const auto& lg = c.api.legs;
+  const auto& lg = c.pipeline.legs;
   Require(lg.leg_threshold >= 0 && lg.leg_threshold <= 1 && lg.single_leg_threshold >= 0 &&
               lg.single_leg_threshold <= 1,
           "legs thresholds must be within [0, 1]");
@@ -412,7 +473,7 @@ void ValidateConfig(const ServerConfig& c) {
           "legs needs max_pair_distance_m > 0, jump_distance_m > 0, min_points >= 3 and "
           "max_width_m > 0");
   try {
-    perception::ValidateFloorPipelineConfig(c.api.floor);
+    perception::ValidateFloorPipelineConfig(c.pipeline.floor);
   } catch (const InvalidInput& e) {
     throw InvalidInput(std::string("config floor: ") + e.what());
   }

@@ -63,16 +63,23 @@
 #include "api/api_context.h"
 #include "api/http_server.h"
 #include "mapstore/map_store.h"
+#include "pipeline/pipeline_config.h"
 
 namespace cleanmap::server {
 
 struct ServerConfig {
   api::HttpServerConfig http;
   api::ApiConfig api;
+  pipeline::PipelineConfig pipeline;  // the same for `serve` and `replay`
   mapstore::MapStoreConfig store;
 };
 
-// Applies a config file's values over `config`. Throws InvalidInput naming the key for an
+// The built-in configuration: every component's defaults, with the shipped models and the tablet
+// page found where cleanmap is installed (data_paths.h).
+ServerConfig DefaultServerConfig();
+
+// Applies a config file's values over `config`. Relative paths in the file are relative to the
+// file's folder. Throws InvalidInput naming the key for an
 // unknown key, a wrong type or a value out of range.
 void ApplyConfigFile(const std::string& path, ServerConfig* config);
 // Checks the ranges of everything (also values set from the command line).

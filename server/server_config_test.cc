@@ -74,20 +74,20 @@ TEST_F(ServerConfigTest, TrackerAndOnlineLearningSections) {
                                                 "human_min_path": 2.5}})"),
                   &c);
   ValidateConfig(c);
-  const auto& t = c.api.tracking.tracker;
+  const auto& t = c.pipeline.tracking.tracker;
   EXPECT_EQ(t.filter, perception::FilterKind::kEkf);
   EXPECT_DOUBLE_EQ(t.std_limit, 1.5);
-  EXPECT_DOUBLE_EQ(c.api.tracking.reorder.window_s, 0.2);
+  EXPECT_DOUBLE_EQ(c.pipeline.tracking.reorder.window_s, 0.2);
   ASSERT_EQ(t.detectors.size(), 2u);
   EXPECT_EQ(t.detectors[0].association, perception::Association::kNnJpda);
   EXPECT_EQ(t.detectors[0].seq_size, 2);
   EXPECT_EQ(t.detectors[1].model, perception::ObservationModel::kPolar);
   EXPECT_DOUBLE_EQ(t.detectors[1].noise_std(1), 0.04);
-  EXPECT_TRUE(c.api.learning.enabled);
-  EXPECT_EQ(c.api.learning.max_rounds, 5);
-  EXPECT_DOUBLE_EQ(c.api.learning.labels.human_min_path, 2.5);
+  EXPECT_TRUE(c.pipeline.learning.enabled);
+  EXPECT_EQ(c.pipeline.learning.max_rounds, 5);
+  EXPECT_DOUBLE_EQ(c.pipeline.learning.labels.human_min_path, 2.5);
   // The defaults name the FLOBOT detectors.
-  EXPECT_EQ(ServerConfig{}.api.tracking.tracker.detectors.size(), 3u);
+  EXPECT_EQ(ServerConfig{}.pipeline.tracking.tracker.detectors.size(), 3u);
 
   EXPECT_EQ(ErrorOf(R"({"tracker": {"filter": "kalman"}})"),
             "config tracker.filter must be one of ekf, pf, ukf");

@@ -1,41 +1,12 @@
-// `cleanmap sim`: mission logs of a robot cleaning a generated site, with ground truth. The site's
-// people follow its routines (sim/crowd.h); the robot drives its cleaning loop at fixed local
-// times; the VLP-16 and the floor camera are rendered from the robot's pose.
+// `cleanmap sim`: mission logs of a robot cleaning a generated site, with the truth beside them
+// (sim/mission_simulator.h).
 #pragma once
 
-#include <filesystem>
 #include <ostream>
 #include <string>
 #include <vector>
 
 namespace cleanmap::server {
-
-struct SimulationConfig {
-  std::string site = "supermarket";  // supermarket | airport | warehouse
-  std::string timezone = "Europe/Rome";
-  std::string first_day = "2026-12-07";  // local date of the first day (a Monday)
-  int days = 1;
-  std::vector<double> mission_hours = {7.0, 13.0};  // local start times
-  double mission_minutes = 20;
-  double robot_speed = 0.6;       // m/s
-  double lidar_hz = 10;           // 0: no lidar frames
-  double azimuth_step_deg = 0.2;  // VLP-16 firing step
-  double floor_hz = 1;            // 0: no floor frames
-  double scan2d_hz = 10;          // 2D laser scans (0: none)
-  int floor_width = 640;          // px; height is 3/4 of it, intrinsics scale with it
-  int spills_per_mission = 4;     // spills near the cleaning route, before or during a mission
-  int objects_per_mission = 3;    // things left on the floor near the route, later picked up
-  unsigned seed = 1;
-};
-
-struct SimulationSummary {
-  std::vector<std::filesystem::path> missions;
-  int lidar_frames = 0, floor_frames = 0, scans = 0, people = 0;
-};
-
-// Writes one mission log directory per mission under `out`. Throws InvalidInput for a bad config.
-SimulationSummary Simulate(const SimulationConfig& config, const std::filesystem::path& out,
-                           std::ostream& progress);
 
 int SimCommand(const std::vector<std::string>& args, std::ostream& out);
 

@@ -26,7 +26,7 @@ struct FloorBox {  // an object standing on the floor, axis-aligned in the map f
 
 struct FloorSceneConfig {
   perception::FloorPipelineConfig camera;  // intrinsics and extrinsics used to render
-  perception::Pose2D pose;
+  geometry::Pose2D pose;
   int width = 640, height = 480;
   double sag_m = 0.006;  // the floor rises by this much 1 m from its lowest point (x = 1.5)
   double tile_m = 0.3, grout_m = 0.006;
@@ -72,7 +72,7 @@ inline FloorSceneFrame RenderFloorScene(const FloorSceneConfig& s) {
   out.dirt_truth = perception::MaskImage(s.width, s.height);
   out.object_truth = perception::MaskImage(s.width, s.height);
   const auto& k = s.camera.intrinsics;
-  const Eigen::Isometry3d map_from_sensor = perception::MapFromSensor(s.pose, s.camera.extrinsics);
+  const Eigen::Isometry3d map_from_sensor = geometry::MapFromSensor(s.pose, s.camera.extrinsics);
   const Eigen::Matrix3d map_from_optical = map_from_sensor.linear() * perception::BodyFromOptical();
   const Vector3d origin = map_from_sensor.translation();
   const Vector3d optical_z = map_from_optical.col(2);

@@ -4,7 +4,7 @@
 
 #include <iostream>
 
-#include "perception/common/frames.h"
+#include "geometry/frames.h"
 #include "perception/laser/leg_detector.h"
 #include "sim/crowd.h"
 #include "sim/ray_cast.h"
@@ -12,8 +12,8 @@
 namespace cleanmap::sim {
 namespace {
 
-perception::Extrinsics LaserMount() {
-  perception::Extrinsics mount;
+geometry::Extrinsics LaserMount() {
+  geometry::Extrinsics mount;
   mount.translation = {0.4, 0.0, 0.15};
   return mount;
 }
@@ -23,8 +23,8 @@ TEST(LaserSimTest, SeesLegsNotTorsosAndTheWallBehind) {
   world.boxes.push_back({{9.8, -20, 0}, {10.2, 20, 3}, 90.0f, true});       // a wall at x = 10
   world.boxes.push_back({{3.0, 3.0, 1.0}, {4.0, 4.0, 2.0}, 90.0f, false});  // above the plane
   world.people.push_back(PersonWithLegs(1, 3.4, 0.0, 0.0, 0.25, 1.75, 0.22));
-  const perception::Pose2D pose{0.0, 0.0, 0.0};
-  const auto scan = RenderScan2d(world, perception::MapFromSensor(pose, LaserMount()), {}, 1);
+  const geometry::Pose2D pose{0.0, 0.0, 0.0};
+  const auto scan = RenderScan2d(world, geometry::MapFromSensor(pose, LaserMount()), {}, 1);
   ASSERT_EQ(scan.ranges.size(), 768u);
   int leg_returns = 0, wall_returns = 0, torso_returns = 0;
   for (size_t k = 0; k < scan.ranges.size(); ++k) {
@@ -54,8 +54,8 @@ TEST(LaserSimTest, TheShippedLegForestFindsSimulatedPeople) {
   for (int k = 0; k < 100; ++k) {
     const double t = t0 + 60 + 2.0 * k;
     const World world = WorldAt(shop, people, t);
-    const perception::Pose2D robot{shop.robot_route[0].x() + 0.1 * k, shop.robot_route[0].y(), 0};
-    const auto map_from_laser = perception::MapFromSensor(robot, LaserMount());
+    const geometry::Pose2D robot{shop.robot_route[0].x() + 0.1 * k, shop.robot_route[0].y(), 0};
+    const auto map_from_laser = geometry::MapFromSensor(robot, LaserMount());
     const auto scan = RenderScan2d(world, map_from_laser, {}, static_cast<unsigned>(k));
     const auto found_people = detector.DetectPeople(scan);
     detections += static_cast<int>(found_people.size());

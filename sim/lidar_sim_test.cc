@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "perception/common/frames.h"
+#include "geometry/frames.h"
 
 namespace cleanmap::sim {
 namespace {
@@ -11,10 +11,10 @@ TEST(LidarSimTest, SeesAPersonAndTheWallsFromTheSensorPose) {
   World world;
   world.boxes.push_back({{9.8, -20, 0}, {10.2, 20, 3}, 90.0f, true});  // a wall at x = 10
   world.people.push_back({1, 5.0, 2.0, 0.25, 1.75});
-  perception::Extrinsics mount;
+  geometry::Extrinsics mount;
   mount.translation = {0.0, 0.0, 1.2};
-  const perception::Pose2D pose{1.0, 2.0, 0.0};  // robot at (1, 2) facing +x
-  const auto cloud = RenderVlp16(world, perception::MapFromSensor(pose, mount), {}, 1);
+  const geometry::Pose2D pose{1.0, 2.0, 0.0};  // robot at (1, 2) facing +x
+  const auto cloud = RenderVlp16(world, geometry::MapFromSensor(pose, mount), {}, 1);
   EXPECT_GT(cloud.size(), 15000u);  // beams above the walls see nothing (no ceiling)
   int person = 0, wall = 0;
   for (const auto& p : cloud) {

@@ -24,9 +24,11 @@ cleanmap_test(tracking_integration_test
   LABELS integration)
 
 cleanmap_test(pipeline_integration_test
-  SOURCES pipeline/online_learning_scene_test.cc
-  LIBS cleanmap_pipeline cleanmap_perception_lidar cleanmap_sim
-  LABELS integration)
+  SOURCES pipeline/online_learning_scene_test.cc pipeline/live_replay_equivalence_test.cc
+  LIBS cleanmap_server cleanmap_pipeline cleanmap_perception_lidar cleanmap_sim
+  LABELS integration
+  TIMEOUT 600
+  COST 60)
 
 cleanmap_test(floor_integration_test
   SOURCES perception/floor_dirt_map_test.cc perception/floor_cli_test.cc
@@ -63,3 +65,12 @@ cleanmap_test(faults_integration_test
   LABELS integration
   TIMEOUT 300)
 add_dependencies(faults_integration_test cleanmap)
+
+# The include rule of docs/layering.md over every source file; -V prints the folder graph.
+cleanmap_test(layering_test SOURCES layering_test.cc)
+
+# cmake --install into a temporary prefix; the installed server runs from there.
+add_test(NAME InstallTest.InstalledServerRunsFromAnyFolder
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/install_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(InstallTest.InstalledServerRunsFromAnyFolder PROPERTIES
+                     LABELS integration TIMEOUT 120)

@@ -45,8 +45,34 @@ function explain(e) {
 
 function site() { return encodeURIComponent($('site').value); }
 
+// The site's slots (slot_minutes of its week, from Monday 00:00 local): the label of the slot
+// that holds the chosen day and time, spelled as the server spells it (mon-09, or mon-09:30
+// where slots are shorter than an hour).
+const DAYS = ['mon', 'tue', 'wed', 'thu', 'fri', 'sat', 'sun'];
+let slotMinutes = 60;
+
+function two(n) { return String(n).padStart(2, '0'); }
+
 function slotLabel() {
-  return $('day').value + '-' + String($('hour').value).padStart(2, '0');
+  const minuteOfWeek = DAYS.indexOf($('day').value) * 1440 + Number($('hour').value) * 60 +
+    Number($('minute').value || 0);
+  const start = Math.floor(minuteOfWeek / slotMinutes) * slotMinutes;
+  const day = DAYS[Math.floor(start / 1440) % 7];
+  const hour = two(Math.floor((start % 1440) / 60));
+  return slotMinutes % 60 === 0 ? `${day}-${hour}` : `${day}-${hour}:${two(start % 60)}`;
+}
+
+function timeLabel() { return two($('hour').value) + ':' + two($('minute').value || 0); }
+
+// Minutes to choose from where the site's slots are shorter than an hour.
+function useSlotLength(minutes) {
+  slotMinutes = minutes > 0 ? minutes : 60;
+  const steps = [];
+  if (slotMinutes < 60) {
+    for (let m = 0; m < 60; m += slotMinutes) steps.push(new Option(two(m), String(m)));
+  }
+  $('minute').replaceChildren(...(steps.length ? steps : [new Option('00', '0')]));
+  $('minute-field').hidden = steps.length === 0;
 }
 
 // ---------------------------------------------------------------- map view: pan, zoom, extent
@@ -212,7 +238,7 @@ async function loadStaticMap() {
 }
 
 async function refreshLayers() {
-  $('hour-label').textContent = String($('hour').value).padStart(2, '0') + ':00';
+  $('hour-label').textContent = timeLabel();
   const query = `slot=${slotLabel()}&scale=4`;
   try {
     const people = $('show-people').checked
@@ -450,7 +476,10 @@ async function loadMissions() {
 
 // ---------------------------------------------------------------- sign in, site
 
+let siteSlots = new Map();
+
 async function loadSite() {
+  useSlotLength(siteSlots.get($('site').value));
   view = null;
   extent = null;
   highlighted = new Set();
@@ -466,6 +495,7 @@ async function loadSite() {
 async function signIn() {
   try {
     const sites = (await (await call('/sites')).json()).sites;
+    siteSlots = new Map(sites.map((s) => [s.id, s.slot_minutes]));
     $('site').replaceChildren(...sites.map((s) => new Option(s.name, s.id)));
     $('app').hidden = false;
     $('signout').hidden = false;
@@ -493,15 +523,15 @@ $('site').addEventListener('change', loadSite);
 for (const id of ['day', 'hour', 'show-people', 'show-dirt', 'show-zones']) {
   $(id).addEventListener('change', refreshLayers);
 }
-$('hour').addEventListener('input', () => {
-  $('hour-label').textContent = String($('hour').value).padStart(2, '0') + ':00';
-});
+$('hour').addEventListener('input', () => { $('hour-label').textContent = timeLabel(); });
+$('minute').addEventListener('change', refreshLayers);
 $('now').addEventListener('click', async () => {
   try {
     const meta = await (await call(`/sites/${site()}/heatmaps/observed_seconds.json?slot=now`)).json();
-    const [day, hour] = meta.slot.split('-');
+    const [day, time] = meta.slot.split('-');
     $('day').value = day;
-    $('hour').value = Number(hour.slice(0, 2));
+    $('hour').value = Number(time.slice(0, 2));
+    $('minute').value = String(Number(time.slice(3, 5) || 0));
     await refreshLayers();
   } catch (e) {
     showMessage(explain(e));

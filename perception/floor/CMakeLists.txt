@@ -9,7 +9,7 @@ add_library(cleanmap_perception_floor STATIC
 target_include_directories(cleanmap_perception_floor PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(cleanmap_perception_floor SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(cleanmap_perception_floor
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json cleanmap_perception_common
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json cleanmap_geometry
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_ml cleanmap_warnings)
 
 if(CLEANMAP_BUILD_TESTS)

@@ -27,9 +27,9 @@ void ValidateFloorPipelineConfig(const FloorPipelineConfig& c) {
   ValidateDirtDetectorConfig(c.dirt);
 }
 
-Eigen::Vector3d MapFromCamera(const FloorPipelineConfig& c, const Pose2D& pose,
+Eigen::Vector3d MapFromCamera(const FloorPipelineConfig& c, const geometry::Pose2D& pose,
                               const Eigen::Vector3d& camera_point) {
-  return MapFromSensor(pose, c.extrinsics) * (BodyFromOptical() * camera_point);
+  return geometry::MapFromSensor(pose, c.extrinsics) * (BodyFromOptical() * camera_point);
 }
 
 FloorFrameResult ProcessFloorFrame(const FloorFrame& f, const FloorPipelineConfig& c) {
@@ -49,7 +49,7 @@ FloorFrameResult ProcessFloorFrame(const FloorFrame& f, const FloorPipelineConfi
   r.segmentation = SegmentFloor(f.depth, c.intrinsics, r.floor, f.ignore, c.floor.noise, c.objects);
   r.dirt = DetectDirt(f.color, r.segmentation.floor, c.dirt);
 
-  const Eigen::Isometry3d map_from_sensor = MapFromSensor(f.pose, c.extrinsics);
+  const Eigen::Isometry3d map_from_sensor = geometry::MapFromSensor(f.pose, c.extrinsics);
   const Eigen::Matrix3d body_from_optical = BodyFromOptical();
   for (const FloorObject& o : r.segmentation.objects) {
     const Eigen::Vector3d p = map_from_sensor * (body_from_optical * o.centroid);

@@ -6,15 +6,15 @@
 #include <cmath>
 #include <vector>
 
-#include "perception/common/frames.h"
+#include "geometry/frames.h"
 #include "perception/floor/dirt_detector.h"
 #include "perception/floor/floor_model.h"
 #include "perception/floor/floor_objects.h"
 
 namespace cleanmap::perception {
 
-inline Extrinsics DefaultFloorCameraMount() {
-  Extrinsics e;
+inline geometry::Extrinsics DefaultFloorCameraMount() {
+  geometry::Extrinsics e;
   e.translation = {0.3, 0.0, 0.55};
   e.pitch = 50.0 * M_PI / 180.0;
   return e;
@@ -24,7 +24,7 @@ struct FloorPipelineConfig {
   CameraIntrinsics intrinsics;
   // Camera body frame (x forward, y left, z up) in the robot frame; by default 0.55 m up at the
   // robot's front, pitched 50 degrees down at the floor ahead.
-  Extrinsics extrinsics = DefaultFloorCameraMount();
+  geometry::Extrinsics extrinsics = DefaultFloorCameraMount();
   FloorModelConfig floor;
   FloorObjectConfig objects;
   DirtDetectorConfig dirt;
@@ -40,8 +40,8 @@ struct FloorPipelineConfig {
 struct FloorFrame {
   ColorImage color;
   DepthImage depth;
-  MaskImage ignore;  // optional: pixels to leave out (e.g. projected laser markings)
-  Pose2D pose;       // robot pose in the map frame at the frame's time
+  MaskImage ignore;       // optional: pixels to leave out (e.g. projected laser markings)
+  geometry::Pose2D pose;  // robot pose in the map frame at the frame's time
 };
 
 struct MapFloorObject {
@@ -72,7 +72,7 @@ void ValidateFloorPipelineConfig(const FloorPipelineConfig& config);
 FloorFrameResult ProcessFloorFrame(const FloorFrame& frame, const FloorPipelineConfig& config);
 
 // The map-frame point of a camera-frame point, for this config and robot pose.
-Eigen::Vector3d MapFromCamera(const FloorPipelineConfig& config, const Pose2D& pose,
+Eigen::Vector3d MapFromCamera(const FloorPipelineConfig& config, const geometry::Pose2D& pose,
                               const Eigen::Vector3d& camera_point);
 
 }  // namespace cleanmap::perception

@@ -1,8 +1,8 @@
 // Reading lidar clouds: PCD files in all three encodings (ascii, binary, binary_compressed) by
-// our own checked parser (pcd_parser.h), KITTI-style `.bin` files (little-endian float32 x, y, z, intensity), and the same `.bin`
-// layout from memory (an HTTP body). Returns only finite points; zero returns (a point exactly at
-// the sensor origin, how some drivers mark "no echo") are dropped too. Throws InvalidInput with the
-// reason for an unreadable file.
+// our own checked parser (pcd_parser.h), KITTI-style `.bin` files (little-endian float32 x, y, z,
+// intensity), and the same `.bin` layout from memory (an HTTP body). Returns only finite points;
+// zero returns (a point exactly at the sensor origin, how some drivers mark "no echo") are dropped
+// too. Throws InvalidInput with the reason for an unreadable file.
 #pragma once
 
 #include <string>

@@ -1,7 +1,7 @@
 add_library(cleanmap_perception_tracking STATIC clear_mot.cc people_tracker.cc reorder_buffer.cc
             track_filters.cc trajectory_labels.cc)
 target_include_directories(cleanmap_perception_tracking PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cleanmap_perception_tracking PUBLIC Eigen3::Eigen cleanmap_perception_common
+target_link_libraries(cleanmap_perception_tracking PUBLIC Eigen3::Eigen cleanmap_geometry
                       PRIVATE cleanmap_warnings)
 
 if(CLEANMAP_BUILD_TESTS)

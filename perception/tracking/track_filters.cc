@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "perception/common/frames.h"
+#include "geometry/frames.h"
 
 namespace cleanmap::perception {
 namespace {
@@ -32,13 +32,13 @@ Eigen::Matrix4d ProcessNoise(double dt, double sigma_a) {
 Eigen::Vector2d Measure(const TrackState& s, const Observation& o) {
   if (o.model == ObservationModel::kCartesian) return {s(0), s(2)};
   const double dx = s(0) - o.sensor(0), dy = s(2) - o.sensor(1);
-  return {std::hypot(dx, dy), WrapAngle(std::atan2(dy, dx) - o.sensor(2))};
+  return {std::hypot(dx, dy), geometry::WrapAngle(std::atan2(dy, dx) - o.sensor(2))};
 }
 
 // Residual z - h with the bearing wrapped.
 Eigen::Vector2d Residual(const Eigen::Vector2d& z, const Eigen::Vector2d& h, const Observation& o) {
   Eigen::Vector2d r = z - h;
-  if (o.model == ObservationModel::kPolar) r(1) = WrapAngle(r(1));
+  if (o.model == ObservationModel::kPolar) r(1) = geometry::WrapAngle(r(1));
   return r;
 }
 

@@ -16,30 +16,30 @@
 #include <sstream>
 #include <thread>
 
+#include "common/time_format.h"
 #include "mapstore/map_store.h"
-#include "mapstore/time_format.h"
 #include "server/cli.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap {
 namespace {
 
-using mapstore::LayerName;
+using maps::LayerName;
 using mapstore::LayerSelector;
 
 constexpr int kPeople = 40;
 constexpr int kSamples = 250;  // 100 s of walking per person at 0.4 s
 
 // A deterministic mission whose person-seconds total is known: kPeople * (kSamples-1) * 0.4 s.
-mapstore::MissionData MakeMission(int index) {
-  mapstore::MissionData data;
+maps::MissionData MakeMission(int index) {
+  maps::MissionData data;
   data.mission.id = "m" + std::to_string(index);
   data.mission.site_id = "site";
-  const double t0 = mapstore::ParseRfc3339("2026-12-07T10:00:00Z").value() + index * 7.0;
+  const double t0 = ParseRfc3339("2026-12-07T10:00:00Z").value() + index * 7.0;
   std::mt19937 rng(static_cast<unsigned>(index));
   std::normal_distribution<double> step(0.0, 0.3);
   for (int p = 0; p < kPeople; ++p) {
-    mapstore::Track track{"p" + std::to_string(p), {}};
+    maps::Track track{"p" + std::to_string(p), {}};
     double x = p * 0.5, y = 0;
     for (int k = 0; k < kSamples; ++k) {
       track.points.push_back({t0 + 0.4 * k, x, y});

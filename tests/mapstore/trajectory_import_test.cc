@@ -11,17 +11,17 @@
 #include <set>
 #include <sstream>
 
+#include "common/time_format.h"
+#include "maps/time_slots.h"
 #include "mapstore/map_store.h"
-#include "mapstore/time_format.h"
-#include "mapstore/time_slots.h"
+#include "missionlog/mission_files.h"
 #include "server/cli.h"
-#include "server/mission_files.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap {
 namespace {
 
-using mapstore::LayerName;
+using maps::LayerName;
 using mapstore::LayerSelector;
 
 struct Dataset {
@@ -50,9 +50,9 @@ TEST_P(TrajectoryImportTest, InvariantsHoldOnRealTrajectories) {
   const Dataset& d = GetParam();
   // Start five minutes before the spring-forward jump in Rome (2026-03-29 01:00Z, 02:00 CET ->
   // 03:00 CEST), so the recording spans slots sun-01 and sun-03.
-  const double jump = mapstore::ParseRfc3339("2026-03-29T01:00:00Z").value();
+  const double jump = ParseRfc3339("2026-03-29T01:00:00Z").value();
   const double first_frame_t = jump - 300.0;
-  auto tracks = server::ReadObsmat(d.obsmat, 0.0, d.seconds_per_frame);
+  auto tracks = missionlog::ReadObsmat(d.obsmat, 0.0, d.seconds_per_frame);
   ASSERT_EQ(tracks.size(), d.people);
   double t_first = 1e300;
   for (const auto& tr : tracks) {
@@ -68,12 +68,12 @@ TEST_P(TrajectoryImportTest, InvariantsHoldOnRealTrajectories) {
       for (auto& p : tr.points) {
         p.t = first_frame_t + (p.t - t_first);
         p.t = std::round(p.t * 1000.0) / 1000.0;  // RFC 3339 with milliseconds
-        out << tr.id << "," << mapstore::FormatRfc3339(p.t) << "," << p.x << "," << p.y << "\n";
+        out << tr.id << "," << FormatRfc3339(p.t) << "," << p.x << "," << p.y << "\n";
       }
     }
   }
   // Independent expectations from the raw samples.
-  const mapstore::HumanLayerConfig rules;
+  const maps::HumanLayerConfig rules;
   double total_duration = 0, before_jump = 0, t_min = 1e300, t_max = -1e300;
   for (const auto& tr : tracks) {
     for (size_t k = 0; k < tr.points.size(); ++k) {
@@ -95,7 +95,7 @@ TEST_P(TrajectoryImportTest, InvariantsHoldOnRealTrajectories) {
   mapstore::MapStoreConfig config;
   config.path = db_;
   mapstore::MapStore store(config);
-  const mapstore::SlotScheme slots("Europe/Rome", 60);
+  const maps::SlotScheme slots("Europe/Rome", 60);
   const int sun01 = *slots.ParseLabel("sun-01"), sun02 = *slots.ParseLabel("sun-02"),
             sun03 = *slots.ParseLabel("sun-03");
   const double ps01 =
@@ -122,7 +122,7 @@ TEST_P(TrajectoryImportTest, InvariantsHoldOnRealTrajectories) {
   }
   EXPECT_LE(max_passes, static_cast<double>(2 * d.people));  // a track may count in both slots
   EXPECT_GE(passes.SumKnown(), static_cast<double>(d.people));
-  const mapstore::GridGeometry g(0.2);
+  const geometry::GridGeometry g(0.2);
   for (const auto& tr : tracks) {
     const auto c = g.CellOf({tr.points.front().x, tr.points.front().y});
     ASSERT_GE(passes.Get(c), 1.0) << tr.id;

@@ -10,7 +10,7 @@
 #include <iostream>
 #include <map>
 
-#include "mapstore/dirt_filter.h"
+#include "maps/dirt_filter.h"
 #include "perception/floor/floor_objects.h"
 #include "perception/floor/floor_pipeline.h"
 #include "tests/testing/floor_scene.h"
@@ -22,9 +22,9 @@ using perception::FloorCellObservation;
 
 TEST(FloorDirtMapTest, MedianKeepsTheSpillAndDropsTheMovingHighlight) {
   const std::vector<Eigen::Vector3d> highlights = {{430, 300, 40}, {200, 400, 40}, {560, 380, 40}};
-  std::vector<mapstore::DirtObservation> observations;
-  std::vector<mapstore::CellIndex> highlight_cells;  // where a frame called the highlight dirt
-  const mapstore::GridGeometry grid(0.2);
+  std::vector<maps::DirtObservation> observations;
+  std::vector<geometry::CellIndex> highlight_cells;  // where a frame called the highlight dirt
+  const geometry::GridGeometry grid(0.2);
   for (int f = 0; f < 3; ++f) {
     testing::FloorSceneConfig s = testing::StandardFloorScene(10 + f);
     s.pose = {0.04 * f, 0.0, 0.0};
@@ -39,15 +39,15 @@ TEST(FloorDirtMapTest, MedianKeepsTheSpillAndDropsTheMovingHighlight) {
     const auto hit = r.floor.Intersect(s.camera.intrinsics, s.highlight->x(), s.highlight->y());
     ASSERT_TRUE(hit);
     const Eigen::Vector3d p = perception::MapFromCamera(s.camera, s.pose, *hit);
-    const mapstore::CellIndex cell = grid.CellOf({p.x(), p.y()});
+    const geometry::CellIndex cell = grid.CellOf({p.x(), p.y()});
     for (const FloorCellObservation& c : r.cells) {
       if (grid.CellOf({c.x, c.y}) == cell && c.dirty) highlight_cells.push_back(cell);
     }
   }
   // The highlight did look like dirt in single frames...
   ASSERT_GE(highlight_cells.size(), 1u);
-  std::map<mapstore::CellIndex, mapstore::CellDirtState> states;
-  for (const auto& state : mapstore::MedianFilterDirt(grid, observations)) {
+  std::map<geometry::CellIndex, maps::CellDirtState> states;
+  for (const auto& state : maps::MedianFilterDirt(grid, observations)) {
     states[state.cell] = state;
   }
   // ...but not in the median, while the spill, seen dirty in every frame, stays.

@@ -14,10 +14,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "missionlog/mission_files.h"
 #include "perception/tracking/clear_mot.h"
 #include "perception/tracking/people_tracker.h"
 #include "server/cli.h"
-#include "server/mission_files.h"
 #include "tests/testing/simulated_detections.h"
 #include "tests/testing/temp_dir.h"
 
@@ -54,7 +54,7 @@ struct Sequence {
 class TrackingMotaTest : public ::testing::TestWithParam<Sequence> {};
 
 TEST_P(TrackingMotaTest, RealTrajectoriesAreTrackedWell) {
-  const auto tracks = server::ReadObsmat(GetParam().obsmat, 0.0, GetParam().seconds_per_frame);
+  const auto tracks = missionlog::ReadObsmat(GetParam().obsmat, 0.0, GetParam().seconds_per_frame);
   const auto seq = testing::SimulateDetections(tracks, testing::DetectionNoise{});
   for (auto filter : {perception::FilterKind::kUkf, perception::FilterKind::kEkf,
                       perception::FilterKind::kParticle}) {
@@ -79,7 +79,7 @@ void PrintTo(const Sequence& s, std::ostream* os) { *os << s.name; }
 TEST(TrackingCliTest, TrackAndEvaluateFromCsvFiles) {
   testing::TempDir dir("tracking_cli");
   const auto tracks =
-      server::ReadObsmat("../shared/data/trajectories/ucy/zara01/obsmat.txt", 0.0, 1.0 / 25.0);
+      missionlog::ReadObsmat("../shared/data/trajectories/ucy/zara01/obsmat.txt", 0.0, 1.0 / 25.0);
   const auto seq = testing::SimulateDetections(tracks, testing::DetectionNoise{});
   {
     std::ofstream gt(dir.File("gt.csv")), det(dir.File("det.csv"));

@@ -8,10 +8,11 @@
 #include <random>
 #include <sstream>
 
+#include "common/time_format.h"
 #include "mapstore/map_store.h"
-#include "mapstore/planner.h"
-#include "mapstore/schedule.h"
-#include "mapstore/time_format.h"
+#include "planning/cell_presence_layers.h"
+#include "planning/planner.h"
+#include "planning/schedule.h"
 #include "server/cli.h"
 #include "sim/crowd.h"
 #include "tests/testing/temp_dir.h"
@@ -29,12 +30,12 @@ void ImportMissions(mapstore::MapStore& store, const std::string& site,
   int n = 0;
   for (const double t0 : starts) {
     const double t1 = t0 + 60 * minutes;
-    mapstore::MissionData m;
+    maps::MissionData m;
     m.mission = {site + "-" + std::to_string(n++), site, "sim", t0, t1, true};
     for (double t = t0; t <= t1; t += 10)
       m.poses.push_back({t, layout.width / 2, layout.depth / 2, 0});
     for (const auto& p : people) {
-      mapstore::Track track{std::to_string(p.id), {}};
+      maps::Track track{std::to_string(p.id), {}};
       for (size_t k = 0; k < p.points.size(); k += 4) {
         const auto& q = p.points[k];
         if (q.t >= t0 && q.t <= t1) track.points.push_back({q.t, q.x, q.y});
@@ -82,14 +83,14 @@ class PresenceModelsTest : public ::testing::Test {
     delete people_;
   }
 
-  static std::vector<mapstore::ZonePresenceEvaluation> Evaluate(const std::string& site) {
+  static std::vector<planning::ZonePresenceEvaluation> Evaluate(const std::string& site) {
     mapstore::MapStoreConfig config;
     config.path = dir_->File("map.db");
     mapstore::MapStore store(config);
-    return mapstore::EvaluatePresenceModels(mapstore::BuildSiteModel(store, site),
+    return planning::EvaluatePresenceModels(planning::BuildSiteModel(store, site),
                                             kMonday + 10 * kDay);
   }
-  static std::array<double, 3> MeanRmse(const std::vector<mapstore::ZonePresenceEvaluation>& e) {
+  static std::array<double, 3> MeanRmse(const std::vector<planning::ZonePresenceEvaluation>& e) {
     std::array<double, 3> r{0, 0, 0};
     for (const auto& z : e) {
       r[0] += z.scores.static_mean.rmse / static_cast<double>(e.size());
@@ -129,13 +130,13 @@ TEST_F(PresenceModelsTest, ScheduleAvoidsTheBusyHoursOfTheNextDay) {
   mapstore::MapStoreConfig config;
   config.path = dir_->File("map.db");
   mapstore::MapStore store(config);
-  const auto model = mapstore::BuildSiteModel(store, "often");
-  mapstore::CleaningRules rules;  // the shop is open 8-21: the robot cleans while it is open
+  const auto model = planning::BuildSiteModel(store, "often");
+  planning::CleaningRules rules;  // the shop is open 8-21: the robot cleans while it is open
   for (auto& day : rules.hours) day = {{8 * 3600.0, 21 * 3600.0}};
-  mapstore::ScheduleRequest q;
-  q.date = *mapstore::ParseLocalDate("2026-12-21");  // the day after the last mission
+  planning::ScheduleRequest q;
+  q.date = *maps::ParseLocalDate("2026-12-21");  // the day after the last mission
   q.duration_s = 1800;
-  const auto plan = mapstore::PlanDay(model, rules, q);
+  const auto plan = planning::PlanDay(model, rules, q);
   ASSERT_EQ(plan.windows.size(), 4u);
   // The truth of that day: people in each zone, minute by minute, from the simulator.
   const sim::SiteLayout shop = sim::MakeSiteLayout("supermarket");
@@ -153,9 +154,9 @@ TEST_F(PresenceModelsTest, ScheduleAvoidsTheBusyHoursOfTheNextDay) {
   for (const auto& w : plan.windows) {
     const double in_window = true_people(w.zone, w.window.start, w.window.end);
     const double all_day = true_people(w.zone, plan.allowed[0].first, plan.allowed[0].second);
-    std::cout << w.zone << " " << mapstore::FormatRfc3339(w.window.start) << ": truly " << in_window
+    std::cout << w.zone << " " << FormatRfc3339(w.window.start) << ": truly " << in_window
               << " people vs " << all_day << " on average while open (predicted "
-              << w.window.expected_people << ", " << mapstore::ToString(w.window.model) << ")\n";
+              << w.window.expected_people << ", " << ToString(w.window.model) << ")\n";
     EXPECT_LT(in_window, all_day) << w.zone;
     ratio += in_window / all_day / 4;
   }
@@ -174,7 +175,7 @@ TEST_F(PresenceModelsTest, CellModelsBeatTheStaticModelAndFremenHelpsWhereSlotsA
   config.path = dir_->File("map.db");
   mapstore::MapStore store(config);
   for (const char* site : {"often", "rarely"}) {
-    const auto e = store.EvaluateCellPresence(site, kMonday + 10 * kDay);
+    const auto e = planning::CellPresenceLayers(store).Evaluate(site, kMonday + 10 * kDay);
     std::cout << site << " cells: " << e.scored_cells << " samples, RMSE static "
               << e.static_mean.rmse << " histogram " << e.histogram.rmse << " fremen "
               << e.fremen.rmse << " best " << e.best.rmse << " (FreMEn chosen for "

@@ -27,7 +27,7 @@
 namespace cleanmap {
 namespace {
 
-using mapstore::LayerName;
+using maps::LayerName;
 using mapstore::LayerSelector;
 
 // Person-seconds and stored poses of each stored mission, and the integrity check. (Observed

@@ -14,12 +14,12 @@
 
 #include "api/auth.h"
 #include "api/routes.h"
+#include "common/time_format.h"
 #include "mapstore/map_store.h"
-#include "mapstore/mission_report.h"
-#include "mapstore/time_format.h"
+#include "missionlog/csv_table.h"
+#include "missionlog/mission_log.h"
+#include "planning/mission_report.h"
 #include "server/cli.h"
-#include "server/csv_table.h"
-#include "server/mission_log.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap {
@@ -60,10 +60,10 @@ bool Crosses(double ax, double ay, double bx, double by, double x0, double y0, d
 
 // The simulator's people as the robot's lidar could have seen them: within 12 m and not behind
 // a shelf or a wall, cut into pieces where they go out of sight.
-std::vector<mapstore::Track> VisibleTruth(const server::MissionLog& log) {
+std::vector<maps::Track> VisibleTruth(const missionlog::MissionLog& log) {
   const auto dir = log.dir;
-  const auto people = server::CsvTable::ReadFile((dir / "truth" / "people.csv").string());
-  const auto walls = server::CsvTable::ReadFile((dir / "truth" / "walls.csv").string());
+  const auto people = missionlog::CsvTable::ReadFile((dir / "truth" / "people.csv").string());
+  const auto walls = missionlog::CsvTable::ReadFile((dir / "truth" / "walls.csv").string());
   std::vector<std::array<double, 4>> boxes;
   for (size_t r = 0; r < walls.row_count(); ++r) {
     boxes.push_back(
@@ -71,10 +71,10 @@ std::vector<mapstore::Track> VisibleTruth(const server::MissionLog& log) {
   }
   auto robot_at = [&](double t) {
     const auto it = std::lower_bound(log.poses.begin(), log.poses.end(), t,
-                                     [](const mapstore::Pose& p, double v) { return p.t < v; });
+                                     [](const maps::Pose& p, double v) { return p.t < v; });
     return it == log.poses.end() ? log.poses.back() : *it;
   };
-  std::map<std::string, std::vector<mapstore::Track>> pieces;
+  std::map<std::string, std::vector<maps::Track>> pieces;
   std::map<std::string, double> last_visible;
   for (size_t r = 0; r < people.row_count(); ++r) {
     const std::string id = people.Field(r, 0);
@@ -93,7 +93,7 @@ std::vector<mapstore::Track> VisibleTruth(const server::MissionLog& log) {
     list.back().points.push_back({t, x, y});
     last_visible[id] = t;
   }
-  std::vector<mapstore::Track> out;
+  std::vector<maps::Track> out;
   for (auto& [id, list] : pieces) {
     for (auto& t : list) {
       if (t.points.size() >= 2) out.push_back(std::move(t));
@@ -168,8 +168,8 @@ TEST_F(SimReplayTest, ReplayedHumanLayersFollowTheTruth) {
   double replayed_total = 0, truth_total = 0, both = 0, replayed_sq = 0, truth_sq = 0;
   double replayed_where_truth = 0;  // replayed person-seconds in blocks where someone truly was
   for (const auto& dir : logs) {
-    const auto log = server::ReadMissionLog(dir);
-    mapstore::MissionData truth;
+    const auto log = missionlog::ReadMissionLog(dir);
+    maps::MissionData truth;
     truth.mission = {
         "truth-" + log.info.mission_id, "truth", "sim", log.info.start_t, log.info.end_t, true};
     truth.poses = log.poses;
@@ -177,9 +177,8 @@ TEST_F(SimReplayTest, ReplayedHumanLayersFollowTheTruth) {
     store.ImportMission(truth);
     // Person-seconds per 1 m block (5 x 5 cells): where people were, as replayed and as true.
     const auto replayed =
-        store.ReadMissionLayer(log.info.mission_id, mapstore::StoredLayer::kPersonSeconds);
-    const auto actual =
-        store.ReadMissionLayer(truth.mission.id, mapstore::StoredLayer::kPersonSeconds);
+        store.ReadMissionLayer(log.info.mission_id, maps::StoredLayer::kPersonSeconds);
+    const auto actual = store.ReadMissionLayer(truth.mission.id, maps::StoredLayer::kPersonSeconds);
     std::map<std::pair<int, int>, std::pair<double, double>> blocks;
     for (int i = 0; i < 200; ++i) {
       for (int j = 0; j < 120; ++j) {
@@ -217,10 +216,10 @@ TEST_F(SimReplayTest, DirtLayerAndFloorObjectsFollowTheTruth) {
   mapstore::MapStoreConfig config;
   config.path = dir_->File("dirt.db");
   mapstore::MapStore store(config);
-  const auto log = server::ReadMissionLog(logs[0]);
-  const auto state = store.ReadMissionLayer(log.info.mission_id, mapstore::StoredLayer::kDirtState);
-  const auto spills =
-      server::CsvTable::ReadFile((std::filesystem::path(logs[0]) / "truth" / "dirt.csv").string());
+  const auto log = missionlog::ReadMissionLog(logs[0]);
+  const auto state = store.ReadMissionLayer(log.info.mission_id, maps::StoredLayer::kDirtState);
+  const auto spills = missionlog::CsvTable::ReadFile(
+      (std::filesystem::path(logs[0]) / "truth" / "dirt.csv").string());
   // Spills the robot drove over (and so scrubbed away) at least 3 s after they appeared: the
   // floor camera, a metre ahead, saw them first.
   int seen = 0, found = 0;
@@ -256,7 +255,7 @@ TEST_F(SimReplayTest, DirtLayerAndFloorObjectsFollowTheTruth) {
   // Floor objects: every sighting is of a true object that was on the floor at the time, and
   // the objects that stood in the camera's view (about 0.6-1.4 m ahead, within 0.5 m of its
   // axis) for at least two frames were sighted.
-  const auto truth = server::CsvTable::ReadFile(
+  const auto truth = missionlog::CsvTable::ReadFile(
       (std::filesystem::path(logs[0]) / "truth" / "floor_objects.csv").string());
   const auto sightings = store.ReadFloorObjects(log.info.mission_id);
   int true_sightings = 0;
@@ -278,7 +277,7 @@ TEST_F(SimReplayTest, DirtLayerAndFloorObjectsFollowTheTruth) {
     for (const auto& f : log.floor) {
       if (f.t < truth.Number(r, 5) || f.t >= truth.Number(r, 6)) continue;
       const auto it = std::lower_bound(log.poses.begin(), log.poses.end(), f.t,
-                                       [](const mapstore::Pose& p, double v) { return p.t < v; });
+                                       [](const maps::Pose& p, double v) { return p.t < v; });
       if (it == log.poses.end()) continue;
       const double dx = cx - it->x, dy = cy - it->y;
       const double ahead = std::cos(it->yaw) * dx + std::sin(it->yaw) * dy;
@@ -298,7 +297,7 @@ TEST_F(SimReplayTest, DirtLayerAndFloorObjectsFollowTheTruth) {
   EXPECT_GE(sighted, in_view * 3 / 4);
 
   // The mission's report, against the same truth.
-  const auto report = mapstore::BuildMissionReport(store, log.info.mission_id);
+  const auto report = planning::BuildMissionReport(store, log.info.mission_id);
   double path = 0;
   for (size_t k = 1; k < log.poses.size(); ++k) {
     path += std::hypot(log.poses[k].x - log.poses[k - 1].x, log.poses[k].y - log.poses[k - 1].y);
@@ -336,7 +335,7 @@ TEST_F(SimReplayTest, DirtLayerAndFloorObjectsFollowTheTruth) {
   EXPECT_EQ(report.rolling.missions, 1);
 
   // The nightly files for that day: one page and one JSON per mission, and an index.
-  const std::string day = mapstore::FormatRfc3339(log.info.start_t).substr(0, 10);
+  const std::string day = FormatRfc3339(log.info.start_t).substr(0, 10);
   const auto files = Cleanmap({"report", "--db", dir_->File("dirt.db"), "--site", "supermarket",
                                "--date", day, "--out", dir_->File("reports")});
   EXPECT_EQ(files["reports"], 1);
@@ -360,17 +359,22 @@ TEST_F(SimReplayTest, ReplayingAgainCountsOnceAndCorruptFramesAreSkipped) {
   const std::filesystem::path copy = dir_->File("corrupt");
   std::filesystem::copy(logs[0], copy, std::filesystem::copy_options::recursive);
   std::filesystem::resize_file(copy / "lidar" / "000010.bin", 1001);
-  const auto first = Cleanmap({"replay", "--db", dir_->File("again.db"), copy.string()});
-  EXPECT_EQ(first["missions"][0]["skipped_frames"], 1);
-  const auto second = Cleanmap({"replay", "--db", dir_->File("again.db"), copy.string()});
-  EXPECT_EQ(second["missions"][0]["tracks"], first["missions"][0]["tracks"]);
+  const auto log = missionlog::ReadMissionLog(copy);
   mapstore::MapStoreConfig config;
   config.path = dir_->File("again.db");
-  mapstore::MapStore store(config);
-  const auto log = server::ReadMissionLog(copy);
-  const auto summary = store.GetMissionSummary(log.info.mission_id);
+  auto stored = [&] { return mapstore::MapStore(config).GetMissionSummary(log.info.mission_id); };
+  const auto first = Cleanmap({"replay", "--db", dir_->File("again.db"), copy.string()});
+  EXPECT_EQ(first["missions"][0]["skipped_frames"], 1);
+  const auto once = stored();
+  const auto second = Cleanmap({"replay", "--db", dir_->File("again.db"), copy.string()});
+  EXPECT_EQ(second["missions"][0]["tracks"], first["missions"][0]["tracks"]);
+  const auto summary = stored();
   EXPECT_EQ(summary.track_count, first["missions"][0]["tracks"].get<int>());
-  EXPECT_EQ(summary.pose_count, static_cast<int64_t>(log.poses.size()));
+  // The log's poses and, as a live robot's frames do, the pose of every frame that was stored.
+  EXPECT_GE(summary.pose_count, static_cast<int64_t>(log.poses.size()));
+  EXPECT_EQ(summary.pose_count, once.pose_count);
+  EXPECT_EQ(summary.detection_count, once.detection_count);
+  EXPECT_EQ(summary.dirt_observation_count, once.dirt_observation_count);
   // Partial runs.
   const auto partial =
       Cleanmap({"replay", "--db", dir_->File("partial.db"), "--frames", "50", copy.string()});
@@ -388,8 +392,8 @@ TEST_F(SimReplayTest, StaticMapMatchesTheWallsAndExportsForMapServer) {
   auto store = std::make_unique<mapstore::MapStore>(config);
   const auto map = store->GetStaticMap("supermarket");
   ASSERT_TRUE(map);
-  const auto walls =
-      server::CsvTable::ReadFile((std::filesystem::path(logs[0]) / "truth" / "walls.csv").string());
+  const auto walls = missionlog::CsvTable::ReadFile(
+      (std::filesystem::path(logs[0]) / "truth" / "walls.csv").string());
   // Occupied cells should lie on the true structure (within one cell of a box); cells inside the
   // free aisles the robot drove should be free.
   int occupied = 0, on_structure = 0, free = 0, free_in_structure = 0;
@@ -425,9 +429,9 @@ TEST_F(SimReplayTest, StaticMapMatchesTheWallsAndExportsForMapServer) {
   // observed_seconds is honest: the second mission was computed with the static map, so the
   // inside of shelves and walls (more than a cell behind their faces) was not observed, while
   // the aisles around them were.
-  const auto log1 = server::ReadMissionLog(logs[1]);
+  const auto log1 = missionlog::ReadMissionLog(logs[1]);
   const auto observed_layer =
-      store->ReadMissionLayer(log1.info.mission_id, mapstore::StoredLayer::kObservedSeconds);
+      store->ReadMissionLayer(log1.info.mission_id, maps::StoredLayer::kObservedSeconds);
   int interior = 0, interior_observed = 0, open_floor = 0, open_observed = 0, far = 0,
       far_observed = 0;
   for (int32_t j = map->j0; j < map->j0 + map->height; ++j) {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "mapstore/time_format.h"
+#include "common/time_format.h"
 
 namespace cleanmap::testing {
 
@@ -63,10 +63,10 @@ inline bool SeedShop(const Send& send) {
     return false;
   }
   json poses = json::array(), points = json::array();
-  const double t0 = mapstore::ParseRfc3339("2026-12-07T10:00:00+01:00").value();
+  const double t0 = ParseRfc3339("2026-12-07T10:00:00+01:00").value();
   for (int k = 0; k <= 600; ++k) {
     poses.push_back({{"t", t0 + k}, {"x", 2.0}, {"y", 1.0}, {"yaw", 0.0}});
-    points.push_back({{"t", mapstore::FormatRfc3339(t0 + k)}, {"x", 1.0}, {"y", 1.0}});
+    points.push_back({{"t", FormatRfc3339(t0 + k)}, {"x", 1.0}, {"y", 1.0}});
   }
   const json dirt =
       json::array({{{"t", t0 + 5}, {"x", 3.1}, {"y", 1.1}, {"score", 9.5}, {"dirty", true}}});

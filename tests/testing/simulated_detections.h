@@ -25,7 +25,7 @@ struct SimulatedSequence {
   std::map<double, std::vector<Eigen::Vector2d>> detections;  // by time
 };
 
-inline SimulatedSequence SimulateDetections(const std::vector<mapstore::Track>& tracks,
+inline SimulatedSequence SimulateDetections(const std::vector<maps::Track>& tracks,
                                             const DetectionNoise& noise) {
   SimulatedSequence out;
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;

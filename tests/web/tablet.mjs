@@ -200,6 +200,20 @@ await step('the page works on a phone', async () => {
   await page.screenshot({ path: `${shots}/phone.png`, fullPage: true });
 });
 
+await step('a site with half-hour slots gets its own slot labels', async () => {
+  await page.selectOption('#site', 'vending');
+  await page.waitForSelector('#minute-field:not([hidden])');
+  await page.selectOption('#day', 'tue');
+  await page.fill('#hour', '9');
+  await page.selectOption('#minute', '30');
+  await page.waitForFunction(() => document.getElementById('people-layer').dataset.query?.includes('tue-09:30')
+    || /tue-09:30/.test(document.getElementById('map-info').textContent));
+  assert.ok(await page.isHidden('#message'), await page.textContent('#message'));
+  assert.match(await page.textContent('#map-info'), /tue-09:30/);
+  await page.selectOption('#site', 'shop');
+  await page.waitForSelector('#minute-field', { state: 'hidden' });
+});
+
 await step('no script errors', async () => {
   assert.deepEqual(errors, []);
 });

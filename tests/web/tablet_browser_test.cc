@@ -15,8 +15,8 @@
 #include <string>
 
 #include "api/auth.h"
+#include "maps/static_map.h"
 #include "mapstore/map_store.h"
-#include "mapstore/static_map.h"
 #include "sim/crowd.h"
 #include "sim/site_layout.h"
 #include "tests/testing/server_process.h"
@@ -57,6 +57,8 @@ void Seed(const std::string& db, std::string* viewer, std::string* op) {
   mapstore::MapStore store(config);
   const sim::SiteLayout shop = sim::MakeSiteLayout("supermarket");
   store.CreateSite({"shop", "Supermarket", "Europe/Rome", 0.2, 60});
+  // A site with half-hour slots: the page must ask for its slots as it labels them.
+  store.CreateSite({"vending", "Vending hall", "Europe/Rome", 0.2, 30});
   store.PutZone("shop", {"entrance", {{0, 0}, {shop.width / 2, 0}, {shop.width / 2, 8}, {0, 8}}});
   store.PutZone("shop", {"back",
                          {{0, shop.depth - 8},
@@ -65,14 +67,14 @@ void Seed(const std::string& db, std::string* viewer, std::string* op) {
                           {0, shop.depth}}});
   const auto people =
       sim::SimulateCrowd(shop, kMonday + 9 * 3600, kMonday + 19 * 3600, "Europe/Rome", {}, 3);
-  mapstore::StaticMapConfig map_config;
-  mapstore::OccupancyBuilder builder(map_config);
+  maps::StaticMapConfig map_config;
+  maps::OccupancyBuilder builder(map_config);
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int n = 0;
   for (double hour : {10.0, 13.0, 18.0}) {
     const double t0 = kMonday + hour * 3600 + 300, t1 = t0 + 1200;
-    mapstore::MissionData m;
+    maps::MissionData m;
     m.mission = {"shop-" + std::to_string(n++), "shop", "flobot-1", t0, t1, true};
     // The robot drives the layout's cleaning loop once.
     const auto& route = shop.robot_route;
@@ -90,7 +92,7 @@ void Seed(const std::string& db, std::string* viewer, std::string* op) {
       }
     }
     for (const auto& person : people) {
-      mapstore::Track track{std::to_string(person.id), {}};
+      maps::Track track{std::to_string(person.id), {}};
       for (const auto& q : person.points) {
         if (q.t >= t0 && q.t <= t1) track.points.push_back({q.t, q.x, q.y});
       }

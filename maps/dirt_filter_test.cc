@@ -1,0 +1,50 @@
+#include "maps/dirt_filter.h"
+
+#include <gtest/gtest.h>
+
+namespace cleanmap::maps {
+namespace {
+
+TEST(DirtFilterTest, MedianKeepsPersistentDirtAndDropsTransientHighlights) {
+  const geometry::GridGeometry g(0.2);
+  std::vector<DirtObservation> obs;
+  // Cell (0,0): real dirt, seen dirty in 4 of 5 frames.
+  for (int k = 0; k < 5; ++k) obs.push_back({100.0 + k, 0.05, 0.05, 10.0 + k, k != 2});
+  // Cell (1,0): a specular highlight in 1 of 5 frames.
+  for (int k = 0; k < 5; ++k) obs.push_back({100.0 + k, 0.25, 0.05, k == 3 ? 40.0 : 1.0, k == 3});
+  // Cell (2,0): a tie (1 of 2) is not yet dirt.
+  obs.push_back({100, 0.45, 0.05, 8.0, true});
+  obs.push_back({101, 0.45, 0.05, 2.0, false});
+  const auto states = MedianFilterDirt(g, obs);
+  ASSERT_EQ(states.size(), 3u);
+  EXPECT_EQ(states[0].cell, (geometry::CellIndex{0, 0}));
+  EXPECT_TRUE(states[0].dirty);
+  EXPECT_DOUBLE_EQ(states[0].median_score, 12.0);
+  EXPECT_DOUBLE_EQ(states[0].median_t, 102.0);
+  EXPECT_EQ(states[0].observations, 5);
+  EXPECT_EQ(states[0].dirty_observations, 4);
+  EXPECT_FALSE(states[1].dirty);
+  EXPECT_DOUBLE_EQ(states[1].median_score, 1.0);
+  EXPECT_FALSE(states[2].dirty);
+  EXPECT_DOUBLE_EQ(states[2].median_score, 5.0);
+  EXPECT_DOUBLE_EQ(states[2].median_t, 100.0);
+}
+
+TEST(DirtFilterTest, OrderOfObservationsDoesNotMatter) {
+  const geometry::GridGeometry g(0.2);
+  std::vector<DirtObservation> obs = {
+      {5, -0.1, -0.1, 3, true}, {1, -0.1, -0.1, 9, false}, {3, -0.1, -0.1, 4, true}};
+  auto reversed = obs;
+  std::reverse(reversed.begin(), reversed.end());
+  const auto a = MedianFilterDirt(g, obs);
+  const auto b = MedianFilterDirt(g, reversed);
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_EQ(a[0].cell, (geometry::CellIndex{-1, -1}));
+  EXPECT_EQ(a[0].dirty, b[0].dirty);
+  EXPECT_DOUBLE_EQ(a[0].median_score, 4.0);
+  EXPECT_DOUBLE_EQ(a[0].median_t, 3.0);
+  EXPECT_DOUBLE_EQ(b[0].median_t, 3.0);
+}
+
+}  // namespace
+}  // namespace cleanmap::maps

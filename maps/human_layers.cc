@@ -1,0 +1,294 @@
+#include "maps/human_layers.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "maps/static_map.h"
+
+namespace cleanmap::maps {
+namespace {
+
+// Remembers the current slot piece so consecutive samples do not query the time zone again.
+class SlotCursor {
+ public:
+  explicit SlotCursor(const SlotScheme& slots) : slots_(slots) {}
+  int At(double t, double* piece_end) {
+    if (!(t >= begin_ && t < end_)) {
+      slot_ = slots_.SlotAt(t);
+      begin_ = t;
+      end_ = slots_.NextBoundary(t);
+    }
+    *piece_end = end_;
+    return slot_;
+  }
+
+ private:
+  const SlotScheme& slots_;
+  double begin_ = std::numeric_limits<double>::infinity();
+  double end_ = -std::numeric_limits<double>::infinity();
+  int slot_ = 0;
+};
+
+// Adds to cells of one layer, keeping the last tile so runs along a row stay cheap.
+class CellAdder {
+ public:
+  explicit CellAdder(TiledLayer& layer) : layer_(layer) {}
+  void Add(geometry::CellIndex c, double v) {
+    const geometry::TileIndex t = geometry::GridGeometry::TileOf(c);
+    if (tile_ == nullptr || !(t == tile_index_)) {
+      tile_ = &layer_.MutableTile(t);
+      tile_index_ = t;
+    }
+    (*tile_)[geometry::GridGeometry::OffsetInTile(c)] += v;
+  }
+  // Adds v to cells i0..i1 (inclusive) of row j.
+  void AddRow(int32_t j, int32_t i0, int32_t i1, double v) {
+    while (i0 <= i1) {
+      const geometry::TileIndex t = geometry::GridGeometry::TileOf({i0, j});
+      const int32_t tile_last = (t.ti + 1) * geometry::kTileCells - 1;
+      const int32_t last = std::min(i1, tile_last);
+      if (tile_ == nullptr || !(t == tile_index_)) {
+        tile_ = &layer_.MutableTile(t);
+        tile_index_ = t;
+      }
+      double* row = tile_->data() + geometry::GridGeometry::OffsetInTile({i0, j});
+      for (int32_t k = 0; k <= last - i0; ++k) row[k] += v;
+      if (last == std::numeric_limits<int32_t>::max()) break;
+      i0 = last + 1;
+    }
+  }
+
+ private:
+  TiledLayer& layer_;
+  Tile* tile_ = nullptr;
+  geometry::TileIndex tile_index_;
+};
+
+geometry::Position Lerp(geometry::Position a, geometry::Position b, double f) {
+  return {a.x + (b.x - a.x) * f, a.y + (b.y - a.y) * f};
+}
+
+}  // namespace
+
+HumanLayerAccumulator::HumanLayerAccumulator(geometry::GridGeometry geometry, SlotScheme slots,
+                                             HumanLayerConfig config)
+    : geometry_(geometry), slots_(std::move(slots)), config_(config) {}
+
+HumanSlotLayers& HumanLayerAccumulator::Slot(int slot) {
+  if (slot != cached_slot_ || cached_layers_ == nullptr) {
+    cached_layers_ = &layers_[slot];  // std::map nodes are stable
+    cached_slot_ = slot;
+  }
+  return *cached_layers_;
+}
+
+void HumanLayerAccumulator::AddTrack(const std::vector<TrackPoint>& points) {
+  if (points.empty()) return;
+  visits_.clear();
+  SlotCursor cursor(slots_);
+  double piece_end = 0.0;
+  visits_.push_back({cursor.At(points.front().t, &piece_end),
+                     geometry_.CellOf({points.front().x, points.front().y})});
+  for (size_t k = 1; k < points.size(); ++k) {
+    const TrackPoint& p0 = points[k - 1];
+    const TrackPoint& p1 = points[k];
+    const double dt = p1.t - p0.t;
+    const geometry::Position a{p0.x, p0.y}, b{p1.x, p1.y};
+    const double length = std::hypot(b.x - a.x, b.y - a.y);
+    if (!(dt > 0.0) || dt > config_.max_track_gap_s || length > config_.max_track_speed_mps * dt) {
+      // Not interpolated: the person was not seen in between, but did enter b's cell.
+      visits_.push_back({cursor.At(p1.t, &piece_end), geometry_.CellOf(b)});
+      continue;
+    }
+    rasterised_track_seconds_ += dt;
+    double t = p0.t;
+    while (t < p1.t) {
+      const int slot = cursor.At(t, &piece_end);
+      const double end = std::min(piece_end, p1.t);
+      const geometry::Position from = Lerp(a, b, (t - p0.t) / dt);
+      const geometry::Position to = end < p1.t ? Lerp(a, b, (end - p0.t) / dt) : b;
+      RasteriseSegment(slot, from, to, end - t);
+      t = end;
+    }
+  }
+  std::sort(visits_.begin(), visits_.end());
+  visits_.erase(std::unique(visits_.begin(), visits_.end()), visits_.end());
+  int slot = -1;
+  CellAdder* adder = nullptr;
+  std::optional<CellAdder> storage;
+  for (const Visit& v : visits_) {
+    if (v.slot != slot) {
+      slot = v.slot;
+      storage.emplace(Slot(slot).passes);
+      adder = &*storage;
+    }
+    adder->Add(v.cell, 1.0);
+  }
+}
+
+// Amanatides-Woo traversal: visits every cell the segment a->b crosses, giving each the share of
+// dt proportional to the segment length inside it, and records the cells for `passes`.
+void HumanLayerAccumulator::RasteriseSegment(int slot, geometry::Position a, geometry::Position b,
+                                             double dt) {
+  CellAdder person_seconds(Slot(slot).person_seconds);
+  const double s = geometry_.cell_size();
+  geometry::CellIndex cell = geometry_.CellOf(a);
+  const geometry::CellIndex last = geometry_.CellOf(b);
+  if (cell == last) {
+    person_seconds.Add(cell, dt);
+    visits_.push_back({slot, cell});
+    return;
+  }
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const int step_i = dx > 0 ? 1 : (dx < 0 ? -1 : 0);
+  const int step_j = dy > 0 ? 1 : (dy < 0 ? -1 : 0);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // Parameter (0..1 along the segment) at which the next vertical / horizontal cell edge is met.
+  double next_x = step_i == 0 ? kInf : ((cell.i + (step_i > 0 ? 1 : 0)) * s - a.x) / dx;
+  double next_y = step_j == 0 ? kInf : ((cell.j + (step_j > 0 ? 1 : 0)) * s - a.y) / dy;
+  const double delta_x = step_i == 0 ? kInf : s / std::abs(dx);
+  const double delta_y = step_j == 0 ? kInf : s / std::abs(dy);
+  const int64_t max_steps = std::abs(int64_t{last.i} - cell.i) + std::abs(int64_t{last.j} - cell.j);
+  double entered = 0.0;
+  for (int64_t n = 0; n < max_steps; ++n) {
+    const double exit = std::min({next_x, next_y, 1.0});
+    person_seconds.Add(cell, dt * (exit - entered));
+    visits_.push_back({slot, cell});
+    entered = exit;
+    if (next_x < next_y) {
+      cell.i += step_i;
+      next_x += delta_x;
+    } else {
+      cell.j += step_j;
+      next_y += delta_y;
+    }
+  }
+  // Whatever rounding left over belongs to the final cell, so the segment's time is conserved.
+  person_seconds.Add(last, dt * (1.0 - entered));
+  visits_.push_back({slot, last});
+}
+
+void HumanLayerAccumulator::AddFootprintPath(const std::vector<Pose>& poses) {
+  SlotCursor cursor(slots_);
+  std::map<int, TiledLayer> row_diffs;  // per slot
+  // Consecutive intervals that stay within half a cell of one anchor and in one slot are stamped
+  // once with their summed time: the same cells, a fraction of the work.
+  bool pending = false;
+  int pending_slot = 0;
+  geometry::Position anchor;
+  double pending_dt = 0.0;
+  const double merge_radius2 = 0.25 * geometry_.cell_size() * geometry_.cell_size();
+  auto flush = [&] {
+    if (pending) {
+      StampDisc(row_diffs[pending_slot], anchor, std::llround(pending_dt * 1e6));
+    }
+    pending = false;
+  };
+  for (size_t k = 0; k + 1 < poses.size(); ++k) {
+    const double t0 = poses[k].t, t1 = poses[k + 1].t;
+    if (!(t1 > t0) || t1 - t0 > config_.max_pose_gap_s) continue;
+    const geometry::Position p{poses[k].x, poses[k].y};
+    double t = t0, piece_end = 0.0;
+    while (t < t1) {
+      const int slot = cursor.At(t, &piece_end);
+      const double end = std::min(piece_end, t1);
+      const double ddx = p.x - anchor.x, ddy = p.y - anchor.y;
+      if (!pending || slot != pending_slot || ddx * ddx + ddy * ddy > merge_radius2) {
+        flush();
+        pending = true;
+        pending_slot = slot;
+        anchor = p;
+        pending_dt = 0.0;
+      }
+      pending_dt += end - t;
+      t = end;
+    }
+  }
+  flush();
+  IntegrateRowDiffs(row_diffs);
+}
+
+bool HumanLayerAccumulator::UseStaticMap(const StaticMap& map) {
+  if (std::abs(map.cell_size - geometry_.cell_size()) > 1e-9 * geometry_.cell_size()) return false;
+  visibility_.emplace(map, config_.footprint_radius_m);
+  return true;
+}
+
+void HumanLayerAccumulator::StampDisc(TiledLayer& row_diffs, geometry::Position centre,
+                                      int64_t dt_us) {
+  if (dt_us <= 0) return;
+  const double dt = static_cast<double>(dt_us);
+  if (visibility_) {
+    CellAdder starts(row_diffs), ends(row_diffs);
+    for (const CellRun& run : visibility_->VisibleRuns(geometry_.CellOf(centre))) {
+      starts.Add({run.i_begin, run.j}, dt);
+      ends.Add({run.i_end + 1, run.j}, -dt);
+    }
+    return;
+  }
+  const double s = geometry_.cell_size();
+  const double r = config_.footprint_radius_m;
+  const int32_t j0 = static_cast<int32_t>(std::ceil((centre.y - r) / s - 0.5));
+  const int32_t j1 = static_cast<int32_t>(std::floor((centre.y + r) / s - 0.5));
+  // Two adders on one layer: run starts and run ends each stay in their own tile column.
+  CellAdder starts(row_diffs), ends(row_diffs);
+  for (int32_t j = j0; j <= j1; ++j) {
+    const double dy = (j + 0.5) * s - centre.y;
+    const double half2 = r * r - dy * dy;
+    if (half2 < 0.0) continue;
+    const double half = std::sqrt(half2);
+    // Cells whose centre (i + 0.5) * s lies in [x - half, x + half].
+    const int32_t i0 = static_cast<int32_t>(std::ceil((centre.x - half) / s - 0.5));
+    const int32_t i1 = static_cast<int32_t>(std::floor((centre.x + half) / s - 0.5));
+    if (i1 < i0) continue;
+    starts.Add({i0, j}, dt);
+    ends.Add({i1 + 1, j}, -dt);
+  }
+}
+
+void HumanLayerAccumulator::IntegrateRowDiffs(const std::map<int, TiledLayer>& row_diffs) {
+  for (const auto& [slot, diffs] : row_diffs) {
+    // Tile columns present per tile row: runs never leave the band between its first and last.
+    std::map<int32_t, std::pair<int32_t, int32_t>> bands;  // tj -> (min ti, max ti)
+    for (const auto& [t, tile] : diffs.tiles()) {
+      auto [it, inserted] = bands.try_emplace(t.tj, t.ti, t.ti);
+      if (!inserted) {
+        it->second.first = std::min(it->second.first, t.ti);
+        it->second.second = std::max(it->second.second, t.ti);
+      }
+    }
+    CellAdder observed(Slot(slot).observed_seconds);
+    for (const auto& [tj, range] : bands) {
+      for (int row = 0; row < geometry::kTileCells; ++row) {
+        const int32_t j = tj * geometry::kTileCells + row;
+        double running_us = 0.0;  // whole microseconds: exact in a double
+        for (int32_t ti = range.first; ti <= range.second; ++ti) {
+          const Tile* tile = diffs.FindTile({ti, tj});
+          for (int col = 0; col < geometry::kTileCells; ++col) {
+            if (tile != nullptr) running_us += (*tile)[row * geometry::kTileCells + col];
+            if (running_us != 0.0) {
+              observed.Add({ti * geometry::kTileCells + col, j}, running_us * 1e-6);
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+void HumanLayerAccumulator::AddObservedBox(geometry::CellIndex min, geometry::CellIndex max,
+                                           double t0, double t1) {
+  SlotCursor cursor(slots_);
+  double t = t0, piece_end = 0.0;
+  while (t < t1) {
+    const int slot = cursor.At(t, &piece_end);
+    const double end = std::min(piece_end, t1);
+    CellAdder observed(Slot(slot).observed_seconds);
+    for (int32_t j = min.j; j <= max.j; ++j) observed.AddRow(j, min.i, max.i, end - t);
+    t = end;
+  }
+}
+
+}  // namespace cleanmap::maps

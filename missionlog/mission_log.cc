@@ -1,0 +1,207 @@
+#include "missionlog/mission_log.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "common/errors.h"
+#include "common/time_format.h"
+#include "missionlog/csv_table.h"
+#include "perception/laser/scan_csv.h"
+
+namespace cleanmap::missionlog {
+namespace {
+
+using nlohmann::json;
+
+json MountToJson(const geometry::Extrinsics& e) {
+  return {{"x", e.translation.x()}, {"y", e.translation.y()}, {"z", e.translation.z()},
+          {"roll", e.roll},         {"pitch", e.pitch},       {"yaw", e.yaw}};
+}
+
+double Number(const json& j, const char* key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number() ||
+      !std::isfinite(j[key].get<double>())) {
+    throw InvalidInput(where + "." + key + " must be a finite number");
+  }
+  return j[key].get<double>();
+}
+
+geometry::Extrinsics MountFromJson(const json& j, const std::string& where) {
+  geometry::Extrinsics e;
+  e.translation = {Number(j, "x", where), Number(j, "y", where), Number(j, "z", where)};
+  e.roll = Number(j, "roll", where);
+  e.pitch = Number(j, "pitch", where);
+  e.yaw = Number(j, "yaw", where);
+  return e;
+}
+
+std::string Text(const json& j, const char* key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_string()) {
+    throw InvalidInput(where + "." + key + " must be a string");
+  }
+  return j[key].get<std::string>();
+}
+
+// An optional string member; a member of another type is an error, not a json exception.
+std::string OptionalText(const json& j, const char* key, const std::string& fallback,
+                         const std::string& where) {
+  if (!j.contains(key)) return fallback;
+  if (!j[key].is_string()) throw InvalidInput(where + "." + key + " must be a string");
+  return j[key].get<std::string>();
+}
+
+// j[key] for an object, or null: the member accessors above then name what is missing.
+const json& Member(const json& j, const char* key) {
+  static const json kNull;
+  return j.is_object() && j.contains(key) ? j[key] : kNull;
+}
+
+double Instant(const json& j, const char* key, const std::string& where) {
+  const auto t = ParseRfc3339(Text(j, key, where));
+  if (!t) throw InvalidInput(where + "." + key + " must be an RFC 3339 time");
+  return *t;
+}
+
+}  // namespace
+
+void WriteMissionInfo(const std::filesystem::path& dir, const MissionLogInfo& i) {
+  json j = {{"format", "cleanmap-mission-log"},
+            {"version", 1},
+            {"site",
+             {{"id", i.site.id},
+              {"name", i.site.name},
+              {"timezone", i.site.timezone},
+              {"cell_size", i.site.cell_size},
+              {"slot_minutes", i.site.slot_minutes}}},
+            {"mission",
+             {{"id", i.mission_id},
+              {"robot", i.robot},
+              {"start", FormatRfc3339(i.start_t)},
+              {"end", FormatRfc3339(i.end_t)}}},
+            {"lidar", {{"mount", MountToJson(i.lidar_mount)}}},
+            {"floor_camera",
+             {{"mount", MountToJson(i.floor_mount)},
+              {"intrinsics",
+               {{"fx", i.floor_intrinsics.fx},
+                {"fy", i.floor_intrinsics.fy},
+                {"cx", i.floor_intrinsics.cx},
+                {"cy", i.floor_intrinsics.cy}}}}}};
+  if (i.laser_mount) j["laser2d"] = {{"mount", MountToJson(*i.laser_mount)}};
+  std::ofstream out(dir / "mission.json");
+  out << j.dump(2) << "\n";
+  if (!out) throw InvalidInput((dir / "mission.json").string() + ": cannot write");
+}
+
+MissionLog ReadMissionLog(const std::filesystem::path& dir) {
+  MissionLog log;
+  log.dir = dir;
+  const auto info_path = dir / "mission.json";
+  std::ifstream in(info_path);
+  if (!in) throw InvalidInput(info_path.string() + ": cannot read (not a mission log?)");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {
+    throw InvalidInput(info_path.string() + ": not valid JSON: " + e.what());
+  }
+  const std::string where = info_path.string();
+  if (!j.is_object() || !j.contains("format") || j["format"] != "cleanmap-mission-log") {
+    throw InvalidInput(where + ": \"format\" must be \"cleanmap-mission-log\"");
+  }
+  if (!j.contains("version") || j["version"] != 1) {
+    throw InvalidInput(where + ": unsupported version (this reader reads version 1)");
+  }
+  MissionLogInfo& i = log.info;
+  const json& site = Member(j, "site");
+  i.site.id = Text(site, "id", where + ": site");
+  i.site.name = OptionalText(site, "name", i.site.id, where + ": site");
+  i.site.timezone = Text(site, "timezone", where + ": site");
+  i.site.cell_size = Number(site, "cell_size", where + ": site");
+  const double slot_minutes = Number(site, "slot_minutes", where + ": site");
+  // Range-checked before the conversion; the site's own validation follows on import.
+  if (!(slot_minutes >= 1 && slot_minutes <= 1440) || slot_minutes != std::floor(slot_minutes)) {
+    throw InvalidInput(where + ": site.slot_minutes must be a whole number of minutes, 1..1440");
+  }
+  i.site.slot_minutes = static_cast<int>(slot_minutes);
+  const json& mission = Member(j, "mission");
+  i.mission_id = Text(mission, "id", where + ": mission");
+  i.robot = OptionalText(mission, "robot", "", where + ": mission");
+  i.start_t = Instant(mission, "start", where + ": mission");
+  i.end_t = Instant(mission, "end", where + ": mission");
+  i.lidar_mount = MountFromJson(Member(Member(j, "lidar"), "mount"), where + ": lidar.mount");
+  const json& camera = Member(j, "floor_camera");
+  i.floor_mount = MountFromJson(Member(camera, "mount"), where + ": floor_camera.mount");
+  const json& k = Member(camera, "intrinsics");
+  const std::string intrinsics = where + ": floor_camera.intrinsics";
+  i.floor_intrinsics = {Number(k, "fx", intrinsics), Number(k, "fy", intrinsics),
+                        Number(k, "cx", intrinsics), Number(k, "cy", intrinsics)};
+
+  if (j.contains("laser2d")) {
+    i.laser_mount = MountFromJson(Member(j["laser2d"], "mount"), where + ": laser2d.mount");
+  }
+
+  const CsvTable poses = CsvTable::ReadFile((dir / "poses.csv").string());
+  const size_t pt = poses.Column("t"), px = poses.Column("x"), py = poses.Column("y"),
+               pyaw = poses.Column("yaw");
+  for (size_t r = 0; r < poses.row_count(); ++r) {
+    log.poses.push_back(
+        {poses.Instant(r, pt), poses.Number(r, px), poses.Number(r, py), poses.Number(r, pyaw)});
+  }
+  if (std::filesystem::exists(dir / "lidar" / "index.csv")) {
+    const CsvTable lidar = CsvTable::ReadFile((dir / "lidar" / "index.csv").string());
+    const size_t lt = lidar.Column("t"), lf = lidar.Column("file");
+    for (size_t r = 0; r < lidar.row_count(); ++r) {
+      log.lidar.push_back({lidar.Instant(r, lt), lidar.Field(r, lf)});
+    }
+  }
+  if (std::filesystem::exists(dir / "floor" / "index.csv")) {
+    const CsvTable floor = CsvTable::ReadFile((dir / "floor" / "index.csv").string());
+    const size_t ft = floor.Column("t"), fc = floor.Column("color"), fd = floor.Column("depth");
+    for (size_t r = 0; r < floor.row_count(); ++r) {
+      log.floor.push_back({floor.Instant(r, ft), floor.Field(r, fc), floor.Field(r, fd)});
+    }
+  }
+  if (std::filesystem::exists(dir / "scan2d.csv")) {
+    if (!i.laser_mount) throw InvalidInput(where + ": scan2d.csv needs laser2d.mount");
+    // Only each row's time here: the scans themselves are read when they are replayed.
+    std::ifstream scans(dir / "scan2d.csv");
+    std::string line;
+    size_t number = 0;
+    while (true) {
+      const std::streamoff offset = scans.tellg();
+      if (!std::getline(scans, line)) break;
+      ++number;
+      if (line.empty() || line[0] == '#') continue;
+      const size_t c1 = line.find(','), c2 = line.find(',', c1 + 1);
+      int64_t sec = 0, nsec = 0;
+      const char* b = line.data();
+      if (c1 == std::string::npos || c2 == std::string::npos ||
+          std::from_chars(b, b + c1, sec).ptr != b + c1 ||
+          std::from_chars(b + c1 + 1, b + c2, nsec).ptr != b + c2) {
+        throw InvalidInput((dir / "scan2d.csv").string() + " line " + std::to_string(number) +
+                           ": a row starts with stamp_sec,stamp_nsec");
+      }
+      log.scans.push_back({static_cast<double>(sec) + static_cast<double>(nsec) * 1e-9, offset});
+    }
+  }
+  return log;
+}
+
+Scan2dReader::Scan2dReader(const MissionLog& log)
+    : in_(log.dir / "scan2d.csv"), path_((log.dir / "scan2d.csv").string()) {}
+
+perception::LaserScan Scan2dReader::Read(const Scan2dRef& ref) {
+  in_.clear();
+  in_.seekg(ref.offset);
+  std::string line;
+  if (!std::getline(in_, line)) throw InvalidInput(path_ + ": cannot read the scan row");
+  std::istringstream row(line);
+  auto scans = perception::ReadScanCsv(row, false);
+  if (scans.size() != 1) throw InvalidInput(path_ + ": not a scan row");
+  return std::move(scans[0].scan);
+}
+
+}  // namespace cleanmap::missionlog

@@ -1,0 +1,112 @@
+#include "missionlog/mission_log.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "common/errors.h"
+#include "tests/testing/temp_dir.h"
+
+namespace cleanmap::missionlog {
+namespace {
+
+using nlohmann::json;
+
+class MissionLogTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    MissionLogInfo info;
+    info.site = {"shop", "Shop", "Europe/Rome", 0.2, 30};
+    info.mission_id = "m1";
+    info.robot = "flobot-1";
+    info.start_t = 1796634000;
+    info.end_t = 1796634060;
+    info.lidar_mount.translation = {0.3, 0.0, 1.1};
+    info.floor_mount.pitch = 0.87;
+    info.floor_intrinsics = {300, 301, 160, 120};
+    info.laser_mount = geometry::Extrinsics{};
+    WriteMissionInfo(dir_.path(), info);
+    Write("poses.csv", "t,x,y,yaw\n1796634000,1,2,0.5\n1796634001,1.5,2,0.5\n");
+  }
+  void Write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_.path() / name) << text;
+  }
+  // Replaces mission.json with `edit` applied to what WriteMissionInfo wrote.
+  template <typename Edit>
+  void EditInfo(Edit edit) {
+    json j = json::parse(std::ifstream(dir_.path() / "mission.json"));
+    edit(j);
+    Write("mission.json", j.dump());
+  }
+  std::string ErrorOf() {
+    try {
+      ReadMissionLog(dir_.path());
+    } catch (const InvalidInput& e) {
+      return e.what();
+    }
+    return "(read without an error)";
+  }
+
+  testing::TempDir dir_{"mission_log"};
+};
+
+TEST_F(MissionLogTest, ReadsBackWhatWasWritten) {
+  const MissionLog log = ReadMissionLog(dir_.path());
+  EXPECT_EQ(log.info.site.timezone, "Europe/Rome");
+  EXPECT_EQ(log.info.site.slot_minutes, 30);
+  EXPECT_EQ(log.info.mission_id, "m1");
+  EXPECT_EQ(log.info.robot, "flobot-1");
+  EXPECT_DOUBLE_EQ(log.info.end_t - log.info.start_t, 60);
+  EXPECT_DOUBLE_EQ(log.info.lidar_mount.translation.z(), 1.1);
+  EXPECT_DOUBLE_EQ(log.info.floor_intrinsics.fy, 301);
+  ASSERT_TRUE(log.info.laser_mount.has_value());
+  ASSERT_EQ(log.poses.size(), 2u);
+  EXPECT_DOUBLE_EQ(log.poses[1].x, 1.5);
+}
+
+// Found by fuzz/fuzz_mission_logs: members of the wrong type let nlohmann's type_error out, and
+// a huge slot length was converted to int (undefined behaviour). Each is now a clear
+// InvalidInput naming the file and the member.
+TEST_F(MissionLogTest, MembersOfTheWrongTypeAreClearErrors) {
+  EditInfo([](json& j) { j["format"] = 1; });
+  EXPECT_NE(ErrorOf().find("\"format\" must be"), std::string::npos) << ErrorOf();
+  SetUp();
+  EditInfo([](json& j) { j["version"] = "1"; });
+  EXPECT_NE(ErrorOf().find("unsupported version"), std::string::npos) << ErrorOf();
+  SetUp();
+  EditInfo([](json& j) { j["lidar"] = 5; });
+  EXPECT_NE(ErrorOf().find("lidar.mount.x must be a finite number"), std::string::npos)
+      << ErrorOf();
+  SetUp();
+  EditInfo([](json& j) { j["floor_camera"]["intrinsics"] = json::array({1, 2}); });
+  EXPECT_NE(ErrorOf().find("floor_camera.intrinsics.fx"), std::string::npos) << ErrorOf();
+  SetUp();
+  EditInfo([](json& j) { j["mission"]["robot"] = 7; });
+  EXPECT_NE(ErrorOf().find("mission.robot must be a string"), std::string::npos) << ErrorOf();
+  SetUp();
+  EditInfo([](json& j) { j["site"]["name"] = json::object(); });
+  EXPECT_NE(ErrorOf().find("site.name must be a string"), std::string::npos) << ErrorOf();
+  SetUp();
+  EditInfo([](json& j) { j["site"]["slot_minutes"] = 1e300; });
+  EXPECT_NE(ErrorOf().find("slot_minutes must be a whole number"), std::string::npos) << ErrorOf();
+  SetUp();
+  EditInfo([](json& j) { j["site"]["slot_minutes"] = 7.5; });
+  EXPECT_NE(ErrorOf().find("slot_minutes must be a whole number"), std::string::npos) << ErrorOf();
+  SetUp();
+  EditInfo([](json& j) { j["site"] = "shop"; });
+  EXPECT_NE(ErrorOf().find("site.id must be a string"), std::string::npos) << ErrorOf();
+  EXPECT_NE(ErrorOf().find("mission.json"), std::string::npos) << ErrorOf();
+}
+
+TEST_F(MissionLogTest, BadIndexFilesNameTheFileAndLine) {
+  Write("poses.csv", "t,x,y,yaw\n1796634000,1,2,0.5\n1796634001,oops,2,0.5\n");
+  EXPECT_NE(ErrorOf().find("poses.csv"), std::string::npos) << ErrorOf();
+  SetUp();
+  Write("scan2d.csv", "1796634000,5,laser\nnot-a-stamp,1,laser\n");
+  EXPECT_NE(ErrorOf().find("scan2d.csv line 2"), std::string::npos) << ErrorOf();
+}
+
+}  // namespace
+}  // namespace cleanmap::missionlog

@@ -1,0 +1,187 @@
+#include "pipeline/frame_ingest.h"
+
+#include "common/errors.h"
+#include "pipeline/leg_detections.h"
+
+namespace cleanmap::pipeline {
+
+FrameIngest::FrameIngest(mapstore::MapStore& store, MissionWriter& writer,
+                         const PipelineConfig& config)
+    : store_(store),
+      writer_(writer),
+      config_(config),
+      lidar_(store, config.lidar, config.learning.keep_models),
+      tracking_(writer, config.tracking),
+      learner_(config.learning, perception::FeatureCount(config.lidar.layout), lidar_),
+      static_maps_(store, config.static_map, config.static_map_every) {}
+
+// Training rounds refer to lidar_: wait for them before the members go.
+FrameIngest::~FrameIngest() { learner_.WaitIdle(); }
+
+void FrameIngest::CheckDetectors() {
+  LidarDetector();
+  LegDetector();
+}
+
+std::shared_ptr<const perception::HumanDetector> FrameIngest::LidarDetector() {
+  return lidar_.Detector();
+}
+
+std::shared_ptr<const perception::LegDetector> FrameIngest::LegDetector() {
+  std::lock_guard lock(leg_detector_mutex_);
+  if (!leg_detector_) {
+    try {
+      leg_detector_ = std::make_shared<const perception::LegDetector>(config_.legs);
+    } catch (const InvalidInput& e) {
+      throw ModelUnavailable(std::string("2D-laser leg detector: ") + e.what());
+    }
+  }
+  return leg_detector_;
+}
+
+maps::Mission FrameIngest::RequireMission(const std::string& mission) {
+  auto m = writer_.FindMission(mission);
+  if (!m) throw NotFound("no mission '" + mission + "'");
+  return *m;
+}
+
+void FrameIngest::AddPoses(const std::string& mission, std::span<const maps::Pose> poses) {
+  writer_.AddPoses(mission, poses);
+}
+
+void FrameIngest::AddTracks(const std::string& mission, std::span<const maps::Track> tracks) {
+  writer_.AddTracks(mission, tracks);
+}
+
+void FrameIngest::AddDirt(const std::string& mission, std::span<const maps::DirtObservation> dirt) {
+  writer_.AddDirt(mission, dirt);
+}
+
+void FrameIngest::AddDetections(const std::string& mission, const std::string& detector,
+                                std::span<const maps::Detection> detections) {
+  tracking_.Validate(detector, detections);
+  writer_.AddDetections(mission, detector, detections);  // committed before the tracker sees it
+  tracking_.OnDetections(mission, detector, detections);
+}
+
+PerceivedLidarFrame FrameIngest::PerceiveLidar(double t, const geometry::Pose2D& pose,
+                                               perception::LidarCloud cloud,
+                                               const geometry::Extrinsics& mount) {
+  PerceivedLidarFrame frame;
+  frame.t = t;
+  frame.pose = pose;
+  frame.map_from_sensor = geometry::MapFromSensor(pose, mount);
+  for (const auto& c : LidarDetector()->Candidates(cloud)) {
+    const Eigen::Vector3d p = frame.map_from_sensor * c.centroid.cast<double>();
+    frame.candidates.push_back({c.features, p.x(), p.y()});
+    if (c.is_person) frame.people.push_back({t, p.x(), p.y(), p.z(), c.probability});
+  }
+  frame.cloud = std::move(cloud);
+  return frame;
+}
+
+void FrameIngest::ApplyLidar(const std::string& mission, const PerceivedLidarFrame& frame) {
+  const maps::Mission m = RequireMission(mission);
+  const maps::Pose robot{frame.t, frame.pose.x, frame.pose.y, frame.pose.yaw};
+  writer_.AddSensorFrame(mission, "lidar", robot, frame.people);
+  if (static_maps_.WantsFrame(m.site_id)) {
+    // Every 4th point: the OctoMap's 5 cm voxels are still hit, at a quarter of the rays.
+    std::vector<Eigen::Vector3f> points;
+    points.reserve(frame.cloud.size() / 4 + 1);
+    const Eigen::Isometry3f to_map = frame.map_from_sensor.cast<float>();
+    for (size_t k = 0; k < frame.cloud.size(); k += 4) {
+      const auto& q = frame.cloud[k];
+      points.push_back(to_map * Eigen::Vector3f(q.x, q.y, q.z));
+    }
+    static_maps_.AddScan(m.site_id, std::move(points), frame.map_from_sensor.translation());
+  }
+  tracking_.OnDetections(mission, "lidar", frame.people);
+  learner_.AddFrame(mission, frame.t, frame.candidates);
+}
+
+PerceivedLidarFrame FrameIngest::LidarFrame(const std::string& mission, double t,
+                                            const geometry::Pose2D& pose,
+                                            perception::LidarCloud cloud) {
+  RequireMission(mission);  // before the detector runs
+  PerceivedLidarFrame frame = PerceiveLidar(t, pose, std::move(cloud), config_.lidar_mount);
+  ApplyLidar(mission, frame);
+  return frame;
+}
+
+PerceivedScan FrameIngest::PerceiveScan(double t, const geometry::Pose2D& pose,
+                                        const perception::LaserScan& scan,
+                                        const geometry::Extrinsics& mount) {
+  PerceivedScan out;
+  out.t = t;
+  out.pose = pose;
+  out.map_from_laser = geometry::MapFromSensor(pose, mount);
+  out.people = LegDetector()->DetectPeople(scan);
+  out.detections = LegDetectionsInMap(out.people, out.map_from_laser, t);
+  return out;
+}
+
+void FrameIngest::ApplyScan(const std::string& mission, const PerceivedScan& scan) {
+  RequireMission(mission);
+  const maps::Pose robot{scan.t, scan.pose.x, scan.pose.y, scan.pose.yaw};
+  writer_.AddSensorFrame(mission, "legs", robot, scan.detections);
+  tracking_.OnDetections(mission, "legs", scan.detections);
+}
+
+PerceivedScan FrameIngest::LaserScanFrame(const std::string& mission, double t,
+                                          const geometry::Pose2D& pose,
+                                          const perception::LaserScan& scan) {
+  RequireMission(mission);
+  PerceivedScan out = PerceiveScan(t, pose, scan, config_.laser_mount);
+  ApplyScan(mission, out);
+  return out;
+}
+
+perception::FloorPipelineConfig FrameIngest::FloorConfig(
+    const std::string& mission, const std::optional<perception::CameraIntrinsics>& intrinsics,
+    const std::optional<geometry::Extrinsics>& mount) {
+  perception::FloorPipelineConfig floor = config_.floor;
+  if (intrinsics) floor.intrinsics = *intrinsics;
+  if (mount) floor.extrinsics = *mount;
+  floor.cell_size_m = store_.GetSite(RequireMission(mission).site_id).cell_size;
+  return floor;
+}
+
+PerceivedFloorFrame FrameIngest::PerceiveFloor(double t, const perception::FloorFrame& frame,
+                                               const perception::FloorPipelineConfig& config) {
+  return {t, frame.pose, perception::ProcessFloorFrame(frame, config)};
+}
+
+void FrameIngest::ApplyFloor(const std::string& mission, const PerceivedFloorFrame& frame) {
+  std::vector<maps::DirtObservation> cells;
+  cells.reserve(frame.result.cells.size());
+  for (const auto& c : frame.result.cells) cells.push_back({frame.t, c.x, c.y, c.score, c.dirty});
+  std::vector<maps::FloorObjectSighting> objects;
+  for (const auto& o : frame.result.objects) {
+    objects.push_back({frame.t, o.x, o.y, o.width_m, o.length_m, o.height_m});
+  }
+  const maps::Pose robot{frame.t, frame.pose.x, frame.pose.y, frame.pose.yaw};
+  writer_.AddFloorFrame(mission, robot, cells, objects);
+}
+
+PerceivedFloorFrame FrameIngest::FloorFrame(
+    const std::string& mission, double t, const perception::FloorFrame& frame,
+    const std::optional<perception::CameraIntrinsics>& intrinsics) {
+  PerceivedFloorFrame out = PerceiveFloor(t, frame, FloorConfig(mission, intrinsics));
+  ApplyFloor(mission, out);
+  return out;
+}
+
+std::vector<maps::Track> FrameIngest::EndMission(const std::string& mission,
+                                                 std::optional<double> end_t) {
+  const maps::Mission m = RequireMission(mission);
+  const std::vector<maps::Track> tracks = tracking_.Trajectories(mission);
+  // The static map goes in with the end: the mission's layers see what its own scans mapped.
+  const auto pending = static_maps_.Changed(m.site_id, store_.GetSite(m.site_id).cell_size);
+  writer_.EndMission(mission, end_t, tracks, pending ? &pending->map : nullptr);
+  if (pending) static_maps_.Stored(m.site_id, pending->scans);
+  tracking_.Forget(mission);
+  learner_.EndMission(mission);
+  return tracks;
+}
+
+}  // namespace cleanmap::pipeline

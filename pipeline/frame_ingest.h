@@ -1,0 +1,127 @@
+// The one ingest pipeline: how a sensor frame becomes map data, for every front end (the HTTP
+// routes, `cleanmap replay` of mission logs). Each kind of frame goes through two stages:
+//   Perceive*  pure perception of one frame (decoding done by the caller, detection, transform to
+//              the map frame); thread-safe, so replay runs it ahead on a second thread;
+//   Apply*     in time order per mission: the writer (store), the live tracker, online learning
+//              and the static map.
+// The one-call forms (LidarFrame, LaserScanFrame, FloorFrame) run both, as the routes do.
+// Where the data goes is the MissionWriter's business (mission_writer.h); nothing else differs
+// between a live mission and a replayed one.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "geometry/frames.h"
+#include "mapstore/map_store.h"
+#include "perception/floor/floor_pipeline.h"
+#include "perception/laser/laser_scan.h"
+#include "perception/laser/leg_detector.h"
+#include "perception/lidar/human_detector.h"
+#include "pipeline/lidar_models.h"
+#include "pipeline/mission_tracking.h"
+#include "pipeline/mission_writer.h"
+#include "pipeline/online_learning.h"
+#include "pipeline/pipeline_config.h"
+#include "pipeline/static_map_updater.h"
+
+namespace cleanmap::pipeline {
+
+struct PerceivedLidarFrame {
+  double t = 0;
+  geometry::Pose2D pose;
+  Eigen::Isometry3d map_from_sensor = Eigen::Isometry3d::Identity();
+  perception::LidarCloud cloud;               // kept for the static map
+  std::vector<maps::Detection> people;        // map frame
+  std::vector<LearningCandidate> candidates;  // every cluster after the volume filter
+};
+
+struct PerceivedScan {
+  double t = 0;
+  geometry::Pose2D pose;
+  Eigen::Isometry3d map_from_laser = Eigen::Isometry3d::Identity();
+  std::vector<perception::LegPerson> people;  // laser frame
+  std::vector<maps::Detection> detections;    // map frame, "legs"
+};
+
+struct PerceivedFloorFrame {
+  double t = 0;
+  geometry::Pose2D pose;
+  perception::FloorFrameResult result;  // cells and objects in the map frame
+};
+
+class FrameIngest {
+ public:
+  // Detectors load on first use; CheckDetectors() loads them now.
+  FrameIngest(mapstore::MapStore& store, MissionWriter& writer, const PipelineConfig& config);
+  ~FrameIngest();
+
+  const PipelineConfig& config() const { return config_; }
+  // ModelUnavailable naming the detector whose model cannot be loaded.
+  void CheckDetectors();
+  std::shared_ptr<const perception::HumanDetector> LidarDetector();
+  std::shared_ptr<const perception::LegDetector> LegDetector();
+
+  // Raw mission data that needs no perception.
+  void AddPoses(const std::string& mission, std::span<const maps::Pose> poses);
+  void AddTracks(const std::string& mission, std::span<const maps::Track> tracks);
+  void AddDirt(const std::string& mission, std::span<const maps::DirtObservation> dirt);
+  // Detections of a configured detector (InvalidInput otherwise), on to the live tracker.
+  void AddDetections(const std::string& mission, const std::string& detector,
+                     std::span<const maps::Detection> detections);
+
+  // `mount`: where the lidar sat on the robot (the configured mount unless a log says).
+  PerceivedLidarFrame PerceiveLidar(double t, const geometry::Pose2D& pose,
+                                    perception::LidarCloud cloud,
+                                    const geometry::Extrinsics& mount);
+  void ApplyLidar(const std::string& mission, const PerceivedLidarFrame& frame);
+  PerceivedLidarFrame LidarFrame(const std::string& mission, double t, const geometry::Pose2D& pose,
+                                 perception::LidarCloud cloud);
+
+  PerceivedScan PerceiveScan(double t, const geometry::Pose2D& pose,
+                             const perception::LaserScan& scan, const geometry::Extrinsics& mount);
+  void ApplyScan(const std::string& mission, const PerceivedScan& scan);
+  PerceivedScan LaserScanFrame(const std::string& mission, double t, const geometry::Pose2D& pose,
+                               const perception::LaserScan& scan);
+
+  // The floor camera's settings for a mission: the configured camera (or `intrinsics`), the
+  // mission's site's cell size. NotFound for an unknown mission.
+  perception::FloorPipelineConfig FloorConfig(
+      const std::string& mission, const std::optional<perception::CameraIntrinsics>& intrinsics,
+      const std::optional<geometry::Extrinsics>& mount = std::nullopt);
+  static PerceivedFloorFrame PerceiveFloor(double t, const perception::FloorFrame& frame,
+                                           const perception::FloorPipelineConfig& config);
+  void ApplyFloor(const std::string& mission, const PerceivedFloorFrame& frame);
+  PerceivedFloorFrame FloorFrame(const std::string& mission, double t,
+                                 const perception::FloorFrame& frame,
+                                 const std::optional<perception::CameraIntrinsics>& intrinsics);
+
+  // The tracker's trajectories of the mission's detections, the static map its site's scans
+  // extended, and the end, in one transaction; then the live tracker and the learner let go of
+  // the mission. Returns the trajectories.
+  std::vector<maps::Track> EndMission(const std::string& mission, std::optional<double> end_t);
+
+  MissionTracking& tracking() { return tracking_; }
+  OnlineLearner& learner() { return learner_; }
+  LidarModels& lidar_models() { return lidar_; }
+
+ private:
+  maps::Mission RequireMission(const std::string& mission);
+
+  mapstore::MapStore& store_;
+  MissionWriter& writer_;
+  PipelineConfig config_;
+  LidarModels lidar_;
+  MissionTracking tracking_;
+  OnlineLearner learner_;  // trains models into lidar_
+  StaticMapUpdater static_maps_;
+  std::mutex leg_detector_mutex_;
+  std::shared_ptr<const perception::LegDetector> leg_detector_;
+};
+
+}  // namespace cleanmap::pipeline

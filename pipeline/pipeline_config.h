@@ -1,0 +1,28 @@
+// Everything the ingest pipeline needs to know, one struct for the server and for replay: the
+// detectors and where their sensors sit on the robot, the tracker, online learning and the
+// static map. server/server_config.cc maps the config file's keys onto it.
+#pragma once
+
+#include "geometry/frames.h"
+#include "maps/static_map.h"
+#include "perception/floor/floor_pipeline.h"
+#include "perception/laser/leg_detector.h"
+#include "perception/lidar/human_detector.h"
+#include "pipeline/mission_tracking.h"
+#include "pipeline/online_learning.h"
+
+namespace cleanmap::pipeline {
+
+struct PipelineConfig {
+  perception::HumanDetectorConfig lidar;  // model, threshold and clustering of the 3D lidar
+  geometry::Extrinsics lidar_mount;       // lidar pose in the robot frame (frames.h)
+  perception::LegDetectorConfig legs;     // the 2D laser's leg detector
+  geometry::Extrinsics laser_mount;       // 2D laser pose in the robot frame
+  perception::FloorPipelineConfig floor;  // the floor camera and its pipeline
+  MissionTrackingConfig tracking;         // detectors and tracker of the trajectory pipeline
+  OnlineLearningConfig learning;          // off unless configured
+  maps::StaticMapConfig static_map;       // the sites' OctoMaps from lidar frames
+  int static_map_every = 10;              // every n-th lidar frame of a site (0: none)
+};
+
+}  // namespace cleanmap::pipeline

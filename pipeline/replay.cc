@@ -1,0 +1,227 @@
+#include "pipeline/replay.h"
+
+#include <algorithm>
+#include <chrono>
+#include <deque>
+#include <future>
+#include <memory>
+#include <mutex>
+
+#include "common/errors.h"
+#include "common/time_format.h"
+#include "perception/floor/image_io.h"
+#include "perception/lidar/cloud_io.h"
+
+namespace cleanmap::pipeline {
+namespace {
+
+using SteadyClock = std::chrono::steady_clock;
+
+// Frames, rate and time left; on a terminal one line redrawn, otherwise a line per 10 %.
+class Progress {
+ public:
+  Progress(std::ostream& out, bool bar, std::string name, size_t total)
+      : out_(out), bar_(bar), name_(std::move(name)), total_(std::max<size_t>(1, total)) {}
+
+  void Update(size_t frames_done) {
+    const double done = static_cast<double>(frames_done), total = static_cast<double>(total_);
+    const auto now = SteadyClock::now();
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double rate = elapsed > 0 ? done / elapsed : 0.0;
+    const double eta = rate > 0 ? (total - done) / rate : 0.0;
+    if (bar_) {
+      if (frames_done != total_ && now - last_ < std::chrono::milliseconds(200)) return;
+      last_ = now;
+      const int filled = static_cast<int>(30.0 * done / total);
+      out_ << "\r" << name_ << " [" << std::string(filled, '#') << std::string(30 - filled, '.')
+           << "] " << frames_done << "/" << total_ << " frames " << static_cast<int>(rate)
+           << "/s ETA " << static_cast<int>(eta) << " s   " << (frames_done == total_ ? "\n" : "")
+           << std::flush;
+      return;
+    }
+    const int decile = static_cast<int>(10.0 * done / total);
+    if (decile == last_decile_ && frames_done != total_) return;
+    last_decile_ = decile;
+    out_ << name_ << ": " << frames_done << "/" << total_ << " frames, " << static_cast<int>(rate)
+         << " frames/s, ETA " << static_cast<int>(eta) << " s\n";
+  }
+
+ private:
+  std::ostream& out_;
+  bool bar_;
+  std::string name_;
+  size_t total_;
+  SteadyClock::time_point start_ = SteadyClock::now(), last_{};
+  int last_decile_ = -1;
+};
+
+std::vector<maps::Pose> PosesUntil(const missionlog::MissionLog& log, double until) {
+  std::vector<maps::Pose> poses;
+  for (const auto& p : log.poses) {
+    if (p.t <= until) poses.push_back(p);
+  }
+  std::sort(poses.begin(), poses.end(),
+            [](const maps::Pose& a, const maps::Pose& b) { return a.t < b.t; });
+  if (poses.empty()) throw InvalidInput(log.dir.string() + ": no robot poses before --until");
+  return poses;
+}
+
+// One recorded frame of any sensor.
+struct FrameRef {
+  double t;
+  const missionlog::LidarFrameRef* lidar = nullptr;
+  const missionlog::FloorFrameRef* floor = nullptr;
+  const missionlog::Scan2dRef* scan = nullptr;
+};
+
+std::vector<FrameRef> FramesInTimeOrder(const missionlog::MissionLog& log, double until,
+                                        int max_frames) {
+  std::vector<FrameRef> frames;
+  for (const auto& f : log.lidar) {
+    if (f.t <= until) frames.push_back({f.t, &f, nullptr, nullptr});
+  }
+  for (const auto& f : log.floor) {
+    if (f.t <= until) frames.push_back({f.t, nullptr, &f, nullptr});
+  }
+  for (const auto& f : log.scans) {
+    if (f.t <= until) frames.push_back({f.t, nullptr, nullptr, &f});
+  }
+  std::stable_sort(frames.begin(), frames.end(),
+                   [](const FrameRef& a, const FrameRef& b) { return a.t < b.t; });
+  if (static_cast<int>(frames.size()) > max_frames) frames.resize(static_cast<size_t>(max_frames));
+  return frames;
+}
+
+// What one frame became, whichever sensor it came from.
+struct Perceived {
+  std::optional<PerceivedLidarFrame> lidar;
+  std::optional<PerceivedScan> scan;
+  std::optional<PerceivedFloorFrame> floor;
+};
+
+// Reads, decodes and perceives the frames of one log on worker threads.
+class Perceiver {
+ public:
+  Perceiver(FrameIngest& ingest, const missionlog::MissionLog& log,
+            const perception::FloorPipelineConfig& floor, std::vector<maps::Pose> poses)
+      : ingest_(ingest), log_(log), floor_(floor), poses_(std::move(poses)) {
+    if (!log.scans.empty()) scans_ = std::make_unique<missionlog::Scan2dReader>(log);
+  }
+
+  std::future<Perceived> Launch(const FrameRef& frame) {
+    return std::async(std::launch::async, [this, frame] { return Perceive(frame); });
+  }
+
+ private:
+  Perceived Perceive(const FrameRef& frame) {
+    const geometry::Pose2D pose = PoseAt(poses_, frame.t);
+    Perceived out;
+    if (frame.lidar) {
+      auto cloud = perception::ReadCloudFile((log_.dir / "lidar" / frame.lidar->file).string());
+      out.lidar = ingest_.PerceiveLidar(frame.t, pose, std::move(cloud), log_.info.lidar_mount);
+    } else if (frame.scan) {
+      perception::LaserScan scan;
+      {
+        std::lock_guard lock(scans_mutex_);  // one file, read by offset
+        scan = scans_->Read(*frame.scan);
+      }
+      out.scan = ingest_.PerceiveScan(frame.t, pose, scan, *log_.info.laser_mount);
+    } else {
+      perception::FloorFrame f;
+      const auto color = (log_.dir / "floor" / frame.floor->color).string();
+      const auto depth = (log_.dir / "floor" / frame.floor->depth).string();
+      f.color = perception::DecodeColor(perception::ReadFileBytes(color), color);
+      f.depth = perception::DecodeDepth(perception::ReadFileBytes(depth), depth);
+      f.pose = pose;
+      out.floor = FrameIngest::PerceiveFloor(frame.t, f, floor_);
+    }
+    return out;
+  }
+
+  FrameIngest& ingest_;
+  const missionlog::MissionLog& log_;
+  perception::FloorPipelineConfig floor_;
+  std::vector<maps::Pose> poses_;
+  std::mutex scans_mutex_;
+  std::unique_ptr<missionlog::Scan2dReader> scans_;
+};
+
+void Apply(FrameIngest& ingest, const std::string& mission, const Perceived& frame,
+           ReplayStats* stats) {
+  if (frame.lidar) {
+    ingest.ApplyLidar(mission, *frame.lidar);
+    ++stats->lidar_frames;
+    stats->detections += static_cast<int>(frame.lidar->people.size());
+  } else if (frame.scan) {
+    ingest.ApplyScan(mission, *frame.scan);
+    ++stats->laser_scans;
+    stats->leg_detections += static_cast<int>(frame.scan->detections.size());
+  } else {
+    ingest.ApplyFloor(mission, *frame.floor);
+    ++stats->floor_frames;
+    stats->dirt_observations += static_cast<int>(frame.floor->result.cells.size());
+    stats->floor_objects += static_cast<int>(frame.floor->result.objects.size());
+  }
+}
+
+}  // namespace
+
+geometry::Pose2D PoseAt(std::span<const maps::Pose> poses, double t) {
+  const auto it = std::lower_bound(poses.begin(), poses.end(), t,
+                                   [](const maps::Pose& p, double v) { return p.t < v; });
+  if (it == poses.begin()) return {it->x, it->y, it->yaw};
+  if (it == poses.end()) return {poses.back().x, poses.back().y, poses.back().yaw};
+  const auto& a = *(it - 1);
+  const auto& b = *it;
+  return geometry::InterpolatePose({a.x, a.y, a.yaw}, a.t, {b.x, b.y, b.yaw}, b.t, t);
+}
+
+MissionReplayer::MissionReplayer(mapstore::MapStore& store, const PipelineConfig& config)
+    : store_(store), writer_(store), ingest_(store, writer_, config) {}
+
+ReplayStats MissionReplayer::Replay(const missionlog::MissionLog& log, const ReplayOptions& options,
+                                    std::ostream& progress_out, bool progress_bar) {
+  const auto started = SteadyClock::now();
+  const missionlog::MissionLogInfo& info = log.info;
+  ReplayStats stats;
+  stats.mission = info.mission_id;
+  if (!store_.FindSite(info.site.id)) store_.CreateSite(info.site);
+  const double until = options.until.value_or(info.end_t);
+  const std::vector<maps::Pose> poses = PosesUntil(log, until);
+  const std::vector<FrameRef> frames =
+      FramesInTimeOrder(log, until, options.max_frames.value_or(1 << 30));
+
+  writer_.Begin({info.mission_id, info.site.id, info.robot, info.start_t, std::nullopt, false});
+  ingest_.AddPoses(info.mission_id, poses);
+  Perceiver perceiver(ingest_, log,
+                      ingest_.FloorConfig(info.mission_id, info.floor_intrinsics, info.floor_mount),
+                      poses);
+  std::deque<std::future<Perceived>> ahead;
+  size_t launched = 0;
+  Progress progress(progress_out, progress_bar, info.mission_id, frames.size());
+  for (size_t done = 0; done < frames.size(); ++done) {
+    while (launched < frames.size() &&
+           ahead.size() < static_cast<size_t>(std::max(1, options.lookahead_frames))) {
+      ahead.push_back(perceiver.Launch(frames[launched++]));
+    }
+    std::future<Perceived> next = std::move(ahead.front());
+    ahead.pop_front();
+    try {
+      Apply(ingest_, info.mission_id, next.get(), &stats);
+    } catch (const InvalidInput& e) {
+      // A corrupt frame is reported and skipped; the mission goes on.
+      ++stats.skipped_frames;
+      stats.problems.push_back(FormatRfc3339(frames[done].t) + ": " + e.what());
+      progress_out << (progress_bar ? "\n" : "") << info.mission_id
+                   << ": skipped a frame: " << e.what() << "\n";
+    }
+    progress.Update(done + 1);
+  }
+  const double end_t = std::min(until, info.end_t);
+  stats.tracks = static_cast<int>(ingest_.EndMission(info.mission_id, end_t).size());
+  stats.mission_seconds = end_t - info.start_t;
+  stats.wall_seconds = std::chrono::duration<double>(SteadyClock::now() - started).count();
+  return stats;
+}
+
+}  // namespace cleanmap::pipeline

@@ -1,0 +1,208 @@
+#include "planning/cell_presence_layers.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "common/errors.h"
+#include "maps/time_slots.h"
+#include "mapstore/limits.h"
+
+namespace cleanmap::planning {
+namespace {
+
+const maps::Tile kZeroTile{};
+
+constexpr geometry::TileIndex kAllTilesMin{std::numeric_limits<int32_t>::min(),
+                                           std::numeric_limits<int32_t>::min()};
+constexpr geometry::TileIndex kAllTilesMax{std::numeric_limits<int32_t>::max(),
+                                           std::numeric_limits<int32_t>::max()};
+
+const maps::Tile& TileOr(const maps::TiledLayer* layer, geometry::TileIndex t) {
+  if (layer == nullptr) return kZeroTile;
+  const maps::Tile* tile = layer->FindTile(t);
+  return tile ? *tile : kZeroTile;
+}
+
+// Weighted error sums of one model over held-out samples.
+struct ErrorSums {
+  double abs = 0.0, squared = 0.0, weight = 0.0;
+  size_t samples = 0;
+  void Add(double predicted, double actual, double w) {
+    const double d = predicted - actual;
+    abs += w * std::abs(d);
+    squared += w * d * d;
+    weight += w;
+    ++samples;
+  }
+  PredictionError Result() const {
+    PredictionError e;
+    e.samples = samples;
+    if (weight > 0) {
+      e.mae = abs / weight;
+      e.rmse = std::sqrt(squared / weight);
+    }
+    return e;
+  }
+};
+
+}  // namespace
+
+std::map<geometry::TileIndex, CellSpectrumTile> CellPresenceLayers::BuildCellSpectra(
+    const std::string& site_id, const CellPresenceConfig& config) {
+  const maps::Site site = store_.GetSite(site_id);
+  // The free function of cell_presence.h over the slot aggregates.
+  return planning::BuildCellSpectra(
+      store_.ReadSlotLayers(site_id, maps::StoredLayer::kPersonSeconds, kAllTilesMin, kAllTilesMax),
+      store_.ReadSlotLayers(site_id, maps::StoredLayer::kObservedSeconds, kAllTilesMin,
+                            kAllTilesMax),
+      site.slot_minutes, config);
+}
+
+std::shared_ptr<const std::map<geometry::TileIndex, CellSpectrumTile>>
+CellPresenceLayers::SpectraOf(const std::string& site_id) {
+  const int64_t version = store_.DataVersion(site_id);  // first: a later change only makes us older
+  std::lock_guard lock(mutex_);
+  Built& built = built_[site_id];
+  if (built.data_version != version || !built.spectra) {
+    built.spectra = std::make_shared<const std::map<geometry::TileIndex, CellSpectrumTile>>(
+        BuildCellSpectra(site_id, CellPresenceConfig{}));
+    built.data_version = version;
+  }
+  return built.spectra;
+}
+
+maps::TiledLayer CellPresenceLayers::Predict(const std::string& site_id, double at,
+                                             maps::CellPresenceModel model) {
+  const maps::Site site = store_.GetSite(site_id);
+  if (!mapstore::ValidInstant(at)) throw InvalidInput("the instant must be in 1970-9999");
+  const maps::SlotScheme slots(site.timezone, site.slot_minutes);
+  const int slot = slots.SlotAt(at);
+  const maps::TiledLayer person_seconds =
+      store_.ReadSlotLayer(site.id, maps::StoredLayer::kPersonSeconds, slot);
+  const maps::TiledLayer observed =
+      store_.ReadSlotLayer(site.id, maps::StoredLayer::kObservedSeconds, slot);
+  maps::TiledLayer out(std::numeric_limits<double>::quiet_NaN());
+  auto histogram_at = [&](geometry::TileIndex t, size_t o) {
+    const maps::Tile* obs = observed.FindTile(t);
+    if (obs == nullptr || !((*obs)[o] > 0)) return std::numeric_limits<double>::quiet_NaN();
+    return TileOr(&person_seconds, t)[o] / (*obs)[o];
+  };
+  if (model == maps::CellPresenceModel::kHistogram) {
+    for (const auto& [t, tile] : observed.tiles()) {
+      maps::Tile& cells = out.MutableTile(t);
+      for (size_t o = 0; o < geometry::kCellsPerTile; ++o) cells[o] = histogram_at(t, o);
+    }
+    return out;
+  }
+  const double tow = slots.LocalSecondsOfWeek(at);
+  const CellPresenceConfig config;
+  const auto spectra = SpectraOf(site.id);
+  for (const auto& [t, spectrum] : *spectra) {
+    maps::Tile& cells = out.MutableTile(t);
+    const maps::Tile& watched = TileOr(&observed, t);
+    for (int offset = 0; offset < geometry::kCellsPerTile; ++offset) {
+      const auto predicted = spectrum.Predict(offset, tow);
+      if (!predicted) continue;
+      const auto o = static_cast<size_t>(offset);
+      const bool fremen =
+          model == maps::CellPresenceModel::kFremen || watched[o] < config.min_histogram_seconds;
+      cells[o] = fremen ? *predicted : histogram_at(t, o);
+    }
+  }
+  return out;
+}
+
+CellPresenceEvaluation CellPresenceLayers::Evaluate(const std::string& site_id, double holdout_from,
+                                                    const CellPresenceConfig& config) {
+  const maps::Site site = store_.GetSite(site_id);
+  std::map<std::string, bool> held_out;  // mission id -> started from holdout_from on
+  for (const maps::Mission& m : store_.ListMissions(site_id)) {
+    if (m.start_t) held_out[m.id] = *m.start_t >= holdout_from;
+  }
+  const auto person_seconds = store_.ReadMissionSlotLayers(
+      site_id, maps::StoredLayer::kPersonSeconds, kAllTilesMin, kAllTilesMax);
+  const auto observed = store_.ReadMissionSlotLayers(site_id, maps::StoredLayer::kObservedSeconds,
+                                                     kAllTilesMin, kAllTilesMax);
+  auto person_seconds_of = [&](const std::pair<std::string, int>& key) -> const maps::TiledLayer* {
+    const auto it = person_seconds.find(key);
+    return it == person_seconds.end() ? nullptr : &it->second;
+  };
+
+  // The training missions' slot aggregates, as the store would hold them.
+  std::map<int, maps::TiledLayer> train_ps, train_obs;
+  for (const auto& [key, layer] : observed) {
+    const auto when = held_out.find(key.first);
+    if (when == held_out.end() || when->second) continue;
+    train_obs[key.second].Add(layer);
+    if (const maps::TiledLayer* ps = person_seconds_of(key)) train_ps[key.second].Add(*ps);
+  }
+  const std::map<geometry::TileIndex, CellSpectrumTile> spectra =
+      planning::BuildCellSpectra(train_ps, train_obs, site.slot_minutes, config);
+
+  CellPresenceEvaluation result;
+  ErrorSums static_mean, hist, fremen, best;
+  size_t fremen_chosen = 0;
+  double order_sum = 0.0;
+  for (const auto& [key, layer] : observed) {
+    const auto when = held_out.find(key.first);
+    if (when == held_out.end() || !when->second) continue;
+    const int slot = key.second;
+    const double tow = SlotCentreOfWeek(slot, site.slot_minutes);
+    const auto slot_ps = train_ps.find(slot);
+    const auto slot_obs = train_obs.find(slot);
+    for (const auto& [t, obs_tile] : layer.tiles()) {
+      const maps::Tile& ps_tile = TileOr(person_seconds_of(key), t);
+      const auto cells = spectra.find(t);
+      const maps::Tile& train_ps_tile =
+          TileOr(slot_ps == train_ps.end() ? nullptr : &slot_ps->second, t);
+      const maps::Tile& train_obs_tile =
+          TileOr(slot_obs == train_obs.end() ? nullptr : &slot_obs->second, t);
+      for (int offset = 0; offset < geometry::kCellsPerTile; ++offset) {
+        const auto o = static_cast<size_t>(offset);
+        const double w = obs_tile[o];
+        if (!(w > 0)) continue;
+        if (cells == spectra.end() || !cells->second.Observed(offset)) {
+          ++result.unscored_cells;
+          continue;
+        }
+        const CellSpectrumTile& cell = cells->second;
+        const double actual = ps_tile[o] / w;
+        const double mean = cell.Mean(offset);
+        // The plain histogram: the slot's mean, or the cell's mean where the slot was never seen.
+        const double h = train_obs_tile[o] > 0 ? train_ps_tile[o] / train_obs_tile[o] : mean;
+        const double f = *cell.Predict(offset, tow);
+        const bool use_fremen = train_obs_tile[o] < config.min_histogram_seconds;
+        static_mean.Add(mean, actual, w);
+        hist.Add(h, actual, w);
+        fremen.Add(f, actual, w);
+        best.Add(use_fremen ? f : h, actual, w);
+        if (use_fremen) ++fremen_chosen;
+        order_sum += cell.BestOrder(offset);
+        ++result.scored_cells;
+      }
+    }
+  }
+  result.static_mean = static_mean.Result();
+  result.histogram = hist.Result();
+  result.fremen = fremen.Result();
+  result.best = best.Result();
+  if (result.scored_cells > 0) {
+    const auto n = static_cast<double>(result.scored_cells);
+    result.fremen_chosen_share = static_cast<double>(fremen_chosen) / n;
+    result.mean_order = order_sum / n;
+  }
+  return result;
+}
+
+maps::TiledLayer CellPresenceLayers::Query(const std::string& site_id, maps::LayerName layer,
+                                           const mapstore::LayerSelector& which) {
+  const mapstore::AtInstant* instant = which.instant();
+  if (instant == nullptr) return store_.QueryLayer(site_id, layer, which);
+  if (layer != maps::LayerName::kPresence) {
+    throw InvalidInput("only the presence layer is predicted for an instant");
+  }
+  return Predict(site_id, instant->t, instant->model);
+}
+
+}  // namespace cleanmap::planning

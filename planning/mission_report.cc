@@ -1,0 +1,194 @@
+#include "planning/mission_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "geometry/grid_geometry.h"
+#include "maps/zone_cells.h"
+
+namespace cleanmap::planning {
+namespace {
+
+// Cells whose centre lies within half the deck width of the robot's path.
+maps::TiledLayer SweptCells(const std::vector<maps::Pose>& poses, const geometry::GridGeometry& g,
+                            const MissionReportConfig& c, double* path_length) {
+  maps::TiledLayer swept(std::numeric_limits<double>::quiet_NaN());
+  const double r = c.deck_width_m / 2, s = g.cell_size();
+  auto stamp = [&](double x, double y) {
+    for (int32_t j = static_cast<int32_t>(std::floor((y - r) / s));
+         j <= static_cast<int32_t>(std::floor((y + r) / s)); ++j) {
+      for (int32_t i = static_cast<int32_t>(std::floor((x - r) / s));
+           i <= static_cast<int32_t>(std::floor((x + r) / s)); ++i) {
+        const geometry::Position centre = g.CellCentre({i, j});
+        if (std::hypot(centre.x - x, centre.y - y) <= r) swept.At({i, j}) = 1.0;
+      }
+    }
+  };
+  *path_length = 0;
+  for (size_t k = 0; k < poses.size(); ++k) {
+    stamp(poses[k].x, poses[k].y);
+    if (k == 0 || poses[k].t - poses[k - 1].t > c.max_pose_gap_s) continue;
+    const double dx = poses[k].x - poses[k - 1].x, dy = poses[k].y - poses[k - 1].y;
+    const double length = std::hypot(dx, dy);
+    *path_length += length;
+    const int steps = static_cast<int>(std::ceil(length / (s / 2)));
+    for (int n = 1; n < steps; ++n) {
+      stamp(poses[k - 1].x + dx * n / steps, poses[k - 1].y + dy * n / steps);
+    }
+  }
+  return swept;
+}
+
+int CountKnown(const maps::TiledLayer& layer) {
+  int n = 0;
+  for (const auto& [t, tile] : layer.tiles()) {
+    for (double v : tile) n += !std::isnan(v);
+  }
+  return n;
+}
+
+// 4-connected components of dirty cells.
+std::vector<DirtSpot> DirtSpots(const maps::TiledLayer& state, const maps::TiledLayer& score,
+                                const geometry::GridGeometry& g) {
+  std::vector<DirtSpot> spots;
+  std::map<geometry::CellIndex, bool> seen;
+  for (const auto& [t, tile] : state.tiles()) {
+    for (int k = 0; k < geometry::kCellsPerTile; ++k) {
+      if (tile[static_cast<size_t>(k)] != 1.0) continue;
+      const geometry::CellIndex start{t.ti * geometry::kTileCells + k % geometry::kTileCells,
+                                      t.tj * geometry::kTileCells + k / geometry::kTileCells};
+      if (seen.count(start)) continue;
+      DirtSpot spot;
+      std::vector<geometry::CellIndex> stack = {start};
+      seen[start] = true;
+      double sx = 0, sy = 0, ss = 0;
+      while (!stack.empty()) {
+        const geometry::CellIndex c = stack.back();
+        stack.pop_back();
+        const geometry::Position p = g.CellCentre(c);
+        sx += p.x;
+        sy += p.y;
+        const double v = score.Get(c);
+        ss += std::isnan(v) ? 0 : v;
+        ++spot.cells;
+        for (const geometry::CellIndex n :
+             {geometry::CellIndex{c.i + 1, c.j}, geometry::CellIndex{c.i - 1, c.j},
+              geometry::CellIndex{c.i, c.j + 1}, geometry::CellIndex{c.i, c.j - 1}}) {
+          if (state.Get(n) == 1.0 && !seen.count(n)) {
+            seen[n] = true;
+            stack.push_back(n);
+          }
+        }
+      }
+      spot.x = sx / spot.cells;
+      spot.y = sy / spot.cells;
+      spot.score = ss / spot.cells;
+      spot.area_m2 = spot.cells * g.cell_size() * g.cell_size();
+      spots.push_back(spot);
+    }
+  }
+  std::sort(spots.begin(), spots.end(),
+            [](const DirtSpot& a, const DirtSpot& b) { return a.area_m2 > b.area_m2; });
+  return spots;
+}
+
+std::vector<ObjectMet> MergeSightings(std::vector<maps::FloorObjectSighting> sightings,
+                                      double merge) {
+  std::sort(sightings.begin(), sightings.end(),
+            [](const maps::FloorObjectSighting& a, const maps::FloorObjectSighting& b) {
+              return a.t < b.t;
+            });
+  std::vector<ObjectMet> objects;
+  for (const auto& s : sightings) {
+    ObjectMet* near = nullptr;
+    for (auto& o : objects) {
+      if (std::hypot(o.x - s.x, o.y - s.y) <= merge) near = &o;
+    }
+    if (!near) {
+      objects.push_back({s.x, s.y, s.width, s.length, s.height, 1, s.t});
+      continue;
+    }
+    near->x = (near->x * near->sightings + s.x) / (near->sightings + 1);
+    near->y = (near->y * near->sightings + s.y) / (near->sightings + 1);
+    if (s.width * s.length > near->width * near->length) {
+      near->width = s.width;
+      near->length = s.length;
+    }
+    near->height = std::max(near->height, s.height);
+    ++near->sightings;
+  }
+  return objects;
+}
+
+// People met and the closest any came to the robot (track points against the robot's pose at
+// the same time).
+void PeopleMet(const std::vector<maps::Track>& tracks, const std::vector<maps::Pose>& poses,
+               MissionReport* report) {
+  report->people_met = static_cast<int>(tracks.size());
+  double closest = std::numeric_limits<double>::infinity();
+  for (const auto& track : tracks) {
+    for (const auto& p : track.points) {
+      const auto it = std::lower_bound(poses.begin(), poses.end(), p.t,
+                                       [](const maps::Pose& q, double v) { return q.t < v; });
+      if (it == poses.end() && poses.empty()) break;
+      const maps::Pose& robot = it == poses.end() ? poses.back() : *it;
+      closest = std::min(closest, std::hypot(p.x - robot.x, p.y - robot.y));
+    }
+  }
+  if (std::isfinite(closest)) report->closest_approach_m = closest;
+}
+
+}  // namespace
+
+MissionReport BuildMissionReport(mapstore::MapStore& store, const std::string& mission_id,
+                                 const MissionReportConfig& config) {
+  MissionReport r;
+  r.summary = store.GetMissionSummary(mission_id);  // NotFound for an unknown mission
+  const maps::Mission& m = r.summary.mission;
+  const maps::Site site = store.GetSite(m.site_id);
+  const geometry::GridGeometry g(site.cell_size);
+  if (m.start_t && m.end_t) r.duration_s = *m.end_t - *m.start_t;
+  const std::vector<maps::Pose> poses = store.ReadMissionPoses(mission_id);
+  r.coverage = SweptCells(poses, g, config, &r.path_length_m);
+  r.covered_m2 = CountKnown(r.coverage) * site.cell_size * site.cell_size;
+  for (const maps::Zone& zone : store.ListZones(m.site_id)) {
+    ZoneCoverage z{zone.name, 0, 0, 0};
+    const auto cells = maps::ZoneCells(zone.polygon, g);
+    int covered = 0;
+    for (const auto& c : cells) covered += !std::isnan(r.coverage.Get(c));
+    const double cell_area = site.cell_size * site.cell_size;
+    z.area_m2 = static_cast<double>(cells.size()) * cell_area;
+    z.covered_m2 = covered * cell_area;
+    z.missed_m2 = z.area_m2 - z.covered_m2;
+    r.zones.push_back(z);
+  }
+  r.dirt_spots = DirtSpots(store.ReadMissionLayer(mission_id, maps::StoredLayer::kDirtState),
+                           store.ReadMissionLayer(mission_id, maps::StoredLayer::kDirtScore), g);
+  r.objects = MergeSightings(store.ReadFloorObjects(mission_id), config.object_merge_m);
+  PeopleMet(store.ReadMissionTracks(mission_id), poses, &r);
+  // The site's last 30 days up to this mission's end.
+  const double end = m.end_t.value_or(m.start_t.value_or(0));
+  for (const maps::Mission& other : store.ListMissions(m.site_id)) {
+    const double other_end = other.end_t.value_or(other.start_t.value_or(0));
+    if (!other.ended || other_end > end || other_end < end - config.rolling_days * 86400) continue;
+    ++r.rolling.missions;
+    if (other.id == mission_id) {
+      r.rolling.covered_m2 += r.covered_m2;
+      r.rolling.dirt_spots += static_cast<int>(r.dirt_spots.size());
+      r.rolling.people_met += r.people_met;
+      continue;
+    }
+    double length = 0;
+    const maps::TiledLayer swept = SweptCells(store.ReadMissionPoses(other.id), g, config, &length);
+    r.rolling.covered_m2 += CountKnown(swept) * site.cell_size * site.cell_size;
+    r.rolling.dirt_spots += static_cast<int>(
+        DirtSpots(store.ReadMissionLayer(other.id, maps::StoredLayer::kDirtState),
+                  store.ReadMissionLayer(other.id, maps::StoredLayer::kDirtScore), g)
+            .size());
+    r.rolling.people_met += static_cast<int>(store.ReadMissionTracks(other.id).size());
+  }
+  return r;
+}
+
+}  // namespace cleanmap::planning

@@ -1,0 +1,403 @@
+#include "sim/mission_simulator.h"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <random>
+#include <sstream>
+
+#include "common/errors.h"
+#include "common/time_format.h"
+#include "maps/local_time.h"
+#include "missionlog/mission_log.h"
+#include "perception/floor/image_io.h"
+#include "perception/laser/scan_csv.h"
+#include "sim/crowd.h"
+#include "sim/floor_render.h"
+#include "sim/laser_sim.h"
+#include "sim/lidar_sim.h"
+
+namespace cleanmap::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+// `hour` hours after local midnight of `day` (hours beyond 24 run into the following days).
+double LocalToUtc(const std::string& timezone, const std::string& day, double hour) {
+  const auto date = maps::ParseLocalDate(day);
+  if (!date) throw InvalidInput("--start must be a valid date YYYY-MM-DD, got '" + day + "'");
+  return maps::LocalToUtc(timezone, *date, std::round(hour * 3600));
+}
+
+double RouteLength(const std::vector<Eigen::Vector2d>& route) {
+  double total = 0;
+  for (size_t k = 0; k < route.size(); ++k) {
+    total += (route[(k + 1) % route.size()] - route[k]).norm();
+  }
+  return total;
+}
+
+// The robot's pose at distance s along the closed route, facing along it.
+geometry::Pose2D RouteAt(const std::vector<Eigen::Vector2d>& route, double s) {
+  s = std::fmod(s, RouteLength(route));
+  for (size_t k = 0; k < route.size(); ++k) {
+    const Eigen::Vector2d a = route[k], b = route[(k + 1) % route.size()];
+    const double length = (b - a).norm();
+    if (s <= length || k + 1 == route.size()) {
+      const Eigen::Vector2d p = a + (b - a) * (length > 0 ? s / length : 0.0);
+      return {p.x(), p.y(), std::atan2(b.y() - a.y(), b.x() - a.x())};
+    }
+    s -= length;
+  }
+  return {route[0].x(), route[0].y(), 0.0};
+}
+
+// 2026-12-07T06:00:00Z -> 20261207T060000Z: a mission id part that sorts by time.
+std::string CompactTime(double t) {
+  std::string compact;
+  for (char ch : FormatRfc3339(std::floor(t))) {
+    if (ch != '-' && ch != ':') compact += ch;
+  }
+  return compact;
+}
+
+std::string Numbered(int k, const char* suffix) {
+  std::ostringstream s;
+  s << std::setw(6) << std::setfill('0') << k << suffix;
+  return s.str();
+}
+
+// The robot's sensors: where they sit and what the floor camera sees with.
+struct Rig {
+  geometry::Extrinsics lidar_mount, laser_mount;
+  FloorSceneConfig floor;
+};
+
+Rig MakeRig(const SimulationConfig& c) {
+  Rig rig;
+  rig.lidar_mount.translation = {0.2, 0.0, 1.1};
+  rig.laser_mount.translation = {0.45, 0.0, 0.15};  // on the front bumper, at leg height
+  rig.floor.camera.intrinsics = {525.0 * c.floor_width / 640.0, 525.0 * c.floor_width / 640.0,
+                                 (c.floor_width - 1) / 2.0, (c.floor_width * 3 / 4 - 1) / 2.0};
+  rig.floor.width = c.floor_width;
+  rig.floor.height = c.floor_width * 3 / 4;
+  rig.floor.sag_m = 0.0;  // a flat site floor (the tests cover curved ones)
+  rig.floor.highlight.reset();
+  return rig;
+}
+
+struct Spill {
+  FloorBlob blob;
+  double x, y, r, t_appear, t_cleaned;
+};
+
+// Things left on the floor beside the route (a bag, a box, a bottle on its side) that someone
+// picks up after a while.
+struct LostObject {
+  FloorBox box;
+  double t_appear, t_removed;
+};
+
+// What one mission meets besides people, strewn along the stretch of the loop it covers so the
+// mission has something to find.
+struct Scenario {
+  double start_s = 0;  // where on its loop the robot starts
+  std::vector<Spill> spills;
+  std::vector<LostObject> objects;
+};
+
+// Spills near the cleaning route, where the floor camera will see them: most were there before
+// the mission, some happen during it. The robot scrubs a spill away when its squeegee passes
+// over it after it appeared.
+Spill MakeSpill(const geometry::Pose2D& at, double t0, double t1,
+                std::uniform_real_distribution<double>& unit, std::mt19937& rng) {
+  const double ahead = 1.0, side = 0.3 * (2 * unit(rng) - 1);
+  const double x = at.x + ahead * std::cos(at.yaw) - side * std::sin(at.yaw);
+  const double y = at.y + ahead * std::sin(at.yaw) + side * std::cos(at.yaw);
+  const double r = 0.05 + 0.05 * unit(rng);
+  const double appear = unit(rng) < 0.7 ? t0 - 3600 * unit(rng) : t0 + (t1 - t0) * unit(rng);
+  return {{{{x, y, r}, {x + 0.6 * r, y + 0.4 * r, 0.7 * r}}, {105, 68, 32}},
+          x,
+          y,
+          1.3 * r,
+          appear,
+          std::numeric_limits<double>::infinity()};
+}
+
+LostObject MakeLostObject(const geometry::Pose2D& at, double t0, double t1,
+                          std::uniform_real_distribution<double>& unit, std::mt19937& rng) {
+  // Beside the robot's path (its body is 0.7 m wide), inside the floor camera's view.
+  const double side = (unit(rng) < 0.5 ? -1 : 1) * (0.45 + 0.1 * unit(rng));
+  const double x = at.x + 1.0 * std::cos(at.yaw) - side * std::sin(at.yaw);
+  const double y = at.y + 1.0 * std::sin(at.yaw) + side * std::cos(at.yaw);
+  const double w = 0.08 + 0.17 * unit(rng), l = 0.08 + 0.17 * unit(rng);
+  const double h = 0.03 + 0.22 * unit(rng);
+  const double appear = t0 - 600 + (t1 - t0 + 600) * unit(rng);
+  return {{x - w / 2, y - l / 2, x + w / 2, y + l / 2, h}, appear, appear + 120 + 900 * unit(rng)};
+}
+
+Scenario MakeScenario(const SimulationConfig& c, const SiteLayout& layout, double t0, double t1,
+                      std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Scenario s;
+  s.start_s = RouteLength(layout.robot_route) * unit(rng);
+  const double covered = std::min(RouteLength(layout.robot_route), c.robot_speed * (t1 - t0));
+  for (int k = 0; k < c.spills_per_mission; ++k) {
+    const auto at = RouteAt(layout.robot_route, s.start_s + covered * unit(rng));
+    s.spills.push_back(MakeSpill(at, t0, t1, unit, rng));
+  }
+  for (int k = 0; k < c.objects_per_mission; ++k) {
+    const auto at = RouteAt(layout.robot_route, s.start_s + covered * unit(rng));
+    s.objects.push_back(MakeLostObject(at, t0, t1, unit, rng));
+  }
+  return s;
+}
+
+// truth/walls.csv and truth/people.csv.
+void WriteStructureAndPeople(const fs::path& dir, const SiteLayout& layout,
+                             const std::vector<PersonTrack>& people, double t0, double t1) {
+  std::ofstream walls(dir / "truth" / "walls.csv");
+  walls << "min_x,min_y,max_x,max_y,height\n";
+  for (const auto& b : layout.boxes) {
+    walls << b.min.x() << "," << b.min.y() << "," << b.max.x() << "," << b.max.y() << ","
+          << b.max.z() << "\n";
+  }
+  std::ofstream truth(dir / "truth" / "people.csv");
+  truth.precision(12);
+  truth << "track_id,t,x,y,carrying\n";
+  for (const auto& p : people) {
+    for (const auto& q : p.points) {
+      if (q.t >= t0 && q.t <= t1) {
+        truth << p.id << "," << q.t << "," << q.x << "," << q.y << "," << ToString(p.carrying)
+              << "\n";
+      }
+    }
+  }
+}
+
+// truth/dirt.csv and truth/floor_objects.csv, once the mission has scrubbed what it passed.
+void WriteScenarioTruth(const fs::path& dir, const Scenario& s, double t1) {
+  std::ofstream dirt(dir / "truth" / "dirt.csv");
+  dirt.precision(12);
+  dirt << "x,y,radius,t_appear,t_cleaned\n";
+  for (const auto& spill : s.spills) {
+    dirt << spill.x << "," << spill.y << "," << spill.r << "," << spill.t_appear << ","
+         << (std::isfinite(spill.t_cleaned) ? spill.t_cleaned : t1 + 1) << "\n";
+  }
+  std::ofstream lost(dir / "truth" / "floor_objects.csv");
+  lost.precision(12);
+  lost << "min_x,min_y,max_x,max_y,height,t_appear,t_removed\n";
+  for (const auto& o : s.objects) {
+    lost << o.box.x0 << "," << o.box.y0 << "," << o.box.x1 << "," << o.box.y1 << "," << o.box.height
+         << "," << o.t_appear << "," << o.t_removed << "\n";
+  }
+}
+
+// Writes the sensor streams of one mission log as the robot drives.
+class SensorRecorder {
+ public:
+  SensorRecorder(const fs::path& dir, const SimulationConfig& c, const Rig& rig)
+      : dir_(dir), c_(c), rig_(rig), floor_(rig.floor) {
+    Open(poses_, dir / "poses.csv", "t,x,y,yaw\n");
+    Open(lidar_index_, dir / "lidar" / "index.csv", "t,file\n");
+    Open(floor_index_, dir / "floor" / "index.csv", "t,color,depth\n");
+    if (c.scan2d_hz > 0) {
+      scans_.open(dir / "scan2d.csv");
+      scans_ << "# 2D laser at leg height (mission.json laser2d.mount); "
+                "perception/laser/scan_csv.h\n"
+                "# stamp_sec,stamp_nsec,frame_id,angle_min,angle_max,angle_increment,"
+                "time_increment,scan_time,range_min,range_max,n_ranges,ranges...\n";
+    }
+  }
+
+  void Pose(double t, const geometry::Pose2D& pose) {
+    poses_ << t << "," << pose.x << "," << pose.y << "," << pose.yaw << "\n";
+  }
+
+  void Lidar(double t, const geometry::Pose2D& pose, const World& world) {
+    Vlp16Config vlp;
+    vlp.azimuth_step_deg = c_.azimuth_step_deg;
+    const auto cloud = RenderVlp16(world, geometry::MapFromSensor(pose, rig_.lidar_mount), vlp,
+                                   c_.seed + static_cast<unsigned>(lidar_k_));
+    const std::string name = Numbered(lidar_k_++, ".bin");
+    std::ofstream bin(dir_ / "lidar" / name, std::ios::binary);
+    bin.write(reinterpret_cast<const char*>(cloud.data()),
+              static_cast<std::streamsize>(cloud.size() * sizeof(cloud[0])));
+    lidar_index_ << t << "," << name << "\n";
+  }
+
+  void Scan(double t, const geometry::Pose2D& pose, const World& world) {
+    auto scan = RenderScan2d(world, geometry::MapFromSensor(pose, rig_.laser_mount), {},
+                             c_.seed * 31u + static_cast<unsigned>(scan_k_++));
+    scan.t = t;
+    scans_ << perception::FormatScanCsvRow(scan, "laser") << "\n";
+  }
+
+  void Floor(double t, const geometry::Pose2D& pose, const Scenario& s) {
+    floor_.pose = pose;
+    floor_.seed = c_.seed + static_cast<unsigned>(floor_k_);
+    floor_.spills.clear();
+    for (const auto& spill : s.spills) {
+      if (spill.t_appear <= t && t < spill.t_cleaned) floor_.spills.push_back(spill.blob);
+    }
+    floor_.boxes.clear();
+    for (const auto& o : s.objects) {
+      if (o.t_appear <= t && t < o.t_removed) floor_.boxes.push_back(o.box);
+    }
+    const auto frame = RenderFloorScene(floor_);
+    const std::string color = Numbered(floor_k_, ".color.png");
+    const std::string depth = Numbered(floor_k_++, ".depth.png");
+    std::ofstream(dir_ / "floor" / color, std::ios::binary)
+        << perception::EncodePng(frame.frame.color);
+    std::ofstream(dir_ / "floor" / depth, std::ios::binary)
+        << perception::EncodePng(frame.frame.depth);
+    floor_index_ << t << "," << color << "," << depth << "\n";
+  }
+
+  int lidar_frames() const { return lidar_k_; }
+  int floor_frames() const { return floor_k_; }
+  int scans() const { return scan_k_; }
+
+ private:
+  static void Open(std::ofstream& out, const fs::path& path, const char* header) {
+    out.open(path);
+    out.precision(12);
+    out << header;
+  }
+
+  fs::path dir_;
+  const SimulationConfig& c_;
+  const Rig& rig_;
+  FloorSceneConfig floor_;
+  std::ofstream poses_, lidar_index_, floor_index_, scans_;
+  int lidar_k_ = 0, floor_k_ = 0, scan_k_ = 0;
+};
+
+// The world at t: the site and its people, and the lost objects lying about then.
+World WorldWithObjects(const SiteLayout& layout, const std::vector<PersonTrack>& people,
+                       const Scenario& s, double t) {
+  World world = WorldAt(layout, people, t);
+  for (const auto& o : s.objects) {
+    if (o.t_appear <= t && t < o.t_removed) {
+      world.boxes.push_back(
+          {{o.box.x0, o.box.y0, 0.0}, {o.box.x1, o.box.y1, o.box.height}, 60.0f, false});
+    }
+  }
+  return world;
+}
+
+// Drives the loop from t0 to t1 in 0.1 s steps, each sensor at its own rate.
+void DriveMission(const SimulationConfig& c, const SiteLayout& layout,
+                  const std::vector<PersonTrack>& people, double t0, double t1, Scenario* s,
+                  SensorRecorder* recorder) {
+  const double lidar_dt = c.lidar_hz > 0 ? 1.0 / c.lidar_hz : 1e300;
+  const double floor_dt = c.floor_hz > 0 ? 1.0 / c.floor_hz : 1e300;
+  const double scan_dt = c.scan2d_hz > 0 ? 1.0 / c.scan2d_hz : 1e300;
+  double next_lidar = t0, next_floor = t0 + 0.05, next_scan = t0 + 0.02;
+  for (double t = t0; t <= t1; t += 0.1) {
+    const geometry::Pose2D pose =
+        RouteAt(layout.robot_route, s->start_s + c.robot_speed * (t - t0));
+    recorder->Pose(t, pose);
+    for (auto& spill : s->spills) {  // the scrub deck is 0.7 m wide under the robot's centre
+      if (spill.t_appear <= t && t < spill.t_cleaned &&
+          std::hypot(spill.x - pose.x, spill.y - pose.y) < 0.35) {
+        spill.t_cleaned = t;
+      }
+    }
+    if (t >= next_lidar) {
+      next_lidar += lidar_dt;
+      recorder->Lidar(t, pose, WorldWithObjects(layout, people, *s, t));
+    }
+    if (t >= next_scan) {
+      next_scan += scan_dt;
+      recorder->Scan(t, pose, WorldWithObjects(layout, people, *s, t));
+    }
+    if (t >= next_floor) {
+      next_floor += floor_dt;
+      recorder->Floor(t, pose, *s);
+    }
+  }
+}
+
+missionlog::MissionLogInfo MissionInfo(const SimulationConfig& c, const Rig& rig, double t0,
+                                       double t1) {
+  missionlog::MissionLogInfo info;
+  info.site = {c.site, c.site, c.timezone, 0.2, 60};
+  info.mission_id = c.site + "-" + CompactTime(t0);
+  info.robot = "sim-robot";
+  info.start_t = t0;
+  info.end_t = t1;
+  info.lidar_mount = rig.lidar_mount;
+  info.floor_mount = rig.floor.camera.extrinsics;
+  info.floor_intrinsics = rig.floor.camera.intrinsics;
+  if (c.scan2d_hz > 0) info.laser_mount = rig.laser_mount;
+  return info;
+}
+
+}  // namespace
+
+void ValidateSimulationConfig(const SimulationConfig& c) {
+  MakeSiteLayout(c.site);  // throws for an unknown kind
+  if (c.days < 1 || c.days > 366) throw InvalidInput("--days must be 1..366");
+  if (c.mission_hours.empty()) throw InvalidInput("at least one mission per day");
+  for (double h : c.mission_hours) {
+    if (!(h >= 0 && h < 24)) throw InvalidInput("mission hours must be within [0, 24)");
+  }
+  if (!(c.mission_minutes > 0 && c.mission_minutes <= 600)) {
+    throw InvalidInput("--mission-minutes must be within (0, 600]");
+  }
+  if (!(c.lidar_hz >= 0 && c.lidar_hz <= 20) || !(c.floor_hz >= 0 && c.floor_hz <= 30) ||
+      !(c.scan2d_hz >= 0 && c.scan2d_hz <= 40)) {
+    throw InvalidInput("--lidar-hz must be 0..20, --floor-hz 0..30 and --scan-hz 0..40");
+  }
+  if (!(c.azimuth_step_deg >= 0.1 && c.azimuth_step_deg <= 2)) {
+    throw InvalidInput("--azimuth-step must be 0.1..2 degrees");
+  }
+  if (c.spills_per_mission < 0 || c.spills_per_mission > 1000 || c.objects_per_mission < 0 ||
+      c.objects_per_mission > 1000) {
+    throw InvalidInput("--spills and --objects must be 0..1000");
+  }
+  if (c.floor_width < 64 || c.floor_width > 1280 || c.floor_width % 4 != 0) {
+    throw InvalidInput("--floor-width must be 64..1280 and a multiple of 4");
+  }
+}
+
+SimulationSummary Simulate(const SimulationConfig& c, const fs::path& out, std::ostream& progress) {
+  ValidateSimulationConfig(c);
+  const SiteLayout layout = MakeSiteLayout(c.site);
+  const Rig rig = MakeRig(c);
+  SimulationSummary summary;
+  fs::create_directories(out);
+  std::mt19937 rng(c.seed);
+  int mission_index = 0;
+  for (int day = 0; day < c.days; ++day) {
+    for (double hour : c.mission_hours) {
+      ++mission_index;
+      const double t0 = LocalToUtc(c.timezone, c.first_day, 24.0 * day + hour);
+      const double t1 = t0 + 60.0 * c.mission_minutes;
+      const missionlog::MissionLogInfo info = MissionInfo(c, rig, t0, t1);
+      const fs::path dir = out / info.mission_id;
+      for (const char* sub : {"lidar", "floor", "truth"}) fs::create_directories(dir / sub);
+      missionlog::WriteMissionInfo(dir, info);
+      const auto people = SimulateCrowd(layout, t0, t1, c.timezone, {},
+                                        c.seed * 7919u + static_cast<unsigned>(mission_index));
+      summary.people += static_cast<int>(people.size());
+      Scenario scenario = MakeScenario(c, layout, t0, t1, rng);
+      WriteStructureAndPeople(dir, layout, people, t0, t1);
+      SensorRecorder recorder(dir, c, rig);
+      DriveMission(c, layout, people, t0, t1, &scenario, &recorder);
+      WriteScenarioTruth(dir, scenario, t1);
+      summary.lidar_frames += recorder.lidar_frames();
+      summary.floor_frames += recorder.floor_frames();
+      summary.scans += recorder.scans();
+      summary.missions.push_back(dir);
+      progress << "simulated " << info.mission_id << ": " << recorder.lidar_frames()
+               << " lidar frames, " << recorder.floor_frames() << " floor frames, "
+               << recorder.scans() << " laser scans, " << people.size() << " people\n";
+    }
+  }
+  return summary;
+}
+
+}  // namespace cleanmap::sim
