@@ -273,7 +273,7 @@ int Demo(const std::vector<std::string>& args, std::ostream& out) {
 perception::HumanDetectorConfig DetectorConfig(const CommandLine& cl) {
   perception::HumanDetectorConfig config;
   if (const auto file = cl.Optional("--config")) {  // the server's config file, lidar section
-    ServerConfig server;
+    ServerConfig server = DefaultServerConfig();
     ApplyConfigFile(*file, &server);
     ValidateConfig(server);
     config = server.pipeline.lidar;
@@ -446,7 +446,7 @@ int TrackCommand(const std::vector<std::string>& args, std::ostream& out) {
   perception::TrackerConfig config;
   std::string filter = "ukf", association = "nn";
   if (const auto path = cl.Optional("--config")) {
-    ServerConfig server;
+    ServerConfig server = DefaultServerConfig();
     ApplyConfigFile(*path, &server);
     ValidateConfig(server);
     config = server.pipeline.tracking.tracker;
@@ -549,7 +549,7 @@ int EvalTracks(const std::vector<std::string>& args, std::ostream& out) {
 int ServeCommand(const std::vector<std::string>& args, std::ostream& out) {
   const CommandLine cl(
       args, {"--db", "--port", "--bind", "--config", "--web", "--threads", "--footprint-radius"});
-  ServerConfig config;
+  ServerConfig config = DefaultServerConfig();
   if (const auto file = cl.Optional("--config")) ApplyConfigFile(*file, &config);
   const MapStoreConfig store = StoreConfig(cl);
   config.store.path = store.path;

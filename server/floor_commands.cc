@@ -35,7 +35,7 @@ perception::CameraIntrinsics ParseIntrinsics(const std::string& text) {
 
 // The floor section of --config (if given), then --intrinsics over it.
 perception::FloorPipelineConfig FloorConfig(const CommandLine& cl) {
-  ServerConfig server;
+  ServerConfig server = DefaultServerConfig();
   if (const auto path = cl.Optional("--config")) ApplyConfigFile(*path, &server);
   if (const auto k = cl.Optional("--intrinsics"))
     server.pipeline.floor.intrinsics = ParseIntrinsics(*k);

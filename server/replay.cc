@@ -36,7 +36,7 @@ nlohmann::json StatsToJson(const pipeline::ReplayStats& s) {
 int ReplayCommand(const std::vector<std::string>& args, std::ostream& out) {
   const CommandLine cl(args, {"--db", "--config", "--until", "--frames"});
   if (cl.positional().empty()) throw InvalidInput("give one or more mission log folders");
-  ServerConfig server;
+  ServerConfig server = DefaultServerConfig();
   if (const auto path = cl.Optional("--config")) ApplyConfigFile(*path, &server);
   ValidateConfig(server);
   pipeline::ReplayOptions options;
