@@ -15,9 +15,6 @@ FrameIngest::FrameIngest(mapstore::MapStore& store, MissionWriter& writer,
       learner_(config.learning, perception::FeatureCount(config.lidar.layout), lidar_),
       static_maps_(store, config.static_map, config.static_map_every) {}
 
-// Training rounds refer to lidar_: wait for them before the members go.
-FrameIngest::~FrameIngest() { learner_.WaitIdle(); }
-
 void FrameIngest::CheckDetectors() {
   LidarDetector();
   LegDetector();
@@ -81,7 +78,11 @@ PerceivedLidarFrame FrameIngest::PerceiveLidar(double t, const geometry::Pose2D&
 }
 
 void FrameIngest::ApplyLidar(const std::string& mission, const PerceivedLidarFrame& frame) {
-  const maps::Mission m = RequireMission(mission);
+  ApplyLidar(RequireMission(mission), frame);
+}
+
+void FrameIngest::ApplyLidar(const maps::Mission& m, const PerceivedLidarFrame& frame) {
+  const std::string& mission = m.id;
   const maps::Pose robot{frame.t, frame.pose.x, frame.pose.y, frame.pose.yaw};
   writer_.AddSensorFrame(mission, "lidar", robot, frame.people);
   if (static_maps_.WantsFrame(m.site_id)) {
@@ -102,9 +103,9 @@ void FrameIngest::ApplyLidar(const std::string& mission, const PerceivedLidarFra
 PerceivedLidarFrame FrameIngest::LidarFrame(const std::string& mission, double t,
                                             const geometry::Pose2D& pose,
                                             perception::LidarCloud cloud) {
-  RequireMission(mission);  // before the detector runs
+  const maps::Mission m = RequireMission(mission);  // before the detector runs
   PerceivedLidarFrame frame = PerceiveLidar(t, pose, std::move(cloud), config_.lidar_mount);
-  ApplyLidar(mission, frame);
+  ApplyLidar(m, frame);
   return frame;
 }
 
@@ -120,8 +121,8 @@ PerceivedScan FrameIngest::PerceiveScan(double t, const geometry::Pose2D& pose,
   return out;
 }
 
+// The writer refuses an unknown mission (NotFound) before the tracker sees anything.
 void FrameIngest::ApplyScan(const std::string& mission, const PerceivedScan& scan) {
-  RequireMission(mission);
   const maps::Pose robot{scan.t, scan.pose.x, scan.pose.y, scan.pose.yaw};
   writer_.AddSensorFrame(mission, "legs", robot, scan.detections);
   tracking_.OnDetections(mission, "legs", scan.detections);
@@ -130,7 +131,7 @@ void FrameIngest::ApplyScan(const std::string& mission, const PerceivedScan& sca
 PerceivedScan FrameIngest::LaserScanFrame(const std::string& mission, double t,
                                           const geometry::Pose2D& pose,
                                           const perception::LaserScan& scan) {
-  RequireMission(mission);
+  RequireMission(mission);  // before the detector runs
   PerceivedScan out = PerceiveScan(t, pose, scan, config_.laser_mount);
   ApplyScan(mission, out);
   return out;

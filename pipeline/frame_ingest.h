@@ -59,7 +59,6 @@ class FrameIngest {
  public:
   // Detectors load on first use; CheckDetectors() loads them now.
   FrameIngest(mapstore::MapStore& store, MissionWriter& writer, const PipelineConfig& config);
-  ~FrameIngest();
 
   const PipelineConfig& config() const { return config_; }
   // ModelUnavailable naming the detector whose model cannot be loaded.
@@ -112,13 +111,15 @@ class FrameIngest {
 
  private:
   maps::Mission RequireMission(const std::string& mission);
+  void ApplyLidar(const maps::Mission& mission, const PerceivedLidarFrame& frame);
 
   mapstore::MapStore& store_;
   MissionWriter& writer_;
   PipelineConfig config_;
   LidarModels lidar_;
   MissionTracking tracking_;
-  OnlineLearner learner_;  // trains models into lidar_
+  OnlineLearner learner_;  // trains models into lidar_; declared after it, so it goes first
+                           // and its destructor waits for a running round
   StaticMapUpdater static_maps_;
   std::mutex leg_detector_mutex_;
   std::shared_ptr<const perception::LegDetector> leg_detector_;
