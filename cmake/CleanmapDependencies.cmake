@@ -5,6 +5,7 @@ find_package(SQLite3 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(date CONFIG REQUIRED)  # Howard Hinnant's date/tz, built against the OS tzdb
 find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 2.1 CONFIG REQUIRED)  # the command line (server/cli.cc)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ml)
 find_package(octomap REQUIRED)
 # PCL: only the modules the lidar pipeline uses (each extra module drags in more of VTK).

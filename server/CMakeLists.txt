@@ -1,10 +1,16 @@
-add_library(cleanmap_server STATIC cli.cc command_line.cc data_paths.cc demo_data.cc floor_commands.cc
-  backup_commands.cc laser_commands.cc map_commands.cc planning_commands.cc replay.cc serve.cc server_config.cc simulate.cc)
+add_library(cleanmap_server STATIC
+  backup_commands.cc cli.cc command_line.cc data_paths.cc demo_data.cc floor_commands.cc
+  laser_commands.cc lidar_commands.cc map_commands.cc planning_commands.cc replay_commands.cc
+  serve.cc server_config.cc sim_commands.cc site_commands.cc store_options.cc token_commands.cc
+  tracking_commands.cc)
 target_include_directories(cleanmap_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cleanmap_server PUBLIC cleanmap_api cleanmap_mapstore cleanmap_perception
                       cleanmap_sim cleanmap_missionlog
                       PRIVATE nlohmann_json::nlohmann_json date::date-tz Threads::Threads
-                      cleanmap_warnings)
+                      CLI11::CLI11 cleanmap_warnings)
+# `cleanmap --version` prints the project's version.
+set_source_files_properties(cli.cc PROPERTIES COMPILE_DEFINITIONS
+  "CLEANMAP_VERSION=\"${PROJECT_VERSION}\"")
 
 # Only this file knows where the source tree is: other objects stay the same in every clone.
 include(GNUInstallDirs)
@@ -23,5 +29,6 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/models ${PROJECT_SOURCE_DIR}/data/d
 
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(server_test SOURCES cli_test.cc server_config_test.cc
-                LIBS cleanmap_server)
+                LIBS cleanmap_server nlohmann_json::nlohmann_json)
+  target_compile_definitions(server_test PRIVATE CLEANMAP_TEST_VERSION="${PROJECT_VERSION}")
 endif()

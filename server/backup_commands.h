@@ -2,13 +2,12 @@
 // `cleanmap restore`: puts a backup back (with the server stopped).
 #pragma once
 
-#include <ostream>
-#include <string>
 #include <vector>
+
+#include "server/command_line.h"
 
 namespace cleanmap::server {
 
-int BackupCommand(const std::vector<std::string>& args, std::ostream& out);
-int RestoreCommand(const std::vector<std::string>& args, std::ostream& out);
+std::vector<CommandSpec> BackupCommands();
 
 }  // namespace cleanmap::server

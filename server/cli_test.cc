@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "tests/testing/temp_dir.h"
@@ -102,16 +104,68 @@ TEST_F(CliTest, DetectsHumansInCloudFiles) {
 
 TEST_F(CliTest, ExplainsMistakes) {
   EXPECT_EQ(Run({}), 2);
+  EXPECT_NE(err_.str().find("site create|list"), std::string::npos) << err_.str();  // the usage
   EXPECT_EQ(Run({"frobnicate"}), 2);
-  EXPECT_NE(err_.str().find("unknown command"), std::string::npos);
+  EXPECT_NE(err_.str().find("unknown command 'frobnicate'"), std::string::npos) << err_.str();
   EXPECT_EQ(Run({"site", "create", "--db", db_, "--id", "s"}), 2);
-  EXPECT_NE(err_.str().find("missing required option --timezone"), std::string::npos);
+  EXPECT_NE(err_.str().find("--timezone is required"), std::string::npos) << err_.str();
+  EXPECT_EQ(Run({"site", "create", "--db", db_, "--id", "s", "--timezone"}), 2);  // no value
   ASSERT_EQ(Run({"site", "create", "--db", db_, "--id", "s", "--timezone", "UTC"}), 0);
   EXPECT_EQ(Run({"layer", "--db", db_, "--site", "s", "--layer", "passes", "--slot", "noon"}), 2);
   EXPECT_NE(err_.str().find("unknown slot 'noon' (expected e.g. mon-00)"), std::string::npos);
   EXPECT_EQ(Run({"layer", "--db", db_, "--site", "s", "--layer", "smell", "--slot", "mon-00"}), 2);
   EXPECT_EQ(Run({"layer", "--db", db_, "--site", "s", "--layer", "passes", "--bogus", "1"}), 2);
-  EXPECT_NE(err_.str().find("unknown option --bogus"), std::string::npos);
+  EXPECT_NE(err_.str().find("--bogus"), std::string::npos) << err_.str();
+  // A command without positional arguments refuses them instead of ignoring them.
+  EXPECT_EQ(Run({"site", "list", "--db", db_, "stray.csv"}), 2);
+  EXPECT_NE(err_.str().find("stray.csv"), std::string::npos) << err_.str();
+  EXPECT_EQ(Run({"site", "--db", db_}), 2);  // a noun without its verb
+}
+
+TEST_F(CliTest, HelpAndVersionComeFromTheParser) {
+  ASSERT_EQ(Run({"--help"}), 0);
+  for (const char* command : {"site", "import", "layer", "heatmap", "serve", "replay", "sim",
+                              "detect-humans", "track", "detect-floor", "token", "report"}) {
+    EXPECT_NE(out_.str().find(command), std::string::npos) << command;
+  }
+  ASSERT_EQ(Run({"heatmap", "--help"}), 0);
+  EXPECT_NE(out_.str().find("--scale"), std::string::npos) << out_.str();
+  EXPECT_NE(out_.str().find("pixels per cell"), std::string::npos) << out_.str();
+  ASSERT_EQ(Run({"token", "create", "--help"}), 0);
+  EXPECT_NE(out_.str().find("robot, operator or viewer"), std::string::npos) << out_.str();
+  ASSERT_EQ(Run({"--version"}), 0);
+  EXPECT_EQ(out_.str(), std::string(CLEANMAP_TEST_VERSION) + "\n");
+}
+
+TEST_F(CliTest, OptionsMayBeJoinedToTheirValues) {
+  ASSERT_EQ(Run({"site", "create", "--db=" + db_, "--id=lobby", "--timezone=Europe/Rome",
+                 "--slot-minutes=30"}),
+            0)
+      << err_.str();
+  EXPECT_NE(out_.str().find("30-minute slots"), std::string::npos) << out_.str();
+  ASSERT_EQ(Run({"site", "list", "--db=" + db_}), 0);
+  EXPECT_NE(out_.str().find("lobby,lobby,Europe/Rome,0.2,30"), std::string::npos) << out_.str();
+}
+
+// A mistyped --db must not leave an empty database behind for the next command to find.
+TEST_F(CliTest, ReadOnlyCommandsNeverCreateADatabase) {
+  const std::string typo = dir_.File("mpa.db");
+  const std::vector<std::vector<std::string>> commands = {
+      {"site", "list", "--db", typo},
+      {"token", "list", "--db", typo},
+      {"token", "revoke", "--db", typo, "--name", "x"},
+      {"layer", "--db", typo, "--site", "s", "--layer", "passes", "--slot", "mon-00"},
+      {"heatmap", "--db", typo, "--site", "s", "--layer", "passes", "--slot", "mon-00", "--out",
+       dir_.File("h.png")},
+      {"report", "--db", typo, "--site", "s", "--date", "2026-12-07", "--out", dir_.File("r")},
+      {"export-map", "--db", typo, "--site", "s", "--out", dir_.File("m")},
+      {"eval-presence", "--db", typo, "--site", "s"},
+      {"backup", "--db", typo, "--out", dir_.File("b.db")}};
+  for (const auto& command : commands) {
+    EXPECT_EQ(Run(command), 3) << command[0] << ": " << err_.str();
+    EXPECT_NE(err_.str().find("no such database '" + typo + "'"), std::string::npos) << err_.str();
+    EXPECT_FALSE(std::filesystem::exists(typo)) << command[0];
+  }
 }
 
 TEST_F(CliTest, TrackWithAConfigUsesItsDetectorsIncludingRangeAndBearing) {
@@ -133,6 +187,23 @@ TEST_F(CliTest, TrackWithAConfigUsesItsDetectorsIncludingRangeAndBearing) {
       << err_.str();
   EXPECT_NE(out_.str().find("\"tracks\":1"), std::string::npos) << out_.str();
   EXPECT_NE(out_.str().find("\"frames\":120"), std::string::npos) << out_.str();
+  const auto summary = nlohmann::json::parse(out_.str());
+  EXPECT_EQ(summary["filter"], "ukf");
+  EXPECT_EQ(summary["detectors"].size(), 2u);
+  // What the run reports is what the config chose, not the command line's defaults.
+  const auto particle = Write("pf.json", R"({"tracker": {"filter": "pf", "detectors": [
+      {"name": "lidar", "noise_std": [0.1, 0.1], "association": "nnjpda"}]}})");
+  const auto lidar_only = Write("det3.csv", "t,detector,x,y\n1000,lidar,1,2\n1000.1,lidar,1,2\n");
+  ASSERT_EQ(Run({"track", "--detections", lidar_only, "--config", particle, "--out",
+                 dir_.File("t3.csv")}),
+            0)
+      << err_.str();
+  const auto chosen = nlohmann::json::parse(out_.str());
+  EXPECT_EQ(chosen["filter"], "pf") << out_.str();
+  EXPECT_EQ(chosen["detectors"][0]["association"], "nnjpda") << out_.str();
+  EXPECT_EQ(Run({"track", "--detections", lidar_only, "--config", particle, "--filter", "ekf",
+                 "--out", dir_.File("t4.csv")}),
+            2);
   // Without sensor columns the polar detector cannot be used.
   const auto no_sensor = Write("det2.csv", "t,detector,x,y\n1000,legs,1,2\n");
   EXPECT_NE(

@@ -7,24 +7,6 @@
 
 namespace cleanmap::server {
 
-CommandLine::CommandLine(const std::vector<std::string>& args, const std::set<std::string>& allowed,
-                         const std::set<std::string>& flags) {
-  for (size_t k = 0; k < args.size(); ++k) {
-    const std::string& a = args[k];
-    if (a.rfind("--", 0) != 0) {
-      positional_.push_back(a);
-      continue;
-    }
-    if (flags.count(a)) {
-      flags_.insert(a);
-      continue;
-    }
-    if (!allowed.count(a)) throw InvalidInput("unknown option " + a);
-    if (k + 1 >= args.size()) throw InvalidInput("option " + a + " needs a value");
-    options_[a] = args[++k];
-  }
-}
-
 std::string CommandLine::Required(const std::string& name) const {
   const auto it = options_.find(name);
   if (it == options_.end()) throw InvalidInput("missing required option " + name);

@@ -49,11 +49,7 @@ void WriteBytes(const std::string& path, const std::string& bytes) {
   if (!file) throw InvalidInput(path + ": cannot write");
 }
 
-}  // namespace
-
-int DetectFloorCommand(const std::vector<std::string>& args, std::ostream& out) {
-  const CommandLine cl(
-      args, {"--color", "--depth", "--intrinsics", "--config", "--ignore", "--out-mask"});
+int DetectFloorCommand(const CommandLine& cl, std::ostream& out) {
   const std::string color = cl.Required("--color"), depth = cl.Required("--depth");
   if (!cl.Optional("--intrinsics") && !cl.Optional("--config")) {
     throw InvalidInput("--intrinsics fx,fy,cx,cy is required (or a --config with a floor section)");
@@ -76,8 +72,7 @@ int DetectFloorCommand(const std::vector<std::string>& args, std::ostream& out) 
 // Images NAME.png (colour) with an optional NAME.depth.png beside them and masks NAME.png in
 // the masks folder. With depth, the whole pipeline runs and the floor it finds is evaluated;
 // without, the whole image is taken as floor.
-int EvalDirtCommand(const std::vector<std::string>& args, std::ostream& out) {
-  const CommandLine cl(args, {"--images", "--masks", "--intrinsics", "--config", "--points"});
+int EvalDirtCommand(const CommandLine& cl, std::ostream& out) {
   const std::filesystem::path images = cl.Required("--images"), masks = cl.Required("--masks");
   if (!std::filesystem::is_directory(images) || !std::filesystem::is_directory(masks)) {
     throw InvalidInput("--images and --masks must be folders");
@@ -137,6 +132,31 @@ int EvalDirtCommand(const std::vector<std::string>& args, std::ostream& out) {
              .dump()
       << "\n";
   return 0;
+}
+
+}  // namespace
+
+std::vector<CommandSpec> FloorCommands() {
+  const OptionSpec intrinsics = Option("--intrinsics", "fx,fy,cx,cy in pixels");
+  const OptionSpec config = Option("--config", "a server config file: its floor section");
+  return {
+      {"detect-floor",
+       "Floor plane, objects and dirt in one RGB-D frame (JSON, camera frame)",
+       {RequiredOption("--color", "C.png or .jpg: 8-bit colour"),
+        RequiredOption("--depth", "D.png: 16-bit depth, millimetres"), intrinsics, config,
+        Option("--ignore", "M.png: pixels to leave out (non-zero)"),
+        Option("--out-mask", "write the dirt mask here (PNG)")},
+       "",
+       DetectFloorCommand},
+      {"eval-dirt",
+       "Score the dirt detector on labelled images (pixel ROC, AUC, IoU); NAME.depth.png beside an "
+       "image runs the full pipeline",
+       {RequiredOption("--images", "folder of NAME.png"),
+        RequiredOption("--masks", "folder of NAME.png truth masks"), intrinsics, config,
+        Option("--points", "ROC points (default 20)")},
+       "",
+       EvalDirtCommand},
+  };
 }
 
 }  // namespace cleanmap::server

@@ -1,13 +1,12 @@
 // `cleanmap detect-floor` and `cleanmap eval-dirt`: the floor RGB-D pipeline from files.
 #pragma once
 
-#include <ostream>
-#include <string>
 #include <vector>
+
+#include "server/command_line.h"
 
 namespace cleanmap::server {
 
-int DetectFloorCommand(const std::vector<std::string>& args, std::ostream& out);
-int EvalDirtCommand(const std::vector<std::string>& args, std::ostream& out);
+std::vector<CommandSpec> FloorCommands();
 
 }  // namespace cleanmap::server

@@ -21,10 +21,7 @@ std::vector<std::string> SplitList(const std::string& list) {
   return items;
 }
 
-}  // namespace
-
-int TrainLegsCommand(const std::vector<std::string>& args, std::ostream& out) {
-  const CommandLine cl(args, {"--positive", "--negative", "--out", "--trees", "--holdout"});
+int TrainLegsCommand(const CommandLine& cl, std::ostream& out) {
   perception::LegForestConfig forest;
   forest.trees = cl.Integer("--trees", forest.trees);
   if (forest.trees < 1 || forest.trees > 1000) throw InvalidInput("--trees must be 1..1000");
@@ -64,8 +61,7 @@ int TrainLegsCommand(const std::vector<std::string>& args, std::ostream& out) {
   return 0;
 }
 
-int DetectLegsCommand(const std::vector<std::string>& args, std::ostream& out) {
-  const CommandLine cl(args, {"--model", "--scans"});
+int DetectLegsCommand(const CommandLine& cl, std::ostream& out) {
   perception::LegDetectorConfig config;
   config.model_path = cl.Optional("--model").value_or(config.model_path);
   const perception::LegDetector detector(config);
@@ -80,6 +76,27 @@ int DetectLegsCommand(const std::vector<std::string>& args, std::ostream& out) {
     out << nlohmann::json{{"t", s.scan.t}, {"people", people}}.dump() << "\n";
   }
   return 0;
+}
+
+}  // namespace
+
+std::vector<CommandSpec> LaserCommands() {
+  return {
+      {"train-legs",
+       "Train the leg classifier (random forest) from leg_tracker-style scan CSV files",
+       {RequiredOption("--positive", "labelled scans with legs, comma-separated"),
+        RequiredOption("--negative", "scans without people, comma-separated"),
+        RequiredOption("--out", "FOREST.yml"), Option("--trees", "forest size (default 60)"),
+        Option("--holdout", "a labelled file kept out of training and scored")},
+       "",
+       TrainLegsCommand},
+      {"detect-legs",
+       "Detect people in 2D laser scans: one JSON line per scan (laser frame)",
+       {RequiredOption("--scans", "SCANS.csv"),
+        Option("--model", "FOREST.yml (default: the shipped forest)")},
+       "",
+       DetectLegsCommand},
+  };
 }
 
 }  // namespace cleanmap::server

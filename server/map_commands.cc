@@ -6,16 +6,13 @@
 
 #include "common/errors.h"
 #include "mapstore/map_store.h"
-#include "server/command_line.h"
+#include "server/store_options.h"
 
 namespace cleanmap::server {
+namespace {
 
-int ExportMapCommand(const std::vector<std::string>& args, std::ostream& out) {
-  const CommandLine cl(args, {"--db", "--site", "--out"});
-  mapstore::MapStoreConfig config;
-  config.path = cl.Required("--db");
-  config.read_only = true;
-  mapstore::MapStore store(config);
+int ExportMapCommand(const CommandLine& cl, std::ostream& out) {
+  mapstore::MapStore store(StoreConfig(cl, StoreAccess::kRead));
   const std::string site = cl.Required("--site");
   store.GetSite(site);
   const auto map = store.GetStaticMap(site);
@@ -48,6 +45,18 @@ int ExportMapCommand(const std::vector<std::string>& args, std::ostream& out) {
              .dump()
       << "\n";
   return 0;
+}
+
+}  // namespace
+
+std::vector<CommandSpec> MapCommands() {
+  return {{"export-map",
+           "Write a site's static map for ROS map_server (map.yaml + map.pgm) and its OctoMap "
+           "(site.bt)",
+           {RequiredOption("--db", "the map store (SQLite file)"),
+            RequiredOption("--site", "site id"), RequiredOption("--out", "output folder")},
+           "",
+           ExportMapCommand}};
 }
 
 }  // namespace cleanmap::server

@@ -2,12 +2,12 @@
 // OctoMap itself (site.bt).
 #pragma once
 
-#include <ostream>
-#include <string>
 #include <vector>
+
+#include "server/command_line.h"
 
 namespace cleanmap::server {
 
-int ExportMapCommand(const std::vector<std::string>& args, std::ostream& out);
+std::vector<CommandSpec> MapCommands();
 
 }  // namespace cleanmap::server

@@ -17,18 +17,15 @@
 #include "planning/cell_presence_layers.h"
 #include "planning/mission_report.h"
 #include "planning/planner.h"
-#include "server/command_line.h"
+#include "server/store_options.h"
 
 namespace cleanmap::server {
+namespace {
 
-int EvalPresenceCommand(const std::vector<std::string>& args, std::ostream& out) {
-  const CommandLine cl(args, {"--db", "--site", "--holdout-days"});
+int EvalPresenceCommand(const CommandLine& cl, std::ostream& out) {
   const int holdout_days = cl.Integer("--holdout-days", 3);
   if (holdout_days < 1 || holdout_days > 365) throw InvalidInput("--holdout-days must be 1..365");
-  mapstore::MapStoreConfig config;
-  config.path = cl.Required("--db");
-  config.read_only = true;
-  mapstore::MapStore store(config);
+  mapstore::MapStore store(StoreConfig(cl, StoreAccess::kRead));
   const std::string site = cl.Required("--site");
   const planning::SiteModel model = planning::BuildSiteModel(store, site);
   if (model.zones.empty()) {
@@ -92,12 +89,8 @@ int EvalPresenceCommand(const std::vector<std::string>& args, std::ostream& out)
   return 0;
 }
 
-int ReportCommand(const std::vector<std::string>& args, std::ostream& out) {
-  const CommandLine cl(args, {"--db", "--site", "--date", "--out"});
-  mapstore::MapStoreConfig config;
-  config.path = cl.Required("--db");
-  config.read_only = true;
-  mapstore::MapStore store(config);
+int ReportCommand(const CommandLine& cl, std::ostream& out) {
+  mapstore::MapStore store(StoreConfig(cl, StoreAccess::kRead));
   const std::string site_id = cl.Required("--site");
   const maps::Site site = store.GetSite(site_id);  // NotFound for an unknown site
   const std::string date_text = cl.Required("--date");
@@ -144,6 +137,27 @@ int ReportCommand(const std::vector<std::string>& args, std::ostream& out) {
              .dump()
       << "\n";
   return 0;
+}
+
+}  // namespace
+
+std::vector<CommandSpec> PlanningCommands() {
+  const OptionSpec db = RequiredOption("--db", "the map store (SQLite file)");
+  const OptionSpec site = RequiredOption("--site", "site id");
+  return {
+      {"eval-presence",
+       "Per zone: error of the static, slot-histogram and FreMEn presence models on the last "
+       "days, trained on the days before",
+       {db, site, Option("--holdout-days", "days held out (default 3)")},
+       "",
+       EvalPresenceCommand},
+      {"report",
+       "Every mission of one local day as MISSION.html + MISSION.json, and an index.html",
+       {db, site, RequiredOption("--date", "YYYY-MM-DD, site local"),
+        RequiredOption("--out", "output folder")},
+       "",
+       ReportCommand},
+  };
 }
 
 }  // namespace cleanmap::server

@@ -2,13 +2,12 @@
 // `cleanmap report`: the day's mission reports of a site as files, for a nightly job.
 #pragma once
 
-#include <ostream>
-#include <string>
 #include <vector>
+
+#include "server/command_line.h"
 
 namespace cleanmap::server {
 
-int EvalPresenceCommand(const std::vector<std::string>& args, std::ostream& out);
-int ReportCommand(const std::vector<std::string>& args, std::ostream& out);
+std::vector<CommandSpec> PlanningCommands();
 
 }  // namespace cleanmap::server

@@ -1,4 +1,4 @@
-#include "server/replay.h"
+#include "server/replay_commands.h"
 
 #include <unistd.h>
 
@@ -31,10 +31,7 @@ nlohmann::json StatsToJson(const pipeline::ReplayStats& s) {
           {"real_time_factor", s.wall_seconds > 0 ? s.mission_seconds / s.wall_seconds : 0.0}};
 }
 
-}  // namespace
-
-int ReplayCommand(const std::vector<std::string>& args, std::ostream& out) {
-  const CommandLine cl(args, {"--db", "--config", "--until", "--frames"});
+int ReplayCommand(const CommandLine& cl, std::ostream& out) {
   if (cl.positional().empty()) throw InvalidInput("give one or more mission log folders");
   ServerConfig server = DefaultServerConfig();
   if (const auto path = cl.Optional("--config")) ApplyConfigFile(*path, &server);
@@ -61,6 +58,19 @@ int ReplayCommand(const std::vector<std::string>& args, std::ostream& out) {
   }
   out << nlohmann::json{{"missions", missions}}.dump() << "\n";
   return 0;
+}
+
+}  // namespace
+
+std::vector<CommandSpec> ReplayCommands() {
+  return {{"replay",
+           "Replay mission logs through the perception and tracking pipeline into the store",
+           {RequiredOption("--db", "the map store (SQLite file; created when missing)"),
+            Option("--config", "a server config file: its perception and tracker sections"),
+            Option("--until", "stop at this time (RFC 3339 or Unix seconds)"),
+            Option("--frames", "stop after this many sensor frames")},
+           "mission log folders",
+           ReplayCommand}};
 }
 
 }  // namespace cleanmap::server

@@ -1,12 +1,12 @@
 // `cleanmap replay`: recorded missions through the one ingest pipeline (pipeline/replay.h).
 #pragma once
 
-#include <ostream>
-#include <string>
 #include <vector>
+
+#include "server/command_line.h"
 
 namespace cleanmap::server {
 
-int ReplayCommand(const std::vector<std::string>& args, std::ostream& out);
+std::vector<CommandSpec> ReplayCommands();
 
 }  // namespace cleanmap::server

@@ -11,6 +11,7 @@
 #include "api/routes.h"
 #include "common/errors.h"
 #include "server/data_paths.h"
+#include "server/store_options.h"
 
 namespace cleanmap::server {
 
@@ -60,6 +61,38 @@ int Serve(const ServerConfig& config, std::ostream& out) {
   out << "cleanmap stopped" << (received != 0 ? " on signal " + std::to_string(received) : "")
       << std::endl;
   return 0;
+}
+
+namespace {
+
+int ServeCommand(const CommandLine& cl, std::ostream& out) {
+  ServerConfig config = DefaultServerConfig();
+  if (const auto file = cl.Optional("--config")) ApplyConfigFile(*file, &config);
+  const mapstore::MapStoreConfig store = StoreConfig(cl, StoreAccess::kCreate);
+  config.store.path = store.path;
+  if (cl.Optional("--footprint-radius")) config.store.human = store.human;
+  config.http.port = cl.Integer("--port", config.http.port);
+  config.http.bind = cl.Optional("--bind").value_or(config.http.bind);
+  config.http.threads = cl.Integer("--threads", config.http.threads);
+  config.http.web_root = cl.Optional("--web").value_or(config.http.web_root);
+  ValidateConfig(config);
+  return Serve(config, out);
+}
+
+}  // namespace
+
+std::vector<CommandSpec> ServeCommands() {
+  return {{"serve",
+           "Serve the REST API and the tablet page until SIGTERM or SIGINT",
+           {RequiredOption("--db", "the map store (SQLite file; created when missing)"),
+            Option("--port", "TCP port (default 8080)"),
+            Option("--bind", "address to listen on (default 127.0.0.1: loopback only)"),
+            Option("--config", "server config file (JSON, see the README)"),
+            Option("--web", "folder of the tablet page (default: the shipped one)"),
+            Option("--threads", "HTTP worker threads"),
+            Option("--footprint-radius", "how far around a person a cell counts as occupied, m")},
+           "",
+           ServeCommand}};
 }
 
 }  // namespace cleanmap::server

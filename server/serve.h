@@ -4,11 +4,15 @@
 #pragma once
 
 #include <ostream>
+#include <vector>
 
+#include "server/command_line.h"
 #include "server/server_config.h"
 
 namespace cleanmap::server {
 
 int Serve(const ServerConfig& config, std::ostream& out);
+
+std::vector<CommandSpec> ServeCommands();  // `cleanmap serve`
 
 }  // namespace cleanmap::server

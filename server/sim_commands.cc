@@ -1,4 +1,4 @@
-#include "server/simulate.h"
+#include "server/sim_commands.h"
 
 #include <date/tz.h>
 
@@ -10,12 +10,9 @@
 #include "sim/mission_simulator.h"
 
 namespace cleanmap::server {
+namespace {
 
-int SimCommand(const std::vector<std::string>& args, std::ostream& out) {
-  const CommandLine cl(
-      args, {"--site", "--days", "--out", "--seed", "--timezone", "--start", "--mission-hours",
-             "--mission-minutes", "--lidar-hz", "--floor-hz", "--azimuth-step", "--floor-width",
-             "--spills", "--scan-hz", "--objects"});
+int SimCommand(const CommandLine& cl, std::ostream& out) {
   sim::SimulationConfig c;
   c.site = cl.Optional("--site").value_or(c.site);
   c.days = cl.Integer("--days", c.days);
@@ -55,6 +52,27 @@ int SimCommand(const std::vector<std::string>& args, std::ostream& out) {
              .dump()
       << "\n";
   return 0;
+}
+
+}  // namespace
+
+std::vector<CommandSpec> SimCommands() {
+  return {{"sim",
+           "Simulate cleaning missions at a generated site: mission logs with ground truth "
+           "(docs/mission_log.md)",
+           {Option("--site", "supermarket (default), airport or warehouse"),
+            Option("--days", "days of missions"), RequiredOption("--out", "output folder"),
+            Option("--seed", "random seed"), Option("--start", "first day, YYYY-MM-DD"),
+            Option("--timezone", "IANA time zone of the site"),
+            Option("--mission-hours", "local start hours, comma-separated (e.g. 7,13)"),
+            Option("--mission-minutes", "mission length"), Option("--lidar-hz", "3D lidar rate"),
+            Option("--floor-hz", "floor camera rate"), Option("--scan-hz", "2D laser rate"),
+            Option("--azimuth-step", "lidar azimuth resolution, degrees"),
+            Option("--floor-width", "floor camera image width, pixels"),
+            Option("--spills", "spills per mission"),
+            Option("--objects", "objects on the floor per mission")},
+           "",
+           SimCommand}};
 }
 
 }  // namespace cleanmap::server

@@ -2,12 +2,12 @@
 // (sim/mission_simulator.h).
 #pragma once
 
-#include <ostream>
-#include <string>
 #include <vector>
+
+#include "server/command_line.h"
 
 namespace cleanmap::server {
 
-int SimCommand(const std::vector<std::string>& args, std::ostream& out);
+std::vector<CommandSpec> SimCommands();
 
 }  // namespace cleanmap::server
