@@ -43,81 +43,68 @@ constexpr size_t kPercentileSample = 1 << 14;
 
 }  // namespace
 
-Heatmap RenderHeatmap(const maps::TiledLayer& layer, const GridGeometry& /*geometry*/,
-                      const HeatmapOptions& options) {
-  if (options.scale < 1 || options.scale > 32) {
-    throw InvalidInput("scale must be between 1 and 32 pixels per cell");
-  }
-  // Pass 1: extent, range and count of the known cells.
+namespace {
+
+// The extent, value range and count of a layer's known cells (an empty layer: one cell, 0..1).
+struct LayerExtent {
   CellIndex lo{std::numeric_limits<int32_t>::max(), std::numeric_limits<int32_t>::max()};
   CellIndex hi{std::numeric_limits<int32_t>::min(), std::numeric_limits<int32_t>::min()};
-  double data_min = std::numeric_limits<double>::infinity(), data_max = -data_min;
-  Heatmap out;
+  double min = std::numeric_limits<double>::infinity();
+  double max = -std::numeric_limits<double>::infinity();
+  int known = 0;
+};
+
+LayerExtent ExtentOf(const maps::TiledLayer& layer) {
+  LayerExtent e;
   for (const auto& [t, tile] : layer.tiles()) {
     for (int k = 0; k < kCellsPerTile; ++k) {
       const double v = tile[k];
       if (std::isnan(v)) continue;
       const CellIndex c = GridGeometry::CellAt(t, k);
-      lo = {std::min(lo.i, c.i), std::min(lo.j, c.j)};
-      hi = {std::max(hi.i, c.i), std::max(hi.j, c.j)};
-      data_min = std::min(data_min, v);
-      data_max = std::max(data_max, v);
-      ++out.known_cells;
+      e.lo = {std::min(e.lo.i, c.i), std::min(e.lo.j, c.j)};
+      e.hi = {std::max(e.hi.i, c.i), std::max(e.hi.j, c.j)};
+      e.min = std::min(e.min, v);
+      e.max = std::max(e.max, v);
+      ++e.known;
     }
   }
-  if (out.known_cells == 0) {
-    lo = hi = {0, 0};
-    data_min = 0.0;
-    data_max = 1.0;
+  if (e.known == 0) {
+    e.lo = e.hi = {0, 0};
+    e.min = 0.0;
+    e.max = 1.0;
   }
-  out.min_cell = lo;
-  // In 64 bits before narrowing: a layer may span (nearly) the whole int32 cell range.
-  const int64_t width = int64_t{hi.i} - lo.i + 1, height = int64_t{hi.j} - lo.j + 1;
-  const int64_t side_limit = options.max_pixels / options.scale;
-  if (width > side_limit || height > side_limit ||
-      width * height * options.scale * options.scale > options.max_pixels) {
-    throw InvalidInput("heatmap would be " + std::to_string(width) + "x" + std::to_string(height) +
-                       " cells at scale " + std::to_string(options.scale) + ", over the " +
-                       std::to_string(options.max_pixels) + "-pixel limit");
-  }
-  out.width_cells = static_cast<int>(width);
-  out.height_cells = static_cast<int>(height);
-  out.value_min = options.value_min.value_or(std::min(0.0, data_min));
-  if (options.value_max) {
-    out.value_max = *options.value_max;
-  } else if (out.known_cells > 0) {
-    // The 99th percentile, from an evenly strided sample of at most 16k known values: exact for
-    // small layers, and within a hair of exact for large ones at a fraction of the cost.
-    const size_t stride =
-        std::max<size_t>(1, static_cast<size_t>(out.known_cells) / kPercentileSample);
-    std::vector<double> sample;
-    sample.reserve(kPercentileSample + 1);
-    size_t seen = 0;
-    for (const auto& [t, tile] : layer.tiles()) {
-      for (double v : tile) {
-        if (!std::isnan(v) && seen++ % stride == 0) sample.push_back(v);
-      }
-    }
-    const size_t rank = static_cast<size_t>(0.99 * static_cast<double>(sample.size() - 1));
-    std::nth_element(sample.begin(), sample.begin() + static_cast<long>(rank), sample.end());
-    out.value_max = sample[rank];
-    if (!(out.value_max > out.value_min)) out.value_max = data_max;
-  } else {
-    out.value_max = data_max;
-  }
-  if (!(out.value_max > out.value_min)) out.value_max = out.value_min + 1.0;
+  return e;
+}
 
-  // Pass 2: the palette index of every known cell (0 = transparent elsewhere), +y up, each cell
-  // repeated scale x scale times.
-  const int scale = options.scale;
+// The 99th percentile, from an evenly strided sample of at most 16k known values: exact for
+// small layers, and within a hair of exact for large ones at a fraction of the cost.
+double Percentile99(const maps::TiledLayer& layer, int known_cells) {
+  const size_t stride = std::max<size_t>(1, static_cast<size_t>(known_cells) / kPercentileSample);
+  std::vector<double> sample;
+  sample.reserve(kPercentileSample + 1);
+  size_t seen = 0;
+  for (const auto& [t, tile] : layer.tiles()) {
+    for (double v : tile) {
+      if (!std::isnan(v) && seen++ % stride == 0) sample.push_back(v);
+    }
+  }
+  const size_t rank = static_cast<size_t>(0.99 * static_cast<double>(sample.size() - 1));
+  std::nth_element(sample.begin(), sample.begin() + static_cast<long>(rank), sample.end());
+  return sample[rank];
+}
+
+// The palette index of every known cell (0 = transparent elsewhere), +y up, each cell repeated
+// scale x scale times.
+std::vector<uint8_t> PaletteIndices(const maps::TiledLayer& layer, const Heatmap& out,
+                                    const LayerExtent& extent, int scale) {
   const int width_px = out.width_cells * scale, height_px = out.height_cells * scale;
   std::vector<uint8_t> indices(size_t(width_px) * size_t(height_px), 0);
   const double to_level = 254.0 / (out.value_max - out.value_min);
   for (const auto& [t, tile] : layer.tiles()) {
     for (int r = 0; r < geometry::kTileCells; ++r) {
       const int32_t j = t.tj * geometry::kTileCells + r;
-      if (j < lo.j || j > hi.j) continue;
-      const size_t top_row = size_t(int64_t{hi.j} - j) * size_t(scale);
+      if (j < extent.lo.j || j > extent.hi.j) continue;
+      const size_t top_row = size_t(int64_t{extent.hi.j} - j) * size_t(scale);
       uint8_t* row = indices.data() + top_row * size_t(width_px);
       const double* values = tile.data() + r * geometry::kTileCells;
       for (int c = 0; c < geometry::kTileCells; ++c) {
@@ -125,7 +112,8 @@ Heatmap RenderHeatmap(const maps::TiledLayer& layer, const GridGeometry& /*geome
         if (std::isnan(v)) continue;
         const double level = std::clamp((v - out.value_min) * to_level, 0.0, 254.0);
         const auto index = static_cast<uint8_t>(1 + static_cast<int>(level + 0.5));
-        const size_t col = size_t(int64_t{t.ti} * geometry::kTileCells + c - lo.i) * size_t(scale);
+        const size_t col =
+            size_t(int64_t{t.ti} * geometry::kTileCells + c - extent.lo.i) * size_t(scale);
         std::fill(row + col, row + col + scale, index);
       }
     }
@@ -139,7 +127,45 @@ Heatmap RenderHeatmap(const maps::TiledLayer& layer, const GridGeometry& /*geome
       }
     }
   }
-  out.png = EncodePalettePng(width_px, height_px, indices, ViridisPalette());
+  return indices;
+}
+
+}  // namespace
+
+Heatmap RenderHeatmap(const maps::TiledLayer& layer, const GridGeometry& /*geometry*/,
+                      const HeatmapOptions& options) {
+  if (options.scale < 1 || options.scale > 32) {
+    throw InvalidInput("scale must be between 1 and 32 pixels per cell");
+  }
+  const LayerExtent extent = ExtentOf(layer);
+  Heatmap out;
+  out.known_cells = extent.known;
+  out.min_cell = extent.lo;
+  // In 64 bits before narrowing: a layer may span (nearly) the whole int32 cell range.
+  const int64_t width = int64_t{extent.hi.i} - extent.lo.i + 1,
+                height = int64_t{extent.hi.j} - extent.lo.j + 1;
+  const int64_t side_limit = options.max_pixels / options.scale;
+  if (width > side_limit || height > side_limit ||
+      width * height * options.scale * options.scale > options.max_pixels) {
+    throw InvalidInput("heatmap would be " + std::to_string(width) + "x" + std::to_string(height) +
+                       " cells at scale " + std::to_string(options.scale) + ", over the " +
+                       std::to_string(options.max_pixels) + "-pixel limit");
+  }
+  out.width_cells = static_cast<int>(width);
+  out.height_cells = static_cast<int>(height);
+  out.value_min = options.value_min.value_or(std::min(0.0, extent.min));
+  if (options.value_max) {
+    out.value_max = *options.value_max;
+  } else if (out.known_cells > 0) {
+    out.value_max = Percentile99(layer, out.known_cells);
+    if (!(out.value_max > out.value_min)) out.value_max = extent.max;
+  } else {
+    out.value_max = extent.max;
+  }
+  if (!(out.value_max > out.value_min)) out.value_max = out.value_min + 1.0;
+  const std::vector<uint8_t> indices = PaletteIndices(layer, out, extent, options.scale);
+  out.png = EncodePalettePng(out.width_cells * options.scale, out.height_cells * options.scale,
+                             indices, ViridisPalette());
   return out;
 }
 

@@ -75,6 +75,62 @@ HeaderValue ParseParameters(std::string_view value) {
   return out;
 }
 
+// Where the empty line after a part's headers starts (`at`: the headers' first byte).
+template <typename CutShort>
+size_t EndOfHeaders(std::string_view body, size_t at, const std::string& delimiter,
+                    const MultipartLimits& limits, const CutShort& cut_short) {
+  const std::string_view window = body.substr(at, limits.max_header_bytes + 4);
+  const size_t found = window.find("\r\n\r\n");
+  const std::string too_long = "a multipart part's headers do not end within " +
+                               std::to_string(limits.max_header_bytes) + " bytes";
+  if (found == std::string_view::npos) {
+    if (at + window.size() == body.size() && window.find(delimiter) == std::string_view::npos) {
+      throw cut_short();
+    }
+    throw InvalidInput(window.find(delimiter) != std::string_view::npos
+                           ? "a multipart part has no empty line after its headers"
+                           : too_long);
+  }
+  const size_t next_boundary = window.find(delimiter);
+  if (next_boundary != std::string_view::npos && next_boundary < found) {
+    throw InvalidInput("a multipart part has no empty line after its headers");
+  }
+  if (found > limits.max_header_bytes) throw InvalidInput(too_long);
+  return at + found;
+}
+
+// Content-Disposition (form-data, its name and filename) and Content-Type of one part; returns
+// the field's name.
+std::optional<std::string> ParsePartHeaders(std::string_view headers, FormPart* part) {
+  std::optional<std::string> name;
+  size_t line_start = 0;
+  while (line_start < headers.size()) {
+    size_t line_end = headers.find(kCrlf, line_start);
+    if (line_end == std::string_view::npos) line_end = headers.size();
+    const std::string_view line = headers.substr(line_start, line_end - line_start);
+    line_start = line_end + kCrlf.size();
+    const size_t colon = line.find(':');
+    if (colon == std::string_view::npos) throw InvalidInput("a multipart part header has no ':'");
+    const std::string header = Lower(Trim(line.substr(0, colon)));
+    const std::string_view value = Trim(line.substr(colon + 1));
+    if (header == "content-disposition") {
+      const HeaderValue disposition = ParseParameters(value);
+      if (disposition.type != "form-data") {
+        throw InvalidInput("a multipart part's Content-Disposition must be form-data");
+      }
+      if (const auto n = disposition.params.find("name"); n != disposition.params.end()) {
+        name = n->second;
+      }
+      if (const auto f = disposition.params.find("filename"); f != disposition.params.end()) {
+        part->filename = f->second;
+      }
+    } else if (header == "content-type") {
+      part->content_type = std::string(value);
+    }
+  }
+  return name;
+}
+
 }  // namespace
 
 bool IsMultipartFormData(std::string_view content_type) {
@@ -127,59 +183,9 @@ std::map<std::string, FormPart> ParseMultipartFormData(std::string_view body,
     // The part's headers, up to an empty line that comes within the limit and before the next
     // boundary (else a part without one would swallow the next part's headers).
     const bool no_headers = body.substr(at, 2) == kCrlf;
-    size_t blank = at;
-    if (!no_headers) {
-      const std::string_view window = body.substr(at, limits.max_header_bytes + 4);
-      const size_t found = window.find("\r\n\r\n");
-      if (found == std::string_view::npos) {
-        if (at + window.size() == body.size() && window.find(delimiter) == std::string_view::npos) {
-          throw cut_short();
-        }
-        throw InvalidInput(window.find(delimiter) != std::string_view::npos
-                               ? "a multipart part has no empty line after its headers"
-                               : "a multipart part's headers do not end within " +
-                                     std::to_string(limits.max_header_bytes) + " bytes");
-      }
-      blank = at + found;
-      const size_t next_boundary = window.find(delimiter);
-      if (next_boundary != std::string_view::npos && next_boundary < found) {
-        throw InvalidInput("a multipart part has no empty line after its headers");
-      }
-      if (found > limits.max_header_bytes) {
-        throw InvalidInput("a multipart part's headers do not end within " +
-                           std::to_string(limits.max_header_bytes) + " bytes");
-      }
-    }
+    const size_t blank = no_headers ? at : EndOfHeaders(body, at, delimiter, limits, cut_short);
     FormPart part;
-    std::optional<std::string> name;
-    const std::string_view headers = body.substr(at, blank - at);
-    size_t line_start = 0;
-    while (line_start < headers.size()) {
-      size_t line_end = headers.find(kCrlf, line_start);
-      if (line_end == std::string_view::npos) line_end = headers.size();
-      const std::string_view line = headers.substr(line_start, line_end - line_start);
-      line_start = line_end + kCrlf.size();
-      const size_t colon = line.find(':');
-      if (colon == std::string_view::npos) {
-        throw InvalidInput("a multipart part header has no ':'");
-      }
-      const std::string header = Lower(Trim(line.substr(0, colon)));
-      const std::string_view value = Trim(line.substr(colon + 1));
-      if (header == "content-disposition") {
-        const HeaderValue disposition = ParseParameters(value);
-        if (disposition.type != "form-data") {
-          throw InvalidInput("a multipart part's Content-Disposition must be form-data");
-        }
-        if (const auto n = disposition.params.find("name"); n != disposition.params.end()) {
-          name = n->second;
-        }
-        if (const auto f = disposition.params.find("filename"); f != disposition.params.end()) {
-          part.filename = f->second;
-        }
-      } else if (header == "content-type") {
-        part.content_type = std::string(value);
-      }
-    }
+    const std::optional<std::string> name = ParsePartHeaders(body.substr(at, blank - at), &part);
     if (!name) {
       throw InvalidInput("a multipart part has no Content-Disposition: form-data; name=...");
     }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include "api/heatmap_png.h"
@@ -64,12 +65,12 @@ std::string Image(const std::string& png, const std::string& alt) {
 
 }  // namespace
 
-std::string MissionReportHtml(mapstore::MapStore& store, const planning::MissionReport& r) {
+namespace {
+
+// Coverage map: walls and shelves 0.5, swept floor 0, dirt spots 1 (viridis: teal, purple,
+// yellow), the rest transparent.
+maps::TiledLayer CoverageMap(mapstore::MapStore& store, const planning::MissionReport& r) {
   const auto& m = r.summary.mission;
-  const maps::Site site = store.GetSite(m.site_id);
-  const geometry::GridGeometry geometry(site.cell_size);
-  // Coverage map: walls and shelves 0.5, swept floor 0, dirt spots 1 (viridis: teal, purple,
-  // yellow), the rest transparent.
   maps::TiledLayer map(std::numeric_limits<double>::quiet_NaN());
   if (const auto walls = store.GetStaticMap(m.site_id)) {
     for (int32_t j = walls->j0; j < walls->j0 + walls->height; ++j) {
@@ -95,19 +96,55 @@ std::string MissionReportHtml(mapstore::MapStore& store, const planning::Mission
       }
     }
   }
-  HeatmapOptions fixed;
-  fixed.scale = 3;
-  fixed.value_min = 0.0;
-  fixed.value_max = 1.0;
-  fixed.max_pixels = 2048 * 2048;
-  const std::string coverage_png =
-      map.tiles().empty() ? "" : RenderHeatmap(map, geometry, fixed).png;
-  HeatmapOptions people;
-  people.scale = 3;
-  people.max_pixels = 2048 * 2048;
-  const auto person_seconds = store.ReadMissionLayer(m.id, maps::StoredLayer::kPersonSeconds);
-  const std::string people_png =
-      person_seconds.tiles().empty() ? "" : RenderHeatmap(person_seconds, geometry, people).png;
+  return map;
+}
+
+std::string RenderOrEmpty(const maps::TiledLayer& layer, const geometry::GridGeometry& geometry,
+                          std::optional<double> value_max) {
+  if (layer.tiles().empty()) return "";
+  HeatmapOptions options;
+  options.scale = 3;
+  options.max_pixels = 2048 * 2048;
+  if (value_max) {
+    options.value_min = 0.0;
+    options.value_max = value_max;
+  }
+  return RenderHeatmap(layer, geometry, options).png;
+}
+
+// The zones, dirt spots and floor objects of the mission, as tables.
+void WriteTables(const planning::MissionReport& r, std::ostringstream& h) {
+  h << "<h2>Zones</h2><table><tr><th>zone</th><th>area m&sup2;</th><th>swept m&sup2;</th>"
+    << "<th>missed m&sup2;</th></tr>";
+  for (const auto& z : r.zones) {
+    h << "<tr><td>" << Escape(z.zone) << "</td><td>" << Fixed(z.area_m2, 1) << "</td><td>"
+      << Fixed(z.covered_m2, 1) << "</td><td>" << Fixed(z.missed_m2, 1) << "</td></tr>";
+  }
+  h << "</table>\n<h2>Dirt spots</h2><table><tr><th>x m</th><th>y m</th><th>area m&sup2;</th>"
+    << "<th>score</th></tr>";
+  for (const auto& s : r.dirt_spots) {
+    h << "<tr><td>" << Fixed(s.x, 2) << "</td><td>" << Fixed(s.y, 2) << "</td><td>"
+      << Fixed(s.area_m2, 2) << "</td><td>" << Fixed(s.score, 1) << "</td></tr>";
+  }
+  h << "</table>\n<h2>Floor objects met</h2><table><tr><th>x m</th><th>y m</th>"
+    << "<th>footprint m</th><th>height m</th><th>sightings</th></tr>";
+  for (const auto& o : r.objects) {
+    h << "<tr><td>" << Fixed(o.x, 2) << "</td><td>" << Fixed(o.y, 2) << "</td><td>"
+      << Fixed(o.width, 2) << " x " << Fixed(o.length, 2) << "</td><td>" << Fixed(o.height, 2)
+      << "</td><td>" << o.sightings << "</td></tr>";
+  }
+  h << "</table>\n";
+}
+
+}  // namespace
+
+std::string MissionReportHtml(mapstore::MapStore& store, const planning::MissionReport& r) {
+  const auto& m = r.summary.mission;
+  const maps::Site site = store.GetSite(m.site_id);
+  const geometry::GridGeometry geometry(site.cell_size);
+  const std::string coverage_png = RenderOrEmpty(CoverageMap(store, r), geometry, 1.0);
+  const std::string people_png = RenderOrEmpty(
+      store.ReadMissionLayer(m.id, maps::StoredLayer::kPersonSeconds), geometry, std::nullopt);
 
   std::ostringstream h;
   h << "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
@@ -132,26 +169,8 @@ std::string MissionReportHtml(mapstore::MapStore& store, const planning::Mission
   h << "<h2>Coverage and dirt</h2>" << Image(coverage_png, "coverage map")
     << "<p>Purple: floor the deck swept; yellow: dirt found; teal: walls and shelves. North up, "
     << Fixed(site.cell_size, 2) << " m per cell.</p>\n";
-  h << "<h2>Zones</h2><table><tr><th>zone</th><th>area m&sup2;</th><th>swept m&sup2;</th>"
-    << "<th>missed m&sup2;</th></tr>";
-  for (const auto& z : r.zones) {
-    h << "<tr><td>" << Escape(z.zone) << "</td><td>" << Fixed(z.area_m2, 1) << "</td><td>"
-      << Fixed(z.covered_m2, 1) << "</td><td>" << Fixed(z.missed_m2, 1) << "</td></tr>";
-  }
-  h << "</table>\n<h2>Dirt spots</h2><table><tr><th>x m</th><th>y m</th><th>area m&sup2;</th>"
-    << "<th>score</th></tr>";
-  for (const auto& s : r.dirt_spots) {
-    h << "<tr><td>" << Fixed(s.x, 2) << "</td><td>" << Fixed(s.y, 2) << "</td><td>"
-      << Fixed(s.area_m2, 2) << "</td><td>" << Fixed(s.score, 1) << "</td></tr>";
-  }
-  h << "</table>\n<h2>Floor objects met</h2><table><tr><th>x m</th><th>y m</th>"
-    << "<th>footprint m</th><th>height m</th><th>sightings</th></tr>";
-  for (const auto& o : r.objects) {
-    h << "<tr><td>" << Fixed(o.x, 2) << "</td><td>" << Fixed(o.y, 2) << "</td><td>"
-      << Fixed(o.width, 2) << " x " << Fixed(o.length, 2) << "</td><td>" << Fixed(o.height, 2)
-      << "</td><td>" << o.sightings << "</td></tr>";
-  }
-  h << "</table>\n<h2>People during the mission</h2>" << Image(people_png, "person-seconds")
+  WriteTables(r, h);
+  h << "<h2>People during the mission</h2>" << Image(people_png, "person-seconds")
     << "<p>Person-seconds per cell (viridis, brighter is more).</p>\n";
   h << "<h2>" << Escape(site.name) << ", last 30 days</h2><table>"
     << "<tr><th>missions</th><td>" << r.rolling.missions << "</td></tr>"

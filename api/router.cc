@@ -83,6 +83,85 @@ size_t Router::MaxBodyFor(const std::string& method, const std::string& path) co
   return route ? route->max_body_bytes : default_max_body_bytes_;
 }
 
+namespace {
+
+// Checks the bearer token against the route's roles and names the caller in the request.
+void Authorize(const Route& route, TokenAuthenticator* auth, ApiRequest& request) {
+  if (route.roles.empty()) return;
+  const auto header = request.Header("authorization");
+  if (!header || header->rfind("Bearer ", 0) != 0) {
+    throw ApiError(401, "Unauthorized", "send Authorization: Bearer TOKEN");
+  }
+  request.principal = auth->Authenticate(header->substr(7));
+  if (!request.principal) throw ApiError(401, "Unauthorized", "the token is unknown or revoked");
+  if (route.roles.count(request.principal->role)) return;
+  std::string allowed;
+  for (Role r : route.roles) allowed += (allowed.empty() ? "" : " or ") + std::string(ToString(r));
+  throw ApiError(403, "Forbidden",
+                 "this needs a token with role " + allowed + "; '" + request.principal->token_name +
+                     "' is a " + ToString(request.principal->role) + " token");
+}
+
+// Multipart bodies arrive raw (api/multipart.h) and are split only for a caller allowed to send
+// them; the raw body goes once the parts are split, before the handler runs.
+void SplitMultipartBody(ApiRequest& request) {
+  const std::string content_type = request.Header("content-type").value_or("");
+  if (const auto boundary = MultipartBoundary(content_type); boundary && request.parts.empty()) {
+    const std::string raw = std::move(request.body);
+    request.body.clear();
+    request.parts = ParseMultipartFormData(raw, *boundary);
+  } else if (!boundary && IsMultipartFormData(content_type)) {
+    throw InvalidInput("multipart/form-data needs a boundary parameter of 1-70 characters");
+  }
+}
+
+// What the client is told when a handler (or the checks before it) throws.
+ApiResponse ProblemFor(const std::exception_ptr& error, const ApiRequest& request) {
+  const std::string& path = request.path;
+  try {
+    std::rethrow_exception(error);
+  } catch (const ApiError& e) {
+    return Problem(e.status(), e.title(), e.what(), path);
+  } catch (const InvalidInput& e) {
+    return Problem(400, "Bad request", e.what(), path);
+  } catch (const NotFound& e) {
+    return Problem(404, "Not found", e.what(), path);
+  } catch (const Conflict& e) {
+    return Problem(409, "Conflict", e.what(), path);
+  } catch (const ModelUnavailable& e) {
+    return Problem(503, "Detector unavailable", e.what(), path);
+  } catch (const StorageError& e) {
+    std::cerr << "cleanmap: storage error on " << request.method << " " << path << ": " << e.what()
+              << "\n";
+    return Problem(503, "Storage unavailable", e.what(), path);
+  } catch (const std::exception& e) {
+    std::cerr << "cleanmap: internal error on " << request.method << " " << path << ": " << e.what()
+              << "\n";
+  } catch (...) {
+    std::cerr << "cleanmap: internal error on " << request.method << " " << path << "\n";
+  }
+  return Problem(500, "Internal error", "the server hit an unexpected error", path);
+}
+
+}  // namespace
+
+ApiResponse Router::Unmatched(const ApiRequest& request, bool path_known) const {
+  if (!path_known) return Problem(404, "Not found", "no route for " + request.path, request.path);
+  std::string allowed;
+  for (const Route& r : routes_) {
+    std::map<std::string, std::string> ignored;
+    bool known = false;
+    if (Match(r.method, request.path, &ignored, &known) == &r) {
+      allowed += (allowed.empty() ? "" : ", ") + r.method;
+    }
+  }
+  ApiResponse response =
+      Problem(405, "Method not allowed", request.method + " is not allowed here; use " + allowed,
+              request.path);
+  response.headers.emplace_back("Allow", allowed);
+  return response;
+}
+
 ApiResponse Router::Dispatch(ApiRequest request) const {
   const auto started = std::chrono::steady_clock::now();
   bool path_known = false;
@@ -90,80 +169,19 @@ ApiResponse Router::Dispatch(ApiRequest request) const {
   ApiResponse response;
   try {
     if (route == nullptr) {
-      if (path_known) {
-        std::string allowed;
-        for (const Route& r : routes_) {
-          std::map<std::string, std::string> ignored;
-          bool known = false;
-          if (Match(r.method, request.path, &ignored, &known) == &r) {
-            allowed += (allowed.empty() ? "" : ", ") + r.method;
-          }
-        }
-        response = Problem(405, "Method not allowed",
-                           request.method + " is not allowed here; use " + allowed, request.path);
-        response.headers.emplace_back("Allow", allowed);
-      } else {
-        response = Problem(404, "Not found", "no route for " + request.path, request.path);
-      }
+      response = Unmatched(request, path_known);
     } else if (BodyBytes(request) > route->max_body_bytes) {
       response = Problem(413, "Payload too large",
                          "the body has " + std::to_string(BodyBytes(request)) +
                              " bytes; this route accepts at most " +
                              std::to_string(route->max_body_bytes));
     } else {
-      if (!route->roles.empty()) {
-        const auto header = request.Header("authorization");
-        if (!header || header->rfind("Bearer ", 0) != 0) {
-          throw ApiError(401, "Unauthorized", "send Authorization: Bearer TOKEN");
-        }
-        request.principal = auth_->Authenticate(header->substr(7));
-        if (!request.principal)
-          throw ApiError(401, "Unauthorized", "the token is unknown or revoked");
-        if (!route->roles.count(request.principal->role)) {
-          std::string allowed;
-          for (Role r : route->roles)
-            allowed += (allowed.empty() ? "" : " or ") + std::string(ToString(r));
-          throw ApiError(403, "Forbidden",
-                         "this needs a token with role " + allowed + "; '" +
-                             request.principal->token_name + "' is a " +
-                             ToString(request.principal->role) + " token");
-        }
-      }
-      // Multipart bodies arrive raw (api/multipart.h) and are split only for a caller allowed
-      // to send them.
-      const std::string content_type = request.Header("content-type").value_or("");
-      if (const auto boundary = MultipartBoundary(content_type);
-          boundary && request.parts.empty()) {
-        // The raw body goes once the parts are split, before the handler runs.
-        const std::string raw = std::move(request.body);
-        request.body.clear();
-        request.parts = ParseMultipartFormData(raw, *boundary);
-      } else if (!boundary && IsMultipartFormData(content_type)) {
-        throw InvalidInput("multipart/form-data needs a boundary parameter of 1-70 characters");
-      }
+      Authorize(*route, auth_, request);
+      SplitMultipartBody(request);
       response = route->handler(request);
     }
-  } catch (const ApiError& e) {
-    response = Problem(e.status(), e.title(), e.what(), request.path);
-  } catch (const InvalidInput& e) {
-    response = Problem(400, "Bad request", e.what(), request.path);
-  } catch (const NotFound& e) {
-    response = Problem(404, "Not found", e.what(), request.path);
-  } catch (const Conflict& e) {
-    response = Problem(409, "Conflict", e.what(), request.path);
-  } catch (const ModelUnavailable& e) {
-    response = Problem(503, "Detector unavailable", e.what(), request.path);
-  } catch (const StorageError& e) {
-    std::cerr << "cleanmap: storage error on " << request.method << " " << request.path << ": "
-              << e.what() << "\n";
-    response = Problem(503, "Storage unavailable", e.what(), request.path);
-  } catch (const std::exception& e) {
-    std::cerr << "cleanmap: internal error on " << request.method << " " << request.path << ": "
-              << e.what() << "\n";
-    response = Problem(500, "Internal error", "the server hit an unexpected error", request.path);
   } catch (...) {
-    std::cerr << "cleanmap: internal error on " << request.method << " " << request.path << "\n";
-    response = Problem(500, "Internal error", "the server hit an unexpected error", request.path);
+    response = ProblemFor(std::current_exception(), request);
   }
   if (response.status == 401) response.headers.emplace_back("WWW-Authenticate", "Bearer");
   if (metrics_ != nullptr) {

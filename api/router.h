@@ -38,6 +38,8 @@ class Router {
   ApiResponse Dispatch(ApiRequest request) const;
 
  private:
+  // 404, or 405 with the methods the path does allow.
+  ApiResponse Unmatched(const ApiRequest& request, bool path_known) const;
   const Route* Match(const std::string& method, const std::string& path,
                      std::map<std::string, std::string>* params, bool* path_known) const;
 

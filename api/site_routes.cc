@@ -39,12 +39,7 @@ json MissionRowToJson(const maps::Mission& m) {
 
 const std::string& MissionOf(const ApiRequest& r) { return r.path_params.at("mission"); }
 
-}  // namespace
-
-void AddSiteRoutes(Router& router, ApiContext& context) {
-  mapstore::MapStore& store = context.store;
-  Metrics& metrics = context.metrics;
-
+void AddSiteResources(Router& router, mapstore::MapStore& store) {
   router.Add({"GET", "/api/v1/sites", kReadersAndRobots, 0, [&store](const ApiRequest&) {
                 json sites = json::array();
                 for (const auto& s : store.ListSites()) sites.push_back(SiteToJson(s));
@@ -63,6 +58,10 @@ void AddSiteRoutes(Router& router, ApiContext& context) {
                 site["data_version"] = store.DataVersion(id);
                 return JsonResponse(site);
               }});
+}
+
+void AddMissionResources(Router& router, ApiContext& context) {
+  mapstore::MapStore& store = context.store;
   router.Add(
       {"GET", "/api/v1/sites/{site}/missions", kReadersAndRobots, 0, [&store](const ApiRequest& r) {
          json missions = json::array();
@@ -92,6 +91,12 @@ void AddSiteRoutes(Router& router, ApiContext& context) {
       {"GET", "/api/v1/missions/{mission}", kReadersAndRobots, 0, [&store](const ApiRequest& r) {
          return JsonResponse(MissionToJson(store.GetMissionSummary(MissionOf(r))));
        }});
+}
+
+// What a robot reports during a mission, through the one ingest pipeline.
+void AddMissionData(Router& router, ApiContext& context) {
+  mapstore::MapStore& store = context.store;
+  Metrics& metrics = context.metrics;
   router.Add({"POST", "/api/v1/missions/{mission}/poses", kRobots, 0,
               [&context, &metrics](const ApiRequest& r) {
                 const auto poses = ParsePoses(ParseJsonBody(r));
@@ -132,6 +137,14 @@ void AddSiteRoutes(Router& router, ApiContext& context) {
                 metrics.CountIngest("missions_ended", 1);
                 return JsonResponse(MissionToJson(store.GetMissionSummary(MissionOf(r))));
               }});
+}
+
+}  // namespace
+
+void AddSiteRoutes(Router& router, ApiContext& context) {
+  AddSiteResources(router, context.store);
+  AddMissionResources(router, context);
+  AddMissionData(router, context);
 }
 
 }  // namespace cleanmap::api

@@ -95,10 +95,9 @@ void WriteMissionInfo(const std::filesystem::path& dir, const MissionLogInfo& i)
   if (!out) throw InvalidInput((dir / "mission.json").string() + ": cannot write");
 }
 
-MissionLog ReadMissionLog(const std::filesystem::path& dir) {
-  MissionLog log;
-  log.dir = dir;
-  const auto info_path = dir / "mission.json";
+namespace {
+
+json ReadInfoJson(const std::filesystem::path& info_path) {
   std::ifstream in(info_path);
   if (!in) throw InvalidInput(info_path.string() + ": cannot read (not a mission log?)");
   json j;
@@ -114,18 +113,30 @@ MissionLog ReadMissionLog(const std::filesystem::path& dir) {
   if (!j.contains("version") || j["version"] != 1) {
     throw InvalidInput(where + ": unsupported version (this reader reads version 1)");
   }
-  MissionLogInfo& i = log.info;
-  const json& site = Member(j, "site");
-  i.site.id = Text(site, "id", where + ": site");
-  i.site.name = OptionalText(site, "name", i.site.id, where + ": site");
-  i.site.timezone = Text(site, "timezone", where + ": site");
-  i.site.cell_size = Number(site, "cell_size", where + ": site");
-  const double slot_minutes = Number(site, "slot_minutes", where + ": site");
+  return j;
+}
+
+maps::Site SiteFromJson(const json& site, const std::string& where) {
+  maps::Site s;
+  s.id = Text(site, "id", where);
+  s.name = OptionalText(site, "name", s.id, where);
+  s.timezone = Text(site, "timezone", where);
+  s.cell_size = Number(site, "cell_size", where);
+  const double slot_minutes = Number(site, "slot_minutes", where);
   // Range-checked before the conversion; the site's own validation follows on import.
   if (!(slot_minutes >= 1 && slot_minutes <= 1440) || slot_minutes != std::floor(slot_minutes)) {
-    throw InvalidInput(where + ": site.slot_minutes must be a whole number of minutes, 1..1440");
+    throw InvalidInput(where + ".slot_minutes must be a whole number of minutes, 1..1440");
   }
-  i.site.slot_minutes = static_cast<int>(slot_minutes);
+  s.slot_minutes = static_cast<int>(slot_minutes);
+  return s;
+}
+
+// mission.json: the site, the mission and the sensors' mounts.
+MissionLogInfo ReadInfo(const std::filesystem::path& info_path) {
+  const json j = ReadInfoJson(info_path);
+  const std::string where = info_path.string();
+  MissionLogInfo i;
+  i.site = SiteFromJson(Member(j, "site"), where + ": site");
   const json& mission = Member(j, "mission");
   i.mission_id = Text(mission, "id", where + ": mission");
   i.robot = OptionalText(mission, "robot", "", where + ": mission");
@@ -138,54 +149,74 @@ MissionLog ReadMissionLog(const std::filesystem::path& dir) {
   const std::string intrinsics = where + ": floor_camera.intrinsics";
   i.floor_intrinsics = {Number(k, "fx", intrinsics), Number(k, "fy", intrinsics),
                         Number(k, "cx", intrinsics), Number(k, "cy", intrinsics)};
-
   if (j.contains("laser2d")) {
     i.laser_mount = MountFromJson(Member(j["laser2d"], "mount"), where + ": laser2d.mount");
   }
+  return i;
+}
 
+// poses.csv, and the lidar and floor-camera frame indexes where the log has them.
+void ReadIndexes(const std::filesystem::path& dir, MissionLog* log) {
   const CsvTable poses = CsvTable::ReadFile((dir / "poses.csv").string());
   const size_t pt = poses.Column("t"), px = poses.Column("x"), py = poses.Column("y"),
                pyaw = poses.Column("yaw");
   for (size_t r = 0; r < poses.row_count(); ++r) {
-    log.poses.push_back(
+    log->poses.push_back(
         {poses.Instant(r, pt), poses.Number(r, px), poses.Number(r, py), poses.Number(r, pyaw)});
   }
   if (std::filesystem::exists(dir / "lidar" / "index.csv")) {
     const CsvTable lidar = CsvTable::ReadFile((dir / "lidar" / "index.csv").string());
     const size_t lt = lidar.Column("t"), lf = lidar.Column("file");
     for (size_t r = 0; r < lidar.row_count(); ++r) {
-      log.lidar.push_back({lidar.Instant(r, lt), lidar.Field(r, lf)});
+      log->lidar.push_back({lidar.Instant(r, lt), lidar.Field(r, lf)});
     }
   }
   if (std::filesystem::exists(dir / "floor" / "index.csv")) {
     const CsvTable floor = CsvTable::ReadFile((dir / "floor" / "index.csv").string());
     const size_t ft = floor.Column("t"), fc = floor.Column("color"), fd = floor.Column("depth");
     for (size_t r = 0; r < floor.row_count(); ++r) {
-      log.floor.push_back({floor.Instant(r, ft), floor.Field(r, fc), floor.Field(r, fd)});
+      log->floor.push_back({floor.Instant(r, ft), floor.Field(r, fc), floor.Field(r, fd)});
     }
   }
-  if (std::filesystem::exists(dir / "scan2d.csv")) {
-    if (!i.laser_mount) throw InvalidInput(where + ": scan2d.csv needs laser2d.mount");
-    // Only each row's time here: the scans themselves are read when they are replayed.
-    std::ifstream scans(dir / "scan2d.csv");
-    std::string line;
-    size_t number = 0;
-    while (true) {
-      const std::streamoff offset = scans.tellg();
-      if (!std::getline(scans, line)) break;
-      ++number;
-      if (line.empty() || line[0] == '#') continue;
-      const size_t c1 = line.find(','), c2 = line.find(',', c1 + 1);
-      int64_t sec = 0, nsec = 0;
-      const char* b = line.data();
-      if (c1 == std::string::npos || c2 == std::string::npos ||
-          std::from_chars(b, b + c1, sec).ptr != b + c1 ||
-          std::from_chars(b + c1 + 1, b + c2, nsec).ptr != b + c2) {
-        throw InvalidInput((dir / "scan2d.csv").string() + " line " + std::to_string(number) +
-                           ": a row starts with stamp_sec,stamp_nsec");
-      }
-      log.scans.push_back({static_cast<double>(sec) + static_cast<double>(nsec) * 1e-9, offset});
+}
+
+// Only each scan row's time and file offset: the scans themselves are read when replayed.
+std::vector<Scan2dRef> IndexScans(const std::filesystem::path& path) {
+  std::vector<Scan2dRef> scans;
+  std::ifstream in(path);
+  std::string line;
+  size_t number = 0;
+  while (true) {
+    const std::streamoff offset = in.tellg();
+    if (!std::getline(in, line)) break;
+    ++number;
+    if (line.empty() || line[0] == '#') continue;
+    const size_t c1 = line.find(','), c2 = line.find(',', c1 + 1);
+    int64_t sec = 0, nsec = 0;
+    const char* b = line.data();
+    if (c1 == std::string::npos || c2 == std::string::npos ||
+        std::from_chars(b, b + c1, sec).ptr != b + c1 ||
+        std::from_chars(b + c1 + 1, b + c2, nsec).ptr != b + c2) {
+      throw InvalidInput(path.string() + " line " + std::to_string(number) +
+                         ": a row starts with stamp_sec,stamp_nsec");
     }
+    scans.push_back({static_cast<double>(sec) + static_cast<double>(nsec) * 1e-9, offset});
+  }
+  return scans;
+}
+
+}  // namespace
+
+MissionLog ReadMissionLog(const std::filesystem::path& dir) {
+  MissionLog log;
+  log.dir = dir;
+  log.info = ReadInfo(dir / "mission.json");
+  ReadIndexes(dir, &log);
+  if (std::filesystem::exists(dir / "scan2d.csv")) {
+    if (!log.info.laser_mount) {
+      throw InvalidInput((dir / "mission.json").string() + ": scan2d.csv needs laser2d.mount");
+    }
+    log.scans = IndexScans(dir / "scan2d.csv");
   }
   return log;
 }

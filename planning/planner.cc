@@ -132,38 +132,58 @@ const ZoneModel* SiteModel::FindZone(const std::string& name) const {
   return nullptr;
 }
 
-SiteModel BuildSiteModel(mapstore::MapStore& store, const std::string& site_id) {
-  SiteModel model;
-  model.data_version = store.DataVersion(site_id);  // first: a later change only makes us older
-  model.site = store.GetSite(site_id);
-  model.slots = maps::SlotScheme(model.site.timezone, model.site.slot_minutes);
+namespace {
+
+using SlotLayers = std::map<int, maps::TiledLayer>;
+using MissionSlotLayers = std::map<std::pair<std::string, int>, maps::TiledLayer>;
+
+// The stored layers a site model is made from, read once for the tiles the zones cover.
+struct SiteLayers {
+  SlotLayers person_seconds, observed, dirt_observed, dirt_dirty;
+  MissionSlotLayers mission_person_seconds, mission_observed;
+  // Where in absolute time each (mission, slot) sample lies: the middle of the mission's time in
+  // that slot.
+  std::map<std::pair<std::string, int>, double> sample_time;
+};
+
+const maps::TiledLayer& LayerOrEmpty(const SlotLayers& layers, int slot) {
+  static const maps::TiledLayer kEmpty;
+  const auto it = layers.find(slot);
+  return it == layers.end() ? kEmpty : it->second;
+}
+
+// The site's zones with their cells; returns the tile range they cover (lo > hi: none).
+std::pair<geometry::TileIndex, geometry::TileIndex> LoadZones(
+    mapstore::MapStore& store, SiteModel& model,
+    std::vector<std::vector<geometry::CellIndex>>* zone_cells) {
   const geometry::GridGeometry geometry(model.site.cell_size);
-  std::vector<std::vector<geometry::CellIndex>> zone_cells;
   geometry::TileIndex lo{std::numeric_limits<int32_t>::max(), std::numeric_limits<int32_t>::max()};
   geometry::TileIndex hi{std::numeric_limits<int32_t>::min(), std::numeric_limits<int32_t>::min()};
-  for (maps::Zone& zone : store.ListZones(site_id)) {
+  for (maps::Zone& zone : store.ListZones(model.site.id)) {
     ZoneModel zm;
-    zone_cells.push_back(maps::ZoneCells(zone.polygon, geometry));
-    for (const geometry::CellIndex& c : zone_cells.back()) {
+    zone_cells->push_back(maps::ZoneCells(zone.polygon, geometry));
+    for (const geometry::CellIndex& c : zone_cells->back()) {
       const geometry::TileIndex t = geometry::GridGeometry::TileOf(c);
       lo = {std::min(lo.ti, t.ti), std::min(lo.tj, t.tj)};
       hi = {std::max(hi.ti, t.ti), std::max(hi.tj, t.tj)};
     }
     zm.area_m2 = maps::PolygonArea(zone.polygon);
-    zm.cell_count = static_cast<int>(zone_cells.back().size());
+    zm.cell_count = static_cast<int>(zone_cells->back().size());
     zm.zone = std::move(zone);
     zm.by_slot.resize(static_cast<size_t>(model.slots.slot_count()));
     model.zones.push_back(std::move(zm));
   }
-  if (model.zones.empty() || lo.ti > hi.ti) return model;
+  return {lo, hi};
+}
 
-  const auto mission_person_seconds =
-      store.ReadMissionSlotLayers(site_id, maps::StoredLayer::kPersonSeconds, lo, hi);
-  const auto mission_observed =
-      store.ReadMissionSlotLayers(site_id, maps::StoredLayer::kObservedSeconds, lo, hi);
-  // Where in absolute time each (mission, slot) sample lies: the middle of the mission's time in
-  // that slot.
-  std::map<std::pair<std::string, int>, double> sample_time;
+SiteLayers ReadSiteLayers(mapstore::MapStore& store, const SiteModel& model, geometry::TileIndex lo,
+                          geometry::TileIndex hi) {
+  const std::string& site_id = model.site.id;
+  using maps::StoredLayer;
+  SiteLayers l;
+  l.mission_person_seconds =
+      store.ReadMissionSlotLayers(site_id, StoredLayer::kPersonSeconds, lo, hi);
+  l.mission_observed = store.ReadMissionSlotLayers(site_id, StoredLayer::kObservedSeconds, lo, hi);
   for (const maps::Mission& m : store.ListMissions(site_id)) {
     if (!m.start_t || !m.end_t || !(*m.end_t > *m.start_t)) continue;
     std::map<int, std::pair<double, double>> spans;  // slot -> (weighted time sum, length)
@@ -173,92 +193,114 @@ SiteModel BuildSiteModel(mapstore::MapStore& store, const std::string& site_id) 
       span.second += b - a;
     });
     for (const auto& [slot, span] : spans) {
-      if (span.second > 0) sample_time[{m.id, slot}] = span.first / span.second;
+      if (span.second > 0) l.sample_time[{m.id, slot}] = span.first / span.second;
     }
   }
-  const auto person_seconds =
-      store.ReadSlotLayers(site_id, maps::StoredLayer::kPersonSeconds, lo, hi);
-  const auto observed = store.ReadSlotLayers(site_id, maps::StoredLayer::kObservedSeconds, lo, hi);
-  const auto dirt_observed =
-      store.ReadSlotLayers(site_id, maps::StoredLayer::kDirtObserved, lo, hi);
-  const auto dirt_dirty = store.ReadSlotLayers(site_id, maps::StoredLayer::kDirtDirty, lo, hi);
-  static const maps::TiledLayer kEmpty;
-  auto layer_of = [](const std::map<int, maps::TiledLayer>& layers,
-                     int slot) -> const maps::TiledLayer& {
-    const auto it = layers.find(slot);
-    return it == layers.end() ? kEmpty : it->second;
-  };
+  l.person_seconds = store.ReadSlotLayers(site_id, StoredLayer::kPersonSeconds, lo, hi);
+  l.observed = store.ReadSlotLayers(site_id, StoredLayer::kObservedSeconds, lo, hi);
+  l.dirt_observed = store.ReadSlotLayers(site_id, StoredLayer::kDirtObserved, lo, hi);
+  l.dirt_dirty = store.ReadSlotLayers(site_id, StoredLayer::kDirtDirty, lo, hi);
+  return l;
+}
 
-  for (size_t z = 0; z < model.zones.size(); ++z) {
-    ZoneModel& zm = model.zones[z];
-    const auto& cells = zone_cells[z];
-    for (const auto& [slot, obs_layer] : observed) {
-      if (slot < 0 || slot >= model.slots.slot_count()) continue;
-      const maps::TiledLayer& ps_layer = layer_of(person_seconds, slot);
-      ZoneSlotStats& s = zm.by_slot[static_cast<size_t>(slot)];
-      AddPresence(cells, obs_layer, ps_layer, &s);
-    }
-    // Dirt: per slot, and pooled over the week per cell.
-    std::vector<double> pooled_observed(cells.size(), 0.0), pooled_dirty(cells.size(), 0.0);
-    for (const auto& [slot, seen_layer] : dirt_observed) {
-      if (slot < 0 || slot >= model.slots.slot_count()) continue;
-      const maps::TiledLayer& dirty_layer = layer_of(dirt_dirty, slot);
-      ZoneSlotStats& s = zm.by_slot[static_cast<size_t>(slot)];
-      for (size_t k = 0; k < cells.size(); ++k) {
-        const double seen = seen_layer.Get(cells[k]);
-        if (!(seen > 0.0)) continue;
-        const double dirty = dirty_layer.Get(cells[k]);
-        ++s.dirt_observed_cells;
-        s.dirt_frequency_sum += dirty / seen;
-        pooled_observed[k] += seen;
-        pooled_dirty[k] += dirty;
-      }
-    }
-    int observed_slots = 0;
-    for (const ZoneSlotStats& s : zm.by_slot) {
-      if (s.observed_cells == 0) continue;
-      zm.prior_people += ExpectedPeople(s, zm.cell_count);
-      ++observed_slots;
-    }
-    if (observed_slots > 0) zm.prior_people /= observed_slots;
-    // One sample per mission and slot, then the model choice on the latest quarter.
-    for (const auto& [key, obs_layer] : mission_observed) {
-      const auto when = sample_time.find(key);
-      if (when == sample_time.end()) continue;
-      const auto ps_it = mission_person_seconds.find(key);
-      const maps::TiledLayer& ps_layer =
-          ps_it == mission_person_seconds.end() ? kEmpty : ps_it->second;
-      ZoneSlotStats s;
-      AddPresence(cells, obs_layer, ps_layer, &s);
-      if (s.observed_cells == 0 || zm.cell_count == 0) continue;
-      zm.samples.push_back(
-          {when->second, ExpectedPeople(s, zm.cell_count), s.observed_seconds_sum / zm.cell_count});
-    }
-    std::sort(zm.samples.begin(), zm.samples.end(),
-              [](const PresenceSample& a, const PresenceSample& b) { return a.t < b.t; });
-    const size_t split = zm.samples.size() - zm.samples.size() / 4;
-    if (zm.samples.size() - split >= kMinTestSamples) {
-      const std::vector<PresenceSample> train(
-          zm.samples.begin(), zm.samples.begin() + static_cast<std::ptrdiff_t>(split));
-      const std::vector<PresenceSample> test(
-          zm.samples.begin() + static_cast<std::ptrdiff_t>(split), zm.samples.end());
-      zm.scores = ScorePresenceModels(train, test, model.slots, FremenConfig{});
-      // The histogram stays unless another model is clearly better (5 %): it is the one whose
-      // figures can be traced back to observed cells.
-      const double h = zm.scores.histogram.rmse;
-      if (zm.scores.fremen.rmse < 0.95 * h && zm.scores.fremen.rmse <= zm.scores.static_mean.rmse) {
-        zm.presence_model = PresenceModel::kFremen;
-      } else if (zm.scores.static_mean.rmse < 0.95 * h) {
-        zm.presence_model = PresenceModel::kStatic;
-      }
-    }
-    zm.fremen = FitFremen(zm.samples, FremenConfig{});
+// Dirt per slot, and pooled over the week per cell.
+void AddZoneDirt(const std::vector<geometry::CellIndex>& cells, const SiteLayers& layers,
+                 int slot_count, ZoneModel& zm) {
+  std::vector<double> pooled_observed(cells.size(), 0.0), pooled_dirty(cells.size(), 0.0);
+  for (const auto& [slot, seen_layer] : layers.dirt_observed) {
+    if (slot < 0 || slot >= slot_count) continue;
+    const maps::TiledLayer& dirty_layer = LayerOrEmpty(layers.dirt_dirty, slot);
+    ZoneSlotStats& s = zm.by_slot[static_cast<size_t>(slot)];
     for (size_t k = 0; k < cells.size(); ++k) {
-      if (pooled_observed[k] > 0.0) {
-        ++zm.dirt_all_slots.dirt_observed_cells;
-        zm.dirt_all_slots.dirt_frequency_sum += pooled_dirty[k] / pooled_observed[k];
-      }
+      const double seen = seen_layer.Get(cells[k]);
+      if (!(seen > 0.0)) continue;
+      const double dirty = dirty_layer.Get(cells[k]);
+      ++s.dirt_observed_cells;
+      s.dirt_frequency_sum += dirty / seen;
+      pooled_observed[k] += seen;
+      pooled_dirty[k] += dirty;
     }
+  }
+  for (size_t k = 0; k < cells.size(); ++k) {
+    if (pooled_observed[k] > 0.0) {
+      ++zm.dirt_all_slots.dirt_observed_cells;
+      zm.dirt_all_slots.dirt_frequency_sum += pooled_dirty[k] / pooled_observed[k];
+    }
+  }
+}
+
+// One presence sample per mission and slot, in time order.
+void AddZoneSamples(const std::vector<geometry::CellIndex>& cells, const SiteLayers& layers,
+                    ZoneModel& zm) {
+  static const maps::TiledLayer kEmpty;
+  for (const auto& [key, obs_layer] : layers.mission_observed) {
+    const auto when = layers.sample_time.find(key);
+    if (when == layers.sample_time.end()) continue;
+    const auto ps_it = layers.mission_person_seconds.find(key);
+    const maps::TiledLayer& ps_layer =
+        ps_it == layers.mission_person_seconds.end() ? kEmpty : ps_it->second;
+    ZoneSlotStats s;
+    AddPresence(cells, obs_layer, ps_layer, &s);
+    if (s.observed_cells == 0 || zm.cell_count == 0) continue;
+    zm.samples.push_back(
+        {when->second, ExpectedPeople(s, zm.cell_count), s.observed_seconds_sum / zm.cell_count});
+  }
+  std::sort(zm.samples.begin(), zm.samples.end(),
+            [](const PresenceSample& a, const PresenceSample& b) { return a.t < b.t; });
+}
+
+// The models scored on the latest quarter of the samples. The histogram stays unless another
+// model is clearly better (5 %): it is the one whose figures can be traced back to observed cells.
+void ChoosePresenceModel(const maps::SlotScheme& slots, ZoneModel& zm) {
+  const size_t split = zm.samples.size() - zm.samples.size() / 4;
+  if (zm.samples.size() - split >= kMinTestSamples) {
+    const std::vector<PresenceSample> train(
+        zm.samples.begin(), zm.samples.begin() + static_cast<std::ptrdiff_t>(split));
+    const std::vector<PresenceSample> test(zm.samples.begin() + static_cast<std::ptrdiff_t>(split),
+                                           zm.samples.end());
+    zm.scores = ScorePresenceModels(train, test, slots, FremenConfig{});
+    const double h = zm.scores.histogram.rmse;
+    if (zm.scores.fremen.rmse < 0.95 * h && zm.scores.fremen.rmse <= zm.scores.static_mean.rmse) {
+      zm.presence_model = PresenceModel::kFremen;
+    } else if (zm.scores.static_mean.rmse < 0.95 * h) {
+      zm.presence_model = PresenceModel::kStatic;
+    }
+  }
+  zm.fremen = FitFremen(zm.samples, FremenConfig{});
+}
+
+void FillZone(const std::vector<geometry::CellIndex>& cells, const SiteLayers& layers,
+              const maps::SlotScheme& slots, ZoneModel& zm) {
+  for (const auto& [slot, obs_layer] : layers.observed) {
+    if (slot < 0 || slot >= slots.slot_count()) continue;
+    AddPresence(cells, obs_layer, LayerOrEmpty(layers.person_seconds, slot),
+                &zm.by_slot[static_cast<size_t>(slot)]);
+  }
+  AddZoneDirt(cells, layers, slots.slot_count(), zm);
+  int observed_slots = 0;
+  for (const ZoneSlotStats& s : zm.by_slot) {
+    if (s.observed_cells == 0) continue;
+    zm.prior_people += ExpectedPeople(s, zm.cell_count);
+    ++observed_slots;
+  }
+  if (observed_slots > 0) zm.prior_people /= observed_slots;
+  AddZoneSamples(cells, layers, zm);
+  ChoosePresenceModel(slots, zm);
+}
+
+}  // namespace
+
+SiteModel BuildSiteModel(mapstore::MapStore& store, const std::string& site_id) {
+  SiteModel model;
+  model.data_version = store.DataVersion(site_id);  // first: a later change only makes us older
+  model.site = store.GetSite(site_id);
+  model.slots = maps::SlotScheme(model.site.timezone, model.site.slot_minutes);
+  std::vector<std::vector<geometry::CellIndex>> zone_cells;
+  const auto [lo, hi] = LoadZones(store, model, &zone_cells);
+  if (model.zones.empty() || lo.ti > hi.ti) return model;
+  const SiteLayers layers = ReadSiteLayers(store, model, lo, hi);
+  for (size_t z = 0; z < model.zones.size(); ++z) {
+    FillZone(zone_cells[z], layers, model.slots, model.zones[z]);
   }
   return model;
 }

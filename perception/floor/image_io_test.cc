@@ -52,7 +52,8 @@ TEST(ImageIoTest, JpegColourIsAccepted) {
 // Found by fuzz_images in CI: a Sun raster header declaring 1.5 billion columns made OpenCV throw
 // out of DecodeColor (and, with other fields, allocate gigabytes).
 TEST(ImageIoTest, OtherFormatsAreRefusedBeforeDecoding) {
-  const std::string sun_raster("\x59\xa6\x6a\x95\x59\xa6\x6a\x95\x00\x00\x0a\x00\x00\x00\x00\x01", 16);
+  const std::string sun_raster("\x59\xa6\x6a\x95\x59\xa6\x6a\x95\x00\x00\x0a\x00\x00\x00\x00\x01",
+                               16);
   EXPECT_THROW(DecodeColor(sun_raster + std::string(18, '\0'), "color"), InvalidInput);
   EXPECT_THROW(DecodeColor("P6\n100000 100000\n255\n", "color"), InvalidInput);
   EXPECT_THROW(DecodeDepth("BM" + std::string(60, '\x7f'), "depth"), InvalidInput);

@@ -89,17 +89,46 @@ std::string LzfDecompress(std::string_view in, size_t size, const std::string& s
   return out;
 }
 
-std::vector<PcdPoint> ParsePcd(std::string_view bytes, const std::string& source) {
-  auto fail = [&source](const std::string& why) {
-    return InvalidInput(source + ": not a PCD file (" + why + ")");
-  };
+namespace {
+
+InvalidInput NotPcd(const std::string& source, const std::string& why) {
+  return InvalidInput(source + ": not a PCD file (" + why + ")");
+}
+
+struct PcdHeader {
   std::vector<Field> fields;
   uint64_t width = 0, height = 1, points = 0;
   bool have_points = false;
-  std::string data;
+  std::string data;  // ascii, binary or binary_compressed
+  size_t data_start = 0;
+};
+
+// SIZE, TYPE or COUNT: one value per field.
+void ParseFieldProperty(const std::vector<std::string>& w, const std::string& source,
+                        std::vector<Field>& fields) {
+  const std::string& key = w[0];
+  const size_t n = w.size() - 1;
+  if (n != fields.size()) throw NotPcd(source, key + " does not list one value per field");
+  for (size_t k = 0; k < n; ++k) {
+    if (key == "TYPE") {
+      if (w[k + 1].size() != 1 || std::string("FIU").find(w[k + 1][0]) == std::string::npos)
+        throw NotPcd(source, "TYPE must be F, I or U");
+      fields[k].type = w[k + 1][0];
+    } else {
+      const uint64_t v = Unsigned(w[k + 1], source + ": bad " + key);
+      if (key == "SIZE" && v != 1 && v != 2 && v != 4 && v != 8) throw NotPcd(source, "bad SIZE");
+      if (key == "COUNT" && (v < 1 || v > 4096)) throw NotPcd(source, "bad COUNT");
+      (key == "SIZE" ? fields[k].size : fields[k].count) = static_cast<int>(v);
+    }
+  }
+}
+
+// The header lines up to and including DATA.
+PcdHeader ParseHeader(std::string_view bytes, const std::string& source) {
+  PcdHeader h;
   size_t pos = 0;
-  while (data.empty()) {
-    if (pos >= bytes.size()) throw fail("not a PCD file (no DATA line)");
+  while (h.data.empty()) {
+    if (pos >= bytes.size()) throw NotPcd(source, "no DATA line");
     size_t end = bytes.find('\n', pos);
     if (end == std::string_view::npos) end = bytes.size();
     const std::string_view line = bytes.substr(pos, end - pos);
@@ -110,120 +139,151 @@ std::vector<PcdPoint> ParsePcd(std::string_view bytes, const std::string& source
     const size_t n = w.size() - 1;
     if (key == "VERSION" || key == "VIEWPOINT") continue;
     if (key == "FIELDS") {
-      fields.assign(n, Field{});
-      for (size_t k = 0; k < n; ++k) fields[k].name = w[k + 1];
+      h.fields.assign(n, Field{});
+      for (size_t k = 0; k < n; ++k) h.fields[k].name = w[k + 1];
     } else if (key == "SIZE" || key == "TYPE" || key == "COUNT") {
-      if (n != fields.size()) throw fail(key + " does not list one value per field");
-      for (size_t k = 0; k < n; ++k) {
-        if (key == "TYPE") {
-          if (w[k + 1].size() != 1 || std::string("FIU").find(w[k + 1][0]) == std::string::npos)
-            throw fail("TYPE must be F, I or U");
-          fields[k].type = w[k + 1][0];
-        } else {
-          const uint64_t v = Unsigned(w[k + 1], source + ": bad " + key);
-          if (key == "SIZE" && v != 1 && v != 2 && v != 4 && v != 8) throw fail("bad SIZE");
-          if (key == "COUNT" && (v < 1 || v > 4096)) throw fail("bad COUNT");
-          (key == "SIZE" ? fields[k].size : fields[k].count) = static_cast<int>(v);
-        }
-      }
+      ParseFieldProperty(w, source, h.fields);
     } else if (key == "WIDTH" && n == 1) {
-      width = Unsigned(w[1], source + ": bad WIDTH");
+      h.width = Unsigned(w[1], source + ": bad WIDTH");
     } else if (key == "HEIGHT" && n == 1) {
-      height = Unsigned(w[1], source + ": bad HEIGHT");
+      h.height = Unsigned(w[1], source + ": bad HEIGHT");
     } else if (key == "POINTS" && n == 1) {
-      points = Unsigned(w[1], source + ": bad POINTS");
-      have_points = true;
+      h.points = Unsigned(w[1], source + ": bad POINTS");
+      h.have_points = true;
     } else if (key == "DATA" && n == 1) {
-      data = w[1];
+      h.data = w[1];
     } else {
-      throw fail("unexpected header line '" + std::string(line.substr(0, 40)) + "'");
+      throw NotPcd(source, "unexpected header line '" + std::string(line.substr(0, 40)) + "'");
     }
   }
-  if (fields.empty()) throw fail("the PCD header has no FIELDS");
-  if (!have_points) points = width * height;
-  if (width > kMaxPoints || height > kMaxPoints || points != width * height || points > kMaxPoints)
-    throw fail("the PCD header's WIDTH x HEIGHT and POINTS disagree or are too large");
-  for (const Field& f : fields) {
-    if (f.type == 'F' && f.size != 4 && f.size != 8) throw fail("float fields are 4 or 8 bytes");
+  h.data_start = pos;
+  return h;
+}
+
+void CheckHeader(PcdHeader& h, const std::string& source) {
+  if (h.fields.empty()) throw NotPcd(source, "the PCD header has no FIELDS");
+  if (!h.have_points) h.points = h.width * h.height;
+  if (h.width > kMaxPoints || h.height > kMaxPoints || h.points != h.width * h.height ||
+      h.points > kMaxPoints)
+    throw NotPcd(source, "the PCD header's WIDTH x HEIGHT and POINTS disagree or are too large");
+  for (const Field& f : h.fields) {
+    if (f.type == 'F' && f.size != 4 && f.size != 8) {
+      throw NotPcd(source, "float fields are 4 or 8 bytes");
+    }
   }
-  // x, y, z (and intensity) by field index; the first element of each.
+}
+
+// Where x, y, z (and intensity) are: field indexes (-1: absent) and byte offsets in a point.
+struct PointLayout {
   int ix = -1, iy = -1, iz = -1, ii = -1;
-  for (size_t k = 0; k < fields.size(); ++k) {
-    const std::string& name = fields[k].name;
-    const int index = static_cast<int>(k);
-    if (name == "x") ix = index;
-    if (name == "y") iy = index;
-    if (name == "z") iz = index;
-    if (name == "intensity") ii = index;
-  }
-  if (ix < 0 || iy < 0 || iz < 0) throw fail("the PCD file has no x/y/z fields");
-  size_t step = 0;
-  std::vector<size_t> offset(fields.size());
-  for (size_t k = 0; k < fields.size(); ++k) {
-    offset[k] = step;
-    step += static_cast<size_t>(fields[k].size) * static_cast<size_t>(fields[k].count);
-  }
-  const std::string_view body = pos <= bytes.size() ? bytes.substr(pos) : std::string_view();
-  std::vector<PcdPoint> out(points);
-  auto set = [&](size_t point, int field, float v) {
-    PcdPoint& p = out[point];
+  std::vector<size_t> offset;
+  size_t step = 0;  // bytes per point
+
+  bool Wanted(int k) const { return k == ix || k == iy || k == iz || k == ii; }
+  void Set(PcdPoint& p, int field, float v) const {
     if (field == ix) p.x = v;
     if (field == iy) p.y = v;
     if (field == iz) p.z = v;
     if (field == ii) p.intensity = v;
-  };
+  }
+};
 
-  if (data == "ascii") {
-    size_t at = 0;
-    for (size_t i = 0; i < points; ++i) {
-      for (size_t k = 0; k < fields.size(); ++k) {
-        for (int c = 0; c < fields[k].count; ++c) {
-          while (at < body.size() && std::isspace(static_cast<unsigned char>(body[at]))) ++at;
-          size_t end = at;
-          while (end < body.size() && !std::isspace(static_cast<unsigned char>(body[end]))) ++end;
-          if (end == at) throw fail("the PCD data ends before point " + std::to_string(i));
-          float v = 0;
-          const auto [ptr, ec] = std::from_chars(body.data() + at, body.data() + end, v);
-          if (ec == std::errc::result_out_of_range) {
-            v = std::numeric_limits<float>::infinity();
-          } else if (ec != std::errc() || ptr != body.data() + end) {
-            throw fail("a PCD value of point " + std::to_string(i) + " is not a number");
-          }
-          if (c == 0) set(i, static_cast<int>(k), v);
-          at = end;
+PointLayout LayoutOf(const std::vector<Field>& fields, const std::string& source) {
+  PointLayout l;
+  for (size_t k = 0; k < fields.size(); ++k) {
+    const std::string& name = fields[k].name;
+    const int index = static_cast<int>(k);
+    if (name == "x") l.ix = index;
+    if (name == "y") l.iy = index;
+    if (name == "z") l.iz = index;
+    if (name == "intensity") l.ii = index;
+  }
+  if (l.ix < 0 || l.iy < 0 || l.iz < 0) throw NotPcd(source, "the PCD file has no x/y/z fields");
+  l.offset.resize(fields.size());
+  for (size_t k = 0; k < fields.size(); ++k) {
+    l.offset[k] = l.step;
+    l.step += static_cast<size_t>(fields[k].size) * static_cast<size_t>(fields[k].count);
+  }
+  return l;
+}
+
+void ReadAscii(std::string_view body, const PcdHeader& h, const PointLayout& l,
+               const std::string& source, std::vector<PcdPoint>& out) {
+  size_t at = 0;
+  for (size_t i = 0; i < h.points; ++i) {
+    for (size_t k = 0; k < h.fields.size(); ++k) {
+      for (int c = 0; c < h.fields[k].count; ++c) {
+        while (at < body.size() && std::isspace(static_cast<unsigned char>(body[at]))) ++at;
+        size_t end = at;
+        while (end < body.size() && !std::isspace(static_cast<unsigned char>(body[end]))) ++end;
+        if (end == at) throw NotPcd(source, "the PCD data ends before point " + std::to_string(i));
+        float v = 0;
+        const auto [ptr, ec] = std::from_chars(body.data() + at, body.data() + end, v);
+        if (ec == std::errc::result_out_of_range) {
+          v = std::numeric_limits<float>::infinity();
+        } else if (ec != std::errc() || ptr != body.data() + end) {
+          throw NotPcd(source, "a PCD value of point " + std::to_string(i) + " is not a number");
         }
+        if (c == 0) l.Set(out[i], static_cast<int>(k), v);
+        at = end;
       }
     }
-  } else if (data == "binary") {
-    if (body.size() < points * step) throw fail("the PCD data is shorter than its header says");
-    for (size_t i = 0; i < points; ++i) {
-      for (const int k : {ix, iy, iz, ii}) {
-        if (k < 0) continue;
-        const auto f = static_cast<size_t>(k);
-        set(i, k, Value(fields[f], body.data() + i * step + offset[f]));
-      }
+  }
+}
+
+void ReadBinary(std::string_view body, const PcdHeader& h, const PointLayout& l,
+                const std::string& source, std::vector<PcdPoint>& out) {
+  if (body.size() < h.points * l.step) {
+    throw NotPcd(source, "the PCD data is shorter than its header says");
+  }
+  for (size_t i = 0; i < h.points; ++i) {
+    for (const int k : {l.ix, l.iy, l.iz, l.ii}) {
+      if (k < 0) continue;
+      const auto f = static_cast<size_t>(k);
+      l.Set(out[i], k, Value(h.fields[f], body.data() + i * l.step + l.offset[f]));
     }
-  } else if (data == "binary_compressed") {
-    if (body.size() < 8) throw fail("the compressed PCD data has no sizes");
-    uint32_t compressed = 0, uncompressed = 0;
-    std::memcpy(&compressed, body.data(), 4);
-    std::memcpy(&uncompressed, body.data() + 4, 4);
-    if (uncompressed != points * step || compressed > body.size() - 8)
-      throw fail("the compressed PCD sizes do not match its header");
-    const std::string raw = LzfDecompress(body.substr(8, compressed), uncompressed, source);
-    // Field by field: all points' values of a field are stored together.
-    size_t field_start = 0;
-    for (size_t f = 0; f < fields.size(); ++f) {
-      const size_t stride = static_cast<size_t>(fields[f].size) * fields[f].count;
-      const int k = static_cast<int>(f);
-      if (k == ix || k == iy || k == iz || k == ii) {
-        for (size_t i = 0; i < points; ++i)
-          set(i, k, Value(fields[f], raw.data() + field_start + i * stride));
-      }
-      field_start += stride * points;
+  }
+}
+
+void ReadCompressed(std::string_view body, const PcdHeader& h, const PointLayout& l,
+                    const std::string& source, std::vector<PcdPoint>& out) {
+  if (body.size() < 8) throw NotPcd(source, "the compressed PCD data has no sizes");
+  uint32_t compressed = 0, uncompressed = 0;
+  std::memcpy(&compressed, body.data(), 4);
+  std::memcpy(&uncompressed, body.data() + 4, 4);
+  if (uncompressed != h.points * l.step || compressed > body.size() - 8)
+    throw NotPcd(source, "the compressed PCD sizes do not match its header");
+  const std::string raw = LzfDecompress(body.substr(8, compressed), uncompressed, source);
+  // Field by field: all points' values of a field are stored together.
+  size_t field_start = 0;
+  for (size_t f = 0; f < h.fields.size(); ++f) {
+    const size_t stride = static_cast<size_t>(h.fields[f].size) * h.fields[f].count;
+    const int k = static_cast<int>(f);
+    if (l.Wanted(k)) {
+      for (size_t i = 0; i < h.points; ++i)
+        l.Set(out[i], k, Value(h.fields[f], raw.data() + field_start + i * stride));
     }
+    field_start += stride * h.points;
+  }
+}
+
+}  // namespace
+
+std::vector<PcdPoint> ParsePcd(std::string_view bytes, const std::string& source) {
+  PcdHeader header = ParseHeader(bytes, source);
+  CheckHeader(header, source);
+  const PointLayout layout = LayoutOf(header.fields, source);
+  const std::string_view body =
+      header.data_start <= bytes.size() ? bytes.substr(header.data_start) : std::string_view();
+  std::vector<PcdPoint> out(header.points);
+  if (header.data == "ascii") {
+    ReadAscii(body, header, layout, source, out);
+  } else if (header.data == "binary") {
+    ReadBinary(body, header, layout, source, out);
+  } else if (header.data == "binary_compressed") {
+    ReadCompressed(body, header, layout, source, out);
   } else {
-    throw fail("unknown PCD DATA encoding '" + data + "'");
+    throw NotPcd(source, "unknown PCD DATA encoding '" + header.data + "'");
   }
   return out;
 }
