@@ -50,7 +50,10 @@ std::vector<CommandSpec> TokenCommands() {
         RequiredOption("--name", "a unique name to revoke it by")},
        "",
        TokenCreate},
-      {"token revoke", "Revoke a token by name", {db, RequiredOption("--name", "its name")}, "",
+      {"token revoke",
+       "Revoke a token by name",
+       {db, RequiredOption("--name", "its name")},
+       "",
        TokenRevoke},
       {"token list", "List tokens (never their secrets) as CSV", {db}, "", TokenList},
   };

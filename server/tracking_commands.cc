@@ -99,8 +99,9 @@ perception::TrackerConfig TrackerConfigFor(const CommandLine& cl,
   if (!path) return TrackerConfigFromOptions(cl, by_detector);
   for (const char* option : {"--filter", "--association", "--noise", "--seq-size", "--seq-time"}) {
     if (cl.Optional(option)) {
-      throw InvalidInput(std::string(option) + " and --config cannot be combined: the config "
-                                               "file's tracker section sets it");
+      throw InvalidInput(std::string(option) +
+                         " and --config cannot be combined: the config "
+                         "file's tracker section sets it");
     }
   }
   ServerConfig server = DefaultServerConfig();
