@@ -73,12 +73,11 @@ std::optional<Eigen::Vector3d> FloorModel::Intersect(const CameraIntrinsics& k, 
   return lambda * ray;
 }
 
-FloorModel FitFloor(const DepthImage& depth, const CameraIntrinsics& k, const MaskImage& ignore,
-                    const FloorModelConfig& c) {
-  if (depth.empty()) throw InvalidInput("the depth image is empty");
-  if (!ignore.empty() && (ignore.width != depth.width || ignore.height != depth.height)) {
-    throw InvalidInput("the ignore mask must have the depth image's size");
-  }
+namespace {
+
+// Every stride-th pixel with depth within range, back-projected, with its depth noise.
+std::vector<Sample> DepthSamples(const DepthImage& depth, const CameraIntrinsics& k,
+                                 const MaskImage& ignore, const FloorModelConfig& c) {
   const int stride = std::max(1, c.sample_stride_px);
   std::vector<Sample> samples;
   for (int v = stride / 2; v < depth.height; v += stride) {
@@ -90,16 +89,16 @@ FloorModel FitFloor(const DepthImage& depth, const CameraIntrinsics& k, const Ma
       samples.push_back({BackProject(k, u, v, z), c.noise.Sigma(z)});
     }
   }
-  if (samples.size() < 30) {
-    throw InvalidInput("the depth image has too few valid pixels within " +
-                       std::to_string(c.max_range_m) + " m to find the floor");
-  }
+  return samples;
+}
+
+// RANSAC over triples. Adaptive: stops once enough triples were drawn to have found an
+// all-inlier one with 99.9 % confidence, given the best inlier share so far.
+FloorModel RansacPlane(const std::vector<Sample>& samples, const FloorModelConfig& c) {
   std::mt19937 rng(c.seed);
   std::uniform_int_distribution<size_t> pick(0, samples.size() - 1);
   FloorModel best;
   int best_count = -1;
-  // Adaptive: stop once enough samples were drawn to have found an all-inlier triple with 99.9 %
-  // confidence, given the best inlier share so far.
   int needed = c.ransac_iterations;
   for (int it = 0; it < std::min(needed, c.ransac_iterations); ++it) {
     const Eigen::Vector3d a = samples[pick(rng)].p, b = samples[pick(rng)].p,
@@ -121,35 +120,58 @@ FloorModel FitFloor(const DepthImage& depth, const CameraIntrinsics& k, const Ma
       }
     }
   }
+  return best;
+}
+
+std::vector<const Sample*> Inliers(const std::vector<Sample>& samples, const FloorModel& m,
+                                   double inlier_sigmas) {
+  std::vector<const Sample*> inliers;
+  for (const Sample& s : samples) {
+    if (std::abs(m.Height(s.p)) <= inlier_sigmas * s.sigma) inliers.push_back(&s);
+  }
+  return inliers;
+}
+
+// Weighted least squares of the quadratic correction over the plane's (s, t) axes.
+Eigen::Matrix<double, 6, 1> FitQuadratic(const std::vector<const Sample*>& inliers,
+                                         const FloorModel& m) {
+  Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
+  for (const Sample* s : inliers) {
+    const auto terms = QuadraticTerms(m.axis_s.dot(s->p), m.axis_t.dot(s->p));
+    const double w = 1.0 / (s->sigma * s->sigma);
+    ata += w * terms * terms.transpose();
+    atb += w * terms * (m.normal.dot(s->p) - m.offset);
+  }
+  return ata.fullPivLu().solve(atb);
+}
+
+}  // namespace
+
+FloorModel FitFloor(const DepthImage& depth, const CameraIntrinsics& k, const MaskImage& ignore,
+                    const FloorModelConfig& c) {
+  if (depth.empty()) throw InvalidInput("the depth image is empty");
+  if (!ignore.empty() && (ignore.width != depth.width || ignore.height != depth.height)) {
+    throw InvalidInput("the ignore mask must have the depth image's size");
+  }
+  const std::vector<Sample> samples = DepthSamples(depth, k, ignore, c);
+  if (samples.size() < 30) {
+    throw InvalidInput("the depth image has too few valid pixels within " +
+                       std::to_string(c.max_range_m) + " m to find the floor");
+  }
+  FloorModel best = RansacPlane(samples, c);
   // Refine: least squares on the inliers, then (curved) the quadratic correction, each time
   // re-selecting the inliers against the current surface.
-  std::vector<const Sample*> inliers;
-  auto select = [&](const FloorModel& m) {
-    inliers.clear();
-    for (const Sample& s : samples) {
-      if (std::abs(m.Height(s.p)) <= c.inlier_sigmas * s.sigma) inliers.push_back(&s);
-    }
-  };
-  select(best);
+  std::vector<const Sample*> inliers = Inliers(samples, best, c.inlier_sigmas);
   for (int pass = 0; pass < 2 && inliers.size() >= 3; ++pass) {
     FitPlane(inliers, &best);
     best.quadratic.setZero();
-    select(best);
+    inliers = Inliers(samples, best, c.inlier_sigmas);
   }
   SetAxes(&best);
-  if (c.curved) {
-    for (int pass = 0; pass < 3 && inliers.size() >= 6; ++pass) {
-      Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
-      Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
-      for (const Sample* s : inliers) {
-        const auto m = QuadraticTerms(best.axis_s.dot(s->p), best.axis_t.dot(s->p));
-        const double w = 1.0 / (s->sigma * s->sigma);
-        ata += w * m * m.transpose();
-        atb += w * m * (best.normal.dot(s->p) - best.offset);
-      }
-      best.quadratic = ata.fullPivLu().solve(atb);
-      select(best);
-    }
+  for (int pass = 0; c.curved && pass < 3 && inliers.size() >= 6; ++pass) {
+    best.quadratic = FitQuadratic(inliers, best);
+    inliers = Inliers(samples, best, c.inlier_sigmas);
   }
   best.inliers = static_cast<int>(inliers.size());
   best.inlier_fraction = static_cast<double>(inliers.size()) / static_cast<double>(samples.size());

@@ -6,19 +6,29 @@
 
 namespace cleanmap::perception {
 
-FloorSegmentation SegmentFloor(const DepthImage& depth, const CameraIntrinsics& k,
-                               const FloorModel& floor, const MaskImage& ignore,
-                               const DepthNoiseModel& noise, const FloorObjectConfig& c) {
-  const int w = depth.width, h = depth.height;
-  FloorSegmentation out;
-  out.floor = MaskImage(w, h);
-  out.excluded = MaskImage(w, h);
-  cv::Mat protruding(h, w, CV_8U, cv::Scalar(0));
-  cv::Mat height_map(h, w, CV_32F, cv::Scalar(0));
+namespace {
+
+// Every pixel's height over the fitted floor, sorted into floor (within the noise band),
+// protruding (above it) and excluded (no depth, or ignored).
+struct HeightClasses {
+  cv::Mat protruding, height;  // CV_8U 0/255, CV_32F metres
   int floor_pixels = 0;
-  int u_min = w, u_max = -1, v_min = h, v_max = -1;  // where protruding pixels are
-  // Height(z r) = z (n.r) - d - q(z s.r, z t.r), with r = ((u - cx)/fx, (v - cy)/fy, 1): the dot
-  // products are affine in u for a row, so each pixel costs a few multiplications.
+  int u_min = 0, u_max = -1, v_min = 0,
+      v_max = -1;  // where protruding pixels are (u_max < 0: none)
+};
+
+// Height(z r) = z (n.r) - d - q(z s.r, z t.r), with r = ((u - cx)/fx, (v - cy)/fy, 1): the dot
+// products are affine in u for a row, so each pixel costs a few multiplications.
+HeightClasses ClassifyHeights(const DepthImage& depth, const CameraIntrinsics& k,
+                              const FloorModel& floor, const MaskImage& ignore,
+                              const DepthNoiseModel& noise, const FloorObjectConfig& c,
+                              FloorSegmentation* out) {
+  const int w = depth.width, h = depth.height;
+  HeightClasses hc;
+  hc.protruding = cv::Mat(h, w, CV_8U, cv::Scalar(0));
+  hc.height = cv::Mat(h, w, CV_32F, cv::Scalar(0));
+  hc.u_min = w;
+  hc.v_min = h;
   const auto& q = floor.quadratic;
   for (int v = 0; v < h; ++v) {
     const double ry = (v - k.cy) / k.fy;
@@ -26,11 +36,11 @@ FloorSegmentation SegmentFloor(const DepthImage& depth, const CameraIntrinsics& 
     const double s_row = floor.axis_s.y() * ry + floor.axis_s.z();
     const double t_row = floor.axis_t.y() * ry + floor.axis_t.z();
     const uint16_t* d = depth.Row(v);
-    uint8_t* up = protruding.ptr<uint8_t>(v);
-    float* hp = height_map.ptr<float>(v);
+    uint8_t* up = hc.protruding.ptr<uint8_t>(v);
+    float* hp = hc.height.ptr<float>(v);
     for (int u = 0; u < w; ++u) {
       if (d[u] == 0 || (!ignore.empty() && ignore.At(u, v) != 0)) {
-        out.excluded.At(u, v) = 255;
+        out->excluded.At(u, v) = 255;
         continue;
       }
       const double z = d[u] / 1000.0;
@@ -43,40 +53,32 @@ FloorSegmentation SegmentFloor(const DepthImage& depth, const CameraIntrinsics& 
       const double band = c.min_sigmas * noise.Sigma(z);
       hp[u] = static_cast<float>(height);
       if (std::abs(height) <= band) {
-        out.floor.At(u, v) = 255;
-        ++floor_pixels;
+        out->floor.At(u, v) = 255;
+        ++hc.floor_pixels;
       } else if (height > std::max(band, c.min_height_m)) {
         up[u] = 255;
-        u_min = std::min(u_min, u), u_max = std::max(u_max, u);
-        v_min = std::min(v_min, v), v_max = std::max(v_max, v);
+        hc.u_min = std::min(hc.u_min, u), hc.u_max = std::max(hc.u_max, u);
+        hc.v_min = std::min(hc.v_min, v), hc.v_max = std::max(hc.v_max, v);
       }
     }
   }
-  out.floor_fraction = static_cast<double>(floor_pixels) / (static_cast<double>(w) * h);
-  if (u_max < 0) return out;
-  // Grouping runs on the region around the protruding pixels only (objects are small in view),
-  // widened so that the exclusion margin fits.
-  const int pad = c.exclusion_margin_px + 2;
-  const cv::Rect roi =
-      cv::Rect(u_min - pad, v_min - pad, u_max - u_min + 1 + 2 * pad, v_max - v_min + 1 + 2 * pad) &
-      cv::Rect(0, 0, w, h);
-  // An opening removes isolated noisy pixels before grouping.
-  cv::Mat opened;
-  cv::morphologyEx(protruding(roi), opened, cv::MORPH_OPEN,
-                   cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(opened, labels, stats, centroids, 8, CV_32S);
-  cv::Mat objects(roi.size(), CV_8U, cv::Scalar(0));
-  std::vector<int> keep(static_cast<size_t>(n), 0);
-  for (int l = 1; l < n; ++l) {
-    keep[static_cast<size_t>(l)] = stats.at<int>(l, cv::CC_STAT_AREA) >= c.min_pixels;
-  }
-  struct Accumulator {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    double s0 = 1e300, s1 = -1e300, t0 = 1e300, t1 = -1e300, top = 0;
-    int pixels = 0;
-  };
-  std::vector<Accumulator> acc(static_cast<size_t>(n));
+  return hc;
+}
+
+struct ObjectAccumulator {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double s0 = 1e300, s1 = -1e300, t0 = 1e300, t1 = -1e300, top = 0;
+  int pixels = 0;
+};
+
+// The kept components' pixels in `objects` (ROI coordinates), and each one's footprint on the
+// floor: its pixels moved down along the normal.
+std::vector<ObjectAccumulator> AccumulateObjects(const cv::Mat& labels,
+                                                 const std::vector<int>& keep, const cv::Rect& roi,
+                                                 const DepthImage& depth, const CameraIntrinsics& k,
+                                                 const FloorModel& floor, const cv::Mat& height_map,
+                                                 cv::Mat& objects) {
+  std::vector<ObjectAccumulator> acc(keep.size());
   for (int y = 0; y < roi.height; ++y) {
     const int* lp = labels.ptr<int>(y);
     for (int x = 0; x < roi.width; ++x) {
@@ -84,11 +86,10 @@ FloorSegmentation SegmentFloor(const DepthImage& depth, const CameraIntrinsics& 
       if (l == 0 || !keep[static_cast<size_t>(l)]) continue;
       const int u = roi.x + x, v = roi.y + y;
       objects.at<uint8_t>(y, x) = 255;
-      // The point's foot on the floor: the object point moved down along the normal.
       const Eigen::Vector3d p = BackProject(k, u, v, depth.At(u, v) / 1000.0);
       const double height = height_map.at<float>(v, u);
       const Eigen::Vector3d foot = p - height * floor.normal;
-      Accumulator& a = acc[static_cast<size_t>(l)];
+      ObjectAccumulator& a = acc[static_cast<size_t>(l)];
       a.sum += foot;
       const double s = floor.axis_s.dot(foot), t = floor.axis_t.dot(foot);
       a.s0 = std::min(a.s0, s), a.s1 = std::max(a.s1, s);
@@ -97,8 +98,65 @@ FloorSegmentation SegmentFloor(const DepthImage& depth, const CameraIntrinsics& 
       ++a.pixels;
     }
   }
+  return acc;
+}
+
+// Objects grow by the exclusion margin and leave the floor mask; returns the floor pixels left.
+int ExcludeObjects(cv::Mat& objects, const cv::Rect& roi, const FloorObjectConfig& c,
+                   int floor_pixels, FloorSegmentation* out) {
+  if (c.exclusion_margin_px > 0 && !out->objects.empty()) {
+    const int size = 2 * c.exclusion_margin_px + 1;
+    cv::dilate(objects, objects,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(size, size)));
+  }
+  for (int y = 0; y < roi.height; ++y) {
+    const uint8_t* op = objects.ptr<uint8_t>(y);
+    for (int x = 0; x < roi.width; ++x) {
+      if (op[x] == 0) continue;
+      const int u = roi.x + x, v = roi.y + y;
+      out->excluded.At(u, v) = 255;
+      if (out->floor.At(u, v) != 0) {
+        out->floor.At(u, v) = 0;
+        --floor_pixels;
+      }
+    }
+  }
+  return floor_pixels;
+}
+
+}  // namespace
+
+FloorSegmentation SegmentFloor(const DepthImage& depth, const CameraIntrinsics& k,
+                               const FloorModel& floor, const MaskImage& ignore,
+                               const DepthNoiseModel& noise, const FloorObjectConfig& c) {
+  const int w = depth.width, h = depth.height;
+  const double image_pixels = static_cast<double>(w) * h;
+  FloorSegmentation out;
+  out.floor = MaskImage(w, h);
+  out.excluded = MaskImage(w, h);
+  HeightClasses hc = ClassifyHeights(depth, k, floor, ignore, noise, c, &out);
+  out.floor_fraction = hc.floor_pixels / image_pixels;
+  if (hc.u_max < 0) return out;
+  // Grouping runs on the region around the protruding pixels only (objects are small in view),
+  // widened so that the exclusion margin fits.
+  const int pad = c.exclusion_margin_px + 2;
+  const cv::Rect roi = cv::Rect(hc.u_min - pad, hc.v_min - pad, hc.u_max - hc.u_min + 1 + 2 * pad,
+                                hc.v_max - hc.v_min + 1 + 2 * pad) &
+                       cv::Rect(0, 0, w, h);
+  // An opening removes isolated noisy pixels before grouping.
+  cv::Mat opened;
+  cv::morphologyEx(hc.protruding(roi), opened, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(opened, labels, stats, centroids, 8, CV_32S);
+  std::vector<int> keep(static_cast<size_t>(n), 0);
   for (int l = 1; l < n; ++l) {
-    const Accumulator& a = acc[static_cast<size_t>(l)];
+    keep[static_cast<size_t>(l)] = stats.at<int>(l, cv::CC_STAT_AREA) >= c.min_pixels;
+  }
+  cv::Mat objects(roi.size(), CV_8U, cv::Scalar(0));
+  const auto acc = AccumulateObjects(labels, keep, roi, depth, k, floor, hc.height, objects);
+  for (int l = 1; l < n; ++l) {
+    const ObjectAccumulator& a = acc[static_cast<size_t>(l)];
     if (!keep[static_cast<size_t>(l)] || a.pixels == 0) continue;
     FloorObject o;
     o.centroid = a.sum / a.pixels;
@@ -112,24 +170,7 @@ FloorSegmentation SegmentFloor(const DepthImage& depth, const CameraIntrinsics& 
     o.v1 = o.v0 + stats.at<int>(l, cv::CC_STAT_HEIGHT) - 1;
     out.objects.push_back(o);
   }
-  if (c.exclusion_margin_px > 0 && !out.objects.empty()) {
-    const int size = 2 * c.exclusion_margin_px + 1;
-    cv::dilate(objects, objects,
-               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(size, size)));
-  }
-  for (int y = 0; y < roi.height; ++y) {
-    const uint8_t* op = objects.ptr<uint8_t>(y);
-    for (int x = 0; x < roi.width; ++x) {
-      if (op[x] == 0) continue;
-      const int u = roi.x + x, v = roi.y + y;
-      out.excluded.At(u, v) = 255;
-      if (out.floor.At(u, v) != 0) {
-        out.floor.At(u, v) = 0;
-        --floor_pixels;
-      }
-    }
-  }
-  out.floor_fraction = static_cast<double>(floor_pixels) / (static_cast<double>(w) * h);
+  out.floor_fraction = ExcludeObjects(objects, roi, c, hc.floor_pixels, &out) / image_pixels;
   return out;
 }
 

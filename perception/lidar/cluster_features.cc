@@ -45,23 +45,11 @@ std::string ToString(FeatureLayout layout) {
   return layout == FeatureLayout::kFlobot71 ? "flobot71" : "online61";
 }
 
-std::vector<double> ComputeClusterFeatures(const LidarCloud& cloud, const ClusterIndices& cluster,
-                                           FeatureLayout layout) {
-  if (cluster.empty()) throw InvalidInput("a cluster needs at least one point");
+namespace {
+
+// f3, f4: on the PCA-projected points; covariance about the sensor-frame centroid.
+void AddMoments(const LidarCloud& cloud, const ClusterIndices& cluster, std::vector<double>& f) {
   const double n = static_cast<double>(cluster.size());
-  std::vector<double> f;
-  f.reserve(static_cast<size_t>(FeatureCount(layout)));
-
-  // f1, f2
-  f.push_back(n);
-  double min_d2 = std::numeric_limits<double>::max();
-  for (int k : cluster) {
-    const LidarPoint& p = cloud[k];
-    min_d2 = std::min(min_d2, double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z);
-  }
-  f.push_back(min_d2);
-
-  // f3, f4: on the PCA-projected points; covariance about the sensor-frame centroid.
   const Eigen::Vector3d centroid = Centroid(cloud, cluster).cast<double>();
   const std::vector<Eigen::Vector3d> projected = ProjectPca(cloud, cluster);
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
@@ -80,8 +68,11 @@ std::vector<double> ComputeClusterFeatures(const LidarCloud& cloud, const Cluste
   for (const Eigen::Matrix3d* m : {&covariance, &inertia}) {
     f.insert(f.end(), {(*m)(0, 0), (*m)(0, 1), (*m)(0, 2), (*m)(1, 1), (*m)(1, 2), (*m)(2, 2)});
   }
+}
 
-  // f5 (+ f7): slices between min and max z.
+// f5 (+ f7): slices between min and max z, their x and y extents (and centroid norms).
+void AddSlices(const LidarCloud& cloud, const ClusterIndices& cluster, FeatureLayout layout,
+               std::vector<double>& f) {
   const Box3 box = BoundingBox(cloud, cluster);
   const double height = double(box.max.z()) - box.min.z();
   std::array<double, 2 * kSlices> extents{};
@@ -115,8 +106,11 @@ std::vector<double> ComputeClusterFeatures(const LidarCloud& cloud, const Cluste
   if (layout == FeatureLayout::kFlobot71) {
     f.insert(f.end(), centroid_norms.begin(), centroid_norms.end());
   }
+}
 
-  // f6: intensity histogram, standard deviation, mean.
+// f6: intensity histogram, standard deviation, mean.
+void AddIntensity(const LidarCloud& cloud, const ClusterIndices& cluster, std::vector<double>& f) {
+  const double n = static_cast<double>(cluster.size());
   double sum = 0.0;
   float i_min = std::numeric_limits<float>::max(), i_max = std::numeric_limits<float>::lowest();
   for (int k : cluster) {
@@ -139,6 +133,26 @@ std::vector<double> ComputeClusterFeatures(const LidarCloud& cloud, const Cluste
   f.insert(f.end(), histogram.begin(), histogram.end());
   f.push_back(std::sqrt(deviation / n));
   f.push_back(mean);
+}
+
+}  // namespace
+
+std::vector<double> ComputeClusterFeatures(const LidarCloud& cloud, const ClusterIndices& cluster,
+                                           FeatureLayout layout) {
+  if (cluster.empty()) throw InvalidInput("a cluster needs at least one point");
+  std::vector<double> f;
+  f.reserve(static_cast<size_t>(FeatureCount(layout)));
+  // f1, f2
+  f.push_back(static_cast<double>(cluster.size()));
+  double min_d2 = std::numeric_limits<double>::max();
+  for (int k : cluster) {
+    const LidarPoint& p = cloud[k];
+    min_d2 = std::min(min_d2, double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z);
+  }
+  f.push_back(min_d2);
+  AddMoments(cloud, cluster, f);
+  AddSlices(cloud, cluster, layout, f);
+  AddIntensity(cloud, cluster, f);
   return f;
 }
 
