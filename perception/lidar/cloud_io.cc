@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -47,11 +48,30 @@ LidarCloud ParsePcdCloud(std::string_view bytes, const std::string& source, Clou
   return out;
 }
 
-LidarCloud ReadPcdFile(const std::string& path, CloudReadStats* stats) {
+namespace {
+
+// The whole file in one read: a character-by-character istreambuf_iterator copy cost more than
+// parsing the cloud (5 % of a replay in perf).
+std::string ReadWholeFile(const std::string& path) {
+  std::error_code error;
+  const auto size = std::filesystem::is_regular_file(path, error)
+                        ? std::filesystem::file_size(path, error)
+                        : static_cast<std::uintmax_t>(-1);
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInput(path + ": cannot open the file");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return ParsePcdCloud(bytes, path, stats);
+  if (error || size == static_cast<std::uintmax_t>(-1) || !in) {
+    throw InvalidInput(path + ": cannot open the file");
+  }
+  std::string bytes(static_cast<size_t>(size), '\0');
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(size))) {
+    throw InvalidInput(path + ": cannot read the file");
+  }
+  return bytes;
+}
+
+}  // namespace
+
+LidarCloud ReadPcdFile(const std::string& path, CloudReadStats* stats) {
+  return ParsePcdCloud(ReadWholeFile(path), path, stats);
 }
 
 LidarCloud ParseBinCloud(std::string_view bytes, const std::string& source, CloudReadStats* stats) {
@@ -75,9 +95,7 @@ LidarCloud ParseBinCloud(std::string_view bytes, const std::string& source, Clou
 }
 
 LidarCloud ReadBinFile(const std::string& path, CloudReadStats* stats) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInput(path + ": cannot open file");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = ReadWholeFile(path);
   if (bytes.empty()) throw InvalidInput(path + ": empty file (no points)");
   return ParseBinCloud(bytes, path, stats);
 }

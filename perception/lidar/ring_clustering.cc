@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <tuple>
+#include <optional>
 
 namespace cleanmap::perception {
 namespace {
@@ -39,83 +39,122 @@ uint64_t CellKey(int64_t i, int64_t j, int64_t k) {
 
 }  // namespace
 
+namespace {
+
+// The points sorted into grid cells of side tolerance / sqrt(3): the diagonal is below the
+// tolerance, so the points of one cell are always connected, and two cells are connected as soon
+// as one pair of their points is. Neighbouring cells reach two cells away in each direction.
+struct CellBuckets {
+  struct Entry {
+    uint64_t key;
+    uint32_t local;  // position in `indices`
+  };
+  std::vector<Entry> entries;        // sorted by cell
+  std::vector<int64_t> ci, cj, ck;   // each point's cell
+  std::vector<uint64_t> cell_keys;   // sorted, one per occupied cell
+  std::vector<uint32_t> cell_start;  // its first entry; one past the end last
+
+  std::optional<size_t> Find(uint64_t key) const {
+    const auto it = std::lower_bound(cell_keys.begin(), cell_keys.end(), key);
+    if (it == cell_keys.end() || *it != key) return std::nullopt;
+    return static_cast<size_t>(it - cell_keys.begin());
+  }
+};
+
+CellBuckets BucketByCell(const LidarCloud& cloud, const ClusterIndices& indices, float tolerance) {
+  const size_t n = indices.size();
+  const float inverse = 1.0f / (tolerance / std::sqrt(3.0f) * 0.999f);
+  CellBuckets b;
+  b.entries.resize(n);
+  b.ci.resize(n);
+  b.cj.resize(n);
+  b.ck.resize(n);
+  for (size_t a = 0; a < n; ++a) {
+    const LidarPoint& p = cloud[static_cast<size_t>(indices[a])];
+    b.ci[a] = static_cast<int64_t>(std::floor(p.x * inverse));
+    b.cj[a] = static_cast<int64_t>(std::floor(p.y * inverse));
+    b.ck[a] = static_cast<int64_t>(std::floor(p.z * inverse));
+    b.entries[a] = {CellKey(b.ci[a], b.cj[a], b.ck[a]), static_cast<uint32_t>(a)};
+  }
+  std::sort(b.entries.begin(), b.entries.end(),
+            [](const CellBuckets::Entry& x, const CellBuckets::Entry& y) { return x.key < y.key; });
+  for (size_t e = 0; e < n; ++e) {
+    if (e == 0 || b.entries[e].key != b.entries[e - 1].key) {
+      b.cell_keys.push_back(b.entries[e].key);
+      b.cell_start.push_back(static_cast<uint32_t>(e));
+    }
+  }
+  b.cell_start.push_back(static_cast<uint32_t>(n));
+  return b;
+}
+
+// Each unordered pair of cells within two cells of each other is visited once: a cell's forward
+// neighbours are the next two cells of its own (i, j) column (k + 1, k + 2), and the five cells
+// k - 2 .. k + 2 of each of the 12 columns (i + di, j + dj) after its own. Keys sort by (i, j, k),
+// so each such run of five is one key range, and the range moves forward with the cell: one cursor
+// per column sweeps the sorted keys once instead of 124 binary searches per cell.
+constexpr std::array<std::array<int, 2>, 12> kForwardColumns = {{{0, 1},
+                                                                 {0, 2},
+                                                                 {1, -2},
+                                                                 {1, -1},
+                                                                 {1, 0},
+                                                                 {1, 1},
+                                                                 {1, 2},
+                                                                 {2, -2},
+                                                                 {2, -1},
+                                                                 {2, 0},
+                                                                 {2, 1},
+                                                                 {2, 2}}};
+
+// Unites the points of every cell, and every two cells with a pair of points closer than the
+// tolerance (strictly, as FLANN's radius search).
+void LinkCells(const LidarCloud& cloud, const ClusterIndices& indices, float tolerance,
+               const CellBuckets& b, UnionFind& sets) {
+  const float tolerance2 = tolerance * tolerance;
+  auto link = [&](size_t c, size_t other) {
+    const uint32_t first = b.entries[b.cell_start[c]].local;
+    const uint32_t other_first = b.entries[b.cell_start[other]].local;
+    if (sets.Find(first) == sets.Find(other_first)) return;
+    for (uint32_t x = b.cell_start[c]; x < b.cell_start[c + 1]; ++x) {
+      const LidarPoint& p = cloud[static_cast<size_t>(indices[b.entries[x].local])];
+      for (uint32_t y = b.cell_start[other]; y < b.cell_start[other + 1]; ++y) {
+        const LidarPoint& q = cloud[static_cast<size_t>(indices[b.entries[y].local])];
+        const float dx = p.x - q.x, dy = p.y - q.y, dz = p.z - q.z;
+        if (dx * dx + dy * dy + dz * dz < tolerance2) {
+          sets.Unite(first, other_first);
+          return;
+        }
+      }
+    }
+  };
+  const size_t cells = b.cell_keys.size();
+  std::array<size_t, kForwardColumns.size()> cursor{};
+  for (size_t c = 0; c < cells; ++c) {
+    const uint32_t begin = b.cell_start[c], end = b.cell_start[c + 1];
+    const uint32_t first = b.entries[begin].local;
+    for (uint32_t x = begin + 1; x < end; ++x) sets.Unite(first, b.entries[x].local);
+    const uint64_t key = b.cell_keys[c];
+    for (size_t o = c + 1; o < cells && b.cell_keys[o] <= key + 2; ++o) link(c, o);
+    for (size_t q = 0; q < kForwardColumns.size(); ++q) {
+      const auto [di, dj] = kForwardColumns[q];
+      const uint64_t lo = CellKey(b.ci[first] + di, b.cj[first] + dj, b.ck[first] - 2);
+      size_t& at = cursor[q];
+      while (at < cells && b.cell_keys[at] < lo) ++at;
+      for (size_t o = at; o < cells && b.cell_keys[o] <= lo + 4; ++o) link(c, o);
+    }
+  }
+}
+
+}  // namespace
+
 std::vector<ClusterIndices> EuclideanClusters(const LidarCloud& cloud,
                                               const ClusterIndices& indices, float tolerance,
                                               int min_points, int max_points) {
   const size_t n = indices.size();
   if (n == 0) return {};
-  // Grid cells of side tolerance / sqrt(3): the diagonal is below the tolerance, so the points
-  // of one cell are always connected, and two cells are connected as soon as one pair of their
-  // points is. Neighbouring cells reach two cells away in each direction.
-  const float side = tolerance / std::sqrt(3.0f) * 0.999f;
-  const float inverse = 1.0f / side;
-  const float tolerance2 = tolerance * tolerance;
-  struct Entry {
-    uint64_t key;
-    uint32_t local;  // position in `indices`
-  };
-  std::vector<Entry> entries(n);
-  std::vector<int64_t> ci(n), cj(n), ck(n);
-  for (size_t a = 0; a < n; ++a) {
-    const LidarPoint& p = cloud[static_cast<size_t>(indices[a])];
-    ci[a] = static_cast<int64_t>(std::floor(p.x * inverse));
-    cj[a] = static_cast<int64_t>(std::floor(p.y * inverse));
-    ck[a] = static_cast<int64_t>(std::floor(p.z * inverse));
-    entries[a] = {CellKey(ci[a], cj[a], ck[a]), static_cast<uint32_t>(a)};
-  }
-  std::sort(entries.begin(), entries.end(),
-            [](const Entry& x, const Entry& y) { return x.key < y.key; });
-  std::vector<uint64_t> cell_keys;
-  std::vector<uint32_t> cell_start;
-  for (size_t e = 0; e < n; ++e) {
-    if (e == 0 || entries[e].key != entries[e - 1].key) {
-      cell_keys.push_back(entries[e].key);
-      cell_start.push_back(static_cast<uint32_t>(e));
-    }
-  }
-  cell_start.push_back(static_cast<uint32_t>(n));
-
+  const CellBuckets buckets = BucketByCell(cloud, indices, tolerance);
   UnionFind sets(n);
-  auto close = [&](uint32_t a, uint32_t b) {
-    const LidarPoint& p = cloud[static_cast<size_t>(indices[a])];
-    const LidarPoint& q = cloud[static_cast<size_t>(indices[b])];
-    const float dx = p.x - q.x, dy = p.y - q.y, dz = p.z - q.z;
-    return dx * dx + dy * dy + dz * dz < tolerance2;  // strict, as FLANN's radius search
-  };
-  // Each unordered pair of cells within two cells of each other is visited once: the offsets
-  // that come after (0, 0, 0) in lexicographic order.
-  static const std::vector<std::array<int, 3>> kForward = [] {
-    std::vector<std::array<int, 3>> offsets;
-    for (int i = -2; i <= 2; ++i) {
-      for (int j = -2; j <= 2; ++j) {
-        for (int k = -2; k <= 2; ++k) {
-          if (std::make_tuple(i, j, k) > std::make_tuple(0, 0, 0)) offsets.push_back({i, j, k});
-        }
-      }
-    }
-    return offsets;
-  }();
-  for (size_t c = 0; c + 1 < cell_start.size(); ++c) {
-    const uint32_t begin = cell_start[c], end = cell_start[c + 1];
-    const uint32_t first = entries[begin].local;
-    for (uint32_t x = begin + 1; x < end; ++x) sets.Unite(first, entries[x].local);
-    for (const auto& d : kForward) {
-      const uint64_t key = CellKey(ci[first] + d[0], cj[first] + d[1], ck[first] + d[2]);
-      const auto it = std::lower_bound(cell_keys.begin(), cell_keys.end(), key);
-      if (it == cell_keys.end() || *it != key) continue;
-      const size_t other = static_cast<size_t>(it - cell_keys.begin());
-      const uint32_t other_first = entries[cell_start[other]].local;
-      if (sets.Find(first) == sets.Find(other_first)) continue;
-      bool linked = false;
-      for (uint32_t x = begin; x < end && !linked; ++x) {
-        for (uint32_t y = cell_start[other]; y < cell_start[other + 1] && !linked; ++y) {
-          linked = close(entries[x].local, entries[y].local);
-        }
-      }
-      if (linked) sets.Unite(first, other_first);
-    }
-  }
-
+  LinkCells(cloud, indices, tolerance, buckets, sets);
   // Components in order of their smallest member, members in input order.
   std::vector<int> component(n, -1);
   std::vector<ClusterIndices> clusters;
