@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <deque>
+#include <functional>
 #include <future>
 #include <memory>
 #include <mutex>
+#include <thread>
 
 #include "common/errors.h"
 #include "common/time_format.h"
@@ -99,6 +102,58 @@ struct Perceived {
   std::optional<PerceivedFloorFrame> floor;
 };
 
+// A fixed set of threads that run queued tasks in order. Replay used a new std::async thread per
+// frame; each one faulted its buffers in afresh (the kernel's page-fault path was 8 % of a replay
+// in perf), while a thread that stays reuses the memory its last frame freed.
+class WorkerPool {
+ public:
+  explicit WorkerPool(unsigned threads) {
+    for (unsigned k = 0; k < std::max(1u, threads); ++k) workers_.emplace_back([this] { Run(); });
+  }
+  ~WorkerPool() {
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  std::future<Perceived> Submit(std::function<Perceived()> task) {
+    std::packaged_task<Perceived()> packaged(std::move(task));
+    std::future<Perceived> result = packaged.get_future();
+    {
+      std::lock_guard lock(mutex_);
+      queue_.emplace_back(std::move(packaged));
+    }
+    wake_.notify_one();
+    return result;
+  }
+
+ private:
+  void Run() {
+    while (true) {
+      std::packaged_task<Perceived()> task;
+      {
+        std::unique_lock lock(mutex_);
+        wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+        if (queue_.empty()) return;  // stopping, and nothing left to do
+        task = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      task();  // an exception goes to the task's future
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::packaged_task<Perceived()>> queue_;
+  bool stopping_ = false;
+  std::vector<std::thread> workers_;
+};
+
 // Reads, decodes and perceives the frames of one log on worker threads.
 class Perceiver {
  public:
@@ -109,7 +164,7 @@ class Perceiver {
   }
 
   std::future<Perceived> Launch(const FrameRef& frame) {
-    return std::async(std::launch::async, [this, frame] { return Perceive(frame); });
+    return pool_.Submit([this, frame] { return Perceive(frame); });
   }
 
  private:
@@ -144,6 +199,10 @@ class Perceiver {
   std::vector<maps::Pose> poses_;
   std::mutex scans_mutex_;
   std::unique_ptr<missionlog::Scan2dReader> scans_;
+  // One thread per core: the store and tracker thread waits on them, and the static map's
+  // ray casting runs beside them at every tenth lidar frame. Last member: its threads stop
+  // (finishing what is queued) before the rest of the perceiver goes.
+  WorkerPool pool_{std::max(2u, std::thread::hardware_concurrency())};
 };
 
 void Apply(FrameIngest& ingest, const std::string& mission, const Perceived& frame,
