@@ -16,6 +16,11 @@ fi
 # The rules are gated: a file clang-format would change, or any compiler warning in the project's
 # own code (-Werror), fails the run before a test starts.
 "$root/scripts/check-format.sh"
+# ...and so is a project function over 80 lines (scripts/long-functions.py lists them).
+if ! python3 "$root/scripts/long-functions.py" >/dev/null; then
+  python3 "$root/scripts/long-functions.py" >&2
+  exit 1
+fi
 if [[ ${CLEANMAP_SANITIZE:-1} != 0 ]]; then
   export CLEANMAP_BUILD_DIR=${CLEANMAP_SANITIZE_DIR:-$root/build-sanitize}
   export CLEANMAP_CMAKE_ARGS="-DCLEANMAP_SANITIZE=ON -DCLEANMAP_BUILD_BENCH=OFF -DCLEANMAP_WERROR=ON"
