@@ -10,13 +10,9 @@
 
 #include <Eigen/Geometry>
 
-namespace cleanmap::geometry {
+#include "geometry/pose.h"
 
-struct Pose2D {
-  double x = 0.0;  // metres, map frame
-  double y = 0.0;
-  double yaw = 0.0;  // radians, counter-clockwise from map +x
-};
+namespace cleanmap::geometry {
 
 // Sensor pose in the robot frame: translation (m) and roll, pitch, yaw (rad, applied as
 // Rz(yaw) * Ry(pitch) * Rx(roll), the ROS/URDF convention).
@@ -32,11 +28,5 @@ Eigen::Isometry3d MapFromRobot(const Pose2D& pose);
 inline Eigen::Isometry3d MapFromSensor(const Pose2D& pose, const Extrinsics& extrinsics) {
   return MapFromRobot(pose) * RobotFromSensor(extrinsics);
 }
-
-// Pose at time t between two timestamped poses (linear in position, shortest way in yaw).
-Pose2D InterpolatePose(const Pose2D& a, double ta, const Pose2D& b, double tb, double t);
-
-// Wraps an angle to (-pi, pi].
-double WrapAngle(double radians);
 
 }  // namespace cleanmap::geometry

@@ -29,15 +29,5 @@ TEST(FramesTest, PitchedCameraLooksDownAtTheFloor) {
   EXPECT_NEAR(p.z(), 0.0, 1e-12);
 }
 
-TEST(FramesTest, InterpolationTakesTheShortWayRound) {
-  const Pose2D a{0, 0, M_PI - 0.1}, b{2, 4, -M_PI + 0.1};
-  const Pose2D mid = InterpolatePose(a, 10.0, b, 12.0, 11.0);
-  EXPECT_NEAR(mid.x, 1.0, 1e-12);
-  EXPECT_NEAR(mid.y, 2.0, 1e-12);
-  EXPECT_NEAR(std::abs(mid.yaw), M_PI, 1e-12);
-  EXPECT_NEAR(WrapAngle(3 * M_PI), M_PI, 1e-12);
-  EXPECT_NEAR(WrapAngle(-M_PI), M_PI, 1e-12);
-}
-
 }  // namespace
 }  // namespace cleanmap::geometry

@@ -20,16 +20,12 @@
 #include <cstdint>
 #include <functional>
 
+#include "geometry/pose.h"
+
 namespace cleanmap::geometry {
 
 inline constexpr int kTileCells = 32;
 inline constexpr int kCellsPerTile = kTileCells * kTileCells;
-
-struct Position {
-  double x = 0.0;  // metres, map frame
-  double y = 0.0;
-  bool operator==(const Position&) const = default;
-};
 
 struct CellIndex {
   int32_t i = 0;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "geometry/grid_geometry.h"
+#include "geometry/pose.h"
 
 namespace cleanmap::maps {
 
@@ -21,12 +22,8 @@ struct Site {
   int slot_minutes = 60;         // slot length; the period is always one week
 };
 
-struct Pose {
-  double t = 0.0;
-  double x = 0.0;
-  double y = 0.0;
-  double yaw = 0.0;  // radians, counter-clockwise from +x
-};
+// A robot trajectory sample (geometry/pose.h): the store keeps a mission's poses as these.
+using Pose = geometry::StampedPose;
 
 struct TrackPoint {
   double t = 0.0;

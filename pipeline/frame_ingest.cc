@@ -83,10 +83,10 @@ void FrameIngest::ApplyLidar(const std::string& mission, const PerceivedLidarFra
 
 void FrameIngest::ApplyLidar(const maps::Mission& m, const PerceivedLidarFrame& frame) {
   const std::string& mission = m.id;
-  const maps::Pose robot{frame.t, frame.pose.x, frame.pose.y, frame.pose.yaw};
+  const maps::Pose robot = maps::Pose::At(frame.t, frame.pose);
   writer_.AddSensorFrame(mission, "lidar", robot, frame.people);
   if (static_maps_.WantsFrame(m.site_id)) {
-    // Every 4th point: the OctoMap's 5 cm voxels are still hit, at a quarter of the rays.
+    // Every 4th point: the static map's 10 cm voxels are still hit, at a quarter of the rays.
     std::vector<Eigen::Vector3f> points;
     points.reserve(frame.cloud.size() / 4 + 1);
     const Eigen::Isometry3f to_map = frame.map_from_sensor.cast<float>();
@@ -123,7 +123,7 @@ PerceivedScan FrameIngest::PerceiveScan(double t, const geometry::Pose2D& pose,
 
 // The writer refuses an unknown mission (NotFound) before the tracker sees anything.
 void FrameIngest::ApplyScan(const std::string& mission, const PerceivedScan& scan) {
-  const maps::Pose robot{scan.t, scan.pose.x, scan.pose.y, scan.pose.yaw};
+  const maps::Pose robot = maps::Pose::At(scan.t, scan.pose);
   writer_.AddSensorFrame(mission, "legs", robot, scan.detections);
   tracking_.OnDetections(mission, "legs", scan.detections);
 }
@@ -160,7 +160,7 @@ void FrameIngest::ApplyFloor(const std::string& mission, const PerceivedFloorFra
   for (const auto& o : frame.result.objects) {
     objects.push_back({frame.t, o.x, o.y, o.width_m, o.length_m, o.height_m});
   }
-  const maps::Pose robot{frame.t, frame.pose.x, frame.pose.y, frame.pose.yaw};
+  const maps::Pose robot = maps::Pose::At(frame.t, frame.pose);
   writer_.AddFloorFrame(mission, robot, cells, objects);
 }
 

@@ -12,6 +12,7 @@
 
 #include "common/errors.h"
 #include "common/time_format.h"
+#include "geometry/pose.h"
 #include "perception/floor/image_io.h"
 #include "perception/lidar/cloud_io.h"
 
@@ -169,7 +170,7 @@ class Perceiver {
 
  private:
   Perceived Perceive(const FrameRef& frame) {
-    const geometry::Pose2D pose = PoseAt(poses_, frame.t);
+    const geometry::Pose2D pose = geometry::PoseAt(poses_, frame.t);
     Perceived out;
     if (frame.lidar) {
       auto cloud = perception::ReadCloudFile((log_.dir / "lidar" / frame.lidar->file).string());
@@ -224,16 +225,6 @@ void Apply(FrameIngest& ingest, const std::string& mission, const Perceived& fra
 }
 
 }  // namespace
-
-geometry::Pose2D PoseAt(std::span<const maps::Pose> poses, double t) {
-  const auto it = std::lower_bound(poses.begin(), poses.end(), t,
-                                   [](const maps::Pose& p, double v) { return p.t < v; });
-  if (it == poses.begin()) return {it->x, it->y, it->yaw};
-  if (it == poses.end()) return {poses.back().x, poses.back().y, poses.back().yaw};
-  const auto& a = *(it - 1);
-  const auto& b = *it;
-  return geometry::InterpolatePose({a.x, a.y, a.yaw}, a.t, {b.x, b.y, b.yaw}, b.t, t);
-}
 
 MissionReplayer::MissionReplayer(mapstore::MapStore& store, const PipelineConfig& config)
     : store_(store), writer_(store), ingest_(store, writer_, config) {}

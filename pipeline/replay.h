@@ -33,10 +33,6 @@ struct ReplayStats {
   std::vector<std::string> problems;  // one line per skipped frame
 };
 
-// The robot pose at t, interpolated between the poses (sorted by time) around it; the first or
-// last pose outside them.
-geometry::Pose2D PoseAt(std::span<const maps::Pose> poses, double t);
-
 // One pipeline for all the missions of a replay: the static map and online learning go on from
 // one mission to the next, as they do in a server.
 class MissionReplayer {

@@ -13,6 +13,7 @@
 
 #include "api/auth.h"
 #include "api/routes.h"
+#include "geometry/pose.h"
 #include "mapstore/map_store.h"
 #include "missionlog/mission_log.h"
 #include "pipeline/replay.h"
@@ -131,7 +132,7 @@ void SendMission(const missionlog::MissionLog& log, RobotClient& robot) {
   size_t lidar = 0, floor = 0, scan = 0;
   missionlog::Scan2dReader scans(log);
   for (const auto& [t, kind] : order) {
-    const geometry::Pose2D pose = pipeline::PoseAt(log.poses, t);
+    const geometry::Pose2D pose = geometry::PoseAt(log.poses, t);
     if (kind == 0) {
       const auto& f = log.lidar[lidar++];
       robot.Send("POST",
