@@ -200,7 +200,7 @@ class MapStore {
   void PutStaticMap(const std::string& site_id, const maps::StaticMap& map);
   std::optional<maps::StaticMap> GetStaticMap(const std::string& site_id);
 
-  // Trained classifiers (map_store_models.cc). AddModel stores a new version (returned) of
+  // Trained classifiers (model_repository.h). AddModel stores a new version (returned) of
   // record.kind, inactive; ActivateModel makes one version the kind's only active one (NotFound
   // if it does not exist); PruneModels deletes all but the newest `keep` versions and the active
   // one. List returns metadata only (model and range left empty), newest first.
@@ -220,34 +220,16 @@ class MapStore {
   std::string IntegrityCheck();
 
  private:
-  maps::Site GetSiteLocked(const std::string& id);
-  maps::Mission GetMissionLocked(const std::string& id);
-  std::optional<maps::StaticMap> GetStaticMapLocked(const std::string& site_id);
-  void PutStaticMapLocked(const std::string& site_id, const maps::StaticMap& map);
-  static void ValidateStaticMap(const maps::StaticMap& map);
-  template <typename T>
-  void InsertChunks(const char* table, const std::string& mission_id, std::span<const T> records);
-  template <typename T>
-  std::vector<T> ReadChunks(const char* table, const std::string& mission_id);
-  std::vector<maps::Pose> ReadPoses(const std::string& mission_id);
-  std::vector<maps::DirtObservation> ReadDirt(const std::string& mission_id);
-  void InsertPoses(const std::string& mission_id, std::span<const maps::Pose> poses);
-  void InsertDetections(const std::string& mission_id, const std::string& detector,
-                        std::span<const maps::Detection> detections);
-  void MergeTracks(const std::string& mission_id, std::span<const maps::Track> tracks);
-  void InsertDirt(const std::string& mission_id,
-                  std::span<const maps::DirtObservation> observations);
-  void DeleteMissionData(const std::string& mission_id);
-  void RecomputeMission(const std::string& mission_id);
-  void StoreContribution(const std::string& site_id, const std::string& mission_id,
-                         const maps::MissionContribution& fresh);
-  void UpsertMissionRow(const maps::Mission& mission);
-  void BumpDataVersion(const std::string& site_id);
+  // One repository per concern (repositories.h); the public methods lock, open the transaction
+  // and compose them.
+  struct Repositories;
+
   void Commit(Transaction& tx);  // commits and counts the commit in write_generation_
 
   MapStoreConfig config_;
   std::mutex mutex_;
   std::unique_ptr<SqliteDb> db_;
+  std::unique_ptr<Repositories> repos_;  // uses *db_: declared after it, destroyed before it
   std::atomic<uint64_t> write_generation_{0};
 };
 

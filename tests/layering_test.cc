@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace cleanmap {
 namespace {
@@ -101,6 +102,50 @@ TEST(LayeringTest, LibrariesIncludeOnlyTheFoldersBelowThem) {
   std::cout << "include graph (folder -> folder: #includes):\n";
   for (const auto& [edge, count] : edges) {
     std::cout << "  " << edge.first << " -> " << edge.second << ": " << count << "\n";
+  }
+}
+
+// A header whose leading comment says "<folder>-internal." is its folder's own business (e.g. the
+// map store's repositories, which assume MapStore's lock and transaction): only files of that
+// folder may include it.
+TEST(LayeringTest, InternalHeadersAreIncludedOnlyInTheirFolder) {
+  const fs::path root = fs::current_path();
+  ASSERT_TRUE(fs::exists(root / "CMakeLists.txt")) << "run from the project root";
+  std::set<std::string> internal;  // "mapstore/site_repository.h"
+  std::vector<fs::path> sources;
+  for (const auto& top : fs::directory_iterator(root)) {
+    const std::string folder = top.path().filename().string();
+    if (!top.is_directory() || folder[0] == '.' || folder.rfind("build", 0) == 0 ||
+        folder == "node_modules") {
+      continue;
+    }
+    for (const auto& entry : fs::recursive_directory_iterator(top.path())) {
+      if (!entry.is_regular_file() || !IsSource(entry.path())) continue;
+      sources.push_back(entry.path());
+      if (entry.path().extension() != ".h") continue;
+      std::ifstream in(entry.path());
+      std::string line;
+      while (std::getline(in, line) && line.rfind("//", 0) == 0) {
+        if (line.find(folder + "-internal.") != std::string::npos) {
+          internal.insert(fs::relative(entry.path(), root).generic_string());
+        }
+      }
+    }
+  }
+  EXPECT_GE(internal.size(), 9u) << "the map store's repositories are marked internal";
+  for (const auto& path : sources) {
+    const std::string folder = fs::relative(path, root).begin()->string();
+    std::ifstream in(path);
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+      const size_t open = line.find("#include \""), close = line.rfind('"');
+      if (open == std::string::npos || close <= open + 10) continue;
+      const std::string header = line.substr(open + 10, close - open - 10);
+      if (!internal.count(header)) continue;
+      EXPECT_EQ(header.substr(0, header.find('/')), folder)
+          << fs::relative(path, root).string() << ":" << number << " includes " << header
+          << ", which is internal to its folder";
+    }
   }
 }
 

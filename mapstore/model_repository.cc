@@ -1,8 +1,6 @@
-// MapStore: trained classifiers, versioned per kind, at most one active.
-#include <chrono>
+#include "mapstore/model_repository.h"
 
 #include "common/errors.h"
-#include "mapstore/map_store.h"
 #include "mapstore/sqlite_db.h"
 
 namespace cleanmap::mapstore {
@@ -26,7 +24,7 @@ ModelRecord ReadModelRow(const Statement& s, bool with_files) {
 
 }  // namespace
 
-int64_t MapStore::AddModel(const ModelRecord& record) {
+void ValidateModel(const ModelRecord& record) {
   if (record.kind.empty() || record.kind.size() > 64) {
     throw InvalidInput("model kind must be 1..64 characters");
   }
@@ -34,52 +32,45 @@ int64_t MapStore::AddModel(const ModelRecord& record) {
       record.range.size() > kMaxModelBytes) {
     throw InvalidInput("a model needs 1 byte to 64 MiB of model data");
   }
-  std::lock_guard lock(mutex_);
-  Transaction tx(*db_);
-  Statement next = db_->Prepare("SELECT coalesce(max(version), 0) + 1 FROM models WHERE kind = ?");
+}
+
+int64_t ModelRepository::Add(const ModelRecord& record) {
+  Statement next = db_.Prepare("SELECT coalesce(max(version), 0) + 1 FROM models WHERE kind = ?");
   next.Bind(1, record.kind);
   next.Step();
   const int64_t version = next.ColumnInt(0);
-  db_->Prepare(
+  db_.Prepare(
          "INSERT INTO models(kind, version, created_at, model, range, metadata) "
          "VALUES(?, ?, ?, ?, ?, ?)")
       .Bind(1, record.kind)
       .Bind(2, version)
-      .Bind(3, record.created_at > 0 ? record.created_at : config_.clock->Now())
+      .Bind(3, record.created_at > 0 ? record.created_at : clock_.Now())
       .BindBlob(4, record.model)
       .BindBlob(5, record.range)
       .Bind(6, record.metadata.empty() ? std::string("{}") : record.metadata)
       .Run();
-  Commit(tx);
   return version;
 }
 
-void MapStore::ActivateModel(const std::string& kind, int64_t version) {
-  std::lock_guard lock(mutex_);
-  Transaction tx(*db_);
-  Statement exists = db_->Prepare("SELECT 1 FROM models WHERE kind = ? AND version = ?");
+void ModelRepository::Activate(const std::string& kind, int64_t version) {
+  Statement exists = db_.Prepare("SELECT 1 FROM models WHERE kind = ? AND version = ?");
   exists.Bind(1, kind).Bind(2, version);
   if (!exists.Step()) {
     throw NotFound("no " + kind + " model version " + std::to_string(version));
   }
-  db_->Prepare("UPDATE models SET active = 0 WHERE kind = ? AND active = 1").Bind(1, kind).Run();
-  db_->Prepare("UPDATE models SET active = 1 WHERE kind = ? AND version = ?")
+  Deactivate(kind);
+  db_.Prepare("UPDATE models SET active = 1 WHERE kind = ? AND version = ?")
       .Bind(1, kind)
       .Bind(2, version)
       .Run();
-  Commit(tx);
 }
 
-void MapStore::DeactivateModels(const std::string& kind) {
-  std::lock_guard lock(mutex_);
-  Transaction tx(*db_);
-  db_->Prepare("UPDATE models SET active = 0 WHERE kind = ? AND active = 1").Bind(1, kind).Run();
-  Commit(tx);
+void ModelRepository::Deactivate(const std::string& kind) {
+  db_.Prepare("UPDATE models SET active = 0 WHERE kind = ? AND active = 1").Bind(1, kind).Run();
 }
 
-std::optional<ModelRecord> MapStore::FindModel(const std::string& kind, int64_t version) {
-  std::lock_guard lock(mutex_);
-  Statement s = db_->Prepare(
+std::optional<ModelRecord> ModelRepository::Find(const std::string& kind, int64_t version) {
+  Statement s = db_.Prepare(
       "SELECT kind, version, created_at, metadata, active, model, range FROM models "
       "WHERE kind = ? AND version = ?");
   s.Bind(1, kind).Bind(2, version);
@@ -87,9 +78,8 @@ std::optional<ModelRecord> MapStore::FindModel(const std::string& kind, int64_t 
   return ReadModelRow(s, true);
 }
 
-std::optional<ModelRecord> MapStore::ActiveModel(const std::string& kind) {
-  std::lock_guard lock(mutex_);
-  Statement s = db_->Prepare(
+std::optional<ModelRecord> ModelRepository::Active(const std::string& kind) {
+  Statement s = db_.Prepare(
       "SELECT kind, version, created_at, metadata, active, model, range FROM models "
       "WHERE kind = ? AND active = 1");
   s.Bind(1, kind);
@@ -97,9 +87,8 @@ std::optional<ModelRecord> MapStore::ActiveModel(const std::string& kind) {
   return ReadModelRow(s, true);
 }
 
-std::vector<ModelRecord> MapStore::ListModels(const std::string& kind) {
-  std::lock_guard lock(mutex_);
-  Statement s = db_->Prepare(
+std::vector<ModelRecord> ModelRepository::List(const std::string& kind) {
+  Statement s = db_.Prepare(
       "SELECT kind, version, created_at, metadata, active FROM models WHERE kind = ? "
       "ORDER BY version DESC");
   s.Bind(1, kind);
@@ -108,19 +97,14 @@ std::vector<ModelRecord> MapStore::ListModels(const std::string& kind) {
   return out;
 }
 
-int MapStore::PruneModels(const std::string& kind, int keep) {
-  if (keep < 1) throw InvalidInput("keep at least one model");
-  std::lock_guard lock(mutex_);
-  Transaction tx(*db_);
-  db_->Prepare(
+int ModelRepository::Prune(const std::string& kind, int keep) {
+  db_.Prepare(
          "DELETE FROM models WHERE kind = ?1 AND active = 0 AND version NOT IN "
          "(SELECT version FROM models WHERE kind = ?1 ORDER BY version DESC LIMIT ?2)")
       .Bind(1, kind)
       .Bind(2, keep)
       .Run();
-  const int deleted = static_cast<int>(db_->Changes());
-  Commit(tx);
-  return deleted;
+  return static_cast<int>(db_.Changes());
 }
 
 }  // namespace cleanmap::mapstore

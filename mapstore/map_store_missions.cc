@@ -1,0 +1,241 @@
+// MapStore: missions and their raw data. EndMission and ImportMission compose the missions,
+// samples, static map and layer repositories in one transaction, so a mission's contribution is
+// replaced together with what it was computed from.
+#include <algorithm>
+#include <limits>
+
+#include "common/errors.h"
+#include "mapstore/limits.h"
+#include "mapstore/map_store.h"
+#include "mapstore/repositories.h"
+#include "mapstore/sqlite_db.h"
+
+namespace cleanmap::mapstore {
+namespace {
+
+// The imported mission as stored: ended, its span defaulting to that of its poses, tracks and
+// dirt. Throws InvalidInput if the span is not a mission's.
+maps::Mission ImportedMission(const maps::MissionData& data) {
+  maps::Mission m = data.mission;
+  double t_min = std::numeric_limits<double>::infinity(), t_max = -t_min;
+  auto widen = [&](double t) {
+    t_min = std::min(t_min, t);
+    t_max = std::max(t_max, t);
+  };
+  for (const auto& p : data.poses) widen(p.t);
+  for (const auto& track : data.tracks) {
+    for (const auto& p : track.points) widen(p.t);
+  }
+  for (const auto& o : data.dirt) widen(o.t);
+  if (!m.start_t && t_min <= t_max) m.start_t = t_min;
+  if (!m.end_t && t_min <= t_max) m.end_t = t_max;
+  ValidateSpan(m);
+  m.ended = true;
+  return m;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------- missions
+
+void MapStore::CreateMission(const maps::Mission& mission) {
+  ValidateId(mission.id, "mission");
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  repos_->sites.Get(mission.site_id);
+  if (repos_->missions.ExistsAtSite(mission.id, mission.site_id)) {
+    return;  // idempotent: the mission exists as asked
+  }
+  maps::Mission m = mission;
+  m.ended = false;
+  m.end_t.reset();
+  repos_->missions.Upsert(m);
+  Commit(tx);
+}
+
+std::optional<maps::Mission> MapStore::FindMission(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  return repos_->missions.Find(id);
+}
+
+MissionSummary MapStore::GetMissionSummary(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  MissionSummary summary = repos_->missions.Summary(id);
+  summary.pose_count = static_cast<int64_t>(repos_->samples.ReadPoses(id).size());
+  summary.dirt_observation_count = static_cast<int64_t>(repos_->samples.ReadDirt(id).size());
+  return summary;
+}
+
+std::vector<maps::Mission> MapStore::ListMissions(const std::string& site_id) {
+  std::lock_guard lock(mutex_);
+  repos_->sites.Get(site_id);
+  return repos_->missions.List(site_id);
+}
+
+// ------------------------------------------------------------------------------ raw data
+
+void MapStore::AddPoses(const std::string& mission_id, std::span<const maps::Pose> poses) {
+  ValidatePoses(poses);
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  RequireOpen(repos_->missions.Get(mission_id));
+  repos_->samples.InsertPoses(mission_id, poses);
+  Commit(tx);
+}
+
+void MapStore::AddTracks(const std::string& mission_id, std::span<const maps::Track> tracks) {
+  ValidateTracks(tracks);
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  RequireOpen(repos_->missions.Get(mission_id));
+  repos_->samples.MergeTracks(mission_id, tracks);
+  Commit(tx);
+}
+
+void MapStore::AddDirtObservations(const std::string& mission_id,
+                                   std::span<const maps::DirtObservation> observations) {
+  ValidateDirt(observations);
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  RequireOpen(repos_->missions.Get(mission_id));
+  repos_->samples.InsertDirt(mission_id, observations);
+  Commit(tx);
+}
+
+void MapStore::AddDetections(const std::string& mission_id, const std::string& detector,
+                             std::span<const maps::Detection> detections) {
+  ValidateDetections(detector, detections);
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  RequireOpen(repos_->missions.Get(mission_id));
+  repos_->samples.InsertDetections(mission_id, detector, detections);
+  Commit(tx);
+}
+
+void MapStore::AddFloorFrame(const std::string& mission_id, const maps::Pose& pose,
+                             std::span<const maps::DirtObservation> cells,
+                             std::span<const maps::FloorObjectSighting> objects) {
+  ValidatePoses(std::span<const maps::Pose>(&pose, 1));
+  ValidateDirt(cells);
+  ValidateFloorObjects(objects);
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  RequireOpen(repos_->missions.Get(mission_id));
+  repos_->samples.InsertPoses(mission_id, std::span<const maps::Pose>(&pose, 1));
+  repos_->samples.InsertDirt(mission_id, cells);
+  repos_->samples.InsertFloorObjects(mission_id, objects);
+  Commit(tx);
+}
+
+void MapStore::AddSensorFrame(const std::string& mission_id, const std::string& detector,
+                              const maps::Pose& pose, std::span<const maps::Detection> detections) {
+  ValidatePoses(std::span<const maps::Pose>(&pose, 1));
+  ValidateDetections(detector, detections);
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  RequireOpen(repos_->missions.Get(mission_id));
+  repos_->samples.InsertPoses(mission_id, std::span<const maps::Pose>(&pose, 1));
+  repos_->samples.InsertDetections(mission_id, detector, detections);
+  Commit(tx);
+}
+
+std::vector<maps::Detection> MapStore::ReadDetections(const std::string& mission_id,
+                                                      const std::string& detector) {
+  std::lock_guard lock(mutex_);
+  return repos_->samples.ReadDetections(mission_id, detector);
+}
+
+std::vector<std::string> MapStore::ListDetectors(const std::string& mission_id) {
+  std::lock_guard lock(mutex_);
+  return repos_->samples.ListDetectors(mission_id);
+}
+
+std::vector<maps::FloorObjectSighting> MapStore::ReadFloorObjects(const std::string& mission_id) {
+  std::lock_guard lock(mutex_);
+  return repos_->samples.ReadFloorObjects(mission_id);
+}
+
+std::vector<maps::Pose> MapStore::ReadMissionPoses(const std::string& mission_id) {
+  std::lock_guard lock(mutex_);
+  return repos_->samples.ReadPoses(mission_id);
+}
+
+std::vector<maps::Track> MapStore::ReadMissionTracks(const std::string& mission_id) {
+  std::lock_guard lock(mutex_);
+  return repos_->samples.ReadTracks(mission_id);
+}
+
+// ------------------------------------------------------------------------- contributions
+
+void MapStore::EndMission(const std::string& mission_id, std::optional<double> end_t,
+                          std::span<const maps::Track> tracks, const maps::StaticMap* static_map) {
+  if (end_t && !ValidInstant(*end_t)) throw InvalidInput("mission end time must be in 1970-9999");
+  ValidateTracks(tracks);
+  if (static_map) ValidateStaticMap(*static_map);
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  maps::Mission m = repos_->missions.Get(mission_id);
+  if (!tracks.empty()) repos_->samples.MergeTracks(mission_id, tracks);
+  if (!end_t) end_t = repos_->missions.LastSampleTime(mission_id);
+  if (!m.start_t) m.start_t = repos_->missions.FirstSampleTime(mission_id);
+  m.end_t = end_t ? end_t : m.end_t;
+  ValidateSpan(m);
+  m.ended = true;
+  repos_->missions.Upsert(m);
+  if (static_map) repos_->ReplaceStaticMap(m.site_id, *static_map);
+  repos_->RecomputeMission(mission_id, config_.human);
+  Commit(tx);
+}
+
+void MapStore::ImportMission(const maps::MissionData& data, const maps::StaticMap* static_map) {
+  ValidateId(data.mission.id, "mission");
+  if (static_map) ValidateStaticMap(*static_map);
+  ValidatePoses(data.poses);
+  ValidateTracks(data.tracks);
+  ValidateDirt(data.dirt);
+  for (const auto& [detector, detections] : data.detections) {
+    ValidateDetections(detector, detections);
+  }
+  const maps::Mission m = ImportedMission(data);
+
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  repos_->sites.Get(m.site_id);
+  repos_->missions.ExistsAtSite(m.id, m.site_id);  // Conflict for a mission of another site
+  repos_->missions.Upsert(m);
+  SampleRepository& samples = repos_->samples;
+  samples.DeleteMissionData(m.id);
+  samples.InsertPoses(m.id, data.poses);
+  samples.MergeTracks(m.id, data.tracks);
+  samples.InsertDirt(m.id, data.dirt);
+  for (const auto& [detector, detections] : data.detections) {
+    samples.InsertDetections(m.id, detector, detections);
+  }
+  samples.InsertFloorObjects(m.id, data.floor_objects);
+  if (static_map) repos_->ReplaceStaticMap(m.site_id, *static_map);
+  repos_->RecomputeMission(m.id, config_.human);
+  Commit(tx);
+}
+
+void MapStore::Repositories::RecomputeMission(const std::string& mission_id,
+                                              const maps::HumanLayerConfig& human) {
+  const maps::Mission m = missions.Get(mission_id);
+  const maps::Site site = sites.Get(m.site_id);
+  maps::MissionRecord record;
+  record.site = &site;
+  record.start_t = m.start_t;
+  record.end_t = m.end_t;
+  record.poses = samples.ReadPoses(mission_id);
+  record.tracks = samples.ReadTrackPoints(mission_id);
+  record.dirt = samples.ReadDirt(mission_id);
+  // The site's static map as it stands now decides what the robot could see; missions computed
+  // before the map existed keep their plain footprints until they are recomputed.
+  const std::optional<maps::StaticMap> static_map = static_maps.Find(m.site_id);
+  if (static_map) record.static_map = &*static_map;
+  const maps::MissionContribution fresh =
+      maps::ComputeMissionContribution(mission_id, record, human);
+  layers.StoreContribution(site.id, mission_id, fresh);
+  sites.BumpDataVersion(site.id);
+}
+
+}  // namespace cleanmap::mapstore

@@ -1,0 +1,52 @@
+// MapStore's pimpl: one repository per concern over the store's one connection, and the
+// compositions of several that more than one public method needs. Only map_store*.cc include
+// this; like the repositories, its members assume the caller holds MapStore's mutex and, for
+// writes, an open Transaction. mapstore-internal.
+#pragma once
+
+#include <string>
+
+#include "common/clock.h"
+#include "maps/human_layers.h"
+#include "maps/static_map.h"
+#include "mapstore/layer_repository.h"
+#include "mapstore/map_store.h"
+#include "mapstore/mission_repository.h"
+#include "mapstore/model_repository.h"
+#include "mapstore/sample_repository.h"
+#include "mapstore/site_repository.h"
+#include "mapstore/static_map_repository.h"
+#include "mapstore/token_repository.h"
+#include "mapstore/zone_repository.h"
+
+namespace cleanmap::mapstore {
+
+struct MapStore::Repositories {
+  Repositories(SqliteDb& db, const Clock& clock)
+      : sites(db, clock),
+        missions(db),
+        samples(db),
+        layers(db),
+        zones(db),
+        tokens(db, clock),
+        models(db, clock),
+        static_maps(db, clock) {}
+
+  // Replaces the site's static map (NotFound if there is no such site) and bumps its data
+  // version.
+  void ReplaceStaticMap(const std::string& site_id, const maps::StaticMap& map);
+  // Recomputes the mission's contribution from its stored data and the site's static map as it
+  // stands now, replaces the stored one by it and bumps the site's data version.
+  void RecomputeMission(const std::string& mission_id, const maps::HumanLayerConfig& human);
+
+  SiteRepository sites;
+  MissionRepository missions;
+  SampleRepository samples;
+  LayerRepository layers;
+  ZoneRepository zones;
+  TokenRepository tokens;
+  ModelRepository models;
+  StaticMapRepository static_maps;
+};
+
+}  // namespace cleanmap::mapstore

@@ -1,0 +1,48 @@
+#include "mapstore/token_repository.h"
+
+#include "common/errors.h"
+#include "mapstore/sqlite_db.h"
+
+namespace cleanmap::mapstore {
+
+void ValidateToken(const TokenRecord& token) {
+  if (token.name.empty() || token.name.size() > 128) {
+    throw InvalidInput("token name must be 1..128 characters");
+  }
+  if (token.role != "robot" && token.role != "operator" && token.role != "viewer") {
+    throw InvalidInput("token role must be robot, operator or viewer, not '" + token.role + "'");
+  }
+}
+
+void TokenRepository::Insert(const TokenRecord& token) {
+  Statement exists = db_.Prepare("SELECT 1 FROM tokens WHERE name = ?");
+  exists.Bind(1, token.name);
+  if (exists.Step()) throw Conflict("a token named '" + token.name + "' exists");
+  db_.Prepare("INSERT INTO tokens(name, role, hash, created_at) VALUES(?, ?, ?, ?)")
+      .Bind(1, token.name)
+      .Bind(2, token.role)
+      .BindBlob(3, token.hash)
+      .Bind(4, clock_.Now())
+      .Run();
+}
+
+bool TokenRepository::Revoke(const std::string& name) {
+  db_.Prepare("UPDATE tokens SET revoked_at = ? WHERE name = ? AND revoked_at IS NULL")
+      .Bind(1, clock_.Now())
+      .Bind(2, name)
+      .Run();
+  return db_.Changes() > 0;
+}
+
+std::vector<TokenRecord> TokenRepository::List() {
+  std::vector<TokenRecord> tokens;
+  Statement s =
+      db_.Prepare("SELECT name, role, hash, created_at, revoked_at FROM tokens ORDER BY name");
+  while (s.Step()) {
+    tokens.push_back({s.ColumnText(0), s.ColumnText(1), std::string(s.ColumnBlob(2)),
+                      s.ColumnDouble(3), !s.IsNull(4)});
+  }
+  return tokens;
+}
+
+}  // namespace cleanmap::mapstore
