@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <optional>
 
 namespace cleanmap::perception {
 namespace {
@@ -44,45 +43,43 @@ namespace {
 // The points sorted into grid cells of side tolerance / sqrt(3): the diagonal is below the
 // tolerance, so the points of one cell are always connected, and two cells are connected as soon
 // as one pair of their points is. Neighbouring cells reach two cells away in each direction.
+// The points are copied in cell order, so the pair tests read memory in sequence.
 struct CellBuckets {
-  struct Entry {
-    uint64_t key;
-    uint32_t local;  // position in `indices`
-  };
-  std::vector<Entry> entries;        // sorted by cell
-  std::vector<int64_t> ci, cj, ck;   // each point's cell
-  std::vector<uint64_t> cell_keys;   // sorted, one per occupied cell
-  std::vector<uint32_t> cell_start;  // its first entry; one past the end last
-
-  std::optional<size_t> Find(uint64_t key) const {
-    const auto it = std::lower_bound(cell_keys.begin(), cell_keys.end(), key);
-    if (it == cell_keys.end() || *it != key) return std::nullopt;
-    return static_cast<size_t>(it - cell_keys.begin());
-  }
+  std::vector<uint64_t> cell_keys;           // sorted, one per occupied cell
+  std::vector<uint32_t> cell_start;          // its first point in `xyz`; one past the end last
+  std::vector<std::array<int64_t, 3>> cell;  // its (i, j, k)
+  std::vector<std::array<float, 3>> xyz;     // the points, in cell order
+  std::vector<uint32_t> cell_of;             // each input point's cell
 };
 
 CellBuckets BucketByCell(const LidarCloud& cloud, const ClusterIndices& indices, float tolerance) {
   const size_t n = indices.size();
   const float inverse = 1.0f / (tolerance / std::sqrt(3.0f) * 0.999f);
-  CellBuckets b;
-  b.entries.resize(n);
-  b.ci.resize(n);
-  b.cj.resize(n);
-  b.ck.resize(n);
+  std::vector<std::pair<uint64_t, uint32_t>> entries(n);  // (cell key, position in indices)
+  std::vector<std::array<int64_t, 3>> point_cell(n);
   for (size_t a = 0; a < n; ++a) {
     const LidarPoint& p = cloud[static_cast<size_t>(indices[a])];
-    b.ci[a] = static_cast<int64_t>(std::floor(p.x * inverse));
-    b.cj[a] = static_cast<int64_t>(std::floor(p.y * inverse));
-    b.ck[a] = static_cast<int64_t>(std::floor(p.z * inverse));
-    b.entries[a] = {CellKey(b.ci[a], b.cj[a], b.ck[a]), static_cast<uint32_t>(a)};
+    point_cell[a] = {static_cast<int64_t>(std::floor(p.x * inverse)),
+                     static_cast<int64_t>(std::floor(p.y * inverse)),
+                     static_cast<int64_t>(std::floor(p.z * inverse))};
+    entries[a] = {CellKey(point_cell[a][0], point_cell[a][1], point_cell[a][2]),
+                  static_cast<uint32_t>(a)};
   }
-  std::sort(b.entries.begin(), b.entries.end(),
-            [](const CellBuckets::Entry& x, const CellBuckets::Entry& y) { return x.key < y.key; });
+  std::sort(entries.begin(), entries.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
+  CellBuckets b;
+  b.xyz.resize(n);
+  b.cell_of.resize(n);
   for (size_t e = 0; e < n; ++e) {
-    if (e == 0 || b.entries[e].key != b.entries[e - 1].key) {
-      b.cell_keys.push_back(b.entries[e].key);
+    const uint32_t a = entries[e].second;
+    if (e == 0 || entries[e].first != entries[e - 1].first) {
+      b.cell_keys.push_back(entries[e].first);
       b.cell_start.push_back(static_cast<uint32_t>(e));
+      b.cell.push_back(point_cell[a]);
     }
+    const LidarPoint& p = cloud[static_cast<size_t>(indices[a])];
+    b.xyz[e] = {p.x, p.y, p.z};
+    b.cell_of[a] = static_cast<uint32_t>(b.cell_keys.size() - 1);
   }
   b.cell_start.push_back(static_cast<uint32_t>(n));
   return b;
@@ -106,41 +103,35 @@ constexpr std::array<std::array<int, 2>, 12> kForwardColumns = {{{0, 1},
                                                                  {2, 1},
                                                                  {2, 2}}};
 
-// Unites the points of every cell, and every two cells with a pair of points closer than the
-// tolerance (strictly, as FLANN's radius search).
-void LinkCells(const LidarCloud& cloud, const ClusterIndices& indices, float tolerance,
-               const CellBuckets& b, UnionFind& sets) {
+// Unites every two cells with a pair of points closer than the tolerance (strictly, as FLANN's
+// radius search). The sets are of cells: a cell's own points are connected by its size.
+void LinkCells(float tolerance, const CellBuckets& b, UnionFind& cell_sets) {
   const float tolerance2 = tolerance * tolerance;
-  auto link = [&](size_t c, size_t other) {
-    const uint32_t first = b.entries[b.cell_start[c]].local;
-    const uint32_t other_first = b.entries[b.cell_start[other]].local;
-    if (sets.Find(first) == sets.Find(other_first)) return;
+  auto link = [&](uint32_t c, uint32_t other) {
+    if (cell_sets.Find(c) == cell_sets.Find(other)) return;
     for (uint32_t x = b.cell_start[c]; x < b.cell_start[c + 1]; ++x) {
-      const LidarPoint& p = cloud[static_cast<size_t>(indices[b.entries[x].local])];
+      const auto& p = b.xyz[x];
       for (uint32_t y = b.cell_start[other]; y < b.cell_start[other + 1]; ++y) {
-        const LidarPoint& q = cloud[static_cast<size_t>(indices[b.entries[y].local])];
-        const float dx = p.x - q.x, dy = p.y - q.y, dz = p.z - q.z;
+        const auto& q = b.xyz[y];
+        const float dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
         if (dx * dx + dy * dy + dz * dz < tolerance2) {
-          sets.Unite(first, other_first);
+          cell_sets.Unite(c, other);
           return;
         }
       }
     }
   };
-  const size_t cells = b.cell_keys.size();
-  std::array<size_t, kForwardColumns.size()> cursor{};
-  for (size_t c = 0; c < cells; ++c) {
-    const uint32_t begin = b.cell_start[c], end = b.cell_start[c + 1];
-    const uint32_t first = b.entries[begin].local;
-    for (uint32_t x = begin + 1; x < end; ++x) sets.Unite(first, b.entries[x].local);
+  const uint32_t cells = static_cast<uint32_t>(b.cell_keys.size());
+  std::array<uint32_t, kForwardColumns.size()> cursor{};
+  for (uint32_t c = 0; c < cells; ++c) {
     const uint64_t key = b.cell_keys[c];
-    for (size_t o = c + 1; o < cells && b.cell_keys[o] <= key + 2; ++o) link(c, o);
+    for (uint32_t o = c + 1; o < cells && b.cell_keys[o] <= key + 2; ++o) link(c, o);
+    const auto& [i, j, k] = b.cell[c];
     for (size_t q = 0; q < kForwardColumns.size(); ++q) {
-      const auto [di, dj] = kForwardColumns[q];
-      const uint64_t lo = CellKey(b.ci[first] + di, b.cj[first] + dj, b.ck[first] - 2);
-      size_t& at = cursor[q];
+      const uint64_t lo = CellKey(i + kForwardColumns[q][0], j + kForwardColumns[q][1], k - 2);
+      uint32_t& at = cursor[q];
       while (at < cells && b.cell_keys[at] < lo) ++at;
-      for (size_t o = at; o < cells && b.cell_keys[o] <= lo + 4; ++o) link(c, o);
+      for (uint32_t o = at; o < cells && b.cell_keys[o] <= lo + 4; ++o) link(c, o);
     }
   }
 }
@@ -153,13 +144,13 @@ std::vector<ClusterIndices> EuclideanClusters(const LidarCloud& cloud,
   const size_t n = indices.size();
   if (n == 0) return {};
   const CellBuckets buckets = BucketByCell(cloud, indices, tolerance);
-  UnionFind sets(n);
-  LinkCells(cloud, indices, tolerance, buckets, sets);
+  UnionFind cell_sets(buckets.cell_keys.size());
+  LinkCells(tolerance, buckets, cell_sets);
   // Components in order of their smallest member, members in input order.
-  std::vector<int> component(n, -1);
+  std::vector<int> component(buckets.cell_keys.size(), -1);
   std::vector<ClusterIndices> clusters;
   for (size_t a = 0; a < n; ++a) {
-    const uint32_t root = sets.Find(static_cast<uint32_t>(a));
+    const uint32_t root = cell_sets.Find(buckets.cell_of[a]);
     if (component[root] < 0) {
       component[root] = static_cast<int>(clusters.size());
       clusters.emplace_back();
