@@ -160,6 +160,7 @@ TEST_F(CliTest, ReadOnlyCommandsNeverCreateADatabase) {
       {"report", "--db", typo, "--site", "s", "--date", "2026-12-07", "--out", dir_.File("r")},
       {"export-map", "--db", typo, "--site", "s", "--out", dir_.File("m")},
       {"eval-presence", "--db", typo, "--site", "s"},
+      {"eval-people", "--db", typo, dir_.File("log")},
       {"backup", "--db", typo, "--out", dir_.File("b.db")}};
   for (const auto& command : commands) {
     EXPECT_EQ(Run(command), 3) << command[0] << ": " << err_.str();

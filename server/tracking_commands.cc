@@ -8,12 +8,17 @@
 #include <optional>
 
 #include "common/errors.h"
+#include "mapstore/map_store.h"
 #include "missionlog/csv_table.h"
 #include "missionlog/mission_files.h"
+#include "missionlog/mission_log.h"
 #include "perception/tracking/clear_mot.h"
+#include "perception/tracking/identity_score.h"
 #include "perception/tracking/people_tracker.h"
 #include "pipeline/mission_tracking.h"
 #include "server/server_config.h"
+#include "server/store_options.h"
+#include "sim/people_eval.h"
 
 namespace cleanmap::server {
 namespace {
@@ -181,9 +186,10 @@ perception::MotFrames MotFramesOf(const std::vector<maps::Track>& tracks) {
 int EvalTracks(const CommandLine& cl, std::ostream& out) {
   const double threshold = cl.Number("--threshold", 0.5);
   if (!(threshold > 0)) throw InvalidInput("--threshold must be > 0");
-  const auto s = perception::ScoreClearMot(
-      MotFramesOf(missionlog::ReadTracksCsv(cl.Required("--gt"))),
-      MotFramesOf(missionlog::ReadTracksCsv(cl.Required("--tracks"))), threshold);
+  const auto truth = MotFramesOf(missionlog::ReadTracksCsv(cl.Required("--gt")));
+  const auto tracks = MotFramesOf(missionlog::ReadTracksCsv(cl.Required("--tracks")));
+  const auto s = perception::ScoreClearMot(truth, tracks, threshold);
+  const auto id = perception::ScoreIdentities(truth, tracks, threshold);
   out << nlohmann::json{{"frames", s.frames},
                         {"ground_truth", s.ground_truth},
                         {"mota", s.mota()},
@@ -191,9 +197,63 @@ int EvalTracks(const CommandLine& cl, std::ostream& out) {
                         {"misses", s.misses},
                         {"false_positives", s.false_positives},
                         {"identity_switches", s.identity_switches},
+                        {"idf1", id.idf1()},
+                        {"idp", id.idp()},
+                        {"idr", id.idr()},
                         {"threshold_m", threshold}}
              .dump()
       << "\n";
+  return 0;
+}
+
+nlohmann::json PeopleEvalToJson(const sim::PeopleEval& e) {
+  return {{"replayed_person_seconds", e.replayed_person_seconds},
+          {"visible_person_seconds", e.visible_person_seconds},
+          {"person_seconds_ratio", e.ratio()},
+          {"block_cosine", e.cosine()},
+          {"block_precision", e.precision()},
+          {"people_in_sight", e.people_in_sight},
+          {"tracks", e.tracks},
+          {"tracks_per_person", e.tracks_per_person()},
+          {"mota", e.mot.mota()},
+          {"motp_m", e.mot.motp()},
+          {"misses", e.mot.misses},
+          {"false_positives", e.mot.false_positives},
+          {"identity_switches", e.mot.identity_switches},
+          {"idf1", e.identity.idf1()},
+          {"idp", e.identity.idp()},
+          {"idr", e.identity.idr()}};
+}
+
+int EvalPeople(const CommandLine& cl, std::ostream& out) {
+  sim::PeopleEvalConfig config;
+  config.sight_range_m = cl.Number("--range", config.sight_range_m);
+  config.block_m = cl.Number("--block", config.block_m);
+  config.match_m = cl.Number("--threshold", config.match_m);
+  if (!(config.sight_range_m > 0) || !(config.block_m > 0) || !(config.match_m > 0)) {
+    throw InvalidInput("--range, --block and --threshold must be > 0");
+  }
+  if (cl.positional().empty()) throw InvalidInput("name at least one mission log folder");
+  mapstore::MapStore store(StoreConfig(cl, StoreAccess::kRead));
+  sim::PeopleEval total;
+  nlohmann::json missions = nlohmann::json::array();
+  for (const std::string& dir : cl.positional()) {
+    const missionlog::MissionLog log = missionlog::ReadMissionLog(dir);
+    const std::string& id = log.info.mission_id;
+    if (!store.FindMission(id)) throw NotFound("mission '" + id + "' is not in the store");
+    const auto e =
+        sim::EvaluatePeople(log, store.ReadMissionTracks(id),
+                            store.ReadMissionLayer(id, maps::StoredLayer::kPersonSeconds),
+                            store.config().human, config);
+    total.Add(e);
+    nlohmann::json j = PeopleEvalToJson(e);
+    j["mission"] = id;
+    missions.push_back(std::move(j));
+  }
+  nlohmann::json j = PeopleEvalToJson(total);
+  j["missions"] = std::move(missions);
+  j["sight_range_m"] = config.sight_range_m;
+  out << j.dump() << "\n";
   return 0;
 }
 
@@ -213,8 +273,17 @@ std::vector<CommandSpec> TrackingCommands() {
         Option("--seq-time", "within this many seconds")},
        "",
        TrackCommand},
+      {"eval-people",
+       "Score replayed simulated missions against their truth: person-seconds on blocks (ratio, "
+       "cosine, precision), tracks per person in sight, CLEAR-MOT and IDF1",
+       {RequiredOption("--db", "the map store the missions were replayed into"),
+        Option("--range", "lidar-to-person distance that counts as visible, m (default 10)"),
+        Option("--block", "block side for person-seconds, m (default 1)"),
+        Option("--threshold", "track-to-person match distance, m (default 0.5)")},
+       "mission log folders (with truth/) of missions in the store",
+       EvalPeople},
       {"eval-tracks",
-       "Score tracks against ground truth with CLEAR-MOT (MOTA, MOTP)",
+       "Score tracks against ground truth with CLEAR-MOT (MOTA, MOTP, identity switches) and IDF1",
        {RequiredOption("--gt", "GT.csv: track_id,t,x,y"),
         RequiredOption("--tracks", "TRACKS.csv: track_id,t,x,y"),
         Option("--threshold", "match distance, m (default 0.5)")},

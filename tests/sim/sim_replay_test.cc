@@ -37,71 +37,6 @@ nlohmann::json Cleanmap(const std::vector<std::string>& args) {
   return last.empty() ? nlohmann::json() : nlohmann::json::parse(last);
 }
 
-// Does the segment a-b cross the rectangle (a box's footprint)? Liang-Barsky clipping.
-bool Crosses(double ax, double ay, double bx, double by, double x0, double y0, double x1,
-             double y1) {
-  double t0 = 0, t1 = 1;
-  const double dx = bx - ax, dy = by - ay;
-  const double p[4] = {-dx, dx, -dy, dy}, q[4] = {ax - x0, x1 - ax, ay - y0, y1 - ay};
-  for (int k = 0; k < 4; ++k) {
-    if (std::abs(p[k]) < 1e-12) {
-      if (q[k] < 0) return false;
-      continue;
-    }
-    const double r = q[k] / p[k];
-    if (p[k] < 0)
-      t0 = std::max(t0, r);
-    else
-      t1 = std::min(t1, r);
-    if (t0 > t1) return false;
-  }
-  return true;
-}
-
-// The simulator's people as the robot's lidar could have seen them: within 12 m and not behind
-// a shelf or a wall, cut into pieces where they go out of sight.
-std::vector<maps::Track> VisibleTruth(const missionlog::MissionLog& log) {
-  const auto dir = log.dir;
-  const auto people = missionlog::CsvTable::ReadFile((dir / "truth" / "people.csv").string());
-  const auto walls = missionlog::CsvTable::ReadFile((dir / "truth" / "walls.csv").string());
-  std::vector<std::array<double, 4>> boxes;
-  for (size_t r = 0; r < walls.row_count(); ++r) {
-    boxes.push_back(
-        {walls.Number(r, 0), walls.Number(r, 1), walls.Number(r, 2), walls.Number(r, 3)});
-  }
-  auto robot_at = [&](double t) {
-    const auto it = std::lower_bound(log.poses.begin(), log.poses.end(), t,
-                                     [](const maps::Pose& p, double v) { return p.t < v; });
-    return it == log.poses.end() ? log.poses.back() : *it;
-  };
-  std::map<std::string, std::vector<maps::Track>> pieces;
-  std::map<std::string, double> last_visible;
-  for (size_t r = 0; r < people.row_count(); ++r) {
-    const std::string id = people.Field(r, 0);
-    const double t = people.Number(r, 1), x = people.Number(r, 2), y = people.Number(r, 3);
-    const auto robot = robot_at(t);
-    bool visible = std::hypot(x - robot.x, y - robot.y) < 12.0;
-    for (const auto& b : boxes) {
-      if (!visible) break;
-      visible = !Crosses(robot.x, robot.y, x, y, b[0], b[1], b[2], b[3]);
-    }
-    if (!visible) continue;
-    auto& list = pieces[id];
-    if (list.empty() || t - last_visible[id] > 1.0) {
-      list.push_back({"truth-" + id + "-" + std::to_string(list.size()), {}});
-    }
-    list.back().points.push_back({t, x, y});
-    last_visible[id] = t;
-  }
-  std::vector<maps::Track> out;
-  for (auto& [id, list] : pieces) {
-    for (auto& t : list) {
-      if (t.points.size() >= 2) out.push_back(std::move(t));
-    }
-  }
-  return out;
-}
-
 class SimReplayTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -159,45 +94,15 @@ TEST_F(SimReplayTest, ReplayedHumanLayersFollowTheTruth) {
     EXPECT_GT(m["tracks"].get<int>(), 10);
     std::cout << "replay " << m.dump() << "\n";
   }
-  // The truth: the simulator's people, rasterised by the store with the same poses and rules
-  // into a twin site.
-  mapstore::MapStoreConfig config;
-  config.path = dir_->File("map.db");
-  mapstore::MapStore store(config);
-  store.CreateSite({"truth", "truth", "Europe/Rome", 0.2, 60});
-  double replayed_total = 0, truth_total = 0, both = 0, replayed_sq = 0, truth_sq = 0;
-  double replayed_where_truth = 0;  // replayed person-seconds in blocks where someone truly was
-  for (const auto& dir : logs) {
-    const auto log = missionlog::ReadMissionLog(dir);
-    maps::MissionData truth;
-    truth.mission = {
-        "truth-" + log.info.mission_id, "truth", "sim", log.info.start_t, log.info.end_t, true};
-    truth.poses = log.poses;
-    truth.tracks = VisibleTruth(log);
-    store.ImportMission(truth);
-    // Person-seconds per 1 m block (5 x 5 cells): where people were, as replayed and as true.
-    const auto replayed =
-        store.ReadMissionLayer(log.info.mission_id, maps::StoredLayer::kPersonSeconds);
-    const auto actual = store.ReadMissionLayer(truth.mission.id, maps::StoredLayer::kPersonSeconds);
-    std::map<std::pair<int, int>, std::pair<double, double>> blocks;
-    for (int i = 0; i < 200; ++i) {
-      for (int j = 0; j < 120; ++j) {
-        auto& b = blocks[{i / 5, j / 5}];
-        const double r = replayed.Get({i, j}), a = actual.Get({i, j});
-        b.first += std::isnan(r) ? 0 : r;
-        b.second += std::isnan(a) ? 0 : a;
-      }
-    }
-    for (const auto& [key, v] : blocks) {
-      replayed_total += v.first, truth_total += v.second;
-      if (v.second > 0) replayed_where_truth += v.first;
-      both += v.first * v.second, replayed_sq += v.first * v.first, truth_sq += v.second * v.second;
-    }
-  }
-  const double cosine = both / std::sqrt(replayed_sq * truth_sq);
-  const double precision = replayed_where_truth / replayed_total;
-  std::cout << "person-seconds replayed " << replayed_total << " visible truth " << truth_total
-            << " cosine " << cosine << " in true blocks " << precision << "\n";
+  // The truth: the simulator's people the lidar could have seen (within 12 m, not behind a shelf
+  // or a wall), rasterised by the store's rules, against the stored layers, on 1 m blocks.
+  std::vector<std::string> eval = {"eval-people", "--db", dir_->File("map.db"), "--range", "12"};
+  eval.insert(eval.end(), logs.begin(), logs.end());
+  const auto score = Cleanmap(eval);
+  const double replayed_total = score["replayed_person_seconds"];
+  const double truth_total = score["visible_person_seconds"];
+  const double cosine = score["block_cosine"], precision = score["block_precision"];
+  std::cout << "people " << score.dump() << "\n";
   // What the pipeline stores is where people truly were (few phantom person-seconds), but it
   // recovers only part of what was visible: the shipped FLOBOT model was trained on real people
   // and the simulator draws cylinders, the leg detector finds about half of the people in the
@@ -208,6 +113,13 @@ TEST_F(SimReplayTest, ReplayedHumanLayersFollowTheTruth) {
   EXPECT_GT(replayed_total, 0.25 * truth_total);
   EXPECT_LT(replayed_total, 1.3 * truth_total);
   EXPECT_GT(cosine, 0.45);
+  // Frame by frame the same gap shows as misses (MOTA 0.13, IDF1 0.25 here), and people are cut
+  // into about two tracks each; issue 17 is about raising these, this only guards against losing
+  // more.
+  EXPECT_GT(score["idf1"].get<double>(), 0.15);
+  EXPECT_GT(score["mota"].get<double>(), 0.05);
+  EXPECT_LT(score["tracks_per_person"].get<double>(), 3.0);
+  EXPECT_LT(score["motp_m"].get<double>(), 0.25);
 }
 
 TEST_F(SimReplayTest, DirtLayerAndFloorObjectsFollowTheTruth) {

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# How right the people layer is, on missions kept aside for scoring: no test and no tuning uses
+# these sites' seeds. One 5-minute mission per site at a busy hour, the real sensor rates (VLP-16
+# at 10 Hz, 0.2 degree steps; 2D laser at 10 Hz; floor camera at 1 Hz), replayed and scored
+# against the simulator's truth by `cleanmap eval-people` (people within 10 m of the lidar and not
+# behind a wall or shelf; person-seconds on 1 m blocks; CLEAR-MOT and IDF1 on 0.5 s frames).
+#   bench/people_accuracy.sh [SITE...]      (default: supermarket warehouse airport)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${CLEANMAP_BUILD_DIR:-$root/build}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$root"
+declare -A seed=([supermarket]=101 [warehouse]=202 [airport]=303)
+sites=("$@")
+[ ${#sites[@]} -gt 0 ] || sites=(supermarket warehouse airport)
+for site in "${sites[@]}"; do
+  "$build/server/cleanmap" sim --site "$site" --days 1 --mission-hours 12 --mission-minutes 5 \
+    --lidar-hz 10 --scan-hz 10 --floor-hz 1 --seed "${seed[$site]}" --out "$work/$site" >/dev/null
+  "$build/server/cleanmap" replay --db "$work/$site.db" "$work/$site"/* >/dev/null 2>&1
+  "$build/server/cleanmap" eval-people --db "$work/$site.db" "$work/$site"/* >"$work/$site.json"
+  python3 - "$site" "${seed[$site]}" "$work/$site.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[3]))
+print(f"{sys.argv[1]:<11} seed {sys.argv[2]}: person-seconds {s['replayed_person_seconds']:.0f} of "
+      f"{s['visible_person_seconds']:.0f} visible (ratio {s['person_seconds_ratio']:.2f}), "
+      f"cosine {s['block_cosine']:.2f}, precision {s['block_precision']:.2f}; "
+      f"{s['tracks']} tracks for {s['people_in_sight']} people in sight "
+      f"({s['tracks_per_person']:.1f} each); MOTA {s['mota']:.2f}, IDF1 {s['idf1']:.2f}, "
+      f"{s['identity_switches']} ID switches")
+PY
+done

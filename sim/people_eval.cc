@@ -1,0 +1,259 @@
+#include "sim/people_eval.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <set>
+#include <string>
+
+#include "geometry/grid_geometry.h"
+#include "maps/mission_contribution.h"
+#include "missionlog/csv_table.h"
+
+namespace cleanmap::sim {
+namespace {
+
+using Box = std::array<double, 4>;  // min x, min y, max x, max y
+
+// Does the segment a-b cross the rectangle? Liang-Barsky clipping.
+bool Crosses(double ax, double ay, double bx, double by, const Box& box) {
+  double t0 = 0, t1 = 1;
+  const double dx = bx - ax, dy = by - ay;
+  const double p[4] = {-dx, dx, -dy, dy};
+  const double q[4] = {ax - box[0], box[2] - ax, ay - box[1], box[3] - ay};
+  for (int k = 0; k < 4; ++k) {
+    if (std::abs(p[k]) < 1e-12) {
+      if (q[k] < 0) return false;
+      continue;
+    }
+    const double r = q[k] / p[k];
+    if (p[k] < 0) {
+      t0 = std::max(t0, r);
+    } else {
+      t1 = std::min(t1, r);
+    }
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+std::vector<Box> Walls(const missionlog::MissionLog& log) {
+  const auto walls = missionlog::CsvTable::ReadFile((log.dir / "truth" / "walls.csv").string());
+  std::vector<Box> boxes;
+  for (size_t r = 0; r < walls.row_count(); ++r) {
+    boxes.push_back(
+        {walls.Number(r, 0), walls.Number(r, 1), walls.Number(r, 2), walls.Number(r, 3)});
+  }
+  return boxes;
+}
+
+struct SplitPeople {
+  std::vector<maps::Track> visible;   // pieces, id "person#piece"
+  std::vector<maps::Track> everyone;  // whole trajectories, by person id
+};
+
+bool InSight(const geometry::Pose2D& robot, double x, double y, const std::vector<Box>& boxes,
+             double range) {
+  if (!(std::hypot(x - robot.x, y - robot.y) < range)) return false;
+  return std::none_of(boxes.begin(), boxes.end(),
+                      [&](const Box& b) { return Crosses(robot.x, robot.y, x, y, b); });
+}
+
+SplitPeople SplitTruth(const missionlog::MissionLog& log, double sight_range_m) {
+  const auto people = missionlog::CsvTable::ReadFile((log.dir / "truth" / "people.csv").string());
+  const std::vector<Box> boxes = Walls(log);
+  SplitPeople split;
+  std::map<std::string, std::vector<maps::Track>> pieces;
+  std::map<std::string, std::vector<maps::TrackPoint>> everyone;
+  std::map<std::string, double> last_visible;
+  for (size_t r = 0; r < people.row_count(); ++r) {
+    const std::string id = people.Field(r, 0);
+    const double t = people.Number(r, 1), x = people.Number(r, 2), y = people.Number(r, 3);
+    const geometry::Pose2D robot = geometry::PoseAt(log.poses, t);
+    const bool visible = InSight(robot, x, y, boxes, sight_range_m);
+    auto& whole = everyone[id];
+    whole.push_back({t, x, y});
+    if (!visible) continue;
+    auto& list = pieces[id];
+    if (list.empty() || t - last_visible[id] > 1.0) {
+      list.push_back({id + "#" + std::to_string(list.size()), {}});
+    }
+    list.back().points.push_back({t, x, y});
+    last_visible[id] = t;
+  }
+  for (auto& [id, list] : pieces) {
+    for (auto& piece : list) {
+      if (piece.points.size() >= 2) split.visible.push_back(std::move(piece));
+    }
+  }
+  for (auto& [id, points] : everyone) {
+    std::sort(points.begin(), points.end(),
+              [](const maps::TrackPoint& a, const maps::TrackPoint& b) { return a.t < b.t; });
+    split.everyone.push_back({id, std::move(points)});
+  }
+  return split;
+}
+
+// Person-seconds per block of `block_m`, unobserved cells counting 0.
+std::map<std::pair<int64_t, int64_t>, double> Blocks(const maps::TiledLayer& layer,
+                                                     double cell_size, double block_m) {
+  const geometry::GridGeometry grid(cell_size);
+  std::map<std::pair<int64_t, int64_t>, double> blocks;
+  for (const auto& [index, tile] : layer.tiles()) {
+    for (int k = 0; k < geometry::kCellsPerTile; ++k) {
+      if (!(tile[k] > 0)) continue;  // NaN (unknown) and 0 add nothing
+      const geometry::Position c = grid.CellCentre(geometry::GridGeometry::CellAt(index, k));
+      blocks[{static_cast<int64_t>(std::floor(c.x / block_m)),
+              static_cast<int64_t>(std::floor(c.y / block_m))}] += tile[k];
+    }
+  }
+  return blocks;
+}
+
+void ScoreBlocks(const maps::TiledLayer& replayed, const maps::TiledLayer& truth, double cell_size,
+                 double block_m, PeopleEval* e) {
+  const auto r = Blocks(replayed, cell_size, block_m);
+  const auto v = Blocks(truth, cell_size, block_m);
+  for (const auto& [block, seconds] : r) {
+    e->replayed_person_seconds += seconds;
+    e->replayed_sq += seconds * seconds;
+    const auto it = v.find(block);
+    if (it == v.end()) continue;
+    e->replayed_in_true_blocks += seconds;
+    e->dot += seconds * it->second;
+  }
+  for (const auto& [block, seconds] : v) {
+    e->visible_person_seconds += seconds;
+    e->visible_sq += seconds * seconds;
+  }
+}
+
+// Each track's position at time t, where its points around t are at most max_gap apart.
+std::vector<perception::MotObject> TracksAt(std::span<const maps::Track> tracks, double t,
+                                            double max_gap) {
+  std::vector<perception::MotObject> out;
+  for (size_t k = 0; k < tracks.size(); ++k) {
+    const auto& p = tracks[k].points;
+    const auto it = std::lower_bound(p.begin(), p.end(), t,
+                                     [](const maps::TrackPoint& a, double v) { return a.t < v; });
+    if (it == p.end()) continue;
+    if (it->t == t) {
+      out.push_back({static_cast<int>(k), it->x, it->y});
+      continue;
+    }
+    if (it == p.begin() || it->t - (it - 1)->t > max_gap) continue;
+    const auto& a = *(it - 1);
+    const double f = (t - a.t) / (it->t - a.t);
+    out.push_back({static_cast<int>(k), a.x + f * (it->x - a.x), a.y + f * (it->y - a.y)});
+  }
+  return out;
+}
+
+// Frames every `kFrameSeconds` of the mission, both sides interpolated to them (the simulator
+// samples each person at its own times). A track on a person the robot could not see is neither
+// right nor wrong: it is left out of the frame, as MOT benchmarks do with "don't care" regions.
+constexpr double kFrameSeconds = 0.5;
+
+void ScoreTracks(const missionlog::MissionLog& log, const SplitPeople& truth,
+                 std::span<const maps::Track> tracks, const PeopleEvalConfig& config,
+                 PeopleEval* e) {
+  const std::vector<Box> boxes = Walls(log);
+  std::set<int> seen;
+  perception::MotFrames truth_frames, track_frames;
+  for (double t = log.info.start_t; t <= log.info.end_t; t += kFrameSeconds) {
+    const geometry::Pose2D robot = geometry::PoseAt(log.poses, t);
+    std::vector<perception::MotObject> visible, hidden;
+    for (const auto& o : TracksAt(truth.everyone, t, config.max_track_gap_s)) {
+      (InSight(robot, o.x, o.y, boxes, config.sight_range_m) ? visible : hidden).push_back(o);
+    }
+    std::vector<perception::MotObject> hypotheses = TracksAt(tracks, t, config.max_track_gap_s);
+    std::erase_if(hypotheses, [&](const perception::MotObject& h) {
+      return std::any_of(hidden.begin(), hidden.end(), [&](const perception::MotObject& p) {
+        return std::hypot(h.x - p.x, h.y - p.y) <= config.match_m;
+      });
+    });
+    if (visible.empty() && hypotheses.empty()) continue;
+    for (const auto& o : visible) seen.insert(o.id);
+    truth_frames[t] = std::move(visible);
+    track_frames[t] = std::move(hypotheses);
+  }
+  e->people_in_sight += static_cast<int>(seen.size());
+  e->tracks += static_cast<int>(tracks.size());
+  PeopleEval one;
+  one.mot = perception::ScoreClearMot(truth_frames, track_frames, config.match_m);
+  one.identity = perception::ScoreIdentities(truth_frames, track_frames, config.match_m);
+  e->Add(one);
+}
+
+}  // namespace
+
+double PeopleEval::ratio() const {
+  return visible_person_seconds > 0 ? replayed_person_seconds / visible_person_seconds : 0.0;
+}
+double PeopleEval::cosine() const {
+  return replayed_sq > 0 && visible_sq > 0 ? dot / std::sqrt(replayed_sq * visible_sq) : 0.0;
+}
+double PeopleEval::precision() const {
+  return replayed_person_seconds > 0 ? replayed_in_true_blocks / replayed_person_seconds : 0.0;
+}
+double PeopleEval::tracks_per_person() const {
+  return people_in_sight > 0 ? static_cast<double>(tracks) / people_in_sight : 0.0;
+}
+
+void PeopleEval::Add(const PeopleEval& o) {
+  replayed_person_seconds += o.replayed_person_seconds;
+  visible_person_seconds += o.visible_person_seconds;
+  replayed_in_true_blocks += o.replayed_in_true_blocks;
+  dot += o.dot, replayed_sq += o.replayed_sq, visible_sq += o.visible_sq;
+  people_in_sight += o.people_in_sight;
+  tracks += o.tracks;
+  mot.frames += o.mot.frames;
+  mot.ground_truth += o.mot.ground_truth;
+  mot.matches += o.mot.matches;
+  mot.misses += o.mot.misses;
+  mot.false_positives += o.mot.false_positives;
+  mot.identity_switches += o.mot.identity_switches;
+  mot.total_distance += o.mot.total_distance;
+  identity.idtp += o.identity.idtp;
+  identity.idfn += o.identity.idfn;
+  identity.idfp += o.identity.idfp;
+}
+
+maps::TiledLayer PersonSecondsOf(const missionlog::MissionLog& log,
+                                 std::span<const maps::Track> tracks,
+                                 const maps::HumanLayerConfig& human) {
+  maps::MissionRecord record;
+  record.site = &log.info.site;
+  record.start_t = log.info.start_t;
+  record.end_t = log.info.end_t;
+  record.poses = log.poses;
+  for (const auto& t : tracks) record.tracks.push_back(t.points);
+  maps::TiledLayer sum(0.0);
+  for (const auto& [key, layer] :
+       maps::ComputeMissionContribution(log.info.mission_id, record, human)) {
+    if (key.first != maps::StoredLayer::kPersonSeconds) continue;
+    for (const auto& [index, tile] : layer.tiles()) {
+      maps::Tile& dst = sum.MutableTile(index);
+      for (int k = 0; k < geometry::kCellsPerTile; ++k) dst[k] += tile[k];
+    }
+  }
+  return sum;
+}
+
+std::vector<maps::Track> VisibleTruth(const missionlog::MissionLog& log, double sight_range_m) {
+  return SplitTruth(log, sight_range_m).visible;
+}
+
+PeopleEval EvaluatePeople(const missionlog::MissionLog& log, std::span<const maps::Track> tracks,
+                          const maps::TiledLayer& person_seconds,
+                          const maps::HumanLayerConfig& human, const PeopleEvalConfig& config) {
+  const SplitPeople truth = SplitTruth(log, config.sight_range_m);
+  PeopleEval e;
+  ScoreBlocks(person_seconds, PersonSecondsOf(log, truth.visible, human), log.info.site.cell_size,
+              config.block_m, &e);
+  ScoreTracks(log, truth, tracks, config, &e);
+  return e;
+}
+
+}  // namespace cleanmap::sim
