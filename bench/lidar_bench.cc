@@ -34,7 +34,7 @@ size_t Classify(const LidarCloud& cloud, std::vector<ClusterIndices>& clusters) 
   static const SvmClassifier svm(config.model_path, config.range_path, FeatureCount(config.layout));
   size_t people = 0;
   for (const auto& c : clusters) {
-    if (!PassesVolumeFilter(BoundingBox(cloud, c), config.volume)) continue;
+    if (!PassesVolumeFilter(cloud, c, BoundingBox(cloud, c), config.volume)) continue;
     people += svm.PersonProbability(ComputeClusterFeatures(cloud, c, config.layout)) >= 0.7;
   }
   return people;

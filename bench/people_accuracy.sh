@@ -5,6 +5,7 @@
 # against the simulator's truth by `cleanmap eval-people` (people within 10 m of the lidar and not
 # behind a wall or shelf; person-seconds on 1 m blocks; CLEAR-MOT and IDF1 on 0.5 s frames).
 #   bench/people_accuracy.sh [SITE...]      (default: supermarket warehouse airport)
+# CLEANMAP_CONFIG=FILE replays with a server config file's perception and tracker sections.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${CLEANMAP_BUILD_DIR:-$root/build}
@@ -17,7 +18,8 @@ sites=("$@")
 for site in "${sites[@]}"; do
   "$build/server/cleanmap" sim --site "$site" --days 1 --mission-hours 12 --mission-minutes 5 \
     --lidar-hz 10 --scan-hz 10 --floor-hz 1 --seed "${seed[$site]}" --out "$work/$site" >/dev/null
-  "$build/server/cleanmap" replay --db "$work/$site.db" "$work/$site"/* >/dev/null 2>&1
+  "$build/server/cleanmap" replay --db "$work/$site.db" ${CLEANMAP_CONFIG:+--config "$CLEANMAP_CONFIG"} \
+    "$work/$site"/* >/dev/null 2>&1
   "$build/server/cleanmap" eval-people --db "$work/$site.db" "$work/$site"/* >"$work/$site.json"
   python3 - "$site" "${seed[$site]}" "$work/$site.json" <<'PY'
 import json, sys

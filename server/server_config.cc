@@ -232,8 +232,12 @@ Keys LidarKeys(ServerConfig* c, const fs::path& base) {
           {"min_cluster_points", Integer(&c->pipeline.lidar.clustering.min_cluster_points)},
           {"max_cluster_points", Integer(&c->pipeline.lidar.clustering.max_cluster_points)},
           {"volume_filter", Boolean(&c->pipeline.lidar.volume.enabled)},
+          {"volume_frame", Choice(&c->pipeline.lidar.volume.frame,
+                                  {{"sensor_axes", perception::VolumeFrame::kSensorAxes},
+                                   {"cluster_axes", perception::VolumeFrame::kClusterAxes}})},
           {"min_width", Float(&c->pipeline.lidar.volume.min_width)},
           {"max_width", Float(&c->pipeline.lidar.volume.max_width)},
+          {"min_thickness", Float(&c->pipeline.lidar.volume.min_thickness)},
           {"min_height", Float(&c->pipeline.lidar.volume.min_height)},
           {"max_height", Float(&c->pipeline.lidar.volume.max_height)}};
 }
@@ -442,6 +446,8 @@ void ValidateConfig(const ServerConfig& c) {
           "lidar.min_cluster_points must be 1..lidar.max_cluster_points");
   Require(l.volume.min_width <= l.volume.max_width && l.volume.min_height <= l.volume.max_height,
           "lidar volume filter minimums must not exceed its maximums");
+  Require(l.volume.min_thickness >= 0 && l.volume.min_thickness <= l.volume.max_width,
+          "lidar.min_thickness must be within 0..lidar.max_width");
   Require(c.api.heatmap_cache_entries >= 1, "api.heatmap_cache_entries must be at least 1");
   Require(c.api.max_layer_cells >= 1, "api.max_layer_cells must be at least 1");
   Require(c.store.busy_timeout_ms >= 0, "store.busy_timeout_ms must be >= 0");

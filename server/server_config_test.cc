@@ -35,7 +35,8 @@ TEST_F(ServerConfigTest, MapsKeysOntoComponentConfigs) {
   ApplyConfigFile(Write(R"({"http": {"port": 9090, "threads": 4, "bind": "0.0.0.0"},
                             "api": {"max_body_bytes": 2048},
                             "store": {"synchronous_full": false},
-                            "human_layers": {"footprint_radius_m": 6.5}})"),
+                            "human_layers": {"footprint_radius_m": 6.5},
+                            "lidar": {"volume_frame": "cluster_axes", "min_thickness": 0.04}})"),
                   &c);
   ValidateConfig(c);
   EXPECT_EQ(c.http.port, 9090);
@@ -44,7 +45,10 @@ TEST_F(ServerConfigTest, MapsKeysOntoComponentConfigs) {
   EXPECT_EQ(c.api.max_body_bytes, 2048u);
   EXPECT_FALSE(c.store.synchronous_full);
   EXPECT_DOUBLE_EQ(c.store.human.footprint_radius_m, 6.5);
+  EXPECT_EQ(c.pipeline.lidar.volume.frame, perception::VolumeFrame::kClusterAxes);
+  EXPECT_FLOAT_EQ(c.pipeline.lidar.volume.min_thickness, 0.04f);
   EXPECT_EQ(c.http.read_timeout_s, 5);  // untouched defaults stay
+  EXPECT_EQ(ServerConfig().pipeline.lidar.volume.frame, perception::VolumeFrame::kSensorAxes);
 }
 
 TEST_F(ServerConfigTest, RejectsUnknownKeysWrongTypesAndRanges) {
@@ -58,6 +62,8 @@ TEST_F(ServerConfigTest, RejectsUnknownKeysWrongTypesAndRanges) {
   EXPECT_EQ(ErrorOf(R"({"lidar": {"ring_widths": [2, -1]}})"),
             "config lidar.ring_widths must hold positive numbers");
   EXPECT_EQ(ErrorOf(R"({"lidar": {"z_min": 3}})"), "config lidar.z_min must be below lidar.z_max");
+  EXPECT_NE(ErrorOf(R"({"lidar": {"volume_frame": "diagonal"}})").find("lidar.volume_frame"),
+            std::string::npos);
   EXPECT_EQ(
       ErrorOf(R"({"http": {"port": 8081}, "lidar": {"ring_widths": [5, 5], "max_width": 1.2}})"),
       "");

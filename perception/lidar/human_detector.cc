@@ -1,14 +1,55 @@
 #include "perception/lidar/human_detector.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
 #include "common/errors.h"
 
 namespace cleanmap::perception {
 
-bool PassesVolumeFilter(const Box3& box, const VolumeFilterConfig& c) {
+namespace {
+
+// The cluster's horizontal extents along its principal axes (of the xy covariance): (major,
+// minor).
+std::pair<float, float> PrincipalExtents(const LidarCloud& cloud, const ClusterIndices& cluster) {
+  double mx = 0, my = 0;
+  for (int k : cluster)
+    mx += cloud[static_cast<size_t>(k)].x, my += cloud[static_cast<size_t>(k)].y;
+  mx /= static_cast<double>(cluster.size()), my /= static_cast<double>(cluster.size());
+  double sxx = 0, syy = 0, sxy = 0;
+  for (int k : cluster) {
+    const double dx = cloud[static_cast<size_t>(k)].x - mx,
+                 dy = cloud[static_cast<size_t>(k)].y - my;
+    sxx += dx * dx, syy += dy * dy, sxy += dx * dy;
+  }
+  const double angle = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
+  const double c = std::cos(angle), s = std::sin(angle);
+  double a0 = std::numeric_limits<double>::infinity(), a1 = -a0, b0 = a0, b1 = -a0;
+  for (int k : cluster) {
+    const double x = cloud[static_cast<size_t>(k)].x - mx, y = cloud[static_cast<size_t>(k)].y - my;
+    const double along = c * x + s * y, across = -s * x + c * y;
+    a0 = std::min(a0, along), a1 = std::max(a1, along);
+    b0 = std::min(b0, across), b1 = std::max(b1, across);
+  }
+  return {static_cast<float>(a1 - a0), static_cast<float>(b1 - b0)};
+}
+
+}  // namespace
+
+bool PassesVolumeFilter(const LidarCloud& cloud, const ClusterIndices& cluster, const Box3& box,
+                        const VolumeFilterConfig& c) {
   if (!c.enabled) return true;
   const Eigen::Vector3f size = box.size();
-  return size.x() >= c.min_width && size.x() <= c.max_width && size.y() >= c.min_width &&
-         size.y() <= c.max_width && size.z() >= c.min_height && size.z() <= c.max_height;
+  if (!(size.z() >= c.min_height && size.z() <= c.max_height)) return false;
+  if (c.frame == VolumeFrame::kSensorAxes) {
+    return size.x() >= c.min_width && size.x() <= c.max_width && size.y() >= c.min_width &&
+           size.y() <= c.max_width;
+  }
+  if (cluster.empty()) return false;
+  const auto [major, minor] = PrincipalExtents(cloud, cluster);
+  return major >= c.min_width && major <= c.max_width && minor >= c.min_thickness;
 }
 
 HumanDetector::HumanDetector(const HumanDetectorConfig& config)
@@ -38,7 +79,7 @@ std::vector<HumanCandidate> HumanDetector::Candidates(const LidarCloud& cloud) c
   for (ClusterIndices& cluster : ClusterInRings(cloud, config_.clustering)) {
     HumanCandidate c;
     c.box = BoundingBox(cloud, cluster);
-    if (!PassesVolumeFilter(c.box, config_.volume)) continue;
+    if (!PassesVolumeFilter(cloud, cluster, c.box, config_.volume)) continue;
     c.centroid = Centroid(cloud, cluster);
     c.features = ComputeClusterFeatures(cloud, cluster, config_.layout);
     c.probability = classifier_->PersonProbability(c.features);

@@ -14,9 +14,26 @@
 
 namespace cleanmap::perception {
 
+// Where a cluster's horizontal size is measured.
+enum class VolumeFrame {
+  // The reference: the box's x and y extents in the sensor frame must both reach min_width. A
+  // person seen straight along an axis shows only their depth (0.15-0.2 m) along it and fails.
+  kSensorAxes,
+  // Along the cluster's own horizontal principal axes, so a person's size does not depend on the
+  // bearing they stand at: the major extent within [min_width, max_width], and the minor one at
+  // least min_thickness, which a body's visible surface always has and a flat piece of wall (a
+  // few centimetres of range noise) does not.
+  kClusterAxes,
+};
+
 struct VolumeFilterConfig {
   bool enabled = true;
-  float min_width = 0.2f, max_width = 1.0f;  // x and y extents of the box, metres
+  // The reference stays the default until the ground is removed by what it is (issue 17): on the
+  // missions kept for scoring, kClusterAxes finds more people in the supermarket and the airport
+  // but lets rack and pallet fragments of the warehouse through (bench/people_accuracy.sh).
+  VolumeFrame frame = VolumeFrame::kSensorAxes;
+  float min_width = 0.2f, max_width = 1.0f;  // horizontal extents, metres (see VolumeFrame)
+  float min_thickness = 0.05f;               // kClusterAxes only
   float min_height = 0.5f, max_height = 2.0f;
 };
 
@@ -38,7 +55,8 @@ struct HumanCandidate {
   bool is_person = false;
 };
 
-bool PassesVolumeFilter(const Box3& box, const VolumeFilterConfig& config);
+bool PassesVolumeFilter(const LidarCloud& cloud, const ClusterIndices& cluster, const Box3& box,
+                        const VolumeFilterConfig& config);
 
 class HumanDetector {
  public:

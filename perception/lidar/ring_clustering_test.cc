@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "perception/lidar/cloud_io.h"
@@ -55,7 +56,7 @@ TEST(RingClusteringTest, EveryGeneratedPersonIsOneClusterThatPassesTheVolumeFilt
   int passing = 0;
   for (const auto& c : clusters) {
     const Box3 box = BoundingBox(cloud, c);
-    if (!PassesVolumeFilter(box, volume)) continue;
+    if (!PassesVolumeFilter(cloud, c, box, volume)) continue;
     ++passing;
     const Eigen::Vector3f centre = Centroid(cloud, c);
     for (size_t k = 0; k < scene.people.size(); ++k) {
@@ -70,6 +71,42 @@ TEST(RingClusteringTest, EveryGeneratedPersonIsOneClusterThatPassesTheVolumeFilt
   }
   // Shelves and walls are far too large to pass; the trolley (0.9 x 0.6 x 1.0 m) is person-sized.
   EXPECT_LE(passing, static_cast<int>(scene.people.size()) + 2);
+}
+
+// People all round the sensor, 2.5-9 m away, seen as thin as a person is deep when they stand on
+// an axis: the reference box (sensor x and y extents both >= 0.2 m) loses exactly those, the
+// cluster-axes one keeps every bearing.
+TEST(RingClusteringTest, TheVolumeFilterKeepsPeopleAtEveryBearing) {
+  testing::SceneConfig scene;
+  scene.hall_half_x = scene.hall_half_y = 14.0f;
+  for (int k = 0; k < 16; ++k) {
+    const float bearing = static_cast<float>(k) * static_cast<float>(M_PI) / 8.0f;
+    const float range = 2.5f + 0.4f * static_cast<float>(k);
+    scene.people.push_back({range * std::cos(bearing), range * std::sin(bearing), 0.15f, 1.7f});
+  }
+  const LidarCloud cloud = testing::RenderVlp16(scene);
+  const auto clusters = ClusterInRings(cloud, RingClusteringConfig{});
+  auto people_passing = [&](VolumeFrame frame) {
+    VolumeFilterConfig volume;
+    volume.frame = frame;
+    std::set<size_t> found;
+    for (const auto& c : clusters) {
+      if (!PassesVolumeFilter(cloud, c, BoundingBox(cloud, c), volume)) continue;
+      const Eigen::Vector3f centre = Centroid(cloud, c);
+      for (size_t k = 0; k < scene.people.size(); ++k) {
+        if (std::hypot(centre.x() - scene.people[k].x, centre.y() - scene.people[k].y) < 0.4f) {
+          found.insert(k);
+        }
+      }
+    }
+    return found;
+  };
+  const auto bearing_invariant = people_passing(VolumeFrame::kClusterAxes);
+  const auto reference = people_passing(VolumeFrame::kSensorAxes);
+  EXPECT_EQ(bearing_invariant.size(), scene.people.size());
+  // Bearings 0, 90, 180 and 270 degrees (k = 0, 4, 8, 12) show 0.18 m of depth along an axis.
+  for (size_t k : {0u, 4u, 8u, 12u}) EXPECT_EQ(reference.count(k), 0u) << "person " << k;
+  EXPECT_GE(reference.size(), 8u);  // the diagonal bearings pass either way
 }
 
 TEST(RingClusteringTest, RingsUseGrowingTolerances) {

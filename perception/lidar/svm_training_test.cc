@@ -40,7 +40,7 @@ LabelledFeatures GeneratedCandidates(unsigned first_seed, int scenes) {
     }
     const LidarCloud cloud = testing::RenderVlp16(scene);
     for (const auto& c : ClusterInRings(cloud, RingClusteringConfig{})) {
-      if (!PassesVolumeFilter(BoundingBox(cloud, c), VolumeFilterConfig{})) continue;
+      if (!PassesVolumeFilter(cloud, c, BoundingBox(cloud, c), VolumeFilterConfig{})) continue;
       const Eigen::Vector3f centre = Centroid(cloud, c);
       bool person = false;
       for (const auto& p : scene.people) {

@@ -105,7 +105,7 @@ TEST(OnlineLearningSceneTest, ActiveModelF1RisesOverRoundsFromAWeakStart) {
       bool have_person = false, have_box = false;
       for (const auto& cluster : perception::ClusterInRings(cloud, config.clustering)) {
         const auto box = perception::BoundingBox(cloud, cluster);
-        if (!perception::PassesVolumeFilter(box, config.volume)) continue;
+        if (!perception::PassesVolumeFilter(cloud, cluster, box, config.volume)) continue;
         HumanCandidate c;
         c.centroid = perception::Centroid(cloud, cluster);
         const bool person = IsPerson(c, s);
