@@ -176,8 +176,10 @@ void MapStore::EndMission(const std::string& mission_id, std::optional<double> e
   Transaction tx(*db_);
   maps::Mission m = repos_->missions.Get(mission_id);
   if (!tracks.empty()) repos_->samples.MergeTracks(mission_id, tracks);
-  if (!end_t) end_t = repos_->missions.LastSampleTime(mission_id);
-  if (!m.start_t) m.start_t = repos_->missions.FirstSampleTime(mission_id);
+  if (const auto span = repos_->samples.TimeSpan(mission_id)) {
+    if (!end_t) end_t = span->second;
+    if (!m.start_t) m.start_t = span->first;
+  }
   m.end_t = end_t ? end_t : m.end_t;
   ValidateSpan(m);
   m.ended = true;

@@ -104,26 +104,4 @@ MissionSummary MissionRepository::Summary(const std::string& id) {
   return summary;
 }
 
-std::optional<double> MissionRepository::FirstSampleTime(const std::string& id) {
-  Statement s = db_.Prepare(
-      "SELECT min(v) FROM (SELECT min(first_t) AS v FROM pose_chunks WHERE mission_id = ?1 "
-      "UNION ALL SELECT min(t_begin) FROM tracks WHERE mission_id = ?1 "
-      "UNION ALL SELECT min(first_t) FROM dirt_chunks WHERE mission_id = ?1 "
-      "UNION ALL SELECT min(first_t) FROM detection_chunks WHERE mission_id = ?1)");
-  s.Bind(1, id);
-  if (s.Step() && !s.IsNull(0)) return s.ColumnDouble(0);
-  return std::nullopt;
-}
-
-std::optional<double> MissionRepository::LastSampleTime(const std::string& id) {
-  Statement s = db_.Prepare(
-      "SELECT max(v) FROM (SELECT max(last_t) AS v FROM pose_chunks WHERE mission_id = ?1 "
-      "UNION ALL SELECT max(t_end) FROM tracks WHERE mission_id = ?1 "
-      "UNION ALL SELECT max(last_t) FROM dirt_chunks WHERE mission_id = ?1 "
-      "UNION ALL SELECT max(last_t) FROM detection_chunks WHERE mission_id = ?1)");
-  s.Bind(1, id);
-  if (s.Step() && !s.IsNull(0)) return s.ColumnDouble(0);
-  return std::nullopt;
-}
-
 }  // namespace cleanmap::mapstore

@@ -38,9 +38,6 @@ class MissionRepository {
   // pose_count and dirt_observation_count stay 0: they count samples after de-duplication,
   // which only reading them does.
   MissionSummary Summary(const std::string& id);
-  // The earliest and latest time of the mission's poses, tracks, dirt and detections, if any.
-  std::optional<double> FirstSampleTime(const std::string& id);
-  std::optional<double> LastSampleTime(const std::string& id);
 
  private:
   SqliteDb& db_;

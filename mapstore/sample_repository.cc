@@ -315,4 +315,16 @@ std::vector<std::string> SampleRepository::ListDetectors(const std::string& miss
   return names;
 }
 
+std::optional<std::pair<double, double>> SampleRepository::TimeSpan(const std::string& mission_id) {
+  Statement s = db_.Prepare(
+      "SELECT min(lo), max(hi) FROM ("
+      "SELECT min(first_t) AS lo, max(last_t) AS hi FROM pose_chunks WHERE mission_id = ?1 "
+      "UNION ALL SELECT min(t_begin), max(t_end) FROM tracks WHERE mission_id = ?1 "
+      "UNION ALL SELECT min(first_t), max(last_t) FROM dirt_chunks WHERE mission_id = ?1 "
+      "UNION ALL SELECT min(first_t), max(last_t) FROM detection_chunks WHERE mission_id = ?1)");
+  s.Bind(1, mission_id);
+  if (!s.Step() || s.IsNull(0)) return std::nullopt;
+  return std::pair{s.ColumnDouble(0), s.ColumnDouble(1)};
+}
+
 }  // namespace cleanmap::mapstore

@@ -8,8 +8,10 @@
 // writes, an open Transaction; it never locks, opens transactions or calls another repository.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "maps/mission_data.h"
@@ -52,6 +54,9 @@ class SampleRepository {
   std::vector<maps::Track> ReadTracks(const std::string& mission_id);
   std::vector<std::vector<maps::TrackPoint>> ReadTrackPoints(const std::string& mission_id);
   std::vector<std::string> ListDetectors(const std::string& mission_id);  // by name
+  // The earliest and latest time of the mission's poses, tracks, dirt and detections; nullopt
+  // when it has none.
+  std::optional<std::pair<double, double>> TimeSpan(const std::string& mission_id);
 
  private:
   template <typename T>

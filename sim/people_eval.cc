@@ -1,7 +1,6 @@
 #include "sim/people_eval.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <map>
 #include <set>
@@ -10,40 +9,19 @@
 #include "geometry/grid_geometry.h"
 #include "maps/mission_contribution.h"
 #include "missionlog/csv_table.h"
+#include "sim/ray_cast.h"
 
 namespace cleanmap::sim {
 namespace {
 
-using Box = std::array<double, 4>;  // min x, min y, max x, max y
-
-// Does the segment a-b cross the rectangle? Liang-Barsky clipping.
-bool Crosses(double ax, double ay, double bx, double by, const Box& box) {
-  double t0 = 0, t1 = 1;
-  const double dx = bx - ax, dy = by - ay;
-  const double p[4] = {-dx, dx, -dy, dy};
-  const double q[4] = {ax - box[0], box[2] - ax, ay - box[1], box[3] - ay};
-  for (int k = 0; k < 4; ++k) {
-    if (std::abs(p[k]) < 1e-12) {
-      if (q[k] < 0) return false;
-      continue;
-    }
-    const double r = q[k] / p[k];
-    if (p[k] < 0) {
-      t0 = std::max(t0, r);
-    } else {
-      t1 = std::min(t1, r);
-    }
-    if (t0 > t1) return false;
-  }
-  return true;
-}
-
-std::vector<Box> Walls(const missionlog::MissionLog& log) {
+// The walls and shelves as footprints: the sight test is planar (heights do not matter), so
+// each box spans z in [-1, 1] and sight lines run at z = 0.
+std::vector<WorldBox> Walls(const missionlog::MissionLog& log) {
   const auto walls = missionlog::CsvTable::ReadFile((log.dir / "truth" / "walls.csv").string());
-  std::vector<Box> boxes;
+  std::vector<WorldBox> boxes;
   for (size_t r = 0; r < walls.row_count(); ++r) {
-    boxes.push_back(
-        {walls.Number(r, 0), walls.Number(r, 1), walls.Number(r, 2), walls.Number(r, 3)});
+    boxes.push_back({Eigen::Vector3d(walls.Number(r, 0), walls.Number(r, 1), -1.0),
+                     Eigen::Vector3d(walls.Number(r, 2), walls.Number(r, 3), 1.0)});
   }
   return boxes;
 }
@@ -53,16 +31,19 @@ struct SplitPeople {
   std::vector<maps::Track> everyone;  // whole trajectories, by person id
 };
 
-bool InSight(const geometry::Pose2D& robot, double x, double y, const std::vector<Box>& boxes,
+bool InSight(const geometry::Pose2D& robot, double x, double y, const std::vector<WorldBox>& boxes,
              double range) {
   if (!(std::hypot(x - robot.x, y - robot.y) < range)) return false;
-  return std::none_of(boxes.begin(), boxes.end(),
-                      [&](const Box& b) { return Crosses(robot.x, robot.y, x, y, b); });
+  const Eigen::Vector3d from(robot.x, robot.y, 0.0), to(x - robot.x, y - robot.y, 0.0);
+  return std::none_of(boxes.begin(), boxes.end(), [&](const WorldBox& b) {
+    const auto hit = RayBox(from, to, b);
+    return hit && *hit <= 1.0;
+  });
 }
 
-SplitPeople SplitTruth(const missionlog::MissionLog& log, double sight_range_m) {
+SplitPeople SplitTruth(const missionlog::MissionLog& log, const std::vector<WorldBox>& boxes,
+                       double sight_range_m) {
   const auto people = missionlog::CsvTable::ReadFile((log.dir / "truth" / "people.csv").string());
-  const std::vector<Box> boxes = Walls(log);
   SplitPeople split;
   std::map<std::string, std::vector<maps::Track>> pieces;
   std::map<std::string, std::vector<maps::TrackPoint>> everyone;
@@ -155,10 +136,9 @@ std::vector<perception::MotObject> TracksAt(std::span<const maps::Track> tracks,
 // right nor wrong: it is left out of the frame, as MOT benchmarks do with "don't care" regions.
 constexpr double kFrameSeconds = 0.5;
 
-void ScoreTracks(const missionlog::MissionLog& log, const SplitPeople& truth,
-                 std::span<const maps::Track> tracks, const PeopleEvalConfig& config,
-                 PeopleEval* e) {
-  const std::vector<Box> boxes = Walls(log);
+void ScoreTracks(const missionlog::MissionLog& log, const std::vector<WorldBox>& boxes,
+                 const SplitPeople& truth, std::span<const maps::Track> tracks,
+                 const PeopleEvalConfig& config, PeopleEval* e) {
   std::set<int> seen;
   perception::MotFrames truth_frames, track_frames;
   for (double t = log.info.start_t; t <= log.info.end_t; t += kFrameSeconds) {
@@ -178,12 +158,10 @@ void ScoreTracks(const missionlog::MissionLog& log, const SplitPeople& truth,
     truth_frames[t] = std::move(visible);
     track_frames[t] = std::move(hypotheses);
   }
-  e->people_in_sight += static_cast<int>(seen.size());
-  e->tracks += static_cast<int>(tracks.size());
-  PeopleEval one;
-  one.mot = perception::ScoreClearMot(truth_frames, track_frames, config.match_m);
-  one.identity = perception::ScoreIdentities(truth_frames, track_frames, config.match_m);
-  e->Add(one);
+  e->people_in_sight = static_cast<int>(seen.size());
+  e->tracks = static_cast<int>(tracks.size());
+  e->mot = perception::ScoreClearMot(truth_frames, track_frames, config.match_m);
+  e->identity = perception::ScoreIdentities(truth_frames, track_frames, config.match_m);
 }
 
 }  // namespace
@@ -242,17 +220,18 @@ maps::TiledLayer PersonSecondsOf(const missionlog::MissionLog& log,
 }
 
 std::vector<maps::Track> VisibleTruth(const missionlog::MissionLog& log, double sight_range_m) {
-  return SplitTruth(log, sight_range_m).visible;
+  return SplitTruth(log, Walls(log), sight_range_m).visible;
 }
 
 PeopleEval EvaluatePeople(const missionlog::MissionLog& log, std::span<const maps::Track> tracks,
                           const maps::TiledLayer& person_seconds,
                           const maps::HumanLayerConfig& human, const PeopleEvalConfig& config) {
-  const SplitPeople truth = SplitTruth(log, config.sight_range_m);
+  const std::vector<WorldBox> boxes = Walls(log);
+  const SplitPeople truth = SplitTruth(log, boxes, config.sight_range_m);
   PeopleEval e;
   ScoreBlocks(person_seconds, PersonSecondsOf(log, truth.visible, human), log.info.site.cell_size,
               config.block_m, &e);
-  ScoreTracks(log, truth, tracks, config, &e);
+  ScoreTracks(log, boxes, truth, tracks, config, &e);
   return e;
 }
 
