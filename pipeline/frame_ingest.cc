@@ -4,13 +4,24 @@
 #include "pipeline/leg_detections.h"
 
 namespace cleanmap::pipeline {
+namespace {
+
+// The detector's floor defaults to where the configured mount puts it (a log may say otherwise
+// per frame, PerceiveLidar).
+perception::HumanDetectorConfig LidarOnMount(perception::HumanDetectorConfig lidar,
+                                             const geometry::Extrinsics& mount) {
+  lidar.ground.sensor_height = static_cast<float>(mount.translation.z());
+  return lidar;
+}
+
+}  // namespace
 
 FrameIngest::FrameIngest(mapstore::MapStore& store, MissionWriter& writer,
                          const PipelineConfig& config)
     : store_(store),
       writer_(writer),
       config_(config),
-      lidar_(store, config.lidar, config.learning.keep_models),
+      lidar_(store, LidarOnMount(config.lidar, config.lidar_mount), config.learning.keep_models),
       tracking_(writer, config.tracking),
       learner_(config.learning, perception::FeatureCount(config.lidar.layout), lidar_),
       static_maps_(store, config.static_map, config.static_map_every) {}
@@ -68,7 +79,8 @@ PerceivedLidarFrame FrameIngest::PerceiveLidar(double t, const geometry::Pose2D&
   frame.t = t;
   frame.pose = pose;
   frame.map_from_sensor = geometry::MapFromSensor(pose, mount);
-  for (const auto& c : LidarDetector()->Candidates(cloud)) {
+  const auto sensor_height = static_cast<float>(mount.translation.z());
+  for (const auto& c : LidarDetector()->Candidates(cloud, sensor_height)) {
     const Eigen::Vector3d p = frame.map_from_sensor * c.centroid.cast<double>();
     frame.candidates.push_back({c.features, p.x(), p.y()});
     if (c.is_person) frame.people.push_back({t, p.x(), p.y(), p.z(), c.probability});

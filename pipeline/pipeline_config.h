@@ -15,7 +15,8 @@ namespace cleanmap::pipeline {
 
 struct PipelineConfig {
   perception::HumanDetectorConfig lidar;  // model, threshold and clustering of the 3D lidar
-  geometry::Extrinsics lidar_mount;       // lidar pose in the robot frame (frames.h)
+  // Lidar pose in the robot frame (frames.h); the paper's VLP-16 sits 0.8 m above the floor.
+  geometry::Extrinsics lidar_mount{Eigen::Vector3d(0.0, 0.0, 0.8)};
   perception::LegDetectorConfig legs;     // the 2D laser's leg detector
   geometry::Extrinsics laser_mount;       // 2D laser pose in the robot frame
   perception::FloorPipelineConfig floor;  // the floor camera and its pipeline

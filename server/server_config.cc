@@ -225,6 +225,12 @@ Keys LidarKeys(ServerConfig* c, const fs::path& base) {
           {"mount_roll", Number(&c->pipeline.lidar_mount.roll)},
           {"mount_pitch", Number(&c->pipeline.lidar_mount.pitch)},
           {"mount_yaw", Number(&c->pipeline.lidar_mount.yaw)},
+          {"ground", Choice(&c->pipeline.lidar.ground.model,
+                            {{"fitted_plane", perception::GroundModel::kFittedPlane},
+                             {"sensor_height", perception::GroundModel::kSensorHeight},
+                             {"pass_through", perception::GroundModel::kPassThrough}})},
+          {"ground_margin", Float(&c->pipeline.lidar.ground.margin)},
+          {"join_rings", Boolean(&c->pipeline.lidar.clustering.join_across_rings)},
           {"z_min", Float(&c->pipeline.lidar.clustering.z_min)},
           {"z_max", Float(&c->pipeline.lidar.clustering.z_max)},
           {"ring_widths", Floats(&c->pipeline.lidar.clustering.ring_widths)},
@@ -271,6 +277,10 @@ Keys TrackerKeys(ServerConfig* c) {
           {"reorder_window_s", Number(&t.reorder.window_s)},
           {"max_live_missions", Integer(&t.max_live_missions)},
           {"min_track_points", Integer(&t.min_track_points)},
+          {"stitching", Boolean(&t.stitching.enabled)},
+          {"stitch_max_gap_s", Number(&t.stitching.max_gap_s)},
+          {"stitch_radius_m", Number(&t.stitching.base_radius_m)},
+          {"stitch_radius_per_s", Number(&t.stitching.radius_per_s)},
           {"detectors", Detectors(&t.tracker.detectors)}};
 }
 
@@ -441,6 +451,8 @@ void ValidateConfig(const ServerConfig& c) {
   const auto& l = c.pipeline.lidar;
   Require(l.clustering.z_min < l.clustering.z_max, "lidar.z_min must be below lidar.z_max");
   Require(l.clustering.tolerance_step > 0.0f, "lidar.tolerance_step must be > 0");
+  Require(l.ground.margin >= 0.0f && l.ground.margin <= 0.5f,
+          "lidar.ground_margin must be within [0, 0.5] m");
   Require(l.clustering.min_cluster_points >= 1 &&
               l.clustering.min_cluster_points <= l.clustering.max_cluster_points,
           "lidar.min_cluster_points must be 1..lidar.max_cluster_points");

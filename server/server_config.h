@@ -9,8 +9,11 @@
 //               "heatmap_cache_entries": 512, "max_layer_cells": 1000000},
 //     "lidar": {"model": "data/models/flobot/pedestrian.model",
 //               "range": "data/models/flobot/pedestrian.range", "threshold": 0.7,
-//               "mount_x": 0, "mount_y": 0, "mount_z": 0,       // lidar in the robot frame, m
+//               "mount_x": 0, "mount_y": 0, "mount_z": 0.8,     // lidar in the robot frame, m
 //               "mount_roll": 0, "mount_pitch": 0, "mount_yaw": 0,  // radians
+//               "ground": "fitted_plane" (or "sensor_height": the mount's level floor, or
+//               "pass_through": the reference, z within [z_min, z_max] in the sensor frame),
+//               "ground_margin": 0.12, "join_rings": true (false: the reference),
 //               "z_min": -0.8, "z_max": 2.0, "ring_widths": [2, 3, 3, 3, 3, 3, 3, 2, 3, 3, 3, 3, 3,
 //               3], "tolerance_step": 0.1, "min_cluster_points": 5, "max_cluster_points": 30000,
 //               "volume_filter": true, "volume_frame": "sensor_axes" (the reference; or
@@ -24,6 +27,8 @@
 //                 "max_initiation_speed": 2.5, "detection_probability": 0.9,  // m/s, NNJPDA
 //                 "clutter_density": 0.05, "particles": 300,                  // per m^2, pf only
 //                 "reorder_window_s": 0.5, "max_live_missions": 64, "min_track_points": 5,
+//                 "stitching": true, "stitch_max_gap_s": 3, "stitch_radius_m": 0.5,
+//                 "stitch_radius_per_s": 0.5,  // pieces of one walk joined (track_stitching.h)
 //                 "detectors": [{"name": "lidar", "model": "cartesian", "noise_std": [0.1, 0.1],
 //                                "association": "nnjpda", "seq_size": 3, "seq_time": 1.0},
 //                               {"name": "legs", "model": "polar", "noise_std": [0.1, 0.05],

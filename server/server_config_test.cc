@@ -36,7 +36,10 @@ TEST_F(ServerConfigTest, MapsKeysOntoComponentConfigs) {
                             "api": {"max_body_bytes": 2048},
                             "store": {"synchronous_full": false},
                             "human_layers": {"footprint_radius_m": 6.5},
-                            "lidar": {"volume_frame": "cluster_axes", "min_thickness": 0.04}})"),
+                            "lidar": {"volume_frame": "sensor_axes", "min_thickness": 0.04,
+                                      "ground": "pass_through", "join_rings": false,
+                                      "ground_margin": 0.1},
+                            "tracker": {"stitching": false, "stitch_max_gap_s": 2.5}})"),
                   &c);
   ValidateConfig(c);
   EXPECT_EQ(c.http.port, 9090);
@@ -45,10 +48,19 @@ TEST_F(ServerConfigTest, MapsKeysOntoComponentConfigs) {
   EXPECT_EQ(c.api.max_body_bytes, 2048u);
   EXPECT_FALSE(c.store.synchronous_full);
   EXPECT_DOUBLE_EQ(c.store.human.footprint_radius_m, 6.5);
-  EXPECT_EQ(c.pipeline.lidar.volume.frame, perception::VolumeFrame::kClusterAxes);
+  // The reference detector, by three keys.
+  EXPECT_EQ(c.pipeline.lidar.volume.frame, perception::VolumeFrame::kSensorAxes);
   EXPECT_FLOAT_EQ(c.pipeline.lidar.volume.min_thickness, 0.04f);
+  EXPECT_EQ(c.pipeline.lidar.ground.model, perception::GroundModel::kPassThrough);
+  EXPECT_FALSE(c.pipeline.lidar.clustering.join_across_rings);
+  EXPECT_FLOAT_EQ(c.pipeline.lidar.ground.margin, 0.1f);
+  EXPECT_FALSE(c.pipeline.tracking.stitching.enabled);
+  EXPECT_DOUBLE_EQ(c.pipeline.tracking.stitching.max_gap_s, 2.5);
   EXPECT_EQ(c.http.read_timeout_s, 5);  // untouched defaults stay
-  EXPECT_EQ(ServerConfig().pipeline.lidar.volume.frame, perception::VolumeFrame::kSensorAxes);
+  const ServerConfig defaults;
+  EXPECT_EQ(defaults.pipeline.lidar.volume.frame, perception::VolumeFrame::kClusterAxes);
+  EXPECT_EQ(defaults.pipeline.lidar.ground.model, perception::GroundModel::kFittedPlane);
+  EXPECT_DOUBLE_EQ(defaults.pipeline.lidar_mount.translation.z(), 0.8);
 }
 
 TEST_F(ServerConfigTest, RejectsUnknownKeysWrongTypesAndRanges) {

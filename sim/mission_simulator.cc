@@ -76,7 +76,7 @@ struct Rig {
 
 Rig MakeRig(const SimulationConfig& c) {
   Rig rig;
-  rig.lidar_mount.translation = {0.2, 0.0, 1.1};
+  rig.lidar_mount.translation = {0.2, 0.0, 0.8};    // the paper's VLP-16 height
   rig.laser_mount.translation = {0.45, 0.0, 0.15};  // on the front bumper, at leg height
   rig.floor.camera.intrinsics = {525.0 * c.floor_width / 640.0, 525.0 * c.floor_width / 640.0,
                                  (c.floor_width - 1) / 2.0, (c.floor_width * 3 / 4 - 1) / 2.0};

@@ -6,6 +6,7 @@ add_library(cleanmap_perception_lidar STATIC
   detection_json.cc
   human_detector.cc
   lidar_types.cc
+  ground_removal.cc
   ring_clustering.cc
   svm_classifier.cc
   svm_training.cc)
@@ -17,7 +18,8 @@ target_link_libraries(cleanmap_perception_lidar
 
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(perception_lidar_test
-    SOURCES cloud_io_test.cc cluster_features_test.cc ring_clustering_test.cc
+    SOURCES cloud_io_test.cc cluster_features_test.cc ground_removal_test.cc
+            human_detector_test.cc ring_clustering_test.cc
             svm_classifier_test.cc svm_training_test.cc detection_eval_test.cc
     LIBS cleanmap_perception_lidar cleanmap_sim ${PCL_COMMON_LIBRARIES} ${PCL_SEARCH_LIBRARIES}
          ${PCL_KDTREE_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES} ${PCL_IO_LIBRARIES})

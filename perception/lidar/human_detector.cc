@@ -52,6 +52,19 @@ bool PassesVolumeFilter(const LidarCloud& cloud, const ClusterIndices& cluster, 
   return major >= c.min_width && major <= c.max_width && minor >= c.min_thickness;
 }
 
+std::vector<ClusterIndices> VolumeFilteredClusters(const LidarCloud& cloud, float sensor_height,
+                                                   const HumanDetectorConfig& config) {
+  const ClusterIndices above = PointsAboveGround(cloud, sensor_height, config.clustering.z_min,
+                                                 config.clustering.z_max, config.ground);
+  std::vector<ClusterIndices> kept;
+  for (ClusterIndices& cluster : ClusterInRings(cloud, above, config.clustering)) {
+    if (PassesVolumeFilter(cloud, cluster, BoundingBox(cloud, cluster), config.volume)) {
+      kept.push_back(std::move(cluster));
+    }
+  }
+  return kept;
+}
+
 HumanDetector::HumanDetector(const HumanDetectorConfig& config)
     : config_(config),
       classifier_(std::make_shared<SvmClassifier>(config.model_path, config.range_path,
@@ -75,11 +88,15 @@ HumanDetector::HumanDetector(const HumanDetectorConfig& config,
 }
 
 std::vector<HumanCandidate> HumanDetector::Candidates(const LidarCloud& cloud) const {
+  return Candidates(cloud, config_.ground.sensor_height);
+}
+
+std::vector<HumanCandidate> HumanDetector::Candidates(const LidarCloud& cloud,
+                                                      float sensor_height) const {
   std::vector<HumanCandidate> candidates;
-  for (ClusterIndices& cluster : ClusterInRings(cloud, config_.clustering)) {
+  for (ClusterIndices& cluster : VolumeFilteredClusters(cloud, sensor_height, config_)) {
     HumanCandidate c;
     c.box = BoundingBox(cloud, cluster);
-    if (!PassesVolumeFilter(cloud, cluster, c.box, config_.volume)) continue;
     c.centroid = Centroid(cloud, cluster);
     c.features = ComputeClusterFeatures(cloud, cluster, config_.layout);
     c.probability = classifier_->PersonProbability(c.features);
@@ -91,8 +108,13 @@ std::vector<HumanCandidate> HumanDetector::Candidates(const LidarCloud& cloud) c
 }
 
 std::vector<HumanCandidate> HumanDetector::Detect(const LidarCloud& cloud) const {
+  return Detect(cloud, config_.ground.sensor_height);
+}
+
+std::vector<HumanCandidate> HumanDetector::Detect(const LidarCloud& cloud,
+                                                  float sensor_height) const {
   std::vector<HumanCandidate> people;
-  for (HumanCandidate& c : Candidates(cloud)) {
+  for (HumanCandidate& c : Candidates(cloud, sensor_height)) {
     if (c.is_person) people.push_back(std::move(c));
   }
   return people;

@@ -1,5 +1,6 @@
-// The FLOBOT 3D-lidar human detector: z pass-through, ring clustering, the human-size volume
-// filter, cluster features and the SVM. Pure computation on one cloud in the sensor frame.
+// The FLOBOT 3D-lidar human detector: ground removal (the reference's z pass-through, or the
+// floor by what it is), ring clustering, the human-size volume filter, cluster features and the
+// SVM. Pure computation on one cloud in the sensor frame.
 #pragma once
 
 #include <memory>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "perception/lidar/cluster_features.h"
+#include "perception/lidar/ground_removal.h"
 #include "perception/lidar/lidar_types.h"
 #include "perception/lidar/ring_clustering.h"
 #include "perception/lidar/svm_classifier.h"
@@ -28,16 +30,15 @@ enum class VolumeFrame {
 
 struct VolumeFilterConfig {
   bool enabled = true;
-  // The reference stays the default until the ground is removed by what it is (issue 17): on the
-  // missions kept for scoring, kClusterAxes finds more people in the supermarket and the airport
-  // but lets rack and pallet fragments of the warehouse through (bench/people_accuracy.sh).
-  VolumeFrame frame = VolumeFrame::kSensorAxes;
+  // Bearing-invariant by default; kSensorAxes is the reference (the shipped model's training).
+  VolumeFrame frame = VolumeFrame::kClusterAxes;
   float min_width = 0.2f, max_width = 1.0f;  // horizontal extents, metres (see VolumeFrame)
   float min_thickness = 0.05f;               // kClusterAxes only
   float min_height = 0.5f, max_height = 2.0f;
 };
 
 struct HumanDetectorConfig {
+  GroundConfig ground;  // kPassThrough: clustering.z_min and z_max as the reference
   RingClusteringConfig clustering;
   VolumeFilterConfig volume;
   FeatureLayout layout = FeatureLayout::kFlobot71;
@@ -58,6 +59,11 @@ struct HumanCandidate {
 bool PassesVolumeFilter(const LidarCloud& cloud, const ClusterIndices& cluster, const Box3& box,
                         const VolumeFilterConfig& config);
 
+// The clusters of a cloud from a lidar `sensor_height` above the floor that pass the volume
+// filter: ground removal, ring clustering and the filter, before any classifier.
+std::vector<ClusterIndices> VolumeFilteredClusters(const LidarCloud& cloud, float sensor_height,
+                                                   const HumanDetectorConfig& config);
+
 class HumanDetector {
  public:
   // Loads the model; throws InvalidInput (unreadable files, feature count not the layout's).
@@ -65,10 +71,13 @@ class HumanDetector {
   // With a classifier loaded elsewhere (e.g. a model trained online); config's paths unused.
   HumanDetector(const HumanDetectorConfig& config, std::shared_ptr<const SvmClassifier> classifier);
 
-  // Every cluster that passed the volume filter, classified.
+  // Every cluster that passed the volume filter, classified; the lidar `sensor_height` above the
+  // floor (config.ground.sensor_height when not given).
   std::vector<HumanCandidate> Candidates(const LidarCloud& cloud) const;
+  std::vector<HumanCandidate> Candidates(const LidarCloud& cloud, float sensor_height) const;
   // Only the people.
   std::vector<HumanCandidate> Detect(const LidarCloud& cloud) const;
+  std::vector<HumanCandidate> Detect(const LidarCloud& cloud, float sensor_height) const;
 
   const HumanDetectorConfig& config() const { return config_; }
   const SvmClassifier& classifier() const { return *classifier_; }

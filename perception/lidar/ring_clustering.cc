@@ -4,7 +4,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
+#include <utility>
 
 namespace cleanmap::perception {
 namespace {
@@ -157,45 +159,132 @@ std::vector<ClusterIndices> EuclideanClusters(const LidarCloud& cloud,
     }
     clusters[static_cast<size_t>(component[root])].push_back(indices[a]);
   }
-  clusters.erase(std::remove_if(clusters.begin(), clusters.end(),
-                                [&](const ClusterIndices& c) {
-                                  const int size = static_cast<int>(c.size());
-                                  return size < min_points || size > max_points;
-                                }),
-                 clusters.end());
+  std::erase_if(clusters, [&](const ClusterIndices& c) {
+    const int size = static_cast<int>(c.size());
+    return size < min_points || size > max_points;
+  });
   return clusters;
+}
+
+namespace {
+
+bool SizeOutside(const ClusterIndices& c, int min_points, int max_points) {
+  const int size = static_cast<int>(c.size());
+  return size < min_points || size > max_points;
+}
+
+float SquaredRange(const LidarPoint& p) { return p.x * p.x + p.y * p.y + p.z * p.z; }
+
+// Unites the clusters (ids into `clusters`, by `cluster_of` each point) of ring r and ring r + 1
+// that come closer than `tolerance` across their shared boundary at `radius`: only points
+// within the tolerance of the boundary can, so only those are clustered again.
+void JoinAtBoundary(const LidarCloud& cloud, const std::vector<ClusterIndices>& clusters,
+                    const std::vector<int>& cluster_of, std::pair<size_t, size_t> inner,
+                    std::pair<size_t, size_t> outer, float radius, float tolerance,
+                    UnionFind& sets) {
+  const float lo2 = std::max(0.0f, radius - tolerance) * std::max(0.0f, radius - tolerance);
+  const float hi2 = (radius + tolerance) * (radius + tolerance);
+  ClusterIndices near;
+  for (size_t c = inner.first; c < outer.second; ++c) {
+    const bool is_inner = c < inner.second;
+    for (int k : clusters[c]) {
+      const float d2 = SquaredRange(cloud[static_cast<size_t>(k)]);
+      if (is_inner ? d2 > lo2 : d2 <= hi2) near.push_back(k);
+    }
+  }
+  if (near.empty()) return;
+  for (const ClusterIndices& touching :
+       EuclideanClusters(cloud, near, tolerance, 1, std::numeric_limits<int>::max())) {
+    for (int k : touching) {
+      sets.Unite(static_cast<uint32_t>(cluster_of[static_cast<size_t>(touching.front())]),
+                 static_cast<uint32_t>(cluster_of[static_cast<size_t>(k)]));
+    }
+  }
+}
+
+// The clusters of all rings (`ring_range[r]`: ring r's clusters in `clusters`), those touching
+// across a boundary merged, in order of their first member.
+std::vector<ClusterIndices> JoinAcrossRings(
+    const LidarCloud& cloud, std::vector<ClusterIndices> clusters,
+    const std::vector<std::pair<size_t, size_t>>& ring_range,
+    const std::vector<float>& outer_radius, const RingClusteringConfig& config) {
+  std::vector<int> cluster_of(cloud.size(), -1);
+  for (size_t c = 0; c < clusters.size(); ++c) {
+    for (int k : clusters[c]) cluster_of[static_cast<size_t>(k)] = static_cast<int>(c);
+  }
+  UnionFind sets(clusters.size());
+  for (size_t r = 0; r + 1 < ring_range.size(); ++r) {
+    const float tolerance = config.tolerance_step * static_cast<float>(r + 2);
+    JoinAtBoundary(cloud, clusters, cluster_of, ring_range[r], ring_range[r + 1], outer_radius[r],
+                   tolerance, sets);
+  }
+  std::vector<ClusterIndices> joined;
+  std::vector<int> slot(clusters.size(), -1);
+  for (size_t c = 0; c < clusters.size(); ++c) {
+    const uint32_t root = sets.Find(static_cast<uint32_t>(c));
+    if (slot[root] < 0) {
+      slot[root] = static_cast<int>(joined.size());
+      joined.emplace_back();
+    }
+    ClusterIndices& into = joined[static_cast<size_t>(slot[root])];
+    into.insert(into.end(), clusters[c].begin(), clusters[c].end());
+  }
+  std::erase_if(joined, [&](const ClusterIndices& c) {
+    return SizeOutside(c, config.min_cluster_points, config.max_cluster_points);
+  });
+  return joined;
+}
+
+}  // namespace
+
+std::vector<ClusterIndices> ClusterInRings(const LidarCloud& cloud, const ClusterIndices& points,
+                                           const RingClusteringConfig& config) {
+  const size_t rings = config.ring_widths.size();
+  std::vector<float> outer_radius(rings), outer2(rings);
+  float radius = 0.0f;
+  for (size_t r = 0; r < rings; ++r) {
+    radius += config.ring_widths[r];
+    outer_radius[r] = radius;
+    outer2[r] = radius * radius;
+  }
+  std::vector<ClusterIndices> ring_points(rings);
+  for (int k : points) {
+    const float d2 = SquaredRange(cloud[static_cast<size_t>(k)]);
+    if (!(d2 > 0.0f)) continue;  // a ring is (inner, outer]: the origin is in none
+    const auto ring = std::lower_bound(outer2.begin(), outer2.end(), d2) - outer2.begin();
+    if (static_cast<size_t>(ring) < rings) ring_points[static_cast<size_t>(ring)].push_back(k);
+  }
+  // Joining needs every piece, however small; the size limits then apply to the joined clusters.
+  const int min_points = config.join_across_rings ? 1 : config.min_cluster_points;
+  const int max_points =
+      config.join_across_rings ? std::numeric_limits<int>::max() : config.max_cluster_points;
+  std::vector<ClusterIndices> clusters;
+  std::vector<std::pair<size_t, size_t>> ring_range(rings);
+  for (size_t r = 0; r < rings; ++r) {
+    ring_range[r].first = clusters.size();
+    // As the reference: a ring with no more points than the smallest cluster is skipped.
+    if (static_cast<int>(ring_points[r].size()) > config.min_cluster_points) {
+      const float tolerance = config.tolerance_step * static_cast<float>(r + 1);
+      for (auto& c : EuclideanClusters(cloud, ring_points[r], tolerance, min_points, max_points)) {
+        clusters.push_back(std::move(c));
+      }
+    }
+    ring_range[r].second = clusters.size();
+  }
+  if (!config.join_across_rings) return clusters;
+  return JoinAcrossRings(cloud, std::move(clusters), ring_range, outer_radius, config);
 }
 
 std::vector<ClusterIndices> ClusterInRings(const LidarCloud& cloud,
                                            const RingClusteringConfig& config) {
-  const size_t rings = config.ring_widths.size();
-  std::vector<float> outer2(rings);
-  float radius = 0.0f;
-  for (size_t r = 0; r < rings; ++r) {
-    radius += config.ring_widths[r];
-    outer2[r] = radius * radius;
-  }
-  std::vector<ClusterIndices> ring_points(rings);
+  ClusterIndices points;
+  points.reserve(cloud.size());
   for (size_t k = 0; k < cloud.size(); ++k) {
-    const LidarPoint& p = cloud[k];
-    if (!(p.z >= config.z_min && p.z <= config.z_max)) continue;
-    const float d2 = p.x * p.x + p.y * p.y + p.z * p.z;
-    if (!(d2 > 0.0f)) continue;  // a ring is (inner, outer]: the origin is in none
-    const auto ring = std::lower_bound(outer2.begin(), outer2.end(), d2) - outer2.begin();
-    if (static_cast<size_t>(ring) < rings)
-      ring_points[static_cast<size_t>(ring)].push_back(static_cast<int>(k));
-  }
-  std::vector<ClusterIndices> clusters;
-  for (size_t r = 0; r < rings; ++r) {
-    // As the reference: a ring with no more points than the smallest cluster is skipped.
-    if (static_cast<int>(ring_points[r].size()) <= config.min_cluster_points) continue;
-    const float tolerance = config.tolerance_step * static_cast<float>(r + 1);
-    for (auto& c : EuclideanClusters(cloud, ring_points[r], tolerance, config.min_cluster_points,
-                                     config.max_cluster_points)) {
-      clusters.push_back(std::move(c));
+    if (cloud[k].z >= config.z_min && cloud[k].z <= config.z_max) {
+      points.push_back(static_cast<int>(k));
     }
   }
-  return clusters;
+  return ClusterInRings(cloud, points, config);
 }
 
 }  // namespace cleanmap::perception

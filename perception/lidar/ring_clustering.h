@@ -20,9 +20,18 @@ struct RingClusteringConfig {
   float tolerance_step = 0.1f;  // ring i (from 0) uses tolerance (i + 1) * tolerance_step, metres
   int min_cluster_points = 5;   // clusters outside [min, max] points are dropped
   int max_cluster_points = 30000;
+  // The reference clusters each ring on its own, so a person standing on a ring boundary becomes
+  // two clusters, each too small or too short for the volume filter. Joined, two clusters of
+  // neighbouring rings are one when points of theirs are closer than the outer ring's tolerance
+  // (and the size limits apply to the joined cluster).
+  bool join_across_rings = true;
 };
 
-// Clusters of the cloud, ring by ring (inner rings first), each a list of point indices.
+// Clusters of the points `points` of the cloud, ring by ring (inner rings first), each a list of
+// point indices. The points' z is not looked at: the caller removed the ground.
+std::vector<ClusterIndices> ClusterInRings(const LidarCloud& cloud, const ClusterIndices& points,
+                                           const RingClusteringConfig& config);
+// The same over the points with z in [z_min, z_max] (the reference's pass-through).
 std::vector<ClusterIndices> ClusterInRings(const LidarCloud& cloud,
                                            const RingClusteringConfig& config);
 

@@ -50,7 +50,9 @@ TEST(RingClusteringTest, EveryGeneratedPersonIsOneClusterThatPassesTheVolumeFilt
   const testing::SceneConfig scene = testing::SupermarketScene();
   const LidarCloud cloud = testing::RenderVlp16(scene);
   EXPECT_GT(cloud.size(), 27000u);
-  const auto clusters = ClusterInRings(cloud, RingClusteringConfig{});
+  const auto clusters = ClusterInRings(
+      cloud, PointsAboveGround(cloud, scene.sensor_height, -0.8f, 2.0f, GroundConfig{}),
+      RingClusteringConfig{});
   const VolumeFilterConfig volume;
   std::vector<int> hits(scene.people.size(), 0);
   int passing = 0;
@@ -78,6 +80,7 @@ TEST(RingClusteringTest, EveryGeneratedPersonIsOneClusterThatPassesTheVolumeFilt
 // cluster-axes one keeps every bearing.
 TEST(RingClusteringTest, TheVolumeFilterKeepsPeopleAtEveryBearing) {
   testing::SceneConfig scene;
+  scene.sensor_height = 1.2f;  // high enough for the z pass-through to clear the floor
   scene.hall_half_x = scene.hall_half_y = 14.0f;
   for (int k = 0; k < 16; ++k) {
     const float bearing = static_cast<float>(k) * static_cast<float>(M_PI) / 8.0f;

@@ -39,8 +39,7 @@ LabelledFeatures GeneratedCandidates(unsigned first_seed, int scenes) {
       }
     }
     const LidarCloud cloud = testing::RenderVlp16(scene);
-    for (const auto& c : ClusterInRings(cloud, RingClusteringConfig{})) {
-      if (!PassesVolumeFilter(cloud, c, BoundingBox(cloud, c), VolumeFilterConfig{})) continue;
+    for (const auto& c : VolumeFilteredClusters(cloud, scene.sensor_height, {})) {
       const Eigen::Vector3f centre = Centroid(cloud, c);
       bool person = false;
       for (const auto& p : scene.people) {

@@ -65,9 +65,7 @@ TEST(TrainEvalTest, TrainedModelScoresHeldOutScenesWellAboveChance) {
     const testing::SceneConfig scene = RandomScene(500 + s);
     const LidarCloud cloud = testing::RenderVlp16(scene);
     if (s < 30) {  // training clusters
-      for (const auto& c : perception::ClusterInRings(cloud, {})) {
-        if (!perception::PassesVolumeFilter(cloud, c, perception::BoundingBox(cloud, c), {}))
-          continue;
+      for (const auto& c : perception::VolumeFilteredClusters(cloud, scene.sensor_height, {})) {
         const Eigen::Vector3f m = perception::Centroid(cloud, c);
         bool person = false;
         for (const auto& p : scene.people) person |= std::hypot(m.x() - p.x, m.y() - p.y) < 0.4f;

@@ -103,9 +103,8 @@ TEST(OnlineLearningSceneTest, ActiveModelF1RisesOverRoundsFromAWeakStart) {
       const auto s = scene.At(20.0 * f, 10 + f);
       const auto cloud = testing::RenderVlp16(s);
       bool have_person = false, have_box = false;
-      for (const auto& cluster : perception::ClusterInRings(cloud, config.clustering)) {
-        const auto box = perception::BoundingBox(cloud, cluster);
-        if (!perception::PassesVolumeFilter(cloud, cluster, box, config.volume)) continue;
+      for (const auto& cluster :
+           perception::VolumeFilteredClusters(cloud, s.sensor_height, config)) {
         HumanCandidate c;
         c.centroid = perception::Centroid(cloud, cluster);
         const bool person = IsPerson(c, s);

@@ -22,7 +22,7 @@ struct SceneBox {  // axis-aligned: shelves, counters, trolleys
 };
 
 struct SceneConfig {
-  float sensor_height = 1.2f;  // lidar above the floor
+  float sensor_height = 0.8f;  // lidar above the floor (the paper's mount)
   float hall_half_x = 20.0f, hall_half_y = 12.0f, hall_height = 5.0f;
   std::vector<ScenePerson> people;
   std::vector<SceneBox> boxes;
