@@ -44,6 +44,13 @@ void ValidateMissionTrackingConfig(const MissionTrackingConfig& c) {
   }
   if (c.max_live_missions < 1) throw InvalidInput("tracker max_live_missions must be >= 1");
   if (c.min_track_points < 2) throw InvalidInput("tracker min_track_points must be >= 2");
+  const auto& s = c.stitching;
+  if (!(s.max_gap_s >= 0 && s.max_gap_s <= 60 && s.base_radius_m > 0 && s.base_radius_m <= 10 &&
+        s.radius_per_s >= 0 && s.radius_per_s <= 10)) {
+    throw InvalidInput(
+        "tracker stitching needs stitch_max_gap_s in [0, 60] s, stitch_radius_m in (0, 10] m and "
+        "stitch_radius_per_s in [0, 10] m/s");
+  }
 }
 
 std::vector<perception::DetectionFrame> FramesOf(const perception::DetectorModel& model,
@@ -205,7 +212,8 @@ std::vector<maps::Track> TrackDetections(
   perception::PeopleTracker tracker(config.tracker);
   for (const auto& frame : TimeOrderedFrames(config.tracker, detections)) Apply(tracker, frame);
   std::vector<maps::Track> tracks;
-  for (const auto& finished : tracker.TakeFinished(true)) {
+  for (const auto& finished :
+       perception::StitchTracks(tracker.TakeFinished(true), config.stitching)) {
     if (static_cast<int>(finished.points.size()) < config.min_track_points) continue;
     maps::Track track{"tracker-" + std::to_string(finished.id), {}};
     for (const auto& p : finished.points) {

@@ -21,6 +21,7 @@
 #include "mapstore/map_store.h"
 #include "perception/tracking/people_tracker.h"
 #include "perception/tracking/reorder_buffer.h"
+#include "perception/tracking/track_stitching.h"
 #include "pipeline/mission_writer.h"
 
 namespace cleanmap::pipeline {
@@ -28,6 +29,7 @@ namespace cleanmap::pipeline {
 struct MissionTrackingConfig {
   perception::TrackerConfig tracker = DefaultTrackerConfig();
   perception::ReorderConfig reorder;
+  perception::StitchingConfig stitching;  // pieces of one person's trajectory joined at the end
   size_t max_live_missions = 64;  // live trackers kept in memory; others are rebuilt on demand
   int min_track_points = 5;       // shorter trajectories are not kept (a glimpse is not a walk)
 

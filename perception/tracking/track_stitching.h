@@ -1,0 +1,30 @@
+// Re-joining the pieces of one person's trajectory. The tracker drops a track once its position
+// is too uncertain to gate on (a second or less without a detection), so a person hidden behind a
+// shelf end or another person for a second or two comes back as a new track, and "people met"
+// counts them twice. Offline, with every track's whole history known, a track that ends and one
+// that starts soon after where the first would have walked to are one person: each such pair is
+// scored by how far apart their constant-velocity extrapolations are at the middle of the gap,
+// against a radius that grows with the gap, and the closest pairs are joined first, each end and
+// each start at most once (so a chain of pieces becomes one track).
+#pragma once
+
+#include <vector>
+
+#include "perception/tracking/people_tracker.h"
+
+namespace cleanmap::perception {
+
+struct StitchingConfig {
+  bool enabled = true;
+  double max_gap_s = 3.0;            // hidden longer than this: a new person, as far as we know
+  double base_radius_m = 0.5;        // extrapolations closer than this at once are one person...
+  double radius_per_s = 0.5;         // ...and the radius grows this much per second of gap
+  double max_extrapolation_s = 1.0;  // constant velocity for this long, then standing still
+  double velocity_window_s = 1.0;    // a piece's end (start) velocity: over its last (first) second
+};
+
+// The tracks with every stitched chain merged into its first piece (its id), in order of id.
+std::vector<FinishedTrack> StitchTracks(std::vector<FinishedTrack> tracks,
+                                        const StitchingConfig& config);
+
+}  // namespace cleanmap::perception
