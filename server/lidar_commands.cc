@@ -14,6 +14,7 @@
 #include "perception/lidar/human_detector.h"
 #include "perception/lidar/svm_training.h"
 #include "server/server_config.h"
+#include "sim/detector_eval.h"
 
 namespace cleanmap::server {
 namespace {
@@ -159,6 +160,53 @@ int EvalDetector(const CommandLine& cl, std::ostream& out) {
   return 0;
 }
 
+nlohmann::json DetectorEvalToJson(const sim::DetectorEval& e) {
+  nlohmann::json bearing = nlohmann::json::array();
+  for (size_t b = 0; b < 3; ++b) {
+    const int v = e.visible_by_bearing[b];
+    bearing.push_back({{"from_axis_deg", {15 * b, 15 * (b + 1)}},
+                       {"visible", v},
+                       {"candidate_recall", v > 0 ? double(e.candidate_by_bearing[b]) / v : 0.0}});
+  }
+  return {{"frames", e.frames},
+          {"visible", e.visible},
+          {"candidate_recall", e.candidate_recall()},
+          {"candidates", e.candidates},
+          {"candidates_on_nobody", e.candidates_on_nobody},
+          {"detected", e.detected},
+          {"false_detections", e.false_detections},
+          {"precision", e.precision()},
+          {"recall", e.recall()},
+          {"f1", e.f1()},
+          {"by_bearing", bearing}};
+}
+
+int EvalLidar(const CommandLine& cl, std::ostream& out) {
+  if (cl.positional().empty()) throw InvalidInput("name at least one mission log folder");
+  const perception::HumanDetector detector(DetectorConfig(cl));
+  sim::DetectorEvalConfig config;
+  config.range_m = cl.Number("--max-range", config.range_m);
+  config.every = cl.Integer("--every", config.every);
+  if (!(config.range_m > 0) || config.every < 1) {
+    throw InvalidInput("--max-range must be > 0 and --every at least 1");
+  }
+  sim::DetectorEval total;
+  nlohmann::json missions = nlohmann::json::array();
+  for (const std::string& dir : cl.positional()) {
+    const missionlog::MissionLog log = missionlog::ReadMissionLog(dir);
+    const sim::DetectorEval e = sim::EvaluateLidarDetector(log, detector, config);
+    total.Add(e);
+    nlohmann::json j = DetectorEvalToJson(e);
+    j["mission"] = log.info.mission_id;
+    missions.push_back(std::move(j));
+  }
+  nlohmann::json j = DetectorEvalToJson(total);
+  j["missions"] = std::move(missions);
+  j["range_m"] = config.range_m;
+  out << j.dump() << "\n";
+  return 0;
+}
+
 }  // namespace
 
 std::vector<CommandSpec> LidarCommands() {
@@ -192,6 +240,14 @@ std::vector<CommandSpec> LidarCommands() {
         Option("--iou", "box overlap that counts as a match (default 0.5)"), config},
        "",
        EvalDetector},
+      {"eval-lidar",
+       "Score the lidar detector frame by frame on simulated mission logs against the people in "
+       "sight: candidate recall (by bearing), precision, recall and F1",
+       {model, range, layout, threshold, config,
+        Option("--max-range", "lidar-to-person distance that counts, m (default 15)"),
+        Option("--every", "every n-th lidar frame (default 5)")},
+       "mission log folders (with truth/)",
+       EvalLidar},
   };
 }
 

@@ -1,5 +1,6 @@
 # The simulator's world: site layouts, people, the VLP-16 ray-cast and floor RGB-D frames.
-add_library(cleanmap_sim STATIC crowd.cc laser_sim.cc lidar_sim.cc mission_simulator.cc people_eval.cc
+add_library(cleanmap_sim STATIC crowd.cc detector_eval.cc laser_sim.cc lidar_sim.cc mission_simulator.cc
+  people_eval.cc
   ray_cast.cc
   site_layout.cc)
 target_include_directories(cleanmap_sim PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,45 @@
+// How well the lidar detector does frame by frame on a simulated mission, against the people the
+// robot could see (people_eval.h's visible truth): before tracking, so what the tracker is given
+// is measured on its own. A visible person within range has a candidate when a cluster that
+// passed the volume filter is centred near them, and is detected when such a cluster was also
+// classified a person; a person-classified cluster near nobody is a false detection.
+#pragma once
+
+#include <array>
+
+#include "missionlog/mission_log.h"
+#include "perception/lidar/human_detector.h"
+
+namespace cleanmap::sim {
+
+struct DetectorEvalConfig {
+  double range_m = 15.0;  // people farther from the lidar are not counted
+  double match_m = 0.5;   // a cluster centred this close to a person is on them
+  int every = 5;          // every n-th lidar frame of the log
+};
+
+struct DetectorEval {
+  int frames = 0;
+  int visible = 0;         // (person, frame) pairs within range and sight
+  int with_candidate = 0;  // ... with a candidate on them
+  int detected = 0;        // ... with a person-classified candidate on them
+  int candidates = 0, candidates_on_nobody = 0;
+  int false_detections = 0;  // person-classified candidates on nobody
+  // By bearing from the nearest sensor axis, [0, 15), [15, 30), [30, 45] degrees: a person on
+  // an axis shows the sensor's x-y box only their depth.
+  std::array<int, 3> visible_by_bearing{}, candidate_by_bearing{};
+
+  double candidate_recall() const;
+  double precision() const;  // of person-classified candidates
+  double recall() const;     // of visible people
+  double f1() const;
+  void Add(const DetectorEval& other);
+};
+
+// Reads the log's lidar frames (every config.every-th) and runs `detector` on each, at the log's
+// lidar mount.
+DetectorEval EvaluateLidarDetector(const missionlog::MissionLog& log,
+                                   const perception::HumanDetector& detector,
+                                   const DetectorEvalConfig& config);
+
+}  // namespace cleanmap::sim
