@@ -84,20 +84,46 @@ HumanSlotLayers& HumanLayerAccumulator::Slot(int slot) {
   return *cached_layers_;
 }
 
-void HumanLayerAccumulator::AddTrack(const std::vector<TrackPoint>& points) {
+std::vector<bool> HumanLayerAccumulator::InFootprint(const std::vector<TrackPoint>& points,
+                                                     std::span<const Pose> robot) const {
+  std::vector<bool> in(points.size(), robot.empty());
+  if (robot.empty()) return in;
+  const double r2 = config_.footprint_radius_m * config_.footprint_radius_m;
+  for (size_t k = 0; k < points.size(); ++k) {
+    const TrackPoint& p = points[k];
+    auto next = std::upper_bound(robot.begin(), robot.end(), p.t,
+                                 [](double t, const Pose& q) { return t < q.t; });
+    // The last pose ends the last interval: a point at its time is still in that interval.
+    if (next == robot.end() && robot.size() >= 2 && p.t == robot.back().t) --next;
+    if (next == robot.begin() || next == robot.end()) continue;
+    const Pose& at = *(next - 1);  // the footprint of [at.t, next.t) is the disc around `at`
+    if (next->t - at.t > config_.max_pose_gap_s) continue;
+    const double dx = p.x - at.x, dy = p.y - at.y;
+    in[k] = dx * dx + dy * dy <= r2;
+  }
+  return in;
+}
+
+void HumanLayerAccumulator::AddTrack(const std::vector<TrackPoint>& points,
+                                     std::span<const Pose> robot) {
   if (points.empty()) return;
   visits_.clear();
   SlotCursor cursor(slots_);
   double piece_end = 0.0;
-  visits_.push_back({cursor.At(points.front().t, &piece_end),
-                     geometry_.CellOf({points.front().x, points.front().y})});
+  const std::vector<bool> in = InFootprint(points, robot);
+  if (in.front()) {
+    visits_.push_back({cursor.At(points.front().t, &piece_end),
+                       geometry_.CellOf({points.front().x, points.front().y})});
+  }
   for (size_t k = 1; k < points.size(); ++k) {
     const TrackPoint& p0 = points[k - 1];
     const TrackPoint& p1 = points[k];
+    if (!in[k]) continue;
     const double dt = p1.t - p0.t;
     const geometry::Position a{p0.x, p0.y}, b{p1.x, p1.y};
     const double length = std::hypot(b.x - a.x, b.y - a.y);
-    if (!(dt > 0.0) || dt > config_.max_track_gap_s || length > config_.max_track_speed_mps * dt) {
+    if (!in[k - 1] || !(dt > 0.0) || dt > config_.max_track_gap_s ||
+        length > config_.max_track_speed_mps * dt) {
       // Not interpolated: the person was not seen in between, but did enter b's cell.
       visits_.push_back({cursor.At(p1.t, &piece_end), geometry_.CellOf(b)});
       continue;

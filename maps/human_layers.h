@@ -9,6 +9,7 @@
 
 #include <map>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "geometry/grid_geometry.h"
@@ -37,8 +38,13 @@ class HumanLayerAccumulator {
  public:
   HumanLayerAccumulator(geometry::GridGeometry geometry, SlotScheme slots, HumanLayerConfig config);
 
-  // points must be sorted by t with unique t (MapStore normalises tracks before this).
-  void AddTrack(const std::vector<TrackPoint>& points);
+  // points must be sorted by t with unique t (MapStore normalises tracks before this). With the
+  // robot's poses, only what happened inside its footprint counts: a point farther from the robot
+  // than the footprint radius (or at a time no pose interval covers) adds nothing, nor does a
+  // segment ending there, so person-seconds never land in cells that were not being observed
+  // (a lidar tracks people farther than the footprint reaches, which would otherwise inflate
+  // those cells' presence).
+  void AddTrack(const std::vector<TrackPoint>& points, std::span<const Pose> robot = {});
   // From now on footprints count only the cells the static map lets the robot see (see
   // visibility.h). The map must outlive the accumulator; one with another cell size is ignored
   // (returns false).
@@ -62,6 +68,9 @@ class HumanLayerAccumulator {
 
   HumanSlotLayers& Slot(int slot);
   void RasteriseSegment(int slot, geometry::Position a, geometry::Position b, double dt);
+  // Whether each point is inside the robot's footprint (all of them without poses).
+  std::vector<bool> InFootprint(const std::vector<TrackPoint>& points,
+                                std::span<const Pose> robot) const;
   // Footprints are stamped as run starts and ends per row ("difference rows", in whole
   // microseconds so +dt and -dt cancel exactly) and integrated once per path: the cost of a
   // stamp is its row count, not its area.

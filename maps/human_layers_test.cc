@@ -40,6 +40,33 @@ TEST_F(HumanLayersTest, SegmentTimeIsSharedByLengthInsideEachCell) {
   EXPECT_DOUBLE_EQ(l.passes.SumKnown(), 6.0);
 }
 
+// A lidar tracks people beyond the footprint that counts as observed; those seconds would land in
+// cells nobody was observing and push their presence above one.
+TEST_F(HumanLayersTest, OnlyTrackTimeInsideTheRobotsFootprintCounts) {
+  HumanLayerConfig config;
+  config.footprint_radius_m = 5.0;
+  auto acc = MakeAccumulator(config);
+  std::vector<Pose> robot;  // standing at the origin for 20 s
+  for (int k = 0; k <= 20; ++k) robot.push_back({t0_ + k, 0.0, 0.0, 0.0});
+  std::vector<TrackPoint> walk;  // from 8 m away straight through the robot's position, 1 m/s
+  for (int k = 0; k <= 16; ++k) walk.push_back({t0_ + 2 + k, 8.0 - k, 0.0});
+  acc.AddTrack(walk, robot);
+  acc.AddFootprintPath(robot);
+  const HumanSlotLayers& l = acc.layers().at(mon10_);
+  // Samples inside from x = 5 (t0 + 5) to x = -5 (t0 + 15): 10 s; before and after, nothing
+  // (clipped at samples: a tracker's 10 Hz points lose a tenth of a second at the edge).
+  EXPECT_NEAR(l.person_seconds.SumKnown(), 10.0, 1e-9);
+  EXPECT_EQ(l.person_seconds.Get(geometry::GridGeometry(0.2).CellOf({7.5, 0.0})), 0.0);
+  // And after the last pose nothing is observed: a track there adds nothing.
+  auto later = MakeAccumulator(config);
+  later.AddTrack({{t0_ + 30, 1.0, 0.0}, {t0_ + 31, 1.5, 0.0}}, robot);
+  EXPECT_TRUE(later.layers().empty() || later.layers().at(mon10_).person_seconds.SumKnown() == 0);
+  // Without poses (a mission of tracks alone) everything counts, as before.
+  auto unclipped = MakeAccumulator(config);
+  unclipped.AddTrack(walk);
+  EXPECT_NEAR(unclipped.layers().at(mon10_).person_seconds.SumKnown(), 16.0, 1e-9);
+}
+
 TEST_F(HumanLayersTest, FastWalkerLeavesNoGaps) {
   HumanLayerConfig config;
   config.max_track_speed_mps = 50.0;  // 17.5 m/s below: a test of rasterisation, not of speed

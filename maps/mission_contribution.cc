@@ -23,7 +23,8 @@ void AddHumanLayers(const std::string& mission_id, const MissionRecord& record,
                               std::numeric_limits<int32_t>::min()};
   double track_t0 = std::numeric_limits<double>::infinity(), track_t1 = -track_t0;
   for (const auto& points : record.tracks) {
-    human.AddTrack(points);
+    human.AddTrack(points, record.poses.size() >= 2 ? std::span<const Pose>(record.poses)
+                                                    : std::span<const Pose>());
     for (const auto& p : points) {
       const geometry::CellIndex c = geometry.CellOf({p.x, p.y});
       box_min = {std::min(box_min.i, c.i), std::min(box_min.j, c.j)};

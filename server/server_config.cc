@@ -243,6 +243,8 @@ Keys LidarKeys(ServerConfig* c, const fs::path& base) {
                                    {"cluster_axes", perception::VolumeFrame::kClusterAxes}})},
           {"min_width", Float(&c->pipeline.lidar.volume.min_width)},
           {"max_width", Float(&c->pipeline.lidar.volume.max_width)},
+          {"split_tolerance", Float(&c->pipeline.lidar.volume.split_tolerance)},
+          {"max_split_width", Float(&c->pipeline.lidar.volume.max_split_width)},
           {"min_thickness", Float(&c->pipeline.lidar.volume.min_thickness)},
           {"min_height", Float(&c->pipeline.lidar.volume.min_height)},
           {"max_height", Float(&c->pipeline.lidar.volume.max_height)}};
@@ -451,6 +453,8 @@ void ValidateConfig(const ServerConfig& c) {
   const auto& l = c.pipeline.lidar;
   Require(l.clustering.z_min < l.clustering.z_max, "lidar.z_min must be below lidar.z_max");
   Require(l.clustering.tolerance_step > 0.0f, "lidar.tolerance_step must be > 0");
+  Require(l.volume.split_tolerance >= 0.0f && l.volume.split_tolerance <= 1.0f,
+          "lidar.split_tolerance must be within [0, 1] m (0: never split)");
   Require(l.ground.margin >= 0.0f && l.ground.margin <= 0.5f,
           "lidar.ground_margin must be within [0, 0.5] m");
   Require(l.clustering.min_cluster_points >= 1 &&

@@ -26,6 +26,31 @@ LocalTime Local(const date::time_zone* zone, double t) {
   return {static_cast<int>((wd.c_encoding() + 6) % 7), hour};
 }
 
+// Near-infrared reflectivity: black cloth a few percent, white cotton 60-80, skin 30-50, hair
+// and faces seen from behind or in front somewhere between.
+Clothes RandomClothes(std::mt19937& rng) {
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  Clothes c;
+  c.torso = 5.0f + 75.0f * unit(rng);
+  c.legs = 5.0f + 45.0f * unit(rng);
+  c.arms = unit(rng) < 0.5f ? 30.0f + 20.0f * unit(rng) : c.torso;  // short sleeves: skin
+  c.head = 10.0f + 30.0f * unit(rng);
+  return c;
+}
+
+// An adult's build from the crowd's own stream (as it always was); about one in twelve people a
+// child instead, and everyone's clothes, from the build stream.
+void DrawBody(std::mt19937& rng, std::mt19937& build_rng, PersonTrack& p) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  p.radius = 0.17 + 0.08 * unit(rng);  // half the shoulder width
+  p.height = 1.55 + 0.35 * unit(rng);
+  if (unit(build_rng) < 0.08) {
+    p.height = 1.0 + 0.45 * unit(build_rng);
+    p.radius = 0.12 + 0.05 * unit(build_rng);
+  }
+  p.clothes = RandomClothes(build_rng);
+}
+
 }  // namespace
 
 std::vector<PersonTrack> SimulateCrowd(const SiteLayout& layout, double t0, double t1,
@@ -42,6 +67,7 @@ std::vector<PersonTrack> SimulateCrowd(const SiteLayout& layout, double t0, doub
   std::discrete_distribution<int> pick_node(layout.attraction.begin(), layout.attraction.end());
   // Its own stream, so adding what people carry did not move anyone's routine.
   std::mt19937 carry_rng(seed ^ 0x5bd1e995u);
+  std::mt19937 build_rng(seed ^ 0x27d4eb2fu);  // and so did children, builds and clothes
   std::vector<PersonTrack> people;
   // Arrivals minute by minute; people who arrived up to an hour before t0 may still be inside.
   const double start = t0 - 3600.0;
@@ -53,8 +79,7 @@ std::vector<PersonTrack> SimulateCrowd(const SiteLayout& layout, double t0, doub
     for (int a = arrivals(rng); a > 0; --a) {
       PersonTrack p;
       p.id = static_cast<int>(people.size()) + 1;
-      p.radius = 0.2 + 0.1 * unit(rng);
-      p.height = 1.55 + 0.35 * unit(rng);
+      DrawBody(rng, build_rng, p);
       const double carry = unit(carry_rng);
       if (carry < layout.trolley_share) {
         p.carrying = Carrying::kTrolley;
@@ -164,8 +189,17 @@ World WorldAt(const SiteLayout& layout, const std::vector<PersonTrack>& people, 
       if (b_it - k > 240) break;
     }
     const double swing = speed > 0.3 ? 0.3 * std::sin(2 * M_PI * t / kStep) : 0.0;
-    w.people.push_back(PersonWithLegs(p.id, at.x(), at.y(), heading, p.radius, p.height,
-                                      speed > 0.3 ? 0.2 : 0.24, swing));
+    BodyPose pose;
+    pose.heading = heading;
+    pose.stance = (speed > 0.3 ? 0.2 : 0.24) * p.height / 1.75;
+    pose.swing = swing * p.height / 1.75;
+    pose.pushing = p.carrying == Carrying::kTrolley;
+    WorldPerson body = PersonWithBody(p.id, at.x(), at.y(), p.radius, p.height, pose);
+    body.legs_reflectivity = p.clothes.legs;
+    body.torso_reflectivity = p.clothes.torso;
+    body.arms_reflectivity = p.clothes.arms;
+    body.head_reflectivity = p.clothes.head;
+    w.people.push_back(body);
     const Eigen::Vector2d forward(std::cos(heading), std::sin(heading));
     const Eigen::Vector2d left(-forward.y(), forward.x());
     if (p.carrying == Carrying::kTrolley) {

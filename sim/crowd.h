@@ -25,9 +25,15 @@ struct TruthPoint {
 enum class Carrying { kNothing, kTrolley, kLuggage };
 const char* ToString(Carrying c);
 
+// What a person wears, as lidar reflectivity (0-100) per body part (world.h).
+struct Clothes {
+  float legs = 25.0f, torso = 25.0f, arms = 25.0f, head = 25.0f;
+};
+
 struct PersonTrack {
   int id = 0;
-  double radius = 0.25, height = 1.75;
+  Clothes clothes;
+  double radius = 0.21, height = 1.75;  // radius: half the shoulder width
   Carrying carrying = Carrying::kNothing;
   std::vector<TruthPoint> points;  // by time
 };
@@ -38,8 +44,9 @@ std::vector<PersonTrack> SimulateCrowd(const SiteLayout& layout, double t0, doub
                                        const std::string& timezone, const CrowdConfig& config,
                                        unsigned seed);
 
-// The site's boxes and the people at time t: legs apart and swinging while they walk, a
-// trolley pushed ahead or a suitcase pulled behind (as boxes, wall = false).
+// The site's boxes and the people at time t, as bodies (world.h): legs apart and swinging while
+// they walk, arms swinging against them, a trolley pushed ahead (hands on it) or a suitcase
+// pulled behind (as boxes, wall = false). About one in twelve is a child.
 World WorldAt(const SiteLayout& layout, const std::vector<PersonTrack>& people, double t);
 
 }  // namespace cleanmap::sim

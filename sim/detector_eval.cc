@@ -35,10 +35,34 @@ int BearingBin(const Eigen::Vector3d& in_sensor) {
   return std::min(2, static_cast<int>(std::min(from_axis, 90.0 - from_axis) / 15.0));
 }
 
-void ScoreFrame(const std::vector<Eigen::Vector2d>& people,
-                const std::vector<perception::HumanCandidate>& found,
-                const Eigen::Isometry3d& map_from_sensor, const DetectorEvalConfig& config,
-                DetectorEval& e) {
+// Whether the frame's returns above the ground (`above`) show the person at `at` (sensor frame).
+bool Observable(const perception::LidarCloud& cloud, const perception::ClusterIndices& above,
+                const Eigen::Vector3d& at, const DetectorEvalConfig& config) {
+  int returns = 0;
+  float low = 1e9f, high = -1e9f;
+  const double r2 = config.footprint_m * config.footprint_m;
+  for (int k : above) {
+    const perception::LidarPoint& p = cloud[static_cast<size_t>(k)];
+    const double dx = p.x - at.x(), dy = p.y - at.y();
+    if (dx * dx + dy * dy > r2) continue;
+    ++returns;
+    low = std::min(low, p.z);
+    high = std::max(high, p.z);
+  }
+  return returns >= config.min_returns && high - low >= config.min_extent_m;
+}
+
+struct Frame {
+  const perception::LidarCloud& cloud;
+  perception::ClusterIndices above;  // returns above the ground
+  std::vector<perception::HumanCandidate> found;
+  Eigen::Isometry3d map_from_sensor;
+};
+
+void ScoreFrame(const std::vector<Eigen::Vector2d>& people, const Frame& frame,
+                const DetectorEvalConfig& config, DetectorEval& e) {
+  const auto& found = frame.found;
+  const Eigen::Isometry3d& map_from_sensor = frame.map_from_sensor;
   std::vector<Eigen::Vector2d> centres;
   for (const auto& c : found) {
     const Eigen::Vector3d m = map_from_sensor * c.centroid.cast<double>();
@@ -46,10 +70,12 @@ void ScoreFrame(const std::vector<Eigen::Vector2d>& people,
   }
   const Eigen::Vector2d sensor = map_from_sensor.translation().head<2>();
   std::vector<bool> on_someone(found.size(), false);
+  const Eigen::Isometry3d sensor_from_map = map_from_sensor.inverse();
   for (const Eigen::Vector2d& person : people) {
-    if ((person - sensor).norm() > config.range_m) continue;
-    const int bin =
-        BearingBin(map_from_sensor.inverse() * Eigen::Vector3d(person.x(), person.y(), 0.0));
+    const double range = (person - sensor).norm();
+    if (range > config.range_m || range < config.min_range_m) continue;
+    const Eigen::Vector3d in_sensor = sensor_from_map * Eigen::Vector3d(person.x(), person.y(), 0);
+    const int bin = BearingBin(in_sensor);
     ++e.visible;
     ++e.visible_by_bearing[static_cast<size_t>(bin)];
     bool candidate = false, detected = false;
@@ -62,9 +88,15 @@ void ScoreFrame(const std::vector<Eigen::Vector2d>& people,
     e.with_candidate += candidate ? 1 : 0;
     e.candidate_by_bearing[static_cast<size_t>(bin)] += candidate ? 1 : 0;
     e.detected += detected ? 1 : 0;
+    if (Observable(frame.cloud, frame.above, in_sensor, config)) {
+      ++e.observable;
+      e.observable_with_candidate += candidate ? 1 : 0;
+      e.observable_detected += detected ? 1 : 0;
+    }
   }
   for (size_t c = 0; c < found.size(); ++c) {
-    if ((centres[c] - sensor).norm() > config.range_m) continue;
+    const double range = (centres[c] - sensor).norm();
+    if (range > config.range_m || range < config.min_range_m) continue;
     ++e.candidates;
     if (on_someone[c]) continue;
     ++e.candidates_on_nobody;
@@ -75,6 +107,10 @@ void ScoreFrame(const std::vector<Eigen::Vector2d>& people,
 }  // namespace
 
 double DetectorEval::candidate_recall() const { return Ratio(with_candidate, visible); }
+double DetectorEval::observable_candidate_recall() const {
+  return Ratio(observable_with_candidate, observable);
+}
+double DetectorEval::observable_recall() const { return Ratio(observable_detected, observable); }
 double DetectorEval::precision() const {
   return detected + false_detections > 0
              ? static_cast<double>(detected) / (detected + false_detections)
@@ -91,6 +127,9 @@ void DetectorEval::Add(const DetectorEval& o) {
   visible += o.visible;
   with_candidate += o.with_candidate;
   detected += o.detected;
+  observable += o.observable;
+  observable_with_candidate += o.observable_with_candidate;
+  observable_detected += o.observable_detected;
   candidates += o.candidates;
   candidates_on_nobody += o.candidates_on_nobody;
   false_detections += o.false_detections;
@@ -109,10 +148,14 @@ DetectorEval EvaluateLidarDetector(const missionlog::MissionLog& log,
   for (size_t f = 0; f < log.lidar.size(); f += static_cast<size_t>(std::max(1, config.every))) {
     const double t = log.lidar[f].t;
     const geometry::Pose2D pose = geometry::PoseAt(log.poses, t);
-    const Eigen::Isometry3d map_from_sensor = geometry::MapFromSensor(pose, log.info.lidar_mount);
     const auto cloud = perception::ReadCloudFile((log.dir / "lidar" / log.lidar[f].file).string());
-    ScoreFrame(TruthAt(truth, t), detector.Candidates(cloud, sensor_height), map_from_sensor,
-               config, e);
+    const perception::HumanDetectorConfig& d = detector.config();
+    const Frame frame{cloud,
+                      perception::PointsAboveGround(cloud, sensor_height, d.clustering.z_min,
+                                                    d.clustering.z_max, d.ground),
+                      detector.Candidates(cloud, sensor_height),
+                      geometry::MapFromSensor(pose, log.info.lidar_mount)};
+    ScoreFrame(TruthAt(truth, t), frame, config, e);
     ++e.frames;
   }
   return e;

@@ -3,6 +3,12 @@
 // is measured on its own. A visible person within range has a candidate when a cluster that
 // passed the volume filter is centred near them, and is detected when such a cluster was also
 // classified a person; a person-classified cluster near nobody is a false detection.
+//
+// The truth's sight test knows walls and shelves, not the other people, trolleys and suitcases
+// that hide someone from the lidar. So each person in sight is also checked against the frame
+// itself: observable when enough returns above the floor fall on their footprint, spanning
+// enough height for any detector to call them a person (as lidar benchmarks count only boxes
+// with points in them). Both recalls are reported.
 #pragma once
 
 #include <array>
@@ -13,9 +19,14 @@
 namespace cleanmap::sim {
 
 struct DetectorEvalConfig {
-  double range_m = 15.0;  // people farther from the lidar are not counted
-  double match_m = 0.5;   // a cluster centred this close to a person is on them
-  int every = 5;          // every n-th lidar frame of the log
+  double range_m = 15.0;     // people farther from the lidar are not counted...
+  double min_range_m = 1.0;  // ...nor those nearer: touching the robot, under the lowest beam
+  double match_m = 0.5;      // a cluster centred this close to a person is on them
+  int every = 5;             // every n-th lidar frame of the log
+  // Observable: at least this many returns within footprint_m of the person (horizontally) and
+  // above the ground, spanning at least min_extent_m of height.
+  int min_returns = 10;
+  double footprint_m = 0.35, min_extent_m = 0.5;
 };
 
 struct DetectorEval {
@@ -23,6 +34,7 @@ struct DetectorEval {
   int visible = 0;         // (person, frame) pairs within range and sight
   int with_candidate = 0;  // ... with a candidate on them
   int detected = 0;        // ... with a person-classified candidate on them
+  int observable = 0, observable_with_candidate = 0, observable_detected = 0;
   int candidates = 0, candidates_on_nobody = 0;
   int false_detections = 0;  // person-classified candidates on nobody
   // By bearing from the nearest sensor axis, [0, 15), [15, 30), [30, 45] degrees: a person on
@@ -30,6 +42,8 @@ struct DetectorEval {
   std::array<int, 3> visible_by_bearing{}, candidate_by_bearing{};
 
   double candidate_recall() const;
+  double observable_candidate_recall() const;
+  double observable_recall() const;
   double precision() const;  // of person-classified candidates
   double recall() const;     // of visible people
   double f1() const;

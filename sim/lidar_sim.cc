@@ -14,6 +14,7 @@ perception::LidarCloud RenderVlp16(const World& world, const Eigen::Isometry3d& 
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, config.range_noise_m);
   std::uniform_real_distribution<double> jitter(-5.0, 5.0);
+  std::normal_distribution<double> unit_noise(0.0, 1.0);
   const Eigen::Vector3d origin = map_from_sensor.translation();
   const Eigen::Matrix3d rotation = map_from_sensor.linear();
   // Only what can be hit: boxes and people within range of the sensor.
@@ -44,6 +45,7 @@ perception::LidarCloud RenderVlp16(const World& world, const Eigen::Isometry3d& 
       const Eigen::Vector3d d = rotation * local;
       double best = std::numeric_limits<double>::max();
       double intensity = 0.0;
+      bool person = false;
       if (d.z() < -1e-9) {  // the floor
         best = -origin.z() / d.z();
         intensity = 8.0;
@@ -55,16 +57,20 @@ perception::LidarCloud RenderVlp16(const World& world, const Eigen::Isometry3d& 
         }
       }
       for (const WorldPerson* p : people) {
-        if (const auto t = RayPerson(origin, d, *p); t && *t < best) {
+        float part = 0.0f;
+        if (const auto t = RayPerson(origin, d, *p, &part); t && *t < best) {
           best = *t;
-          intensity = 25.0;  // clothes
+          intensity = part;
+          person = true;
         }
       }
       if (best > config.max_range_m) continue;
       const Eigen::Vector3d p = local * (best + noise(rng));
+      // Cloth is not a calibrated target: its returns scatter around its reflectivity.
+      const double returned = person ? intensity * (1.0 + 0.15 * unit_noise(rng)) + unit_noise(rng)
+                                     : intensity + jitter(rng);
       cloud.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()),
-                       static_cast<float>(p.z()),
-                       static_cast<float>(std::max(0.0, intensity + jitter(rng)))});
+                       static_cast<float>(p.z()), static_cast<float>(std::max(0.0, returned))});
     }
   }
   return cloud;

@@ -20,6 +20,35 @@ WorldPerson PersonWithLegs(int id, double x, double y, double heading, double ra
   return p;
 }
 
+WorldPerson PersonWithBody(int id, double x, double y, double half_width, double height,
+                           const BodyPose& pose) {
+  WorldPerson p =
+      PersonWithLegs(id, x, y, pose.heading, half_width, height, pose.stance, pose.swing);
+  const double scale = height / 1.75;
+  p.body = true;
+  p.heading = pose.heading;
+  p.hip_height = 0.47 * height;
+  p.leg_radius = 0.07 * std::sqrt(scale);
+  p.torso_depth = 0.55 * half_width;
+  p.shoulder_height = 0.82 * height;
+  p.hand_height = 0.45 * height;
+  p.arm_radius = 0.045 * scale;
+  p.head_radius = 0.095 * scale;
+  const Eigen::Vector2d forward(std::cos(pose.heading), std::sin(pose.heading));
+  const Eigen::Vector2d left(-forward.y(), forward.x());
+  const Eigen::Vector2d centre(x, y);
+  const double side = half_width + p.arm_radius;
+  // Arms swing against the legs; pushing, both are forward, a little inside the shoulders.
+  const double arm_swing = pose.pushing ? 0.0 : -0.6 * pose.swing;
+  const double arm_forward = pose.pushing ? 0.3 * scale : 0.0;
+  const double arm_side = pose.pushing ? half_width - p.arm_radius : side;
+  p.left_arm = centre + arm_side * left + (arm_forward + 0.5 * arm_swing) * forward;
+  p.right_arm = centre - arm_side * left + (arm_forward - 0.5 * arm_swing) * forward;
+  p.reach = std::max({p.reach, (p.left_arm - centre).norm() + p.arm_radius,
+                      (p.right_arm - centre).norm() + p.arm_radius});
+  return p;
+}
+
 std::optional<double> RayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                              const WorldBox& box) {
   double t0 = 0.0, t1 = std::numeric_limits<double>::max();
@@ -53,8 +82,21 @@ std::optional<double> RayVerticalCylinder(const Eigen::Vector3d& o, const Eigen:
   return t;
 }
 
+std::optional<double> RayVerticalEllipticCylinder(const Eigen::Vector3d& o,
+                                                  const Eigen::Vector3d& d, double cx, double cy,
+                                                  double heading, double along, double across,
+                                                  double z0, double z1) {
+  // In the ellipse's own axes, scaled to a unit circle: the ray parameter t is unchanged.
+  const double c = std::cos(heading), s = std::sin(heading);
+  const double ox = o.x() - cx, oy = o.y() - cy;
+  const Eigen::Vector3d o_unit((c * ox + s * oy) / along, (-s * ox + c * oy) / across, o.z());
+  const Eigen::Vector3d d_unit((c * d.x() + s * d.y()) / along, (-s * d.x() + c * d.y()) / across,
+                               d.z());
+  return RayVerticalCylinder(o_unit, d_unit, 0.0, 0.0, 1.0, z0, z1);
+}
+
 bool RayMayHitPerson(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const WorldPerson& p) {
-  const double bound = p.legs ? p.reach : p.radius;
+  const double bound = p.legs || p.body ? p.reach : p.radius;
   const double cx = p.x - o.x(), cy = p.y - o.y();
   const double planar2 = d.x() * d.x() + d.y() * d.y();
   if (planar2 < 1e-12) return false;
@@ -64,15 +106,41 @@ bool RayMayHitPerson(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const W
 }
 
 std::optional<double> RayPerson(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                                const WorldPerson& p) {
+                                const WorldPerson& p, float* reflectivity) {
   if (!RayMayHitPerson(o, d, p)) return std::nullopt;
-  if (!p.legs) return RayVerticalCylinder(o, d, p.x, p.y, p.radius, 0.0, p.height);
-  std::optional<double> best =
-      RayVerticalCylinder(o, d, p.x, p.y, p.radius, p.hip_height, p.height);
-  for (const Eigen::Vector2d& leg : {p.left_leg, p.right_leg}) {
-    const auto t = RayVerticalCylinder(o, d, leg.x(), leg.y(), p.leg_radius, 0.0, p.hip_height);
-    if (t && (!best || *t < *best)) best = t;
+  std::optional<double> best;
+  float hit_reflectivity = p.torso_reflectivity;
+  auto nearest = [&](std::optional<double> t, float part) {
+    if (t && (!best || *t < *best)) best = t, hit_reflectivity = part;
+  };
+  if (!p.legs) {
+    nearest(RayVerticalCylinder(o, d, p.x, p.y, p.radius, 0.0, p.height), p.torso_reflectivity);
+  } else {
+    for (const Eigen::Vector2d& leg : {p.left_leg, p.right_leg}) {
+      nearest(RayVerticalCylinder(o, d, leg.x(), leg.y(), p.leg_radius, 0.0, p.hip_height),
+              p.legs_reflectivity);
+    }
   }
+  if (p.legs && !p.body) {
+    nearest(RayVerticalCylinder(o, d, p.x, p.y, p.radius, p.hip_height, p.height),
+            p.torso_reflectivity);
+  }
+  if (p.body) {
+    nearest(RayVerticalEllipticCylinder(o, d, p.x, p.y, p.heading, p.torso_depth, p.radius,
+                                        p.hip_height, p.shoulder_height),
+            p.torso_reflectivity);
+    for (const Eigen::Vector2d& arm : {p.left_arm, p.right_arm}) {
+      nearest(RayVerticalCylinder(o, d, arm.x(), arm.y(), p.arm_radius, p.hand_height,
+                                  p.shoulder_height),
+              p.arms_reflectivity);
+    }
+    const double chin = 0.87 * p.height;
+    nearest(RayVerticalCylinder(o, d, p.x, p.y, 0.55 * p.head_radius, p.shoulder_height, chin),
+            p.head_reflectivity);
+    nearest(RayVerticalCylinder(o, d, p.x, p.y, p.head_radius, chin, p.height),
+            p.head_reflectivity);
+  }
+  if (best && reflectivity) *reflectivity = hit_reflectivity;
   return best;
 }
 

@@ -14,11 +14,18 @@ std::optional<double> RayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
 // A vertical cylinder of radius r around (cx, cy) between heights z0 and z1.
 std::optional<double> RayVerticalCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                                           double cx, double cy, double r, double z0, double z1);
+// A vertical cylinder of elliptical section around (cx, cy): semi-axes `along` the heading (rad)
+// and `across` it.
+std::optional<double> RayVerticalEllipticCylinder(const Eigen::Vector3d& o,
+                                                  const Eigen::Vector3d& d, double cx, double cy,
+                                                  double heading, double along, double across,
+                                                  double z0, double z1);
 // False if the ray's ground projection passes outside the vertical cylinder that holds all of
 // the person: then it cannot hit them (cheap; rays with the same horizontal direction share it).
 bool RayMayHitPerson(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const WorldPerson& p);
-// A person: one cylinder, or torso and two legs.
+// A person: one cylinder, torso and two legs, or a body (world.h). `reflectivity`, if given,
+// receives that of the part that was hit.
 std::optional<double> RayPerson(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                                const WorldPerson& p);
+                                const WorldPerson& p, float* reflectivity = nullptr);
 
 }  // namespace cleanmap::sim

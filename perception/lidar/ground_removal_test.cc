@@ -67,7 +67,8 @@ TEST(GroundRemovalTest, ThePassThroughOnTheFloorKeepsHalfOfIt) {
 TEST(GroundRemovalTest, WithoutFloorReturnsTheMountsPlaneIsUsed) {
   LidarCloud wall;  // a wall 3 m ahead, nothing below 0.5 m under the sensor
   for (int i = 0; i < 40; ++i) {
-    for (int j = 0; j < 40; ++j) wall.push_back({3.0f, -1.0f + 0.05f * float(i), -0.5f + 0.05f * float(j), 9});
+    for (int j = 0; j < 40; ++j)
+      wall.push_back({3.0f, -1.0f + 0.05f * float(i), -0.5f + 0.05f * float(j), 9});
   }
   const FloorPlane floor = EstimateFloor(wall, 0.8f, GroundConfig{});
   EXPECT_FALSE(floor.fitted);

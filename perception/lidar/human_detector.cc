@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <utility>
 
 #include "common/errors.h"
@@ -52,14 +53,52 @@ bool PassesVolumeFilter(const LidarCloud& cloud, const ClusterIndices& cluster, 
   return major >= c.min_width && major <= c.max_width && minor >= c.min_thickness;
 }
 
+namespace {
+
+// Too wide for a person, not too wide to be a person glued to something.
+bool WorthSplitting(const Box3& box, const VolumeFilterConfig& c) {
+  const Eigen::Vector3f size = box.size();
+  const float across = std::hypot(size.x(), size.y());
+  return across > c.max_width && across <= c.max_split_width;
+}
+
+// The pieces of `cluster` whose ground projections are apart by more than the tolerance.
+std::vector<ClusterIndices> SplitFromAbove(const LidarCloud& cloud, const ClusterIndices& cluster,
+                                           const HumanDetectorConfig& config) {
+  LidarCloud flat(cluster.size());
+  for (size_t k = 0; k < cluster.size(); ++k) {
+    const LidarPoint& p = cloud[static_cast<size_t>(cluster[k])];
+    flat[k] = {p.x, p.y, 0.0f, p.intensity};
+  }
+  ClusterIndices all(cluster.size());
+  std::iota(all.begin(), all.end(), 0);
+  std::vector<ClusterIndices> pieces =
+      EuclideanClusters(flat, all, config.volume.split_tolerance,
+                        config.clustering.min_cluster_points, config.clustering.max_cluster_points);
+  for (ClusterIndices& piece : pieces) {
+    for (int& k : piece) k = cluster[static_cast<size_t>(k)];
+  }
+  return pieces;
+}
+
+}  // namespace
+
 std::vector<ClusterIndices> VolumeFilteredClusters(const LidarCloud& cloud, float sensor_height,
                                                    const HumanDetectorConfig& config) {
   const ClusterIndices above = PointsAboveGround(cloud, sensor_height, config.clustering.z_min,
                                                  config.clustering.z_max, config.ground);
   std::vector<ClusterIndices> kept;
   for (ClusterIndices& cluster : ClusterInRings(cloud, above, config.clustering)) {
-    if (PassesVolumeFilter(cloud, cluster, BoundingBox(cloud, cluster), config.volume)) {
+    const Box3 box = BoundingBox(cloud, cluster);
+    if (PassesVolumeFilter(cloud, cluster, box, config.volume)) {
       kept.push_back(std::move(cluster));
+    } else if (config.volume.enabled && config.volume.split_tolerance > 0 &&
+               WorthSplitting(box, config.volume)) {
+      for (ClusterIndices& piece : SplitFromAbove(cloud, cluster, config)) {
+        if (PassesVolumeFilter(cloud, piece, BoundingBox(cloud, piece), config.volume)) {
+          kept.push_back(std::move(piece));
+        }
+      }
     }
   }
   return kept;

@@ -35,6 +35,15 @@ struct VolumeFilterConfig {
   float min_width = 0.2f, max_width = 1.0f;  // horizontal extents, metres (see VolumeFrame)
   float min_thickness = 0.05f;               // kClusterAxes only
   float min_height = 0.5f, max_height = 2.0f;
+  // A cluster too wide for a person is often one glued to a shelf, a wall or another person by
+  // the ring's tolerance, which grows with range (0.5 m at 12 m) for the sparse vertical beams.
+  // Seen from above, the pieces are apart: such a cluster is split again by its points' ground
+  // projection with this tolerance, and each piece is filtered on its own (0: never split).
+  // Only clusters up to max_split_width across (a person with a trolley, a group, a shelf end):
+  // the ring's tolerance also bridges the shadows people cast on walls and racks, and split
+  // again those would come apart into person-sized pieces of wall.
+  float split_tolerance = 0.1f;
+  float max_split_width = 3.0f;
 };
 
 struct HumanDetectorConfig {

@@ -19,7 +19,8 @@ testing::SceneConfig PeopleAllRound(float sensor_height, unsigned seed) {
   scene.seed = seed;
   scene.range_noise = 0.03f;
   scene.hall_half_x = scene.hall_half_y = 18.0f;
-  const float ranges[] = {2.2f, 5.0f, 3.5f, 8.0f, 6.5f, 11.0f, 12.5f, 14.0f, 9.5f, 4.2f, 7.3f, 10.2f};
+  const float ranges[] = {2.2f,  5.0f,  3.5f, 8.0f, 6.5f, 11.0f,
+                          12.5f, 14.0f, 9.5f, 4.2f, 7.3f, 10.2f};
   for (int k = 0; k < 24; ++k) {
     const float bearing = static_cast<float>(k) * static_cast<float>(M_PI) / 12.0f;
     const float range = ranges[k % 12];
@@ -100,8 +101,8 @@ TEST(HumanDetectorTest, PeopleOnRingBoundariesAreOneCandidate) {
   split.clustering.join_across_rings = false;
   auto pieces_per_person = [&](const HumanDetectorConfig& config) {
     std::vector<int> pieces(scene.people.size(), 0);
-    const ClusterIndices above = PointsAboveGround(cloud, scene.sensor_height, -0.8f, 2.0f,
-                                                   config.ground);
+    const ClusterIndices above =
+        PointsAboveGround(cloud, scene.sensor_height, -0.8f, 2.0f, config.ground);
     for (const ClusterIndices& c : ClusterInRings(cloud, above, config.clustering)) {
       const Eigen::Vector3f centre = Centroid(cloud, c);
       for (size_t k = 0; k < scene.people.size(); ++k) {

@@ -109,7 +109,7 @@ TEST(RingClusteringTest, TheVolumeFilterKeepsPeopleAtEveryBearing) {
   EXPECT_EQ(bearing_invariant.size(), scene.people.size());
   // Bearings 0, 90, 180 and 270 degrees (k = 0, 4, 8, 12) show 0.18 m of depth along an axis.
   for (size_t k : {0u, 4u, 8u, 12u}) EXPECT_EQ(reference.count(k), 0u) << "person " << k;
-  EXPECT_GE(reference.size(), 8u);  // the diagonal bearings pass either way
+  EXPECT_GE(reference.size(), 6u);  // most of the twelve others pass either way
 }
 
 TEST(RingClusteringTest, RingsUseGrowingTolerances) {

@@ -22,8 +22,9 @@ PieceEnd LastOf(const FinishedTrack& track, double window) {
   size_t from = pts.size() - 1;
   while (from > 0 && last.t - pts[from - 1].t <= window) --from;
   const double dt = last.t - pts[from].t;
-  const Eigen::Vector2d v = dt > 0.2 ? Eigen::Vector2d((PositionOf(last) - PositionOf(pts[from])) / dt)
-                                     : Eigen::Vector2d(last.vx, last.vy);
+  const Eigen::Vector2d v = dt > 0.2
+                                ? Eigen::Vector2d((PositionOf(last) - PositionOf(pts[from])) / dt)
+                                : Eigen::Vector2d(last.vx, last.vy);
   return {last.t, PositionOf(last), v};
 }
 

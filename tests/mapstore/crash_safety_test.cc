@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -40,11 +41,12 @@ maps::MissionData MakeMission(int index) {
   std::normal_distribution<double> step(0.0, 0.3);
   for (int p = 0; p < kPeople; ++p) {
     maps::Track track{"p" + std::to_string(p), {}};
-    double x = p * 0.5, y = 0;
+    double x = 5.0 + p * 0.25, y = 0;
     for (int k = 0; k < kSamples; ++k) {
       track.points.push_back({t0 + 0.4 * k, x, y});
-      x += step(rng);
-      y += step(rng);
+      // Inside the robot's 10 m footprint all the time, so every second of it counts.
+      x = std::clamp(x + step(rng), 5.0, 15.0);
+      y = std::clamp(y + step(rng), -5.0, 5.0);
     }
     data.tracks.push_back(std::move(track));
   }
