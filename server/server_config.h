@@ -28,7 +28,7 @@
 //                 "max_initiation_speed": 2.5, "detection_probability": 0.9,  // m/s, NNJPDA
 //                 "clutter_density": 0.05, "particles": 300,                  // per m^2, pf only
 //                 "reorder_window_s": 0.5, "max_live_missions": 64, "min_track_points": 5,
-//                 "stitching": true, "stitch_max_gap_s": 3, "stitch_radius_m": 0.5,
+//                 "stitching": true, "stitch_max_gap_s": 8, "stitch_radius_m": 0.5,
 //                 "stitch_radius_per_s": 0.5,  // pieces of one walk joined (track_stitching.h)
 //                 "detectors": [{"name": "lidar", "model": "cartesian", "noise_std": [0.1, 0.1],
 //                                "association": "nnjpda", "seq_size": 3, "seq_time": 1.0},

@@ -17,7 +17,9 @@ bool FitPlane(const LidarCloud& cloud, float range2, float band, int min_points,
   Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
   Eigen::Vector3d atz = Eigen::Vector3d::Zero();
   int used = 0;
-  for (const LidarPoint& p : cloud) {
+  // Every third return: a plane needs hundreds of points, a frame has tens of thousands.
+  for (size_t k = 0; k < cloud.size(); k += 3) {
+    const LidarPoint& p = cloud[k];
     const double predicted = abc.x() * p.x + abc.y() * p.y + abc.z();
     if (!(std::abs(p.z - predicted) <= band) || p.x * p.x + p.y * p.y > range2) continue;
     const Eigen::Vector3d row(p.x, p.y, 1.0);

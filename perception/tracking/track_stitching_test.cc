@@ -44,7 +44,7 @@ TEST(TrackStitchingTest, PeopleWalkingSideBySideKeepTheirOwnPieces) {
 
 TEST(TrackStitchingTest, LongGapsAndImpossibleWalksStayApart) {
   const std::vector<FinishedTrack> too_long = {Piece(1, 0.0, 4.0, 0, 0, 1.0, 0),
-                                               Piece(2, 8.0, 12.0, 0, 0, 1.0, 0)};
+                                               Piece(2, 13.0, 16.0, 0, 0, 1.0, 0)};
   EXPECT_EQ(StitchTracks(too_long, StitchingConfig{}).size(), 2u);
   // 0.5 s later, 3 m to the side of where the first was heading.
   const std::vector<FinishedTrack> elsewhere = {Piece(1, 0.0, 4.0, 0, 0, 1.0, 0),

@@ -10,13 +10,16 @@
 // filters and two associations, so 0.7 fails only on a real regression.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "missionlog/mission_files.h"
 #include "perception/tracking/clear_mot.h"
+#include "perception/tracking/identity_score.h"
 #include "perception/tracking/people_tracker.h"
+#include "perception/tracking/track_stitching.h"
 #include "server/cli.h"
 #include "tests/testing/simulated_detections.h"
 #include "tests/testing/temp_dir.h"
@@ -45,6 +48,33 @@ perception::ClearMot TrackAndScore(const testing::SimulatedSequence& seq,
   return perception::ScoreClearMot(seq.truth, hypotheses, 0.5);
 }
 
+// The trajectories as the map keeps them: every track's whole history once the sequence is over
+// (its confirming detections too), pieces stitched, each read at the annotation's frames and
+// interpolated across the frames it coasted through.
+perception::MotFrames StoredTrajectories(const testing::SimulatedSequence& seq) {
+  perception::TrackerConfig config;
+  config.detectors[0].noise_std = {0.05, 0.05};
+  config.detectors[0].seq_size = 2;
+  config.detectors[0].seq_time = 1.0;
+  config.detectors[0].association = perception::Association::kNnJpda;
+  perception::PeopleTracker tracker(config);
+  for (const auto& [t, z] : seq.detections) tracker.Process("default", t, z);
+  perception::MotFrames hypotheses;
+  for (const auto& track :
+       perception::StitchTracks(tracker.TakeFinished(true), perception::StitchingConfig{})) {
+    const auto& p = track.points;
+    for (const auto& [t, objects] : seq.truth) {
+      const auto b =
+          std::lower_bound(p.begin(), p.end(), t, [](const auto& q, double v) { return q.t < v; });
+      if (b == p.end() || (b->t > t && (b == p.begin() || b->t - (b - 1)->t > 2.0))) continue;
+      const auto a = b->t > t ? b - 1 : b;
+      const double f = b->t > a->t ? (t - a->t) / (b->t - a->t) : 0.0;
+      hypotheses[t].push_back({track.id, a->x + f * (b->x - a->x), a->y + f * (b->y - a->y)});
+    }
+  }
+  return hypotheses;
+}
+
 struct Sequence {
   const char* name;
   const char* obsmat;
@@ -71,6 +101,22 @@ TEST_P(TrackingMotaTest, RealTrajectoriesAreTrackedWell) {
       EXPECT_LT(score.motp(), 0.1);
     }
   }
+}
+
+// The map's trajectories keep people whole: on zara01 MOTA 0.947 and IDF1 0.909 (live output
+// above: 0.81-0.82 MOTA), on ETH 0.923 and 0.882. Without stitching IDF1 is 0.869 and 0.850;
+// stitching up to 8 s without the ambiguity test joins people in groups (zara01 IDF1 0.796).
+TEST_P(TrackingMotaTest, StoredTrajectoriesKeepPeopleWhole) {
+  const auto tracks = missionlog::ReadObsmat(GetParam().obsmat, 0.0, GetParam().seconds_per_frame);
+  const auto seq = testing::SimulateDetections(tracks, testing::DetectionNoise{});
+  const perception::MotFrames stored = StoredTrajectories(seq);
+  const auto mot = perception::ScoreClearMot(seq.truth, stored, 0.5);
+  const auto identity = perception::ScoreIdentities(seq.truth, stored, 0.5);
+  RecordProperty(std::string(GetParam().name) + "_stored_mota", std::to_string(mot.mota()));
+  RecordProperty(std::string(GetParam().name) + "_stored_idf1", std::to_string(identity.idf1()));
+  EXPECT_GE(mot.mota(), 0.9) << "switches " << mot.identity_switches << " misses " << mot.misses
+                             << " fp " << mot.false_positives;
+  EXPECT_GE(identity.idf1(), 0.8);
 }
 
 void PrintTo(const Sequence& s, std::ostream* os) { *os << s.name; }

@@ -103,22 +103,20 @@ TEST_F(SimReplayTest, ReplayedHumanLayersFollowTheTruth) {
   const double truth_total = score["visible_person_seconds"];
   const double cosine = score["block_cosine"], precision = score["block_precision"];
   std::cout << "people " << score.dump() << "\n";
-  // What the pipeline stores is where people truly were (few phantom person-seconds), but it
-  // recovers only part of what was visible: the shipped FLOBOT model was trained on real people
-  // and the simulator draws cylinders, the leg detector finds about half of the people in the
-  // laser's sight per scan, and a track starts only after seq_size detections. Measured on this
-  // scene with lidar and legs: about 35-40 % of the visible person-seconds, about 80 % of them
-  // in the right place (lidar alone: 22 % and 83 %).
-  EXPECT_GT(precision, 0.75);
-  EXPECT_GT(replayed_total, 0.25 * truth_total);
+  // What the pipeline stores is where people truly were, and more of it than before issue 17
+  // (lidar at 0.8 m with the floor fitted, bodies the shipped model recognises, clusters split
+  // from shelves and trolleys, pieces of a walk stitched, person-seconds only inside the
+  // footprint). Measured on this scene: 57 % of the visible person-seconds, 93 % of them in the
+  // right blocks, cosine 0.73, MOTA 0.23, IDF1 0.40, 1.9 tracks per person (before: 39 %, 79 %,
+  // 0.53, 0.13, 0.25, 2.1). Occlusion by other people, trolleys and shelves beside people keep
+  // the rest out of reach; the guards sit a little under the measurement.
+  EXPECT_GT(precision, 0.88);
+  EXPECT_GT(replayed_total, 0.45 * truth_total);
   EXPECT_LT(replayed_total, 1.3 * truth_total);
-  EXPECT_GT(cosine, 0.45);
-  // Frame by frame the same gap shows as misses (MOTA 0.13, IDF1 0.25 here), and people are cut
-  // into about two tracks each; issue 17 is about raising these, this only guards against losing
-  // more.
-  EXPECT_GT(score["idf1"].get<double>(), 0.15);
-  EXPECT_GT(score["mota"].get<double>(), 0.05);
-  EXPECT_LT(score["tracks_per_person"].get<double>(), 3.0);
+  EXPECT_GT(cosine, 0.63);
+  EXPECT_GT(score["idf1"].get<double>(), 0.32);
+  EXPECT_GT(score["mota"].get<double>(), 0.15);
+  EXPECT_LT(score["tracks_per_person"].get<double>(), 2.4);
   EXPECT_LT(score["motp_m"].get<double>(), 0.25);
 }
 
