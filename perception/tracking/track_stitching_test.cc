@@ -62,6 +62,18 @@ TEST(TrackStitchingTest, LongGapsAndImpossibleWalksStayApart) {
   EXPECT_EQ(StitchTracks(joinable, StitchingConfig{}).size(), 1u);
 }
 
+TEST(TrackStitchingTest, AmbiguousContinuationsAreNotGuessed) {
+  // One walker hidden for a second, and two pieces start where they would be, 0.4 m apart: either
+  // could be them (two people walking together), so neither is joined.
+  const std::vector<FinishedTrack> pieces = {Piece(1, 0.0, 5.0, 0, 0, 1.0, 0),
+                                             Piece(2, 6.0, 9.0, 0, 0.2, 1.0, 0),
+                                             Piece(3, 6.0, 9.0, 0, -0.2, 1.0, 0)};
+  EXPECT_EQ(StitchTracks(pieces, StitchingConfig{}).size(), 3u);
+  StitchingConfig greedy;
+  greedy.ambiguity_ratio = 1.0;  // without the test the nearer one is taken
+  EXPECT_EQ(StitchTracks(pieces, greedy).size(), 2u);
+}
+
 TEST(TrackStitchingTest, APersonWhoStopsBehindAShelfIsStillJoined) {
   // Walks at 1.4 m/s, is hidden 2.5 s during which they stop, and stands: extrapolation is capped
   // and the radius grows with the gap.
