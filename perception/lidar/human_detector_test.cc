@@ -57,6 +57,7 @@ HumanDetectorConfig Reference() {
   config.ground.model = GroundModel::kPassThrough;
   config.clustering.join_across_rings = false;
   config.volume.frame = VolumeFrame::kSensorAxes;
+  config.volume.split_tolerance = 0.0f;
   return config;
 }
 
