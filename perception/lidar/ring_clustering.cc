@@ -31,6 +31,11 @@ class UnionFind {
   std::vector<uint32_t> parent_;
 };
 
+bool SizeOutside(const ClusterIndices& c, int min_points, int max_points) {
+  const int size = static_cast<int>(c.size());
+  return size < min_points || size > max_points;
+}
+
 // 21 bits per axis: +-1M cells, i.e. +-100 km at 0.1 m, far beyond any lidar's range.
 constexpr int64_t kBias = 1 << 20;
 uint64_t CellKey(int64_t i, int64_t j, int64_t k) {
@@ -159,19 +164,12 @@ std::vector<ClusterIndices> EuclideanClusters(const LidarCloud& cloud,
     }
     clusters[static_cast<size_t>(component[root])].push_back(indices[a]);
   }
-  std::erase_if(clusters, [&](const ClusterIndices& c) {
-    const int size = static_cast<int>(c.size());
-    return size < min_points || size > max_points;
-  });
+  std::erase_if(clusters,
+                [&](const ClusterIndices& c) { return SizeOutside(c, min_points, max_points); });
   return clusters;
 }
 
 namespace {
-
-bool SizeOutside(const ClusterIndices& c, int min_points, int max_points) {
-  const int size = static_cast<int>(c.size());
-  return size < min_points || size > max_points;
-}
 
 float SquaredRange(const LidarPoint& p) { return p.x * p.x + p.y * p.y + p.z * p.z; }
 
