@@ -406,7 +406,9 @@ paths:
         "200":
           description: >-
             candidates with start, end, slots, expected_people, expected_person_seconds,
-            observed_fraction, observed_seconds_per_cell, assumed_seconds, has_data, confidence
+            observed_fraction, observed_seconds_per_cell, assumed_seconds (no observation of that
+            slot), pooled_seconds (of those, figured from the same hour on other days), has_data,
+            confidence
         "400": {$ref: "#/components/responses/Problem"}
         "404": {$ref: "#/components/responses/Problem"}
   /api/v1/sites/{site}/where-to-clean:

@@ -88,6 +88,7 @@ ApiResponse WhenToCleanRoute(ApiContext& context, const ApiRequest& r) {
                           {"observed_fraction", w.observed_fraction},
                           {"observed_seconds_per_cell", w.observed_seconds_per_cell},
                           {"assumed_seconds", w.assumed_seconds},
+                          {"pooled_seconds", w.pooled_seconds},
                           {"has_data", w.has_data},
                           {"confidence", w.confidence},
                           {"model", ToString(w.model)}});

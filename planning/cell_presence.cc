@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <set>
 
 namespace cleanmap::planning {
 namespace {
@@ -11,6 +12,56 @@ constexpr double kWeekSeconds = 7 * 86400.0;
 }  // namespace
 
 double SlotCentreOfWeek(int slot, int slot_minutes) { return (slot + 0.5) * slot_minutes * 60.0; }
+
+bool EveryWeekdayObserved(const std::map<int, maps::TiledLayer>& observed, int slot_minutes) {
+  const int per_day = PooledSlotMean(slot_minutes).slots_per_day();
+  std::set<int> days;
+  for (const auto& [slot, layer] : observed) {
+    if (!layer.tiles().empty()) days.insert(slot / per_day);
+  }
+  return days.size() >= 7;
+}
+
+PooledCellHistogram::PooledCellHistogram(const std::map<int, maps::TiledLayer>& person_seconds,
+                                         const std::map<int, maps::TiledLayer>& observed, int slot,
+                                         int slot_minutes) {
+  const PooledSlotMean shape(slot_minutes);
+  const int per_day = shape.slots_per_day();
+  const bool weekend = PooledSlotMean::Weekend(slot, per_day);
+  for (int day = 0; day < 7; ++day) {
+    const int other = day * per_day + shape.SlotOfDay(slot);
+    const auto obs = observed.find(other);
+    if (obs == observed.end()) continue;
+    const auto ps = person_seconds.find(other);
+    std::vector<Pool*> pools{&any_day_};
+    if (PooledSlotMean::Weekend(other, per_day) == weekend) pools.push_back(&same_kind_);
+    if (other == slot) pools.push_back(&slot_);
+    for (Pool* pool : pools) {
+      pool->observed.Add(obs->second);
+      if (ps != person_seconds.end()) pool->person_seconds.Add(ps->second);
+    }
+  }
+}
+
+PooledCellHistogram::Estimate PooledCellHistogram::At(geometry::TileIndex t, int offset,
+                                                      double cell_mean,
+                                                      double prior_seconds) const {
+  const auto o = static_cast<size_t>(offset);
+  // From the widest pool in: each drawn towards the one around it.
+  Estimate e{cell_mean, 0.0, SlotPool::kAll};
+  for (const Pool* pool : {&any_day_, &same_kind_, &slot_}) {
+    const maps::Tile* obs = pool->observed.FindTile(t);
+    if (obs == nullptr || !((*obs)[o] > 0)) continue;
+    const maps::Tile* ps = pool->person_seconds.FindTile(t);
+    const double person_seconds = ps == nullptr ? 0.0 : (*ps)[o];
+    e.value = (person_seconds + prior_seconds * e.value) / ((*obs)[o] + prior_seconds);
+    e.watched_seconds = (*obs)[o];
+    e.pool = pool == &slot_      ? SlotPool::kSlot
+             : pool == &any_day_ ? SlotPool::kAnyDay
+                                 : SlotPool::kSameKindOfDay;
+  }
+  return e;
+}
 
 CellSpectrumTile::CellSpectrumTile(const CellPresenceConfig& config) : config_(config) {
   config_.harmonics = std::clamp(config_.harmonics, 0, 1000);
@@ -91,7 +142,12 @@ void CellSpectrumTile::PredictOrders(const float* cell, double tow, double ps, d
     gamma[k] = (value - mean * sampling) / weight;  // the mean's leakage removed
     ranked[k] = {std::norm(gamma[k]), k};
   }
-  const size_t n = std::min(orders - 1, k_count);
+  // Harmonics that are not candidates go to the back, and are never taken.
+  const auto step = static_cast<size_t>(std::max(1, config_.harmonic_step));
+  for (size_t k = 0; k < k_count; ++k) {
+    if ((k + 1) % step != 0) ranked[k].first = -1.0;
+  }
+  const size_t n = std::min(orders - 1, k_count / step);
   std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(n), ranked.end(),
                     [](const auto& a, const auto& b) { return a.first > b.first; });
   double p = mean;
@@ -162,6 +218,8 @@ std::map<geometry::TileIndex, CellSpectrumTile> BuildCellSpectra(
     const std::map<int, maps::TiledLayer>& observed, int slot_minutes,
     const CellPresenceConfig& config) {
   static const maps::Tile kZero{};
+  CellPresenceConfig used = config;
+  if (!EveryWeekdayObserved(observed, slot_minutes)) used.harmonic_step = 7;
   std::map<geometry::TileIndex, CellSpectrumTile> spectra;
   auto each_slot_tile = [&](auto&& f) {
     for (const auto& [slot, obs_layer] : observed) {
@@ -175,7 +233,7 @@ std::map<geometry::TileIndex, CellSpectrumTile> BuildCellSpectra(
   };
   each_slot_tile(
       [&](double tow, geometry::TileIndex t, const maps::Tile& ps, const maps::Tile& obs) {
-        spectra.try_emplace(t, config).first->second.Add(tow, ps, obs);
+        spectra.try_emplace(t, used).first->second.Add(tow, ps, obs);
       });
   each_slot_tile([&](double tow, geometry::TileIndex t, const maps::Tile& ps,
                      const maps::Tile& obs) { spectra.at(t).ScoreLeftOut(tow, ps, obs); });

@@ -1,7 +1,9 @@
 // Per-cell presence models: the slot histogram and a FreMEn spectrum (fremen.h) for every cell.
 //
 // The histogram of a cell is its slot aggregates (person-seconds / observed seconds per slot of
-// the week), which the map store keeps up to date mission by mission. The spectrum of a cell is
+// the week), which the map store keeps up to date mission by mission, shared across days: a
+// slot's mean is drawn towards the same time of day on other days, and a slot never watched
+// takes theirs (PooledCellHistogram). The spectrum of a cell is
 // the running FreMEn sums over harmonics of the week of the same observations, each placed at the
 // centre of its slot in local time of the week (seconds since Monday 00:00 on the site's clocks,
 // like the slots: routines follow the clock). Sums that depend on the slot only are a fixed linear
@@ -12,8 +14,8 @@
 //
 // Each cell's order (number of components) is chosen by leave-one-slot-out evaluation: every slot
 // the cell was observed in is predicted from the sums without it, and the order with the least
-// weighted squared error wins. The histogram answers where its slot was watched for at least
-// `min_histogram_seconds`, FreMEn elsewhere.
+// weighted squared error wins. The best model (CellPresenceModel::kBest) is the histogram where
+// the cell was watched at that time of day on some day, FreMEn elsewhere.
 //
 // Values are people per cell (mean occupancy while observed). Tiles follow grid_geometry.h.
 #pragma once
@@ -28,6 +30,7 @@
 #include "maps/layers.h"
 #include "maps/tiled_layer.h"
 #include "planning/fremen.h"
+#include "planning/slot_pools.h"
 
 namespace cleanmap::planning {
 
@@ -36,11 +39,16 @@ struct CellPresenceConfig {
   // peak, and hourly slots resolve it (Nyquist 2 h).
   int harmonics = 28;
   int max_order = 3;  // components per cell at most
-  // Below this much observation of a cell in a slot its histogram value rests on a glimpse or
-  // two: a 0.2 m cell holds a person ~0.3 % of the time, one passer-by per hour of looking. On
-  // simulated weeks the cells' FreMEn predicted held-out days better than slot means watched for
-  // 40 min (tests/planning/presence_models_test.cc).
-  double min_histogram_seconds = 3600.0;
+  // How strongly a cell's slot mean is drawn towards the same time on other days, and those
+  // towards the cell's mean (PooledCellHistogram), in seconds of looking. A 0.2 m cell holds a
+  // person ~0.3 % of the time, one passer-by per hour of looking: below an hour a slot mean is
+  // mostly noise. On simulated weeks (tests/planning/presence_models_test.cc) this pooled
+  // histogram predicted held-out days better per cell than the plain slot means, FreMEn and the
+  // static mean.
+  double histogram_prior_seconds = 3600.0;
+  // Only every harmonic_step-th harmonic is a candidate; 7 leaves a day and its fractions.
+  // BuildCellSpectra uses 7 while some day of the week was never observed (as FitFremen does).
+  int harmonic_step = 1;
 };
 
 // The FreMEn sums of the cells of one tile, in float32 (a site has many cells; the sums need
@@ -92,6 +100,35 @@ std::map<geometry::TileIndex, CellSpectrumTile> BuildCellSpectra(
 
 // Local seconds of the week at the centre of `slot` of length slot_minutes.
 double SlotCentreOfWeek(int slot, int slot_minutes);
+
+// True if every day of the week has a slot with observations.
+bool EveryWeekdayObserved(const std::map<int, maps::TiledLayer>& observed, int slot_minutes);
+
+// A cell's slot histogram that shares structure across days (slot_pools.h). A 0.2 m cell holds
+// a person a fraction of a percent of the time, so a slot mean from an hour of looking is a
+// passer-by or two: each level is drawn towards the wider one around it, as if it had been
+// watched `prior_seconds` more showing the wider level's mean. The levels, widest first: the
+// cell's mean over everything, the same time of day on any day, on the days of the same kind
+// (Monday-Friday or the weekend), the slot itself. A slot never watched gets the narrowest pool
+// that was.
+class PooledCellHistogram {
+ public:
+  PooledCellHistogram(const std::map<int, maps::TiledLayer>& person_seconds,
+                      const std::map<int, maps::TiledLayer>& observed, int slot, int slot_minutes);
+  // The cell's estimate for the slot; `cell_mean` is the widest level.
+  struct Estimate {
+    double value = 0.0;
+    double watched_seconds = 0.0;    // of the narrowest level that was watched
+    SlotPool pool = SlotPool::kAll;  // that level
+  };
+  Estimate At(geometry::TileIndex t, int offset, double cell_mean, double prior_seconds) const;
+
+ private:
+  struct Pool {
+    maps::TiledLayer person_seconds, observed;
+  };
+  Pool slot_, same_kind_, any_day_;
+};
 
 // How well the cell models predict held-out missions (`cleanmap eval-presence`), weighted by
 // observed seconds; cells never observed in training are counted, not scored.

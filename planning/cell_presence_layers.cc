@@ -78,47 +78,48 @@ maps::TiledLayer CellPresenceLayers::Predict(const std::string& site_id, double 
   if (!mapstore::ValidInstant(at)) throw InvalidInput("the instant must be in 1970-9999");
   const maps::SlotScheme slots(site.timezone, site.slot_minutes);
   const int slot = slots.SlotAt(at);
-  const maps::TiledLayer person_seconds =
-      store_.ReadSlotLayer(site.id, maps::StoredLayer::kPersonSeconds, slot);
-  const maps::TiledLayer observed =
-      store_.ReadSlotLayer(site.id, maps::StoredLayer::kObservedSeconds, slot);
-  maps::TiledLayer out(std::numeric_limits<double>::quiet_NaN());
-  auto histogram_at = [&](geometry::TileIndex t, size_t o) {
-    const maps::Tile* obs = observed.FindTile(t);
-    if (obs == nullptr || !((*obs)[o] > 0)) return std::numeric_limits<double>::quiet_NaN();
-    return TileOr(&person_seconds, t)[o] / (*obs)[o];
-  };
-  if (model == maps::CellPresenceModel::kHistogram) {
-    for (const auto& [t, tile] : observed.tiles()) {
-      maps::Tile& cells = out.MutableTile(t);
-      for (size_t o = 0; o < geometry::kCellsPerTile; ++o) cells[o] = histogram_at(t, o);
-    }
-    return out;
+  // The slot layers of the same time of day on every day: the histogram's pools.
+  std::map<int, maps::TiledLayer> person_seconds, observed;
+  const PooledSlotMean shape(site.slot_minutes);
+  for (int day = 0; day < 7; ++day) {
+    const int same_time = day * shape.slots_per_day() + shape.SlotOfDay(slot);
+    person_seconds[same_time] =
+        store_.ReadSlotLayer(site.id, maps::StoredLayer::kPersonSeconds, same_time);
+    observed[same_time] =
+        store_.ReadSlotLayer(site.id, maps::StoredLayer::kObservedSeconds, same_time);
   }
+  const PooledCellHistogram histogram(person_seconds, observed, slot, site.slot_minutes);
   const double tow = slots.LocalSecondsOfWeek(at);
   const CellPresenceConfig config;
   const auto spectra = SpectraOf(site.id);
+  maps::TiledLayer out(std::numeric_limits<double>::quiet_NaN());
   for (const auto& [t, spectrum] : *spectra) {
     maps::Tile& cells = out.MutableTile(t);
-    const maps::Tile& watched = TileOr(&observed, t);
     for (int offset = 0; offset < geometry::kCellsPerTile; ++offset) {
-      const auto predicted = spectrum.Predict(offset, tow);
-      if (!predicted) continue;
+      if (!spectrum.Observed(offset)) continue;
       const auto o = static_cast<size_t>(offset);
-      const bool fremen =
-          model == maps::CellPresenceModel::kFremen || watched[o] < config.min_histogram_seconds;
-      cells[o] = fremen ? *predicted : histogram_at(t, o);
+      const auto h = histogram.At(t, offset, spectrum.Mean(offset), config.histogram_prior_seconds);
+      const bool watched_then = h.pool != SlotPool::kAll;
+      if (model == maps::CellPresenceModel::kHistogram) {
+        if (watched_then) cells[o] = h.value;
+      } else if (model == maps::CellPresenceModel::kBest && watched_then) {
+        cells[o] = h.value;
+      } else {
+        cells[o] = *spectrum.Predict(offset, tow);
+      }
     }
   }
   return out;
 }
 
 CellPresenceEvaluation CellPresenceLayers::Evaluate(const std::string& site_id, double holdout_from,
+                                                    double holdout_to,
                                                     const CellPresenceConfig& config) {
   const maps::Site site = store_.GetSite(site_id);
-  std::map<std::string, bool> held_out;  // mission id -> started from holdout_from on
+  std::map<std::string, bool> held_out;  // mission id -> started in the held-out period
   for (const maps::Mission& m : store_.ListMissions(site_id)) {
-    if (m.start_t) held_out[m.id] = *m.start_t >= holdout_from;
+    if (!m.start_t || *m.start_t >= holdout_to) continue;  // neither trained on nor scored
+    held_out[m.id] = *m.start_t >= holdout_from;
   }
   const auto person_seconds = store_.ReadMissionSlotLayers(
       site_id, maps::StoredLayer::kPersonSeconds, kAllTilesMin, kAllTilesMax);
@@ -144,20 +145,17 @@ CellPresenceEvaluation CellPresenceLayers::Evaluate(const std::string& site_id, 
   ErrorSums static_mean, hist, fremen, best;
   size_t fremen_chosen = 0;
   double order_sum = 0.0;
+  std::map<int, PooledCellHistogram> histograms;  // per held-out slot
   for (const auto& [key, layer] : observed) {
     const auto when = held_out.find(key.first);
     if (when == held_out.end() || !when->second) continue;
     const int slot = key.second;
     const double tow = SlotCentreOfWeek(slot, site.slot_minutes);
-    const auto slot_ps = train_ps.find(slot);
-    const auto slot_obs = train_obs.find(slot);
+    const PooledCellHistogram& histogram =
+        histograms.try_emplace(slot, train_ps, train_obs, slot, site.slot_minutes).first->second;
     for (const auto& [t, obs_tile] : layer.tiles()) {
       const maps::Tile& ps_tile = TileOr(person_seconds_of(key), t);
       const auto cells = spectra.find(t);
-      const maps::Tile& train_ps_tile =
-          TileOr(slot_ps == train_ps.end() ? nullptr : &slot_ps->second, t);
-      const maps::Tile& train_obs_tile =
-          TileOr(slot_obs == train_obs.end() ? nullptr : &slot_obs->second, t);
       for (int offset = 0; offset < geometry::kCellsPerTile; ++offset) {
         const auto o = static_cast<size_t>(offset);
         const double w = obs_tile[o];
@@ -169,14 +167,14 @@ CellPresenceEvaluation CellPresenceLayers::Evaluate(const std::string& site_id, 
         const CellSpectrumTile& cell = cells->second;
         const double actual = ps_tile[o] / w;
         const double mean = cell.Mean(offset);
-        // The plain histogram: the slot's mean, or the cell's mean where the slot was never seen.
-        const double h = train_obs_tile[o] > 0 ? train_ps_tile[o] / train_obs_tile[o] : mean;
+        // The histogram: the slot's mean, or the same time on other days, or the cell's mean.
+        const auto h = histogram.At(t, offset, mean, config.histogram_prior_seconds);
         const double f = *cell.Predict(offset, tow);
-        const bool use_fremen = train_obs_tile[o] < config.min_histogram_seconds;
+        const bool use_fremen = h.pool == SlotPool::kAll;
         static_mean.Add(mean, actual, w);
-        hist.Add(h, actual, w);
+        hist.Add(h.value, actual, w);
         fremen.Add(f, actual, w);
-        best.Add(use_fremen ? f : h, actual, w);
+        best.Add(use_fremen ? f : h.value, actual, w);
         if (use_fremen) ++fremen_chosen;
         order_sum += cell.BestOrder(offset);
         ++result.scored_cells;

@@ -4,6 +4,7 @@
 // built spectra milliseconds. Thread-safe.
 #pragma once
 
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -24,9 +25,10 @@ class CellPresenceLayers {
       const std::string& site_id, const CellPresenceConfig& config = {});
   // People per cell at `at` by `model` (histogram, FreMEn or the best of the two per cell).
   maps::TiledLayer Predict(const std::string& site_id, double at, maps::CellPresenceModel model);
-  // How the models do on the missions that started from `holdout_from` on when trained on those
-  // before.
+  // How the models do on the missions that started in [holdout_from, holdout_to) when trained on
+  // those before.
   CellPresenceEvaluation Evaluate(const std::string& site_id, double holdout_from,
+                                  double holdout_to = std::numeric_limits<double>::infinity(),
                                   const CellPresenceConfig& config = {});
   // Any layer query: a slot or a mission from the store, an instant predicted.
   maps::TiledLayer Query(const std::string& site_id, maps::LayerName layer,

@@ -51,33 +51,45 @@ TEST(CellPresenceLayersTest, CellPresenceIsPredictedForAnInstantFromTheSlotLayer
       (mon_ps.Get(walked) + tue_ps.Get(walked)) / (mon_obs.Get(walked) + tue_obs.Get(walked)),
       1e-6);
 
-  // A slot never observed: the histogram does not know, the cells' FreMEn does.
+  // Wednesday 10:30 was never watched, Monday 10:00 was: the histogram takes Monday's hour (same
+  // kind of day, then any day, each drawn towards the wider level: here the same look twice).
+  const double k = CellPresenceConfig{}.histogram_prior_seconds;
+  const double cell_mean = spectra.at(tile).Mean(offset);
+  auto drawn = [&](double towards) {
+    return (mon_ps.Get(walked) + k * towards) / (mon_obs.Get(walked) + k);
+  };
   const double wednesday = ParseRfc3339("2026-12-09T09:30:00Z").value();  // 10:30 in Rome
-  EXPECT_EQ(layers
-                .Query("mall", maps::LayerName::kPresence,
-                       mapstore::LayerSelector::At(wednesday, maps::CellPresenceModel::kHistogram))
-                .SumKnown(),
-            0.0);
-  mapstore::LayerSelector at =
-      mapstore::LayerSelector::At(wednesday, maps::CellPresenceModel::kFremen);
-  const maps::TiledLayer predicted = layers.Query("mall", maps::LayerName::kPresence, at);
+  auto query = [&](double t, maps::CellPresenceModel model) {
+    return layers.Query("mall", maps::LayerName::kPresence, mapstore::LayerSelector::At(t, model));
+  };
+  const maps::TiledLayer wednesday_histogram =
+      query(wednesday, maps::CellPresenceModel::kHistogram);
+  EXPECT_NEAR(wednesday_histogram.Get(walked), drawn(drawn(cell_mean)), 1e-9);
+  EXPECT_NEAR(query(wednesday, maps::CellPresenceModel::kBest).SumKnown(),
+              wednesday_histogram.SumKnown(), 1e-9);
+  // 15:00 was watched on no day: the histogram does not know, the cells' FreMEn does, and the
+  // best model is FreMEn.
+  const double afternoon = ParseRfc3339("2026-12-09T14:00:00Z").value();
+  EXPECT_EQ(query(afternoon, maps::CellPresenceModel::kHistogram).SumKnown(), 0.0);
+  const maps::TiledLayer predicted = query(afternoon, maps::CellPresenceModel::kFremen);
   EXPECT_GT(predicted.Get(walked), 0.0);
   EXPECT_TRUE(std::isnan(predicted.Get({100, 100})));
-  at = mapstore::LayerSelector::At(
-      wednesday);  // best: nothing watched on Wednesdays, FreMEn everywhere
-  EXPECT_NEAR(layers.Query("mall", maps::LayerName::kPresence, at).SumKnown(), predicted.SumKnown(),
+  EXPECT_NEAR(query(afternoon, maps::CellPresenceModel::kBest).SumKnown(), predicted.SumKnown(),
               1e-9);
-  // Monday 10:00 watched for ten minutes: a glimpse, FreMEn answers; after an hour of looking
-  // the slot's own mean does.
-  at = mapstore::LayerSelector::At(ParseRfc3339("2026-12-14T09:15:00Z").value());
-  EXPECT_NEAR(layers.Query("mall", maps::LayerName::kPresence, at).Get(walked),
-              *layers.BuildCellSpectra("mall").at(tile).Predict(offset, 10.25 * 3600), 1e-9);
-  for (int k = 3; k <= 8; ++k)
-    store->ImportMission(testing::CorridorMission("m" + std::to_string(k)));
-  ASSERT_GE(store->ReadSlotLayer("mall", maps::StoredLayer::kObservedSeconds, mon10_).Get(walked),
-            CellPresenceConfig{}.min_histogram_seconds);
-  EXPECT_NEAR(layers.Query("mall", maps::LayerName::kPresence, at).Get(walked),
-              mon_ps.Get(walked) / mon_obs.Get(walked), 1e-9);
+  // Monday 10:00 itself: its own look, drawn towards the pools. After many looks the slot's own
+  // mean dominates.
+  const double monday = ParseRfc3339("2026-12-14T09:15:00Z").value();
+  EXPECT_NEAR(query(monday, maps::CellPresenceModel::kBest).Get(walked),
+              drawn(drawn(drawn(cell_mean))), 1e-9);
+  for (int m = 3; m <= 24; ++m)
+    store->ImportMission(testing::CorridorMission("m" + std::to_string(m)));
+  const double watched =
+      store->ReadSlotLayer("mall", maps::StoredLayer::kObservedSeconds, mon10_).Get(walked);
+  ASSERT_GE(watched, 3 * k);
+  EXPECT_NEAR(query(monday, maps::CellPresenceModel::kBest).Get(walked),
+              mon_ps.Get(walked) / mon_obs.Get(walked),
+              0.25 * mon_ps.Get(walked) / mon_obs.Get(walked));
+  mapstore::LayerSelector at = mapstore::LayerSelector::At(monday);
   EXPECT_THROW(layers.Query("mall", maps::LayerName::kDirt, at), InvalidInput);
 }
 

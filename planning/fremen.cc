@@ -18,14 +18,15 @@ std::complex<double> FremenRotor(double t, double period, int k) {
 std::vector<FremenComponent> StrongestComponents(
     double base_period_s, double weight, double mean,
     std::span<const std::complex<double>> value_spectrum,
-    std::span<const std::complex<double>> sampling_spectrum, int order) {
+    std::span<const std::complex<double>> sampling_spectrum, int order, int harmonic_step) {
   std::vector<FremenComponent> out;
   if (order <= 0 || !(weight > 0)) return out;
   // Ranked by squared amplitude; amplitude and phase only for the chosen (a heatmap ranks the
   // harmonics of every cell).
   std::vector<std::pair<double, size_t>> all;
   std::vector<std::complex<double>> gammas(value_spectrum.size());
-  for (size_t k = 1; k <= value_spectrum.size(); ++k) {
+  const auto step = static_cast<size_t>(std::max(1, harmonic_step));
+  for (size_t k = step; k <= value_spectrum.size(); k += step) {
     // The mean's own leakage through the sampling pattern is removed: a robot that only comes at
     // 9:00 sees a "daily rhythm" in any constant.
     gammas[k - 1] = (value_spectrum[k - 1] - mean * sampling_spectrum[k - 1]) / weight;
@@ -88,7 +89,7 @@ void FremenModel::SetOrder(int order) {
 void FremenModel::Refresh() {
   mean_ = weight_ > 0 ? weighted_sum_ / weight_ : 0.0;
   components_ = StrongestComponents(config_.base_period_s, weight_, mean_, value_spectrum_,
-                                    sampling_spectrum_, order_);
+                                    sampling_spectrum_, order_, config_.harmonic_step);
 }
 
 void FremenModel::FitLeastSquares(const std::vector<PresenceSample>& samples, int order) {
@@ -121,11 +122,12 @@ void FremenModel::FitLeastSquares(const std::vector<PresenceSample>& samples, in
     }
     return x;
   };
+  const int stride = std::max(1, config_.harmonic_step);
   for (int step = 0; step < order; ++step) {
     const Eigen::VectorXd residual = y - design(chosen) * beta;
     int best_k = 0;
     double best = 0.0;
-    for (int k = 1; k <= config_.harmonics; ++k) {
+    for (int k = stride; k <= config_.harmonics; k += stride) {
       if (std::find(chosen.begin(), chosen.end(), k) != chosen.end()) continue;
       std::complex<double> sum = 0.0;
       for (Eigen::Index i = 0; i < n; ++i) {
@@ -160,10 +162,16 @@ double FremenModel::Predict(double t) const {
   return PredictComponents(config_.base_period_s, mean_, components_, t);
 }
 
-FremenModel FitFremen(std::vector<PresenceSample> samples, const FremenConfig& config,
+FremenModel FitFremen(std::vector<PresenceSample> samples, FremenConfig config,
                       double holdout_fraction) {
   std::sort(samples.begin(), samples.end(),
             [](const PresenceSample& a, const PresenceSample& b) { return a.t < b.t; });
+  constexpr double kDay = 86400.0;
+  const double days_per_base = std::round(config.base_period_s / kDay);
+  if (!samples.empty() && days_per_base > 1 &&
+      samples.back().t - samples.front().t < config.base_period_s - kDay) {
+    config.harmonic_step = static_cast<int>(days_per_base);
+  }
   const auto split = static_cast<std::ptrdiff_t>(
       std::floor(static_cast<double>(samples.size()) * (1.0 - holdout_fraction)));
   int best_order = 0;

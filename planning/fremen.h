@@ -26,6 +26,10 @@ struct FremenConfig {
   // with a robot that comes at regular hours (every 2 h looks the same as 1.2 h rhythms).
   int harmonics = 42;
   int max_order = 6;  // at most this many components are used
+  // Only every harmonic_step-th harmonic is a candidate. With a week as base, 7 leaves a day and
+  // its fractions: what FitFremen uses when the samples do not reach every day of the week, as
+  // the week's longer rhythms cannot be seen then and only extrapolate into the unseen days.
+  int harmonic_step = 1;
 };
 
 struct FremenComponent {
@@ -42,7 +46,7 @@ std::complex<double> FremenRotor(double t, double period_s, int k);
 std::vector<FremenComponent> StrongestComponents(
     double base_period_s, double weight, double mean,
     std::span<const std::complex<double>> value_spectrum,
-    std::span<const std::complex<double>> sampling_spectrum, int order);
+    std::span<const std::complex<double>> sampling_spectrum, int order, int harmonic_step = 1);
 
 // mean + sum of the components at t, never negative.
 double PredictComponents(double base_period_s, double mean,
@@ -108,8 +112,9 @@ PredictionError Evaluate(const Predictor& predict, const std::vector<PresenceSam
 }
 
 // Fits on the earlier part of the samples (by time), picks the order with the smallest RMSE on
-// the later `holdout_fraction`, then refits on all samples with that order.
-FremenModel FitFremen(std::vector<PresenceSample> samples, const FremenConfig& config,
+// the later `holdout_fraction`, then refits on all samples with that order. Samples spanning less
+// than the base period minus a day use the daily harmonics only (harmonic_step).
+FremenModel FitFremen(std::vector<PresenceSample> samples, FremenConfig config,
                       double holdout_fraction = 0.25);
 
 }  // namespace cleanmap::planning

@@ -58,6 +58,32 @@ TEST(FremenTest, FindsTheDailyRhythmFromIrregularSamples) {
             model.Predict(kMonday + 28 * kDay + 8 * 3600) + 1.0);
 }
 
+// Four days of looks cannot show the week's rhythm: the fit keeps to a day and its fractions,
+// which carry the lunch and evening peaks over to the days not seen.
+TEST(FremenTest, LessThanAWeekOfSamplesUsesTheDailyHarmonicsOnly) {
+  const FremenModel model = FitFremen(Observe(4, 40, 11), FremenConfig{});
+  ASSERT_GT(model.order(), 0);
+  for (const FremenComponent& c : model.components()) {
+    const double per_day = kDay / c.period_s;
+    EXPECT_NEAR(per_day, std::round(per_day), 1e-9) << c.period_s;
+  }
+  double friday = 0.0, mean = 0.0;
+  for (double h = 8; h < 20; h += 0.5) {
+    const double t = kMonday + 4 * kDay + h * 3600;
+    friday += std::pow(model.Predict(t) - Truth(t), 2);
+    mean += std::pow(model.mean() - Truth(t), 2);
+  }
+  EXPECT_LT(friday, 0.3 * mean);
+  // A whole week of samples may use the week's harmonics again.
+  const FremenModel week = FitFremen(Observe(14, 40, 12), FremenConfig{});
+  bool any_weekly = false;
+  for (const FremenComponent& c : week.components()) {
+    const double per_day = kDay / c.period_s;
+    any_weekly |= std::abs(per_day - std::round(per_day)) > 1e-6;
+  }
+  EXPECT_TRUE(any_weekly);  // Sunday is quieter: a weekly component
+}
+
 TEST(FremenTest, IncrementalEqualsBatchAndNeverNegative) {
   const auto samples = Observe(7, 4, 3);
   FremenModel one_by_one, batch;

@@ -22,32 +22,22 @@ double ExpectedPeople(const ZoneSlotStats& s, int cell_count) {
   return s.presence_sum * static_cast<double>(cell_count) / s.observed_cells;
 }
 
-// The slot histogram as a predictor over samples: weighted mean per slot of the week.
+// The slot histogram as a predictor over samples: weighted mean per slot of the week, and for a
+// slot without samples the same time of day on other days (slot_pools.h).
 class SlotHistogram {
  public:
   SlotHistogram(const std::vector<PresenceSample>& samples, const maps::SlotScheme& slots)
-      : slots_(slots),
-        sums_(static_cast<size_t>(slots.slot_count())),
-        weights_(static_cast<size_t>(slots.slot_count())) {
-    double w = 0, v = 0;
-    for (const auto& s : samples) {
-      const auto k = static_cast<size_t>(slots.SlotAt(s.t));
-      sums_[k] += s.weight * s.value;
-      weights_[k] += s.weight;
-      v += s.weight * s.value;
-      w += s.weight;
-    }
-    mean_ = w > 0 ? v / w : 0.0;
+      : slots_(slots), means_(slots.slot_minutes()) {
+    for (const auto& s : samples) means_.Add(slots.SlotAt(s.t), s.weight * s.value, s.weight);
   }
   double operator()(double t) const {
-    const auto k = static_cast<size_t>(slots_.SlotAt(t));
-    return weights_[k] > 0 ? sums_[k] / weights_[k] : mean_;
+    const auto estimate = means_.At(slots_.SlotAt(t));
+    return estimate ? estimate->value : 0.0;
   }
 
  private:
   const maps::SlotScheme& slots_;
-  std::vector<double> sums_, weights_;
-  double mean_ = 0.0;
+  PooledSlotMean means_;
 };
 
 constexpr size_t kMinTestSamples = 4;
@@ -121,8 +111,10 @@ std::optional<double> ZoneModel::ExpectedPeopleAt(int slot, double t) const {
       break;
   }
   const ZoneSlotStats& s = by_slot[static_cast<size_t>(slot)];
-  if (s.observed_cells == 0) return std::nullopt;
-  return ExpectedPeople(s, cell_count);
+  if (s.observed_cells > 0) return ExpectedPeople(s, cell_count);
+  const auto pooled = pooled_people.PooledAt(slot);
+  if (!pooled || pooled->pool == SlotPool::kAll) return std::nullopt;
+  return pooled->value;
 }
 
 const ZoneModel* SiteModel::FindZone(const std::string& name) const {
@@ -278,9 +270,14 @@ void FillZone(const std::vector<geometry::CellIndex>& cells, const SiteLayers& l
   }
   AddZoneDirt(cells, layers, slots.slot_count(), zm);
   int observed_slots = 0;
-  for (const ZoneSlotStats& s : zm.by_slot) {
+  zm.pooled_people = PooledSlotMean(slots.slot_minutes());
+  for (size_t slot = 0; slot < zm.by_slot.size(); ++slot) {
+    const ZoneSlotStats& s = zm.by_slot[slot];
     if (s.observed_cells == 0) continue;
-    zm.prior_people += ExpectedPeople(s, zm.cell_count);
+    const double people = ExpectedPeople(s, zm.cell_count);
+    const double weight = s.observed_seconds_sum / std::max(1, zm.cell_count);
+    zm.pooled_people.Add(static_cast<int>(slot), people * weight, weight);
+    zm.prior_people += people;
     ++observed_slots;
   }
   if (observed_slots > 0) zm.prior_people /= observed_slots;
@@ -332,6 +329,8 @@ CleaningWindow EvaluateWindow(const SiteModel& model, const ZoneModel& zone, dou
     w.expected_person_seconds += person_seconds.value_or(zone.prior_people * len);
     if (s.observed_cells == 0) {  // no observation behind this piece: no confidence from it
       w.assumed_seconds += len;
+      if (zone.presence_model == PresenceModel::kHistogram && person_seconds)
+        w.pooled_seconds += len;
       return;
     }
     if (zone.cell_count > 0) {

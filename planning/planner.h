@@ -23,6 +23,7 @@
 #include "mapstore/map_store.h"
 #include "mapstore/types.h"
 #include "planning/fremen.h"
+#include "planning/slot_pools.h"
 
 namespace cleanmap::planning {
 
@@ -57,6 +58,9 @@ struct ZoneModel {
   std::vector<ZoneSlotStats> by_slot;  // one per slot of the week
   ZoneSlotStats dirt_all_slots;        // dirt pooled over the whole week (fallback)
   double prior_people = 0.0;           // mean expected people over the observed slots
+  // Expected people per slot, weighted by observed seconds per cell, with the fallbacks of
+  // slot_pools.h for slots never observed.
+  PooledSlotMean pooled_people{60};
   // Expected people in the zone per mission and slot it observed: t is the middle of the
   // mission's time in the slot, weight the observed seconds per zone cell.
   std::vector<PresenceSample> samples;
@@ -64,8 +68,9 @@ struct ZoneModel {
   PresenceModel presence_model = PresenceModel::kHistogram;
   PresenceModelScores scores;  // how the choice was made (latest quarter held out)
 
-  // Expected people at t (in slot `slot`) by the chosen model; nullopt when the histogram is
-  // chosen and the slot was never observed (the caller uses the prior).
+  // Expected people at t (in slot `slot`) by the chosen model. The histogram answers a slot never
+  // observed from the same time of day on other days; nullopt when no day was observed then
+  // either (the caller uses the prior).
   std::optional<double> ExpectedPeopleAt(int slot, double t) const;
 };
 
@@ -103,9 +108,10 @@ struct CleaningWindow {
   double start = 0.0;
   double end = 0.0;
   double expected_person_seconds = 0.0;  // people x seconds in the zone during the cleaning
-  double assumed_seconds = 0.0;          // of the duration, time with no observation (prior used)
-  double expected_people = 0.0;          // mean number of people in the zone meanwhile
-  double observed_fraction = 0.0;        // time-weighted share of the zone's cells ever observed
+  double assumed_seconds = 0.0;          // of the duration, time with no observation of its slot
+  double pooled_seconds = 0.0;     // of assumed_seconds, time figured from other days at that hour
+  double expected_people = 0.0;    // mean number of people in the zone meanwhile
+  double observed_fraction = 0.0;  // time-weighted share of the zone's cells ever observed
   double observed_seconds_per_cell = 0;  // mean observation behind the figures (per observed cell)
   double confidence = 0.0;               // 0 (no data) .. 1 (well observed)
   bool has_data = false;

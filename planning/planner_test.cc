@@ -94,6 +94,30 @@ TEST_F(PlannerTest, WhenToCleanPrefersObservedEmptyTimesAndDoesNotTrustMissingDa
   EXPECT_LT(windows.back().start, At("2026-12-07T11:00:00Z"));
 }
 
+TEST_F(PlannerTest, AnotherWeekdayTakesTheSameHoursOfTheDaysSeen) {
+  const SiteModel model = BuildSiteModel(*store_, "shop");
+  const ZoneModel* aisle = model.FindZone("aisle");
+  // Thursday was never seen; Monday at 10:00 someone stood in the aisle and at 14:00 nobody.
+  const CleaningWindow busy =
+      EvaluateWindow(model, *aisle, At("2026-12-10T10:00:00Z"), At("2026-12-10T10:30:00Z"));
+  EXPECT_NEAR(busy.expected_people, 1.0, 1e-9);
+  EXPECT_DOUBLE_EQ(busy.assumed_seconds, 1800);
+  EXPECT_DOUBLE_EQ(busy.pooled_seconds, 1800);
+  EXPECT_FALSE(busy.has_data);
+  const CleaningWindow quiet =
+      EvaluateWindow(model, *aisle, At("2026-12-10T14:00:00Z"), At("2026-12-10T14:30:00Z"));
+  EXPECT_NEAR(quiet.expected_people, 0.0, 1e-9);
+  // Saturday is not a weekday, but no weekend was seen either: any day's 10:00 stands in.
+  EXPECT_NEAR(EvaluateWindow(model, *aisle, At("2026-12-12T10:00:00Z"), At("2026-12-12T10:30:00Z"))
+                  .expected_people,
+              1.0, 1e-9);
+  // An hour no day was seen at still gets the zone's mean, not another hour's figure.
+  const CleaningWindow night =
+      EvaluateWindow(model, *aisle, At("2026-12-10T03:00:00Z"), At("2026-12-10T03:30:00Z"));
+  EXPECT_NEAR(night.expected_people, aisle->prior_people, 1e-9);
+  EXPECT_DOUBLE_EQ(night.pooled_seconds, 0);
+}
+
 TEST_F(PlannerTest, WhenToCleanValidatesItsWindow) {
   const SiteModel model = BuildSiteModel(*store_, "shop");
   CleaningWindowQuery q;

@@ -46,6 +46,27 @@ void ImportMissions(mapstore::MapStore& store, const std::string& site,
   }
 }
 
+// A site with four zones: strips across the layout, from the entrance side to the back.
+void AddSite(mapstore::MapStore& store, const std::string& site, const sim::SiteLayout& layout,
+             const std::vector<sim::PersonTrack>& people, const std::vector<double>& starts) {
+  store.CreateSite({site, site, "Europe/Rome", 0.2, 60});
+  for (int z = 0; z < 4; ++z) {
+    const double x0 = layout.width * z / 4, x1 = layout.width * (z + 1) / 4;
+    store.PutZone(site, {"strip" + std::to_string(z),
+                         {{x0, 0}, {x1, 0}, {x1, layout.depth}, {x0, layout.depth}}});
+  }
+  ImportMissions(store, site, people, starts, 20, layout);
+}
+
+// Five missions a day at fixed local hours, Monday to Sunday of the first week.
+std::vector<double> FixedHoursWeek(std::initializer_list<double> hours) {
+  std::vector<double> starts;
+  for (int d = 0; d < 7; ++d) {
+    for (double h : hours) starts.push_back(kMonday + d * kDay + h * 3600);
+  }
+  return starts;
+}
+
 class PresenceModelsTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -67,15 +88,16 @@ class PresenceModelsTest : public ::testing::Test {
       for (int h = 8; h <= 20; h += 2) often.push_back(kMonday + d * kDay + h * 3600 + 1200);
       for (int k = 0; k < 2; ++k) rarely.push_back(kMonday + d * kDay + hour(rng) * 3600);
     }
-    for (const auto& [site, starts] : {std::pair{"often", often}, {"rarely", rarely}}) {
-      store.CreateSite({site, site, "Europe/Rome", 0.2, 60});
-      // Four strips across the shop, entrance side to the back.
-      for (int z = 0; z < 4; ++z) {
-        const double x0 = shop.width * z / 4, x1 = shop.width * (z + 1) / 4;
-        store.PutZone(site, {"strip" + std::to_string(z),
-                             {{x0, 0}, {x1, 0}, {x1, shop.depth}, {x0, shop.depth}}});
-      }
-      ImportMissions(store, site, people, starts, 20, shop);
+    AddSite(store, "often", shop, people, often);
+    AddSite(store, "rarely", shop, people, rarely);
+    AddSite(store, "fixed", shop, people, FixedHoursWeek({8.5, 10.5, 12.5, 15.5, 18.5}));
+    // Kept aside for scoring: crowds of other seeds, other hours, and an airport.
+    for (const char* kind : {"supermarket", "airport"}) {
+      const sim::SiteLayout layout = sim::MakeSiteLayout(kind);
+      const auto crowd = sim::SimulateCrowd(layout, kMonday, kMonday + 7 * kDay, "Europe/Rome", {},
+                                            std::string(kind) == "airport" ? 78 : 77);
+      AddSite(store, std::string("scoring-") + kind, layout, crowd,
+              FixedHoursWeek({9.0, 11.5, 14.0, 16.5, 19.5}));
     }
   }
   static void TearDownTestSuite() {
@@ -170,7 +192,7 @@ TEST_F(PresenceModelsTest, ScheduleAvoidsTheBusyHoursOfTheNextDay) {
 
 // Per cell, on the same held-out days: each (mission, slot, cell) is a sample of the people in
 // a 0.2 m cell.
-TEST_F(PresenceModelsTest, CellModelsBeatTheStaticModelAndFremenHelpsWhereSlotsAreRare) {
+TEST_F(PresenceModelsTest, CellHistogramSharedAcrossDaysBeatsFremenAndTheStaticModel) {
   mapstore::MapStoreConfig config;
   config.path = dir_->File("map.db");
   mapstore::MapStore store(config);
@@ -184,10 +206,59 @@ TEST_F(PresenceModelsTest, CellModelsBeatTheStaticModelAndFremenHelpsWhereSlotsA
     EXPECT_LT(e.fremen.rmse, e.static_mean.rmse) << site;
     EXPECT_LT(e.histogram.rmse, e.static_mean.rmse) << site;
     EXPECT_LE(e.best.rmse, e.histogram.rmse) << site;
-    // A cell's slot mean is a few passers-by even after 40 minutes of looking: its rhythm over
-    // the week predicts better (measured 7 % lower RMSE with 14 looks per slot, a tie with 2).
-    if (std::string(site) == "often") {
-      EXPECT_LT(e.fremen.rmse, 0.97 * e.histogram.rmse);
+    // A cell's slot mean is a few passers-by even after 40 minutes of looking; drawn towards the
+    // same hour of the other days it predicts better than the cell's rhythm over the week
+    // (measured 0.84x static against FreMEn's 0.90x with 14 looks per slot, 0.95x against 0.98x
+    // with 2 random looks a day). It was the other way round with plain slot means (0.97x).
+    EXPECT_LT(e.histogram.rmse, e.fremen.rmse) << site;
+  }
+}
+
+// The case: a robot that has come at the same five hours Monday to Thursday predicts
+// Friday to Sunday. Slots of those days were never seen, so the models must share structure
+// across days: the histogram takes the same hours of the other days, FreMEn keeps to the day's
+// harmonics. Saturday is busier and Sunday shuts at 13:00, which nothing seen Monday to
+// Thursday shows: that is what is left of the error.
+TEST_F(PresenceModelsTest, FixedHoursMondayToThursdayPredictFridayToSunday) {
+  mapstore::MapStoreConfig config;
+  config.path = dir_->File("map.db");
+  mapstore::MapStore store(config);
+  for (const char* site : {"fixed", "scoring-supermarket", "scoring-airport"}) {
+    const auto e =
+        planning::EvaluatePresenceModels(planning::BuildSiteModel(store, site), kMonday + 4 * kDay);
+    ASSERT_EQ(e.size(), 4u);
+    const auto r = MeanRmse(e);
+    const auto c = planning::CellPresenceLayers(store).Evaluate(site, kMonday + 4 * kDay);
+    std::cout << site << " (5 missions a day, Mon-Thu -> Fri-Sun): zone RMSE histogram "
+              << r[1] / r[0] << "x static, FreMEn " << r[2] / r[0] << "x (static " << r[0]
+              << " people); cells: histogram " << c.histogram.rmse / c.static_mean.rmse
+              << "x static, FreMEn " << c.fremen.rmse / c.static_mean.rmse << "x, best "
+              << c.best.rmse / c.static_mean.rmse << "x (" << c.scored_cells << " samples)\n";
+    const auto model = planning::BuildSiteModel(store, site);
+    for (int day = 4; day < 7; ++day) {
+      const double from = kMonday + day * kDay, to = from + kDay;
+      std::array<double, 3> d{0, 0, 0};
+      for (const auto& z : model.zones) {
+        std::vector<planning::PresenceSample> train, test;
+        for (const auto& s : z.samples) {
+          if (s.t < kMonday + 4 * kDay) train.push_back(s);
+          if (s.t >= from && s.t < to) test.push_back(s);
+        }
+        const auto scores = planning::ScorePresenceModels(train, test, model.slots, {});
+        d[0] += scores.static_mean.rmse, d[1] += scores.histogram.rmse, d[2] += scores.fremen.rmse;
+      }
+      std::cout << "  day " << day << ": zone histogram " << d[1] / d[0] << "x static, FreMEn "
+                << d[2] / d[0] << "x\n";
+      // Friday is a weekday like those seen: the same hours of Monday to Thursday predict it.
+      if (day == 4) {
+        EXPECT_LT(d[1], 0.75 * d[0]) << site;
+      }
+    }
+    EXPECT_LT(r[1], r[0]) << site;
+    EXPECT_LT(r[2], r[0]) << site;
+    if (std::string(site) == "fixed") {  // the week tuned on (scoring weeks: see the note)
+      EXPECT_LT(r[1], 0.75 * r[0]);
+      EXPECT_LT(c.best.rmse, 0.95 * c.static_mean.rmse);
     }
   }
 }

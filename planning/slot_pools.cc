@@ -1,0 +1,61 @@
+#include "planning/slot_pools.h"
+
+#include <algorithm>
+
+namespace cleanmap::planning {
+
+const char* ToString(SlotPool pool) {
+  switch (pool) {
+    case SlotPool::kSameKindOfDay:
+      return "same_kind_of_day";
+    case SlotPool::kAnyDay:
+      return "any_day";
+    case SlotPool::kAll:
+      return "all";
+    case SlotPool::kSlot:
+      break;
+  }
+  return "slot";
+}
+
+PooledSlotMean::PooledSlotMean(int slot_minutes)
+    : slots_per_day_(std::max(1, 24 * 60 / std::max(1, slot_minutes))),
+      by_slot_(static_cast<size_t>(7 * slots_per_day_)),
+      by_kind_of_day_(static_cast<size_t>(2 * slots_per_day_)),
+      by_time_of_day_(static_cast<size_t>(slots_per_day_)) {}
+
+size_t PooledSlotMean::KindIndex(int slot) const {
+  const int kind = Weekend(slot, slots_per_day_) ? 1 : 0;
+  return static_cast<size_t>(kind * slots_per_day_ + SlotOfDay(slot));
+}
+
+void PooledSlotMean::Add(int slot, double value_sum, double weight) {
+  if (slot < 0 || slot >= static_cast<int>(by_slot_.size()) || !(weight > 0)) return;
+  for (Sum* s : {&by_slot_[static_cast<size_t>(slot)], &by_kind_of_day_[KindIndex(slot)],
+                 &by_time_of_day_[static_cast<size_t>(SlotOfDay(slot))], &all_}) {
+    s->value += value_sum;
+    s->weight += weight;
+  }
+}
+
+std::optional<PooledSlotMean::Estimate> PooledSlotMean::From(const Sum& s, SlotPool pool) {
+  if (!(s.weight > 0)) return std::nullopt;
+  return Estimate{s.value / s.weight, s.weight, pool};
+}
+
+std::optional<PooledSlotMean::Estimate> PooledSlotMean::At(int slot) const {
+  if (slot < 0 || slot >= static_cast<int>(by_slot_.size())) return From(all_, SlotPool::kAll);
+  if (auto e = From(by_slot_[static_cast<size_t>(slot)], SlotPool::kSlot)) return e;
+  return PooledAt(slot);
+}
+
+std::optional<PooledSlotMean::Estimate> PooledSlotMean::PooledAt(int slot) const {
+  if (slot < 0 || slot >= static_cast<int>(by_slot_.size())) return From(all_, SlotPool::kAll);
+  if (auto e = From(by_kind_of_day_[KindIndex(slot)], SlotPool::kSameKindOfDay)) return e;
+  if (auto e = From(by_time_of_day_[static_cast<size_t>(SlotOfDay(slot))], SlotPool::kAnyDay)) {
+    return e;
+  }
+  return From(all_, SlotPool::kAll);
+}
+
+}  // namespace cleanmap::planning
