@@ -27,6 +27,11 @@ class LidarModels : public ModelSink {
   std::shared_ptr<const perception::HumanDetector> Detector();
   // Version 0 is the shipped model. NotFound for a version that is not stored.
   void Activate(int64_t version);
+  // A detector with one version's classifier, active or not (e.g. to score it); the store is
+  // not changed. NotFound for a version that is not stored.
+  std::shared_ptr<const perception::HumanDetector> Version(int64_t version) {
+    return Load(version);
+  }
   int64_t active_version();
 
   std::shared_ptr<const perception::SvmClassifier> ActiveClassifier() override;

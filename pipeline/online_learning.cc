@@ -46,6 +46,9 @@ void ValidateOnlineLearningConfig(const OnlineLearningConfig& c) {
   if (!(c.segment_s > 0) || !std::isfinite(c.segment_s)) {
     throw InvalidInput("online_learning.segment_s must be > 0");
   }
+  if (!(c.static_min_duration_s >= 0) || !std::isfinite(c.static_min_duration_s)) {
+    throw InvalidInput("online_learning.static_min_duration_s must be >= 0");
+  }
   if (c.max_pending_samples < 1) {
     throw InvalidInput("online_learning.max_pending_samples must be >= 1");
   }
@@ -115,8 +118,8 @@ void OnlineLearner::AddFrame(const std::string& mission_id, double t,
   }
   while (pending_.size() > config_.max_pending_samples) pending_.erase(pending_.begin());
   tracker->Process("clusters", t, z, Eigen::Vector3d::Zero(), tags);
-  Label(tracker->TakeFinished());
-  Label(tracker->TakeHistory(config_.segment_s));
+  Label(mission_id, tracker->TakeFinished(), true);
+  Label(mission_id, tracker->TakeHistory(config_.segment_s), false);
   MaybeStartRound();
 }
 
@@ -124,34 +127,75 @@ void OnlineLearner::EndMission(const std::string& mission_id) {
   std::lock_guard lock(mutex_);
   const auto it = trackers_.find(mission_id);
   if (it == trackers_.end()) return;
-  Label(it->second->TakeFinished(true));
+  Label(mission_id, it->second->TakeFinished(true), true);
   trackers_.erase(it);
+  for (auto s = standing_.begin(); s != standing_.end();) {
+    s = s->first.first == mission_id ? standing_.erase(s) : std::next(s);
+  }
   MaybeStartRound();
 }
 
-void OnlineLearner::Label(const std::vector<perception::FinishedTrack>& trajectories) {
-  for (const auto& trajectory : trajectories) {
-    const auto label = perception::LabelTrajectory(trajectory.points, config_.labels);
-    if (label == perception::TrajectoryLabel::kUnknown) continue;
-    const bool person = label == perception::TrajectoryLabel::kHuman;
-    int& collected = person ? round_positives_ : round_negatives_;
-    const int quota = person ? config_.positives_per_round : config_.negatives_per_round;
-    // The trajectory's clusters still waiting, then an even spread of them.
-    std::vector<int64_t> tags;
-    for (const auto& p : trajectory.points) {
-      if (p.tag >= 0 && pending_.count(p.tag)) tags.push_back(p.tag);
+void OnlineLearner::Label(const std::string& mission_id,
+                          const std::vector<perception::FinishedTrack>& pieces, bool whole) {
+  for (const auto& piece : pieces) {
+    const auto label = perception::LabelTrajectory(piece.points, config_.labels);
+    if (label == perception::TrajectoryLabel::kStatic) {
+      AddLabelled(HoldStatic(mission_id, piece, whole), false);
+      continue;
     }
-    const size_t take = std::min(tags.size(), static_cast<size_t>(config_.samples_per_trajectory));
-    for (size_t k = 0; k < take && collected < quota; ++k) {
-      const int64_t tag = tags[k * tags.size() / take];
-      auto node = pending_.extract(tag);
-      if (node.empty()) continue;
-      const bool held_back = ++labelled_ % config_.holdout_every == 0;
-      auto& set = held_back ? holdout_ : train_;
-      set.features.push_back(std::move(node.mapped().features));
-      set.labels.push_back(person ? 1 : -1);
-      if (!held_back) ++collected;
-    }
+    standing_.erase({mission_id, piece.id});  // it moved (or ended): a person who paused
+    if (label == perception::TrajectoryLabel::kHuman) AddLabelled(TakeSamples(piece), true);
+  }
+}
+
+std::vector<OnlineLearner::Sample> OnlineLearner::TakeSamples(
+    const perception::FinishedTrack& trajectory) {
+  std::vector<int64_t> tags;
+  for (const auto& p : trajectory.points) {
+    if (p.tag >= 0 && pending_.count(p.tag)) tags.push_back(p.tag);
+  }
+  const size_t take = std::min(tags.size(), static_cast<size_t>(config_.samples_per_trajectory));
+  std::vector<Sample> samples;
+  for (size_t k = 0; k < take; ++k) {
+    auto node = pending_.extract(tags[k * tags.size() / take]);
+    if (!node.empty()) samples.push_back(std::move(node.mapped()));
+  }
+  return samples;
+}
+
+std::vector<OnlineLearner::Sample> OnlineLearner::HoldStatic(const std::string& mission_id,
+                                                             const perception::FinishedTrack& piece,
+                                                             bool whole) {
+  if (piece.points.empty()) return {};
+  const auto key = std::pair{mission_id, piece.id};
+  auto [it, fresh] = standing_.try_emplace(key);
+  StandingTrack& track = it->second;
+  if (fresh) track.since = piece.points.front().t;
+  std::vector<Sample> samples = TakeSamples(piece);
+  if (!track.confirmed) {
+    track.confirmed = piece.points.back().t - track.since >= config_.static_min_duration_s;
+  }
+  if (!track.confirmed) {
+    for (Sample& s : samples) track.samples.push_back(std::move(s));
+    if (whole) standing_.erase(it);  // ended before it had stood long enough
+    return {};
+  }
+  for (Sample& s : track.samples) samples.push_back(std::move(s));
+  track.samples.clear();
+  if (whole) standing_.erase(it);
+  return samples;
+}
+
+void OnlineLearner::AddLabelled(std::vector<Sample> samples, bool person) {
+  int& collected = person ? round_positives_ : round_negatives_;
+  const int quota = person ? config_.positives_per_round : config_.negatives_per_round;
+  for (Sample& sample : samples) {
+    if (collected >= quota) break;
+    const bool held_back = ++labelled_ % config_.holdout_every == 0;
+    auto& set = held_back ? holdout_ : train_;
+    set.features.push_back(std::move(sample.features));
+    set.labels.push_back(person ? 1 : -1);
+    if (!held_back) ++collected;
   }
 }
 

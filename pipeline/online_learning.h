@@ -24,11 +24,16 @@ struct OnlineLearningConfig {
   bool enabled = false;
   int positives_per_round = 20;
   int negatives_per_round = 20;
-  int max_rounds = 3;                  // then the model stays as it is
-  int keep_models = 5;                 // stored versions kept (the active one always)
-  int samples_per_trajectory = 5;      // spread over a trajectory, so one walk cannot fill a round
-  int holdout_every = 4;               // every 4th labelled sample is held back for validation
-  double segment_s = 10.0;             // long-lived tracks are labelled in pieces this long
+  int max_rounds = 3;              // then the model stays as it is
+  int keep_models = 5;             // stored versions kept (the active one always)
+  int samples_per_trajectory = 5;  // spread over a trajectory, so one walk cannot fill a round
+  int holdout_every = 4;           // every 4th labelled sample is held back for validation
+  double segment_s = 10.0;         // long-lived tracks are labelled in pieces this long
+  // A static piece becomes negatives only once its track has stood still this long in all; a
+  // track that moves before is a person who paused, and its pieces are dropped. Shoppers stand
+  // at shelves for ten seconds and more: on a simulated supermarket half the negatives of
+  // 10 s pieces were people (0 labels every static piece, as the reference did).
+  double static_min_duration_s = 30.0;
   size_t max_pending_samples = 20000;  // clusters waiting for their trajectory's label
   double threshold = 0.7;              // P(person) that counts as a person when scoring models
   double cluster_noise_m = 0.1;        // the cluster tracker's detection noise
@@ -98,7 +103,21 @@ class OnlineLearner {
   struct Sample {
     std::vector<double> features;
   };
-  void Label(const std::vector<perception::FinishedTrack>& trajectories);
+  // Static pieces of one live track, waiting for static_min_duration_s of standing still.
+  struct StandingTrack {
+    double since = 0.0;           // the first static piece's start
+    std::vector<Sample> samples;  // spread over its pieces, samples_per_trajectory each
+    bool confirmed = false;       // stood long enough: its pieces are negatives at once
+  };
+  // `whole`: finished trajectories, not pieces of live ones.
+  void Label(const std::string& mission_id, const std::vector<perception::FinishedTrack>& pieces,
+             bool whole);
+  // The pending samples of a trajectory, at most samples_per_trajectory spread evenly.
+  std::vector<Sample> TakeSamples(const perception::FinishedTrack& trajectory);
+  void AddLabelled(std::vector<Sample> samples, bool person);
+  // A static piece: held until its track has stood long enough; nothing while held.
+  std::vector<Sample> HoldStatic(const std::string& mission_id,
+                                 const perception::FinishedTrack& piece, bool whole);
   void MaybeStartRound();  // with mutex_ held
   void Train(perception::LabelledFeatures train, perception::LabelledFeatures holdout, int round);
 
@@ -107,7 +126,8 @@ class OnlineLearner {
   ModelSink& sink_;
   std::mutex mutex_;
   std::map<std::string, std::unique_ptr<perception::PeopleTracker>> trackers_;
-  std::map<int64_t, Sample> pending_;  // by tag
+  std::map<int64_t, Sample> pending_;                              // by tag
+  std::map<std::pair<std::string, int>, StandingTrack> standing_;  // by mission and track id
   int64_t next_tag_ = 0;
   int64_t labelled_ = 0;  // samples labelled so far (every holdout_every-th is held back)
   perception::LabelledFeatures train_, holdout_;

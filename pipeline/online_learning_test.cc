@@ -88,13 +88,44 @@ TEST(OnlineLearnerTest, RoundsCollectTheirQuotaRetrainAndStopAfterMaxRounds) {
     EXPECT_GE(m.train_samples, 40 * m.round);
     EXPECT_GE(m.train_positives, 20 * m.round);
     EXPECT_GT(m.holdout_samples, 0);
-    EXPECT_TRUE(m.activate);  // the first has nothing to beat; the others tie or do better
+    // Activated when not worse on the held-back samples than the active model (the first has
+    // nothing to beat); with 26-39 held back, one slip in either model decides it.
+    EXPECT_EQ(m.activate, r == 0 || m.holdout_f1 >= m.active_holdout_f1);
+    EXPECT_GT(m.holdout_f1, 0.9);
   }
   // Walking clusters are people and standing ones objects, with no label given by hand.
   EXPECT_GT(F1(*sink.active, Clean(400, 9), 0.7), 0.95);
   // After the last round, frames are no longer collected.
   Stream(learner, 20.0, 2);
   EXPECT_EQ(learner.Status().train_samples, status.train_samples);
+}
+
+// Shoppers who stand at a shelf for 20 s between walks: their standing pieces look like objects
+// but they are people, and must not become negatives.
+TEST(OnlineLearnerTest, PeopleWhoPauseAreNotTakenForObjects) {
+  auto negatives_from_pausing_people = [](double static_min_duration_s) {
+    FakeSink sink;
+    OnlineLearningConfig c = Enabled();
+    c.static_min_duration_s = static_min_duration_s;
+    OnlineLearner learner(c, kFeatures, sink);
+    std::mt19937 rng(3);
+    std::normal_distribution<double> jitter(0.0, 0.03);
+    double x = 0.0;
+    for (int k = 0; k < 5 * 120; ++k) {
+      const double t = 1000.0 + 0.2 * k;
+      const bool walking = std::fmod(t - 1000.0, 40.0) >= 20.0;  // 20 s still, 20 s walking
+      if (walking) x += 0.6 * 0.2;
+      std::vector<LearningCandidate> frame;
+      for (int p = 0; p < 4; ++p) {
+        frame.push_back({Features(true, rng), x + jitter(rng), 5.0 * p + jitter(rng)});
+      }
+      learner.AddFrame("m", t, frame);
+    }
+    learner.EndMission("m");
+    return learner.Status().round_negatives;
+  };
+  EXPECT_GT(negatives_from_pausing_people(0.0), 0);  // the reference's rule: 10 s pieces
+  EXPECT_EQ(negatives_from_pausing_people(30.0), 0);
 }
 
 TEST(OnlineLearnerTest, AWorseModelIsStoredButNotActivated) {

@@ -13,7 +13,9 @@
 #include "perception/lidar/detection_json.h"
 #include "perception/lidar/human_detector.h"
 #include "perception/lidar/svm_training.h"
+#include "pipeline/lidar_models.h"
 #include "server/server_config.h"
+#include "server/store_options.h"
 #include "sim/detector_eval.h"
 
 namespace cleanmap::server {
@@ -184,9 +186,28 @@ nlohmann::json DetectorEvalToJson(const sim::DetectorEval& e) {
           {"by_bearing", bearing}};
 }
 
+// The detector eval-lidar scores: from model files, or a version stored in --db (by default the
+// active one, e.g. learnt online during a replay). Sets *version (0: the files).
+std::shared_ptr<const perception::HumanDetector> DetectorToScore(const CommandLine& cl,
+                                                                 int64_t* version) {
+  *version = 0;
+  if (!cl.Optional("--db")) {
+    if (cl.Optional("--model-version")) throw InvalidInput("--model-version needs --db");
+    return std::make_shared<const perception::HumanDetector>(DetectorConfig(cl));
+  }
+  mapstore::MapStore store(StoreConfig(cl, StoreAccess::kRead));
+  pipeline::LidarModels models(store, DetectorConfig(cl));
+  *version =
+      cl.Optional("--model-version") ? cl.Integer("--model-version", 0) : models.active_version();
+  if (*version < 0) throw InvalidInput("--model-version must be 0 (shipped) or a stored version");
+  return models.Version(*version);  // the detector owns its classifier: the store may close
+}
+
 int EvalLidar(const CommandLine& cl, std::ostream& out) {
   if (cl.positional().empty()) throw InvalidInput("name at least one mission log folder");
-  const perception::HumanDetector detector(DetectorConfig(cl));
+  int64_t version = 0;
+  const auto scored = DetectorToScore(cl, &version);
+  const perception::HumanDetector& detector = *scored;
   sim::DetectorEvalConfig config;
   config.range_m = cl.Number("--max-range", config.range_m);
   config.every = cl.Integer("--every", config.every);
@@ -206,6 +227,7 @@ int EvalLidar(const CommandLine& cl, std::ostream& out) {
   nlohmann::json j = DetectorEvalToJson(total);
   j["missions"] = std::move(missions);
   j["range_m"] = config.range_m;
+  j["model_version"] = version;
   out << j.dump() << "\n";
   return 0;
 }
@@ -247,6 +269,8 @@ std::vector<CommandSpec> LidarCommands() {
        "Score the lidar detector frame by frame on simulated mission logs against the people in "
        "sight: candidate recall (by bearing), precision, recall and F1",
        {model, range, layout, threshold, config,
+        Option("--db", "score a classifier stored in this map store (e.g. learnt online)"),
+        Option("--model-version", "with --db: which stored version (default: the active one)"),
         Option("--max-range", "lidar-to-person distance that counts, m (default 15)"),
         Option("--every", "every n-th lidar frame (default 5)")},
        "mission log folders (with truth/)",

@@ -296,6 +296,7 @@ Keys LearningKeys(ServerConfig* c) {
           {"samples_per_trajectory", Integer(&l.samples_per_trajectory)},
           {"holdout_every", Integer(&l.holdout_every)},
           {"segment_s", Number(&l.segment_s)},
+          {"static_min_duration_s", Number(&l.static_min_duration_s)},
           {"threshold", Number(&l.threshold)},
           {"human_min_path", Number(&l.labels.human_min_path)},
           {"human_min_speed", Number(&l.labels.human_min_speed)},

@@ -120,6 +120,38 @@ TEST_F(SimReplayTest, ReplayedHumanLayersFollowTheTruth) {
   EXPECT_LT(score["motp_m"].get<double>(), 0.25);
 }
 
+// The lidar detector frame by frame against the people in sight, with the shipped model or one
+// stored in a map store (there: none learnt yet, so the shipped one, version 0).
+TEST_F(SimReplayTest, EvalLidarScoresTheShippedOrAStoredModel) {
+  const auto logs = Logs();
+  std::vector<std::string> args = {"eval-lidar"};
+  args.insert(args.end(), logs.begin(), logs.end());
+  const auto shipped = Cleanmap(args);
+  std::cout << "eval-lidar " << shipped.dump() << "\n";
+  EXPECT_EQ(shipped["frames"], 240);  // every 5th of 2 x 600
+  EXPECT_EQ(shipped["model_version"], 0);
+  EXPECT_EQ(shipped["by_bearing"].size(), 3u);
+  EXPECT_EQ(shipped["missions"].size(), 2u);
+  EXPECT_GT(shipped["visible"].get<int>(), 500);
+  // Measured: candidates for 59 % of the people in sight and 89 % of those the frames show
+  // (lidar at 5 Hz, 0.4 degree steps here); detections 90 % precise, F1 0.58.
+  EXPECT_GT(shipped["candidate_recall"].get<double>(), 0.5);
+  EXPECT_GT(shipped["observable_candidate_recall"].get<double>(), 0.8);
+  EXPECT_GT(shipped["precision"].get<double>(), 0.85);
+  EXPECT_GT(shipped["f1"].get<double>(), 0.5);
+
+  Cleanmap({"site", "create", "--db", dir_->File("eval_lidar.db"), "--id", "shop", "--timezone",
+            "Europe/Rome"});
+  args.insert(args.begin() + 1, {"--db", dir_->File("eval_lidar.db")});
+  const auto stored = Cleanmap(args);
+  EXPECT_EQ(stored["model_version"], 0);
+  EXPECT_EQ(stored["f1"], shipped["f1"]);
+  std::ostringstream out, err;
+  args.insert(args.begin() + 1, {"--model-version", "7"});
+  EXPECT_EQ(server::RunCli(args, out, err), 3) << err.str();  // no such version
+  EXPECT_EQ(server::RunCli({"eval-lidar", "--model-version", "1", logs[0]}, out, err), 2);
+}
+
 TEST_F(SimReplayTest, DirtLayerAndFloorObjectsFollowTheTruth) {
   const auto logs = Logs();
   Cleanmap({"replay", "--db", dir_->File("dirt.db"), logs[0]});
