@@ -4,8 +4,9 @@
 # The first three are replayed with online learning on, so the site's classifier is retrained
 # from its own trajectories (P-N learning); the fourth is held back and scored frame by frame by
 # `cleanmap eval-lidar` with the shipped model and with every version learnt. Once with the
-# reference's labelling (every standing 10 s piece of a track a negative) and once with the
-# default (a track must stand still 30 s before its pieces are negatives).
+# reference's labelling (every standing 10 s piece of a track a negative), once with the default
+# (a track must stand still 30 s before its pieces are negatives), and once more keeping the
+# active model's support vectors in each round.
 #   bench/online_learning_accuracy.sh
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -28,18 +29,19 @@ print(f'{sys.argv[1]:<34} precision {d[\"precision\"]:.3f} recall {d[\"recall\"]
 " "$label"
 }
 score "shipped model"
-for standing in 0 30; do
-  echo "{\"online_learning\": {\"enabled\": true, \"static_min_duration_s\": $standing}}" \
-    >"$work/learn$standing.json"
-  "$cleanmap" replay --db "$work/learn$standing.db" --config "$work/learn$standing.json" \
-    "${logs[@]:0:3}" >/dev/null 2>&1
-  versions=$(sqlite3 "$work/learn$standing.db" \
-    "select version from models where kind = 'lidar-person' order by version")
+configs=("reference|0|false" "default|30|false" "default, support vectors kept|30|true")
+for entry in "${configs[@]}"; do
+  IFS='|' read -r name standing keep <<<"$entry"
+  db=$work/learn$standing$keep.db
+  echo "{\"online_learning\": {\"enabled\": true, \"static_min_duration_s\": $standing, \
+    \"keep_support_vectors\": $keep}}" >"$work/learn.json"
+  "$cleanmap" replay --db "$db" --config "$work/learn.json" "${logs[@]:0:3}" >/dev/null 2>&1
+  versions=$(sqlite3 "$db" "select version from models where kind = 'lidar-person' order by version")
   for v in $versions; do
-    meta=$(sqlite3 "$work/learn$standing.db" "select json_extract(metadata, '$.holdout_f1') || \
-      ' (active ' || json_extract(metadata, '$.previous_holdout_f1') || ')' from models \
+    meta=$(sqlite3 "$db" "select json_extract(metadata, '$.holdout_f1') || ' (active ' || \
+      json_extract(metadata, '$.previous_holdout_f1') || ')' from models \
       where kind = 'lidar-person' and version = $v")
-    echo "static_min_duration_s $standing, version $v: learner's own held-back F1 $meta"
-    score "  learnt, version $v" --db "$work/learn$standing.db" --model-version "$v"
+    echo "$name (static_min_duration_s $standing), version $v: learner's own held-back F1 $meta"
+    score "  learnt, version $v" --db "$db" --model-version "$v"
   done
 done

@@ -73,6 +73,7 @@ void LidarModels::Publish(const TrainedModel& m) {
                                    {"layout", perception::ToString(config_.layout)},
                                    {"train_samples", m.train_samples},
                                    {"train_positives", m.train_positives},
+                                   {"support_vectors_kept", m.support_vectors_kept},
                                    {"holdout_samples", m.holdout_samples},
                                    {"holdout_f1", m.holdout_f1},
                                    {"previous_holdout_f1", m.active_holdout_f1},

@@ -219,6 +219,19 @@ void OnlineLearner::Train(perception::LabelledFeatures train, perception::Labell
   TrainedModel model;
   model.round = round;
   try {
+    std::shared_ptr<const perception::SvmClassifier> active;
+    try {
+      active = sink_.ActiveClassifier();
+    } catch (const std::exception&) {
+      active = nullptr;  // no usable active model: anything is better, nothing to keep
+    }
+    if (active && config_.keep_support_vectors && active->feature_count() == feature_count_) {
+      for (auto& sv : active->SupportVectors()) {
+        train.features.push_back(std::move(sv.features));
+        train.labels.push_back(sv.label == 1 ? 1 : -1);
+        ++model.support_vectors_kept;
+      }
+    }
     const TempFolder folder("cleanmap-learn");
     const auto result =
         perception::TrainSvm(train, config_.svm, folder.File("model"), folder.File("range"));
@@ -233,12 +246,7 @@ void OnlineLearner::Train(perception::LabelledFeatures train, perception::Labell
     model.c = result.c;
     model.gamma = result.gamma;
     model.holdout_f1 = F1(candidate, holdout, config_.threshold);
-    try {
-      const auto active = sink_.ActiveClassifier();
-      model.active_holdout_f1 = active ? F1(*active, holdout, config_.threshold) : 0.0;
-    } catch (const std::exception&) {
-      model.active_holdout_f1 = 0.0;  // no usable active model: anything is better
-    }
+    model.active_holdout_f1 = active ? F1(*active, holdout, config_.threshold) : 0.0;
     model.activate = model.holdout_f1 >= model.active_holdout_f1;
     sink_.Publish(model);
     model.model_text.clear();

@@ -36,7 +36,13 @@ struct OnlineLearningConfig {
   double static_min_duration_s = 30.0;
   size_t max_pending_samples = 20000;  // clusters waiting for their trajectory's label
   double threshold = 0.7;              // P(person) that counts as a person when scoring models
-  double cluster_noise_m = 0.1;        // the cluster tracker's detection noise
+  // Each round also trains on the active model's support vectors, so that the site's samples
+  // adapt the model (the shipped one first, trained on many real people) instead of replacing it
+  // with one learnt from a few dozen clusters. Off by default, as in the reference: on a
+  // simulated supermarket it did not lift the held-back frame F1 above the shipped model's
+  // (bench/online_learning_accuracy.sh), as the trajectory labels are noisier than that model.
+  bool keep_support_vectors = false;
+  double cluster_noise_m = 0.1;  // the cluster tracker's detection noise
   // m/s^2: lower than for tracking people, so that a standing object's estimate stays put
   double cluster_acceleration_noise = 0.5;
   perception::TrajectoryLabelConfig labels;
@@ -56,6 +62,7 @@ struct TrainedModel {
   int round = 0;  // 1-based
   std::string model_text, range_text;
   int train_samples = 0, train_positives = 0, holdout_samples = 0;
+  int support_vectors_kept = 0;  // of train_samples, from the active model
   double holdout_f1 = 0;         // of this model
   double active_holdout_f1 = 0;  // of the model that was active, on the same samples
   double cross_validation_accuracy = 0, c = 0, gamma = 0;

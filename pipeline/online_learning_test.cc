@@ -72,6 +72,13 @@ perception::LabelledFeatures Clean(int n, unsigned seed) {
   return d;
 }
 
+// A model trained on well-labelled samples (files in `dir`).
+std::shared_ptr<const perception::SvmClassifier> TrainedOnCleanSamples(testing::TempDir& dir) {
+  perception::TrainSvm(Clean(200, 4), {}, dir.File("good.model"), dir.File("good.range"));
+  return std::make_shared<perception::SvmClassifier>(dir.File("good.model"), dir.File("good.range"),
+                                                     kFeatures);
+}
+
 TEST(OnlineLearnerTest, RoundsCollectTheirQuotaRetrainAndStopAfterMaxRounds) {
   FakeSink sink;
   OnlineLearner learner(Enabled(), kFeatures, sink);
@@ -133,9 +140,7 @@ TEST(OnlineLearnerTest, AWorseModelIsStoredButNotActivated) {
   // The active model was trained well; the learner's grid is deliberately useless (a tiny C and
   // a huge gamma), so its models score worse on the held-back samples.
   testing::TempDir dir("online_learning");
-  perception::TrainSvm(Clean(200, 4), {}, dir.File("good.model"), dir.File("good.range"));
-  sink.active = std::make_shared<perception::SvmClassifier>(dir.File("good.model"),
-                                                            dir.File("good.range"), kFeatures);
+  sink.active = TrainedOnCleanSamples(dir);
   const auto good = sink.active;
   ASSERT_GT(F1(*good, Clean(400, 9), 0.7), 0.95);
   OnlineLearningConfig c = Enabled();
@@ -149,6 +154,26 @@ TEST(OnlineLearnerTest, AWorseModelIsStoredButNotActivated) {
   EXPECT_LT(m.holdout_f1, m.active_holdout_f1);
   EXPECT_FALSE(m.activate);
   EXPECT_EQ(sink.active, good);
+}
+
+// With keep_support_vectors, a round trains on the active model's support vectors too.
+TEST(OnlineLearnerTest, KeptSupportVectorsJoinTheSitesSamples) {
+  FakeSink sink;
+  testing::TempDir dir("online_learning_sv");
+  sink.active = TrainedOnCleanSamples(dir);
+  const size_t support_vectors = sink.active->SupportVectors().size();
+  ASSERT_GT(support_vectors, 0u);
+  OnlineLearningConfig c = Enabled();
+  c.max_rounds = 1;
+  c.keep_support_vectors = true;
+  OnlineLearner learner(c, kFeatures, sink);
+  Stream(learner, 80.0);
+  learner.WaitIdle();
+  ASSERT_EQ(sink.published.size(), 1u) << learner.Status().last_error;
+  const TrainedModel& m = sink.published[0];
+  EXPECT_EQ(m.support_vectors_kept, static_cast<int>(support_vectors));
+  EXPECT_EQ(m.train_samples, learner.Status().train_samples + m.support_vectors_kept);
+  EXPECT_GT(F1(*sink.active, Clean(400, 9), 0.7), 0.95);
 }
 
 TEST(OnlineLearnerTest, DisabledLearnsNothingAndBadInputIsRefused) {

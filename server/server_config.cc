@@ -297,6 +297,7 @@ Keys LearningKeys(ServerConfig* c) {
           {"holdout_every", Integer(&l.holdout_every)},
           {"segment_s", Number(&l.segment_s)},
           {"static_min_duration_s", Number(&l.static_min_duration_s)},
+          {"keep_support_vectors", Boolean(&l.keep_support_vectors)},
           {"threshold", Number(&l.threshold)},
           {"human_min_path", Number(&l.labels.human_min_path)},
           {"human_min_speed", Number(&l.labels.human_min_speed)},

@@ -37,7 +37,7 @@
 //     "online_learning": {"enabled": false, "positives_per_round": 20,
 //                         "negatives_per_round": 20, "max_rounds": 3, "keep_models": 5,
 //                         "samples_per_trajectory": 5, "holdout_every": 4, "segment_s": 10,
-//                         "static_min_duration_s": 30,
+//                         "static_min_duration_s": 30, "keep_support_vectors": false,
 //                         "threshold": 0.7, "human_min_path": 3.0, "human_min_speed": 0.3,
 //                         "human_max_speed": 1.0, "static_max_path": 0.2,
 //                         "static_max_speed": 0.2, "static_max_variance": 0.02,

@@ -116,6 +116,31 @@ std::vector<double> SvmClassifier::Scale(const std::vector<double>& features) co
   return scaled;
 }
 
+std::vector<SvmClassifier::SupportVector> SvmClassifier::SupportVectors() const {
+  const svm_model* m = model_->svm;
+  std::vector<SupportVector> out;
+  if (svm_get_nr_class(m) != 2) return out;
+  for (int i = 0; i < m->l; ++i) {
+    SupportVector sv;
+    // Two classes: a positive coefficient is a sample of the first label.
+    sv.label = m->sv_coef[0][i] > 0 ? m->label[0] : m->label[1];
+    std::vector<double> scaled(min_.size(), 0.0);  // sparse: a missing index is 0
+    for (const svm_node* node = m->SV[i]; node->index != -1; ++node) {
+      if (node->index >= 1 && node->index <= static_cast<int>(scaled.size())) {
+        scaled[static_cast<size_t>(node->index - 1)] = node->value;
+      }
+    }
+    sv.features.resize(scaled.size());
+    for (size_t k = 0; k < scaled.size(); ++k) {  // Scale, inverted
+      sv.features[k] = min_[k] == max_[k] ? scaled[k]
+                                          : min_[k] + (scaled[k] - lower_) * (max_[k] - min_[k]) /
+                                                          (upper_ - lower_);
+    }
+    out.push_back(std::move(sv));
+  }
+  return out;
+}
+
 double SvmClassifier::PersonProbability(const std::vector<double>& features) const {
   const std::vector<double> scaled = Scale(features);
   std::vector<svm_node> nodes(scaled.size() + 1);

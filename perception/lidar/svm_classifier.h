@@ -33,6 +33,15 @@ class SvmClassifier {
   // Probability of label 1 (person) for unscaled features.
   double PersonProbability(const std::vector<double>& features) const;
 
+  // The model's support vectors in unscaled features, each with its label (1 person, else the
+  // other class): the training samples that shaped its boundary, which a model retrained on
+  // them and new samples keeps (incremental SVM learning).
+  struct SupportVector {
+    std::vector<double> features;
+    int label = 0;
+  };
+  std::vector<SupportVector> SupportVectors() const;
+
  private:
   struct Model;
   std::unique_ptr<Model> model_;

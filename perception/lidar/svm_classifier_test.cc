@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iostream>
 #include <numeric>
 
 #include "common/errors.h"
@@ -48,6 +49,29 @@ TEST(SvmClassifierTest, BothPublishedModelsLoadAndPredict) {
   EXPECT_LT(
       flobot.PersonProbability(ComputeClusterFeatures(cube, cube_all, FeatureLayout::kFlobot71)),
       0.7);
+}
+
+// The shipped model's support vectors, unscaled: as many of each class as its header says, and
+// scaled back they are the model's own vectors (so their decision values put most of them on
+// their side of the boundary).
+TEST(SvmClassifierTest, SupportVectorsComeBackInRawFeatures) {
+  const SvmClassifier flobot(kFlobot + "pedestrian.model", kFlobot + "pedestrian.range", 71);
+  const auto svs = flobot.SupportVectors();
+  ASSERT_EQ(svs.size(), 554u);  // total_sv
+  int people = 0, agree = 0;
+  for (const auto& sv : svs) {
+    ASSERT_EQ(sv.features.size(), 71u);
+    people += sv.label == 1;
+    for (double v : flobot.Scale(sv.features)) {
+      EXPECT_GE(v, -1.0 - 1e-9);
+      EXPECT_LE(v, 1.0 + 1e-9);
+    }
+    agree += (flobot.PersonProbability(sv.features) >= 0.5) == (sv.label == 1);
+  }
+  EXPECT_EQ(people, 299);  // nr_sv 299 255, label 1 first
+  // Support vectors lie on or inside the margin, some on the wrong side: most still agree.
+  EXPECT_GT(agree, 0.7 * 554);
+  std::cout << agree << " of 554 support vectors on their side\n";
 }
 
 TEST(SvmClassifierTest, ScalingFollowsSvmScale) {
