@@ -90,15 +90,6 @@ class PresenceModelsTest : public ::testing::Test {
     }
     AddSite(store, "often", shop, people, often);
     AddSite(store, "rarely", shop, people, rarely);
-    AddSite(store, "fixed", shop, people, FixedHoursWeek({8.5, 10.5, 12.5, 15.5, 18.5}));
-    // Kept aside for scoring: crowds of other seeds, other hours, and an airport.
-    for (const char* kind : {"supermarket", "airport"}) {
-      const sim::SiteLayout layout = sim::MakeSiteLayout(kind);
-      const auto crowd = sim::SimulateCrowd(layout, kMonday, kMonday + 7 * kDay, "Europe/Rome", {},
-                                            std::string(kind) == "airport" ? 78 : 77);
-      AddSite(store, std::string("scoring-") + kind, layout, crowd,
-              FixedHoursWeek({9.0, 11.5, 14.0, 16.5, 19.5}));
-    }
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -220,9 +211,21 @@ TEST_F(PresenceModelsTest, CellHistogramSharedAcrossDaysBeatsFremenAndTheStaticM
 // harmonics. Saturday is busier and Sunday shuts at 13:00, which nothing seen Monday to
 // Thursday shows: that is what is left of the error.
 TEST_F(PresenceModelsTest, FixedHoursMondayToThursdayPredictFridayToSunday) {
-  mapstore::MapStoreConfig config;
-  config.path = dir_->File("map.db");
+  mapstore::MapStoreConfig config;  // its own store: only this test needs these weeks
+  config.path = dir_->File("weeks.db");
+  config.synchronous_full = false;
+  config.human.footprint_radius_m = 40;
   mapstore::MapStore store(config);
+  AddSite(store, "fixed", sim::MakeSiteLayout("supermarket"), *people_,
+          FixedHoursWeek({8.5, 10.5, 12.5, 15.5, 18.5}));
+  // Kept aside for scoring: crowds of other seeds, other hours, and an airport.
+  for (const char* kind : {"supermarket", "airport"}) {
+    const sim::SiteLayout layout = sim::MakeSiteLayout(kind);
+    const auto crowd = sim::SimulateCrowd(layout, kMonday, kMonday + 7 * kDay, "Europe/Rome", {},
+                                          std::string(kind) == "airport" ? 78 : 77);
+    AddSite(store, std::string("scoring-") + kind, layout, crowd,
+            FixedHoursWeek({9.0, 11.5, 14.0, 16.5, 19.5}));
+  }
   for (const char* site : {"fixed", "scoring-supermarket", "scoring-airport"}) {
     const auto e =
         planning::EvaluatePresenceModels(planning::BuildSiteModel(store, site), kMonday + 4 * kDay);
