@@ -104,8 +104,8 @@ TEST_F(RoutesTest, IngestedMissionShowsInLayersAndHeatmaps) {
   EXPECT_EQ(slot_layer["min_cell"]["i"], 4);
   EXPECT_DOUBLE_EQ(slot_layer["values"][0][0].get<double>(), 0.0);   // cell (4,4): nobody
   EXPECT_NEAR(slot_layer["values"][1][1].get<double>(), 1.0, 1e-9);  // cell (5,5): always occupied
-  // Tuesday was never observed: the slot histogram has nothing, each cell's FreMEn its rhythm (here
-  // one mission: the cell's mean).
+  // Tuesday was never observed: the slot histogram takes Monday's same hour, each cell's FreMEn
+  // its rhythm (here one mission: the cell's mean).
   const json predicted =
       Json(Call("GET",
                 "/api/v1/sites/shop/layers/"
@@ -120,7 +120,15 @@ TEST_F(RoutesTest, IngestedMissionShowsInLayersAndHeatmaps) {
                 "/api/v1/sites/shop/layers/"
                 "presence?at=2026-12-08T09:30:00Z&model=histogram&bbox=0.9,0.9,1.1,1.1",
                 viewer_));
-  EXPECT_TRUE(histogram["values"][1][1].is_null());
+  EXPECT_NEAR(histogram["values"][0][0].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(histogram["values"][1][1].get<double>(), 1.0, 1e-9);
+  // An hour no day was watched at: the histogram has nothing.
+  const json unwatched =
+      Json(Call("GET",
+                "/api/v1/sites/shop/layers/"
+                "presence?at=2026-12-08T14:30:00Z&model=histogram&bbox=0.9,0.9,1.1,1.1",
+                viewer_));
+  EXPECT_TRUE(unwatched["values"][1][1].is_null());
   for (const char* bad : {"presence?at=soon", "presence?at=2026-12-08T09:30:00Z&model=magic",
                           "presence?slot=mon-10&model=fremen", "dirt?at=2026-12-08T09:30:00Z",
                           "presence?slot=mon-10&at=2026-12-08T09:30:00Z"}) {
