@@ -106,28 +106,22 @@ TEST_F(RoutesTest, IngestedMissionShowsInLayersAndHeatmaps) {
   EXPECT_NEAR(slot_layer["values"][1][1].get<double>(), 1.0, 1e-9);  // cell (5,5): always occupied
   // Tuesday was never observed: the slot histogram takes Monday's same hour, each cell's FreMEn
   // its rhythm (here one mission: the cell's mean).
-  const json predicted =
-      Json(Call("GET",
-                "/api/v1/sites/shop/layers/"
-                "presence?at=2026-12-08T09:30:00Z&model=fremen&bbox=0.9,0.9,1.1,1.1",
-                viewer_));
+  auto presence_at = [&](const std::string& at, const std::string& model) {
+    return Json(Call(
+        "GET",
+        "/api/v1/sites/shop/layers/presence?at=" + at + "&model=" + model + "&bbox=0.9,0.9,1.1,1.1",
+        viewer_));
+  };
+  const json predicted = presence_at("2026-12-08T09:30:00Z", "fremen");
   EXPECT_EQ(predicted["at"], "2026-12-08T09:30:00Z");
   EXPECT_EQ(predicted["model"], "fremen");
   EXPECT_NEAR(predicted["values"][0][0].get<double>(), 0.0, 1e-6);
   EXPECT_NEAR(predicted["values"][1][1].get<double>(), 1.0, 1e-4);
-  const json histogram =
-      Json(Call("GET",
-                "/api/v1/sites/shop/layers/"
-                "presence?at=2026-12-08T09:30:00Z&model=histogram&bbox=0.9,0.9,1.1,1.1",
-                viewer_));
+  const json histogram = presence_at("2026-12-08T09:30:00Z", "histogram");
   EXPECT_NEAR(histogram["values"][0][0].get<double>(), 0.0, 1e-9);
   EXPECT_NEAR(histogram["values"][1][1].get<double>(), 1.0, 1e-9);
   // An hour no day was watched at: the histogram has nothing.
-  const json unwatched =
-      Json(Call("GET",
-                "/api/v1/sites/shop/layers/"
-                "presence?at=2026-12-08T14:30:00Z&model=histogram&bbox=0.9,0.9,1.1,1.1",
-                viewer_));
+  const json unwatched = presence_at("2026-12-08T14:30:00Z", "histogram");
   EXPECT_TRUE(unwatched["values"][1][1].is_null());
   for (const char* bad : {"presence?at=soon", "presence?at=2026-12-08T09:30:00Z&model=magic",
                           "presence?slot=mon-10&model=fremen", "dirt?at=2026-12-08T09:30:00Z",

@@ -14,7 +14,7 @@ constexpr double kWeekSeconds = 7 * 86400.0;
 double SlotCentreOfWeek(int slot, int slot_minutes) { return (slot + 0.5) * slot_minutes * 60.0; }
 
 bool EveryWeekdayObserved(const std::map<int, maps::TiledLayer>& observed, int slot_minutes) {
-  const int per_day = PooledSlotMean(slot_minutes).slots_per_day();
+  const int per_day = SlotsPerDay(slot_minutes);
   std::set<int> days;
   for (const auto& [slot, layer] : observed) {
     if (!layer.tiles().empty()) days.insert(slot / per_day);
@@ -25,16 +25,14 @@ bool EveryWeekdayObserved(const std::map<int, maps::TiledLayer>& observed, int s
 PooledCellHistogram::PooledCellHistogram(const std::map<int, maps::TiledLayer>& person_seconds,
                                          const std::map<int, maps::TiledLayer>& observed, int slot,
                                          int slot_minutes) {
-  const PooledSlotMean shape(slot_minutes);
-  const int per_day = shape.slots_per_day();
-  const bool weekend = PooledSlotMean::Weekend(slot, per_day);
-  for (int day = 0; day < 7; ++day) {
-    const int other = day * per_day + shape.SlotOfDay(slot);
+  const int per_day = SlotsPerDay(slot_minutes);
+  const bool weekend = IsWeekendSlot(slot, per_day);
+  for (const int other : SameTimeOfDay(slot, per_day)) {
     const auto obs = observed.find(other);
     if (obs == observed.end()) continue;
     const auto ps = person_seconds.find(other);
     std::vector<Pool*> pools{&any_day_};
-    if (PooledSlotMean::Weekend(other, per_day) == weekend) pools.push_back(&same_kind_);
+    if (IsWeekendSlot(other, per_day) == weekend) pools.push_back(&same_kind_);
     if (other == slot) pools.push_back(&slot_);
     for (Pool* pool : pools) {
       pool->observed.Add(obs->second);
@@ -219,7 +217,9 @@ std::map<geometry::TileIndex, CellSpectrumTile> BuildCellSpectra(
     const CellPresenceConfig& config) {
   static const maps::Tile kZero{};
   CellPresenceConfig used = config;
-  if (!EveryWeekdayObserved(observed, slot_minutes)) used.harmonic_step = 7;
+  if (!EveryWeekdayObserved(observed, slot_minutes)) {
+    used.harmonic_step = static_cast<int>(std::lround(kWeekSeconds / 86400.0));  // daily only
+  }
   std::map<geometry::TileIndex, CellSpectrumTile> spectra;
   auto each_slot_tile = [&](auto&& f) {
     for (const auto& [slot, obs_layer] : observed) {

@@ -78,15 +78,17 @@ maps::TiledLayer CellPresenceLayers::Predict(const std::string& site_id, double 
   if (!mapstore::ValidInstant(at)) throw InvalidInput("the instant must be in 1970-9999");
   const maps::SlotScheme slots(site.timezone, site.slot_minutes);
   const int slot = slots.SlotAt(at);
-  // The slot layers of the same time of day on every day: the histogram's pools.
+  // The slot layers of the same time of day on every day: the histogram's pools (FreMEn alone
+  // needs none of them).
   std::map<int, maps::TiledLayer> person_seconds, observed;
-  const PooledSlotMean shape(site.slot_minutes);
-  for (int day = 0; day < 7; ++day) {
-    const int same_time = day * shape.slots_per_day() + shape.SlotOfDay(slot);
-    person_seconds[same_time] =
-        store_.ReadSlotLayer(site.id, maps::StoredLayer::kPersonSeconds, same_time);
-    observed[same_time] =
-        store_.ReadSlotLayer(site.id, maps::StoredLayer::kObservedSeconds, same_time);
+  const bool fremen_only = model == maps::CellPresenceModel::kFremen;
+  if (!fremen_only) {
+    for (const int same_time : SameTimeOfDay(slot, SlotsPerDay(site.slot_minutes))) {
+      person_seconds[same_time] =
+          store_.ReadSlotLayer(site.id, maps::StoredLayer::kPersonSeconds, same_time);
+      observed[same_time] =
+          store_.ReadSlotLayer(site.id, maps::StoredLayer::kObservedSeconds, same_time);
+    }
   }
   const PooledCellHistogram histogram(person_seconds, observed, slot, site.slot_minutes);
   const double tow = slots.LocalSecondsOfWeek(at);
@@ -98,13 +100,13 @@ maps::TiledLayer CellPresenceLayers::Predict(const std::string& site_id, double 
     for (int offset = 0; offset < geometry::kCellsPerTile; ++offset) {
       if (!spectrum.Observed(offset)) continue;
       const auto o = static_cast<size_t>(offset);
-      const auto h = histogram.At(t, offset, spectrum.Mean(offset), config.histogram_prior_seconds);
-      const bool watched_then = h.pool != SlotPool::kAll;
-      if (model == maps::CellPresenceModel::kHistogram) {
-        if (watched_then) cells[o] = h.value;
-      } else if (model == maps::CellPresenceModel::kBest && watched_then) {
+      // The histogram answers where the cell was watched at this time of day on some day.
+      const auto h = fremen_only ? PooledCellHistogram::Estimate{}
+                                 : histogram.At(t, offset, spectrum.Mean(offset),
+                                                config.histogram_prior_seconds);
+      if (h.pool != SlotPool::kAll) {
         cells[o] = h.value;
-      } else {
+      } else if (model != maps::CellPresenceModel::kHistogram) {
         cells[o] = *spectrum.Predict(offset, tow);
       }
     }

@@ -18,21 +18,31 @@ const char* ToString(SlotPool pool) {
   return "slot";
 }
 
+int SlotsPerDay(int slot_minutes) { return std::max(1, 24 * 60 / std::max(1, slot_minutes)); }
+
+bool IsWeekendSlot(int slot, int slots_per_day) { return slot / slots_per_day >= 5; }
+
+std::array<int, 7> SameTimeOfDay(int slot, int slots_per_day) {
+  std::array<int, 7> slots{};
+  for (int day = 0; day < 7; ++day) slots[day] = day * slots_per_day + slot % slots_per_day;
+  return slots;
+}
+
 PooledSlotMean::PooledSlotMean(int slot_minutes)
-    : slots_per_day_(std::max(1, 24 * 60 / std::max(1, slot_minutes))),
+    : slots_per_day_(SlotsPerDay(slot_minutes)),
       by_slot_(static_cast<size_t>(7 * slots_per_day_)),
       by_kind_of_day_(static_cast<size_t>(2 * slots_per_day_)),
       by_time_of_day_(static_cast<size_t>(slots_per_day_)) {}
 
 size_t PooledSlotMean::KindIndex(int slot) const {
-  const int kind = Weekend(slot, slots_per_day_) ? 1 : 0;
-  return static_cast<size_t>(kind * slots_per_day_ + SlotOfDay(slot));
+  const int kind = IsWeekendSlot(slot, slots_per_day_) ? 1 : 0;
+  return static_cast<size_t>(kind * slots_per_day_ + slot % slots_per_day_);
 }
 
 void PooledSlotMean::Add(int slot, double value_sum, double weight) {
   if (slot < 0 || slot >= static_cast<int>(by_slot_.size()) || !(weight > 0)) return;
   for (Sum* s : {&by_slot_[static_cast<size_t>(slot)], &by_kind_of_day_[KindIndex(slot)],
-                 &by_time_of_day_[static_cast<size_t>(SlotOfDay(slot))], &all_}) {
+                 &by_time_of_day_[static_cast<size_t>(slot % slots_per_day_)], &all_}) {
     s->value += value_sum;
     s->weight += weight;
   }
@@ -52,7 +62,8 @@ std::optional<PooledSlotMean::Estimate> PooledSlotMean::At(int slot) const {
 std::optional<PooledSlotMean::Estimate> PooledSlotMean::PooledAt(int slot) const {
   if (slot < 0 || slot >= static_cast<int>(by_slot_.size())) return From(all_, SlotPool::kAll);
   if (auto e = From(by_kind_of_day_[KindIndex(slot)], SlotPool::kSameKindOfDay)) return e;
-  if (auto e = From(by_time_of_day_[static_cast<size_t>(SlotOfDay(slot))], SlotPool::kAnyDay)) {
+  if (auto e =
+          From(by_time_of_day_[static_cast<size_t>(slot % slots_per_day_)], SlotPool::kAnyDay)) {
     return e;
   }
   return From(all_, SlotPool::kAll);

@@ -7,6 +7,7 @@
 // same kind (Monday to Friday, or the weekend), then on any day, before the overall mean.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <vector>
@@ -15,6 +16,12 @@ namespace cleanmap::planning {
 
 enum class SlotPool { kSlot, kSameKindOfDay, kAnyDay, kAll };
 const char* ToString(SlotPool pool);
+
+int SlotsPerDay(int slot_minutes);
+// Saturday or Sunday (slots count from Monday 00:00).
+bool IsWeekendSlot(int slot, int slots_per_day);
+// The slots at the same time of day as `slot`, Monday to Sunday.
+std::array<int, 7> SameTimeOfDay(int slot, int slots_per_day);
 
 // Weighted means per slot of the week, with the pooled fallbacks above.
 class PooledSlotMean {
@@ -35,8 +42,6 @@ class PooledSlotMean {
   std::optional<Estimate> PooledAt(int slot) const;
 
   int slots_per_day() const { return slots_per_day_; }
-  int SlotOfDay(int slot) const { return slot % slots_per_day_; }
-  static bool Weekend(int slot, int slots_per_day) { return slot / slots_per_day >= 5; }
 
  private:
   struct Sum {
