@@ -32,7 +32,8 @@ print(f"{sys.argv[1]:<11} seed {sys.argv[2]}: person-seconds {s['replayed_person
       f"{s['visible_person_seconds']:.0f} visible (ratio {s['person_seconds_ratio']:.2f}), "
       f"cosine {s['block_cosine']:.2f}, precision {s['block_precision']:.2f}; "
       f"{s['tracks']} tracks for {s['people_in_sight']} people in sight "
-      f"({s['tracks_per_person']:.1f} each); MOTA {s['mota']:.2f}, IDF1 {s['idf1']:.2f}, "
+      f"({s['tracks_per_person']:.1f} each; {s['encounters']} encounters, "
+      f"{s['tracks_per_encounter']:.1f} tracks each); MOTA {s['mota']:.2f}, IDF1 {s['idf1']:.2f}, "
       f"{s['identity_switches']} ID switches")
 print(f"{'':<11} lidar within 15 m: candidates for {d['candidate_recall']:.2f} of the people in "
       f"sight, {d['observable_candidate_recall']:.2f} of those the frames show; detections "

@@ -215,6 +215,8 @@ nlohmann::json PeopleEvalToJson(const sim::PeopleEval& e) {
           {"people_in_sight", e.people_in_sight},
           {"tracks", e.tracks},
           {"tracks_per_person", e.tracks_per_person()},
+          {"encounters", e.encounters},
+          {"tracks_per_encounter", e.tracks_per_encounter()},
           {"mota", e.mot.mota()},
           {"motp_m", e.mot.motp()},
           {"misses", e.mot.misses},

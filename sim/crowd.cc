@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 #include <random>
 
 #include "common/errors.h"
@@ -51,6 +53,83 @@ void DrawBody(std::mt19937& rng, std::mt19937& build_rng, PersonTrack& p) {
   p.clothes = RandomClothes(build_rng);
 }
 
+// Where people stand at each stop, and when, so that later arrivals keep their distance.
+class StopSpots {
+ public:
+  explicit StopSpots(double spacing) : spacing_(spacing) {}
+
+  // The first of `candidates` nobody else stands near during [from, to]; failing that, the one
+  // whose nearest neighbour is farthest. The spot is taken.
+  Eigen::Vector2d Take(int stop, const std::vector<Eigen::Vector2d>& candidates, double from,
+                       double to) {
+    std::vector<Spot>& taken = spots_[stop];
+    Eigen::Vector2d best = candidates.front();
+    double best_clearance = -1.0;
+    for (const Eigen::Vector2d& c : candidates) {
+      double clearance = std::numeric_limits<double>::infinity();
+      for (const Spot& s : taken) {
+        if (s.to > from && s.from < to) clearance = std::min(clearance, (s.at - c).norm());
+      }
+      if (clearance > best_clearance) best = c, best_clearance = clearance;
+      if (clearance >= spacing_) break;
+    }
+    taken.push_back({best, from, to});
+    return best;
+  }
+
+ private:
+  struct Spot {
+    Eigen::Vector2d at;
+    double from, to;
+  };
+  double spacing_;
+  std::map<int, std::vector<Spot>> spots_;
+};
+
+// Where someone who walked from `from` to `arrived` (their lane spot at the stop node `node`)
+// could stand: there first, then steps back along the way they came, then across the aisle.
+std::vector<Eigen::Vector2d> SpotsAtStop(const Eigen::Vector2d& from, const Eigen::Vector2d& node,
+                                         const Eigen::Vector2d& arrived, double spacing) {
+  std::vector<Eigen::Vector2d> spots = {arrived};
+  const Eigen::Vector2d mirrored = node - (arrived - node);
+  const double walked = (node - from).norm();
+  const Eigen::Vector2d back =
+      walked > 1e-6 ? ((from - node) / walked).eval() : Eigen::Vector2d::Zero();
+  for (int k = 1; k <= 4 && k * spacing < walked - 0.2; ++k) {
+    spots.push_back(arrived + k * spacing * back);
+    spots.push_back(mirrored + k * spacing * back);
+  }
+  spots.insert(spots.begin() + 1, mirrored);
+  return spots;
+}
+
+// A person's trajectory as it is walked: where they are and when.
+struct Walker {
+  PersonTrack& person;
+  double t;
+  Eigen::Vector2d position;
+  double sample_s;
+
+  // To `target` at `speed` m/s, sampled every sample_s (at least one sample).
+  void WalkTo(const Eigen::Vector2d& target, double speed) {
+    const double duration = std::max(sample_s, (target - position).norm() / speed);
+    const Eigen::Vector2d from = position;
+    for (double s = sample_s; s <= duration; s += sample_s) {
+      const Eigen::Vector2d q = from + (target - from) * (s / duration);
+      person.points.push_back({t + s, q.x(), q.y()});
+    }
+    t += duration;
+    position = target;
+  }
+  // Standing for `dwell` seconds, shifting a little.
+  void Stand(double dwell) {
+    for (double s = sample_s; s <= dwell; s += sample_s) {
+      person.points.push_back({t + s, position.x() + 0.03 * std::sin(s), position.y()});
+    }
+    t += dwell;
+  }
+};
+
 }  // namespace
 
 std::vector<PersonTrack> SimulateCrowd(const SiteLayout& layout, double t0, double t1,
@@ -69,6 +148,7 @@ std::vector<PersonTrack> SimulateCrowd(const SiteLayout& layout, double t0, doub
   std::mt19937 carry_rng(seed ^ 0x5bd1e995u);
   std::mt19937 build_rng(seed ^ 0x27d4eb2fu);  // and so did children, builds and clothes
   std::vector<PersonTrack> people;
+  StopSpots stop_spots(c.personal_space_m);
   // Arrivals minute by minute; people who arrived up to an hour before t0 may still be inside.
   const double start = t0 - 3600.0;
   for (double minute = start; minute < t1; minute += 60.0) {
@@ -97,36 +177,30 @@ std::vector<PersonTrack> SimulateCrowd(const SiteLayout& layout, double t0, doub
       for (int k = 0; k < n; ++k) stops.push_back(pick_node(rng));
       stops.push_back(entrance);
       int at = entrance;
-      Eigen::Vector2d position = layout.nodes[static_cast<size_t>(entrance)];
-      auto sample_to = [&](const Eigen::Vector2d& target, double duration) {
-        // From `position` to `target` in `duration` seconds, sampled every sample_s.
-        const Eigen::Vector2d from = position;
-        for (double s = c.sample_s; s <= duration; s += c.sample_s) {
-          const Eigen::Vector2d q = from + (target - from) * (s / duration);
-          p.points.push_back({t + s, q.x(), q.y()});
-        }
-        t += duration;
-        position = target;
-      };
-      p.points.push_back({t, position.x(), position.y()});
+      Walker walker{p, t, layout.nodes[static_cast<size_t>(entrance)], c.sample_s};
+      p.points.push_back({t, walker.position.x(), walker.position.y()});
       for (int stop : stops) {
         const std::vector<int> path = ShortestPath(layout, at, stop);
+        Eigen::Vector2d came_from = walker.position;
         for (size_t k = 1; k < path.size(); ++k) {
-          const Eigen::Vector2d from = layout.nodes[static_cast<size_t>(path[k - 1])];
+          came_from = layout.nodes[static_cast<size_t>(path[k - 1])];
           const Eigen::Vector2d to = layout.nodes[static_cast<size_t>(path[k])];
-          const Eigen::Vector2d along = (to - from).normalized();
-          const Eigen::Vector2d side(-along.y(), along.x());
-          const Eigen::Vector2d target = to + offset * side;
-          sample_to(target, std::max(c.sample_s, (target - position).norm() / speed));
+          const Eigen::Vector2d along = (to - came_from).normalized();
+          walker.WalkTo(to + offset * Eigen::Vector2d(-along.y(), along.x()), speed);
         }
         at = stop;
-        if (stop != entrance) {  // a stop: standing, shifting a little
-          const double dwell = c.min_dwell_s + (c.max_dwell_s - c.min_dwell_s) * unit(rng);
-          for (double s = c.sample_s; s <= dwell; s += c.sample_s) {
-            p.points.push_back({t + s, position.x() + 0.03 * std::sin(s), position.y()});
-          }
-          t += dwell;
-        }
+        if (stop == entrance) continue;
+        const double dwell = c.min_dwell_s + (c.max_dwell_s - c.min_dwell_s) * unit(rng);
+        const Eigen::Vector2d lane = walker.position;
+        const Eigen::Vector2d spot =
+            stop_spots.Take(stop,
+                            SpotsAtStop(came_from, layout.nodes[static_cast<size_t>(stop)], lane,
+                                        c.personal_space_m),
+                            walker.t, walker.t + dwell + 8.0);
+        if (spot != lane) walker.WalkTo(spot, speed);
+        walker.Stand(dwell);
+        // Back into the lane they came by, so the way on does not cut a shelf corner.
+        if (spot != lane) walker.WalkTo(lane, speed);
       }
       if (p.points.back().t < t0 || p.points.front().t >= t1) continue;
       people.push_back(std::move(p));
@@ -150,13 +224,15 @@ const char* ToString(Carrying c) {
 
 namespace {
 
-// An axis-aligned box around a rectangle of `along` x `across` metres centred at c, turned to
-// `heading` (the world's boxes are axis-aligned).
+// A box over a rectangle of `along` x `across` metres centred at c, turned to `heading`.
 WorldBox TurnedBox(const Eigen::Vector2d& c, double heading, double along, double across, double z0,
                    double z1, float intensity) {
-  const double cs = std::abs(std::cos(heading)), sn = std::abs(std::sin(heading));
-  const double hx = 0.5 * (cs * along + sn * across), hy = 0.5 * (sn * along + cs * across);
-  return {{c.x() - hx, c.y() - hy, z0}, {c.x() + hx, c.y() + hy, z1}, intensity, false};
+  WorldBox box{{c.x() - 0.5 * along, c.y() - 0.5 * across, z0},
+               {c.x() + 0.5 * along, c.y() + 0.5 * across, z1},
+               intensity,
+               false};
+  box.yaw = heading;
+  return box;
 }
 
 }  // namespace

@@ -16,6 +16,10 @@ struct CrowdConfig {
   int min_stops = 3, max_stops = 8;
   double min_dwell_s = 10, max_dwell_s = 120;  // standing at a stop
   double lane_offset_m = 0.4;  // people walk off the aisle centre line by up to this
+  // People standing at one stop keep at least this far apart (centre to centre): strangers at a
+  // shelf stand a step apart, and bodies cannot overlap. A later arrival steps back along the way
+  // they came, or to the aisle's other side, to the first spot that is free for their whole stay.
+  double personal_space_m = 0.75;
 };
 
 struct TruthPoint {

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <optional>
+#include <utility>
+
 #include "common/errors.h"
 
 namespace cleanmap::sim {
@@ -50,6 +54,53 @@ TEST(CrowdTest, FollowsTheSitesHoursAndStaysInTheAisles) {
   EXPECT_EQ(again[17].points.size(), day[17].points.size());
   EXPECT_THROW(SimulateCrowd(shop, 0, 1, "Mars/Base", {}, 1), InvalidInput);
   EXPECT_THROW(MakeSiteLayout("castle"), InvalidInput);
+}
+
+// Where a person is at time t, if on site, and whether they stood still over the second before.
+std::optional<std::pair<Eigen::Vector2d, bool>> StandingAt(const PersonTrack& p, double t) {
+  auto at = [&](double s) -> std::optional<Eigen::Vector2d> {
+    const auto it = std::lower_bound(p.points.begin(), p.points.end(), s,
+                                     [](const TruthPoint& q, double v) { return q.t < v; });
+    if (it == p.points.begin() || it == p.points.end()) return std::nullopt;
+    const TruthPoint& a = *(it - 1);
+    const double f = (s - a.t) / (it->t - a.t);
+    return Eigen::Vector2d(a.x + f * (it->x - a.x), a.y + f * (it->y - a.y));
+  };
+  const auto now = at(t), before = at(t - 1.0);
+  if (!now || !before) return std::nullopt;
+  return std::make_pair(*now, (*now - *before).norm() < 0.1);
+}
+
+// Pairs of people standing still closer than 0.5 m (bodies touching or overlapping), over the
+// busy hour, sampled every 2 s.
+int StandingTooClose(const std::vector<PersonTrack>& people, double t0) {
+  int close = 0;
+  for (double t = t0; t < t0 + 3600; t += 2.0) {
+    std::vector<Eigen::Vector2d> standing;
+    for (const PersonTrack& p : people) {
+      const auto s = StandingAt(p, t);
+      if (s && s->second) standing.push_back(s->first);
+    }
+    for (size_t a = 0; a < standing.size(); ++a) {
+      for (size_t b = a + 1; b < standing.size(); ++b) {
+        close += (standing[a] - standing[b]).norm() < 0.5 ? 1 : 0;
+      }
+    }
+  }
+  return close;
+}
+
+TEST(CrowdTest, PeopleStandingAtOneStopKeepTheirDistance) {
+  const SiteLayout shop = MakeSiteLayout("supermarket");
+  const double noon = kMonday0000 + 12 * 3600;
+  CrowdConfig overlapping;
+  overlapping.personal_space_m = 0.0;  // as before: everyone at a stop on one line across it
+  const int before =
+      StandingTooClose(SimulateCrowd(shop, noon, noon + 3600, "Europe/Rome", overlapping, 3), noon);
+  const int after =
+      StandingTooClose(SimulateCrowd(shop, noon, noon + 3600, "Europe/Rome", {}, 3), noon);
+  EXPECT_GT(before, 200);
+  EXPECT_LT(after, before / 20) << "before " << before;
 }
 
 TEST(CrowdTest, WorldAtPlacesPeopleAlongTheirTracks) {

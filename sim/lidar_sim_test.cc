@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <set>
 
 #include "geometry/frames.h"
 #include "perception/lidar/human_detector.h"
@@ -76,6 +78,55 @@ double ShareRecognised(bool bodies) {
 TEST(LidarSimTest, TheShippedModelRecognisesSimulatedBodies) {
   EXPECT_GE(ShareRecognised(true), 0.9);
   EXPECT_GE(ShareRecognised(false), 0.7);  // plain cylinders of one cloth, most of the time
+}
+
+// People standing at counters (a chest freezer, a check-in desk: 0.95 m high, 1.2 x 0.6 m) all
+// round the sensor, 3-13 m away, at every heading, touching them: from above nothing parts
+// them from the counter; only their upper bodies rising over it do.
+World PeopleAtCounters() {
+  World world;
+  const double ranges[] = {3.0, 5.5, 7.5, 9.5, 11.0, 13.0};
+  for (int k = 0; k < 12; ++k) {
+    const double bearing = k * M_PI / 6.0 + 0.1, range = ranges[k % 6];
+    const double heading = k * 2.4;  // all round, in no order
+    const Eigen::Vector2d at(range * std::cos(bearing), range * std::sin(bearing));
+    BodyPose pose;
+    pose.heading = heading;
+    world.people.push_back(PersonWithBody(k + 1, at.x(), at.y(), 0.21, 1.72, pose));
+    const Eigen::Vector2d c = at + 0.4 * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+    WorldBox counter{
+        {c.x() - 0.3, c.y() - 0.6, 0.0}, {c.x() + 0.3, c.y() + 0.6, 0.95}, 60.0f, false};
+    counter.yaw = heading;
+    world.boxes.push_back(counter);
+  }
+  return world;
+}
+
+TEST(LidarSimTest, PeopleAtCountersAreCutOutOfThem) {
+  const double height = 0.8;
+  const World world = PeopleAtCounters();
+  Eigen::Isometry3d map_from_sensor = Eigen::Isometry3d::Identity();
+  map_from_sensor.translation() = Eigen::Vector3d(0, 0, height);
+  Vlp16Config vlp16;
+  vlp16.range_noise_m = 0.03;
+  const perception::LidarCloud cloud = RenderVlp16(world, map_from_sensor, vlp16, 3);
+  auto people_found = [&](const perception::HumanDetectorConfig& config) {
+    std::set<size_t> found;
+    for (const perception::ClusterIndices& c :
+         perception::VolumeFilteredClusters(cloud, static_cast<float>(height), config)) {
+      const Eigen::Vector3f centre = perception::Centroid(cloud, c);
+      for (size_t k = 0; k < world.people.size(); ++k) {
+        if (std::hypot(centre.x() - world.people[k].x, centre.y() - world.people[k].y) < 0.4) {
+          found.insert(k);
+        }
+      }
+    }
+    return static_cast<int>(found.size());
+  };
+  perception::HumanDetectorConfig from_above_only;
+  from_above_only.volume.upper_body_height = 0.0f;
+  EXPECT_GE(people_found(perception::HumanDetectorConfig{}), 10) << "of 12";
+  EXPECT_LE(people_found(from_above_only), 4) << "of 12";
 }
 
 }  // namespace

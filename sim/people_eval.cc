@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <set>
 #include <string>
 
 #include "geometry/grid_geometry.h"
@@ -139,7 +138,7 @@ constexpr double kFrameSeconds = 0.5;
 void ScoreTracks(const missionlog::MissionLog& log, const std::vector<WorldBox>& boxes,
                  const SplitPeople& truth, std::span<const maps::Track> tracks,
                  const PeopleEvalConfig& config, PeopleEval* e) {
-  std::set<int> seen;
+  std::map<int, double> last_seen;  // by person, when last in sight
   perception::MotFrames truth_frames, track_frames;
   for (double t = log.info.start_t; t <= log.info.end_t; t += kFrameSeconds) {
     const geometry::Pose2D robot = geometry::PoseAt(log.poses, t);
@@ -154,11 +153,15 @@ void ScoreTracks(const missionlog::MissionLog& log, const std::vector<WorldBox>&
       });
     });
     if (visible.empty() && hypotheses.empty()) continue;
-    for (const auto& o : visible) seen.insert(o.id);
+    for (const auto& o : visible) {
+      const auto [it, first] = last_seen.try_emplace(o.id, t);
+      if (first || t - it->second > config.encounter_gap_s) ++e->encounters;
+      it->second = t;
+    }
     truth_frames[t] = std::move(visible);
     track_frames[t] = std::move(hypotheses);
   }
-  e->people_in_sight = static_cast<int>(seen.size());
+  e->people_in_sight = static_cast<int>(last_seen.size());
   e->tracks = static_cast<int>(tracks.size());
   e->mot = perception::ScoreClearMot(truth_frames, track_frames, config.match_m);
   e->identity = perception::ScoreIdentities(truth_frames, track_frames, config.match_m);
@@ -179,12 +182,17 @@ double PeopleEval::tracks_per_person() const {
   return people_in_sight > 0 ? static_cast<double>(tracks) / people_in_sight : 0.0;
 }
 
+double PeopleEval::tracks_per_encounter() const {
+  return encounters > 0 ? static_cast<double>(tracks) / encounters : 0.0;
+}
+
 void PeopleEval::Add(const PeopleEval& o) {
   replayed_person_seconds += o.replayed_person_seconds;
   visible_person_seconds += o.visible_person_seconds;
   replayed_in_true_blocks += o.replayed_in_true_blocks;
   dot += o.dot, replayed_sq += o.replayed_sq, visible_sq += o.visible_sq;
   people_in_sight += o.people_in_sight;
+  encounters += o.encounters;
   tracks += o.tracks;
   mot.frames += o.mot.frames;
   mot.ground_truth += o.mot.ground_truth;

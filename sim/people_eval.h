@@ -24,6 +24,11 @@ struct PeopleEvalConfig {
   double block_m = 1.0;          // person-seconds are compared on blocks of this side
   double match_m = 0.5;          // a track point this close to a true person matches them
   double max_track_gap_s = 1.0;  // a track is interpolated only between points this close in time
+  // A person back in sight after longer than this out of it is met again: a new encounter. A
+  // robot cleaning aisle by aisle meets the same shopper many times, minutes apart, and no
+  // tracker can know them again without something that tells people apart; within this gap the
+  // tracker's stitching should (its max_gap_s).
+  double encounter_gap_s = 8.0;
 };
 
 // Sums over missions (Add); the scores are derived from the sums.
@@ -32,7 +37,8 @@ struct PeopleEval {
   double replayed_in_true_blocks = 0;  // replayed person-seconds in blocks someone truly was
   double dot = 0, replayed_sq = 0, visible_sq = 0;  // over blocks, for the cosine
   int people_in_sight = 0;                          // distinct true people seen at some time
-  int tracks = 0;                                   // stored tracks
+  int encounters = 0;  // times a person came into sight (see encounter_gap_s)
+  int tracks = 0;      // stored tracks
   perception::ClearMot mot;
   perception::IdentityScore identity;
 
@@ -40,6 +46,7 @@ struct PeopleEval {
   double cosine() const;     // of the two block vectors
   double precision() const;  // share of replayed person-seconds in true blocks
   double tracks_per_person() const;
+  double tracks_per_encounter() const;
   void Add(const PeopleEval& other);
 };
 

@@ -49,8 +49,28 @@ WorldPerson PersonWithBody(int id, double x, double y, double half_width, double
   return p;
 }
 
-std::optional<double> RayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                             const WorldBox& box) {
+namespace {
+
+// The ray in the frame of a turned box (about its centre), which stays axis-aligned there.
+WorldBox Unturned(const WorldBox& box, Eigen::Vector3d& o, Eigen::Vector3d& d) {
+  const Eigen::Vector3d centre = 0.5 * (box.min + box.max);
+  const double c = std::cos(-box.yaw), s = std::sin(-box.yaw);
+  auto turn = [&](const Eigen::Vector3d& v) {
+    return Eigen::Vector3d(c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z());
+  };
+  o = turn(o - centre) + centre;
+  d = turn(d);
+  WorldBox unturned = box;
+  unturned.yaw = 0.0;
+  return unturned;
+}
+
+}  // namespace
+
+std::optional<double> RayBox(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                             const WorldBox& turned) {
+  Eigen::Vector3d o = origin, d = direction;
+  const WorldBox box = turned.yaw == 0.0 ? turned : Unturned(turned, o, d);
   double t0 = 0.0, t1 = std::numeric_limits<double>::max();
   for (int a = 0; a < 3; ++a) {
     if (std::abs(d[a]) < 1e-12) {

@@ -15,6 +15,9 @@ struct WorldBox {
   Eigen::Vector3d min, max;
   float intensity = 70.0f;  // lidar return intensity of the material
   bool wall = false;        // walls and fixed structure (the static map's truth)
+  // Turned by this much (rad) about the vertical through its centre: a trolley pushed at any
+  // heading. min and max are its extents before turning.
+  double yaw = 0.0;
 };
 
 struct WorldPerson {

@@ -67,6 +67,12 @@ FloorPlane EstimateFloor(const LidarCloud& cloud, float sensor_height, const Gro
 
 ClusterIndices PointsAboveGround(const LidarCloud& cloud, float sensor_height, float z_min,
                                  float z_max, const GroundConfig& config) {
+  return PointsAboveGround(cloud, EstimateFloor(cloud, sensor_height, config), z_min, z_max,
+                           config);
+}
+
+ClusterIndices PointsAboveGround(const LidarCloud& cloud, const FloorPlane& floor, float z_min,
+                                 float z_max, const GroundConfig& config) {
   ClusterIndices kept;
   kept.reserve(cloud.size());
   if (config.model == GroundModel::kPassThrough) {
@@ -75,7 +81,6 @@ ClusterIndices PointsAboveGround(const LidarCloud& cloud, float sensor_height, f
     }
     return kept;
   }
-  const FloorPlane floor = EstimateFloor(cloud, sensor_height, config);
   for (size_t k = 0; k < cloud.size(); ++k) {
     if (cloud[k].z <= z_max && floor.HeightOf(cloud[k]) >= config.margin) {
       kept.push_back(static_cast<int>(k));

@@ -49,5 +49,8 @@ FloorPlane EstimateFloor(const LidarCloud& cloud, float sensor_height, const Gro
 // kPassThrough: those with z in [z_min, z_max].
 ClusterIndices PointsAboveGround(const LidarCloud& cloud, float sensor_height, float z_min,
                                  float z_max, const GroundConfig& config);
+// The same with the floor already estimated (EstimateFloor) by the caller.
+ClusterIndices PointsAboveGround(const LidarCloud& cloud, const FloorPlane& floor, float z_min,
+                                 float z_max, const GroundConfig& config);
 
 }  // namespace cleanmap::perception

@@ -81,11 +81,67 @@ std::vector<ClusterIndices> SplitFromAbove(const LidarCloud& cloud, const Cluste
   return pieces;
 }
 
-}  // namespace
+Eigen::Vector2f HorizontalCentre(const LidarCloud& cloud, const ClusterIndices& indices) {
+  return Centroid(cloud, indices).head<2>();
+}
 
-std::vector<ClusterIndices> VolumeFilteredClusters(const LidarCloud& cloud, float sensor_height,
+// The people cut out of `piece` around its upper bodies (see upper_body_height).
+std::vector<ClusterIndices> SplitByUpperBodies(const LidarCloud& cloud, const ClusterIndices& piece,
+                                               const FloorPlane& floor,
+                                               const HumanDetectorConfig& config) {
+  const VolumeFilterConfig& v = config.volume;
+  ClusterIndices high;
+  for (int k : piece) {
+    if (floor.HeightOf(cloud[static_cast<size_t>(k)]) >= v.upper_body_height) high.push_back(k);
+  }
+  std::vector<Eigen::Vector2f> centres;
+  for (const ClusterIndices& upper : SplitFromAbove(cloud, high, config)) {
+    const Eigen::Vector3f size = BoundingBox(cloud, upper).size();
+    if (std::hypot(size.x(), size.y()) <= 0.8f * v.max_width) {
+      centres.push_back(HorizontalCentre(cloud, upper));
+    }
+  }
+  std::vector<ClusterIndices> people(centres.size());
+  const float r2 = v.upper_body_radius * v.upper_body_radius;
+  for (int k : piece) {
+    const Eigen::Vector2f p(cloud[static_cast<size_t>(k)].x, cloud[static_cast<size_t>(k)].y);
+    size_t nearest = centres.size();
+    float best = r2;
+    for (size_t c = 0; c < centres.size(); ++c) {
+      const float d2 = (p - centres[c]).squaredNorm();
+      if (d2 <= best) best = d2, nearest = c;
+    }
+    if (nearest < centres.size()) people[nearest].push_back(k);
+  }
+  return people;
+}
+
+// The pieces of a cluster too wide for one person that pass the filter: split from above, and
+// what is still too wide cut around its upper bodies.
+void KeepPeopleOfWideCluster(const LidarCloud& cloud, const ClusterIndices& cluster,
+                             const FloorPlane& floor, const HumanDetectorConfig& config,
+                             std::vector<ClusterIndices>& kept) {
+  const VolumeFilterConfig& v = config.volume;
+  for (ClusterIndices& piece : SplitFromAbove(cloud, cluster, config)) {
+    const Box3 box = BoundingBox(cloud, piece);
+    if (PassesVolumeFilter(cloud, piece, box, v)) {
+      kept.push_back(std::move(piece));
+      continue;
+    }
+    const Eigen::Vector3f size = box.size();
+    if (v.upper_body_height <= 0 || std::hypot(size.x(), size.y()) <= v.max_width) continue;
+    for (ClusterIndices& person : SplitByUpperBodies(cloud, piece, floor, config)) {
+      if (static_cast<int>(person.size()) >= config.clustering.min_cluster_points &&
+          PassesVolumeFilter(cloud, person, BoundingBox(cloud, person), v)) {
+        kept.push_back(std::move(person));
+      }
+    }
+  }
+}
+
+std::vector<ClusterIndices> VolumeFilteredClusters(const LidarCloud& cloud, const FloorPlane& floor,
                                                    const HumanDetectorConfig& config) {
-  const ClusterIndices above = PointsAboveGround(cloud, sensor_height, config.clustering.z_min,
+  const ClusterIndices above = PointsAboveGround(cloud, floor, config.clustering.z_min,
                                                  config.clustering.z_max, config.ground);
   std::vector<ClusterIndices> kept;
   for (ClusterIndices& cluster : ClusterInRings(cloud, above, config.clustering)) {
@@ -94,14 +150,47 @@ std::vector<ClusterIndices> VolumeFilteredClusters(const LidarCloud& cloud, floa
       kept.push_back(std::move(cluster));
     } else if (config.volume.enabled && config.volume.split_tolerance > 0 &&
                WorthSplitting(box, config.volume)) {
-      for (ClusterIndices& piece : SplitFromAbove(cloud, cluster, config)) {
-        if (PassesVolumeFilter(cloud, piece, BoundingBox(cloud, piece), config.volume)) {
-          kept.push_back(std::move(piece));
-        }
-      }
+      KeepPeopleOfWideCluster(cloud, cluster, floor, config, kept);
     }
   }
   return kept;
+}
+
+float Median(std::vector<float>& v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+std::vector<ClusterIndices> VolumeFilteredClusters(const LidarCloud& cloud, float sensor_height,
+                                                   const HumanDetectorConfig& config) {
+  return VolumeFilteredClusters(cloud, EstimateFloor(cloud, sensor_height, config.ground), config);
+}
+
+Appearance AppearanceOf(const LidarCloud& cloud, const ClusterIndices& cluster,
+                        const FloorPlane& floor, float sensor_height, const AppearanceConfig& c) {
+  std::vector<float> legs, torso;
+  float top = -std::numeric_limits<float>::infinity();
+  for (int k : cluster) {
+    const LidarPoint& p = cloud[static_cast<size_t>(k)];
+    const float h = floor.HeightOf(p);
+    top = std::max(top, h);
+    if (h >= c.legs_from && h <= c.legs_to) legs.push_back(p.intensity);
+    if (h >= c.torso_from && h <= c.torso_to) torso.push_back(p.intensity);
+  }
+  Appearance a;
+  const auto min_points = static_cast<size_t>(std::max(1, c.min_band_points));
+  if (legs.size() >= min_points) a.legs_reflectivity = Median(legs);
+  if (torso.size() >= min_points) a.torso_reflectivity = Median(torso);
+  if (!cluster.empty()) {
+    const Eigen::Vector3f centre = Centroid(cloud, cluster);
+    const float range = std::hypot(centre.x(), centre.y());
+    const float highest_beam =
+        sensor_height + range * std::tan(c.max_elevation_deg * static_cast<float>(M_PI) / 180.0f);
+    if (top < highest_beam - c.top_margin) a.height = top;
+  }
+  return a;
 }
 
 HumanDetector::HumanDetector(const HumanDetectorConfig& config)
@@ -133,13 +222,17 @@ std::vector<HumanCandidate> HumanDetector::Candidates(const LidarCloud& cloud) c
 std::vector<HumanCandidate> HumanDetector::Candidates(const LidarCloud& cloud,
                                                       float sensor_height) const {
   std::vector<HumanCandidate> candidates;
-  for (ClusterIndices& cluster : VolumeFilteredClusters(cloud, sensor_height, config_)) {
+  const FloorPlane floor = EstimateFloor(cloud, sensor_height, config_.ground);
+  for (ClusterIndices& cluster : VolumeFilteredClusters(cloud, floor, config_)) {
     HumanCandidate c;
     c.box = BoundingBox(cloud, cluster);
     c.centroid = Centroid(cloud, cluster);
     c.features = ComputeClusterFeatures(cloud, cluster, config_.layout);
     c.probability = classifier_->PersonProbability(c.features);
     c.is_person = c.probability >= config_.threshold;
+    if (c.is_person) {
+      c.appearance = AppearanceOf(cloud, cluster, floor, sensor_height, config_.appearance);
+    }
     c.points = std::move(cluster);
     candidates.push_back(std::move(c));
   }

@@ -3,6 +3,7 @@
 // SVM. Pure computation on one cloud in the sensor frame.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,6 +45,34 @@ struct VolumeFilterConfig {
   // again those would come apart into person-sized pieces of wall.
   float split_tolerance = 0.1f;
   float max_split_width = 3.0f;
+  // Someone pushing a trolley, pulling a suitcase or leaning on a counter touches it, so no gap
+  // parts them from above; their shoulders and head rise over it. A piece still too wide after
+  // the split is searched for upper bodies: its points at least upper_body_height above the
+  // floor, clustered from above with split_tolerance, each group at most max_width / 2 across.
+  // Every point of the piece within upper_body_radius (horizontally) of such a group's centre
+  // goes to the nearest one, and each person so cut out is filtered on its own (0: never).
+  float upper_body_height = 1.1f;
+  float upper_body_radius = 0.35f;
+};
+
+// What a candidate shows of a person that stays the same from one encounter to the next, for
+// knowing them again minutes later (tracking/reidentification.h): how tall they are and how
+// their clothes reflect the laser (the VLP-16 reports calibrated reflectivity, 0-100 for diffuse
+// surfaces). NaN where the cluster cannot tell.
+struct AppearanceConfig {
+  float legs_from = 0.2f, legs_to = 0.7f;     // heights above the floor, metres
+  float torso_from = 0.95f, torso_to = 1.3f;  // (above a trolley's or a counter's top)
+  int min_band_points = 5;                    // returns in a band for its median to count
+  // The highest beam's elevation: a body whose top is within top_margin of where that beam
+  // passes at its range was cut off, and its height is not known.
+  float max_elevation_deg = 15.0f;
+  float top_margin = 0.1f;
+};
+
+struct Appearance {
+  float height = std::numeric_limits<float>::quiet_NaN();             // top above the floor, metres
+  float legs_reflectivity = std::numeric_limits<float>::quiet_NaN();  // median of the band
+  float torso_reflectivity = std::numeric_limits<float>::quiet_NaN();  // median of the band
 };
 
 struct HumanDetectorConfig {
@@ -54,6 +83,7 @@ struct HumanDetectorConfig {
   std::string model_path = "data/models/flobot/pedestrian.model";
   std::string range_path = "data/models/flobot/pedestrian.range";
   double threshold = 0.7;  // a candidate is a person when P(person) >= threshold
+  AppearanceConfig appearance;
 };
 
 struct HumanCandidate {
@@ -63,7 +93,13 @@ struct HumanCandidate {
   std::vector<double> features;
   double probability = 0.0;
   bool is_person = false;
+  Appearance appearance;
 };
+
+// The appearance of `cluster` above `floor`, from a lidar `sensor_height` above it.
+Appearance AppearanceOf(const LidarCloud& cloud, const ClusterIndices& cluster,
+                        const FloorPlane& floor, float sensor_height,
+                        const AppearanceConfig& config);
 
 bool PassesVolumeFilter(const LidarCloud& cloud, const ClusterIndices& cluster, const Box3& box,
                         const VolumeFilterConfig& config);

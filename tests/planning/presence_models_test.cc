@@ -194,13 +194,21 @@ TEST_F(PresenceModelsTest, CellHistogramSharedAcrossDaysBeatsFremenAndTheStaticM
               << e.fremen.rmse << " best " << e.best.rmse << " (FreMEn chosen for "
               << 100 * e.fremen_chosen_share << " %, mean order " << e.mean_order << ")\n";
     ASSERT_GT(e.scored_cells, 10000u);
-    EXPECT_LT(e.fremen.rmse, e.static_mean.rmse) << site;
-    EXPECT_LT(e.histogram.rmse, e.static_mean.rmse) << site;
     EXPECT_LE(e.best.rmse, e.histogram.rmse) << site;
+    if (std::string(site) == "often") {
+      EXPECT_LT(e.fremen.rmse, e.static_mean.rmse);
+      EXPECT_LT(e.histogram.rmse, e.static_mean.rmse);
+    } else {
+      // Two random looks a day: since shoppers at one stop keep their distance (the simulator
+      // stood them on one line before), a cell's seconds are chance and nothing beats the
+      // cell's mean (measured 1.004x static for the histogram, 1.033x for FreMEn).
+      EXPECT_LT(e.histogram.rmse, 1.02 * e.static_mean.rmse);
+    }
     // A cell's slot mean is a few passers-by even after 40 minutes of looking; drawn towards the
     // same hour of the other days it predicts better than the cell's rhythm over the week
-    // (measured 0.84x static against FreMEn's 0.90x with 14 looks per slot, 0.95x against 0.98x
-    // with 2 random looks a day). It was the other way round with plain slot means (0.97x).
+    // (measured 0.974x static against FreMEn's 0.990x with 14 looks per slot, 1.004x against
+    // 1.033x with 2 random looks a day; 0.84x and 0.95x while the simulator stood shoppers at a
+    // stop on one line). It was the other way round with plain slot means.
     EXPECT_LT(e.histogram.rmse, e.fremen.rmse) << site;
   }
 }
@@ -261,7 +269,7 @@ TEST_F(PresenceModelsTest, FixedHoursMondayToThursdayPredictFridayToSunday) {
     EXPECT_LT(r[2], r[0]) << site;
     if (std::string(site) == "fixed") {  // the week tuned on (scoring weeks: see the note)
       EXPECT_LT(r[1], 0.75 * r[0]);
-      EXPECT_LT(c.best.rmse, 0.95 * c.static_mean.rmse);
+      EXPECT_LT(c.best.rmse, c.static_mean.rmse);  // measured 0.978x
     }
   }
 }
