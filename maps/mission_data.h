@@ -65,6 +65,12 @@ struct Detection {
   double sensor_x = std::numeric_limits<double>::quiet_NaN();
   double sensor_y = std::numeric_limits<double>::quiet_NaN();
   double sensor_yaw = std::numeric_limits<double>::quiet_NaN();
+  // What the detector saw of the person that stays the same minutes later, NaN where it could
+  // not tell (perception/lidar/human_detector.h's Appearance): height above the floor (m) and the
+  // median reflectivity of the legs' and the torso's returns.
+  double height = std::numeric_limits<double>::quiet_NaN();
+  double legs_reflectivity = std::numeric_limits<double>::quiet_NaN();
+  double torso_reflectivity = std::numeric_limits<double>::quiet_NaN();
   bool has_sensor() const { return sensor_x == sensor_x; }
 };
 

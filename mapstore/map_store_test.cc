@@ -301,6 +301,7 @@ TEST_F(MapStoreTest, DetectionsAreKeptPerDetectorAndDeduplicated) {
 }
 
 TEST_F(MapStoreTest, DetectionsKeepTheirSensorPoseAndV3ChunksStillRead) {
+  const double v4[8] = {103.0, 1.7, 2.5, 0.9, 0.9, NAN, NAN, NAN};  // before appearances
   {
     SqliteDb db(config_.path, SqliteOptions{});
     MigrateSchema(db, 3);
@@ -318,14 +319,33 @@ TEST_F(MapStoreTest, DetectionsKeepTheirSensorPoseAndV3ChunksStillRead) {
     s.BindBlob(1, blob).Run();
   }
   auto store = Open();
+  {  // and one chunk as the store wrote them before detections carried an appearance
+    SqliteDb db(config_.path, SqliteOptions{});
+    std::string blob4(sizeof(v4), '\0');
+    std::memcpy(blob4.data(), v4, sizeof(v4));
+    Statement s4 = db.Prepare(
+        "INSERT INTO detection_chunks(mission_id, detector, first_t, last_t, count, digest, "
+        "data, record_fields) VALUES('m', 'lidar', 103, 103, 1, 8, ?, 8)");
+    s4.BindBlob(1, blob4).Run();
+  }
   maps::Detection polar{101.0, 3.0, 4.0, 0.0, 1.0};
   polar.sensor_x = 1.0, polar.sensor_y = 2.0, polar.sensor_yaw = 0.5;
   store->AddDetections("m", "legs", std::vector<maps::Detection>{polar});
-  store->AddDetections("m", "lidar", std::vector<maps::Detection>{{102.0, 1.6, 2.5, 0.9, 0.7}});
+  maps::Detection seen{102.0, 1.6, 2.5, 0.9, 0.7};
+  seen.height = 1.74, seen.legs_reflectivity = 12.5, seen.torso_reflectivity = 61.0;
+  store->AddDetections("m", "lidar", std::vector<maps::Detection>{seen});
   const auto lidar = store->ReadDetections("m", "lidar");
-  ASSERT_EQ(lidar.size(), 2u);
+  ASSERT_EQ(lidar.size(), 3u);
   EXPECT_EQ(lidar[0].x, 1.5);
   EXPECT_FALSE(lidar[0].has_sensor());
+  EXPECT_TRUE(std::isnan(lidar[0].torso_reflectivity));
+  EXPECT_EQ(lidar[1].height, 1.74);
+  EXPECT_EQ(lidar[1].torso_reflectivity, 61.0);
+  EXPECT_EQ(lidar[2].x, 1.7);
+  EXPECT_TRUE(std::isnan(lidar[2].height));
+  seen.torso_reflectivity = -3.0;
+  EXPECT_THROW(store->AddDetections("m", "lidar", std::vector<maps::Detection>{seen}),
+               InvalidInput);
   const auto legs = store->ReadDetections("m", "legs");
   ASSERT_EQ(legs.size(), 1u);
   EXPECT_TRUE(legs[0].has_sensor());

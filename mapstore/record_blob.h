@@ -46,12 +46,35 @@ struct RecordFields<maps::DirtObservation> {
 
 template <>
 struct RecordFields<maps::Detection> {
-  static constexpr size_t kCount = 8;
+  static constexpr size_t kCount = 11;
   static std::array<double, kCount> To(const maps::Detection& d) {
-    return {d.t, d.x, d.y, d.z, d.probability, d.sensor_x, d.sensor_y, d.sensor_yaw};
+    return {d.t,
+            d.x,
+            d.y,
+            d.z,
+            d.probability,
+            d.sensor_x,
+            d.sensor_y,
+            d.sensor_yaw,
+            d.height,
+            d.legs_reflectivity,
+            d.torso_reflectivity};
   }
   static maps::Detection From(const std::array<double, kCount>& v) {
-    return {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]};
+    return {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]};
+  }
+};
+
+// Detections as stored before they carried an appearance (8 fields).
+struct DetectionV4 {
+  maps::Detection detection;
+};
+
+template <>
+struct RecordFields<DetectionV4> {
+  static constexpr size_t kCount = 8;
+  static DetectionV4 From(const std::array<double, kCount>& v) {
+    return {maps::Detection{v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]}};
   }
 };
 

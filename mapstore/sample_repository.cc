@@ -120,6 +120,13 @@ void ValidateDetections(const std::string& detector, std::span<const maps::Detec
                          " has a sensor pose that is not a position within 100 km and a finite "
                          "yaw (radians)");
     }
+    // Unknown (NaN) or plausible: a height up to 3 m, reflectivity on the 0-255 scale.
+    auto unknown_or = [](double v, double hi) { return std::isnan(v) || (v >= 0.0 && v <= hi); };
+    if (!unknown_or(d.height, 3.0) || !unknown_or(d.legs_reflectivity, 255.0) ||
+        !unknown_or(d.torso_reflectivity, 255.0)) {
+      throw InvalidInput("detection " + std::to_string(k) +
+                         " has an appearance out of range (height 0-3 m, reflectivity 0-255)");
+    }
   }
 }
 
@@ -269,6 +276,10 @@ std::vector<maps::Detection> SampleRepository::ReadDetections(const std::string&
     const int64_t fields = s.ColumnInt(1);
     if (fields == static_cast<int64_t>(RecordFields<maps::Detection>::kCount)) {
       UnpackRecords(s.ColumnBlob(0), &detections);
+    } else if (fields == static_cast<int64_t>(RecordFields<DetectionV4>::kCount)) {
+      std::vector<DetectionV4> old;
+      UnpackRecords(s.ColumnBlob(0), &old);
+      for (const auto& d : old) detections.push_back(d.detection);
     } else if (fields == static_cast<int64_t>(RecordFields<DetectionV3>::kCount)) {
       std::vector<DetectionV3> old;
       UnpackRecords(s.ColumnBlob(0), &old);

@@ -83,7 +83,12 @@ PerceivedLidarFrame FrameIngest::PerceiveLidar(double t, const geometry::Pose2D&
   for (const auto& c : LidarDetector()->Candidates(cloud, sensor_height)) {
     const Eigen::Vector3d p = frame.map_from_sensor * c.centroid.cast<double>();
     frame.candidates.push_back({c.features, p.x(), p.y()});
-    if (c.is_person) frame.people.push_back({t, p.x(), p.y(), p.z(), c.probability});
+    if (!c.is_person) continue;
+    maps::Detection person{t, p.x(), p.y(), p.z(), c.probability};
+    person.height = c.appearance.height;
+    person.legs_reflectivity = c.appearance.legs_reflectivity;
+    person.torso_reflectivity = c.appearance.torso_reflectivity;
+    frame.people.push_back(person);
   }
   frame.cloud = std::move(cloud);
   return frame;

@@ -51,10 +51,17 @@ void ValidateMissionTrackingConfig(const MissionTrackingConfig& c) {
         "tracker stitching needs stitch_max_gap_s in [0, 60] s, stitch_radius_m in (0, 10] m and "
         "stitch_radius_per_s in [0, 10] m/s");
   }
+  const auto& r = c.reidentification;
+  if (!(r.max_gap_s >= 0 && r.max_gap_s <= 86400) || !(r.gate >= 0 && r.gate <= 10)) {
+    throw InvalidInput(
+        "tracker re-identification needs reid_max_gap_s in [0, 86400] s and "
+        "reid_gate in [0, 10]");
+  }
 }
 
 std::vector<perception::DetectionFrame> FramesOf(const perception::DetectorModel& model,
-                                                 std::span<const maps::Detection> detections) {
+                                                 std::span<const maps::Detection> detections,
+                                                 std::vector<perception::Look>* looks) {
   const bool polar = model.model == perception::ObservationModel::kPolar;
   // Key: time and, for polar detectors, the sensor pose the frame was measured from.
   std::map<std::tuple<double, double, double, double>, perception::DetectionFrame> frames;
@@ -71,6 +78,10 @@ std::vector<perception::DetectionFrame> FramesOf(const perception::DetectorModel
                            std::remainder(std::atan2(dy, dx) - d.sensor_yaw, 2 * M_PI));
     } else {
       frame.z.emplace_back(d.x, d.y);
+    }
+    if (looks != nullptr) {  // each detection tagged with where its look is
+      frame.tags.push_back(static_cast<int64_t>(looks->size()));
+      looks->push_back({d.height, d.legs_reflectivity, d.torso_reflectivity});
     }
   }
   std::vector<perception::DetectionFrame> out;
@@ -93,12 +104,13 @@ const perception::DetectorModel* FindDetector(const perception::TrackerConfig& c
 // skipped: their detections were stored before the configuration changed).
 std::vector<perception::DetectionFrame> TimeOrderedFrames(
     const perception::TrackerConfig& config,
-    const std::map<std::string, std::vector<maps::Detection>>& detections) {
+    const std::map<std::string, std::vector<maps::Detection>>& detections,
+    std::vector<perception::Look>* looks) {
   std::vector<perception::DetectionFrame> frames;
   for (const auto& [name, list] : detections) {
     const perception::DetectorModel* model = FindDetector(config, name);
     if (model == nullptr) continue;
-    for (auto& f : FramesOf(*model, list)) frames.push_back(std::move(f));
+    for (auto& f : FramesOf(*model, list, looks)) frames.push_back(std::move(f));
   }
   std::stable_sort(frames.begin(), frames.end(),
                    [](const auto& a, const auto& b) { return a.t < b.t; });
@@ -107,6 +119,25 @@ std::vector<perception::DetectionFrame> TimeOrderedFrames(
 
 void Apply(perception::PeopleTracker& tracker, const perception::DetectionFrame& f) {
   tracker.Process(f.detector, f.t, f.z, f.sensor_pose, f.tags);
+}
+
+// Each piece's appearance, from the looks of the detections it was updated with.
+std::vector<perception::PieceAppearance> AppearanceOf(
+    const std::vector<perception::FinishedTrack>& pieces,
+    const std::vector<perception::Look>& looks) {
+  std::vector<perception::PieceAppearance> out;
+  out.reserve(pieces.size());
+  std::vector<perception::Look> seen;
+  for (const perception::FinishedTrack& piece : pieces) {
+    seen.clear();
+    for (const auto& p : piece.points) {
+      if (p.tag >= 0 && static_cast<size_t>(p.tag) < looks.size()) {
+        seen.push_back(looks[static_cast<size_t>(p.tag)]);
+      }
+    }
+    out.push_back(perception::SummariseLooks(seen));
+  }
+  return out;
 }
 
 }  // namespace
@@ -161,7 +192,8 @@ std::shared_ptr<MissionTracking::LiveMission> MissionTracking::LiveFor(
   }
   // Rebuilt from what is stored, outside the map's lock (reading can take a while).
   auto live = std::make_shared<LiveMission>(config_);
-  for (const auto& frame : TimeOrderedFrames(config_.tracker, StoredDetections(mission_id))) {
+  for (const auto& frame :
+       TimeOrderedFrames(config_.tracker, StoredDetections(mission_id), nullptr)) {
     Apply(live->tracker, frame);
   }
   std::lock_guard lock(mutex_);
@@ -185,7 +217,7 @@ void MissionTracking::OnDetections(const std::string& mission_id, const std::str
   const auto live = LiveFor(mission_id, &rebuilt);
   if (rebuilt) return;  // the rebuild read these detections from the store already
   std::lock_guard lock(live->mutex);
-  for (auto& frame : FramesOf(*model, detections)) {
+  for (auto& frame : FramesOf(*model, detections, nullptr)) {
     for (const auto& due : live->reorder.Push(std::move(frame))) Apply(live->tracker, due);
   }
   live->tracker.TakeFinished();  // the kept trajectories come from the stored detections
@@ -210,10 +242,16 @@ std::vector<maps::Track> TrackDetections(
     const MissionTrackingConfig& config,
     const std::map<std::string, std::vector<maps::Detection>>& detections) {
   perception::PeopleTracker tracker(config.tracker);
-  for (const auto& frame : TimeOrderedFrames(config.tracker, detections)) Apply(tracker, frame);
+  std::vector<perception::Look> looks;  // by detection tag
+  for (const auto& frame : TimeOrderedFrames(config.tracker, detections, &looks)) {
+    Apply(tracker, frame);
+  }
+  std::vector<perception::FinishedTrack> pieces =
+      perception::StitchTracks(tracker.TakeFinished(true), config.stitching);
+  const std::vector<perception::PieceAppearance> appearance = AppearanceOf(pieces, looks);
   std::vector<maps::Track> tracks;
   for (const auto& finished :
-       perception::StitchTracks(tracker.TakeFinished(true), config.stitching)) {
+       perception::JoinReappearances(std::move(pieces), appearance, config.reidentification)) {
     if (static_cast<int>(finished.points.size()) < config.min_track_points) continue;
     maps::Track track{"tracker-" + std::to_string(finished.id), {}};
     for (const auto& p : finished.points) {

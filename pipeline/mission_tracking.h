@@ -20,6 +20,7 @@
 
 #include "mapstore/map_store.h"
 #include "perception/tracking/people_tracker.h"
+#include "perception/tracking/reidentification.h"
 #include "perception/tracking/reorder_buffer.h"
 #include "perception/tracking/track_stitching.h"
 #include "pipeline/mission_writer.h"
@@ -30,6 +31,7 @@ struct MissionTrackingConfig {
   perception::TrackerConfig tracker = DefaultTrackerConfig();
   perception::ReorderConfig reorder;
   perception::StitchingConfig stitching;  // pieces of one person's trajectory joined at the end
+  perception::ReidentificationConfig reidentification;  // and encounters of one person after
   size_t max_live_missions = 64;  // live trackers kept in memory; others are rebuilt on demand
   int min_track_points = 5;       // shorter trajectories are not kept (a glimpse is not a walk)
 
@@ -83,15 +85,18 @@ class MissionTracking {
       live_;
 };
 
-// Trajectories of detections by detector: a fresh tracker over all of them in time order, ids
-// "tracker-<n>", shorter than min_track_points dropped. Detectors not configured are ignored.
+// Trajectories of detections by detector: a fresh tracker over all of them in time order, pieces
+// of one walk stitched and encounters of one person joined by their looks, ids "tracker-<n>",
+// shorter than min_track_points dropped. Detectors not configured are ignored.
 std::vector<maps::Track> TrackDetections(
     const MissionTrackingConfig& config,
     const std::map<std::string, std::vector<maps::Detection>>& detections);
 
 // Frames of one detector from its detections: one per (time, sensor pose), in the detector
-// model's form (positions, or range and bearing from the stored sensor pose).
+// model's form (positions, or range and bearing from the stored sensor pose). With `looks`, each
+// detection is tagged with the index of its look, appended there.
 std::vector<perception::DetectionFrame> FramesOf(const perception::DetectorModel& model,
-                                                 std::span<const maps::Detection> detections);
+                                                 std::span<const maps::Detection> detections,
+                                                 std::vector<perception::Look>* looks = nullptr);
 
 }  // namespace cleanmap::pipeline

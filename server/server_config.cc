@@ -283,6 +283,10 @@ Keys TrackerKeys(ServerConfig* c) {
           {"stitch_max_gap_s", Number(&t.stitching.max_gap_s)},
           {"stitch_radius_m", Number(&t.stitching.base_radius_m)},
           {"stitch_radius_per_s", Number(&t.stitching.radius_per_s)},
+          {"reidentify", Boolean(&t.reidentification.enabled)},
+          {"reid_max_gap_s", Number(&t.reidentification.max_gap_s)},
+          {"reid_gate", Number(&t.reidentification.gate)},
+          {"reid_min_looks", Integer(&t.reidentification.min_looks)},
           {"detectors", Detectors(&t.tracker.detectors)}};
 }
 

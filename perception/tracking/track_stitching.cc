@@ -6,6 +6,8 @@
 #include <limits>
 #include <tuple>
 
+#include "perception/tracking/chain_joining.h"
+
 namespace cleanmap::perception {
 namespace {
 
@@ -67,48 +69,14 @@ std::vector<FinishedTrack> StitchTracks(std::vector<FinishedTrack> tracks,
     ends[k] = LastOf(tracks[k], config.velocity_window_s);
     starts[k] = FirstOf(tracks[k], config.velocity_window_s);
   }
-  std::vector<std::tuple<double, size_t, size_t>> pairs;  // (cost, ending piece, starting piece)
-  // Each end's and each start's two cheapest alternatives: in a crowd a piece can often go on as
-  // two people, and then joining it to either is a guess.
-  const double none = std::numeric_limits<double>::infinity();
-  std::vector<std::array<double, 2>> end_best(n, {none, none}), start_best(n, {none, none});
-  auto keep_two = [](std::array<double, 2>& best, double cost) {
-    if (cost < best[0]) {
-      best = {cost, best[0]};
-    } else if (cost < best[1]) {
-      best[1] = cost;
-    }
-  };
+  std::vector<JoinCandidate> pairs;
   for (size_t a = 0; a < n; ++a) {
     for (size_t b = 0; b < n; ++b) {
       const double cost = a == b ? -1.0 : JoinCost(ends[a], starts[b], config);
-      if (!(cost >= 0.0 && cost <= 1.0)) continue;
-      pairs.emplace_back(cost, a, b);
-      keep_two(end_best[a], cost);
-      keep_two(start_best[b], cost);
+      if (cost >= 0.0 && cost <= 1.0) pairs.push_back({cost, a, b});
     }
   }
-  std::sort(pairs.begin(), pairs.end());
-  std::vector<int> next(n, -1), previous(n, -1);
-  for (const auto& [cost, a, b] : pairs) {
-    if (next[a] >= 0 || previous[b] >= 0) continue;
-    const double rival = std::min(end_best[a][0] == cost ? end_best[a][1] : end_best[a][0],
-                                  start_best[b][0] == cost ? start_best[b][1] : start_best[b][0]);
-    if (cost > config.ambiguity_ratio * rival) continue;
-    next[a] = static_cast<int>(b);
-    previous[b] = static_cast<int>(a);
-  }
-  std::vector<FinishedTrack> stitched;
-  for (size_t k = 0; k < n; ++k) {
-    if (previous[k] >= 0) continue;  // not the first piece of its chain
-    FinishedTrack chain{tracks[k].id, std::move(tracks[k].points)};
-    for (int piece = next[k]; piece >= 0; piece = next[static_cast<size_t>(piece)]) {
-      auto& more = tracks[static_cast<size_t>(piece)].points;
-      chain.points.insert(chain.points.end(), more.begin(), more.end());
-    }
-    stitched.push_back(std::move(chain));
-  }
-  return stitched;
+  return JoinChains(std::move(tracks), std::move(pairs), config.ambiguity_ratio);
 }
 
 }  // namespace cleanmap::perception

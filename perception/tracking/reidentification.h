@@ -1,0 +1,65 @@
+// Knowing a person again. A robot cleaning aisle by aisle meets the same shopper several times,
+// minutes apart and out of sight in between, and each encounter is a new track: "people met"
+// counts them all. Stitching (track_stitching.h) joins pieces seconds apart by where people
+// walk; across minutes anyone could have walked anywhere, so what joins a later encounter to an
+// earlier one is what the lidar shows of a person that does not change: how tall they are and
+// how their clothes reflect the laser, on the legs and on the torso.
+//
+// A piece's appearance is the median over its detections. A later piece is joined to an earlier
+// one when it begins after the earlier one ended (nobody is in two places), the walk in between
+// is possible, their appearances agree within the gate, and no other way on for either is
+// nearly as close: the closest pairs first, each end and each start at most once, so the
+// encounters of one person become one track.
+#pragma once
+
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "perception/tracking/people_tracker.h"
+
+namespace cleanmap::perception {
+
+// What one detection showed; NaN where it could not tell.
+struct Look {
+  double height = std::numeric_limits<double>::quiet_NaN();  // top above the floor, m
+  double legs = std::numeric_limits<double>::quiet_NaN();    // median reflectivity, 0-100
+  double torso = std::numeric_limits<double>::quiet_NaN();
+};
+
+// A piece's appearance: each field the median of the looks that had it; `looks` how many had the
+// torso (the field every comparison needs).
+struct PieceAppearance {
+  Look median;
+  int looks = 0;
+};
+
+struct ReidentificationConfig {
+  bool enabled = true;
+  double max_gap_s = 900.0;  // pieces farther apart in time are not compared
+  double max_speed = 2.0;    // m/s: a later piece farther than this allows is someone else
+  // How much one person's median varies from one encounter to the next (measured on simulated
+  // missions: 1-5 reflectivity points on the torso, more on the legs, which trolleys and
+  // suitcases reach into; the height with the rings the top falls between).
+  double height_sigma_m = 0.08;
+  double legs_sigma = 6.0;
+  double torso_sigma = 4.0;
+  int min_looks = 3;           // pieces with fewer looks at the torso are never joined
+  double gate = 1.5;           // root-mean-square of the fields' differences in sigmas
+  double ambiguity_ratio = 0.5;  // another way on this close (relative) makes a pair ambiguous
+};
+
+PieceAppearance SummariseLooks(std::span<const Look> looks);
+
+// Root-mean-square difference in sigmas over the fields both have (the torso must be among
+// them); infinity when they cannot be compared.
+double AppearanceDistance(const PieceAppearance& a, const PieceAppearance& b,
+                          const ReidentificationConfig& config);
+
+// `appearance[k]` belongs to `tracks[k]`. Returns the tracks with every joined chain merged into
+// its first piece (its id), in order of id.
+std::vector<FinishedTrack> JoinReappearances(std::vector<FinishedTrack> tracks,
+                                             std::span<const PieceAppearance> appearance,
+                                             const ReidentificationConfig& config);
+
+}  // namespace cleanmap::perception
