@@ -44,8 +44,8 @@ struct ReidentificationConfig {
   double height_sigma_m = 0.08;
   double legs_sigma = 6.0;
   double torso_sigma = 4.0;
-  int min_looks = 3;           // pieces with fewer looks at the torso are never joined
-  double gate = 1.5;           // root-mean-square of the fields' differences in sigmas
+  int min_looks = 3;             // pieces with fewer looks at the torso are never joined
+  double gate = 1.5;             // root-mean-square of the fields' differences in sigmas
   double ambiguity_ratio = 0.5;  // another way on this close (relative) makes a pair ambiguous
 };
 

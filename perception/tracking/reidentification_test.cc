@@ -34,12 +34,12 @@ PieceAppearance Seen(double height, double legs, double torso, int looks, unsign
 TEST(ReidentificationTest, EncountersOfOnePersonMinutesApartBecomeOneTrack) {
   // Two shoppers met three and two times by a robot going up and down the aisles, in an order
   // that does not help.
-  std::vector<FinishedTrack> tracks = {Encounter(5, 200, 215, 30, 4),  Encounter(1, 0, 12, 2, 2),
-                                       Encounter(2, 4, 18, 6, 8),      Encounter(3, 70, 85, 20, 10),
+  std::vector<FinishedTrack> tracks = {Encounter(5, 200, 215, 30, 4), Encounter(1, 0, 12, 2, 2),
+                                       Encounter(2, 4, 18, 6, 8), Encounter(3, 70, 85, 20, 10),
                                        Encounter(4, 95, 110, 12, 3)};
-  const std::vector<PieceAppearance> looks = {
-      Seen(1.80, 20, 60, 20, 1), Seen(1.80, 20, 60, 15, 2), Seen(1.65, 42, 22, 18, 3),
-      Seen(1.80, 20, 60, 20, 4), Seen(1.65, 42, 22, 25, 5)};
+  const std::vector<PieceAppearance> looks = {Seen(1.80, 20, 60, 20, 1), Seen(1.80, 20, 60, 15, 2),
+                                              Seen(1.65, 42, 22, 18, 3), Seen(1.80, 20, 60, 20, 4),
+                                              Seen(1.65, 42, 22, 25, 5)};
   const auto people = JoinReappearances(tracks, looks, ReidentificationConfig{});
   ASSERT_EQ(people.size(), 2u);
   EXPECT_EQ(people[0].id, 1);
@@ -77,8 +77,8 @@ TEST(ReidentificationTest, NoOneIsJoinedAcrossAnImpossibleWalkOrOnAGlimpse) {
   const std::vector<PieceAppearance> far = {Seen(1.75, 30, 50, 20, 1), Seen(1.75, 30, 50, 20, 2),
                                             Seen(1.75, 10, 80, 20, 3)};
   EXPECT_EQ(JoinReappearances(tracks, far, ReidentificationConfig{}).size(), 3u);
-  const std::vector<PieceAppearance> glimpse = {Seen(1.75, 30, 50, 20, 1),
-                                                Seen(1.75, 10, 80, 20, 2), Seen(1.75, 30, 50, 2, 3)};
+  const std::vector<PieceAppearance> glimpse = {
+      Seen(1.75, 30, 50, 20, 1), Seen(1.75, 10, 80, 20, 2), Seen(1.75, 30, 50, 2, 3)};
   EXPECT_EQ(JoinReappearances(tracks, glimpse, ReidentificationConfig{}).size(), 3u);
 }
 
