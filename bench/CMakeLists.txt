@@ -29,3 +29,7 @@ add_executable(load_bench load_bench.cc)
 target_link_libraries(load_bench PRIVATE cleanmap_api cleanmap_mapstore PkgConfig::HTTPLIB
                       cleanmap_warnings)
 add_dependencies(load_bench cleanmap)
+
+# Dirt detection accuracy on the generated floor set (prints a table; not Google Benchmark).
+add_executable(dirt_accuracy dirt_accuracy.cc)
+target_link_libraries(dirt_accuracy PRIVATE cleanmap_perception_floor cleanmap_sim cleanmap_warnings)

@@ -63,7 +63,7 @@ void BM_DirtAucOnGeneratedSet(benchmark::State& state) {
       testing::FloorSceneConfig s = testing::StandardFloorScene(seed);
       s.pose = {0.03 * seed, 0.02 * static_cast<double>(seed % 3),
                 0.05 * static_cast<double>(seed % 4)};
-      s.highlight = Eigen::Vector3d(120.0 + 37.0 * seed, 150.0 + 23.0 * seed, 40);
+      s.highlights = {Eigen::Vector3d(120.0 + 37.0 * seed, 150.0 + 23.0 * seed, 40)};
       const auto scene = testing::RenderFloorScene(s);
       const auto r = perception::ProcessFloorFrame(scene.frame, s.camera);
       eval.Add(r.dirt.pixel_score, scene.dirt_truth, r.dirt.mask, r.segmentation.floor);

@@ -166,10 +166,26 @@ perception::FloorPipelineConfig FrameIngest::FloorConfig(
 
 PerceivedFloorFrame FrameIngest::PerceiveFloor(double t, const perception::FloorFrame& frame,
                                                const perception::FloorPipelineConfig& config) {
-  return {t, frame.pose, perception::ProcessFloorFrame(frame, config)};
+  return {t, frame.pose, config, perception::PerceiveFloorFrame(frame, config), {}};
 }
 
-void FrameIngest::ApplyFloor(const std::string& mission, const PerceivedFloorFrame& frame) {
+FrameIngest::SiteFloorModel& FrameIngest::FloorModelOf(const std::string& site) {
+  std::lock_guard lock(floor_models_mutex_);
+  auto& model = floor_models_[site];
+  if (!model) {
+    model = std::make_unique<SiteFloorModel>();
+    model->model = perception::FloorAppearanceModel(config_.floor.dirt.appearance);
+  }
+  return *model;
+}
+
+void FrameIngest::ApplyFloor(const std::string& mission, PerceivedFloorFrame& frame) {
+  {
+    SiteFloorModel& site = FloorModelOf(RequireMission(mission).site_id);
+    std::lock_guard lock(site.mutex);
+    frame.result =
+        perception::DecideFloorDirt(std::move(frame.perceived), frame.config, &site.model);
+  }
   std::vector<maps::DirtObservation> cells;
   cells.reserve(frame.result.cells.size());
   for (const auto& c : frame.result.cells) cells.push_back({frame.t, c.x, c.y, c.score, c.dirty});

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -52,7 +53,9 @@ struct PerceivedScan {
 struct PerceivedFloorFrame {
   double t = 0;
   geometry::Pose2D pose;
-  perception::FloorFrameResult result;  // cells and objects in the map frame
+  perception::FloorPipelineConfig config;
+  perception::PerceivedFloor perceived;  // the pure stage's output, consumed by ApplyFloor
+  perception::FloorFrameResult result;   // after ApplyFloor: dirt, cells and objects (map frame)
 };
 
 class FrameIngest {
@@ -95,7 +98,9 @@ class FrameIngest {
       const std::optional<geometry::Extrinsics>& mount = std::nullopt);
   static PerceivedFloorFrame PerceiveFloor(double t, const perception::FloorFrame& frame,
                                            const perception::FloorPipelineConfig& config);
-  void ApplyFloor(const std::string& mission, const PerceivedFloorFrame& frame);
+  // Dirt against the floor appearance model of the mission's site (one per site, learnt from all
+  // its floor frames in time order, kept while the server runs), then the writer.
+  void ApplyFloor(const std::string& mission, PerceivedFloorFrame& frame);
   PerceivedFloorFrame FloorFrame(const std::string& mission, double t,
                                  const perception::FloorFrame& frame,
                                  const std::optional<perception::CameraIntrinsics>& intrinsics);
@@ -121,6 +126,14 @@ class FrameIngest {
   OnlineLearner learner_;  // trains models into lidar_; declared after it, so it goes first
                            // and its destructor waits for a running round
   StaticMapUpdater static_maps_;
+  struct SiteFloorModel {
+    std::mutex mutex;
+    perception::FloorAppearanceModel model;
+  };
+  SiteFloorModel& FloorModelOf(const std::string& site);
+
+  std::mutex floor_models_mutex_;
+  std::map<std::string, std::unique_ptr<SiteFloorModel>> floor_models_;
   std::mutex leg_detector_mutex_;
   std::shared_ptr<const perception::LegDetector> leg_detector_;
 };

@@ -206,8 +206,7 @@ class Perceiver {
   WorkerPool pool_{std::max(2u, std::thread::hardware_concurrency())};
 };
 
-void Apply(FrameIngest& ingest, const std::string& mission, const Perceived& frame,
-           ReplayStats* stats) {
+void Apply(FrameIngest& ingest, const std::string& mission, Perceived& frame, ReplayStats* stats) {
   if (frame.lidar) {
     ingest.ApplyLidar(mission, *frame.lidar);
     ++stats->lidar_frames;
@@ -257,7 +256,8 @@ ReplayStats MissionReplayer::Replay(const missionlog::MissionLog& log, const Rep
     std::future<Perceived> next = std::move(ahead.front());
     ahead.pop_front();
     try {
-      Apply(ingest_, info.mission_id, next.get(), &stats);
+      Perceived perceived = next.get();
+      Apply(ingest_, info.mission_id, perceived, &stats);
     } catch (const InvalidInput& e) {
       // A corrupt frame is reported and skipped; the mission goes on.
       ++stats.skipped_frames;

@@ -83,7 +83,7 @@ Rig MakeRig(const SimulationConfig& c) {
   rig.floor.width = c.floor_width;
   rig.floor.height = c.floor_width * 3 / 4;
   rig.floor.sag_m = 0.0;  // a flat site floor (the tests cover curved ones)
-  rig.floor.highlight.reset();
+  rig.floor.highlights.clear();
   return rig;
 }
 

@@ -1,6 +1,9 @@
 add_library(cleanmap_perception_floor STATIC
+  diagonal_gmm.cc
   dirt_detector.cc
+  dirt_reference.cc
   dirt_eval.cc
+  floor_appearance.cc
   floor_json.cc
   floor_model.cc
   floor_objects.cc
@@ -10,7 +13,7 @@ target_include_directories(cleanmap_perception_floor PUBLIC ${PROJECT_SOURCE_DIR
 target_include_directories(cleanmap_perception_floor SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(cleanmap_perception_floor
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json cleanmap_geometry
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_ml cleanmap_warnings)
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs cleanmap_warnings)
 
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(perception_floor_test

@@ -1,11 +1,7 @@
 #include "perception/floor/dirt_detector.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/ml.hpp>
 
 #include "common/errors.h"
 
@@ -23,241 +19,100 @@ void ValidateDirtDetectorConfig(const DirtDetectorConfig& c) {
     throw InvalidInput(
         "dirt training needs >= 10 blocks, >= 1 iteration, min_blocks >= 5 per component");
   }
-  if (!std::isfinite(c.threshold)) throw InvalidInput("dirt threshold must be finite");
+  if (!std::isfinite(c.threshold) || !std::isfinite(c.novelty_threshold)) {
+    throw InvalidInput("dirt thresholds must be finite");
+  }
+  if (c.min_floor_pixels < 100) throw InvalidInput("dirt min_floor_pixels must be >= 100");
+  ValidateFloorAppearanceConfig(c.appearance);
 }
 
 namespace {
 
-// Per cell of step x step pixels: the sums of the gradient magnitude and its square per channel,
-// and the number of floor pixels. A block is a square of cells, so its statistics are sums of cell
-// sums: no full-size gradient or integral images are needed.
-struct CellGrid {
-  int step = 0, cells_x = 0, cells_y = 0;
-  std::vector<std::array<double, 6>> sums;
-  std::vector<int> floor_pixels;
+constexpr int kCellHalfPx = 4;  // blocks of the appearance detector: 4 x 4 half-res pixels
 
-  size_t Index(int cx, int cy) const {
-    return static_cast<size_t>(cy) * cells_x + static_cast<size_t>(cx);
-  }
-};
-
-// Per row: the 3x3 Sobel magnitude of every channel into a row buffer (a plain loop the compiler
-// vectorises; edge pixels take their inner neighbour), then into the cells.
-CellGrid GradientCells(const cv::Mat& lab, const MaskImage& floor, int step) {
-  const int w = lab.cols, h = lab.rows;
-  CellGrid g;
-  g.step = step;
-  g.cells_x = w / step;
-  g.cells_y = h / step;
-  g.sums.assign(static_cast<size_t>(g.cells_x) * g.cells_y, std::array<double, 6>{});
-  g.floor_pixels.assign(g.sums.size(), 0);
-  const int row_values = 3 * w;
-  std::vector<float> magnitude(static_cast<size_t>(row_values), 0.0f);
-  for (int y = 0; y < g.cells_y * step; ++y) {
-    const uint8_t* up = lab.ptr<uint8_t>(std::max(0, y - 1));
-    const uint8_t* mid = lab.ptr<uint8_t>(y);
-    const uint8_t* down = lab.ptr<uint8_t>(std::min(h - 1, y + 1));
-    for (int e = 3; e < row_values - 3; ++e) {
-      const float gx = static_cast<float>((up[e + 3] + 2 * mid[e + 3] + down[e + 3]) -
-                                          (up[e - 3] + 2 * mid[e - 3] + down[e - 3]));
-      const float gy = static_cast<float>((down[e - 3] + 2 * down[e] + down[e + 3]) -
-                                          (up[e - 3] + 2 * up[e] + up[e + 3]));
-      magnitude[static_cast<size_t>(e)] = std::sqrt(gx * gx + gy * gy);
-    }
-    for (int ch = 0; ch < 3; ++ch) {
-      magnitude[static_cast<size_t>(ch)] = magnitude[static_cast<size_t>(3 + ch)];
-      magnitude[static_cast<size_t>(row_values - 3 + ch)] =
-          magnitude[static_cast<size_t>(row_values - 6 + ch)];
-    }
-    const uint8_t* on_floor = floor.Row(y);
-    for (int cx = 0; cx < g.cells_x; ++cx) {
-      auto& sums = g.sums[g.Index(cx, y / step)];
-      int on = 0;
-      for (int x = cx * step; x < (cx + 1) * step; ++x) {
-        for (int ch = 0; ch < 3; ++ch) {
-          const float v = magnitude[static_cast<size_t>(3 * x + ch)];
-          sums[2 * ch] += v;
-          sums[2 * ch + 1] += v * v;
-        }
-        on += on_floor[x] != 0;
-      }
-      g.floor_pixels[g.Index(cx, y / step)] += on;
-    }
-  }
-  return g;
-}
-
-// The mean and standard deviation of the gradient per channel of every block that is floor
-// enough; the blocks go to out->blocks in the same order.
-std::vector<std::array<double, 6>> BlockFeatures(const CellGrid& g, const DirtDetectorConfig& c,
-                                                 DirtResult* out) {
-  const int span = c.block_px / g.step;  // cells per block side
-  const double n = static_cast<double>(c.block_px) * c.block_px;
-  std::vector<std::array<double, 6>> features;
-  for (int cy = 0; cy + span <= g.cells_y; ++cy) {
-    for (int cx = 0; cx + span <= g.cells_x; ++cx) {
-      int on = 0;
-      std::array<double, 6> sum{};
-      for (int j = 0; j < span; ++j) {
-        for (int i = 0; i < span; ++i) {
-          const size_t k = g.Index(cx + i, cy + j);
-          on += g.floor_pixels[k];
-          for (int q = 0; q < 6; ++q) sum[q] += g.sums[k][q];
+// The 3 x 3 mean of the novelty over usable pixels (single pixels of sensor noise do not count;
+// a 1 cm crumb covers 2-3 half-resolution pixels at the camera's range).
+std::vector<float> Smooth(const AppearanceFeatures& f, const std::vector<float>& novelty) {
+  std::vector<float> out(novelty.size(), 0.0f);
+  for (int y = 0; y < f.height; ++y) {
+    for (int x = 0; x < f.width; ++x) {
+      const size_t i = static_cast<size_t>(y) * f.width + x;
+      if (!f.usable[i]) continue;
+      float sum = 0;
+      int n = 0;
+      for (int dy = std::max(0, y - 1); dy <= std::min(f.height - 1, y + 1); ++dy) {
+        for (int dx = std::max(0, x - 1); dx <= std::min(f.width - 1, x + 1); ++dx) {
+          const size_t j = static_cast<size_t>(dy) * f.width + dx;
+          if (f.usable[j]) sum += novelty[j], ++n;
         }
       }
-      if (on < c.min_floor_fraction * n) continue;
-      std::array<double, 6> f;
-      for (int ch = 0; ch < 3; ++ch) {
-        const double mean = sum[2 * ch] / n;
-        f[2 * ch] = mean;
-        f[2 * ch + 1] = std::sqrt(std::max(0.0, sum[2 * ch + 1] / n - mean * mean));
+      out[i] = sum / static_cast<float>(n);
+    }
+  }
+  return out;
+}
+
+// Half-resolution scores to full-resolution pixels (each half pixel is 2 x 2 of them), the mask,
+// and the 8 x 8 pixel blocks.
+void Paint(const AppearanceFeatures& f, const std::vector<float>& score, double threshold,
+           DirtResult* out) {
+  const int cells_x = f.width / kCellHalfPx, cells_y = f.height / kCellHalfPx;
+  std::vector<float> cell_score(static_cast<size_t>(cells_x) * cells_y, DirtResult::kNoScore);
+  for (int y = 0; y < f.height; ++y) {
+    for (int x = 0; x < f.width; ++x) {
+      const size_t i = static_cast<size_t>(y) * f.width + x;
+      if (f.glare[i]) out->glare_pixels += 4;
+      if (!f.usable[i]) continue;
+      const bool dirty = score[i] > threshold;
+      for (int k = 0; k < 4; ++k) {
+        const int u = 2 * x + (k & 1), v = 2 * y + (k >> 1);
+        out->pixel_score.At(u, v) = score[i];
+        out->mask.At(u, v) = dirty ? 255 : 0;
       }
-      features.push_back(f);
-      out->blocks.push_back({cx * g.step, cy * g.step, 0.0, false});
-    }
-  }
-  return features;
-}
-
-// A GMM of one channel's (mean, std) over an even spread of the blocks, started from the data's
-// quantiles (E-step first) instead of k-means: deterministic, and k-means would cost more than the
-// rest of the pipeline.
-cv::Ptr<cv::ml::EM> TrainChannelMixture(const std::vector<std::array<double, 6>>& features, int ch,
-                                        const DirtDetectorConfig& c) {
-  const size_t count = features.size();
-  const size_t train = std::min(count, static_cast<size_t>(c.training_blocks));
-  cv::Mat samples(static_cast<int>(train), 2, CV_64F);
-  for (size_t k = 0; k < train; ++k) {
-    const size_t from = k * count / train;
-    samples.at<double>(static_cast<int>(k), 0) = features[from][2 * ch];
-    samples.at<double>(static_cast<int>(k), 1) = features[from][2 * ch + 1];
-  }
-  std::vector<std::pair<double, int>> order;
-  for (int k = 0; k < samples.rows; ++k) order.emplace_back(samples.at<double>(k, 0), k);
-  std::sort(order.begin(), order.end());
-  cv::Mat means(c.components, 2, CV_64F), weights(1, c.components, CV_64F);
-  for (int m = 0; m < c.components; ++m) {
-    const int row =
-        order[static_cast<size_t>((2 * m + 1) * samples.rows / (2 * c.components))].second;
-    samples.row(row).copyTo(means.row(m));
-    weights.at<double>(0, m) = 1.0 / c.components;
-  }
-  std::vector<cv::Mat> covs(static_cast<size_t>(c.components));
-  for (auto& cov : covs) cov = cv::Mat::zeros(2, 2, CV_64F);
-  for (int d = 0; d < 2; ++d) {
-    cv::Scalar mean, stddev;
-    cv::meanStdDev(samples.col(d), mean, stddev);
-    for (auto& cov : covs) {
-      cov.at<double>(d, d) = std::max(1e-6, stddev[0] * stddev[0] / c.components);
-    }
-  }
-  cv::Ptr<cv::ml::EM> em = cv::ml::EM::create();
-  em->setClustersNumber(c.components);
-  em->setCovarianceMatrixType(cv::ml::EM::COV_MAT_DIAGONAL);
-  em->setTermCriteria(
-      cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, c.em_iterations, 1e-3));
-  if (!em->trainE(samples, means, covs, weights)) {
-    throw std::runtime_error("dirt mixture training failed");
-  }
-  return em;
-}
-
-// Adds the negative log-density of every block under the channel's mixture to its score,
-// evaluated directly (predict2 per sample is slow).
-void AddChannelScores(const cv::ml::EM& em, const std::vector<std::array<double, 6>>& features,
-                      int ch, std::vector<double>& scores) {
-  const cv::Mat mu = em.getMeans(), mix_weights = em.getWeights();
-  std::vector<cv::Mat> sigma;
-  em.getCovs(sigma);
-  struct Component {
-    double log_weight, m0, m1, inv0, inv1, log_norm;
-  };
-  std::vector<Component> mixture;
-  for (int m = 0; m < mu.rows; ++m) {
-    const double v0 = std::max(1e-9, sigma[static_cast<size_t>(m)].at<double>(0, 0));
-    const double v1 = std::max(1e-9, sigma[static_cast<size_t>(m)].at<double>(1, 1));
-    mixture.push_back({std::log(std::max(1e-300, mix_weights.at<double>(0, m))),
-                       mu.at<double>(m, 0), mu.at<double>(m, 1), 1.0 / v0, 1.0 / v1,
-                       -std::log(2 * M_PI) - 0.5 * std::log(v0 * v1)});
-  }
-  std::vector<double> terms(mixture.size());
-  for (size_t k = 0; k < features.size(); ++k) {
-    const double x0 = features[k][2 * ch], x1 = features[k][2 * ch + 1];
-    double best = -1e300;
-    for (size_t m = 0; m < mixture.size(); ++m) {
-      const Component& q = mixture[m];
-      const double d0 = x0 - q.m0, d1 = x1 - q.m1;
-      terms[m] = q.log_weight + q.log_norm - 0.5 * (d0 * d0 * q.inv0 + d1 * d1 * q.inv1);
-      best = std::max(best, terms[m]);
-    }
-    double sum = 0;
-    for (double t : terms) sum += std::exp(t - best);
-    scores[k] -= best + std::log(sum);
-  }
-}
-
-// Scores and decisions per cell (the highest of the blocks covering it), then per floor pixel.
-void PaintBlocks(const CellGrid& g, const MaskImage& floor, const std::vector<double>& scores,
-                 const DirtDetectorConfig& c, DirtResult* out) {
-  const int span = c.block_px / g.step;
-  std::vector<float> cell_score(g.floor_pixels.size(), DirtResult::kNoScore);
-  std::vector<uint8_t> cell_dirty(g.floor_pixels.size(), 0);
-  for (size_t k = 0; k < scores.size(); ++k) {
-    DirtBlock& block = out->blocks[k];
-    block.score = std::isfinite(scores[k]) ? scores[k] : 1e6;
-    block.dirty = block.score > c.threshold;
-    for (int j = 0; j < span; ++j) {
-      for (int i = 0; i < span; ++i) {
-        const size_t cell = g.Index(block.x / g.step + i, block.y / g.step + j);
-        cell_score[cell] = std::max(cell_score[cell], static_cast<float>(block.score));
-        cell_dirty[cell] |= block.dirty;
+      if (x / kCellHalfPx < cells_x && y / kCellHalfPx < cells_y) {
+        float& c = cell_score[static_cast<size_t>(y / kCellHalfPx) * cells_x + x / kCellHalfPx];
+        c = std::max(c, score[i]);
       }
     }
   }
-  for (int y = 0; y < g.cells_y * g.step; ++y) {
-    const uint8_t* on_floor = floor.Row(y);
-    float* score_row = out->pixel_score.Row(y);
-    uint8_t* mask_row = out->mask.Row(y);
-    for (int x = 0; x < g.cells_x * g.step; ++x) {
-      if (on_floor[x] == 0) continue;
-      const size_t cell = g.Index(x / g.step, y / g.step);
-      score_row[x] = cell_score[cell];
-      mask_row[x] = cell_dirty[cell] ? 255 : 0;
+  for (int cy = 0; cy < cells_y; ++cy) {
+    for (int cx = 0; cx < cells_x; ++cx) {
+      const float s = cell_score[static_cast<size_t>(cy) * cells_x + cx];
+      if (s == DirtResult::kNoScore) continue;
+      out->blocks.push_back({2 * kCellHalfPx * cx, 2 * kCellHalfPx * cy, s, s > threshold});
     }
   }
+}
+
+DirtResult DetectDirtByAppearance(const ColorImage& color, const MaskImage& floor,
+                                  const DirtDetectorConfig& c, FloorAppearanceModel* memory) {
+  DirtResult out;
+  out.mask = MaskImage(color.width, color.height);
+  out.pixel_score = Image<float, 1>(color.width, color.height, DirtResult::kNoScore);
+  const AppearanceFeatures f = ComputeAppearanceFeatures(color, floor, c.appearance);
+  size_t usable = 0;
+  for (uint8_t u : f.usable) usable += u;
+  if (4 * usable < static_cast<size_t>(c.min_floor_pixels)) return out;
+  FloorAppearanceModel local(c.appearance);
+  FloorAppearanceModel& model = memory ? *memory : local;
+  const std::vector<float> novelty = model.ScoreAndLearn(f);
+  if (model.empty()) return out;
+  out.decided = true;
+  Paint(f, Smooth(f, novelty), c.novelty_threshold, &out);
+  return out;
 }
 
 }  // namespace
 
-DirtResult DetectDirt(const ColorImage& color, const MaskImage& floor,
-                      const DirtDetectorConfig& c) {
+DirtResult DetectDirt(const ColorImage& color, const MaskImage& floor, const DirtDetectorConfig& c,
+                      FloorAppearanceModel* memory) {
   ValidateDirtDetectorConfig(c);
   if (color.empty()) throw InvalidInput("the colour image is empty");
   if (floor.width != color.width || floor.height != color.height) {
     throw InvalidInput("the floor mask must have the colour image's size");
   }
-  const int w = color.width, h = color.height;
-  DirtResult out;
-  out.mask = MaskImage(w, h);
-  out.pixel_score = Image<float, 1>(w, h, DirtResult::kNoScore);
-  if (w < c.block_px || h < c.block_px) return out;
-  const cv::Mat rgb(h, w, CV_8UC3, const_cast<uint8_t*>(color.data.data()));
-  cv::Mat lab;
-  cv::cvtColor(rgb, lab, cv::COLOR_RGB2Lab);
-  cv::GaussianBlur(lab, lab, cv::Size(5, 5), c.blur_sigma_px);
-  const CellGrid cells = GradientCells(lab, floor, c.step_px);
-  const auto features = BlockFeatures(cells, c, &out);
-  if (static_cast<int>(out.blocks.size()) < c.min_blocks) {
-    out.blocks.clear();
-    return out;
-  }
-  out.decided = true;
-  std::vector<double> scores(features.size(), 0.0);
-  for (int ch = 0; ch < 3; ++ch) {
-    AddChannelScores(*TrainChannelMixture(features, ch, c), features, ch, scores);
-  }
-  PaintBlocks(cells, floor, scores, c, &out);
-  return out;
+  return c.reference ? DetectDirtReference(color, floor, c)
+                     : DetectDirtByAppearance(color, floor, c, memory);
 }
 
 }  // namespace cleanmap::perception

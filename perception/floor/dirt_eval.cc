@@ -20,6 +20,7 @@ void DirtEvaluation::Add(const Image<float, 1>& score, const MaskImage& truth,
     (dirt ? positives_ : negatives_)++;
     intersection_ += dirt && said;
     union_ += dirt || said;
+    false_positives_ += !dirt && said;
   }
 }
 
@@ -61,6 +62,16 @@ std::vector<RocPoint> DirtEvaluation::Roc(int points) const {
                    negatives_ ? static_cast<double>(fp) / static_cast<double>(negatives_) : 0.0});
   }
   return roc;
+}
+
+double DirtEvaluation::Recall() const {
+  return positives_ == 0 ? 0.0
+                         : static_cast<double>(intersection_) / static_cast<double>(positives_);
+}
+
+double DirtEvaluation::FalsePositiveRate() const {
+  return negatives_ == 0 ? 0.0
+                         : static_cast<double>(false_positives_) / static_cast<double>(negatives_);
 }
 
 double DirtEvaluation::Iou() const {

@@ -1,5 +1,6 @@
 // Pixel-level evaluation of dirt detection against ground-truth masks: the ROC over score
-// thresholds (true and false positive rates), its area, and the IoU of the detector's decision.
+// thresholds (true and false positive rates), its area, and the recall, false-positive rate and
+// IoU of the detector's decision.
 #pragma once
 
 #include <vector>
@@ -22,13 +23,15 @@ class DirtEvaluation {
   std::vector<RocPoint> Roc(int points = 50) const;  // thresholds from high to low
   double Auc() const;                                // exact, over all distinct scores
   double Iou() const;
+  double Recall() const;             // of the dirt pixels, the share the decision marks
+  double FalsePositiveRate() const;  // of the clean pixels, the share the decision marks
   int64_t positives() const { return positives_; }
   int64_t negatives() const { return negatives_; }
 
  private:
   std::vector<std::pair<float, bool>> samples_;  // score, is dirt
   int64_t positives_ = 0, negatives_ = 0;
-  int64_t intersection_ = 0, union_ = 0;
+  int64_t intersection_ = 0, union_ = 0, false_positives_ = 0;
 };
 
 }  // namespace cleanmap::perception

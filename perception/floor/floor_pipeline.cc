@@ -32,8 +32,9 @@ Eigen::Vector3d MapFromCamera(const FloorPipelineConfig& c, const geometry::Pose
   return geometry::MapFromSensor(pose, c.extrinsics) * (BodyFromOptical() * camera_point);
 }
 
-FloorFrameResult ProcessFloorFrame(const FloorFrame& f, const FloorPipelineConfig& c) {
-  ValidateFloorPipelineConfig(c);
+namespace {
+
+void RequireFrame(const FloorFrame& f) {
   if (f.color.empty() || f.depth.empty()) throw InvalidInput("colour and depth images are needed");
   if (f.color.width != f.depth.width || f.color.height != f.depth.height) {
     throw InvalidInput("colour (" + std::to_string(f.color.width) + "x" +
@@ -44,23 +45,15 @@ FloorFrameResult ProcessFloorFrame(const FloorFrame& f, const FloorPipelineConfi
   if (std::all_of(f.depth.data.begin(), f.depth.data.end(), [](uint16_t d) { return d == 0; })) {
     throw InvalidInput("the depth image has no valid pixel (all zero)");
   }
-  FloorFrameResult r;
-  r.floor = FitFloor(f.depth, c.intrinsics, f.ignore, c.floor);
-  r.segmentation = SegmentFloor(f.depth, c.intrinsics, r.floor, f.ignore, c.floor.noise, c.objects);
-  r.dirt = DetectDirt(f.color, r.segmentation.floor, c.dirt);
+}
 
+// Every stride-th floor pixel through the floor surface into its map cell.
+std::vector<PerceivedFloor::CellPixels> ProjectFloorPixels(const FloorFrame& f,
+                                                           const FloorPipelineConfig& c,
+                                                           const FloorFrameResult& r) {
   const Eigen::Isometry3d map_from_sensor = geometry::MapFromSensor(f.pose, c.extrinsics);
   const Eigen::Matrix3d body_from_optical = BodyFromOptical();
-  for (const FloorObject& o : r.segmentation.objects) {
-    const Eigen::Vector3d p = map_from_sensor * (body_from_optical * o.centroid);
-    r.objects.push_back({p.x(), p.y(), o.width_m, o.length_m, o.height_m, o.pixels});
-  }
-  // Floor pixels through the floor surface into map cells: counts per cell.
-  struct Cell {
-    int pixels = 0, dirty = 0;
-    double score = 0;
-  };
-  std::unordered_map<uint64_t, Cell> cells;  // key: (i, j) as two 32-bit halves
+  std::unordered_map<uint64_t, std::vector<int32_t>> cells;  // key: (i, j) as two 32-bit halves
   cells.reserve(256);
   const int stride = c.projection_stride_px;
   for (int v = stride / 2; v < f.depth.height; v += stride) {
@@ -71,29 +64,67 @@ FloorFrameResult ProcessFloorFrame(const FloorFrame& f, const FloorPipelineConfi
       const Eigen::Vector3d p = map_from_sensor * (body_from_optical * *hit);
       const auto i = static_cast<int32_t>(std::floor(p.x() / c.cell_size_m));
       const auto j = static_cast<int32_t>(std::floor(p.y() / c.cell_size_m));
-      Cell& cell =
-          cells[(static_cast<uint64_t>(static_cast<uint32_t>(i)) << 32) | static_cast<uint32_t>(j)];
-      ++cell.pixels;
-      cell.dirty += r.dirt.mask.At(u, v) != 0;
-      const float s = r.dirt.pixel_score.At(u, v);
-      cell.score += s > DirtResult::kNoScore ? s : 0.0;
+      cells[(static_cast<uint64_t>(static_cast<uint32_t>(i)) << 32) | static_cast<uint32_t>(j)]
+          .push_back(v * f.depth.width + u);
     }
   }
-  if (r.dirt.decided) {
-    for (const auto& [key, cell] : cells) {
-      if (cell.pixels < c.min_cell_pixels) continue;
-      const auto i = static_cast<int32_t>(static_cast<uint32_t>(key >> 32));
-      const auto j = static_cast<int32_t>(static_cast<uint32_t>(key));
-      r.cells.push_back({(static_cast<double>(i) + 0.5) * c.cell_size_m,
-                         (static_cast<double>(j) + 0.5) * c.cell_size_m, cell.score / cell.pixels,
-                         cell.dirty >= c.cell_dirty_fraction * cell.pixels &&
-                             cell.dirty >= c.min_cell_dirt_samples,
-                         cell.pixels});
-    }
+  std::vector<PerceivedFloor::CellPixels> out;
+  out.reserve(cells.size());
+  for (auto& [key, pixels] : cells) {
+    const auto i = static_cast<int32_t>(static_cast<uint32_t>(key >> 32));
+    const auto j = static_cast<int32_t>(static_cast<uint32_t>(key));
+    out.push_back({(static_cast<double>(i) + 0.5) * c.cell_size_m,
+                   (static_cast<double>(j) + 0.5) * c.cell_size_m, std::move(pixels)});
   }
-  std::sort(r.cells.begin(), r.cells.end(),
+  std::sort(out.begin(), out.end(),
             [](const auto& a, const auto& b) { return std::tie(a.x, a.y) < std::tie(b.x, b.y); });
+  return out;
+}
+
+}  // namespace
+
+PerceivedFloor PerceiveFloorFrame(const FloorFrame& f, const FloorPipelineConfig& c) {
+  ValidateFloorPipelineConfig(c);
+  RequireFrame(f);
+  PerceivedFloor out;
+  FloorFrameResult& r = out.result;
+  r.floor = FitFloor(f.depth, c.intrinsics, f.ignore, c.floor);
+  r.segmentation = SegmentFloor(f.depth, c.intrinsics, r.floor, f.ignore, c.floor.noise, c.objects);
+  const Eigen::Isometry3d map_from_sensor = geometry::MapFromSensor(f.pose, c.extrinsics);
+  const Eigen::Matrix3d body_from_optical = BodyFromOptical();
+  for (const FloorObject& o : r.segmentation.objects) {
+    const Eigen::Vector3d p = map_from_sensor * (body_from_optical * o.centroid);
+    r.objects.push_back({p.x(), p.y(), o.width_m, o.length_m, o.height_m, o.pixels});
+  }
+  out.cells = ProjectFloorPixels(f, c, r);
+  out.color = f.color;
+  return out;
+}
+
+FloorFrameResult DecideFloorDirt(PerceivedFloor perceived, const FloorPipelineConfig& c,
+                                 FloorAppearanceModel* memory) {
+  FloorFrameResult r = std::move(perceived.result);
+  r.dirt = DetectDirt(perceived.color, r.segmentation.floor, c.dirt, memory);
+  if (!r.dirt.decided) return r;
+  for (const auto& cell : perceived.cells) {
+    const int n = static_cast<int>(cell.pixels.size());
+    if (n < c.min_cell_pixels) continue;
+    int dirty = 0;
+    double score = 0;
+    for (int32_t k : cell.pixels) {
+      dirty += r.dirt.mask.data[static_cast<size_t>(k)] != 0;
+      const float s = r.dirt.pixel_score.data[static_cast<size_t>(k)];
+      score += s > DirtResult::kNoScore ? s : 0.0;
+    }
+    r.cells.push_back({cell.x, cell.y, score / n,
+                       dirty >= c.cell_dirty_fraction * n && dirty >= c.min_cell_dirt_samples, n});
+  }
   return r;
+}
+
+FloorFrameResult ProcessFloorFrame(const FloorFrame& f, const FloorPipelineConfig& c,
+                                   FloorAppearanceModel* memory) {
+  return DecideFloorDirt(PerceiveFloorFrame(f, c), c, memory);
 }
 
 }  // namespace cleanmap::perception

@@ -1,6 +1,11 @@
 // One floor RGB-D frame end to end: the floor surface, the objects on it, dirt, and what the frame
 // says about each map cell it saw: one observation per cell per frame (dirty or clean), which the
 // map store's temporal median filter turns into the mission's dirt layer.
+//
+// Two stages, so a mission's frames can be perceived in parallel while the floor's appearance is
+// learnt in time order: PerceiveFloorFrame (pure: the floor surface, objects, which map cell each
+// floor pixel shows) and DecideFloorDirt (dirt with the mission's floor model, which it updates,
+// and the cells' verdicts). ProcessFloorFrame runs both.
 #pragma once
 
 #include <cmath>
@@ -67,9 +72,25 @@ struct FloorFrameResult {
 
 void ValidateFloorPipelineConfig(const FloorPipelineConfig& config);
 
+// A frame after the first stage: everything but dirt and the cells' verdicts.
+struct PerceivedFloor {
+  FloorFrameResult result;  // floor, segmentation, objects
+  ColorImage color;
+  struct CellPixels {
+    double x = 0, y = 0;          // map frame, the cell centre
+    std::vector<int32_t> pixels;  // v * width + u of the projected floor samples
+  };
+  std::vector<CellPixels> cells;  // sorted by (x, y)
+};
+
 // Throws InvalidInput for empty images, colour and depth of different sizes, a depth image
 // without valid pixels, or no floor in view.
-FloorFrameResult ProcessFloorFrame(const FloorFrame& frame, const FloorPipelineConfig& config);
+PerceivedFloor PerceiveFloorFrame(const FloorFrame& frame, const FloorPipelineConfig& config);
+// `memory` (may be null: this frame alone) is the floor appearance model of the mission.
+FloorFrameResult DecideFloorDirt(PerceivedFloor perceived, const FloorPipelineConfig& config,
+                                 FloorAppearanceModel* memory);
+FloorFrameResult ProcessFloorFrame(const FloorFrame& frame, const FloorPipelineConfig& config,
+                                   FloorAppearanceModel* memory = nullptr);
 
 // The map-frame point of a camera-frame point, for this config and robot pose.
 Eigen::Vector3d MapFromCamera(const FloorPipelineConfig& config, const geometry::Pose2D& pose,

@@ -50,15 +50,15 @@ TEST(FloorPipelineTest, DirtScoresSeparateSpillsAndCrumbsFromTheFloor) {
   std::cout << "AUC " << eval.Auc() << " IoU " << eval.Iou() << "\n";
   for (const auto& p : eval.Roc(10))
     std::cout << p.threshold << " " << p.tpr << " " << p.fpr << "\n";
-  EXPECT_GT(eval.Auc(), 0.9);
-  // Block-sized decisions around 6 mm crumbs cap the pixel IoU, and the lamp's reflection is a
-  // false positive in single frames (the map's temporal median removes it).
-  EXPECT_GT(eval.Iou(), 0.2);
+  // Measured 0.999 and 0.80: decisions at half resolution blur the rims of 6 mm crumbs, and the
+  // lamp's reflection is glare, neither dirt nor floor.
+  EXPECT_GT(eval.Auc(), 0.98);
+  EXPECT_GT(eval.Iou(), 0.6);
 }
 
 TEST(FloorPipelineTest, DirtyCellsAreWhereTheSpillIs) {
   testing::FloorSceneConfig s = testing::StandardFloorScene();
-  s.highlight.reset();
+  s.highlights.clear();
   const FloorFrameResult r = Process(testing::RenderFloorScene(s));
   int spill_dirty = 0, clean_dirty = 0, clean = 0;
   for (const auto& c : r.cells) {

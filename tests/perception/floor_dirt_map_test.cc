@@ -1,7 +1,8 @@
 // Floor perception into the map store: frames of a robot driving over a spill, with a glossy
 // highlight that moves in the image from frame to frame, become one observation per map cell per
-// frame; the map store's temporal median keeps the spill and drops the highlight. And the floor
-// model on real data: PCL's organised table-top scene gives its plane and the objects on it.
+// frame; the highlight is glare, never dirt, and the map store's temporal median keeps the spill.
+// And the floor model on real data: PCL's organised table-top scene gives its plane and the objects
+// on it.
 #include <gtest/gtest.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
@@ -20,46 +21,51 @@ namespace {
 
 using perception::FloorCellObservation;
 
-TEST(FloorDirtMapTest, MedianKeepsTheSpillAndDropsTheMovingHighlight) {
+TEST(FloorDirtMapTest, TheSpillStaysAndTheMovingHighlightIsNeverDirt) {
   const std::vector<Eigen::Vector3d> highlights = {{430, 300, 40}, {200, 400, 40}, {560, 380, 40}};
   std::vector<maps::DirtObservation> observations;
-  std::vector<geometry::CellIndex> highlight_cells;  // where a frame called the highlight dirt
+  std::vector<geometry::CellIndex> highlight_cells;  // where the lamp's reflection lay
   const geometry::GridGeometry grid(0.2);
+  perception::FloorAppearanceModel site_floor;  // carried from frame to frame, as a mission does
   for (int f = 0; f < 3; ++f) {
     testing::FloorSceneConfig s = testing::StandardFloorScene(10 + f);
     s.pose = {0.04 * f, 0.0, 0.0};
-    s.highlight = highlights[static_cast<size_t>(f)];
+    s.highlights = {highlights[static_cast<size_t>(f)]};
     const auto scene = testing::RenderFloorScene(s);
-    const auto r = perception::ProcessFloorFrame(scene.frame, s.camera);
+    const auto r = perception::ProcessFloorFrame(scene.frame, s.camera, &site_floor);
+    // The reflection saturates the camera: glare, left out rather than called dirt.
+    EXPECT_GT(r.dirt.glare_pixels, 1000) << f;
     const double t = 1.8e9 + 0.5 * f;
     for (const FloorCellObservation& c : r.cells) {
       observations.push_back({t, c.x, c.y, c.score, c.dirty});
     }
-    // The highlight's centre on the floor, in the map.
-    const auto hit = r.floor.Intersect(s.camera.intrinsics, s.highlight->x(), s.highlight->y());
+    const auto hit =
+        r.floor.Intersect(s.camera.intrinsics, s.highlights[0].x(), s.highlights[0].y());
     ASSERT_TRUE(hit);
     const Eigen::Vector3d p = perception::MapFromCamera(s.camera, s.pose, *hit);
     const geometry::CellIndex cell = grid.CellOf({p.x(), p.y()});
+    highlight_cells.push_back(cell);
     for (const FloorCellObservation& c : r.cells) {
-      if (grid.CellOf({c.x, c.y}) == cell && c.dirty) highlight_cells.push_back(cell);
+      if (grid.CellOf({c.x, c.y}) == cell) {
+        EXPECT_FALSE(c.dirty) << "frame " << f;
+      }
     }
   }
-  // The highlight did look like dirt in single frames...
-  ASSERT_GE(highlight_cells.size(), 1u);
   std::map<geometry::CellIndex, maps::CellDirtState> states;
   for (const auto& state : maps::MedianFilterDirt(grid, observations)) {
     states[state.cell] = state;
   }
-  // ...but not in the median, while the spill, seen dirty in every frame, stays.
   for (const auto& cell : highlight_cells) {
-    ASSERT_TRUE(states.count(cell));
-    EXPECT_FALSE(states[cell].dirty) << cell.i << "," << cell.j;
-    EXPECT_GE(states[cell].observations, 2);
+    if (states.count(cell)) {
+      EXPECT_FALSE(states[cell].dirty) << cell.i << "," << cell.j;
+    }
   }
+  // The spill, seen dirty in every frame, stays.
   const auto spill = states.find(grid.CellOf({1.1, 0.25}));
   ASSERT_NE(spill, states.end());
   EXPECT_TRUE(spill->second.dirty);
   EXPECT_EQ(spill->second.observations, 3);
+  EXPECT_GE(spill->second.dirty_observations, 2);
   // Away from the spill and the crumbs, the median map is clean everywhere.
   int clean = 0;
   for (const auto& [cell, state] : states) {

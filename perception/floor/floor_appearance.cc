@@ -1,0 +1,286 @@
+#include "perception/floor/floor_appearance.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "common/errors.h"
+
+namespace cleanmap::perception {
+
+void ValidateFloorAppearanceConfig(const FloorAppearanceConfig& c) {
+  if (c.window_px < 3 || c.window_px > 101) throw InvalidInput("dirt window_px must be 3..101");
+  if (!(c.chroma_scale > 0) || c.glare_level < 1 || c.glare_level > 255 || c.glare_margin_px < 0 ||
+      c.glare_margin_px > 20) {
+    throw InvalidInput("dirt chroma_scale > 0, glare_level 1..255, glare_margin_px 0..20");
+  }
+  if (c.training_samples < 50 || c.mixture.components < 1 || c.mixture.components > 12 ||
+      c.mixture.iterations < 1 || !(c.mixture.min_variance > 0)) {
+    throw InvalidInput("dirt training needs >= 50 samples and 1..12 components");
+  }
+  if (!(c.memory_frames >= 1) || !std::isfinite(c.learn_below_nats) ||
+      !(c.relearn_fraction > 0 && c.relearn_fraction <= 1)) {
+    throw InvalidInput(
+        "dirt memory_frames >= 1, a finite learn_below_nats, relearn_fraction (0, 1]");
+  }
+}
+
+namespace {
+
+// Per half-resolution pixel: floor (its 2 x 2 block wholly on the floor), glare (a channel of
+// the block at or above the glare level), log intensity into dimension 0 and chromaticity into
+// 1 and 2. Offsets keep dark pixels' chromaticity from exploding with their noise.
+void HalveIntoFeatures(const ColorImage& color, const MaskImage& floor,
+                       const FloorAppearanceConfig& c, AppearanceFeatures* f,
+                       std::vector<uint8_t>* on_floor) {
+  const int w = f->width;
+  std::vector<float> log_of(1021 * 3 + 24);  // of every block sum plus the offset
+  for (size_t t = 0; t < log_of.size(); ++t) log_of[t] = std::log(static_cast<float>(t) + 24.0f);
+  const auto chroma = static_cast<float>(c.chroma_scale);
+  for (int y = 0; y < f->height; ++y) {
+    const uint8_t* c0 = color.Row(2 * y);
+    const uint8_t* c1 = color.Row(2 * y + 1);
+    const uint8_t* f0 = floor.Row(2 * y);
+    const uint8_t* f1 = floor.Row(2 * y + 1);
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      const int a = 6 * x;
+      int sum[3], top = 0;
+      for (int ch = 0; ch < 3; ++ch) {
+        const int p0 = c0[a + ch], p1 = c0[a + 3 + ch], p2 = c1[a + ch], p3 = c1[a + 3 + ch];
+        sum[ch] = p0 + p1 + p2 + p3;
+        top = std::max(top, std::max(std::max(p0, p1), std::max(p2, p3)));
+      }
+      (*on_floor)[i] = f0[2 * x] && f0[2 * x + 1] && f1[2 * x] && f1[2 * x + 1];
+      f->glare[i] = (*on_floor)[i] && top >= c.glare_level;
+      const int total = sum[0] + sum[1] + sum[2];
+      const float inverse = 1.0f / (static_cast<float>(total) + 24.0f);
+      float* v = &f->values[i * kAppearanceDims];
+      v[0] = log_of[static_cast<size_t>(total)];
+      v[1] = chroma * (static_cast<float>(sum[0]) + 8.0f) * inverse;
+      v[2] = chroma * (static_cast<float>(sum[1]) + 8.0f) * inverse;
+    }
+  }
+}
+
+// Glare grows by `margin` pixels (a square neighbourhood): the soft rim of a reflection is
+// neither the floor's colour nor dirt.
+void GrowGlare(int w, int h, int margin, std::vector<uint8_t>& glare) {
+  if (margin == 0) return;
+  std::vector<uint8_t> rows(glare.size(), 0);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (!glare[static_cast<size_t>(y) * w + x]) continue;
+      for (int dx = std::max(0, x - margin); dx <= std::min(w - 1, x + margin); ++dx) {
+        rows[static_cast<size_t>(y) * w + dx] = 1;
+      }
+    }
+  }
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (!rows[static_cast<size_t>(y) * w + x]) continue;
+      for (int dy = std::max(0, y - margin); dy <= std::min(h - 1, y + margin); ++dy) {
+        glare[static_cast<size_t>(dy) * w + x] = 1;
+      }
+    }
+  }
+}
+
+// Texture into dimension 3: the square root of the log-intensity gradient (central
+// differences), so grain and speckle are the floor's and a liquid's smooth film is not.
+void AddTexture(const FloorAppearanceConfig& c, AppearanceFeatures* f) {
+  const size_t w = static_cast<size_t>(f->width), d = kAppearanceDims;
+  const auto scale = static_cast<float>(c.texture_scale);
+  for (size_t y = 1; y + 1 < static_cast<size_t>(f->height); ++y) {
+    for (size_t x = 1; x + 1 < w; ++x) {
+      const size_t i = y * w + x;
+      const float gx = f->values[(i + 1) * d] - f->values[(i - 1) * d];
+      const float gy = f->values[(i + w) * d] - f->values[(i - w) * d];
+      f->values[i * d + 3] = scale * std::sqrt(std::sqrt(gx * gx + gy * gy));
+    }
+  }
+}
+
+// Dimension 0 less its mean over the usable pixels of a window around each pixel: separable
+// running sums, rows first, then a running sum of those over rows.
+void SubtractLocalMean(int window, AppearanceFeatures* f) {
+  const int w = f->width, h = f->height, r = window / 2;
+  const size_t d = kAppearanceDims;
+  std::vector<float> row_sum(static_cast<size_t>(w) * h), row_count(row_sum.size());
+  for (int y = 0; y < h; ++y) {
+    double sum = 0, count = 0;
+    const size_t base = static_cast<size_t>(y) * w;
+    auto add = [&](int x, double sign) {
+      if (x < 0 || x >= w || !f->usable[base + x]) return;
+      sum += sign * f->values[(base + x) * d], count += sign;
+    };
+    for (int x = 0; x < r; ++x) add(x, 1);
+    for (int x = 0; x < w; ++x) {
+      add(x + r, 1), add(x - r - 1, -1);
+      row_sum[base + x] = static_cast<float>(sum), row_count[base + x] = static_cast<float>(count);
+    }
+  }
+  std::vector<double> sum(static_cast<size_t>(w), 0.0), count(sum.size(), 0.0);
+  auto add_row = [&](int y, double sign) {
+    if (y < 0 || y >= h) return;
+    for (int x = 0; x < w; ++x) {
+      sum[x] += sign * row_sum[static_cast<size_t>(y) * w + x];
+      count[x] += sign * row_count[static_cast<size_t>(y) * w + x];
+    }
+  };
+  for (int y = 0; y < r; ++y) add_row(y, 1);
+  for (int y = 0; y < h; ++y) {
+    add_row(y + r, 1), add_row(y - r - 1, -1);
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      if (count[x] > 0.5) f->values[i * d] -= static_cast<float>(sum[x] / count[x]);
+    }
+  }
+}
+
+}  // namespace
+
+AppearanceFeatures ComputeAppearanceFeatures(const ColorImage& color, const MaskImage& floor,
+                                             const FloorAppearanceConfig& c) {
+  AppearanceFeatures f;
+  f.width = color.width / 2;
+  f.height = color.height / 2;
+  const size_t n = static_cast<size_t>(f.width) * f.height;
+  f.values.assign(n * kAppearanceDims, 0.0f);
+  f.glare.assign(n, 0);
+  f.usable.resize(n);
+  std::vector<uint8_t> on_floor(n);
+  HalveIntoFeatures(color, floor, c, &f, &on_floor);
+  GrowGlare(f.width, f.height, c.glare_margin_px, f.glare);
+  for (size_t i = 0; i < n; ++i) {
+    f.glare[i] = f.glare[i] && on_floor[i];
+    f.usable[i] = on_floor[i] && !f.glare[i];
+  }
+  AddTexture(c, &f);
+  SubtractLocalMean(c.window_px, &f);
+  return f;
+}
+
+FloorAppearanceModel::FloorAppearanceModel(FloorAppearanceConfig config)
+    : config_(std::move(config)) {
+  ValidateFloorAppearanceConfig(config_);
+}
+
+std::vector<double> FloorAppearanceModel::Samples(const AppearanceFeatures& f,
+                                                  const std::vector<float>* novelty) const {
+  size_t usable = 0;
+  for (uint8_t u : f.usable) usable += u;
+  const size_t every = std::max<size_t>(1, usable / static_cast<size_t>(config_.training_samples));
+  std::vector<double> samples;
+  samples.reserve(static_cast<size_t>(config_.training_samples + 1) * kAppearanceDims);
+  size_t seen = 0;
+  for (size_t i = 0; i < f.usable.size(); ++i) {
+    if (!f.usable[i] || seen++ % every != 0) continue;
+    if (novelty && (*novelty)[i] >= config_.learn_below_nats) continue;
+    samples.insert(samples.end(), f.At(i), f.At(i) + kAppearanceDims);
+  }
+  return samples;
+}
+
+void FloorAppearanceModel::Restart(const AppearanceFeatures& f) {
+  const std::vector<double> samples = Samples(f, nullptr);
+  if (samples.size() < static_cast<size_t>(config_.mixture.components * 10 * kAppearanceDims)) {
+    return;  // too little floor in view to learn from
+  }
+  model_ = DiagonalGmm::Fit(samples, kAppearanceDims, config_.mixture);
+  KeepSpreadComponents(f);
+  memory_ = model_.Statistics(samples);
+  ++restarts_;
+  ++frames_;
+}
+
+// Each usable pixel to its best component; per component, the regions of a 6 x 4 grid over the
+// view where it holds at least a fifth of its overall share of the pixels. Components in fewer
+// than `floor_spread` of the regions with floor are dropped.
+void FloorAppearanceModel::KeepSpreadComponents(const AppearanceFeatures& f) {
+  constexpr int kCols = 6, kRows = 4;
+  const int k_count = model_.components();
+  std::vector<double> pixels(static_cast<size_t>(kCols * kRows * (k_count + 1)), 0.0);
+  auto at = [&](int region, int k) -> double& {
+    return pixels[static_cast<size_t>(region * (k_count + 1) + k)];
+  };
+  for (int y = 0; y < f.height; y += 2) {
+    for (int x = 0; x < f.width; x += 2) {
+      const size_t i = static_cast<size_t>(y) * f.width + x;
+      if (!f.usable[i]) continue;
+      int best = 0;
+      const double v[kAppearanceDims] = {f.At(i)[0], f.At(i)[1], f.At(i)[2], f.At(i)[3]};
+      model_.LogDensityOfBest(v, &best);
+      const int region = (y * kRows / f.height) * kCols + x * kCols / f.width;
+      at(region, best) += 1, at(region, k_count) += 1;
+    }
+  }
+  double total = 0;
+  int floor_regions = 0;
+  for (int r = 0; r < kCols * kRows; ++r) total += at(r, k_count);
+  for (int r = 0; r < kCols * kRows; ++r) floor_regions += at(r, k_count) > 0.02 * total;
+  GmmStatistics kept;
+  kept.dims = kAppearanceDims;
+  for (int k = 0; k < k_count; ++k) {
+    double share = 0;
+    for (int r = 0; r < kCols * kRows; ++r) share += at(r, k);
+    share /= std::max(1.0, total);
+    int present = 0;
+    for (int r = 0; r < kCols * kRows; ++r) {
+      present += at(r, k_count) > 0.02 * total && at(r, k) >= 0.2 * share * at(r, k_count);
+    }
+    if (share > 0 && present >= config_.floor_spread * floor_regions) {
+      kept.count.push_back(model_.weight(k));
+      for (int d = 0; d < kAppearanceDims; ++d) {
+        const double m = model_.mean(k, d), v = model_.variance(k, d);
+        kept.sum.push_back(model_.weight(k) * m);
+        kept.sum_squares.push_back(model_.weight(k) * (v + m * m));
+      }
+    }
+  }
+  if (!kept.count.empty()) model_ = DiagonalGmm::FromStatistics(kept, config_.mixture.min_variance);
+}
+
+std::vector<float> FloorAppearanceModel::Score(const AppearanceFeatures& f) const {
+  std::vector<float> novelty(f.usable.size(), 0.0f);
+  if (model_.empty()) return novelty;
+  for (size_t i = 0; i < f.usable.size(); ++i) {
+    if (f.usable[i]) {
+      const double x[kAppearanceDims] = {f.At(i)[0], f.At(i)[1], f.At(i)[2], f.At(i)[3]};
+      novelty[i] = static_cast<float>(model_.Surprise(x));
+    }
+  }
+  return novelty;
+}
+
+std::vector<float> FloorAppearanceModel::ScoreAndLearn(const AppearanceFeatures& f) {
+  if (model_.empty()) Restart(f);
+  if (model_.empty()) return std::vector<float>(f.usable.size(), 0.0f);
+  std::vector<float> novelty = Score(f);
+  size_t usable = 0, novel = 0;
+  for (size_t i = 0; i < novelty.size(); ++i) {
+    usable += f.usable[i];
+    novel += f.usable[i] && novelty[i] >= config_.learn_below_nats;
+  }
+  if (static_cast<double>(novel) > config_.relearn_fraction * static_cast<double>(usable)) {
+    Restart(f);  // another floor: what was learnt no longer applies
+    return Score(f);
+  }
+  const std::vector<double> samples = Samples(f, &novelty);
+  if (!samples.empty()) {
+    const GmmStatistics fresh = model_.Statistics(samples);
+    const double keep = 1.0 - 1.0 / config_.memory_frames;
+    for (size_t k = 0; k < memory_.count.size() && k < fresh.count.size(); ++k) {
+      memory_.count[k] = keep * memory_.count[k] + fresh.count[k];
+    }
+    for (size_t q = 0; q < memory_.sum.size() && q < fresh.sum.size(); ++q) {
+      memory_.sum[q] = keep * memory_.sum[q] + fresh.sum[q];
+      memory_.sum_squares[q] = keep * memory_.sum_squares[q] + fresh.sum_squares[q];
+    }
+    model_ = DiagonalGmm::FromStatistics(memory_, config_.mixture.min_variance);
+    ++frames_;
+  }
+  return novelty;
+}
+
+}  // namespace cleanmap::perception
