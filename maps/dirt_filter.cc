@@ -17,36 +17,59 @@ double Median(std::vector<double>& values) {
 
 }  // namespace
 
+namespace {
+
+struct Keyed {
+  geometry::CellIndex cell;
+  const DirtObservation* obs;
+};
+
+// One cell's observations [begin, end), sorted by time, pass by pass.
+CellDirtState FilterCell(const std::vector<Keyed>& keyed, size_t begin, size_t end,
+                         double pass_gap_s) {
+  CellDirtState s;
+  s.cell = keyed[begin].cell;
+  s.observations = static_cast<int>(end - begin);
+  std::vector<double> scores;
+  bool found = false;
+  for (size_t first = begin; first < end;) {
+    size_t last = first + 1;
+    while (last < end && keyed[last].obs->t - keyed[last - 1].obs->t <= pass_gap_s) ++last;
+    int dirty = 0;
+    scores.clear();
+    for (size_t k = first; k < last; ++k) {
+      scores.push_back(keyed[k].obs->score);
+      dirty += keyed[k].obs->dirty;
+    }
+    s.dirty_observations += dirty;
+    const bool pass_dirty = 2 * dirty > static_cast<int>(last - first);
+    if (pass_dirty || !found) {
+      s.median_score = Median(scores);
+      s.median_t = keyed[first + (last - first - 1) / 2].obs->t;
+    }
+    found |= pass_dirty;
+    first = last;
+  }
+  s.dirty = found;
+  return s;
+}
+
+}  // namespace
+
 std::vector<CellDirtState> MedianFilterDirt(const geometry::GridGeometry& geometry,
-                                            std::vector<DirtObservation> observations) {
-  struct Keyed {
-    geometry::CellIndex cell;
-    const DirtObservation* obs;
-  };
+                                            std::vector<DirtObservation> observations,
+                                            double pass_gap_s) {
   std::vector<Keyed> keyed;
   keyed.reserve(observations.size());
   for (const auto& o : observations) keyed.push_back({geometry.CellOf({o.x, o.y}), &o});
   std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) {
     return a.cell != b.cell ? a.cell < b.cell : a.obs->t < b.obs->t;
   });
-
   std::vector<CellDirtState> states;
-  std::vector<double> scores;
   for (size_t begin = 0; begin < keyed.size();) {
     size_t end = begin;
     while (end < keyed.size() && keyed[end].cell == keyed[begin].cell) ++end;
-    CellDirtState s;
-    s.cell = keyed[begin].cell;
-    s.observations = static_cast<int>(end - begin);
-    scores.clear();
-    for (size_t k = begin; k < end; ++k) {
-      scores.push_back(keyed[k].obs->score);
-      if (keyed[k].obs->dirty) ++s.dirty_observations;
-    }
-    s.dirty = 2 * s.dirty_observations > s.observations;
-    s.median_score = Median(scores);
-    s.median_t = keyed[begin + (end - begin - 1) / 2].obs->t;  // sorted by t within the cell
-    states.push_back(s);
+    states.push_back(FilterCell(keyed, begin, end, pass_gap_s));
     begin = end;
   }
   return states;

@@ -46,5 +46,37 @@ TEST(DirtFilterTest, OrderOfObservationsDoesNotMatter) {
   EXPECT_DOUBLE_EQ(b[0].median_t, 3.0);
 }
 
+// Passes minutes apart are judged apart: a spill scrubbed on the first pass is clean on the way
+// back, one made after the first pass was not there then; either way the mission found dirt.
+TEST(DirtFilterTest, EachPassIsJudgedOnItsOwn) {
+  const geometry::GridGeometry g(0.2);
+  std::vector<DirtObservation> obs;
+  // Cell (0,0): dirty twice on the first pass, clean three times on a pass 200 s later.
+  obs.push_back({100, 0.05, 0.05, 50.0, true});
+  obs.push_back({101, 0.05, 0.05, 60.0, true});
+  for (int k = 0; k < 3; ++k) obs.push_back({300.0 + k, 0.05, 0.05, 1.0, false});
+  // Cell (1,0): clean three times, then a spill: dirty twice, 200 s later.
+  for (int k = 0; k < 3; ++k) obs.push_back({100.0 + k, 0.25, 0.05, 2.0, false});
+  obs.push_back({300, 0.25, 0.05, 70.0, true});
+  obs.push_back({301, 0.25, 0.05, 80.0, true});
+  // Cell (2,0): a highlight on one pass (1 of 3), clean on the other.
+  obs.push_back({100, 0.45, 0.05, 40.0, true});
+  obs.push_back({101, 0.45, 0.05, 1.0, false});
+  obs.push_back({102, 0.45, 0.05, 1.0, false});
+  obs.push_back({300, 0.45, 0.05, 3.0, false});
+  const auto states = MedianFilterDirt(g, obs);
+  ASSERT_EQ(states.size(), 3u);
+  EXPECT_TRUE(states[0].dirty);
+  EXPECT_DOUBLE_EQ(states[0].median_score, 55.0);
+  EXPECT_DOUBLE_EQ(states[0].median_t, 100.0);
+  EXPECT_EQ(states[0].observations, 5);
+  EXPECT_TRUE(states[1].dirty);
+  EXPECT_DOUBLE_EQ(states[1].median_t, 300.0);
+  EXPECT_FALSE(states[2].dirty);
+  EXPECT_DOUBLE_EQ(states[2].median_score, 3.0);  // the last pass's
+  // One pass only, as the median of all (the gap is longer than the mission).
+  EXPECT_FALSE(MedianFilterDirt(g, obs, 1e9)[0].dirty);
+}
+
 }  // namespace
 }  // namespace cleanmap::maps

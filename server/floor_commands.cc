@@ -5,11 +5,16 @@
 #include <nlohmann/json.hpp>
 
 #include "common/errors.h"
+#include "mapstore/map_store.h"
+#include "missionlog/mission_log.h"
 #include "perception/floor/dirt_eval.h"
 #include "perception/floor/floor_json.h"
 #include "perception/floor/image_io.h"
+#include "planning/mission_report.h"
 #include "server/command_line.h"
 #include "server/server_config.h"
+#include "server/store_options.h"
+#include "sim/dirt_map_eval.h"
 
 namespace cleanmap::server {
 namespace {
@@ -89,6 +94,10 @@ int EvalDirtCommand(const CommandLine& cl, std::ostream& out) {
   if (colours.empty()) throw InvalidInput(images.string() + ": no .png images");
   perception::DirtEvaluation eval;
   int with_depth = 0;
+  // With --carry the images are frames of one floor in order, and the floor model goes from one
+  // to the next as in a mission; without, each image is judged alone.
+  const bool carry = cl.Flag("--carry");
+  perception::FloorAppearanceModel memory(config.dirt.appearance);
   for (const auto& path : colours) {
     const std::string stem = path.stem().string();
     const auto mask_path = masks / (stem + ".png");
@@ -109,11 +118,12 @@ int EvalDirtCommand(const CommandLine& cl, std::ostream& out) {
       frame.color = color;
       frame.depth = perception::DecodeDepth(perception::ReadFileBytes(depth_path.string()),
                                             depth_path.string());
-      const auto r = perception::ProcessFloorFrame(frame, config);
+      const auto r = perception::ProcessFloorFrame(frame, config, carry ? &memory : nullptr);
       eval.Add(r.dirt.pixel_score, truth, r.dirt.mask, r.segmentation.floor);
     } else {
       const perception::MaskImage everywhere(color.width, color.height, 255);
-      const auto r = perception::DetectDirt(color, everywhere, config.dirt);
+      const auto r =
+          perception::DetectDirt(color, everywhere, config.dirt, carry ? &memory : nullptr);
       eval.Add(r.pixel_score, truth, r.mask, everywhere);
     }
   }
@@ -125,12 +135,71 @@ int EvalDirtCommand(const CommandLine& cl, std::ostream& out) {
                         {"with_depth", with_depth},
                         {"dirt_pixels", eval.positives()},
                         {"clean_pixels", eval.negatives()},
-                        {"threshold", config.dirt.threshold},
+                        {"detector", config.dirt.reference ? "reference" : "appearance"},
+                        {"carried", carry},
+                        {"threshold", config.dirt.reference ? config.dirt.threshold
+                                                            : config.dirt.novelty_threshold},
                         {"auc", eval.Auc()},
+                        {"recall", eval.Recall()},
+                        {"false_positive_rate", eval.FalsePositiveRate()},
                         {"iou", eval.Iou()},
                         {"roc", roc}}
              .dump()
       << "\n";
+  return 0;
+}
+
+nlohmann::json DirtMapEvalToJson(const sim::DirtMapEval& e) {
+  nlohmann::json missed = nlohmann::json::array();
+  for (const auto& s : e.missed) {
+    missed.push_back({{"x", s.x},
+                      {"y", s.y},
+                      {"radius", s.radius},
+                      {"t_appear", s.t_appear},
+                      {"t_cleaned", s.t_cleaned}});
+  }
+  return {{"cells_observed", e.cells_observed},
+          {"dirty_cells", e.dirty_cells},
+          {"false_dirty_cells", e.false_dirty_cells},
+          {"false_dirty_fraction", e.false_dirty_fraction()},
+          {"spills", e.spills},
+          {"spills_seen", e.spills_seen},
+          {"spills_found", e.spills_found},
+          {"spill_recall", e.spill_recall()},
+          {"dirt_spots", e.dirt_spots},
+          {"spots_on_spills", e.spots_on_spills},
+          {"spots_per_spill", e.spots_per_spill()},
+          {"missed_spills", missed}};
+}
+
+int EvalDirtMapCommand(const CommandLine& cl, std::ostream& out) {
+  if (cl.positional().empty()) throw InvalidInput("name at least one mission log folder");
+  mapstore::MapStore store(StoreConfig(cl, StoreAccess::kRead));
+  sim::DirtMapEvalConfig config;
+  config.margin_m = cl.Number("--margin", config.margin_m);
+  if (!(config.margin_m >= 0)) throw InvalidInput("--margin must be >= 0");
+  sim::DirtMapEval total;
+  nlohmann::json missions = nlohmann::json::array();
+  for (const std::string& dir : cl.positional()) {
+    const missionlog::MissionLog log = missionlog::ReadMissionLog(dir);
+    const std::string& id = log.info.mission_id;
+    const auto mission = store.FindMission(id);
+    if (!mission) throw NotFound("mission '" + id + "' is not in the store");
+    const geometry::GridGeometry geometry(store.GetSite(mission->site_id).cell_size);
+    std::vector<Eigen::Vector2d> spots;
+    for (const auto& spot : planning::BuildMissionReport(store, id).dirt_spots) {
+      spots.emplace_back(spot.x, spot.y);
+    }
+    const auto e = sim::EvaluateDirtMap(
+        log, store.ReadMissionLayer(id, maps::StoredLayer::kDirtState), geometry, spots, config);
+    total.Add(e);
+    nlohmann::json j = DirtMapEvalToJson(e);
+    j["mission"] = id;
+    missions.push_back(std::move(j));
+  }
+  nlohmann::json j = DirtMapEvalToJson(total);
+  j["missions"] = std::move(missions);
+  out << j.dump() << "\n";
   return 0;
 }
 
@@ -153,9 +222,20 @@ std::vector<CommandSpec> FloorCommands() {
        "image runs the full pipeline",
        {RequiredOption("--images", "folder of NAME.png"),
         RequiredOption("--masks", "folder of NAME.png truth masks"), intrinsics, config,
-        Option("--points", "ROC points (default 20)")},
+        Option("--points", "ROC points (default 20)"),
+        FlagOption("--carry",
+                   "the images are frames of one floor in order: carry the floor model")},
        "",
        EvalDirtCommand},
+      {"eval-dirt-map",
+       "Score replayed simulated missions' dirt layers against their spills: false-dirty cells, "
+       "spills seen and found, the report's dirt spots",
+       {RequiredOption("--db", "the map store the missions were replayed into"),
+        Option("--margin",
+               "a dirty cell this far beyond a spill's rim is that spill's, m "
+               "(default 0.2)")},
+       "mission log folders (with truth/) of missions in the store",
+       EvalDirtMapCommand},
   };
 }
 

@@ -51,7 +51,7 @@
 //               "object_margin_px": 8, "dirt_block_px": 16, "dirt_step_px": 8,
 //               "dirt_min_floor_fraction": 0.97, "dirt_components": 3,
 //               "dirt_training_blocks": 150, "dirt_em_iterations": 10, "dirt_threshold": 20,
-//               "cell_dirty_fraction": 0.05, "min_cell_pixels": 30, "min_cell_dirt_samples": 24,
+//               "cell_dirty_fraction": 0.05, "min_cell_pixels": 120, "min_cell_dirt_samples": 24,
 //               "projection_stride_px": 4},
 //     "cleaning": {"wet_max_people": 0.2,                      // wet scrubbing only below this
 //                  "hours": {"mon": ["06:00-09:00", "20:00-23:00"], "sun": []},  // local; default

@@ -51,6 +51,7 @@ struct FloorPattern {
   double vein_depth = 45;  // marble: how much darker its veins are
   double plank_width_m = 0.18, plank_length_m = 1.2;
   double grain = 14;  // planks: +- grey levels of the wood's grain along the plank
+  double mottle = 0;  // +- grey levels of a smooth blotchy field (concrete), 10-40 cm across
 };
 
 struct FloorSceneConfig {
@@ -144,6 +145,10 @@ inline Eigen::Vector3d PlankAlbedo(const FloorPattern& f, double x, double y) {
 inline Eigen::Vector3d FloorAlbedo(const FloorPattern& f, double x, double y) {
   Eigen::Vector3d rgb =
       f.kind == FloorPatternKind::kPlanks ? PlankAlbedo(f, x, y) : TileAlbedo(f, x, y);
+  if (f.mottle > 0) {
+    rgb += Eigen::Vector3d::Constant(
+        f.mottle * (0.7 * ValueNoise(x, y, 0.4, 53) + 0.3 * ValueNoise(x, y, 0.1, 59)));
+  }
   const uint32_t sp = Hash2(static_cast<int64_t>(std::floor(x / 0.003)),
                             static_cast<int64_t>(std::floor(y / 0.003)), 5);
   return rgb + Eigen::Vector3d::Constant(static_cast<double>(sp % 1001) / 500.0 - 1.0) * f.speckle;

@@ -72,7 +72,36 @@ std::string Numbered(int k, const char* suffix) {
 struct Rig {
   geometry::Extrinsics lidar_mount, laser_mount;
   FloorSceneConfig floor;
+  bool glossy_floor = true;
 };
+
+// The site's floor: a supermarket's light tiles with dark grout, an airport's glossy marble, a
+// warehouse's sealed concrete slabs with saw-cut joints. Glossy floors mirror the ceiling lamps.
+FloorPattern SiteFloorPattern(const std::string& kind, bool* glossy) {
+  FloorPattern p;
+  *glossy = kind != "warehouse";
+  if (kind == "airport") {
+    p.kind = FloorPatternKind::kMarble;
+    p.base = {214, 212, 206};
+    p.grout = {190, 188, 182};
+    p.tile_m = 0.6;
+    p.grout_m = 0.004;
+    p.vein_depth = 45;
+  } else if (kind == "warehouse") {
+    p.base = {150, 150, 146};
+    p.grout = {95, 95, 92};
+    p.tile_m = 3.0;
+    p.grout_m = 0.005;
+    p.tile_shade = 5;
+    p.mottle = 14;
+  } else {
+    p.base = {208, 200, 184};
+    p.grout = {140, 134, 124};
+    p.tile_m = 0.3;
+    p.grout_m = 0.006;
+  }
+  return p;
+}
 
 Rig MakeRig(const SimulationConfig& c) {
   Rig rig;
@@ -84,7 +113,60 @@ Rig MakeRig(const SimulationConfig& c) {
   rig.floor.height = c.floor_width * 3 / 4;
   rig.floor.sag_m = 0.0;  // a flat site floor (the tests cover curved ones)
   rig.floor.highlights.clear();
+  rig.floor.pattern = SiteFloorPattern(c.site, &rig.glossy_floor);
   return rig;
+}
+
+// Ceiling lamps on a 6 m grid, 4 m up. On a glossy floor a lamp appears where the line from the
+// camera to its mirror image below the floor meets the floor: a streak that moves through the
+// image as the robot drives.
+std::vector<Eigen::Vector3d> LampReflections(const FloorSceneConfig& s) {
+  constexpr double kSpacing = 6.0, kHeight = 4.0;
+  const Eigen::Isometry3d map_from_sensor = geometry::MapFromSensor(s.pose, s.camera.extrinsics);
+  const Eigen::Matrix3d optical_from_map =
+      (map_from_sensor.linear() * perception::BodyFromOptical()).transpose();
+  const Eigen::Vector3d o = map_from_sensor.translation();
+  const auto& k = s.camera.intrinsics;
+  std::vector<Eigen::Vector3d> out;
+  for (double lx = std::floor(o.x() / kSpacing - 2) * kSpacing; lx <= o.x() + 2 * kSpacing;
+       lx += kSpacing) {
+    for (double ly = std::floor(o.y() / kSpacing - 2) * kSpacing; ly <= o.y() + 2 * kSpacing;
+         ly += kSpacing) {
+      const Eigen::Vector3d mirror(lx + 3.0, ly + 3.0, -kHeight);
+      const Eigen::Vector3d on_floor = o + (mirror - o) * (o.z() / (o.z() + kHeight));
+      const Eigen::Vector3d q = optical_from_map * (on_floor - o);
+      if (q.z() <= 0.1) continue;
+      const double u = k.fx * q.x() / q.z() + k.cx, v = k.fy * q.y() / q.z() + k.cy;
+      if (u > -40 && u < s.width + 40 && v > -40 && v < s.height + 40) {
+        out.emplace_back(u, v, 30.0 * s.width / 640.0);
+      }
+    }
+  }
+  return out;
+}
+
+// Soft shadows under the ceiling lamps: around each person near the robot, and a band along
+// each side of the shelves and racks close by.
+std::vector<FloorShadow> ShadowsNear(const World& world, const geometry::Pose2D& pose) {
+  std::vector<FloorShadow> out;
+  for (const WorldPerson& p : world.people) {
+    if (std::hypot(p.x - pose.x, p.y - pose.y) < 3.0) {
+      out.push_back({p.x + 0.08, p.y + 0.05, 0.3, 0.22, 0.0, 0.3, 0.12});
+    }
+  }
+  for (const WorldBox& b : world.boxes) {
+    if (b.max.z() < 1.0 || b.yaw != 0.0) continue;
+    const double cx = 0.5 * (b.min.x() + b.max.x()), cy = 0.5 * (b.min.y() + b.max.y());
+    const double hx = 0.5 * (b.max.x() - b.min.x()), hy = 0.5 * (b.max.y() - b.min.y());
+    const double dx = std::max(0.0, std::abs(pose.x - cx) - hx);
+    const double dy = std::max(0.0, std::abs(pose.y - cy) - hy);
+    if (std::hypot(dx, dy) > 2.5) continue;
+    for (int side : {-1, 1}) {
+      out.push_back({cx + side * (hx + 0.05), cy, 0.25, hy, 0.0, 0.22, 0.2});
+      out.push_back({cx, cy + side * (hy + 0.05), hx, 0.25, 0.0, 0.22, 0.2});
+    }
+  }
+  return out;
 }
 
 struct Spill {
@@ -234,8 +316,11 @@ class SensorRecorder {
     scans_ << perception::FormatScanCsvRow(scan, "laser") << "\n";
   }
 
-  void Floor(double t, const geometry::Pose2D& pose, const Scenario& s) {
+  void Floor(double t, const geometry::Pose2D& pose, const Scenario& s, const World& world) {
     floor_.pose = pose;
+    floor_.highlights =
+        rig_.glossy_floor ? LampReflections(floor_) : std::vector<Eigen::Vector3d>{};
+    floor_.shadows = ShadowsNear(world, pose);
     floor_.seed = c_.seed + static_cast<unsigned>(floor_k_);
     floor_.spills.clear();
     for (const auto& spill : s.spills) {
@@ -315,7 +400,7 @@ void DriveMission(const SimulationConfig& c, const SiteLayout& layout,
     }
     if (t >= next_floor) {
       next_floor += floor_dt;
-      recorder->Floor(t, pose, *s);
+      recorder->Floor(t, pose, *s, WorldWithObjects(layout, people, *s, t));
     }
   }
 }

@@ -17,7 +17,8 @@ target_link_libraries(cleanmap_perception_floor
 
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(perception_floor_test
-    SOURCES floor_model_test.cc floor_pipeline_test.cc dirt_eval_test.cc image_io_test.cc
-    LIBS cleanmap_perception_floor opencv_core opencv_imgcodecs)
+    SOURCES diagonal_gmm_test.cc floor_appearance_test.cc floor_model_test.cc
+            floor_pipeline_test.cc dirt_eval_test.cc image_io_test.cc
+    LIBS cleanmap_perception_floor opencv_core opencv_imgcodecs opencv_ml)
   target_include_directories(perception_floor_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()

@@ -23,6 +23,9 @@ void ValidateDirtDetectorConfig(const DirtDetectorConfig& c) {
     throw InvalidInput("dirt thresholds must be finite");
   }
   if (c.min_floor_pixels < 100) throw InvalidInput("dirt min_floor_pixels must be >= 100");
+  if (c.line_min_length_px < 2 || !(c.line_max_width_px >= 0)) {
+    throw InvalidInput("dirt line_min_length_px must be >= 2 and line_max_width_px >= 0");
+  }
   ValidateFloorAppearanceConfig(c.appearance);
 }
 
@@ -52,34 +55,80 @@ std::vector<float> Smooth(const AppearanceFeatures& f, const std::vector<float>&
   return out;
 }
 
+// Of the pixels over the threshold, those in 8-connected pieces shaped like a line: longer than
+// line_min_length_px (bounding-box diagonal), no wider on average than line_max_width_px (twice
+// the area over the boundary) and filling under a tenth of the square on that diagonal (a disc
+// fills 0.39 of it). Grout and joints the model has not met yet are lines; a
+// spill or a crumb is not. Returns the line pixels; `dirty` keeps the rest.
+std::vector<uint8_t> SplitOffLines(const AppearanceFeatures& f, const DirtDetectorConfig& c,
+                                   std::vector<uint8_t>& dirty) {
+  const int w = f.width, h = f.height;
+  std::vector<uint8_t> lines(dirty.size(), 0);
+  std::vector<int> label(dirty.size(), -1), members;
+  int next = 0;
+  for (size_t start = 0; start < dirty.size(); ++start) {
+    if (!dirty[start] || label[start] >= 0) continue;
+    members = {static_cast<int>(start)};
+    label[start] = next;
+    int boundary = 0, x0 = w, x1 = 0, y0 = h, y1 = 0;
+    for (size_t m = 0; m < members.size(); ++m) {
+      const int i = members[m], x = i % w, y = i / w;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      bool edge = false;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          const bool inside = nx >= 0 && nx < w && ny >= 0 && ny < h && dirty[ny * w + nx];
+          if (!inside) {
+            edge |= dx == 0 || dy == 0;
+            continue;
+          }
+          if (label[ny * w + nx] < 0) label[ny * w + nx] = next, members.push_back(ny * w + nx);
+        }
+      }
+      boundary += edge;
+    }
+    ++next;
+    const double length = std::hypot(x1 - x0 + 1, y1 - y0 + 1);
+    const double width = 2.0 * static_cast<double>(members.size()) / std::max(1, boundary);
+    const double fill = static_cast<double>(members.size()) / (length * length);
+    if (length >= c.line_min_length_px && width <= c.line_max_width_px && fill < 0.1) {
+      for (int i : members) lines[static_cast<size_t>(i)] = 1, dirty[static_cast<size_t>(i)] = 0;
+    }
+  }
+  return lines;
+}
+
 // Half-resolution scores to full-resolution pixels (each half pixel is 2 x 2 of them), the mask,
 // and the 8 x 8 pixel blocks.
-void Paint(const AppearanceFeatures& f, const std::vector<float>& score, double threshold,
-           DirtResult* out) {
+void Paint(const AppearanceFeatures& f, const std::vector<float>& score,
+           const std::vector<uint8_t>& dirty, DirtResult* out) {
   const int cells_x = f.width / kCellHalfPx, cells_y = f.height / kCellHalfPx;
   std::vector<float> cell_score(static_cast<size_t>(cells_x) * cells_y, DirtResult::kNoScore);
+  std::vector<uint8_t> cell_dirty(cell_score.size(), 0);
   for (int y = 0; y < f.height; ++y) {
     for (int x = 0; x < f.width; ++x) {
       const size_t i = static_cast<size_t>(y) * f.width + x;
       if (f.glare[i]) out->glare_pixels += 4;
       if (!f.usable[i]) continue;
-      const bool dirty = score[i] > threshold;
       for (int k = 0; k < 4; ++k) {
         const int u = 2 * x + (k & 1), v = 2 * y + (k >> 1);
         out->pixel_score.At(u, v) = score[i];
-        out->mask.At(u, v) = dirty ? 255 : 0;
+        out->mask.At(u, v) = dirty[i] ? 255 : 0;
       }
       if (x / kCellHalfPx < cells_x && y / kCellHalfPx < cells_y) {
-        float& c = cell_score[static_cast<size_t>(y / kCellHalfPx) * cells_x + x / kCellHalfPx];
-        c = std::max(c, score[i]);
+        const size_t cell = static_cast<size_t>(y / kCellHalfPx) * cells_x + x / kCellHalfPx;
+        cell_score[cell] = std::max(cell_score[cell], score[i]);
+        cell_dirty[cell] |= dirty[i];
       }
     }
   }
   for (int cy = 0; cy < cells_y; ++cy) {
     for (int cx = 0; cx < cells_x; ++cx) {
-      const float s = cell_score[static_cast<size_t>(cy) * cells_x + cx];
-      if (s == DirtResult::kNoScore) continue;
-      out->blocks.push_back({2 * kCellHalfPx * cx, 2 * kCellHalfPx * cy, s, s > threshold});
+      const size_t cell = static_cast<size_t>(cy) * cells_x + cx;
+      if (cell_score[cell] == DirtResult::kNoScore) continue;
+      out->blocks.push_back(
+          {2 * kCellHalfPx * cx, 2 * kCellHalfPx * cy, cell_score[cell], cell_dirty[cell] != 0});
     }
   }
 }
@@ -95,10 +144,16 @@ DirtResult DetectDirtByAppearance(const ColorImage& color, const MaskImage& floo
   if (4 * usable < static_cast<size_t>(c.min_floor_pixels)) return out;
   FloorAppearanceModel local(c.appearance);
   FloorAppearanceModel& model = memory ? *memory : local;
-  const std::vector<float> novelty = model.ScoreAndLearn(f);
+  const std::vector<float> novelty = model.Novelty(f);
   if (model.empty()) return out;
   out.decided = true;
-  Paint(f, Smooth(f, novelty), c.novelty_threshold, &out);
+  const std::vector<float> score = Smooth(f, novelty);
+  std::vector<uint8_t> dirty(score.size(), 0);
+  for (size_t i = 0; i < score.size(); ++i)
+    dirty[i] = f.usable[i] && score[i] > c.novelty_threshold;
+  const std::vector<uint8_t> lines = SplitOffLines(f, c, dirty);
+  Paint(f, score, dirty, &out);
+  model.Learn(f, novelty, lines);
   return out;
 }
 

@@ -2,7 +2,8 @@
 // of the half-resolution image, how unlike anything the floor shows it is, smoothed over 3 x 3
 // pixels; above `novelty_threshold` it is dirt. Glare is never dirt. With a model carried from
 // frame to frame (a mission's), the floor is what the frames before showed; without one, what this
-// frame shows.
+// frame shows. Novel pieces shaped like lines (a joint or grout the model has not met yet) are
+// floor, and learnt.
 //
 // The FLOBOT reference detector stays available (`reference`): the colour image in Lab, blurred,
 // gradient magnitude per channel; blocks of 16 x 16 pixels (step 8) lying almost wholly on the
@@ -24,6 +25,11 @@ struct DirtDetectorConfig {
   FloorAppearanceConfig appearance;
   double novelty_threshold = 8.0;  // on the 3 x 3 mean of the pixels' novelty
   int min_floor_pixels = 3000;     // full-resolution floor pixels needed to decide anything
+  // Novel pieces shaped like a line (half-resolution pixels: at least this long, at most this
+  // wide on average) are floor the model had not met, grout or a joint, not dirt: the model
+  // learns them.
+  int line_min_length_px = 40;
+  double line_max_width_px = 6.5;
   // The reference detector:
   int block_px = 16;
   int step_px = 8;                   // block_px must be a multiple of it

@@ -253,7 +253,7 @@ std::vector<float> FloorAppearanceModel::Score(const AppearanceFeatures& f) cons
   return novelty;
 }
 
-std::vector<float> FloorAppearanceModel::ScoreAndLearn(const AppearanceFeatures& f) {
+std::vector<float> FloorAppearanceModel::Novelty(const AppearanceFeatures& f) {
   if (model_.empty()) Restart(f);
   if (model_.empty()) return std::vector<float>(f.usable.size(), 0.0f);
   std::vector<float> novelty = Score(f);
@@ -264,23 +264,66 @@ std::vector<float> FloorAppearanceModel::ScoreAndLearn(const AppearanceFeatures&
   }
   if (static_cast<double>(novel) > config_.relearn_fraction * static_cast<double>(usable)) {
     Restart(f);  // another floor: what was learnt no longer applies
-    return Score(f);
-  }
-  const std::vector<double> samples = Samples(f, &novelty);
-  if (!samples.empty()) {
-    const GmmStatistics fresh = model_.Statistics(samples);
-    const double keep = 1.0 - 1.0 / config_.memory_frames;
-    for (size_t k = 0; k < memory_.count.size() && k < fresh.count.size(); ++k) {
-      memory_.count[k] = keep * memory_.count[k] + fresh.count[k];
-    }
-    for (size_t q = 0; q < memory_.sum.size() && q < fresh.sum.size(); ++q) {
-      memory_.sum[q] = keep * memory_.sum[q] + fresh.sum[q];
-      memory_.sum_squares[q] = keep * memory_.sum_squares[q] + fresh.sum_squares[q];
-    }
-    model_ = DiagonalGmm::FromStatistics(memory_, config_.mixture.min_variance);
-    ++frames_;
+    novelty = Score(f);
   }
   return novelty;
+}
+
+void FloorAppearanceModel::Learn(const AppearanceFeatures& f, const std::vector<float>& novelty,
+                                 const std::vector<uint8_t>& pattern) {
+  if (model_.empty()) return;
+  const std::vector<double> samples = Samples(f, &novelty);
+  if (samples.empty()) return;
+  const GmmStatistics fresh = model_.Statistics(samples);
+  const double keep = 1.0 - 1.0 / config_.memory_frames;
+  for (size_t k = 0; k < memory_.count.size() && k < fresh.count.size(); ++k) {
+    memory_.count[k] = keep * memory_.count[k] + fresh.count[k];
+  }
+  for (size_t q = 0; q < memory_.sum.size() && q < fresh.sum.size(); ++q) {
+    memory_.sum[q] = keep * memory_.sum[q] + fresh.sum[q];
+    memory_.sum_squares[q] = keep * memory_.sum_squares[q] + fresh.sum_squares[q];
+  }
+  if (!pattern.empty()) AddPatternComponent(f, pattern, samples.size() / kAppearanceDims);
+  model_ = DiagonalGmm::FromStatistics(memory_, config_.mixture.min_variance);
+  ++frames_;
+}
+
+// The pattern pixels (at the training samples' rate) as one more component, in place of the
+// weakest once the mixture has its most components.
+void FloorAppearanceModel::AddPatternComponent(const AppearanceFeatures& f,
+                                               const std::vector<uint8_t>& pattern,
+                                               size_t frame_samples) {
+  size_t usable = 0, count = 0;
+  for (uint8_t u : f.usable) usable += u;
+  const size_t every = std::max<size_t>(1, usable / std::max<size_t>(1, frame_samples));
+  std::vector<double> sum(kAppearanceDims, 0.0), sum_squares(kAppearanceDims, 0.0);
+  size_t seen = 0;
+  for (size_t i = 0; i < pattern.size(); ++i) {
+    if (!pattern[i] || !f.usable[i] || seen++ % std::max<size_t>(1, every / 4) != 0) continue;
+    ++count;
+    for (int d = 0; d < kAppearanceDims; ++d) {
+      sum[static_cast<size_t>(d)] += f.At(i)[d];
+      sum_squares[static_cast<size_t>(d)] += f.At(i)[d] * f.At(i)[d];
+    }
+  }
+  if (count < 10) return;
+  // Sampled four times as densely as the floor (lines are thin); weighed as the floor's rate.
+  const double weight = static_cast<double>(count) / 4.0;
+  size_t slot = memory_.count.size();
+  if (static_cast<int>(slot) >= config_.mixture.components + kPatternComponents) {
+    slot = static_cast<size_t>(std::min_element(memory_.count.begin(), memory_.count.end()) -
+                               memory_.count.begin());
+  } else {
+    memory_.count.push_back(0);
+    memory_.sum.resize(memory_.sum.size() + kAppearanceDims);
+    memory_.sum_squares.resize(memory_.sum_squares.size() + kAppearanceDims);
+  }
+  memory_.count[slot] = weight;
+  for (size_t d = 0; d < kAppearanceDims; ++d) {
+    memory_.sum[slot * kAppearanceDims + d] = weight * sum[d] / static_cast<double>(count);
+    memory_.sum_squares[slot * kAppearanceDims + d] =
+        weight * sum_squares[d] / static_cast<double>(count);
+  }
 }
 
 }  // namespace cleanmap::perception

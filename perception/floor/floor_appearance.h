@@ -33,7 +33,7 @@ struct FloorAppearanceConfig {
   int glare_level = 245;        // any channel at or above this is glare
   int glare_margin_px = 2;      // half-resolution pixels around glare, also glare
   int training_samples = 1500;  // pixels spread over the view, per frame
-  DiagonalGmmConfig mixture{6, 8, 2.5e-4};
+  DiagonalGmmConfig mixture{8, 8, 2.5e-4};
   double memory_frames = 20;       // what a frame taught fades with this time constant
   double learn_below_nats = 7.0;   // a pixel teaches the model only if its novelty is under this
   double relearn_fraction = 0.35;  // more of the view novel than this: the floor changed
@@ -66,9 +66,15 @@ class FloorAppearanceModel {
   // Per half-resolution pixel: its novelty, the floor mixture's Surprise (diagonal_gmm.h: half the
   // squared Mahalanobis distance to the nearest component, plus -log of that component's weight);
   // 0 where not usable.
-  // Learns from the frame (see the file comment) and returns its novelty before learning.
-  std::vector<float> ScoreAndLearn(const AppearanceFeatures& features);
   std::vector<float> Score(const AppearanceFeatures& features) const;
+  // Score, after learning from this frame alone if the model knows nothing yet or most of the
+  // view is novel (another floor).
+  std::vector<float> Novelty(const AppearanceFeatures& features);
+  // Learns from the pixels the detector called floor: those under learn_below_nats, blended into
+  // what earlier frames taught; and `pattern` (may be empty) marks novel pixels that are the
+  // floor's own pattern by their shape (a joint the model had not met): they become a component.
+  void Learn(const AppearanceFeatures& features, const std::vector<float>& novelty,
+             const std::vector<uint8_t>& pattern);
 
   bool empty() const { return model_.empty(); }
   int frames_learnt() const { return frames_; }
@@ -80,6 +86,9 @@ class FloorAppearanceModel {
   std::vector<double> Samples(const AppearanceFeatures& f, const std::vector<float>* novelty) const;
   void Restart(const AppearanceFeatures& f);
   void KeepSpreadComponents(const AppearanceFeatures& f);
+  void AddPatternComponent(const AppearanceFeatures& f, const std::vector<uint8_t>& pattern,
+                           size_t frame_samples);
+  static constexpr int kPatternComponents = 4;  // room for patterns learnt by shape
 
   FloorAppearanceConfig config_;
   DiagonalGmm model_;

@@ -35,7 +35,10 @@ struct FloorPipelineConfig {
   DirtDetectorConfig dirt;
   double cell_size_m = 0.2;           // the site's grid
   double cell_dirty_fraction = 0.05;  // a cell is dirty in a frame if this share of its pixels is
-  int min_cell_pixels = 30;           // fewer projected floor samples: the cell was not seen
+  // Fewer projected floor samples: the cell was not seen well enough to judge. A cell at the far
+  // edge of the view has some 45 samples, too few to show a 7 cm spill with min_cell_dirt_samples,
+  // so its "clean" would outvote the nearer frames in the median.
+  int min_cell_pixels = 120;
   // ...and at least this many of its samples must be dirt: one lone dirt block (16 x 16 px are
   // 16 samples at stride 4), e.g. a grout crossing, does not make a cell dirty.
   int min_cell_dirt_samples = 24;
