@@ -112,6 +112,31 @@ std::string RenderOrEmpty(const maps::TiledLayer& layer, const geometry::GridGeo
   return RenderHeatmap(layer, geometry, options).png;
 }
 
+// The coverage map with each listed dirt spot's number over it (positioned in percent of the
+// image, so it stays on its spot however the page scales the map).
+std::string CoverageWithSpots(const maps::TiledLayer& map, const geometry::GridGeometry& geometry,
+                              const planning::MissionReport& r) {
+  if (map.tiles().empty()) return Image("", "coverage map");
+  HeatmapOptions options;
+  options.scale = 3;
+  options.max_pixels = 2048 * 2048;
+  options.value_min = 0.0;
+  options.value_max = 1.0;
+  const Heatmap heatmap = RenderHeatmap(map, geometry, options);
+  std::ostringstream h;
+  h << "<div class=\"map\">" << Image(heatmap.png, "coverage map");
+  for (const auto& s : r.dirt_spots) {
+    const geometry::CellIndex c = geometry.CellOf({s.x, s.y});
+    const double left = 100.0 * (c.i - heatmap.min_cell.i + 0.5) / heatmap.width_cells;
+    const double top =
+        100.0 * (heatmap.min_cell.j + heatmap.height_cells - 1 - c.j + 0.5) / heatmap.height_cells;
+    h << "<span class=\"spot\" style=\"left:" << Fixed(left, 2) << "%;top:" << Fixed(top, 2)
+      << "%\">" << s.number << "</span>";
+  }
+  h << "</div>";
+  return h.str();
+}
+
 // The zones, dirt spots and floor objects of the mission, as tables.
 void WriteTables(const planning::MissionReport& r, std::ostringstream& h) {
   h << "<h2>Zones</h2><table><tr><th>zone</th><th>area m&sup2;</th><th>swept m&sup2;</th>"
@@ -120,11 +145,16 @@ void WriteTables(const planning::MissionReport& r, std::ostringstream& h) {
     h << "<tr><td>" << Escape(z.zone) << "</td><td>" << Fixed(z.area_m2, 1) << "</td><td>"
       << Fixed(z.covered_m2, 1) << "</td><td>" << Fixed(z.missed_m2, 1) << "</td></tr>";
   }
-  h << "</table>\n<h2>Dirt spots</h2><table><tr><th>x m</th><th>y m</th><th>area m&sup2;</th>"
-    << "<th>score</th></tr>";
+  h << "</table>\n<h2>Dirt spots</h2><p>" << r.dirt_spots_total << " spots, "
+    << Fixed(r.dirt_area_m2, 2) << " m&sup2; in all, largest first; the numbers are on the map."
+    << "</p><table><tr><th>#</th><th>x m</th><th>y m</th><th>area m&sup2;</th></tr>";
   for (const auto& s : r.dirt_spots) {
-    h << "<tr><td>" << Fixed(s.x, 2) << "</td><td>" << Fixed(s.y, 2) << "</td><td>"
-      << Fixed(s.area_m2, 2) << "</td><td>" << Fixed(s.score, 1) << "</td></tr>";
+    h << "<tr><td>" << s.number << "</td><td>" << Fixed(s.x, 2) << "</td><td>" << Fixed(s.y, 2)
+      << "</td><td>" << Fixed(s.area_m2, 2) << "</td></tr>";
+  }
+  if (r.dirt_spots_total > static_cast<int>(r.dirt_spots.size())) {
+    h << "<tr><td colspan=\"4\">and " << r.dirt_spots_total - static_cast<int>(r.dirt_spots.size())
+      << " smaller spots</td></tr>";
   }
   h << "</table>\n<h2>Floor objects met</h2><table><tr><th>x m</th><th>y m</th>"
     << "<th>footprint m</th><th>height m</th><th>sightings</th></tr>";
@@ -142,7 +172,7 @@ std::string MissionReportHtml(mapstore::MapStore& store, const planning::Mission
   const auto& m = r.summary.mission;
   const maps::Site site = store.GetSite(m.site_id);
   const geometry::GridGeometry geometry(site.cell_size);
-  const std::string coverage_png = RenderOrEmpty(CoverageMap(store, r), geometry, 1.0);
+  const std::string coverage = CoverageWithSpots(CoverageMap(store, r), geometry, r);
   const std::string people_png = RenderOrEmpty(
       store.ReadMissionLayer(m.id, maps::StoredLayer::kPersonSeconds), geometry, std::nullopt);
 
@@ -154,6 +184,9 @@ std::string MissionReportHtml(mapstore::MapStore& store, const planning::Mission
     << "table{border-collapse:collapse;margin:.5em 0 1.5em}td,th{border:1px solid #ccc;"
     << "padding:.2em .6em;text-align:left}img{max-width:100%;image-rendering:pixelated;"
     << "border:1px solid #ccc}.none{color:#777}h2{margin-top:1.5em}"
+    << ".map{position:relative;display:inline-block}.map img{display:block}"
+    << ".spot{position:absolute;transform:translate(-50%,-50%);font:bold 12px system-ui;"
+    << "color:#000;background:#ffe14d;border:1px solid #000;border-radius:9px;padding:0 4px}"
     << "@media print{body{margin:0}h2{break-after:avoid}img{max-height:45vh}}"
     << "</style></head><body>\n";
   h << "<h1>Mission " << Escape(m.id) << "</h1>\n<table>"
@@ -166,9 +199,9 @@ std::string MissionReportHtml(mapstore::MapStore& store, const planning::Mission
     << "<tr><th>area swept</th><td>" << Fixed(r.covered_m2, 1) << " m&sup2;</td></tr>"
     << "<tr><th>people met</th><td>" << r.people_met << " (closest "
     << Fixed(r.closest_approach_m, 2) << " m)</td></tr></table>\n";
-  h << "<h2>Coverage and dirt</h2>" << Image(coverage_png, "coverage map")
-    << "<p>Purple: floor the deck swept; yellow: dirt found; teal: walls and shelves. North up, "
-    << Fixed(site.cell_size, 2) << " m per cell.</p>\n";
+  h << "<h2>Coverage and dirt</h2>" << coverage
+    << "<p>Purple: floor the deck swept; yellow: dirt found (numbered spots as in the table); "
+    << "teal: walls and shelves. North up, " << Fixed(site.cell_size, 2) << " m per cell.</p>\n";
   WriteTables(r, h);
   h << "<h2>People during the mission</h2>" << Image(people_png, "person-seconds")
     << "<p>Person-seconds per cell (viridis, brighter is more).</p>\n";

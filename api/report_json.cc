@@ -25,7 +25,8 @@ json MissionReportToJson(const planning::MissionReport& r) {
   }
   json spots = json::array();
   for (const auto& s : r.dirt_spots) {
-    spots.push_back({{"x", s.x}, {"y", s.y}, {"area_m2", s.area_m2}, {"score", s.score}});
+    spots.push_back(
+        {{"number", s.number}, {"x", s.x}, {"y", s.y}, {"area_m2", s.area_m2}, {"cells", s.cells}});
   }
   json objects = json::array();
   for (const auto& o : r.objects) {
@@ -48,6 +49,8 @@ json MissionReportToJson(const planning::MissionReport& r) {
           {"covered_m2", r.covered_m2},
           {"zones", zones},
           {"dirt_spots", spots},
+          {"dirt_spots_total", r.dirt_spots_total},
+          {"dirt_area_m2", r.dirt_area_m2},
           {"floor_objects", objects},
           {"people",
            {{"met", r.people_met}, {"closest_approach_m", NumberOrNull(r.closest_approach_m)}}},

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
+#include <tuple>
 
 #include "geometry/grid_geometry.h"
 #include "maps/zone_cells.h"
@@ -48,48 +50,47 @@ int CountKnown(const maps::TiledLayer& layer) {
   return n;
 }
 
-// 4-connected components of dirty cells.
-std::vector<DirtSpot> DirtSpots(const maps::TiledLayer& state, const maps::TiledLayer& score,
-                                const geometry::GridGeometry& g) {
-  std::vector<DirtSpot> spots;
-  std::map<geometry::CellIndex, bool> seen;
+// Dirty cells grouped into spots: cells within `reach` cells of each other (Chebyshev) belong
+// together. Sorted by area, largest first; those under the minimum are dropped.
+std::vector<DirtSpot> DirtSpots(const maps::TiledLayer& state, const geometry::GridGeometry& g,
+                                const MissionReportConfig& config) {
+  const int reach = 1 + static_cast<int>(std::floor(config.spot_merge_m / g.cell_size() + 1e-9));
+  std::set<geometry::CellIndex> dirty;
   for (const auto& [t, tile] : state.tiles()) {
     for (int k = 0; k < geometry::kCellsPerTile; ++k) {
       if (tile[static_cast<size_t>(k)] != 1.0) continue;
-      const geometry::CellIndex start{t.ti * geometry::kTileCells + k % geometry::kTileCells,
-                                      t.tj * geometry::kTileCells + k / geometry::kTileCells};
-      if (seen.count(start)) continue;
-      DirtSpot spot;
-      std::vector<geometry::CellIndex> stack = {start};
-      seen[start] = true;
-      double sx = 0, sy = 0, ss = 0;
-      while (!stack.empty()) {
-        const geometry::CellIndex c = stack.back();
-        stack.pop_back();
-        const geometry::Position p = g.CellCentre(c);
-        sx += p.x;
-        sy += p.y;
-        const double v = score.Get(c);
-        ss += std::isnan(v) ? 0 : v;
-        ++spot.cells;
-        for (const geometry::CellIndex n :
-             {geometry::CellIndex{c.i + 1, c.j}, geometry::CellIndex{c.i - 1, c.j},
-              geometry::CellIndex{c.i, c.j + 1}, geometry::CellIndex{c.i, c.j - 1}}) {
-          if (state.Get(n) == 1.0 && !seen.count(n)) {
-            seen[n] = true;
-            stack.push_back(n);
-          }
-        }
-      }
-      spot.x = sx / spot.cells;
-      spot.y = sy / spot.cells;
-      spot.score = ss / spot.cells;
-      spot.area_m2 = spot.cells * g.cell_size() * g.cell_size();
-      spots.push_back(spot);
+      dirty.insert({t.ti * geometry::kTileCells + k % geometry::kTileCells,
+                    t.tj * geometry::kTileCells + k / geometry::kTileCells});
     }
   }
-  std::sort(spots.begin(), spots.end(),
-            [](const DirtSpot& a, const DirtSpot& b) { return a.area_m2 > b.area_m2; });
+  std::vector<DirtSpot> spots;
+  while (!dirty.empty()) {
+    std::vector<geometry::CellIndex> stack = {*dirty.begin()};
+    dirty.erase(dirty.begin());
+    DirtSpot spot;
+    double sx = 0, sy = 0;
+    while (!stack.empty()) {
+      const geometry::CellIndex c = stack.back();
+      stack.pop_back();
+      const geometry::Position p = g.CellCentre(c);
+      sx += p.x, sy += p.y;
+      ++spot.cells;
+      for (int dj = -reach; dj <= reach; ++dj) {
+        for (int di = -reach; di <= reach; ++di) {
+          const auto n = dirty.find({c.i + di, c.j + dj});
+          if (n != dirty.end()) stack.push_back(*n), dirty.erase(n);
+        }
+      }
+    }
+    spot.x = sx / spot.cells;
+    spot.y = sy / spot.cells;
+    spot.area_m2 = spot.cells * g.cell_size() * g.cell_size();
+    if (spot.area_m2 >= config.min_spot_m2 - 1e-12) spots.push_back(spot);
+  }
+  std::sort(spots.begin(), spots.end(), [](const DirtSpot& a, const DirtSpot& b) {
+    return a.area_m2 != b.area_m2 ? a.area_m2 > b.area_m2 : std::tie(a.x, a.y) < std::tie(b.x, b.y);
+  });
+  for (size_t k = 0; k < spots.size(); ++k) spots[k].number = static_cast<int>(k) + 1;
   return spots;
 }
 
@@ -163,8 +164,13 @@ MissionReport BuildMissionReport(mapstore::MapStore& store, const std::string& m
     z.missed_m2 = z.area_m2 - z.covered_m2;
     r.zones.push_back(z);
   }
-  r.dirt_spots = DirtSpots(store.ReadMissionLayer(mission_id, maps::StoredLayer::kDirtState),
-                           store.ReadMissionLayer(mission_id, maps::StoredLayer::kDirtScore), g);
+  r.dirt_spots =
+      DirtSpots(store.ReadMissionLayer(mission_id, maps::StoredLayer::kDirtState), g, config);
+  r.dirt_spots_total = static_cast<int>(r.dirt_spots.size());
+  for (const DirtSpot& spot : r.dirt_spots) r.dirt_area_m2 += spot.area_m2;
+  if (static_cast<int>(r.dirt_spots.size()) > config.max_spots) {
+    r.dirt_spots.resize(static_cast<size_t>(std::max(0, config.max_spots)));
+  }
   r.objects = MergeSightings(store.ReadFloorObjects(mission_id), config.object_merge_m);
   PeopleMet(store.ReadMissionTracks(mission_id), poses, &r);
   // The site's last 30 days up to this mission's end.
@@ -175,7 +181,7 @@ MissionReport BuildMissionReport(mapstore::MapStore& store, const std::string& m
     ++r.rolling.missions;
     if (other.id == mission_id) {
       r.rolling.covered_m2 += r.covered_m2;
-      r.rolling.dirt_spots += static_cast<int>(r.dirt_spots.size());
+      r.rolling.dirt_spots += r.dirt_spots_total;
       r.rolling.people_met += r.people_met;
       continue;
     }
@@ -183,8 +189,7 @@ MissionReport BuildMissionReport(mapstore::MapStore& store, const std::string& m
     const maps::TiledLayer swept = SweptCells(store.ReadMissionPoses(other.id), g, config, &length);
     r.rolling.covered_m2 += CountKnown(swept) * site.cell_size * site.cell_size;
     r.rolling.dirt_spots += static_cast<int>(
-        DirtSpots(store.ReadMissionLayer(other.id, maps::StoredLayer::kDirtState),
-                  store.ReadMissionLayer(other.id, maps::StoredLayer::kDirtScore), g)
+        DirtSpots(store.ReadMissionLayer(other.id, maps::StoredLayer::kDirtState), g, config)
             .size());
     r.rolling.people_met += static_cast<int>(store.ReadMissionTracks(other.id).size());
   }

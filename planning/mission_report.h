@@ -1,6 +1,6 @@
 // What one mission did and found, from what the store holds of it: duration, path, the area
-// its cleaning deck swept (and what each zone missed), dirt spots (connected dirty cells of its
-// median dirt layer), floor objects met (sightings merged), people met and how close they came,
+// its cleaning deck swept (and what each zone missed), dirt spots (dirty cells of its dirt layer
+// grouped into spills), floor objects met (sightings merged), people met and how close they came,
 // and the site's figures over the 30 days up to the mission's end.
 #pragma once
 
@@ -18,12 +18,18 @@ struct MissionReportConfig {
   double object_merge_m = 0.3;   // sightings this close are one object
   double max_pose_gap_s = 10.0;  // a longer gap between poses is not driven
   double rolling_days = 30.0;
+  // Dirt spots: dirty cells this close (edge to edge) are one spot, a spill with a clean cell in
+  // it is still one spill; spots smaller than min_spot_m2 are left out; the largest max_spots are
+  // listed, numbered by size.
+  double spot_merge_m = 0.2;
+  double min_spot_m2 = 0.04;
+  int max_spots = 20;
 };
 
 struct DirtSpot {
-  double x = 0, y = 0;  // centroid, map frame
-  double area_m2 = 0;
-  double score = 0;  // mean median score of its cells
+  int number = 0;       // 1 = the largest
+  double x = 0, y = 0;  // centroid of its cells, map frame
+  double area_m2 = 0;   // of its dirty cells
   int cells = 0;
 };
 
@@ -50,7 +56,9 @@ struct MissionReport {
   double duration_s = 0, path_length_m = 0, covered_m2 = 0;
   maps::TiledLayer coverage{std::numeric_limits<double>::quiet_NaN()};  // 1 swept
   std::vector<ZoneCoverage> zones;
-  std::vector<DirtSpot> dirt_spots;
+  std::vector<DirtSpot> dirt_spots;  // the largest, at most max_spots
+  int dirt_spots_total = 0;          // of min_spot_m2 or more, listed or not
+  double dirt_area_m2 = 0;           // of all of them
   std::vector<ObjectMet> objects;
   int people_met = 0;
   double closest_approach_m = std::numeric_limits<double>::quiet_NaN();  // NaN: nobody met

@@ -48,7 +48,12 @@
 //               "noise_a": 0.0012, "noise_b": 0.0019, "noise_z0": 0.4,  // sigma(z) = a + b(z-z0)^2
 //               "inlier_sigmas": 3, "max_range_m": 4, "ransac_iterations": 150, "curved": true,
 //               "object_min_sigmas": 3, "object_min_height_m": 0.008, "object_min_pixels": 30,
-//               "object_margin_px": 8, "dirt_block_px": 16, "dirt_step_px": 8,
+//               "object_margin_px": 8,
+//               "dirt_reference": false,      // true: the FLOBOT block-gradient detector
+//               "dirt_novelty_threshold": 8, "dirt_floor_components": 8,
+//               "dirt_memory_frames": 20, "dirt_glare_level": 245,
+//               // the reference detector's:
+//               "dirt_block_px": 16, "dirt_step_px": 8,
 //               "dirt_min_floor_fraction": 0.97, "dirt_components": 3,
 //               "dirt_training_blocks": 150, "dirt_em_iterations": 10, "dirt_threshold": 20,
 //               "cell_dirty_fraction": 0.05, "min_cell_pixels": 120, "min_cell_dirt_samples": 24,

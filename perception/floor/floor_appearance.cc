@@ -195,7 +195,7 @@ void FloorAppearanceModel::Restart(const AppearanceFeatures& f) {
 }
 
 // Each usable pixel to its best component; per component, the regions of a 6 x 4 grid over the
-// view where it holds at least a fifth of its overall share of the pixels. Components in fewer
+// view where it holds at least half its overall share of the pixels. Components in fewer
 // than `floor_spread` of the regions with floor are dropped.
 void FloorAppearanceModel::KeepSpreadComponents(const AppearanceFeatures& f) {
   constexpr int kCols = 6, kRows = 4;
@@ -227,7 +227,7 @@ void FloorAppearanceModel::KeepSpreadComponents(const AppearanceFeatures& f) {
     share /= std::max(1.0, total);
     int present = 0;
     for (int r = 0; r < kCols * kRows; ++r) {
-      present += at(r, k_count) > 0.02 * total && at(r, k) >= 0.2 * share * at(r, k_count);
+      present += at(r, k_count) > 0.02 * total && at(r, k) >= 0.5 * share * at(r, k_count);
     }
     if (share > 0 && present >= config_.floor_spread * floor_regions) {
       kept.count.push_back(model_.weight(k));

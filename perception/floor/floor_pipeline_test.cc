@@ -59,7 +59,18 @@ TEST(FloorPipelineTest, DirtScoresSeparateSpillsAndCrumbsFromTheFloor) {
 TEST(FloorPipelineTest, DirtyCellsAreWhereTheSpillIs) {
   testing::FloorSceneConfig s = testing::StandardFloorScene();
   s.highlights.clear();
-  const FloorFrameResult r = Process(testing::RenderFloorScene(s));
+  // The spill lies 1.1 m ahead, where a cell has fewer samples than a mission waits for (it sees
+  // the cell closer in the next frame); this one frame is judged on every cell it shows well.
+  FloorPipelineConfig config = testing::DefaultFloorCamera();
+  config.min_cell_pixels = 30;
+  // As in a mission, the floor model has seen the floor before: a frame from 0.4 m back, where the
+  // spill is at the far edge of the view. (Learning from this frame alone, the large spill can
+  // become a component of the floor: see the README's single-frame figures.)
+  FloorAppearanceModel model(config.dirt.appearance);
+  testing::FloorSceneConfig before = s;
+  before.pose.x -= 0.4;
+  ProcessFloorFrame(testing::RenderFloorScene(before).frame, config, &model);
+  const FloorFrameResult r = ProcessFloorFrame(testing::RenderFloorScene(s).frame, config, &model);
   int spill_dirty = 0, clean_dirty = 0, clean = 0;
   for (const auto& c : r.cells) {
     // Cells with spill pixels; cells far from spill and crumbs are clean (blocks near dirt

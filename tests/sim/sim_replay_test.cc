@@ -20,6 +20,7 @@
 #include "missionlog/mission_log.h"
 #include "planning/mission_report.h"
 #include "server/cli.h"
+#include "sim/dirt_map_eval.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap {
@@ -162,37 +163,21 @@ TEST_F(SimReplayTest, DirtLayerAndFloorObjectsFollowTheTruth) {
   const auto state = store.ReadMissionLayer(log.info.mission_id, maps::StoredLayer::kDirtState);
   const auto spills = missionlog::CsvTable::ReadFile(
       (std::filesystem::path(logs[0]) / "truth" / "dirt.csv").string());
-  // Spills the robot drove over (and so scrubbed away) at least 3 s after they appeared: the
-  // floor camera, a metre ahead, saw them first.
-  int seen = 0, found = 0;
-  for (size_t r = 0; r < spills.row_count(); ++r) {
-    const double x = spills.Number(r, 0), y = spills.Number(r, 1);
-    const double appear = spills.Number(r, 3), cleaned = spills.Number(r, 4);
-    if (!(cleaned <= log.info.end_t && cleaned - std::max(appear, log.info.start_t) > 3.0))
-      continue;
-    const int i = static_cast<int>(std::floor(x / 0.2)), j = static_cast<int>(std::floor(y / 0.2));
-    ++seen;
-    bool dirty = false;
-    for (int di = -1; di <= 1; ++di) {
-      for (int dj = -1; dj <= 1; ++dj) dirty |= state.Get({i + di, j + dj}) == 1.0;
-    }
-    found += dirty;
-  }
-  int dirty_cells = 0, observed = 0;
-  for (int i = 0; i < 200; ++i) {
-    for (int j = 0; j < 120; ++j) {
-      const double v = state.Get({i, j});
-      if (std::isnan(v)) continue;
-      ++observed;
-      dirty_cells += v == 1.0;
-    }
-  }
-  std::cout << "spills seen " << seen << " found " << found << "; dirty cells " << dirty_cells
-            << " of " << observed << " observed\n";
-  ASSERT_GT(seen, 0);
-  EXPECT_GE(found, (seen + 1) / 2);
-  EXPECT_GT(observed, 100);
-  EXPECT_LT(dirty_cells, observed / 5);
+  const auto report = planning::BuildMissionReport(store, log.info.mission_id);
+  std::vector<Eigen::Vector2d> spots;
+  for (const auto& spot : report.dirt_spots) spots.emplace_back(spot.x, spot.y);
+  const auto dirt = sim::EvaluateDirtMap(log, state, geometry::GridGeometry(0.2), spots, {});
+  std::cout << "spills seen " << dirt.spills_seen << " found " << dirt.spills_found
+            << "; dirty cells " << dirt.dirty_cells << " of " << dirt.cells_observed
+            << " observed, " << dirt.false_dirty_cells << " away from every spill; "
+            << dirt.dirt_spots << " report spots, " << dirt.spots_on_spills << " on spills\n";
+  ASSERT_GT(dirt.spills_seen, 3);
+  EXPECT_GT(dirt.cells_observed, 100);
+  // The targets: at most 1 % of the observed floor falsely dirty, at least 80 % of the
+  // spills seen found, and as many report spots as spills within 30 %.
+  EXPECT_LE(dirt.false_dirty_fraction(), 0.01);
+  EXPECT_GE(dirt.spill_recall(), 0.8);
+  EXPECT_NEAR(dirt.spots_per_spill(), 1.0, 0.3);
 
   // Floor objects: every sighting is of a true object that was on the floor at the time, and
   // the objects that stood in the camera's view (about 0.6-1.4 m ahead, within 0.5 m of its
@@ -239,7 +224,6 @@ TEST_F(SimReplayTest, DirtLayerAndFloorObjectsFollowTheTruth) {
   EXPECT_GE(sighted, in_view * 3 / 4);
 
   // The mission's report, against the same truth.
-  const auto report = planning::BuildMissionReport(store, log.info.mission_id);
   double path = 0;
   for (size_t k = 1; k < log.poses.size(); ++k) {
     path += std::hypot(log.poses[k].x - log.poses[k - 1].x, log.poses[k].y - log.poses[k - 1].y);
@@ -251,18 +235,13 @@ TEST_F(SimReplayTest, DirtLayerAndFloorObjectsFollowTheTruth) {
   EXPECT_NEAR(report.path_length_m, path, 1e-6 * path + 1e-6);
   EXPECT_GT(report.covered_m2, 0.8 * 0.7 * path);
   EXPECT_LT(report.covered_m2, 1.3 * 0.7 * path);
-  int spills_with_spot = 0;
-  for (size_t r = 0; r < spills.row_count(); ++r) {
-    const double appear = spills.Number(r, 3), cleaned = spills.Number(r, 4);
-    if (!(cleaned <= log.info.end_t && cleaned - std::max(appear, log.info.start_t) > 3.0))
-      continue;
-    bool near = false;
-    for (const auto& spot : report.dirt_spots) {
-      near |= std::hypot(spot.x - spills.Number(r, 0), spot.y - spills.Number(r, 1)) < 0.4;
+  // Spots are numbered by size, largest first, with an area and no raw score.
+  for (size_t k = 0; k < report.dirt_spots.size(); ++k) {
+    EXPECT_EQ(report.dirt_spots[k].number, static_cast<int>(k) + 1);
+    if (k > 0) {
+      EXPECT_LE(report.dirt_spots[k].area_m2, report.dirt_spots[k - 1].area_m2);
     }
-    spills_with_spot += near;
   }
-  EXPECT_GE(spills_with_spot, (seen + 1) / 2);
   for (const auto& o : report.objects) {
     bool matches = false;
     for (size_t r = 0; r < truth.row_count(); ++r) {
@@ -293,6 +272,18 @@ TEST_F(SimReplayTest, DirtLayerAndFloorObjectsFollowTheTruth) {
   const auto json_report = nlohmann::json::parse(
       std::ifstream(dir_->File("reports") + "/" + log.info.mission_id + ".json"));
   EXPECT_EQ(json_report["dirt_spots"].size(), report.dirt_spots.size());
+  EXPECT_EQ(json_report["dirt_spots_total"], report.dirt_spots_total);
+  for (const auto& spot : json_report["dirt_spots"]) {
+    EXPECT_TRUE(spot.contains("number") && spot.contains("area_m2"));
+    EXPECT_FALSE(spot.contains("score"));
+  }
+  // Each listed spot's number is drawn on the coverage map.
+  size_t labels = 0;
+  for (size_t at = html.str().find("class=\"spot\""); at != std::string::npos;
+       at = html.str().find("class=\"spot\"", at + 1)) {
+    ++labels;
+  }
+  EXPECT_EQ(labels, report.dirt_spots.size());
 }
 
 TEST_F(SimReplayTest, ReplayingAgainCountsOnceAndCorruptFramesAreSkipped) {
