@@ -17,8 +17,8 @@ target_link_libraries(tracking_bench PRIVATE cleanmap_perception_tracking cleanm
                       benchmark::benchmark cleanmap_warnings)
 
 add_executable(floor_bench floor_bench.cc)
-target_link_libraries(floor_bench PRIVATE cleanmap_perception_floor benchmark::benchmark
-                      cleanmap_warnings)
+target_link_libraries(floor_bench PRIVATE cleanmap_perception_floor cleanmap_common
+                      benchmark::benchmark cleanmap_warnings)
 
 add_executable(planning_bench planning_bench.cc)
 target_link_libraries(planning_bench PRIVATE cleanmap_planning benchmark::benchmark

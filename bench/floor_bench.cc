@@ -1,8 +1,10 @@
 // The floor RGB-D pipeline on generated 640x480 frames: time per frame for the whole pipeline
 // (floor model, objects, dirt, projection into map cells) and each stage; the pixel-level AUC
-// and IoU of dirt detection over a set of generated floors.
+// and IoU of dirt detection over a set of generated floors (bench/dirt_accuracy scores the
+// detector on the generated floor kinds).
 #include <benchmark/benchmark.h>
 
+#include "common/heap_tuning.h"
 #include "perception/floor/dirt_eval.h"
 #include "perception/floor/floor_pipeline.h"
 #include "tests/testing/floor_scene.h"
@@ -16,11 +18,13 @@ const testing::FloorSceneFrame& Scene() {
   return scene;
 }
 
+// As a mission runs it: the site's floor model carried from frame to frame.
 void BM_FloorFrame640x480(benchmark::State& state) {
   const auto& scene = Scene();
   const auto config = testing::DefaultFloorCamera();
+  perception::FloorAppearanceModel model(config.dirt.appearance);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(perception::ProcessFloorFrame(scene.frame, config));
+    benchmark::DoNotOptimize(perception::ProcessFloorFrame(scene.frame, config, &model));
   }
 }
 BENCHMARK(BM_FloorFrame640x480)
@@ -49,11 +53,40 @@ void BM_DirtDetector(benchmark::State& state) {
   const auto model = perception::FitFloor(scene.frame.depth, config.intrinsics, {}, config.floor);
   const auto seg = perception::SegmentFloor(scene.frame.depth, config.intrinsics, model, {},
                                             config.floor.noise, config.objects);
+  perception::FloorAppearanceModel floor_look(config.dirt.appearance);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        perception::DetectDirt(scene.frame.color, seg.floor, config.dirt, &floor_look));
+  }
+}
+BENCHMARK(BM_DirtDetector)->Unit(benchmark::kMillisecond);
+
+// A frame alone (the stateless route, detect-floor): the floor model is learnt from it first.
+void BM_DirtDetectorFrameAlone(benchmark::State& state) {
+  const auto& scene = Scene();
+  const auto config = testing::DefaultFloorCamera();
+  const auto model = perception::FitFloor(scene.frame.depth, config.intrinsics, {}, config.floor);
+  const auto seg = perception::SegmentFloor(scene.frame.depth, config.intrinsics, model, {},
+                                            config.floor.noise, config.objects);
   for (auto _ : state) {
     benchmark::DoNotOptimize(perception::DetectDirt(scene.frame.color, seg.floor, config.dirt));
   }
 }
-BENCHMARK(BM_DirtDetector)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DirtDetectorFrameAlone)->Unit(benchmark::kMillisecond);
+
+// The FLOBOT reference detector, for comparison.
+void BM_DirtDetectorReference(benchmark::State& state) {
+  const auto& scene = Scene();
+  auto config = testing::DefaultFloorCamera();
+  config.dirt.reference = true;
+  const auto model = perception::FitFloor(scene.frame.depth, config.intrinsics, {}, config.floor);
+  const auto seg = perception::SegmentFloor(scene.frame.depth, config.intrinsics, model, {},
+                                            config.floor.noise, config.objects);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(perception::DetectDirt(scene.frame.color, seg.floor, config.dirt));
+  }
+}
+BENCHMARK(BM_DirtDetectorReference)->Unit(benchmark::kMillisecond);
 
 // AUC over 12 generated floors (spills, crumbs, lamp reflections, shadows, objects).
 void BM_DirtAucOnGeneratedSet(benchmark::State& state) {
@@ -78,4 +111,11 @@ BENCHMARK(BM_DirtAucOnGeneratedSet)->Unit(benchmark::kMillisecond)->Iterations(1
 }  // namespace
 }  // namespace cleanmap
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  cleanmap::KeepFreedMemoryForReuse();  // as the server does (common/heap_tuning.h)
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
