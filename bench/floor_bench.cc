@@ -47,45 +47,35 @@ void BM_FloorModel(benchmark::State& state) {
 }
 BENCHMARK(BM_FloorModel)->Unit(benchmark::kMillisecond);
 
-void BM_DirtDetector(benchmark::State& state) {
-  const auto& scene = Scene();
-  const auto config = testing::DefaultFloorCamera();
-  const auto model = perception::FitFloor(scene.frame.depth, config.intrinsics, {}, config.floor);
-  const auto seg = perception::SegmentFloor(scene.frame.depth, config.intrinsics, model, {},
-                                            config.floor.noise, config.objects);
+// The scene's floor pixels, as the pipeline hands them to the dirt detector.
+const perception::MaskImage& SceneFloor() {
+  static const perception::MaskImage floor = [] {
+    const auto config = testing::DefaultFloorCamera();
+    const auto& depth = Scene().frame.depth;
+    const auto model = perception::FitFloor(depth, config.intrinsics, {}, config.floor);
+    return perception::SegmentFloor(depth, config.intrinsics, model, {}, config.floor.noise,
+                                    config.objects)
+        .floor;
+  }();
+  return floor;
+}
+
+// reference: the FLOBOT detector; carried: the site's floor model from frame to frame, as in a
+// mission; otherwise a frame alone (the stateless route, detect-floor), learnt from itself.
+void RunDirtDetector(benchmark::State& state, bool reference, bool carried) {
+  auto config = testing::DefaultFloorCamera();
+  config.dirt.reference = reference;
   perception::FloorAppearanceModel floor_look(config.dirt.appearance);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        perception::DetectDirt(scene.frame.color, seg.floor, config.dirt, &floor_look));
+    benchmark::DoNotOptimize(perception::DetectDirt(Scene().frame.color, SceneFloor(), config.dirt,
+                                                    carried ? &floor_look : nullptr));
   }
 }
+void BM_DirtDetector(benchmark::State& state) { RunDirtDetector(state, false, true); }
+void BM_DirtDetectorFrameAlone(benchmark::State& state) { RunDirtDetector(state, false, false); }
+void BM_DirtDetectorReference(benchmark::State& state) { RunDirtDetector(state, true, false); }
 BENCHMARK(BM_DirtDetector)->Unit(benchmark::kMillisecond);
-
-// A frame alone (the stateless route, detect-floor): the floor model is learnt from it first.
-void BM_DirtDetectorFrameAlone(benchmark::State& state) {
-  const auto& scene = Scene();
-  const auto config = testing::DefaultFloorCamera();
-  const auto model = perception::FitFloor(scene.frame.depth, config.intrinsics, {}, config.floor);
-  const auto seg = perception::SegmentFloor(scene.frame.depth, config.intrinsics, model, {},
-                                            config.floor.noise, config.objects);
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(perception::DetectDirt(scene.frame.color, seg.floor, config.dirt));
-  }
-}
 BENCHMARK(BM_DirtDetectorFrameAlone)->Unit(benchmark::kMillisecond);
-
-// The FLOBOT reference detector, for comparison.
-void BM_DirtDetectorReference(benchmark::State& state) {
-  const auto& scene = Scene();
-  auto config = testing::DefaultFloorCamera();
-  config.dirt.reference = true;
-  const auto model = perception::FitFloor(scene.frame.depth, config.intrinsics, {}, config.floor);
-  const auto seg = perception::SegmentFloor(scene.frame.depth, config.intrinsics, model, {},
-                                            config.floor.noise, config.objects);
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(perception::DetectDirt(scene.frame.color, seg.floor, config.dirt));
-  }
-}
 BENCHMARK(BM_DirtDetectorReference)->Unit(benchmark::kMillisecond);
 
 // AUC over 12 generated floors (spills, crumbs, lamp reflections, shadows, objects).
