@@ -179,6 +179,9 @@ inline double ShadowFactor(const std::vector<FloorShadow>& shadows, double x, do
   double light = 1.0;
   for (const FloorShadow& sh : shadows) {
     const double dx = x - sh.x, dy = y - sh.y;
+    // Beyond the rim by many softness lengths the shadow has faded out entirely.
+    const double reach = std::max(sh.rx, sh.ry) + 4.0 * sh.soft_m;
+    if (dx * dx + dy * dy > reach * reach) continue;
     const double a = std::cos(sh.yaw) * dx + std::sin(sh.yaw) * dy;
     const double b = -std::sin(sh.yaw) * dx + std::cos(sh.yaw) * dy;
     // Distance outside the ellipse's rim, approximately in metres (negative inside).
