@@ -34,8 +34,12 @@ void HalveIntoFeatures(const ColorImage& color, const MaskImage& floor,
                        const FloorAppearanceConfig& c, AppearanceFeatures* f,
                        std::vector<uint8_t>* on_floor) {
   const int w = f->width;
-  std::vector<float> log_of(1021 * 3 + 24);  // of every block sum plus the offset
-  for (size_t t = 0; t < log_of.size(); ++t) log_of[t] = std::log(static_cast<float>(t) + 24.0f);
+  // log(sum + 24) of every 2 x 2 block's channel sum, computed once for the process.
+  static const std::vector<float> log_of = [] {
+    std::vector<float> table(3 * 4 * 255 + 1);
+    for (size_t t = 0; t < table.size(); ++t) table[t] = std::log(static_cast<float>(t) + 24.0f);
+    return table;
+  }();
   const auto chroma = static_cast<float>(c.chroma_scale);
   for (int y = 0; y < f->height; ++y) {
     const uint8_t* c0 = color.Row(2 * y);
