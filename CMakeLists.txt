@@ -34,8 +34,10 @@ endif()
 # scripts/test.sh builds with this on: the whole suite under AddressSanitizer and UBSan.
 option(CLEANMAP_SANITIZE "Build everything with ASan and UBSan" OFF)
 if(CLEANMAP_SANITIZE)
+  # -g1 keeps the line tables the sanitizers' stack traces need and drops the rest of the debug
+  # information: the tree is a third of the size, which matters on a machine short of disk.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
-                      -fno-omit-frame-pointer)
+                      -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -30,6 +30,13 @@ if [[ ${CLEANMAP_SANITIZE:-1} != 0 ]]; then
 else
   export CLEANMAP_CMAKE_ARGS="-DCLEANMAP_WERROR=ON"
 fi
+# A full disk shows up as a linker error deep in the build; say so plainly before it starts.
+mkdir -p "${CLEANMAP_BUILD_DIR:-$root/build}"
+free_kb=$(df -Pk "${CLEANMAP_BUILD_DIR:-$root/build}" | awk 'NR == 2 { print $4 }')
+if ((free_kb < 4 * 1024 * 1024)); then
+  echo "test.sh: only $((free_kb / 1024)) MiB free for ${CLEANMAP_BUILD_DIR:-$root/build};" \
+    "the sanitized build and its test data need about 4 GiB" >&2
+fi
 "$root/scripts/build.sh"
 cd "${CLEANMAP_BUILD_DIR:-$root/build}"
 ctest -j "${CLEANMAP_JOBS:-2}" --output-on-failure --no-tests=error "$@"
