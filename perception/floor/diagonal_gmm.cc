@@ -145,6 +145,28 @@ double DiagonalGmm::Surprise(const double* x) const {
   return best;
 }
 
+void DiagonalGmm::SurpriseOfPlanes(const float* planes, size_t count, float* out) const {
+  // Chunks small enough that the running minimum and a component's distances stay in L1.
+  constexpr size_t kChunk = 512;
+  float q[kChunk];
+  for (size_t start = 0; start < count; start += kChunk) {
+    const size_t n = std::min(kChunk, count - start);
+    float* best = out + start;
+    std::fill(best, best + n, 3.0e38f);
+    for (int k = 0; k < components(); ++k) {
+      std::fill(q, q + n, 0.0f);
+      for (int d = 0; d < dims_; ++d) {
+        const float* x = planes + static_cast<size_t>(d) * count + start;
+        const auto m = static_cast<float>(mean_[static_cast<size_t>(k * dims_ + d)]);
+        const auto half_iv = static_cast<float>(0.5 * inv_var_[static_cast<size_t>(k * dims_ + d)]);
+        for (size_t i = 0; i < n; ++i) q[i] += (x[i] - m) * (x[i] - m) * half_iv;
+      }
+      const auto lw = static_cast<float>(log_weight_[static_cast<size_t>(k)]);
+      for (size_t i = 0; i < n; ++i) best[i] = std::min(best[i], q[i] - lw);
+    }
+  }
+}
+
 double DiagonalGmm::LogDensity(const double* x) const {
   const double top = LogDensityOfBest(x);
   double sum = 0;

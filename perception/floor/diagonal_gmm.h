@@ -43,6 +43,10 @@ class DiagonalGmm {
   // density without each component's normalisation, so that its scale does not depend on how
   // tight the components are.
   double Surprise(const double* x) const;
+  // Surprise of `count` points given as `dims` planes of `count` floats each (plane d's value i at
+  // planes[d * count + i]), into out[0..count): a whole image at once, in single precision, laid
+  // out so that the compiler vectorises it.
+  void SurpriseOfPlanes(const float* planes, size_t count, float* out) const;
 
   int dims() const { return dims_; }
   int components() const { return static_cast<int>(weight_.size()); }

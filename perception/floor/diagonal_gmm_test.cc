@@ -41,6 +41,25 @@ double MeanLogLikelihood(const DiagonalGmm& m, const std::vector<double>& sample
 const std::vector<Blob> kThree = {
     {0.6, 0.0, 0.0, 0.3, 0.2}, {0.3, 3.0, 1.0, 0.2, 0.4}, {0.1, -2.0, 4.0, 0.5, 0.3}};
 
+// The whole-image scoring in single precision is the per-point Surprise, for more points than
+// one chunk holds and a count that is not a multiple of it.
+TEST(DiagonalGmmTest, SurpriseOfPlanesIsSurpriseOfEachPoint) {
+  const auto samples = Draw(kThree, 1500, 4);
+  const DiagonalGmm m = DiagonalGmm::Fit(samples, 2, {3, 20, 1e-6});
+  const size_t n = samples.size() / 2;
+  std::vector<float> planes(2 * n), out(n);
+  for (size_t i = 0; i < n; ++i) {
+    planes[i] = static_cast<float>(samples[2 * i]);
+    planes[n + i] = static_cast<float>(samples[2 * i + 1]);
+  }
+  m.SurpriseOfPlanes(planes.data(), n, out.data());
+  for (size_t i = 0; i < n; ++i) {
+    const double x[2] = {planes[i], planes[n + i]};
+    const double expected = m.Surprise(x);
+    ASSERT_NEAR(out[i], expected, 1e-4 * std::max(1.0, std::abs(expected))) << "point " << i;
+  }
+}
+
 TEST(DiagonalGmmTest, RecoversSeparatedComponents) {
   const auto samples = Draw(kThree, 6000, 1);
   const DiagonalGmm m = DiagonalGmm::Fit(samples, 2, {3, 30, 1e-6});

@@ -36,20 +36,34 @@ constexpr int kCellHalfPx = 4;  // blocks of the appearance detector: 4 x 4 half
 // The 3 x 3 mean of the novelty over usable pixels (single pixels of sensor noise do not count;
 // a 1 cm crumb covers 2-3 half-resolution pixels at the camera's range).
 std::vector<float> Smooth(const AppearanceFeatures& f, const std::vector<float>& novelty) {
-  std::vector<float> out(novelty.size(), 0.0f);
-  for (int y = 0; y < f.height; ++y) {
-    for (int x = 0; x < f.width; ++x) {
-      const size_t i = static_cast<size_t>(y) * f.width + x;
+  const int w = f.width, h = f.height;
+  const size_t n = novelty.size();
+  // Separable 3 x 3 sums of the usable pixels' novelty and of their count: rows, then columns.
+  std::vector<float> value(n), count(n), row_value(n), row_count(n);
+  for (size_t i = 0; i < n; ++i) {
+    count[i] = f.usable[i] ? 1.0f : 0.0f;
+    value[i] = f.usable[i] ? novelty[i] : 0.0f;
+  }
+  for (int y = 0; y < h; ++y) {
+    const size_t b = static_cast<size_t>(y) * w;
+    for (int x = 0; x < w; ++x) {
+      const size_t l = b + std::max(0, x - 1), r = b + std::min(w - 1, x + 1), i = b + x;
+      row_value[i] = value[i] + (l < i ? value[l] : 0.0f) + (r > i ? value[r] : 0.0f);
+      row_count[i] = count[i] + (l < i ? count[l] : 0.0f) + (r > i ? count[r] : 0.0f);
+    }
+  }
+  std::vector<float> out(n, 0.0f);
+  for (int y = 0; y < h; ++y) {
+    const size_t b = static_cast<size_t>(y) * w;
+    const size_t up = y > 0 ? b - w : b, down = y + 1 < h ? b + w : b;
+    for (int x = 0; x < w; ++x) {
+      const size_t i = b + x;
       if (!f.usable[i]) continue;
-      float sum = 0;
-      int n = 0;
-      for (int dy = std::max(0, y - 1); dy <= std::min(f.height - 1, y + 1); ++dy) {
-        for (int dx = std::max(0, x - 1); dx <= std::min(f.width - 1, x + 1); ++dx) {
-          const size_t j = static_cast<size_t>(dy) * f.width + dx;
-          if (f.usable[j]) sum += novelty[j], ++n;
-        }
-      }
-      out[i] = sum / static_cast<float>(n);
+      const float sum = row_value[i] + (up < b ? row_value[up + x] : 0.0f) +
+                        (down > b ? row_value[down + x] : 0.0f);
+      const float k = row_count[i] + (up < b ? row_count[up + x] : 0.0f) +
+                      (down > b ? row_count[down + x] : 0.0f);
+      out[i] = sum / k;
     }
   }
   return out;
@@ -107,15 +121,16 @@ void Paint(const AppearanceFeatures& f, const std::vector<float>& score,
   std::vector<float> cell_score(static_cast<size_t>(cells_x) * cells_y, DirtResult::kNoScore);
   std::vector<uint8_t> cell_dirty(cell_score.size(), 0);
   for (int y = 0; y < f.height; ++y) {
+    float* score0 = out->pixel_score.Row(2 * y);
+    float* score1 = out->pixel_score.Row(2 * y + 1);
+    uint8_t* mask0 = out->mask.Row(2 * y);
+    uint8_t* mask1 = out->mask.Row(2 * y + 1);
     for (int x = 0; x < f.width; ++x) {
       const size_t i = static_cast<size_t>(y) * f.width + x;
       if (f.glare[i]) out->glare_pixels += 4;
       if (!f.usable[i]) continue;
-      for (int k = 0; k < 4; ++k) {
-        const int u = 2 * x + (k & 1), v = 2 * y + (k >> 1);
-        out->pixel_score.At(u, v) = score[i];
-        out->mask.At(u, v) = dirty[i] ? 255 : 0;
-      }
+      score0[2 * x] = score0[2 * x + 1] = score1[2 * x] = score1[2 * x + 1] = score[i];
+      mask0[2 * x] = mask0[2 * x + 1] = mask1[2 * x] = mask1[2 * x + 1] = dirty[i] ? 255 : 0;
       if (x / kCellHalfPx < cells_x && y / kCellHalfPx < cells_y) {
         const size_t cell = static_cast<size_t>(y / kCellHalfPx) * cells_x + x / kCellHalfPx;
         cell_score[cell] = std::max(cell_score[cell], score[i]);

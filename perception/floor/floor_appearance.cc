@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 
 #include "common/errors.h"
 
@@ -34,10 +35,16 @@ void HalveIntoFeatures(const ColorImage& color, const MaskImage& floor,
                        const FloorAppearanceConfig& c, AppearanceFeatures* f,
                        std::vector<uint8_t>* on_floor) {
   const int w = f->width;
-  // log(sum + 24) of every 2 x 2 block's channel sum, computed once for the process.
+  // log(sum + 24) and 1 / (sum + 24) of every 2 x 2 block's channel sum, computed once for the
+  // process.
   static const std::vector<float> log_of = [] {
     std::vector<float> table(3 * 4 * 255 + 1);
     for (size_t t = 0; t < table.size(); ++t) table[t] = std::log(static_cast<float>(t) + 24.0f);
+    return table;
+  }();
+  static const std::vector<float> inverse_of = [] {
+    std::vector<float> table(3 * 4 * 255 + 1);
+    for (size_t t = 0; t < table.size(); ++t) table[t] = 1.0f / (static_cast<float>(t) + 24.0f);
     return table;
   }();
   const auto chroma = static_cast<float>(c.chroma_scale);
@@ -58,7 +65,7 @@ void HalveIntoFeatures(const ColorImage& color, const MaskImage& floor,
       (*on_floor)[i] = f0[2 * x] && f0[2 * x + 1] && f1[2 * x] && f1[2 * x + 1];
       f->glare[i] = (*on_floor)[i] && top >= c.glare_level;
       const int total = sum[0] + sum[1] + sum[2];
-      const float inverse = 1.0f / (static_cast<float>(total) + 24.0f);
+      const float inverse = inverse_of[static_cast<size_t>(total)];
       float* v = &f->values[i * kAppearanceDims];
       v[0] = log_of[static_cast<size_t>(total)];
       v[1] = chroma * (static_cast<float>(sum[0]) + 8.0f) * inverse;
@@ -106,31 +113,33 @@ void AddTexture(const FloorAppearanceConfig& c, AppearanceFeatures* f) {
 }
 
 // Dimension 0 less its mean over the usable pixels of a window around each pixel: separable
-// running sums, rows first, then a running sum of those over rows.
+// running sums, rows first, then a running sum of those over rows. The usable pixels' values and
+// their count are laid out first so that the sums need no test per pixel.
 void SubtractLocalMean(int window, AppearanceFeatures* f) {
   const int w = f->width, h = f->height, r = window / 2;
-  const size_t d = kAppearanceDims;
-  std::vector<float> row_sum(static_cast<size_t>(w) * h), row_count(row_sum.size());
+  const size_t d = kAppearanceDims, n = static_cast<size_t>(w) * h;
+  std::vector<float> value(n), weight(n);
+  for (size_t i = 0; i < n; ++i) {
+    weight[i] = f->usable[i] ? 1.0f : 0.0f;
+    value[i] = f->usable[i] ? f->values[i * d] : 0.0f;
+  }
+  std::vector<float> row_sum(n), row_count(n);
   for (int y = 0; y < h; ++y) {
     double sum = 0, count = 0;
     const size_t base = static_cast<size_t>(y) * w;
-    auto add = [&](int x, double sign) {
-      if (x < 0 || x >= w || !f->usable[base + x]) return;
-      sum += sign * f->values[(base + x) * d], count += sign;
-    };
-    for (int x = 0; x < r; ++x) add(x, 1);
+    for (int x = 0; x < std::min(r, w); ++x) sum += value[base + x], count += weight[base + x];
     for (int x = 0; x < w; ++x) {
-      add(x + r, 1), add(x - r - 1, -1);
+      if (x + r < w) sum += value[base + x + r], count += weight[base + x + r];
+      if (x - r - 1 >= 0) sum -= value[base + x - r - 1], count -= weight[base + x - r - 1];
       row_sum[base + x] = static_cast<float>(sum), row_count[base + x] = static_cast<float>(count);
     }
   }
   std::vector<double> sum(static_cast<size_t>(w), 0.0), count(sum.size(), 0.0);
   auto add_row = [&](int y, double sign) {
     if (y < 0 || y >= h) return;
-    for (int x = 0; x < w; ++x) {
-      sum[x] += sign * row_sum[static_cast<size_t>(y) * w + x];
-      count[x] += sign * row_count[static_cast<size_t>(y) * w + x];
-    }
+    const float* rs = &row_sum[static_cast<size_t>(y) * w];
+    const float* rc = &row_count[static_cast<size_t>(y) * w];
+    for (int x = 0; x < w; ++x) sum[x] += sign * rs[x], count[x] += sign * rc[x];
   };
   for (int y = 0; y < r; ++y) add_row(y, 1);
   for (int y = 0; y < h; ++y) {
@@ -177,9 +186,11 @@ std::vector<double> FloorAppearanceModel::Samples(const AppearanceFeatures& f,
   const size_t every = std::max<size_t>(1, usable / static_cast<size_t>(config_.training_samples));
   std::vector<double> samples;
   samples.reserve(static_cast<size_t>(config_.training_samples + 1) * kAppearanceDims);
-  size_t seen = 0;
+  size_t countdown = 0;  // every `every`-th usable pixel
   for (size_t i = 0; i < f.usable.size(); ++i) {
-    if (!f.usable[i] || seen++ % every != 0) continue;
+    if (!f.usable[i]) continue;
+    if (countdown-- != 0) continue;
+    countdown = every - 1;
     if (novelty && (*novelty)[i] >= config_.learn_below_nats) continue;
     samples.insert(samples.end(), f.At(i), f.At(i) + kAppearanceDims);
   }
@@ -248,12 +259,19 @@ void FloorAppearanceModel::KeepSpreadComponents(const AppearanceFeatures& f) {
 std::vector<float> FloorAppearanceModel::Score(const AppearanceFeatures& f) const {
   std::vector<float> novelty(f.usable.size(), 0.0f);
   if (model_.empty()) return novelty;
+  // The usable pixels gathered into one plane per feature, scored together, scattered back.
+  std::vector<uint32_t> index;
+  index.reserve(f.usable.size());
   for (size_t i = 0; i < f.usable.size(); ++i) {
-    if (f.usable[i]) {
-      const double x[kAppearanceDims] = {f.At(i)[0], f.At(i)[1], f.At(i)[2], f.At(i)[3]};
-      novelty[i] = static_cast<float>(model_.Surprise(x));
-    }
+    if (f.usable[i]) index.push_back(static_cast<uint32_t>(i));
   }
+  const size_t n = index.size();
+  std::vector<float> planes(n * kAppearanceDims), surprise(n);
+  for (size_t j = 0; j < n; ++j) {
+    for (size_t d = 0; d < kAppearanceDims; ++d) planes[d * n + j] = f.At(index[j])[d];
+  }
+  model_.SurpriseOfPlanes(planes.data(), n, surprise.data());
+  for (size_t j = 0; j < n; ++j) novelty[index[j]] = surprise[j];
   return novelty;
 }
 

@@ -15,19 +15,20 @@ struct Sample {
   double sigma;
 };
 
-Eigen::Matrix<double, 6, 1> QuadraticTerms(double s, double t) {
-  Eigen::Matrix<double, 6, 1> m;
-  m << 1, s, t, s * s, s * t, t * t;
-  return m;
-}
-
 // Least-squares plane through the points (PCA), oriented with the camera above it.
 void FitPlane(const std::vector<const Sample*>& points, FloorModel* model) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const Sample* s : points) mean += s->p;
   mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const Sample* s : points) scatter += (s->p - mean) * (s->p - mean).transpose();
+  // The scatter's upper triangle by hand (it runs over every inlier twice a frame).
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  for (const Sample* s : points) {
+    const Eigen::Vector3d e = s->p - mean;
+    xx += e.x() * e.x(), xy += e.x() * e.y(), xz += e.x() * e.z();
+    yy += e.y() * e.y(), yz += e.y() * e.z(), zz += e.z() * e.z();
+  }
+  Eigen::Matrix3d scatter;
+  scatter << xx, xy, xz, xy, yy, yz, xz, yz, zz;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter);
   Eigen::Vector3d n = eigen.eigenvectors().col(0);
   double d = n.dot(mean);
@@ -45,10 +46,6 @@ void SetAxes(FloorModel* model) {
 }
 
 }  // namespace
-
-double FloorModel::Height(const Eigen::Vector3d& p) const {
-  return normal.dot(p) - offset - quadratic.dot(QuadraticTerms(axis_s.dot(p), axis_t.dot(p)));
-}
 
 std::optional<Eigen::Vector3d> FloorModel::Intersect(const CameraIntrinsics& k, double u,
                                                      double v) const {
@@ -93,8 +90,15 @@ std::vector<Sample> DepthSamples(const DepthImage& depth, const CameraIntrinsics
 }
 
 // RANSAC over triples. Adaptive: stops once enough triples were drawn to have found an
-// all-inlier one with 99.9 % confidence, given the best inlier share so far.
+// all-inlier one with 99.9 % confidence, given the best inlier share so far. A hypothesis is
+// scored on an even spread of at most kScoringSamples samples: the winner is only a start for
+// the least-squares refinement over all of them, and a thousand points tell a floor-sized
+// plane from the others as well as ten thousand.
 FloorModel RansacPlane(const std::vector<Sample>& samples, const FloorModelConfig& c) {
+  constexpr size_t kScoringSamples = 1000;
+  std::vector<Sample> scoring;
+  const size_t every = (samples.size() + kScoringSamples - 1) / kScoringSamples;
+  for (size_t i = 0; i < samples.size(); i += every) scoring.push_back(samples[i]);
   std::mt19937 rng(c.seed);
   std::uniform_int_distribution<size_t> pick(0, samples.size() - 1);
   FloorModel best;
@@ -108,12 +112,12 @@ FloorModel RansacPlane(const std::vector<Sample>& samples, const FloorModelConfi
     n.normalize();
     const double d = n.dot(a);
     int count = 0;
-    for (const Sample& s : samples) count += std::abs(n.dot(s.p) - d) <= c.inlier_sigmas * s.sigma;
+    for (const Sample& s : scoring) count += std::abs(n.dot(s.p) - d) <= c.inlier_sigmas * s.sigma;
     if (count > best_count) {
       best_count = count;
       best.normal = d > 0 ? Eigen::Vector3d(-n) : n;
       best.offset = d > 0 ? -d : d;
-      const double w = static_cast<double>(count) / static_cast<double>(samples.size());
+      const double w = static_cast<double>(count) / static_cast<double>(scoring.size());
       if (w > 0.05) {
         needed = std::max(
             20, static_cast<int>(std::ceil(std::log(1e-3) / std::log(1.0 - std::pow(w, 3)))));
@@ -132,18 +136,29 @@ std::vector<const Sample*> Inliers(const std::vector<Sample>& samples, const Flo
   return inliers;
 }
 
-// Weighted least squares of the quadratic correction over the plane's (s, t) axes.
+// Weighted least squares of the quadratic correction over the plane's (s, t) axes. The normal
+// equations' upper triangle is summed by hand: this runs over every inlier three times a frame.
 Eigen::Matrix<double, 6, 1> FitQuadratic(const std::vector<const Sample*>& inliers,
                                          const FloorModel& m) {
-  Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
-  Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
+  double ata[6][6] = {}, atb[6] = {};
   for (const Sample* s : inliers) {
-    const auto terms = QuadraticTerms(m.axis_s.dot(s->p), m.axis_t.dot(s->p));
+    const double ps = m.axis_s.dot(s->p), pt = m.axis_t.dot(s->p);
+    const double terms[6] = {1, ps, pt, ps * ps, ps * pt, pt * pt};
     const double w = 1.0 / (s->sigma * s->sigma);
-    ata += w * terms * terms.transpose();
-    atb += w * terms * (m.normal.dot(s->p) - m.offset);
+    const double wb = w * (m.normal.dot(s->p) - m.offset);
+    for (int r = 0; r < 6; ++r) {
+      const double wr = w * terms[r];
+      for (int c = r; c < 6; ++c) ata[r][c] += wr * terms[c];
+      atb[r] += wb * terms[r];
+    }
   }
-  return ata.fullPivLu().solve(atb);
+  Eigen::Matrix<double, 6, 6> a;
+  Eigen::Matrix<double, 6, 1> b;
+  for (int r = 0; r < 6; ++r) {
+    b(r) = atb[r];
+    for (int c = 0; c < 6; ++c) a(r, c) = c >= r ? ata[r][c] : ata[c][r];
+  }
+  return a.fullPivLu().solve(b);
 }
 
 }  // namespace

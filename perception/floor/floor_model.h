@@ -30,8 +30,14 @@ struct FloorModel {
   int inliers = 0;
   double inlier_fraction = 0;
 
-  // Signed height above the floor surface (metres, positive towards the camera).
-  double Height(const Eigen::Vector3d& p) const;
+  // Signed height above the floor surface (metres, positive towards the camera). Inline: the
+  // fit evaluates it for every sample several times a frame.
+  double Height(const Eigen::Vector3d& p) const {
+    const double s = axis_s.dot(p), t = axis_t.dot(p);
+    const auto& q = quadratic;
+    return normal.dot(p) - offset -
+           (q(0) + q(1) * s + q(2) * t + q(3) * s * s + q(4) * s * t + q(5) * t * t);
+  }
   // Where the ray through pixel (u, v) meets the floor surface, if in front of the camera.
   std::optional<Eigen::Vector3d> Intersect(const CameraIntrinsics& k, double u, double v) const;
 };

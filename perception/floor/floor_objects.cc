@@ -18,51 +18,153 @@ struct HeightClasses {
 };
 
 // Height(z r) = z (n.r) - d - q(z s.r, z t.r), with r = ((u - cx)/fx, (v - cy)/fy, 1): the dot
-// products are affine in u for a row, so each pixel costs a few multiplications.
+// products are affine in u for a row, so each pixel costs a few multiplications: a row at a time
+// in single precision, in a loop without branches that the compiler vectorises. A pixel whose
+// height lies within kRecheckM of a threshold is computed again in double precision: the floor's
+// edge pixels decide what the dirt detector learns from a frame, and they must not move with the
+// rounding.
+constexpr double kRecheckM = 1e-5;  // single precision's error is ~1e-7 m at these ranges
+
+struct HeightRows {
+  std::vector<float> n_x, s_x, t_x;  // per column: axis.x (u - cx) / fx
+  std::vector<float> height, band;   // per pixel of the current row; band: min_sigmas sigma(z)
+  HeightRows(int w, const CameraIntrinsics& k, const FloorModel& floor) : height(w), band(w) {
+    for (int u = 0; u < w; ++u) {
+      const double rx = (u - k.cx) / k.fx;
+      n_x.push_back(static_cast<float>(floor.normal.x() * rx));
+      s_x.push_back(static_cast<float>(floor.axis_s.x() * rx));
+      t_x.push_back(static_cast<float>(floor.axis_t.x() * rx));
+    }
+  }
+};
+
+void RowHeights(const uint16_t* d, int v, const CameraIntrinsics& k, const FloorModel& floor,
+                const DepthNoiseModel& noise, double min_sigmas, HeightRows& rows) {
+  const double ry = (v - k.cy) / k.fy;
+  const auto n_row = static_cast<float>(floor.normal.y() * ry + floor.normal.z());
+  const auto s_row = static_cast<float>(floor.axis_s.y() * ry + floor.axis_s.z());
+  const auto t_row = static_cast<float>(floor.axis_t.y() * ry + floor.axis_t.z());
+  const auto offset = static_cast<float>(floor.offset);
+  float q[6];
+  for (int i = 0; i < 6; ++i) q[i] = static_cast<float>(floor.quadratic(i));
+  const auto a = static_cast<float>(min_sigmas * noise.a),
+             b = static_cast<float>(min_sigmas * noise.b), z0 = static_cast<float>(noise.z0);
+  const int w = static_cast<int>(rows.n_x.size());
+  const float *n_x = rows.n_x.data(), *s_x = rows.s_x.data(), *t_x = rows.t_x.data();
+  float *height = rows.height.data(), *band = rows.band.data();
+  for (int u = 0; u < w; ++u) {
+    const float z = static_cast<float>(d[u]) * 0.001f;
+    const float ps = z * (s_x[u] + s_row), pt = z * (t_x[u] + t_row);
+    height[u] = z * (n_x[u] + n_row) - offset -
+                (q[0] + q[1] * ps + q[2] * pt + q[3] * ps * ps + q[4] * ps * pt + q[5] * pt * pt);
+    band[u] = a + b * (z - z0) * (z - z0);
+  }
+}
+
+// The height and band of one pixel in double precision, for the pixels near a threshold.
+void ExactHeight(int u, int v, uint16_t mm, const CameraIntrinsics& k, const FloorModel& floor,
+                 const DepthNoiseModel& noise, double min_sigmas, double* height, double* band) {
+  const double z = mm / 1000.0;
+  *height = floor.Height(BackProject(k, u, v, z));
+  *band = min_sigmas * noise.Sigma(z);
+}
+
 HeightClasses ClassifyHeights(const DepthImage& depth, const CameraIntrinsics& k,
                               const FloorModel& floor, const MaskImage& ignore,
                               const DepthNoiseModel& noise, const FloorObjectConfig& c,
                               FloorSegmentation* out) {
   const int w = depth.width, h = depth.height;
   HeightClasses hc;
-  hc.protruding = cv::Mat(h, w, CV_8U, cv::Scalar(0));
-  hc.height = cv::Mat(h, w, CV_32F, cv::Scalar(0));
+  hc.protruding = cv::Mat(h, w, CV_8U);
+  hc.height = cv::Mat(h, w, CV_32F);
   hc.u_min = w;
   hc.v_min = h;
-  const auto& q = floor.quadratic;
+  HeightRows rows(w, k, floor);
+  const std::vector<uint8_t> no_ignore(static_cast<size_t>(w), 0);
   for (int v = 0; v < h; ++v) {
-    const double ry = (v - k.cy) / k.fy;
-    const double n_row = floor.normal.y() * ry + floor.normal.z();
-    const double s_row = floor.axis_s.y() * ry + floor.axis_s.z();
-    const double t_row = floor.axis_t.y() * ry + floor.axis_t.z();
     const uint16_t* d = depth.Row(v);
     uint8_t* up = hc.protruding.ptr<uint8_t>(v);
     float* hp = hc.height.ptr<float>(v);
+    RowHeights(d, v, k, floor, noise, c.min_sigmas, rows);
+    const uint8_t* ignored = ignore.empty() ? no_ignore.data() : ignore.Row(v);
+    uint8_t* excluded = out->excluded.Row(v);
+    uint8_t* on_floor = out->floor.Row(v);
+    // Locals: byte stores could alias the vectors' own pointers.
+    const float *heights = rows.height.data(), *bands = rows.band.data();
+    int row_floor = 0, row_protruding = 0;
+    // Where the protruding pixels are comes after the row.
     for (int u = 0; u < w; ++u) {
-      if (d[u] == 0 || (!ignore.empty() && ignore.At(u, v) != 0)) {
-        out->excluded.At(u, v) = 255;
+      if (d[u] == 0 || ignored[u] != 0) {
+        excluded[u] = 255, on_floor[u] = 0, up[u] = 0, hp[u] = 0;
         continue;
       }
-      const double z = d[u] / 1000.0;
-      const double rx = (u - k.cx) / k.fx;
-      const double ps = z * (floor.axis_s.x() * rx + s_row),
-                   pt = z * (floor.axis_t.x() * rx + t_row);
-      const double height =
-          z * (floor.normal.x() * rx + n_row) - floor.offset -
-          (q(0) + q(1) * ps + q(2) * pt + q(3) * ps * ps + q(4) * ps * pt + q(5) * pt * pt);
-      const double band = c.min_sigmas * noise.Sigma(z);
-      hp[u] = static_cast<float>(height);
-      if (std::abs(height) <= band) {
-        out->floor.At(u, v) = 255;
-        ++hc.floor_pixels;
-      } else if (height > std::max(band, c.min_height_m)) {
-        up[u] = 255;
-        hc.u_min = std::min(hc.u_min, u), hc.u_max = std::max(hc.u_max, u);
-        hc.v_min = std::min(hc.v_min, v), hc.v_max = std::max(hc.v_max, v);
+      double height = heights[u], band = bands[u];
+      if (std::abs(std::abs(height) - band) < kRecheckM ||
+          std::abs(height - c.min_height_m) < kRecheckM) {
+        ExactHeight(u, v, d[u], k, floor, noise, c.min_sigmas, &height, &band);
       }
+      hp[u] = static_cast<float>(height);
+      excluded[u] = 0;
+      const bool flat = std::abs(height) <= band;
+      const bool high = !flat && height > std::max(band, c.min_height_m);
+      on_floor[u] = flat ? 255 : 0;
+      up[u] = high ? 255 : 0;
+      row_floor += flat, row_protruding += high;
     }
+    hc.floor_pixels += row_floor;
+    if (row_protruding == 0) continue;
+    int first = 0, last = w - 1;
+    while (up[first] == 0) ++first;
+    while (up[last] == 0) --last;
+    hc.u_min = std::min(hc.u_min, first), hc.u_max = std::max(hc.u_max, last);
+    hc.v_min = std::min(hc.v_min, v), hc.v_max = std::max(hc.v_max, v);
   }
   return hc;
+}
+
+// 8-connected pieces of a CV_8U mask, labelled 1.. in the raster order of their first pixel
+// (as cv::connectedComponents numbers them) by a flood fill from each: the mask is sparse, and
+// OpenCV's labelling with statistics costs milliseconds on a whole frame.
+struct Pieces {
+  cv::Mat labels;  // CV_32S, 0 = background
+  struct Box {
+    int area = 0, x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  };
+  std::vector<Box> boxes;  // by label; boxes[0] unused
+};
+
+Pieces LabelPieces(const cv::Mat& mask) {
+  Pieces p;
+  p.labels = cv::Mat(mask.size(), CV_32S, cv::Scalar(0));
+  p.boxes.resize(1);
+  std::vector<cv::Point> stack;
+  for (int y = 0; y < mask.rows; ++y) {
+    const uint8_t* row = mask.ptr<uint8_t>(y);
+    const int* labelled = p.labels.ptr<int>(y);
+    for (int x = 0; x < mask.cols; ++x) {
+      if (row[x] == 0 || labelled[x] != 0) continue;
+      const int label = static_cast<int>(p.boxes.size());
+      Pieces::Box box{0, x, y, x, y};
+      p.labels.at<int>(y, x) = label;
+      stack.assign(1, {x, y});
+      while (!stack.empty()) {
+        const cv::Point q = stack.back();
+        stack.pop_back();
+        ++box.area;
+        box.x0 = std::min(box.x0, q.x), box.x1 = std::max(box.x1, q.x);
+        box.y0 = std::min(box.y0, q.y), box.y1 = std::max(box.y1, q.y);
+        for (int ny = std::max(0, q.y - 1); ny <= std::min(mask.rows - 1, q.y + 1); ++ny) {
+          for (int nx = std::max(0, q.x - 1); nx <= std::min(mask.cols - 1, q.x + 1); ++nx) {
+            if (mask.at<uint8_t>(ny, nx) == 0 || p.labels.at<int>(ny, nx) != 0) continue;
+            p.labels.at<int>(ny, nx) = label;
+            stack.push_back({nx, ny});
+          }
+        }
+      }
+      p.boxes.push_back(box);
+    }
+  }
+  return p;
 }
 
 struct ObjectAccumulator {
@@ -105,9 +207,17 @@ std::vector<ObjectAccumulator> AccumulateObjects(const cv::Mat& labels,
 int ExcludeObjects(cv::Mat& objects, const cv::Rect& roi, const FloorObjectConfig& c,
                    int floor_pixels, FloorSegmentation* out) {
   if (c.exclusion_margin_px > 0 && !out->objects.empty()) {
-    const int size = 2 * c.exclusion_margin_px + 1;
-    cv::dilate(objects, objects,
-               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(size, size)));
+    // Only around the objects' boxes: the rest of the region holds no object pixel.
+    cv::Rect around;
+    for (const FloorObject& o : out->objects) {
+      around |= cv::Rect(o.u0 - roi.x, o.v0 - roi.y, o.u1 - o.u0 + 1, o.v1 - o.v0 + 1);
+    }
+    const int m = c.exclusion_margin_px, size = 2 * m + 1;
+    around = cv::Rect(around.x - m, around.y - m, around.width + 2 * m, around.height + 2 * m) &
+             cv::Rect(0, 0, roi.width, roi.height);
+    cv::Mat part = objects(around);
+    cv::dilate(part, part, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(size, size)),
+               cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
   }
   for (int y = 0; y < roi.height; ++y) {
     const uint8_t* op = objects.ptr<uint8_t>(y);
@@ -147,14 +257,12 @@ FloorSegmentation SegmentFloor(const DepthImage& depth, const CameraIntrinsics& 
   cv::Mat opened;
   cv::morphologyEx(hc.protruding(roi), opened, cv::MORPH_OPEN,
                    cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(opened, labels, stats, centroids, 8, CV_32S);
+  const Pieces pieces = LabelPieces(opened);
+  const int n = static_cast<int>(pieces.boxes.size());
   std::vector<int> keep(static_cast<size_t>(n), 0);
-  for (int l = 1; l < n; ++l) {
-    keep[static_cast<size_t>(l)] = stats.at<int>(l, cv::CC_STAT_AREA) >= c.min_pixels;
-  }
+  for (int l = 1; l < n; ++l) keep[static_cast<size_t>(l)] = pieces.boxes[l].area >= c.min_pixels;
   cv::Mat objects(roi.size(), CV_8U, cv::Scalar(0));
-  const auto acc = AccumulateObjects(labels, keep, roi, depth, k, floor, hc.height, objects);
+  const auto acc = AccumulateObjects(pieces.labels, keep, roi, depth, k, floor, hc.height, objects);
   for (int l = 1; l < n; ++l) {
     const ObjectAccumulator& a = acc[static_cast<size_t>(l)];
     if (!keep[static_cast<size_t>(l)] || a.pixels == 0) continue;
@@ -164,10 +272,9 @@ FloorSegmentation SegmentFloor(const DepthImage& depth, const CameraIntrinsics& 
     o.length_m = a.t1 - a.t0;
     o.height_m = a.top;
     o.pixels = a.pixels;
-    o.u0 = roi.x + stats.at<int>(l, cv::CC_STAT_LEFT);
-    o.v0 = roi.y + stats.at<int>(l, cv::CC_STAT_TOP);
-    o.u1 = o.u0 + stats.at<int>(l, cv::CC_STAT_WIDTH) - 1;
-    o.v1 = o.v0 + stats.at<int>(l, cv::CC_STAT_HEIGHT) - 1;
+    const Pieces::Box& box = pieces.boxes[static_cast<size_t>(l)];
+    o.u0 = roi.x + box.x0, o.v0 = roi.y + box.y0;
+    o.u1 = roi.x + box.x1, o.v1 = roi.y + box.y1;
     out.objects.push_back(o);
   }
   out.floor_fraction = ExcludeObjects(objects, roi, c, hc.floor_pixels, &out) / image_pixels;

@@ -51,21 +51,26 @@ void RequireFrame(const FloorFrame& f) {
 std::vector<PerceivedFloor::CellPixels> ProjectFloorPixels(const FloorFrame& f,
                                                            const FloorPipelineConfig& c,
                                                            const FloorFrameResult& r) {
-  const Eigen::Isometry3d map_from_sensor = geometry::MapFromSensor(f.pose, c.extrinsics);
-  const Eigen::Matrix3d body_from_optical = BodyFromOptical();
+  Eigen::Isometry3d map_from_optical = geometry::MapFromSensor(f.pose, c.extrinsics);
+  map_from_optical.linear() = map_from_optical.linear() * BodyFromOptical();
   std::unordered_map<uint64_t, std::vector<int32_t>> cells;  // key: (i, j) as two 32-bit halves
   cells.reserve(256);
   const int stride = c.projection_stride_px;
   for (int v = stride / 2; v < f.depth.height; v += stride) {
+    // Neighbouring pixels of a row mostly fall into one cell: its list is kept at hand.
+    uint64_t last_key = 0;
+    std::vector<int32_t>* last = nullptr;
     for (int u = stride / 2; u < f.depth.width; u += stride) {
       if (r.segmentation.floor.At(u, v) == 0) continue;
       const auto hit = r.floor.Intersect(c.intrinsics, u, v);
       if (!hit) continue;
-      const Eigen::Vector3d p = map_from_sensor * (body_from_optical * *hit);
+      const Eigen::Vector3d p = map_from_optical * *hit;
       const auto i = static_cast<int32_t>(std::floor(p.x() / c.cell_size_m));
       const auto j = static_cast<int32_t>(std::floor(p.y() / c.cell_size_m));
-      cells[(static_cast<uint64_t>(static_cast<uint32_t>(i)) << 32) | static_cast<uint32_t>(j)]
-          .push_back(v * f.depth.width + u);
+      const uint64_t key =
+          (static_cast<uint64_t>(static_cast<uint32_t>(i)) << 32) | static_cast<uint32_t>(j);
+      if (!last || key != last_key) last = &cells[key], last_key = key;
+      last->push_back(v * f.depth.width + u);
     }
   }
   std::vector<PerceivedFloor::CellPixels> out;
