@@ -40,7 +40,7 @@ target_include_directories(cleanmap_api SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(api_test
     SOURCES heatmap_png_test.cc png_writer_test.cc router_test.cc routes_test.cc auth_test.cc
-            multipart_test.cc
+            multipart_test.cc json_body_test.cc
     LIBS cleanmap_api opencv_core opencv_imgcodecs)
   target_include_directories(api_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()

@@ -4,6 +4,7 @@
 
 #include "common/errors.h"
 #include "common/time_format.h"
+#include "mapstore/limits.h"
 
 namespace cleanmap::api {
 
@@ -148,6 +149,18 @@ std::vector<maps::Track> ParseTracks(const json& body) {
   return tracks;
 }
 
+// A dirt observation's optional pixel count (its weight in the dirt filter), 1 when absent.
+int OptionalSamples(const json& o, const std::string& at) {
+  if (!o.contains("samples")) return 1;
+  const json& v = o["samples"];
+  if (!v.is_number_integer() || v.get<int64_t>() < 1 ||
+      v.get<int64_t>() > mapstore::kMaxDirtSamples) {
+    throw InvalidInput(at + "/samples must be an integer 1.." +
+                       std::to_string(mapstore::kMaxDirtSamples));
+  }
+  return static_cast<int>(v.get<int64_t>());
+}
+
 std::vector<maps::DirtObservation> ParseDirt(const json& body) {
   std::vector<maps::DirtObservation> dirt;
   for (size_t k = 0; k < RequireArray(body, "").size(); ++k) {
@@ -156,7 +169,8 @@ std::vector<maps::DirtObservation> ParseDirt(const json& body) {
     const json& dirty = Field(o, "dirty", at);
     if (!dirty.is_boolean()) throw InvalidInput(at + "/dirty must be true or false");
     dirt.push_back({RequireInstant(o, "t", at), RequireNumber(o, "x", at),
-                    RequireNumber(o, "y", at), RequireNumber(o, "score", at), dirty.get<bool>()});
+                    RequireNumber(o, "y", at), RequireNumber(o, "score", at), dirty.get<bool>(),
+                    OptionalSamples(o, at)});
   }
   return dirt;
 }

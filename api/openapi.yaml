@@ -111,6 +111,14 @@ components:
         y: {type: number}
         score: {type: number}
         dirty: {type: boolean}
+        samples:
+          type: integer
+          minimum: 1
+          maximum: 16777216
+          default: 1
+          description: >-
+            How many of the cell's pixels the frame judged: the observation's weight in its
+            pass's median (a near view of the whole cell outweighs a far one of its edge).
     Zone:
       type: object
       required: [name, polygon]

@@ -1,6 +1,7 @@
 #include "maps/dirt_filter.h"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace cleanmap::maps {
 namespace {
@@ -36,13 +37,16 @@ CellDirtState FilterCell(const std::vector<Keyed>& keyed, size_t begin, size_t e
     size_t last = first + 1;
     while (last < end && keyed[last].obs->t - keyed[last - 1].obs->t <= pass_gap_s) ++last;
     int dirty = 0;
+    int64_t dirty_votes = 0, votes = 0;
     scores.clear();
     for (size_t k = first; k < last; ++k) {
       scores.push_back(keyed[k].obs->score);
       dirty += keyed[k].obs->dirty;
+      votes += keyed[k].obs->samples;
+      dirty_votes += keyed[k].obs->dirty ? keyed[k].obs->samples : 0;
     }
     s.dirty_observations += dirty;
-    const bool pass_dirty = 2 * dirty > static_cast<int>(last - first);
+    const bool pass_dirty = 2 * dirty_votes > votes;
     if (pass_dirty || !found) {
       s.median_score = Median(scores);
       s.median_t = keyed[first + (last - first - 1) / 2].obs->t;

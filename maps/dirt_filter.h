@@ -2,8 +2,10 @@
 //
 // A floor camera sees each map cell in several frames as the robot passes. Specular highlights and
 // moving shadows make single frames look dirty; real dirt stays. So a cell's state for one pass is
-// the median of that pass's observations: dirty only if strictly more than half of them were dirty
-// (a tie is clean: a 1-of-2 sighting is not yet evidence). A mission may pass a cell more than
+// the median of that pass's observations: dirty only if strictly more than half of them were
+// dirty, each weighed by the pixels it judged (`samples`: the near view of a spill outweighs a far
+// glimpse of the cell's edge; a tie is clean: a 1-of-2 sighting of equal weight is not yet
+// evidence). A mission may pass a cell more than
 // once (passes: observations no more than `pass_gap_s` apart), and the floor changes in between:
 // a spill the robot scrubbed is clean on its way back, a spill made after its first pass was not
 // there then. The mission found dirt in a cell if any pass did: its state is dirty, with that

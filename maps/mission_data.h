@@ -42,6 +42,9 @@ struct DirtObservation {
   double y = 0.0;
   double score = 0.0;  // detector novelty score (higher = more unusual)
   bool dirty = false;  // the detector's decision for this observation
+  // How many of the cell's pixels the frame judged: the observation's vote in its pass's median
+  // (a near view that sees the whole cell outweighs a far one of its edge). 1 when not known.
+  int samples = 1;
 };
 
 // An object on the floor seen by the floor camera in one frame (map frame; for reports).

@@ -400,6 +400,40 @@ TEST_F(MapStoreTest, FloorFramesStoreCellsObjectsAndPoseTogether) {
   EXPECT_EQ(store->GetMissionSummary("m2").pose_count, 0);  // nothing of it stored
 }
 
+// Dirt observations keep the pixels each frame judged, and chunks stored before they did (schema
+// 6: five fields a record) still read, one vote each.
+TEST_F(MapStoreTest, DirtVotesKeepTheirWeightAndSchema6ChunksStillRead) {
+  const double t0 = ParseRfc3339("2026-12-01T10:00:00Z").value();
+  {
+    SqliteDb db(config_.path, SqliteOptions{});
+    MigrateSchema(db, 6);
+    db.Exec(
+        "INSERT INTO sites(id, name, timezone, cell_size, slot_minutes, created_at) "
+        "VALUES('old', 'Old', 'UTC', 0.2, 60, 0);"
+        "INSERT INTO missions(id, site_id, robot, ended) VALUES('m', 'old', 'r', 0)");
+    // Cell (5, 5): dirty, then clean: a tie of equal votes, clean.
+    const double v6[10] = {t0, 1.1, 1.1, 20, 1, t0 + 1, 1.1, 1.1, 2, 0};
+    std::string blob(sizeof(v6), '\0');
+    std::memcpy(blob.data(), v6, sizeof(v6));
+    Statement s = db.Prepare(
+        "INSERT INTO dirt_chunks(mission_id, first_t, last_t, count, digest, data) "
+        "VALUES('m', ?, ?, 2, 9, ?)");
+    s.Bind(1, t0).Bind(2, t0 + 1).BindBlob(3, blob).Run();
+  }
+  auto store = Open();
+  // Cell (6, 5): the same tie in frames, but the dirty view judged four times the pixels.
+  store->AddDirtObservations("m",
+                             std::vector<maps::DirtObservation>{{t0, 1.3, 1.1, 20, true, 800},
+                                                                {t0 + 1, 1.3, 1.1, 2, false, 200}});
+  EXPECT_THROW(store->AddDirtObservations(
+                   "m", std::vector<maps::DirtObservation>{{t0, 1.5, 1.1, 20, true, 0}}),
+               InvalidInput);
+  store->EndMission("m");
+  const maps::TiledLayer dirt = store->ReadMissionLayer("m", maps::StoredLayer::kDirtState);
+  EXPECT_EQ(dirt.Get({5, 5}), 0.0f);
+  EXPECT_EQ(dirt.Get({6, 5}), 1.0f);
+}
+
 TEST_F(MapStoreTest, ModelsAreVersionedWithOneActive) {
   auto store = Open();
   EXPECT_FALSE(store->ActiveModel("lidar-person"));

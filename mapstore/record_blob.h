@@ -35,12 +35,25 @@ struct RecordFields<maps::Pose> {
 
 template <>
 struct RecordFields<maps::DirtObservation> {
-  static constexpr size_t kCount = 5;
+  static constexpr size_t kCount = 6;
   static std::array<double, kCount> To(const maps::DirtObservation& o) {
-    return {o.t, o.x, o.y, o.score, o.dirty ? 1.0 : 0.0};
+    return {o.t, o.x, o.y, o.score, o.dirty ? 1.0 : 0.0, static_cast<double>(o.samples)};
   }
   static maps::DirtObservation From(const std::array<double, kCount>& v) {
-    return {v[0], v[1], v[2], v[3], v[4] != 0.0};
+    return {v[0], v[1], v[2], v[3], v[4] != 0.0, static_cast<int>(v[5])};
+  }
+};
+
+// Dirt observations as stored before they carried their sample count (5 fields): one vote each.
+struct DirtObservationV6 {
+  maps::DirtObservation observation;
+};
+
+template <>
+struct RecordFields<DirtObservationV6> {
+  static constexpr size_t kCount = 5;
+  static DirtObservationV6 From(const std::array<double, kCount>& v) {
+    return {maps::DirtObservation{v[0], v[1], v[2], v[3], v[4] != 0.0, 1}};
   }
 };
 

@@ -94,6 +94,9 @@ void ValidateDirt(std::span<const maps::DirtObservation> observations) {
     const maps::DirtObservation& o = observations[k];
     std::string problem = SampleProblem(o.t, o.x, o.y);
     if (problem.empty() && !Finite(o.score)) problem = "a non-finite score";
+    if (problem.empty() && !(o.samples >= 1 && o.samples <= kMaxDirtSamples)) {
+      problem = "samples outside 1.." + std::to_string(kMaxDirtSamples);
+    }
     if (!problem.empty()) {
       throw InvalidInput("dirt observation " + std::to_string(k) + " has " + problem);
     }
@@ -145,18 +148,22 @@ void ValidateFloorObjects(std::span<const maps::FloorObjectSighting> objects) {
 
 template <typename T>
 void SampleRepository::InsertChunks(const char* table, const std::string& mission_id,
-                                    std::span<const T> records) {
+                                    std::span<const T> records, bool record_width) {
   std::vector<T> sorted(records.begin(), records.end());
   std::stable_sort(sorted.begin(), sorted.end(), [](const T& a, const T& b) { return a.t < b.t; });
   Statement s = db_.Prepare(std::string("INSERT OR IGNORE INTO ") + table +
-                            "(mission_id, first_t, last_t, count, digest, data) "
-                            "VALUES(?, ?, ?, ?, ?, ?)");
+                            (record_width ? "(mission_id, first_t, last_t, count, digest, data, "
+                                            "record_fields) VALUES(?, ?, ?, ?, ?, ?, ?)"
+                                          : "(mission_id, first_t, last_t, count, digest, data) "
+                                            "VALUES(?, ?, ?, ?, ?, ?)"));
   for (size_t begin = 0; begin < sorted.size(); begin += kChunkRecords) {
     const size_t n = std::min(kChunkRecords, sorted.size() - begin);
     const std::span<const T> chunk(sorted.data() + begin, n);
     const std::string blob = PackRecords(chunk);
     s.Bind(1, mission_id).Bind(2, chunk.front().t).Bind(3, chunk.back().t);
-    s.Bind(4, static_cast<int64_t>(n)).Bind(5, ChunkDigest(blob)).BindBlob(6, blob).Run();
+    s.Bind(4, static_cast<int64_t>(n)).Bind(5, ChunkDigest(blob)).BindBlob(6, blob);
+    if (record_width) s.Bind(7, static_cast<int64_t>(RecordFields<T>::kCount));
+    s.Run();
     s.Reset();
   }
 }
@@ -211,7 +218,7 @@ void SampleRepository::MergeTracks(const std::string& mission_id,
 
 void SampleRepository::InsertDirt(const std::string& mission_id,
                                   std::span<const maps::DirtObservation> observations) {
-  InsertChunks("dirt_chunks", mission_id, observations);
+  InsertChunks("dirt_chunks", mission_id, observations, /*record_width=*/true);
 }
 
 // Like InsertChunks, with the detector and the record width (schema version 3 stored fewer
@@ -259,8 +266,23 @@ std::vector<maps::Pose> SampleRepository::ReadPoses(const std::string& mission_i
 }
 
 std::vector<maps::DirtObservation> SampleRepository::ReadDirt(const std::string& mission_id) {
-  std::vector<maps::DirtObservation> dirt =
-      ReadChunks<maps::DirtObservation>("dirt_chunks", mission_id);
+  std::vector<maps::DirtObservation> dirt;
+  Statement s = db_.Prepare(
+      "SELECT data, record_fields FROM dirt_chunks WHERE mission_id = ? "
+      "ORDER BY first_t, last_t, count, digest");
+  s.Bind(1, mission_id);
+  while (s.Step()) {
+    const int64_t fields = s.ColumnInt(1);
+    if (fields == static_cast<int64_t>(RecordFields<maps::DirtObservation>::kCount)) {
+      UnpackRecords(s.ColumnBlob(0), &dirt);
+    } else if (fields == static_cast<int64_t>(RecordFields<DirtObservationV6>::kCount)) {
+      std::vector<DirtObservationV6> old;
+      UnpackRecords(s.ColumnBlob(0), &old);
+      for (const auto& o : old) dirt.push_back(o.observation);
+    } else {
+      throw StorageError("dirt chunk with " + std::to_string(fields) + " fields per record");
+    }
+  }
   SortUnique(&dirt, SameDirtKey);
   return dirt;
 }

@@ -60,7 +60,9 @@ class SampleRepository {
 
  private:
   template <typename T>
-  void InsertChunks(const char* table, const std::string& mission_id, std::span<const T> records);
+  // record_width: the table has a record_fields column (its records gained fields over time).
+  void InsertChunks(const char* table, const std::string& mission_id, std::span<const T> records,
+                    bool record_width = false);
   template <typename T>
   std::vector<T> ReadChunks(const char* table, const std::string& mission_id);
 

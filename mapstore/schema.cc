@@ -144,6 +144,11 @@ CREATE TABLE static_maps(
   updated_at REAL NOT NULL
 ) WITHOUT ROWID;
 )sql",
+    // 6 -> 7: dirt observations carry how many pixels the frame judged (6 fields per record; rows
+    // written before keep their 5, one vote each in the dirt filter).
+    R"sql(
+ALTER TABLE dirt_chunks ADD COLUMN record_fields INTEGER NOT NULL DEFAULT 5;
+)sql",
 };
 
 }  // namespace

@@ -124,6 +124,16 @@ double CsvTable::Instant(size_t row, size_t column) const {
   return *t;
 }
 
+int CsvTable::Count(size_t row, size_t column) const {
+  const std::string& text = Field(row, column);
+  int value = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || ec != std::errc() || ptr != text.data() + text.size() || value < 0) {
+    Fail(row, column, "'" + text + "' is not a whole number");
+  }
+  return value;
+}
+
 bool CsvTable::Flag(size_t row, size_t column) const {
   const std::string& text = Field(row, column);
   if (text == "1" || text == "true" || text == "yes") return true;

@@ -30,6 +30,7 @@ class CsvTable {
   double Number(size_t row, size_t column) const;
   double Instant(size_t row, size_t column) const;  // RFC 3339 or Unix seconds
   bool Flag(size_t row, size_t column) const;       // 0/1/true/false/yes/no
+  int Count(size_t row, size_t column) const;       // a whole number, 0..2^31-1
   [[noreturn]] void Fail(size_t row, size_t column, const std::string& what) const;
 
  private:

@@ -42,11 +42,13 @@ std::vector<maps::DirtObservation> ReadDirtCsv(const std::string& path) {
   const CsvTable csv = CsvTable::ReadFile(path);
   const size_t t = csv.Column("t"), x = csv.Column("x"), y = csv.Column("y"),
                score = csv.Column("score"), dirty = csv.Column("dirty");
+  const std::optional<size_t> samples = csv.FindColumn("samples");  // 1 vote each without it
   std::vector<maps::DirtObservation> observations;
   observations.reserve(csv.row_count());
   for (size_t r = 0; r < csv.row_count(); ++r) {
     observations.push_back({csv.Instant(r, t), csv.Number(r, x), csv.Number(r, y),
-                            csv.Number(r, score), csv.Flag(r, dirty)});
+                            csv.Number(r, score), csv.Flag(r, dirty),
+                            samples ? csv.Count(r, *samples) : 1});
   }
   return observations;
 }

@@ -35,6 +35,14 @@ TEST_F(MissionFilesTest, ReadsTheThreeImportFormats) {
   EXPECT_TRUE(dirt[0].dirty);
   EXPECT_FALSE(dirt[1].dirty);
   EXPECT_THROW(ReadDirtCsv(Write("bad.csv", "t,x,y,score,dirty\n1,0,0,3.5,maybe\n")), InvalidInput);
+  // An optional samples column weighs each observation; without it each counts once.
+  EXPECT_EQ(dirt[0].samples, 1);
+  const auto weighed =
+      ReadDirtCsv(Write("w.csv", "t,x,y,score,dirty,samples\n1,0,0,3.5,true,640\n"));
+  ASSERT_EQ(weighed.size(), 1u);
+  EXPECT_EQ(weighed[0].samples, 640);
+  EXPECT_THROW(ReadDirtCsv(Write("w2.csv", "t,x,y,score,dirty,samples\n1,0,0,3.5,true,-2\n")),
+               InvalidInput);
   EXPECT_THROW(ReadTracksCsv(dir_.File("missing.csv")), InvalidInput);
 }
 

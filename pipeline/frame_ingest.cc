@@ -188,7 +188,9 @@ void FrameIngest::ApplyFloor(const std::string& mission, PerceivedFloorFrame& fr
   }
   std::vector<maps::DirtObservation> cells;
   cells.reserve(frame.result.cells.size());
-  for (const auto& c : frame.result.cells) cells.push_back({frame.t, c.x, c.y, c.score, c.dirty});
+  for (const auto& c : frame.result.cells) {
+    cells.push_back({frame.t, c.x, c.y, c.score, c.dirty, c.pixels});
+  }
   std::vector<maps::FloorObjectSighting> objects;
   for (const auto& o : frame.result.objects) {
     objects.push_back({frame.t, o.x, o.y, o.width_m, o.length_m, o.height_m});
