@@ -20,6 +20,12 @@ double Median(std::vector<double>& values) {
 
 namespace {
 
+// A frame that judged this many of a cell's pixels saw it well (a 0.2 m cell within about 1.5 m
+// of the floor camera, at the projection's stride of 4): its vote counts in full. A glimpse
+// counts in proportion; a nearer view does not count more, or its own mistakes (a grout joint
+// at the image's edge) would outvote the frames that saw the cell well.
+constexpr int kWellSeenSamples = 400;
+
 struct Keyed {
   geometry::CellIndex cell;
   const DirtObservation* obs;
@@ -42,8 +48,9 @@ CellDirtState FilterCell(const std::vector<Keyed>& keyed, size_t begin, size_t e
     for (size_t k = first; k < last; ++k) {
       scores.push_back(keyed[k].obs->score);
       dirty += keyed[k].obs->dirty;
-      votes += keyed[k].obs->samples;
-      dirty_votes += keyed[k].obs->dirty ? keyed[k].obs->samples : 0;
+      const int vote = std::min(keyed[k].obs->samples, kWellSeenSamples);
+      votes += vote;
+      dirty_votes += keyed[k].obs->dirty ? vote : 0;
     }
     s.dirty_observations += dirty;
     const bool pass_dirty = 2 * dirty_votes > votes;

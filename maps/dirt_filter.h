@@ -3,8 +3,9 @@
 // A floor camera sees each map cell in several frames as the robot passes. Specular highlights and
 // moving shadows make single frames look dirty; real dirt stays. So a cell's state for one pass is
 // the median of that pass's observations: dirty only if strictly more than half of them were
-// dirty, each weighed by the pixels it judged (`samples`: the near view of a spill outweighs a far
-// glimpse of the cell's edge; a tie is clean: a 1-of-2 sighting of equal weight is not yet
+// dirty, each weighed by the pixels it judged up to those of a cell seen well (`samples`, at most
+// 400: a good view of a spill outweighs a far glimpse of the cell's edge, and a nearer view counts
+// no more than a good one; a tie is clean: a 1-of-2 sighting of equal weight is not yet
 // evidence). A mission may pass a cell more than
 // once (passes: observations no more than `pass_gap_s` apart), and the floor changes in between:
 // a spill the robot scrubbed is clean on its way back, a spill made after its first pass was not

@@ -78,14 +78,14 @@ TEST(DirtFilterTest, EachPassIsJudgedOnItsOwn) {
   EXPECT_FALSE(MedianFilterDirt(g, obs, 1e9)[0].dirty);
 }
 
-// Votes weigh by the pixels each frame judged: the robot's near view of a spill (1,000 pixels)
-// outweighs a far glimpse of the cell's edge (240) and the view after its scrubber passed it
-// (400), where one vote each would be a tie; equal weights keep the tie clean.
-TEST(DirtFilterTest, AVoteWeighsThePixelsItJudged) {
+// Votes weigh by the pixels each frame judged, up to a cell seen well (400): the robot's near
+// view of a spill outweighs a far glimpse of the cell's edge (240 pixels), where one vote each
+// would be a tie; a nearer view does not outweigh one that saw the cell well, and equal weights
+// keep the tie clean.
+TEST(DirtFilterTest, AGlimpseWeighsLessThanAGoodView) {
   const geometry::GridGeometry g(0.2);
   const std::vector<DirtObservation> spill = {{100, 0.05, 0.05, 3.0, false, 240},
-                                              {101, 0.05, 0.05, 28.0, true, 1000},
-                                              {102, 0.05, 0.05, 3.0, false, 400}};
+                                              {101, 0.05, 0.05, 28.0, true, 1000}};
   const auto states = MedianFilterDirt(g, spill);
   ASSERT_EQ(states.size(), 1u);
   EXPECT_TRUE(states[0].dirty);
@@ -93,6 +93,10 @@ TEST(DirtFilterTest, AVoteWeighsThePixelsItJudged) {
   std::vector<DirtObservation> unweighted = spill;
   for (auto& o : unweighted) o.samples = 1;
   EXPECT_FALSE(MedianFilterDirt(g, unweighted)[0].dirty);
+  // A joint at the image's near edge (900 pixels) against a good view of the cell (500): a tie.
+  const std::vector<DirtObservation> joint = {{100, 0.05, 0.05, 4.0, true, 900},
+                                              {101, 0.05, 0.05, 3.0, false, 500}};
+  EXPECT_FALSE(MedianFilterDirt(g, joint)[0].dirty);
   // A near highlight (one frame) against two views as near: clean.
   const std::vector<DirtObservation> glare = {{100, 0.05, 0.05, 40.0, true, 900},
                                               {101, 0.05, 0.05, 1.0, false, 800},
