@@ -434,6 +434,25 @@ TEST_F(MapStoreTest, DirtVotesKeepTheirWeightAndSchema6ChunksStillRead) {
   EXPECT_EQ(dirt.Get({6, 5}), 1.0f);
 }
 
+// A damaged chunk's sample count is any double: outside 1..2^24 (or NaN) it is a StorageError,
+// never a conversion out of int's range (found by fuzz_stored_blobs).
+TEST(RecordBlobTest, ADirtSampleCountOutOfRangeIsAStorageError) {
+  for (const double samples : {1e300, -5.0, 0.0, std::nan("")}) {
+    const double record[6] = {1e9, 1, 2, 3, 1, samples};
+    std::string blob(sizeof(record), '\0');
+    std::memcpy(blob.data(), record, sizeof(record));
+    std::vector<maps::DirtObservation> out;
+    EXPECT_THROW(UnpackRecords(blob, &out), StorageError) << samples;
+  }
+  const double good[6] = {1e9, 1, 2, 3, 1, 640};
+  std::string blob(sizeof(good), '\0');
+  std::memcpy(blob.data(), good, sizeof(good));
+  std::vector<maps::DirtObservation> out;
+  UnpackRecords(blob, &out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].samples, 640);
+}
+
 TEST_F(MapStoreTest, ModelsAreVersionedWithOneActive) {
   auto store = Open();
   EXPECT_FALSE(store->ActiveModel("lidar-person"));

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/errors.h"
+#include "mapstore/limits.h"
 #include "mapstore/types.h"
 
 namespace cleanmap::mapstore {
@@ -40,6 +41,11 @@ struct RecordFields<maps::DirtObservation> {
     return {o.t, o.x, o.y, o.score, o.dirty ? 1.0 : 0.0, static_cast<double>(o.samples)};
   }
   static maps::DirtObservation From(const std::array<double, kCount>& v) {
+    // A damaged file could hold any double here: converting one out of int's range is undefined.
+    if (!(v[5] >= 1.0 && v[5] <= kMaxDirtSamples)) {
+      throw StorageError("stored dirt observation with a sample count outside 1.." +
+                         std::to_string(kMaxDirtSamples));
+    }
     return {v[0], v[1], v[2], v[3], v[4] != 0.0, static_cast<int>(v[5])};
   }
 };
