@@ -52,7 +52,7 @@ struct RecordFields<maps::DirtObservation> {
 
 // Dirt observations as stored before they carried their sample count (5 fields): one vote each.
 struct DirtObservationV6 {
-  maps::DirtObservation observation;
+  maps::DirtObservation record;
 };
 
 template <>
@@ -86,7 +86,7 @@ struct RecordFields<maps::Detection> {
 
 // Detections as stored before they carried an appearance (8 fields).
 struct DetectionV4 {
-  maps::Detection detection;
+  maps::Detection record;
 };
 
 template <>
@@ -110,7 +110,7 @@ struct RecordFields<maps::FloorObjectSighting> {
 
 // Detections as schema version 3 stored them: without a sensor pose.
 struct DetectionV3 {
-  maps::Detection detection;
+  maps::Detection record;
 };
 
 template <>

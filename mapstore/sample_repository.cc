@@ -265,6 +265,32 @@ std::vector<maps::Pose> SampleRepository::ReadPoses(const std::string& mission_i
   return poses;
 }
 
+namespace {
+
+// One older layout of a chunk `fields` wide, if it is that one: its records, as today's.
+template <typename T, typename Old>
+bool UnpackOlderLayout(std::string_view blob, int64_t fields, std::vector<T>* out) {
+  if (fields != static_cast<int64_t>(RecordFields<Old>::kCount)) return false;
+  std::vector<Old> old;
+  UnpackRecords(blob, &old);
+  for (const Old& o : old) out->push_back(o.record);
+  return true;
+}
+
+// A chunk of a table whose records gained fields over schema versions: today's layout, or one of
+// the `Old` ones its record_fields names; any other width is a damaged file.
+template <typename T, typename... Old>
+void UnpackAnyLayout(std::string_view blob, int64_t fields, const char* what, std::vector<T>* out) {
+  if (fields == static_cast<int64_t>(RecordFields<T>::kCount)) {
+    UnpackRecords(blob, out);
+  } else if (!(UnpackOlderLayout<T, Old>(blob, fields, out) || ...)) {
+    throw StorageError(std::string(what) + " chunk with " + std::to_string(fields) +
+                       " fields per record");
+  }
+}
+
+}  // namespace
+
 std::vector<maps::DirtObservation> SampleRepository::ReadDirt(const std::string& mission_id) {
   std::vector<maps::DirtObservation> dirt;
   Statement s = db_.Prepare(
@@ -272,16 +298,8 @@ std::vector<maps::DirtObservation> SampleRepository::ReadDirt(const std::string&
       "ORDER BY first_t, last_t, count, digest");
   s.Bind(1, mission_id);
   while (s.Step()) {
-    const int64_t fields = s.ColumnInt(1);
-    if (fields == static_cast<int64_t>(RecordFields<maps::DirtObservation>::kCount)) {
-      UnpackRecords(s.ColumnBlob(0), &dirt);
-    } else if (fields == static_cast<int64_t>(RecordFields<DirtObservationV6>::kCount)) {
-      std::vector<DirtObservationV6> old;
-      UnpackRecords(s.ColumnBlob(0), &old);
-      for (const auto& o : old) dirt.push_back(o.observation);
-    } else {
-      throw StorageError("dirt chunk with " + std::to_string(fields) + " fields per record");
-    }
+    UnpackAnyLayout<maps::DirtObservation, DirtObservationV6>(s.ColumnBlob(0), s.ColumnInt(1),
+                                                              "dirt", &dirt);
   }
   SortUnique(&dirt, SameDirtKey);
   return dirt;
@@ -295,20 +313,8 @@ std::vector<maps::Detection> SampleRepository::ReadDetections(const std::string&
       "ORDER BY first_t, last_t, count, digest");
   s.Bind(1, mission_id).Bind(2, detector);
   while (s.Step()) {
-    const int64_t fields = s.ColumnInt(1);
-    if (fields == static_cast<int64_t>(RecordFields<maps::Detection>::kCount)) {
-      UnpackRecords(s.ColumnBlob(0), &detections);
-    } else if (fields == static_cast<int64_t>(RecordFields<DetectionV4>::kCount)) {
-      std::vector<DetectionV4> old;
-      UnpackRecords(s.ColumnBlob(0), &old);
-      for (const auto& d : old) detections.push_back(d.detection);
-    } else if (fields == static_cast<int64_t>(RecordFields<DetectionV3>::kCount)) {
-      std::vector<DetectionV3> old;
-      UnpackRecords(s.ColumnBlob(0), &old);
-      for (const auto& d : old) detections.push_back(d.detection);
-    } else {
-      throw StorageError("detection chunk with " + std::to_string(fields) + " fields per record");
-    }
+    UnpackAnyLayout<maps::Detection, DetectionV4, DetectionV3>(s.ColumnBlob(0), s.ColumnInt(1),
+                                                               "detection", &detections);
   }
   SortUnique(&detections, [](const maps::Detection& a, const maps::Detection& b) {
     return a.x == b.x && a.y == b.y;
