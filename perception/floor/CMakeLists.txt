@@ -14,9 +14,10 @@ target_include_directories(cleanmap_perception_floor SYSTEM PRIVATE ${OpenCV_INC
 target_link_libraries(cleanmap_perception_floor
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json cleanmap_geometry
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs cleanmap_warnings)
-# -O2's cost model vectorises only loops whose trip count it knows; the per-pixel loops over whole
-# images (mixture scoring, heights, box sums) need the usual one to use SIMD.
-target_compile_options(cleanmap_perception_floor PRIVATE -fvect-cost-model=dynamic)
+# The per-pixel loops over whole images (mixture scoring, heights, features, box sums) are
+# written to run in SIMD: -O3 vectorises them (-O2 only loops whose trip count it knows), and
+# without errno a square root needs no branch. Neither changes a result: no -ffast-math.
+target_compile_options(cleanmap_perception_floor PRIVATE -O3 -fno-math-errno)
 
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(perception_floor_test

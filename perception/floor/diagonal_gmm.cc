@@ -53,6 +53,22 @@ GmmStatistics QuantileStart(const std::vector<double>& samples, int dims, int co
   return s;
 }
 
+// best[i] = min(best[i], sum_d (x_d[i] - m_d)^2 iv_d / 2 - lw) over four planes `stride` apart.
+void BestOfFour(const float* planes, size_t stride, const double* mean, const double* inv_var,
+                float lw, size_t n, float* __restrict best) {
+  const float* __restrict x0 = planes, * __restrict x1 = planes + stride, * __restrict x2 = planes + 2 * stride, * __restrict x3 = planes + 3 * stride;
+  float m[4], h[4];
+  for (int d = 0; d < 4; ++d) {
+    m[d] = static_cast<float>(mean[d]);
+    h[d] = static_cast<float>(0.5 * inv_var[d]);
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const float d0 = x0[i] - m[0], d1 = x1[i] - m[1], d2 = x2[i] - m[2], d3 = x3[i] - m[3];
+    const float q = d0 * d0 * h[0] + d1 * d1 * h[1] + d2 * d2 * h[2] + d3 * d3 * h[3];
+    best[i] = std::min(best[i], q - lw);
+  }
+}
+
 }  // namespace
 
 DiagonalGmm DiagonalGmm::Fit(const std::vector<double>& samples, int dims,
@@ -154,6 +170,12 @@ void DiagonalGmm::SurpriseOfPlanes(const float* planes, size_t count, float* out
     float* best = out + start;
     std::fill(best, best + n, 3.0e38f);
     for (int k = 0; k < components(); ++k) {
+      const auto lw = static_cast<float>(log_weight_[static_cast<size_t>(k)]);
+      if (dims_ == 4) {  // the floor's features: one pass, the same sums in the same order
+        BestOfFour(planes + start, count, &mean_[static_cast<size_t>(k * 4)],
+                   &inv_var_[static_cast<size_t>(k * 4)], lw, n, best);
+        continue;
+      }
       std::fill(q, q + n, 0.0f);
       for (int d = 0; d < dims_; ++d) {
         const float* x = planes + static_cast<size_t>(d) * count + start;
@@ -161,7 +183,6 @@ void DiagonalGmm::SurpriseOfPlanes(const float* planes, size_t count, float* out
         const auto half_iv = static_cast<float>(0.5 * inv_var_[static_cast<size_t>(k * dims_ + d)]);
         for (size_t i = 0; i < n; ++i) q[i] += (x[i] - m) * (x[i] - m) * half_iv;
       }
-      const auto lw = static_cast<float>(log_weight_[static_cast<size_t>(k)]);
       for (size_t i = 0; i < n; ++i) best[i] = std::min(best[i], q[i] - lw);
     }
   }

@@ -120,24 +120,34 @@ void Paint(const AppearanceFeatures& f, const std::vector<float>& score,
   const int cells_x = f.width / kCellHalfPx, cells_y = f.height / kCellHalfPx;
   std::vector<float> cell_score(static_cast<size_t>(cells_x) * cells_y, DirtResult::kNoScore);
   std::vector<uint8_t> cell_dirty(cell_score.size(), 0);
+  // Locals: a byte store may alias anything, and would make every iteration reload these.
+  const uint8_t *glare = f.glare.data(), *usable = f.usable.data(), *dirty_at = dirty.data();
+  const float* score_at = score.data();
+  float* cell_scores = cell_score.data();
+  uint8_t* cell_dirties = cell_dirty.data();
+  int glare_pixels = 0;
   for (int y = 0; y < f.height; ++y) {
     float* score0 = out->pixel_score.Row(2 * y);
     float* score1 = out->pixel_score.Row(2 * y + 1);
     uint8_t* mask0 = out->mask.Row(2 * y);
     uint8_t* mask1 = out->mask.Row(2 * y + 1);
+    const bool in_cells = y / kCellHalfPx < cells_y;
     for (int x = 0; x < f.width; ++x) {
       const size_t i = static_cast<size_t>(y) * f.width + x;
-      if (f.glare[i]) out->glare_pixels += 4;
-      if (!f.usable[i]) continue;
-      score0[2 * x] = score0[2 * x + 1] = score1[2 * x] = score1[2 * x + 1] = score[i];
-      mask0[2 * x] = mask0[2 * x + 1] = mask1[2 * x] = mask1[2 * x + 1] = dirty[i] ? 255 : 0;
-      if (x / kCellHalfPx < cells_x && y / kCellHalfPx < cells_y) {
+      glare_pixels += 4 * glare[i];
+      if (!usable[i]) continue;
+      const float s = score_at[i];
+      const uint8_t m = dirty_at[i] ? 255 : 0;
+      score0[2 * x] = score0[2 * x + 1] = score1[2 * x] = score1[2 * x + 1] = s;
+      mask0[2 * x] = mask0[2 * x + 1] = mask1[2 * x] = mask1[2 * x + 1] = m;
+      if (in_cells && x / kCellHalfPx < cells_x) {
         const size_t cell = static_cast<size_t>(y / kCellHalfPx) * cells_x + x / kCellHalfPx;
-        cell_score[cell] = std::max(cell_score[cell], score[i]);
-        cell_dirty[cell] |= dirty[i];
+        cell_scores[cell] = std::max(cell_scores[cell], s);
+        cell_dirties[cell] |= dirty_at[i];
       }
     }
   }
+  out->glare_pixels += glare_pixels;
   for (int cy = 0; cy < cells_y; ++cy) {
     for (int cx = 0; cx < cells_x; ++cx) {
       const size_t cell = static_cast<size_t>(cy) * cells_x + cx;

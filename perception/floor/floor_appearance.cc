@@ -48,6 +48,11 @@ void HalveIntoFeatures(const ColorImage& color, const MaskImage& floor,
     return table;
   }();
   const auto chroma = static_cast<float>(c.chroma_scale);
+  // Locals: a byte store may alias anything, and would make every iteration reload these.
+  const int glare_level = c.glare_level;
+  uint8_t *glare = f->glare.data(), *whole_block = on_floor->data();
+  float* values = f->values.data();
+  const float *log_table = log_of.data(), *inverse_table = inverse_of.data();
   for (int y = 0; y < f->height; ++y) {
     const uint8_t* c0 = color.Row(2 * y);
     const uint8_t* c1 = color.Row(2 * y + 1);
@@ -62,12 +67,14 @@ void HalveIntoFeatures(const ColorImage& color, const MaskImage& floor,
         sum[ch] = p0 + p1 + p2 + p3;
         top = std::max(top, std::max(std::max(p0, p1), std::max(p2, p3)));
       }
-      (*on_floor)[i] = f0[2 * x] && f0[2 * x + 1] && f1[2 * x] && f1[2 * x + 1];
-      f->glare[i] = (*on_floor)[i] && top >= c.glare_level;
+      const int whole = (f0[2 * x] != 0) & (f0[2 * x + 1] != 0) & (f1[2 * x] != 0) &
+                        (f1[2 * x + 1] != 0);  // no branches: floor edges are everywhere
+      whole_block[i] = static_cast<uint8_t>(whole);
+      glare[i] = static_cast<uint8_t>(whole & (top >= glare_level));
       const int total = sum[0] + sum[1] + sum[2];
-      const float inverse = inverse_of[static_cast<size_t>(total)];
-      float* v = &f->values[i * kAppearanceDims];
-      v[0] = log_of[static_cast<size_t>(total)];
+      const float inverse = inverse_table[total];
+      float* v = &values[i * kAppearanceDims];
+      v[0] = log_table[total];
       v[1] = chroma * (static_cast<float>(sum[0]) + 8.0f) * inverse;
       v[2] = chroma * (static_cast<float>(sum[1]) + 8.0f) * inverse;
     }
@@ -100,14 +107,41 @@ void GrowGlare(int w, int h, int margin, std::vector<uint8_t>& glare) {
 // Texture into dimension 3: the square root of the log-intensity gradient (central
 // differences), so grain and speckle are the floor's and a liquid's smooth film is not.
 void AddTexture(const FloorAppearanceConfig& c, AppearanceFeatures* f) {
-  const size_t w = static_cast<size_t>(f->width), d = kAppearanceDims;
+  const size_t w = static_cast<size_t>(f->width), h = static_cast<size_t>(f->height);
+  const size_t d = kAppearanceDims;
   const auto scale = static_cast<float>(c.texture_scale);
-  for (size_t y = 1; y + 1 < static_cast<size_t>(f->height); ++y) {
+  // Dimension 0 gathered into a plane first, so that the gradients and roots run in SIMD.
+  std::vector<float> plane(w * h), texture(w);
+  for (size_t i = 0; i < w * h; ++i) plane[i] = f->values[i * d];
+  for (size_t y = 1; y + 1 < h; ++y) {
+    const float *above = &plane[(y - 1) * w], *row = &plane[y * w], *below = &plane[(y + 1) * w];
     for (size_t x = 1; x + 1 < w; ++x) {
-      const size_t i = y * w + x;
-      const float gx = f->values[(i + 1) * d] - f->values[(i - 1) * d];
-      const float gy = f->values[(i + w) * d] - f->values[(i - w) * d];
-      f->values[i * d + 3] = scale * std::sqrt(std::sqrt(gx * gx + gy * gy));
+      const float gx = row[x + 1] - row[x - 1], gy = below[x] - above[x];
+      texture[x] = scale * std::sqrt(std::sqrt(gx * gx + gy * gy));
+    }
+    for (size_t x = 1; x + 1 < w; ++x) f->values[(y * w + x) * d + 3] = texture[x];
+  }
+}
+
+// The sums of `value` and `weight` over a window of 2 r + 1 pixels along each of the rows y ..
+// y + kRows - 1. Each row's running sum is a chain of dependent additions; interleaving rows
+// lets the chains overlap, and each row's order of additions stays as it was.
+template <int kRows>
+void RowWindowSums(const std::vector<float>& value, const std::vector<float>& weight, int w, int y,
+                   int r, std::vector<float>& row_sum, std::vector<float>& row_count) {
+  double sum[kRows] = {}, count[kRows] = {};
+  const size_t base = static_cast<size_t>(y) * w;
+  auto at = [&](int k, int x) { return base + static_cast<size_t>(k) * w + x; };
+  for (int x = 0; x < std::min(r, w); ++x) {
+    for (int k = 0; k < kRows; ++k) sum[k] += value[at(k, x)], count[k] += weight[at(k, x)];
+  }
+  for (int x = 0; x < w; ++x) {
+    const bool enters = x + r < w, leaves = x - r - 1 >= 0;
+    for (int k = 0; k < kRows; ++k) {
+      if (enters) sum[k] += value[at(k, x + r)], count[k] += weight[at(k, x + r)];
+      if (leaves) sum[k] -= value[at(k, x - r - 1)], count[k] -= weight[at(k, x - r - 1)];
+      row_sum[at(k, x)] = static_cast<float>(sum[k]);
+      row_count[at(k, x)] = static_cast<float>(count[k]);
     }
   }
 }
@@ -124,16 +158,9 @@ void SubtractLocalMean(int window, AppearanceFeatures* f) {
     value[i] = f->usable[i] ? f->values[i * d] : 0.0f;
   }
   std::vector<float> row_sum(n), row_count(n);
-  for (int y = 0; y < h; ++y) {
-    double sum = 0, count = 0;
-    const size_t base = static_cast<size_t>(y) * w;
-    for (int x = 0; x < std::min(r, w); ++x) sum += value[base + x], count += weight[base + x];
-    for (int x = 0; x < w; ++x) {
-      if (x + r < w) sum += value[base + x + r], count += weight[base + x + r];
-      if (x - r - 1 >= 0) sum -= value[base + x - r - 1], count -= weight[base + x - r - 1];
-      row_sum[base + x] = static_cast<float>(sum), row_count[base + x] = static_cast<float>(count);
-    }
-  }
+  int y0 = 0;
+  for (; y0 + 4 <= h; y0 += 4) RowWindowSums<4>(value, weight, w, y0, r, row_sum, row_count);
+  for (; y0 < h; ++y0) RowWindowSums<1>(value, weight, w, y0, r, row_sum, row_count);
   std::vector<double> sum(static_cast<size_t>(w), 0.0), count(sum.size(), 0.0);
   auto add_row = [&](int y, double sign) {
     if (y < 0 || y >= h) return;
@@ -142,12 +169,15 @@ void SubtractLocalMean(int window, AppearanceFeatures* f) {
     for (int x = 0; x < w; ++x) sum[x] += sign * rs[x], count[x] += sign * rc[x];
   };
   for (int y = 0; y < r; ++y) add_row(y, 1);
+  std::vector<float> mean(static_cast<size_t>(w));
   for (int y = 0; y < h; ++y) {
     add_row(y + r, 1), add_row(y - r - 1, -1);
-    for (int x = 0; x < w; ++x) {
-      const size_t i = static_cast<size_t>(y) * w + x;
-      if (count[x] > 0.5) f->values[i * d] -= static_cast<float>(sum[x] / count[x]);
+    for (int x = 0; x < w; ++x) {  // in SIMD; a window without usable pixels subtracts nothing
+      const auto m = static_cast<float>(sum[x] / std::max(count[x], 1.0));
+      mean[x] = count[x] > 0.5 ? m : 0.0f;
     }
+    float* row = &f->values[static_cast<size_t>(y) * w * d];
+    for (int x = 0; x < w; ++x) row[static_cast<size_t>(x) * d] -= mean[x];
   }
 }
 

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
+#include <utility>
 
 namespace cleanmap::perception {
 
@@ -69,6 +71,64 @@ void ExactHeight(int u, int v, uint16_t mm, const CameraIntrinsics& k, const Flo
   *band = min_sigmas * noise.Sigma(z);
 }
 
+// One row's classes from the single-precision heights, in a loop without branches that the
+// compiler vectorises; `near` marks the pixels close enough to a threshold to be checked again.
+void ClassifyRow(const uint16_t* __restrict d, const uint8_t* __restrict ignored,
+                 const float* __restrict heights, const float* __restrict bands,
+                 const FloorObjectConfig& c, int w, uint8_t* __restrict excluded,
+                 uint8_t* __restrict on_floor, uint8_t* __restrict up, float* __restrict hp,
+                 uint8_t* __restrict near) {
+  const auto min_height = static_cast<float>(c.min_height_m);
+  // A little wider than kRecheckM, so that every pixel the double-precision test picks is here.
+  constexpr auto kNear = static_cast<float>(2 * kRecheckM);
+  for (int u = 0; u < w; ++u) {
+    const float height = heights[u], band = bands[u], magnitude = std::abs(height);
+    const int valid = (d[u] != 0) & (ignored[u] == 0);
+    const int flat = magnitude <= band;
+    const int high = (1 - flat) & (height > band) & (height > min_height);
+    excluded[u] = static_cast<uint8_t>(255 * (1 - valid));
+    on_floor[u] = static_cast<uint8_t>(255 * (valid & flat));
+    up[u] = static_cast<uint8_t>(255 * (valid & high));
+    hp[u] = height * static_cast<float>(valid);
+    near[u] = static_cast<uint8_t>(
+        valid & ((std::abs(magnitude - band) < kNear) | (std::abs(height - min_height) < kNear)));
+  }
+}
+
+// The pixels of a row that `near` marks, classified again where the double-precision test asks
+// for it; returns the change in the row's floor and protruding counts. Most 8-pixel words of
+// `near` are zero and skipped whole.
+std::pair<int, int> RecheckNearThresholds(const uint8_t* near, const uint16_t* d, int v,
+                                          const HeightRows& rows, const CameraIntrinsics& k,
+                                          const FloorModel& floor, const DepthNoiseModel& noise,
+                                          const FloorObjectConfig& c, uint8_t* on_floor,
+                                          uint8_t* up, float* hp) {
+  const int w = static_cast<int>(rows.height.size());
+  int floor_change = 0, protruding_change = 0;
+  for (int u0 = 0; u0 < w; u0 += 8) {
+    uint64_t word = 0;
+    std::memcpy(&word, near + u0, static_cast<size_t>(std::min(8, w - u0)));
+    if (word == 0) continue;
+    for (int u = u0; u < std::min(u0 + 8, w); ++u) {
+      if (near[u] == 0) continue;
+      double height = rows.height[u], band = rows.band[u];
+      // The row pass's test in double precision: only these pixels can change class.
+      if (std::abs(std::abs(height) - band) >= kRecheckM &&
+          std::abs(height - c.min_height_m) >= kRecheckM) {
+        continue;
+      }
+      ExactHeight(u, v, d[u], k, floor, noise, c.min_sigmas, &height, &band);
+      hp[u] = static_cast<float>(height);
+      const bool flat = std::abs(height) <= band;
+      const bool high = !flat && height > std::max(band, c.min_height_m);
+      floor_change += flat - (on_floor[u] != 0), protruding_change += high - (up[u] != 0);
+      on_floor[u] = flat ? 255 : 0;
+      up[u] = high ? 255 : 0;
+    }
+  }
+  return {floor_change, protruding_change};
+}
+
 HeightClasses ClassifyHeights(const DepthImage& depth, const CameraIntrinsics& k,
                               const FloorModel& floor, const MaskImage& ignore,
                               const DepthNoiseModel& noise, const FloorObjectConfig& c,
@@ -81,6 +141,7 @@ HeightClasses ClassifyHeights(const DepthImage& depth, const CameraIntrinsics& k
   hc.v_min = h;
   HeightRows rows(w, k, floor);
   const std::vector<uint8_t> no_ignore(static_cast<size_t>(w), 0);
+  std::vector<uint8_t> near(static_cast<size_t>(w));
   for (int v = 0; v < h; ++v) {
     const uint16_t* d = depth.Row(v);
     uint8_t* up = hc.protruding.ptr<uint8_t>(v);
@@ -89,28 +150,13 @@ HeightClasses ClassifyHeights(const DepthImage& depth, const CameraIntrinsics& k
     const uint8_t* ignored = ignore.empty() ? no_ignore.data() : ignore.Row(v);
     uint8_t* excluded = out->excluded.Row(v);
     uint8_t* on_floor = out->floor.Row(v);
-    // Locals: byte stores could alias the vectors' own pointers.
     const float *heights = rows.height.data(), *bands = rows.band.data();
+    ClassifyRow(d, ignored, heights, bands, c, w, excluded, on_floor, up, hp, near.data());
     int row_floor = 0, row_protruding = 0;
-    // Where the protruding pixels are comes after the row.
-    for (int u = 0; u < w; ++u) {
-      if (d[u] == 0 || ignored[u] != 0) {
-        excluded[u] = 255, on_floor[u] = 0, up[u] = 0, hp[u] = 0;
-        continue;
-      }
-      double height = heights[u], band = bands[u];
-      if (std::abs(std::abs(height) - band) < kRecheckM ||
-          std::abs(height - c.min_height_m) < kRecheckM) {
-        ExactHeight(u, v, d[u], k, floor, noise, c.min_sigmas, &height, &band);
-      }
-      hp[u] = static_cast<float>(height);
-      excluded[u] = 0;
-      const bool flat = std::abs(height) <= band;
-      const bool high = !flat && height > std::max(band, c.min_height_m);
-      on_floor[u] = flat ? 255 : 0;
-      up[u] = high ? 255 : 0;
-      row_floor += flat, row_protruding += high;
-    }
+    for (int u = 0; u < w; ++u) row_floor += on_floor[u] != 0, row_protruding += up[u] != 0;
+    const auto [floor_change, protruding_change] =
+        RecheckNearThresholds(near.data(), d, v, rows, k, floor, noise, c, on_floor, up, hp);
+    row_floor += floor_change, row_protruding += protruding_change;
     hc.floor_pixels += row_floor;
     if (row_protruding == 0) continue;
     int first = 0, last = w - 1;
