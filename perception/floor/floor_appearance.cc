@@ -83,9 +83,10 @@ void HalveIntoFeatures(const ColorImage& color, const MaskImage& floor,
 
 // Glare grows by `margin` pixels (a square neighbourhood): the soft rim of a reflection is
 // neither the floor's colour nor dirt.
-void GrowGlare(int w, int h, int margin, std::vector<uint8_t>& glare) {
+void GrowGlare(int w, int h, int margin, std::vector<uint8_t>& glare_pixels) {
   if (margin == 0) return;
-  std::vector<uint8_t> rows(glare.size(), 0);
+  std::vector<uint8_t> row_pixels(glare_pixels.size(), 0);
+  uint8_t *glare = glare_pixels.data(), *rows = row_pixels.data();  // byte stores alias vectors
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       if (!glare[static_cast<size_t>(y) * w + x]) continue;
@@ -195,9 +196,10 @@ AppearanceFeatures ComputeAppearanceFeatures(const ColorImage& color, const Mask
   std::vector<uint8_t> on_floor(n);
   HalveIntoFeatures(color, floor, c, &f, &on_floor);
   GrowGlare(f.width, f.height, c.glare_margin_px, f.glare);
+  uint8_t *glare = f.glare.data(), *usable = f.usable.data();  // byte stores alias f's members
   for (size_t i = 0; i < n; ++i) {
-    f.glare[i] = f.glare[i] && on_floor[i];
-    f.usable[i] = on_floor[i] && !f.glare[i];
+    glare[i] = glare[i] & on_floor[i];
+    usable[i] = on_floor[i] & (1 - glare[i]);
   }
   AddTexture(c, &f);
   SubtractLocalMean(c.window_px, &f);
