@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "perception/floor/floor_pipeline.h"
@@ -369,6 +370,34 @@ inline FloorPattern PatternOf(FloorKind kind, std::mt19937& rng) {
       break;
     default:
       break;
+  }
+  return p;
+}
+
+// The site's floor: a supermarket's light tiles with dark grout, an airport's glossy marble, a
+// warehouse's sealed concrete slabs with saw-cut joints. Glossy floors mirror the ceiling lamps.
+inline FloorPattern SiteFloorPattern(const std::string& kind, bool* glossy) {
+  FloorPattern p;
+  *glossy = kind != "warehouse";
+  if (kind == "airport") {
+    p.kind = FloorPatternKind::kMarble;
+    p.base = {214, 212, 206};
+    p.grout = {190, 188, 182};
+    p.tile_m = 0.6;
+    p.grout_m = 0.004;
+    p.vein_depth = 45;
+  } else if (kind == "warehouse") {
+    p.base = {150, 150, 146};
+    p.grout = {95, 95, 92};
+    p.tile_m = 3.0;
+    p.grout_m = 0.005;
+    p.tile_shade = 5;
+    p.mottle = 14;
+  } else {
+    p.base = {208, 200, 184};
+    p.grout = {140, 134, 124};
+    p.tile_m = 0.3;
+    p.grout_m = 0.006;
   }
   return p;
 }

@@ -75,34 +75,6 @@ struct Rig {
   bool glossy_floor = true;
 };
 
-// The site's floor: a supermarket's light tiles with dark grout, an airport's glossy marble, a
-// warehouse's sealed concrete slabs with saw-cut joints. Glossy floors mirror the ceiling lamps.
-FloorPattern SiteFloorPattern(const std::string& kind, bool* glossy) {
-  FloorPattern p;
-  *glossy = kind != "warehouse";
-  if (kind == "airport") {
-    p.kind = FloorPatternKind::kMarble;
-    p.base = {214, 212, 206};
-    p.grout = {190, 188, 182};
-    p.tile_m = 0.6;
-    p.grout_m = 0.004;
-    p.vein_depth = 45;
-  } else if (kind == "warehouse") {
-    p.base = {150, 150, 146};
-    p.grout = {95, 95, 92};
-    p.tile_m = 3.0;
-    p.grout_m = 0.005;
-    p.tile_shade = 5;
-    p.mottle = 14;
-  } else {
-    p.base = {208, 200, 184};
-    p.grout = {140, 134, 124};
-    p.tile_m = 0.3;
-    p.grout_m = 0.006;
-  }
-  return p;
-}
-
 Rig MakeRig(const SimulationConfig& c) {
   Rig rig;
   rig.lidar_mount.translation = {0.2, 0.0, 0.8};    // the paper's VLP-16 height

@@ -23,8 +23,11 @@ void ValidateDirtDetectorConfig(const DirtDetectorConfig& c) {
     throw InvalidInput("dirt thresholds must be finite");
   }
   if (c.min_floor_pixels < 100) throw InvalidInput("dirt min_floor_pixels must be >= 100");
-  if (c.line_min_length_px < 2 || !(c.line_max_width_px >= 0)) {
-    throw InvalidInput("dirt line_min_length_px must be >= 2 and line_max_width_px >= 0");
+  if (c.line_min_length_px < 2 || !(c.line_max_width_px >= 0) || !(c.dash_max_width_px >= 0) ||
+      !(c.line_support_threshold <= c.novelty_threshold)) {
+    throw InvalidInput(
+        "dirt line_min_length_px must be >= 2, line_max_width_px and dash_max_width_px >= 0, "
+        "line_support_threshold <= novelty_threshold");
   }
   ValidateFloorAppearanceConfig(c.appearance);
 }
@@ -69,47 +72,89 @@ std::vector<float> Smooth(const AppearanceFeatures& f, const std::vector<float>&
   return out;
 }
 
-// Of the pixels over the threshold, those in 8-connected pieces shaped like a line: longer than
-// line_min_length_px (bounding-box diagonal), no wider on average than line_max_width_px (twice
-// the area over the boundary) and filling under a tenth of the square on that diagonal (a disc
-// fills 0.39 of it). Grout and joints the model has not met yet are lines; a
-// spill or a crumb is not. Returns the line pixels; `dirty` keeps the rest.
-std::vector<uint8_t> SplitOffLines(const AppearanceFeatures& f, const DirtDetectorConfig& c,
-                                   std::vector<uint8_t>& dirty) {
-  const int w = f.width, h = f.height;
-  std::vector<uint8_t> lines(dirty.size(), 0);
-  std::vector<int> label(dirty.size(), -1), members;
-  int next = 0;
-  for (size_t start = 0; start < dirty.size(); ++start) {
-    if (!dirty[start] || label[start] >= 0) continue;
-    members = {static_cast<int>(start)};
-    label[start] = next;
-    int boundary = 0, x0 = w, x1 = 0, y0 = h, y1 = 0;
-    for (size_t m = 0; m < members.size(); ++m) {
-      const int i = members[m], x = i % w, y = i / w;
-      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
-      bool edge = false;
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = x + dx, ny = y + dy;
-          const bool inside = nx >= 0 && nx < w && ny >= 0 && ny < h && dirty[ny * w + nx];
-          if (!inside) {
-            edge |= dx == 0 || dy == 0;
-            continue;
-          }
-          if (label[ny * w + nx] < 0) label[ny * w + nx] = next, members.push_back(ny * w + nx);
+// The shape of an 8-connected piece of a mask: its area, the pixels with a 4-neighbour outside
+// it, and its bounding box.
+struct PieceShape {
+  int area = 0, boundary = 0, x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  double Length() const { return std::hypot(x1 - x0 + 1, y1 - y0 + 1); }  // the box's diagonal
+  double Width() const { return 2.0 * area / std::max(1, boundary); }     // mean thickness
+  // Longer than min_length, no wider on average than max_width, and filling under a tenth of the
+  // square on its diagonal (a disc fills 0.39 of it).
+  bool IsLine(const DirtDetectorConfig& c) const {
+    return Length() >= c.line_min_length_px && Width() <= c.line_max_width_px &&
+           area < 0.1 * Length() * Length();
+  }
+  bool IsDash(const DirtDetectorConfig& c) const {
+    const int w = x1 - x0 + 1, h = y1 - y0 + 1;
+    return Width() <= c.dash_max_width_px && std::max(w, h) >= 2 * std::min(w, h);
+  }
+};
+
+// The 8-connected piece of the pixels where in(i) holds that contains `seed` (w x h pixels): its
+// pixel indices into `members`, each marked in `seen`, and its shape.
+template <class Inside>
+PieceShape FloodPiece(int w, int h, int seed, Inside in, std::vector<uint8_t>& seen,
+                      std::vector<int>& members) {
+  members.assign(1, seed);
+  seen[static_cast<size_t>(seed)] = 1;
+  PieceShape shape{0, 0, w, 0, h, 0};
+  for (size_t m = 0; m < members.size(); ++m) {
+    const int i = members[m], x = i % w, y = i / w;
+    shape.x0 = std::min(shape.x0, x), shape.x1 = std::max(shape.x1, x);
+    shape.y0 = std::min(shape.y0, y), shape.y1 = std::max(shape.y1, y);
+    bool edge = false;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = x + dx, ny = y + dy, n = ny * w + nx;
+        if (!(nx >= 0 && nx < w && ny >= 0 && ny < h && in(n))) {
+          edge |= dx == 0 || dy == 0;
+          continue;
         }
+        if (!seen[static_cast<size_t>(n)]) seen[static_cast<size_t>(n)] = 1, members.push_back(n);
       }
-      boundary += edge;
     }
-    ++next;
-    const double length = std::hypot(x1 - x0 + 1, y1 - y0 + 1);
-    const double width = 2.0 * static_cast<double>(members.size()) / std::max(1, boundary);
-    const double fill = static_cast<double>(members.size()) / (length * length);
-    if (length >= c.line_min_length_px && width <= c.line_max_width_px && fill < 0.1) {
-      for (int i : members) lines[static_cast<size_t>(i)] = 1, dirty[static_cast<size_t>(i)] = 0;
+    shape.boundary += edge;
+  }
+  shape.area = static_cast<int>(members.size());
+  return shape;
+}
+
+// Of the pixels over the threshold, those that are the floor's own joints: pieces shaped like a
+// line, and dashes on a line of nearly novel pixels (DirtDetectorConfig). Grout and joints the
+// model has not met yet are lines; a spill or a crumb is not. Returns the line pixels; `dirty`
+// keeps the rest.
+std::vector<uint8_t> SplitOffLines(const AppearanceFeatures& f, const std::vector<float>& score,
+                                   const DirtDetectorConfig& c, std::vector<uint8_t>& dirty) {
+  const int w = f.width, h = f.height;
+  const auto n = static_cast<int>(dirty.size());
+  std::vector<uint8_t> lines(dirty.size(), 0), seen(dirty.size(), 0), support_seen(seen);
+  // Per pixel of a support piece already flooded: 1 the piece is line-shaped, 2 it is not. Only
+  // the pieces holding a dash are flooded: most frames have none.
+  std::vector<uint8_t> support_line(dirty.size(), 0);
+  auto is_dirty = [&](int i) { return dirty[static_cast<size_t>(i)] != 0; };
+  auto supports = [&](int i) {
+    return f.usable[static_cast<size_t>(i)] &&
+           score[static_cast<size_t>(i)] > c.line_support_threshold;
+  };
+  std::vector<int> members, support_members;
+  for (int start = 0; start < n; ++start) {
+    if (!dirty[static_cast<size_t>(start)] || seen[static_cast<size_t>(start)]) continue;
+    const PieceShape shape = FloodPiece(w, h, start, is_dirty, seen, members);
+    bool joint = shape.IsLine(c);
+    if (!joint && shape.IsDash(c)) {
+      uint8_t& verdict = support_line[static_cast<size_t>(start)];
+      if (verdict == 0) {  // a dirty pixel is a support pixel: its piece holds the dash
+        const uint8_t line =
+            FloodPiece(w, h, start, supports, support_seen, support_members).IsLine(c) ? 1 : 2;
+        for (int i : support_members) support_line[static_cast<size_t>(i)] = line;
+      }
+      joint = verdict == 1;
+    }
+    if (joint) {
+      for (int i : members) lines[static_cast<size_t>(i)] = 1;
     }
   }
+  for (size_t i = 0; i < dirty.size(); ++i) dirty[i] = static_cast<uint8_t>(dirty[i] & !lines[i]);
   return lines;
 }
 
@@ -176,7 +221,7 @@ DirtResult DetectDirtByAppearance(const ColorImage& color, const MaskImage& floo
   std::vector<uint8_t> dirty(score.size(), 0);
   for (size_t i = 0; i < score.size(); ++i)
     dirty[i] = f.usable[i] && score[i] > c.novelty_threshold;
-  const std::vector<uint8_t> lines = SplitOffLines(f, c, dirty);
+  const std::vector<uint8_t> lines = SplitOffLines(f, score, c, dirty);
   Paint(f, score, dirty, &out);
   model.Learn(f, novelty, lines);
   return out;

@@ -30,6 +30,12 @@ struct DirtDetectorConfig {
   // learns them.
   int line_min_length_px = 40;
   double line_max_width_px = 6.5;
+  // A joint far away or in a shadow is novel only in dashes, each too short for a line; the
+  // pixels between them are nearly as novel. Pixels over line_support_threshold join the dashes
+  // into the joint: a thin, elongated novel piece (at most dash_max_width_px wide, twice as long
+  // as wide) inside a line-shaped piece of those pixels is the joint too.
+  double line_support_threshold = 6.0;
+  double dash_max_width_px = 3.0;
   // The reference detector:
   int block_px = 16;
   int step_px = 8;                   // block_px must be a multiple of it

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
+#include <random>
 
+#include "perception/floor/dirt_detector.h"
 #include "perception/floor/dirt_eval.h"
 #include "perception/floor/floor_pipeline.h"
 #include "tests/testing/floor_scene.h"
@@ -61,6 +63,65 @@ TEST(FloorAppearanceTest, GroutAndItsCrossingsAreFloor) {
     EXPECT_LT(appearance, 0.01);
     EXPECT_GT(flobot, 2 * appearance);
   }
+}
+
+// A plain floor with sensor noise, for cases drawn by hand.
+ColorImage NoisyFloor(unsigned seed) {
+  ColorImage image(640, 480);
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> noise(-10, 10);  // the tiles' speckle
+  for (size_t p = 0; p < image.data.size() / 3; ++p) {
+    const int n = noise(rng);
+    image.data[3 * p] = static_cast<uint8_t>(200 + n);
+    image.data[3 * p + 1] = static_cast<uint8_t>(192 + n);
+    image.data[3 * p + 2] = static_cast<uint8_t>(178 + n);
+  }
+  return image;
+}
+
+// Pixels u0..u1 x v0..v1 set to the floor's colour less `by` grey levels, without noise (grout is
+// smoother than the tiles' speckle).
+void Paint(ColorImage& image, int u0, int u1, int v0, int v1, int by) {
+  for (int v = v0; v < v1; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      uint8_t* p = &image.Row(v)[3 * u];
+      p[0] = static_cast<uint8_t>(200 - by), p[1] = static_cast<uint8_t>(192 - by);
+      p[2] = static_cast<uint8_t>(178 - by);
+    }
+  }
+}
+
+// A joint the model has not met, faint (14 grey levels darker: nearly novel, under the threshold)
+// with darker dashes (24 levels: over it), as a far joint in a shadow looks: the dashes are floor,
+// because the faint joint joins them into a line. A crumb on the joint is still dirt. Without the
+// rule (dash_max_width_px 0) the dashes are dirt.
+TEST(FloorAppearanceTest, DashesOfAFaintJointAreFloor) {
+  const MaskImage floor(640, 480, 255);
+  DirtDetectorConfig config;
+  FloorAppearanceModel learnt(config.appearance);
+  for (unsigned seed = 1; seed <= 3; ++seed) DetectDirt(NoisyFloor(seed), floor, config, &learnt);
+  ColorImage image = NoisyFloor(9);
+  Paint(image, 40, 600, 200, 202, 14);
+  for (int u = 40; u + 8 <= 600; u += 24) Paint(image, u, u + 8, 200, 202, 24);
+  Paint(image, 300, 308, 197, 205, 60);  // a 2 cm crumb on the joint
+  auto dirty_on = [&](const DirtResult& r, int u0, int u1, int v) {
+    int dirty = 0;
+    for (int u = u0; u < u1; ++u) dirty += r.mask.At(u, v) != 0;
+    return dirty;
+  };
+  FloorAppearanceModel model = learnt, plain_model = learnt;
+  const DirtResult with_rule = DetectDirt(image, floor, config, &model);
+  DirtDetectorConfig no_rule = config;
+  no_rule.dash_max_width_px = 0;
+  const DirtResult without_rule = DetectDirt(image, floor, no_rule, &plain_model);
+  const int dashes = dirty_on(with_rule, 40, 290, 200) + dirty_on(with_rule, 320, 600, 200);
+  const int plain_dashes =
+      dirty_on(without_rule, 40, 290, 200) + dirty_on(without_rule, 320, 600, 200);
+  std::cout << "joint pixels called dirt: " << dashes << " (" << plain_dashes
+            << " without the dash rule); crumb " << dirty_on(with_rule, 300, 308, 201) << " of 8\n";
+  EXPECT_GT(plain_dashes, 100);
+  EXPECT_LT(dashes, plain_dashes / 10);
+  EXPECT_GE(dirty_on(with_rule, 300, 308, 201), 6);
 }
 
 // A person's soft shadow and a shelf's band darken the floor without changing its colour.
