@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "common/errors.h"
 
@@ -59,14 +60,14 @@ std::vector<float> Smooth(const AppearanceFeatures& f, const std::vector<float>&
   for (int y = 0; y < h; ++y) {
     const size_t b = static_cast<size_t>(y) * w;
     const size_t up = y > 0 ? b - w : b, down = y + 1 < h ? b + w : b;
-    for (int x = 0; x < w; ++x) {
+    const float up_weight = up < b ? 1.0f : 0.0f, down_weight = down > b ? 1.0f : 0.0f;
+    for (int x = 0; x < w; ++x) {  // without branches, in SIMD
       const size_t i = b + x;
-      if (!f.usable[i]) continue;
-      const float sum = row_value[i] + (up < b ? row_value[up + x] : 0.0f) +
-                        (down > b ? row_value[down + x] : 0.0f);
-      const float k = row_count[i] + (up < b ? row_count[up + x] : 0.0f) +
-                      (down > b ? row_count[down + x] : 0.0f);
-      out[i] = sum / k;
+      const float sum =
+          row_value[i] + up_weight * row_value[up + x] + down_weight * row_value[down + x];
+      const float k =
+          row_count[i] + up_weight * row_count[up + x] + down_weight * row_count[down + x];
+      out[i] = count[i] > 0 ? sum / std::max(k, 1.0f) : 0.0f;
     }
   }
   return out;
@@ -98,8 +99,10 @@ PieceShape FloodPiece(int w, int h, int seed, Inside in, std::vector<uint8_t>& s
   members.assign(1, seed);
   seen[static_cast<size_t>(seed)] = 1;
   PieceShape shape{0, 0, w, 0, h, 0};
+  // Coordinates alongside the indices: a division per pixel costs more than the rest of its visit.
+  std::vector<std::pair<int, int>> at = {{seed % w, seed / w}};
   for (size_t m = 0; m < members.size(); ++m) {
-    const int i = members[m], x = i % w, y = i / w;
+    const auto [x, y] = at[m];
     shape.x0 = std::min(shape.x0, x), shape.x1 = std::max(shape.x1, x);
     shape.y0 = std::min(shape.y0, y), shape.y1 = std::max(shape.y1, y);
     bool edge = false;
@@ -110,7 +113,10 @@ PieceShape FloodPiece(int w, int h, int seed, Inside in, std::vector<uint8_t>& s
           edge |= dx == 0 || dy == 0;
           continue;
         }
-        if (!seen[static_cast<size_t>(n)]) seen[static_cast<size_t>(n)] = 1, members.push_back(n);
+        if (seen[static_cast<size_t>(n)]) continue;
+        seen[static_cast<size_t>(n)] = 1;
+        members.push_back(n);
+        at.emplace_back(nx, ny);
       }
     }
     shape.boundary += edge;

@@ -73,14 +73,16 @@ void ExactHeight(int u, int v, uint16_t mm, const CameraIntrinsics& k, const Flo
 
 // One row's classes from the single-precision heights, in a loop without branches that the
 // compiler vectorises; `near` marks the pixels close enough to a threshold to be checked again.
-void ClassifyRow(const uint16_t* __restrict d, const uint8_t* __restrict ignored,
-                 const float* __restrict heights, const float* __restrict bands,
-                 const FloorObjectConfig& c, int w, uint8_t* __restrict excluded,
-                 uint8_t* __restrict on_floor, uint8_t* __restrict up, float* __restrict hp,
-                 uint8_t* __restrict near) {
+// Returns the row's floor and protruding pixel counts.
+std::pair<int, int> ClassifyRow(const uint16_t* __restrict d, const uint8_t* __restrict ignored,
+                                const float* __restrict heights, const float* __restrict bands,
+                                const FloorObjectConfig& c, int w, uint8_t* __restrict excluded,
+                                uint8_t* __restrict on_floor, uint8_t* __restrict up,
+                                float* __restrict hp, uint8_t* __restrict near) {
   const auto min_height = static_cast<float>(c.min_height_m);
   // A little wider than kRecheckM, so that every pixel the double-precision test picks is here.
   constexpr auto kNear = static_cast<float>(2 * kRecheckM);
+  int floor_pixels = 0, protruding_pixels = 0;
   for (int u = 0; u < w; ++u) {
     const float height = heights[u], band = bands[u], magnitude = std::abs(height);
     const int valid = (d[u] != 0) & (ignored[u] == 0);
@@ -92,7 +94,9 @@ void ClassifyRow(const uint16_t* __restrict d, const uint8_t* __restrict ignored
     hp[u] = height * static_cast<float>(valid);
     near[u] = static_cast<uint8_t>(
         valid & ((std::abs(magnitude - band) < kNear) | (std::abs(height - min_height) < kNear)));
+    floor_pixels += valid & flat, protruding_pixels += valid & high;
   }
+  return {floor_pixels, protruding_pixels};
 }
 
 // The pixels of a row that `near` marks, classified again where the double-precision test asks
@@ -151,9 +155,8 @@ HeightClasses ClassifyHeights(const DepthImage& depth, const CameraIntrinsics& k
     uint8_t* excluded = out->excluded.Row(v);
     uint8_t* on_floor = out->floor.Row(v);
     const float *heights = rows.height.data(), *bands = rows.band.data();
-    ClassifyRow(d, ignored, heights, bands, c, w, excluded, on_floor, up, hp, near.data());
-    int row_floor = 0, row_protruding = 0;
-    for (int u = 0; u < w; ++u) row_floor += on_floor[u] != 0, row_protruding += up[u] != 0;
+    auto [row_floor, row_protruding] =
+        ClassifyRow(d, ignored, heights, bands, c, w, excluded, on_floor, up, hp, near.data());
     const auto [floor_change, protruding_change] =
         RecheckNearThresholds(near.data(), d, v, rows, k, floor, noise, c, on_floor, up, hp);
     row_floor += floor_change, row_protruding += protruding_change;
