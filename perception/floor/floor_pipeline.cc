@@ -86,9 +86,8 @@ std::vector<PerceivedFloor::CellPixels> ProjectFloorPixels(const FloorFrame& f,
   return out;
 }
 
-}  // namespace
-
-PerceivedFloor PerceiveFloorFrame(const FloorFrame& f, const FloorPipelineConfig& c) {
+// The geometry of a frame (PerceiveFloorFrame without the copy of its colour image).
+PerceivedFloor PerceiveGeometry(const FloorFrame& f, const FloorPipelineConfig& c) {
   ValidateFloorPipelineConfig(c);
   RequireFrame(f);
   PerceivedFloor out;
@@ -102,14 +101,13 @@ PerceivedFloor PerceiveFloorFrame(const FloorFrame& f, const FloorPipelineConfig
     r.objects.push_back({p.x(), p.y(), o.width_m, o.length_m, o.height_m, o.pixels});
   }
   out.cells = ProjectFloorPixels(f, c, r);
-  out.color = f.color;
   return out;
 }
 
-FloorFrameResult DecideFloorDirt(PerceivedFloor perceived, const FloorPipelineConfig& c,
-                                 FloorAppearanceModel* memory) {
+FloorFrameResult Decide(PerceivedFloor perceived, const ColorImage& color,
+                        const FloorPipelineConfig& c, FloorAppearanceModel* memory) {
   FloorFrameResult r = std::move(perceived.result);
-  r.dirt = DetectDirt(perceived.color, r.segmentation.floor, c.dirt, memory);
+  r.dirt = DetectDirt(color, r.segmentation.floor, c.dirt, memory);
   if (!r.dirt.decided) return r;
   for (const auto& cell : perceived.cells) {
     const int n = static_cast<int>(cell.pixels.size());
@@ -127,9 +125,24 @@ FloorFrameResult DecideFloorDirt(PerceivedFloor perceived, const FloorPipelineCo
   return r;
 }
 
+}  // namespace
+
+PerceivedFloor PerceiveFloorFrame(const FloorFrame& f, const FloorPipelineConfig& c) {
+  PerceivedFloor out = PerceiveGeometry(f, c);
+  out.color = f.color;
+  return out;
+}
+
+FloorFrameResult DecideFloorDirt(PerceivedFloor perceived, const FloorPipelineConfig& c,
+                                 FloorAppearanceModel* memory) {
+  const ColorImage color = std::move(perceived.color);
+  return Decide(std::move(perceived), color, c, memory);
+}
+
 FloorFrameResult ProcessFloorFrame(const FloorFrame& f, const FloorPipelineConfig& c,
                                    FloorAppearanceModel* memory) {
-  return DecideFloorDirt(PerceiveFloorFrame(f, c), c, memory);
+  // Perceived and decided at once: the frame's colour image is used where it is.
+  return Decide(PerceiveGeometry(f, c), f.color, c, memory);
 }
 
 }  // namespace cleanmap::perception
