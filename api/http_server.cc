@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 
 #include <algorithm>
+#include <cctype>
 #include <stdexcept>
 
 #include "api/connection_reaper.h"
@@ -46,6 +47,30 @@ bool HandMultipartThroughRaw(const httplib::Request& const_req) {
   return true;
 }
 
+// Why a request's headers are refused as ambiguous, or null. Two lengths, or a length beside a
+// chunked encoding, are what request smuggling is made of: a proxy and this server could read
+// different bodies. A chunked body is read only where a route takes one
+// (HttpServer::Impl::HandleWithBody bounds it); httplib would read it whole into memory anywhere
+// else.
+const char* AmbiguousHeaders(const httplib::Request& req) {
+  const bool chunked = req.has_header("Transfer-Encoding");
+  if (req.get_header_value_count("Content-Length") > 1) return "send one Content-Length header";
+  if (req.get_header_value_count("Authorization") > 1) return "send one Authorization header";
+  if (chunked && req.has_header("Content-Length")) {
+    return "send Content-Length or Transfer-Encoding, not both";
+  }
+  std::string coding = req.get_header_value("Transfer-Encoding");
+  std::transform(coding.begin(), coding.end(), coding.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (req.get_header_value_count("Transfer-Encoding") > 1 || (chunked && coding != "chunked")) {
+    return "the only transfer coding accepted is a single chunked";
+  }
+  const bool takes_body = req.method == "POST" || req.method == "PUT" || req.method == "PATCH" ||
+                          req.method == "DELETE";
+  if (chunked && !takes_body) return "this method takes no body";
+  return nullptr;
+}
+
 }  // namespace
 
 struct HttpServer::Impl {
@@ -58,6 +83,50 @@ struct HttpServer::Impl {
 
   void Handle(const httplib::Request& req, httplib::Response& res) {
     Write(router.Dispatch(ToApiRequest(req)), res);
+  }
+
+  // A request with a body: refused from its headers if it would be anyway (no route, no token,
+  // a role that may not call it), without keeping a byte of the body; else the body is read up
+  // to the route's limit, whatever its framing (chunked bodies declare no length), and the read
+  // stops at the first byte over it.
+  void HandleWithBody(const httplib::Request& req, httplib::Response& res,
+                      const httplib::ContentReader& read) {
+    if (auto refusal = router.RefuseBeforeBody(ToApiRequest(req))) {
+      Write(*refusal, res);
+      if (req.has_header("Transfer-Encoding")) {
+        // No length, so no bound but the route's: answered at once, and the client is told to
+        // close (the unread body must not be taken for a request).
+        res.set_header("Connection", "close");
+      } else {
+        // A declared length within the route's limit (checked before routing) is read and
+        // dropped, so that a client that sends its whole body before reading gets the answer.
+        read([](const char*, size_t) { return true; });
+      }
+      return;
+    }
+    const size_t limit = router.MaxBodyFor(req.method, req.path);
+    std::string body;
+    bool too_large = false;
+    const bool complete = read([&](const char* data, size_t length) {
+      if (length > limit - body.size()) return !(too_large = true);
+      body.append(data, length);
+      return true;
+    });
+    if (too_large) {
+      Write(Problem(413, "Payload too large",
+                    "the body exceeds this route's limit of " + std::to_string(limit) + " bytes"),
+            res);
+      res.set_header("Connection", "close");
+      return;
+    }
+    if (!complete) {
+      Write(Problem(400, "Bad request", "the request body was cut short or malformed"), res);
+      res.set_header("Connection", "close");
+      return;
+    }
+    // httplib hands the request as const; its body is this handler's to fill.
+    const_cast<httplib::Request&>(req).body = std::move(body);
+    Handle(req, res);
   }
 };
 
@@ -89,6 +158,11 @@ HttpServer::HttpServer(const Router& router, const HttpServerConfig& config)
       Write(Problem(400, "Bad request", "send one Content-Type header, not several"), res);
       return httplib::Server::HandlerResponse::Handled;
     }
+    if (const char* ambiguous = AmbiguousHeaders(req)) {
+      Write(Problem(400, "Bad request", ambiguous), res);
+      res.set_header("Connection", "close");
+      return httplib::Server::HandlerResponse::Handled;
+    }
     if (req.has_header("Content-Length")) {
       const std::string length = req.get_header_value("Content-Length");
       const size_t limit = impl_->router.MaxBodyFor(req.method, req.path);
@@ -105,11 +179,20 @@ HttpServer::HttpServer(const Router& router, const HttpServerConfig& config)
   auto handler = [this](const httplib::Request& req, httplib::Response& res) {
     impl_->Handle(req, res);
   };
+  auto with_body = [this](const httplib::Request& req, httplib::Response& res,
+                          const httplib::ContentReader& read) {
+    impl_->HandleWithBody(req, res, read);
+  };
   for (const char* pattern : {".*"}) {
     s.Get(pattern, handler);
+    // httplib picks the content-reader handler for a request with a body, the other without.
+    s.Post(pattern, with_body);
     s.Post(pattern, handler);
+    s.Put(pattern, with_body);
     s.Put(pattern, handler);
+    s.Patch(pattern, with_body);
     s.Patch(pattern, handler);
+    s.Delete(pattern, with_body);
     s.Delete(pattern, handler);
     s.Options(pattern, handler);
   }

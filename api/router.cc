@@ -1,5 +1,6 @@
 #include "api/router.h"
 
+#include <cctype>
 #include <chrono>
 #include <iostream>
 #include <string_view>
@@ -86,10 +87,20 @@ size_t Router::MaxBodyFor(const std::string& method, const std::string& path) co
 namespace {
 
 // Checks the bearer token against the route's roles and names the caller in the request.
+// "Bearer " in any case: the scheme is case-insensitive (RFC 7235), the token is not.
+bool StartsWithBearerScheme(const std::string& header) {
+  static constexpr char kScheme[] = "bearer ";
+  if (header.size() < 7) return false;
+  for (size_t i = 0; i < 7; ++i) {
+    if (std::tolower(static_cast<unsigned char>(header[i])) != kScheme[i]) return false;
+  }
+  return true;
+}
+
 void Authorize(const Route& route, TokenAuthenticator* auth, ApiRequest& request) {
   if (route.roles.empty()) return;
   const auto header = request.Header("authorization");
-  if (!header || header->rfind("Bearer ", 0) != 0) {
+  if (!header || !StartsWithBearerScheme(*header)) {
     throw ApiError(401, "Unauthorized", "send Authorization: Bearer TOKEN");
   }
   request.principal = auth->Authenticate(header->substr(7));
@@ -160,6 +171,28 @@ ApiResponse Router::Unmatched(const ApiRequest& request, bool path_known) const 
               request.path);
   response.headers.emplace_back("Allow", allowed);
   return response;
+}
+
+std::optional<ApiResponse> Router::RefuseBeforeBody(ApiRequest request) const {
+  bool path_known = false;
+  const Route* route = Match(request.method, request.path, &request.path_params, &path_known);
+  std::optional<ApiResponse> refusal;
+  try {
+    if (route == nullptr) {
+      refusal = Unmatched(request, path_known);
+    } else {
+      Authorize(*route, auth_, request);
+    }
+  } catch (...) {
+    refusal = ProblemFor(std::current_exception(), request);
+  }
+  if (!refusal) return refusal;
+  if (refusal->status == 401) refusal->headers.emplace_back("WWW-Authenticate", "Bearer");
+  if (metrics_ != nullptr) {
+    metrics_->RecordRequest(route ? route->pattern : "unmatched", request.method, refusal->status,
+                            0.0);
+  }
+  return refusal;
 }
 
 ApiResponse Router::Dispatch(ApiRequest request) const {

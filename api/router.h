@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -35,6 +36,10 @@ class Router {
   // The body limit that applies to a request, before its body is read (413 early).
   size_t MaxBodyFor(const std::string& method, const std::string& path) const;
 
+  // The answer a request gets from its request line and headers alone, before its body is read:
+  // 404 or 405 for no route, 401 or 403 for a token that may not call it. nullopt: read the body
+  // (up to MaxBodyFor) and Dispatch.
+  std::optional<ApiResponse> RefuseBeforeBody(ApiRequest request) const;
   ApiResponse Dispatch(ApiRequest request) const;
 
  private:

@@ -82,6 +82,29 @@ TEST_F(RouterTest, AuthenticationComesBeforeTheHandler) {
   EXPECT_NE(Detail(forbidden).find("role viewer; 'robot' is a robot token"), std::string::npos);
 }
 
+// What the headers alone decide comes before a body is read: no route, no token, a role that
+// may not call it. A request that may go on gets no answer yet. The scheme is case-insensitive.
+TEST_F(RouterTest, RefusalsFromTheHeadersAloneComeBeforeTheBody) {
+  auto refuse = [&](const std::string& method, const std::string& path,
+                    const std::string& authorization) {
+    ApiRequest r;
+    r.method = method;
+    r.path = path;
+    if (!authorization.empty()) r.headers["authorization"] = authorization;
+    const auto refusal = router_->RefuseBeforeBody(r);
+    return refusal ? refusal->status : 0;
+  };
+  EXPECT_EQ(refuse("GET", "/things/1.png", ""), 401);
+  EXPECT_EQ(refuse("GET", "/things/1.png", "Bearer " + robot_), 403);
+  EXPECT_EQ(refuse("GET", "/things/1.png", "Bearer " + viewer_), 0);
+  EXPECT_EQ(refuse("GET", "/things/1.png", "bEARER " + viewer_), 0);
+  EXPECT_EQ(refuse("GET", "/things/1.png", "Bearer" + viewer_), 401);
+  EXPECT_EQ(refuse("GET", "/nowhere", ""), 404);
+  EXPECT_EQ(refuse("PUT", "/things", ""), 405);
+  EXPECT_EQ(refuse("POST", "/things", ""), 0);  // open to anyone
+  EXPECT_EQ(Call("GET", "/things/1.png", "", viewer_).status, 200);
+}
+
 TEST_F(RouterTest, FailuresBecomeProblemsWithoutInternals) {
   EXPECT_EQ(Call("POST", "/things", "bad").status, 400);
   EXPECT_EQ(Detail(Call("POST", "/things", "bad")), "bad thing");

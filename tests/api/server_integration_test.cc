@@ -80,6 +80,37 @@ class ServerIntegrationTest : public ::testing::Test {
     ::close(fd);
     return reply;
   }
+  // Sends `bytes` (stopping if the server closes), then reads one whole reply (its headers and
+  // Content-Length bytes of body) without waiting for the connection to close: a reply the server
+  // sent before it read the rest of a request.
+  static std::string ReplyBeforeTheRest(int port, const std::string& bytes) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(port));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) return "";
+    const timeval timeout{10, 0};
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+    ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &timeout, sizeof timeout);
+    for (size_t sent = 0; sent < bytes.size();) {
+      const ssize_t n = ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+      if (n <= 0) break;
+      sent += static_cast<size_t>(n);
+    }
+    std::string reply;
+    char buf[4096];
+    for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) {
+      reply.append(buf, static_cast<size_t>(n));
+      const size_t end = reply.find("\r\n\r\n");
+      if (end == std::string::npos) continue;
+      const size_t at = reply.find("Content-Length: ");
+      const size_t length = at < end ? std::stoul(reply.substr(at + 16)) : 0;
+      if (reply.size() >= end + 4 + length) break;
+    }
+    ::close(fd);
+    return reply;
+  }
   // The status code of the reply (0 if none).
   static int RawStatus(int port, const std::string& bytes) {
     const std::string reply = RawReply(port, bytes);
@@ -344,17 +375,56 @@ TEST_F(ServerIntegrationTest, LimitsRefuseOversizedAndMalformedRequests) {
                       "Content-Type: application/json\r\nContent-Length: 100000000\r\n\r\n[]"),
             413);
   EXPECT_EQ(RawStatus(server.port(), "NONSENSE\r\n\r\n"), 400);
-  // Without a Content-Length (chunked), the body is read and then refused: 5 MB > 4 MB.
-  const std::string five_mb(5 << 20, ' ');
-  char chunk_size[32];
-  std::snprintf(chunk_size, sizeof chunk_size, "%zx\r\n", five_mb.size());
-  EXPECT_EQ(RawStatus(server.port(),
-                      "POST /api/v1/missions/m1/poses HTTP/1.1\r\nHost: x\r\n"
-                      "Content-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n" +
-                          std::string(chunk_size) + five_mb + "\r\n0\r\n\r\n"),
-            413);
   httplib::Client http("127.0.0.1", server.port());
   EXPECT_EQ(http.Get("/healthz")->status, 200);  // and it keeps serving
+}
+
+// A chunked body declares no length: it is refused from its headers without a token (while the
+// body is still on its way), and with one it is read up to the route's limit and no further. The
+// shapes of request smuggling are refused; the bearer scheme is case-insensitive.
+TEST_F(ServerIntegrationTest, ChunkedBodiesAreBoundedAndNeedATokenFirst) {
+  testing::ServerProcess server(db_);
+  const std::string head =
+      "POST /api/v1/missions/m1/poses HTTP/1.1\r\nHost: x\r\n"
+      "Content-Type: application/json\r\nTransfer-Encoding: chunked\r\n";
+  const std::string megabyte_chunk = "100000\r\n" + std::string(1 << 20, ' ') + "\r\n";
+  const std::string unauthenticated =
+      ReplyBeforeTheRest(server.port(), head + "\r\n" + megabyte_chunk);
+  EXPECT_EQ(unauthenticated.substr(0, 12), "HTTP/1.1 401") << unauthenticated;
+  std::string five_megabytes = head + "Authorization: Bearer " + robot_ + "\r\n\r\n";
+  for (int k = 0; k < 5; ++k) five_megabytes += megabyte_chunk;
+  const std::string over = ReplyBeforeTheRest(server.port(), five_megabytes);
+  EXPECT_EQ(over.substr(0, 12), "HTTP/1.1 413") << over.substr(0, 300);
+  EXPECT_NE(over.find("limit of 4194304 bytes"), std::string::npos) << over.substr(0, 300);
+  // Within the limit, a chunked body is a body like any other.
+  httplib::Client http("127.0.0.1", server.port());
+  ASSERT_EQ(
+      http.Post("/api/v1/sites/shop/missions", Auth(robot_), R"({"id":"m1"})", "application/json")
+          ->status,
+      201);
+  const std::string poses = R"([{"t":"2026-12-01T10:00:00Z","x":1,"y":2,"yaw":0}])";
+  char size[16];
+  std::snprintf(size, sizeof size, "%zx\r\n", poses.size());
+  const std::string small =
+      head + "Authorization: Bearer " + robot_ + "\r\n\r\n" + size + poses + "\r\n0\r\n\r\n";
+  EXPECT_EQ(ReplyBeforeTheRest(server.port(), small).substr(0, 12), "HTTP/1.1 200");
+  // Two lengths, a length beside chunked, two tokens, or a body on a GET: refused, and the client
+  // is told to close the connection (what follows the headers cannot be trusted as a request).
+  const std::string post =
+      "POST /api/v1/missions/m1/poses HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + robot_ +
+      "\r\nContent-Type: application/json\r\n";
+  for (const std::string& ambiguous :
+       {post + "Content-Length: 2\r\nContent-Length: 2\r\n\r\n[]",
+        post + "Content-Length: 7\r\nTransfer-Encoding: chunked\r\n\r\n2\r\n[]\r\n0\r\n\r\n",
+        post + "Authorization: Bearer x\r\nContent-Length: 2\r\n\r\n[]",
+        std::string("GET /api/v1/sites HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n"
+                    "2\r\n[]\r\n0\r\n\r\n")}) {
+    const std::string reply = ReplyBeforeTheRest(server.port(), ambiguous);
+    EXPECT_EQ(reply.substr(0, 12), "HTTP/1.1 400") << ambiguous << "\n" << reply;
+    EXPECT_NE(reply.find("Connection: close"), std::string::npos) << reply;
+  }
+  EXPECT_EQ(http.Get("/api/v1/sites", {{"Authorization", "bearer " + viewer_}})->status, 200);
+  EXPECT_EQ(http.Get("/healthz")->status, 200);
 }
 
 TEST_F(ServerIntegrationTest, RestartKeepsData) {
