@@ -56,13 +56,20 @@ class ServerIntegrationTest : public ::testing::Test {
 
   // Sends raw bytes, in pieces of `segment` bytes 1 ms apart if given (each its own TCP
   // segment), and returns what the server answered before closing.
-  static std::string RawReply(int port, const std::string& bytes, size_t segment = 0) {
+  // A TCP connection to the server on loopback, or -1.
+  static int ConnectToLoopback(int port) {
     const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
     addr.sin_port = htons(static_cast<uint16_t>(port));
     addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) return "";
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0) return fd;
+    ::close(fd);
+    return -1;
+  }
+  static std::string RawReply(int port, const std::string& bytes, size_t segment = 0) {
+    const int fd = ConnectToLoopback(port);
+    if (fd < 0) return "";
     const int yes = 1;
     ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
     for (size_t sent = 0; sent < bytes.size();) {
@@ -84,12 +91,8 @@ class ServerIntegrationTest : public ::testing::Test {
   // Content-Length bytes of body) without waiting for the connection to close: a reply the server
   // sent before it read the rest of a request.
   static std::string ReplyBeforeTheRest(int port, const std::string& bytes) {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_port = htons(static_cast<uint16_t>(port));
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) return "";
+    const int fd = ConnectToLoopback(port);
+    if (fd < 0) return "";
     const timeval timeout{10, 0};
     ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
     ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &timeout, sizeof timeout);
