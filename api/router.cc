@@ -70,7 +70,8 @@ const Route* Router::Match(const std::string& method, const std::string& path,
     for (size_t k = 0; k < parts.size() && ok; ++k) ok = MatchSegment(pattern[k], parts[k], &found);
     if (!ok) continue;
     *path_known = true;
-    if (route.method != method) continue;
+    // HEAD is GET without the body (httplib leaves the body out).
+    if (route.method != method && !(method == "HEAD" && route.method == "GET")) continue;
     *params = std::move(found);
     return &route;
   }

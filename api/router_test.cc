@@ -64,6 +64,9 @@ TEST_F(RouterTest, MatchesParametersAndSuffixes) {
   EXPECT_EQ(ok.body, "42 for viewer");
   EXPECT_EQ(Call("GET", "/things/42.jpg", "", viewer_).status, 404);
   EXPECT_EQ(Call("GET", "/things/.png", "", viewer_).status, 404);
+  EXPECT_EQ(Call("HEAD", "/things/42.png", "", viewer_).status, 200);
+  EXPECT_EQ(Call("HEAD", "/things/42.png").status, 401);
+  EXPECT_EQ(Call("HEAD", "/things").status, 405);
   const ApiResponse wrong_method = Call("DELETE", "/things/42.png");
   EXPECT_EQ(wrong_method.status, 405);
   EXPECT_EQ(wrong_method.content_type, "application/problem+json");

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 #include "common/errors.h"
 
 namespace cleanmap::maps {
@@ -27,6 +30,35 @@ TEST(ZoneCellsTest, OrientationAndConcavityDoNotMatter) {
   EXPECT_FALSE(PolygonContains(l_shape, {2.5, 2.5}));
   EXPECT_TRUE(PolygonContains(l_shape, {0.5, 2.5}));
   EXPECT_DOUBLE_EQ(PolygonArea(l_shape), 5.0);
+}
+
+// Rows are filled from the edges' crossings; each cell is exactly what PolygonContains says of
+// its centre, for stars that are concave and cross themselves, at vertices on cell centres too.
+TEST(ZoneCellsTest, RowsFromCrossingsAreThePointTestCellForCell) {
+  const geometry::GridGeometry g(0.2);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int shape = 0; shape < 40; ++shape) {
+    std::vector<geometry::Position> polygon;
+    const int n = 3 + shape % 17;
+    for (int k = 0; k < n; ++k) {
+      const double a = 2 * M_PI * unit(rng), r = 0.5 + 6 * unit(rng);
+      // Every fourth shape snaps its vertices to cell centres, where ties would show.
+      double x = r * std::cos(a), y = r * std::sin(a);
+      if (shape % 4 == 0)
+        x = g.CellCentre(g.CellOf({x, y})).x, y = g.CellCentre(g.CellOf({x, y})).y;
+      polygon.push_back({x, y});
+    }
+    if (PolygonArea(polygon) == 0) continue;
+    std::vector<geometry::CellIndex> expected;
+    const geometry::CellIndex lo = g.CellOf({-7, -7}), hi = g.CellOf({7, 7});
+    for (int32_t j = lo.j; j <= hi.j; ++j) {
+      for (int32_t i = lo.i; i <= hi.i; ++i) {
+        if (PolygonContains(polygon, g.CellCentre({i, j}))) expected.push_back({i, j});
+      }
+    }
+    EXPECT_EQ(ZoneCells(polygon, g), expected) << "shape " << shape;
+  }
 }
 
 TEST(ZoneCellsTest, RefusesHugeZones) {

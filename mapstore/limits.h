@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <string_view>
 
 namespace cleanmap::mapstore {
 
@@ -14,5 +15,17 @@ inline constexpr int kMaxDirtSamples = 1 << 24;  // pixels one frame judged in o
 
 inline bool ValidCoordinate(double v) { return std::isfinite(v) && std::abs(v) <= kMaxCoordinate; }
 inline bool ValidInstant(double t) { return t >= kMinInstant && t < kMaxInstant; }
+
+// A name people give things (a site, a zone, a token, a robot): 1..max bytes without control
+// characters, so that it cannot forge lines in a listing, and without the characters in
+// `forbidden` (a path separator where the name is a path segment, a comma where it is a CSV field).
+inline bool ValidName(std::string_view name, size_t max, std::string_view forbidden = "") {
+  if (name.empty() || name.size() > max) return false;
+  for (const char c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f || forbidden.find(c) != std::string_view::npos) return false;
+  }
+  return true;
+}
 
 }  // namespace cleanmap::mapstore

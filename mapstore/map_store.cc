@@ -8,6 +8,7 @@
 
 #include "common/errors.h"
 #include "maps/time_slots.h"
+#include "maps/zone_cells.h"
 #include "mapstore/layer_queries.h"
 #include "mapstore/repositories.h"
 #include "mapstore/schema.h"
@@ -20,9 +21,10 @@ void ValidateId(const std::string& id, const char* what) {
     return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
            c == '_' || c == '-';
   });
-  if (!ok) {
-    throw InvalidInput(std::string(what) + " id '" + id +
-                       "' must be 1..64 characters of letters, digits, '.', '_' or '-'");
+  if (!ok || id.find_first_not_of('.') == std::string::npos) {  // "." and ".." are not ids
+    throw InvalidInput(
+        std::string(what) + " id '" + id.substr(0, 64) +
+        "' must be 1..64 characters of letters, digits, '.', '_' or '-', not only dots");
   }
 }
 
@@ -145,7 +147,16 @@ void MapStore::PutZone(const std::string& site_id, const maps::Zone& zone) {
   ValidateZone(zone);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
-  repos_->sites.Get(site_id);
+  const maps::Site site = repos_->sites.Get(site_id);
+  // Checked here, where the site's cells are known: a zone planning could not cover would
+  // break every plan and report of its site.
+  const double cells = maps::BoundingBoxCells(zone.polygon, geometry::GridGeometry(site.cell_size));
+  if (cells > static_cast<double>(maps::kMaxZoneCells)) {
+    throw InvalidInput("zone '" + zone.name + "' spans " +
+                       std::to_string(static_cast<int64_t>(cells)) + " cells of " +
+                       std::to_string(site.cell_size) + " m; at most " +
+                       std::to_string(maps::kMaxZoneCells) + " are allowed");
+  }
   repos_->zones.Put(site_id, zone);
   repos_->sites.BumpDataVersion(site_id);
   Commit(tx);

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "common/errors.h"
+#include "common/time_format.h"
 #include "mapstore/limits.h"
 #include "mapstore/map_store.h"
 #include "mapstore/repositories.h"
@@ -34,12 +35,31 @@ maps::Mission ImportedMission(const maps::MissionData& data) {
   return m;
 }
 
+// After a write to an open mission: its samples must still fit one mission's span from its
+// start (48 h), or ending it would fail; a sample decades away is refused with the write that
+// carries it, which then stores nothing.
+void RequireEndable(SampleRepository& samples, const maps::Mission& m) {
+  const auto span = samples.TimeSpan(m.id);
+  if (!span) return;
+  const double start = m.start_t.value_or(span->first);
+  const double first = std::min(start, span->first), last = std::max(start, span->second);
+  if (last - first <= kMaxMissionSeconds) return;
+  throw InvalidInput("mission '" + m.id + "' would span " + FormatRfc3339(first) + " to " +
+                     FormatRfc3339(last) + "; a mission spans at most 48 h");
+}
+
 }  // namespace
 
 // ------------------------------------------------------------------------------- missions
 
 void MapStore::CreateMission(const maps::Mission& mission) {
   ValidateId(mission.id, "mission");
+  if (mission.start_t && !ValidInstant(*mission.start_t)) {
+    throw InvalidInput("mission start time must be in 1970-9999");
+  }
+  if (!mission.robot.empty() && !ValidName(mission.robot, 64)) {
+    throw InvalidInput("robot name must be 1..64 characters without control characters");
+  }
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
   repos_->sites.Get(mission.site_id);
@@ -78,8 +98,10 @@ void MapStore::AddPoses(const std::string& mission_id, std::span<const maps::Pos
   ValidatePoses(poses);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
-  RequireOpen(repos_->missions.Get(mission_id));
+  const maps::Mission mission = repos_->missions.Get(mission_id);
+  RequireOpen(mission);
   repos_->samples.InsertPoses(mission_id, poses);
+  RequireEndable(repos_->samples, mission);
   Commit(tx);
 }
 
@@ -87,8 +109,10 @@ void MapStore::AddTracks(const std::string& mission_id, std::span<const maps::Tr
   ValidateTracks(tracks);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
-  RequireOpen(repos_->missions.Get(mission_id));
+  const maps::Mission mission = repos_->missions.Get(mission_id);
+  RequireOpen(mission);
   repos_->samples.MergeTracks(mission_id, tracks);
+  RequireEndable(repos_->samples, mission);
   Commit(tx);
 }
 
@@ -97,8 +121,10 @@ void MapStore::AddDirtObservations(const std::string& mission_id,
   ValidateDirt(observations);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
-  RequireOpen(repos_->missions.Get(mission_id));
+  const maps::Mission mission = repos_->missions.Get(mission_id);
+  RequireOpen(mission);
   repos_->samples.InsertDirt(mission_id, observations);
+  RequireEndable(repos_->samples, mission);
   Commit(tx);
 }
 
@@ -107,8 +133,10 @@ void MapStore::AddDetections(const std::string& mission_id, const std::string& d
   ValidateDetections(detector, detections);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
-  RequireOpen(repos_->missions.Get(mission_id));
+  const maps::Mission mission = repos_->missions.Get(mission_id);
+  RequireOpen(mission);
   repos_->samples.InsertDetections(mission_id, detector, detections);
+  RequireEndable(repos_->samples, mission);
   Commit(tx);
 }
 
@@ -120,10 +148,12 @@ void MapStore::AddFloorFrame(const std::string& mission_id, const maps::Pose& po
   ValidateFloorObjects(objects);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
-  RequireOpen(repos_->missions.Get(mission_id));
+  const maps::Mission mission = repos_->missions.Get(mission_id);
+  RequireOpen(mission);
   repos_->samples.InsertPoses(mission_id, std::span<const maps::Pose>(&pose, 1));
   repos_->samples.InsertDirt(mission_id, cells);
   repos_->samples.InsertFloorObjects(mission_id, objects);
+  RequireEndable(repos_->samples, mission);
   Commit(tx);
 }
 
@@ -133,9 +163,11 @@ void MapStore::AddSensorFrame(const std::string& mission_id, const std::string& 
   ValidateDetections(detector, detections);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
-  RequireOpen(repos_->missions.Get(mission_id));
+  const maps::Mission mission = repos_->missions.Get(mission_id);
+  RequireOpen(mission);
   repos_->samples.InsertPoses(mission_id, std::span<const maps::Pose>(&pose, 1));
   repos_->samples.InsertDetections(mission_id, detector, detections);
+  RequireEndable(repos_->samples, mission);
   Commit(tx);
 }
 

@@ -282,6 +282,62 @@ TEST_F(MapStoreTest, DifferentBatchesWithTheSameTimesAreBothKept) {
   EXPECT_EQ(store->GetMissionSummary("m").dirt_observation_count, 2);
 }
 
+// A mission started in 1900, or a pose in 2100 or a detection in 9000 sent to a mission of
+// today, once made /end fail for good. Now the write that would do it is refused whole, and the
+// mission still ends.
+TEST_F(MapStoreTest, FarAwaySamplesAreRefusedSoEveryMissionCanEnd) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  const double t0 = 1796634000;  // 2026-12-08
+  EXPECT_THROW(store->CreateMission({"old", "mall", "r", -2208988800.0, std::nullopt, false}),
+               InvalidInput);
+  store->CreateMission({"m", "mall", "r", t0, std::nullopt, false});
+  store->AddPoses("m", std::vector<maps::Pose>{{t0 + 10, 1, 2, 0}});
+  const double year = 365.25 * 86400;
+  EXPECT_THROW(
+      store->AddPoses("m", std::vector<maps::Pose>{{t0 + 20, 1, 2, 0}, {t0 + 74 * year, 1, 2, 0}}),
+      InvalidInput);
+  EXPECT_THROW(store->AddDetections(
+                   "m", "lidar", std::vector<maps::Detection>{{t0 + 7000 * year, 1, 2, 0.9, 0.8}}),
+               InvalidInput);
+  EXPECT_THROW(store->AddDirtObservations(
+                   "m", std::vector<maps::DirtObservation>{{t0 - 3 * 86400, 2, 2, 1, true}}),
+               InvalidInput);
+  store->AddPoses("m", std::vector<maps::Pose>{{t0 + 47 * 3600, 1, 2, 0}});  // within 48 h
+  EXPECT_EQ(store->ReadMissionPoses("m").size(), 2u);
+  EXPECT_TRUE(store->ReadDetections("m", "lidar").empty());
+  store->EndMission("m");
+  EXPECT_TRUE(store->FindMission("m")->ended);
+}
+
+// Names end up in URLs, listings and CSV: "." and ".." are not ids, a zone's name holds no '/'
+// (it could not be deleted by its URL), a token's no comma or newline (it would forge lines in
+// `token list`), and names have a length limit.
+TEST_F(MapStoreTest, NamesCannotForgeLinesOrPaths) {
+  auto store = Open();
+  for (const char* id : {".", ".."}) {
+    maps::Site site = Rome();
+    site.id = id;
+    EXPECT_THROW(store->CreateSite(site), InvalidInput) << id;
+  }
+  maps::Site long_name = Rome();
+  long_name.name = std::string(3 << 20, 'x');
+  EXPECT_THROW(store->CreateSite(long_name), InvalidInput);
+  store->CreateSite(Rome());
+  EXPECT_THROW(store->PutZone("mall", {"a/b", {{0, 0}, {1, 0}, {0, 1}}}), InvalidInput);
+  EXPECT_THROW(store->PutZone("mall", {"a\nb", {{0, 0}, {1, 0}, {0, 1}}}), InvalidInput);
+  const std::string hash(32, 'h');
+  EXPECT_THROW(store->CreateToken({"robot,operator", "robot", hash, 0, false}), InvalidInput);
+  EXPECT_THROW(store->CreateToken({"robot\nadmin,operator", "robot", hash, 0, false}),
+               InvalidInput);
+  EXPECT_THROW(
+      store->CreateMission({"m", "mall", std::string(65, 'r'), std::nullopt, std::nullopt, false}),
+      InvalidInput);
+  store->PutZone("mall", {"aisle 3 (north)", {{0, 0}, {1, 0}, {0, 1}}});
+  store->CreateToken({"robot-7 north", "robot", hash, 0, false});
+  EXPECT_EQ(store->ListZones("mall").size(), 1u);
+}
+
 TEST_F(MapStoreTest, DetectionsAreKeptPerDetectorAndDeduplicated) {
   auto store = Open();
   store->CreateSite(Rome());
@@ -489,6 +545,21 @@ TEST_F(MapStoreTest, ZonesAreValidated) {
   EXPECT_THROW(store->PutZone("mall", {"flat", {{0, 0}, {1, 1}, {2, 2}}}), InvalidInput);
   EXPECT_THROW(store->PutZone("mall", {"nan", {{0, 0}, {1, NAN}, {2, 0}}}), InvalidInput);
   EXPECT_THROW(store->PutZone("nowhere", {"z", {{0, 0}, {1, 0}, {0, 1}}}), NotFound);
+  // A vertex at 1e9 m once overflowed every plan's cell count for the site; a zone larger than
+  // planning covers, or with more vertices than it should walk, is refused when written.
+  EXPECT_THROW(store->PutZone("mall", {"far", {{0, 0}, {1e9, 0}, {0, 1}}}), InvalidInput);
+  EXPECT_THROW(store->PutZone("mall", {"huge", {{0, 0}, {1000, 0}, {1000, 1000}}}), InvalidInput);
+  std::vector<geometry::Position> many;
+  for (int k = 0; k < 1001; ++k) {
+    many.push_back({10 * std::cos(k * 2 * M_PI / 1001), 10 * std::sin(k * 2 * M_PI / 1001)});
+  }
+  EXPECT_THROW(store->PutZone("mall", {"many", many}), InvalidInput);
+  many.resize(1000);
+  store->PutZone("mall", {"round", many});
+  store->PutZone("mall", {"far but small", {{90'000, 0}, {90'010, 0}, {90'000, 10}}});
+  EXPECT_EQ(store->ListZones("mall").size(), 2u);
+  EXPECT_TRUE(store->DeleteZone("mall", "round"));
+  EXPECT_TRUE(store->DeleteZone("mall", "far but small"));
   store->PutZone("mall", {"z", {{0, 0}, {1, 0}, {0, 1}}});
   store->PutZone("mall", {"z", {{0, 0}, {2, 0}, {0, 2}}});  // replaces
   EXPECT_EQ(store->ListZones("mall").size(), 1u);

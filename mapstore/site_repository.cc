@@ -2,6 +2,7 @@
 
 #include "common/errors.h"
 #include "maps/time_slots.h"
+#include "mapstore/limits.h"
 #include "mapstore/map_store.h"
 #include "mapstore/sqlite_db.h"
 
@@ -17,6 +18,9 @@ maps::Site ReadSiteRow(const Statement& s) {
 
 void ValidateSite(const maps::Site& site) {
   ValidateId(site.id, "site");
+  if (!site.name.empty() && !ValidName(site.name, 128)) {
+    throw InvalidInput("site name must be 1..128 characters without control characters");
+  }
   if (!(site.cell_size >= 0.01 && site.cell_size <= 10.0)) {
     throw InvalidInput("cell size must be between 0.01 and 10 m");
   }

@@ -1,13 +1,15 @@
 #include "mapstore/token_repository.h"
 
 #include "common/errors.h"
+#include "mapstore/limits.h"
 #include "mapstore/sqlite_db.h"
 
 namespace cleanmap::mapstore {
 
 void ValidateToken(const TokenRecord& token) {
-  if (token.name.empty() || token.name.size() > 128) {
-    throw InvalidInput("token name must be 1..128 characters");
+  if (!ValidName(token.name, 128, ",")) {  // `token list` prints names as CSV
+    throw InvalidInput(
+        "token name must be 1..128 characters, without commas or control characters");
   }
   if (token.role != "robot" && token.role != "operator" && token.role != "viewer") {
     throw InvalidInput("token role must be robot, operator or viewer, not '" + token.role + "'");

@@ -4,6 +4,8 @@
 #include <string_view>
 
 #include "common/errors.h"
+#include "maps/zone_cells.h"
+#include "mapstore/limits.h"
 #include "mapstore/sqlite_db.h"
 #include "mapstore/store_util.h"
 
@@ -32,19 +34,22 @@ std::vector<geometry::Position> UnpackPolygon(std::string_view blob) {
 }  // namespace
 
 void ValidateZone(const maps::Zone& zone) {
-  if (zone.name.empty() || zone.name.size() > 128) {
-    throw InvalidInput("zone name must be 1..128 characters");
+  if (!ValidName(zone.name, 128, "/")) {  // a zone's name is a segment of its URL
+    throw InvalidInput("zone name must be 1..128 characters, without '/' or control characters");
   }
-  if (zone.polygon.size() < 3) {
-    throw InvalidInput("zone '" + zone.name + "' needs at least 3 vertices, got " +
+  if (zone.polygon.size() < 3 || zone.polygon.size() > maps::kMaxZoneVertices) {
+    throw InvalidInput("zone '" + zone.name + "' needs 3 to " +
+                       std::to_string(maps::kMaxZoneVertices) + " vertices, got " +
                        std::to_string(zone.polygon.size()));
   }
   double twice_area = 0.0;
   for (size_t k = 0; k < zone.polygon.size(); ++k) {
     const geometry::Position& a = zone.polygon[k];
     const geometry::Position& b = zone.polygon[(k + 1) % zone.polygon.size()];
-    if (!Finite(a.x) || !Finite(a.y)) {
-      throw InvalidInput("zone '" + zone.name + "' vertex " + std::to_string(k) + " is not finite");
+    if (!ValidCoordinate(a.x) || !ValidCoordinate(a.y)) {
+      throw InvalidInput("zone '" + zone.name + "' vertex " + std::to_string(k) +
+                         " must be finite and within " + std::to_string(int(kMaxCoordinate)) +
+                         " m of the map origin");
     }
     twice_area += a.x * b.y - b.x * a.y;
   }

@@ -430,6 +430,24 @@ TEST_F(ServerIntegrationTest, ChunkedBodiesAreBoundedAndNeedATokenFirst) {
   EXPECT_EQ(http.Get("/healthz")->status, 200);
 }
 
+// HEAD is answered as GET is, without the body: /healthz for load balancers, and every GET route.
+TEST_F(ServerIntegrationTest, HeadAnswersLikeGetWithoutABody) {
+  testing::ServerProcess server(db_);
+  const std::string health =
+      RawReply(server.port(), "HEAD /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(health.substr(0, 12), "HTTP/1.1 200") << health;
+  EXPECT_EQ(health.substr(health.find("\r\n\r\n") + 4), "") << health;
+  const std::string sites = RawReply(server.port(),
+                                     "HEAD /api/v1/sites HTTP/1.1\r\nHost: x\r\n"
+                                     "Authorization: Bearer " +
+                                         viewer_ + "\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(sites.substr(0, 12), "HTTP/1.1 200") << sites;
+  EXPECT_EQ(RawStatus(server.port(),
+                      "HEAD /api/v1/sites HTTP/1.1\r\nHost: x\r\n"
+                      "Connection: close\r\n\r\n"),
+            401);
+}
+
 TEST_F(ServerIntegrationTest, RestartKeepsData) {
   {
     testing::ServerProcess server(db_);
