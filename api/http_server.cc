@@ -82,6 +82,11 @@ struct HttpServer::Impl {
   Impl(const Router& r, const HttpServerConfig& c) : router(r), config(c) {}
 
   void Handle(const httplib::Request& req, httplib::Response& res) {
+    // An API answer is whole: httplib would otherwise cut it to the client's Range (or build a
+    // multipart body of many). Range stays for the web page's static files.
+    auto& whole = const_cast<httplib::Request&>(req);
+    whole.ranges.clear();
+    whole.headers.erase("Range");
     Write(router.Dispatch(ToApiRequest(req)), res);
   }
 
@@ -154,6 +159,14 @@ HttpServer::HttpServer(const Router& router, const HttpServerConfig& config)
 
   // Refuse an oversized body from its Content-Length, before reading it.
   s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    // Many overlapping ranges (bytes=0-,0-,...) would build a response thousands of times the
+    // file's size in memory; one range is what players and resumed downloads ask for. With more,
+    // the whole file is sent (a server may ignore Range, RFC 9110).
+    if (req.ranges.size() > 1) {
+      auto& whole = const_cast<httplib::Request&>(req);
+      whole.ranges.clear();
+      whole.headers.erase("Range");  // httplib answers 206 while the header is there
+    }
     if (!HandMultipartThroughRaw(req)) {
       Write(Problem(400, "Bad request", "send one Content-Type header, not several"), res);
       return httplib::Server::HandlerResponse::Handled;

@@ -448,6 +448,28 @@ TEST_F(ServerIntegrationTest, HeadAnswersLikeGetWithoutABody) {
             401);
 }
 
+// 2,600 overlapping ranges once turned the 19 KB page script into a 53 MB response built in
+// memory; an API answer came back cut to the range, as a multipart body. Now many ranges get the
+// whole file, one range its part, and the API answers whole.
+TEST_F(ServerIntegrationTest, RangesCannotAmplifyAResponse) {
+  testing::ServerProcess server(db_);
+  httplib::Client http("127.0.0.1", server.port());
+  const auto whole = http.Get("/app.js");
+  ASSERT_EQ(whole->status, 200);
+  std::string many = "bytes=0-";
+  for (int k = 0; k < 2600; ++k) many += ",0-";
+  const auto amplified = http.Get("/app.js", {{"Range", many}});
+  EXPECT_EQ(amplified->status, 200);
+  EXPECT_EQ(amplified->body.size(), whole->body.size());
+  const auto part = http.Get("/app.js", {{"Range", "bytes=0-99"}});
+  EXPECT_EQ(part->status, 206);
+  EXPECT_EQ(part->body, whole->body.substr(0, 100));
+  const auto api =
+      http.Get("/api/v1/sites", {{"Authorization", "Bearer " + viewer_}, {"Range", "bytes=0-9"}});
+  EXPECT_EQ(api->status, 200);
+  EXPECT_TRUE(json::accept(api->body)) << api->body;
+}
+
 TEST_F(ServerIntegrationTest, RestartKeepsData) {
   {
     testing::ServerProcess server(db_);
