@@ -11,7 +11,8 @@ add_library(cleanmap_api STATIC
   heatmap_png.cc
   icalendar.cc
   png_writer.cc
-  connection_reaper.cc
+  connection_loop.cc
+  request_framer.cc
   http_server.cc
   httplib_request.cc
   json_body.cc
@@ -40,7 +41,8 @@ target_include_directories(cleanmap_api SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(api_test
     SOURCES heatmap_png_test.cc png_writer_test.cc router_test.cc routes_test.cc auth_test.cc
-            multipart_test.cc json_body_test.cc
+            multipart_test.cc json_body_test.cc request_framer_test.cc connection_loop_test.cc
+            api_context_test.cc
     LIBS cleanmap_api opencv_core opencv_imgcodecs)
   target_include_directories(api_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()

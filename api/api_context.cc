@@ -50,14 +50,29 @@ SiteSnapshot SiteCache::Get(const std::string& site_id) {
   return snapshot;
 }
 
+std::shared_ptr<const planning::SiteModel> SiteModelCache::Current(const Slot& slot,
+                                                                   int64_t version) const {
+  return slot.model && slot.model->data_version >= version ? slot.model : nullptr;
+}
+
 std::shared_ptr<const planning::SiteModel> SiteModelCache::Get(const std::string& site_id,
                                                                int64_t version) {
+  std::shared_ptr<Slot> slot;
+  {
+    std::lock_guard lock(mutex_);
+    auto& entry = slots_[site_id];
+    if (!entry) entry = std::make_shared<Slot>();
+    slot = entry;
+    if (auto model = Current(*slot, version)) return model;
+  }
+  std::lock_guard building(slot->building);
+  {
+    std::lock_guard lock(mutex_);
+    if (auto model = Current(*slot, version)) return model;  // built while this one waited
+  }
+  auto model = std::make_shared<const planning::SiteModel>(build_(site_id));
   std::lock_guard lock(mutex_);
-  const auto it = models_.find(site_id);
-  if (it != models_.end() && it->second->data_version >= version) return it->second;
-  auto model =
-      std::make_shared<const planning::SiteModel>(planning::BuildSiteModel(store_, site_id));
-  models_[site_id] = model;
+  slot->model = model;
   return model;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <list>
 #include <map>
 #include <memory>
@@ -85,16 +86,29 @@ class SiteCache {
   std::unordered_map<std::string, Entry> entries_;
 };
 
+// Planning models by site. A model is built once per data version, by the first request that
+// needs it; requests for the same site wait for that build, requests for other sites do not (a
+// site with large zones must not stall everyone's planning).
 class SiteModelCache {
  public:
-  explicit SiteModelCache(mapstore::MapStore& store) : store_(store) {}
+  using Builder = std::function<planning::SiteModel(const std::string& site_id)>;
+  explicit SiteModelCache(mapstore::MapStore& store)
+      : build_(
+            [&store](const std::string& site) { return planning::BuildSiteModel(store, site); }) {}
+  explicit SiteModelCache(Builder build) : build_(std::move(build)) {}
   // The model for the given data version of the site, building it if the cached one is older.
   std::shared_ptr<const planning::SiteModel> Get(const std::string& site_id, int64_t version);
 
  private:
-  mapstore::MapStore& store_;
+  struct Slot {
+    std::mutex building;
+    std::shared_ptr<const planning::SiteModel> model;  // guarded by SiteModelCache::mutex_
+  };
+  std::shared_ptr<const planning::SiteModel> Current(const Slot& slot, int64_t version) const;
+
+  Builder build_;
   std::mutex mutex_;
-  std::map<std::string, std::shared_ptr<const planning::SiteModel>> models_;
+  std::map<std::string, std::shared_ptr<Slot>> slots_;
 };
 
 class ApiContext {

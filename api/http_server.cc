@@ -1,15 +1,14 @@
 #include "api/http_server.h"
 
 #include <httplib.h>
-#include <netinet/in.h>
-#include <netinet/tcp.h>
-#include <sys/socket.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
-#include "api/connection_reaper.h"
+#include "api/connection_loop.h"
 #include "api/httplib_request.h"
 #include "api/multipart.h"
 #include "api/router.h"
@@ -47,39 +46,141 @@ bool HandMultipartThroughRaw(const httplib::Request& const_req) {
   return true;
 }
 
-// Why a request's headers are refused as ambiguous, or null. Two lengths, or a length beside a
-// chunked encoding, are what request smuggling is made of: a proxy and this server could read
-// different bodies. A chunked body is read only where a route takes one
-// (HttpServer::Impl::HandleWithBody bounds it); httplib would read it whole into memory anywhere
-// else.
+// Why a request's headers are refused as ambiguous, or null. Framing (lengths, codings) was
+// checked by the RequestFramer; two Authorization headers could be read as either token.
 const char* AmbiguousHeaders(const httplib::Request& req) {
-  const bool chunked = req.has_header("Transfer-Encoding");
-  if (req.get_header_value_count("Content-Length") > 1) return "send one Content-Length header";
   if (req.get_header_value_count("Authorization") > 1) return "send one Authorization header";
-  if (chunked && req.has_header("Content-Length")) {
-    return "send Content-Length or Transfer-Encoding, not both";
-  }
-  std::string coding = req.get_header_value("Transfer-Encoding");
-  std::transform(coding.begin(), coding.end(), coding.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (req.get_header_value_count("Transfer-Encoding") > 1 || (chunked && coding != "chunked")) {
-    return "the only transfer coding accepted is a single chunked";
-  }
-  const bool takes_body = req.method == "POST" || req.method == "PUT" || req.method == "PATCH" ||
-                          req.method == "DELETE";
-  if (chunked && !takes_body) return "this method takes no body";
   return nullptr;
+}
+
+// A whole request, already framed by the ConnectionLoop, as the stream httplib reads a request
+// from; what httplib writes back is collected as the response.
+class WholeRequestStream final : public httplib::Stream {
+ public:
+  WholeRequestStream(std::string_view request, const Peer& peer, std::string* response)
+      : request_(request), peer_(peer), response_(response) {}
+  bool is_readable() const override { return true; }
+  bool is_writable() const override { return true; }
+  ssize_t read(char* ptr, size_t size) override {
+    const size_t n = std::min(size, request_.size() - position_);
+    std::memcpy(ptr, request_.data() + position_, n);
+    position_ += n;
+    return static_cast<ssize_t>(n);
+  }
+  ssize_t write(const char* ptr, size_t size) override {
+    response_->append(ptr, size);
+    return static_cast<ssize_t>(size);
+  }
+  void get_remote_ip_and_port(std::string& ip, int& port) const override {
+    ip = peer_.ip;
+    port = peer_.port;
+  }
+  void get_local_ip_and_port(std::string& ip, int& port) const override {
+    ip = peer_.local_ip;
+    port = peer_.local_port;
+  }
+  // Not a socket: httplib only compares it with FD_SETSIZE (select() cannot watch beyond it).
+  socket_t socket() const override { return 0; }
+
+ private:
+  std::string_view request_;
+  size_t position_ = 0;
+  const Peer& peer_;
+  std::string* response_;
+};
+
+// httplib's routing, static files and response writing, applied to one whole request.
+class WholeRequestServer : public httplib::Server {
+ public:
+  // Returns whether the response asks to close the connection.
+  bool Process(std::string_view request, const Peer& peer, bool last, std::string* response) {
+    WholeRequestStream stream(request, peer, response);
+    bool closed = false;
+    // The loop has answered "100 Continue" already, before the body was sent.
+    const bool ok = process_request(stream, last, closed,
+                                    [](httplib::Request& req) { req.headers.erase("Expect"); });
+    return !ok || closed || AsksToClose(*response);
+  }
+
+ private:
+  static bool AsksToClose(const std::string& response) {
+    const size_t head_end = std::min(response.find("\r\n\r\n"), response.size());
+    std::string head = response.substr(0, head_end);
+    std::transform(head.begin(), head.end(), head.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return head.find("\r\nconnection: close") != std::string::npos;
+  }
+};
+
+// A web root of "/" (or one that resolves to it) would serve the whole filesystem to anyone.
+void RefuseRiskyWebRoot(const std::string& web_root) {
+  std::error_code error;
+  const auto resolved = std::filesystem::weakly_canonical(web_root, error);
+  if (!error && resolved == resolved.root_path()) {
+    throw std::runtime_error("web root '" + web_root +
+                             "' is the filesystem's root: serve the web page's folder instead");
+  }
+}
+
+ApiRequest HeadRequest(const RequestHead& head) {
+  ApiRequest request;
+  request.method = head.method;
+  request.path = head.path;
+  request.headers = head.LowerCaseHeaders();
+  return request;
 }
 
 }  // namespace
 
-struct HttpServer::Impl {
+struct HttpServer::Impl : public RequestProcessor {
   const Router& router;
   HttpServerConfig config;
-  httplib::Server server;
-  socket_t listen_socket = INVALID_SOCKET;
+  WholeRequestServer server;
+  ConnectionLoop loop;
 
-  Impl(const Router& r, const HttpServerConfig& c) : router(r), config(c) {}
+  static ConnectionLoopConfig LoopConfig(const HttpServerConfig& c) {
+    ConnectionLoopConfig loop;
+    loop.workers = std::max(1, c.threads);
+    loop.max_connections = static_cast<size_t>(std::max(1, c.max_connections));
+    loop.max_buffered_bytes = c.max_buffered_bytes;
+    loop.idle_timeout_s = c.keep_alive_timeout_s;
+    loop.head_timeout_s = c.read_timeout_s;
+    loop.body_timeout_s = c.read_timeout_s;
+    loop.write_timeout_s = c.write_timeout_s;
+    loop.min_rate_bytes_s = std::max(1, c.min_transfer_rate);
+    loop.keep_alive_max = std::max(1, c.keep_alive_max);
+    loop.framer.max_head_bytes = static_cast<size_t>(std::max(1024, c.max_header_bytes));
+    loop.framer.max_headers = static_cast<size_t>(std::max(1, c.max_headers));
+    return loop;
+  }
+
+  Impl(const Router& r, const HttpServerConfig& c)
+      : router(r), config(c), loop(*this, LoopConfig(c)) {}
+
+  // No route, no token, a role that may not call it: answered from the head, and not a byte of
+  // the body is kept. Else the body may be read up to the route's limit.
+  HeadVerdict CheckHead(const RequestHead& head) override {
+    HeadVerdict verdict;
+    verdict.max_body_bytes =
+        std::min(router.MaxBodyFor(head.method, head.path), config.max_upload_bytes);
+    if (head.content_length > verdict.max_body_bytes) {
+      verdict.refusal =
+          ResponseBytes(Problem(413, "Payload too large",
+                                "Content-Length " + std::to_string(head.content_length) +
+                                    " exceeds this route's limit of " +
+                                    std::to_string(verdict.max_body_bytes) + " bytes"),
+                        true);
+    } else if (auto refusal = router.RefuseBeforeBody(HeadRequest(head))) {
+      verdict.refusal = ResponseBytes(*refusal, true);
+    }
+    return verdict;
+  }
+
+  Answer Process(std::string_view request, const Peer& peer, bool last) override {
+    Answer answer;
+    answer.close = server.Process(request, peer, last, &answer.response);
+    return answer;
+  }
 
   void Handle(const httplib::Request& req, httplib::Response& res) {
     // An API answer is whole: httplib would otherwise cut it to the client's Range (or build a
@@ -90,26 +191,11 @@ struct HttpServer::Impl {
     Write(router.Dispatch(ToApiRequest(req)), res);
   }
 
-  // A request with a body: refused from its headers if it would be anyway (no route, no token,
-  // a role that may not call it), without keeping a byte of the body; else the body is read up
-  // to the route's limit, whatever its framing (chunked bodies declare no length), and the read
-  // stops at the first byte over it.
+  // A request with a body, whole in memory (the loop checked its head and bounded it): httplib
+  // hands it through a reader, whatever its framing (chunked bodies are decoded here).
   void HandleWithBody(const httplib::Request& req, httplib::Response& res,
                       const httplib::ContentReader& read) {
-    if (auto refusal = router.RefuseBeforeBody(ToApiRequest(req))) {
-      Write(*refusal, res);
-      if (req.has_header("Transfer-Encoding")) {
-        // No length, so no bound but the route's: answered at once, and the client is told to
-        // close (the unread body must not be taken for a request).
-        res.set_header("Connection", "close");
-      } else {
-        // A declared length within the route's limit (checked before routing) is read and
-        // dropped, so that a client that sends its whole body before reading gets the answer.
-        read([](const char*, size_t) { return true; });
-      }
-      return;
-    }
-    const size_t limit = router.MaxBodyFor(req.method, req.path);
+    const size_t limit = std::min(router.MaxBodyFor(req.method, req.path), config.max_upload_bytes);
     std::string body;
     bool too_large = false;
     const bool complete = read([&](const char* data, size_t length) {
@@ -117,15 +203,12 @@ struct HttpServer::Impl {
       body.append(data, length);
       return true;
     });
-    if (too_large) {
-      Write(Problem(413, "Payload too large",
-                    "the body exceeds this route's limit of " + std::to_string(limit) + " bytes"),
+    if (too_large || !complete) {
+      Write(too_large ? Problem(413, "Payload too large",
+                                "the body exceeds this route's limit of " + std::to_string(limit) +
+                                    " bytes")
+                      : Problem(400, "Bad request", "the request body is malformed"),
             res);
-      res.set_header("Connection", "close");
-      return;
-    }
-    if (!complete) {
-      Write(Problem(400, "Bad request", "the request body was cut short or malformed"), res);
       res.set_header("Connection", "close");
       return;
     }
@@ -138,27 +221,14 @@ struct HttpServer::Impl {
 HttpServer::HttpServer(const Router& router, const HttpServerConfig& config)
     : impl_(std::make_unique<Impl>(router, config)) {
   httplib::Server& s = impl_->server;
-  const int threads = std::max(1, config.threads);
-  s.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   s.set_payload_max_length(config.max_upload_bytes);
-  s.set_read_timeout(config.read_timeout_s, 0);
-  s.set_write_timeout(config.write_timeout_s, 0);
   s.set_keep_alive_max_count(static_cast<size_t>(std::max(1, config.keep_alive_max)));
   s.set_keep_alive_timeout(config.keep_alive_timeout_s);
-  // TCP_NODELAY: a response goes out as headers then body; with Nagle's algorithm and the
-  // client's delayed ACK each kept-alive request would wait ~40 ms. Accepted sockets inherit it.
-  s.set_socket_options([this](socket_t sock) {
-    impl_->listen_socket = sock;
-    int yes = 1;
-    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-    setsockopt(sock, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
-  });
+  if (!config.web_root.empty()) RefuseRiskyWebRoot(config.web_root);
   if (!config.web_root.empty() && !s.set_mount_point("/", config.web_root)) {
     throw std::runtime_error("web root '" + config.web_root + "' is not a folder");
   }
-
-  // Refuse an oversized body from its Content-Length, before reading it.
-  s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+  s.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
     // Many overlapping ranges (bytes=0-,0-,...) would build a response thousands of times the
     // file's size in memory; one range is what players and resumed downloads ask for. With more,
     // the whole file is sent (a server may ignore Range, RFC 9110).
@@ -175,17 +245,6 @@ HttpServer::HttpServer(const Router& router, const HttpServerConfig& config)
       Write(Problem(400, "Bad request", ambiguous), res);
       res.set_header("Connection", "close");
       return httplib::Server::HandlerResponse::Handled;
-    }
-    if (req.has_header("Content-Length")) {
-      const std::string length = req.get_header_value("Content-Length");
-      const size_t limit = impl_->router.MaxBodyFor(req.method, req.path);
-      if (length.size() > 18 || std::stoull("0" + length) > limit) {
-        Write(Problem(413, "Payload too large",
-                      "Content-Length " + length + " exceeds this route's limit of " +
-                          std::to_string(limit) + " bytes"),
-              res);
-        return httplib::Server::HandlerResponse::Handled;
-      }
     }
     return httplib::Server::HandlerResponse::Unhandled;
   });
@@ -226,29 +285,12 @@ HttpServer::HttpServer(const Router& router, const HttpServerConfig& config)
 HttpServer::~HttpServer() { Stop(); }
 
 int HttpServer::Bind() {
-  httplib::Server& s = impl_->server;
-  if (impl_->config.port == 0) {
-    const int port = s.bind_to_any_port(impl_->config.bind);
-    if (port < 0) throw std::runtime_error("cannot bind " + impl_->config.bind);
-    impl_->config.port = port;
-  } else if (!s.bind_to_port(impl_->config.bind, impl_->config.port)) {
-    throw std::runtime_error("cannot listen on " + impl_->config.bind + ":" +
-                             std::to_string(impl_->config.port) +
-                             " (in use, or the address is not on this machine)");
-  }
-  // cpp-httplib listens with a backlog of 5: a burst of new clients overflows it and their SYNs
-  // are retried a second later. Listening again on the bound socket only raises the backlog.
-  if (impl_->listen_socket != INVALID_SOCKET) ::listen(impl_->listen_socket, SOMAXCONN);
+  impl_->config.port = impl_->loop.Listen(impl_->config.bind, impl_->config.port);
   return impl_->config.port;
 }
 
-void HttpServer::Serve() {
-  const ConnectionReaper reaper(impl_->config.port, impl_->config.max_connection_s);
-  impl_->server.listen_after_bind();
-}
+void HttpServer::Serve() { impl_->loop.Run(); }
 
-void HttpServer::Stop() {
-  if (impl_->server.is_running()) impl_->server.stop();
-}
+void HttpServer::Stop() { impl_->loop.Stop(); }
 
 }  // namespace cleanmap::api

@@ -1,5 +1,6 @@
-// The HTTP front-end: cpp-httplib serving a Router, with explicit limits on body size, time and
-// connections, static files for the tablet page, and a clean stop (in-flight requests finish).
+// The HTTP front-end: a ConnectionLoop (connection_loop.h) owns the sockets and frames requests;
+// cpp-httplib parses each whole request and routes it to a Router or to the tablet page's static
+// files. Explicit limits on sizes, time and connections; a clean stop (in-flight requests finish).
 #pragma once
 
 #include <memory>
@@ -10,19 +11,20 @@ namespace cleanmap::api {
 class Router;
 
 struct HttpServerConfig {
-  std::string bind = "127.0.0.1";  // loopback unless told otherwise
-  int port = 8080;                 // 0: any free port (see HttpServer::Bind)
-  int threads = 128;  // worker pool; each open connection holds one worker, so this is also
-                      // the number of clients served at once
+  std::string bind = "127.0.0.1";      // loopback unless told otherwise
+  int port = 8080;                     // 0: any free port (see HttpServer::Bind)
+  int threads = 16;                    // requests processed at once (connections cost no thread)
+  int max_connections = 1024;          // open at once; beyond, a quick 503
   size_t max_upload_bytes = 64 << 20;  // hard cap for any body (routes may set less)
-  int read_timeout_s = 5;              // to receive a request (headers and body)
-  int write_timeout_s = 5;             // to send a response
-  int keep_alive_max = 100;            // requests per connection
-  int keep_alive_timeout_s = 5;        // idle time before a kept-alive connection is closed
-  // A connection's whole life: bounds a client that trickles bytes just inside the read timeout
-  // (connection_reaper.h). Long enough for a 64 MiB upload at 2 MB/s.
-  int max_connection_s = 60;
-  std::string web_root;  // static files served at / (empty: none)
+  size_t max_buffered_bytes = size_t{256} << 20;  // request bytes held at once, all clients
+  int max_header_bytes = 32 << 10;                // request line and headers (431 beyond)
+  int max_headers = 100;                          // header lines (431 beyond)
+  int read_timeout_s = 10;   // a request's headers, from its first byte; and a body's allowance
+  int write_timeout_s = 10;  // a response's allowance
+  int min_transfer_rate = 16 << 10;  // bytes/s a body or response must move at, past its allowance
+  int keep_alive_max = 100;          // requests per connection
+  int keep_alive_timeout_s = 5;      // idle time before a kept-alive connection is closed
+  std::string web_root;              // static files served at / (empty: none)
 };
 
 class HttpServer {

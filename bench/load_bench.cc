@@ -270,9 +270,9 @@ int main(int argc, char** argv) {
   cleanmap::testing::TempDir dir("load_bench");
   std::string robot, viewer;
   cleanmap::Seed(dir.File("map.db"), &robot, &viewer);
-  // Connections live at most 10 s here (60 by default), so the bench sees the slow ones go.
+  // Slow requests are cut 10 s after their first byte (the default), so the bench sees them go.
   const std::string config = dir.File("config.json");
-  std::ofstream(config) << R"({"http": {"max_connection_s": 10}})";
+  std::ofstream(config) << R"({"http": {"read_timeout_s": 10, "max_connections": 1024}})";
   cleanmap::testing::ServerProcess server(dir.File("map.db"), {"--config", config});
   cleanmap::SlowClients(server.port());
   cleanmap::MixedLoad(server.port(), server.pid(), robot, viewer, seconds);

@@ -32,8 +32,11 @@ struct MissionTrackingConfig {
   perception::ReorderConfig reorder;
   perception::StitchingConfig stitching;  // pieces of one person's trajectory joined at the end
   perception::ReidentificationConfig reidentification;  // and encounters of one person after
-  size_t max_live_missions = 64;  // live trackers kept in memory; others are rebuilt on demand
-  int min_track_points = 5;       // shorter trajectories are not kept (a glimpse is not a walk)
+  // Live trackers kept in memory (tens of KB each); the least recently fed beyond it is dropped
+  // and rebuilt from the store when it is fed again, so this must exceed the missions open at
+  // once, or every post rebuilds one.
+  size_t max_live_missions = 1024;
+  int min_track_points = 5;  // shorter trajectories are not kept (a glimpse is not a walk)
 
   // The FLOBOT detectors: the 3D lidar (positions, 10 Hz), the 2D-laser leg detector (range and
   // bearing) and the RGB-D upper-body detector (positions, noisier).

@@ -204,7 +204,11 @@ Keys HttpKeys(ServerConfig* c, const fs::path& base) {
           {"write_timeout_s", Integer(&c->http.write_timeout_s)},
           {"keep_alive_max", Integer(&c->http.keep_alive_max)},
           {"keep_alive_timeout_s", Integer(&c->http.keep_alive_timeout_s)},
-          {"max_connection_s", Integer(&c->http.max_connection_s)},
+          {"max_connections", Integer(&c->http.max_connections)},
+          {"max_buffered_bytes", Integer(&c->http.max_buffered_bytes)},
+          {"max_header_bytes", Integer(&c->http.max_header_bytes)},
+          {"max_headers", Integer(&c->http.max_headers)},
+          {"min_transfer_rate", Integer(&c->http.min_transfer_rate)},
           {"web_root", Path(&c->http.web_root, base)}};
 }
 
@@ -453,8 +457,16 @@ void ValidateConfig(const ServerConfig& c) {
   Require(c.http.keep_alive_max >= 1, "http.keep_alive_max must be at least 1");
   Require(c.http.keep_alive_timeout_s >= 1 && c.http.keep_alive_timeout_s <= 300,
           "http.keep_alive_timeout_s must be 1..300");
-  Require(c.http.max_connection_s >= 2 && c.http.max_connection_s <= 86400,
-          "http.max_connection_s must be 2..86400");
+  Require(c.http.max_connections >= 1 && c.http.max_connections <= 100000,
+          "http.max_connections must be 1..100000");
+  Require(c.http.max_buffered_bytes >= c.http.max_upload_bytes &&
+              c.http.max_buffered_bytes <= (size_t{16} << 30),
+          "http.max_buffered_bytes must be http.max_upload_bytes..16 GiB");
+  Require(c.http.max_header_bytes >= 1024 && c.http.max_header_bytes <= (1 << 20),
+          "http.max_header_bytes must be 1 KiB..1 MiB");
+  Require(c.http.max_headers >= 8 && c.http.max_headers <= 1000,
+          "http.max_headers must be 8..1000");
+  Require(c.http.min_transfer_rate >= 1, "http.min_transfer_rate must be at least 1 byte/s");
   Require(c.api.max_body_bytes >= 1024 && c.api.max_body_bytes <= c.http.max_upload_bytes,
           "api.max_body_bytes must be 1 KiB..http.max_upload_bytes");
   Require(c.api.max_frame_bytes >= 1024 && c.api.max_frame_bytes <= c.http.max_upload_bytes,

@@ -2,9 +2,11 @@
 // one place, with every value validated. Command-line options override the file.
 //
 //   {
-//     "http":  {"bind": "127.0.0.1", "port": 8080, "threads": 128, "max_upload_bytes": 67108864,
-//               "read_timeout_s": 5, "write_timeout_s": 5, "keep_alive_max": 100,
-//               "keep_alive_timeout_s": 5, "max_connection_s": 60, "web_root": "web"},
+//     "http":  {"bind": "127.0.0.1", "port": 8080, "threads": 16, "max_upload_bytes": 67108864,
+//               "max_connections": 1024, "max_buffered_bytes": 268435456,
+//               "max_header_bytes": 32768, "max_headers": 100, "read_timeout_s": 10,
+//               "write_timeout_s": 10, "min_transfer_rate": 16384, "keep_alive_max": 100,
+//               "keep_alive_timeout_s": 5, "web_root": "web"},
 //     "api":   {"max_body_bytes": 4194304, "max_frame_bytes": 33554432,
 //               "heatmap_cache_entries": 512, "max_layer_cells": 1000000},
 //     "lidar": {"model": "data/models/flobot/pedestrian.model",
@@ -27,7 +29,7 @@
 //                 "acceleration_noise": 1.5, "initial_velocity_std": 1.0,     // m/s^2, m/s
 //                 "max_initiation_speed": 2.5, "detection_probability": 0.9,  // m/s, NNJPDA
 //                 "clutter_density": 0.05, "particles": 300,                  // per m^2, pf only
-//                 "reorder_window_s": 0.5, "max_live_missions": 64, "min_track_points": 5,
+//                 "reorder_window_s": 0.5, "max_live_missions": 1024, "min_track_points": 5,
 //                 "stitching": true, "stitch_max_gap_s": 8, "stitch_radius_m": 0.5,
 //                 "stitch_radius_per_s": 0.5,  // pieces of one walk joined (track_stitching.h)
 //                 "detectors": [{"name": "lidar", "model": "cartesian", "noise_std": [0.1, 0.1],

@@ -56,7 +56,7 @@ TEST_F(ServerConfigTest, MapsKeysOntoComponentConfigs) {
   EXPECT_FLOAT_EQ(c.pipeline.lidar.ground.margin, 0.1f);
   EXPECT_FALSE(c.pipeline.tracking.stitching.enabled);
   EXPECT_DOUBLE_EQ(c.pipeline.tracking.stitching.max_gap_s, 2.5);
-  EXPECT_EQ(c.http.read_timeout_s, 5);  // untouched defaults stay
+  EXPECT_EQ(c.http.read_timeout_s, 10);  // untouched defaults stay
   const ServerConfig defaults;
   EXPECT_EQ(defaults.pipeline.lidar.volume.frame, perception::VolumeFrame::kClusterAxes);
   EXPECT_EQ(defaults.pipeline.lidar.ground.model, perception::GroundModel::kFittedPlane);

@@ -216,7 +216,7 @@ TEST(FaultsTest, SlowClientsAreCutOffAndDoNotBlockOthers) {
   const std::string db = dir.File("map.db");
   SeedDatabase(db);
   const std::string config = dir.File("config.json");
-  std::ofstream(config) << R"({"http": {"max_connection_s": 4}})";
+  std::ofstream(config) << R"({"http": {"read_timeout_s": 3}})";
   testing::ServerProcess server(db, {"--config", config});
   std::vector<int> sockets;
   std::atomic<bool> stop{false};
