@@ -35,11 +35,25 @@ std::optional<std::string> ApiRequest::Header(const std::string& lower_case_name
   return it->second;
 }
 
+namespace {
+
+// A detail may quote what the client sent (a CSV field, a file's first line): at most this much
+// of it is echoed, so an answer never grows with the input that caused it.
+constexpr size_t kMaxDetailBytes = 1024;
+
+std::string Bounded(const std::string& detail) {
+  if (detail.size() <= kMaxDetailBytes) return detail;
+  return detail.substr(0, kMaxDetailBytes) + "... (" + std::to_string(detail.size()) +
+         " bytes in all)";
+}
+
+}  // namespace
+
 ApiResponse Problem(int status, const std::string& title, const std::string& detail,
                     const std::string& instance) {
   nlohmann::json j = {
-      {"type", "about:blank"}, {"title", title}, {"status", status}, {"detail", detail}};
-  if (!instance.empty()) j["instance"] = instance;
+      {"type", "about:blank"}, {"title", title}, {"status", status}, {"detail", Bounded(detail)}};
+  if (!instance.empty()) j["instance"] = Bounded(instance);
   ApiResponse r;
   r.status = status;
   r.content_type = "application/problem+json";

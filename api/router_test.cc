@@ -124,5 +124,16 @@ TEST_F(RouterTest, FailuresBecomeProblemsWithoutInternals) {
       << metrics;
 }
 
+// A 200 MB CSV field quoted in an error must not come back as a 200 MB answer.
+TEST(ProblemTest, EchoedInputIsBoundedAndStaysValidJson) {
+  const std::string field(10 << 20, 'x');
+  const ApiResponse problem = Problem(400, "Bad request", "bad value '" + field + "\n\xff'");
+  EXPECT_LT(problem.body.size(), 2000u);
+  const auto parsed = nlohmann::json::parse(problem.body);
+  EXPECT_NE(parsed["detail"].get<std::string>().find("bytes in all"), std::string::npos);
+  const ApiResponse control = Problem(400, "Bad request", "line\r\nInjected: yes");
+  EXPECT_EQ(control.body.find('\n'), std::string::npos);  // escaped by JSON
+}
+
 }  // namespace
 }  // namespace cleanmap::api

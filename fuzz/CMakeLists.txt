@@ -19,6 +19,7 @@ add_link_options(${SANITIZE})
 
 # The parsers under test, instrumented for coverage.
 add_library(fuzzed_parsers STATIC
+  ${ROOT}/common/input_files.cc
   ${ROOT}/common/time_format.cc
   ${ROOT}/maps/local_time.cc
   ${ROOT}/maps/time_slots.cc
@@ -38,11 +39,12 @@ endforeach()
 
 # Images: our code instrumented, OpenCV's decoders as shipped.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-add_executable(fuzz_clouds fuzz_clouds.cc ${ROOT}/perception/lidar/cloud_io.cc
+add_executable(fuzz_clouds fuzz_clouds.cc ${ROOT}/common/input_files.cc ${ROOT}/perception/lidar/cloud_io.cc
                ${ROOT}/perception/lidar/pcd_parser.cc)
 target_include_directories(fuzz_clouds PRIVATE ${ROOT})
 target_link_libraries(fuzz_clouds PRIVATE Eigen3::Eigen -fsanitize=fuzzer)
-add_executable(fuzz_images fuzz_images.cc ${ROOT}/perception/floor/image_io.cc)
+add_executable(fuzz_images fuzz_images.cc ${ROOT}/common/input_files.cc
+               ${ROOT}/perception/floor/image_io.cc)
 target_include_directories(fuzz_images PRIVATE ${ROOT})
 target_link_libraries(fuzz_images PRIVATE opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen
                       -fsanitize=fuzzer)

@@ -5,7 +5,7 @@ target_include_directories(cleanmap_missionlog PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cleanmap_missionlog
   PUBLIC cleanmap_mapstore cleanmap_geometry cleanmap_perception_laser
          cleanmap_perception_floor
-  PRIVATE nlohmann_json::nlohmann_json cleanmap_warnings)
+  PRIVATE nlohmann_json::nlohmann_json cleanmap_common cleanmap_warnings)
 
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(missionlog_test SOURCES csv_table_test.cc mission_files_test.cc mission_log_test.cc

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "common/errors.h"
+#include "common/input_files.h"
 #include "common/time_format.h"
 
 namespace cleanmap::missionlog {
@@ -81,6 +82,7 @@ CsvTable CsvTable::Read(std::istream& in, const std::string& source) {
 }
 
 CsvTable CsvTable::ReadFile(const std::string& path) {
+  RequireInputFile(path, kMaxTableFileBytes);
   std::ifstream in(path);
   if (!in) throw InvalidInput(path + ": cannot open file");
   return Read(in, path);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "common/input_files.h"
 #include "missionlog/csv_table.h"
 
 namespace cleanmap::missionlog {
@@ -55,6 +56,7 @@ std::vector<maps::DirtObservation> ReadDirtCsv(const std::string& path) {
 
 std::vector<maps::Track> ReadObsmat(const std::string& path, double start_t,
                                     double seconds_per_frame) {
+  RequireInputFile(path, kMaxTableFileBytes);
   std::ifstream in(path);
   if (!in) throw InvalidInput(path + ": cannot open file");
   std::map<long, size_t> index;

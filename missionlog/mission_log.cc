@@ -1,5 +1,6 @@
 #include "missionlog/mission_log.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -233,6 +234,23 @@ perception::LaserScan Scan2dReader::Read(const Scan2dRef& ref) {
   auto scans = perception::ReadScanCsv(row, false);
   if (scans.size() != 1) throw InvalidInput(path_ + ": not a scan row");
   return std::move(scans[0].scan);
+}
+
+std::string FramePath(const MissionLog& log, const std::string& folder, const std::string& file) {
+  const std::filesystem::path name(file);
+  const bool plain = !name.empty() && name.is_relative() &&
+                     std::none_of(name.begin(), name.end(),
+                                  [](const auto& part) { return part == ".." || part == "."; });
+  const std::filesystem::path path = log.dir / folder / name;
+  std::error_code error;
+  const auto root = std::filesystem::canonical(log.dir, error);
+  const auto resolved = std::filesystem::weakly_canonical(path, error);
+  const auto inside = std::mismatch(root.begin(), root.end(), resolved.begin(), resolved.end());
+  if (!plain || error || inside.first != root.end()) {
+    throw InvalidInput(folder +
+                       "/index.csv names a file outside the mission log: " + file.substr(0, 200));
+  }
+  return path.string();
 }
 
 }  // namespace cleanmap::missionlog

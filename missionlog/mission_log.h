@@ -62,6 +62,11 @@ struct MissionLog {
 // Reads the index files (not the frames). Throws InvalidInput naming the file and line.
 MissionLog ReadMissionLog(const std::filesystem::path& dir);
 
+// Where a frame named in an index is: `folder`/`file` inside the log. InvalidInput for a name
+// that leads out of the log (an absolute path, "..", a symlink to elsewhere): a log handed over
+// from a robot must not make the replay read, and echo, any other file of this machine.
+std::string FramePath(const MissionLog& log, const std::string& folder, const std::string& file);
+
 // Reads scans of a log's scan2d.csv by reference; InvalidInput for a corrupt row.
 class Scan2dReader {
  public:

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -106,6 +107,21 @@ TEST_F(MissionLogTest, BadIndexFilesNameTheFileAndLine) {
   SetUp();
   Write("scan2d.csv", "1796634000,5,laser\nnot-a-stamp,1,laser\n");
   EXPECT_NE(ErrorOf().find("scan2d.csv line 2"), std::string::npos) << ErrorOf();
+}
+
+TEST_F(MissionLogTest, FramesAreReadOnlyFromInsideTheLog) {
+  std::filesystem::create_directories(dir_.path() / "lidar");
+  Write("lidar/0001.pcd", "x");
+  const MissionLog log = ReadMissionLog(dir_.path());
+  EXPECT_EQ(FramePath(log, "lidar", "0001.pcd"), (dir_.path() / "lidar" / "0001.pcd").string());
+  EXPECT_NO_THROW(FramePath(log, "lidar", "sub/not-yet-written.pcd"));
+  std::filesystem::create_symlink("/etc/passwd", dir_.path() / "lidar" / "passwd.pcd");
+  std::filesystem::create_symlink("0001.pcd", dir_.path() / "lidar" / "alias.pcd");
+  EXPECT_NO_THROW(FramePath(log, "lidar", "alias.pcd"));  // a link that stays inside
+  for (const std::string name :
+       {"../poses.csv", "/etc/passwd", "a/../../mission.json", "passwd.pcd", "", "."}) {
+    EXPECT_THROW(FramePath(log, "lidar", name), InvalidInput) << name;
+  }
 }
 
 }  // namespace

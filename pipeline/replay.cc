@@ -173,7 +173,8 @@ class Perceiver {
     const geometry::Pose2D pose = geometry::PoseAt(poses_, frame.t);
     Perceived out;
     if (frame.lidar) {
-      auto cloud = perception::ReadCloudFile((log_.dir / "lidar" / frame.lidar->file).string());
+      auto cloud =
+          perception::ReadCloudFile(missionlog::FramePath(log_, "lidar", frame.lidar->file));
       out.lidar = ingest_.PerceiveLidar(frame.t, pose, std::move(cloud), log_.info.lidar_mount);
     } else if (frame.scan) {
       perception::LaserScan scan;
@@ -184,8 +185,8 @@ class Perceiver {
       out.scan = ingest_.PerceiveScan(frame.t, pose, scan, *log_.info.laser_mount);
     } else {
       perception::FloorFrame f;
-      const auto color = (log_.dir / "floor" / frame.floor->color).string();
-      const auto depth = (log_.dir / "floor" / frame.floor->depth).string();
+      const auto color = missionlog::FramePath(log_, "floor", frame.floor->color);
+      const auto depth = missionlog::FramePath(log_, "floor", frame.floor->depth);
       f.color = perception::DecodeColor(perception::ReadFileBytes(color), color);
       f.depth = perception::DecodeDepth(perception::ReadFileBytes(depth), depth);
       f.pose = pose;

@@ -151,6 +151,9 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
     return Fail(err, name, e.what(), 4);
   } catch (const StorageError& e) {
     return Fail(err, name, std::string("database error: ") + e.what(), 5);
+  } catch (const std::exception& e) {
+    // A port in use, an address not on this machine, an unreadable file: said, not aborted on.
+    return Fail(err, name, e.what(), 1);
   }
 }
 

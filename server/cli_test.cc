@@ -1,10 +1,13 @@
 #include "server/cli.h"
 
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -120,6 +123,44 @@ TEST_F(CliTest, ExplainsMistakes) {
   EXPECT_EQ(Run({"site", "list", "--db", db_, "stray.csv"}), 2);
   EXPECT_NE(err_.str().find("stray.csv"), std::string::npos) << err_.str();
   EXPECT_EQ(Run({"site", "--db", db_}), 2);  // a noun without its verb
+}
+
+// Found by the adversarial probe (issue 19): each of these aborted with "terminate called".
+TEST_F(CliTest, UnusableFilesAndAddressesAreClearErrorsNotAborts) {
+  std::filesystem::create_directories(dir_.File("folder.pcd"));
+  std::filesystem::create_symlink("/dev/zero", dir_.File("zero.pcd"));
+  const std::string huge = dir_.File("huge.pcd");
+  std::ofstream(huge).close();
+  std::filesystem::resize_file(huge, uintmax_t{8} << 30);  // sparse: takes no disk
+  for (const auto& [file, says] : {std::pair{dir_.File("folder.pcd"), "not a regular file"},
+                                   std::pair{dir_.File("zero.pcd"), "not a regular file"},
+                                   std::pair{huge, "8589934592 bytes; at most"}}) {
+    EXPECT_EQ(Run({"detect-humans", file}), 2) << file;
+    EXPECT_NE(err_.str().find(says), std::string::npos) << err_.str();
+  }
+  // A port someone else holds.
+  const int holder = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(holder, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  ASSERT_EQ(::listen(holder, 1), 0);
+  socklen_t length = sizeof address;
+  ::getsockname(holder, reinterpret_cast<sockaddr*>(&address), &length);
+  const std::string port = std::to_string(ntohs(address.sin_port));
+  EXPECT_EQ(Run({"serve", "--db", db_, "--port", port}), 1);
+  EXPECT_NE(err_.str().find("cannot listen on 127.0.0.1:" + port + ": Address already in use"),
+            std::string::npos)
+      << err_.str();
+  ::close(holder);
+  const std::map<std::string, std::string> configs = {
+      {R"({"http": {"bind": "999.1.1.1", "port": 0}})", "cannot listen on 999.1.1.1:0"},
+      {R"({"http": {"web_root": "/", "port": 0}})", "is the filesystem's root"},
+      {R"({"http": {"web_root": "/no/such/folder", "port": 0}})", "is not a folder"}};
+  for (const auto& [config, says] : configs) {
+    EXPECT_EQ(Run({"serve", "--db", db_, "--config", Write("config.json", config)}), 1) << config;
+    EXPECT_NE(err_.str().find(says), std::string::npos) << err_.str();
+  }
 }
 
 TEST_F(CliTest, HelpAndVersionComeFromTheParser) {

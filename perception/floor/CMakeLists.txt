@@ -13,7 +13,7 @@ target_include_directories(cleanmap_perception_floor PUBLIC ${PROJECT_SOURCE_DIR
 target_include_directories(cleanmap_perception_floor SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(cleanmap_perception_floor
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json cleanmap_geometry
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs cleanmap_warnings)
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs cleanmap_common cleanmap_warnings)
 # The per-pixel loops over whole images (mixture scoring, heights, features, box sums) are
 # written to run in SIMD: -O3 vectorises them (-O2 only loops whose trip count it knows), and
 # without errno a square root needs no branch. Neither changes a result: no -ffast-math.

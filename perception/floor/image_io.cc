@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "common/input_files.h"
 
 namespace cleanmap::perception {
 namespace {
@@ -158,6 +159,7 @@ std::string EncodePng(const DepthImage& depth) {
 }
 
 std::string ReadFileBytes(const std::string& path) {
+  RequireInputFile(path, kMaxFrameFileBytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InvalidInput(path + ": cannot read");
   std::ostringstream s;

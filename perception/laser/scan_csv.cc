@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "common/input_files.h"
 
 namespace cleanmap::perception {
 namespace {
@@ -119,6 +120,7 @@ std::vector<LabelledScan> ReadScanCsv(std::istream& in, bool labelled) {
 }
 
 std::vector<LabelledScan> ReadScanCsvFile(const std::string& path, bool labelled) {
+  RequireInputFile(path, kMaxTableFileBytes);
   std::ifstream in(path);
   if (!in) throw InvalidInput("cannot open scan file " + path);
   return ReadScanCsv(in, labelled);

@@ -14,7 +14,7 @@ target_include_directories(cleanmap_perception_lidar PUBLIC ${PROJECT_SOURCE_DIR
 target_include_directories(cleanmap_perception_lidar SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(cleanmap_perception_lidar
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES} libsvm::libsvm cleanmap_warnings)
+  PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES} libsvm::libsvm cleanmap_common cleanmap_warnings)
 
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(perception_lidar_test

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "common/errors.h"
+#include "common/input_files.h"
 #include "perception/lidar/pcd_parser.h"
 
 namespace cleanmap::perception {
@@ -53,14 +54,9 @@ namespace {
 // The whole file in one read: a character-by-character istreambuf_iterator copy cost more than
 // parsing the cloud (5 % of a replay in perf).
 std::string ReadWholeFile(const std::string& path) {
-  std::error_code error;
-  const auto size = std::filesystem::is_regular_file(path, error)
-                        ? std::filesystem::file_size(path, error)
-                        : static_cast<std::uintmax_t>(-1);
+  const uintmax_t size = RequireInputFile(path, kMaxFrameFileBytes);
   std::ifstream in(path, std::ios::binary);
-  if (error || size == static_cast<std::uintmax_t>(-1) || !in) {
-    throw InvalidInput(path + ": cannot open the file");
-  }
+  if (!in) throw InvalidInput(path + ": cannot open the file");
   std::string bytes(static_cast<size_t>(size), '\0');
   if (!in.read(bytes.data(), static_cast<std::streamsize>(size))) {
     throw InvalidInput(path + ": cannot read the file");
