@@ -176,6 +176,7 @@ std::string ResponseBytes(const ApiResponse& response, bool close) {
   std::string out =
       "HTTP/1.1 " + std::to_string(response.status) + " " + Reason(response.status) + "\r\n";
   if (!response.content_type.empty()) out += "Content-Type: " + response.content_type + "\r\n";
+  out += "X-Content-Type-Options: nosniff\r\n";
   for (const auto& [name, value] : response.headers) out += name + ": " + value + "\r\n";
   out += "Content-Length: " + std::to_string(response.body.size()) + "\r\n";
   if (close) out += "Connection: close\r\n";

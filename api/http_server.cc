@@ -112,6 +112,20 @@ class WholeRequestServer : public httplib::Server {
   }
 };
 
+// On every answer. The page loads only its own script, styles and the API (inline styles are
+// allowed for the mission report, which the page opens from a blob and which inherits this
+// policy); images may come from blobs (heatmaps fetched with the token). No other site may frame
+// it (clickjacking), and no browser may guess a type other than the one sent.
+httplib::Headers SecurityHeaders() {
+  return {{"X-Content-Type-Options", "nosniff"},
+          {"Content-Security-Policy",
+           "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; "
+           "img-src 'self' blob: data:; connect-src 'self'; object-src 'none'; base-uri 'none'; "
+           "form-action 'self'; frame-ancestors 'none'"},
+          {"X-Frame-Options", "DENY"},
+          {"Referrer-Policy", "no-referrer"}};
+}
+
 // A web root of "/" (or one that resolves to it) would serve the whole filesystem to anyone.
 void RefuseRiskyWebRoot(const std::string& web_root) {
   std::error_code error;
@@ -224,6 +238,7 @@ HttpServer::HttpServer(const Router& router, const HttpServerConfig& config)
   s.set_payload_max_length(config.max_upload_bytes);
   s.set_keep_alive_max_count(static_cast<size_t>(std::max(1, config.keep_alive_max)));
   s.set_keep_alive_timeout(config.keep_alive_timeout_s);
+  s.set_default_headers(SecurityHeaders());
   if (!config.web_root.empty()) RefuseRiskyWebRoot(config.web_root);
   if (!config.web_root.empty() && !s.set_mount_point("/", config.web_root)) {
     throw std::runtime_error("web root '" + config.web_root + "' is not a folder");

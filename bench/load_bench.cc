@@ -31,6 +31,7 @@
 
 #include "api/auth.h"
 #include "mapstore/map_store.h"
+#include "tests/testing/raw_http.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/temp_dir.h"
 
@@ -57,19 +58,6 @@ long RssKib(pid_t pid) {
     if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
   }
   return -1;
-}
-
-int Connect(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
 }
 
 // Two weeks of a shop: 4 missions a day of 20 minutes with 20 people walking, two zones.
@@ -113,7 +101,7 @@ void SlowClients(int port) {
   std::vector<int> sockets;
   std::vector<std::thread> tricklers;
   for (int k = 0; k < 16; ++k) {
-    const int fd = Connect(port);
+    const int fd = testing::ConnectToLoopback(port);
     if (fd < 0) continue;
     sockets.push_back(fd);
     if (k % 2 == 0) {

@@ -66,6 +66,15 @@ cleanmap_test(faults_integration_test
   TIMEOUT 300)
 add_dependencies(faults_integration_test cleanmap)
 
+# The adversarial probe of the server (issue 19): every attack against the real binary, with 500
+# slow connections hanging on it. Plain build only: its bounds are the release server's.
+cleanmap_test(attack_integration_test
+  SOURCES api/attack_test.cc
+  LIBS cleanmap_api cleanmap_mapstore PkgConfig::HTTPLIB ZLIB::ZLIB
+  LABELS integration
+  TIMEOUT 600)
+add_dependencies(attack_integration_test cleanmap)
+
 # The include rule of docs/layering.md over every source file; -V prints the folder graph.
 cleanmap_test(layering_test SOURCES layering_test.cc)
 

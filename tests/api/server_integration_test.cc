@@ -21,6 +21,7 @@
 #include "api/auth.h"
 #include "mapstore/map_store.h"
 #include "tests/testing/api_matrix.h"
+#include "tests/testing/raw_http.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/temp_dir.h"
 
@@ -54,71 +55,15 @@ class ServerIntegrationTest : public ::testing::Test {
     return poses;
   }
 
-  // Sends raw bytes, in pieces of `segment` bytes 1 ms apart if given (each its own TCP
-  // segment), and returns what the server answered before closing.
-  // A TCP connection to the server on loopback, or -1.
-  static int ConnectToLoopback(int port) {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_port = htons(static_cast<uint16_t>(port));
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0) return fd;
-    ::close(fd);
-    return -1;
-  }
+  static int ConnectToLoopback(int port) { return testing::ConnectToLoopback(port); }
   static std::string RawReply(int port, const std::string& bytes, size_t segment = 0) {
-    const int fd = ConnectToLoopback(port);
-    if (fd < 0) return "";
-    const int yes = 1;
-    ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
-    for (size_t sent = 0; sent < bytes.size();) {
-      const size_t piece =
-          segment > 0 ? std::min(segment, bytes.size() - sent) : bytes.size() - sent;
-      const ssize_t n = ::send(fd, bytes.data() + sent, piece, MSG_NOSIGNAL);
-      if (n <= 0) break;
-      sent += static_cast<size_t>(n);
-      if (segment > 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    std::string reply;
-    char buf[4096];
-    for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;)
-      reply.append(buf, static_cast<size_t>(n));
-    ::close(fd);
-    return reply;
+    return testing::RawReply(port, bytes, segment);
   }
-  // Sends `bytes` (stopping if the server closes), then reads one whole reply (its headers and
-  // Content-Length bytes of body) without waiting for the connection to close: a reply the server
-  // sent before it read the rest of a request.
   static std::string ReplyBeforeTheRest(int port, const std::string& bytes) {
-    const int fd = ConnectToLoopback(port);
-    if (fd < 0) return "";
-    const timeval timeout{10, 0};
-    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-    ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &timeout, sizeof timeout);
-    for (size_t sent = 0; sent < bytes.size();) {
-      const ssize_t n = ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
-      if (n <= 0) break;
-      sent += static_cast<size_t>(n);
-    }
-    std::string reply;
-    char buf[4096];
-    for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) {
-      reply.append(buf, static_cast<size_t>(n));
-      const size_t end = reply.find("\r\n\r\n");
-      if (end == std::string::npos) continue;
-      const size_t at = reply.find("Content-Length: ");
-      const size_t length = at < end ? std::stoul(reply.substr(at + 16)) : 0;
-      if (reply.size() >= end + 4 + length) break;
-    }
-    ::close(fd);
-    return reply;
+    return testing::ReplyBeforeTheRest(port, bytes);
   }
-  // The status code of the reply (0 if none).
   static int RawStatus(int port, const std::string& bytes) {
-    const std::string reply = RawReply(port, bytes);
-    if (reply.size() < 12) return 0;
-    return std::stoi(reply.substr(9, 3));
+    return testing::RawStatus(port, bytes);
   }
 
   testing::TempDir dir_{"server_test"};
