@@ -1,5 +1,6 @@
 #include "api/api_types.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 namespace cleanmap::api {
@@ -48,6 +49,14 @@ std::string Bounded(const std::string& detail) {
 }
 
 }  // namespace
+
+bool Principal::MayTouchSite(const std::string& site) const {
+  return sites.empty() || std::find(sites.begin(), sites.end(), site) != sites.end();
+}
+
+bool Principal::MayWriteFor(const std::string& mission_robot) const {
+  return role != Role::kRobot || robot.empty() || robot == mission_robot;
+}
 
 ApiResponse Problem(int status, const std::string& title, const std::string& detail,
                     const std::string& instance) {

@@ -18,6 +18,13 @@ std::optional<Role> ParseRole(const std::string& text);
 struct Principal {
   std::string token_name;
   Role role = Role::kViewer;
+  std::string robot;               // a robot token's robot (empty: acts for any robot)
+  std::vector<std::string> sites;  // the sites it may touch (empty: all)
+
+  bool MayTouchSite(const std::string& site) const;
+  // Whether it may write to a mission of `mission_robot`: not a robot token, or one acting for
+  // any robot or for this one.
+  bool MayWriteFor(const std::string& mission_robot) const;
 };
 
 // One field of a multipart/form-data body.

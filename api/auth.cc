@@ -6,6 +6,7 @@
 
 #include "common/errors.h"
 #include "mapstore/map_store.h"
+#include "mapstore/token_watch.h"
 
 namespace cleanmap::api {
 namespace {
@@ -49,15 +50,23 @@ std::string HashToken(const std::string& token) {
   return std::string(reinterpret_cast<const char*>(digest), size);
 }
 
-std::string IssueToken(mapstore::MapStore& store, const std::string& name, Role role) {
+std::string IssueToken(mapstore::MapStore& store, const std::string& name, Role role,
+                       const std::string& robot, const std::vector<std::string>& sites) {
   const std::string token = GenerateToken();
-  store.CreateToken({name, ToString(role), HashToken(token), 0.0, false});
+  store.CreateToken({name, ToString(role), HashToken(token), 0.0, false, robot, sites});
   return token;
 }
 
+TokenAuthenticator::TokenAuthenticator(mapstore::MapStore& store) : store_(store) {
+  const std::string& path = store.config().path;
+  if (!path.empty() && path != ":memory:") watch_ = std::make_unique<mapstore::TokenWatch>(path);
+}
+
+TokenAuthenticator::~TokenAuthenticator() = default;
+
 void TokenAuthenticator::ReloadLocked() {
   active_.clear();
-  for (auto& t : store_.ListTokens()) {
+  for (auto& t : watch_ ? watch_->List() : store_.ListTokens()) {
     if (!t.revoked) active_.push_back(std::move(t));
   }
   loaded_at_ = std::chrono::steady_clock::now();
@@ -69,20 +78,21 @@ std::optional<Principal> TokenAuthenticator::Authenticate(const std::string& tok
   const std::string hash = HashToken(token);
   std::lock_guard lock(mutex_);
   const auto now = std::chrono::steady_clock::now();
-  if (!loaded_ || now - loaded_at_ > kMaxAge) ReloadLocked();
+  if (watch_ ? watch_->Changed() : !loaded_ || now - loaded_at_ > kMaxAge) ReloadLocked();
   auto find = [&]() -> std::optional<Principal> {
     std::optional<Principal> found;
     for (const auto& t : active_) {  // no early exit: every comparison costs the same
       if (t.hash.size() == hash.size() &&
           CRYPTO_memcmp(t.hash.data(), hash.data(), hash.size()) == 0) {
-        found = Principal{t.name, ParseRole(t.role).value_or(Role::kViewer)};
+        found = Principal{t.name, ParseRole(t.role).value_or(Role::kViewer), t.robot, t.sites};
       }
     }
     return found;
   };
   auto principal = find();
-  // A token created moments ago by the CLI: look again, but not more often than twice a second.
-  if (!principal && now - loaded_at_ > kMinReloadGap) {
+  // Without a watch, a token created moments ago by the CLI: look again, but not more often than
+  // twice a second.
+  if (!principal && !watch_ && now - loaded_at_ > kMinReloadGap) {
     ReloadLocked();
     principal = find();
   }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -14,7 +15,8 @@
 
 namespace cleanmap::mapstore {
 class MapStore;
-}
+class TokenWatch;
+}  // namespace cleanmap::mapstore
 
 namespace cleanmap::api {
 
@@ -23,20 +25,25 @@ std::string GenerateToken();
 // 32 raw bytes.
 std::string HashToken(const std::string& token);
 
-// Creates a token, stores its hash and returns the token itself (to be printed once).
-std::string IssueToken(mapstore::MapStore& store, const std::string& name, Role role);
+// Creates a token, stores its hash and returns the token itself (to be printed once). `robot`
+// and `sites` scope it (mapstore::TokenRecord); empty: any robot, every site.
+std::string IssueToken(mapstore::MapStore& store, const std::string& name, Role role,
+                       const std::string& robot = "", const std::vector<std::string>& sites = {});
 
 class TokenAuthenticator {
  public:
-  explicit TokenAuthenticator(mapstore::MapStore& store) : store_(store) {}
-  // The token's principal, or nullopt if it is unknown or revoked. Tokens created or revoked
-  // by another process (the CLI) are seen within a couple of seconds.
+  explicit TokenAuthenticator(mapstore::MapStore& store);
+  ~TokenAuthenticator();
+  // The token's principal, or nullopt if it is unknown or revoked. A token created or revoked
+  // by any process (the CLI) counts from the next request on.
   std::optional<Principal> Authenticate(const std::string& token);
 
  private:
   void ReloadLocked();
 
   mapstore::MapStore& store_;
+  // Null for a store without a file of its own (":memory:"): the list is then re-read on age.
+  std::unique_ptr<mapstore::TokenWatch> watch_;
   std::mutex mutex_;
   std::vector<mapstore::TokenRecord> active_;
   std::chrono::steady_clock::time_point loaded_at_{};

@@ -49,15 +49,24 @@ TEST(AuthTest, AuthenticatesActiveTokensOnly) {
   EXPECT_FALSE(auth.Authenticate(robot + "x"));
   EXPECT_FALSE(auth.Authenticate(""));
   EXPECT_FALSE(auth.Authenticate(std::string(10000, 'a')));
-  // A token issued after the cache was filled is found (the miss reloads the cache).
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  // Tokens issued or revoked after the list was read count from the next request on, whichever
+  // process changed them (another connection to the file stands for `cleanmap token` here).
   const std::string late = IssueToken(store, "late", Role::kOperator);
   EXPECT_TRUE(auth.Authenticate(late));
-  // Revocation is seen once the cache ages out.
-  store.RevokeToken("robot-1");
-  std::this_thread::sleep_for(std::chrono::milliseconds(2100));
+  mapstore::MapStore cli(config);
+  cli.RevokeToken("robot-1");
   EXPECT_FALSE(auth.Authenticate(robot));
   EXPECT_TRUE(auth.Authenticate(viewer));
+  store.RevokeToken("late");
+  EXPECT_FALSE(auth.Authenticate(late));
+  // Scopes come with the principal.
+  const std::string scoped = IssueToken(store, "r7", Role::kRobot, "r7", {"shop", "depot"});
+  const auto principal = auth.Authenticate(scoped);
+  ASSERT_TRUE(principal);
+  EXPECT_EQ(principal->robot, "r7");
+  EXPECT_TRUE(principal->MayTouchSite("depot"));
+  EXPECT_FALSE(principal->MayTouchSite("mall"));
+  EXPECT_FALSE(principal->MayWriteFor("r8"));
 }
 
 }  // namespace

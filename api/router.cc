@@ -174,6 +174,32 @@ ApiResponse Router::Unmatched(const ApiRequest& request, bool path_known) const 
   return response;
 }
 
+void Router::CheckScopes(const Route& route, const ApiRequest& request) const {
+  if (!request.principal) return;
+  const Principal& who = *request.principal;
+  const auto forbid = [&who](const std::string& why) {
+    throw ApiError(403, "Forbidden", "token '" + who.token_name + "' " + why);
+  };
+  if (const auto site = request.path_params.find("site");
+      site != request.path_params.end() && !who.MayTouchSite(site->second)) {
+    forbid("is scoped to other sites than '" + site->second + "'");
+  }
+  const auto mission = request.path_params.find("mission");
+  const bool writes = route.method != "GET";
+  const bool scoped =
+      !who.sites.empty() || (writes && who.role == Role::kRobot && !who.robot.empty());
+  if (mission == request.path_params.end() || !mission_owner_ || !scoped) return;
+  const auto owner = mission_owner_(mission->second);
+  if (!owner) return;  // the handler answers 404
+  if (!who.MayTouchSite(owner->site)) {
+    forbid("is scoped to other sites than mission '" + mission->second + "''s");
+  }
+  if (writes && !who.MayWriteFor(owner->robot)) {
+    forbid("acts for robot '" + who.robot + "'; mission '" + mission->second +
+           "' belongs to robot '" + owner->robot + "'");
+  }
+}
+
 std::optional<ApiResponse> Router::RefuseBeforeBody(ApiRequest request) const {
   bool path_known = false;
   const Route* route = Match(request.method, request.path, &request.path_params, &path_known);
@@ -183,6 +209,7 @@ std::optional<ApiResponse> Router::RefuseBeforeBody(ApiRequest request) const {
       refusal = Unmatched(request, path_known);
     } else {
       Authorize(*route, auth_, request);
+      CheckScopes(*route, request);
     }
   } catch (...) {
     refusal = ProblemFor(std::current_exception(), request);
@@ -211,6 +238,7 @@ ApiResponse Router::Dispatch(ApiRequest request) const {
                              std::to_string(route->max_body_bytes));
     } else {
       Authorize(*route, auth_, request);
+      CheckScopes(*route, request);
       SplitMultipartBody(request);
       response = route->handler(request);
     }

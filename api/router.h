@@ -26,9 +26,19 @@ struct Route {
   RouteHandler handler;
 };
 
+// Who a mission belongs to, for the token scopes (Principal::MayTouchSite, MayWriteFor).
+struct MissionOwner {
+  std::string site;
+  std::string robot;
+};
+using MissionOwnerLookup = std::function<std::optional<MissionOwner>(const std::string& mission)>;
+
 class Router {
  public:
   Router(TokenAuthenticator* auth, Metrics* metrics, size_t default_max_body_bytes);
+  // Lets scoped tokens be checked against the mission a path names. Without it, only {site}
+  // path parameters are checked.
+  void SetMissionOwnerLookup(MissionOwnerLookup lookup) { mission_owner_ = std::move(lookup); }
 
   void Add(Route route);
   const std::vector<Route>& routes() const { return routes_; }
@@ -43,6 +53,9 @@ class Router {
   ApiResponse Dispatch(ApiRequest request) const;
 
  private:
+  // 403 unless the caller's scopes cover the site and mission the path names (a write to a
+  // mission: also its robot).
+  void CheckScopes(const Route& route, const ApiRequest& request) const;
   // 404, or 405 with the methods the path does allow.
   ApiResponse Unmatched(const ApiRequest& request, bool path_known) const;
   const Route* Match(const std::string& method, const std::string& path,
@@ -52,6 +65,7 @@ class Router {
   Metrics* metrics_;
   size_t default_max_body_bytes_;
   std::vector<Route> routes_;
+  MissionOwnerLookup mission_owner_;
 };
 
 }  // namespace cleanmap::api

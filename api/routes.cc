@@ -5,6 +5,10 @@ namespace cleanmap::api {
 std::unique_ptr<Router> BuildRouter(ApiContext& context) {
   auto router =
       std::make_unique<Router>(&context.auth, &context.metrics, context.config.max_body_bytes);
+  router->SetMissionOwnerLookup([&store = context.store](const std::string& id) {
+    const auto mission = store.FindMission(id);
+    return mission ? std::optional<MissionOwner>({mission->site_id, mission->robot}) : std::nullopt;
+  });
   AddServiceRoutes(*router, context);
   AddSiteRoutes(*router, context);
   AddLayerRoutes(*router, context);

@@ -72,6 +72,47 @@ TEST_F(RoutesTest, AuthMatrix) {
   testing::RunAuthMatrix(Sender());
 }
 
+// A contractor's tokens: robot r1 on site shop only, an operator of shop only.
+TEST_F(RoutesTest, ScopedTokensTouchOnlyTheirSitesAndTheirRobotsMissions) {
+  const std::string site = R"({"id": "%s", "name": "%s", "timezone": "UTC"})";
+  for (const char* id : {"shop", "depot"}) {
+    std::string body = site;
+    body.replace(body.find("%s"), 2, id);
+    body.replace(body.find("%s"), 2, id);
+    ASSERT_EQ(Call("POST", "/api/v1/sites", operator_, body).status, 201);
+  }
+  const std::string r1 = IssueToken(*store_, "r1", Role::kRobot, "r1", {"shop"});
+  const std::string r2 = IssueToken(*store_, "r2", Role::kRobot, "r2");
+  const std::string shop_operator = IssueToken(*store_, "shop-op", Role::kOperator, "", {"shop"});
+  // A mission a scoped robot starts is its robot's, whatever the body claims.
+  EXPECT_EQ(Json(Call("POST", "/api/v1/sites/shop/missions", r1, R"({"id": "a"})"))["robot"], "r1");
+  EXPECT_EQ(Call("POST", "/api/v1/sites/shop/missions", r1, R"({"id": "b", "robot": "r2"})").status,
+            403);
+  EXPECT_EQ(Call("POST", "/api/v1/sites/depot/missions", r1, R"({"id": "c"})").status, 403);
+  ASSERT_EQ(Call("POST", "/api/v1/sites/shop/missions", r2, R"({"id": "d"})").status, 201);
+  const std::string poses = R"([{"t": "2026-12-07T08:10:01Z", "x": 1, "y": 1, "yaw": 0}])";
+  EXPECT_EQ(Call("POST", "/api/v1/missions/a/poses", r1, poses).status, 200);
+  const ApiResponse foreign = Call("POST", "/api/v1/missions/d/poses", r1, poses);
+  EXPECT_EQ(foreign.status, 403);
+  EXPECT_NE(foreign.body.find("belongs to robot 'r2'"), std::string::npos) << foreign.body;
+  EXPECT_EQ(Call("POST", "/api/v1/missions/a/end", r2, "{}").status, 403);
+  EXPECT_EQ(Call("GET", "/api/v1/missions/d", r1).status, 200);  // reading is not owning
+  EXPECT_EQ(Call("POST", "/api/v1/missions/a/poses", robot_, poses).status, 200);  // any robot
+  // The shop's operator sees and changes the shop only.
+  const json sites = Json(Call("GET", "/api/v1/sites", shop_operator))["sites"];
+  ASSERT_EQ(sites.size(), 1u);
+  EXPECT_EQ(sites[0]["id"], "shop");
+  const std::string zone = R"({"name": "z", "polygon": [[0, 0], [4, 0], [4, 4]]})";
+  EXPECT_EQ(Call("POST", "/api/v1/sites/shop/zones", shop_operator, zone).status, 201);
+  EXPECT_EQ(Call("POST", "/api/v1/sites/depot/zones", shop_operator, zone).status, 403);
+  EXPECT_EQ(Call("GET", "/api/v1/sites/depot/where-to-clean", shop_operator).status, 403);
+  EXPECT_EQ(Call("POST", "/api/v1/sites", shop_operator,
+                 R"({"id": "mall", "name": "Mall", "timezone": "UTC"})")
+                .status,
+            403);
+  EXPECT_EQ(Call("GET", "/api/v1/sites", operator_).body.find("depot") != std::string::npos, true);
+}
+
 TEST_F(RoutesTest, IngestedMissionShowsInLayersAndHeatmaps) {
   Seed();
   const json mission = Json(Call("GET", "/api/v1/missions/m1", viewer_));

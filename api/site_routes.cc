@@ -40,13 +40,20 @@ json MissionRowToJson(const maps::Mission& m) {
 const std::string& MissionOf(const ApiRequest& r) { return r.path_params.at("mission"); }
 
 void AddSiteResources(Router& router, mapstore::MapStore& store) {
-  router.Add({"GET", "/api/v1/sites", kReadersAndRobots, 0, [&store](const ApiRequest&) {
+  router.Add({"GET", "/api/v1/sites", kReadersAndRobots, 0, [&store](const ApiRequest& r) {
                 json sites = json::array();
-                for (const auto& s : store.ListSites()) sites.push_back(SiteToJson(s));
+                for (const auto& s : store.ListSites()) {
+                  if (r.principal->MayTouchSite(s.id)) sites.push_back(SiteToJson(s));
+                }
                 return JsonResponse({{"sites", sites}});
               }});
   router.Add({"POST", "/api/v1/sites", kOperators, 0, [&store](const ApiRequest& r) {
                 const maps::Site site = ParseSite(ParseJsonBody(r));
+                if (!r.principal->MayTouchSite(site.id)) {
+                  throw ApiError(403, "Forbidden",
+                                 "token '" + r.principal->token_name +
+                                     "' is scoped to other sites than '" + site.id + "'");
+                }
                 store.CreateSite(site);
                 ApiResponse response = JsonResponse(SiteToJson(store.GetSite(site.id)), 201);
                 response.headers.emplace_back("Location", "/api/v1/sites/" + site.id);
@@ -79,6 +86,14 @@ void AddMissionResources(Router& router, ApiContext& context) {
                 m.id = body.contains("id") ? RequireString(body, "id", "")
                                            : NewMissionId(context.clock->Now());
                 if (body.contains("robot")) m.robot = RequireString(body, "robot", "");
+                // A robot token acting for one robot starts that robot's missions only.
+                const std::string& acting = r.principal->robot;
+                if (!acting.empty() && !m.robot.empty() && m.robot != acting) {
+                  throw ApiError(403, "Forbidden",
+                                 "token '" + r.principal->token_name + "' acts for robot '" +
+                                     acting + "', not '" + m.robot + "'");
+                }
+                if (!acting.empty()) m.robot = acting;
                 m.start_t = OptionalInstant(body, "start", "");
                 const bool existed = store.FindMission(m.id).has_value();
                 store.CreateMission(m);  // idempotent for the same id and site

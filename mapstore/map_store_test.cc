@@ -236,15 +236,17 @@ TEST_F(MapStoreTest, OldSchemaIsMigratedKeepingItsData) {
   EXPECT_EQ(old.name, "Old site");
   EXPECT_EQ(old.slot_minutes, 30);
   EXPECT_EQ(store->DataVersion("old"), 0);
-  store->CreateToken({"robot-1", "robot", std::string(32, 'h'), 0, false});
+  store->CreateToken({"robot-1", "robot", std::string(32, 'h'), 0, false, "", {}});
   EXPECT_EQ(store->ListTokens().size(), 1u);
 }
 
 TEST_F(MapStoreTest, TokensAreUniqueAndRevocable) {
   auto store = Open();
-  store->CreateToken({"tablet", "viewer", std::string(32, 'a'), 0, false});
-  EXPECT_THROW(store->CreateToken({"tablet", "viewer", std::string(32, 'b'), 0, false}), Conflict);
-  EXPECT_THROW(store->CreateToken({"x", "admin", std::string(32, 'c'), 0, false}), InvalidInput);
+  store->CreateToken({"tablet", "viewer", std::string(32, 'a'), 0, false, "", {}});
+  EXPECT_THROW(store->CreateToken({"tablet", "viewer", std::string(32, 'b'), 0, false, "", {}}),
+               Conflict);
+  EXPECT_THROW(store->CreateToken({"x", "admin", std::string(32, 'c'), 0, false, "", {}}),
+               InvalidInput);
   EXPECT_TRUE(store->RevokeToken("tablet"));
   EXPECT_FALSE(store->RevokeToken("tablet"));
   const auto tokens = store->ListTokens();
@@ -327,14 +329,15 @@ TEST_F(MapStoreTest, NamesCannotForgeLinesOrPaths) {
   EXPECT_THROW(store->PutZone("mall", {"a/b", {{0, 0}, {1, 0}, {0, 1}}}), InvalidInput);
   EXPECT_THROW(store->PutZone("mall", {"a\nb", {{0, 0}, {1, 0}, {0, 1}}}), InvalidInput);
   const std::string hash(32, 'h');
-  EXPECT_THROW(store->CreateToken({"robot,operator", "robot", hash, 0, false}), InvalidInput);
-  EXPECT_THROW(store->CreateToken({"robot\nadmin,operator", "robot", hash, 0, false}),
+  EXPECT_THROW(store->CreateToken({"robot,operator", "robot", hash, 0, false, "", {}}),
+               InvalidInput);
+  EXPECT_THROW(store->CreateToken({"robot\nadmin,operator", "robot", hash, 0, false, "", {}}),
                InvalidInput);
   EXPECT_THROW(
       store->CreateMission({"m", "mall", std::string(65, 'r'), std::nullopt, std::nullopt, false}),
       InvalidInput);
   store->PutZone("mall", {"aisle 3 (north)", {{0, 0}, {1, 0}, {0, 1}}});
-  store->CreateToken({"robot-7 north", "robot", hash, 0, false});
+  store->CreateToken({"robot-7 north", "robot", hash, 0, false, "", {}});
   EXPECT_EQ(store->ListZones("mall").size(), 1u);
 }
 

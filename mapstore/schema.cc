@@ -149,6 +149,12 @@ CREATE TABLE static_maps(
     R"sql(
 ALTER TABLE dirt_chunks ADD COLUMN record_fields INTEGER NOT NULL DEFAULT 5;
 )sql",
+    // 7 -> 8: token scopes: the robot a robot token acts for, and the sites (one id a line) a
+    // token may touch. NULL: any, as every token before this step.
+    R"sql(
+ALTER TABLE tokens ADD COLUMN robot TEXT;
+ALTER TABLE tokens ADD COLUMN sites TEXT;
+)sql",
 };
 
 }  // namespace

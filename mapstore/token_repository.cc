@@ -1,5 +1,7 @@
 #include "mapstore/token_repository.h"
 
+#include <algorithm>
+
 #include "common/errors.h"
 #include "mapstore/limits.h"
 #include "mapstore/sqlite_db.h"
@@ -14,18 +16,44 @@ void ValidateToken(const TokenRecord& token) {
   if (token.role != "robot" && token.role != "operator" && token.role != "viewer") {
     throw InvalidInput("token role must be robot, operator or viewer, not '" + token.role + "'");
   }
+  if (!token.robot.empty() && (token.role != "robot" || !ValidName(token.robot, 64, ","))) {
+    throw InvalidInput("a token's robot scope is for robot tokens: 1..64 characters, no commas");
+  }
+  for (const std::string& site : token.sites) {
+    if (!ValidName(site, 128, ",/")) throw InvalidInput("a token's site scope names site ids");
+  }
 }
+
+namespace {
+
+std::string JoinLines(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : "\n") + item;
+  return out;
+}
+
+std::vector<std::string> SplitLines(const std::string& text) {
+  std::vector<std::string> out;
+  for (size_t start = 0; start < text.size();) {
+    const size_t end = std::min(text.find('\n', start), text.size());
+    out.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return out;
+}
+
+}  // namespace
 
 void TokenRepository::Insert(const TokenRecord& token) {
   Statement exists = db_.Prepare("SELECT 1 FROM tokens WHERE name = ?");
   exists.Bind(1, token.name);
   if (exists.Step()) throw Conflict("a token named '" + token.name + "' exists");
-  db_.Prepare("INSERT INTO tokens(name, role, hash, created_at) VALUES(?, ?, ?, ?)")
-      .Bind(1, token.name)
-      .Bind(2, token.role)
-      .BindBlob(3, token.hash)
-      .Bind(4, clock_.Now())
-      .Run();
+  Statement insert = db_.Prepare(
+      "INSERT INTO tokens(name, role, hash, created_at, robot, sites) VALUES(?, ?, ?, ?, ?, ?)");
+  insert.Bind(1, token.name).Bind(2, token.role).BindBlob(3, token.hash).Bind(4, clock_.Now());
+  if (!token.robot.empty()) insert.Bind(5, token.robot);
+  if (!token.sites.empty()) insert.Bind(6, JoinLines(token.sites));
+  insert.Run();
 }
 
 bool TokenRepository::Revoke(const std::string& name) {
@@ -38,11 +66,12 @@ bool TokenRepository::Revoke(const std::string& name) {
 
 std::vector<TokenRecord> TokenRepository::List() {
   std::vector<TokenRecord> tokens;
-  Statement s =
-      db_.Prepare("SELECT name, role, hash, created_at, revoked_at FROM tokens ORDER BY name");
+  Statement s = db_.Prepare(
+      "SELECT name, role, hash, created_at, revoked_at, robot, sites FROM tokens ORDER BY name");
   while (s.Step()) {
     tokens.push_back({s.ColumnText(0), s.ColumnText(1), std::string(s.ColumnBlob(2)),
-                      s.ColumnDouble(3), !s.IsNull(4)});
+                      s.ColumnDouble(3), !s.IsNull(4), s.IsNull(5) ? "" : s.ColumnText(5),
+                      s.IsNull(6) ? std::vector<std::string>{} : SplitLines(s.ColumnText(6))});
   }
   return tokens;
 }

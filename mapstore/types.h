@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "maps/mission_data.h"
 
@@ -28,6 +29,10 @@ struct TokenRecord {
   std::string hash;  // 32 raw bytes
   double created_at = 0.0;
   bool revoked = false;
+  // Scopes. robot: the one robot a robot token acts for, owning the missions it starts (empty:
+  // any robot, e.g. a fleet gateway). sites: the sites the token may touch (empty: all).
+  std::string robot;
+  std::vector<std::string> sites;
 };
 
 }  // namespace cleanmap::mapstore

@@ -125,6 +125,23 @@ TEST_F(CliTest, ExplainsMistakes) {
   EXPECT_EQ(Run({"site", "--db", db_}), 2);  // a noun without its verb
 }
 
+TEST_F(CliTest, TokensCanBeScopedToARobotAndSites) {
+  ASSERT_EQ(Run({"token", "create", "--db", db_, "--name", "north-1", "--role", "robot", "--robot",
+                 "flobot-1", "--sites", "shop,depot"}),
+            0)
+      << err_.str();
+  EXPECT_EQ(out_.str().rfind("cm_", 0), 0u);
+  ASSERT_EQ(Run({"token", "create", "--db", db_, "--name", "gateway", "--role", "robot"}), 0);
+  EXPECT_EQ(Run({"token", "create", "--db", db_, "--name", "op", "--role", "operator", "--robot",
+                 "flobot-1"}),
+            2);
+  ASSERT_EQ(Run({"token", "list", "--db", db_}), 0);
+  EXPECT_NE(out_.str().find("name,role,created,revoked,robot,sites\n"), std::string::npos);
+  EXPECT_NE(out_.str().find(",no,flobot-1,shop depot\n"), std::string::npos) << out_.str();
+  EXPECT_NE(out_.str().find("gateway,robot,"), std::string::npos);
+  EXPECT_NE(out_.str().find(",no,*,*\n"), std::string::npos) << out_.str();
+}
+
 // Found by the adversarial probe (issue 19): each of these aborted with "terminate called".
 TEST_F(CliTest, UnusableFilesAndAddressesAreClearErrorsNotAborts) {
   std::filesystem::create_directories(dir_.File("folder.pcd"));

@@ -1,5 +1,7 @@
 #include "server/token_commands.h"
 
+#include <algorithm>
+
 #include "api/auth.h"
 #include "common/errors.h"
 #include "common/time_format.h"
@@ -16,8 +18,19 @@ int TokenCreate(const CommandLine& cl, std::ostream& out) {
   const auto role = api::ParseRole(role_text);
   if (!role)
     throw InvalidInput("--role must be robot, operator or viewer, not '" + role_text + "'");
+  std::vector<std::string> sites;
+  const std::string site_list = cl.Optional("--sites").value_or("");
+  for (size_t start = 0; start < site_list.size();) {
+    const size_t comma = std::min(site_list.find(',', start), site_list.size());
+    if (comma > start) sites.push_back(site_list.substr(start, comma - start));
+    start = comma + 1;
+  }
+  const std::string robot = cl.Optional("--robot").value_or("");
+  if (!robot.empty() && *role != api::Role::kRobot) {
+    throw InvalidInput("--robot scopes robot tokens; this one is a " + role_text + " token");
+  }
   MapStore store(StoreConfig(cl, StoreAccess::kCreate));
-  out << api::IssueToken(store, cl.Required("--name"), *role) << "\n";
+  out << api::IssueToken(store, cl.Required("--name"), *role, robot, sites) << "\n";
   return 0;
 }
 
@@ -31,10 +44,13 @@ int TokenRevoke(const CommandLine& cl, std::ostream& out) {
 
 int TokenList(const CommandLine& cl, std::ostream& out) {
   MapStore store(StoreConfig(cl, StoreAccess::kRead));
-  out << "name,role,created,revoked\n";
+  out << "name,role,created,revoked,robot,sites\n";
   for (const auto& t : store.ListTokens()) {
+    std::string sites;
+    for (const auto& site : t.sites) sites += (sites.empty() ? "" : " ") + site;
     out << t.name << "," << t.role << "," << FormatRfc3339(t.created_at) << ","
-        << (t.revoked ? "yes" : "no") << "\n";
+        << (t.revoked ? "yes" : "no") << "," << (t.robot.empty() ? "*" : t.robot) << ","
+        << (sites.empty() ? "*" : sites) << "\n";
   }
   return 0;
 }
@@ -47,7 +63,11 @@ std::vector<CommandSpec> TokenCommands() {
       {"token create",
        "Create an API token and print it (once)",
        {db, RequiredOption("--role", "robot, operator or viewer"),
-        RequiredOption("--name", "a unique name to revoke it by")},
+        RequiredOption("--name", "a unique name to revoke it by"),
+        Option("--robot",
+               "robot tokens: the one robot it acts for (it may write only that "
+               "robot's missions); default: any robot"),
+        Option("--sites", "comma-separated site ids it may touch; default: every site")},
        "",
        TokenCreate},
       {"token revoke",

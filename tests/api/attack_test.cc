@@ -3,8 +3,12 @@
 // (headers trickled a byte at a time, or nothing sent at all). Every attack must be refused
 // quickly, /healthz must keep answering (p99 under 100 ms, no failures), the server's peak
 // resident memory must stay under 300 MiB, and what was acknowledged must be stored.
-// Eigen (through the map store) before httplib: httplib's <resolv.h> defines _res, a name Eigen
-// uses for parameters.
+// Eigen (through the map store) before httplib.h: the resolver header httplib pulls in defines
+// a macro `res`.
+#include "api/auth.h"
+#include "mapstore/map_store.h"
+// clang-format off
+// clang-format on
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <poll.h>
@@ -20,8 +24,6 @@
 #include <thread>
 #include <vector>
 
-#include "api/auth.h"
-#include "mapstore/map_store.h"
 #include "tests/testing/raw_http.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/temp_dir.h"

@@ -104,8 +104,8 @@ void Seed(const std::string& db, std::string* viewer, std::string* op) {
   store.PutStaticMap("shop", builder.Project(0.2));
   *viewer = "viewer-secret-0123456789";
   *op = "operator-secret-0123456789";
-  store.CreateToken({"tablet", "viewer", api::HashToken(*viewer), 0, false});
-  store.CreateToken({"operator", "operator", api::HashToken(*op), 0, false});
+  store.CreateToken({"tablet", "viewer", api::HashToken(*viewer), 0, false, "", {}});
+  store.CreateToken({"operator", "operator", api::HashToken(*op), 0, false, "", {}});
 }
 
 int RunCommand(const std::string& command, std::string* output) {

@@ -1,0 +1,30 @@
+#include "mapstore/token_watch.h"
+
+#include "common/clock.h"
+#include "mapstore/sqlite_db.h"
+#include "mapstore/token_repository.h"
+
+namespace cleanmap::mapstore {
+
+TokenWatch::TokenWatch(const std::string& path) {
+  SqliteOptions options;
+  options.read_only = true;
+  db_ = std::make_unique<SqliteDb>(path, options);
+}
+
+TokenWatch::~TokenWatch() = default;
+
+bool TokenWatch::Changed() {
+  Statement version = db_->Prepare("PRAGMA data_version");
+  const int64_t now = version.Step() ? version.ColumnInt(0) : -1;
+  const bool changed = now != seen_version_ || now < 0;
+  seen_version_ = now;
+  return changed;
+}
+
+std::vector<TokenRecord> TokenWatch::List() {
+  const SystemClock unused;  // List stamps nothing
+  return TokenRepository(*db_, unused).List();
+}
+
+}  // namespace cleanmap::mapstore
