@@ -132,6 +132,8 @@ std::vector<maps::Track> ParseTracks(const json& body) {
     const json& id = Field(t, "track_id", at);
     if (id.is_string()) {
       track.id = id.get<std::string>();
+    } else if (id.is_number_unsigned()) {  // as sent: 2^64 - 1 must not read as -1
+      track.id = std::to_string(id.get<uint64_t>());
     } else if (id.is_number_integer()) {
       track.id = std::to_string(id.get<int64_t>());
     } else {

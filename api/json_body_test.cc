@@ -29,5 +29,17 @@ TEST(JsonBodyTest, DirtSamplesAreOptionalAndBounded) {
   }
 }
 
+// Found by the probe: 2^64 - 1 read as int64 was -1, and merged with track -1.
+TEST(JsonBodyTest, TrackIdsKeepTheirValueWhateverTheirSize) {
+  const auto tracks = ParseTracks(json::parse(R"([
+      {"track_id": 18446744073709551615, "points": [{"t": 1e9, "x": 1, "y": 2}]},
+      {"track_id": -1, "points": [{"t": 1e9, "x": 3, "y": 4}]},
+      {"track_id": "walker", "points": []}])"));
+  ASSERT_EQ(tracks.size(), 3u);
+  EXPECT_EQ(tracks[0].id, "18446744073709551615");
+  EXPECT_EQ(tracks[1].id, "-1");
+  EXPECT_EQ(tracks[2].id, "walker");
+}
+
 }  // namespace
 }  // namespace cleanmap::api

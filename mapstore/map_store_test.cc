@@ -113,6 +113,24 @@ TEST_F(MapStoreTest, ReimportDoesNotCountTwiceAndMissionsAddUp) {
       20.0, 1e-9);
 }
 
+// Two writers sending one track point (same track, same time) to different places: the second is
+// a Conflict and stores nothing of its call; an identical retry is accepted and counted once.
+TEST_F(MapStoreTest, AConflictingTrackPointIsRefusedAndAnIdenticalOneIsARetry) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  maps::Mission m = CorridorMission("two").mission;
+  store->CreateMission(m);
+  const double t = CorridorMission("two").poses.front().t + 1;
+  const std::vector<maps::Track> first = {{"p", {{t, 1.0, 2.0}, {t + 1, 1.5, 2.0}}}};
+  store->AddTracks("two", first);
+  store->AddTracks("two", first);  // a retry
+  const std::vector<maps::Track> other = {
+      {"p", {{t + 2, 2.0, 2.0}}}, {"q", {{t, 5.0, 5.0}}}, {"p", {{t, 9.0, 9.0}}}};
+  EXPECT_THROW(store->AddTracks("two", other), Conflict);
+  EXPECT_EQ(store->GetMissionSummary("two").track_point_count, 2);  // nothing of the refused call
+  EXPECT_EQ(store->GetMissionSummary("two").track_count, 1);
+}
+
 TEST_F(MapStoreTest, IncrementalIngestEqualsImportAndIgnoresResentData) {
   auto store = Open();
   store->CreateSite(Rome());

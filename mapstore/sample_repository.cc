@@ -185,9 +185,29 @@ void SampleRepository::InsertPoses(const std::string& mission_id,
   InsertChunks("pose_chunks", mission_id, poses);
 }
 
+namespace {
+
+// Two points of one track at the same time and different places: two writers disagree, and
+// keeping either silently would lose the other's. An identical point is a retry, and is fine.
+void RequireNoConflictingPoints(const std::string& track_id, std::vector<maps::TrackPoint> points) {
+  std::stable_sort(points.begin(), points.end(),
+                   [](const maps::TrackPoint& a, const maps::TrackPoint& b) { return a.t < b.t; });
+  for (size_t k = 1; k < points.size(); ++k) {
+    const maps::TrackPoint& a = points[k - 1];
+    const maps::TrackPoint& b = points[k];
+    if (a.t == b.t && (a.x != b.x || a.y != b.y)) {
+      throw Conflict("track '" + track_id + "' already has a point at t = " + std::to_string(a.t) +
+                     " in another place");
+    }
+  }
+}
+
+}  // namespace
+
 void SampleRepository::MergeTracks(const std::string& mission_id,
                                    std::span<const maps::Track> tracks) {
-  // Points of one track may arrive in several calls (or twice): merge by t, first stored wins.
+  // Points of one track may arrive in several calls (or twice): merged by t. A point sent again
+  // is dropped; one at a stored time but elsewhere is a Conflict (nothing of the call is kept).
   std::map<std::string, std::vector<maps::TrackPoint>> incoming;
   for (const maps::Track& track : tracks) {
     auto& points = incoming[track.id];
@@ -201,6 +221,7 @@ void SampleRepository::MergeTracks(const std::string& mission_id,
       if (s.Step()) merged = UnpackTrack(s.ColumnBlob(0));
     }
     merged.insert(merged.end(), points.begin(), points.end());
+    RequireNoConflictingPoints(track_id, merged);
     merged = NormaliseTrack(std::move(merged));
     if (merged.empty()) continue;
     db_.Prepare(
