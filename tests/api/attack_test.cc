@@ -18,6 +18,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -158,6 +159,7 @@ class AttackTest : public ::testing::Test {
       store.CreateSite({"shop", "Shop", "UTC", 0.2, 60});
       store.CreateSite({"depot", "Depot", "UTC", 0.2, 60});
       robot_ = new std::string(api::IssueToken(store, "robot", api::Role::kRobot));
+      r1_ = new std::string(api::IssueToken(store, "r1", api::Role::kRobot, "r1", {"shop"}));
       operator_ = new std::string(api::IssueToken(store, "operator", api::Role::kOperator));
     }
     const std::string config = dir_->File("config.json");
@@ -169,6 +171,7 @@ class AttackTest : public ::testing::Test {
     delete server_;
     delete dir_;
     delete robot_;
+    delete r1_;
     delete operator_;
   }
 
@@ -207,12 +210,14 @@ class AttackTest : public ::testing::Test {
   static testing::TempDir* dir_;
   static testing::ServerProcess* server_;
   static std::string* robot_;
+  static std::string* r1_;  // acts for robot r1, on site shop only
   static std::string* operator_;
 };
 
 testing::TempDir* AttackTest::dir_ = nullptr;
 testing::ServerProcess* AttackTest::server_ = nullptr;
 std::string* AttackTest::robot_ = nullptr;
+std::string* AttackTest::r1_ = nullptr;
 std::string* AttackTest::operator_ = nullptr;
 
 // Item 1: bodies of any framing are refused from their head when the token is missing or the
@@ -511,6 +516,51 @@ TEST_F(AttackTest, PipelinedAndOddRequestsGetPromptExactAnswers) {
                                "Content-Security-Policy: ", "frame-ancestors 'none'"}) {
       EXPECT_NE(page.find(header), std::string::npos) << header;
     }
+  });
+}
+
+// Items 7 and 11 and the probe's low items on stored data, over HTTP: missions that could never
+// end, another robot's mission, another site, a token revoked by the CLI beside the server, a
+// conflicting track point and a track id past 2^63.
+TEST_F(AttackTest, ScopesRevocationAndStoredDataHold) {
+  UnderAttack("scopes and stored data", [] {
+    httplib::Client http("127.0.0.1", port());
+    const auto post = [&http](const std::string& path, const std::string& token, const json& body) {
+      const auto reply = http.Post(path, Auth(token), body.dump(), "application/json");
+      return reply ? reply->status : 0;
+    };
+    EXPECT_EQ(post("/api/v1/sites/shop/missions", *robot_,
+                   {{"id", "old"}, {"start", "1900-01-01T00:00:00Z"}}),
+              400);
+    EXPECT_EQ(post("/api/v1/sites/shop/missions", *robot_,
+                   {{"id", "gw"}, {"start", "2026-12-07T10:00:00Z"}}),
+              201);
+    const json late = {{{"t", "2100-01-01T00:00:00Z"}, {"x", 1}, {"y", 1}, {"yaw", 0}}};
+    EXPECT_EQ(post("/api/v1/missions/gw/poses", *robot_, late), 400);
+    EXPECT_EQ(post("/api/v1/missions/gw/end", *robot_, json::object()), 200);
+    // r1 starts its own mission; it may not write the gateway's, nor start one at the depot.
+    EXPECT_EQ(post("/api/v1/sites/shop/missions", *r1_,
+                   {{"id", "mine"}, {"start", "2026-12-07T10:00:00Z"}}),
+              201);
+    const json pose = {{{"t", "2026-12-07T10:00:01Z"}, {"x", 1}, {"y", 1}, {"yaw", 0}}};
+    EXPECT_EQ(post("/api/v1/missions/mine/poses", *r1_, pose), 200);
+    EXPECT_EQ(post("/api/v1/missions/gw/poses", *r1_, pose), 403);
+    EXPECT_EQ(post("/api/v1/sites/depot/missions", *r1_, {{"id", "there"}}), 403);
+    // Track points: a retry is fine, the same time elsewhere is a conflict.
+    const json track = {{{"track_id", 18446744073709551615ull},
+                         {"points", {{{"t", "2026-12-07T10:00:02Z"}, {"x", 1}, {"y", 2}}}}}};
+    EXPECT_EQ(post("/api/v1/missions/mine/tracks", *r1_, track), 200);
+    EXPECT_EQ(post("/api/v1/missions/mine/tracks", *r1_, track), 200);
+    json moved = track;
+    moved[0]["points"][0]["x"] = 5;
+    EXPECT_EQ(post("/api/v1/missions/mine/tracks", *r1_, moved), 409);
+    const auto mission = http.Get("/api/v1/missions/mine", Auth(*r1_));
+    EXPECT_NE(mission->body.find("\"track_points\":1"), std::string::npos) << mission->body;
+    // Revoked by the CLI, in another process: refused from the next request on.
+    const std::string revoke = testing::CleanmapBinary() + " token revoke --db " +
+                               dir_->File("map.db") + " --name r1 > /dev/null";
+    ASSERT_EQ(std::system(revoke.c_str()), 0);
+    EXPECT_EQ(post("/api/v1/missions/mine/poses", *r1_, pose), 401);
   });
 }
 
