@@ -28,6 +28,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Bodies larger than this (and every chunked one) wait for a worker to check the head (token,
+// role, route's limit) before a byte of them is kept; smaller ones are read at once.
+constexpr size_t kCheckHeadAbove = 64 << 10;
+
 const char* Reason(int status) {
   switch (status) {
     case 100:
@@ -156,6 +160,23 @@ std::string IpOf(const sockaddr_storage& address, int* port) {
   return text;
 }
 
+// Sends as much of `bytes` as the socket takes without blocking; returns how much.
+size_t SendWhatFits(int fd, const std::string& bytes) {
+  size_t sent = 0;
+  while (sent < bytes.size()) {
+    const ssize_t n =
+        ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (n > 0) {
+      sent += static_cast<size_t>(n);
+    } else if (n < 0 && errno == EINTR) {
+      continue;
+    } else {
+      break;  // full, or an error the loop sees when it writes the rest
+    }
+  }
+  return sent;
+}
+
 Peer PeerOf(int fd) {
   Peer peer;
   sockaddr_storage address{};
@@ -216,6 +237,7 @@ struct ConnectionLoop::Impl {
     bool head_check;
     RequestProcessor::HeadVerdict verdict;
     RequestProcessor::Answer answer;
+    size_t sent = 0;  // of the answer, by the worker
   };
 
   static constexpr uint64_t kListenId = 0;
@@ -285,9 +307,11 @@ struct ConnectionLoop::Impl {
   void ReadFrom(Connection& c);
   void Advance(Connection& c);
   void StartCheck(Connection& c);
+  void AllowBody(Connection& c, size_t max_body_bytes);
+  void CloseIfStillReading(uint64_t id);
   void StartProcessing(Connection& c);
   void Finish(const Completion& done);
-  void Respond(Connection& c, std::string response, bool close);
+  void Respond(Connection& c, std::string response, bool close, size_t already_sent = 0);
   void Refuse(Connection& c, int status, const std::string& detail);
   void WriteTo(Connection& c);
   void Linger(Connection& c);
@@ -373,9 +397,9 @@ void ConnectionLoop::Impl::ReadFrom(Connection& c) {
       // Shut after sending (HTTP/1.1 allows a half-close): what is whole is still answered.
       c.input_closed = true;
       Watch(c, 0);
-      Advance(c);
-      if (c.phase == Connection::Phase::kReading) Close(c);
-      return;
+      const uint64_t id = c.id;
+      Advance(c);  // may answer, and even close, the connection
+      return CloseIfStillReading(id);
     }
     if (n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) {
       return Close(c);  // the client is gone: nothing of a partial request was acknowledged
@@ -412,9 +436,12 @@ void ConnectionLoop::Impl::Advance(Connection& c) {
       }
       return;
     case RequestFramer::Status::kHeadReady:
-      if (c.framer.head().has_body()) return StartCheck(c);
-      c.framer.SetBodyLimit(0);
-      return Advance(c);
+      // A small body costs less to hold than a round trip to a worker before it: the worker
+      // that processes the request checks its token and limit as well.
+      if (c.framer.head().chunked || c.framer.head().content_length > kCheckHeadAbove) {
+        return StartCheck(c);
+      }
+      return AllowBody(c, c.framer.head().content_length);
     case RequestFramer::Status::kComplete:
       return StartProcessing(c);
     case RequestFramer::Status::kError:
@@ -454,14 +481,18 @@ void ConnectionLoop::Impl::StartProcessing(Connection& c) {
                     c.served >= config.keep_alive_max;
   c.close_after_write = last;
   const uint64_t id = c.id;
+  const int fd = c.fd;
   const Peer* peer = &c.peer;
-  workers->Post([this, id, peer, request, last] {
-    Completion done{id, false, {}, {}};
+  workers->Post([this, id, fd, peer, request, last] {
+    Completion done{id, false, {}, {}, 0};
     try {
       done.answer = processor.Process(*request, *peer, last);
     } catch (const std::exception&) {
       done.answer = {ProblemBytes(500, "the server hit an unexpected error"), true};
     }
+    // The loop does not touch the socket while a worker has the request, so the worker sends
+    // what the socket takes at once: the client gets its answer without waiting for the loop.
+    done.sent = SendWhatFits(fd, done.answer.response);
     {
       const std::lock_guard<std::mutex> lock(completions_mutex);
       completions.push_back(std::move(done));
@@ -486,35 +517,45 @@ void ConnectionLoop::Impl::Finish(const Completion& done) {
   if (!done.head_check) {
     buffered -= c.processing_bytes;
     c.processing_bytes = 0;
-    return Respond(c, done.answer.response, done.answer.close || c.close_after_write);
+    return Respond(c, done.answer.response, done.answer.close || c.close_after_write, done.sent);
   }
   if (done.verdict.refusal) return Respond(c, *done.verdict.refusal, true);
-  c.framer.SetBodyLimit(done.verdict.max_body_bytes);
+  c.phase = Connection::Phase::kReading;
+  const bool input_closed = c.input_closed;
+  if (!input_closed) Watch(c, EPOLLIN | EPOLLRDHUP);
+  const uint64_t id = c.id;
+  AllowBody(c, done.verdict.max_body_bytes);  // may answer, and even close, the connection
+  if (input_closed) CloseIfStillReading(id);  // the rest of the body will never come
+}
+
+void ConnectionLoop::Impl::CloseIfStillReading(uint64_t id) {
+  const auto it = connections.find(id);
+  if (it != connections.end() && it->second->phase == Connection::Phase::kReading) {
+    Close(*it->second);
+  }
+}
+
+void ConnectionLoop::Impl::AllowBody(Connection& c, size_t max_body_bytes) {
+  c.framer.SetBodyLimit(max_body_bytes);
   c.body_allowed = true;
   c.body_started = Clock::now();
   const RequestHead& head = c.framer.head();
   c.deadline =
       c.body_started + Seconds(config.body_timeout_s +
                                static_cast<double>(head.content_length) / config.min_rate_bytes_s);
-  if (head.expects_continue && head.content_length <= done.verdict.max_body_bytes) {
+  if (head.expects_continue && head.content_length <= max_body_bytes) {
     // The client waits for this before it sends the body; 25 bytes into an empty send buffer.
     static constexpr char kContinue[] = "HTTP/1.1 100 Continue\r\n\r\n";
     [[maybe_unused]] const auto n = ::send(c.fd, kContinue, sizeof kContinue - 1, MSG_NOSIGNAL);
   }
-  c.phase = Connection::Phase::kReading;
-  if (c.input_closed) {
-    Advance(c);
-    if (c.phase == Connection::Phase::kReading) Close(c);  // the body will never come
-    return;
-  }
-  Watch(c, EPOLLIN | EPOLLRDHUP);
   Advance(c);
 }
 
-void ConnectionLoop::Impl::Respond(Connection& c, std::string response, bool close) {
+void ConnectionLoop::Impl::Respond(Connection& c, std::string response, bool close,
+                                   size_t already_sent) {
   c.phase = Connection::Phase::kWriting;
   c.out = std::move(response);
-  c.sent = 0;
+  c.sent = already_sent;
   c.close_after_write = close || stopping;
   c.deadline = Clock::now() + Seconds(config.write_timeout_s +
                                       static_cast<double>(c.out.size()) / config.min_rate_bytes_s);
