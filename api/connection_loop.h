@@ -4,9 +4,10 @@
 // connections cannot starve everyone else (cpp-httplib 0.11.4 gives each connection a worker
 // for its whole life, and bounds only the gap between two bytes).
 //
-// Every request is bounded before it costs memory: its head by FramerConfig, its body by the
-// limit CheckHead gives from the head alone (and a refusal, such as a missing token, is answered
-// before a byte of the body is kept), all bodies held at once by max_buffered_bytes, and each
+// Every request is bounded before it costs memory: its head by FramerConfig, a body over 64 KiB
+// (or chunked) by the limit CheckHead gives from the head alone (a refusal, such as a missing
+// token, is answered before a byte of such a body is kept), all bodies held at once by
+// max_buffered_bytes, and each
 // phase by a deadline (headers within head_timeout_s, a body or a response at min_rate). A
 // request handed to a worker is never cut: its answer is written whatever it took. Requests
 // pipelined on one connection are answered in order, one at a time.
