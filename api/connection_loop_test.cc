@@ -8,9 +8,12 @@
 
 #include <atomic>
 #include <chrono>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "tests/testing/raw_http.h"
 
 namespace cleanmap::api {
 namespace {
@@ -72,21 +75,8 @@ class ConnectionLoopTest : public ::testing::Test {
               static_cast<ssize_t>(bytes.size()));
   }
   // One response (head and Content-Length body), or what arrived before the stream ended.
-  static std::string ReadResponse(int fd) {
-    std::string got;
-    char buffer[4096];
-    while (true) {
-      const size_t head_end = got.find("\r\n\r\n");
-      if (head_end != std::string::npos) {
-        const size_t at = got.find("Content-Length: ");
-        const size_t length = at == std::string::npos ? 0 : std::stoul(got.substr(at + 16));
-        if (got.size() >= head_end + 4 + length) return got.substr(0, head_end + 4 + length);
-      }
-      const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
-      if (n <= 0) return got;
-      got.append(buffer, static_cast<size_t>(n));
-    }
-  }
+  // Bytes of the next response that came with it are kept for the next call on `fd`.
+  std::string ReadResponse(int fd) { return testing::ReadReply(fd, &rest_[fd]); }
   // Whether the server has closed `fd` (end of stream after any bytes it still had to send).
   static bool ClosedByServer(int fd) {
     char buffer[4096];
@@ -101,6 +91,7 @@ class ConnectionLoopTest : public ::testing::Test {
   std::thread thread_;
   int port_ = 0;
   std::vector<int> sockets_;
+  std::map<int, std::string> rest_;
 };
 
 TEST_F(ConnectionLoopTest, SlowClientsHoldNoWorker) {

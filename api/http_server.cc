@@ -117,13 +117,14 @@ class WholeRequestServer : public httplib::Server {
 // policy); images may come from blobs (heatmaps fetched with the token). No other site may frame
 // it (clickjacking), and no browser may guess a type other than the one sent.
 httplib::Headers SecurityHeaders() {
-  return {{"X-Content-Type-Options", "nosniff"},
-          {"Content-Security-Policy",
-           "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; "
-           "img-src 'self' blob: data:; connect-src 'self'; object-src 'none'; base-uri 'none'; "
-           "form-action 'self'; frame-ancestors 'none'"},
-          {"X-Frame-Options", "DENY"},
-          {"Referrer-Policy", "no-referrer"}};
+  return {
+      {"X-Content-Type-Options", "nosniff"},
+      {"Content-Security-Policy",
+       "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; "
+       "img-src 'self' blob: data:; connect-src 'self' blob:; object-src 'none'; base-uri 'none'; "
+       "form-action 'self'; frame-ancestors 'none'"},
+      {"X-Frame-Options", "DENY"},
+      {"Referrer-Policy", "no-referrer"}};
 }
 
 // A web root of "/" (or one that resolves to it) would serve the whole filesystem to anyone.

@@ -67,13 +67,17 @@ cleanmap_test(faults_integration_test
 add_dependencies(faults_integration_test cleanmap)
 
 # The adversarial probe of the server (issue 19): every attack against the real binary, with 500
-# slow connections hanging on it. Plain build only: its bounds are the release server's.
+# slow connections hanging on it. Its latency and memory bounds are the release server's; under
+# the sanitizers (several times the CPU and memory per request) they are scaled.
 cleanmap_test(attack_integration_test
   SOURCES api/attack_test.cc
   LIBS cleanmap_api cleanmap_mapstore PkgConfig::HTTPLIB ZLIB::ZLIB
   LABELS integration
   TIMEOUT 600)
 add_dependencies(attack_integration_test cleanmap)
+if(CLEANMAP_SANITIZE)
+  target_compile_definitions(attack_integration_test PRIVATE CLEANMAP_SANITIZED)
+endif()
 
 # The include rule of docs/layering.md over every source file; -V prints the folder graph.
 cleanmap_test(layering_test SOURCES layering_test.cc)

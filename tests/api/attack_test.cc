@@ -12,13 +12,16 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <poll.h>
+#include <sys/wait.h>
 #include <zlib.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -34,6 +37,18 @@ namespace {
 
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
+
+// The issue's bounds, for the release server: the plain build (CLEANMAP_SANITIZE=0
+// scripts/test.sh, or ctest in build/) checks these. Under ASan and UBSan, scripts/test.sh's
+// default, every request costs several times the CPU and memory (the zone attack peaked at
+// 361 MiB there, 156 MiB plain), so the same checks run with wider bounds.
+#ifdef CLEANMAP_SANITIZED
+constexpr double kMaxHealthP99Ms = 400;
+constexpr long kMaxPeakRssMiB = 1024;
+#else
+constexpr double kMaxHealthP99Ms = 100;
+constexpr long kMaxPeakRssMiB = 300;
+#endif
 
 double MsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -191,8 +206,8 @@ class AttackTest : public ::testing::Test {
               << " MiB; slow connections reopened " << crowd.reopened() << "\n";
     EXPECT_GE(health.count, 10u) << name;
     EXPECT_EQ(health.failures, 0) << name;
-    EXPECT_LT(health.p99_ms, 100.0) << name;
-    EXPECT_LT(rss, 300) << name;
+    EXPECT_LT(health.p99_ms, kMaxHealthP99Ms) << name;
+    EXPECT_LT(rss, kMaxPeakRssMiB) << name;
   }
   static int port() { return server_->port(); }
   static httplib::Headers Auth(const std::string& token) {
@@ -562,6 +577,39 @@ TEST_F(AttackTest, ScopesRevocationAndStoredDataHold) {
     ASSERT_EQ(std::system(revoke.c_str()), 0);
     EXPECT_EQ(post("/api/v1/missions/mine/poses", *r1_, pose), 401);
   });
+}
+
+// Item 13, with the binary itself: each of these ended in "terminate called" (exit 134).
+TEST_F(AttackTest, TheCommandsRefuseUnusableInputWithAMessage) {
+  std::string said;
+  const auto run = [&said](const std::string& args) {
+    FILE* out = ::popen((testing::CleanmapBinary() + " " + args + " 2>&1").c_str(), "r");
+    said.clear();
+    char buffer[512];
+    for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, out)) > 0;) said.append(buffer, n);
+    const int status = ::pclose(out);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  };
+  const std::string folder = dir_->File("folder.pcd");
+  std::filesystem::create_directories(folder);
+  const std::string zero = dir_->File("zero.pcd");
+  std::filesystem::create_symlink("/dev/zero", zero);
+  const std::string huge = dir_->File("huge.pcd");
+  std::ofstream(huge).close();
+  std::filesystem::resize_file(huge, uintmax_t{8} << 30);  // sparse
+  for (const std::string& file : {folder, zero, huge}) {
+    EXPECT_EQ(run("detect-humans " + file), 2) << file;
+    EXPECT_NE(said.find(file + ": "), std::string::npos) << said;
+    EXPECT_EQ(said.find("terminate"), std::string::npos) << said;
+  }
+  const std::string db = dir_->File("map.db");
+  EXPECT_EQ(run("serve --db " + db + " --port " + std::to_string(port())), 1);  // in use
+  EXPECT_NE(said.find("Address already in use"), std::string::npos) << said;
+  const std::string config = dir_->File("bad-bind.json");
+  std::ofstream(config) << R"({"http": {"bind": "999.1.1.1", "port": 0}})";
+  EXPECT_EQ(run("serve --db " + db + " --config " + config), 1);
+  EXPECT_NE(said.find("cannot listen on 999.1.1.1"), std::string::npos) << said;
+  std::filesystem::remove(huge);
 }
 
 }  // namespace
