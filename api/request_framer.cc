@@ -16,8 +16,12 @@ std::string Lower(std::string_view s) {
   return out;
 }
 
+// Without allocating: the loop thread compares every header of every request this way.
 bool EqualsIgnoringCase(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && Lower(a) == Lower(b);
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) ==
+                  std::tolower(static_cast<unsigned char>(y));
+         });
 }
 
 // RFC 9110 tchar: what a method or a header name may be made of.
@@ -164,14 +168,15 @@ RequestFramer::Status RequestFramer::ParseHead(std::string_view buffer) {
   while (buffer.substr(start, 2) == kCrlf) start += 2;
   // A head that trickles in is searched once, not again from its start on every byte.
   const size_t end = buffer.find("\r\n\r\n", std::max(start, head_scan_pos_));
-  const std::string too_long =
-      "the request line and headers exceed " + std::to_string(config_.max_head_bytes) + " bytes";
+  const size_t head_size = end == std::string_view::npos ? buffer.size() : end + 4;
+  if (head_size > config_.max_head_bytes) {
+    return Fail(431, "the request line and headers exceed " +
+                         std::to_string(config_.max_head_bytes) + " bytes");
+  }
   if (end == std::string_view::npos) {
-    if (buffer.size() > config_.max_head_bytes) return Fail(431, too_long);
     head_scan_pos_ = buffer.size() < 3 ? 0 : buffer.size() - 3;
     return Status::kNeedMore;
   }
-  if (end + 4 > config_.max_head_bytes) return Fail(431, too_long);
   const std::string_view text = buffer.substr(start, end - start);
   std::vector<std::string_view> lines;
   for (size_t pos = 0; pos <= text.size();) {
@@ -264,12 +269,14 @@ RequestFramer::Status RequestFramer::ScanBody(std::string_view buffer) {
 }
 
 RequestFramer::Status RequestFramer::ScanChunks(std::string_view buffer) {
-  const std::string too_large =
-      "the body exceeds this route's limit of " + std::to_string(body_limit_) + " bytes";
+  const auto too_large = [this] {
+    return Fail(413,
+                "the body exceeds this route's limit of " + std::to_string(body_limit_) + " bytes");
+  };
   // Chunk framing may be many times its payload (1-byte chunks): bounded too.
   const size_t max_raw = head_bytes_ + 2 * body_limit_ + config_.max_head_bytes;
   while (true) {
-    if (scan_pos_ > max_raw) return Fail(413, too_large);
+    if (scan_pos_ > max_raw) return too_large();
     if (chunk_part_ == ChunkPart::kData) {
       if (buffer.size() < scan_pos_ + chunk_left_ + 2) return Status::kNeedMore;
       if (buffer.substr(scan_pos_ + chunk_left_, 2) != kCrlf) {
@@ -307,7 +314,7 @@ RequestFramer::Status RequestFramer::ScanChunks(std::string_view buffer) {
       if (HexValue(c) < 0) return Fail(400, "a chunk size is malformed");
       size = size * 16 + static_cast<size_t>(HexValue(c));
     }
-    if (size > body_limit_ - body_seen_) return Fail(413, too_large);
+    if (size > body_limit_ - body_seen_) return too_large();
     body_seen_ += size;
     chunk_left_ = size;
     chunk_part_ = size == 0 ? ChunkPart::kTrailer : ChunkPart::kData;
