@@ -32,6 +32,7 @@ print(f"{sys.argv[1]:<11} seed {sys.argv[2]}: person-seconds {s['replayed_person
       f"{s['visible_person_seconds']:.0f} visible (ratio {s['person_seconds_ratio']:.2f}), "
       f"cosine {s['block_cosine']:.2f}, precision {s['block_precision']:.2f}; "
       f"{s['tracks']} tracks for {s['people_in_sight']} people in sight "
+      f"(+{s['tracks_out_of_sight']} only on people out of sight) "
       f"({s['tracks_per_person']:.1f} each; {s['encounters']} encounters, "
       f"{s['tracks_per_encounter']:.1f} tracks each); MOTA {s['mota']:.2f}, IDF1 {s['idf1']:.2f}, "
       f"{s['identity_switches']} ID switches")

@@ -214,6 +214,7 @@ nlohmann::json PeopleEvalToJson(const sim::PeopleEval& e) {
           {"block_precision", e.precision()},
           {"people_in_sight", e.people_in_sight},
           {"tracks", e.tracks},
+          {"tracks_out_of_sight", e.tracks_out_of_sight},
           {"tracks_per_person", e.tracks_per_person()},
           {"encounters", e.encounters},
           {"tracks_per_encounter", e.tracks_per_encounter()},

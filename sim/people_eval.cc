@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <string>
 
 #include "geometry/grid_geometry.h"
@@ -132,13 +133,16 @@ std::vector<perception::MotObject> TracksAt(std::span<const maps::Track> tracks,
 
 // Frames every `kFrameSeconds` of the mission, both sides interpolated to them (the simulator
 // samples each person at its own times). A track on a person the robot could not see is neither
-// right nor wrong: it is left out of the frame, as MOT benchmarks do with "don't care" regions.
+// right nor wrong: it is left out of the frame, as MOT benchmarks do with "don't care" regions,
+// and a track that was only ever on such people (the lidar sees farther than the sight range)
+// is counted apart from the tracks per person.
 constexpr double kFrameSeconds = 0.5;
 
 void ScoreTracks(const missionlog::MissionLog& log, const std::vector<WorldBox>& boxes,
                  const SplitPeople& truth, std::span<const maps::Track> tracks,
                  const PeopleEvalConfig& config, PeopleEval* e) {
   std::map<int, double> last_seen;  // by person, when last in sight
+  std::set<int> scored_tracks;      // tracks in some frame: not only ever on hidden people
   perception::MotFrames truth_frames, track_frames;
   for (double t = log.info.start_t; t <= log.info.end_t; t += kFrameSeconds) {
     const geometry::Pose2D robot = geometry::PoseAt(log.poses, t);
@@ -152,6 +156,7 @@ void ScoreTracks(const missionlog::MissionLog& log, const std::vector<WorldBox>&
         return std::hypot(h.x - p.x, h.y - p.y) <= config.match_m;
       });
     });
+    for (const auto& h : hypotheses) scored_tracks.insert(h.id);
     if (visible.empty() && hypotheses.empty()) continue;
     for (const auto& o : visible) {
       const auto [it, first] = last_seen.try_emplace(o.id, t);
@@ -162,7 +167,8 @@ void ScoreTracks(const missionlog::MissionLog& log, const std::vector<WorldBox>&
     track_frames[t] = std::move(hypotheses);
   }
   e->people_in_sight = static_cast<int>(last_seen.size());
-  e->tracks = static_cast<int>(tracks.size());
+  e->tracks = static_cast<int>(scored_tracks.size());
+  e->tracks_out_of_sight = static_cast<int>(tracks.size() - scored_tracks.size());
   e->mot = perception::ScoreClearMot(truth_frames, track_frames, config.match_m);
   e->identity = perception::ScoreIdentities(truth_frames, track_frames, config.match_m);
 }
@@ -194,6 +200,7 @@ void PeopleEval::Add(const PeopleEval& o) {
   people_in_sight += o.people_in_sight;
   encounters += o.encounters;
   tracks += o.tracks;
+  tracks_out_of_sight += o.tracks_out_of_sight;
   mot.frames += o.mot.frames;
   mot.ground_truth += o.mot.ground_truth;
   mot.matches += o.mot.matches;

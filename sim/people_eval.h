@@ -37,8 +37,9 @@ struct PeopleEval {
   double replayed_in_true_blocks = 0;  // replayed person-seconds in blocks someone truly was
   double dot = 0, replayed_sq = 0, visible_sq = 0;  // over blocks, for the cosine
   int people_in_sight = 0;                          // distinct true people seen at some time
-  int encounters = 0;  // times a person came into sight (see encounter_gap_s)
-  int tracks = 0;      // stored tracks
+  int encounters = 0;           // times a person came into sight (see encounter_gap_s)
+  int tracks = 0;               // stored tracks, but for those only ever on people out of sight...
+  int tracks_out_of_sight = 0;  // ...which are these
   perception::ClearMot mot;
   perception::IdentityScore identity;
 

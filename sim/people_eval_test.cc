@@ -93,6 +93,10 @@ TEST_F(PeopleEvalTest, ATrackOnTheHiddenPersonIsNeitherRightNorWrong) {
   const PeopleEval e = EvaluatePeople(log_, tracks, Layer(tracks), {}, {});
   EXPECT_EQ(e.mot.false_positives, 0);
   EXPECT_GT(e.identity.idf1(), 0.95);
+  // Nor does it count as a second track of the one person in sight.
+  EXPECT_EQ(e.tracks, 1);
+  EXPECT_EQ(e.tracks_out_of_sight, 1);
+  EXPECT_DOUBLE_EQ(e.tracks_per_person(), 1.0);
 }
 
 }  // namespace
