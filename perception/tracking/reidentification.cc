@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <queue>
+#include <set>
+#include <tuple>
 #include <utility>
-
-#include "perception/tracking/chain_joining.h"
 
 namespace cleanmap::perception {
 namespace {
@@ -49,6 +51,135 @@ double AppearanceDistance(const PieceAppearance& a, const PieceAppearance& b,
   return std::sqrt(sum / fields);
 }
 
+namespace {
+
+// Encounters of one person as one cluster of pieces, grown by average linkage: the two closest
+// clusters that could be one person (never two places at once, every walk between them
+// possible) are merged first, unless a rival (someone who cannot also be that person) looks
+// nearly as close. Clusters, not pairs of an end and a start: a shopper met five times is five
+// pieces in time order, and joining each end to the start that looks most alike skips the
+// encounters in between and leaves them chained to one another, as several "people".
+class PieceClusters {
+ public:
+  PieceClusters(const std::vector<FinishedTrack>& pieces, const std::vector<PieceAppearance>& looks,
+                const ReidentificationConfig& config)
+      : pieces_(pieces),
+        looks_(looks),
+        config_(config),
+        members_(pieces.size()),
+        near_(pieces.size()),
+        version_(pieces.size(), 0) {
+    for (size_t k = 0; k < pieces.size(); ++k) members_[k] = {k};
+  }
+
+  // Each cluster's pieces, in time order; clusters in order of their first piece.
+  std::vector<std::vector<size_t>> Run() {
+    for (size_t a = 0; a < pieces_.size(); ++a) {
+      for (size_t b = a + 1; b < pieces_.size(); ++b) Consider(a, b);
+    }
+    while (!queue_.empty()) {
+      const Candidate c = queue_.top();
+      queue_.pop();
+      if (version_[c.a] != c.version_a || version_[c.b] != c.version_b) continue;  // stale
+      if (members_[c.a].empty() || members_[c.b].empty() || Ambiguous(c)) continue;
+      Merge(c.a, c.b);
+    }
+    std::vector<std::vector<size_t>> clusters;
+    for (auto& m : members_) {
+      if (!m.empty()) clusters.push_back(std::move(m));
+    }
+    return clusters;
+  }
+
+ private:
+  struct Candidate {
+    double distance;
+    size_t a, b;
+    int version_a, version_b;
+    bool operator<(const Candidate& o) const {  // the priority queue's top is the closest
+      return std::tie(distance, a, b) > std::tie(o.distance, o.a, o.b);
+    }
+  };
+
+  double Start(size_t piece) const { return pieces_[piece].points.front().t; }
+
+  // Mean appearance distance over the clusters' pairs of pieces.
+  double Distance(size_t a, size_t b) const {
+    double sum = 0.0;
+    for (size_t p : members_[a]) {
+      for (size_t q : members_[b]) sum += AppearanceDistance(looks_[p], looks_[q], config_);
+    }
+    return sum / static_cast<double>(members_[a].size() * members_[b].size());
+  }
+
+  // Whether one person could have made both clusters' pieces: in time order, each piece starts
+  // after the previous one ended, soon enough, and near enough for a walk.
+  bool CouldBeOne(size_t a, size_t b) const {
+    std::vector<size_t> all(members_[a]);
+    all.insert(all.end(), members_[b].begin(), members_[b].end());
+    std::sort(all.begin(), all.end(), [&](size_t x, size_t y) { return Start(x) < Start(y); });
+    for (size_t k = 1; k < all.size(); ++k) {
+      const TrackPointEstimate& end = pieces_[all[k - 1]].points.back();
+      const TrackPointEstimate& start = pieces_[all[k]].points.front();
+      const double gap = start.t - end.t;
+      if (!(gap > 0.0) || gap > config_.max_gap_s) return false;
+      if (std::hypot(start.x - end.x, start.y - end.y) > config_.max_speed * gap) return false;
+    }
+    return true;
+  }
+
+  // Records how alike two clusters look (for rivals), and queues them if they may merge.
+  void Consider(size_t a, size_t b) {
+    const double d = Distance(a, b);
+    if (!(d <= config_.gate / config_.ambiguity_ratio)) return;
+    near_[a][b] = d;
+    near_[b][a] = d;
+    if (d <= config_.gate && CouldBeOne(a, b)) {
+      queue_.push(
+          {d, std::min(a, b), std::max(a, b), version_[std::min(a, b)], version_[std::max(a, b)]});
+    }
+  }
+
+  // Someone else looks nearly as much like one of the two and cannot also be the other.
+  bool Ambiguous(const Candidate& c) const {
+    const double rival_below = c.distance / config_.ambiguity_ratio;
+    for (const auto& [self, other] : {std::pair{c.a, c.b}, std::pair{c.b, c.a}}) {
+      for (const auto& [rival, d] : near_[self]) {
+        if (rival != other && d < rival_below && !CouldBeOne(rival, other)) return true;
+      }
+    }
+    return false;
+  }
+
+  void Merge(size_t a, size_t b) {
+    members_[a].insert(members_[a].end(), members_[b].begin(), members_[b].end());
+    std::sort(members_[a].begin(), members_[a].end(),
+              [&](size_t x, size_t y) { return Start(x) < Start(y); });
+    members_[b].clear();
+    ++version_[a];
+    ++version_[b];
+    std::set<size_t> neighbours;
+    for (size_t side : {a, b}) {
+      for (const auto& [other, d] : near_[side]) {
+        if (other != a && other != b) neighbours.insert(other);
+        near_[other].erase(side);
+      }
+      near_[side].clear();
+    }
+    for (size_t other : neighbours) Consider(a, other);
+  }
+
+  const std::vector<FinishedTrack>& pieces_;
+  const std::vector<PieceAppearance>& looks_;
+  const ReidentificationConfig& config_;
+  std::vector<std::vector<size_t>> members_;    // per cluster, indexed by its first piece's slot
+  std::vector<std::map<size_t, double>> near_;  // clusters that look alike enough to be rivals
+  std::vector<int> version_;                    // bumped when a cluster changes
+  std::priority_queue<Candidate> queue_;
+};
+
+}  // namespace
+
 std::vector<FinishedTrack> JoinReappearances(std::vector<FinishedTrack> tracks,
                                              std::span<const PieceAppearance> appearance,
                                              const ReidentificationConfig& config) {
@@ -66,26 +197,19 @@ std::vector<FinishedTrack> JoinReappearances(std::vector<FinishedTrack> tracks,
     sorted_looks.push_back(looks[k]);
   }
   if (!config.enabled || sorted.size() < 2) return sorted;
-  std::vector<JoinCandidate> pairs;
-  for (size_t a = 0; a < sorted.size(); ++a) {
-    const TrackPointEstimate& end = sorted[a].points.back();
-    for (size_t b = 0; b < sorted.size(); ++b) {
-      const TrackPointEstimate& start = sorted[b].points.front();
-      const double gap = start.t - end.t;
-      if (a == b || !(gap > 0.0) || gap > config.max_gap_s) continue;
-      if (std::hypot(start.x - end.x, start.y - end.y) > config.max_speed * gap) continue;
-      const double d = AppearanceDistance(sorted_looks[a], sorted_looks[b], config);
-      if (d <= config.gate) pairs.push_back({d, a, b});
+  std::vector<FinishedTrack> people;
+  for (const std::vector<size_t>& cluster : PieceClusters(sorted, sorted_looks, config).Run()) {
+    FinishedTrack person{sorted[cluster.front()].id, {}};
+    for (size_t piece : cluster) {
+      auto& points = sorted[piece].points;
+      person.points.insert(person.points.end(), points.begin(), points.end());
+      person.id = std::min(person.id, sorted[piece].id);
     }
+    people.push_back(std::move(person));
   }
-  // Two later pieces compete for an earlier one only if they overlap in time (two people at once);
-  // one after the other, both may be the same person met again.
-  std::vector<std::pair<double, double>> spans;
-  for (const FinishedTrack& t : sorted) spans.emplace_back(t.points.front().t, t.points.back().t);
-  auto overlap = [spans = std::move(spans)](size_t x, size_t y) {
-    return spans[x].first <= spans[y].second && spans[y].first <= spans[x].second;
-  };
-  return JoinChains(std::move(sorted), std::move(pairs), config.ambiguity_ratio, overlap);
+  std::sort(people.begin(), people.end(),
+            [](const FinishedTrack& a, const FinishedTrack& b) { return a.id < b.id; });
+  return people;
 }
 
 }  // namespace cleanmap::perception

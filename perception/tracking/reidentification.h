@@ -5,11 +5,12 @@
 // earlier one is what the lidar shows of a person that does not change: how tall they are and
 // how their clothes reflect the laser, on the legs and on the torso.
 //
-// A piece's appearance is the median over its detections. A later piece is joined to an earlier
-// one when it begins after the earlier one ended (nobody is in two places), the walk in between
-// is possible, their appearances agree within the gate, and no other way on for either is
-// nearly as close: the closest pairs first, each end and each start at most once, so the
-// encounters of one person become one track.
+// A piece's appearance is the median over its detections. Pieces are gathered into people by
+// average linkage: the two closest groups merge first, as long as one person could have made
+// both (never in two places at once, every walk in between possible), they look alike within
+// the gate, and no rival that cannot also be that person looks nearly as close. So the five
+// encounters of one shopper become one track in time order, and two lookalikes seen at once are
+// not guessed between.
 #pragma once
 
 #include <limits>
@@ -56,8 +57,8 @@ PieceAppearance SummariseLooks(std::span<const Look> looks);
 double AppearanceDistance(const PieceAppearance& a, const PieceAppearance& b,
                           const ReidentificationConfig& config);
 
-// `appearance[k]` belongs to `tracks[k]`. Returns the tracks with every joined chain merged into
-// its first piece (its id), in order of id.
+// `appearance[k]` belongs to `tracks[k]`. Returns one track per person, their pieces in time
+// order under the first piece's id, in order of id.
 std::vector<FinishedTrack> JoinReappearances(std::vector<FinishedTrack> tracks,
                                              std::span<const PieceAppearance> appearance,
                                              const ReidentificationConfig& config);

@@ -54,6 +54,33 @@ TEST(ReidentificationTest, EncountersOfOnePersonMinutesApartBecomeOneTrack) {
   EXPECT_EQ(JoinReappearances(tracks, looks, off).size(), 5u);
 }
 
+PieceAppearance Exactly(double height, double legs, double torso) {
+  return {{height, legs, torso}, 20};
+}
+
+TEST(ReidentificationTest, EveryEncounterJoinsOnePersonNotTheTwoThatLookMostAlike) {
+  // Met four times; the first and the last encounter look the most alike (the same side of the
+  // shopper, the same light), the middle two a little less. Joining each end to the start that
+  // looks most alike would join the first to the last and leave the middle two as a second
+  // "person".
+  std::vector<FinishedTrack> tracks = {Encounter(1, 0, 10, 0, 0), Encounter(2, 60, 70, 5, 0),
+                                       Encounter(3, 120, 130, 10, 0), Encounter(4, 180, 190, 0, 5)};
+  const std::vector<PieceAppearance> looks = {Exactly(1.80, 20, 60), Exactly(1.76, 24, 57),
+                                              Exactly(1.78, 23, 58), Exactly(1.80, 20, 60.5)};
+  const auto people = JoinReappearances(tracks, looks, ReidentificationConfig{});
+  ASSERT_EQ(people.size(), 1u);
+  EXPECT_EQ(people[0].id, 1);
+  ASSERT_EQ(people[0].points.size(), 4u * 21u);
+  for (size_t k = 1; k < people[0].points.size(); ++k) {
+    EXPECT_GT(people[0].points[k].t, people[0].points[k - 1].t);
+  }
+  // Someone else, dressed differently, met between them changes nothing.
+  tracks.push_back(Encounter(5, 90, 100, 8, 0));
+  std::vector<PieceAppearance> with_other = looks;
+  with_other.push_back(Exactly(1.60, 45, 15));
+  EXPECT_EQ(JoinReappearances(tracks, with_other, ReidentificationConfig{}).size(), 2u);
+}
+
 TEST(ReidentificationTest, LookalikesSeenAtOnceAreNotGuessedBetween) {
   // Someone leaves; a minute later two people dressed alike are seen at once: either could be
   // them, so neither is.
