@@ -5,15 +5,78 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <unordered_map>
+#include <utility>
 
 #include "common/errors.h"
 
 namespace cleanmap::maps {
 
+namespace {
+
+// OctoMap keys are the voxel index offset by half the key range: index i covers
+// [i, i + 1) * resolution.
+constexpr int64_t kKeyOffset = 32768;
+
+uint32_t ColumnOf(const octomap::OcTreeKey& key) {
+  return static_cast<uint32_t>(key[0]) << 16 | key[1];
+}
+
+// Calls fn(i, j) for each voxel column a leaf covers (pruned leaves are bigger cubes), i and j
+// the columns' voxel indices.
+template <typename Fn>
+void ForEachColumn(const octomap::OcTree& tree, const octomap::OcTree::leaf_iterator& leaf, Fn fn) {
+  const double resolution = tree.getResolution(), half = leaf.getSize() / 2;
+  const octomap::OcTreeKey first = tree.coordToKey(leaf.getX() - half + resolution / 2,
+                                                   leaf.getY() - half + resolution / 2, 0.0);
+  const auto n = static_cast<int64_t>(std::lround(leaf.getSize() / resolution));
+  for (int64_t dj = 0; dj < n; ++dj) {
+    for (int64_t di = 0; di < n; ++di) fn(first[0] - kKeyOffset + di, first[1] - kKeyOffset + dj);
+  }
+}
+
+}  // namespace
+
 struct OccupancyBuilder::Tree {
   explicit Tree(double resolution) : octree(resolution) {}
   octomap::OcTree octree;
+  // Per voxel column, over the scans added: voxels in the band seen occupied, and seen free.
+  struct Counts {
+    uint32_t hits = 0, frees = 0;
+  };
+  std::unordered_map<uint32_t, Counts> columns;
 };
+
+StructureGrid::StructureGrid(double resolution, int64_t i0, int64_t j0, int64_t width,
+                             int64_t height, std::vector<uint8_t> columns)
+    : resolution_(resolution),
+      i0_(i0),
+      j0_(j0),
+      width_(width),
+      height_(height),
+      columns_(std::move(columns)) {}
+
+bool StructureGrid::At(int64_t i, int64_t j) const {
+  if (i < i0_ || j < j0_ || i >= i0_ + width_ || j >= j0_ + height_) return false;
+  return columns_[static_cast<size_t>((j - j0_) * width_ + (i - i0_))] != 0;
+}
+
+bool StructureGrid::Near(double x, double y, double radius) const {
+  if (columns_.empty()) return false;
+  const auto lo = [&](double v) { return static_cast<int64_t>(std::floor(v / resolution_)); };
+  for (int64_t j = lo(y - radius); j <= lo(y + radius); ++j) {
+    for (int64_t i = lo(x - radius); i <= lo(x + radius); ++i) {
+      const double cx = (static_cast<double>(i) + 0.5) * resolution_;
+      const double cy = (static_cast<double>(j) + 0.5) * resolution_;
+      if (At(i, j) && std::hypot(cx - x, cy - y) <= radius) return true;
+    }
+  }
+  return false;
+}
+
+size_t StructureGrid::columns() const {
+  return static_cast<size_t>(std::count(columns_.begin(), columns_.end(), uint8_t{1}));
+}
 
 OccupancyBuilder::OccupancyBuilder(const StaticMapConfig& config)
     : config_(config), tree_(std::make_unique<Tree>(config.resolution_m)) {
@@ -31,16 +94,34 @@ void OccupancyBuilder::Load(const std::string& octree) {
   if (!tree_->octree.readBinary(in)) throw InvalidInput("the stored OctoMap does not parse");
 }
 
+bool OccupancyBuilder::InBand(double z, double half) const {
+  // Voxels that reach above z_min and start below z_max (the floor's voxels do not count).
+  return z + half > config_.z_min_m && z - half < config_.z_max_m;
+}
+
 void OccupancyBuilder::AddScan(const std::vector<Eigen::Vector3f>& points,
                                const Eigen::Vector3d& origin) {
   octomap::Pointcloud cloud;
   cloud.reserve(points.size());
   for (const auto& p : points) cloud.push_back(p.x(), p.y(), p.z());
-  tree_->octree.insertPointCloud(
+  // What OcTree::insertPointCloud does (discretised, lazy), counting per column the voxels seen
+  // occupied and seen free (StructureGrid).
+  octomap::OcTree& tree = tree_->octree;
+  octomap::KeySet free_cells, occupied_cells;
+  tree.computeDiscreteUpdate(
       cloud,
       octomap::point3d(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
                        static_cast<float>(origin.z())),
-      config_.max_range_m, /*lazy_eval=*/true, /*discretize=*/true);
+      free_cells, occupied_cells, config_.max_range_m);
+  const double half = tree.getResolution() / 2;
+  for (const octomap::OcTreeKey& key : free_cells) {
+    tree.updateNode(key, false, /*lazy_eval=*/true);
+    if (InBand(tree.keyToCoord(key[2]), half)) ++tree_->columns[ColumnOf(key)].frees;
+  }
+  for (const octomap::OcTreeKey& key : occupied_cells) {
+    tree.updateNode(key, true, /*lazy_eval=*/true);
+    if (InBand(tree.keyToCoord(key[2]), half)) ++tree_->columns[ColumnOf(key)].hits;
+  }
   ++scans_;
 }
 
@@ -63,9 +144,7 @@ StaticMap OccupancyBuilder::Project(double cell_size) const {
   map.cells.assign(static_cast<size_t>(map.width) * static_cast<size_t>(map.height), -1);
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     const double half = it.getSize() / 2;
-    const double z = it.getZ();
-    // Voxels that reach above z_min and start below z_max (the floor's voxels do not count).
-    if (z + half <= config_.z_min_m || z - half >= config_.z_max_m) continue;
+    if (!InBand(it.getZ(), half)) continue;
     const bool occupied = tree.isNodeOccupied(*it);
     const int32_t ia = static_cast<int32_t>(std::floor((it.getX() - half) / cell_size));
     const int32_t ib = static_cast<int32_t>(std::floor((it.getX() + half - 1e-6) / cell_size));
@@ -86,6 +165,73 @@ StaticMap OccupancyBuilder::Project(double cell_size) const {
     }
   }
   return map;
+}
+
+namespace {
+
+// The 8-connected components of `cells` (a width x height grid) at least `min_extent` cells
+// across; the others are cleared.
+void KeepLargeComponents(std::vector<uint8_t>& cells, int64_t width, int64_t height,
+                         int64_t min_extent) {
+  std::vector<uint8_t> seen(cells.size(), 0);
+  std::vector<int64_t> stack, component;
+  for (int64_t start = 0; start < static_cast<int64_t>(cells.size()); ++start) {
+    if (!cells[static_cast<size_t>(start)] || seen[static_cast<size_t>(start)]) continue;
+    stack = {start};
+    component.clear();
+    seen[static_cast<size_t>(start)] = 1;
+    int64_t i_min = width, i_max = -1, j_min = height, j_max = -1;
+    while (!stack.empty()) {
+      const int64_t c = stack.back();
+      stack.pop_back();
+      component.push_back(c);
+      const int64_t i = c % width, j = c / width;
+      i_min = std::min(i_min, i), i_max = std::max(i_max, i);
+      j_min = std::min(j_min, j), j_max = std::max(j_max, j);
+      for (int64_t dj = -1; dj <= 1; ++dj) {
+        for (int64_t di = -1; di <= 1; ++di) {
+          const int64_t ni = i + di, nj = j + dj, n = nj * width + ni;
+          if (ni < 0 || nj < 0 || ni >= width || nj >= height) continue;
+          if (!cells[static_cast<size_t>(n)] || seen[static_cast<size_t>(n)]) continue;
+          seen[static_cast<size_t>(n)] = 1;
+          stack.push_back(n);
+        }
+      }
+    }
+    if (std::max(i_max - i_min, j_max - j_min) + 1 >= min_extent) continue;
+    for (int64_t c : component) cells[static_cast<size_t>(c)] = 0;
+  }
+}
+
+}  // namespace
+
+StructureGrid OccupancyBuilder::Structure(double min_extent_m, double max_free_share) const {
+  const octomap::OcTree& tree = tree_->octree;
+  const double resolution = tree.getResolution();
+  std::vector<std::pair<int64_t, int64_t>> fixed;  // occupied, and seen through rarely
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it) || !InBand(it.getZ(), it.getSize() / 2)) continue;
+    ForEachColumn(tree, it, [&](int64_t i, int64_t j) {
+      const octomap::OcTreeKey key(static_cast<uint16_t>(i + kKeyOffset),
+                                   static_cast<uint16_t>(j + kKeyOffset), 0);
+      const auto counts = tree_->columns.find(ColumnOf(key));
+      if (counts == tree_->columns.end() ||
+          counts->second.frees <= max_free_share * counts->second.hits) {
+        fixed.emplace_back(i, j);
+      }
+    });
+  }
+  if (fixed.empty()) return {};
+  int64_t i0 = fixed[0].first, j0 = fixed[0].second, i1 = i0, j1 = j0;
+  for (const auto& [i, j] : fixed) {
+    i0 = std::min(i0, i), i1 = std::max(i1, i), j0 = std::min(j0, j), j1 = std::max(j1, j);
+  }
+  const int64_t width = i1 - i0 + 1, height = j1 - j0 + 1;
+  std::vector<uint8_t> columns(static_cast<size_t>(width * height), 0);
+  for (const auto& [i, j] : fixed) columns[static_cast<size_t>((j - j0) * width + i - i0)] = 1;
+  KeepLargeComponents(columns, width, height,
+                      static_cast<int64_t>(std::ceil(min_extent_m / resolution - 1e-9)));
+  return StructureGrid(resolution, i0, j0, width, height, std::move(columns));
 }
 
 }  // namespace cleanmap::maps

@@ -25,6 +25,33 @@ struct StaticMap {
   }
 };
 
+// Where the site has fixed structure, at voxel resolution: columns of voxels (within the map's
+// z band) that are occupied and were seen through rarely. A ray ends on a shelf's face and never
+// passes through the shelf, while a spot where someone stood was seen free before they came or
+// after they left. A face's own voxels are seen free now and then (range noise, rays at grazing
+// angles), so the rule is a share: at most `max_free_share` free observations per occupied one,
+// over the scans added (on a simulated supermarket: median 0.6 on shelf and wall faces, 8 where
+// people had been). An occupied column not observed since a stored map was loaded counts as
+// structure. Components smaller than a given extent are left out: someone who stood in one
+// place for all the time the robot looked would otherwise count as structure.
+class StructureGrid {
+ public:
+  StructureGrid() = default;
+  StructureGrid(double resolution, int64_t i0, int64_t j0, int64_t width, int64_t height,
+                std::vector<uint8_t> columns);
+
+  // Whether a structure column's centre lies within `radius` of (x, y), map frame.
+  bool Near(double x, double y, double radius) const;
+  size_t columns() const;  // structure columns in all
+
+ private:
+  bool At(int64_t i, int64_t j) const;
+
+  double resolution_ = 0.1;
+  int64_t i0_ = 0, j0_ = 0, width_ = 0, height_ = 0;  // column i covers [i, i + 1) * resolution
+  std::vector<uint8_t> columns_;
+};
+
 struct StaticMapConfig {
   double resolution_m = 0.1;             // voxel size
   double max_range_m = 12.0;             // rays are cut here (free space only up to it)
@@ -40,10 +67,13 @@ class OccupancyBuilder {
   // One scan: points and the sensor origin, in the map frame.
   void AddScan(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& origin);
   StaticMap Project(double cell_size) const;
+  // The structure seen so far (see StructureGrid), components at least `min_extent_m` across.
+  StructureGrid Structure(double min_extent_m, double max_free_share) const;
   size_t scans() const { return scans_; }
 
  private:
   struct Tree;
+  bool InBand(double z, double half) const;  // a voxel at height z, half its size, in the band
   StaticMapConfig config_;
   std::unique_ptr<Tree> tree_;
   size_t scans_ = 0;

@@ -210,7 +210,10 @@ PerceivedFloorFrame FrameIngest::FloorFrame(
 std::vector<maps::Track> FrameIngest::EndMission(const std::string& mission,
                                                  std::optional<double> end_t) {
   const maps::Mission m = RequireMission(mission);
-  const std::vector<maps::Track> tracks = tracking_.Trajectories(mission);
+  const StructureFilterConfig& filter = tracking_.config().structure;
+  const maps::StructureGrid structure =
+      static_maps_.Structure(m.site_id, filter.min_extent_m, filter.max_free_share);
+  const std::vector<maps::Track> tracks = tracking_.Trajectories(mission, &structure);
   // The static map goes in with the end: the mission's layers see what its own scans mapped.
   const auto pending = static_maps_.Changed(m.site_id, store_.GetSite(m.site_id).cell_size);
   writer_.EndMission(mission, end_t, tracks, pending ? &pending->map : nullptr);

@@ -57,6 +57,13 @@ void ValidateMissionTrackingConfig(const MissionTrackingConfig& c) {
         "tracker re-identification needs reid_max_gap_s in [0, 86400] s and "
         "reid_gate in [0, 10]");
   }
+  const auto& f = c.structure;
+  if (!(f.radius_m >= 0 && f.radius_m <= 1) || !(f.min_extent_m >= 0 && f.min_extent_m <= 100) ||
+      !(f.max_free_share >= 0 && f.max_free_share <= 100)) {
+    throw InvalidInput(
+        "tracker structure filter needs structure_radius_m in [0, 1] m, "
+        "structure_min_extent_m in [0, 100] m and structure_max_free_share in [0, 100]");
+  }
 }
 
 std::vector<perception::DetectionFrame> FramesOf(const perception::DetectorModel& model,
@@ -115,6 +122,20 @@ std::vector<perception::DetectionFrame> TimeOrderedFrames(
   std::stable_sort(frames.begin(), frames.end(),
                    [](const auto& a, const auto& b) { return a.t < b.t; });
   return frames;
+}
+
+// The detections but those on the site's fixed structure.
+std::map<std::string, std::vector<maps::Detection>> OffStructure(
+    const std::map<std::string, std::vector<maps::Detection>>& detections,
+    const maps::StructureGrid& structure, const StructureFilterConfig& config) {
+  std::map<std::string, std::vector<maps::Detection>> kept;
+  for (const auto& [detector, list] : detections) {
+    auto& out = kept[detector];
+    for (const maps::Detection& d : list) {
+      if (!structure.Near(d.x, d.y, config.radius_m)) out.push_back(d);
+    }
+  }
+  return kept;
 }
 
 void Apply(perception::PeopleTracker& tracker, const perception::DetectionFrame& f) {
@@ -234,16 +255,24 @@ LiveTracksView MissionTracking::Live(const std::string& mission_id) {
   return view;
 }
 
-std::vector<maps::Track> MissionTracking::Trajectories(const std::string& mission_id) {
-  return TrackDetections(config_, StoredDetections(mission_id));
+std::vector<maps::Track> MissionTracking::Trajectories(const std::string& mission_id,
+                                                       const maps::StructureGrid* structure) {
+  return TrackDetections(config_, StoredDetections(mission_id), structure);
 }
 
 std::vector<maps::Track> TrackDetections(
     const MissionTrackingConfig& config,
-    const std::map<std::string, std::vector<maps::Detection>>& detections) {
+    const std::map<std::string, std::vector<maps::Detection>>& detections,
+    const maps::StructureGrid* structure) {
   perception::PeopleTracker tracker(config.tracker);
   std::vector<perception::Look> looks;  // by detection tag
-  for (const auto& frame : TimeOrderedFrames(config.tracker, detections, &looks)) {
+  std::map<std::string, std::vector<maps::Detection>> off_structure;
+  const auto* kept = &detections;
+  if (structure != nullptr && config.structure.enabled) {
+    off_structure = OffStructure(detections, *structure, config.structure);
+    kept = &off_structure;
+  }
+  for (const auto& frame : TimeOrderedFrames(config.tracker, *kept, &looks)) {
     Apply(tracker, frame);
   }
   std::vector<perception::FinishedTrack> pieces =

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "maps/static_map.h"
 #include "mapstore/map_store.h"
 #include "perception/tracking/people_tracker.h"
 #include "perception/tracking/reidentification.h"
@@ -27,11 +28,24 @@
 
 namespace cleanmap::pipeline {
 
+// Lidar "people" on the site's fixed structure (maps::StructureGrid): a shelf end's face is a
+// person-sized, person-tall cluster that the classifier often takes for one, and a static track
+// of it counts as a person met and puts person-seconds on the shelf. Detections whose position
+// is within `radius_m` of a structure column are dropped before tracking: a person's centre is at
+// least a body's half width from what they stand beside.
+struct StructureFilterConfig {
+  bool enabled = true;
+  double radius_m = 0.12;
+  double min_extent_m = 1.2;    // smaller never-seen-through blobs may be people who stayed put
+  double max_free_share = 1.0;  // seen free at most this often per time seen occupied
+};
+
 struct MissionTrackingConfig {
   perception::TrackerConfig tracker = DefaultTrackerConfig();
   perception::ReorderConfig reorder;
   perception::StitchingConfig stitching;  // pieces of one person's trajectory joined at the end
   perception::ReidentificationConfig reidentification;  // and encounters of one person after
+  StructureFilterConfig structure;
   // Live trackers kept in memory (tens of KB each); the least recently fed beyond it is dropped
   // and rebuilt from the store when it is fed again, so this must exceed the missions open at
   // once, or every post rebuilds one.
@@ -68,8 +82,10 @@ class MissionTracking {
   void OnDetections(const std::string& mission_id, const std::string& detector,
                     std::span<const maps::Detection> detections);
   LiveTracksView Live(const std::string& mission_id);
-  // The mission's trajectories from its stored detections (ids "tracker-<n>").
-  std::vector<maps::Track> Trajectories(const std::string& mission_id);
+  // The mission's trajectories from its stored detections (ids "tracker-<n>"), without those on
+  // `structure` (if given).
+  std::vector<maps::Track> Trajectories(const std::string& mission_id,
+                                        const maps::StructureGrid* structure = nullptr);
   // Drops the live tracker (after the mission ended).
   void Forget(const std::string& mission_id);
 
@@ -90,10 +106,12 @@ class MissionTracking {
 
 // Trajectories of detections by detector: a fresh tracker over all of them in time order, pieces
 // of one walk stitched and encounters of one person joined by their looks, ids "tracker-<n>",
-// shorter than min_track_points dropped. Detectors not configured are ignored.
+// shorter than min_track_points dropped. Detectors not configured are ignored, and so are
+// detections on `structure` (if given and config.structure is enabled).
 std::vector<maps::Track> TrackDetections(
     const MissionTrackingConfig& config,
-    const std::map<std::string, std::vector<maps::Detection>>& detections);
+    const std::map<std::string, std::vector<maps::Detection>>& detections,
+    const maps::StructureGrid* structure = nullptr);
 
 // Frames of one detector from its detections: one per (time, sensor pose), in the detector
 // model's form (positions, or range and bearing from the stored sensor pose). With `looks`, each

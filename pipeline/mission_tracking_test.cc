@@ -181,6 +181,35 @@ TEST(MissionTrackingConfigTest, IsValidated) {
   c = {};
   c.reorder.window_s = -1;
   EXPECT_THROW(ValidateMissionTrackingConfig(c), InvalidInput);
+  c = {};
+  c.structure.radius_m = -0.1;
+  EXPECT_THROW(ValidateMissionTrackingConfig(c), InvalidInput);
+}
+
+TEST(TrackDetectionsTest, APersonOnAShelfFaceIsNotAPersonButAShopperBesideItIs) {
+  // A shelf end's face at x = 6, y in [1, 5], mapped as structure columns (0.1 m).
+  std::vector<uint8_t> columns(10 * 60, 0);
+  for (int j = 10; j < 50; ++j) columns[static_cast<size_t>(j * 10 + 6)] = 1;
+  const maps::StructureGrid shelf(0.1, 54, 0, 10, 60, std::move(columns));
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.03);
+  std::vector<maps::Detection> lidar;
+  for (int k = 0; k < 150; ++k) {
+    const double t = 100.0 + 0.1 * k;
+    // The face, as a cluster's centroid on it, for 15 s.
+    lidar.push_back({t, 6.0 + noise(rng), 2.4 + noise(rng), 1.0, 0.9});
+    // A shopper walking along the face, a body's half width in front of it.
+    lidar.push_back({t, 5.77 + noise(rng), 1.2 + 0.2 * (t - 100.0) + noise(rng), 1.0, 0.9});
+  }
+  const std::map<std::string, std::vector<maps::Detection>> detections = {{"lidar", lidar}};
+  MissionTrackingConfig config;
+  EXPECT_EQ(TrackDetections(config, detections).size(), 2u);
+  const auto tracks = TrackDetections(config, detections, &shelf);
+  ASSERT_EQ(tracks.size(), 1u);
+  EXPECT_GT(tracks[0].points.size(), 100u);
+  EXPECT_NEAR(tracks[0].points.back().y, 1.2 + 0.2 * 14.9, 0.3);
+  config.structure.enabled = false;
+  EXPECT_EQ(TrackDetections(config, detections, &shelf).size(), 2u);
 }
 
 }  // namespace

@@ -45,6 +45,14 @@ std::optional<StaticMapUpdater::Pending> StaticMapUpdater::Changed(const std::st
   return Pending{site.builder->Project(cell_size), site.builder->scans()};
 }
 
+maps::StructureGrid StaticMapUpdater::Structure(const std::string& site_id, double min_extent_m,
+                                                double max_free_share) {
+  std::lock_guard lock(mutex_);
+  Site& site = SiteLocked(site_id);
+  if (site.in_flight.valid()) site.in_flight.get();
+  return site.builder->Structure(min_extent_m, max_free_share);
+}
+
 void StaticMapUpdater::Stored(const std::string& site_id, size_t scans) {
   std::lock_guard lock(mutex_);
   Site& site = sites_[site_id];

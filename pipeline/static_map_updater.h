@@ -37,6 +37,10 @@ class StaticMapUpdater {
   };
   std::optional<Pending> Changed(const std::string& site_id, double cell_size);
   void Stored(const std::string& site_id, size_t scans);
+  // The site's fixed structure as mapped so far (the stored map's, if no scan came since the
+  // server started; maps::OccupancyBuilder::Structure). Waits for the previous scan.
+  maps::StructureGrid Structure(const std::string& site_id, double min_extent_m,
+                                double max_free_share);
 
  private:
   struct Site {

@@ -291,6 +291,10 @@ Keys TrackerKeys(ServerConfig* c) {
           {"reid_max_gap_s", Number(&t.reidentification.max_gap_s)},
           {"reid_gate", Number(&t.reidentification.gate)},
           {"reid_min_looks", Integer(&t.reidentification.min_looks)},
+          {"structure_filter", Boolean(&t.structure.enabled)},
+          {"structure_radius_m", Number(&t.structure.radius_m)},
+          {"structure_min_extent_m", Number(&t.structure.min_extent_m)},
+          {"structure_max_free_share", Number(&t.structure.max_free_share)},
           {"detectors", Detectors(&t.tracker.detectors)}};
 }
 
