@@ -212,7 +212,8 @@ std::vector<maps::Track> FrameIngest::EndMission(const std::string& mission,
   const maps::Mission m = RequireMission(mission);
   const StructureFilterConfig& filter = tracking_.config().structure;
   const maps::StructureGrid structure =
-      static_maps_.Structure(m.site_id, filter.min_extent_m, filter.max_free_share);
+      filter.enabled ? static_maps_.Structure(m.site_id, filter.min_extent_m, filter.max_free_share)
+                     : maps::StructureGrid();
   const std::vector<maps::Track> tracks = tracking_.Trajectories(mission, &structure);
   // The static map goes in with the end: the mission's layers see what its own scans mapped.
   const auto pending = static_maps_.Changed(m.site_id, store_.GetSite(m.site_id).cell_size);
