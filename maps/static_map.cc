@@ -3,10 +3,12 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <memory>
 #include <sstream>
-#include <unordered_map>
 #include <utility>
+#include <vector>
 
 #include "common/errors.h"
 
@@ -18,9 +20,43 @@ namespace {
 // [i, i + 1) * resolution.
 constexpr int64_t kKeyOffset = 32768;
 
-uint32_t ColumnOf(const octomap::OcTreeKey& key) {
-  return static_cast<uint32_t>(key[0]) << 16 | key[1];
-}
+// Per voxel column, over the scans added: voxels in the band seen occupied, and seen free.
+struct Counts {
+  uint32_t hits = 0, frees = 0;
+};
+
+// Counts for every column a ray reached, in dense 128 x 128 tiles made when first reached. A
+// scan updates some 10^5 voxels: one array index per voxel, where a hash map of columns cost a
+// tenth of the replay's time.
+class ColumnCounts {
+ public:
+  ColumnCounts() : tiles_(size_t{1} << (2 * (16 - kTileBits))) {}
+
+  Counts& At(const octomap::OcTreeKey& key) {
+    std::unique_ptr<Tile>& tile = tiles_[TileOf(key)];
+    if (!tile) tile = std::make_unique<Tile>();
+    return (*tile)[InTile(key)];
+  }
+  // Null for a column no ray reached.
+  const Counts* Find(const octomap::OcTreeKey& key) const {
+    const std::unique_ptr<Tile>& tile = tiles_[TileOf(key)];
+    if (!tile) return nullptr;
+    const Counts& counts = (*tile)[InTile(key)];
+    return counts.hits == 0 && counts.frees == 0 ? nullptr : &counts;
+  }
+
+ private:
+  static constexpr int kTileBits = 7;
+  static constexpr uint32_t kTileMask = (1u << kTileBits) - 1;
+  using Tile = std::array<Counts, size_t{1} << (2 * kTileBits)>;
+  static size_t TileOf(const octomap::OcTreeKey& key) {
+    return static_cast<size_t>(key[0] >> kTileBits) << (16 - kTileBits) | (key[1] >> kTileBits);
+  }
+  static size_t InTile(const octomap::OcTreeKey& key) {
+    return static_cast<size_t>(key[0] & kTileMask) << kTileBits | (key[1] & kTileMask);
+  }
+  std::vector<std::unique_ptr<Tile>> tiles_;  // 512 x 512 of them cover OctoMap's key range
+};
 
 // Calls fn(i, j) for each voxel column a leaf covers (pruned leaves are bigger cubes), i and j
 // the columns' voxel indices.
@@ -40,11 +76,7 @@ void ForEachColumn(const octomap::OcTree& tree, const octomap::OcTree::leaf_iter
 struct OccupancyBuilder::Tree {
   explicit Tree(double resolution) : octree(resolution) {}
   octomap::OcTree octree;
-  // Per voxel column, over the scans added: voxels in the band seen occupied, and seen free.
-  struct Counts {
-    uint32_t hits = 0, frees = 0;
-  };
-  std::unordered_map<uint32_t, Counts> columns;
+  ColumnCounts columns;
 };
 
 StructureGrid::StructureGrid(double resolution, int64_t i0, int64_t j0, int64_t width,
@@ -116,11 +148,11 @@ void OccupancyBuilder::AddScan(const std::vector<Eigen::Vector3f>& points,
   const double half = tree.getResolution() / 2;
   for (const octomap::OcTreeKey& key : free_cells) {
     tree.updateNode(key, false, /*lazy_eval=*/true);
-    if (InBand(tree.keyToCoord(key[2]), half)) ++tree_->columns[ColumnOf(key)].frees;
+    if (InBand(tree.keyToCoord(key[2]), half)) ++tree_->columns.At(key).frees;
   }
   for (const octomap::OcTreeKey& key : occupied_cells) {
     tree.updateNode(key, true, /*lazy_eval=*/true);
-    if (InBand(tree.keyToCoord(key[2]), half)) ++tree_->columns[ColumnOf(key)].hits;
+    if (InBand(tree.keyToCoord(key[2]), half)) ++tree_->columns.At(key).hits;
   }
   ++scans_;
 }
@@ -214,9 +246,8 @@ StructureGrid OccupancyBuilder::Structure(double min_extent_m, double max_free_s
     ForEachColumn(tree, it, [&](int64_t i, int64_t j) {
       const octomap::OcTreeKey key(static_cast<uint16_t>(i + kKeyOffset),
                                    static_cast<uint16_t>(j + kKeyOffset), 0);
-      const auto counts = tree_->columns.find(ColumnOf(key));
-      if (counts == tree_->columns.end() ||
-          counts->second.frees <= max_free_share * counts->second.hits) {
+      const Counts* counts = tree_->columns.Find(key);
+      if (counts == nullptr || counts->frees <= max_free_share * counts->hits) {
         fixed.emplace_back(i, j);
       }
     });

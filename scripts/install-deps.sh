@@ -2,7 +2,7 @@
 # Installs exactly the Debian 12 packages cleanmap needs that are not installed yet.
 # Idempotent and silent when everything is there. Needs root (or sudo) only when something is missing.
 #   scripts/install-deps.sh          build, run and test dependencies
-#   scripts/install-deps.sh --bench    also wrk and perf, for the benchmarks and profiles
+#   scripts/install-deps.sh --bench    also wrk, perf and valgrind, for the benchmarks and profiles
 #   scripts/install-deps.sh --browser  also Chromium and Node.js for browser tests
 set -euo pipefail
 
@@ -14,7 +14,7 @@ packages=(
 )
 for option in "$@"; do
   case "$option" in
-    --bench) packages+=(wrk util-linux linux-perf) ;;
+    --bench) packages+=(wrk util-linux linux-perf valgrind) ;;
     --browser)
       # A machine may carry its own Node.js (npm bundled): Debian's nodejs/npm only when the
       # commands are missing, since they conflict with such an install.
