@@ -8,6 +8,6 @@ target_link_libraries(cleanmap_planning PUBLIC cleanmap_mapstore cleanmap_maps
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(planning_test
     SOURCES cell_presence_test.cc cell_presence_layers_test.cc fremen_test.cc planner_test.cc
-            schedule_test.cc slot_pools_test.cc
+            mission_report_test.cc schedule_test.cc slot_pools_test.cc
     LIBS cleanmap_planning)
 endif()

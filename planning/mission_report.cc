@@ -122,20 +122,30 @@ std::vector<ObjectMet> MergeSightings(std::vector<maps::FloorObjectSighting> sig
   return objects;
 }
 
-// People met and the closest any came to the robot (track points against the robot's pose at
-// the same time).
+// The closest a track came to the robot (its points against the robot's pose at the same
+// time); infinity without poses.
+double ClosestApproach(const maps::Track& track, const std::vector<maps::Pose>& poses) {
+  double closest = std::numeric_limits<double>::infinity();
+  if (poses.empty()) return closest;
+  for (const auto& p : track.points) {
+    const auto it = std::lower_bound(poses.begin(), poses.end(), p.t,
+                                     [](const maps::Pose& q, double v) { return q.t < v; });
+    const maps::Pose& robot = it == poses.end() ? poses.back() : *it;
+    closest = std::min(closest, std::hypot(p.x - robot.x, p.y - robot.y));
+  }
+  return closest;
+}
+
+// People met (tracks that came within met_range_m) and the closest any came.
 void PeopleMet(const std::vector<maps::Track>& tracks, const std::vector<maps::Pose>& poses,
-               MissionReport* report) {
-  report->people_met = static_cast<int>(tracks.size());
+               const MissionReportConfig& config, MissionReport* report) {
+  report->people_met = 0;
   double closest = std::numeric_limits<double>::infinity();
   for (const auto& track : tracks) {
-    for (const auto& p : track.points) {
-      const auto it = std::lower_bound(poses.begin(), poses.end(), p.t,
-                                       [](const maps::Pose& q, double v) { return q.t < v; });
-      if (it == poses.end() && poses.empty()) break;
-      const maps::Pose& robot = it == poses.end() ? poses.back() : *it;
-      closest = std::min(closest, std::hypot(p.x - robot.x, p.y - robot.y));
-    }
+    const double approach = ClosestApproach(track, poses);
+    // Without poses (a mission posted without them) the range cannot be checked.
+    if (approach <= config.met_range_m || poses.empty()) ++report->people_met;
+    closest = std::min(closest, approach);
   }
   if (std::isfinite(closest)) report->closest_approach_m = closest;
 }
@@ -172,7 +182,7 @@ MissionReport BuildMissionReport(mapstore::MapStore& store, const std::string& m
     r.dirt_spots.resize(static_cast<size_t>(std::max(0, config.max_spots)));
   }
   r.objects = MergeSightings(store.ReadFloorObjects(mission_id), config.object_merge_m);
-  PeopleMet(store.ReadMissionTracks(mission_id), poses, &r);
+  PeopleMet(store.ReadMissionTracks(mission_id), poses, config, &r);
   // The site's last 30 days up to this mission's end.
   const double end = m.end_t.value_or(m.start_t.value_or(0));
   for (const maps::Mission& other : store.ListMissions(m.site_id)) {
@@ -186,12 +196,15 @@ MissionReport BuildMissionReport(mapstore::MapStore& store, const std::string& m
       continue;
     }
     double length = 0;
-    const maps::TiledLayer swept = SweptCells(store.ReadMissionPoses(other.id), g, config, &length);
+    const std::vector<maps::Pose> other_poses = store.ReadMissionPoses(other.id);
+    const maps::TiledLayer swept = SweptCells(other_poses, g, config, &length);
     r.rolling.covered_m2 += CountKnown(swept) * site.cell_size * site.cell_size;
     r.rolling.dirt_spots += static_cast<int>(
         DirtSpots(store.ReadMissionLayer(other.id, maps::StoredLayer::kDirtState), g, config)
             .size());
-    r.rolling.people_met += static_cast<int>(store.ReadMissionTracks(other.id).size());
+    MissionReport other_people;
+    PeopleMet(store.ReadMissionTracks(other.id), other_poses, config, &other_people);
+    r.rolling.people_met += other_people.people_met;
   }
   return r;
 }

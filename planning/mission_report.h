@@ -18,6 +18,10 @@ struct MissionReportConfig {
   double object_merge_m = 0.3;   // sightings this close are one object
   double max_pose_gap_s = 10.0;  // a longer gap between poses is not driven
   double rolling_days = 30.0;
+  // A person counts as met who came this close to the robot. The 3D lidar tracks people out to
+  // 20 m, most of whom the robot never came near; the people layer's scoring counts the people
+  // in sight within the same 10 m.
+  double met_range_m = 10.0;
   // Dirt spots: dirty cells this close (edge to edge) are one spot, a spill with a clean cell in
   // it is still one spill; spots smaller than min_spot_m2 are left out; the largest max_spots are
   // listed, numbered by size.

@@ -16,6 +16,7 @@
 #include "perception/tracking/identity_score.h"
 #include "perception/tracking/people_tracker.h"
 #include "pipeline/mission_tracking.h"
+#include "planning/mission_report.h"
 #include "server/server_config.h"
 #include "server/store_options.h"
 #include "sim/people_eval.h"
@@ -239,6 +240,7 @@ int EvalPeople(const CommandLine& cl, std::ostream& out) {
   if (cl.positional().empty()) throw InvalidInput("name at least one mission log folder");
   mapstore::MapStore store(StoreConfig(cl, StoreAccess::kRead));
   sim::PeopleEval total;
+  int people_met = 0;  // as the mission reports say
   nlohmann::json missions = nlohmann::json::array();
   for (const std::string& dir : cl.positional()) {
     const missionlog::MissionLog log = missionlog::ReadMissionLog(dir);
@@ -249,11 +251,16 @@ int EvalPeople(const CommandLine& cl, std::ostream& out) {
                             store.ReadMissionLayer(id, maps::StoredLayer::kPersonSeconds),
                             store.config().human, config);
     total.Add(e);
+    const int met = planning::BuildMissionReport(store, id).people_met;
+    people_met += met;
     nlohmann::json j = PeopleEvalToJson(e);
     j["mission"] = id;
+    j["report_people_met"] = met;
     missions.push_back(std::move(j));
   }
   nlohmann::json j = PeopleEvalToJson(total);
+  // What a manager reads as "people met", against the distinct people truly in sight.
+  j["report_people_met"] = people_met;
   j["missions"] = std::move(missions);
   j["sight_range_m"] = config.sight_range_m;
   out << j.dump() << "\n";
@@ -278,7 +285,9 @@ std::vector<CommandSpec> TrackingCommands() {
        TrackCommand},
       {"eval-people",
        "Score replayed simulated missions against their truth: person-seconds on blocks (ratio, "
-       "cosine, precision), tracks per person in sight, CLEAR-MOT and IDF1",
+       "cosine, precision), tracks per person in sight, people met in the mission report, "
+       "CLEAR-MOT "
+       "and IDF1",
        {RequiredOption("--db", "the map store the missions were replayed into"),
         Option("--range", "lidar-to-person distance that counts as visible, m (default 10)"),
         Option("--block", "block side for person-seconds, m (default 1)"),

@@ -106,18 +106,23 @@ TEST_F(SimReplayTest, ReplayedHumanLayersFollowTheTruth) {
   std::cout << "people " << score.dump() << "\n";
   // What the pipeline stores is where people truly were, and more of it than before issue 17
   // (lidar at 0.8 m with the floor fitted, bodies the shipped model recognises, clusters split
-  // from shelves and trolleys, pieces of a walk stitched, person-seconds only inside the
-  // footprint). Measured on this scene: 57 % of the visible person-seconds, 93 % of them in the
-  // right blocks, cosine 0.73, MOTA 0.23, IDF1 0.40, 1.9 tracks per person (before: 39 %, 79 %,
-  // 0.53, 0.13, 0.25, 2.1). Occlusion by other people, trolleys and shelves beside people keep
-  // the rest out of reach; the guards sit a little under the measurement.
+  // from shelves and trolleys, pieces of a walk stitched, people met again re-identified,
+  // detections on shelf faces dropped, person-seconds only inside the footprint). Measured on
+  // this scene: 75 % of the visible person-seconds, 93 % of them in the right blocks, cosine
+  // 0.88, MOTA 0.39, IDF1 0.51, 1.35 tracks per person, the reports' people met 52 for 43 (before:
+  // 39 %, 79 %, 0.53, 0.13, 0.25, 2.1 tracks, every track met). Occlusion by other people,
+  // trolleys and shelves beside people keep the rest out of reach; the guards sit a little under
+  // the measurement.
   EXPECT_GT(precision, 0.88);
-  EXPECT_GT(replayed_total, 0.45 * truth_total);
+  EXPECT_GT(replayed_total, 0.65 * truth_total);
   EXPECT_LT(replayed_total, 1.3 * truth_total);
-  EXPECT_GT(cosine, 0.63);
-  EXPECT_GT(score["idf1"].get<double>(), 0.32);
-  EXPECT_GT(score["mota"].get<double>(), 0.15);
-  EXPECT_LT(score["tracks_per_person"].get<double>(), 2.4);
+  EXPECT_GT(cosine, 0.8);
+  EXPECT_GT(score["idf1"].get<double>(), 0.44);
+  EXPECT_GT(score["mota"].get<double>(), 0.3);
+  EXPECT_LT(score["tracks_per_person"].get<double>(), 1.6);
+  const double people = score["people_in_sight"];
+  EXPECT_GT(score["report_people_met"].get<double>(), 0.8 * people);
+  EXPECT_LT(score["report_people_met"].get<double>(), 1.4 * people);
   EXPECT_LT(score["motp_m"].get<double>(), 0.25);
 }
 
@@ -251,7 +256,9 @@ TEST_F(SimReplayTest, DirtLayerAndFloorObjectsFollowTheTruth) {
     EXPECT_TRUE(matches) << o.x << "," << o.y;
   }
   EXPECT_LE(report.objects.size(), truth.row_count());
-  EXPECT_EQ(report.people_met, store.GetMissionSummary(log.info.mission_id).track_count);
+  // People met are the tracks that came within 10 m (the lidar tracks people further away).
+  EXPECT_GT(report.people_met, 0);
+  EXPECT_LE(report.people_met, store.GetMissionSummary(log.info.mission_id).track_count);
   EXPECT_TRUE(std::isfinite(report.closest_approach_m));
   EXPECT_EQ(report.rolling.missions, 1);
 
