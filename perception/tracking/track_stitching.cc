@@ -5,6 +5,7 @@
 #include <array>
 #include <limits>
 #include <tuple>
+#include <utility>
 
 #include "perception/tracking/chain_joining.h"
 
@@ -55,6 +56,32 @@ double JoinCost(const PieceEnd& end, const PieceEnd& start, const StitchingConfi
   return (forward - backward).norm() / (c.base_radius_m + c.radius_per_s * gap);
 }
 
+// Drops a pair (a, c) when some piece b could come between them, (a, b) and (b, c) both
+// candidates: someone who stands in one place half hidden is lost and found again every few
+// seconds, and their first piece would otherwise go straight on to their third and leave the
+// second alone.
+std::vector<JoinCandidate> WithoutSkips(const std::vector<JoinCandidate>& pairs, size_t n) {
+  std::vector<std::pair<size_t, size_t>> candidate;
+  std::vector<std::vector<size_t>> after(n);
+  for (const JoinCandidate& p : pairs) {
+    candidate.emplace_back(p.from, p.to);
+    after[p.from].push_back(p.to);
+  }
+  std::sort(candidate.begin(), candidate.end());
+  const auto is_candidate = [&](size_t a, size_t b) {
+    return std::binary_search(candidate.begin(), candidate.end(), std::make_pair(a, b));
+  };
+  std::vector<JoinCandidate> kept;
+  for (const JoinCandidate& p : pairs) {
+    const auto& middle = after[p.from];
+    if (std::none_of(middle.begin(), middle.end(),
+                     [&](size_t b) { return is_candidate(b, p.to); })) {
+      kept.push_back(p);
+    }
+  }
+  return kept;
+}
+
 }  // namespace
 
 std::vector<FinishedTrack> StitchTracks(std::vector<FinishedTrack> tracks,
@@ -76,7 +103,12 @@ std::vector<FinishedTrack> StitchTracks(std::vector<FinishedTrack> tracks,
       if (cost >= 0.0 && cost <= 1.0) pairs.push_back({cost, a, b});
     }
   }
-  return JoinChains(std::move(tracks), std::move(pairs), config.ambiguity_ratio);
+  // Two ways on compete only if they overlap in time: pieces one after the other can both be
+  // the same person's, and then they are not a reason to refuse a join (WithoutSkips).
+  const Rivals overlapping = [&](size_t a, size_t b) {
+    return std::max(starts[a].t, starts[b].t) <= std::min(ends[a].t, ends[b].t);
+  };
+  return JoinChains(std::move(tracks), WithoutSkips(pairs, n), config.ambiguity_ratio, overlapping);
 }
 
 }  // namespace cleanmap::perception

@@ -14,6 +14,13 @@ FinishedTrack Piece(int id, double t0, double t1, double x0, double y0, double v
   return track;
 }
 
+// Each track's points keep the y of its first: no piece of another person (at another y) joined.
+void ExpectEachOnItsOwnLine(const std::vector<FinishedTrack>& tracks) {
+  for (const FinishedTrack& t : tracks) {
+    for (const auto& p : t.points) EXPECT_DOUBLE_EQ(p.y, t.points.front().y) << "track " << t.id;
+  }
+}
+
 TEST(TrackStitchingTest, APersonHiddenForTwoSecondsIsOneTrack) {
   // Walking along x at 1.2 m/s, hidden 4.0-6.0 s and 9.0-10.2 s.
   std::vector<FinishedTrack> pieces = {Piece(7, 0.0, 4.0, 0, 0, 1.2, 0),
@@ -36,10 +43,7 @@ TEST(TrackStitchingTest, PeopleWalkingSideBySideKeepTheirOwnPieces) {
       Piece(3, 6.0, 12.0, 0, 0, 1.0, 0), Piece(2, 0.0, 5.5, 0, 1.0, 1.0, 0)};
   const auto tracks = StitchTracks(pieces, StitchingConfig{});
   ASSERT_EQ(tracks.size(), 2u);
-  for (const FinishedTrack& t : tracks) {
-    const double y = t.points.front().y;
-    for (const auto& p : t.points) EXPECT_DOUBLE_EQ(p.y, y) << "track " << t.id;
-  }
+  ExpectEachOnItsOwnLine(tracks);
 }
 
 TEST(TrackStitchingTest, LongGapsAndImpossibleWalksStayApart) {
@@ -81,6 +85,23 @@ TEST(TrackStitchingTest, APersonWhoStopsBehindAShelfIsStillJoined) {
   FinishedTrack standing{2, {}};
   for (double t = 5.5; t < 9.0; t += 0.1) standing.points.push_back({t, 4.6, 0.1, 0, 0, 0.02, -1});
   EXPECT_EQ(StitchTracks({walking, standing}, StitchingConfig{}).size(), 1u);
+}
+
+TEST(TrackStitchingTest, SomeoneLostAndFoundAgainWhileStandingIsOneTrack) {
+  // Stands half hidden near (3, 1) and is lost three times (each piece's position a little
+  // off): each piece could go on to any later one, and none of those ways on is another
+  // person's.
+  std::vector<FinishedTrack> pieces = {
+      Piece(1, 0.0, 2.0, 3.0, 1, 0, 0), Piece(2, 3.5, 5.0, 3.1, 1, 0, 0),
+      Piece(3, 6.0, 6.8, 2.95, 1, 0, 0), Piece(4, 8.5, 12.0, 3.05, 1, 0, 0)};
+  const auto tracks = StitchTracks(pieces, StitchingConfig{});
+  ASSERT_EQ(tracks.size(), 1u);
+  EXPECT_EQ(tracks[0].points.size(), 21u + 16u + 9u + 36u);
+  // Someone standing beside them, never lost, stays their own track.
+  pieces.push_back(Piece(5, 3.0, 12.0, 3, 1.3, 0, 0));
+  const auto two = StitchTracks(pieces, StitchingConfig{});
+  ASSERT_EQ(two.size(), 2u);
+  ExpectEachOnItsOwnLine(two);
 }
 
 }  // namespace

@@ -103,8 +103,8 @@ TEST_P(TrackingMotaTest, RealTrajectoriesAreTrackedWell) {
   }
 }
 
-// The map's trajectories keep people whole: on zara01 MOTA 0.947 and IDF1 0.909 (live output
-// above: 0.81-0.82 MOTA), on ETH 0.923 and 0.882. Without stitching IDF1 is 0.869 and 0.850;
+// The map's trajectories keep people whole: on zara01 MOTA 0.949 and IDF1 0.905 (live output
+// above: 0.81-0.82 MOTA), on ETH 0.926 and 0.885. Without stitching IDF1 is 0.869 and 0.850;
 // stitching up to 8 s without the ambiguity test joins people in groups (zara01 IDF1 0.796).
 TEST_P(TrackingMotaTest, StoredTrajectoriesKeepPeopleWhole) {
   const auto tracks = missionlog::ReadObsmat(GetParam().obsmat, 0.0, GetParam().seconds_per_frame);
