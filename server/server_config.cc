@@ -291,6 +291,7 @@ Keys TrackerKeys(ServerConfig* c) {
           {"reid_max_gap_s", Number(&t.reidentification.max_gap_s)},
           {"reid_gate", Number(&t.reidentification.gate)},
           {"reid_min_looks", Integer(&t.reidentification.min_looks)},
+          {"reid_ambiguity_ratio", Number(&t.reidentification.ambiguity_ratio)},
           {"structure_filter", Boolean(&t.structure.enabled)},
           {"structure_radius_m", Number(&t.structure.radius_m)},
           {"structure_min_extent_m", Number(&t.structure.min_extent_m)},

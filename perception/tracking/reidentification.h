@@ -8,9 +8,9 @@
 // A piece's appearance is the median over its detections. Pieces are gathered into people by
 // average linkage: the two closest groups merge first, as long as one person could have made
 // both (never in two places at once, every walk in between possible), they look alike within
-// the gate, and no rival that cannot also be that person looks nearly as close. So the five
-// encounters of one shopper become one track in time order, and two lookalikes seen at once are
-// not guessed between.
+// the gate, and no rival that cannot also be that person looks closer (or, with a cautious
+// ambiguity ratio, nearly as close). So the five encounters of one shopper become one track in
+// time order, and of two lookalikes seen at once the one who looks more like them is them.
 #pragma once
 
 #include <limits>
@@ -45,9 +45,12 @@ struct ReidentificationConfig {
   double height_sigma_m = 0.08;
   double legs_sigma = 6.0;
   double torso_sigma = 4.0;
-  int min_looks = 3;             // pieces with fewer looks at the torso are never joined
-  double gate = 1.5;             // root-mean-square of the fields' differences in sigmas
-  double ambiguity_ratio = 0.5;  // another way on this close (relative) makes a pair ambiguous
+  int min_looks = 3;  // pieces with fewer looks at the torso are never joined
+  double gate = 1.5;  // root-mean-square of the fields' differences in sigmas
+  // Another way on this close (relative) makes a pair ambiguous. At 1 only a strictly closer
+  // rival that cannot be the same person stops a join: on simulated crowds (supermarket seeds 3
+  // and 7, airport 313) 0.5 left 1.24-2.1 tracks per person, 1 left 0.96-1.6, IDF1 about even.
+  double ambiguity_ratio = 1.0;
 };
 
 PieceAppearance SummariseLooks(std::span<const Look> looks);

@@ -81,14 +81,23 @@ TEST(ReidentificationTest, EveryEncounterJoinsOnePersonNotTheTwoThatLookMostAlik
   EXPECT_EQ(JoinReappearances(tracks, with_other, ReidentificationConfig{}).size(), 2u);
 }
 
-TEST(ReidentificationTest, LookalikesSeenAtOnceAreNotGuessedBetween) {
-  // Someone leaves; a minute later two people dressed alike are seen at once: either could be
-  // them, so neither is.
+TEST(ReidentificationTest, LookalikesSeenAtOnceGoToTheCloserOrWhenCautiousToNeither) {
+  // Someone leaves; a minute later two people dressed alike are seen at once. By default the one
+  // who looks more like them is them; with a cautious ambiguity ratio either could be, so
+  // neither is.
   std::vector<FinishedTrack> tracks = {Encounter(1, 0, 10, 0, 0), Encounter(2, 70, 90, 10, 0),
                                        Encounter(3, 75, 95, 0, 10)};
   const std::vector<PieceAppearance> looks = {Seen(1.75, 30, 50, 20, 1), Seen(1.76, 30, 50, 20, 2),
                                               Seen(1.74, 31, 51, 20, 3)};
-  EXPECT_EQ(JoinReappearances(tracks, looks, ReidentificationConfig{}).size(), 3u);
+  const ReidentificationConfig config;
+  const auto guessed = JoinReappearances(tracks, looks, config);
+  ASSERT_EQ(guessed.size(), 2u);
+  const bool second_closer = AppearanceDistance(looks[0], looks[1], config) <
+                             AppearanceDistance(looks[0], looks[2], config);
+  EXPECT_EQ(guessed[0].points.back().t, second_closer ? 90.0 : 95.0);
+  ReidentificationConfig cautious;
+  cautious.ambiguity_ratio = 0.5;
+  EXPECT_EQ(JoinReappearances(tracks, looks, cautious).size(), 3u);
   // Dressed differently, the one who looks the same is them.
   const std::vector<PieceAppearance> apart = {Seen(1.75, 30, 50, 20, 1), Seen(1.76, 30, 50, 20, 2),
                                               Seen(1.74, 10, 75, 20, 3)};
