@@ -108,9 +108,9 @@ TEST_F(SimReplayTest, ReplayedHumanLayersFollowTheTruth) {
   // (lidar at 0.8 m with the floor fitted, bodies the shipped model recognises, clusters split
   // from shelves and trolleys, pieces of a walk stitched, people met again re-identified,
   // detections on shelf faces dropped, person-seconds only inside the footprint). Measured on
-  // this scene: 75 % of the visible person-seconds, 93 % of them in the right blocks, cosine
-  // 0.88, MOTA 0.39, IDF1 0.51, 1.35 tracks per person, the reports' people met 52 for 43 (before:
-  // 39 %, 79 %, 0.53, 0.13, 0.25, 2.1 tracks, every track met). Occlusion by other people,
+  // this scene: 75 % of the visible person-seconds, 94 % of them in the right blocks, cosine
+  // 0.89, MOTA 0.39, IDF1 0.49, 1.12 tracks per person, the reports' people met 43 for 43
+  // (before: 39 %, 79 %, 0.53, 0.13, 0.25, 2.1 tracks, every track met). Occlusion by other people,
   // trolleys and shelves beside people keep the rest out of reach; the guards sit a little under
   // the measurement.
   EXPECT_GT(precision, 0.88);
@@ -119,10 +119,10 @@ TEST_F(SimReplayTest, ReplayedHumanLayersFollowTheTruth) {
   EXPECT_GT(cosine, 0.8);
   EXPECT_GT(score["idf1"].get<double>(), 0.44);
   EXPECT_GT(score["mota"].get<double>(), 0.3);
-  EXPECT_LT(score["tracks_per_person"].get<double>(), 1.6);
+  EXPECT_LT(score["tracks_per_person"].get<double>(), 1.35);
   const double people = score["people_in_sight"];
   EXPECT_GT(score["report_people_met"].get<double>(), 0.8 * people);
-  EXPECT_LT(score["report_people_met"].get<double>(), 1.4 * people);
+  EXPECT_LT(score["report_people_met"].get<double>(), 1.25 * people);
   EXPECT_LT(score["motp_m"].get<double>(), 0.25);
 }
 
