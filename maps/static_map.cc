@@ -25,9 +25,9 @@ struct Counts {
   uint32_t hits = 0, frees = 0;
 };
 
-// Counts for every column a ray reached, in dense 128 x 128 tiles made when first reached. A
-// scan updates some 10^5 voxels: one array index per voxel, where a hash map of columns cost a
-// tenth of the replay's time.
+// Counts for every column a ray reached, in dense 128 x 128 tiles made when first reached (and
+// 2 MiB of tile pointers per site). A scan updates some 10^5 voxels: one array index per voxel,
+// where a hash map of columns took 5 % of a replay's time.
 class ColumnCounts {
  public:
   ColumnCounts() : tiles_(size_t{1} << (2 * (16 - kTileBits))) {}

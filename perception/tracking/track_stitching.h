@@ -5,8 +5,9 @@
 // that starts soon after where the first would have walked to are one person: each such pair is
 // scored by how far apart their constant-velocity extrapolations are at the middle of the gap,
 // against a radius that grows with the gap, and the closest pairs are joined first, each end and
-// each start at most once (so a chain of pieces becomes one track), unless another way on is
-// nearly as good.
+// each start at most once (so a chain of pieces becomes one track), unless another way on that
+// overlaps it in time is nearly as good. A join that would skip a piece that could come between
+// the two is not a candidate.
 #pragma once
 
 #include <vector>
