@@ -122,16 +122,20 @@ std::vector<ObjectMet> MergeSightings(std::vector<maps::FloorObjectSighting> sig
   return objects;
 }
 
-// The closest a track came to the robot (its points against the robot's pose at the same
-// time); infinity without poses.
-double ClosestApproach(const maps::Track& track, const std::vector<maps::Pose>& poses) {
+// The closest a track came to the robot (its points, sorted by time as the store keeps them,
+// against the robot's first pose at or after each), stopping once it is within `enough`;
+// infinity without poses.
+double ClosestApproach(const maps::Track& track, const std::vector<maps::Pose>& poses,
+                       double enough = 0.0) {
   double closest = std::numeric_limits<double>::infinity();
-  if (poses.empty()) return closest;
+  if (poses.empty() || track.points.empty()) return closest;
+  auto it = std::lower_bound(poses.begin(), poses.end(), track.points.front().t,
+                             [](const maps::Pose& q, double v) { return q.t < v; });
   for (const auto& p : track.points) {
-    const auto it = std::lower_bound(poses.begin(), poses.end(), p.t,
-                                     [](const maps::Pose& q, double v) { return q.t < v; });
+    while (it != poses.end() && it->t < p.t) ++it;
     const maps::Pose& robot = it == poses.end() ? poses.back() : *it;
     closest = std::min(closest, std::hypot(p.x - robot.x, p.y - robot.y));
+    if (closest <= enough) break;
   }
   return closest;
 }
@@ -202,9 +206,12 @@ MissionReport BuildMissionReport(mapstore::MapStore& store, const std::string& m
     r.rolling.dirt_spots += static_cast<int>(
         DirtSpots(store.ReadMissionLayer(other.id, maps::StoredLayer::kDirtState), g, config)
             .size());
-    MissionReport other_people;
-    PeopleMet(store.ReadMissionTracks(other.id), other_poses, config, &other_people);
-    r.rolling.people_met += other_people.people_met;
+    for (const maps::Track& track : store.ReadMissionTracks(other.id)) {
+      // Only whether they came within range (see PeopleMet).
+      r.rolling.people_met +=
+          other_poses.empty() ||
+          ClosestApproach(track, other_poses, config.met_range_m) <= config.met_range_m;
+    }
   }
   return r;
 }
