@@ -140,6 +140,12 @@ double ClosestApproach(const maps::Track& track, const std::vector<maps::Pose>& 
   return closest;
 }
 
+// Whether a track that came `approach` close counts as someone met. Without poses (a mission
+// posted without them) the range cannot be checked, so every track does.
+bool Met(const std::vector<maps::Pose>& poses, const MissionReportConfig& config, double approach) {
+  return poses.empty() || approach <= config.met_range_m;
+}
+
 // People met (tracks that came within met_range_m) and the closest any came.
 void PeopleMet(const std::vector<maps::Track>& tracks, const std::vector<maps::Pose>& poses,
                const MissionReportConfig& config, MissionReport* report) {
@@ -147,8 +153,7 @@ void PeopleMet(const std::vector<maps::Track>& tracks, const std::vector<maps::P
   double closest = std::numeric_limits<double>::infinity();
   for (const auto& track : tracks) {
     const double approach = ClosestApproach(track, poses);
-    // Without poses (a mission posted without them) the range cannot be checked.
-    if (approach <= config.met_range_m || poses.empty()) ++report->people_met;
+    report->people_met += Met(poses, config, approach);
     closest = std::min(closest, approach);
   }
   if (std::isfinite(closest)) report->closest_approach_m = closest;
@@ -207,10 +212,9 @@ MissionReport BuildMissionReport(mapstore::MapStore& store, const std::string& m
         DirtSpots(store.ReadMissionLayer(other.id, maps::StoredLayer::kDirtState), g, config)
             .size());
     for (const maps::Track& track : store.ReadMissionTracks(other.id)) {
-      // Only whether they came within range (see PeopleMet).
+      // Only whether they came within range: the search stops there.
       r.rolling.people_met +=
-          other_poses.empty() ||
-          ClosestApproach(track, other_poses, config.met_range_m) <= config.met_range_m;
+          Met(other_poses, config, ClosestApproach(track, other_poses, config.met_range_m));
     }
   }
   return r;

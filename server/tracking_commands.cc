@@ -286,8 +286,7 @@ std::vector<CommandSpec> TrackingCommands() {
       {"eval-people",
        "Score replayed simulated missions against their truth: person-seconds on blocks (ratio, "
        "cosine, precision), tracks per person in sight, people met in the mission report, "
-       "CLEAR-MOT "
-       "and IDF1",
+       "CLEAR-MOT and IDF1",
        {RequiredOption("--db", "the map store the missions were replayed into"),
         Option("--range", "lidar-to-person distance that counts as visible, m (default 10)"),
         Option("--block", "block side for person-seconds, m (default 1)"),
