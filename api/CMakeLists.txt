@@ -5,7 +5,9 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS openapi.yaml)
 
 add_library(cleanmap_api STATIC
   api_context.cc
+  access_log.cc
   api_types.cc
+  problem_types.cc
   auth.cc
   floor_routes.cc floor_upload.cc laser_routes.cc report_html.cc report_json.cc report_routes.cc
   heatmap_png.cc
@@ -42,7 +44,7 @@ if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(api_test
     SOURCES heatmap_png_test.cc png_writer_test.cc router_test.cc routes_test.cc auth_test.cc
             multipart_test.cc json_body_test.cc request_framer_test.cc connection_loop_test.cc
-            api_context_test.cc
-    LIBS cleanmap_api opencv_core opencv_imgcodecs)
+            api_context_test.cc problem_types_test.cc access_log_test.cc
+    LIBS cleanmap_api opencv_core opencv_imgcodecs yaml-cpp)
   target_include_directories(api_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "api/problem_types.h"
+
 namespace cleanmap::api {
 
 const char* ToString(Role role) {
@@ -59,9 +61,12 @@ bool Principal::MayWriteFor(const std::string& mission_robot) const {
 }
 
 ApiResponse Problem(int status, const std::string& title, const std::string& detail,
-                    const std::string& instance) {
-  nlohmann::json j = {
-      {"type", "about:blank"}, {"title", title}, {"status", status}, {"detail", Bounded(detail)}};
+                    const std::string& instance, const std::string& kind) {
+  const std::string name = kind.empty() ? DefaultProblemName(status) : kind;
+  nlohmann::json j = {{"type", ProblemTypeUri(name)},
+                      {"title", title},
+                      {"status", status},
+                      {"detail", Bounded(detail)}};
   if (!instance.empty()) j["instance"] = Bounded(instance);
   ApiResponse r;
   r.status = status;

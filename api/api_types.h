@@ -59,18 +59,25 @@ struct ApiResponse {
 // Thrown by handlers for anything the client should hear about with a given status.
 class ApiError : public std::runtime_error {
  public:
-  ApiError(int status, std::string title, const std::string& detail)
-      : std::runtime_error(detail), status_(status), title_(std::move(title)) {}
+  // `kind` names its problem type (api/problem_types.h); empty: the status's default.
+  ApiError(int status, std::string title, const std::string& detail, std::string kind = "")
+      : std::runtime_error(detail),
+        status_(status),
+        title_(std::move(title)),
+        kind_(std::move(kind)) {}
   int status() const { return status_; }
   const std::string& title() const { return title_; }
+  const std::string& kind() const { return kind_; }
 
  private:
   int status_;
   std::string title_;
+  std::string kind_;
 };
 
 // An RFC 9457 problem document: application/problem+json with type, title, status and detail.
+// `kind` is a name from api/problem_types.h; empty: the status's default type.
 ApiResponse Problem(int status, const std::string& title, const std::string& detail,
-                    const std::string& instance = "");
+                    const std::string& instance = "", const std::string& kind = "");
 
 }  // namespace cleanmap::api

@@ -23,6 +23,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "api/problem_types.h"
+
 namespace cleanmap::api {
 namespace {
 
@@ -92,8 +94,20 @@ const char* TitleFor(int status) {
   }
 }
 
+// What the loop refuses is the HTTP exchange itself, never a route's input.
+const char* LoopProblemKind(int status) {
+  switch (status) {
+    case 400:
+      return "malformed-request";
+    case 503:
+      return "server-busy";
+    default:
+      return DefaultProblemName(status);
+  }
+}
+
 std::string ProblemBytes(int status, const std::string& detail) {
-  ApiResponse problem = Problem(status, TitleFor(status), detail);
+  ApiResponse problem = Problem(status, TitleFor(status), detail, "", LoopProblemKind(status));
   if (status == 503) problem.headers.emplace_back("Retry-After", "1");
   return ResponseBytes(problem, true);
 }

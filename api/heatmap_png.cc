@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <vector>
@@ -18,30 +19,71 @@ using geometry::kCellsPerTile;
 
 namespace {
 
-// Palette index 0 is transparent (unknown cells); 1..255 are OpenCV's viridis, resampled to
-// 255 levels. Built once.
-const std::vector<PaletteEntry>& ViridisPalette() {
-  static const std::vector<PaletteEntry> palette = [] {
-    cv::Mat ramp(1, 255, CV_8UC1);
-    for (int k = 0; k < 255; ++k) {
-      ramp.at<uint8_t>(0, k) = static_cast<uint8_t>(std::lround(k * 255.0 / 254.0));
+// ColorBrewer YlOrBr, 5 classes (colorbrewer2.org), interpolated linearly between them.
+constexpr std::array<std::array<uint8_t, 3>, 5> kYlOrBr = {
+    {{255, 255, 212}, {254, 217, 142}, {254, 153, 41}, {217, 95, 14}, {153, 52, 4}}};
+
+// The colour of level k in 0..254 (low to high).
+std::array<uint8_t, 3> ColourAt(Colormap colormap, int k) {
+  if (colormap == Colormap::kYlOrBr) {
+    const double x = k / 254.0 * (kYlOrBr.size() - 1);
+    const size_t a = std::min(kYlOrBr.size() - 2, static_cast<size_t>(x));
+    const double f = x - static_cast<double>(a);
+    std::array<uint8_t, 3> rgb;
+    for (size_t c = 0; c < 3; ++c) {
+      rgb[c] = static_cast<uint8_t>(std::lround((1 - f) * kYlOrBr[a][c] + f * kYlOrBr[a + 1][c]));
     }
-    cv::Mat bgr;
-    cv::applyColorMap(ramp, bgr, cv::COLORMAP_VIRIDIS);
+    return rgb;
+  }
+  cv::Mat level(1, 1, CV_8UC1, cv::Scalar(std::round(k * 255.0 / 254.0)));
+  cv::Mat bgr;
+  cv::applyColorMap(level, bgr, cv::COLORMAP_VIRIDIS);
+  const cv::Vec3b v = bgr.at<cv::Vec3b>(0, 0);
+  return {v[2], v[1], v[0]};
+}
+
+// Palette index 0 is transparent (unknown cells); 1..255 are the map's 255 levels. Built once.
+const std::vector<PaletteEntry>& PaletteOf(Colormap colormap) {
+  static const auto build = [](Colormap m) {
     std::vector<PaletteEntry> p(256);
     p[0] = {0, 0, 0, 0};
     for (int k = 0; k < 255; ++k) {
-      const cv::Vec3b v = bgr.at<cv::Vec3b>(0, k);
-      p[static_cast<size_t>(k) + 1] = {v[2], v[1], v[0], 255};
+      const auto rgb = ColourAt(m, k);
+      p[static_cast<size_t>(k) + 1] = {rgb[0], rgb[1], rgb[2], 255};
     }
     return p;
-  }();
-  return palette;
+  };
+  static const std::vector<PaletteEntry> viridis = build(Colormap::kViridis);
+  static const std::vector<PaletteEntry> ylorbr = build(Colormap::kYlOrBr);
+  return colormap == Colormap::kYlOrBr ? ylorbr : viridis;
 }
 
 constexpr size_t kPercentileSample = 1 << 14;
 
 }  // namespace
+
+std::optional<Colormap> ParseColormap(const std::string& name) {
+  if (name == "viridis") return Colormap::kViridis;
+  if (name == "ylorbr") return Colormap::kYlOrBr;
+  return std::nullopt;
+}
+
+const char* ToString(Colormap colormap) {
+  return colormap == Colormap::kYlOrBr ? "ylorbr" : "viridis";
+}
+
+std::vector<std::string> ColormapStops(Colormap colormap, int count) {
+  std::vector<std::string> stops;
+  const std::vector<PaletteEntry>& palette = PaletteOf(colormap);
+  for (int n = 0; n < count; ++n) {
+    const int k = count > 1 ? static_cast<int>(std::lround(n * 254.0 / (count - 1))) : 0;
+    const PaletteEntry& e = palette[static_cast<size_t>(k) + 1];
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "#%02x%02x%02x", e.r, e.g, e.b);
+    stops.emplace_back(hex);
+  }
+  return stops;
+}
 
 namespace {
 
@@ -132,6 +174,17 @@ std::vector<uint8_t> PaletteIndices(const maps::TiledLayer& layer, const Heatmap
 
 }  // namespace
 
+ValueRange DefaultValueRange(const maps::TiledLayer& layer) {
+  const LayerExtent extent = ExtentOf(layer);
+  ValueRange range{std::min(0.0, extent.min), extent.max};
+  if (extent.known > 0) {
+    range.max = Percentile99(layer, extent.known);
+    if (!(range.max > range.min)) range.max = extent.max;
+  }
+  if (!(range.max > range.min)) range.max = range.min + 1.0;
+  return range;
+}
+
 Heatmap RenderHeatmap(const maps::TiledLayer& layer, const GridGeometry& /*geometry*/,
                       const HeatmapOptions& options) {
   if (options.scale < 1 || options.scale > 32) {
@@ -153,19 +206,15 @@ Heatmap RenderHeatmap(const maps::TiledLayer& layer, const GridGeometry& /*geome
   }
   out.width_cells = static_cast<int>(width);
   out.height_cells = static_cast<int>(height);
-  out.value_min = options.value_min.value_or(std::min(0.0, extent.min));
-  if (options.value_max) {
-    out.value_max = *options.value_max;
-  } else if (out.known_cells > 0) {
-    out.value_max = Percentile99(layer, out.known_cells);
-    if (!(out.value_max > out.value_min)) out.value_max = extent.max;
-  } else {
-    out.value_max = extent.max;
-  }
+  const ValueRange range = options.value_min && options.value_max
+                               ? ValueRange{*options.value_min, *options.value_max}
+                               : DefaultValueRange(layer);
+  out.value_min = options.value_min.value_or(range.min);
+  out.value_max = options.value_max.value_or(range.max);
   if (!(out.value_max > out.value_min)) out.value_max = out.value_min + 1.0;
   const std::vector<uint8_t> indices = PaletteIndices(layer, out, extent, options.scale);
   out.png = EncodePalettePng(out.width_cells * options.scale, out.height_cells * options.scale,
-                             indices, ViridisPalette());
+                             indices, PaletteOf(options.colormap));
   return out;
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -147,6 +148,12 @@ ApiRequest HeadRequest(const RequestHead& head) {
 
 }  // namespace
 
+// Whether the request this worker is on went to the router (which logs it), and when it
+// started: static files of the web page are logged by httplib's logger hook instead.
+thread_local bool routed = false;
+thread_local const char* unrouted_label = "web";  // or "refused" by the pre-routing checks
+thread_local std::chrono::steady_clock::time_point started;
+
 struct HttpServer::Impl : public RequestProcessor {
   const Router& router;
   HttpServerConfig config;
@@ -198,6 +205,7 @@ struct HttpServer::Impl : public RequestProcessor {
   }
 
   void Handle(const httplib::Request& req, httplib::Response& res) {
+    routed = true;  // the router writes this request's access line
     // An API answer is whole: httplib would otherwise cut it to the client's Range (or build a
     // multipart body of many). Range stays for the web page's static files.
     auto& whole = const_cast<httplib::Request&>(req);
@@ -222,7 +230,8 @@ struct HttpServer::Impl : public RequestProcessor {
       Write(too_large ? Problem(413, "Payload too large",
                                 "the body exceeds this route's limit of " + std::to_string(limit) +
                                     " bytes")
-                      : Problem(400, "Bad request", "the request body is malformed"),
+                      : Problem(400, "Bad request", "the request body is malformed", "",
+                                "malformed-request"),
             res);
       res.set_header("Connection", "close");
       return;
@@ -245,6 +254,9 @@ HttpServer::HttpServer(const Router& router, const HttpServerConfig& config)
     throw std::runtime_error("web root '" + config.web_root + "' is not a folder");
   }
   s.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+    routed = false;
+    unrouted_label = "refused";  // until the checks below pass
+    started = std::chrono::steady_clock::now();
     // Many overlapping ranges (bytes=0-,0-,...) would build a response thousands of times the
     // file's size in memory; one range is what players and resumed downloads ask for. With more,
     // the whole file is sent (a server may ignore Range, RFC 9110).
@@ -254,14 +266,17 @@ HttpServer::HttpServer(const Router& router, const HttpServerConfig& config)
       whole.headers.erase("Range");  // httplib answers 206 while the header is there
     }
     if (!HandMultipartThroughRaw(req)) {
-      Write(Problem(400, "Bad request", "send one Content-Type header, not several"), res);
+      Write(Problem(400, "Bad request", "send one Content-Type header, not several", "",
+                    "malformed-request"),
+            res);
       return httplib::Server::HandlerResponse::Handled;
     }
     if (const char* ambiguous = AmbiguousHeaders(req)) {
-      Write(Problem(400, "Bad request", ambiguous), res);
+      Write(Problem(400, "Bad request", ambiguous, "", "malformed-request"), res);
       res.set_header("Connection", "close");
       return httplib::Server::HandlerResponse::Handled;
     }
+    unrouted_label = "web";
     return httplib::Server::HandlerResponse::Unhandled;
   });
   auto handler = [this](const httplib::Request& req, httplib::Response& res) {
@@ -283,6 +298,15 @@ HttpServer::HttpServer(const Router& router, const HttpServerConfig& config)
     s.Delete(pattern, with_body);
     s.Delete(pattern, handler);
     s.Options(pattern, handler);
+  }
+  if (AccessLog* log = router.access_log()) {
+    s.set_logger([log](const httplib::Request& req, const httplib::Response& res) {
+      if (routed) return;
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      const size_t bytes = res.body.empty() ? res.content_length_ : res.body.size();
+      log->Record({req.method, unrouted_label, res.status, bytes, seconds, "", ""});
+    });
   }
   // Errors raised by httplib itself (malformed request line, body over the hard cap, ...).
   s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {

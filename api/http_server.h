@@ -25,6 +25,7 @@ struct HttpServerConfig {
   int keep_alive_max = 100;          // requests per connection
   int keep_alive_timeout_s = 5;      // idle time before a kept-alive connection is closed
   std::string web_root;              // static files served at / (empty: none)
+  bool access_log = true;            // a line per request (api/access_log.h) where the router logs
 };
 
 class HttpServer {

@@ -38,7 +38,8 @@ Selection Select(ApiContext& context, const ApiRequest& r) {
     throw ApiError(404, "Not found",
                    "no layer '" + layer +
                        "'; layers are passes, person_seconds, observed_seconds, presence, dirt, "
-                       "dirt_observed, dirt_dirty, dirt_score");
+                       "dirt_observed, dirt_dirty, dirt_score",
+                   "layer-not-found");
   }
   s.layer = *name;
   const auto slot = r.Query("slot");
@@ -155,21 +156,73 @@ std::string Hex64(uint64_t v) {
   return buf;
 }
 
-ApiResponse HeatmapResponse(ApiContext& context, const ApiRequest& r, bool want_png) {
-  const Selection s = Select(context, r);
-  api::HeatmapOptions options;
-  const auto scale = OptionalNumber(r, "scale");
-  if (scale) {
+bool IsDirtLayer(maps::LayerName layer) {
+  return layer == maps::LayerName::kDirt || layer == maps::LayerName::kDirtObserved ||
+         layer == maps::LayerName::kDirtDirty || layer == maps::LayerName::kDirtScore;
+}
+
+// The widest of the default colour scales over the site's week of slots, so that one colour
+// means one value whichever hour is shown. Computed once per data version (one layer query per
+// slot), kept beside the rendered heatmaps.
+ValueRange WeekRange(ApiContext& context, const Selection& s) {
+  const std::string key = "week-range|" + s.site.id + "|" + std::string(ToString(s.layer));
+  const std::string version = std::to_string(s.data_version);
+  if (const auto cached = context.heatmaps.Find(key); cached && cached->etag == version) {
+    const json range = json::parse(cached->metadata_json);
+    return {range.at(0).get<double>(), range.at(1).get<double>()};
+  }
+  const maps::SlotScheme scheme(s.site.timezone, s.site.slot_minutes);
+  ValueRange week{0.0, 0.0};
+  for (int slot = 0; slot < scheme.slot_count(); ++slot) {
+    const maps::TiledLayer layer =
+        context.presence.Query(s.site.id, s.layer, mapstore::LayerSelector::Slot(slot));
+    if (layer.tiles().empty()) continue;
+    const ValueRange range = DefaultValueRange(layer);
+    week = {std::min(week.min, range.min), std::max(week.max, range.max)};
+  }
+  if (!(week.max > week.min)) week.max = week.min + 1.0;
+  auto entry = std::make_shared<RenderedHeatmap>();
+  entry->etag = version;
+  entry->metadata_json = json::array({week.min, week.max}).dump();
+  context.heatmaps.Put(key, entry);
+  return week;
+}
+
+HeatmapOptions ParseHeatmapOptions(ApiContext& context, const ApiRequest& r, const Selection& s) {
+  HeatmapOptions options;
+  if (const auto scale = OptionalNumber(r, "scale")) {
     if (*scale != std::floor(*scale)) throw InvalidInput("?scale= must be a whole number");
     options.scale = static_cast<int>(*scale);
   }
+  options.colormap = IsDirtLayer(s.layer) ? Colormap::kYlOrBr : Colormap::kViridis;
+  if (const auto name = r.Query("colormap")) {
+    const auto colormap = ParseColormap(*name);
+    if (!colormap) throw InvalidInput("?colormap= is viridis or ylorbr, not '" + *name + "'");
+    options.colormap = *colormap;
+  }
   options.value_min = OptionalNumber(r, "min");
   options.value_max = OptionalNumber(r, "max");
+  const std::string range = r.Query("range").value_or("selection");
+  if (range == "week") {
+    if (s.selector.slot() == nullptr) throw InvalidInput("?range=week goes with ?slot=");
+    const ValueRange week = WeekRange(context, s);
+    if (!options.value_min) options.value_min = week.min;
+    if (!options.value_max) options.value_max = week.max;
+  } else if (range != "selection") {
+    throw InvalidInput("?range= is selection (the default) or week, not '" + range + "'");
+  }
   options.max_pixels = static_cast<int>(context.config.max_heatmap_pixels);
+  return options;
+}
+
+ApiResponse HeatmapResponse(ApiContext& context, const ApiRequest& r, bool want_png) {
+  const Selection s = Select(context, r);
+  const HeatmapOptions options = ParseHeatmapOptions(context, r, s);
   const int64_t version = s.data_version;
   const std::string key = s.site.id + "|" + std::string(ToString(s.layer)) + "|" + s.cache_key +
-                          "|" + std::to_string(options.scale) + "|" + r.Query("min").value_or("") +
-                          "|" + r.Query("max").value_or("");
+                          "|" + std::to_string(options.scale) + "|" + ToString(options.colormap) +
+                          "|" + r.Query("min").value_or("") + "|" + r.Query("max").value_or("") +
+                          "|" + r.Query("range").value_or("");
   const std::string etag =
       "\"v" + std::to_string(version) + "-" + Hex64(std::hash<std::string>{}(key)) + "\"";
   auto rendered = context.heatmaps.Find(key);
@@ -179,7 +232,9 @@ ApiResponse HeatmapResponse(ApiContext& context, const ApiRequest& r, bool want_
         RenderHeatmap(context.presence.Query(s.site.id, s.layer, s.selector), geometry, options);
     json meta = GridMetadata(s, map.min_cell, map.width_cells, map.height_cells);
     meta["scale"] = options.scale;
-    meta["colormap"] = "viridis";
+    meta["colormap"] = ToString(options.colormap);
+    meta["colormap_stops"] = ColormapStops(options.colormap, 9);
+    meta["range"] = r.Query("range").value_or("selection");
     meta["value_min"] = map.value_min;
     meta["value_max"] = map.value_max;
     meta["known_cells"] = map.known_cells;

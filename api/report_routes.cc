@@ -16,7 +16,7 @@ void AddReportRoutes(Router& router, ApiContext& context) {
               [&context](const ApiRequest& r) {
                 const std::string& mission = r.path_params.at("mission");
                 if (!context.store.FindMission(mission)) {
-                  throw NotFound("no mission '" + mission + "'");
+                  throw NotFound("no mission '" + mission + "'", "mission-not-found");
                 }
                 return JsonResponse(
                     MissionReportToJson(planning::BuildMissionReport(context.store, mission)));
@@ -25,7 +25,7 @@ void AddReportRoutes(Router& router, ApiContext& context) {
               [&context](const ApiRequest& r) {
                 const std::string& mission = r.path_params.at("mission");
                 if (!context.store.FindMission(mission)) {
-                  throw NotFound("no mission '" + mission + "'");
+                  throw NotFound("no mission '" + mission + "'", "mission-not-found");
                 }
                 ApiResponse response;
                 response.content_type = "text/html; charset=utf-8";

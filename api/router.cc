@@ -3,6 +3,7 @@
 #include <cctype>
 #include <chrono>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string_view>
 
 #include "api/auth.h"
@@ -102,16 +103,18 @@ void Authorize(const Route& route, TokenAuthenticator* auth, ApiRequest& request
   if (route.roles.empty()) return;
   const auto header = request.Header("authorization");
   if (!header || !StartsWithBearerScheme(*header)) {
-    throw ApiError(401, "Unauthorized", "send Authorization: Bearer TOKEN");
+    throw ApiError(401, "Unauthorized", "send Authorization: Bearer TOKEN", "missing-token");
   }
   request.principal = auth->Authenticate(header->substr(7));
-  if (!request.principal) throw ApiError(401, "Unauthorized", "the token is unknown or revoked");
+  if (!request.principal)
+    throw ApiError(401, "Unauthorized", "the token is unknown or revoked", "invalid-token");
   if (route.roles.count(request.principal->role)) return;
   std::string allowed;
   for (Role r : route.roles) allowed += (allowed.empty() ? "" : " or ") + std::string(ToString(r));
   throw ApiError(403, "Forbidden",
                  "this needs a token with role " + allowed + "; '" + request.principal->token_name +
-                     "' is a " + ToString(request.principal->role) + " token");
+                     "' is a " + ToString(request.principal->role) + " token",
+                 "forbidden-role");
 }
 
 // Multipart bodies arrive raw (api/multipart.h) and are split only for a caller allowed to send
@@ -133,26 +136,35 @@ ApiResponse ProblemFor(const std::exception_ptr& error, const ApiRequest& reques
   try {
     std::rethrow_exception(error);
   } catch (const ApiError& e) {
-    return Problem(e.status(), e.title(), e.what(), path);
+    ApiResponse problem = Problem(e.status(), e.title(), e.what(), path, e.kind());
+    // RFC 6750: a request without a token is told the scheme; one with a bad token also why.
+    if (e.status() == 401) {
+      problem.headers.emplace_back("WWW-Authenticate",
+                                   e.kind() == "invalid-token"
+                                       ? "Bearer realm=\"cleanmap\", error=\"invalid_token\""
+                                       : "Bearer realm=\"cleanmap\"");
+    }
+    return problem;
   } catch (const InvalidInput& e) {
-    return Problem(400, "Bad request", e.what(), path);
+    return Problem(400, "Bad request", e.what(), path, e.kind());
   } catch (const NotFound& e) {
-    return Problem(404, "Not found", e.what(), path);
+    return Problem(404, "Not found", e.what(), path, e.kind());
   } catch (const Conflict& e) {
-    return Problem(409, "Conflict", e.what(), path);
+    return Problem(409, "Conflict", e.what(), path, e.kind());
   } catch (const ModelUnavailable& e) {
-    return Problem(503, "Detector unavailable", e.what(), path);
+    return Problem(503, "Detector unavailable", e.what(), path, "detector-unavailable");
   } catch (const StorageError& e) {
     std::cerr << "cleanmap: storage error on " << request.method << " " << path << ": " << e.what()
               << "\n";
-    return Problem(503, "Storage unavailable", e.what(), path);
+    return Problem(503, "Storage unavailable", e.what(), path, "storage-unavailable");
   } catch (const std::exception& e) {
     std::cerr << "cleanmap: internal error on " << request.method << " " << path << ": " << e.what()
               << "\n";
   } catch (...) {
     std::cerr << "cleanmap: internal error on " << request.method << " " << path << "\n";
   }
-  return Problem(500, "Internal error", "the server hit an unexpected error", path);
+  return Problem(500, "Internal error", "the server hit an unexpected error", path,
+                 "internal-error");
 }
 
 }  // namespace
@@ -178,7 +190,7 @@ void Router::CheckScopes(const Route& route, const ApiRequest& request) const {
   if (!request.principal) return;
   const Principal& who = *request.principal;
   const auto forbid = [&who](const std::string& why) {
-    throw ApiError(403, "Forbidden", "token '" + who.token_name + "' " + why);
+    throw ApiError(403, "Forbidden", "token '" + who.token_name + "' " + why, "out-of-scope");
   };
   if (const auto site = request.path_params.find("site");
       site != request.path_params.end() && !who.MayTouchSite(site->second)) {
@@ -214,12 +226,7 @@ std::optional<ApiResponse> Router::RefuseBeforeBody(ApiRequest request) const {
   } catch (...) {
     refusal = ProblemFor(std::current_exception(), request);
   }
-  if (!refusal) return refusal;
-  if (refusal->status == 401) refusal->headers.emplace_back("WWW-Authenticate", "Bearer");
-  if (metrics_ != nullptr) {
-    metrics_->RecordRequest(route ? route->pattern : "unmatched", request.method, refusal->status,
-                            0.0);
-  }
+  if (refusal) Observe(route, request, *refusal, 0.0);
   return refusal;
 }
 
@@ -245,14 +252,30 @@ ApiResponse Router::Dispatch(ApiRequest request) const {
   } catch (...) {
     response = ProblemFor(std::current_exception(), request);
   }
-  if (response.status == 401) response.headers.emplace_back("WWW-Authenticate", "Bearer");
-  if (metrics_ != nullptr) {
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    metrics_->RecordRequest(route ? route->pattern : "unmatched", request.method, response.status,
-                            seconds);
-  }
+  Observe(route, request, response,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   return response;
+}
+
+void Router::Observe(const Route* route, const ApiRequest& request, const ApiResponse& response,
+                     double seconds) const {
+  const std::string pattern = route ? route->pattern : "unmatched";
+  if (metrics_ != nullptr) {
+    metrics_->RecordRequest(pattern, request.method, response.status, seconds);
+  }
+  if (access_log_ == nullptr) return;
+  AccessLogEntry entry{request.method,
+                       pattern,
+                       response.status,
+                       response.body.size(),
+                       seconds,
+                       request.principal ? request.principal->token_name : "",
+                       ""};
+  if (response.status >= 500) {
+    const auto problem = nlohmann::json::parse(response.body, nullptr, false);
+    if (problem.is_object()) entry.cause = problem.value("detail", "");
+  }
+  access_log_->Record(entry);
 }
 
 }  // namespace cleanmap::api

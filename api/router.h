@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "api/access_log.h"
 #include "api/api_types.h"
 
 namespace cleanmap::api {
@@ -39,6 +40,9 @@ class Router {
   // Lets scoped tokens be checked against the mission a path names. Without it, only {site}
   // path parameters are checked.
   void SetMissionOwnerLookup(MissionOwnerLookup lookup) { mission_owner_ = std::move(lookup); }
+  // Every answer, refusals from the head included, gets a line there (null: none).
+  void SetAccessLog(AccessLog* log) { access_log_ = log; }
+  AccessLog* access_log() const { return access_log_; }
 
   void Add(Route route);
   const std::vector<Route>& routes() const { return routes_; }
@@ -58,6 +62,9 @@ class Router {
   void CheckScopes(const Route& route, const ApiRequest& request) const;
   // 404, or 405 with the methods the path does allow.
   ApiResponse Unmatched(const ApiRequest& request, bool path_known) const;
+  // Counts the answer in the metrics and writes its access-log line.
+  void Observe(const Route* route, const ApiRequest& request, const ApiResponse& response,
+               double seconds) const;
   const Route* Match(const std::string& method, const std::string& path,
                      std::map<std::string, std::string>* params, bool* path_known) const;
 
@@ -66,6 +73,7 @@ class Router {
   size_t default_max_body_bytes_;
   std::vector<Route> routes_;
   MissionOwnerLookup mission_owner_;
+  AccessLog* access_log_ = nullptr;
 };
 
 }  // namespace cleanmap::api

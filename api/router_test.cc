@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
+#include "api/access_log.h"
 #include "api/auth.h"
 #include "api/metrics.h"
 #include "common/errors.h"
@@ -76,13 +79,41 @@ TEST_F(RouterTest, AuthenticationComesBeforeTheHandler) {
   const ApiResponse none = Call("GET", "/things/1.png");
   EXPECT_EQ(none.status, 401);
   EXPECT_EQ(none.content_type, "application/problem+json");
-  bool challenged = false;
-  for (const auto& [k, v] : none.headers) challenged |= k == "WWW-Authenticate" && v == "Bearer";
-  EXPECT_TRUE(challenged);
-  EXPECT_EQ(Call("GET", "/things/1.png", "", "cm_wrong").status, 401);
+  const auto challenge = [](const ApiResponse& r) {
+    for (const auto& [k, v] : r.headers) {
+      if (k == "WWW-Authenticate") return v;
+    }
+    return std::string("(none)");
+  };
+  // RFC 6750 section 3: no error code when no token came, invalid_token for a bad one.
+  EXPECT_EQ(challenge(none), "Bearer realm=\"cleanmap\"");
+  EXPECT_EQ(nlohmann::json::parse(none.body)["type"], "/api/v1/problems/missing-token");
+  const ApiResponse wrong = Call("GET", "/things/1.png", "", "cm_wrong");
+  EXPECT_EQ(wrong.status, 401);
+  EXPECT_EQ(challenge(wrong), "Bearer realm=\"cleanmap\", error=\"invalid_token\"");
+  EXPECT_EQ(nlohmann::json::parse(wrong.body)["type"], "/api/v1/problems/invalid-token");
   const ApiResponse forbidden = Call("GET", "/things/1.png", "", robot_);
   EXPECT_EQ(forbidden.status, 403);
   EXPECT_NE(Detail(forbidden).find("role viewer; 'robot' is a robot token"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(forbidden.body)["type"], "/api/v1/problems/forbidden-role");
+}
+
+TEST_F(RouterTest, TheAccessLogNamesTheRouteAndTheTokenButNeverTheTokenItself) {
+  std::ostringstream lines;
+  AccessLog log(lines, std::make_shared<FakeClock>(0));
+  router_->SetAccessLog(&log);
+  Call("GET", "/things/42.png", "", viewer_);
+  Call("GET", "/things/42.png");
+  Call("POST", "/things", "boom");
+  const std::string text = lines.str();
+  EXPECT_NE(text.find("method=GET route=/things/{id}.png status=200"), std::string::npos) << text;
+  EXPECT_NE(text.find("token=viewer"), std::string::npos) << text;
+  EXPECT_NE(text.find("status=401"), std::string::npos) << text;
+  EXPECT_NE(text.find("route=/things status=500"), std::string::npos) << text;
+  EXPECT_NE(text.find("cause="), std::string::npos) << text;
+  EXPECT_EQ(text.find(viewer_), std::string::npos) << "a token reached the log";
+  EXPECT_EQ(text.find("/things/42"), std::string::npos) << "a path (not a pattern) was logged";
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3);
 }
 
 // What the headers alone decide comes before a body is read: no route, no token, a role that

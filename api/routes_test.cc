@@ -3,6 +3,7 @@
 #include "api/routes.h"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <fstream>
@@ -10,7 +11,9 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <vector>
 
+#include "api/problem_types.h"
 #include "common/clock.h"
 #include "common/time_format.h"
 #include "maps/time_slots.h"
@@ -451,46 +454,139 @@ TEST_F(RoutesTest, LaserScansOfAMissionBecomeLegDetectionsAndLiveTracks) {
   EXPECT_TRUE(Json(stateless)["people"].empty());
 }
 
-TEST_F(RoutesTest, OpenApiDescribesEveryRegisteredRoute) {
-  std::map<std::string, std::set<std::string>> documented;  // path -> methods
-  std::istringstream yaml(kOpenApiYaml);
-  std::string line, current;
-  bool in_paths = false;
-  // "  /path:" opens a path, "    get:" (post, put, patch, delete) names one of its methods.
-  auto path_of = [](std::string l) -> std::string {
-    while (!l.empty() && (l.back() == ' ' || l.back() == '\t')) l.pop_back();
-    if (l.rfind("  /", 0) != 0 || l.back() != ':') return "";
-    const std::string path = l.substr(2, l.size() - 3);
-    return path.find_first_of(" \t") == std::string::npos ? path : "";
-  };
-  auto method_of = [](const std::string& l) -> std::string {
-    for (const char* m : {"get", "post", "put", "patch", "delete"}) {
-      if (l.rfind(std::string("    ") + m + ":", 0) == 0) return m;
-    }
-    return "";
-  };
-  while (std::getline(yaml, line)) {
-    if (line == "paths:") {
-      in_paths = true;
-      continue;
-    }
-    if (!in_paths) continue;
-    if (const std::string path = path_of(line); !path.empty()) {
-      current = path;
-    } else if (std::string method = method_of(line); !method.empty() && !current.empty()) {
-      for (char& ch : method) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-      documented[current].insert(method);
-    }
+// The spec read as YAML (yaml-cpp), the way every OpenAPI tool reads it: one operation per route,
+// each with an operationId, a typed 2xx answer and the problems its checks can answer.
+class OpenApiTest : public RoutesTest {
+ protected:
+  void SetUp() override {
+    RoutesTest::SetUp();
+    spec_ = YAML::Load(kOpenApiYaml);
   }
-  ASSERT_FALSE(documented.empty());
+  YAML::Node Operation(const Route& route) const {
+    std::string method = route.method;
+    for (char& c : method) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return spec_["paths"][route.pattern][method];
+  }
+  YAML::Node spec_;
+};
+
+TEST_F(OpenApiTest, EveryRouteIsOneOperationAndNoOperationIsMissingItsRoute) {
+  size_t documented = 0;
+  for (const auto& path : spec_["paths"]) documented += path.second.size();
   for (const Route& route : router_->routes()) {
-    EXPECT_TRUE(documented[route.pattern].count(route.method))
+    EXPECT_TRUE(Operation(route).IsMap())
         << route.method << " " << route.pattern << " is missing from api/openapi.yaml";
   }
-  size_t documented_count = 0;
-  for (const auto& [path, methods] : documented) documented_count += methods.size();
-  EXPECT_EQ(documented_count, router_->routes().size())
-      << "the spec documents routes that do not exist";
+  EXPECT_EQ(documented, router_->routes().size()) << "the spec documents routes that do not exist";
+}
+
+TEST_F(OpenApiTest, EveryOperationHasAnIdATypedAnswerAndTheProblemsItsChecksGive) {
+  std::set<std::string> ids;
+  for (const Route& route : router_->routes()) {
+    const YAML::Node op = Operation(route);
+    if (!op.IsMap()) continue;  // reported by the test above
+    const std::string name = route.method + " " + route.pattern;
+    const std::string id = op["operationId"].as<std::string>("");
+    EXPECT_FALSE(id.empty()) << name << " has no operationId";
+    EXPECT_TRUE(ids.insert(id).second) << "operationId " << id << " is used twice";
+    const YAML::Node responses = op["responses"];
+    for (const auto& r : responses) {
+      const std::string status = r.first.as<std::string>();
+      if (status[0] != '2' || status == "204") continue;  // 204: no content to describe
+      EXPECT_TRUE(r.second["content"].IsMap()) << name << " " << status << " has no content";
+      for (const auto& media : r.second["content"]) {
+        EXPECT_TRUE(media.second["schema"].IsMap())
+            << name << " " << status << " " << media.first << " has no schema";
+      }
+    }
+    const bool in_path = route.pattern.find("{site}") != std::string::npos ||
+                         route.pattern.find("{mission}") != std::string::npos;
+    std::vector<std::string> expected;
+    if (!route.roles.empty()) expected.push_back("401");
+    if (!route.roles.empty() && (route.roles.size() < 3 || in_path)) expected.push_back("403");
+    if (in_path) expected.push_back("404");
+    if (route.method == "POST") expected.insert(expected.end(), {"400", "415"});
+    for (const std::string& status : expected) {
+      EXPECT_TRUE(responses[status].IsMap()) << name << " does not document " << status;
+    }
+  }
+}
+
+TEST_F(OpenApiTest, TheProblemTypesAreTheServersOwn) {
+  std::set<std::string> listed, served;
+  for (const auto& uri : spec_["components"]["schemas"]["Problem"]["properties"]["type"]["enum"]) {
+    listed.insert(uri.as<std::string>());
+  }
+  for (const ProblemType& t : ProblemTypes()) served.insert(ProblemTypeUri(t.name));
+  EXPECT_EQ(listed, served);
+  const ApiResponse described = Call("GET", "/api/v1/problems/mission-ended", "");
+  ASSERT_EQ(described.status, 200) << described.body;
+  EXPECT_EQ(Json(described)["status"], 409);
+  EXPECT_EQ(Call("GET", "/api/v1/problems/nothing-like-it", "").status, 404);
+}
+
+// A description with an unquoted ", " inside a flow mapping ({type: string, description: a, b})
+// parses as a stray key: JSON Schema ignores unknown keywords, so only a keyword list notices.
+void ExpectOnlySchemaKeywords(const YAML::Node& schema, const std::string& where) {
+  static const std::set<std::string> kKeywords = {"type",
+                                                  "properties",
+                                                  "items",
+                                                  "required",
+                                                  "enum",
+                                                  "const",
+                                                  "oneOf",
+                                                  "anyOf",
+                                                  "allOf",
+                                                  "$ref",
+                                                  "description",
+                                                  "format",
+                                                  "minimum",
+                                                  "maximum",
+                                                  "minItems",
+                                                  "maxItems",
+                                                  "exclusiveMinimum",
+                                                  "pattern",
+                                                  "default",
+                                                  "readOnly",
+                                                  "contentMediaType"};
+  if (!schema.IsMap()) return;
+  for (const auto& entry : schema) {
+    const std::string key = entry.first.as<std::string>();
+    EXPECT_TRUE(kKeywords.count(key)) << where << " has an unknown keyword '" << key << "'";
+    if (key == "properties") {
+      for (const auto& p : entry.second) {
+        ExpectOnlySchemaKeywords(p.second, where + "/" + p.first.as<std::string>());
+      }
+    } else if (key == "items") {
+      ExpectOnlySchemaKeywords(entry.second, where + "/items");
+    } else if (key == "oneOf" || key == "anyOf" || key == "allOf") {
+      for (const auto& s : entry.second) ExpectOnlySchemaKeywords(s, where + "/" + key);
+    }
+  }
+}
+
+void ExpectSchemasUnder(const YAML::Node& node, const std::string& where) {
+  if (node.IsSequence()) {
+    for (const auto& n : node) ExpectSchemasUnder(n, where);
+  }
+  if (!node.IsMap()) return;
+  for (const auto& entry : node) {
+    const std::string key = entry.first.as<std::string>();
+    if (key == "schema") {
+      ExpectOnlySchemaKeywords(entry.second, where);
+    } else {
+      ExpectSchemasUnder(entry.second, where + "/" + key);
+    }
+  }
+}
+
+TEST_F(OpenApiTest, SchemasHoldOnlySchemaKeywords) {
+  for (const auto& s : spec_["components"]["schemas"]) {
+    ExpectOnlySchemaKeywords(s.second, "components/schemas/" + s.first.as<std::string>());
+  }
+  ExpectSchemasUnder(spec_["paths"], "paths");
+  ExpectSchemasUnder(spec_["components"]["parameters"], "components/parameters");
+  ExpectSchemasUnder(spec_["components"]["responses"], "components/responses");
 }
 
 }  // namespace

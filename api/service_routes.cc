@@ -1,5 +1,7 @@
 #include "api/json_body.h"
+#include "api/problem_types.h"
 #include "api/routes.h"
+#include "common/errors.h"
 
 namespace cleanmap::api {
 
@@ -12,7 +14,7 @@ void AddServiceRoutes(Router& router, ApiContext& context) {
                   context.store.CheckWritable();
                   context.ingest.CheckDetectors();  // loaded once; a frame would need them
                 } catch (const std::exception& e) {
-                  return Problem(503, "Not ready", e.what());
+                  return Problem(503, "Not ready", e.what(), "", "not-ready");
                 }
                 return JsonResponse({{"status", "ready"}});
               }});
@@ -21,6 +23,16 @@ void AddServiceRoutes(Router& router, ApiContext& context) {
                 r.content_type = "text/plain; version=0.0.4";
                 r.body = context.metrics.RenderPrometheus();
                 return r;
+              }});
+  // A problem's `type` dereferences to what it means (RFC 9457 section 3.1.1).
+  router.Add({"GET", "/api/v1/problems/{type}", {}, 0, [](const ApiRequest& r) {
+                const std::string& name = r.path_params.at("type");
+                const ProblemType* type = FindProblemType(name);
+                if (type == nullptr) throw NotFound("no problem type '" + name + "'");
+                return JsonResponse({{"type", ProblemTypeUri(type->name)},
+                                     {"status", type->status},
+                                     {"title", type->title},
+                                     {"description", type->description}});
               }});
   router.Add({"GET", "/api/v1/openapi.yaml", {}, 0, [](const ApiRequest&) {
                 ApiResponse r;

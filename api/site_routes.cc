@@ -52,7 +52,8 @@ void AddSiteResources(Router& router, mapstore::MapStore& store) {
                 if (!r.principal->MayTouchSite(site.id)) {
                   throw ApiError(403, "Forbidden",
                                  "token '" + r.principal->token_name +
-                                     "' is scoped to other sites than '" + site.id + "'");
+                                     "' is scoped to other sites than '" + site.id + "'",
+                                 "out-of-scope");
                 }
                 store.CreateSite(site);
                 ApiResponse response = JsonResponse(SiteToJson(store.GetSite(site.id)), 201);
@@ -91,7 +92,8 @@ void AddMissionResources(Router& router, ApiContext& context) {
                 if (!acting.empty() && !m.robot.empty() && m.robot != acting) {
                   throw ApiError(403, "Forbidden",
                                  "token '" + r.principal->token_name + "' acts for robot '" +
-                                     acting + "', not '" + m.robot + "'");
+                                     acting + "', not '" + m.robot + "'",
+                                 "out-of-scope");
                 }
                 if (!acting.empty()) m.robot = acting;
                 m.start_t = OptionalInstant(body, "start", "");
@@ -145,7 +147,7 @@ void AddMissionData(Router& router, ApiContext& context) {
                 const json body = r.body.empty() ? json::object() : ParseJsonBody(r);
                 const auto end = OptionalInstant(body, "end", "");
                 if (!store.FindMission(MissionOf(r))) {
-                  throw NotFound("no mission '" + MissionOf(r) + "'");
+                  throw NotFound("no mission '" + MissionOf(r) + "'", "mission-not-found");
                 }
                 const auto tracks = context.ingest.EndMission(MissionOf(r), end);
                 metrics.CountIngest("tracker_tracks", static_cast<double>(tracks.size()));

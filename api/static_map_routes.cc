@@ -11,7 +11,8 @@ namespace {
 maps::StaticMap RequireStaticMap(ApiContext& context, const std::string& site) {
   context.sites.Get(site);  // NotFound for an unknown site
   auto map = context.store.GetStaticMap(site);
-  if (!map || map->width == 0) throw NotFound("site '" + site + "' has no static map yet");
+  if (!map || map->width == 0)
+    throw NotFound("site '" + site + "' has no static map yet", "static-map-not-found");
   return std::move(*map);
 }
 

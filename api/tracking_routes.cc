@@ -49,7 +49,7 @@ void AddTrackingRoutes(Router& router, ApiContext& context) {
               [&context](const ApiRequest& r) {
                 const std::string& mission = r.path_params.at("mission");
                 const auto m = context.store.FindMission(mission);
-                if (!m) throw NotFound("no mission '" + mission + "'");
+                if (!m) throw NotFound("no mission '" + mission + "'", "mission-not-found");
                 json tracks = json::array();
                 json body = {{"mission", mission}, {"frame", "map"}, {"ended", m->ended}};
                 if (m->ended) {

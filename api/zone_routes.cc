@@ -210,7 +210,7 @@ void AddZoneRoutes(Router& router, ApiContext& context) {
          const std::string& site = r.path_params.at("site");
          const std::string& zone = r.path_params.at("zone");
          if (!store.DeleteZone(site, zone)) {
-           throw NotFound("no zone '" + zone + "' at site '" + site + "'");
+           throw NotFound("no zone '" + zone + "' at site '" + site + "'", "zone-not-found");
          }
          ApiResponse response;
          response.status = 204;

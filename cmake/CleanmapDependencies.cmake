@@ -30,6 +30,7 @@ set_target_properties(octomap::octomap PROPERTIES INTERFACE_INCLUDE_DIRECTORIES 
 
 if(CLEANMAP_BUILD_TESTS)
   find_package(GTest REQUIRED)
+  find_package(yaml-cpp REQUIRED)  # the route test reads api/openapi.yaml with a real parser
 endif()
 if(CLEANMAP_BUILD_BENCH)
   find_package(benchmark REQUIRED)

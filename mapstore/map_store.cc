@@ -105,7 +105,8 @@ maps::TiledLayer MapStore::QueryLayer(const std::string& site_id, maps::LayerNam
   } else {
     const auto m = repos_->missions.Find(*mission_id);
     if (!m || m->site_id != site_id) {
-      throw NotFound("no mission '" + *mission_id + "' at site '" + site_id + "'");
+      throw NotFound("no mission '" + *mission_id + "' at site '" + site_id + "'",
+                     "mission-not-found");
     }
   }
   LayerRepository& layers = repos_->layers;

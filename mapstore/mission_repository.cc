@@ -37,7 +37,8 @@ void ValidateSpan(const maps::Mission& m) {
 
 void RequireOpen(const maps::Mission& m) {
   if (m.ended) {
-    throw Conflict("mission '" + m.id + "' has ended; re-import it to change its data");
+    throw Conflict("mission '" + m.id + "' has ended; re-import it to change its data",
+                   "mission-ended");
   }
 }
 
@@ -62,7 +63,7 @@ std::optional<maps::Mission> MissionRepository::Find(const std::string& id) {
 
 maps::Mission MissionRepository::Get(const std::string& id) {
   std::optional<maps::Mission> m = Find(id);
-  if (!m) throw NotFound("no mission '" + id + "'");
+  if (!m) throw NotFound("no mission '" + id + "'", "mission-not-found");
   return *std::move(m);
 }
 
@@ -80,7 +81,8 @@ bool MissionRepository::ExistsAtSite(const std::string& id, const std::string& s
   s.Bind(1, id);
   if (!s.Step()) return false;
   if (s.ColumnText(0) != site_id) {
-    throw Conflict("mission '" + id + "' belongs to site '" + s.ColumnText(0) + "'");
+    throw Conflict("mission '" + id + "' belongs to site '" + s.ColumnText(0) + "'",
+                   "mission-other-site");
   }
   return true;
 }

@@ -56,7 +56,7 @@ void ModelRepository::Activate(const std::string& kind, int64_t version) {
   Statement exists = db_.Prepare("SELECT 1 FROM models WHERE kind = ? AND version = ?");
   exists.Bind(1, kind).Bind(2, version);
   if (!exists.Step()) {
-    throw NotFound("no " + kind + " model version " + std::to_string(version));
+    throw NotFound("no " + kind + " model version " + std::to_string(version), "model-not-found");
   }
   Deactivate(kind);
   db_.Prepare("UPDATE models SET active = 1 WHERE kind = ? AND version = ?")

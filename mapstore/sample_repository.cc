@@ -197,7 +197,8 @@ void RequireNoConflictingPoints(const std::string& track_id, std::vector<maps::T
     const maps::TrackPoint& b = points[k];
     if (a.t == b.t && (a.x != b.x || a.y != b.y)) {
       throw Conflict("track '" + track_id + "' already has a point at t = " + std::to_string(a.t) +
-                     " in another place");
+                         " in another place",
+                     "track-point-exists");
     }
   }
 }

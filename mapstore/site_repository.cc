@@ -31,7 +31,7 @@ void ValidateSite(const maps::Site& site) {
 void SiteRepository::Insert(const maps::Site& site) {
   Statement exists = db_.Prepare("SELECT 1 FROM sites WHERE id = ?");
   exists.Bind(1, site.id);
-  if (exists.Step()) throw Conflict("site '" + site.id + "' already exists");
+  if (exists.Step()) throw Conflict("site '" + site.id + "' already exists", "site-exists");
   db_.Prepare(
          "INSERT INTO sites(id, name, timezone, cell_size, slot_minutes, created_at) "
          "VALUES(?, ?, ?, ?, ?, ?)")
@@ -54,7 +54,7 @@ std::optional<maps::Site> SiteRepository::Find(const std::string& id) {
 
 maps::Site SiteRepository::Get(const std::string& id) {
   std::optional<maps::Site> site = Find(id);
-  if (!site) throw NotFound("no site '" + id + "'");
+  if (!site) throw NotFound("no site '" + id + "'", "site-not-found");
   return *std::move(site);
 }
 
@@ -75,7 +75,7 @@ void SiteRepository::BumpDataVersion(const std::string& site_id) {
 int64_t SiteRepository::DataVersion(const std::string& site_id) {
   Statement s = db_.Prepare("SELECT data_version FROM sites WHERE id = ?");
   s.Bind(1, site_id);
-  if (!s.Step()) throw NotFound("no site '" + site_id + "'");
+  if (!s.Step()) throw NotFound("no site '" + site_id + "'", "site-not-found");
   return s.ColumnInt(0);
 }
 

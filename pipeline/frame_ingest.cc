@@ -41,7 +41,8 @@ std::shared_ptr<const perception::LegDetector> FrameIngest::LegDetector() {
     try {
       leg_detector_ = std::make_shared<const perception::LegDetector>(config_.legs);
     } catch (const InvalidInput& e) {
-      throw ModelUnavailable(std::string("2D-laser leg detector: ") + e.what());
+      throw ModelUnavailable(std::string("2D-laser leg detector: ") + e.what(),
+                             "detector-unavailable");
     }
   }
   return leg_detector_;
@@ -49,7 +50,7 @@ std::shared_ptr<const perception::LegDetector> FrameIngest::LegDetector() {
 
 maps::Mission FrameIngest::RequireMission(const std::string& mission) {
   auto m = writer_.FindMission(mission);
-  if (!m) throw NotFound("no mission '" + mission + "'");
+  if (!m) throw NotFound("no mission '" + mission + "'", "mission-not-found");
   return *m;
 }
 

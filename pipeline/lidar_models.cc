@@ -16,15 +16,17 @@ std::shared_ptr<const perception::HumanDetector> LidarModels::Load(int64_t versi
     if (version == 0) return std::make_shared<const perception::HumanDetector>(config_);
     const auto record = store_.FindModel(kLidarModelKind, version);
     if (!record)
-      throw NotFound("no " + std::string(kLidarModelKind) + " model version " +
-                     std::to_string(version));
+      throw NotFound(
+          "no " + std::string(kLidarModelKind) + " model version " + std::to_string(version),
+          "model-not-found");
     return std::make_shared<const perception::HumanDetector>(
         config_, perception::SvmClassifier::FromText(record->model, record->range,
                                                      perception::FeatureCount(config_.layout)));
   } catch (const NotFound&) {
     throw;
   } catch (const std::exception& e) {
-    throw ModelUnavailable(std::string("the lidar human detector could not load: ") + e.what());
+    throw ModelUnavailable(std::string("the lidar human detector could not load: ") + e.what(),
+                           "detector-unavailable");
   }
 }
 

@@ -63,7 +63,7 @@ void BufferedMissionWriter::Begin(const maps::Mission& mission) {
 
 maps::MissionData& BufferedMissionWriter::Buffer(const std::string& mission) {
   const auto it = missions_.find(mission);
-  if (it == missions_.end()) throw NotFound("no mission '" + mission + "'");
+  if (it == missions_.end()) throw NotFound("no mission '" + mission + "'", "mission-not-found");
   return it->second;
 }
 

@@ -367,7 +367,8 @@ std::vector<CleaningWindow> WhenToClean(const SiteModel& model, const CleaningWi
     throw InvalidInput("the window is shorter than the cleaning duration");
   }
   const ZoneModel* zone = model.FindZone(q.zone);
-  if (zone == nullptr) throw NotFound("no zone '" + q.zone + "' at site '" + model.site.id + "'");
+  if (zone == nullptr)
+    throw NotFound("no zone '" + q.zone + "' at site '" + model.site.id + "'", "zone-not-found");
 
   std::vector<CleaningWindow> windows;
   for (double start = q.from; start + q.duration_s <= q.to + 1e-6; start += q.step_s) {

@@ -39,7 +39,8 @@ std::vector<const ZoneModel*> ZonesToPlan(const SiteModel& model, const Schedule
   }
   for (const std::string& name : request.zones) {
     const ZoneModel* z = model.FindZone(name);
-    if (z == nullptr) throw NotFound("no zone '" + name + "' at site '" + model.site.id + "'");
+    if (z == nullptr)
+      throw NotFound("no zone '" + name + "' at site '" + model.site.id + "'", "zone-not-found");
     if (std::find(zones.begin(), zones.end(), z) == zones.end()) zones.push_back(z);
   }
   return zones;

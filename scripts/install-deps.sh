@@ -10,7 +10,7 @@ packages=(
   build-essential cmake ninja-build pkg-config ccache clang-format clang libclang-rt-14-dev
   libeigen3-dev libpcl-dev libopencv-dev liboctomap-dev
   libsqlite3-dev sqlite3 zlib1g-dev libcpp-httplib-dev libssl-dev nlohmann-json3-dev libcli11-dev libsvm-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libhowardhinnant-date-dev tzdata python3
+  libgtest-dev libgmock-dev libbenchmark-dev libhowardhinnant-date-dev libyaml-cpp-dev tzdata python3
 )
 for option in "$@"; do
   case "$option" in

@@ -16,7 +16,8 @@ int ExportMapCommand(const CommandLine& cl, std::ostream& out) {
   const std::string site = cl.Required("--site");
   store.GetSite(site);
   const auto map = store.GetStaticMap(site);
-  if (!map || map->width == 0) throw NotFound("site '" + site + "' has no static map yet");
+  if (!map || map->width == 0)
+    throw NotFound("site '" + site + "' has no static map yet", "static-map-not-found");
   const std::filesystem::path dir = cl.Required("--out");
   std::filesystem::create_directories(dir);
   // PGM, map_server's way: the first row is the top of the map (highest y); occupied 0 (black),

@@ -8,7 +8,9 @@
 #include <iostream>
 #include <thread>
 
+#include "api/access_log.h"
 #include "api/routes.h"
+#include "common/clock.h"
 #include "common/errors.h"
 #include "server/data_paths.h"
 #include "server/store_options.h"
@@ -36,6 +38,8 @@ int Serve(const ServerConfig& config, std::ostream& out) {
     return 6;
   }
   const auto router = api::BuildRouter(context);
+  api::AccessLog access_log(std::cerr, DefaultClock());
+  if (config.http.access_log) router->SetAccessLog(&access_log);
   api::HttpServer http(*router, config.http);
   const int port = http.Bind();
   out << "cleanmap serving http://" << config.http.bind << ":" << port << "/ (database "

@@ -209,7 +209,8 @@ Keys HttpKeys(ServerConfig* c, const fs::path& base) {
           {"max_header_bytes", Integer(&c->http.max_header_bytes)},
           {"max_headers", Integer(&c->http.max_headers)},
           {"min_transfer_rate", Integer(&c->http.min_transfer_rate)},
-          {"web_root", Path(&c->http.web_root, base)}};
+          {"web_root", Path(&c->http.web_root, base)},
+          {"access_log", Boolean(&c->http.access_log)}};
 }
 
 Keys ApiKeys(ServerConfig* c) {

@@ -78,8 +78,11 @@ TEST_F(ServerIntegrationTest, ServesTheApiWithAuthAndProblems) {
   auto unauthorized = http.Get("/api/v1/sites");
   EXPECT_EQ(unauthorized->status, 401);
   EXPECT_EQ(unauthorized->get_header_value("Content-Type"), "application/problem+json");
-  EXPECT_EQ(unauthorized->get_header_value("WWW-Authenticate"), "Bearer");
-  EXPECT_EQ(http.Get("/api/v1/sites", Auth(robot_ + "x"))->status, 401);
+  EXPECT_EQ(unauthorized->get_header_value("WWW-Authenticate"), "Bearer realm=\"cleanmap\"");
+  auto bad_token = http.Get("/api/v1/sites", Auth(robot_ + "x"));
+  EXPECT_EQ(bad_token->status, 401);
+  EXPECT_EQ(bad_token->get_header_value("WWW-Authenticate"),
+            "Bearer realm=\"cleanmap\", error=\"invalid_token\"");
   EXPECT_EQ(http.Post("/api/v1/sites", Auth(viewer_), R"({"id":"x","timezone":"UTC"})",
                       "application/json")
                 ->status,
