@@ -78,7 +78,24 @@ function useSlotLength(minutes) {
 // ---------------------------------------------------------------- map view: pan, zoom, extent
 
 function applyView() {
-  if (view) $('map').setAttribute('viewBox', `${view.x} ${view.y} ${view.w} ${view.h}`);
+  if (!view) return;
+  $('map').setAttribute('viewBox', `${view.x} ${view.y} ${view.w} ${view.h}`);
+  drawScaleBar();
+}
+
+// A ruler of a round length (1, 2 or 5 times a power of ten metres) about a fifth of the map
+// wide. The SVG keeps its aspect (xMidYMid meet), so metres per pixel is the larger ratio.
+function drawScaleBar() {
+  const box = $('map').getBoundingClientRect();
+  if (!view || box.width === 0) return;
+  const metresPerPixel = Math.max(view.w / box.width, view.h / box.height);
+  const target = metresPerPixel * box.width / 5;
+  const power = Math.pow(10, Math.floor(Math.log10(target)));
+  const length = [5, 2, 1].map((k) => k * power).find((l) => l <= target) || power;
+  $('scale-bar').querySelector('.ruler').style.width = `${length / metresPerPixel}px`;
+  $('scale-bar').querySelector('.length').textContent =
+    length >= 1 ? `${length} m` : `${Math.round(length * 100)} cm`;
+  $('scale-bar').dataset.metres = String(length);
 }
 
 function grow(x0, y0, x1, y1) {
@@ -200,11 +217,33 @@ function clearImage(id) {
   $(id).dataset.query = '';
 }
 
+// What a legend's numbers count: per cell of the site's grid, or per mission.
+function unitText(meta) {
+  const cell = `${meta.cell_size} m \u00d7 ${meta.cell_size} m cell`;
+  switch (meta.layer) {
+    case 'presence': return `people per ${cell}, on average over the hour`;
+    case 'person_seconds': return `person-seconds per ${cell}`;
+    case 'observed_seconds': return `seconds observed per ${cell}`;
+    case 'passes': return `people passing per ${cell}`;
+    default: return `${meta.unit} (per ${cell})`;
+  }
+}
+
+function number(v) {
+  const x = Number(v);
+  return x === 0 ? '0' : Math.abs(x) >= 100 ? x.toFixed(0) : x.toPrecision(2);
+}
+
 function setLegend(id, meta) {
   const legend = $(id);
-  legend.querySelector('.min').textContent = Number(meta.value_min).toPrecision(2);
-  legend.querySelector('.max').textContent = Number(meta.value_max).toPrecision(2);
-  legend.querySelector('.unit').textContent = meta.unit;
+  legend.querySelector('.min').textContent = number(meta.value_min);
+  legend.querySelector('.max').textContent = number(meta.value_max);
+  legend.querySelector('.unit').textContent = unitText(meta);
+  if (meta.colormap_stops) {
+    legend.querySelector('.bar').style.background =
+      `linear-gradient(90deg, ${meta.colormap_stops.join(', ')})`;
+  }
+  legend.dataset.colormap = meta.colormap || '';
 }
 
 // One heatmap layer into an image; false when the server has nothing for it.
@@ -239,7 +278,7 @@ async function loadStaticMap() {
 
 async function refreshLayers() {
   $('hour-label').textContent = timeLabel();
-  const query = `slot=${slotLabel()}&scale=4`;
+  const query = `slot=${slotLabel()}&scale=4` + ($('week-scale').checked ? '&range=week' : '');
   try {
     const people = $('show-people').checked
       ? await loadLayer('people-layer', 'people-legend', 'presence', query) : null;
@@ -387,18 +426,25 @@ function highlight(names) {
 $('when').addEventListener('submit', async (event) => {
   event.preventDefault();
   try {
+    if (!$('zone').value) {
+      $('when-answer').replaceChildren(note('This site has no zones yet: an operator draws them on the map.'));
+      return;
+    }
     const zone = encodeURIComponent($('zone').value);
-    const from = new Date();
+    // From the next quarter hour, so candidates start at :00, :15, :30 or :45.
+    const quarter = 15 * 60e3;
+    const from = new Date(Math.ceil(Date.now() / quarter) * quarter);
     const to = new Date(from.getTime() + Number($('window').value) * 3600e3);
     const answer = await (await call(`/sites/${site()}/when-to-clean?zone=${zone}` +
       `&duration=${$('duration').value}&from=${from.toISOString().slice(0, 19)}Z` +
       `&to=${to.toISOString().slice(0, 19)}Z&limit=5`)).json();
     highlight([$('zone').value]);
-    $('when-answer').replaceChildren(...answer.candidates.map((c) => {
+    if (answer.candidates.length === 0) {
+      $('when-answer').replaceChildren(note('No time in this window fits: try a longer window.'));
+    } else $('when-answer').replaceChildren(...answer.candidates.map((c) => {
       const li = document.createElement('li');
-      const start = new Date(c.start).toLocaleString([], { weekday: 'short', hour: '2-digit', minute: '2-digit' });
       const strong = document.createElement('strong');
-      strong.textContent = start;
+      strong.textContent = siteTime(c.start);
       const note = document.createElement('span');
       note.className = 'muted';
       note.textContent = c.has_data
@@ -415,10 +461,15 @@ $('where').addEventListener('click', async () => {
   try {
     const answer = await (await call(`/sites/${site()}/where-to-clean`)).json();
     highlight(answer.zones.slice(0, 1).map((z) => z.zone));
+    if (answer.zones.length === 0) {
+      $('where-answer').replaceChildren(note('This site has no zones yet: an operator draws them on the map.'));
+      showMessage('');
+      return;
+    }
     $('where-answer').replaceChildren(...answer.zones.map((z) => {
       const li = document.createElement('li');
       const strong = document.createElement('strong');
-      strong.textContent = `${z.zone} (${z.wet ? 'wet' : 'dry'})`;
+      strong.textContent = `${z.zone} (${z.method} cleaning)`;
       const reason = document.createElement('span');
       reason.className = 'muted';
       reason.textContent = z.reason;
@@ -433,13 +484,22 @@ $('where').addEventListener('click', async () => {
 
 async function showMission(id, layer) {
   try {
-    const meta = await loadLayer('mission-layer', null, layer, `mission=${encodeURIComponent(id)}&scale=4`);
+    const meta = await loadLayer('mission-layer', 'mission-legend', layer, `mission=${encodeURIComponent(id)}&scale=4`);
+    const what = layer === 'dirt' ? 'dirt found' : 'area observed';
     $('map-info').textContent = meta
-      ? `mission ${id}: ${layer === 'dirt' ? 'dirt found' : 'area observed'} (${meta.known_cells} cells)`
+      ? `mission ${id}: ${what} (${meta.known_cells} cells)`
       : `mission ${id}: nothing to show`;
+    $('mission-legend').hidden = !meta;
+    if (meta) $('mission-legend').querySelector('.name').textContent = layer === 'dirt' ? 'Mission dirt' : 'Coverage';
     showMessage('');
   } catch (e) { showMessage(explain(e)); }
 }
+
+function clearMission() {
+  clearImage('mission-layer');
+  $('mission-legend').hidden = true;
+}
+$('clear-mission').addEventListener('click', clearMission);
 
 async function openReport(id) {
   // The report needs the token, so it is fetched here and opened from memory.
@@ -459,7 +519,7 @@ async function loadMissions() {
   $('mission-list').replaceChildren(...missions.slice(-20).reverse().map((m) => {
     const li = document.createElement('li');
     const name = document.createElement('span');
-    name.textContent = `${m.id}` + (m.start ? ` \u00b7 ${new Date(m.start).toLocaleString([], { weekday: 'short', hour: '2-digit', minute: '2-digit' })}` : '');
+    name.textContent = `${m.id}` + (m.start ? ` \u00b7 ${siteTime(m.start)}` : '');
     const actions = document.createElement('span');
     for (const [label, f] of [['coverage', () => showMission(m.id, 'observed_seconds')],
       ['dirt', () => showMission(m.id, 'dirt')], ['report', () => openReport(m.id)]]) {
@@ -477,13 +537,31 @@ async function loadMissions() {
 // ---------------------------------------------------------------- sign in, site
 
 let siteSlots = new Map();
+let siteZones = new Map();  // site id -> IANA time zone
+
+// An instant as the site's local day and time with its zone: "Tue 8 Dec, 07:15 CET".
+function siteTime(iso) {
+  return new Date(iso).toLocaleString([], {
+    timeZone: siteZones.get($('site').value) || undefined, weekday: 'short', day: 'numeric',
+    month: 'short', hour: '2-digit', minute: '2-digit', hourCycle: 'h23', timeZoneName: 'short' });
+}
+
+function note(text) {
+  const li = document.createElement('li');
+  li.className = 'muted empty';
+  li.textContent = text;
+  return li;
+}
 
 async function loadSite() {
   useSlotLength(siteSlots.get($('site').value));
   view = null;
   extent = null;
   highlighted = new Set();
-  clearImage('mission-layer');
+  clearMission();
+  // Answers belong to the site they were asked for.
+  $('when-answer').replaceChildren();
+  $('where-answer').replaceChildren();
   try {
     await loadStaticMap();
     await loadZones();
@@ -496,15 +574,26 @@ async function signIn() {
   try {
     const sites = (await (await call('/sites')).json()).sites;
     siteSlots = new Map(sites.map((s) => [s.id, s.slot_minutes]));
+    siteZones = new Map(sites.map((s) => [s.id, s.timezone]));
     $('site').replaceChildren(...sites.map((s) => new Option(s.name, s.id)));
     $('app').hidden = false;
-    $('signout').hidden = false;
+    showSignedIn(true);
     showMessage(sites.length ? '' : 'No sites yet.');
     if (sites.length) await loadSite();
   } catch (e) {
     $('app').hidden = true;
+    showSignedIn(false);
     showMessage(e.status === 401 || e.status === 403 ? 'Sign-in failed: ' + e.message : e.message);
   }
+}
+
+// Signed in, the token field and its help make way for who is signed in and "Sign out".
+function showSignedIn(yes) {
+  $('signin').hidden = yes;
+  $('token-help').hidden = yes;
+  $('signed-in').hidden = !yes;
+  $('token').value = yes ? '' : $('token').value;
+  $('signed-in-as').textContent = yes ? 'signed in' : '';
 }
 
 $('signin').addEventListener('submit', (event) => {
@@ -517,10 +606,11 @@ $('signout').addEventListener('click', () => {
   localStorage.removeItem('cleanmap.token');
   token = '';
   $('app').hidden = true;
-  $('signout').hidden = true;
+  $('token').value = '';
+  showSignedIn(false);
 });
 $('site').addEventListener('change', loadSite);
-for (const id of ['day', 'hour', 'show-people', 'show-dirt', 'show-zones']) {
+for (const id of ['day', 'hour', 'show-people', 'show-dirt', 'show-zones', 'week-scale']) {
   $(id).addEventListener('change', refreshLayers);
 }
 $('hour').addEventListener('input', () => { $('hour-label').textContent = timeLabel(); });
@@ -538,7 +628,5 @@ $('now').addEventListener('click', async () => {
   }
 });
 
-if (token) {
-  $('token').value = token;
-  signIn();
-}
+window.addEventListener('resize', drawScaleBar);
+if (token) signIn();

@@ -53,6 +53,12 @@ await step('page loads', async () => {
   console.log(`page load: ${ms} ms`);
 });
 
+await step('a newcomer is told where a token comes from', async () => {
+  assert.ok(await page.isVisible('#token-help'));
+  assert.match(await page.textContent('#token-help'), /cleanmap token create/);
+  await page.screenshot({ path: `${shots}/sign-in.png` });
+});
+
 await step('a wrong token shows an error', async () => {
   await signIn('not-a-token');
   await page.waitForSelector('#message:not([hidden])');
@@ -67,6 +73,33 @@ await step('sign in shows the site with the static map and people', async () => 
   assert.equal(await page.inputValue('#site'), 'shop');
   await page.waitForFunction(() => document.getElementById('static-map').getAttribute('href'));
   assert.equal(await page.evaluate(() => localStorage.getItem('cleanmap.token')), process.env.VIEWER_TOKEN);
+  // Signed in: the token field, its button and the help make way for "Sign out".
+  assert.ok(await page.isHidden('#token'));
+  assert.ok(await page.isHidden('#signin-button'));
+  assert.ok(await page.isHidden('#token-help'));
+  assert.ok(await page.isVisible('#signout'));
+});
+
+await step('a scale bar measures the map and follows the zoom', async () => {
+  await page.waitForFunction(() => document.getElementById('scale-bar').dataset.metres);
+  const read = () => page.evaluate(() => {
+    const bar = document.getElementById('scale-bar');
+    const map = document.getElementById('map');
+    const box = map.getBoundingClientRect();
+    const [, , w, h] = map.getAttribute('viewBox').split(' ').map(Number);
+    return { metres: Number(bar.dataset.metres), text: bar.textContent,
+      px: bar.querySelector('.ruler').getBoundingClientRect().width,
+      metresPerPixel: Math.max(w / box.width, h / box.height) };
+  });
+  const fitted = await read();
+  assert.match(fitted.text, /^\d+ (m|cm)$/);
+  // The ruler is as long on screen as its length in metres at the map's scale (2 px borders).
+  assert.ok(Math.abs(fitted.px - fitted.metres / fitted.metresPerPixel) <= 5, JSON.stringify(fitted));
+  await page.click('#zoom-in');
+  await page.click('#zoom-in');
+  const zoomed = await read();
+  assert.ok(zoomed.metres < fitted.metres, `${zoomed.text} after zooming in, ${fitted.text} before`);
+  await page.click('#zoom-fit');
 });
 
 await step('the time selector changes the heatmap', async () => {
@@ -78,12 +111,30 @@ await step('the time selector changes the heatmap', async () => {
   assert.ok(ten, 'a heatmap for mon-10');
   assert.match(await page.textContent('#map-info'), /mon-10: \d+ cells observed/);
   assert.ok(await page.isVisible('#people-legend'));
+  // The legend says what its numbers count, per what.
+  assert.match(await page.textContent('#people-legend .unit'), /people per 0\.2 m × 0\.2 m cell/);
+  const tenMax = await page.textContent('#people-legend .max');
   await page.screenshot({ path: `${shots}/people-mon-10.png` });
   await page.fill('#hour', '13');
   await page.dispatchEvent('#hour', 'change');
   await page.waitForFunction(() => document.getElementById('people-layer').dataset.query?.includes('mon-13'));
   const one = await imageDigest('people-layer');
   assert.ok(one && one !== ten, `${await page.textContent('#map-info')} the 13:00 heatmap (${one}) differs from the 10:00 one (${ten})`);
+  // One scale for the week: a colour means the same number at 10:00 and at 13:00...
+  assert.equal(await page.textContent('#people-legend .max'), tenMax);
+  // ...and without it, each hour gets its own scale.
+  await page.uncheck('#week-scale');
+  await page.waitForFunction(() => !document.getElementById('people-layer').dataset.query?.includes('range=week'));
+  const ownOne = await page.textContent('#people-legend .max');
+  await page.fill('#hour', '10');
+  await page.dispatchEvent('#hour', 'change');
+  await page.waitForFunction(() => document.getElementById('people-layer').dataset.query === 'slot=mon-10&scale=4');
+  assert.notEqual(await page.textContent('#people-legend .max'), ownOne);
+  await page.check('#week-scale');
+  await page.waitForFunction(() => document.getElementById('people-layer').dataset.query?.includes('range=week'));
+  await page.fill('#hour', '13');
+  await page.dispatchEvent('#hour', 'change');
+  await page.waitForFunction(() => document.getElementById('people-layer').dataset.query?.includes('mon-13'));
   await page.fill('#hour', '3');
   await page.dispatchEvent('#hour', 'change');
   await page.waitForFunction(() => /nothing observed/.test(document.getElementById('map-info').textContent));
@@ -98,6 +149,12 @@ await step('overlays switch', async () => {
   await page.waitForFunction(() => document.getElementById('dirt-layer').getAttribute('href'));
   assert.ok(await page.isVisible('#dirt-legend'));
   assert.match(await page.textContent('#dirt-legend .unit'), /missions/);
+  // People and dirt use different colour maps, so both overlays can be told apart.
+  assert.equal(await page.getAttribute('#people-legend', 'data-colormap'), 'viridis');
+  assert.equal(await page.getAttribute('#dirt-legend', 'data-colormap'), 'ylorbr');
+  const gradient = (id) => page.evaluate((i) => document.querySelector(`#${i} .bar`).style.background, id);
+  assert.notEqual(await gradient('dirt-legend'), await gradient('people-legend'));
+  await page.screenshot({ path: `${shots}/people-and-dirt.png` });
   await page.uncheck('#show-people');
   await page.waitForFunction(() => !document.getElementById('people-layer').getAttribute('href'));
   assert.ok(await page.isHidden('#people-legend'));
@@ -162,6 +219,11 @@ await step('when should I clean this zone', async () => {
   await page.waitForSelector('#when-answer li');
   assert.ok(await page.locator('#when-answer li').count() >= 1);
   assert.match(await page.textContent('#when-answer li'), /people expected/);
+  // Starts on quarter hours, with the day and the site's time zone (Europe/Rome).
+  for (const start of await page.locator('#when-answer li strong').allTextContents()) {
+    assert.match(start, /\b(Mon|Tue|Wed|Thu|Fri|Sat|Sun)\b.*\b\d{1,2}\b.*\b\d{2}:(00|15|30|45)\b/, start);
+    assert.match(start, /CET|CEST|GMT\+1|GMT\+2/, start);
+  }
   assert.equal(await page.locator('#zones-layer polygon.highlight').getAttribute('data-zone'), 'entrance');
   await page.screenshot({ path: `${shots}/when-to-clean.png` });
 });
@@ -170,7 +232,13 @@ await step('what should I clean now', async () => {
   await page.click('#where');
   await page.waitForSelector('#where-answer li');
   assert.ok(await page.locator('#where-answer li').count() >= 3);
-  assert.match(await page.textContent('#where-answer li'), /\((wet|dry)\)/);
+  // Each zone's method is the one its reason gives.
+  for (const text of await page.locator('#where-answer li').allTextContents()) {
+    const method = text.match(/\((wet|dry) cleaning\)/);
+    assert.ok(method, text);
+    assert.match(text, method[1] === 'wet' ? /wet scrubbing/ : /dry only/, text);
+  }
+  await page.screenshot({ path: `${shots}/where-to-clean.png` });
 });
 
 await step('missions show coverage and open a report', async () => {
@@ -178,6 +246,12 @@ await step('missions show coverage and open a report', async () => {
   await page.click('#mission-list li:first-child button:has-text("coverage")');
   await page.waitForFunction(() => document.getElementById('mission-layer').getAttribute('href'));
   assert.match(await page.textContent('#map-info'), /mission shop-2: area observed/);
+  // The coverage layer has a legend and can be taken off the map.
+  assert.ok(await page.isVisible('#mission-legend'));
+  assert.match(await page.textContent('#mission-legend .unit'), /seconds observed per/);
+  await page.click('#clear-mission');
+  assert.equal(await page.getAttribute('#mission-layer', 'href'), null);
+  assert.ok(await page.isHidden('#mission-legend'));
   await page.click('#mission-list li:first-child button:has-text("dirt")');
   await page.waitForFunction(() => document.getElementById('mission-layer').dataset.query?.includes('mission=shop-2') &&
     /dirt found/.test(document.getElementById('map-info').textContent));
@@ -192,6 +266,15 @@ await step('missions show coverage and open a report', async () => {
   await report.close();
 });
 
+await step('the page works on a tablet held upright', async () => {
+  await page.setViewportSize({ width: 800, height: 1280 });
+  await page.click('#zoom-fit');
+  await page.screenshot({ path: `${shots}/tablet-portrait.png`, fullPage: true });
+  await page.setViewportSize({ width: 1280, height: 800 });
+  await page.click('#zoom-fit');
+  await page.screenshot({ path: `${shots}/tablet-landscape.png` });
+});
+
 await step('the page works on a phone', async () => {
   await page.setViewportSize({ width: 390, height: 844 });
   await page.click('#zoom-fit');
@@ -201,8 +284,15 @@ await step('the page works on a phone', async () => {
 });
 
 await step('a site with half-hour slots gets its own slot labels', async () => {
+  assert.ok(await page.locator('#where-answer li').count() > 0);
   await page.selectOption('#site', 'vending');
   await page.waitForSelector('#minute-field:not([hidden])');
+  // The previous site's answers are gone, and a site without zones says so.
+  assert.equal(await page.locator('#when-answer li').count(), 0);
+  assert.equal(await page.locator('#where-answer li').count(), 0);
+  await page.click('#where');
+  await page.waitForSelector('#where-answer li.empty');
+  assert.match(await page.textContent('#where-answer'), /no zones yet/);
   await page.selectOption('#day', 'tue');
   await page.fill('#hour', '9');
   await page.selectOption('#minute', '30');
