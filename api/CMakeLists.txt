@@ -32,6 +32,14 @@ add_library(cleanmap_api STATIC
   zone_routes.cc
   ${CMAKE_CURRENT_BINARY_DIR}/openapi_spec.cc)
 target_include_directories(cleanmap_api PUBLIC ${PROJECT_SOURCE_DIR})
+# cleanmap_build_info: the version, and the commit the build tree was configured from.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE CLEANMAP_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT CLEANMAP_GIT_COMMIT)
+  set(CLEANMAP_GIT_COMMIT unknown)
+endif()
+set_source_files_properties(metrics.cc PROPERTIES COMPILE_DEFINITIONS
+  "CLEANMAP_VERSION=\"${PROJECT_VERSION}\";CLEANMAP_GIT_COMMIT=\"${CLEANMAP_GIT_COMMIT}\"")
 target_link_libraries(cleanmap_api
   PUBLIC cleanmap_mapstore cleanmap_planning cleanmap_pipeline cleanmap_perception_lidar cleanmap_perception_floor
          cleanmap_perception_laser cleanmap_geometry

@@ -12,7 +12,8 @@ namespace {
 // characters (a client's bytes in a cause) never reach the log as such.
 std::string Value(const std::string& v) {
   bool plain = !v.empty();
-  for (unsigned char c : v) plain = plain && c > ' ' && c != '"' && c != '=' && c != '\\' && c < 127;
+  for (unsigned char c : v)
+    plain = plain && c > ' ' && c != '"' && c != '=' && c != '\\' && c < 127;
   if (plain) return v;
   std::string quoted = "\"";
   for (unsigned char c : v) {

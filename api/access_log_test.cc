@@ -10,8 +10,8 @@ namespace {
 constexpr double kNoon = 1796644800.25;  // 2026-12-07T12:00:00.250Z
 
 TEST(AccessLogTest, ALineIsLogfmtWithTheRouteAndTheTokensName) {
-  const AccessLogEntry entry{"POST", "/api/v1/missions/{mission}/end", 200, 164, 0.00183,
-                             "robot-1", ""};
+  const AccessLogEntry entry{"POST", "/api/v1/missions/{mission}/end", 200, 164, 0.00183, "robot-1",
+                             ""};
   EXPECT_EQ(FormatAccessLine(kNoon, entry),
             "ts=2026-12-07T12:00:00.250Z method=POST route=/api/v1/missions/{mission}/end "
             "status=200 bytes=164 us=1830 token=robot-1");

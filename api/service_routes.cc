@@ -20,7 +20,7 @@ void AddServiceRoutes(Router& router, ApiContext& context) {
               }});
   router.Add({"GET", "/metrics", kReaders, 0, [&context](const ApiRequest&) {
                 ApiResponse r;
-                r.content_type = "text/plain; version=0.0.4";
+                r.content_type = "text/plain; version=0.0.4; charset=utf-8";
                 r.body = context.metrics.RenderPrometheus();
                 return r;
               }});

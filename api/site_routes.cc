@@ -151,7 +151,7 @@ void AddMissionData(Router& router, ApiContext& context) {
                 }
                 const auto tracks = context.ingest.EndMission(MissionOf(r), end);
                 metrics.CountIngest("tracker_tracks", static_cast<double>(tracks.size()));
-                metrics.CountIngest("missions_ended", 1);
+                metrics.CountMissionEnded();
                 return JsonResponse(MissionToJson(store.GetMissionSummary(MissionOf(r))));
               }});
 }

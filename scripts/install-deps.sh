@@ -4,6 +4,7 @@
 #   scripts/install-deps.sh          build, run and test dependencies
 #   scripts/install-deps.sh --bench    also wrk, perf and valgrind, for the benchmarks and profiles
 #   scripts/install-deps.sh --browser  also Chromium and Node.js for browser tests
+#   scripts/install-deps.sh --test     what every test needs: --browser, and promtool (prometheus)
 set -euo pipefail
 
 packages=(
@@ -15,7 +16,10 @@ packages=(
 for option in "$@"; do
   case "$option" in
     --bench) packages+=(wrk util-linux linux-perf valgrind) ;;
-    --browser)
+    --test | --browser)
+      # promtool checks the /metrics exposition in the tests; the package's service is not started
+      # in a container without an init system, and is not needed.
+      if [[ $option == --test ]]; then packages+=(prometheus); fi
       # A machine may carry its own Node.js (npm bundled): Debian's nodejs/npm only when the
       # commands are missing, since they conflict with such an install.
       packages+=(chromium)

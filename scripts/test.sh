@@ -8,7 +8,7 @@
 #   CLEANMAP_SANITIZE=0 scripts/test.sh   the same tests on the plain build/ tree (faster)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-"$root/scripts/install-deps.sh" --browser
+"$root/scripts/install-deps.sh" --test
 # playwright-core drives Debian's chromium in the tablet page's browser test (tests/web).
 if [[ ! -d "$root/tests/web/node_modules/playwright-core" ]]; then
   (cd "$root/tests/web" && npm install --no-audit --no-fund --silent)

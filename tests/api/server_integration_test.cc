@@ -15,6 +15,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -121,9 +124,25 @@ TEST_F(ServerIntegrationTest, ServesTheApiWithAuthAndProblems) {
   EXPECT_EQ(missing->get_header_value("Content-Type"), "application/problem+json");
   auto metrics = http.Get("/metrics", Auth(viewer_));
   ASSERT_EQ(metrics->status, 200);
-  EXPECT_NE(metrics->body.find("cleanmap_ingested_total{kind=\"poses\"} 600"), std::string::npos)
+  EXPECT_NE(metrics->body.find("cleanmap_ingested_samples_total{kind=\"poses\"} 600"),
+            std::string::npos)
       << metrics->body;
   EXPECT_NE(metrics->body.find("status=\"304\""), std::string::npos);
+  EXPECT_EQ(metrics->get_header_value("Content-Type"), "text/plain; version=0.0.4; charset=utf-8");
+  for (const char* family : {"cleanmap_missions_ended_total ",
+                             "cleanmap_build_info{version=", "process_resident_memory_bytes ",
+                             "process_open_fds ", "process_cpu_seconds_total ", "le=\"10\""}) {
+    EXPECT_NE(metrics->body.find(family), std::string::npos) << family << " missing";
+  }
+  // Prometheus's own checker reads the exposition as a scraper would (and lints its names).
+  const std::string file = dir_.File("metrics.txt");
+  std::ofstream(file) << metrics->body;
+  const int promtool =
+      std::system(("promtool check metrics < " + file + " > " + file + ".out 2>&1").c_str());
+  std::ifstream verdict(file + ".out");
+  const std::string said((std::istreambuf_iterator<char>(verdict)),
+                         std::istreambuf_iterator<char>());
+  EXPECT_EQ(promtool, 0) << "promtool check metrics: " << said;
   EXPECT_EQ(server.Terminate(), 0);
 }
 

@@ -51,6 +51,12 @@ await step('page loads', async () => {
   await page.goto(url, { waitUntil: 'load', timeout: 15000 });
   const ms = Date.now() - started;
   console.log(`page load: ${ms} ms`);
+  const icon = await page.evaluate(async () => {
+    const href = document.querySelector('link[rel=icon]').href;
+    const r = await fetch(href);
+    return { status: r.status, type: r.headers.get('content-type') };
+  });
+  assert.deepEqual(icon, { status: 200, type: 'image/svg+xml' });
 });
 
 await step('a newcomer is told where a token comes from', async () => {
