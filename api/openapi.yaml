@@ -977,7 +977,7 @@ paths:
       summary: end the mission (robot); its data enters the slot layers
       description: >-
         The body is optional: without one (no Content-Length, or 0) the mission ends at its last
-        data. Ending an ended mission again answers the same mission.
+        data. Ending an ended mission again without an `end` (a retry) answers the same mission.
       parameters: [{$ref: "#/components/parameters/mission"}]
       requestBody:
         content:
@@ -993,7 +993,7 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "403": {$ref: "#/components/responses/Forbidden"}
         "404": {$ref: "#/components/responses/NotFound"}
-        "409": {$ref: "#/components/responses/Conflict"}
+        "413": {$ref: "#/components/responses/PayloadTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
   /api/v1/missions/{mission}/detections:
     post:
@@ -1210,7 +1210,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "403": {$ref: "#/components/responses/Forbidden"}
         "404": {$ref: "#/components/responses/NotFound"}
-        "422": {$ref: "#/components/responses/UnprocessableContent"}
   /api/v1/sites/{site}/heatmaps/{layer}.json:
     get:
       operationId: getHeatmapMetadata
@@ -1238,7 +1237,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "403": {$ref: "#/components/responses/Forbidden"}
         "404": {$ref: "#/components/responses/NotFound"}
-        "422": {$ref: "#/components/responses/UnprocessableContent"}
   /api/v1/sites/{site}/static-map.png:
     get:
       operationId: getStaticMapPng

@@ -209,7 +209,8 @@ void MapStore::EndMission(const std::string& mission_id, std::optional<double> e
   maps::Mission m = repos_->missions.Get(mission_id);
   if (!tracks.empty()) repos_->samples.MergeTracks(mission_id, tracks);
   if (const auto span = repos_->samples.TimeSpan(mission_id)) {
-    if (!end_t) end_t = span->second;
+    // A retried end (no time given) keeps the end the mission got the first time.
+    if (!end_t && !(m.ended && m.end_t)) end_t = span->second;
     if (!m.start_t) m.start_t = span->first;
   }
   m.end_t = end_t ? end_t : m.end_t;

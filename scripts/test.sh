@@ -10,7 +10,11 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh" --test
 # playwright-core drives Debian's chromium in the tablet page's browser test (tests/web).
-if [[ ! -d "$root/tests/web/node_modules/playwright-core" ]]; then
+# ajv, ajv-formats, yaml and the OpenAPI validator check the API against its spec (contract.mjs).
+# npm runs whenever a dependency of package.json is missing from node_modules.
+if ! (cd "$root/tests/web" && node -e '
+  const deps = Object.keys(require("./package.json").dependencies);
+  process.exit(deps.every((d) => require("fs").existsSync("node_modules/" + d)) ? 0 : 1);'); then
   (cd "$root/tests/web" && npm install --no-audit --no-fund --silent)
 fi
 # The rules are gated: a file clang-format would change, or any compiler warning in the project's

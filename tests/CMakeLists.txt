@@ -59,6 +59,15 @@ cleanmap_test(web_browser_test
   TIMEOUT 300)
 add_dependencies(web_browser_test cleanmap)
 
+# The real server against api/openapi.yaml: tests/web/contract.mjs calls every operation and
+# validates each answer (Node.js with the packages of tests/web/package.json).
+cleanmap_test(api_contract_test
+  SOURCES web/api_contract_test.cc
+  LIBS cleanmap_api cleanmap_mapstore
+  LABELS integration
+  TIMEOUT 300)
+add_dependencies(api_contract_test cleanmap)
+
 cleanmap_test(faults_integration_test
   SOURCES api/faults_test.cc
   LIBS cleanmap_api cleanmap_mapstore PkgConfig::HTTPLIB SQLite::SQLite3
