@@ -9,7 +9,8 @@ add_library(cleanmap_api STATIC
   api_types.cc
   problem_types.cc
   auth.cc
-  floor_routes.cc floor_upload.cc laser_routes.cc report_html.cc report_json.cc report_routes.cc
+  floor_routes.cc floor_upload.cc laser_routes.cc report_html.cc report_json.cc report_map.cc
+  report_routes.cc site_locale.cc
   heatmap_png.cc
   icalendar.cc
   png_writer.cc
@@ -25,6 +26,7 @@ add_library(cleanmap_api STATIC
   perception_routes.cc
   router.cc
   routes.cc
+  schedule_routes.cc
   service_routes.cc
   site_routes.cc
   static_map_routes.cc
@@ -44,7 +46,7 @@ target_link_libraries(cleanmap_api
   PUBLIC cleanmap_mapstore cleanmap_planning cleanmap_pipeline cleanmap_perception_lidar cleanmap_perception_floor
          cleanmap_perception_laser cleanmap_geometry
          nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::HTTPLIB OpenSSL::Crypto ZLIB::ZLIB opencv_core opencv_imgproc
+  PRIVATE PkgConfig::HTTPLIB OpenSSL::Crypto ZLIB::ZLIB opencv_core opencv_imgproc date::date-tz
           Threads::Threads cleanmap_warnings)
 target_include_directories(cleanmap_api SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
@@ -52,7 +54,8 @@ if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(api_test
     SOURCES heatmap_png_test.cc png_writer_test.cc router_test.cc routes_test.cc auth_test.cc
             multipart_test.cc json_body_test.cc request_framer_test.cc connection_loop_test.cc
-            api_context_test.cc problem_types_test.cc access_log_test.cc
+            api_context_test.cc problem_types_test.cc access_log_test.cc icalendar_test.cc report_html_test.cc
+            report_json_test.cc report_map_test.cc site_locale_test.cc
     LIBS cleanmap_api opencv_core opencv_imgcodecs yaml-cpp)
   target_include_directories(api_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()

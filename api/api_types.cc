@@ -15,6 +15,8 @@ const char* ToString(Role role) {
       return "operator";
     case Role::kViewer:
       return "viewer";
+    case Role::kFeed:
+      return "feed";
   }
   return "viewer";
 }
@@ -23,6 +25,7 @@ std::optional<Role> ParseRole(const std::string& text) {
   if (text == "robot") return Role::kRobot;
   if (text == "operator") return Role::kOperator;
   if (text == "viewer") return Role::kViewer;
+  if (text == "feed") return Role::kFeed;
   return std::nullopt;
 }
 

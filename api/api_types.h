@@ -11,7 +11,8 @@
 
 namespace cleanmap::api {
 
-enum class Role { kRobot, kOperator, kViewer };
+// A feed token is good for one site's calendar feed (schedule_routes.cc) and nothing else.
+enum class Role { kRobot, kOperator, kViewer, kFeed };
 const char* ToString(Role role);
 std::optional<Role> ParseRole(const std::string& text);
 

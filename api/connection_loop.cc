@@ -351,6 +351,7 @@ void ConnectionLoop::Impl::AcceptAll() {
         [[maybe_unused]] const auto n = ::send(refused, busy.data(), busy.size(), MSG_NOSIGNAL);
         ::close(refused);
         ++stats.refused_busy;
+        processor.Refused(503, "out of file descriptors");
       }
       spare_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
       continue;
@@ -366,6 +367,7 @@ void ConnectionLoop::Impl::Admit(int fd) {
     [[maybe_unused]] const auto n = ::send(fd, busy.data(), busy.size(), MSG_NOSIGNAL);
     ::close(fd);
     ++stats.refused_busy;
+    processor.Refused(503, "the server has too many connections open");
     return;
   }
   // A response goes out as one write, but a client's delayed ACK would still hold the last
@@ -579,6 +581,7 @@ void ConnectionLoop::Impl::Respond(Connection& c, std::string response, bool clo
 void ConnectionLoop::Impl::Refuse(Connection& c, int status, const std::string& detail) {
   if (status == 408) ++stats.timed_out;
   if (status == 503) ++stats.refused_busy;
+  processor.Refused(status, detail);
   Respond(c, ProblemBytes(status, detail), true);
 }
 

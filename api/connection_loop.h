@@ -61,6 +61,9 @@ class RequestProcessor {
   virtual HeadVerdict CheckHead(const RequestHead& head) = 0;
   // One whole request (head and body, as sent). `last`: the connection closes after it.
   virtual Answer Process(std::string_view request, const Peer& peer, bool last) = 0;
+  // The loop answered `status` itself (a request it could not frame, too slow, or no room for
+  // the connection), so the application can log it; on the loop's thread.
+  virtual void Refused(int /*status*/, const std::string& /*detail*/) {}
 };
 
 // An HTTP/1.1 response with a Content-Length (and Connection: close if `close`).

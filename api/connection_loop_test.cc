@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <map>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -41,8 +42,14 @@ class EchoProcessor : public RequestProcessor {
     ++processed;
     return {ResponseBytes(response, false), false};
   }
+  void Refused(int status, const std::string&) override {
+    const std::lock_guard<std::mutex> lock(mutex);
+    refused.push_back(status);
+  }
   std::atomic<int> checks{0};
   std::atomic<int> processed{0};
+  std::mutex mutex;
+  std::vector<int> refused;  // what the loop answered itself, for the access log
 };
 
 class ConnectionLoopTest : public ::testing::Test {
@@ -162,6 +169,8 @@ TEST_F(ConnectionLoopTest, LateHeadsAndBodiesAreA408AndIdleConnectionsClose) {
   const int idle = Connect();
   EXPECT_TRUE(ClosedByServer(idle));
   EXPECT_EQ(loop_->stats().timed_out.load(), 2u);
+  const std::lock_guard<std::mutex> lock(processor_.mutex);
+  EXPECT_EQ(processor_.refused, (std::vector<int>{408, 408}));
 }
 
 TEST_F(ConnectionLoopTest, ConnectionsAndBufferedBytesOverTheirCapsAreA503) {
@@ -186,6 +195,8 @@ TEST_F(ConnectionLoopTest, ConnectionsAndBufferedBytesOverTheirCapsAreA503) {
   Send(first, std::string(100 << 10, 'a'));
   EXPECT_NE(ReadResponse(first).find("POST /a HTTP/1.1 from 127.0.0.1 body 409600"),
             std::string::npos);
+  const std::lock_guard<std::mutex> lock(processor_.mutex);
+  EXPECT_EQ(processor_.refused, (std::vector<int>{503, 503}));
 }
 
 TEST_F(ConnectionLoopTest, AHalfClosedClientGetsItsAnswerAndStopFinishesInFlightWork) {

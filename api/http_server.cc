@@ -198,6 +198,14 @@ struct HttpServer::Impl : public RequestProcessor {
     return verdict;
   }
 
+  // Requests the loop could not hand on still get their access line: no route was matched, and
+  // the method may not even have been read.
+  void Refused(int status, const std::string& detail) override {
+    if (AccessLog* log = router.access_log()) {
+      log->Record({"-", "refused", status, 0, 0.0, "", detail});
+    }
+  }
+
   Answer Process(std::string_view request, const Peer& peer, bool last) override {
     Answer answer;
     answer.close = server.Process(request, peer, last, &answer.response);

@@ -1,16 +1,29 @@
-// A day schedule as an RFC 5545 iCalendar (text/calendar) for fleet schedulers: one VEVENT per
-// zone window, times in UTC, CRLF line ends, long lines folded at 75 octets, text escaped.
+// Day schedules as an RFC 5545 iCalendar (text/calendar) for fleet schedulers and calendar
+// applications: one VEVENT per zone window, and one VTODO per zone no window could be found for
+// (so a calendar is never empty, which RFC 5545 does not allow, and nobody mistakes "no window"
+// for "nothing to clean"). Times in UTC, CRLF line ends, lines folded at 75 octets, text escaped.
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "planning/schedule.h"
 
 namespace cleanmap::api {
 
-// `stamp` is the DTSTAMP (when the calendar was made); UIDs are stable for a site, day and zone
-// so that a re-planned day replaces its events in the receiving calendar.
-std::string ScheduleToICalendar(const std::string& site_id, const planning::DaySchedule& plan,
-                                double stamp);
+struct CalendarInfo {
+  std::string site_id;
+  std::string site_name;  // X-WR-CALNAME "Cleaning: NAME"
+  std::string timezone;   // X-WR-TIMEZONE, for applications that show local times
+  double stamp = 0;       // DTSTAMP: when the calendar was made
+  // A re-plan carries the site's data version as SEQUENCE and the time of the data it was
+  // planned from as LAST-MODIFIED, so a calendar replaces the events of the same UID with it.
+  int64_t sequence = 0;
+  double last_modified = 0;
+};
+
+// UIDs are stable for a site, day and zone.
+std::string ScheduleToICalendar(const CalendarInfo& info,
+                                const std::vector<planning::DaySchedule>& days);
 
 }  // namespace cleanmap::api

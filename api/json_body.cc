@@ -246,6 +246,18 @@ json ZoneToJson(const maps::Zone& zone) {
   return {{"name", zone.name}, {"polygon", polygon}};
 }
 
+double QueryDuration(const ApiRequest& r, const std::string& name, double fallback) {
+  const auto text = r.Query(name);
+  if (!text) return fallback;
+  const auto d = ParseIsoDuration(*text);
+  if (!d) {
+    throw InvalidInput("?" + name +
+                       "= must be an ISO 8601 duration such as PT45M or PT1H30M, got '" + *text +
+                       "'");
+  }
+  return *d;
+}
+
 ApiResponse JsonResponse(const json& body, int status) {
   ApiResponse r;
   r.status = status;

@@ -41,6 +41,9 @@ nlohmann::json MissionToJson(const mapstore::MissionSummary& summary);
 nlohmann::json ZoneToJson(const maps::Zone& zone);
 nlohmann::json InstantToJson(std::optional<double> t);
 
+// ?name= as an ISO 8601 duration in seconds (fallback when absent); InvalidInput if malformed.
+double QueryDuration(const ApiRequest& r, const std::string& name, double fallback);
+
 // JSON body with status.
 ApiResponse JsonResponse(const nlohmann::json& body, int status = 200);
 

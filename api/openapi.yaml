@@ -81,6 +81,7 @@ components:
             - /api/v1/problems/mission-not-found
             - /api/v1/problems/zone-not-found
             - /api/v1/problems/model-not-found
+            - /api/v1/problems/feed-not-found
             - /api/v1/problems/static-map-not-found
             - /api/v1/problems/layer-not-found
             - /api/v1/problems/method-not-allowed
@@ -436,42 +437,56 @@ components:
         unscheduled: {type: array, items: {type: string}, description: zones that found no window}
     Report:
       type: object
-      required: [mission, site, robot, start, end, duration_s, path_length_m, covered_m2, zones, dirt_spots, floor_objects, people, site_last_30_days]
+      description: >-
+        What one mission did and found. Instants are UTC (start, end, first_seen); each has a twin
+        in the site's local time with the UTC offset in force then (start_local,
+        `2026-12-07T10:05:00+01:00`: RFC 3339 as well, the same instant), for readers who show
+        them as they are.
+      required: [mission, site, site_name, robot, timezone, start, end, start_local, end_local, duration_s, path_length_m, covered_m2, zones, dirt_spots, dirt_spots_total, dirt_area_m2, floor_objects, people, site_last_30_days]
       properties:
         mission: {type: string}
-        site: {type: string}
+        site: {type: string, description: the site's id}
+        site_name: {type: string}
         robot: {type: string}
+        timezone: {type: string, description: "the site's IANA time zone, e.g. Europe/Rome"}
         start: {$ref: "#/components/schemas/TimeOrNull"}
         end: {$ref: "#/components/schemas/TimeOrNull"}
+        start_local: {type: [string, "null"], format: date-time, description: start in the site's local time with its offset}
+        end_local: {type: [string, "null"], format: date-time, description: end in the site's local time with its offset}
         duration_s: {type: number}
         path_length_m: {type: number}
-        covered_m2: {type: number}
+        covered_m2: {type: number, description: floor the cleaning deck swept}
         zones:
           type: array
           items:
             type: object
-            required: [zone, covered_fraction]
+            required: [zone, area_m2, covered_m2, missed_m2, covered_fraction]
             properties:
               zone: {type: string}
+              area_m2: {type: number}
+              covered_m2: {type: number}
+              missed_m2: {type: number}
               covered_fraction: {type: number, minimum: 0, maximum: 1}
         dirt_spots:
           type: array
+          description: the largest spots (20 at most), largest first; `number` is the one drawn on the report page's map
           items:
             type: object
-            required: [number, x, y, area_m2, cells]
+            required: [number, x, y, area_m2, cells, zone]
             properties:
-              number: {type: integer}
-              x: {type: number}
+              number: {type: integer, minimum: 1}
+              x: {type: number, description: "centroid, map frame, m"}
               y: {type: number}
               area_m2: {type: number}
               cells: {type: integer}
-        dirt_spots_total: {type: integer}
-        dirt_area_m2: {type: number}
+              zone: {type: [string, "null"], description: "the first zone (by name) holding the centroid; null: in none"}
+        dirt_spots_total: {type: integer, description: "all spots, listed or not"}
+        dirt_area_m2: {type: number, description: "of all spots"}
         floor_objects:
           type: array
           items:
             type: object
-            required: [x, y, width_m, length_m, height_m, sightings, first_seen]
+            required: [x, y, width_m, length_m, height_m, sightings, first_seen, first_seen_local]
             properties:
               x: {type: number}
               y: {type: number}
@@ -480,12 +495,14 @@ components:
               height_m: {type: number}
               sightings: {type: integer}
               first_seen: {$ref: "#/components/schemas/Time"}
+              first_seen_local: {type: string, format: date-time, description: first_seen in the site's local time with its offset}
         people:
           type: object
-          required: [met, closest_approach_m]
+          required: [met, met_range_m, closest_approach_m]
           properties:
-            met: {type: integer, description: tracks that came within the report's met range of the robot}
-            closest_approach_m: {type: [number, "null"]}
+            met: {type: integer, description: tracks that came within met_range_m of the robot}
+            met_range_m: {type: number}
+            closest_approach_m: {type: [number, "null"], description: "null: nobody was met"}
         site_last_30_days:
           type: object
           required: [missions, covered_m2, dirt_spots, people_met]
@@ -664,6 +681,23 @@ components:
             training: {type: boolean}
             last_error: {type: [string, "null"]}
             rounds: {type: array, items: {type: object}}
+    CalendarFeed:
+      type: object
+      required: [name, site, created]
+      properties:
+        name: {type: string}
+        site: {type: string}
+        created: {$ref: "#/components/schemas/Time"}
+        url:
+          type: string
+          description: >-
+            only in the answer that made the feed: the address a calendar application subscribes
+            to (relative to this server). It holds the feed's secret; it is shown once.
+    CalendarFeedList:
+      type: object
+      required: [feeds]
+      properties:
+        feeds: {type: array, items: {$ref: "#/components/schemas/CalendarFeed"}}
     StaticMapMetadata:
       type: object
       required: [frame, cell_size, origin, width, height, occupied_cells, free_cells]
@@ -1386,7 +1420,11 @@ paths:
         excluded periods (config `cleaning`), where its presence model expects the fewest people;
         windows do not overlap; zones are placed by regret (the one that loses most if pushed off
         its best window first). `format=ics` or `Accept: text/calendar` answers RFC 5545
-        iCalendar with one VEVENT per window (UTC times, stable UIDs per site, day and zone).
+        iCalendar: one VEVENT per window (UTC times, stable UIDs per site, day and zone), one VTODO
+        per zone no window was left for (X-CLEANMAP-UNSCHEDULED-ZONE), or one VTODO saying the
+        site has no zones; SEQUENCE is the site's data version and LAST-MODIFIED the end of its
+        latest mission, so a re-plan updates the same events. Zone names hold no commas, so
+        `zones` is always a plain comma-separated list.
       parameters:
         - {$ref: "#/components/parameters/site"}
         - {name: date, in: query, required: true, description: "the site's local day, YYYY-MM-DD", schema: {type: string, format: date}}
@@ -1406,6 +1444,88 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "403": {$ref: "#/components/responses/Forbidden"}
         "404": {$ref: "#/components/responses/NotFound"}
+  /api/v1/sites/{site}/calendar-feeds:
+    get:
+      operationId: listCalendarFeeds
+      tags: [planning]
+      summary: the site's calendar feeds (operator); their secrets are not shown again
+      parameters: [{$ref: "#/components/parameters/site"}]
+      responses:
+        "200":
+          description: feeds
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/CalendarFeedList"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "403": {$ref: "#/components/responses/Forbidden"}
+        "404": {$ref: "#/components/responses/NotFound"}
+    post:
+      operationId: createCalendarFeed
+      tags: [planning]
+      summary: make a calendar feed of the site's cleaning plan (operator)
+      description: >-
+        Calendar applications subscribe by URL and cannot send a bearer header, so a feed's
+        address holds its own secret: a token good for this feed only. Give each subscriber its
+        own feed, and revoke one that leaks.
+      parameters: [{$ref: "#/components/parameters/site"}]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [name]
+              properties:
+                name: {type: string, description: "1-128 characters, no commas; shares the token names"}
+      responses:
+        "201":
+          description: made; `url` is shown this once
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/CalendarFeed"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "403": {$ref: "#/components/responses/Forbidden"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
+        "413": {$ref: "#/components/responses/PayloadTooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+  /api/v1/sites/{site}/calendar-feeds/{name}:
+    delete:
+      operationId: revokeCalendarFeed
+      tags: [planning]
+      summary: revoke a calendar feed (operator); its address answers 404 from then on
+      parameters:
+        - {$ref: "#/components/parameters/site"}
+        - {name: name, in: path, required: true, schema: {type: string}}
+      responses:
+        "204": {description: revoked}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "403": {$ref: "#/components/responses/Forbidden"}
+        "404": {$ref: "#/components/responses/NotFound"}
+  /api/v1/calendar-feeds/{token}/schedule.ics:
+    get:
+      operationId: getCalendarFeed
+      tags: [planning]
+      summary: a feed's calendar, for calendar applications (the address is the credential)
+      description: >-
+        The site's plans for `days` local days from today (default 7), as in the schedule's
+        iCalendar form.
+      security: []
+      parameters:
+        - {name: token, in: path, required: true, schema: {type: string}}
+        - {name: days, in: query, schema: {type: integer, minimum: 1, maximum: 31, default: 7}}
+        - {name: zones, in: query, description: "comma-separated zone names; default every zone", schema: {type: string}}
+        - {name: duration, in: query, description: "ISO 8601 per zone, default PT30M", schema: {type: string}}
+        - {name: step, in: query, description: "ISO 8601, default PT15M", schema: {type: string}}
+      responses:
+        "200":
+          description: RFC 5545 iCalendar
+          content:
+            text/calendar:
+              schema: {type: string}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
   /api/v1/missions/{mission}/report.json:
     get:
       operationId: getReport
@@ -1413,10 +1533,12 @@ paths:
       summary: what the mission did and found
       description: >-
         Duration, path length, the area the cleaning deck (0.7 m) swept and what each zone
-        missed, dirt spots (4-connected dirty cells of the mission's median dirt layer:
-        centroid, area, mean score), floor objects met (sightings within 0.3 m merged), people
-        met (trajectories) and the closest any came to the robot, and the site's figures over
-        the 30 days up to the mission's end.
+        missed, dirt spots (dirty cells of the mission's median dirt layer within 0.2 m of each
+        other are one spot: centroid, area, the zone it is in; the 20 largest, numbered by size
+        as on the report page's map, and the total), floor objects met (sightings within 0.3 m
+        merged), people met (tracks that came within 10 m of the robot) and the closest any
+        came, and the site's figures over the 30 days up to the mission's end. Times are UTC,
+        each beside the same instant in the site's local time with its offset (`start_local`).
       parameters: [{$ref: "#/components/parameters/mission"}]
       responses:
         "200":
@@ -1432,10 +1554,18 @@ paths:
       operationId: getReportHtml
       tags: [reports]
       summary: the mission report as one self-contained page (images embedded, prints well)
+      description: >-
+        For a facilities manager, on screen or on paper: times in the site's local time with
+        their UTC offset (`2026-12-07 10:05 +01:00`), a coverage map in metres (axes in the map
+        frame, a scale bar, zone outlines, floor swept and not, walls) with the dirt spots
+        numbered as in their table, the mission's people map with a numeric legend (person-seconds
+        per cell), and tables that say "none" when empty. It prints on A4, or on Letter for a
+        site whose time zone is in the US, Canada, Mexico, the Philippines or another country
+        that uses Letter (`@page` size). No scripts.
       parameters: [{$ref: "#/components/parameters/mission"}]
       responses:
         "200":
-          description: HTML with the coverage map, dirt spots, zones, floor objects, people and the site's 30 days
+          description: HTML with the coverage map, zones, dirt spots, floor objects, people and the site's 30 days
           content:
             text/html:
               schema: {type: string}

@@ -27,6 +27,9 @@ const std::vector<ProblemType>& ProblemTypes() {
       {"zone-not-found", 404, "Not found",
        "The site has no zone of this name. GET /api/v1/sites/{site}/zones lists them."},
       {"model-not-found", 404, "Not found", "No stored model has this version."},
+      {"feed-not-found", 404, "Not found",
+       "No calendar feed has this name or address; it may have been revoked. An operator makes "
+       "a new one (POST /api/v1/sites/{site}/calendar-feeds)."},
       {"static-map-not-found", 404, "Not found",
        "The site has no static map yet: it is built from the lidar frames of its missions."},
       {"layer-not-found", 404, "Not found", "No layer has this name; detail lists the layers."},

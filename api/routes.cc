@@ -20,6 +20,7 @@ std::unique_ptr<Router> BuildRouter(ApiContext& context) {
   AddReportRoutes(*router, context);
   AddStaticMapRoutes(*router, context);
   AddModelRoutes(*router, context);
+  AddScheduleRoutes(*router, context);
   return router;
 }
 

@@ -25,6 +25,7 @@ void AddLaserRoutes(Router& router, ApiContext& context);       // 2D laser scan
 void AddReportRoutes(Router& router, ApiContext& context);      // mission reports
 void AddStaticMapRoutes(Router& router, ApiContext& context);   // the site's static map
 void AddModelRoutes(Router& router, ApiContext& context);       // classifier versions, learning
+void AddScheduleRoutes(Router& router, ApiContext& context);    // day plans, calendar feeds
 
 std::unique_ptr<Router> BuildRouter(ApiContext& context);
 

@@ -3,12 +3,10 @@
 #include <cmath>
 #include <sstream>
 
-#include "api/icalendar.h"
 #include "api/json_body.h"
 #include "api/routes.h"
 #include "common/errors.h"
 #include "common/time_format.h"
-#include "planning/schedule.h"
 
 namespace cleanmap::api {
 namespace {
@@ -30,18 +28,6 @@ double QueryInstant(const ApiRequest& r, const std::string& name, double fallbac
   const auto t = ParseInstant(*text);
   if (!t) throw InvalidInput("?" + name + "= must be an RFC 3339 time, got '" + *text + "'");
   return *t;
-}
-
-double QueryDuration(const ApiRequest& r, const std::string& name, double fallback) {
-  const auto text = r.Query(name);
-  if (!text) return fallback;
-  const auto d = ParseIsoDuration(*text);
-  if (!d) {
-    throw InvalidInput("?" + name +
-                       "= must be an ISO 8601 duration such as PT45M or PT1H30M, got '" + *text +
-                       "'");
-  }
-  return *d;
 }
 
 std::string SlotLabels(const maps::SlotScheme& slots, double t0, double t1) {
@@ -131,59 +117,6 @@ ApiResponse WhereToCleanRoute(ApiContext& context, const ApiRequest& r) {
                        {"zones", zones}});
 }
 
-// A day's plan for one robot: a window per zone, as JSON or iCalendar for fleet schedulers.
-ApiResponse ScheduleRoute(ApiContext& context, const ApiRequest& r) {
-  const std::string& site = r.path_params.at("site");
-  const auto model = context.models.Get(site, context.sites.Get(site).data_version);
-  planning::ScheduleRequest q;
-  const auto date = r.Query("date");
-  if (!date) throw InvalidInput("?date=YYYY-MM-DD (the site's local day) is required");
-  const auto day = maps::ParseLocalDate(*date);
-  if (!day) throw InvalidInput("?date= must be a date YYYY-MM-DD, got '" + *date + "'");
-  q.date = *day;
-  if (const auto zones = r.Query("zones")) {
-    std::stringstream list(*zones);
-    for (std::string name; std::getline(list, name, ',');) {
-      if (!name.empty()) q.zones.push_back(name);
-    }
-    if (q.zones.size() > 100) throw InvalidInput("?zones= may name at most 100 zones");
-  }
-  q.duration_s = QueryDuration(r, "duration", 1800);
-  q.step_s = QueryDuration(r, "step", 900);
-  const planning::DaySchedule plan = planning::PlanDay(*model, context.config.RulesFor(site), q);
-  const std::string format = r.Query("format").value_or(
-      r.Header("accept").value_or("").find("text/calendar") != std::string::npos ? "ics" : "json");
-  if (format == "ics") {
-    ApiResponse response;
-    response.content_type = "text/calendar; charset=utf-8";
-    response.body = ScheduleToICalendar(site, plan, context.clock->Now());
-    return response;
-  }
-  if (format != "json") throw InvalidInput("?format= must be json or ics");
-  json windows = json::array();
-  for (const auto& w : plan.windows) {
-    windows.push_back({{"zone", w.zone},
-                       {"start", FormatRfc3339(w.window.start)},
-                       {"end", FormatRfc3339(w.window.end)},
-                       {"expected_people", w.window.expected_people},
-                       {"confidence", w.window.confidence},
-                       {"has_data", w.window.has_data},
-                       {"model", ToString(w.window.model)}});
-  }
-  json allowed = json::array();
-  for (const auto& [a, b] : plan.allowed) {
-    allowed.push_back({{"start", FormatRfc3339(a)}, {"end", FormatRfc3339(b)}});
-  }
-  return JsonResponse(
-      {{"site", site},
-       {"date", *date},
-       {"duration_s", q.duration_s},
-       {"cleaning_time", allowed},
-       {"windows", windows},
-       {"unscheduled",
-        q.zones.empty() && plan.unscheduled.empty() ? json::array() : json(plan.unscheduled)}});
-}
-
 }  // namespace
 
 void AddZoneRoutes(Router& router, ApiContext& context) {
@@ -222,8 +155,6 @@ void AddZoneRoutes(Router& router, ApiContext& context) {
               [&context](const ApiRequest& r) { return WhenToCleanRoute(context, r); }});
   router.Add({"GET", "/api/v1/sites/{site}/where-to-clean", kReaders, 0,
               [&context](const ApiRequest& r) { return WhereToCleanRoute(context, r); }});
-  router.Add({"GET", "/api/v1/sites/{site}/schedule", kReaders, 0,
-              [&context](const ApiRequest& r) { return ScheduleRoute(context, r); }});
 }
 
 }  // namespace cleanmap::api

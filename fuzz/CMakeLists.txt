@@ -26,6 +26,7 @@ add_library(fuzzed_parsers STATIC
   ${ROOT}/maps/tiled_layer.cc
   ${ROOT}/api/json_body.cc
   ${ROOT}/api/api_types.cc
+  ${ROOT}/api/problem_types.cc
   ${ROOT}/missionlog/csv_table.cc
   ${ROOT}/perception/laser/scan_csv.cc)
 target_include_directories(fuzzed_parsers PUBLIC ${ROOT})

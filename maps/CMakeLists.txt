@@ -9,7 +9,7 @@ target_link_libraries(cleanmap_maps PUBLIC Eigen3::Eigen cleanmap_geometry clean
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(maps_test
     SOURCES dirt_filter_test.cc human_layers_test.cc static_map_test.cc tiled_layer_test.cc
-            time_slots_test.cc
+            local_time_test.cc time_slots_test.cc
             visibility_test.cc zone_cells_test.cc
     LIBS cleanmap_maps)
 endif()

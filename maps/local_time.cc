@@ -38,6 +38,29 @@ std::optional<LocalDate> ParseLocalDate(std::string_view text) {
                    static_cast<int>((wd.c_encoding() + 6) % 7)};
 }
 
+namespace {
+
+LocalDate FromDays(date::sys_days days) {
+  const date::year_month_day ymd{days};
+  const date::weekday wd{days};
+  return LocalDate{static_cast<int>(ymd.year()), static_cast<unsigned>(ymd.month()),
+                   static_cast<unsigned>(ymd.day()), static_cast<int>((wd.c_encoding() + 6) % 7)};
+}
+
+}  // namespace
+
+LocalDate LocalDateAt(const std::string& timezone, double t) {
+  const auto* zone = date::locate_zone(timezone);
+  const date::sys_seconds sys{std::chrono::seconds(static_cast<int64_t>(std::floor(t)))};
+  const auto local = zone->to_local(sys);
+  return FromDays(date::sys_days{date::floor<date::days>(local).time_since_epoch()});
+}
+
+LocalDate AddDays(const LocalDate& d, int days) {
+  const date::year_month_day ymd{date::year{d.year}, date::month{d.month}, date::day{d.day}};
+  return FromDays(date::sys_days{ymd} + date::days{days});
+}
+
 double LocalToUtc(const std::string& timezone, const LocalDate& date_in, double seconds_of_day) {
   const date::year_month_day ymd{date::year{date_in.year}, date::month{date_in.month},
                                  date::day{date_in.day}};

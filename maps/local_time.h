@@ -16,6 +16,12 @@ struct LocalDate {
 // `YYYY-MM-DD`; nullopt if it is not a valid date in 1970-9999.
 std::optional<LocalDate> ParseLocalDate(std::string_view text);
 
+// The local day of instant `t` in `timezone` (which must be valid).
+LocalDate LocalDateAt(const std::string& timezone, double t);
+
+// The day `days` after `date` (before, for negative days).
+LocalDate AddDays(const LocalDate& date, int days);
+
 // The UTC instant of `seconds_of_day` after local midnight of `date` in `timezone` (which must
 // be valid). A local time skipped by a daylight-saving change maps to the instant the clocks
 // jumped to, one that occurs twice to its first occurrence; seconds_of_day may reach 86400 (the

@@ -511,6 +511,30 @@ TEST_F(MapStoreTest, DirtVotesKeepTheirWeightAndSchema6ChunksStillRead) {
   EXPECT_EQ(dirt.Get({6, 5}), 1.0f);
 }
 
+// Schema 8 -> 9 rebuilds the tokens table for feed tokens: every token, its scopes and its
+// revocation survive, and a feed token (one site) can be stored after it.
+TEST_F(MapStoreTest, TokensSurviveTheRebuildThatAllowsFeedTokens) {
+  {
+    SqliteDb db(config_.path, SqliteOptions{});
+    MigrateSchema(db, 8);
+    db.Exec(
+        "INSERT INTO tokens(name, role, hash, created_at, revoked_at, robot, sites) VALUES"
+        "('north', 'robot', x'01', 1, NULL, 'north-1', 'shop'),"
+        "('old', 'viewer', x'02', 2, 3, NULL, NULL)");
+  }
+  auto store = Open();
+  const auto tokens = store->ListTokens();
+  ASSERT_EQ(tokens.size(), 2u);
+  EXPECT_EQ(tokens[0].name, "north");
+  EXPECT_EQ(tokens[0].robot, "north-1");
+  EXPECT_EQ(tokens[0].sites, std::vector<std::string>{"shop"});
+  EXPECT_TRUE(tokens[1].revoked);
+  store->CreateToken({"wall", "feed", std::string(32, 'f'), 0, false, "", {"shop"}});
+  EXPECT_EQ(store->ListTokens().size(), 3u);
+  EXPECT_THROW(store->CreateToken({"loose", "feed", std::string(32, 'g'), 0, false, "", {}}),
+               InvalidInput);
+}
+
 // A damaged chunk's sample count is any double: outside 1..2^24 (or NaN) it is a StorageError,
 // never a conversion out of int's range (found by fuzz_stored_blobs).
 TEST(RecordBlobTest, ADirtSampleCountOutOfRangeIsAStorageError) {

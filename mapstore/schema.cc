@@ -155,6 +155,23 @@ ALTER TABLE dirt_chunks ADD COLUMN record_fields INTEGER NOT NULL DEFAULT 5;
 ALTER TABLE tokens ADD COLUMN robot TEXT;
 ALTER TABLE tokens ADD COLUMN sites TEXT;
 )sql",
+    // 8 -> 9: feed tokens (one site's calendar feed, api/schedule_routes.cc). A CHECK constraint
+    // cannot be altered in SQLite: the table is rebuilt with the new role list, rows kept.
+    R"sql(
+CREATE TABLE tokens_v9(
+  name TEXT PRIMARY KEY,
+  role TEXT NOT NULL CHECK(role IN ('robot', 'operator', 'viewer', 'feed')),
+  hash BLOB NOT NULL UNIQUE,
+  created_at REAL NOT NULL,
+  revoked_at REAL,
+  robot TEXT,
+  sites TEXT
+) WITHOUT ROWID;
+INSERT INTO tokens_v9(name, role, hash, created_at, revoked_at, robot, sites)
+  SELECT name, role, hash, created_at, revoked_at, robot, sites FROM tokens;
+DROP TABLE tokens;
+ALTER TABLE tokens_v9 RENAME TO tokens;
+)sql",
 };
 
 }  // namespace

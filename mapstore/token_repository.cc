@@ -13,8 +13,13 @@ void ValidateToken(const TokenRecord& token) {
     throw InvalidInput(
         "token name must be 1..128 characters, without commas or control characters");
   }
-  if (token.role != "robot" && token.role != "operator" && token.role != "viewer") {
-    throw InvalidInput("token role must be robot, operator or viewer, not '" + token.role + "'");
+  if (token.role != "robot" && token.role != "operator" && token.role != "viewer" &&
+      token.role != "feed") {
+    throw InvalidInput("token role must be robot, operator, viewer or feed, not '" + token.role +
+                       "'");
+  }
+  if (token.role == "feed" && token.sites.size() != 1) {
+    throw InvalidInput("a feed token is for exactly one site (--site)");
   }
   if (!token.robot.empty() && (token.role != "robot" || !ValidName(token.robot, 64, ","))) {
     throw InvalidInput("a token's robot scope is for robot tokens: 1..64 characters, no commas");

@@ -34,8 +34,10 @@ std::vector<geometry::Position> UnpackPolygon(std::string_view blob) {
 }  // namespace
 
 void ValidateZone(const maps::Zone& zone) {
-  if (!ValidName(zone.name, 128, "/")) {  // a zone's name is a segment of its URL
-    throw InvalidInput("zone name must be 1..128 characters, without '/' or control characters");
+  // A zone's name is a segment of its URL, and ?zones= lists names with commas.
+  if (!ValidName(zone.name, 128, "/,")) {
+    throw InvalidInput(
+        "zone name must be 1..128 characters, without '/', ',' or control characters");
   }
   if (zone.polygon.size() < 3 || zone.polygon.size() > maps::kMaxZoneVertices) {
     throw InvalidInput("zone '" + zone.name + "' needs 3 to " +

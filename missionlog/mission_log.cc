@@ -91,6 +91,11 @@ void WriteMissionInfo(const std::filesystem::path& dir, const MissionLogInfo& i)
                 {"cx", i.floor_intrinsics.cx},
                 {"cy", i.floor_intrinsics.cy}}}}}};
   if (i.laser_mount) j["laser2d"] = {{"mount", MountToJson(*i.laser_mount)}};
+  for (const maps::Zone& z : i.zones) {
+    json polygon = json::array();
+    for (const auto& p : z.polygon) polygon.push_back({p.x, p.y});
+    j["site"]["zones"].push_back({{"name", z.name}, {"polygon", polygon}});
+  }
   std::ofstream out(dir / "mission.json");
   out << j.dump(2) << "\n";
   if (!out) throw InvalidInput((dir / "mission.json").string() + ": cannot write");
@@ -132,12 +137,34 @@ maps::Site SiteFromJson(const json& site, const std::string& where) {
   return s;
 }
 
+// [{name, polygon: [[x, y], ...]}, ...], or null for none; the store validates each zone.
+std::vector<maps::Zone> ZonesFromJson(const json& zones, const std::string& where) {
+  std::vector<maps::Zone> out;
+  if (zones.is_null()) return out;
+  if (!zones.is_array()) throw InvalidInput(where + " must be an array");
+  for (size_t k = 0; k < zones.size(); ++k) {
+    const std::string at = where + "[" + std::to_string(k) + "]";
+    maps::Zone z{Text(zones[k], "name", at), {}};
+    const json& polygon = Member(zones[k], "polygon");
+    if (!polygon.is_array()) throw InvalidInput(at + ".polygon must be an array of [x, y]");
+    for (const json& p : polygon) {
+      if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
+        throw InvalidInput(at + ".polygon must be an array of [x, y]");
+      }
+      z.polygon.push_back({p[0].get<double>(), p[1].get<double>()});
+    }
+    out.push_back(std::move(z));
+  }
+  return out;
+}
+
 // mission.json: the site, the mission and the sensors' mounts.
 MissionLogInfo ReadInfo(const std::filesystem::path& info_path) {
   const json j = ReadInfoJson(info_path);
   const std::string where = info_path.string();
   MissionLogInfo i;
   i.site = SiteFromJson(Member(j, "site"), where + ": site");
+  i.zones = ZonesFromJson(Member(Member(j, "site"), "zones"), where + ": site.zones");
   const json& mission = Member(j, "mission");
   i.mission_id = Text(mission, "id", where + ": mission");
   i.robot = OptionalText(mission, "robot", "", where + ": mission");

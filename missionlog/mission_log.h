@@ -25,6 +25,9 @@ namespace cleanmap::missionlog {
 
 struct MissionLogInfo {
   maps::Site site;
+  // The site's cleaning zones as the recording robot knew them (optional, `site.zones`):
+  // a replay gives the site those it does not have yet, and never changes an operator's zones.
+  std::vector<maps::Zone> zones;
   std::string mission_id, robot;
   double start_t = 0, end_t = 0;
   geometry::Extrinsics lidar_mount;

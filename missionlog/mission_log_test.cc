@@ -28,6 +28,7 @@ class MissionLogTest : public ::testing::Test {
     info.floor_mount.pitch = 0.87;
     info.floor_intrinsics = {300, 301, 160, 120};
     info.laser_mount = geometry::Extrinsics{};
+    info.zones = {{"entrance", {{0, 0}, {4, 0}, {4, 3}}}};
     WriteMissionInfo(dir_.path(), info);
     Write("poses.csv", "t,x,y,yaw\n1796634000,1,2,0.5\n1796634001,1.5,2,0.5\n");
   }
@@ -65,6 +66,10 @@ TEST_F(MissionLogTest, ReadsBackWhatWasWritten) {
   ASSERT_TRUE(log.info.laser_mount.has_value());
   ASSERT_EQ(log.poses.size(), 2u);
   EXPECT_DOUBLE_EQ(log.poses[1].x, 1.5);
+  ASSERT_EQ(log.info.zones.size(), 1u);
+  EXPECT_EQ(log.info.zones[0].name, "entrance");
+  ASSERT_EQ(log.info.zones[0].polygon.size(), 3u);
+  EXPECT_DOUBLE_EQ(log.info.zones[0].polygon[2].y, 3);
 }
 
 // Found by fuzz/fuzz_mission_logs: members of the wrong type let nlohmann's type_error out, and
@@ -95,6 +100,10 @@ TEST_F(MissionLogTest, MembersOfTheWrongTypeAreClearErrors) {
   SetUp();
   EditInfo([](json& j) { j["site"]["slot_minutes"] = 7.5; });
   EXPECT_NE(ErrorOf().find("slot_minutes must be a whole number"), std::string::npos) << ErrorOf();
+  SetUp();
+  EditInfo([](json& j) { j["site"]["zones"] = json::array({{{"name", "a"}, {"polygon", 3}}}); });
+  EXPECT_NE(ErrorOf().find("site.zones[0].polygon must be an array"), std::string::npos)
+      << ErrorOf();
   SetUp();
   EditInfo([](json& j) { j["site"] = "shop"; });
   EXPECT_NE(ErrorOf().find("site.id must be a string"), std::string::npos) << ErrorOf();

@@ -8,9 +8,11 @@
 #include <future>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "common/errors.h"
+#include "common/progress.h"
 #include "common/time_format.h"
 #include "geometry/pose.h"
 #include "perception/floor/image_io.h"
@@ -20,44 +22,6 @@ namespace cleanmap::pipeline {
 namespace {
 
 using SteadyClock = std::chrono::steady_clock;
-
-// Frames, rate and time left; on a terminal one line redrawn, otherwise a line per 10 %.
-class Progress {
- public:
-  Progress(std::ostream& out, bool bar, std::string name, size_t total)
-      : out_(out), bar_(bar), name_(std::move(name)), total_(std::max<size_t>(1, total)) {}
-
-  void Update(size_t frames_done) {
-    const double done = static_cast<double>(frames_done), total = static_cast<double>(total_);
-    const auto now = SteadyClock::now();
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double rate = elapsed > 0 ? done / elapsed : 0.0;
-    const double eta = rate > 0 ? (total - done) / rate : 0.0;
-    if (bar_) {
-      if (frames_done != total_ && now - last_ < std::chrono::milliseconds(200)) return;
-      last_ = now;
-      const int filled = static_cast<int>(30.0 * done / total);
-      out_ << "\r" << name_ << " [" << std::string(filled, '#') << std::string(30 - filled, '.')
-           << "] " << frames_done << "/" << total_ << " frames " << static_cast<int>(rate)
-           << "/s ETA " << static_cast<int>(eta) << " s   " << (frames_done == total_ ? "\n" : "")
-           << std::flush;
-      return;
-    }
-    const int decile = static_cast<int>(10.0 * done / total);
-    if (decile == last_decile_ && frames_done != total_) return;
-    last_decile_ = decile;
-    out_ << name_ << ": " << frames_done << "/" << total_ << " frames, " << static_cast<int>(rate)
-         << " frames/s, ETA " << static_cast<int>(eta) << " s\n";
-  }
-
- private:
-  std::ostream& out_;
-  bool bar_;
-  std::string name_;
-  size_t total_;
-  SteadyClock::time_point start_ = SteadyClock::now(), last_{};
-  int last_decile_ = -1;
-};
 
 std::vector<maps::Pose> PosesUntil(const missionlog::MissionLog& log, double until) {
   std::vector<maps::Pose> poses;
@@ -229,6 +193,15 @@ void Apply(FrameIngest& ingest, const std::string& mission, Perceived& frame, Re
 MissionReplayer::MissionReplayer(mapstore::MapStore& store, const PipelineConfig& config)
     : store_(store), writer_(store), ingest_(store, writer_, config) {}
 
+void MissionReplayer::AddMissingZones(const missionlog::MissionLogInfo& info) {
+  if (info.zones.empty()) return;
+  std::set<std::string> have;
+  for (const maps::Zone& z : store_.ListZones(info.site.id)) have.insert(z.name);
+  for (const maps::Zone& z : info.zones) {
+    if (!have.count(z.name)) store_.PutZone(info.site.id, z);
+  }
+}
+
 ReplayStats MissionReplayer::Replay(const missionlog::MissionLog& log, const ReplayOptions& options,
                                     std::ostream& progress_out, bool progress_bar) {
   const auto started = SteadyClock::now();
@@ -236,6 +209,7 @@ ReplayStats MissionReplayer::Replay(const missionlog::MissionLog& log, const Rep
   ReplayStats stats;
   stats.mission = info.mission_id;
   if (!store_.FindSite(info.site.id)) store_.CreateSite(info.site);
+  AddMissingZones(info);
   const double until = options.until.value_or(info.end_t);
   const std::vector<maps::Pose> poses = PosesUntil(log, until);
   const std::vector<FrameRef> frames =
@@ -248,7 +222,7 @@ ReplayStats MissionReplayer::Replay(const missionlog::MissionLog& log, const Rep
                       poses);
   std::deque<std::future<Perceived>> ahead;
   size_t launched = 0;
-  Progress progress(progress_out, progress_bar, info.mission_id, frames.size());
+  Progress progress(progress_out, progress_bar, info.mission_id, frames.size(), "frames");
   for (size_t done = 0; done < frames.size(); ++done) {
     while (launched < frames.size() &&
            ahead.size() < static_cast<size_t>(std::max(1, options.lookahead_frames))) {

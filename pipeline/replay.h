@@ -45,6 +45,9 @@ class MissionReplayer {
   FrameIngest& ingest() { return ingest_; }
 
  private:
+  // The log's zones the site has no zone of that name for (an operator's edits stay).
+  void AddMissingZones(const missionlog::MissionLogInfo& info);
+
   mapstore::MapStore& store_;
   BufferedMissionWriter writer_;
   FrameIngest ingest_;

@@ -159,6 +159,14 @@ void PeopleMet(const std::vector<maps::Track>& tracks, const std::vector<maps::P
   if (std::isfinite(closest)) report->closest_approach_m = closest;
 }
 
+// The first zone (ListZones gives them by name) that holds p; "" if none does.
+std::string ZoneOf(const std::vector<maps::Zone>& zones, geometry::Position p) {
+  for (const maps::Zone& zone : zones) {
+    if (maps::PolygonContains(zone.polygon, p)) return zone.name;
+  }
+  return "";
+}
+
 }  // namespace
 
 MissionReport BuildMissionReport(mapstore::MapStore& store, const std::string& mission_id,
@@ -166,14 +174,17 @@ MissionReport BuildMissionReport(mapstore::MapStore& store, const std::string& m
   MissionReport r;
   r.summary = store.GetMissionSummary(mission_id);  // NotFound for an unknown mission
   const maps::Mission& m = r.summary.mission;
-  const maps::Site site = store.GetSite(m.site_id);
+  r.site = store.GetSite(m.site_id);
+  const maps::Site& site = r.site;
   const geometry::GridGeometry g(site.cell_size);
+  r.met_range_m = config.met_range_m;
   if (m.start_t && m.end_t) r.duration_s = *m.end_t - *m.start_t;
   const std::vector<maps::Pose> poses = store.ReadMissionPoses(mission_id);
   r.coverage = SweptCells(poses, g, config, &r.path_length_m);
   r.covered_m2 = CountKnown(r.coverage) * site.cell_size * site.cell_size;
-  for (const maps::Zone& zone : store.ListZones(m.site_id)) {
-    ZoneCoverage z{zone.name, 0, 0, 0};
+  const std::vector<maps::Zone> zones = store.ListZones(m.site_id);
+  for (const maps::Zone& zone : zones) {
+    ZoneCoverage z{zone.name, 0, 0, 0, zone.polygon};
     const auto cells = maps::ZoneCells(zone.polygon, g);
     int covered = 0;
     for (const auto& c : cells) covered += !std::isnan(r.coverage.Get(c));
@@ -190,6 +201,7 @@ MissionReport BuildMissionReport(mapstore::MapStore& store, const std::string& m
   if (static_cast<int>(r.dirt_spots.size()) > config.max_spots) {
     r.dirt_spots.resize(static_cast<size_t>(std::max(0, config.max_spots)));
   }
+  for (DirtSpot& spot : r.dirt_spots) spot.zone = ZoneOf(zones, {spot.x, spot.y});
   r.objects = MergeSightings(store.ReadFloorObjects(mission_id), config.object_merge_m);
   PeopleMet(store.ReadMissionTracks(mission_id), poses, config, &r);
   // The site's last 30 days up to this mission's end.

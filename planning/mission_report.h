@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "geometry/pose.h"
+#include "maps/mission_data.h"
 #include "maps/tiled_layer.h"
 #include "mapstore/map_store.h"
 
@@ -35,6 +37,7 @@ struct DirtSpot {
   double x = 0, y = 0;  // centroid of its cells, map frame
   double area_m2 = 0;   // of its dirty cells
   int cells = 0;
+  std::string zone;  // the first of the site's zones (by name) its centroid is in; "" if none
 };
 
 struct ObjectMet {
@@ -46,6 +49,7 @@ struct ObjectMet {
 struct ZoneCoverage {
   std::string zone;
   double area_m2 = 0, covered_m2 = 0, missed_m2 = 0;
+  std::vector<geometry::Position> polygon;  // to draw it on the report's maps
 };
 
 struct RollingFigures {
@@ -57,6 +61,7 @@ struct RollingFigures {
 
 struct MissionReport {
   mapstore::MissionSummary summary;
+  maps::Site site;  // the mission's: its name, time zone and cell size
   double duration_s = 0, path_length_m = 0, covered_m2 = 0;
   maps::TiledLayer coverage{std::numeric_limits<double>::quiet_NaN()};  // 1 swept
   std::vector<ZoneCoverage> zones;
@@ -65,6 +70,7 @@ struct MissionReport {
   double dirt_area_m2 = 0;           // of all of them
   std::vector<ObjectMet> objects;
   int people_met = 0;
+  double met_range_m = 0;  // the config's, to say what "met" means
   double closest_approach_m = std::numeric_limits<double>::quiet_NaN();  // NaN: nobody met
   RollingFigures rolling;
 };

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -81,6 +82,34 @@ TEST_F(MissionReportTest, RollingPeopleMetCountsOtherMissionsByTheSameRange) {
   EXPECT_EQ(report.people_met, 1);
   EXPECT_EQ(report.rolling.missions, 2);
   EXPECT_EQ(report.rolling.people_met, 2);
+}
+
+TEST_F(MissionReportTest, DirtSpotsNameTheZoneTheyAreIn) {
+  store_->PutZone("shop", {"till", {{20, -2}, {30, -2}, {30, 2}, {20, 2}}});
+  store_->PutZone("shop", {"aisle", {{0, -2}, {10, -2}, {10, 2}, {0, 2}}});
+  const double t0 = At("2026-12-07T10:00:00Z");
+  maps::MissionData m = Drive("morning", t0);
+  for (double x : {5.1, 5.3, 25.1, 45.1}) m.dirt.push_back({t0 + x, x, 0.1, 20, true});
+  store_->ImportMission(m);
+
+  const MissionReport report = BuildMissionReport(*store_, "morning");
+  ASSERT_EQ(report.dirt_spots.size(), 3u);
+  EXPECT_EQ(report.dirt_spots[0].zone, "aisle");  // the largest: two cells
+  EXPECT_NEAR(report.dirt_spots[0].x, 5.2, 1e-9);
+  auto zone_at = [&](double x) {
+    for (const auto& spot : report.dirt_spots) {
+      if (std::abs(spot.x - x) < 1e-6) return spot.zone;
+    }
+    return std::string("no spot there");
+  };
+  EXPECT_EQ(zone_at(25.1), "till");
+  EXPECT_EQ(zone_at(45.1), "");  // in no zone
+  // The report carries what its page needs: the site's clock and what "met" means.
+  EXPECT_EQ(report.site.timezone, "UTC");
+  EXPECT_EQ(report.met_range_m, 10.0);
+  ASSERT_EQ(report.zones.size(), 2u);
+  EXPECT_EQ(report.zones[0].zone, "aisle");
+  EXPECT_EQ(report.zones[0].polygon.size(), 4u);
 }
 
 }  // namespace

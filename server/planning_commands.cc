@@ -6,7 +6,6 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "api/report_html.h"
 #include "api/report_json.h"
@@ -106,30 +105,16 @@ int ReportCommand(const CommandLine& cl, std::ostream& out) {
     std::ofstream(partial, std::ios::binary) << text;
     std::filesystem::rename(partial, path);
   };
-  std::ostringstream rows;
-  int reports = 0;
+  std::vector<api::ReportIndexEntry> entries;
   for (const maps::Mission& m : store.ListMissions(site_id)) {
     if (!m.start_t || *m.start_t < day_start || *m.start_t >= day_end || !m.ended) continue;
     const auto report = planning::BuildMissionReport(store, m.id);
     write(dir / (m.id + ".json"), api::MissionReportToJson(report).dump(2) + "\n");
     write(dir / (m.id + ".html"), api::MissionReportHtml(store, report));
-    rows << "<tr><td><a href=\"" << m.id << ".html\">" << m.id << "</a></td><td>"
-         << FormatRfc3339(*m.start_t) << "</td><td>" << static_cast<int>(report.covered_m2)
-         << "</td><td>" << report.dirt_spots.size() << "</td><td>" << report.people_met
-         << "</td></tr>\n";
-    ++reports;
+    entries.push_back(api::IndexEntryOf(report));
   }
-  write(
-      dir / "index.html",
-      "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + site.name + " " +
-          date_text +
-          "</title><style>body{font:15px/1.4 system-ui,sans-serif;margin:2em}td,th{border:1px "
-          "solid #ccc;padding:.2em .6em}table{border-collapse:collapse}</style></head><body><h1>" +
-          site.name + ", " + date_text +
-          "</h1><table><tr><th>mission</th><th>start</th>"
-          "<th>swept m&sup2;</th><th>dirt spots</th><th>people met</th></tr>\n" +
-          rows.str() + "</table>" + (reports == 0 ? "<p>No missions ended that day.</p>" : "") +
-          "</body></html>\n");
+  write(dir / "index.html", api::ReportIndexHtml(site, date_text, entries));
+  const int reports = static_cast<int>(entries.size());
   out << nlohmann::json{{"site", site_id},
                         {"date", date_text},
                         {"reports", reports},

@@ -1,7 +1,9 @@
 #include "server/sim_commands.h"
 
 #include <date/tz.h>
+#include <unistd.h>
 
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -12,8 +14,13 @@
 namespace cleanmap::server {
 namespace {
 
+// The library's 20-minute missions write about 5.5 GB of lidar frames each; the command's
+// default is a mission a newcomer can afford (about 1.4 GB), and says the size before writing.
+constexpr double kNewcomerMissionMinutes = 5;
+
 int SimCommand(const CommandLine& cl, std::ostream& out) {
   sim::SimulationConfig c;
+  c.mission_minutes = kNewcomerMissionMinutes;
   c.site = cl.Optional("--site").value_or(c.site);
   c.days = cl.Integer("--days", c.days);
   c.seed = static_cast<unsigned>(cl.Integer("--seed", static_cast<int>(c.seed)));
@@ -43,7 +50,9 @@ int SimCommand(const CommandLine& cl, std::ostream& out) {
   } catch (const std::exception&) {
     throw InvalidInput("unknown time zone '" + c.timezone + "'");
   }
-  const auto summary = sim::Simulate(c, cl.Required("--out"), out);
+  // Progress and the size warning on stderr, like replay; the summary stays alone on stdout.
+  const auto summary =
+      sim::Simulate(c, cl.Required("--out"), std::cerr, ::isatty(STDERR_FILENO) == 1);
   out << nlohmann::json{{"missions", summary.missions.size()},
                         {"lidar_frames", summary.lidar_frames},
                         {"floor_frames", summary.floor_frames},
@@ -65,8 +74,9 @@ std::vector<CommandSpec> SimCommands() {
             Option("--seed", "random seed"), Option("--start", "first day, YYYY-MM-DD"),
             Option("--timezone", "IANA time zone of the site"),
             Option("--mission-hours", "local start hours, comma-separated (e.g. 7,13)"),
-            Option("--mission-minutes", "mission length"), Option("--lidar-hz", "3D lidar rate"),
-            Option("--floor-hz", "floor camera rate"), Option("--scan-hz", "2D laser rate"),
+            Option("--mission-minutes", "mission length (default 5)"),
+            Option("--lidar-hz", "3D lidar rate"), Option("--floor-hz", "floor camera rate"),
+            Option("--scan-hz", "2D laser rate"),
             Option("--azimuth-step", "lidar azimuth resolution, degrees"),
             Option("--floor-width", "floor camera image width, pixels"),
             Option("--spills", "spills per mission"),

@@ -16,8 +16,11 @@ using mapstore::MapStore;
 int TokenCreate(const CommandLine& cl, std::ostream& out) {
   const std::string role_text = cl.Required("--role");
   const auto role = api::ParseRole(role_text);
-  if (!role)
-    throw InvalidInput("--role must be robot, operator or viewer, not '" + role_text + "'");
+  // Feeds answer at a URL that holds their secret: the API makes them and prints that URL.
+  if (!role || *role == api::Role::kFeed) {
+    throw InvalidInput("--role must be robot, operator or viewer, not '" + role_text +
+                       "' (calendar feeds are made with POST /api/v1/sites/SITE/calendar-feeds)");
+  }
   std::vector<std::string> sites;
   const std::string site_list = cl.Optional("--sites").value_or("");
   for (size_t start = 0; start < site_list.size();) {

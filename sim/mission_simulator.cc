@@ -1,6 +1,8 @@
 #include "sim/mission_simulator.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -8,6 +10,7 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "common/progress.h"
 #include "common/time_format.h"
 #include "maps/local_time.h"
 #include "missionlog/mission_log.h"
@@ -344,10 +347,11 @@ World WorldWithObjects(const SiteLayout& layout, const std::vector<PersonTrack>&
   return world;
 }
 
-// Drives the loop from t0 to t1 in 0.1 s steps, each sensor at its own rate.
+// Drives the loop from t0 to t1 in 0.1 s steps, each sensor at its own rate; `progress` hears
+// of every simulated second.
 void DriveMission(const SimulationConfig& c, const SiteLayout& layout,
                   const std::vector<PersonTrack>& people, double t0, double t1, Scenario* s,
-                  SensorRecorder* recorder) {
+                  SensorRecorder* recorder, Progress* progress) {
   const double lidar_dt = c.lidar_hz > 0 ? 1.0 / c.lidar_hz : 1e300;
   const double floor_dt = c.floor_hz > 0 ? 1.0 / c.floor_hz : 1e300;
   const double scan_dt = c.scan2d_hz > 0 ? 1.0 / c.scan2d_hz : 1e300;
@@ -356,6 +360,7 @@ void DriveMission(const SimulationConfig& c, const SiteLayout& layout,
     const geometry::Pose2D pose =
         RouteAt(layout.robot_route, s->start_s + c.robot_speed * (t - t0));
     recorder->Pose(t, pose);
+    progress->Update(static_cast<size_t>(std::min(t1, t) - t0));
     for (auto& spill : s->spills) {  // the scrub deck is 0.7 m wide under the robot's centre
       if (spill.t_appear <= t && t < spill.t_cleaned &&
           std::hypot(spill.x - pose.x, spill.y - pose.y) < 0.35) {
@@ -381,6 +386,7 @@ missionlog::MissionLogInfo MissionInfo(const SimulationConfig& c, const Rig& rig
                                        double t1) {
   missionlog::MissionLogInfo info;
   info.site = {c.site, c.site, c.timezone, 0.2, 60};
+  info.zones = SiteZones(MakeSiteLayout(c.site));
   info.mission_id = c.site + "-" + CompactTime(t0);
   info.robot = "sim-robot";
   info.start_t = t0;
@@ -420,11 +426,47 @@ void ValidateSimulationConfig(const SimulationConfig& c) {
   }
 }
 
-SimulationSummary Simulate(const SimulationConfig& c, const fs::path& out, std::ostream& progress) {
+LogSizeEstimate EstimateLogSize(const SimulationConfig& c) {
+  const double missions = static_cast<double>(c.days) * static_cast<double>(c.mission_hours.size());
+  const double seconds = missions * 60.0 * c.mission_minutes;
+  const double points = 16.0 * 360.0 / c.azimuth_step_deg;
+  const double floor_pixels = c.floor_width * (c.floor_width * 3.0 / 4.0);
+  return {seconds * c.lidar_hz * points * 16.0, seconds * c.floor_hz * floor_pixels * 2.5};
+}
+
+namespace {
+
+std::string Size(double bytes) {
+  char text[32];
+  if (bytes >= 1e9) {
+    std::snprintf(text, sizeof text, "%.1f GB", bytes / 1e9);
+  } else {
+    std::snprintf(text, sizeof text, "%.0f MB", std::ceil(bytes / 1e6));
+  }
+  return text;
+}
+
+void SayTheSize(const SimulationConfig& c, const fs::path& out, std::ostream& progress) {
+  const LogSizeEstimate size = EstimateLogSize(c);
+  progress << "cleanmap sim: " << c.days * static_cast<int>(c.mission_hours.size())
+           << " mission(s) of " << c.mission_minutes << " min at a " << c.site << " into "
+           << out.string() << ": about " << Size(size.total()) << " (lidar "
+           << Size(size.lidar_bytes) << ", floor camera " << Size(size.floor_bytes) << ")";
+  if (size.total() > 2e9) {
+    progress << "; --mission-minutes, --lidar-hz, --azimuth-step and --floor-hz make it smaller";
+  }
+  progress << "\n";
+}
+
+}  // namespace
+
+SimulationSummary Simulate(const SimulationConfig& c, const fs::path& out, std::ostream& progress,
+                           bool progress_bar) {
   ValidateSimulationConfig(c);
   const SiteLayout layout = MakeSiteLayout(c.site);
   const Rig rig = MakeRig(c);
   SimulationSummary summary;
+  SayTheSize(c, out, progress);
   fs::create_directories(out);
   std::mt19937 rng(c.seed);
   int mission_index = 0;
@@ -443,7 +485,10 @@ SimulationSummary Simulate(const SimulationConfig& c, const fs::path& out, std::
       Scenario scenario = MakeScenario(c, layout, t0, t1, rng);
       WriteStructureAndPeople(dir, layout, people, t0, t1);
       SensorRecorder recorder(dir, c, rig);
-      DriveMission(c, layout, people, t0, t1, &scenario, &recorder);
+      Progress mission_progress(progress, progress_bar, info.mission_id,
+                                static_cast<size_t>(t1 - t0), "s simulated");
+      DriveMission(c, layout, people, t0, t1, &scenario, &recorder, &mission_progress);
+      mission_progress.Update(static_cast<size_t>(t1 - t0));  // ends a redrawn line
       WriteScenarioTruth(dir, scenario, t1);
       summary.lidar_frames += recorder.lidar_frames();
       summary.floor_frames += recorder.floor_frames();

@@ -37,8 +37,19 @@ struct SimulationSummary {
 // Throws InvalidInput naming the option that is out of range.
 void ValidateSimulationConfig(const SimulationConfig& config);
 
-// Writes one mission log directory per mission under `out`. Throws InvalidInput for a bad config.
+// About how many bytes the logs of `config` take on disk, for a warning before they are written:
+// lidar frames are float32 x, y, z, intensity for nearly every one of the VLP-16's 16 x
+// 360 / azimuth_step beams (walls answer most), floor frames two PNGs of about 2.5 bytes a pixel.
+struct LogSizeEstimate {
+  double lidar_bytes = 0, floor_bytes = 0;
+  double total() const { return lidar_bytes + floor_bytes; }
+};
+LogSizeEstimate EstimateLogSize(const SimulationConfig& config);
+
+// Writes one mission log directory per mission under `out`, telling `progress` the estimated
+// size first and then how far each mission is (a redrawn line when `progress_bar`). Throws
+// InvalidInput for a bad config.
 SimulationSummary Simulate(const SimulationConfig& config, const std::filesystem::path& out,
-                           std::ostream& progress);
+                           std::ostream& progress, bool progress_bar = false);
 
 }  // namespace cleanmap::sim

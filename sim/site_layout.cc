@@ -139,6 +139,40 @@ SiteLayout MakeSiteLayout(const std::string& kind) {
   return s;
 }
 
+namespace {
+
+maps::Zone Rectangle(const std::string& name, double x0, double y0, double x1, double y1) {
+  return {name, {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}};
+}
+
+}  // namespace
+
+std::vector<maps::Zone> SiteZones(const SiteLayout& s) {
+  std::vector<maps::Zone> zones;
+  if (s.kind == "supermarket") {
+    // The front aisle (y < 4) holds the entrance on the left and the tills on the right; the
+    // aisles run between the five shelf rows (y 4.5, 8.5 ... 20.5, each 1 m deep).
+    zones.push_back(Rectangle("entrance", 0.5, 0.5, 12, 4));
+    zones.push_back(Rectangle("checkout", 26, 0.5, 39.5, 4));
+    for (int k = 0; k < 4; ++k) {
+      const double y0 = 5 + 4.0 * k;
+      zones.push_back(Rectangle("aisle-" + std::to_string(k + 1), 5, y0, 35, y0 + 3));
+    }
+    zones.push_back(Rectangle("back-aisle", 3, 21, 37, 23.5));
+  } else if (s.kind == "airport") {
+    zones.push_back(Rectangle("check-in", 6, 17, 54, 21.4));
+    zones.push_back(Rectangle("concourse", 4, 12, 56, 17));
+    zones.push_back(Rectangle("gates", 4, 1, 56, 9.5));
+  } else if (s.kind == "warehouse") {
+    zones.push_back(Rectangle("loading-bay", 0.5, 0.5, 49.5, 4.2));
+    for (int k = 0; k < 4; ++k) {
+      const double y0 = 5.8 + 5.0 * k;
+      zones.push_back(Rectangle("aisle-" + std::to_string(k + 1), 4, y0, 46, y0 + 3.4));
+    }
+  }
+  return zones;
+}
+
 std::vector<int> ShortestPath(const SiteLayout& s, int a, int b) {
   const size_t n = s.nodes.size();
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());

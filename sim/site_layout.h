@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "maps/mission_data.h"
 #include "sim/world.h"
 
 namespace cleanmap::sim {
@@ -28,6 +29,10 @@ struct SiteLayout {
 
 // Throws InvalidInput for an unknown kind.
 SiteLayout MakeSiteLayout(const std::string& kind);
+
+// The cleaning zones a site of this layout would be given: its aisles, and the supermarket's
+// entrance and checkout, the airport's check-in hall, the warehouse's loading bay.
+std::vector<maps::Zone> SiteZones(const SiteLayout& layout);
 
 // The node path from a to b along the aisle graph (shortest, Dijkstra on lengths).
 std::vector<int> ShortestPath(const SiteLayout& layout, int a, int b);

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <set>
 #include <sstream>
 
 #include "api/auth.h"
@@ -21,6 +22,7 @@
 #include "planning/mission_report.h"
 #include "server/cli.h"
 #include "sim/dirt_map_eval.h"
+#include "sim/mission_simulator.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap {
@@ -82,6 +84,31 @@ class SimReplayTest : public ::testing::Test {
 };
 testing::TempDir* SimReplayTest::dir_ = nullptr;
 
+// What `cleanmap sim` says it will write before it starts is what it wrote, within a third.
+TEST_F(SimReplayTest, TheSizeSaidBeforeWritingIsTheSizeWritten) {
+  sim::SimulationConfig c;
+  c.mission_hours = {12, 18};
+  c.mission_minutes = 2;
+  c.lidar_hz = 5;
+  c.azimuth_step_deg = 0.4;
+  c.floor_hz = 1;
+  c.floor_width = 320;
+  const sim::LogSizeEstimate said = sim::EstimateLogSize(c);
+  double lidar = 0, floor = 0;
+  for (const std::string& log : Logs()) {
+    for (const auto& f : std::filesystem::directory_iterator(log + "/lidar")) {
+      lidar += static_cast<double>(f.file_size());
+    }
+    for (const auto& f : std::filesystem::directory_iterator(log + "/floor")) {
+      floor += static_cast<double>(f.file_size());
+    }
+  }
+  std::cout << "lidar " << lidar << " B (said " << said.lidar_bytes << "), floor " << floor
+            << " B (said " << said.floor_bytes << ")\n";
+  EXPECT_NEAR(lidar / said.lidar_bytes, 1.0, 0.34);
+  EXPECT_NEAR(floor / said.floor_bytes, 1.0, 0.67);
+}
+
 TEST_F(SimReplayTest, ReplayedHumanLayersFollowTheTruth) {
   const auto logs = Logs();
   ASSERT_EQ(logs.size(), 2u);
@@ -94,6 +121,17 @@ TEST_F(SimReplayTest, ReplayedHumanLayersFollowTheTruth) {
     EXPECT_EQ(m["skipped_frames"], 0);
     EXPECT_GT(m["tracks"].get<int>(), 10);
     std::cout << "replay " << m.dump() << "\n";
+  }
+  {
+    // The logs carry the site's zones, and the replay gave the new site all of them.
+    mapstore::MapStoreConfig config;
+    config.path = dir_->File("map.db");
+    mapstore::MapStore store(config);
+    std::set<std::string> names;
+    for (const auto& z : store.ListZones("supermarket")) names.insert(z.name);
+    for (const char* zone : {"entrance", "checkout", "aisle-1", "aisle-4", "back-aisle"}) {
+      EXPECT_TRUE(names.count(zone)) << zone;
+    }
   }
   // The truth: the simulator's people the lidar could have seen (within 12 m, not behind a shelf
   // or a wall), rasterised by the store's rules, against the stored layers, on 1 m blocks.

@@ -17,6 +17,7 @@ import { Validator } from '@seriousme/openapi-schema-validator';
 import Ajv2020 from 'ajv/dist/2020.js';
 import addFormats from 'ajv-formats';
 import YAML from 'yaml';
+import ICAL from 'ical.js';
 import http from 'node:http';
 import zlib from 'node:zlib';
 import { readFileSync } from 'node:fs';
@@ -271,6 +272,34 @@ function describeErrors(errors) {
   }).concat(errors?.length > 8 ? [`... ${errors.length - 8} more`] : []);
 }
 
+// A text/calendar body read by a real iCalendar parser (ical.js, Mozilla's): RFC 5545 wants at
+// least one component, and a calendar application needs each one's UID, DTSTAMP, SEQUENCE and
+// LAST-MODIFIED to take a re-plan as an update of the same events.
+function parseCalendar(text) {
+  const calendar = new ICAL.Component(ICAL.parse(text));
+  const components = [...calendar.getAllSubcomponents('vevent'), ...calendar.getAllSubcomponents('vtodo')];
+  return { calendar, components };
+}
+
+function calendarProblems(text) {
+  let parsed;
+  try {
+    parsed = parseCalendar(text);
+  } catch (e) {
+    return [`the iCalendar does not parse: ${e.message}`];
+  }
+  const problems = [];
+  if (parsed.calendar.name !== 'vcalendar') problems.push(`the calendar is a ${parsed.calendar.name}`);
+  if (!parsed.calendar.getFirstPropertyValue('x-wr-calname')) problems.push('no X-WR-CALNAME');
+  if (parsed.components.length === 0) problems.push('the VCALENDAR holds no component (RFC 5545 3.6)');
+  for (const c of parsed.components) {
+    for (const name of ['uid', 'dtstamp', 'sequence', 'last-modified', 'summary']) {
+      if (c.getFirstPropertyValue(name) === null) problems.push(`a ${c.name} has no ${name.toUpperCase()}`);
+    }
+  }
+  return problems;
+}
+
 // The OpenAPI document, queried by JSON pointer (arrays of tokens) so that schemas are compiled
 // where they stand in it: their "#/components/schemas/X" refs then resolve against the document.
 class Contract {
@@ -386,6 +415,7 @@ class Contract {
       const listed = documented.join(', ');
       return [`Content-Type ${media || '(none)'} is not documented for ${where} (documented: ${listed})`];
     }
+    if (media === 'text/calendar') return calendarProblems(answer.body.toString('utf8'));
     if (!isJson(media)) return [];
     let value;
     try {
@@ -586,6 +616,8 @@ async function zoneCases(run, ids) {
   await run.check({ ...post, json: hall, expect: 201 });
   await run.check({ ...post, json: { name: 'temp', polygon: [[0, 0], [1, 0], [0, 1]] }, expect: 201 });
   await run.check({ ...post, json: { name: 'z', polygon: [[0, 0], [1, 1]] }, expect: 400 });
+  // ?zones= lists names with commas, so a name cannot hold one.
+  await run.check({ ...post, json: { name: 'a,b', polygon: [[0, 0], [1, 0], [0, 1]] }, expect: 400 });
   await run.check({ ...post, json: { name: 'z', polygon: [[0, 0], [1, 'a'], [2, 0]] }, expect: 400 });
   await run.check({ ...post, body: JSON.stringify(aisle), type: 'text/plain', expect: 415 });
   await run.check({ ...post, path: `/api/v1/sites/${ids.nowhere}/zones`, json: aisle, expect: 404 });
@@ -821,6 +853,51 @@ async function planningCases(run, ids) {
   await get(`${nowhere}/schedule?date=2026-12-07`, 404);
 }
 
+// Calendar feeds: made and revoked by operators, subscribed to by URL with no header.
+async function feedCases(run, ids) {
+  const feeds = `/api/v1/sites/${ids.site}/calendar-feeds`;
+  const post = { method: 'POST', path: feeds, role: 'operator' };
+  const made = await run.guarded({ ...post, json: { name: `${ids.site}-wall` }, expect: 201 }, ['operator']);
+  await run.check({ ...post, json: { name: `${ids.site}-wall` }, expect: 409 });
+  await run.check({ ...post, json: { title: 'no name' }, expect: 400 });
+  await run.check({ ...post, body: '{"name":"x"}', type: 'text/plain', expect: 415 });
+  await run.check({ ...post, path: `/api/v1/sites/${ids.nowhere}/calendar-feeds`, json: { name: 'x' }, expect: 404 });
+  await run.oversize('POST', feeds, 'operator', 'application/json');
+  const listed = (answer) => (answer.status !== 200 ||
+    JSON.parse(answer.body).feeds.some((f) => f.name === `${ids.site}-wall`) ? [] : ['the new feed is not listed']);
+  await run.guarded({ path: feeds, role: 'operator', expect: 200, verify: listed }, ['operator']);
+  await run.check({ path: `/api/v1/sites/${ids.nowhere}/calendar-feeds`, role: 'operator', expect: 404 });
+  const url = made ? JSON.parse(made.body).url : '/api/v1/calendar-feeds/none/schedule.ics';
+  // Every day of the feed, planned by the same rules as the day schedule; stable UIDs.
+  const sevenDays = (answer) => {
+    const { components } = parseCalendar(answer.body.toString('utf8'));
+    const days = new Set(components.map((c) => c.getFirstPropertyValue('uid').split('-').at(-2)));
+    return components.length >= 7 ? [] : [`${components.length} components over 7 days (${[...days]})`];
+  };
+  const first = await run.check({ path: url, expect: 200, verify: sevenDays });
+  const again = await run.check({ path: url, expect: 200 });
+  if (first && again) {
+    const uids = (a) => parseCalendar(a.body.toString('utf8')).components.map((c) => c.getFirstPropertyValue('uid'));
+    if (JSON.stringify(uids(first)) !== JSON.stringify(uids(again))) run.report(`GET ${url}`, 200, ['UIDs changed']);
+  }
+  await run.check({ path: `${url}?days=1&zones=aisle`, expect: 200 });
+  await run.check({ path: `${url}?days=40`, expect: 400 });
+  // The feed's secret is no bearer token anywhere else.
+  run.config.tokens.feed = url.split('/')[4];
+  await run.check({ path: `/api/v1/sites/${ids.site}`, role: 'feed', expect: 403 });
+  await run.check({ path: '/api/v1/calendar-feeds/cm_nothing/schedule.ics', expect: 404 });
+  const revoke = { method: 'DELETE', path: `${feeds}/${ids.site}-wall`, role: 'operator' };
+  await run.guarded({ ...revoke, expect: 204 }, ['operator']);
+  await run.check({ ...revoke, expect: 404 });
+  await run.check({ path: url, expect: 404 });
+  // A site without zones still gets a calendar: one to-do saying so, no event.
+  const noZones = (answer) => {
+    const { components } = parseCalendar(answer.body.toString('utf8'));
+    return components.length === 1 && components[0].name === 'vtodo' ? [] : ['not one VTODO'];
+  };
+  await run.check({ path: `/api/v1/sites/${ids.other}/schedule?date=2026-12-07&format=ics`, role: 'viewer', expect: 200, verify: noZones });
+}
+
 async function reportAndModelCases(run, ids) {
   for (const name of ['report.json', 'report.html']) {
     await run.guarded({ path: `/api/v1/missions/${ids.mission}/${name}`, role: 'viewer', expect: 200 }, READERS);
@@ -880,6 +957,7 @@ async function main() {
   await endCases(run, ids, images);
   await layerCases(run, ids);
   await planningCases(run, ids);
+  await feedCases(run, ids);
   await reportAndModelCases(run, ids);
   await problemTypeCases(run);
   const { covered, total } = run.coverage();

@@ -267,7 +267,33 @@ await step('missions show coverage and open a report', async () => {
     page.click('#mission-list li:first-child button:has-text("report")'),
   ]);
   await report.waitForFunction(() => document.body && /shop-2/.test(document.body.innerText));
-  assert.match(await report.innerText('body'), /Dirt spots|dirt/i);
+  const text = await report.innerText('body');
+  assert.match(text, /Dirt spots/);
+  // Times as the site's clocks showed them (shop-2 started 18:05 in Rome, UTC+1), no UTC.
+  assert.match(text, /start\s+2026-12-07 18:05 \+01:00/, text.slice(0, 400));
+  assert.match(text, /end\s+2026-12-07 18:25 \+01:00/);
+  assert.doesNotMatch(text, /\d\d:\d\d(:\d\d)?Z\b/);
+  // An Italian site prints on A4.
+  const pageSize = await report.evaluate(() => [...document.styleSheets].flatMap((s) => [...s.cssRules])
+    .filter((r) => r instanceof CSSPageRule).map((r) => r.style.getPropertyValue('size')).join());
+  assert.equal(pageSize.toLowerCase(), 'a4');
+  // The dirt spots' numbers on the map are the table's, each once.
+  const tableNumbers = await report.locator('#dirt-spots tr td:first-child').allTextContents();
+  const mapNumbers = await report.locator('#coverage svg g.spot text').allTextContents();
+  const numeric = (list) => list.filter((n) => /^\d+$/.test(n)).sort((a, b) => a - b);
+  assert.ok(numeric(tableNumbers).length > 0, 'the seeded spill left dirt spots');
+  assert.deepEqual(numeric(mapNumbers), numeric(tableNumbers));
+  assert.equal(new Set(mapNumbers).size, mapNumbers.length);
+  // Axes in metres and a scale bar on the map.
+  assert.ok(await report.locator('#coverage .tick-x').count() >= 3);
+  assert.match(await report.textContent('#coverage .scale-bar'), /^\d+(\.\d+)? m$/);
+  assert.equal(await report.textContent('#coverage .title-x'), 'x (m)');
+  // The people map's legend gives its ends in numbers, and what they count.
+  assert.equal(await report.textContent('#people-legend .min'), '0');
+  assert.match(await report.textContent('#people-legend .max'), /^(≥ )?\d+(\.\d+)?$/);
+  assert.match(await report.textContent('#people-legend .unit'), /^person-seconds per 0\.20 m × 0\.20 m cell$/);
+  // A table with nothing in it says so (the seeded missions met no floor objects).
+  assert.equal(await report.textContent('h2:has-text("Floor objects met") + p.none'), 'none');
   await report.screenshot({ path: `${shots}/report.png`, fullPage: true });
   await report.close();
 });
