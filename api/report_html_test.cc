@@ -2,15 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <memory>
-#include <regex>
 #include <string>
 
 #include "api/heatmap_png.h"
 #include "common/time_format.h"
 #include "mapstore/map_store.h"
 #include "planning/mission_report.h"
+#include "tests/testing/markup_scan.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap::api {
@@ -45,17 +46,9 @@ maps::StaticMap Hall() {
   return map;
 }
 
-// Every `<text class="CLASS" x=".." y="..">LABEL</text>`: label -> (x, y).
 std::map<std::string, std::pair<double, double>> Labels(const std::string& html,
                                                         const std::string& cls) {
-  std::map<std::string, std::pair<double, double>> out;
-  const std::regex text("<text class=\"" + cls +
-                        "\" x=\"([-0-9.]+)\" y=\"([-0-9.]+)\"[^>]*>([^<]*)<");
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), text); it != std::sregex_iterator();
-       ++it) {
-    out.emplace((*it)[3], std::pair{std::stod((*it)[1]), std::stod((*it)[2])});
-  }
-  return out;
+  return testing::TextLabels(html, cls);
 }
 
 // The text between `<h2>title</h2>` and the next heading.
@@ -157,19 +150,15 @@ TEST_F(ReportHtmlTest, DirtSpotsAreNumberedOnTheMapWhereTheTableSays) {
   ASSERT_TRUE(x.count("0") && x.count("10") && y.count("0") && y.count("5")) << html.size();
   const double kx = (x.at("10").first - x.at("0").first) / 10;
   const double ky = (y.at("0").second - y.at("5").second) / 5;
-  const std::regex dot(
-      "<g class=\"spot\" data-spot=\"([0-9]+)\">.*?<circle class=\"at\" cx=\"([-0-9.]+)\" "
-      "cy=\"([-0-9.]+)\".*?<text[^>]*>([0-9]+)</text></g>");
   int markers = 0;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), dot); it != std::sregex_iterator();
-       ++it, ++markers) {
-    const int number = std::stoi((*it)[1]);
+  for (const auto& [number, marker] : testing::SpotMarkers(html)) {
+    ++markers;
     ASSERT_GE(number, 1);
     ASSERT_LE(number, 2);
-    EXPECT_EQ((*it)[4], (*it)[1]);  // the label shows its own number
+    EXPECT_EQ(marker.label, std::to_string(number));  // the label shows its own number
     const auto& spot = report.dirt_spots[static_cast<size_t>(number - 1)];
-    EXPECT_NEAR(std::stod((*it)[2]), x.at("0").first + spot.x * kx, 0.2) << number;
-    EXPECT_NEAR(std::stod((*it)[3]), y.at("0").second - spot.y * ky, 0.2) << number;
+    EXPECT_NEAR(marker.x, x.at("0").first + spot.x * kx, 0.2) << number;
+    EXPECT_NEAR(marker.y, y.at("0").second - spot.y * ky, 0.2) << number;
   }
   EXPECT_EQ(markers, 2);
   EXPECT_NE(html.find("class=\"scale-bar\""), std::string::npos);
@@ -180,18 +169,23 @@ TEST_F(ReportHtmlTest, ThePeopleMapHasANumericLegend) {
   ImportRomeMission(At("2026-12-07T09:05:00Z"));
   const std::string html = Html("rome-1");
   const std::string people = Section(html, "People during the mission");
-  const std::regex legend(
-      "<span class=\"min\">([^<]*)</span><span class=\"bar\" style=\"background:linear-gradient"
-      "\\(90deg(,#[0-9a-f]{6}){9}\\)\"></span><span class=\"max\">(&ge; )?([^<]*)</span><span "
-      "class=\"unit\">([^<]*)</span>");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(people, m, legend)) << people.substr(0, 600);
-  EXPECT_EQ(m[1], "0");
+  const auto text_of = [&people](const std::string& cls) {
+    const auto e = testing::Elements(people, "<span class=\"" + cls + "\"");
+    return e.empty() ? std::string("(missing)") : e.front().text;
+  };
+  const auto bar = testing::Elements(people, "<span class=\"bar\"");
+  ASSERT_FALSE(bar.empty()) << people.substr(0, 600);
+  const std::string style = testing::Attribute(bar.front().tag, "style");
+  EXPECT_EQ(style.rfind("background:linear-gradient(90deg,#", 0), 0u) << style;
+  EXPECT_EQ(std::count(style.begin(), style.end(), '#'), 9) << style;  // nine stops
+  EXPECT_EQ(text_of("min"), "0");
+  std::string max = text_of("max");
+  if (max.rfind("&ge; ", 0) == 0) max = max.substr(5);
   const ValueRange range =
       DefaultValueRange(store_->ReadMissionLayer("rome-1", maps::StoredLayer::kPersonSeconds));
   ASSERT_GT(range.max, 1);
-  EXPECT_NEAR(std::stod(m[4]), range.max, 0.05 * range.max);
-  EXPECT_EQ(m[5], "person-seconds per 0.20 m &times; 0.20 m cell");
+  EXPECT_NEAR(std::stod(max), range.max, 0.05 * range.max);
+  EXPECT_EQ(text_of("unit"), "person-seconds per 0.20 m &times; 0.20 m cell");
   EXPECT_NE(people.find("<svg class=\"map\""), std::string::npos);
 }
 

@@ -4,35 +4,22 @@
 
 #include <cmath>
 #include <map>
-#include <regex>
 #include <string>
+
+#include "tests/testing/markup_scan.h"
 
 namespace cleanmap::api {
 namespace {
 
-// Every `<text class="CLASS" x=".." y="..">LABEL</text>` of the SVG: label -> (x, y).
 std::map<std::string, std::pair<double, double>> Labels(const std::string& svg,
                                                         const std::string& cls) {
-  std::map<std::string, std::pair<double, double>> out;
-  const std::regex text("<text class=\"" + cls +
-                        "\" x=\"([-0-9.]+)\" y=\"([-0-9.]+)\"[^>]*>([^<]*)<");
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), text); it != std::sregex_iterator();
-       ++it) {
-    out[(*it)[3]] = {std::stod((*it)[1]), std::stod((*it)[2])};
-  }
-  return out;
+  return testing::TextLabels(svg, cls);
 }
 
 // The dot each marker puts on its spot: number -> (x, y).
 std::map<int, std::pair<double, double>> SpotDots(const std::string& svg) {
   std::map<int, std::pair<double, double>> out;
-  const std::regex dot(
-      "<g class=\"spot\" data-spot=\"([0-9]+)\">.*?<circle class=\"at\" cx=\"([-0-9.]+)\" "
-      "cy=\"([-0-9.]+)\"");
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), dot); it != std::sregex_iterator();
-       ++it) {
-    out[std::stoi((*it)[1])] = {std::stod((*it)[2]), std::stod((*it)[3])};
-  }
+  for (const auto& [number, marker] : testing::SpotMarkers(svg)) out[number] = {marker.x, marker.y};
   return out;
 }
 
@@ -71,11 +58,11 @@ TEST(ReportMapTest, AxesInMetresAndMarkersOnTheirSpots) {
   EXPECT_NEAR(dots.at(2).first, x.at("0").first + 30 * kx, 0.1);
   EXPECT_NEAR(dots.at(2).second, y.at("0").second - 15 * ky, 0.1);
   // The scale bar: 10 m (the largest 1-2-5 length within a quarter of the 40 m), drawn that long.
-  const std::regex bar(
-      "data-metres=\"10\"><rect x=\"[-0-9.]+\" y=\"[-0-9.]+\" width=\"([0-9.]+)\"");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(svg, m, bar)) << svg.substr(0, 400);
-  EXPECT_NEAR(std::stod(m[1]), 10 * kx, 0.01);
+  const size_t bar = svg.find("data-metres=\"10\"><rect ");
+  ASSERT_NE(bar, std::string::npos) << svg.substr(0, 400);
+  const auto rect = testing::Elements(svg, "<rect ", bar);
+  ASSERT_FALSE(rect.empty());
+  EXPECT_NEAR(std::stod(testing::Attribute(rect.front().tag, "width")), 10 * kx, 0.01);
   EXPECT_NE(svg.find(">10 m</text>"), std::string::npos);
   EXPECT_NE(svg.find(">x (m)</text>"), std::string::npos);
   EXPECT_NE(svg.find(">y (m)</text>"), std::string::npos);

@@ -24,7 +24,13 @@ FrameIngest::FrameIngest(mapstore::MapStore& store, MissionWriter& writer,
       lidar_(store, LidarOnMount(config.lidar, config.lidar_mount), config.learning.keep_models),
       tracking_(writer, config.tracking),
       learner_(config.learning, perception::FeatureCount(config.lidar.layout), lidar_),
-      static_maps_(store, config.static_map, config.static_map_every) {}
+      static_maps_(store, config.static_map, config.static_map_every) {
+  tracking_.SetStructureSource([this](const std::string& mission) {
+    const StructureFilterConfig& filter = tracking_.config().structure;
+    return static_maps_.Structure(RequireMission(mission).site_id, filter.min_extent_m,
+                                  filter.max_free_share);
+  });
+}
 
 void FrameIngest::CheckDetectors() {
   LidarDetector();

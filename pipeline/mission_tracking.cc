@@ -168,6 +168,7 @@ struct MissionTracking::LiveMission {
   std::mutex mutex;
   perception::ReorderBuffer reorder;
   perception::PeopleTracker tracker;
+  maps::StructureGrid structure;  // empty: nothing is left out
 };
 
 MissionTracking::MissionTracking(MissionWriter& writer, const MissionTrackingConfig& config)
@@ -213,8 +214,12 @@ std::shared_ptr<MissionTracking::LiveMission> MissionTracking::LiveFor(
   }
   // Rebuilt from what is stored, outside the map's lock (reading can take a while).
   auto live = std::make_shared<LiveMission>(config_);
-  for (const auto& frame :
-       TimeOrderedFrames(config_.tracker, StoredDetections(mission_id), nullptr)) {
+  if (structure_source_ && config_.structure.enabled) {
+    live->structure = structure_source_(mission_id);
+  }
+  const auto stored =
+      OffStructure(StoredDetections(mission_id), live->structure, config_.structure);
+  for (const auto& frame : TimeOrderedFrames(config_.tracker, stored, nullptr)) {
     Apply(live->tracker, frame);
   }
   std::lock_guard lock(mutex_);
@@ -238,7 +243,11 @@ void MissionTracking::OnDetections(const std::string& mission_id, const std::str
   const auto live = LiveFor(mission_id, &rebuilt);
   if (rebuilt) return;  // the rebuild read these detections from the store already
   std::lock_guard lock(live->mutex);
-  for (auto& frame : FramesOf(*model, detections, nullptr)) {
+  std::vector<maps::Detection> kept;
+  for (const maps::Detection& d : detections) {
+    if (!live->structure.Near(d.x, d.y, config_.structure.radius_m)) kept.push_back(d);
+  }
+  for (auto& frame : FramesOf(*model, kept, nullptr)) {
     for (const auto& due : live->reorder.Push(std::move(frame))) Apply(live->tracker, due);
   }
   live->tracker.TakeFinished();  // the kept trajectories come from the stored detections

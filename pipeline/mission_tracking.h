@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <list>
 #include <map>
 #include <memory>
@@ -69,9 +70,17 @@ struct LiveTracksView {
 
 class MissionTracking {
  public:
+  // The site's fixed structure for a mission, as mapped when its live tracker is made.
+  using StructureSource = std::function<maps::StructureGrid(const std::string& mission_id)>;
+
   // Stored detections are read back through `writer`, where they were written.
   MissionTracking(MissionWriter& writer, const MissionTrackingConfig& config);
   ~MissionTracking();
+
+  // With a source (and config.structure enabled), live trackers leave out the detections on the
+  // structure mapped when they were made, as the stored trajectories leave out those on the
+  // structure mapped by the mission's end: a shelf end is not followed live as a person either.
+  void SetStructureSource(StructureSource source) { structure_source_ = std::move(source); }
 
   const MissionTrackingConfig& config() const { return config_; }
 
@@ -98,6 +107,7 @@ class MissionTracking {
 
   MissionWriter& writer_;
   MissionTrackingConfig config_;
+  StructureSource structure_source_;
   std::mutex mutex_;
   std::list<std::string> recent_;  // most recently used first
   std::map<std::string, std::pair<std::shared_ptr<LiveMission>, std::list<std::string>::iterator>>

@@ -186,22 +186,54 @@ TEST(MissionTrackingConfigTest, IsValidated) {
   EXPECT_THROW(ValidateMissionTrackingConfig(c), InvalidInput);
 }
 
-TEST(TrackDetectionsTest, APersonOnAShelfFaceIsNotAPersonButAShopperBesideItIs) {
-  // A shelf end's face at x = 6, y in [1, 5], mapped as structure columns (0.1 m).
+// A shelf end's face at x = 6, y in [1, 5], mapped as structure columns (0.1 m).
+maps::StructureGrid ShelfFace() {
   std::vector<uint8_t> columns(10 * 60, 0);
   for (int j = 10; j < 50; ++j) columns[static_cast<size_t>(j * 10 + 6)] = 1;
-  const maps::StructureGrid shelf(0.1, 54, 0, 10, 60, std::move(columns));
+  return maps::StructureGrid(0.1, 54, 0, 10, 60, std::move(columns));
+}
+
+// 15 s of lidar at 10 Hz: the face as a cluster's centroid on it, and a shopper walking along
+// the face a body's half width in front of it.
+std::vector<maps::Detection> FaceAndShopper(double t0) {
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0.0, 0.03);
   std::vector<maps::Detection> lidar;
   for (int k = 0; k < 150; ++k) {
-    const double t = 100.0 + 0.1 * k;
-    // The face, as a cluster's centroid on it, for 15 s.
+    const double t = t0 + 0.1 * k;
     lidar.push_back({t, 6.0 + noise(rng), 2.4 + noise(rng), 1.0, 0.9});
-    // A shopper walking along the face, a body's half width in front of it.
-    lidar.push_back({t, 5.77 + noise(rng), 1.2 + 0.2 * (t - 100.0) + noise(rng), 1.0, 0.9});
+    lidar.push_back({t, 5.77 + noise(rng), 1.2 + 0.2 * (t - t0) + noise(rng), 1.0, 0.9});
   }
-  const std::map<std::string, std::vector<maps::Detection>> detections = {{"lidar", lidar}};
+  return lidar;
+}
+
+TEST_F(MissionTrackingTest, LiveTracksLeaveOutTheShelfFaceAsTheStoredOnesDo) {
+  MissionTracking tracking(*writer_, {});
+  std::vector<std::string> asked;
+  tracking.SetStructureSource([&asked](const std::string& mission) {
+    asked.push_back(mission);
+    return ShelfFace();
+  });
+  const std::vector<maps::Detection> lidar = FaceAndShopper(t0_);
+  for (size_t k = 0; k < lidar.size(); k += 2) {  // one frame (face and shopper) at a time
+    const std::vector<maps::Detection> frame(lidar.begin() + static_cast<long>(k),
+                                             lidar.begin() + static_cast<long>(k) + 2);
+    store_->AddDetections("m1", "lidar", frame);
+    tracking.OnDetections("m1", "lidar", frame);
+  }
+  const LiveTracksView live = tracking.Live("m1");
+  ASSERT_EQ(live.tracks.size(), 1u);
+  EXPECT_NEAR(live.tracks[0].state(0), 5.77, 0.15);  // the shopper, not the face at x = 6
+  EXPECT_EQ(asked, std::vector<std::string>{"m1"});  // once, when the live tracker was made
+  // Without the source, the face is followed too.
+  MissionTracking unfiltered(*writer_, {});
+  EXPECT_EQ(unfiltered.Live("m1").tracks.size(), 2u);
+}
+
+TEST(TrackDetectionsTest, APersonOnAShelfFaceIsNotAPersonButAShopperBesideItIs) {
+  const maps::StructureGrid shelf = ShelfFace();
+  const std::map<std::string, std::vector<maps::Detection>> detections = {
+      {"lidar", FaceAndShopper(100.0)}};
   MissionTrackingConfig config;
   EXPECT_EQ(TrackDetections(config, detections).size(), 2u);
   const auto tracks = TrackDetections(config, detections, &shelf);
