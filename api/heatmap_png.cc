@@ -174,8 +174,10 @@ std::vector<uint8_t> PaletteIndices(const maps::TiledLayer& layer, const Heatmap
 
 }  // namespace
 
-ValueRange DefaultValueRange(const maps::TiledLayer& layer) {
-  const LayerExtent extent = ExtentOf(layer);
+namespace {
+
+// DefaultValueRange from an extent already measured (a render measures it for the image size).
+ValueRange RangeOf(const maps::TiledLayer& layer, const LayerExtent& extent) {
   ValueRange range{std::min(0.0, extent.min), extent.max};
   if (extent.known > 0) {
     range.max = Percentile99(layer, extent.known);
@@ -183,6 +185,12 @@ ValueRange DefaultValueRange(const maps::TiledLayer& layer) {
   }
   if (!(range.max > range.min)) range.max = range.min + 1.0;
   return range;
+}
+
+}  // namespace
+
+ValueRange DefaultValueRange(const maps::TiledLayer& layer) {
+  return RangeOf(layer, ExtentOf(layer));
 }
 
 Heatmap RenderHeatmap(const maps::TiledLayer& layer, const GridGeometry& /*geometry*/,
@@ -208,7 +216,7 @@ Heatmap RenderHeatmap(const maps::TiledLayer& layer, const GridGeometry& /*geome
   out.height_cells = static_cast<int>(height);
   const ValueRange range = options.value_min && options.value_max
                                ? ValueRange{*options.value_min, *options.value_max}
-                               : DefaultValueRange(layer);
+                               : RangeOf(layer, extent);
   out.value_min = options.value_min.value_or(range.min);
   out.value_max = options.value_max.value_or(range.max);
   if (!(out.value_max > out.value_min)) out.value_max = out.value_min + 1.0;

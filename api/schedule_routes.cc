@@ -47,15 +47,20 @@ int QueryDays(const ApiRequest& r, int fallback) {
   return days;
 }
 
-// The plans of `days` days from `first`, for the zones (and spacing) the request asks for.
-std::vector<planning::DaySchedule> PlanDays(ApiContext& context, const ApiRequest& r,
-                                            const std::string& site, maps::LocalDate first,
-                                            int days) {
-  const auto model = context.models.Get(site, context.sites.Get(site).data_version);
+// The zones, window length and spacing the request asks for (q.date is set per day).
+planning::ScheduleRequest QuerySchedule(const ApiRequest& r) {
   planning::ScheduleRequest q;
   q.zones = QueryZones(r);
   q.duration_s = QueryDuration(r, "duration", 1800);
   q.step_s = QueryDuration(r, "step", 900);
+  return q;
+}
+
+// The plans of `days` days from `first`.
+std::vector<planning::DaySchedule> PlanDays(ApiContext& context, const std::string& site,
+                                            planning::ScheduleRequest q, maps::LocalDate first,
+                                            int days) {
+  const auto model = context.models.Get(site, context.sites.Get(site).data_version);
   std::vector<planning::DaySchedule> plans;
   for (int k = 0; k < days; ++k) {
     q.date = maps::AddDays(first, k);
@@ -122,12 +127,11 @@ ApiResponse ScheduleRoute(ApiContext& context, const ApiRequest& r) {
   const std::string format = r.Query("format").value_or(
       r.Header("accept").value_or("").find("text/calendar") != std::string::npos ? "ics" : "json");
   if (format != "ics" && format != "json") throw InvalidInput("?format= must be json or ics");
-  const auto plans = PlanDays(context, r, site, *day, 1);
+  const planning::ScheduleRequest q = QuerySchedule(r);
+  const auto plans = PlanDays(context, site, q, *day, 1);
   if (format == "ics") {
     return CalendarResponse(ScheduleToICalendar(CalendarInfoFor(context, site), plans));
   }
-  planning::ScheduleRequest q;
-  q.duration_s = QueryDuration(r, "duration", 1800);
   return JsonResponse(ScheduleToJson(site, *date, q, plans.front()));
 }
 
@@ -192,7 +196,7 @@ ApiResponse FeedRoute(ApiContext& context, const ApiRequest& r) {
   const std::string& site = who->sites.front();
   const SiteSnapshot snapshot = context.sites.Get(site);
   const maps::LocalDate today = maps::LocalDateAt(snapshot.site.timezone, context.clock->Now());
-  const auto plans = PlanDays(context, r, site, today, QueryDays(r, 7));
+  const auto plans = PlanDays(context, site, QuerySchedule(r), today, QueryDays(r, 7));
   return CalendarResponse(ScheduleToICalendar(CalendarInfoFor(context, site), plans));
 }
 

@@ -382,11 +382,11 @@ void DriveMission(const SimulationConfig& c, const SiteLayout& layout,
   }
 }
 
-missionlog::MissionLogInfo MissionInfo(const SimulationConfig& c, const Rig& rig, double t0,
-                                       double t1) {
+missionlog::MissionLogInfo MissionInfo(const SimulationConfig& c, const SiteLayout& layout,
+                                       const Rig& rig, double t0, double t1) {
   missionlog::MissionLogInfo info;
   info.site = {c.site, c.site, c.timezone, 0.2, 60};
-  info.zones = SiteZones(MakeSiteLayout(c.site));
+  info.zones = SiteZones(layout);
   info.mission_id = c.site + "-" + CompactTime(t0);
   info.robot = "sim-robot";
   info.start_t = t0;
@@ -475,7 +475,7 @@ SimulationSummary Simulate(const SimulationConfig& c, const fs::path& out, std::
       ++mission_index;
       const double t0 = LocalToUtc(c.timezone, c.first_day, 24.0 * day + hour);
       const double t1 = t0 + 60.0 * c.mission_minutes;
-      const missionlog::MissionLogInfo info = MissionInfo(c, rig, t0, t1);
+      const missionlog::MissionLogInfo info = MissionInfo(c, layout, rig, t0, t1);
       const fs::path dir = out / info.mission_id;
       for (const char* sub : {"lidar", "floor", "truth"}) fs::create_directories(dir / sub);
       missionlog::WriteMissionInfo(dir, info);

@@ -4,10 +4,7 @@
 // status, media type and body against the document. The script's output is printed; any
 // mismatch fails the test.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -15,29 +12,12 @@
 
 #include "api/auth.h"
 #include "mapstore/map_store.h"
+#include "tests/testing/node_script.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap {
 namespace {
-
-std::string SourceDir() {
-  const char* dir = std::getenv("CLEANMAP_SOURCE_DIR");
-  return dir != nullptr ? dir : ".";
-}
-
-// The command's exit status with its stdout and stderr appended to `output` (-1 if it did not
-// run or exit).
-int RunCommand(const std::string& command, std::string* output) {
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return -1;
-  std::array<char, 4096> buffer;
-  size_t got = 0;
-  while ((got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    output->append(buffer.data(), got);
-  const int status = ::pclose(pipe);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 // Single-quoted for the shell: the source tree may sit under a path with spaces.
 std::string Quoted(const std::string& text) {
@@ -71,10 +51,10 @@ Tokens CreateTokens(const std::string& db) {
 }
 
 TEST(ApiContractTest, EveryOperationAnswersAsTheOpenApiDocumentSays) {
-  const std::string source = SourceDir();
+  const std::string source = testing::SourceDir();
   const std::string script = source + "/tests/web/contract.mjs";
   std::string version;
-  const bool have_node = RunCommand("node --version", &version) == 0;
+  const bool have_node = testing::RunCommand("node --version", &version) == 0;
   const bool have_modules =
       std::filesystem::exists(source + "/tests/web/node_modules/ajv") &&
       std::filesystem::exists(source + "/tests/web/node_modules/yaml") &&
@@ -95,7 +75,7 @@ TEST(ApiContractTest, EveryOperationAnswersAsTheOpenApiDocumentSays) {
       " CLEANMAP_DATA_DIR=" + Quoted(source + "/../shared/data") + " node " + Quoted(script) + " " +
       Quoted(source + "/api/openapi.yaml");
   std::string output;
-  const int status = RunCommand(command, &output);
+  const int status = testing::RunCommand(command, &output);
   std::cout << output;
   EXPECT_EQ(status, 0) << "contract.mjs found mismatches (listed above)";
   EXPECT_NE(output.find("contract: all checks passed"), std::string::npos);

@@ -3,11 +3,8 @@
 // simulator's people, dirt spots, two zones), driven in headless Chromium by tablet.mjs
 // (playwright-core). Screenshots land in the build folder under web_screenshots/.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <Eigen/Core>
-#include <array>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -19,6 +16,7 @@
 #include "mapstore/map_store.h"
 #include "sim/crowd.h"
 #include "sim/site_layout.h"
+#include "tests/testing/node_script.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/temp_dir.h"
 
@@ -26,11 +24,6 @@ namespace cleanmap {
 namespace {
 
 constexpr double kMonday = 1796598000;  // 2026-12-07 00:00 Europe/Rome
-
-std::string SourceDir() {
-  const char* dir = std::getenv("CLEANMAP_SOURCE_DIR");
-  return dir != nullptr ? dir : ".";
-}
 
 // Points on the faces of the layout's boxes within range of the robot, for the OctoMap.
 std::vector<Eigen::Vector3f> VisibleBoxPoints(const sim::SiteLayout& layout,
@@ -108,19 +101,8 @@ void Seed(const std::string& db, std::string* viewer, std::string* op) {
   store.CreateToken({"operator", "operator", api::HashToken(*op), 0, false, "", {}});
 }
 
-int RunCommand(const std::string& command, std::string* output) {
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return -1;
-  std::array<char, 4096> buffer;
-  size_t got = 0;
-  while ((got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    output->append(buffer.data(), got);
-  const int status = ::pclose(pipe);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 TEST(TabletBrowserTest, OperatorsWorkTheSiteInARealBrowser) {
-  const std::string source = SourceDir();
+  const std::string source = testing::SourceDir();
   const std::string script = source + "/tests/web/tablet.mjs";
   ASSERT_TRUE(std::filesystem::exists(source + "/tests/web/node_modules/playwright-core"))
       << "playwright-core is missing: scripts/test.sh installs it (npm install in tests/web)";
@@ -134,10 +116,10 @@ TEST(TabletBrowserTest, OperatorsWorkTheSiteInARealBrowser) {
   const std::string shots = std::string(binary_dir ? binary_dir : "build") + "/web_screenshots";
   std::filesystem::create_directories(shots);
   std::string output;
-  const int status = RunCommand("CLEANMAP_URL=http://127.0.0.1:" + std::to_string(server.port()) +
-                                    " VIEWER_TOKEN=" + viewer + " OPERATOR_TOKEN=" + op +
-                                    " SCREENSHOT_DIR=" + shots + " node " + script,
-                                &output);
+  const int status = testing::RunCommand(
+      "CLEANMAP_URL=http://127.0.0.1:" + std::to_string(server.port()) + " VIEWER_TOKEN=" + viewer +
+          " OPERATOR_TOKEN=" + op + " SCREENSHOT_DIR=" + shots + " node " + script,
+      &output);
   std::cout << output;
   EXPECT_EQ(status, 0) << output;
   EXPECT_NE(output.find("all checks passed"), std::string::npos);
