@@ -36,7 +36,8 @@ print(f"{sys.argv[1]:<11} seed {sys.argv[2]}: person-seconds {s['replayed_person
       f"({s['tracks_per_person']:.1f} each; {s['encounters']} encounters, "
       f"{s['tracks_per_encounter']:.1f} tracks each); MOTA {s['mota']:.2f}, IDF1 {s['idf1']:.2f}, "
       f"{s['identity_switches']} ID switches; the report's people met {s['report_people_met']} "
-      f"({s['report_people_met'] / max(s['people_in_sight'], 1) - 1:+.0%})")
+      f"({s['report_people_met'] / max(s['people_in_sight'], 1) - 1:+.0%}); "
+      f"{s['behind_people_share']:.0%} of the visible sightings had someone in front")
 print(f"{'':<11} lidar within 15 m: candidates for {d['candidate_recall']:.2f} of the people in "
       f"sight, {d['observable_candidate_recall']:.2f} of those the frames show; detections "
       f"precision {d['precision']:.2f}, recall {d['recall']:.2f} "

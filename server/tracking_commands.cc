@@ -219,6 +219,7 @@ nlohmann::json PeopleEvalToJson(const sim::PeopleEval& e) {
           {"tracks_per_person", e.tracks_per_person()},
           {"encounters", e.encounters},
           {"tracks_per_encounter", e.tracks_per_encounter()},
+          {"behind_people_share", e.behind_people_share()},
           {"mota", e.mot.mota()},
           {"motp_m", e.mot.motp()},
           {"misses", e.mot.misses},

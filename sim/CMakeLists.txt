@@ -1,5 +1,5 @@
 # The simulator's world: site layouts, people, the VLP-16 ray-cast and floor RGB-D frames.
-add_library(cleanmap_sim STATIC crowd.cc detector_eval.cc laser_sim.cc lidar_sim.cc mission_simulator.cc
+add_library(cleanmap_sim STATIC crowd.cc crowd_space.cc detector_eval.cc laser_sim.cc lidar_sim.cc mission_simulator.cc
   dirt_map_eval.cc
   people_eval.cc
   ray_cast.cc
@@ -11,6 +11,6 @@ target_link_libraries(cleanmap_sim
   PRIVATE date::date-tz cleanmap_warnings)
 
 if(CLEANMAP_BUILD_TESTS)
-  cleanmap_test(sim_test SOURCES crowd_test.cc laser_sim_test.cc lidar_sim_test.cc people_eval_test.cc
+  cleanmap_test(sim_test SOURCES crowd_test.cc crowd_space_test.cc laser_sim_test.cc lidar_sim_test.cc people_eval_test.cc
     LIBS cleanmap_sim)
 endif()

@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
+#include <functional>
 #include <limits>
 #include <map>
 #include <random>
 
 #include "common/errors.h"
+#include "sim/crowd_space.h"
 
 namespace cleanmap::sim {
 namespace {
@@ -58,20 +61,22 @@ class StopSpots {
  public:
   explicit StopSpots(double spacing) : spacing_(spacing) {}
 
-  // The first of `candidates` nobody else stands near during [from, to]; failing that, the one
-  // whose nearest neighbour is farthest. The spot is taken.
+  // The first of `candidates` nobody else stands near during [from, to] and where `room` (the
+  // gap left by everyone simulated before, over that time) is not negative; failing that, the one
+  // that comes closest to both. The spot is taken.
   Eigen::Vector2d Take(int stop, const std::vector<Eigen::Vector2d>& candidates, double from,
-                       double to) {
+                       double to, const std::function<double(const Eigen::Vector2d&)>& room) {
     std::vector<Spot>& taken = spots_[stop];
     Eigen::Vector2d best = candidates.front();
-    double best_clearance = -1.0;
+    double best_score = -std::numeric_limits<double>::infinity();
     for (const Eigen::Vector2d& c : candidates) {
       double clearance = std::numeric_limits<double>::infinity();
       for (const Spot& s : taken) {
         if (s.to > from && s.from < to) clearance = std::min(clearance, (s.at - c).norm());
       }
-      if (clearance > best_clearance) best = c, best_clearance = clearance;
-      if (clearance >= spacing_) break;
+      const double score = std::min(clearance - spacing_, room(c));
+      if (score > best_score) best = c, best_score = score;
+      if (score >= 0) break;
     }
     taken.push_back({best, from, to});
     return best;
@@ -86,49 +91,169 @@ class StopSpots {
   std::map<int, std::vector<Spot>> spots_;
 };
 
+// Whether a body of `radius` at p would touch the site's structure.
+bool InStructure(const SiteLayout& layout, const Eigen::Vector2d& p, double radius) {
+  for (const WorldBox& b : layout.boxes) {
+    if (p.x() > b.min.x() - radius && p.x() < b.max.x() + radius && p.y() > b.min.y() - radius &&
+        p.y() < b.max.y() + radius) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Where someone at p, on one side of an aisle's centre `node` (across it: `across`), stands to
+// look at the shelf on that side: a short step from its face, out of the way of people walking
+// by. p itself if no structure is within reach on that side.
+Eigen::Vector2d BesideStructure(const SiteLayout& layout, const Eigen::Vector2d& p,
+                                const Eigen::Vector2d& node, const Eigen::Vector2d& across,
+                                double radius) {
+  constexpr double kReach = 1.6, kStep = 0.05, kFromFace = 0.2;
+  const Eigen::Vector2d side = (p - node).dot(across) >= 0 ? across : (-across).eval();
+  for (double d = kStep; d <= kReach; d += kStep) {
+    if (InStructure(layout, p + d * side, radius + kFromFace)) return p + (d - kStep) * side;
+  }
+  return p;
+}
+
 // Where someone who walked from `from` to `arrived` (their lane spot at the stop node `node`)
-// could stand: there first, then steps back along the way they came, then across the aisle.
-std::vector<Eigen::Vector2d> SpotsAtStop(const Eigen::Vector2d& from, const Eigen::Vector2d& node,
-                                         const Eigen::Vector2d& arrived, double spacing) {
-  std::vector<Eigen::Vector2d> spots = {arrived};
-  const Eigen::Vector2d mirrored = node - (arrived - node);
+// could stand: beside the shelf on their side, then across the aisle, then steps back along the
+// way they came on either side.
+std::vector<Eigen::Vector2d> SpotsAtStop(const SiteLayout& layout, const Eigen::Vector2d& from,
+                                         const Eigen::Vector2d& node,
+                                         const Eigen::Vector2d& arrived, double spacing,
+                                         double radius) {
   const double walked = (node - from).norm();
   const Eigen::Vector2d back =
       walked > 1e-6 ? ((from - node) / walked).eval() : Eigen::Vector2d::Zero();
+  const Eigen::Vector2d across(-back.y(), back.x());
+  const Eigen::Vector2d mirrored = node - (arrived - node);
+  const auto beside = [&](const Eigen::Vector2d& p) {
+    return BesideStructure(layout, p, node, across, radius);
+  };
+  std::vector<Eigen::Vector2d> spots = {beside(arrived), beside(mirrored)};
   for (int k = 1; k <= 4 && k * spacing < walked - 0.2; ++k) {
-    spots.push_back(arrived + k * spacing * back);
-    spots.push_back(mirrored + k * spacing * back);
+    spots.push_back(beside(arrived + k * spacing * back));
+    spots.push_back(beside(mirrored + k * spacing * back));
   }
-  spots.insert(spots.begin() + 1, mirrored);
   return spots;
 }
 
-// A person's trajectory as it is walked: where they are and when.
+// v, its length cut by `by` (the zero vector if it is not longer).
+Eigen::Vector2d Shortened(const Eigen::Vector2d& v, double by) {
+  const double norm = v.norm();
+  return norm > by ? (v * (1.0 - by / norm)).eval() : Eigen::Vector2d::Zero().eval();
+}
+
+// A person's trajectory as it is walked: where they are and when. They keep clear of the people
+// in `space` (those who arrived before them) by stepping aside from the line they mean to walk,
+// or waiting.
 struct Walker {
   PersonTrack& person;
   double t;
   Eigen::Vector2d position;
   double sample_s;
+  const CrowdSpace* space = nullptr;  // the people simulated before them
+  const SiteLayout* layout = nullptr;
+  const CrowdConfig* config = nullptr;
+  Eigen::Vector2d aside = Eigen::Vector2d::Zero();  // position minus where the line has them
 
   // To `target` at `speed` m/s, sampled every sample_s (at least one sample).
   void WalkTo(const Eigen::Vector2d& target, double speed) {
-    const double duration = std::max(sample_s, (target - position).norm() / speed);
-    const Eigen::Vector2d from = position;
-    for (double s = sample_s; s <= duration; s += sample_s) {
-      const Eigen::Vector2d q = from + (target - from) * (s / duration);
-      person.points.push_back({t + s, q.x(), q.y()});
-    }
-    t += duration;
-    position = target;
+    const Eigen::Vector2d from = position - aside;
+    const double length = (target - from).norm();
+    const Eigen::Vector2d along =
+        length > 1e-9 ? ((target - from) / length).eval() : Eigen::Vector2d::UnitX();
+    double walked = 0.0;
+    do {
+      const double next = std::min(length, walked + speed * sample_s);
+      const auto line = [&](double ahead) {
+        return (from + along * std::min(length, next + speed * ahead)).eval();
+      };
+      Dodge(line, Eigen::Vector2d(-along.y(), along.x()), t + sample_s);
+      t += sample_s;
+      walked = next;
+      position = line(0.0) + aside;
+      person.points.push_back({t, position.x(), position.y()});
+    } while (walked < length);
   }
-  // Standing for `dwell` seconds, shifting a little.
+  // Standing for `dwell` seconds, shifting a little; a sidestep still left is taken back first.
   void Stand(double dwell) {
+    const Eigen::Vector2d spot = position - aside;
     for (double s = sample_s; s <= dwell; s += sample_s) {
+      aside = Shortened(aside, 0.1);
+      position = spot + aside;
       person.points.push_back({t + s, position.x() + 0.03 * std::sin(s), position.y()});
     }
     t += dwell;
   }
+
+ private:
+  // Whether keeping `a` aside of the line over the next 2 s touches the structure.
+  bool WalksIntoStructure(const std::function<Eigen::Vector2d(double)>& line,
+                          const Eigen::Vector2d& a) const {
+    for (double ahead : {0.0, 1.0, 2.0}) {
+      if (InStructure(*layout, line(ahead) + a, person.radius)) return true;
+    }
+    return false;
+  }
+  // Sets `aside` for the next sample at t1, where `line(s)` is where the line has them s seconds
+  // after it: the current sidestep eased back towards the line if that leaves room, else the
+  // sidestep (along `left`) with the most room. Stopping would not help: the people simulated
+  // before them do not see them, and walk on into whoever stands in their way.
+  void Dodge(const std::function<Eigen::Vector2d(double)>& line, const Eigen::Vector2d& left,
+             double t1) {
+    constexpr double kEase = 0.03, kStep = 0.04;  // m per sample: under walking pace either way
+    const Eigen::Vector2d eased = Shortened(aside, kEase);
+    if (config->passing_gap_m <= 0) {
+      aside = WalksIntoStructure(line, eased) ? Shortened(eased, 3 * kStep) : eased;
+      return;
+    }
+    const auto room = [&](const Eigen::Vector2d& a) {
+      double r = std::numeric_limits<double>::infinity();
+      for (double ahead : {0.0, 1.0, 2.0}) {
+        r = std::min(r, space->Clearance(t1 + ahead, line(ahead) + a, person.radius));
+      }
+      return r;
+    };
+    // Back towards the line if no sidestep keeps out of the structure (the line does).
+    Eigen::Vector2d best = Shortened(eased, 3 * kStep);
+    double best_room = -std::numeric_limits<double>::infinity();
+    for (int k : {0, -1, 1, -2, 2, -3, 3}) {  // nearest the eased sidestep first
+      const Eigen::Vector2d a = eased + k * kStep * left;
+      if (std::abs(a.dot(left)) > config->max_sidestep_m || WalksIntoStructure(line, a)) continue;
+      const double r = room(a);
+      if (r >= config->passing_gap_m) {
+        aside = a;
+        return;
+      }
+      if (r > best_room) best = a, best_room = r;
+    }
+    aside = best;
+  }
 };
+
+// `walker`, at the stop node `stop` by way of `came_from`, stands `dwell` seconds at a free
+// spot there and walks back into their lane.
+void StayAtStop(Walker& walker, StopSpots& stop_spots, int stop, const Eigen::Vector2d& came_from,
+                double dwell, double speed) {
+  const SiteLayout& layout = *walker.layout;
+  const double radius = walker.person.radius;
+  const Eigen::Vector2d lane = walker.position - walker.aside;  // where their way ended
+  const Eigen::Vector2d spot =
+      stop_spots.Take(stop,
+                      SpotsAtStop(layout, came_from, layout.nodes[static_cast<size_t>(stop)], lane,
+                                  walker.config->personal_space_m, radius),
+                      walker.t, walker.t + dwell + 8.0, [&](const Eigen::Vector2d& candidate) {
+                        return walker.space->ClearanceOver(walker.t + 4.0, walker.t + dwell + 4.0,
+                                                           candidate, radius);
+                      });
+  walker.aside.setZero();  // to the spot from where they are
+  if (spot != walker.position) walker.WalkTo(spot, speed);
+  walker.Stand(dwell);
+  // Back into the lane they came by, so the way on does not cut a shelf corner.
+  if (spot != lane) walker.WalkTo(lane, speed);
+}
 
 }  // namespace
 
@@ -147,18 +272,19 @@ std::vector<PersonTrack> SimulateCrowd(const SiteLayout& layout, double t0, doub
   // Its own stream, so adding what people carry did not move anyone's routine.
   std::mt19937 carry_rng(seed ^ 0x5bd1e995u);
   std::mt19937 build_rng(seed ^ 0x27d4eb2fu);  // and so did children, builds and clothes
-  std::vector<PersonTrack> people;
+  std::deque<PersonTrack> simulated;           // in order of arrival; stays put for `space`
+  CrowdSpace space;
   StopSpots stop_spots(c.personal_space_m);
   // Arrivals minute by minute; people who arrived up to an hour before t0 may still be inside.
   const double start = t0 - 3600.0;
   for (double minute = start; minute < t1; minute += 60.0) {
+    space.ForgetBefore(minute);  // everyone from now on arrives later
     const LocalTime local = Local(zone, minute);
     const double rate =
         layout.arrivals_per_hour * layout.Busyness(local.weekday, local.hour) / 60.0;
     std::poisson_distribution<int> arrivals(rate);
     for (int a = arrivals(rng); a > 0; --a) {
-      PersonTrack p;
-      p.id = static_cast<int>(people.size()) + 1;
+      PersonTrack& p = simulated.emplace_back();
       DrawBody(rng, build_rng, p);
       const double carry = unit(carry_rng);
       if (carry < layout.trolley_share) {
@@ -177,7 +303,8 @@ std::vector<PersonTrack> SimulateCrowd(const SiteLayout& layout, double t0, doub
       for (int k = 0; k < n; ++k) stops.push_back(pick_node(rng));
       stops.push_back(entrance);
       int at = entrance;
-      Walker walker{p, t, layout.nodes[static_cast<size_t>(entrance)], c.sample_s};
+      Walker walker{p,       t, layout.nodes[static_cast<size_t>(entrance)], c.sample_s, &space,
+                    &layout, &c};
       p.points.push_back({t, walker.position.x(), walker.position.y()});
       for (int stop : stops) {
         const std::vector<int> path = ShortestPath(layout, at, stop);
@@ -191,22 +318,17 @@ std::vector<PersonTrack> SimulateCrowd(const SiteLayout& layout, double t0, doub
         at = stop;
         if (stop == entrance) continue;
         const double dwell = c.min_dwell_s + (c.max_dwell_s - c.min_dwell_s) * unit(rng);
-        const Eigen::Vector2d lane = walker.position;
-        const Eigen::Vector2d spot =
-            stop_spots.Take(stop,
-                            SpotsAtStop(came_from, layout.nodes[static_cast<size_t>(stop)], lane,
-                                        c.personal_space_m),
-                            walker.t, walker.t + dwell + 8.0);
-        if (spot != lane) walker.WalkTo(spot, speed);
-        walker.Stand(dwell);
-        // Back into the lane they came by, so the way on does not cut a shelf corner.
-        if (spot != lane) walker.WalkTo(lane, speed);
+        StayAtStop(walker, stop_spots, stop, came_from, dwell, speed);
       }
-      if (p.points.back().t < t0 || p.points.front().t >= t1) continue;
-      people.push_back(std::move(p));
+      space.Add(p);
     }
   }
-  for (size_t k = 0; k < people.size(); ++k) people[k].id = static_cast<int>(k) + 1;
+  std::vector<PersonTrack> people;
+  for (PersonTrack& p : simulated) {
+    if (p.points.back().t < t0 || p.points.front().t >= t1) continue;
+    people.push_back(std::move(p));
+    people.back().id = static_cast<int>(people.size());
+  }
   return people;
 }
 

@@ -20,6 +20,12 @@ struct CrowdConfig {
   // shelf stand a step apart, and bodies cannot overlap. A later arrival steps back along the way
   // they came, or to the aisle's other side, to the first spot that is free for their whole stay.
   double personal_space_m = 0.75;
+  // Walking, people keep at least passing_gap_m between their bodies and those of everyone
+  // simulated before them (0: they walk through one another, as the simulator once had them):
+  // they step aside up to max_sidestep_m off their way, never into the structure, looking 2 s
+  // ahead. At a stop they stand where nobody before them passes during their stay, if they can.
+  double passing_gap_m = 0.25;
+  double max_sidestep_m = 1.0;
 };
 
 struct TruthPoint {

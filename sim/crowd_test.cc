@@ -103,6 +103,45 @@ TEST(CrowdTest, PeopleStandingAtOneStopKeepTheirDistance) {
   EXPECT_LT(after, before / 20) << "before " << before;
 }
 
+// Pairs of people whose bodies overlap (centres closer than the sum of their radii), over the
+// busy hour, sampled every 2 s.
+int Overlapping(const std::vector<PersonTrack>& people, double t0) {
+  int overlapping = 0;
+  for (double t = t0; t < t0 + 3600; t += 2.0) {
+    std::vector<std::pair<Eigen::Vector2d, double>> bodies;
+    for (const PersonTrack& p : people) {
+      if (const auto s = StandingAt(p, t)) bodies.emplace_back(s->first, p.radius);
+    }
+    for (size_t a = 0; a < bodies.size(); ++a) {
+      for (size_t b = a + 1; b < bodies.size(); ++b) {
+        const double gap =
+            (bodies[a].first - bodies[b].first).norm() - bodies[a].second - bodies[b].second;
+        overlapping += gap < 0 ? 1 : 0;
+      }
+    }
+  }
+  return overlapping;
+}
+
+// Two bodies in one place are one blob to a lidar: people passing step aside, and stand where
+// nobody before them walks. Measured at noon: 1924 overlapping pairs walking through one another
+// against 778 in the supermarket (3789 before people stood beside the shelves), 2603 against 1188
+// in the airport; what is left is mostly people simulated earlier walking into later ones.
+TEST(CrowdTest, PeopleWalkingByKeepClearOfOneAnother) {
+  const double noon = kMonday0000 + 12 * 3600;
+  CrowdConfig through;
+  through.passing_gap_m = 0.0;
+  for (const char* site : {"supermarket", "airport"}) {
+    const SiteLayout layout = MakeSiteLayout(site);
+    const int before =
+        Overlapping(SimulateCrowd(layout, noon, noon + 3600, "Europe/Rome", through, 3), noon);
+    const int after =
+        Overlapping(SimulateCrowd(layout, noon, noon + 3600, "Europe/Rome", {}, 3), noon);
+    EXPECT_GT(before, 1000) << site;
+    EXPECT_LT(after, before / 2) << site << ": before " << before;
+  }
+}
+
 TEST(CrowdTest, WorldAtPlacesPeopleAlongTheirTracks) {
   const SiteLayout airport = MakeSiteLayout("airport");
   const double t0 = kMonday0000 + 7 * 3600;

@@ -131,6 +131,34 @@ std::vector<perception::MotObject> TracksAt(std::span<const maps::Track> tracks,
   return out;
 }
 
+// Whether another person stands across the robot's line of sight to `o`, in front of them: close
+// enough to the line to cover its middle (a body's half width), so the lidar sees little of `o`.
+bool BehindSomeone(const geometry::Pose2D& robot, const perception::MotObject& o,
+                   std::span<const perception::MotObject> people) {
+  constexpr double kHalfWidth = 0.2;
+  const Eigen::Vector2d from(robot.x, robot.y);
+  const Eigen::Vector2d sight = Eigen::Vector2d(o.x, o.y) - from;
+  const double range = sight.norm();
+  if (range < 1e-6) return false;
+  const Eigen::Vector2d along = sight / range;
+  return std::any_of(people.begin(), people.end(), [&](const perception::MotObject& q) {
+    if (q.id == o.id) return false;
+    const Eigen::Vector2d d = Eigen::Vector2d(q.x, q.y) - from;
+    const double ahead = d.dot(along);
+    return ahead > 0.0 && ahead < range - 2 * kHalfWidth &&
+           std::abs(d.x() * along.y() - d.y() * along.x()) < kHalfWidth;
+  });
+}
+
+void CountBehindPeople(const geometry::Pose2D& robot,
+                       std::span<const perception::MotObject> visible,
+                       std::span<const perception::MotObject> hidden, PeopleEval* e) {
+  for (const auto& o : visible) {
+    ++e->sightings;
+    e->sightings_behind_people += BehindSomeone(robot, o, visible) || BehindSomeone(robot, o, hidden);
+  }
+}
+
 // Frames every `kFrameSeconds` of the mission, both sides interpolated to them (the simulator
 // samples each person at its own times). A track on a person the robot could not see is neither
 // right nor wrong: it is left out of the frame, as MOT benchmarks do with "don't care" regions,
@@ -158,6 +186,7 @@ void ScoreTracks(const missionlog::MissionLog& log, const std::vector<WorldBox>&
     });
     for (const auto& h : hypotheses) scored_tracks.insert(h.id);
     if (visible.empty() && hypotheses.empty()) continue;
+    CountBehindPeople(robot, visible, hidden, e);
     for (const auto& o : visible) {
       const auto [it, first] = last_seen.try_emplace(o.id, t);
       if (first || t - it->second > config.encounter_gap_s) ++e->encounters;
@@ -188,6 +217,10 @@ double PeopleEval::tracks_per_person() const {
   return people_in_sight > 0 ? static_cast<double>(tracks) / people_in_sight : 0.0;
 }
 
+double PeopleEval::behind_people_share() const {
+  return sightings > 0 ? static_cast<double>(sightings_behind_people) / sightings : 0.0;
+}
+
 double PeopleEval::tracks_per_encounter() const {
   return encounters > 0 ? static_cast<double>(tracks) / encounters : 0.0;
 }
@@ -201,6 +234,8 @@ void PeopleEval::Add(const PeopleEval& o) {
   encounters += o.encounters;
   tracks += o.tracks;
   tracks_out_of_sight += o.tracks_out_of_sight;
+  sightings += o.sightings;
+  sightings_behind_people += o.sightings_behind_people;
   mot.frames += o.mot.frames;
   mot.ground_truth += o.mot.ground_truth;
   mot.matches += o.mot.matches;

@@ -40,6 +40,9 @@ struct PeopleEval {
   int encounters = 0;           // times a person came into sight (see encounter_gap_s)
   int tracks = 0;               // stored tracks, but for those only ever on people out of sight...
   int tracks_out_of_sight = 0;  // ...which are these
+  // Visible people, frame by frame, and those of them with someone else across the line of sight
+  // in front: the visibility test above counts them, though the lidar sees little of them.
+  int sightings = 0, sightings_behind_people = 0;
   perception::ClearMot mot;
   perception::IdentityScore identity;
 
@@ -48,6 +51,7 @@ struct PeopleEval {
   double precision() const;  // share of replayed person-seconds in true blocks
   double tracks_per_person() const;
   double tracks_per_encounter() const;
+  double behind_people_share() const;  // of the sightings
   void Add(const PeopleEval& other);
 };
 

@@ -99,5 +99,20 @@ TEST_F(PeopleEvalTest, ATrackOnTheHiddenPersonIsNeitherRightNorWrong) {
   EXPECT_DOUBLE_EQ(e.tracks_per_person(), 1.0);
 }
 
+TEST_F(PeopleEvalTest, CountsSightingsWithSomeoneInFront) {
+  // Person 3 stands at (0, 4): the walker crosses the robot's line of sight to them while within
+  // 0.2 m of x = 0 (0.3 m/s: about 1.3 s of the 20).
+  {
+    std::ofstream people(dir_.path() / "truth" / "people.csv", std::ios::app);
+    for (int k = 0; k <= 40; ++k) people << "3," << 1000 + 0.5 * k + 0.2 << ",0,4,\n";
+  }
+  const std::vector<maps::Track> tracks = {WalkerTrack("a", 1000.1, 1020.1)};
+  const PeopleEval e = EvaluatePeople(log_, tracks, Layer(tracks), {}, {});
+  EXPECT_GE(e.sightings, 75);  // the walker's and person 3's, every 0.5 s
+  EXPECT_GE(e.sightings_behind_people, 2);
+  EXPECT_LE(e.sightings_behind_people, 3);
+  EXPECT_NEAR(e.behind_people_share(), 2.5 / 80, 0.02);
+}
+
 }  // namespace
 }  // namespace cleanmap::sim

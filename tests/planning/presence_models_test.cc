@@ -35,6 +35,7 @@ void ImportMissions(mapstore::MapStore& store, const std::string& site,
     for (double t = t0; t <= t1; t += 10)
       m.poses.push_back({t, layout.width / 2, layout.depth / 2, 0});
     for (const auto& p : people) {
+      if (p.points.back().t < t0 || p.points.front().t > t1) continue;
       maps::Track track{std::to_string(p.id), {}};
       for (size_t k = 0; k < p.points.size(); k += 4) {
         const auto& q = p.points[k];
