@@ -250,6 +250,7 @@ Keys LidarKeys(ServerConfig* c, const fs::path& base) {
           {"max_width", Float(&c->pipeline.lidar.volume.max_width)},
           {"split_tolerance", Float(&c->pipeline.lidar.volume.split_tolerance)},
           {"max_split_width", Float(&c->pipeline.lidar.volume.max_split_width)},
+          {"min_standoff", Float(&c->pipeline.lidar.volume.min_standoff)},
           {"min_thickness", Float(&c->pipeline.lidar.volume.min_thickness)},
           {"min_height", Float(&c->pipeline.lidar.volume.min_height)},
           {"max_height", Float(&c->pipeline.lidar.volume.max_height)}};
@@ -450,6 +451,30 @@ void ApplyConfigFile(const std::string& path, ServerConfig* c) {
   }
 }
 
+namespace {
+
+void ValidateLidar(const perception::HumanDetectorConfig& l) {
+  Require(l.threshold >= 0.0 && l.threshold <= 1.0, "lidar.threshold must be within [0, 1]");
+  Require(l.clustering.z_min < l.clustering.z_max, "lidar.z_min must be below lidar.z_max");
+  Require(l.clustering.tolerance_step > 0.0f, "lidar.tolerance_step must be > 0");
+  Require(l.volume.split_tolerance >= 0.0f && l.volume.split_tolerance <= 1.0f,
+          "lidar.split_tolerance must be within [0, 1] m (0: never split)");
+  Require(l.volume.min_standoff >= 0.0f && l.volume.min_standoff <= 1.0f,
+          "lidar.min_standoff must be within [0, 1] m (0: never split clusters wider than "
+          "lidar.max_split_width)");
+  Require(l.ground.margin >= 0.0f && l.ground.margin <= 0.5f,
+          "lidar.ground_margin must be within [0, 0.5] m");
+  Require(l.clustering.min_cluster_points >= 1 &&
+              l.clustering.min_cluster_points <= l.clustering.max_cluster_points,
+          "lidar.min_cluster_points must be 1..lidar.max_cluster_points");
+  Require(l.volume.min_width <= l.volume.max_width && l.volume.min_height <= l.volume.max_height,
+          "lidar volume filter minimums must not exceed its maximums");
+  Require(l.volume.min_thickness >= 0 && l.volume.min_thickness <= l.volume.max_width,
+          "lidar.min_thickness must be within 0..lidar.max_width");
+}
+
+}  // namespace
+
 void ValidateConfig(const ServerConfig& c) {
   Require(!c.http.bind.empty(), "http.bind must name an address");
   Require(c.http.port >= 0 && c.http.port <= 65535, "http.port must be 0..65535");
@@ -477,22 +502,7 @@ void ValidateConfig(const ServerConfig& c) {
           "api.max_body_bytes must be 1 KiB..http.max_upload_bytes");
   Require(c.api.max_frame_bytes >= 1024 && c.api.max_frame_bytes <= c.http.max_upload_bytes,
           "api.max_frame_bytes must be 1 KiB..http.max_upload_bytes");
-  Require(c.pipeline.lidar.threshold >= 0.0 && c.pipeline.lidar.threshold <= 1.0,
-          "lidar.threshold must be within [0, 1]");
-  const auto& l = c.pipeline.lidar;
-  Require(l.clustering.z_min < l.clustering.z_max, "lidar.z_min must be below lidar.z_max");
-  Require(l.clustering.tolerance_step > 0.0f, "lidar.tolerance_step must be > 0");
-  Require(l.volume.split_tolerance >= 0.0f && l.volume.split_tolerance <= 1.0f,
-          "lidar.split_tolerance must be within [0, 1] m (0: never split)");
-  Require(l.ground.margin >= 0.0f && l.ground.margin <= 0.5f,
-          "lidar.ground_margin must be within [0, 0.5] m");
-  Require(l.clustering.min_cluster_points >= 1 &&
-              l.clustering.min_cluster_points <= l.clustering.max_cluster_points,
-          "lidar.min_cluster_points must be 1..lidar.max_cluster_points");
-  Require(l.volume.min_width <= l.volume.max_width && l.volume.min_height <= l.volume.max_height,
-          "lidar volume filter minimums must not exceed its maximums");
-  Require(l.volume.min_thickness >= 0 && l.volume.min_thickness <= l.volume.max_width,
-          "lidar.min_thickness must be within 0..lidar.max_width");
+  ValidateLidar(c.pipeline.lidar);
   Require(c.api.heatmap_cache_entries >= 1, "api.heatmap_cache_entries must be at least 1");
   Require(c.api.max_layer_cells >= 1, "api.max_layer_cells must be at least 1");
   Require(c.store.busy_timeout_ms >= 0, "store.busy_timeout_ms must be >= 0");

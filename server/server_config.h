@@ -21,7 +21,8 @@
 //               "volume_filter": true, "volume_frame": "sensor_axes" (the reference; or
 //               "cluster_axes", bearing-invariant), "min_width": 0.2, "max_width": 1.0,
 //               "min_thickness": 0.05, "split_tolerance": 0.1 (too wide clusters split from
-//               above; 0: never, as the reference), "max_split_width": 3.0,
+//               above; 0: never, as the reference), "max_split_width": 3.0, "min_standoff":
+//               0.15 (wider ones: only pieces this far in front of the rest; 0: never split),
 //               "min_height": 0.5, "max_height": 2.0},
 //     "store": {"synchronous_full": true, "busy_timeout_ms": 5000},
 //     "human_layers": {"footprint_radius_m": 10, "max_track_gap_s": 10, "max_pose_gap_s": 10},

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <random>
 #include <set>
 
@@ -80,6 +81,37 @@ TEST(LidarSimTest, TheShippedModelRecognisesSimulatedBodies) {
   EXPECT_GE(ShareRecognised(false), 0.7);  // plain cylinders of one cloth, most of the time
 }
 
+// A VLP-16 frame of `world` from a sensor at the origin, `height` above the floor, with 3 cm of
+// range noise.
+perception::LidarCloud NoisyScan(const World& world, double height, unsigned seed) {
+  Eigen::Isometry3d map_from_sensor = Eigen::Isometry3d::Identity();
+  map_from_sensor.translation() = Eigen::Vector3d(0, 0, height);
+  Vlp16Config vlp16;
+  vlp16.range_noise_m = 0.03;
+  return RenderVlp16(world, map_from_sensor, vlp16, seed);
+}
+
+// How many of the world's people have a candidate (a cluster that passed the volume filter)
+// centred within 0.4 m of them, and how many candidates are on nobody.
+std::pair<int, int> Candidates(const World& world, const perception::LidarCloud& cloud,
+                               double height, const perception::HumanDetectorConfig& config) {
+  std::set<size_t> found;
+  int elsewhere = 0;
+  for (const perception::ClusterIndices& c :
+       perception::VolumeFilteredClusters(cloud, static_cast<float>(height), config)) {
+    const Eigen::Vector3f centre = perception::Centroid(cloud, c);
+    bool on_someone = false;
+    for (size_t k = 0; k < world.people.size(); ++k) {
+      if (std::hypot(centre.x() - world.people[k].x, centre.y() - world.people[k].y) < 0.4) {
+        found.insert(k);
+        on_someone = true;
+      }
+    }
+    elsewhere += on_someone ? 0 : 1;
+  }
+  return {static_cast<int>(found.size()), elsewhere};
+}
+
 // People standing at counters (a chest freezer, a check-in desk: 0.95 m high, 1.2 x 0.6 m) all
 // round the sensor, 3-13 m away, at every heading, touching them: from above nothing parts
 // them from the counter; only their upper bodies rising over it do.
@@ -105,28 +137,57 @@ World PeopleAtCounters() {
 TEST(LidarSimTest, PeopleAtCountersAreCutOutOfThem) {
   const double height = 0.8;
   const World world = PeopleAtCounters();
-  Eigen::Isometry3d map_from_sensor = Eigen::Isometry3d::Identity();
-  map_from_sensor.translation() = Eigen::Vector3d(0, 0, height);
-  Vlp16Config vlp16;
-  vlp16.range_noise_m = 0.03;
-  const perception::LidarCloud cloud = RenderVlp16(world, map_from_sensor, vlp16, 3);
+  const perception::LidarCloud cloud = NoisyScan(world, height, 3);
   auto people_found = [&](const perception::HumanDetectorConfig& config) {
-    std::set<size_t> found;
-    for (const perception::ClusterIndices& c :
-         perception::VolumeFilteredClusters(cloud, static_cast<float>(height), config)) {
-      const Eigen::Vector3f centre = perception::Centroid(cloud, c);
-      for (size_t k = 0; k < world.people.size(); ++k) {
-        if (std::hypot(centre.x() - world.people[k].x, centre.y() - world.people[k].y) < 0.4) {
-          found.insert(k);
-        }
-      }
-    }
-    return static_cast<int>(found.size());
+    return Candidates(world, cloud, height, config).first;
   };
   perception::HumanDetectorConfig from_above_only;
   from_above_only.volume.upper_body_height = 0.0f;
   EXPECT_GE(people_found(perception::HumanDetectorConfig{}), 10) << "of 12";
   EXPECT_LE(people_found(from_above_only), 4) << "of 12";
+}
+
+// A supermarket aisle: 17 m shelves 1.8 m high on both sides, their faces 1.5 m from the sensor's
+// line, and shoppers looking at them a short step (0.2 m) from the face, 4-14 m away along the
+// aisle and across its end. Glued to a shelf by the rings' tolerance, each is part of a cluster
+// many metres wide.
+World ShoppersAtShelves() {
+  World world;
+  world.boxes.push_back({{-1.0, 1.5, 0.0}, {16.0, 2.5, 1.8}, 70.0f, true});
+  world.boxes.push_back({{-1.0, -2.5, 0.0}, {16.0, -1.5, 1.8}, 70.0f, true});
+  world.boxes.push_back({{-12.0, 7.0, 0.0}, {-4.0, 8.0, 1.8}, 70.0f, true});  // across the end
+  int id = 0;
+  for (const double x : {4.0, 6.0, 8.0, 10.0, 12.0, 14.0}) {
+    const double side = id % 2 == 0 ? 1.0 : -1.0;
+    BodyPose pose;
+    pose.heading = side * M_PI / 2;  // facing the shelf
+    world.people.push_back(PersonWithBody(++id, x, side * (1.5 - 0.2 - 0.21), 0.21, 1.72, pose));
+  }
+  for (const double x : {-10.0, -8.0, -6.0}) {
+    BodyPose pose;
+    pose.heading = M_PI / 2;
+    world.people.push_back(PersonWithBody(++id, x, 7.0 - 0.2 - 0.21, 0.21, 1.72, pose));
+  }
+  return world;
+}
+
+TEST(LidarSimTest, ShoppersAtLongShelvesAreCandidatesAndTheShelvesAreNot) {
+  const double height = 0.8;
+  const World world = ShoppersAtShelves();
+  const perception::LidarCloud cloud = NoisyScan(world, height, 5);
+  auto candidates = [&](const perception::HumanDetectorConfig& config) {
+    return Candidates(world, cloud, height, config);
+  };
+  perception::HumanDetectorConfig glued;  // as before: clusters over 3 m are never split
+  glued.volume.min_standoff = 0.0f;
+  const auto [found, elsewhere] = candidates(perception::HumanDetectorConfig{});
+  const auto [found_glued, elsewhere_glued] = candidates(glued);
+  std::cout << "shoppers at shelves: " << found << " of " << world.people.size() << " candidates ("
+            << found_glued << " without splitting wide clusters), " << elsewhere << " on nobody ("
+            << elsewhere_glued << ")\n";
+  EXPECT_GE(found, 6);
+  EXPECT_GT(found, found_glued);
+  EXPECT_LE(elsewhere, elsewhere_glued + 1);
 }
 
 }  // namespace

@@ -155,7 +155,8 @@ void CountBehindPeople(const geometry::Pose2D& robot,
                        std::span<const perception::MotObject> hidden, PeopleEval* e) {
   for (const auto& o : visible) {
     ++e->sightings;
-    e->sightings_behind_people += BehindSomeone(robot, o, visible) || BehindSomeone(robot, o, hidden);
+    e->sightings_behind_people +=
+        BehindSomeone(robot, o, visible) || BehindSomeone(robot, o, hidden);
   }
 }
 

@@ -55,11 +55,56 @@ bool PassesVolumeFilter(const LidarCloud& cloud, const ClusterIndices& cluster, 
 
 namespace {
 
-// Too wide for a person, not too wide to be a person glued to something.
+float Across(const Box3& box) { return std::hypot(box.size().x(), box.size().y()); }
+
+// Too wide for a person, not too wide to be a person glued to something (or wider, if pieces
+// standing in front of the rest are looked for).
 bool WorthSplitting(const Box3& box, const VolumeFilterConfig& c) {
-  const Eigen::Vector3f size = box.size();
-  const float across = std::hypot(size.x(), size.y());
-  return across > c.max_width && across <= c.max_split_width;
+  const float across = Across(box);
+  return across > c.max_width && (across <= c.max_split_width || c.min_standoff > 0);
+}
+
+float Bearing(const LidarPoint& p) { return std::atan2(p.y, p.x); }
+
+float WrappedAngle(float a) { return std::remainder(a, 2.0f * static_cast<float>(M_PI)); }
+
+// Whether `piece` of `cluster` stands in front of the rest, by at least `standoff`: the
+// farthest of the cluster's other points within a few degrees of bearing on each side of the
+// piece (what lies behind it, seen past its edges) make a line, and the piece's centroid is that
+// much nearer the sensor than the line where the sight line to it crosses it. With points on one
+// side only, the nearer of them is the measure.
+bool StandsInFront(const LidarCloud& cloud, const ClusterIndices& cluster,
+                   const ClusterIndices& piece, float standoff) {
+  constexpr float kBeside = 0.06f;  // rad, about 3.4 degrees
+  const Eigen::Vector2f c = Centroid(cloud, piece).head<2>();
+  const float centre = std::atan2(c.y(), c.x());
+  float left = 0.0f, right = 0.0f;  // the piece's bearing span around its centre
+  for (int k : piece) {
+    const float d = WrappedAngle(Bearing(cloud[static_cast<size_t>(k)]) - centre);
+    left = std::min(left, d), right = std::max(right, d);
+  }
+  ClusterIndices sorted_piece = piece;
+  std::sort(sorted_piece.begin(), sorted_piece.end());
+  const LidarPoint* behind[2] = {nullptr, nullptr};  // beyond the left and the right edge
+  const auto range = [](const LidarPoint* p) { return std::hypot(p->x, p->y); };
+  for (int k : cluster) {
+    if (std::binary_search(sorted_piece.begin(), sorted_piece.end(), k)) continue;
+    const LidarPoint& q = cloud[static_cast<size_t>(k)];
+    const float d = WrappedAngle(Bearing(q) - centre);
+    const int side =
+        d < left && d >= left - kBeside ? 0 : (d > right && d <= right + kBeside ? 1 : -1);
+    if (side >= 0 && (!behind[side] || range(&q) > range(behind[side]))) behind[side] = &q;
+  }
+  if (!behind[0] && !behind[1]) return false;
+  const float at = c.norm();
+  if (!behind[0] || !behind[1]) return range(behind[0] ? behind[0] : behind[1]) - at >= standoff;
+  // Where the sight line to c crosses the line from one behind point to the other.
+  const Eigen::Vector2f a(behind[0]->x, behind[0]->y), b(behind[1]->x, behind[1]->y);
+  const Eigen::Vector2f u = c / at, ab = b - a;
+  const float denominator = u.x() * ab.y() - u.y() * ab.x();
+  if (std::abs(denominator) < 1e-6f) return false;
+  const float crossing = (a.x() * ab.y() - a.y() * ab.x()) / denominator;
+  return crossing - at >= standoff;
 }
 
 // The pieces of `cluster` whose ground projections are apart by more than the tolerance.
@@ -122,17 +167,22 @@ void KeepPeopleOfWideCluster(const LidarCloud& cloud, const ClusterIndices& clus
                              const FloorPlane& floor, const HumanDetectorConfig& config,
                              std::vector<ClusterIndices>& kept) {
   const VolumeFilterConfig& v = config.volume;
+  // Beyond max_split_width the cluster is mostly structure: only what stands in front counts.
+  const bool structure = Across(BoundingBox(cloud, cluster)) > v.max_split_width;
+  const auto in_front = [&](const ClusterIndices& person) {
+    return !structure || StandsInFront(cloud, cluster, person, v.min_standoff);
+  };
   for (ClusterIndices& piece : SplitFromAbove(cloud, cluster, config)) {
     const Box3 box = BoundingBox(cloud, piece);
     if (PassesVolumeFilter(cloud, piece, box, v)) {
-      kept.push_back(std::move(piece));
+      if (in_front(piece)) kept.push_back(std::move(piece));
       continue;
     }
     const Eigen::Vector3f size = box.size();
     if (v.upper_body_height <= 0 || std::hypot(size.x(), size.y()) <= v.max_width) continue;
     for (ClusterIndices& person : SplitByUpperBodies(cloud, piece, floor, config)) {
       if (static_cast<int>(person.size()) >= config.clustering.min_cluster_points &&
-          PassesVolumeFilter(cloud, person, BoundingBox(cloud, person), v)) {
+          PassesVolumeFilter(cloud, person, BoundingBox(cloud, person), v) && in_front(person)) {
         kept.push_back(std::move(person));
       }
     }

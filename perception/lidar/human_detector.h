@@ -45,6 +45,12 @@ struct VolumeFilterConfig {
   // again those would come apart into person-sized pieces of wall.
   float split_tolerance = 0.1f;
   float max_split_width = 3.0f;
+  // Someone standing at a long shelf or a wall is glued to all of it. Wider clusters are split
+  // too, but of their pieces only those that stand in front of the rest count: nearer the
+  // sensor, by at least this much, than the line between the cluster's points just beside
+  // them in bearing (the shelf face on either side of their shadow). A piece of wall cut out
+  // between the shadows of people in front of it is on that line (0: never split them).
+  float min_standoff = 0.15f;
   // Someone pushing a trolley, pulling a suitcase or leaning on a counter touches it, so no gap
   // parts them from above; their shoulders and head rise over it. A piece still too wide after
   // the split is searched for upper bodies: its points at least upper_body_height above the
