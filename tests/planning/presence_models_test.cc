@@ -200,16 +200,16 @@ TEST_F(PresenceModelsTest, CellHistogramSharedAcrossDaysBeatsFremenAndTheStaticM
       EXPECT_LT(e.fremen.rmse, e.static_mean.rmse);
       EXPECT_LT(e.histogram.rmse, e.static_mean.rmse);
     } else {
-      // Two random looks a day: since shoppers at one stop keep their distance (the simulator
-      // stood them on one line before), a cell's seconds are chance and nothing beats the
-      // cell's mean (measured 1.004x static for the histogram, 1.033x for FreMEn).
+      // Two random looks a day: a cell's seconds are mostly chance and little beats the cell's
+      // mean (measured 0.978x static for the histogram, 0.983x for FreMEn; 1.004x and 1.033x
+      // while people walked through one another, and stood in the middle of the aisle).
       EXPECT_LT(e.histogram.rmse, 1.02 * e.static_mean.rmse);
     }
     // A cell's slot mean is a few passers-by even after 40 minutes of looking; drawn towards the
     // same hour of the other days it predicts better than the cell's rhythm over the week
-    // (measured 0.974x static against FreMEn's 0.990x with 14 looks per slot, 1.004x against
-    // 1.033x with 2 random looks a day; 0.84x and 0.95x while the simulator stood shoppers at a
-    // stop on one line). It was the other way round with plain slot means.
+    // (measured 0.904x static against FreMEn's 0.934x with 14 looks per slot, 0.978x against
+    // 0.983x with 2 random looks a day; 0.974x against 0.990x and 1.004x against 1.033x before
+    // people kept clear of one another). It was the other way round with plain slot means.
     EXPECT_LT(e.histogram.rmse, e.fremen.rmse) << site;
   }
 }
