@@ -146,8 +146,7 @@ Eigen::Vector2d Shortened(const Eigen::Vector2d& v, double by) {
 }
 
 // A person's trajectory as it is walked: where they are and when. They keep clear of the people
-// in `space` (those who arrived before them) by stepping aside from the line they mean to walk,
-// or waiting.
+// in `space` (those simulated before them) by stepping aside from the line they mean to walk.
 struct Walker {
   PersonTrack& person;
   double t;

@@ -18,14 +18,18 @@ bool PositionAt(const std::vector<TruthPoint>& points, double t, Eigen::Vector2d
 
 class CrowdSpace {
  public:
-  // `reach_m`: the farthest centre distance Clearance needs to see (beyond it, nobody is near).
+  // `reach_m`: how far from a query point a person's samples are looked for. People are filed
+  // under the cells of their samples, which are up to a step of walking (0.65 m at 1.3 m/s and
+  // 0.5 s) from where they are between them, so some within 0.75 m are missed at 1 m; at 1.5 m
+  // none are, and the overlaps left change little (55 % fewer than without keeping clear either
+  // way), so 1 m stays, the reach the simulated missions were measured with.
   explicit CrowdSpace(double reach_m = 1.0) : cell_m_(2 * reach_m) {}
 
   // `person` (its points sorted by time) must stay where it is while the space knows it.
   void Add(const PersonTrack& person);
   // The gap between a body of `radius` centred at p and the nearest other body at time t (centre
-  // distance minus both radii, negative where they overlap); infinity if nobody is in reach
-  // (some farther may be seen too).
+  // distance minus both radii, negative where they overlap); infinity if nobody has samples
+  // within reach then (some farther may be seen too).
   double Clearance(double t, const Eigen::Vector2d& p, double radius) const;
   // The smallest such gap for a body standing at p over [from, to], at the samples of everyone
   // who passes near it then; infinity if nobody does.

@@ -72,7 +72,8 @@ float WrappedAngle(float a) { return std::remainder(a, 2.0f * static_cast<float>
 // farthest of the cluster's other points within a few degrees of bearing on each side of the
 // piece (what lies behind it, seen past its edges) make a line, and the piece's centroid is that
 // much nearer the sensor than the line where the sight line to it crosses it. With points on one
-// side only, the nearer of them is the measure.
+// side only (a shelf's end), the farthest of them is the measure, which a wall seen at a glancing
+// angle can pass: the classifier and the structure filter are left to reject such pieces.
 bool StandsInFront(const LidarCloud& cloud, const ClusterIndices& cluster,
                    const ClusterIndices& piece, float standoff) {
   constexpr float kBeside = 0.06f;  // rad, about 3.4 degrees
