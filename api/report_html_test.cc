@@ -12,6 +12,7 @@
 #include "mapstore/map_store.h"
 #include "planning/mission_report.h"
 #include "tests/testing/markup_scan.h"
+#include "tests/testing/scratch_store.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap::api {
@@ -61,10 +62,7 @@ std::string Section(const std::string& html, const std::string& title) {
 class ReportHtmlTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    mapstore::MapStoreConfig config;
-    config.path = dir_.File("map.db");
-    config.synchronous_full = false;
-    store_ = std::make_unique<mapstore::MapStore>(config);
+    store_ = testing::ScratchStore(dir_);
     store_->CreateSite({"rome", "Via Roma & Co", "Europe/Rome", 0.2, 60});
     store_->CreateSite({"ny", "Fifth Avenue", "America/New_York", 0.2, 60});
     store_->PutZone("rome", {"entrance", {{0, -2}, {10, -2}, {10, 2}, {0, 2}}});

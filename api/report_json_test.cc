@@ -7,6 +7,7 @@
 
 #include "common/time_format.h"
 #include "mapstore/map_store.h"
+#include "tests/testing/scratch_store.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap::api {
@@ -26,10 +27,7 @@ maps::MissionData Drive(const std::string& id, const std::string& site, double t
 class ReportJsonTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    mapstore::MapStoreConfig config;
-    config.path = dir_.File("map.db");
-    config.synchronous_full = false;
-    store_ = std::make_unique<mapstore::MapStore>(config);
+    store_ = testing::ScratchStore(dir_);
     store_->CreateSite({"rome", "Via Roma", "Europe/Rome", 0.2, 60});
     store_->CreateSite({"ny", "Fifth Avenue", "America/New_York", 0.2, 60});
     store_->PutZone("rome", {"entrance", {{0, -2}, {10, -2}, {10, 2}, {0, 2}}});

@@ -8,6 +8,7 @@
 
 #include "common/time_format.h"
 #include "mapstore/map_store.h"
+#include "tests/testing/scratch_store.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap::planning {
@@ -37,10 +38,7 @@ maps::Track Standing(const std::string& id, double t0, double x, double y, int f
 class MissionReportTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    mapstore::MapStoreConfig config;
-    config.path = dir_.File("map.db");
-    config.synchronous_full = false;
-    store_ = std::make_unique<mapstore::MapStore>(config);
+    store_ = testing::ScratchStore(dir_);
     store_->CreateSite({"shop", "shop", "UTC", 0.2, 60});
   }
 

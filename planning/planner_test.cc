@@ -5,6 +5,7 @@
 #include "common/errors.h"
 #include "common/time_format.h"
 #include "mapstore/map_store.h"
+#include "tests/testing/scratch_store.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap::planning {
@@ -17,10 +18,7 @@ double At(const char* rfc3339) { return ParseRfc3339(rfc3339).value(); }
 class PlannerTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    mapstore::MapStoreConfig config;
-    config.path = dir_.File("map.db");
-    config.synchronous_full = false;
-    store_ = std::make_unique<mapstore::MapStore>(config);
+    store_ = testing::ScratchStore(dir_);
     store_->CreateSite({"shop", "shop", "UTC", 0.2, 60});
     store_->PutZone("shop", {"aisle", {{0, 0}, {4, 0}, {4, 2}, {0, 2}}});
     store_->PutZone("shop", {"hall", {{10, 0}, {14, 0}, {14, 2}, {10, 2}}});
