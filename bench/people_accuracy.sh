@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # How right the people layer is, on missions kept aside for scoring: no test and no tuning uses
-# these sites' seeds. One 5-minute mission per site at a busy hour, the real sensor rates (VLP-16
-# at 10 Hz, 0.2 degree steps; 2D laser at 10 Hz; floor camera at 1 Hz), replayed and scored
-# against the simulator's truth by `cleanmap eval-people` (people within 10 m of the lidar and not
-# behind a wall or shelf; person-seconds on 1 m blocks; CLEAR-MOT and IDF1 on 0.5 s frames), and
-# the lidar detector frame by frame by `cleanmap eval-lidar` (people within 15 m).
+# these sites' seeds. One 5-minute mission per site at a busy hour (three in the warehouse, whose
+# few people would not score otherwise), the real sensor rates (VLP-16 at 10 Hz, 0.2 degree
+# steps; 2D laser at 10 Hz; floor camera at 1 Hz), replayed and scored against the simulator's
+# truth by `cleanmap eval-people` (people within 10 m of the lidar and not behind a wall or
+# shelf; person-seconds on 1 m blocks; CLEAR-MOT and IDF1 on 0.5 s frames), and the lidar
+# detector frame by frame by `cleanmap eval-lidar` (people within 15 m).
 #   bench/people_accuracy.sh [SITE...]      (default: supermarket warehouse airport)
 # CLEANMAP_CONFIG=FILE replays with a server config file's perception and tracker sections.
 set -euo pipefail
@@ -14,10 +15,11 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$root"
 declare -A seed=([supermarket]=101 [warehouse]=202 [airport]=303)
+declare -A hours=([supermarket]=12 [warehouse]=9,11,14 [airport]=12)
 sites=("$@")
 [ ${#sites[@]} -gt 0 ] || sites=(supermarket warehouse airport)
 for site in "${sites[@]}"; do
-  "$build/server/cleanmap" sim --site "$site" --days 1 --mission-hours 12 --mission-minutes 5 \
+  "$build/server/cleanmap" sim --site "$site" --days 1 --mission-hours "${hours[$site]}" --mission-minutes 5 \
     --lidar-hz 10 --scan-hz 10 --floor-hz 1 --seed "${seed[$site]}" --out "$work/$site" >/dev/null
   "$build/server/cleanmap" replay --db "$work/$site.db" ${CLEANMAP_CONFIG:+--config "$CLEANMAP_CONFIG"} \
     "$work/$site"/* >/dev/null 2>&1
