@@ -211,7 +211,28 @@ maps::Site ParseSite(const json& body) {
     }
     site.slot_minutes = static_cast<int>(v.get<int64_t>());
   }
+  if (body.contains("opening_hours")) site.opening_hours = ParseOpeningHours(body["opening_hours"]);
   return site;
+}
+
+std::optional<maps::WeeklyHours> ParseOpeningHours(const json& v) {
+  if (v.is_null()) return std::nullopt;
+  if (!v.is_array() || v.empty() || v.size() > 64) {
+    throw InvalidInput("/opening_hours must be null or 1..64 lines like \"mon-fri 08:00-20:00\"");
+  }
+  std::vector<std::string> lines;
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].is_string() || v[i].get_ref<const std::string&>().size() > 256) {
+      throw InvalidInput("/opening_hours/" + std::to_string(i) +
+                         " must be a string of at most 256");
+    }
+    lines.push_back(v[i].get<std::string>());
+  }
+  try {
+    return maps::ParseWeeklyHours(lines);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(std::string("/opening_hours: ") + e.what());
+  }
 }
 
 json InstantToJson(std::optional<double> t) { return t ? json(FormatRfc3339(*t)) : json(nullptr); }
@@ -222,7 +243,9 @@ json SiteToJson(const maps::Site& site) {
           {"timezone", site.timezone},
           {"cell_size", site.cell_size},
           {"slot_minutes", site.slot_minutes},
-          {"slot_count", maps::kMinutesPerWeek / site.slot_minutes}};
+          {"slot_count", maps::kMinutesPerWeek / site.slot_minutes},
+          {"opening_hours", site.opening_hours ? json(maps::FormatWeeklyHours(*site.opening_hours))
+                                               : json(nullptr)}};
 }
 
 json MissionToJson(const mapstore::MissionSummary& s) {

@@ -35,6 +35,8 @@ DetectionBatch ParseDetections(const nlohmann::json& body);
 std::vector<maps::DirtObservation> ParseDirt(const nlohmann::json& body);
 maps::Zone ParseZone(const nlohmann::json& body);
 maps::Site ParseSite(const nlohmann::json& body);
+// null, or the lines of maps/weekly_hours.h ("mon-sat 08:00-21:00"); InvalidInput otherwise.
+std::optional<maps::WeeklyHours> ParseOpeningHours(const nlohmann::json& value);
 
 nlohmann::json SiteToJson(const maps::Site& site);
 nlohmann::json MissionToJson(const mapstore::MissionSummary& summary);

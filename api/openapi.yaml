@@ -88,6 +88,7 @@ components:
             - /api/v1/problems/request-timeout
             - /api/v1/problems/conflict
             - /api/v1/problems/site-exists
+            - /api/v1/problems/site-fixed
             - /api/v1/problems/mission-ended
             - /api/v1/problems/mission-other-site
             - /api/v1/problems/track-point-exists
@@ -150,6 +151,28 @@ components:
         slot_minutes: {type: integer, default: 60}
         slot_count: {type: integer, readOnly: true}
         data_version: {type: integer, readOnly: true}
+        opening_hours:
+          description: >
+            When the site is open to the public, on its clocks: lines of a day or a run of days
+            and windows, e.g. ["mon-sat 08:00-21:00", "sun 09:00-13:00"] (days no line names are
+            closed). The presence models learn from the open
+            hours; while the site is closed they expect only whom the robot saw while it was
+            closed, or nobody. null while not known.
+          type: [array, "null"]
+          minItems: 1
+          maxItems: 64
+          items:
+            type: string
+            maxLength: 256
+            pattern: "^(mon|tue|wed|thu|fri|sat|sun)(-(mon|tue|wed|thu|fri|sat|sun))? [0-9]{2}:[0-9]{2}-[0-9]{2}:[0-9]{2}(,[0-9]{2}:[0-9]{2}-[0-9]{2}:[0-9]{2})*$"
+    SitePatch:
+      type: object
+      description: >
+        A merge patch: name and opening_hours change; the other fields of a site may be sent
+        unchanged, but not changed (409 site-fixed).
+      properties:
+        name: {type: string}
+        opening_hours: {$ref: "#/components/schemas/Site/properties/opening_hours"}
     SiteList:
       type: object
       required: [sites]
@@ -875,6 +898,29 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "403": {$ref: "#/components/responses/Forbidden"}
         "404": {$ref: "#/components/responses/NotFound"}
+    patch:
+      operationId: patchSite
+      tags: [sites]
+      summary: change a site's name or opening hours (operator); its data version moves on
+      parameters: [{$ref: "#/components/parameters/site"}]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/SitePatch"}
+      responses:
+        "200":
+          description: the site as stored now
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Site"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "403": {$ref: "#/components/responses/Forbidden"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
+        "413": {$ref: "#/components/responses/PayloadTooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
   /api/v1/sites/{site}/missions:
     get:
       operationId: listMissions

@@ -39,6 +39,9 @@ const std::vector<ProblemType>& ProblemTypes() {
        "The request did not arrive in time or too slowly. The connection is closed."},
       {"conflict", 409, "Conflict", "The request contradicts what is stored."},
       {"site-exists", 409, "Conflict", "A site with this id exists already."},
+      {"site-fixed", 409, "Conflict",
+       "A site's time zone, cell size and slot length cannot change: its layers are stored in "
+       "them. Create a new site instead."},
       {"mission-ended", 409, "Conflict",
        "The mission has ended: its data is in the site's layers. Start a new mission, or "
        "re-import the mission's log to change it."},

@@ -275,6 +275,37 @@ TEST_F(RoutesTest, PlanningAnswers) {
   }
 }
 
+// The manager says when the shop is open: a Sunday it is shut is no longer predicted from the
+// Monday the robot saw someone at that hour.
+TEST_F(RoutesTest, OpeningHoursTellThePlannerWhenTheSiteIsShut) {
+  Seed();
+  const std::string query =
+      "/api/v1/sites/shop/when-to-clean?zone=aisle&duration=PT1H"
+      "&from=2026-12-13T09:00:00Z&to=2026-12-13T10:00:00Z&step=PT1H";  // Sunday, sun-10 local
+  const json blind = Json(Call("GET", query, viewer_));
+  ASSERT_EQ(blind["candidates"].size(), 1u) << blind.dump();
+  EXPECT_GT(blind["candidates"][0]["expected_people"].get<double>(), 0.5) << blind.dump();
+  const int64_t version = Json(Call("GET", "/api/v1/sites/shop", viewer_))["data_version"];
+  const ApiResponse patched =
+      Call("PATCH", "/api/v1/sites/shop", operator_,
+           R"({"opening_hours": ["mon-fri 08:00-20:00", "sat 08:00-13:00"]})");
+  ASSERT_EQ(patched.status, 200) << patched.body;
+  EXPECT_EQ(Json(patched)["opening_hours"],
+            json::array({"mon-fri 08:00-20:00", "sat 08:00-13:00"}));
+  EXPECT_GT(Json(patched)["data_version"].get<int64_t>(), version);
+  const json shut = Json(Call("GET", query, viewer_));
+  EXPECT_DOUBLE_EQ(shut["candidates"][0]["expected_people"].get<double>(), 0.0) << shut.dump();
+  // Robots and viewers may not change it; nor may anyone change the grid.
+  EXPECT_EQ(Call("PATCH", "/api/v1/sites/shop", robot_, R"({"name": "x"})").status, 403);
+  EXPECT_EQ(Call("PATCH", "/api/v1/sites/shop", viewer_, R"({"name": "x"})").status, 403);
+  const ApiResponse fixed =
+      Call("PATCH", "/api/v1/sites/shop", operator_, R"({"slot_minutes": 30})");
+  EXPECT_EQ(fixed.status, 409);
+  EXPECT_NE(fixed.body.find("site-fixed"), std::string::npos) << fixed.body;
+  EXPECT_EQ(Call("PATCH", "/api/v1/sites/shop", operator_, R"({"opening_hours": ["sun"]})").status,
+            400);
+}
+
 TEST_F(RoutesTest, BadInputGetsClearProblemsAndStoresNothing) {
   Seed();
   testing::RunBadInputMatrix(Sender());
@@ -528,27 +559,17 @@ TEST_F(OpenApiTest, TheProblemTypesAreTheServersOwn) {
 // A description with an unquoted ", " inside a flow mapping ({type: string, description: a, b})
 // parses as a stray key: JSON Schema ignores unknown keywords, so only a keyword list notices.
 void ExpectOnlySchemaKeywords(const YAML::Node& schema, const std::string& where) {
-  static const std::set<std::string> kKeywords = {"type",
-                                                  "properties",
-                                                  "items",
-                                                  "required",
-                                                  "enum",
-                                                  "const",
-                                                  "oneOf",
-                                                  "anyOf",
-                                                  "allOf",
-                                                  "$ref",
-                                                  "description",
-                                                  "format",
-                                                  "minimum",
-                                                  "maximum",
-                                                  "minItems",
-                                                  "maxItems",
-                                                  "exclusiveMinimum",
-                                                  "pattern",
-                                                  "default",
-                                                  "readOnly",
-                                                  "contentMediaType"};
+  static const std::set<std::string> kKeywords = {"type",        "properties",
+                                                  "items",       "required",
+                                                  "enum",        "const",
+                                                  "oneOf",       "anyOf",
+                                                  "allOf",       "$ref",
+                                                  "description", "format",
+                                                  "minimum",     "maximum",
+                                                  "minItems",    "maxItems",
+                                                  "maxLength",   "exclusiveMinimum",
+                                                  "pattern",     "default",
+                                                  "readOnly",    "contentMediaType"};
   if (!schema.IsMap()) return;
   for (const auto& entry : schema) {
     const std::string key = entry.first.as<std::string>();

@@ -39,6 +39,26 @@ json MissionRowToJson(const maps::Mission& m) {
 
 const std::string& MissionOf(const ApiRequest& r) { return r.path_params.at("mission"); }
 
+// A merge patch of a stored site: `name` and `opening_hours` change; the other fields may be
+// sent as they are (a client writing back what it read) but not changed.
+maps::Site PatchSite(maps::Site site, const json& patch) {
+  if (!patch.is_object()) throw InvalidInput("the body must be an object");
+  const json stored = SiteToJson(site);
+  for (const auto& [key, value] : patch.items()) {
+    if (key == "name") {
+      site.name = RequireString(patch, "name", "");
+    } else if (key == "opening_hours") {
+      site.opening_hours = ParseOpeningHours(value);
+    } else if (!stored.contains(key)) {
+      throw InvalidInput("/" + key + " is not a field of a site");
+    } else if (value != stored[key]) {
+      throw Conflict("/" + key + " of a site cannot change: its layers are stored in it",
+                     "site-fixed");
+    }
+  }
+  return site;
+}
+
 void AddSiteResources(Router& router, mapstore::MapStore& store) {
   router.Add({"GET", "/api/v1/sites", kReadersAndRobots, 0, [&store](const ApiRequest& r) {
                 json sites = json::array();
@@ -62,6 +82,13 @@ void AddSiteResources(Router& router, mapstore::MapStore& store) {
               }});
   router.Add({"GET", "/api/v1/sites/{site}", kReadersAndRobots, 0, [&store](const ApiRequest& r) {
                 const std::string& id = r.path_params.at("site");
+                json site = SiteToJson(store.GetSite(id));
+                site["data_version"] = store.DataVersion(id);
+                return JsonResponse(site);
+              }});
+  router.Add({"PATCH", "/api/v1/sites/{site}", kOperators, 0, [&store](const ApiRequest& r) {
+                const std::string& id = r.path_params.at("site");
+                store.UpdateSite(PatchSite(store.GetSite(id), ParseJsonBody(r)));
                 json site = SiteToJson(store.GetSite(id));
                 site["data_version"] = store.DataVersion(id);
                 return JsonResponse(site);

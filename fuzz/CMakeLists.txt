@@ -23,6 +23,7 @@ add_library(fuzzed_parsers STATIC
   ${ROOT}/common/time_format.cc
   ${ROOT}/maps/local_time.cc
   ${ROOT}/maps/time_slots.cc
+  ${ROOT}/maps/weekly_hours.cc
   ${ROOT}/maps/tiled_layer.cc
   ${ROOT}/api/json_body.cc
   ${ROOT}/api/api_types.cc

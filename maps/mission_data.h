@@ -11,6 +11,7 @@
 
 #include "geometry/grid_geometry.h"
 #include "geometry/pose.h"
+#include "maps/weekly_hours.h"
 
 namespace cleanmap::maps {
 
@@ -20,6 +21,9 @@ struct Site {
   std::string timezone = "UTC";  // IANA name, e.g. Europe/Rome
   double cell_size = 0.2;        // metres
   int slot_minutes = 60;         // slot length; the period is always one week
+  // When the site is open to the public, on its clocks; nullopt: not known (planning then takes
+  // every hour as possibly open).
+  std::optional<WeeklyHours> opening_hours = std::nullopt;
 };
 
 // A robot trajectory sample (geometry/pose.h): the store keeps a mission's poses as these.

@@ -63,6 +63,15 @@ void MapStore::CreateSite(const maps::Site& site) {
   Commit(tx);
 }
 
+void MapStore::UpdateSite(const maps::Site& site) {
+  ValidateSite(site);
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  repos_->sites.Update(site);
+  repos_->sites.BumpDataVersion(site.id);
+  Commit(tx);
+}
+
 std::optional<maps::Site> MapStore::FindSite(const std::string& id) {
   std::lock_guard lock(mutex_);
   return repos_->sites.Find(id);

@@ -110,6 +110,9 @@ class MapStore {
   // Sites. CreateSite validates the id, time zone, cell size and slot length (InvalidInput) and
   // throws Conflict if the id exists.
   void CreateSite(const maps::Site& site);
+  // Changes a site's name and opening hours (the rest is fixed: Conflict) and bumps its data
+  // version, since the presence models follow the opening hours. NotFound for an unknown site.
+  void UpdateSite(const maps::Site& site);
   std::optional<maps::Site> FindSite(const std::string& id);
   maps::Site GetSite(const std::string& id);  // NotFound
   std::vector<maps::Site> ListSites();

@@ -535,6 +535,49 @@ TEST_F(MapStoreTest, TokensSurviveTheRebuildThatAllowsFeedTokens) {
                InvalidInput);
 }
 
+// Schema 9 -> 10 adds a site's opening hours: a site made before has none (not known), and they
+// can be set, changed and cleared afterwards; the site's data version moves each time, since
+// the presence models follow them, and nothing else of the site can change.
+TEST_F(MapStoreTest, OpeningHoursAreAddedToOldSitesAndChangeWithTheDataVersion) {
+  {
+    SqliteDb db(config_.path, SqliteOptions{});
+    MigrateSchema(db, 9);
+    db.Exec(
+        "INSERT INTO sites(id, name, timezone, cell_size, slot_minutes, created_at) VALUES"
+        "('shop', 'Shop', 'Europe/Rome', 0.2, 60, 1)");
+  }
+  auto store = Open();
+  maps::Site site = store->GetSite("shop");
+  EXPECT_FALSE(site.opening_hours.has_value());
+  const int64_t before = store->DataVersion("shop");
+  site.opening_hours = maps::ParseWeeklyHours({"mon-sat 08:00-21:00", "sun 09:00-13:00"});
+  site.name = "Corner shop";
+  store->UpdateSite(site);
+  EXPECT_GT(store->DataVersion("shop"), before);
+  auto reopened = Open();
+  const maps::Site stored = reopened->GetSite("shop");
+  EXPECT_EQ(stored.name, "Corner shop");
+  ASSERT_TRUE(stored.opening_hours.has_value());
+  EXPECT_EQ(*stored.opening_hours, *site.opening_hours);
+  EXPECT_EQ(reopened->ListSites().at(0).opening_hours, site.opening_hours);
+  site.opening_hours.reset();
+  reopened->UpdateSite(site);
+  EXPECT_FALSE(reopened->GetSite("shop").opening_hours.has_value());
+  site.opening_hours = maps::WeeklyHours{};  // closed all week: not opening hours
+  EXPECT_THROW(reopened->UpdateSite(site), InvalidInput);
+  site.opening_hours.reset();
+  site.cell_size = 0.1;
+  EXPECT_THROW(reopened->UpdateSite(site), Conflict);
+  site.cell_size = 0.2;
+  site.id = "elsewhere";
+  EXPECT_THROW(reopened->UpdateSite(site), NotFound);
+  // A site created with opening hours keeps them.
+  maps::Site street{"street", "Street", "UTC",
+                    0.2,      60,       maps::ParseWeeklyHours({"mon-sun 05:00-23:00"})};
+  reopened->CreateSite(street);
+  EXPECT_EQ(reopened->GetSite("street").opening_hours, street.opening_hours);
+}
+
 // A damaged chunk's sample count is any double: outside 1..2^24 (or NaN) it is a StorageError,
 // never a conversion out of int's range (found by fuzz_stored_blobs).
 TEST(RecordBlobTest, ADirtSampleCountOutOfRangeIsAStorageError) {

@@ -172,6 +172,11 @@ INSERT INTO tokens_v9(name, role, hash, created_at, revoked_at, robot, sites)
 DROP TABLE tokens;
 ALTER TABLE tokens_v9 RENAME TO tokens;
 )sql",
+    // 9 -> 10: a site's opening hours, as the lines of maps/weekly_hours.h joined by newlines;
+    // NULL while not known.
+    R"sql(
+ALTER TABLE sites ADD COLUMN opening_hours TEXT;
+)sql",
 };
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "mapstore/site_repository.h"
 
+#include <algorithm>
+
 #include "common/errors.h"
 #include "maps/time_slots.h"
 #include "mapstore/limits.h"
@@ -9,9 +11,35 @@
 namespace cleanmap::mapstore {
 namespace {
 
+constexpr const char* kSiteColumns = "id, name, timezone, cell_size, slot_minutes, opening_hours";
+
+// The lines of maps/weekly_hours.h, one per line of the column.
+std::string JoinLines(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const std::string& line : lines) text += (text.empty() ? "" : "\n") + line;
+  return text;
+}
+
+std::vector<std::string> SplitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  for (size_t at = 0; at <= text.size();) {
+    const size_t end = std::min(text.find('\n', at), text.size());
+    lines.push_back(text.substr(at, end - at));
+    at = end + 1;
+  }
+  return lines;
+}
+
 maps::Site ReadSiteRow(const Statement& s) {
-  return maps::Site{s.ColumnText(0), s.ColumnText(1), s.ColumnText(2), s.ColumnDouble(3),
-                    static_cast<int>(s.ColumnInt(4))};
+  maps::Site site{s.ColumnText(0), s.ColumnText(1), s.ColumnText(2), s.ColumnDouble(3),
+                  static_cast<int>(s.ColumnInt(4))};
+  if (!s.IsNull(5)) site.opening_hours = maps::ParseWeeklyHours(SplitLines(s.ColumnText(5)));
+  return site;
+}
+
+Statement& BindOpeningHours(Statement& s, int index, const maps::Site& site) {
+  if (!site.opening_hours) return s.BindNull(index);
+  return s.Bind(index, JoinLines(maps::FormatWeeklyHours(*site.opening_hours)));
 }
 
 }  // namespace
@@ -26,27 +54,42 @@ void ValidateSite(const maps::Site& site) {
   }
   const maps::SlotScheme validated(site.timezone, site.slot_minutes);  // throws InvalidInput
   (void)validated;
+  if (site.opening_hours && site.opening_hours->Empty()) {
+    throw InvalidInput("opening hours must open on some day; leave them out if not known");
+  }
 }
 
 void SiteRepository::Insert(const maps::Site& site) {
   Statement exists = db_.Prepare("SELECT 1 FROM sites WHERE id = ?");
   exists.Bind(1, site.id);
   if (exists.Step()) throw Conflict("site '" + site.id + "' already exists", "site-exists");
-  db_.Prepare(
-         "INSERT INTO sites(id, name, timezone, cell_size, slot_minutes, created_at) "
-         "VALUES(?, ?, ?, ?, ?, ?)")
-      .Bind(1, site.id)
+  Statement insert = db_.Prepare(
+      "INSERT INTO sites(id, name, timezone, cell_size, slot_minutes, created_at, opening_hours) "
+      "VALUES(?, ?, ?, ?, ?, ?, ?)");
+  insert.Bind(1, site.id)
       .Bind(2, site.name.empty() ? site.id : site.name)
       .Bind(3, site.timezone)
       .Bind(4, site.cell_size)
       .Bind(5, site.slot_minutes)
-      .Bind(6, clock_.Now())
-      .Run();
+      .Bind(6, clock_.Now());
+  BindOpeningHours(insert, 7, site).Run();
+}
+
+void SiteRepository::Update(const maps::Site& site) {
+  const maps::Site stored = Get(site.id);
+  if (site.timezone != stored.timezone || site.cell_size != stored.cell_size ||
+      site.slot_minutes != stored.slot_minutes) {
+    throw Conflict("site '" + site.id +
+                       "' keeps its time zone, cell size and slot length: its layers are in them",
+                   "site-fixed");
+  }
+  Statement update = db_.Prepare("UPDATE sites SET name = ?, opening_hours = ? WHERE id = ?");
+  update.Bind(1, site.name.empty() ? site.id : site.name);
+  BindOpeningHours(update, 2, site).Bind(3, site.id).Run();
 }
 
 std::optional<maps::Site> SiteRepository::Find(const std::string& id) {
-  Statement s =
-      db_.Prepare("SELECT id, name, timezone, cell_size, slot_minutes FROM sites WHERE id = ?");
+  Statement s = db_.Prepare(std::string("SELECT ") + kSiteColumns + " FROM sites WHERE id = ?");
   s.Bind(1, id);
   if (!s.Step()) return std::nullopt;
   return ReadSiteRow(s);
@@ -60,8 +103,7 @@ maps::Site SiteRepository::Get(const std::string& id) {
 
 std::vector<maps::Site> SiteRepository::List() {
   std::vector<maps::Site> sites;
-  Statement s =
-      db_.Prepare("SELECT id, name, timezone, cell_size, slot_minutes FROM sites ORDER BY id");
+  Statement s = db_.Prepare(std::string("SELECT ") + kSiteColumns + " FROM sites ORDER BY id");
   while (s.Step()) sites.push_back(ReadSiteRow(s));
   return sites;
 }

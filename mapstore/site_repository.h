@@ -18,7 +18,8 @@ namespace cleanmap::mapstore {
 
 class SqliteDb;
 
-// Throws InvalidInput unless the id, cell size, time zone and slot length are acceptable.
+// Throws InvalidInput unless the id, cell size, time zone, slot length and opening hours are
+// acceptable.
 void ValidateSite(const maps::Site& site);
 
 class SiteRepository {
@@ -26,6 +27,8 @@ class SiteRepository {
   SiteRepository(SqliteDb& db, const Clock& clock) : db_(db), clock_(clock) {}
 
   void Insert(const maps::Site& site);  // Conflict if the id exists
+  // A site's name and opening hours; NotFound, or Conflict for a change to anything else.
+  void Update(const maps::Site& site);
   std::optional<maps::Site> Find(const std::string& id);
   maps::Site Get(const std::string& id);  // NotFound
   std::vector<maps::Site> List();         // by id

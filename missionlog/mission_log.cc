@@ -91,6 +91,9 @@ void WriteMissionInfo(const std::filesystem::path& dir, const MissionLogInfo& i)
                 {"cx", i.floor_intrinsics.cx},
                 {"cy", i.floor_intrinsics.cy}}}}}};
   if (i.laser_mount) j["laser2d"] = {{"mount", MountToJson(*i.laser_mount)}};
+  if (i.site.opening_hours) {
+    j["site"]["opening_hours"] = maps::FormatWeeklyHours(*i.site.opening_hours);
+  }
   for (const maps::Zone& z : i.zones) {
     json polygon = json::array();
     for (const auto& p : z.polygon) polygon.push_back({p.x, p.y});
@@ -134,6 +137,18 @@ maps::Site SiteFromJson(const json& site, const std::string& where) {
     throw InvalidInput(where + ".slot_minutes must be a whole number of minutes, 1..1440");
   }
   s.slot_minutes = static_cast<int>(slot_minutes);
+  if (site.contains("opening_hours") && !site["opening_hours"].is_null()) {
+    const json& hours = site["opening_hours"];
+    if (!hours.is_array() || !std::all_of(hours.begin(), hours.end(),
+                                          [](const json& line) { return line.is_string(); })) {
+      throw InvalidInput(where + ".opening_hours must be a list of lines like \"mon 08:00-20:00\"");
+    }
+    try {
+      s.opening_hours = maps::ParseWeeklyHours(hours.get<std::vector<std::string>>());
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(where + ".opening_hours: " + e.what());
+    }
+  }
   return s;
 }
 

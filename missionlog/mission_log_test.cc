@@ -19,7 +19,9 @@ class MissionLogTest : public ::testing::Test {
  protected:
   void SetUp() override {
     MissionLogInfo info;
-    info.site = {"shop", "Shop", "Europe/Rome", 0.2, 30};
+    info.site = {
+        "shop", "Shop", "Europe/Rome",
+        0.2,    30,     maps::ParseWeeklyHours({"mon-sat 08:00-21:00", "sun 09:00-13:00"})};
     info.mission_id = "m1";
     info.robot = "flobot-1";
     info.start_t = 1796634000;
@@ -58,6 +60,9 @@ TEST_F(MissionLogTest, ReadsBackWhatWasWritten) {
   const MissionLog log = ReadMissionLog(dir_.path());
   EXPECT_EQ(log.info.site.timezone, "Europe/Rome");
   EXPECT_EQ(log.info.site.slot_minutes, 30);
+  ASSERT_TRUE(log.info.site.opening_hours.has_value());
+  EXPECT_TRUE(log.info.site.opening_hours->Contains(6 * 86400 + 10 * 3600));  // Sunday 10:00
+  EXPECT_FALSE(log.info.site.opening_hours->Contains(6 * 86400 + 14 * 3600));
   EXPECT_EQ(log.info.mission_id, "m1");
   EXPECT_EQ(log.info.robot, "flobot-1");
   EXPECT_DOUBLE_EQ(log.info.end_t - log.info.start_t, 60);
@@ -104,6 +109,16 @@ TEST_F(MissionLogTest, MembersOfTheWrongTypeAreClearErrors) {
   EditInfo([](json& j) { j["site"]["zones"] = json::array({{{"name", "a"}, {"polygon", 3}}}); });
   EXPECT_NE(ErrorOf().find("site.zones[0].polygon must be an array"), std::string::npos)
       << ErrorOf();
+  SetUp();
+  EditInfo([](json& j) { j["site"]["opening_hours"] = json::array({"sunday 09:00-13:00"}); });
+  EXPECT_NE(ErrorOf().find("site.opening_hours: \"sunday 09:00-13:00\" is not"), std::string::npos)
+      << ErrorOf();
+  SetUp();
+  EditInfo([](json& j) { j["site"]["opening_hours"] = "mon 08:00-12:00"; });
+  EXPECT_NE(ErrorOf().find("site.opening_hours must be a list"), std::string::npos) << ErrorOf();
+  SetUp();
+  EditInfo([](json& j) { j["site"]["opening_hours"] = nullptr; });  // not known: fine
+  EXPECT_FALSE(ReadMissionLog(dir_.path()).info.site.opening_hours.has_value());
   SetUp();
   EditInfo([](json& j) { j["site"] = "shop"; });
   EXPECT_NE(ErrorOf().find("site.id must be a string"), std::string::npos) << ErrorOf();

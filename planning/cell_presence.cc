@@ -22,22 +22,53 @@ bool EveryWeekdayObserved(const std::map<int, maps::TiledLayer>& observed, int s
   return days.size() >= 7;
 }
 
+bool SlotOpen(const std::vector<bool>& open_slots, int slot) {
+  return open_slots.empty() || slot < 0 || static_cast<size_t>(slot) >= open_slots.size() ||
+         open_slots[static_cast<size_t>(slot)];
+}
+
+std::map<int, maps::TiledLayer> OpenSlotsOf(const std::map<int, maps::TiledLayer>& layers,
+                                            const std::vector<bool>& open_slots) {
+  if (open_slots.empty()) return layers;
+  std::map<int, maps::TiledLayer> open;
+  for (const auto& [slot, layer] : layers) {
+    if (SlotOpen(open_slots, slot)) open.emplace(slot, layer);
+  }
+  return open;
+}
+
+void PooledCellHistogram::AddTo(const std::vector<Pool*>& pools,
+                                const std::map<int, maps::TiledLayer>& person_seconds,
+                                const maps::TiledLayer& observed, int slot) {
+  const auto ps = person_seconds.find(slot);
+  for (Pool* pool : pools) {
+    pool->observed.Add(observed);
+    if (ps != person_seconds.end()) pool->person_seconds.Add(ps->second);
+  }
+}
+
 PooledCellHistogram::PooledCellHistogram(const std::map<int, maps::TiledLayer>& person_seconds,
                                          const std::map<int, maps::TiledLayer>& observed, int slot,
-                                         int slot_minutes) {
+                                         int slot_minutes, const std::vector<bool>& open_slots)
+    : closed_(!SlotOpen(open_slots, slot)) {
+  if (closed_) {
+    for (const auto& [other, obs] : observed) {
+      if (SlotOpen(open_slots, other)) continue;
+      std::vector<Pool*> pools{&any_day_};
+      if (other == slot) pools.push_back(&slot_);
+      AddTo(pools, person_seconds, obs, other);
+    }
+    return;
+  }
   const int per_day = SlotsPerDay(slot_minutes);
   const bool weekend = IsWeekendSlot(slot, per_day);
   for (const int other : SameTimeOfDay(slot, per_day)) {
     const auto obs = observed.find(other);
-    if (obs == observed.end()) continue;
-    const auto ps = person_seconds.find(other);
+    if (obs == observed.end() || !SlotOpen(open_slots, other)) continue;
     std::vector<Pool*> pools{&any_day_};
     if (IsWeekendSlot(other, per_day) == weekend) pools.push_back(&same_kind_);
     if (other == slot) pools.push_back(&slot_);
-    for (Pool* pool : pools) {
-      pool->observed.Add(obs->second);
-      if (ps != person_seconds.end()) pool->person_seconds.Add(ps->second);
-    }
+    AddTo(pools, person_seconds, obs->second, other);
   }
 }
 
@@ -45,8 +76,10 @@ PooledCellHistogram::Estimate PooledCellHistogram::At(geometry::TileIndex t, int
                                                       double cell_mean,
                                                       double prior_seconds) const {
   const auto o = static_cast<size_t>(offset);
-  // From the widest pool in: each drawn towards the one around it.
-  Estimate e{cell_mean, 0.0, SlotPool::kAll};
+  // From the widest pool in: each drawn towards the one around it. While closed, the widest
+  // level is nobody.
+  Estimate e =
+      closed_ ? Estimate{0.0, 0.0, SlotPool::kClosed} : Estimate{cell_mean, 0.0, SlotPool::kAll};
   for (const Pool* pool : {&any_day_, &same_kind_, &slot_}) {
     const maps::Tile* obs = pool->observed.FindTile(t);
     if (obs == nullptr || !((*obs)[o] > 0)) continue;
@@ -55,6 +88,7 @@ PooledCellHistogram::Estimate PooledCellHistogram::At(geometry::TileIndex t, int
     e.value = (person_seconds + prior_seconds * e.value) / ((*obs)[o] + prior_seconds);
     e.watched_seconds = (*obs)[o];
     e.pool = pool == &slot_      ? SlotPool::kSlot
+             : closed_           ? SlotPool::kClosed
              : pool == &any_day_ ? SlotPool::kAnyDay
                                  : SlotPool::kSameKindOfDay;
   }

@@ -110,11 +110,16 @@ bool EveryWeekdayObserved(const std::map<int, maps::TiledLayer>& observed, int s
 // watched `prior_seconds` more showing the wider level's mean. The levels, widest first: the
 // cell's mean over everything, the same time of day on any day, on the days of the same kind
 // (Monday-Friday or the weekend), the slot itself. A slot never watched gets the narrowest pool
-// that was.
+// that was. With the site's open slots known (non-empty `open_slots`), an open slot pools with
+// open slots only, and a closed one with the closed slots: nobody (0) drawn towards what was
+// seen in any closed slot, then in the slot itself (SlotPool::kClosed or kSlot, never kAll).
 class PooledCellHistogram {
  public:
+  // The layers must hold the slots at the same time of day as `slot`, and for a closed slot
+  // every closed slot watched (ClosedSlotsOf).
   PooledCellHistogram(const std::map<int, maps::TiledLayer>& person_seconds,
-                      const std::map<int, maps::TiledLayer>& observed, int slot, int slot_minutes);
+                      const std::map<int, maps::TiledLayer>& observed, int slot, int slot_minutes,
+                      const std::vector<bool>& open_slots = {});
   // The cell's estimate for the slot; `cell_mean` is the widest level.
   struct Estimate {
     double value = 0.0;
@@ -127,8 +132,17 @@ class PooledCellHistogram {
   struct Pool {
     maps::TiledLayer person_seconds, observed;
   };
-  Pool slot_, same_kind_, any_day_;
+  void AddTo(const std::vector<Pool*>& pools, const std::map<int, maps::TiledLayer>& person_seconds,
+             const maps::TiledLayer& observed, int slot);
+  bool closed_ = false;
+  Pool slot_, same_kind_, any_day_;  // when closed_, any_day_ pools the closed slots
 };
+
+// True if open_slots is empty (not known) or says so.
+bool SlotOpen(const std::vector<bool>& open_slots, int slot);
+// Only the open slots' layers (all of them when open_slots is empty).
+std::map<int, maps::TiledLayer> OpenSlotsOf(const std::map<int, maps::TiledLayer>& layers,
+                                            const std::vector<bool>& open_slots);
 
 // How well the cell models predict held-out missions (`cleanmap eval-presence`), weighted by
 // observed seconds; cells never observed in training are counted, not scored.

@@ -6,6 +6,7 @@
 
 #include "common/errors.h"
 #include "maps/time_slots.h"
+#include "maps/weekly_hours.h"
 #include "mapstore/limits.h"
 
 namespace cleanmap::planning {
@@ -46,16 +47,59 @@ struct ErrorSums {
   }
 };
 
+std::vector<bool> OpenSlots(const maps::Site& site) {
+  if (!site.opening_hours) return {};
+  return maps::SlotsWithin(*site.opening_hours, site.slot_minutes);
+}
+
+// Person-seconds over observed seconds of one cell of a layer pair; nullopt if never observed.
+std::optional<double> CellMean(const maps::TiledLayer& person_seconds,
+                               const maps::TiledLayer& observed, geometry::TileIndex t,
+                               size_t offset) {
+  const maps::Tile* obs = observed.FindTile(t);
+  if (obs == nullptr || !((*obs)[offset] > 0)) return std::nullopt;
+  return TileOr(&person_seconds, t)[offset] / (*obs)[offset];
+}
+
+using MissionSlotLayers = std::map<std::pair<std::string, int>, maps::TiledLayer>;
+
+// The training missions' slot aggregates, as the store would hold them, and their sums over all
+// slots: the static mean is the plain mean of all training, opening hours or not.
+struct Training {
+  std::map<int, maps::TiledLayer> person_seconds, observed;
+  maps::TiledLayer all_person_seconds, all_observed;
+};
+
+Training TrainingOf(const MissionSlotLayers& observed, const MissionSlotLayers& person_seconds,
+                    const std::map<std::string, bool>& held_out) {
+  Training train;
+  for (const auto& [key, layer] : observed) {
+    const auto when = held_out.find(key.first);
+    if (when == held_out.end() || when->second) continue;
+    train.observed[key.second].Add(layer);
+    train.all_observed.Add(layer);
+    const auto ps = person_seconds.find(key);
+    if (ps == person_seconds.end()) continue;
+    train.person_seconds[key.second].Add(ps->second);
+    train.all_person_seconds.Add(ps->second);
+  }
+  return train;
+}
+
 }  // namespace
 
 std::map<geometry::TileIndex, CellSpectrumTile> CellPresenceLayers::BuildCellSpectra(
     const std::string& site_id, const CellPresenceConfig& config) {
   const maps::Site site = store_.GetSite(site_id);
-  // The free function of cell_presence.h over the slot aggregates.
+  const std::vector<bool> open = OpenSlots(site);
+  // The free function of cell_presence.h over the slot aggregates of the open hours.
   return planning::BuildCellSpectra(
-      store_.ReadSlotLayers(site_id, maps::StoredLayer::kPersonSeconds, kAllTilesMin, kAllTilesMax),
-      store_.ReadSlotLayers(site_id, maps::StoredLayer::kObservedSeconds, kAllTilesMin,
-                            kAllTilesMax),
+      OpenSlotsOf(store_.ReadSlotLayers(site_id, maps::StoredLayer::kPersonSeconds, kAllTilesMin,
+                                        kAllTilesMax),
+                  open),
+      OpenSlotsOf(store_.ReadSlotLayers(site_id, maps::StoredLayer::kObservedSeconds, kAllTilesMin,
+                                        kAllTilesMax),
+                  open),
       site.slot_minutes, config);
 }
 
@@ -78,11 +122,19 @@ maps::TiledLayer CellPresenceLayers::Predict(const std::string& site_id, double 
   if (!mapstore::ValidInstant(at)) throw InvalidInput("the instant must be in 1970-9999");
   const maps::SlotScheme slots(site.timezone, site.slot_minutes);
   const int slot = slots.SlotAt(at);
-  // The slot layers of the same time of day on every day: the histogram's pools (FreMEn alone
-  // needs none of them).
+  const std::vector<bool> open = OpenSlots(site);
+  // While closed, the histogram of the closed slots answers whatever the model; FreMEn learnt
+  // the open hours only.
+  const bool fremen_only = model == maps::CellPresenceModel::kFremen && SlotOpen(open, slot);
+  // The histogram's pools: the slot layers of the same time of day on every day, or while
+  // closed those of every slot (FreMEn alone needs none of them).
   std::map<int, maps::TiledLayer> person_seconds, observed;
-  const bool fremen_only = model == maps::CellPresenceModel::kFremen;
-  if (!fremen_only) {
+  if (!SlotOpen(open, slot)) {
+    person_seconds = store_.ReadSlotLayers(site.id, maps::StoredLayer::kPersonSeconds, kAllTilesMin,
+                                           kAllTilesMax);
+    observed = store_.ReadSlotLayers(site.id, maps::StoredLayer::kObservedSeconds, kAllTilesMin,
+                                     kAllTilesMax);
+  } else if (!fremen_only) {
     for (const int same_time : SameTimeOfDay(slot, SlotsPerDay(site.slot_minutes))) {
       person_seconds[same_time] =
           store_.ReadSlotLayer(site.id, maps::StoredLayer::kPersonSeconds, same_time);
@@ -90,7 +142,7 @@ maps::TiledLayer CellPresenceLayers::Predict(const std::string& site_id, double 
           store_.ReadSlotLayer(site.id, maps::StoredLayer::kObservedSeconds, same_time);
     }
   }
-  const PooledCellHistogram histogram(person_seconds, observed, slot, site.slot_minutes);
+  const PooledCellHistogram histogram(person_seconds, observed, slot, site.slot_minutes, open);
   const double tow = slots.LocalSecondsOfWeek(at);
   const CellPresenceConfig config;
   const auto spectra = SpectraOf(site.id);
@@ -132,16 +184,11 @@ CellPresenceEvaluation CellPresenceLayers::Evaluate(const std::string& site_id, 
     return it == person_seconds.end() ? nullptr : &it->second;
   };
 
-  // The training missions' slot aggregates, as the store would hold them.
-  std::map<int, maps::TiledLayer> train_ps, train_obs;
-  for (const auto& [key, layer] : observed) {
-    const auto when = held_out.find(key.first);
-    if (when == held_out.end() || when->second) continue;
-    train_obs[key.second].Add(layer);
-    if (const maps::TiledLayer* ps = person_seconds_of(key)) train_ps[key.second].Add(*ps);
-  }
-  const std::map<geometry::TileIndex, CellSpectrumTile> spectra =
-      planning::BuildCellSpectra(train_ps, train_obs, site.slot_minutes, config);
+  const Training train = TrainingOf(observed, person_seconds, held_out);
+  const auto& [train_ps, train_obs, plain_ps, plain_obs] = train;
+  const std::vector<bool> open = OpenSlots(site);
+  const std::map<geometry::TileIndex, CellSpectrumTile> spectra = planning::BuildCellSpectra(
+      OpenSlotsOf(train_ps, open), OpenSlotsOf(train_obs, open), site.slot_minutes, config);
 
   CellPresenceEvaluation result;
   ErrorSums static_mean, hist, fremen, best;
@@ -154,7 +201,8 @@ CellPresenceEvaluation CellPresenceLayers::Evaluate(const std::string& site_id, 
     const int slot = key.second;
     const double tow = SlotCentreOfWeek(slot, site.slot_minutes);
     const PooledCellHistogram& histogram =
-        histograms.try_emplace(slot, train_ps, train_obs, slot, site.slot_minutes).first->second;
+        histograms.try_emplace(slot, train_ps, train_obs, slot, site.slot_minutes, open)
+            .first->second;
     for (const auto& [t, obs_tile] : layer.tiles()) {
       const maps::Tile& ps_tile = TileOr(person_seconds_of(key), t);
       const auto cells = spectra.find(t);
@@ -171,9 +219,9 @@ CellPresenceEvaluation CellPresenceLayers::Evaluate(const std::string& site_id, 
         const double mean = cell.Mean(offset);
         // The histogram: the slot's mean, or the same time on other days, or the cell's mean.
         const auto h = histogram.At(t, offset, mean, config.histogram_prior_seconds);
-        const double f = *cell.Predict(offset, tow);
+        const double f = SlotOpen(open, slot) ? *cell.Predict(offset, tow) : h.value;
         const bool use_fremen = h.pool == SlotPool::kAll;
-        static_mean.Add(mean, actual, w);
+        static_mean.Add(CellMean(plain_ps, plain_obs, t, o).value_or(mean), actual, w);
         hist.Add(h.value, actual, w);
         fremen.Add(f, actual, w);
         best.Add(use_fremen ? f : h.value, actual, w);

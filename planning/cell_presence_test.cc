@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include "maps/weekly_hours.h"
+
 namespace cleanmap::planning {
 namespace {
 
@@ -115,6 +117,34 @@ TEST(CellSpectrumTileTest, ContributionsComeOutExactly) {
   tile.Add(SlotCentreOfWeek(10, kSlotMinutes), ps, obs);
   EXPECT_FALSE(tile.Observed(5));
   EXPECT_FALSE(tile.Observed(1023));
+}
+
+TEST(PooledCellHistogramTest, ClosedHoursPoolWithClosedHoursOnly) {
+  // Open 08-20 on weekdays; slots are hourly from Monday 00:00.
+  const auto open = maps::SlotsWithin(maps::ParseWeeklyHours({"mon-fri 08:00-20:00"}), 60);
+  Aggregates cell;
+  cell.Add(0 * 24 + 12, 900.0, 3600.0);  // Monday noon: a quarter of the time taken
+  cell.Add(1 * 24 + 12, 900.0, 3600.0);
+  const double prior = 3600.0;
+  // Saturday noon is shut: never watched, and no closed hour was either, so nobody.
+  const PooledCellHistogram saturday(cell.person_seconds, cell.observed, 5 * 24 + 12, 60, open);
+  const auto unseen = saturday.At({0, 0}, 0, 0.25, prior);
+  EXPECT_EQ(unseen.pool, SlotPool::kClosed);
+  EXPECT_DOUBLE_EQ(unseen.value, 0.0);
+  // Without opening hours it would take the weekday noons.
+  const PooledCellHistogram blind(cell.person_seconds, cell.observed, 5 * 24 + 12, 60);
+  EXPECT_EQ(blind.At({0, 0}, 0, 0.25, prior).pool, SlotPool::kAnyDay);
+  EXPECT_NEAR(blind.At({0, 0}, 0, 0.25, prior).value, 0.25, 1e-9);
+  // A night watched while shut: the closed level, drawn towards nobody by the prior.
+  cell.Add(2 * 24 + 22, 360.0, 3600.0);
+  const PooledCellHistogram again(cell.person_seconds, cell.observed, 5 * 24 + 12, 60, open);
+  const auto closed = again.At({0, 0}, 0, 0.25, prior);
+  EXPECT_EQ(closed.pool, SlotPool::kClosed);
+  EXPECT_NEAR(closed.value, 360.0 / (3600.0 + prior), 1e-9);
+  // An open slot never pools with the night.
+  const PooledCellHistogram thursday(cell.person_seconds, cell.observed, 3 * 24 + 12, 60, open);
+  EXPECT_EQ(thursday.At({0, 0}, 0, 0.25, prior).pool, SlotPool::kSameKindOfDay);
+  EXPECT_NEAR(thursday.At({0, 0}, 0, 0.25, prior).value, 0.25, 1e-9);
 }
 
 TEST(CellSpectrumTileTest, ModelNamesParse) {

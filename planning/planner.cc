@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "common/errors.h"
+#include "maps/weekly_hours.h"
 #include "maps/zone_cells.h"
 #include "mapstore/limits.h"
 #include "mapstore/map_store.h"
@@ -26,14 +27,16 @@ double ExpectedPeople(const ZoneSlotStats& s, int cell_count) {
 // slot without samples the same time of day on other days (slot_pools.h).
 class SlotHistogram {
  public:
-  SlotHistogram(const std::vector<PresenceSample>& samples, const maps::SlotScheme& slots)
-      : slots_(slots), means_(slots.slot_minutes()) {
+  SlotHistogram(const std::vector<PresenceSample>& samples, const maps::SlotScheme& slots,
+                const std::vector<bool>& open_slots)
+      : slots_(slots), means_(slots.slot_minutes(), open_slots) {
     for (const auto& s : samples) means_.Add(slots.SlotAt(s.t), s.weight * s.value, s.weight);
   }
   double operator()(double t) const {
     const auto estimate = means_.At(slots_.SlotAt(t));
     return estimate ? estimate->value : 0.0;
   }
+  bool Open(double t) const { return means_.Open(slots_.SlotAt(t)); }
 
  private:
   const maps::SlotScheme& slots_;
@@ -86,22 +89,37 @@ const char* ToString(PresenceModel model) {
 
 PresenceModelScores ScorePresenceModels(const std::vector<PresenceSample>& train,
                                         const std::vector<PresenceSample>& test,
-                                        const maps::SlotScheme& slots, const FremenConfig& fremen) {
+                                        const maps::SlotScheme& slots, const FremenConfig& fremen,
+                                        const std::vector<bool>& open_slots) {
   PresenceModelScores scores;
   scores.train_samples = train.size();
   scores.test_samples = test.size();
   FremenModel flat(fremen);
   flat.Add(train);
   scores.static_mean = Evaluate([&](double t) { return flat.Predict(t); }, test);
-  const SlotHistogram histogram(train, slots);
+  const SlotHistogram histogram(train, slots, open_slots);
   scores.histogram = Evaluate(histogram, test);
-  const FremenModel model = FitFremen(train, fremen);
+  const FremenModel model = FitFremen(OpenSamples(train, slots, open_slots), fremen);
   scores.fremen_order = model.order();
-  scores.fremen = Evaluate([&](double t) { return model.Predict(t); }, test);
+  scores.fremen =
+      Evaluate([&](double t) { return histogram.Open(t) ? model.Predict(t) : histogram(t); }, test);
   return scores;
 }
 
+std::vector<PresenceSample> OpenSamples(const std::vector<PresenceSample>& samples,
+                                        const maps::SlotScheme& slots,
+                                        const std::vector<bool>& open_slots) {
+  if (open_slots.empty()) return samples;
+  std::vector<PresenceSample> open;
+  for (const PresenceSample& s : samples) {
+    if (open_slots[static_cast<size_t>(slots.SlotAt(s.t))]) open.push_back(s);
+  }
+  return open;
+}
+
 std::optional<double> ZoneModel::ExpectedPeopleAt(int slot, double t) const {
+  // While the site is closed, what was seen while closed: every model learnt the open hours only.
+  if (!pooled_people.Open(slot)) return pooled_people.At(slot)->value;
   switch (presence_model) {
     case PresenceModel::kFremen:
       return fremen.Predict(t);
@@ -243,14 +261,15 @@ void AddZoneSamples(const std::vector<geometry::CellIndex>& cells, const SiteLay
 
 // The models scored on the latest quarter of the samples. The histogram stays unless another
 // model is clearly better (5 %): it is the one whose figures can be traced back to observed cells.
-void ChoosePresenceModel(const maps::SlotScheme& slots, ZoneModel& zm) {
+void ChoosePresenceModel(const maps::SlotScheme& slots, const std::vector<bool>& open_slots,
+                         ZoneModel& zm) {
   const size_t split = zm.samples.size() - zm.samples.size() / 4;
   if (zm.samples.size() - split >= kMinTestSamples) {
     const std::vector<PresenceSample> train(
         zm.samples.begin(), zm.samples.begin() + static_cast<std::ptrdiff_t>(split));
     const std::vector<PresenceSample> test(zm.samples.begin() + static_cast<std::ptrdiff_t>(split),
                                            zm.samples.end());
-    zm.scores = ScorePresenceModels(train, test, slots, FremenConfig{});
+    zm.scores = ScorePresenceModels(train, test, slots, FremenConfig{}, open_slots);
     const double h = zm.scores.histogram.rmse;
     if (zm.scores.fremen.rmse < 0.95 * h && zm.scores.fremen.rmse <= zm.scores.static_mean.rmse) {
       zm.presence_model = PresenceModel::kFremen;
@@ -258,11 +277,11 @@ void ChoosePresenceModel(const maps::SlotScheme& slots, ZoneModel& zm) {
       zm.presence_model = PresenceModel::kStatic;
     }
   }
-  zm.fremen = FitFremen(zm.samples, FremenConfig{});
+  zm.fremen = FitFremen(OpenSamples(zm.samples, slots, open_slots), FremenConfig{});
 }
 
 void FillZone(const std::vector<geometry::CellIndex>& cells, const SiteLayers& layers,
-              const maps::SlotScheme& slots, ZoneModel& zm) {
+              const maps::SlotScheme& slots, const std::vector<bool>& open_slots, ZoneModel& zm) {
   for (const auto& [slot, obs_layer] : layers.observed) {
     if (slot < 0 || slot >= slots.slot_count()) continue;
     AddPresence(cells, obs_layer, LayerOrEmpty(layers.person_seconds, slot),
@@ -270,19 +289,20 @@ void FillZone(const std::vector<geometry::CellIndex>& cells, const SiteLayers& l
   }
   AddZoneDirt(cells, layers, slots.slot_count(), zm);
   int observed_slots = 0;
-  zm.pooled_people = PooledSlotMean(slots.slot_minutes());
+  zm.pooled_people = PooledSlotMean(slots.slot_minutes(), open_slots);
   for (size_t slot = 0; slot < zm.by_slot.size(); ++slot) {
     const ZoneSlotStats& s = zm.by_slot[slot];
     if (s.observed_cells == 0) continue;
     const double people = ExpectedPeople(s, zm.cell_count);
     const double weight = s.observed_seconds_sum / std::max(1, zm.cell_count);
     zm.pooled_people.Add(static_cast<int>(slot), people * weight, weight);
+    if (!zm.pooled_people.Open(static_cast<int>(slot))) continue;  // the prior is of open hours
     zm.prior_people += people;
     ++observed_slots;
   }
   if (observed_slots > 0) zm.prior_people /= observed_slots;
   AddZoneSamples(cells, layers, zm);
-  ChoosePresenceModel(slots, zm);
+  ChoosePresenceModel(slots, open_slots, zm);
 }
 
 }  // namespace
@@ -292,12 +312,15 @@ SiteModel BuildSiteModel(mapstore::MapStore& store, const std::string& site_id) 
   model.data_version = store.DataVersion(site_id);  // first: a later change only makes us older
   model.site = store.GetSite(site_id);
   model.slots = maps::SlotScheme(model.site.timezone, model.site.slot_minutes);
+  if (model.site.opening_hours) {
+    model.open_slots = maps::SlotsWithin(*model.site.opening_hours, model.site.slot_minutes);
+  }
   std::vector<std::vector<geometry::CellIndex>> zone_cells;
   const auto [lo, hi] = LoadZones(store, model, &zone_cells);
   if (model.zones.empty() || lo.ti > hi.ti) return model;
   const SiteLayers layers = ReadSiteLayers(store, model, lo, hi);
   for (size_t z = 0; z < model.zones.size(); ++z) {
-    FillZone(zone_cells[z], layers, model.slots, model.zones[z]);
+    FillZone(zone_cells[z], layers, model.slots, model.open_slots, model.zones[z]);
   }
   return model;
 }
@@ -309,7 +332,8 @@ std::vector<ZonePresenceEvaluation> EvaluatePresenceModels(const SiteModel& mode
     std::vector<PresenceSample> train, test;
     for (const PresenceSample& s : zone.samples) (s.t < holdout_from ? train : test).push_back(s);
     if (train.empty() || test.empty()) continue;
-    out.push_back({zone.zone.name, ScorePresenceModels(train, test, model.slots, FremenConfig{})});
+    out.push_back({zone.zone.name, ScorePresenceModels(train, test, model.slots, FremenConfig{},
+                                                       model.open_slots)});
   }
   return out;
 }

@@ -46,10 +46,18 @@ struct PresenceModelScores {
 
 // Trains the three models on `train` and scores them on `test`: the static mean, the slot
 // histogram (weighted mean per slot of the week; slots without training samples get the mean)
-// and FreMEn.
+// and FreMEn. With the site's open slots (SiteModel::open_slots; empty when not known), the
+// histogram pools open and closed slots apart (slot_pools.h) and FreMEn learns the open hours
+// only, taking the histogram's figure while closed; the static mean stays the plain mean of all
+// of `train`, the reference the others are measured against.
 PresenceModelScores ScorePresenceModels(const std::vector<PresenceSample>& train,
                                         const std::vector<PresenceSample>& test,
-                                        const maps::SlotScheme& slots, const FremenConfig& fremen);
+                                        const maps::SlotScheme& slots, const FremenConfig& fremen,
+                                        const std::vector<bool>& open_slots = {});
+// The samples in open slots (all of them when open_slots is empty).
+std::vector<PresenceSample> OpenSamples(const std::vector<PresenceSample>& samples,
+                                        const maps::SlotScheme& slots,
+                                        const std::vector<bool>& open_slots);
 
 struct ZoneModel {
   maps::Zone zone;
@@ -70,13 +78,15 @@ struct ZoneModel {
 
   // Expected people at t (in slot `slot`) by the chosen model. The histogram answers a slot never
   // observed from the same time of day on other days; nullopt when no day was observed then
-  // either (the caller uses the prior).
+  // either (the caller uses the prior). While the site is closed, the closed slots' figure
+  // (slot_pools.h), whatever the model.
   std::optional<double> ExpectedPeopleAt(int slot, double t) const;
 };
 
 struct SiteModel {
   maps::Site site;
   maps::SlotScheme slots{"UTC", 60};
+  std::vector<bool> open_slots;  // per slot, from the site's opening hours; empty: not known
   int64_t data_version = 0;
   std::vector<ZoneModel> zones;
 

@@ -12,6 +12,8 @@ const char* ToString(SlotPool pool) {
       return "any_day";
     case SlotPool::kAll:
       return "all";
+    case SlotPool::kClosed:
+      return "closed";
     case SlotPool::kSlot:
       break;
   }
@@ -28,8 +30,9 @@ std::array<int, 7> SameTimeOfDay(int slot, int slots_per_day) {
   return slots;
 }
 
-PooledSlotMean::PooledSlotMean(int slot_minutes)
+PooledSlotMean::PooledSlotMean(int slot_minutes, std::vector<bool> open_slots)
     : slots_per_day_(SlotsPerDay(slot_minutes)),
+      open_slots_(std::move(open_slots)),
       by_slot_(static_cast<size_t>(7 * slots_per_day_)),
       by_kind_of_day_(static_cast<size_t>(2 * slots_per_day_)),
       by_time_of_day_(static_cast<size_t>(slots_per_day_)) {}
@@ -39,10 +42,19 @@ size_t PooledSlotMean::KindIndex(int slot) const {
   return static_cast<size_t>(kind * slots_per_day_ + slot % slots_per_day_);
 }
 
+bool PooledSlotMean::Open(int slot) const {
+  return open_slots_.empty() || slot < 0 || static_cast<size_t>(slot) >= open_slots_.size() ||
+         open_slots_[static_cast<size_t>(slot)];
+}
+
 void PooledSlotMean::Add(int slot, double value_sum, double weight) {
   if (slot < 0 || slot >= static_cast<int>(by_slot_.size()) || !(weight > 0)) return;
-  for (Sum* s : {&by_slot_[static_cast<size_t>(slot)], &by_kind_of_day_[KindIndex(slot)],
-                 &by_time_of_day_[static_cast<size_t>(slot % slots_per_day_)], &all_}) {
+  std::vector<Sum*> sums{&by_slot_[static_cast<size_t>(slot)], &closed_};
+  if (Open(slot)) {
+    sums = {&by_slot_[static_cast<size_t>(slot)], &by_kind_of_day_[KindIndex(slot)],
+            &by_time_of_day_[static_cast<size_t>(slot % slots_per_day_)], &all_};
+  }
+  for (Sum* s : sums) {
     s->value += value_sum;
     s->weight += weight;
   }
@@ -61,6 +73,8 @@ std::optional<PooledSlotMean::Estimate> PooledSlotMean::At(int slot) const {
 
 std::optional<PooledSlotMean::Estimate> PooledSlotMean::PooledAt(int slot) const {
   if (slot < 0 || slot >= static_cast<int>(by_slot_.size())) return From(all_, SlotPool::kAll);
+  if (!Open(slot))
+    return From(closed_, SlotPool::kClosed).value_or(Estimate{0.0, 0.0, SlotPool::kClosed});
   if (auto e = From(by_kind_of_day_[KindIndex(slot)], SlotPool::kSameKindOfDay)) return e;
   if (auto e =
           From(by_time_of_day_[static_cast<size_t>(slot % slots_per_day_)], SlotPool::kAnyDay)) {

@@ -5,6 +5,11 @@
 // the day far more than the day of the week (the lunch peak is at lunch every day), so a slot of
 // the week that was never observed takes the mean of the same time of day on the days of the
 // same kind (Monday to Friday, or the weekend), then on any day, before the overall mean.
+//
+// When the site's opening hours are known, a slot is open if they contain its centre
+// (maps::SlotsWithin). Open slots pool only with open ones, so a Sunday afternoon the shop is shut
+// is not predicted from weekday afternoons; a closed slot never watched takes the mean of the
+// closed slots that were (night staff, cleaners), and nobody if none was.
 #pragma once
 
 #include <array>
@@ -14,7 +19,7 @@
 
 namespace cleanmap::planning {
 
-enum class SlotPool { kSlot, kSameKindOfDay, kAnyDay, kAll };
+enum class SlotPool { kSlot, kSameKindOfDay, kAnyDay, kAll, kClosed };
 const char* ToString(SlotPool pool);
 
 int SlotsPerDay(int slot_minutes);
@@ -26,7 +31,8 @@ std::array<int, 7> SameTimeOfDay(int slot, int slots_per_day);
 // Weighted means per slot of the week, with the pooled fallbacks above.
 class PooledSlotMean {
  public:
-  explicit PooledSlotMean(int slot_minutes);
+  // `open_slots`: per slot of the week, whether the site is open then; empty when not known.
+  explicit PooledSlotMean(int slot_minutes, std::vector<bool> open_slots = {});
 
   // Adds weight x value observed in `slot` (value_sum = weight x value).
   void Add(int slot, double value_sum, double weight);
@@ -36,12 +42,15 @@ class PooledSlotMean {
     double weight = 0.0;  // the observation behind it
     SlotPool pool = SlotPool::kSlot;
   };
-  // The mean of the narrowest pool with any weight; nullopt when nothing was added at all.
+  // The mean of the narrowest pool with any weight; nullopt when nothing was added at all to an
+  // open slot's pools. A closed slot always has an estimate (kClosed: 0 if no closed slot was
+  // watched).
   std::optional<Estimate> At(int slot) const;
   // Only pooled fallbacks: what the slot would get if it had never been observed.
   std::optional<Estimate> PooledAt(int slot) const;
 
   int slots_per_day() const { return slots_per_day_; }
+  bool Open(int slot) const;  // true when the opening hours are not known
 
  private:
   struct Sum {
@@ -51,10 +60,12 @@ class PooledSlotMean {
   size_t KindIndex(int slot) const;  // into by_kind_of_day_
 
   int slots_per_day_;
+  std::vector<bool> open_slots_;     // empty: all open
   std::vector<Sum> by_slot_;         // slot of the week
   std::vector<Sum> by_kind_of_day_;  // [weekend][slot of day]
   std::vector<Sum> by_time_of_day_;  // slot of day
-  Sum all_;
+  Sum all_;                          // of the open slots
+  Sum closed_;                       // of the closed slots
 };
 
 }  // namespace cleanmap::planning

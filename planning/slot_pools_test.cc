@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "maps/weekly_hours.h"
+
 namespace cleanmap::planning {
 namespace {
 
@@ -64,6 +66,34 @@ TEST(PooledSlotMeanTest, NothingAddedAnswersNothingAndBadInputIsIgnored) {
   m.Add(3, 5.0, 1.0);
   EXPECT_DOUBLE_EQ(m.At(7 * 48 + 2)->value, 5.0);  // out of range: the overall mean
   EXPECT_EQ(m.At(48 + 3)->pool, SlotPool::kSameKindOfDay);
+}
+
+TEST(PooledSlotMeanTest, OpenAndClosedHoursPoolApart) {
+  // A shop open 08-21, but only to 13 on Sunday.
+  const auto open =
+      maps::SlotsWithin(maps::ParseWeeklyHours({"mon-sat 08:00-21:00", "sun 09:00-13:00"}), 60);
+  PooledSlotMean m(60, open);
+  EXPECT_TRUE(m.Open(Slot(6, 10)));
+  EXPECT_FALSE(m.Open(Slot(6, 15)));
+  // Nobody is expected while closed before any closed hour was watched.
+  const auto unseen = m.At(Slot(6, 15));
+  ASSERT_TRUE(unseen);
+  EXPECT_EQ(unseen->pool, SlotPool::kClosed);
+  EXPECT_DOUBLE_EQ(unseen->value, 0.0);
+  m.Add(Slot(0, 15), 8.0, 1);  // Monday afternoon, open
+  m.Add(Slot(1, 15), 6.0, 1);  // Tuesday afternoon, open
+  m.Add(Slot(2, 22), 0.5, 1);  // Wednesday night: the night shift restocks
+  // Sunday afternoon is shut: not the weekday afternoons, but what the closed hours showed.
+  EXPECT_EQ(m.At(Slot(6, 15))->pool, SlotPool::kClosed);
+  EXPECT_DOUBLE_EQ(m.At(Slot(6, 15))->value, 0.5);
+  EXPECT_DOUBLE_EQ(m.PooledAt(Slot(2, 22))->value, 0.5);
+  EXPECT_EQ(m.At(Slot(2, 22))->pool, SlotPool::kSlot);
+  // Saturday afternoon is open: the weekday afternoons, and no closed hour in the mean.
+  EXPECT_EQ(m.At(Slot(5, 15))->pool, SlotPool::kAnyDay);
+  EXPECT_DOUBLE_EQ(m.At(Slot(5, 15))->value, 7.0);
+  EXPECT_DOUBLE_EQ(m.At(Slot(3, 3))->value, 0.5);  // Thursday 03:00: shut, like any night
+  EXPECT_EQ(m.At(Slot(3, 10))->pool, SlotPool::kAll);
+  EXPECT_DOUBLE_EQ(m.At(Slot(3, 10))->value, 7.0);
 }
 
 }  // namespace

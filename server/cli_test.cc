@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "mapstore/map_store.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap::server {
@@ -58,6 +59,25 @@ TEST_F(CliTest, CreateImportAndPrintALayer) {
             0);
   EXPECT_NE(out_.str().find("\"layer\":\"presence\""), std::string::npos);
   EXPECT_NE(out_.str().find("\"value\":0.5"), std::string::npos) << out_.str();  // 1 s of 2 s
+}
+
+TEST_F(CliTest, SitesAreCreatedWithTheirOpeningHours) {
+  ASSERT_EQ(Run({"site", "create", "--db", db_, "--id", "shop", "--timezone", "Europe/Rome",
+                 "--opening-hours", "mon-sat 08:00-21:00; sun 09:00-13:00"}),
+            0)
+      << err_.str();
+  EXPECT_EQ(Run({"site", "create", "--db", db_, "--id", "late", "--timezone", "UTC",
+                 "--opening-hours", "mon-sat 08:00-21:00; sun 13:00-09:00"}),
+            2);
+  EXPECT_NE(err_.str().find("\"sun 13:00-09:00\" is not"), std::string::npos) << err_.str();
+  mapstore::MapStoreConfig config;
+  config.path = db_;
+  mapstore::MapStore store(config);
+  const auto hours = store.GetSite("shop").opening_hours;
+  ASSERT_TRUE(hours.has_value());
+  EXPECT_EQ(maps::FormatWeeklyHours(*hours),
+            (std::vector<std::string>{"mon-sat 08:00-21:00", "sun 09:00-13:00"}));
+  EXPECT_FALSE(store.FindSite("late").has_value());
 }
 
 TEST_F(CliTest, BadRowsNameFileAndLineAndStoreNothing) {

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "api/heatmap_png.h"
 #include "common/errors.h"
@@ -26,6 +27,15 @@ int SiteCreate(const CommandLine& cl, std::ostream& out) {
   site.name = cl.Optional("--name").value_or(site.id);
   site.slot_minutes = cl.Integer("--slot-minutes", site.slot_minutes);
   site.cell_size = cl.Number("--cell-size", site.cell_size);
+  if (const auto hours = cl.Optional("--opening-hours")) {
+    std::vector<std::string> lines;
+    std::stringstream text(*hours);
+    for (std::string line; std::getline(text, line, ';');) {
+      const size_t from = line.find_first_not_of(' '), to = line.find_last_not_of(' ');
+      lines.push_back(from == std::string::npos ? "" : line.substr(from, to - from + 1));
+    }
+    site.opening_hours = maps::ParseWeeklyHours(lines);
+  }
   MapStore store(StoreConfig(cl, StoreAccess::kCreate));
   store.CreateSite(site);
   out << "created site " << site.id << " (" << site.timezone << ", " << site.slot_minutes
@@ -187,7 +197,10 @@ std::vector<CommandSpec> SiteCommands() {
         RequiredOption("--timezone", "IANA time zone, e.g. Europe/Rome"),
         Option("--name", "display name (default: the id)"),
         Option("--slot-minutes", "time slot length, a divisor of 60 (default 60)"),
-        Option("--cell-size", "grid cell size in metres (default 0.2)")},
+        Option("--cell-size", "grid cell size in metres (default 0.2)"),
+        Option("--opening-hours",
+               "when it is open, e.g. \"mon-sat 08:00-21:00; sun 09:00-13:00\" (days left out "
+               "are closed)")},
        "",
        SiteCreate},
       {"site list", "List the sites as CSV", {db}, "", SiteList},

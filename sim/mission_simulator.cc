@@ -385,7 +385,7 @@ void DriveMission(const SimulationConfig& c, const SiteLayout& layout,
 missionlog::MissionLogInfo MissionInfo(const SimulationConfig& c, const SiteLayout& layout,
                                        const Rig& rig, double t0, double t1) {
   missionlog::MissionLogInfo info;
-  info.site = {c.site, c.site, c.timezone, 0.2, 60};
+  info.site = {c.site, c.site, c.timezone, 0.2, 60, layout.opening_hours};
   info.zones = SiteZones(layout);
   info.mission_id = c.site + "-" + CompactTime(t0);
   info.robot = "sim-robot";

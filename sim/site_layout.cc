@@ -72,10 +72,8 @@ void AddGrid(SiteLayout* s, const std::vector<double>& aisles, const std::vector
 }  // namespace
 
 double SiteLayout::Busyness(int weekday, double hour) const {
+  if (!opening_hours.Contains((weekday * 24.0 + hour) * 3600.0)) return 0.0;
   if (kind == "supermarket") {
-    const bool sunday = weekday == 6;
-    const double open = sunday ? 9 : 8, close = sunday ? 13 : 21;
-    if (hour < open || hour >= close) return 0.0;
     double b = 1.0;
     if (hour < 10) b = 0.4;                // quiet mornings
     if (hour >= 12 && hour < 14) b = 2.2;  // lunch
@@ -84,12 +82,9 @@ double SiteLayout::Busyness(int weekday, double hour) const {
     return b;
   }
   if (kind == "airport") {
-    if (hour < 5 || hour >= 23) return 0.0;
     if ((hour >= 6 && hour < 8) || (hour >= 16 && hour < 18)) return 2.0;  // departure waves
     return weekday >= 4 ? 1.3 : 1.0;                                       // Fri-Sun busier
   }
-  // warehouse: shifts on weekdays
-  if (weekday >= 5 || hour < 7 || hour >= 16) return 0.0;
   return hour >= 12 && hour < 13 ? 0.3 : 1.0;  // lunch break
 }
 
@@ -98,6 +93,7 @@ SiteLayout MakeSiteLayout(const std::string& kind) {
   s.kind = kind;
   if (kind == "supermarket") {
     s.width = 40, s.depth = 24;
+    s.opening_hours = maps::ParseWeeklyHours({"mon-sat 08:00-21:00", "sun 09:00-13:00"});
     AddWalls(&s, 3.0);
     std::vector<Row> rows;
     for (double y : {4.5, 8.5, 12.5, 16.5, 20.5}) {
@@ -112,6 +108,7 @@ SiteLayout MakeSiteLayout(const std::string& kind) {
     s.trolley_share = 0.35;
   } else if (kind == "airport") {
     s.width = 60, s.depth = 30;
+    s.opening_hours = maps::ParseWeeklyHours({"mon-sun 05:00-23:00"});
     AddWalls(&s, 6.0);
     AddRows(&s, {{22, 1.2, 1.1, {{8, 16}, {20, 28}, {32, 40}, {44, 52}}, 110.0f},  // check-in
                  {10, 0.6, 0.5, {{10, 18}, {26, 34}, {42, 50}}, 50.0f}});          // benches
@@ -122,6 +119,7 @@ SiteLayout MakeSiteLayout(const std::string& kind) {
     s.trolley_share = 0.1;  // baggage trolleys
   } else if (kind == "warehouse") {
     s.width = 50, s.depth = 30;
+    s.opening_hours = maps::ParseWeeklyHours({"mon-fri 07:00-16:00"});  // shifts on weekdays
     AddWalls(&s, 8.0);
     std::vector<Row> rows;
     for (double y : {5.0, 10.0, 15.0, 20.0, 25.0}) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "maps/mission_data.h"
+#include "maps/weekly_hours.h"
 #include "sim/world.h"
 
 namespace cleanmap::sim {
@@ -23,6 +24,7 @@ struct SiteLayout {
   std::vector<Eigen::Vector2d> robot_route;     // a closed cleaning loop along the aisles
   double arrivals_per_hour = 60;                // at busyness 1
   double trolley_share = 0, luggage_share = 0;  // of people pushing a trolley / pulling luggage
+  maps::WeeklyHours opening_hours;              // on the site's clocks; nobody arrives outside them
   // Busyness (multiplier of arrivals) by local weekday (0 = Monday) and hour; 0 = closed.
   double Busyness(int weekday, double hour) const;
 };

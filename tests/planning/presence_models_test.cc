@@ -68,6 +68,17 @@ std::vector<double> FixedHoursWeek(std::initializer_list<double> hours) {
   return starts;
 }
 
+// Mean over zones of the static, histogram and FreMEn RMSE.
+std::array<double, 3> MeanRmse(const std::vector<planning::ZonePresenceEvaluation>& e) {
+  std::array<double, 3> r{0, 0, 0};
+  for (const auto& z : e) {
+    r[0] += z.scores.static_mean.rmse / static_cast<double>(e.size());
+    r[1] += z.scores.histogram.rmse / static_cast<double>(e.size());
+    r[2] += z.scores.fremen.rmse / static_cast<double>(e.size());
+  }
+  return r;
+}
+
 class PresenceModelsTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -103,15 +114,6 @@ class PresenceModelsTest : public ::testing::Test {
     mapstore::MapStore store(config);
     return planning::EvaluatePresenceModels(planning::BuildSiteModel(store, site),
                                             kMonday + 10 * kDay);
-  }
-  static std::array<double, 3> MeanRmse(const std::vector<planning::ZonePresenceEvaluation>& e) {
-    std::array<double, 3> r{0, 0, 0};
-    for (const auto& z : e) {
-      r[0] += z.scores.static_mean.rmse / static_cast<double>(e.size());
-      r[1] += z.scores.histogram.rmse / static_cast<double>(e.size());
-      r[2] += z.scores.fremen.rmse / static_cast<double>(e.size());
-    }
-    return r;
   }
   static testing::TempDir* dir_;
   static std::vector<sim::PersonTrack>* people_;
@@ -219,6 +221,55 @@ TEST_F(PresenceModelsTest, CellHistogramSharedAcrossDaysBeatsFremenAndTheStaticM
 // across days: the histogram takes the same hours of the other days, FreMEn keeps to the day's
 // harmonics. Saturday is busier and Sunday shuts at 13:00, which nothing seen Monday to
 // Thursday shows: that is what is left of the error.
+// Zone RMSE (mean over zones) of the static mean, the histogram and FreMEn on [from, to) when
+// trained on what came before `trained_until`.
+std::array<double, 3> DayRmse(const planning::SiteModel& model, double trained_until, double from,
+                              double to) {
+  std::array<double, 3> d{0, 0, 0};
+  for (const auto& z : model.zones) {
+    std::vector<planning::PresenceSample> train, test;
+    for (const auto& s : z.samples) {
+      if (s.t < trained_until) train.push_back(s);
+      if (s.t >= from && s.t < to) test.push_back(s);
+    }
+    const auto scores =
+        planning::ScorePresenceModels(train, test, model.slots, {}, model.open_slots);
+    d[0] += scores.static_mean.rmse, d[1] += scores.histogram.rmse, d[2] += scores.fremen.rmse;
+  }
+  return d;
+}
+
+struct HeldOutDays {
+  std::array<double, 3> zones;  // mean zone RMSE: static, histogram, FreMEn
+  planning::CellPresenceEvaluation cells;
+  std::array<std::array<double, 3>, 3> days;  // Friday, Saturday, Sunday
+};
+
+// Trained Monday to Thursday, scored Friday to Sunday; printed.
+HeldOutDays ScoreHeldOutDays(mapstore::MapStore& store, const std::string& site,
+                             const std::string& label) {
+  const double thursday_end = kMonday + 4 * kDay;
+  const auto model = planning::BuildSiteModel(store, site);
+  const auto e = planning::EvaluatePresenceModels(model, thursday_end);
+  EXPECT_EQ(e.size(), 4u) << site;
+  HeldOutDays h{MeanRmse(e), planning::CellPresenceLayers(store).Evaluate(site, thursday_end), {}};
+  const auto& r = h.zones;
+  const auto& c = h.cells;
+  std::cout << site << " " << label
+            << " (5 missions a day, Mon-Thu -> Fri-Sun): zone RMSE histogram " << r[1] / r[0]
+            << "x static, FreMEn " << r[2] / r[0] << "x (static " << r[0]
+            << " people); cells: histogram " << c.histogram.rmse / c.static_mean.rmse
+            << "x static, FreMEn " << c.fremen.rmse / c.static_mean.rmse << "x, best "
+            << c.best.rmse / c.static_mean.rmse << "x (" << c.scored_cells << " samples)\n";
+  for (int day = 4; day < 7; ++day) {
+    const auto d = DayRmse(model, thursday_end, kMonday + day * kDay, kMonday + (day + 1) * kDay);
+    h.days[static_cast<size_t>(day - 4)] = d;
+    std::cout << "  day " << day << ": zone histogram " << d[1] / d[0] << "x static, FreMEn "
+              << d[2] / d[0] << "x\n";
+  }
+  return h;
+}
+
 TEST_F(PresenceModelsTest, FixedHoursMondayToThursdayPredictFridayToSunday) {
   mapstore::MapStoreConfig config;  // its own store: only this test needs these weeks
   config.path = dir_->File("weeks.db");
@@ -236,42 +287,36 @@ TEST_F(PresenceModelsTest, FixedHoursMondayToThursdayPredictFridayToSunday) {
             FixedHoursWeek({9.0, 11.5, 14.0, 16.5, 19.5}));
   }
   for (const char* site : {"fixed", "scoring-supermarket", "scoring-airport"}) {
-    const auto e =
-        planning::EvaluatePresenceModels(planning::BuildSiteModel(store, site), kMonday + 4 * kDay);
-    ASSERT_EQ(e.size(), 4u);
-    const auto r = MeanRmse(e);
-    const auto c = planning::CellPresenceLayers(store).Evaluate(site, kMonday + 4 * kDay);
-    std::cout << site << " (5 missions a day, Mon-Thu -> Fri-Sun): zone RMSE histogram "
-              << r[1] / r[0] << "x static, FreMEn " << r[2] / r[0] << "x (static " << r[0]
-              << " people); cells: histogram " << c.histogram.rmse / c.static_mean.rmse
-              << "x static, FreMEn " << c.fremen.rmse / c.static_mean.rmse << "x, best "
-              << c.best.rmse / c.static_mean.rmse << "x (" << c.scored_cells << " samples)\n";
-    const auto model = planning::BuildSiteModel(store, site);
-    for (int day = 4; day < 7; ++day) {
-      const double from = kMonday + day * kDay, to = from + kDay;
-      std::array<double, 3> d{0, 0, 0};
-      for (const auto& z : model.zones) {
-        std::vector<planning::PresenceSample> train, test;
-        for (const auto& s : z.samples) {
-          if (s.t < kMonday + 4 * kDay) train.push_back(s);
-          if (s.t >= from && s.t < to) test.push_back(s);
-        }
-        const auto scores = planning::ScorePresenceModels(train, test, model.slots, {});
-        d[0] += scores.static_mean.rmse, d[1] += scores.histogram.rmse, d[2] += scores.fremen.rmse;
-      }
-      std::cout << "  day " << day << ": zone histogram " << d[1] / d[0] << "x static, FreMEn "
-                << d[2] / d[0] << "x\n";
-      // Friday is a weekday like those seen: the same hours of Monday to Thursday predict it.
-      if (day == 4) {
-        EXPECT_LT(d[1], 0.75 * d[0]) << site;
-      }
-    }
-    EXPECT_LT(r[1], r[0]) << site;
-    EXPECT_LT(r[2], r[0]) << site;
+    const HeldOutDays plain = ScoreHeldOutDays(store, site, "without opening hours");
+    // Friday is a weekday like those seen: the same hours of Monday to Thursday predict it.
+    EXPECT_LT(plain.days[0][1], 0.75 * plain.days[0][0]) << site;
+    EXPECT_LT(plain.zones[1], plain.zones[0]) << site;
+    EXPECT_LT(plain.zones[2], plain.zones[0]) << site;
     if (std::string(site) == "fixed") {  // the week tuned on (scoring weeks: see the note)
-      EXPECT_LT(r[1], 0.75 * r[0]);
-      EXPECT_LT(c.best.rmse, c.static_mean.rmse);  // measured 0.978x
+      EXPECT_LT(plain.zones[1], 0.75 * plain.zones[0]);
+      EXPECT_LT(plain.cells.best.rmse, plain.cells.static_mean.rmse);
     }
+    // The manager tells the site's opening hours: the supermarket shuts at 13:00 on Sunday,
+    // which no weekday shows.
+    maps::Site with_hours = store.GetSite(site);
+    with_hours.opening_hours =
+        sim::MakeSiteLayout(std::string(site) == "scoring-airport" ? "airport" : "supermarket")
+            .opening_hours;
+    store.UpdateSite(with_hours);
+    const HeldOutDays known = ScoreHeldOutDays(store, site, "with opening hours");
+    if (std::string(site) == "scoring-airport") {
+      // Open 05-23 every day: every mission was in opening hours, so nothing changes. What is
+      // left is that Friday to Sunday is busier, which no Monday to Thursday shows.
+      EXPECT_DOUBLE_EQ(known.zones[1], plain.zones[1]);
+    } else {  // measured 0.45x and 0.45x (cells 0.86x and 0.89x)
+      EXPECT_LT(known.zones[1], 0.7 * known.zones[0]) << site;
+      EXPECT_LT(known.zones[2], 0.7 * known.zones[0]) << site;
+      EXPECT_LT(known.cells.best.rmse, known.cells.static_mean.rmse) << site;
+      EXPECT_LT(known.days[2][1], 0.2 * known.days[2][0]) << site;  // Sunday afternoons shut
+    }
+    // The static mean is the same plain mean with or without them: the reference stays put.
+    EXPECT_DOUBLE_EQ(known.zones[0], plain.zones[0]) << site;
+    EXPECT_DOUBLE_EQ(known.cells.static_mean.rmse, plain.cells.static_mean.rmse) << site;
   }
 }
 

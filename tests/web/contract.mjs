@@ -604,6 +604,23 @@ async function siteCases(run, ids) {
   await run.check({ path: '/api/v1/sites', role: 'robot', expect: 200 });
   await run.guarded({ path: `/api/v1/sites/${ids.site}`, role: 'viewer', expect: 200 }, EVERYONE);
   await run.check({ path: `/api/v1/sites/${ids.nowhere}`, role: 'viewer', expect: 404 });
+  const patch = { method: 'PATCH', path: `/api/v1/sites/${ids.other}`, role: 'operator' };
+  const hours = ['mon-sat 08:00-21:00', 'sun 09:00-13:00'];
+  const stored = (answer) => {
+    const got = JSON.stringify(JSON.parse(answer.body.toString('utf8')).opening_hours);
+    return got === JSON.stringify(hours) ? [] : [`opening hours stored as ${got}`];
+  };
+  await run.guarded({ ...patch, json: { opening_hours: hours }, expect: 200 }, ['operator']);
+  await run.check({ path: patch.path, role: 'viewer', expect: 200, verify: stored });
+  await run.check({ ...patch, json: { timezone: 'UTC', name: 'Depot' }, expect: 200 });  // unchanged
+  await run.check({ ...patch, json: { opening_hours: null }, expect: 200 });
+  await run.check({ ...patch, json: { opening_hours: ['sun 13:00-09:00'] }, expect: 400 });
+  await run.check({ ...patch, json: { opening_hours: [] }, expect: 400 });
+  await run.check({ ...patch, json: { colour: 'red' }, expect: 400 });
+  await run.check({ ...patch, json: { cell_size: 0.5 }, expect: 409 });
+  await run.check({ ...patch, path: `/api/v1/sites/${ids.nowhere}`, json: { name: 'x' }, expect: 404 });
+  await run.check({ ...patch, body: '{"name": "x"}', type: 'text/plain', expect: 415 });
+  await run.oversize('PATCH', `/api/v1/sites/${ids.other}`, 'operator', 'application/json');
 }
 
 async function zoneCases(run, ids) {
