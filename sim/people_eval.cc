@@ -14,12 +14,15 @@
 namespace cleanmap::sim {
 namespace {
 
-// The walls and shelves as footprints: the sight test is planar (heights do not matter), so
-// each box spans z in [-1, 1] and sight lines run at z = 0.
+// The walls and shelves as footprints: the sight test is planar, so each box spans z in [-1, 1]
+// and sight lines run at z = 0. Structure lower than the lidar (an airport's benches) hides
+// nobody from it: the lidar sees the body above it, so it is left out.
 std::vector<WorldBox> Walls(const missionlog::MissionLog& log) {
   const auto walls = missionlog::CsvTable::ReadFile((log.dir / "truth" / "walls.csv").string());
+  const double lidar_height = log.info.lidar_mount.translation.z();
   std::vector<WorldBox> boxes;
   for (size_t r = 0; r < walls.row_count(); ++r) {
+    if (walls.Number(r, 4) < lidar_height) continue;
     boxes.push_back({Eigen::Vector3d(walls.Number(r, 0), walls.Number(r, 1), -1.0),
                      Eigen::Vector3d(walls.Number(r, 2), walls.Number(r, 3), 1.0)});
   }

@@ -55,6 +55,16 @@ TEST_F(PeopleEvalTest, OnlyThePersonInSightIsTruth) {
   EXPECT_TRUE(VisibleTruth(log_, 1.0).empty());  // never within 1 m
 }
 
+TEST_F(PeopleEvalTest, StructureLowerThanTheLidarHidesNobody) {
+  log_.info.lidar_mount.translation.z() = 0.8;
+  EXPECT_EQ(VisibleTruth(log_, 10.0).size(), 1u);  // the 2 m wall still hides person 2
+  std::ofstream(dir_.path() / "truth" / "walls.csv")
+      << "min_x,min_y,max_x,max_y,height\n4,-3,5,3,0.5\n";  // a bench
+  const auto truth = VisibleTruth(log_, 10.0);
+  ASSERT_EQ(truth.size(), 2u);
+  EXPECT_EQ(truth[1].id.substr(0, 2), "2#");
+}
+
 TEST_F(PeopleEvalTest, AFaithfulTrackScoresOneEverywhere) {
   const std::vector<maps::Track> tracks = {WalkerTrack("a", 1000.1, 1020.1)};
   const PeopleEval e = EvaluatePeople(log_, tracks, Layer(tracks), {}, {});
