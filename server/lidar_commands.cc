@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iomanip>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -175,6 +177,7 @@ nlohmann::json DetectorEvalToJson(const sim::DetectorEval& e) {
           {"candidate_recall", e.candidate_recall()},
           {"observable", e.observable},
           {"observable_candidate_recall", e.observable_candidate_recall()},
+          {"observable_without_candidate", e.observable - e.observable_with_candidate},
           {"observable_recall", e.observable_recall()},
           {"candidates", e.candidates},
           {"candidates_on_nobody", e.candidates_on_nobody},
@@ -203,6 +206,18 @@ std::shared_ptr<const perception::HumanDetector> DetectorToScore(const CommandLi
   return models.Version(*version);  // the detector owns its classifier: the store may close
 }
 
+// One row per observable person without a candidate, for finding out why.
+void WriteMisses(const std::string& path, const std::vector<sim::MissedPerson>& misses) {
+  std::ofstream csv(path);
+  csv << "t,person,x,y,range_m,returns,nearest_person_m,nearest_candidate_m\n";
+  for (const sim::MissedPerson& m : misses) {
+    csv << std::setprecision(12) << m.t << "," << m.person << "," << std::setprecision(4) << m.x
+        << "," << m.y << "," << m.range_m << "," << m.returns << "," << m.nearest_person_m << ","
+        << m.nearest_candidate_m << "\n";
+  }
+  if (!csv) throw InvalidInput(path + ": cannot write");
+}
+
 int EvalLidar(const CommandLine& cl, std::ostream& out) {
   if (cl.positional().empty()) throw InvalidInput("name at least one mission log folder");
   int64_t version = 0;
@@ -224,6 +239,7 @@ int EvalLidar(const CommandLine& cl, std::ostream& out) {
     j["mission"] = log.info.mission_id;
     missions.push_back(std::move(j));
   }
+  if (const auto path = cl.Optional("--misses")) WriteMisses(*path, total.misses);
   nlohmann::json j = DetectorEvalToJson(total);
   j["missions"] = std::move(missions);
   j["range_m"] = config.range_m;
@@ -272,7 +288,8 @@ std::vector<CommandSpec> LidarCommands() {
         Option("--db", "score a classifier stored in this map store (e.g. learnt online)"),
         Option("--model-version", "with --db: which stored version (default: the active one)"),
         Option("--max-range", "lidar-to-person distance that counts, m (default 15)"),
-        Option("--every", "every n-th lidar frame (default 5)")},
+        Option("--every", "every n-th lidar frame (default 5)"),
+        Option("--misses", "MISSES.csv: the observable people without a candidate, per frame")},
        "mission log folders (with truth/)",
        EvalLidar},
   };

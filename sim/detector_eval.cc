@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "geometry/frames.h"
 #include "geometry/pose.h"
@@ -13,9 +14,14 @@ namespace {
 
 double Ratio(int a, int b) { return b > 0 ? static_cast<double>(a) / b : 0.0; }
 
+struct PersonAt {
+  std::string id;  // the person's, without the piece
+  Eigen::Vector2d at;
+};
+
 // Where each visible truth piece is at time t, if it spans t.
-std::vector<Eigen::Vector2d> TruthAt(const std::vector<maps::Track>& pieces, double t) {
-  std::vector<Eigen::Vector2d> at;
+std::vector<PersonAt> TruthAt(const std::vector<maps::Track>& pieces, double t) {
+  std::vector<PersonAt> at;
   for (const maps::Track& piece : pieces) {
     const auto& p = piece.points;
     if (p.empty() || t < p.front().t || t > p.back().t) continue;
@@ -23,7 +29,8 @@ std::vector<Eigen::Vector2d> TruthAt(const std::vector<maps::Track>& pieces, dou
                                     [](const maps::TrackPoint& q, double v) { return q.t < v; });
     const auto a = b == p.begin() ? b : b - 1;
     const double f = b->t > a->t ? (t - a->t) / (b->t - a->t) : 0.0;
-    at.emplace_back(a->x + f * (b->x - a->x), a->y + f * (b->y - a->y));
+    at.push_back({piece.id.substr(0, piece.id.find('#')),
+                  {a->x + f * (b->x - a->x), a->y + f * (b->y - a->y)}});
   }
   return at;
 }
@@ -35,9 +42,10 @@ int BearingBin(const Eigen::Vector3d& in_sensor) {
   return std::min(2, static_cast<int>(std::min(from_axis, 90.0 - from_axis) / 15.0));
 }
 
-// Whether the frame's returns above the ground (`above`) show the person at `at` (sensor frame).
-bool Observable(const perception::LidarCloud& cloud, const perception::ClusterIndices& above,
-                const Eigen::Vector3d& at, const DetectorEvalConfig& config) {
+// The frame's returns above the ground (`above`) within the footprint of the person at `at`
+// (sensor frame); 0 unless they span enough height to show a person.
+int ReturnsOn(const perception::LidarCloud& cloud, const perception::ClusterIndices& above,
+              const Eigen::Vector3d& at, const DetectorEvalConfig& config) {
   int returns = 0;
   float low = 1e9f, high = -1e9f;
   const double r2 = config.footprint_m * config.footprint_m;
@@ -49,7 +57,15 @@ bool Observable(const perception::LidarCloud& cloud, const perception::ClusterIn
     low = std::min(low, p.z);
     high = std::max(high, p.z);
   }
-  return returns >= config.min_returns && high - low >= config.min_extent_m;
+  return high - low >= config.min_extent_m ? returns : 0;
+}
+
+double NearestTo(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& others) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& o : others) {
+    if (o != p) nearest = std::min(nearest, (o - p).norm());
+  }
+  return nearest;
 }
 
 struct Frame {
@@ -59,8 +75,10 @@ struct Frame {
   Eigen::Isometry3d map_from_sensor;
 };
 
-void ScoreFrame(const std::vector<Eigen::Vector2d>& people, const Frame& frame,
+void ScoreFrame(double t, const std::vector<PersonAt>& truth, const Frame& frame,
                 const DetectorEvalConfig& config, DetectorEval& e) {
+  std::vector<Eigen::Vector2d> people;
+  for (const PersonAt& p : truth) people.push_back(p.at);
   const auto& found = frame.found;
   const Eigen::Isometry3d& map_from_sensor = frame.map_from_sensor;
   std::vector<Eigen::Vector2d> centres;
@@ -71,7 +89,8 @@ void ScoreFrame(const std::vector<Eigen::Vector2d>& people, const Frame& frame,
   const Eigen::Vector2d sensor = map_from_sensor.translation().head<2>();
   std::vector<bool> on_someone(found.size(), false);
   const Eigen::Isometry3d sensor_from_map = map_from_sensor.inverse();
-  for (const Eigen::Vector2d& person : people) {
+  for (size_t i = 0; i < people.size(); ++i) {
+    const Eigen::Vector2d& person = people[i];
     const double range = (person - sensor).norm();
     if (range > config.range_m || range < config.min_range_m) continue;
     const Eigen::Vector3d in_sensor = sensor_from_map * Eigen::Vector3d(person.x(), person.y(), 0);
@@ -88,10 +107,15 @@ void ScoreFrame(const std::vector<Eigen::Vector2d>& people, const Frame& frame,
     e.with_candidate += candidate ? 1 : 0;
     e.candidate_by_bearing[static_cast<size_t>(bin)] += candidate ? 1 : 0;
     e.detected += detected ? 1 : 0;
-    if (Observable(frame.cloud, frame.above, in_sensor, config)) {
+    const int returns = ReturnsOn(frame.cloud, frame.above, in_sensor, config);
+    if (returns >= config.min_returns) {
       ++e.observable;
       e.observable_with_candidate += candidate ? 1 : 0;
       e.observable_detected += detected ? 1 : 0;
+      if (!candidate) {
+        e.misses.push_back({t, truth[i].id, person.x(), person.y(), range, returns,
+                            NearestTo(person, people), NearestTo(person, centres)});
+      }
     }
   }
   for (size_t c = 0; c < found.size(); ++c) {
@@ -137,6 +161,7 @@ void DetectorEval::Add(const DetectorEval& o) {
     visible_by_bearing[b] += o.visible_by_bearing[b];
     candidate_by_bearing[b] += o.candidate_by_bearing[b];
   }
+  misses.insert(misses.end(), o.misses.begin(), o.misses.end());
 }
 
 DetectorEval EvaluateLidarDetector(const missionlog::MissionLog& log,
@@ -155,7 +180,7 @@ DetectorEval EvaluateLidarDetector(const missionlog::MissionLog& log,
                                                     d.clustering.z_max, d.ground),
                       detector.Candidates(cloud, sensor_height),
                       geometry::MapFromSensor(pose, log.info.lidar_mount)};
-    ScoreFrame(TruthAt(truth, t), frame, config, e);
+    ScoreFrame(t, TruthAt(truth, t), frame, config, e);
     ++e.frames;
   }
   return e;

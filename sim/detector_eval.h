@@ -12,6 +12,8 @@
 #pragma once
 
 #include <array>
+#include <string>
+#include <vector>
 
 #include "missionlog/mission_log.h"
 #include "perception/lidar/human_detector.h"
@@ -29,6 +31,18 @@ struct DetectorEvalConfig {
   double footprint_m = 0.35, min_extent_m = 0.5;
 };
 
+// An observable person with no candidate on them, with what was near: why a candidate was
+// missed (`cleanmap eval-lidar --misses`).
+struct MissedPerson {
+  double t = 0.0;
+  std::string person;                // the truth's track id
+  double x = 0.0, y = 0.0;           // map frame
+  double range_m = 0.0;              // from the lidar
+  int returns = 0;                   // above the ground within the footprint
+  double nearest_person_m = 0.0;     // another truth person (infinity: none in the frame)
+  double nearest_candidate_m = 0.0;  // any candidate's centre (infinity: none)
+};
+
 struct DetectorEval {
   int frames = 0;
   int visible = 0;         // (person, frame) pairs within range and sight
@@ -40,6 +54,7 @@ struct DetectorEval {
   // By bearing from the nearest sensor axis, [0, 15), [15, 30), [30, 45] degrees: a person on
   // an axis shows the sensor's x-y box only their depth.
   std::array<int, 3> visible_by_bearing{}, candidate_by_bearing{};
+  std::vector<MissedPerson> misses;  // observable, without a candidate
 
   double candidate_recall() const;
   double observable_candidate_recall() const;

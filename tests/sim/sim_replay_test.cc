@@ -170,8 +170,19 @@ TEST_F(SimReplayTest, EvalLidarScoresTheShippedOrAStoredModel) {
   const auto logs = Logs();
   std::vector<std::string> args = {"eval-lidar"};
   args.insert(args.end(), logs.begin(), logs.end());
-  const auto shipped = Cleanmap(args);
+  std::vector<std::string> with_misses = args;
+  with_misses.insert(with_misses.begin() + 1, {"--misses", dir_->File("misses.csv")});
+  const auto shipped = Cleanmap(with_misses);
   std::cout << "eval-lidar " << shipped.dump() << "\n";
+  // Every observable person without a candidate is a row, and no candidate was centred on them.
+  const auto misses = missionlog::CsvTable::ReadFile(dir_->File("misses.csv"));
+  EXPECT_EQ(static_cast<int>(misses.row_count()),
+            shipped["observable_without_candidate"].get<int>());
+  EXPECT_GT(misses.row_count(), 0u);
+  for (size_t r = 0; r < misses.row_count(); ++r) {
+    EXPECT_GT(misses.Number(r, 7), 0.5) << r;  // nearest_candidate_m
+    EXPECT_GE(misses.Number(r, 5), 10) << r;   // returns: observable
+  }
   EXPECT_EQ(shipped["frames"], 240);  // every 5th of 2 x 600
   EXPECT_EQ(shipped["model_version"], 0);
   EXPECT_EQ(shipped["by_bearing"].size(), 3u);
