@@ -252,6 +252,9 @@ Keys LidarKeys(ServerConfig* c, const fs::path& base) {
           {"max_split_width", Float(&c->pipeline.lidar.volume.max_split_width)},
           {"min_standoff", Float(&c->pipeline.lidar.volume.min_standoff)},
           {"min_thickness", Float(&c->pipeline.lidar.volume.min_thickness)},
+          {"upper_body_height", Float(&c->pipeline.lidar.volume.upper_body_height)},
+          {"upper_body_radius", Float(&c->pipeline.lidar.volume.upper_body_radius)},
+          {"upper_body_highest", Float(&c->pipeline.lidar.volume.upper_body_highest)},
           {"min_height", Float(&c->pipeline.lidar.volume.min_height)},
           {"max_height", Float(&c->pipeline.lidar.volume.max_height)}};
 }
@@ -471,6 +474,15 @@ void ValidateLidar(const perception::HumanDetectorConfig& l) {
           "lidar volume filter minimums must not exceed its maximums");
   Require(l.volume.min_thickness >= 0 && l.volume.min_thickness <= l.volume.max_width,
           "lidar.min_thickness must be within 0..lidar.max_width");
+  Require(l.volume.upper_body_height >= 0.0f && l.volume.upper_body_height <= 3.0f,
+          "lidar.upper_body_height must be within [0, 3] m (0: never cut around upper bodies)");
+  Require(l.volume.upper_body_radius > 0.0f && l.volume.upper_body_radius <= 1.0f,
+          "lidar.upper_body_radius must be within (0, 1] m");
+  Require(l.volume.upper_body_highest == 0.0f ||
+              (l.volume.upper_body_highest >= l.volume.upper_body_height &&
+               l.volume.upper_body_highest <= 3.0f),
+          "lidar.upper_body_highest must be 0 (never look higher) or within "
+          "lidar.upper_body_height..3 m");
 }
 
 }  // namespace

@@ -38,7 +38,7 @@ TEST_F(ServerConfigTest, MapsKeysOntoComponentConfigs) {
                             "human_layers": {"footprint_radius_m": 6.5},
                             "lidar": {"volume_frame": "sensor_axes", "min_thickness": 0.04,
                                       "ground": "pass_through", "join_rings": false,
-                                      "ground_margin": 0.1},
+                                      "ground_margin": 0.1, "upper_body_highest": 0},
                             "tracker": {"stitching": false, "stitch_max_gap_s": 2.5}})"),
                   &c);
   ValidateConfig(c);
@@ -54,6 +54,7 @@ TEST_F(ServerConfigTest, MapsKeysOntoComponentConfigs) {
   EXPECT_EQ(c.pipeline.lidar.ground.model, perception::GroundModel::kPassThrough);
   EXPECT_FALSE(c.pipeline.lidar.clustering.join_across_rings);
   EXPECT_FLOAT_EQ(c.pipeline.lidar.ground.margin, 0.1f);
+  EXPECT_FLOAT_EQ(c.pipeline.lidar.volume.upper_body_highest, 0.0f);
   EXPECT_FALSE(c.pipeline.tracking.stitching.enabled);
   EXPECT_DOUBLE_EQ(c.pipeline.tracking.stitching.max_gap_s, 2.5);
   EXPECT_EQ(c.http.read_timeout_s, 10);  // untouched defaults stay
@@ -75,6 +76,10 @@ TEST_F(ServerConfigTest, RejectsUnknownKeysWrongTypesAndRanges) {
             "config lidar.ring_widths must hold positive numbers");
   EXPECT_EQ(ErrorOf(R"({"lidar": {"z_min": 3}})"), "config lidar.z_min must be below lidar.z_max");
   EXPECT_NE(ErrorOf(R"({"lidar": {"volume_frame": "diagonal"}})").find("lidar.volume_frame"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"lidar": {"upper_body_highest": 0.9}})").find("lidar.upper_body_highest"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"lidar": {"upper_body_radius": 0}})").find("lidar.upper_body_radius"),
             std::string::npos);
   EXPECT_EQ(
       ErrorOf(R"({"http": {"port": 8081}, "lidar": {"ring_widths": [5, 5], "max_width": 1.2}})"),

@@ -190,5 +190,43 @@ TEST(LidarSimTest, ShoppersAtLongShelvesAreCandidatesAndTheShelvesAreNot) {
   EXPECT_LE(elsewhere, elsewhere_glued + 1);
 }
 
+// Pairs standing shoulder to shoulder, 0.5 m apart centre to centre (a couple at a shelf end, two
+// talking side by side), all round the sensor 3-12 m away, facing all ways: from above and at
+// the shoulders nothing parts them; their heads stand apart.
+World PairsSideBySide() {
+  World world;
+  const double ranges[] = {3.0, 5.0, 7.0, 9.0, 10.5, 12.0};
+  int id = 0;
+  for (int k = 0; k < 12; ++k) {
+    const double bearing = k * M_PI / 6.0 + 0.2, range = ranges[k % 6];
+    const double heading = k * 2.1;
+    const Eigen::Vector2d centre(range * std::cos(bearing), range * std::sin(bearing));
+    const Eigen::Vector2d side(-std::sin(heading), std::cos(heading));  // left of the heading
+    for (const double s : {-0.25, 0.25}) {
+      BodyPose pose;
+      pose.heading = heading;
+      const Eigen::Vector2d at = centre + s * side;
+      world.people.push_back(PersonWithBody(++id, at.x(), at.y(), 0.21, s < 0 ? 1.72 : 1.62, pose));
+    }
+  }
+  return world;
+}
+
+TEST(LidarSimTest, PeopleSideBySideAreTwoCandidates) {
+  const double height = 0.8;
+  const World world = PairsSideBySide();
+  const perception::LidarCloud cloud = NoisyScan(world, height, 4);
+  perception::HumanDetectorConfig shoulders_only;  // the upper bodies looked for at 1.1 m alone
+  shoulders_only.volume.upper_body_highest = 0.0f;
+  const auto [found, elsewhere] = Candidates(world, cloud, height, {});
+  const auto [found_before, elsewhere_before] = Candidates(world, cloud, height, shoulders_only);
+  std::cout << "pairs side by side: " << found << " of " << world.people.size() << " candidates ("
+            << found_before << " without the upper-body split), " << elsewhere << " on nobody\n";
+  // Measured 12 (8 before).
+  EXPECT_GE(found, 12);
+  EXPECT_GT(found, found_before);
+  EXPECT_LE(elsewhere, 1);
+}
+
 }  // namespace
 }  // namespace cleanmap::sim

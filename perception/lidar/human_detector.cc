@@ -131,22 +131,40 @@ Eigen::Vector2f HorizontalCentre(const LidarCloud& cloud, const ClusterIndices& 
   return Centroid(cloud, indices).head<2>();
 }
 
+// The centres of the upper bodies among `points`, those at least `height` above the floor; a
+// group too wide for one person is looked at again higher up (upper_body_highest).
+void AddUpperBodyCentres(const LidarCloud& cloud, const ClusterIndices& points, float height,
+                         const FloorPlane& floor, const HumanDetectorConfig& config,
+                         std::vector<Eigen::Vector2f>* centres) {
+  constexpr float kStep = 0.15f;
+  ClusterIndices high;
+  for (int k : points) {
+    if (floor.HeightOf(cloud[static_cast<size_t>(k)]) >= height) high.push_back(k);
+  }
+  const bool first_look = height == config.volume.upper_body_height;
+  for (const ClusterIndices& upper : SplitFromAbove(cloud, high, config)) {
+    const Eigen::Vector3f size = BoundingBox(cloud, upper).size();
+    const float across = std::hypot(size.x(), size.y());
+    if (across <= 0.8f * config.volume.max_width) {
+      // Higher up, a head has height; a ring's line across a wall has none.
+      if (first_look || size.z() >= 0.1f) centres->push_back(HorizontalCentre(cloud, upper));
+    } else if (across <= 2.0f * config.volume.max_width &&  // two people, not a wall
+               height + kStep <= config.volume.upper_body_highest) {
+      std::vector<Eigen::Vector2f> heads;
+      AddUpperBodyCentres(cloud, upper, height + kStep, floor, config, &heads);
+      // Only two or more apart are people side by side.
+      if (heads.size() >= 2) centres->insert(centres->end(), heads.begin(), heads.end());
+    }
+  }
+}
+
 // The people cut out of `piece` around its upper bodies (see upper_body_height).
 std::vector<ClusterIndices> SplitByUpperBodies(const LidarCloud& cloud, const ClusterIndices& piece,
                                                const FloorPlane& floor,
                                                const HumanDetectorConfig& config) {
   const VolumeFilterConfig& v = config.volume;
-  ClusterIndices high;
-  for (int k : piece) {
-    if (floor.HeightOf(cloud[static_cast<size_t>(k)]) >= v.upper_body_height) high.push_back(k);
-  }
   std::vector<Eigen::Vector2f> centres;
-  for (const ClusterIndices& upper : SplitFromAbove(cloud, high, config)) {
-    const Eigen::Vector3f size = BoundingBox(cloud, upper).size();
-    if (std::hypot(size.x(), size.y()) <= 0.8f * v.max_width) {
-      centres.push_back(HorizontalCentre(cloud, upper));
-    }
-  }
+  AddUpperBodyCentres(cloud, piece, v.upper_body_height, floor, config, &centres);
   std::vector<ClusterIndices> people(centres.size());
   const float r2 = v.upper_body_radius * v.upper_body_radius;
   for (int k : piece) {

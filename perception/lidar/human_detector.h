@@ -59,6 +59,10 @@ struct VolumeFilterConfig {
   // goes to the nearest one, and each person so cut out is filtered on its own (0: never).
   float upper_body_height = 1.1f;
   float upper_body_radius = 0.35f;
+  // Two people side by side touch at the shoulders, but their heads stand apart: a group too
+  // wide for one person is looked at again 0.15 m higher, and higher, up to this height, and
+  // split if two or more heads (groups with some height to them) come apart (0: never).
+  float upper_body_highest = 1.7f;
 };
 
 // What a candidate shows of a person that stays the same from one encounter to the next, for
