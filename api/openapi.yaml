@@ -169,7 +169,8 @@ components:
       type: object
       description: >
         A merge patch: name and opening_hours change; the other fields of a site may be sent
-        unchanged, but not changed (409 site-fixed).
+        unchanged, but not changed (409 site-fixed); data_version is read-only and ignored, so
+        what GET gave may be written back.
       properties:
         name: {type: string}
         opening_hours: {$ref: "#/components/schemas/Site/properties/opening_hours"}

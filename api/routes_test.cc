@@ -298,6 +298,12 @@ TEST_F(RoutesTest, OpeningHoursTellThePlannerWhenTheSiteIsShut) {
   // Robots and viewers may not change it; nor may anyone change the grid.
   EXPECT_EQ(Call("PATCH", "/api/v1/sites/shop", robot_, R"({"name": "x"})").status, 403);
   EXPECT_EQ(Call("PATCH", "/api/v1/sites/shop", viewer_, R"({"name": "x"})").status, 403);
+  // What GET gave, written back with new hours, is a patch like any other.
+  json read = Json(Call("GET", "/api/v1/sites/shop", viewer_));
+  read["opening_hours"] = json::array({"mon-sun 07:00-22:00"});
+  const ApiResponse written_back = Call("PATCH", "/api/v1/sites/shop", operator_, read.dump());
+  ASSERT_EQ(written_back.status, 200) << written_back.body;
+  EXPECT_EQ(Json(written_back)["opening_hours"], json::array({"mon-sun 07:00-22:00"}));
   const ApiResponse fixed =
       Call("PATCH", "/api/v1/sites/shop", operator_, R"({"slot_minutes": 30})");
   EXPECT_EQ(fixed.status, 409);

@@ -40,11 +40,13 @@ json MissionRowToJson(const maps::Mission& m) {
 const std::string& MissionOf(const ApiRequest& r) { return r.path_params.at("mission"); }
 
 // A merge patch of a stored site: `name` and `opening_hours` change; the other fields may be
-// sent as they are (a client writing back what it read) but not changed.
+// sent as they are (a client writing back what it read) but not changed, and the data version
+// that GET adds is read-only: it is ignored.
 maps::Site PatchSite(maps::Site site, const json& patch) {
   if (!patch.is_object()) throw InvalidInput("the body must be an object");
   const json stored = SiteToJson(site);
   for (const auto& [key, value] : patch.items()) {
+    if (key == "data_version") continue;
     if (key == "name") {
       site.name = RequireString(patch, "name", "");
     } else if (key == "opening_hours") {
