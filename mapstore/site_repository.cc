@@ -1,34 +1,16 @@
 #include "mapstore/site_repository.h"
 
-#include <algorithm>
-
 #include "common/errors.h"
 #include "maps/time_slots.h"
 #include "mapstore/limits.h"
 #include "mapstore/map_store.h"
 #include "mapstore/sqlite_db.h"
+#include "mapstore/store_util.h"
 
 namespace cleanmap::mapstore {
 namespace {
 
 constexpr const char* kSiteColumns = "id, name, timezone, cell_size, slot_minutes, opening_hours";
-
-// The lines of maps/weekly_hours.h, one per line of the column.
-std::string JoinLines(const std::vector<std::string>& lines) {
-  std::string text;
-  for (const std::string& line : lines) text += (text.empty() ? "" : "\n") + line;
-  return text;
-}
-
-std::vector<std::string> SplitLines(const std::string& text) {
-  std::vector<std::string> lines;
-  for (size_t at = 0; at <= text.size();) {
-    const size_t end = std::min(text.find('\n', at), text.size());
-    lines.push_back(text.substr(at, end - at));
-    at = end + 1;
-  }
-  return lines;
-}
 
 maps::Site ReadSiteRow(const Statement& s) {
   maps::Site site{s.ColumnText(0), s.ColumnText(1), s.ColumnText(2), s.ColumnDouble(3),

@@ -5,6 +5,7 @@
 #include "common/errors.h"
 #include "mapstore/limits.h"
 #include "mapstore/sqlite_db.h"
+#include "mapstore/store_util.h"
 
 namespace cleanmap::mapstore {
 
@@ -28,26 +29,6 @@ void ValidateToken(const TokenRecord& token) {
     if (!ValidName(site, 128, ",/")) throw InvalidInput("a token's site scope names site ids");
   }
 }
-
-namespace {
-
-std::string JoinLines(const std::vector<std::string>& items) {
-  std::string out;
-  for (const std::string& item : items) out += (out.empty() ? "" : "\n") + item;
-  return out;
-}
-
-std::vector<std::string> SplitLines(const std::string& text) {
-  std::vector<std::string> out;
-  for (size_t start = 0; start < text.size();) {
-    const size_t end = std::min(text.find('\n', start), text.size());
-    out.push_back(text.substr(start, end - start));
-    start = end + 1;
-  }
-  return out;
-}
-
-}  // namespace
 
 void TokenRepository::Insert(const TokenRecord& token) {
   Statement exists = db_.Prepare("SELECT 1 FROM tokens WHERE name = ?");
