@@ -22,11 +22,6 @@ bool EveryWeekdayObserved(const std::map<int, maps::TiledLayer>& observed, int s
   return days.size() >= 7;
 }
 
-bool SlotOpen(const std::vector<bool>& open_slots, int slot) {
-  return open_slots.empty() || slot < 0 || static_cast<size_t>(slot) >= open_slots.size() ||
-         open_slots[static_cast<size_t>(slot)];
-}
-
 std::map<int, maps::TiledLayer> OpenSlotsOf(const std::map<int, maps::TiledLayer>& layers,
                                             const std::vector<bool>& open_slots) {
   if (open_slots.empty()) return layers;

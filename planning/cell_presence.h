@@ -116,7 +116,7 @@ bool EveryWeekdayObserved(const std::map<int, maps::TiledLayer>& observed, int s
 class PooledCellHistogram {
  public:
   // The layers must hold the slots at the same time of day as `slot`, and for a closed slot
-  // every closed slot watched (ClosedSlotsOf).
+  // every closed slot watched.
   PooledCellHistogram(const std::map<int, maps::TiledLayer>& person_seconds,
                       const std::map<int, maps::TiledLayer>& observed, int slot, int slot_minutes,
                       const std::vector<bool>& open_slots = {});
@@ -138,8 +138,6 @@ class PooledCellHistogram {
   Pool slot_, same_kind_, any_day_;  // when closed_, any_day_ pools the closed slots
 };
 
-// True if open_slots is empty (not known) or says so.
-bool SlotOpen(const std::vector<bool>& open_slots, int slot);
 // Only the open slots' layers (all of them when open_slots is empty).
 std::map<int, maps::TiledLayer> OpenSlotsOf(const std::map<int, maps::TiledLayer>& layers,
                                             const std::vector<bool>& open_slots);

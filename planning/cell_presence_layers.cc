@@ -6,7 +6,6 @@
 
 #include "common/errors.h"
 #include "maps/time_slots.h"
-#include "maps/weekly_hours.h"
 #include "mapstore/limits.h"
 
 namespace cleanmap::planning {
@@ -46,11 +45,6 @@ struct ErrorSums {
     return e;
   }
 };
-
-std::vector<bool> OpenSlots(const maps::Site& site) {
-  if (!site.opening_hours) return {};
-  return maps::SlotsWithin(*site.opening_hours, site.slot_minutes);
-}
 
 // Person-seconds over observed seconds of one cell of a layer pair; nullopt if never observed.
 std::optional<double> CellMean(const maps::TiledLayer& person_seconds,

@@ -7,7 +7,6 @@
 #include <limits>
 
 #include "common/errors.h"
-#include "maps/weekly_hours.h"
 #include "maps/zone_cells.h"
 #include "mapstore/limits.h"
 #include "mapstore/map_store.h"
@@ -112,7 +111,7 @@ std::vector<PresenceSample> OpenSamples(const std::vector<PresenceSample>& sampl
   if (open_slots.empty()) return samples;
   std::vector<PresenceSample> open;
   for (const PresenceSample& s : samples) {
-    if (open_slots[static_cast<size_t>(slots.SlotAt(s.t))]) open.push_back(s);
+    if (SlotOpen(open_slots, slots.SlotAt(s.t))) open.push_back(s);
   }
   return open;
 }
@@ -312,9 +311,7 @@ SiteModel BuildSiteModel(mapstore::MapStore& store, const std::string& site_id) 
   model.data_version = store.DataVersion(site_id);  // first: a later change only makes us older
   model.site = store.GetSite(site_id);
   model.slots = maps::SlotScheme(model.site.timezone, model.site.slot_minutes);
-  if (model.site.opening_hours) {
-    model.open_slots = maps::SlotsWithin(*model.site.opening_hours, model.site.slot_minutes);
-  }
+  model.open_slots = OpenSlots(model.site);
   std::vector<std::vector<geometry::CellIndex>> zone_cells;
   const auto [lo, hi] = LoadZones(store, model, &zone_cells);
   if (model.zones.empty() || lo.ti > hi.ti) return model;

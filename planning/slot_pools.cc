@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "maps/weekly_hours.h"
+
 namespace cleanmap::planning {
 
 const char* ToString(SlotPool pool) {
@@ -18,6 +20,16 @@ const char* ToString(SlotPool pool) {
       break;
   }
   return "slot";
+}
+
+bool SlotOpen(const std::vector<bool>& open_slots, int slot) {
+  return open_slots.empty() || slot < 0 || static_cast<size_t>(slot) >= open_slots.size() ||
+         open_slots[static_cast<size_t>(slot)];
+}
+
+std::vector<bool> OpenSlots(const maps::Site& site) {
+  if (!site.opening_hours) return {};
+  return maps::SlotsWithin(*site.opening_hours, site.slot_minutes);
 }
 
 int SlotsPerDay(int slot_minutes) { return std::max(1, 24 * 60 / std::max(1, slot_minutes)); }
@@ -42,10 +54,7 @@ size_t PooledSlotMean::KindIndex(int slot) const {
   return static_cast<size_t>(kind * slots_per_day_ + slot % slots_per_day_);
 }
 
-bool PooledSlotMean::Open(int slot) const {
-  return open_slots_.empty() || slot < 0 || static_cast<size_t>(slot) >= open_slots_.size() ||
-         open_slots_[static_cast<size_t>(slot)];
-}
+bool PooledSlotMean::Open(int slot) const { return SlotOpen(open_slots_, slot); }
 
 void PooledSlotMean::Add(int slot, double value_sum, double weight) {
   if (slot < 0 || slot >= static_cast<int>(by_slot_.size()) || !(weight > 0)) return;

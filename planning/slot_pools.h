@@ -17,12 +17,19 @@
 #include <optional>
 #include <vector>
 
+#include "maps/mission_data.h"
+
 namespace cleanmap::planning {
 
 enum class SlotPool { kSlot, kSameKindOfDay, kAnyDay, kAll, kClosed };
 const char* ToString(SlotPool pool);
 
 int SlotsPerDay(int slot_minutes);
+// True if open_slots (per slot of the week) is empty (the hours are not known) or says so.
+bool SlotOpen(const std::vector<bool>& open_slots, int slot);
+// The site's open slots (maps::SlotsWithin its opening hours); empty when it has none.
+std::vector<bool> OpenSlots(const maps::Site& site);
+
 // Saturday or Sunday (slots count from Monday 00:00).
 bool IsWeekendSlot(int slot, int slots_per_day);
 // The slots at the same time of day as `slot`, Monday to Sunday.
