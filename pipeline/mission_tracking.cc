@@ -51,6 +51,11 @@ void ValidateMissionTrackingConfig(const MissionTrackingConfig& c) {
         "tracker stitching needs stitch_max_gap_s in [0, 60] s, stitch_radius_m in (0, 10] m and "
         "stitch_radius_per_s in [0, 10] m/s");
   }
+  const auto& d = c.duplicates;
+  if (!(d.radius_m > 0 && d.radius_m <= 2 && d.min_share > 0 && d.min_share <= 1)) {
+    throw InvalidInput(
+        "tracker duplicates needs duplicate_radius_m in (0, 2] m and duplicate_share in (0, 1]");
+  }
   const auto& r = c.reidentification;
   if (!(r.max_gap_s >= 0 && r.max_gap_s <= 86400) || !(r.gate >= 0 && r.gate <= 10)) {
     throw InvalidInput(
@@ -288,8 +293,11 @@ std::vector<maps::Track> TrackDetections(
       perception::StitchTracks(tracker.TakeFinished(true), config.stitching);
   const std::vector<perception::PieceAppearance> appearance = AppearanceOf(pieces, looks);
   std::vector<maps::Track> tracks;
-  for (const auto& finished :
-       perception::JoinReappearances(std::move(pieces), appearance, config.reidentification)) {
+  // Duplicates last: a second track on someone is only seen as such beside their whole track.
+  const std::vector<perception::FinishedTrack> people = perception::DropDuplicateTracks(
+      perception::JoinReappearances(std::move(pieces), appearance, config.reidentification),
+      config.duplicates);
+  for (const auto& finished : people) {
     if (static_cast<int>(finished.points.size()) < config.min_track_points) continue;
     maps::Track track{"tracker-" + std::to_string(finished.id), {}};
     for (const auto& p : finished.points) {

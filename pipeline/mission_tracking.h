@@ -24,6 +24,7 @@
 #include "perception/tracking/people_tracker.h"
 #include "perception/tracking/reidentification.h"
 #include "perception/tracking/reorder_buffer.h"
+#include "perception/tracking/track_duplicates.h"
 #include "perception/tracking/track_stitching.h"
 #include "pipeline/mission_writer.h"
 
@@ -44,7 +45,8 @@ struct StructureFilterConfig {
 struct MissionTrackingConfig {
   perception::TrackerConfig tracker = DefaultTrackerConfig();
   perception::ReorderConfig reorder;
-  perception::StitchingConfig stitching;  // pieces of one person's trajectory joined at the end
+  perception::DuplicateConfig duplicates;  // a person followed twice at once: the shorter dropped
+  perception::StitchingConfig stitching;   // pieces of one person's trajectory joined at the end
   perception::ReidentificationConfig reidentification;  // and encounters of one person after
   StructureFilterConfig structure;
   // Live trackers kept in memory (tens of KB each); the least recently fed beyond it is dropped

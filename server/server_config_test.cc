@@ -39,7 +39,8 @@ TEST_F(ServerConfigTest, MapsKeysOntoComponentConfigs) {
                             "lidar": {"volume_frame": "sensor_axes", "min_thickness": 0.04,
                                       "ground": "pass_through", "join_rings": false,
                                       "ground_margin": 0.1, "upper_body_highest": 0},
-                            "tracker": {"stitching": false, "stitch_max_gap_s": 2.5}})"),
+                            "tracker": {"stitching": false, "stitch_max_gap_s": 2.5,
+                                        "duplicate_radius_m": 0.3}})"),
                   &c);
   ValidateConfig(c);
   EXPECT_EQ(c.http.port, 9090);
@@ -57,6 +58,7 @@ TEST_F(ServerConfigTest, MapsKeysOntoComponentConfigs) {
   EXPECT_FLOAT_EQ(c.pipeline.lidar.volume.upper_body_highest, 0.0f);
   EXPECT_FALSE(c.pipeline.tracking.stitching.enabled);
   EXPECT_DOUBLE_EQ(c.pipeline.tracking.stitching.max_gap_s, 2.5);
+  EXPECT_DOUBLE_EQ(c.pipeline.tracking.duplicates.radius_m, 0.3);
   EXPECT_EQ(c.http.read_timeout_s, 10);  // untouched defaults stay
   const ServerConfig defaults;
   EXPECT_EQ(defaults.pipeline.lidar.volume.frame, perception::VolumeFrame::kClusterAxes);
@@ -112,6 +114,8 @@ TEST_F(ServerConfigTest, TrackerAndOnlineLearningSections) {
   // The defaults name the FLOBOT detectors.
   EXPECT_EQ(ServerConfig{}.pipeline.tracking.tracker.detectors.size(), 3u);
 
+  EXPECT_NE(ErrorOf(R"({"tracker": {"duplicate_share": 1.5}})").find("duplicate_share"),
+            std::string::npos);
   EXPECT_EQ(ErrorOf(R"({"tracker": {"filter": "kalman"}})"),
             "config tracker.filter must be one of ekf, pf, ukf");
   EXPECT_EQ(ErrorOf(R"({"tracker": {"detectors": [{"name": "a", "colour": 1}]}})"),
