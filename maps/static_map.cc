@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <sstream>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -37,6 +38,22 @@ class ColumnCounts {
     if (!tile) tile = std::make_unique<Tile>();
     return (*tile)[InTile(key)];
   }
+  // fn(i, j, counts) for every column a ray reached, i and j its voxel indices.
+  template <typename Fn>
+  void ForEach(Fn fn) const {
+    for (size_t t = 0; t < tiles_.size(); ++t) {
+      if (!tiles_[t]) continue;
+      const auto ti = static_cast<int64_t>(t >> (16 - kTileBits));
+      const auto tj = static_cast<int64_t>(t & ((size_t{1} << (16 - kTileBits)) - 1));
+      for (size_t c = 0; c < tiles_[t]->size(); ++c) {
+        const Counts& counts = (*tiles_[t])[c];
+        if (counts.hits == 0 && counts.frees == 0) continue;
+        const int64_t i = (ti << kTileBits | static_cast<int64_t>(c >> kTileBits)) - kKeyOffset;
+        const int64_t j = (tj << kTileBits | static_cast<int64_t>(c & kTileMask)) - kKeyOffset;
+        fn(i, j, counts);
+      }
+    }
+  }
   // Null for a column no ray reached.
   const Counts* Find(const octomap::OcTreeKey& key) const {
     const std::unique_ptr<Tile>& tile = tiles_[TileOf(key)];
@@ -57,6 +74,22 @@ class ColumnCounts {
   }
   std::vector<std::unique_ptr<Tile>> tiles_;  // 512 x 512 of them cover OctoMap's key range
 };
+
+// Little-endian fixed-size integers in a byte string (the column counts' records).
+template <typename T>
+void AppendLe(std::string& out, T value) {
+  const auto u = static_cast<std::make_unsigned_t<T>>(value);
+  for (size_t b = 0; b < sizeof(T); ++b) out.push_back(static_cast<char>((u >> (8 * b)) & 0xff));
+}
+
+template <typename T>
+T ReadLe(const std::string& in, size_t at) {
+  std::make_unsigned_t<T> u = 0;
+  for (size_t b = 0; b < sizeof(T); ++b) {
+    u |= static_cast<std::make_unsigned_t<T>>(static_cast<unsigned char>(in[at + b])) << (8 * b);
+  }
+  return static_cast<T>(u);
+}
 
 // Calls fn(i, j) for each voxel column a leaf covers (pruned leaves are bigger cubes), i and j
 // the columns' voxel indices.
@@ -120,10 +153,26 @@ OccupancyBuilder::OccupancyBuilder(const StaticMapConfig& config)
 
 OccupancyBuilder::~OccupancyBuilder() = default;
 
-void OccupancyBuilder::Load(const std::string& octree) {
-  if (octree.empty()) return;
-  std::istringstream in(octree);
-  if (!tree_->octree.readBinary(in)) throw InvalidInput("the stored OctoMap does not parse");
+void OccupancyBuilder::Load(const std::string& octree, const std::string& column_counts) {
+  if (column_counts.size() % kColumnCountBytes != 0) {
+    throw InvalidInput("the stored column counts are not whole records");
+  }
+  if (!octree.empty()) {
+    std::istringstream in(octree);
+    if (!tree_->octree.readBinary(in)) throw InvalidInput("the stored OctoMap does not parse");
+  }
+  for (size_t at = 0; at < column_counts.size(); at += kColumnCountBytes) {
+    const int32_t i = ReadLe<int32_t>(column_counts, at),
+                  j = ReadLe<int32_t>(column_counts, at + 4);
+    if (i < -kKeyOffset || i >= kKeyOffset || j < -kKeyOffset || j >= kKeyOffset) {
+      throw InvalidInput("the stored column counts name a column outside the map");
+    }
+    const octomap::OcTreeKey key(static_cast<uint16_t>(i + kKeyOffset),
+                                 static_cast<uint16_t>(j + kKeyOffset), 0);
+    Counts& counts = tree_->columns.At(key);
+    counts.hits += ReadLe<uint32_t>(column_counts, at + 8);
+    counts.frees += ReadLe<uint32_t>(column_counts, at + 12);
+  }
 }
 
 bool OccupancyBuilder::InBand(double z, double half) const {
@@ -165,6 +214,12 @@ StaticMap OccupancyBuilder::Project(double cell_size) const {
   std::ostringstream bt;
   tree.writeBinary(bt);
   map.octree = bt.str();
+  tree_->columns.ForEach([&](int64_t i, int64_t j, const Counts& counts) {
+    AppendLe(map.column_counts, static_cast<int32_t>(i));
+    AppendLe(map.column_counts, static_cast<int32_t>(j));
+    AppendLe(map.column_counts, counts.hits);
+    AppendLe(map.column_counts, counts.frees);
+  });
   if (tree.size() == 0) return map;
   double x0, y0, z0, x1, y1, z1;
   tree.getMetricMin(x0, y0, z0);

@@ -12,12 +12,18 @@
 
 namespace cleanmap::maps {
 
+inline constexpr size_t kColumnCountBytes = 16;
+
 struct StaticMap {
   double cell_size = 0.2;
   int32_t i0 = 0, j0 = 0;  // the grid's first cell (bottom-left)
   int32_t width = 0, height = 0;
   std::vector<int8_t> cells;  // row-major from j0 upwards: -1 unknown, 0 free, 100 occupied
   std::string octree;         // the OctoMap, binary .bt
+  // Per voxel column (StructureGrid), over every scan the map was made of: how many of its voxels
+  // in the band were seen occupied, and seen free. kColumnCountBytes per column reached:
+  // int32 i, int32 j (voxel indices), uint32 hits, uint32 frees, little-endian.
+  std::string column_counts;
   int8_t At(int32_t i, int32_t j) const {
     if (i < i0 || j < j0 || i >= i0 + width || j >= j0 + height) return -1;
     return cells[static_cast<size_t>(j - j0) * static_cast<size_t>(width) +
@@ -31,9 +37,10 @@ struct StaticMap {
 // after they left. A face's own voxels are seen free now and then (range noise, rays at grazing
 // angles), so the rule is a share: at most `max_free_share` free observations per occupied one,
 // over the scans added (on a simulated supermarket: median 0.6 on shelf and wall faces, 8 where
-// people had been). An occupied column not observed since a stored map was loaded counts as
-// structure. Components smaller than a given extent are left out: someone who stood in one
-// place for all the time the robot looked would otherwise count as structure.
+// people had been), a stored map's included. An occupied column never counted (a map stored
+// before the counts were) counts as structure. Components smaller than a given extent are left out:
+// someone who stood in one place for all the time the robot looked would otherwise count as
+// structure.
 class StructureGrid {
  public:
   StructureGrid() = default;
@@ -42,6 +49,7 @@ class StructureGrid {
 
   // Whether a structure column's centre lies within `radius` of (x, y), map frame.
   bool Near(double x, double y, double radius) const;
+  bool empty() const { return columns_.empty(); }
   size_t columns() const;  // structure columns in all
 
  private:
@@ -62,8 +70,9 @@ class OccupancyBuilder {
  public:
   explicit OccupancyBuilder(const StaticMapConfig& config);
   ~OccupancyBuilder();
-  // Continues from a stored OctoMap (.bt bytes); InvalidInput if they do not parse.
-  void Load(const std::string& octree);
+  // Continues from a stored map: its OctoMap (.bt bytes) and column counts (StaticMap);
+  // InvalidInput if they do not parse.
+  void Load(const std::string& octree, const std::string& column_counts = {});
   // One scan: points and the sensor origin, in the map frame.
   void AddScan(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& origin);
   StaticMap Project(double cell_size) const;

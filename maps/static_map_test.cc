@@ -8,6 +8,8 @@
 #include <optional>
 #include <vector>
 
+#include "common/errors.h"
+
 namespace cleanmap::maps {
 namespace {
 
@@ -106,6 +108,8 @@ TEST_F(StructureTest, AShelfFaceIsStructureAndWhereSomeoneStoodIsNot) {
   // One who stood all the time was never seen through, but is no structure's size.
   EXPECT_FALSE(structure.Near(2.0, -2.0, 0.3));
   EXPECT_TRUE(builder.Structure(0.0, 1.0).Near(2.0, -2.0, 0.3));
+  EXPECT_FALSE(structure.empty());
+  EXPECT_TRUE(StructureGrid().empty());
 }
 
 TEST_F(StructureTest, AStoredMapKeepsWhatWasSeenFree) {
@@ -117,6 +121,25 @@ TEST_F(StructureTest, AStoredMapKeepsWhatWasSeenFree) {
   EXPECT_TRUE(structure.Near(5.98, 2.5, 0.12));
   EXPECT_FALSE(structure.Near(3.0, 2.0, 0.3));
   EXPECT_FALSE(structure.Near(5.78, 2.5, 0.12));
+  // Its counts come with it: the map goes on as if it had never been stored.
+  OccupancyBuilder whole(config_), resumed(config_);
+  Drive(whole);
+  Drive(whole);
+  const StaticMap stored = first.Project(0.2);
+  EXPECT_EQ(stored.column_counts.size() % kColumnCountBytes, 0u);
+  EXPECT_GT(stored.column_counts.size(), 1000 * kColumnCountBytes);
+  resumed.Load(stored.octree, stored.column_counts);
+  Drive(resumed);
+  for (const double share : {0.0, 0.5, 1.0}) {
+    const StructureGrid a = whole.Structure(0.0, share), b = resumed.Structure(0.0, share);
+    EXPECT_EQ(a.columns(), b.columns()) << share;
+    EXPECT_EQ(a.Near(2.0, -2.0, 0.3), b.Near(2.0, -2.0, 0.3)) << share;
+  }
+  EXPECT_EQ(resumed.Project(0.2).column_counts, whole.Project(0.2).column_counts);
+  EXPECT_THROW(OccupancyBuilder(config_).Load(stored.octree, std::string(17, '\0')), InvalidInput);
+  std::string far = std::string(16, '\0');
+  far[3] = 0x7f;  // i = 2^30: no such column
+  EXPECT_THROW(OccupancyBuilder(config_).Load("", far), InvalidInput);
   // With nothing seen, nothing is structure.
   EXPECT_EQ(OccupancyBuilder(config_).Structure(1.2, 1.0).columns(), 0u);
   EXPECT_FALSE(StructureGrid().Near(5.98, 2.5, 0.12));

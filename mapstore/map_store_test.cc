@@ -578,6 +578,29 @@ TEST_F(MapStoreTest, OpeningHoursAreAddedToOldSitesAndChangeWithTheDataVersion) 
   EXPECT_EQ(reopened->GetSite("street").opening_hours, street.opening_hours);
 }
 
+TEST_F(MapStoreTest, StaticMapsKeepTheirColumnCountsAndOldOnesHaveNone) {
+  {
+    SqliteDb db(config_.path, SqliteOptions{});
+    MigrateSchema(db, 10);
+    db.Exec(
+        "INSERT INTO sites(id, name, timezone, cell_size, slot_minutes, created_at) VALUES"
+        "('shop', 'Shop', 'Europe/Rome', 0.2, 60, 1);"
+        "INSERT INTO static_maps(site_id, cell_size, i0, j0, width, height, cells, octree, "
+        "updated_at) VALUES('shop', 0.2, 0, 0, 1, 1, x'64', x'', 1)");
+  }
+  auto store = Open();
+  const auto old = store->GetStaticMap("shop");
+  ASSERT_TRUE(old);
+  EXPECT_TRUE(old->column_counts.empty());
+  EXPECT_EQ(old->cells, std::vector<int8_t>{100});
+  maps::StaticMap map = *old;
+  map.column_counts = std::string(2 * maps::kColumnCountBytes, '\x01');
+  store->PutStaticMap("shop", map);
+  EXPECT_EQ(Open()->GetStaticMap("shop")->column_counts, map.column_counts);
+  map.column_counts.pop_back();
+  EXPECT_THROW(store->PutStaticMap("shop", map), InvalidInput);
+}
+
 // A damaged chunk's sample count is any double: outside 1..2^24 (or NaN) it is a StorageError,
 // never a conversion out of int's range (found by fuzz_stored_blobs).
 TEST(RecordBlobTest, ADirtSampleCountOutOfRangeIsAStorageError) {

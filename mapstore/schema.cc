@@ -177,6 +177,12 @@ ALTER TABLE tokens_v9 RENAME TO tokens;
     R"sql(
 ALTER TABLE sites ADD COLUMN opening_hours TEXT;
 )sql",
+    // 10 -> 11: the static map's per-column counts of voxels seen occupied and seen free
+    // (maps::StaticMap::column_counts); empty for maps stored before, whose columns then count
+    // as never observed.
+    R"sql(
+ALTER TABLE static_maps ADD COLUMN column_counts BLOB NOT NULL DEFAULT x'';
+)sql",
 };
 
 }  // namespace

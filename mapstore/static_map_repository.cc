@@ -13,13 +13,16 @@ void ValidateStaticMap(const maps::StaticMap& map) {
       map.cells.size() != static_cast<size_t>(map.width) * static_cast<size_t>(map.height)) {
     throw InvalidInput("a static map needs width x height cells");
   }
+  if (map.column_counts.size() % maps::kColumnCountBytes != 0) {
+    throw InvalidInput("a static map's column counts must be whole 16-byte records");
+  }
 }
 
 void StaticMapRepository::Put(const std::string& site_id, const maps::StaticMap& map) {
   const std::string cells(reinterpret_cast<const char*>(map.cells.data()), map.cells.size());
   db_.Prepare(
          "INSERT OR REPLACE INTO static_maps(site_id, cell_size, i0, j0, width, height, cells, "
-         "octree, updated_at) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?)")
+         "octree, column_counts, updated_at) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
       .Bind(1, site_id)
       .Bind(2, map.cell_size)
       .Bind(3, map.i0)
@@ -28,13 +31,15 @@ void StaticMapRepository::Put(const std::string& site_id, const maps::StaticMap&
       .Bind(6, map.height)
       .BindBlob(7, cells)
       .BindBlob(8, map.octree)
-      .Bind(9, clock_.Now())
+      .BindBlob(9, map.column_counts)
+      .Bind(10, clock_.Now())
       .Run();
 }
 
 std::optional<maps::StaticMap> StaticMapRepository::Find(const std::string& site_id) {
   Statement s = db_.Prepare(
-      "SELECT cell_size, i0, j0, width, height, cells, octree FROM static_maps WHERE site_id = ?");
+      "SELECT cell_size, i0, j0, width, height, cells, octree, column_counts FROM static_maps "
+      "WHERE site_id = ?");
   s.Bind(1, site_id);
   if (!s.Step()) return std::nullopt;
   maps::StaticMap map;
@@ -46,6 +51,7 @@ std::optional<maps::StaticMap> StaticMapRepository::Find(const std::string& site
   const std::string_view cells = s.ColumnBlob(5);
   map.cells.assign(cells.begin(), cells.end());
   map.octree = std::string(s.ColumnBlob(6));
+  map.column_counts = std::string(s.ColumnBlob(7));
   return map;
 }
 

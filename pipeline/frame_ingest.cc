@@ -1,6 +1,7 @@
 #include "pipeline/frame_ingest.h"
 
 #include "common/errors.h"
+#include "perception/lidar/background.h"
 #include "pipeline/leg_detections.h"
 
 namespace cleanmap::pipeline {
@@ -79,15 +80,40 @@ void FrameIngest::AddDetections(const std::string& mission, const std::string& d
   tracking_.OnDetections(mission, detector, detections);
 }
 
+std::shared_ptr<const maps::StructureGrid> FrameIngest::LidarBackground(
+    const std::string& mission_id, const std::string& site_id) {
+  if (!config_.subtract_structure) return nullptr;
+  std::lock_guard lock(backgrounds_mutex_);
+  if (const auto it = backgrounds_.find(mission_id); it != backgrounds_.end()) return it->second;
+  // Missions a client began and never ended must not hold a grid each forever.
+  if (backgrounds_.size() >= config_.tracking.max_live_missions) backgrounds_.clear();
+  const StructureFilterConfig& filter = tracking_.config().structure;
+  auto background = std::make_shared<const maps::StructureGrid>(
+      static_maps_.Structure(site_id, filter.min_extent_m, filter.max_free_share));
+  backgrounds_.emplace(mission_id, background);
+  return background;
+}
+
 PerceivedLidarFrame FrameIngest::PerceiveLidar(double t, const geometry::Pose2D& pose,
                                                perception::LidarCloud cloud,
-                                               const geometry::Extrinsics& mount) {
+                                               const geometry::Extrinsics& mount,
+                                               const maps::StructureGrid* structure) {
   PerceivedLidarFrame frame;
   frame.t = t;
   frame.pose = pose;
   frame.map_from_sensor = geometry::MapFromSensor(pose, mount);
   const auto sensor_height = static_cast<float>(mount.translation.z());
-  for (const auto& c : LidarDetector()->Candidates(cloud, sensor_height)) {
+  const bool subtract = structure != nullptr && !structure->empty();
+  perception::LidarCloud off_structure;
+  if (subtract) {
+    off_structure = perception::WithoutStructure(
+        cloud, frame.map_from_sensor,
+        [structure, margin = config_.structure_margin_m](double x, double y) {
+          return structure->Near(x, y, margin);
+        });
+  }
+  const perception::LidarCloud& searched = subtract ? off_structure : cloud;
+  for (const auto& c : LidarDetector()->Candidates(searched, sensor_height)) {
     const Eigen::Vector3d p = frame.map_from_sensor * c.centroid.cast<double>();
     frame.candidates.push_back({c.features, p.x(), p.y()});
     if (!c.is_person) continue;
@@ -128,7 +154,9 @@ PerceivedLidarFrame FrameIngest::LidarFrame(const std::string& mission, double t
                                             const geometry::Pose2D& pose,
                                             perception::LidarCloud cloud) {
   const maps::Mission m = RequireMission(mission);  // before the detector runs
-  PerceivedLidarFrame frame = PerceiveLidar(t, pose, std::move(cloud), config_.lidar_mount);
+  const auto structure = LidarBackground(m.id, m.site_id);
+  PerceivedLidarFrame frame =
+      PerceiveLidar(t, pose, std::move(cloud), config_.lidar_mount, structure.get());
   ApplyLidar(m, frame);
   return frame;
 }
@@ -228,6 +256,8 @@ std::vector<maps::Track> FrameIngest::EndMission(const std::string& mission,
   if (pending) static_maps_.Stored(m.site_id, pending->scans);
   tracking_.Forget(mission);
   learner_.EndMission(mission);
+  std::lock_guard lock(backgrounds_mutex_);
+  backgrounds_.erase(mission);
   return tracks;
 }
 

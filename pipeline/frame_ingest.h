@@ -78,9 +78,15 @@ class FrameIngest {
                      std::span<const maps::Detection> detections);
 
   // `mount`: where the lidar sat on the robot (the configured mount unless a log says).
+  // `structure` (if given): the site's fixed structure, whose returns people are not looked for
+  // among (the frame keeps every return for the static map).
   PerceivedLidarFrame PerceiveLidar(double t, const geometry::Pose2D& pose,
-                                    perception::LidarCloud cloud,
-                                    const geometry::Extrinsics& mount);
+                                    perception::LidarCloud cloud, const geometry::Extrinsics& mount,
+                                    const maps::StructureGrid* structure = nullptr);
+  // The structure of the mission's site for PerceiveLidar, as mapped when this was first asked
+  // for the mission (null when config.subtract_structure is off). Kept until EndMission.
+  std::shared_ptr<const maps::StructureGrid> LidarBackground(const std::string& mission_id,
+                                                             const std::string& site_id);
   void ApplyLidar(const std::string& mission, const PerceivedLidarFrame& frame);
   PerceivedLidarFrame LidarFrame(const std::string& mission, double t, const geometry::Pose2D& pose,
                                  perception::LidarCloud cloud);
@@ -134,6 +140,8 @@ class FrameIngest {
 
   std::mutex floor_models_mutex_;
   std::map<std::string, std::unique_ptr<SiteFloorModel>> floor_models_;
+  std::mutex backgrounds_mutex_;
+  std::map<std::string, std::shared_ptr<const maps::StructureGrid>> backgrounds_;  // by mission
   std::mutex leg_detector_mutex_;
   std::shared_ptr<const perception::LegDetector> leg_detector_;
 };

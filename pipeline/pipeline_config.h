@@ -24,6 +24,13 @@ struct PipelineConfig {
   OnlineLearningConfig learning;          // off unless configured
   maps::StaticMapConfig static_map;       // the sites' OctoMaps from lidar frames
   int static_map_every = 10;              // every n-th lidar frame of a site (0: none)
+  // Lidar returns on the site's mapped structure (tracking.structure's notion of it: columns of
+  // the static map, as mapped when the mission's first lidar frame came, so a mission replayed
+  // on the same map is perceived the same) are left out before people are looked for
+  // (perception/lidar/background.h): those within structure_margin_m of a column's centre, so
+  // that a face's returns on the cell beside its own go too.
+  bool subtract_structure = true;
+  double structure_margin_m = 0.1;
 };
 
 }  // namespace cleanmap::pipeline

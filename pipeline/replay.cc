@@ -139,7 +139,9 @@ class Perceiver {
     if (frame.lidar) {
       auto cloud =
           perception::ReadCloudFile(missionlog::FramePath(log_, "lidar", frame.lidar->file));
-      out.lidar = ingest_.PerceiveLidar(frame.t, pose, std::move(cloud), log_.info.lidar_mount);
+      const auto structure = ingest_.LidarBackground(log_.info.mission_id, log_.info.site.id);
+      out.lidar = ingest_.PerceiveLidar(frame.t, pose, std::move(cloud), log_.info.lidar_mount,
+                                        structure.get());
     } else if (frame.scan) {
       perception::LaserScan scan;
       {

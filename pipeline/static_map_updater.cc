@@ -12,7 +12,9 @@ StaticMapUpdater::Site& StaticMapUpdater::SiteLocked(const std::string& site_id)
   Site& site = sites_[site_id];
   if (!site.builder) {
     site.builder = std::make_unique<maps::OccupancyBuilder>(config_);
-    if (const auto stored = store_.GetStaticMap(site_id)) site.builder->Load(stored->octree);
+    if (const auto stored = store_.GetStaticMap(site_id)) {
+      site.builder->Load(stored->octree, stored->column_counts);
+    }
   }
   return site;
 }

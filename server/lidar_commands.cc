@@ -23,14 +23,18 @@
 namespace cleanmap::server {
 namespace {
 
-perception::HumanDetectorConfig DetectorConfig(const CommandLine& cl) {
-  perception::HumanDetectorConfig config;
-  if (const auto file = cl.Optional("--config")) {  // the server's config file, lidar section
-    ServerConfig server = DefaultServerConfig();
+// The server's config file (--config), or the defaults.
+ServerConfig ConfigOf(const CommandLine& cl) {
+  ServerConfig server = DefaultServerConfig();
+  if (const auto file = cl.Optional("--config")) {
     ApplyConfigFile(*file, &server);
     ValidateConfig(server);
-    config = server.pipeline.lidar;
   }
+  return server;
+}
+
+perception::HumanDetectorConfig DetectorConfig(const CommandLine& cl) {
+  perception::HumanDetectorConfig config = ConfigOf(cl).pipeline.lidar;
   config.model_path = cl.Optional("--model").value_or(config.model_path);
   config.range_path = cl.Optional("--range").value_or(config.range_path);
   const std::string layout = cl.Optional("--layout").value_or("flobot71");
@@ -231,9 +235,23 @@ int EvalLidar(const CommandLine& cl, std::ostream& out) {
   }
   sim::DetectorEval total;
   nlohmann::json missions = nlohmann::json::array();
+  const pipeline::PipelineConfig pipeline = ConfigOf(cl).pipeline;
+  const bool subtract = pipeline.subtract_structure && !cl.Flag("--no-structure");
   for (const std::string& dir : cl.positional()) {
     const missionlog::MissionLog log = missionlog::ReadMissionLog(dir);
-    const sim::DetectorEval e = sim::EvaluateLidarDetector(log, detector, config);
+    // What the pipeline would know of the site had the robot cleaned it once before.
+    const maps::StructureGrid structure =
+        subtract
+            ? sim::MappedStructure(log, pipeline.static_map, std::max(1, pipeline.static_map_every),
+                                   pipeline.tracking.structure.min_extent_m,
+                                   pipeline.tracking.structure.max_free_share)
+            : maps::StructureGrid();
+    const double margin = pipeline.structure_margin_m;
+    const perception::IsStructure is_structure = [&structure, margin](double x, double y) {
+      return structure.Near(x, y, margin);
+    };
+    const sim::DetectorEval e = sim::EvaluateLidarDetector(
+        log, detector, config, structure.empty() ? perception::IsStructure() : is_structure);
     total.Add(e);
     nlohmann::json j = DetectorEvalToJson(e);
     j["mission"] = log.info.mission_id;
@@ -243,6 +261,7 @@ int EvalLidar(const CommandLine& cl, std::ostream& out) {
   nlohmann::json j = DetectorEvalToJson(total);
   j["missions"] = std::move(missions);
   j["range_m"] = config.range_m;
+  j["structure_subtracted"] = subtract;
   j["model_version"] = version;
   out << j.dump() << "\n";
   return 0;
@@ -289,7 +308,10 @@ std::vector<CommandSpec> LidarCommands() {
         Option("--model-version", "with --db: which stored version (default: the active one)"),
         Option("--max-range", "lidar-to-person distance that counts, m (default 15)"),
         Option("--every", "every n-th lidar frame (default 5)"),
-        Option("--misses", "MISSES.csv: the observable people without a candidate, per frame")},
+        Option("--misses", "MISSES.csv: the observable people without a candidate, per frame"),
+        FlagOption("--no-structure",
+                   "look for people among every return, not only those off the site's structure "
+                   "(as the log's own frames map it)")},
        "mission log folders (with truth/)",
        EvalLidar},
   };

@@ -414,7 +414,9 @@ Keys StaticMapKeys(ServerConfig* c) {
           {"max_range_m", Number(&c->pipeline.static_map.max_range_m)},
           {"z_min_m", Number(&c->pipeline.static_map.z_min_m)},
           {"z_max_m", Number(&c->pipeline.static_map.z_max_m)},
-          {"every_nth_frame", Integer(&c->pipeline.static_map_every)}};
+          {"every_nth_frame", Integer(&c->pipeline.static_map_every)},
+          {"subtract_structure", Boolean(&c->pipeline.subtract_structure)},
+          {"structure_margin_m", Number(&c->pipeline.structure_margin_m)}};
 }
 
 // Every section of the file and the keys it may hold. Relative paths in the file are taken
@@ -533,9 +535,10 @@ void ValidateConfig(const ServerConfig& c) {
   }
   Require(c.pipeline.static_map.resolution_m > 0.01 && c.pipeline.static_map.max_range_m > 0 &&
               c.pipeline.static_map.z_min_m < c.pipeline.static_map.z_max_m &&
-              c.pipeline.static_map_every >= 0,
-          "static_map needs resolution_m > 0.01, max_range_m > 0, z_min_m < z_max_m and "
-          "every_nth_frame >= 0");
+              c.pipeline.static_map_every >= 0 && c.pipeline.structure_margin_m >= 0 &&
+              c.pipeline.structure_margin_m <= 0.5,
+          "static_map needs resolution_m > 0.01, max_range_m > 0, z_min_m < z_max_m, "
+          "every_nth_frame >= 0 and structure_margin_m in [0, 0.5]");
   Require(c.api.cleaning.wet_max_people >= 0, "cleaning.wet_max_people must be >= 0");
   for (const auto& [site, rules] : c.api.site_cleaning) {
     Require(rules.wet_max_people >= 0, "cleaning.sites." + site + ".wet_max_people must be >= 0");

@@ -134,6 +134,9 @@ TEST_F(ServerConfigTest, TrackerAndOnlineLearningSections) {
   EXPECT_NE(ErrorOf(R"({"static_map": {"z_min_m": 2}})").find("z_min_m < z_max_m"),
             std::string::npos);
   EXPECT_EQ(ErrorOf(R"({"static_map": {"every_nth_frame": 5, "resolution_m": 0.2}})"), "");
+  EXPECT_EQ(ErrorOf(R"({"static_map": {"subtract_structure": false}})"), "");
+  EXPECT_NE(ErrorOf(R"({"static_map": {"structure_margin_m": 2}})").find("structure_margin_m in"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -166,7 +166,8 @@ void DetectorEval::Add(const DetectorEval& o) {
 
 DetectorEval EvaluateLidarDetector(const missionlog::MissionLog& log,
                                    const perception::HumanDetector& detector,
-                                   const DetectorEvalConfig& config) {
+                                   const DetectorEvalConfig& config,
+                                   const perception::IsStructure& is_structure) {
   const std::vector<maps::Track> truth = VisibleTruth(log, config.range_m);
   const auto sensor_height = static_cast<float>(log.info.lidar_mount.translation.z());
   DetectorEval e;
@@ -174,16 +175,40 @@ DetectorEval EvaluateLidarDetector(const missionlog::MissionLog& log,
     const double t = log.lidar[f].t;
     const geometry::Pose2D pose = geometry::PoseAt(log.poses, t);
     const auto cloud = perception::ReadCloudFile((log.dir / "lidar" / log.lidar[f].file).string());
+    const Eigen::Isometry3d map_from_sensor = geometry::MapFromSensor(pose, log.info.lidar_mount);
     const perception::HumanDetectorConfig& d = detector.config();
+    const auto candidates =
+        is_structure
+            ? detector.Candidates(
+                  perception::WithoutStructure(cloud, map_from_sensor, is_structure), sensor_height)
+            : detector.Candidates(cloud, sensor_height);
     const Frame frame{cloud,
                       perception::PointsAboveGround(cloud, sensor_height, d.clustering.z_min,
                                                     d.clustering.z_max, d.ground),
-                      detector.Candidates(cloud, sensor_height),
-                      geometry::MapFromSensor(pose, log.info.lidar_mount)};
+                      candidates, map_from_sensor};
     ScoreFrame(t, TruthAt(truth, t), frame, config, e);
     ++e.frames;
   }
   return e;
+}
+
+maps::StructureGrid MappedStructure(const missionlog::MissionLog& log,
+                                    const maps::StaticMapConfig& map, int every,
+                                    double min_extent_m, double max_free_share) {
+  maps::OccupancyBuilder builder(map);
+  for (size_t f = 0; f < log.lidar.size(); f += static_cast<size_t>(std::max(1, every))) {
+    const geometry::Pose2D pose = geometry::PoseAt(log.poses, log.lidar[f].t);
+    const auto cloud = perception::ReadCloudFile((log.dir / "lidar" / log.lidar[f].file).string());
+    const Eigen::Isometry3f to_map =
+        geometry::MapFromSensor(pose, log.info.lidar_mount).cast<float>();
+    std::vector<Eigen::Vector3f> points;
+    points.reserve(cloud.size() / 4 + 1);
+    for (size_t k = 0; k < cloud.size(); k += 4) {
+      points.push_back(to_map * Eigen::Vector3f(cloud[k].x, cloud[k].y, cloud[k].z));
+    }
+    builder.AddScan(points, to_map.translation().cast<double>());
+  }
+  return builder.Structure(min_extent_m, max_free_share);
 }
 
 }  // namespace cleanmap::sim

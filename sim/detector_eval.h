@@ -15,7 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "maps/static_map.h"
 #include "missionlog/mission_log.h"
+#include "perception/lidar/background.h"
 #include "perception/lidar/human_detector.h"
 
 namespace cleanmap::sim {
@@ -66,9 +68,17 @@ struct DetectorEval {
 };
 
 // Reads the log's lidar frames (every config.every-th) and runs `detector` on each, at the log's
-// lidar mount.
+// lidar mount; with `is_structure`, on the returns off the structure (as the pipeline does,
+// FrameIngest), while what is observable is judged on every return.
 DetectorEval EvaluateLidarDetector(const missionlog::MissionLog& log,
                                    const perception::HumanDetector& detector,
-                                   const DetectorEvalConfig& config);
+                                   const DetectorEvalConfig& config,
+                                   const perception::IsStructure& is_structure = {});
+
+// The site's fixed structure as the log's own lidar frames map it (every `every`-th frame, every
+// 4th return, as the pipeline's static map takes them): the map of a site the robot has cleaned.
+maps::StructureGrid MappedStructure(const missionlog::MissionLog& log,
+                                    const maps::StaticMapConfig& map, int every,
+                                    double min_extent_m, double max_free_share);
 
 }  // namespace cleanmap::sim

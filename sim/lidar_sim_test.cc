@@ -8,6 +8,8 @@
 #include <set>
 
 #include "geometry/frames.h"
+#include "maps/static_map.h"
+#include "perception/lidar/background.h"
 #include "perception/lidar/human_detector.h"
 #include "sim/ray_cast.h"
 
@@ -226,6 +228,73 @@ TEST(LidarSimTest, PeopleSideBySideAreTwoCandidates) {
   EXPECT_GE(found, 12);
   EXPECT_GT(found, found_before);
   EXPECT_LE(elsewhere, 1);
+}
+
+// A supermarket's cross aisle: rows of shelves 12 m long and 1 m wide either side of it, 2 m
+// aisles between them, their ends on the cross aisle; the sensor in it. Beside eight of the ends
+// stands a shopper in line with the end's face, a hand's breadth from the shelf's side, 3-9 m
+// away: the rings' tolerance glues them to the face, and no cut from above or along the face
+// parts them.
+World ShoppersBesideShelfEnds(bool with_people) {
+  World world;
+  int id = 0;
+  for (const double x : {-9.0, -6.0, -3.0, 3.0, 6.0, 9.0}) {
+    for (const double side : {1.0, -1.0}) {
+      const double y0 = side * 1.5, y1 = side * 13.5;
+      world.boxes.push_back(
+          {{x - 0.5, std::min(y0, y1), 0.0}, {x + 0.5, std::max(y0, y1), 1.8}, 70.0f, true});
+      if (!with_people || (id % 3 == 2 && id < 12)) {
+        ++id;
+        continue;
+      }
+      const double beside = (id % 2 == 0 ? 1.0 : -1.0) * (0.5 + 0.1 + 0.21);
+      BodyPose pose;
+      pose.heading = side > 0 ? -M_PI / 2 : M_PI / 2;  // facing the cross aisle
+      world.people.push_back(PersonWithBody(++id, x + beside, side * 1.55, 0.21, 1.7, pose));
+    }
+  }
+  return world;
+}
+
+// The site's structure as a robot mapped it before, without anyone there: along the cross aisle
+// and into the aisles.
+maps::StructureGrid MappedShelves(const World& empty, double height) {
+  std::vector<Eigen::Vector3d> stops;
+  for (double x = -10.0; x <= 10.0; x += 2.0) stops.emplace_back(x, 0.0, height);
+  for (const double x : {-7.5, -4.5, 4.5, 7.5}) {
+    for (const double y : {-6.0, 6.0}) stops.emplace_back(x, y, height);
+  }
+  maps::OccupancyBuilder builder{maps::StaticMapConfig{}};
+  for (size_t k = 0; k < stops.size(); ++k) {
+    Eigen::Isometry3d map_from_sensor = Eigen::Isometry3d::Identity();
+    map_from_sensor.translation() = stops[k];
+    std::vector<Eigen::Vector3f> points;
+    for (const auto& p : RenderVlp16(empty, map_from_sensor, {}, static_cast<unsigned>(20 + k))) {
+      points.push_back((map_from_sensor * Eigen::Vector3d(p.x, p.y, p.z)).cast<float>());
+    }
+    builder.AddScan(points, stops[k]);
+  }
+  return builder.Structure(1.2, 1.0);
+}
+
+TEST(LidarSimTest, ShoppersBesideShelfEndsAreCandidatesOnceTheShelvesAreMapped) {
+  const double height = 0.8;
+  const maps::StructureGrid structure = MappedShelves(ShoppersBesideShelfEnds(false), height);
+  const World world = ShoppersBesideShelfEnds(true);
+  const perception::LidarCloud cloud = NoisyScan(world, height, 6);
+  Eigen::Isometry3d map_from_sensor = Eigen::Isometry3d::Identity();
+  map_from_sensor.translation() = Eigen::Vector3d(0, 0, height);
+  const perception::LidarCloud off_structure = perception::WithoutStructure(
+      cloud, map_from_sensor, [&](double x, double y) { return structure.Near(x, y, 0.1); });
+  const auto [found, elsewhere] = Candidates(world, off_structure, height, {});
+  const auto [found_glued, elsewhere_glued] = Candidates(world, cloud, height, {});
+  std::cout << "shoppers beside shelf ends: " << found << " of " << world.people.size()
+            << " candidates off the mapped structure (" << found_glued << " among every return), "
+            << elsewhere << " on nobody (" << elsewhere_glued << ")\n";
+  // Measured 8 of 8 and 1 on nobody (4 and 6 among every return).
+  EXPECT_GE(found, 7);
+  EXPECT_GT(found, found_glued);
+  EXPECT_LT(elsewhere, elsewhere_glued);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 add_library(cleanmap_perception_lidar STATIC
+  background.cc
   cloud_io.cc
   pcd_parser.cc
   cluster_features.cc
@@ -18,7 +19,7 @@ target_link_libraries(cleanmap_perception_lidar
 
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(perception_lidar_test
-    SOURCES cloud_io_test.cc cluster_features_test.cc ground_removal_test.cc
+    SOURCES background_test.cc cloud_io_test.cc cluster_features_test.cc ground_removal_test.cc
             human_detector_test.cc ring_clustering_test.cc
             svm_classifier_test.cc svm_training_test.cc detection_eval_test.cc
     LIBS cleanmap_perception_lidar cleanmap_sim ${PCL_COMMON_LIBRARIES} ${PCL_SEARCH_LIBRARIES}

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <random>
 #include <sstream>
@@ -54,9 +55,11 @@ Snapshot Read(const std::string& db) {
   return s;
 }
 
-// Starts `cleanmap replay --db DB LOGS...` as a child; returns its pid.
-pid_t StartReplay(const std::string& db, const std::vector<std::string>& logs) {
-  std::vector<std::string> args = {testing::CleanmapBinary(), "replay", "--db", db};
+// Starts `cleanmap replay --db DB --config CONFIG LOGS...` as a child; returns its pid.
+pid_t StartReplay(const std::string& db, const std::string& config,
+                  const std::vector<std::string>& logs) {
+  std::vector<std::string> args = {
+      testing::CleanmapBinary(), "replay", "--db", db, "--config", config};
   args.insert(args.end(), logs.begin(), logs.end());
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -107,11 +110,17 @@ TEST(ReplayKillTest, KillNineDuringReplayLeavesWholeMissionsAndReplaysOnce) {
   std::sort(logs.begin(), logs.end());
   ASSERT_EQ(logs.size(), 2u);
 
+  // Each trial replays whole missions again, on a static map that earlier trials grew; looking
+  // for people off the mapped shelves, a mission's later replay would find others than its
+  // first (SimReplayTest checks that the store then keeps the later), so here perception does
+  // not depend on the map, and every replay of a mission must store the same.
+  const std::string config = dir.File("same_map.json");
+  std::ofstream(config) << R"({"static_map": {"subtract_structure": false}})";
   // The reference: replayed without interruption, timed to spread the kills over it.
   const std::string reference_db = dir.File("reference.db");
   const auto started = std::chrono::steady_clock::now();
   int status = 0;
-  const pid_t reference_pid = StartReplay(reference_db, logs);
+  const pid_t reference_pid = StartReplay(reference_db, config, logs);
   ASSERT_EQ(::waitpid(reference_pid, &status, 0), reference_pid);
   const double full_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
@@ -130,7 +139,7 @@ TEST(ReplayKillTest, KillNineDuringReplayLeavesWholeMissionsAndReplaysOnce) {
   while (killed_mid_run < 50 && trials < 150) {
     ++trials;
     const auto trial_started = std::chrono::steady_clock::now();
-    const pid_t pid = StartReplay(db, logs);
+    const pid_t pid = StartReplay(db, config, logs);
     std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(
         std::uniform_real_distribution<double>(0.0, window_ms)(rng)));
     ::kill(pid, SIGKILL);
@@ -155,7 +164,7 @@ TEST(ReplayKillTest, KillNineDuringReplayLeavesWholeMissionsAndReplaysOnce) {
     }
   }
   EXPECT_EQ(killed_mid_run, 50) << "in " << trials << " trials";
-  const pid_t again = StartReplay(db, logs);
+  const pid_t again = StartReplay(db, config, logs);
   ASSERT_EQ(::waitpid(again, &status, 0), again);
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
   const Snapshot final_state = Read(db);

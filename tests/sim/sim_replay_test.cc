@@ -352,10 +352,16 @@ TEST_F(SimReplayTest, ReplayingAgainCountsOnceAndCorruptFramesAreSkipped) {
   mapstore::MapStoreConfig config;
   config.path = dir_->File("again.db");
   auto stored = [&] { return mapstore::MapStore(config).GetMissionSummary(log.info.mission_id); };
-  const auto first = Cleanmap({"replay", "--db", dir_->File("again.db"), copy.string()});
+  // The second replay would otherwise look for people off the shelves the first one mapped, and
+  // find others (below).
+  const std::string same_map = dir_->File("same_map.json");
+  std::ofstream(same_map) << R"({"static_map": {"subtract_structure": false}})";
+  const auto first =
+      Cleanmap({"replay", "--db", dir_->File("again.db"), "--config", same_map, copy.string()});
   EXPECT_EQ(first["missions"][0]["skipped_frames"], 1);
   const auto once = stored();
-  const auto second = Cleanmap({"replay", "--db", dir_->File("again.db"), copy.string()});
+  const auto second =
+      Cleanmap({"replay", "--db", dir_->File("again.db"), "--config", same_map, copy.string()});
   EXPECT_EQ(second["missions"][0]["tracks"], first["missions"][0]["tracks"]);
   const auto summary = stored();
   EXPECT_EQ(summary.track_count, first["missions"][0]["tracks"].get<int>());
@@ -364,6 +370,15 @@ TEST_F(SimReplayTest, ReplayingAgainCountsOnceAndCorruptFramesAreSkipped) {
   EXPECT_EQ(summary.pose_count, once.pose_count);
   EXPECT_EQ(summary.detection_count, once.detection_count);
   EXPECT_EQ(summary.dirt_observation_count, once.dirt_observation_count);
+  // Replayed on the map the first two made, the people found differ, and replace the old ones.
+  const auto mapped =
+      Cleanmap({"replay", "--db", dir_->File("again.db"), copy.string()})["missions"][0];
+  const auto replaced = stored();
+  EXPECT_NE(mapped["detections"], first["missions"][0]["detections"]);
+  EXPECT_EQ(replaced.track_count, mapped["tracks"].get<int>());
+  EXPECT_EQ(replaced.detection_count,
+            mapped["detections"].get<int64_t>() + mapped["leg_detections"].get<int64_t>());
+  EXPECT_EQ(replaced.pose_count, once.pose_count);
   // Partial runs.
   const auto partial =
       Cleanmap({"replay", "--db", dir_->File("partial.db"), "--frames", "50", copy.string()});
