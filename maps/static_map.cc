@@ -292,7 +292,8 @@ void KeepLargeComponents(std::vector<uint8_t>& cells, int64_t width, int64_t hei
 
 }  // namespace
 
-StructureGrid OccupancyBuilder::Structure(double min_extent_m, double max_free_share) const {
+StructureGrid OccupancyBuilder::Structure(double min_extent_m, double max_free_share,
+                                          bool uncounted) const {
   const octomap::OcTree& tree = tree_->octree;
   const double resolution = tree.getResolution();
   std::vector<std::pair<int64_t, int64_t>> fixed;  // occupied, and seen through rarely
@@ -302,7 +303,7 @@ StructureGrid OccupancyBuilder::Structure(double min_extent_m, double max_free_s
       const octomap::OcTreeKey key(static_cast<uint16_t>(i + kKeyOffset),
                                    static_cast<uint16_t>(j + kKeyOffset), 0);
       const Counts* counts = tree_->columns.Find(key);
-      if (counts == nullptr || counts->frees <= max_free_share * counts->hits) {
+      if (counts == nullptr ? uncounted : counts->frees <= max_free_share * counts->hits) {
         fixed.emplace_back(i, j);
       }
     });

@@ -77,7 +77,9 @@ class OccupancyBuilder {
   void AddScan(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& origin);
   StaticMap Project(double cell_size) const;
   // The structure seen so far (see StructureGrid), components at least `min_extent_m` across.
-  StructureGrid Structure(double min_extent_m, double max_free_share) const;
+  // `uncounted`: whether an occupied column without counts (a map stored before they were)
+  // counts as structure.
+  StructureGrid Structure(double min_extent_m, double max_free_share, bool uncounted = true) const;
   size_t scans() const { return scans_; }
 
  private:

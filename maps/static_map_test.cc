@@ -118,6 +118,9 @@ TEST_F(StructureTest, AStoredMapKeepsWhatWasSeenFree) {
   OccupancyBuilder loaded(config_);
   loaded.Load(first.Project(0.2).octree);
   const StructureGrid structure = loaded.Structure(1.2, 1.0);
+  // Without its counts (as stored before they were) the map says occupied, not how often seen
+  // through: such columns are structure unless the caller says they are not.
+  EXPECT_EQ(loaded.Structure(1.2, 1.0, /*uncounted=*/false).columns(), 0u);
   EXPECT_TRUE(structure.Near(5.98, 2.5, 0.12));
   EXPECT_FALSE(structure.Near(3.0, 2.0, 0.3));
   EXPECT_FALSE(structure.Near(5.78, 2.5, 0.12));

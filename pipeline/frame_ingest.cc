@@ -89,7 +89,10 @@ std::shared_ptr<const maps::StructureGrid> FrameIngest::LidarBackground(
   if (backgrounds_.size() >= config_.tracking.max_live_missions) backgrounds_.clear();
   const StructureFilterConfig& filter = tracking_.config().structure;
   auto background = std::make_shared<const maps::StructureGrid>(
-      static_maps_.Structure(site_id, filter.min_extent_m, filter.max_free_share));
+      // A map stored before the column counts were says where it is occupied, not how often it
+      // was seen through: taking that out would take out wherever someone once stood.
+      static_maps_.Structure(site_id, filter.min_extent_m, filter.max_free_share,
+                             /*uncounted=*/false));
   backgrounds_.emplace(mission_id, background);
   return background;
 }

@@ -48,11 +48,11 @@ std::optional<StaticMapUpdater::Pending> StaticMapUpdater::Changed(const std::st
 }
 
 maps::StructureGrid StaticMapUpdater::Structure(const std::string& site_id, double min_extent_m,
-                                                double max_free_share) {
+                                                double max_free_share, bool uncounted) {
   std::lock_guard lock(mutex_);
   Site& site = SiteLocked(site_id);
   if (site.in_flight.valid()) site.in_flight.get();
-  return site.builder->Structure(min_extent_m, max_free_share);
+  return site.builder->Structure(min_extent_m, max_free_share, uncounted);
 }
 
 void StaticMapUpdater::Stored(const std::string& site_id, size_t scans) {

@@ -40,7 +40,7 @@ class StaticMapUpdater {
   // The site's fixed structure as mapped so far (the stored map's, if no scan came since the
   // server started; maps::OccupancyBuilder::Structure). Waits for the previous scan.
   maps::StructureGrid Structure(const std::string& site_id, double min_extent_m,
-                                double max_free_share);
+                                double max_free_share, bool uncounted = true);
 
  private:
   struct Site {
