@@ -255,6 +255,7 @@ Keys LidarKeys(ServerConfig* c, const fs::path& base) {
           {"upper_body_height", Float(&c->pipeline.lidar.volume.upper_body_height)},
           {"upper_body_radius", Float(&c->pipeline.lidar.volume.upper_body_radius)},
           {"upper_body_highest", Float(&c->pipeline.lidar.volume.upper_body_highest)},
+          {"min_body_separation", Float(&c->pipeline.lidar.volume.min_body_separation)},
           {"min_height", Float(&c->pipeline.lidar.volume.min_height)},
           {"max_height", Float(&c->pipeline.lidar.volume.max_height)}};
 }
@@ -488,6 +489,8 @@ void ValidateLidar(const perception::HumanDetectorConfig& l) {
                l.volume.upper_body_highest <= 3.0f),
           "lidar.upper_body_highest must be 0 (never look higher) or within "
           "lidar.upper_body_height..3 m");
+  Require(l.volume.min_body_separation >= 0.0f && l.volume.min_body_separation <= 2.0f,
+          "lidar.min_body_separation must be within [0, 2] m (0: never cut two bodies apart)");
 }
 
 }  // namespace

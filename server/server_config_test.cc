@@ -38,7 +38,8 @@ TEST_F(ServerConfigTest, MapsKeysOntoComponentConfigs) {
                             "human_layers": {"footprint_radius_m": 6.5},
                             "lidar": {"volume_frame": "sensor_axes", "min_thickness": 0.04,
                                       "ground": "pass_through", "join_rings": false,
-                                      "ground_margin": 0.1, "upper_body_highest": 0},
+                                      "ground_margin": 0.1, "upper_body_highest": 0,
+                                      "min_body_separation": 0.4},
                             "tracker": {"stitching": false, "stitch_max_gap_s": 2.5,
                                         "duplicate_radius_m": 0.3}})"),
                   &c);
@@ -56,6 +57,7 @@ TEST_F(ServerConfigTest, MapsKeysOntoComponentConfigs) {
   EXPECT_FALSE(c.pipeline.lidar.clustering.join_across_rings);
   EXPECT_FLOAT_EQ(c.pipeline.lidar.ground.margin, 0.1f);
   EXPECT_FLOAT_EQ(c.pipeline.lidar.volume.upper_body_highest, 0.0f);
+  EXPECT_FLOAT_EQ(c.pipeline.lidar.volume.min_body_separation, 0.4f);
   EXPECT_FALSE(c.pipeline.tracking.stitching.enabled);
   EXPECT_DOUBLE_EQ(c.pipeline.tracking.stitching.max_gap_s, 2.5);
   EXPECT_DOUBLE_EQ(c.pipeline.tracking.duplicates.radius_m, 0.3);
@@ -82,6 +84,8 @@ TEST_F(ServerConfigTest, RejectsUnknownKeysWrongTypesAndRanges) {
   EXPECT_NE(ErrorOf(R"({"lidar": {"upper_body_highest": 0.9}})").find("lidar.upper_body_highest"),
             std::string::npos);
   EXPECT_NE(ErrorOf(R"({"lidar": {"upper_body_radius": 0}})").find("lidar.upper_body_radius"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"lidar": {"min_body_separation": -1}})").find("lidar.min_body_separation"),
             std::string::npos);
   EXPECT_EQ(
       ErrorOf(R"({"http": {"port": 8081}, "lidar": {"ring_widths": [5, 5], "max_width": 1.2}})"),

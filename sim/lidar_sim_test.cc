@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <functional>
 #include <iostream>
 #include <random>
 #include <set>
@@ -192,26 +194,34 @@ TEST(LidarSimTest, ShoppersAtLongShelvesAreCandidatesAndTheShelvesAreNot) {
   EXPECT_LE(elsewhere, elsewhere_glued + 1);
 }
 
-// Pairs standing shoulder to shoulder, 0.5 m apart centre to centre (a couple at a shelf end, two
-// talking side by side), all round the sensor 3-12 m away, facing all ways: from above and at
-// the shoulders nothing parts them; their heads stand apart.
-World PairsSideBySide() {
+// Twelve pairs 0.5 m apart centre to centre, side by side, all round the sensor at `ranges`
+// (each used twice), the pair k facing k * heading_step: the one on the left `left_tall`, the
+// other tall(k).
+World PairsAround(const std::array<double, 6>& ranges, double bearing_offset, double heading_step,
+                  double left_tall, const std::function<double(int)>& tall) {
   World world;
-  const double ranges[] = {3.0, 5.0, 7.0, 9.0, 10.5, 12.0};
   int id = 0;
   for (int k = 0; k < 12; ++k) {
-    const double bearing = k * M_PI / 6.0 + 0.2, range = ranges[k % 6];
-    const double heading = k * 2.1;
+    const double bearing = k * M_PI / 6.0 + bearing_offset, range = ranges[k % 6];
+    const double heading = k * heading_step;
     const Eigen::Vector2d centre(range * std::cos(bearing), range * std::sin(bearing));
     const Eigen::Vector2d side(-std::sin(heading), std::cos(heading));  // left of the heading
     for (const double s : {-0.25, 0.25}) {
       BodyPose pose;
       pose.heading = heading;
       const Eigen::Vector2d at = centre + s * side;
-      world.people.push_back(PersonWithBody(++id, at.x(), at.y(), 0.21, s < 0 ? 1.72 : 1.62, pose));
+      world.people.push_back(
+          PersonWithBody(++id, at.x(), at.y(), 0.21, s < 0 ? left_tall : tall(k), pose));
     }
   }
   return world;
+}
+
+// Pairs standing shoulder to shoulder (a couple at a shelf end, two talking side by side), 3-12
+// m away, facing all ways: from above and at the shoulders nothing parts them; their heads stand
+// apart.
+World PairsSideBySide() {
+  return PairsAround({3.0, 5.0, 7.0, 9.0, 10.5, 12.0}, 0.2, 2.1, 1.72, [](int) { return 1.62; });
 }
 
 TEST(LidarSimTest, PeopleSideBySideAreTwoCandidates) {
@@ -220,14 +230,40 @@ TEST(LidarSimTest, PeopleSideBySideAreTwoCandidates) {
   const perception::LidarCloud cloud = NoisyScan(world, height, 4);
   perception::HumanDetectorConfig shoulders_only;  // the upper bodies looked for at 1.1 m alone
   shoulders_only.volume.upper_body_highest = 0.0f;
+  shoulders_only.volume.min_body_separation = 0.0f;
   const auto [found, elsewhere] = Candidates(world, cloud, height, {});
   const auto [found_before, elsewhere_before] = Candidates(world, cloud, height, shoulders_only);
   std::cout << "pairs side by side: " << found << " of " << world.people.size() << " candidates ("
             << found_before << " without the upper-body split), " << elsewhere << " on nobody\n";
-  // Measured 12 (8 before).
+  // Measured 16: 12 parted by heads alone, 8 by neither.
   EXPECT_GE(found, 12);
   EXPECT_GT(found, found_before);
   EXPECT_LE(elsewhere, 1);
+}
+
+// Pairs where only one head rises over the other: a 1.8 m adult beside someone 1.35-1.45 m
+// tall (a teenager, a short adult), 2-10 m away at every bearing and heading. Near the sensor
+// the highest beam passes over both heads.
+World PairsWithOneHeadAbove() {
+  return PairsAround({2.0, 3.0, 4.5, 6.0, 8.0, 10.0}, 0.4, 1.7, 1.8,
+                     [](int k) { return 1.35 + 0.01 * (k % 11); });
+}
+
+TEST(LidarSimTest, PairsWithOneHeadAboveTheOtherAreTwoCandidates) {
+  const double height = 0.8;
+  const World world = PairsWithOneHeadAbove();
+  const perception::LidarCloud cloud = NoisyScan(world, height, 6);
+  perception::HumanDetectorConfig heads_only;  // parted only where two heads come apart
+  heads_only.volume.min_body_separation = 0.0f;
+  const auto [found, elsewhere] = Candidates(world, cloud, height, {});
+  const auto [found_before, elsewhere_before] = Candidates(world, cloud, height, heads_only);
+  std::cout << "pairs with one head above: " << found << " of " << world.people.size()
+            << " candidates (" << found_before << " parted by heads alone), " << elsewhere
+            << " on nobody (" << elsewhere_before << ")\n";
+  // Measured 21 (17 by heads alone).
+  EXPECT_GE(found, 20);
+  EXPECT_GT(found, found_before);
+  EXPECT_LE(elsewhere, elsewhere_before);
 }
 
 // A supermarket's cross aisle: rows of shelves 12 m long and 1 m wide either side of it, 2 m

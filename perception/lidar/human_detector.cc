@@ -1,5 +1,6 @@
 #include "perception/lidar/human_detector.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -131,11 +132,66 @@ Eigen::Vector2f HorizontalCentre(const LidarCloud& cloud, const ClusterIndices& 
   return Centroid(cloud, indices).head<2>();
 }
 
+// The two centres of `group` cut in two along its principal horizontal axis where the halves'
+// spreads along it add up to the least, if they are min_body_separation apart and each half is
+// narrow enough for one person (see VolumeFilterConfig::min_body_separation).
+bool AddTwoBodyCentres(const LidarCloud& cloud, const ClusterIndices& group,
+                       const VolumeFilterConfig& config, std::vector<Eigen::Vector2f>* centres) {
+  constexpr size_t kMinHalf = 3;  // returns on each side
+  if (config.min_body_separation <= 0 || group.size() < 2 * kMinHalf) return false;
+  const Eigen::Vector2f mean = HorizontalCentre(cloud, group);
+  Eigen::Matrix2f covariance = Eigen::Matrix2f::Zero();
+  std::vector<Eigen::Vector2f> flat;
+  flat.reserve(group.size());
+  for (int k : group) {
+    const LidarPoint& p = cloud[static_cast<size_t>(k)];
+    flat.emplace_back(p.x - mean.x(), p.y - mean.y());
+    covariance += flat.back() * flat.back().transpose();
+  }
+  const Eigen::Vector2f axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2f>(covariance)
+                                   .eigenvectors()
+                                   .col(1);  // the largest eigenvalue's
+  std::sort(flat.begin(), flat.end(), [&](const Eigen::Vector2f& a, const Eigen::Vector2f& b) {
+    return a.dot(axis) < b.dot(axis);
+  });
+  // Prefix sums of the projections and their squares give each cut's two spreads in O(1).
+  const size_t n = flat.size();
+  std::vector<double> sum(n + 1, 0.0), squares(n + 1, 0.0);
+  for (size_t k = 0; k < n; ++k) {
+    const double v = flat[k].dot(axis);
+    sum[k + 1] = sum[k] + v, squares[k + 1] = squares[k] + v * v;
+  }
+  const auto spread = [&](size_t from, size_t to) {  // sum of squared deviations in [from, to)
+    const double s = sum[to] - sum[from], m = static_cast<double>(to - from);
+    return squares[to] - squares[from] - s * s / m;
+  };
+  size_t cut = kMinHalf;
+  for (size_t k = kMinHalf + 1; k + kMinHalf <= n; ++k) {
+    if (spread(0, k) + spread(k, n) < spread(0, cut) + spread(cut, n)) cut = k;
+  }
+  const auto half = [&](size_t from, size_t to, Eigen::Vector2f* centre) {
+    Eigen::Vector2f lo = flat[from], hi = flat[from], total = Eigen::Vector2f::Zero();
+    for (size_t k = from; k < to; ++k) {
+      lo = lo.cwiseMin(flat[k]), hi = hi.cwiseMax(flat[k]), total += flat[k];
+    }
+    *centre = mean + total / static_cast<float>(to - from);
+    return (hi - lo).norm() <= 0.8f * config.max_width;
+  };
+  Eigen::Vector2f a, b;
+  if (!half(0, cut, &a) || !half(cut, n, &b) || (a - b).norm() < config.min_body_separation) {
+    return false;
+  }
+  centres->push_back(a);
+  centres->push_back(b);
+  return true;
+}
+
 // The centres of the upper bodies among `points`, those at least `height` above the floor; a
-// group too wide for one person is looked at again higher up (upper_body_highest).
+// group too wide for one person is looked at again higher up (upper_body_highest), and cut in
+// two if that does not part it and `two_bodies` (min_body_separation).
 void AddUpperBodyCentres(const LidarCloud& cloud, const ClusterIndices& points, float height,
                          const FloorPlane& floor, const HumanDetectorConfig& config,
-                         std::vector<Eigen::Vector2f>* centres) {
+                         bool two_bodies, std::vector<Eigen::Vector2f>* centres) {
   constexpr float kStep = 0.15f;
   ClusterIndices high;
   for (int k : points) {
@@ -148,23 +204,30 @@ void AddUpperBodyCentres(const LidarCloud& cloud, const ClusterIndices& points, 
     if (across <= 0.8f * config.volume.max_width) {
       // Higher up, a head has height; a ring's line across a wall has none.
       if (first_look || size.z() >= 0.1f) centres->push_back(HorizontalCentre(cloud, upper));
-    } else if (across <= 2.0f * config.volume.max_width &&  // two people, not a wall
-               height + kStep <= config.volume.upper_body_highest) {
+    } else if (across <= 2.0f * config.volume.max_width) {  // two people, not a wall
       std::vector<Eigen::Vector2f> heads;
-      AddUpperBodyCentres(cloud, upper, height + kStep, floor, config, &heads);
+      if (height + kStep <= config.volume.upper_body_highest) {
+        AddUpperBodyCentres(cloud, upper, height + kStep, floor, config, two_bodies, &heads);
+      }
       // Only two or more apart are people side by side.
-      if (heads.size() >= 2) centres->insert(centres->end(), heads.begin(), heads.end());
+      if (heads.size() >= 2) {
+        centres->insert(centres->end(), heads.begin(), heads.end());
+      } else if (two_bodies && size.z() >= 0.1f) {  // bodies, not a ring's line across a wall
+        AddTwoBodyCentres(cloud, upper, config.volume, centres);
+      }
     }
   }
 }
 
-// The people cut out of `piece` around its upper bodies (see upper_body_height).
+// The people cut out of `piece` around its upper bodies (see upper_body_height); two bodies
+// under one head are looked for only in a piece of a cluster narrow enough to be people, not
+// structure, where a stretch of wall between two shadows would be cut in two as well.
 std::vector<ClusterIndices> SplitByUpperBodies(const LidarCloud& cloud, const ClusterIndices& piece,
                                                const FloorPlane& floor,
-                                               const HumanDetectorConfig& config) {
+                                               const HumanDetectorConfig& config, bool structure) {
   const VolumeFilterConfig& v = config.volume;
   std::vector<Eigen::Vector2f> centres;
-  AddUpperBodyCentres(cloud, piece, v.upper_body_height, floor, config, &centres);
+  AddUpperBodyCentres(cloud, piece, v.upper_body_height, floor, config, !structure, &centres);
   std::vector<ClusterIndices> people(centres.size());
   const float r2 = v.upper_body_radius * v.upper_body_radius;
   for (int k : piece) {
@@ -199,7 +262,7 @@ void KeepPeopleOfWideCluster(const LidarCloud& cloud, const ClusterIndices& clus
     }
     const Eigen::Vector3f size = box.size();
     if (v.upper_body_height <= 0 || std::hypot(size.x(), size.y()) <= v.max_width) continue;
-    for (ClusterIndices& person : SplitByUpperBodies(cloud, piece, floor, config)) {
+    for (ClusterIndices& person : SplitByUpperBodies(cloud, piece, floor, config, structure)) {
       if (static_cast<int>(person.size()) >= config.clustering.min_cluster_points &&
           PassesVolumeFilter(cloud, person, BoundingBox(cloud, person), v) && in_front(person)) {
         kept.push_back(std::move(person));

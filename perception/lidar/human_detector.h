@@ -63,6 +63,14 @@ struct VolumeFilterConfig {
   // wide for one person is looked at again 0.15 m higher, and higher, up to this height, and
   // split if two or more heads (groups with some height to them) come apart (0: never).
   float upper_body_highest = 1.7f;
+  // Two people side by side where only one head rises above the rest (the other is shorter, or
+  // close enough that the highest beam passes over them) show two bodies but one head. In a
+  // cluster up to max_split_width across (wider ones are structure, whose stretches between
+  // shadows would be cut too), a group too wide for one person that looking higher does not
+  // part is cut in two along its widest axis where that leaves the two halves tightest, if
+  // their centres are at least this far apart and each half is narrow enough for one person
+  // (0: never).
+  float min_body_separation = 0.3f;
 };
 
 // What a candidate shows of a person that stays the same from one encounter to the next, for
