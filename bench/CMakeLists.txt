@@ -24,6 +24,11 @@ add_executable(planning_bench planning_bench.cc)
 target_link_libraries(planning_bench PRIVATE cleanmap_planning benchmark::benchmark
                       cleanmap_warnings)
 
+# What a site's history costs: mission end, planning answers and memory at 50-3000 missions
+# (prints a table; not Google Benchmark).
+add_executable(history_bench history_bench.cc)
+target_link_libraries(history_bench PRIVATE cleanmap_planning cleanmap_warnings)
+
 # Slow clients and mixed load against the real server (prints its figures; not Google Benchmark).
 add_executable(load_bench load_bench.cc)
 target_link_libraries(load_bench PRIVATE cleanmap_api cleanmap_mapstore PkgConfig::HTTPLIB

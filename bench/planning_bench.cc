@@ -18,6 +18,7 @@
 #include <memory>
 #include <random>
 
+#include "bench/walking_people.h"
 #include "common/time_format.h"
 #include "mapstore/map_store.h"
 #include "planning/cell_presence_layers.h"
@@ -45,7 +46,6 @@ struct Fixture {
           "hall", {"z" + std::to_string(z), {{x0, -10}, {x0 + 20, -10}, {x0 + 20, 10}, {x0, 10}}});
     }
     std::mt19937 rng(1);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
     const double monday = *ParseRfc3339("2026-12-06T23:00:00Z");
     int n = 0;
     for (int d = 0; d < 14; ++d) {
@@ -55,17 +55,7 @@ struct Fixture {
         m.mission = {"m" + std::to_string(n++), "hall", "r", t0, t1, true};
         for (double t = t0; t <= t1; t += 5) m.poses.push_back({t, 0, 0, 0});
         const int people = static_cast<int>(10 + 20 * std::sin(M_PI * (h - 6) / 14));
-        for (int p = 0; p < people; ++p) {
-          maps::Track track{"p" + std::to_string(p), {}};
-          double x = u(rng) * 60 - 30, y = u(rng) * 40 - 20, heading = u(rng) * 2 * M_PI;
-          for (double t = t0; t <= t1; t += 2) {
-            track.points.push_back({t, x, y});
-            x = std::clamp(x + 2.0 * std::cos(heading), -30.0, 30.0);
-            y = std::clamp(y + 2.0 * std::sin(heading), -20.0, 20.0);
-            heading += 0.3 * (u(rng) - 0.5);
-          }
-          m.tracks.push_back(std::move(track));
-        }
+        bench::AddWalkingPeople(people, t0, t1, rng, m);
         store->ImportMission(m);
       }
     }
