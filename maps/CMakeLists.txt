@@ -2,7 +2,7 @@
 # OctoMap occupancy, zones' cells, and a mission's data -> its per-slot contribution.
 add_library(cleanmap_maps STATIC dirt_filter.cc human_layers.cc layers.cc local_time.cc
   mission_contribution.cc static_map.cc tiled_layer.cc time_slots.cc visibility.cc weekly_hours.cc
-  zone_cells.cc)
+  zone_cells.cc zone_presence.cc)
 target_include_directories(cleanmap_maps PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cleanmap_maps PUBLIC Eigen3::Eigen cleanmap_geometry cleanmap_common
                       PRIVATE ZLIB::ZLIB date::date-tz octomap::octomap cleanmap_warnings)

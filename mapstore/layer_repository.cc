@@ -143,6 +143,21 @@ maps::TiledLayer LayerRepository::ReadMissionLayer(const std::string& mission_id
   return out;
 }
 
+maps::MissionContribution LayerRepository::ReadMissionPresence(const std::string& mission_id) {
+  maps::MissionContribution out;
+  Statement s = db_.Prepare(
+      "SELECT layer, slot, ti, tj, data FROM mission_tiles WHERE mission_id = ? AND slot >= 0 "
+      "AND layer IN (?, ?)");
+  s.Bind(1, mission_id).Bind(2, static_cast<int>(maps::StoredLayer::kObservedSeconds));
+  s.Bind(3, static_cast<int>(maps::StoredLayer::kPersonSeconds));
+  while (s.Step()) {
+    const maps::ContributionKey key{static_cast<maps::StoredLayer>(s.ColumnInt(0)),
+                                    static_cast<int>(s.ColumnInt(1))};
+    maps::DecodeTile(s.ColumnBlob(4), &out[key].MutableTile(TileAt(s, 2)));
+  }
+  return out;
+}
+
 std::map<int, maps::TiledLayer> LayerRepository::ReadSlotLayers(const std::string& site_id,
                                                                 maps::StoredLayer layer,
                                                                 geometry::TileIndex min,

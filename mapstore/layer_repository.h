@@ -38,6 +38,9 @@ class LayerRepository {
   std::map<int, maps::TiledLayer> ReadSlotLayers(const std::string& site_id,
                                                  maps::StoredLayer layer, geometry::TileIndex min,
                                                  geometry::TileIndex max);
+  // The mission's stored contribution to the per-slot observed-seconds and person-seconds layers
+  // (what maps::ZoneSumsOf reduces).
+  maps::MissionContribution ReadMissionPresence(const std::string& mission_id);
   // The site's per-mission contributions to one slot layer over the tile box, by (mission, slot).
   std::map<std::pair<std::string, int>, maps::TiledLayer> ReadMissionSlotLayers(
       const std::string& site_id, maps::StoredLayer layer, geometry::TileIndex min,

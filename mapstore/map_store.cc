@@ -5,6 +5,7 @@
 #include "mapstore/map_store.h"
 
 #include <algorithm>
+#include <tuple>
 
 #include "common/errors.h"
 #include "maps/time_slots.h"
@@ -44,6 +45,11 @@ MapStore::MapStore(const MapStoreConfig& config) : config_(config) {
     MigrateSchema(*db_);
   }
   repos_ = std::make_unique<Repositories>(*db_, *config_.clock);
+  if (!config.read_only) {
+    Transaction tx(*db_);
+    repos_->FillPendingZoneSums();
+    Commit(tx);
+  }
 }
 
 MapStore::~MapStore() = default;
@@ -151,6 +157,29 @@ std::map<std::pair<std::string, int>, maps::TiledLayer> MapStore::ReadMissionSlo
   return repos_->layers.ReadMissionSlotLayers(site_id, layer, min, max);
 }
 
+std::map<std::string, std::vector<MissionZoneSums>> MapStore::ReadZoneSums(
+    const std::string& site_id) {
+  std::lock_guard lock(mutex_);
+  const maps::Site site = repos_->sites.Get(site_id);
+  if (!repos_->zone_sums.IsPending(site_id)) return repos_->zone_sums.Read(site_id);
+  // Only a read-only store sees a site not filled yet (a writable one fills all at open):
+  // computed here, as the rows would be.
+  std::map<std::string, std::vector<MissionZoneSums>> out;
+  const std::vector<maps::Zone> zone_list = repos_->zones.List(site_id);
+  const geometry::GridGeometry geometry(site.cell_size);
+  for (const maps::Mission& m : repos_->missions.List(site_id)) {
+    for (maps::ZoneMissionSums& z : repos_->StoredZoneSums(m.id, zone_list, geometry)) {
+      out[z.zone].push_back({m.id, z.slot, z.sums});
+    }
+  }
+  for (auto& [zone, rows] : out) {
+    std::sort(rows.begin(), rows.end(), [](const MissionZoneSums& a, const MissionZoneSums& b) {
+      return std::tie(a.mission_id, a.slot) < std::tie(b.mission_id, b.slot);
+    });
+  }
+  return out;
+}
+
 // --------------------------------------------------------------------------------- zones
 
 void MapStore::PutZone(const std::string& site_id, const maps::Zone& zone) {
@@ -168,6 +197,7 @@ void MapStore::PutZone(const std::string& site_id, const maps::Zone& zone) {
                        std::to_string(maps::kMaxZoneCells) + " are allowed");
   }
   repos_->zones.Put(site_id, zone);
+  repos_->RecomputeZoneSums(site_id, zone);  // the one write whose cost grows with history
   repos_->sites.BumpDataVersion(site_id);
   Commit(tx);
 }
@@ -183,6 +213,7 @@ bool MapStore::DeleteZone(const std::string& site_id, const std::string& name) {
   Transaction tx(*db_);
   repos_->sites.Get(site_id);
   const bool deleted = repos_->zones.Delete(site_id, name);
+  repos_->zone_sums.DeleteZone(site_id, name);
   if (deleted) repos_->sites.BumpDataVersion(site_id);
   Commit(tx);
   return deleted;

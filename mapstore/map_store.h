@@ -26,6 +26,7 @@
 #include "maps/mission_contribution.h"
 #include "maps/static_map.h"
 #include "maps/tiled_layer.h"
+#include "maps/zone_presence.h"
 #include "mapstore/types.h"
 
 namespace cleanmap::mapstore {
@@ -86,6 +87,13 @@ class LayerSelector {
 
  private:
   Which which_;
+};
+
+// One mission's share of one zone in one slot (maps/zone_presence.h), as kept at its end.
+struct MissionZoneSums {
+  std::string mission_id;
+  int slot = 0;
+  maps::ZonePresenceSums sums;
 };
 
 struct MissionSummary {
@@ -171,6 +179,11 @@ class MapStore {
   maps::TiledLayer ReadSlotLayer(const std::string& site_id, maps::StoredLayer layer, int slot);
   // A mission's contribution to a stored layer, summed over the slots it touched.
   maps::TiledLayer ReadMissionLayer(const std::string& mission_id, maps::StoredLayer layer);
+
+  // Per zone of the site, by name: each mission's share of it per slot (by mission id, then
+  // slot), where the mission observed any of it. Kept with the mission's layers and recomputed
+  // when the zone changes, so reading it costs a few rows per mission, never their tiles.
+  std::map<std::string, std::vector<MissionZoneSums>> ReadZoneSums(const std::string& site_id);
 
   // Every slot's aggregate of one stored layer, restricted to tiles in [min, max] (inclusive).
   // The per-mission contributions to one slot layer over the tile box, by (mission id, slot):

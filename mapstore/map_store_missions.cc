@@ -270,7 +270,35 @@ void MapStore::Repositories::RecomputeMission(const std::string& mission_id,
   const maps::MissionContribution fresh =
       maps::ComputeMissionContribution(mission_id, record, human);
   layers.StoreContribution(site.id, mission_id, fresh);
+  zone_sums.ReplaceMission(
+      mission_id,
+      maps::ZoneSumsOf(zones.List(site.id), geometry::GridGeometry(site.cell_size), fresh));
   sites.BumpDataVersion(site.id);
+}
+
+std::vector<maps::ZoneMissionSums> MapStore::Repositories::StoredZoneSums(
+    const std::string& mission_id, const std::vector<maps::Zone>& zone_list,
+    const geometry::GridGeometry& geometry) {
+  return maps::ZoneSumsOf(zone_list, geometry, layers.ReadMissionPresence(mission_id));
+}
+
+void MapStore::Repositories::RecomputeZoneSums(const std::string& site_id, const maps::Zone& zone) {
+  const geometry::GridGeometry geometry(sites.Get(site_id).cell_size);
+  zone_sums.DeleteZone(site_id, zone.name);
+  for (const maps::Mission& m : missions.List(site_id)) {
+    zone_sums.Insert(m.id, StoredZoneSums(m.id, {zone}, geometry));
+  }
+}
+
+void MapStore::Repositories::FillPendingZoneSums() {
+  for (const std::string& site_id : zone_sums.PendingSites()) {
+    const std::vector<maps::Zone> zone_list = zones.List(site_id);
+    const geometry::GridGeometry geometry(sites.Get(site_id).cell_size);
+    for (const maps::Mission& m : missions.List(site_id)) {
+      zone_sums.ReplaceMission(m.id, StoredZoneSums(m.id, zone_list, geometry));
+    }
+    zone_sums.ClearPending(site_id);
+  }
 }
 
 }  // namespace cleanmap::mapstore

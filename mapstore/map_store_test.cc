@@ -9,6 +9,8 @@
 
 #include "common/errors.h"
 #include "common/time_format.h"
+#include "maps/zone_cells.h"
+#include "maps/zone_presence.h"
 #include "mapstore/record_blob.h"
 #include "mapstore/schema.h"
 #include "mapstore/sqlite_db.h"
@@ -599,6 +601,98 @@ TEST_F(MapStoreTest, StaticMapsKeepTheirColumnCountsAndOldOnesHaveNone) {
   EXPECT_EQ(Open()->GetStaticMap("shop")->column_counts, map.column_counts);
   map.column_counts.pop_back();
   EXPECT_THROW(store->PutStaticMap("shop", map), InvalidInput);
+}
+
+// What the zone's cells of the mission's own layers add up to (maps/zone_presence.h).
+maps::ZonePresenceSums SumsFromLayers(MapStore& store, const std::string& mission,
+                                      const maps::Zone& zone) {
+  maps::ZonePresenceSums sums;
+  maps::AddZonePresence(
+      maps::ZoneCells(zone.polygon, geometry::GridGeometry(0.2)),
+      store.QueryLayer("mall", maps::LayerName::kObservedSeconds, LayerSelector::Mission(mission)),
+      store.QueryLayer("mall", maps::LayerName::kPersonSeconds, LayerSelector::Mission(mission)),
+      &sums);
+  return sums;
+}
+
+void ExpectSums(const std::vector<MissionZoneSums>& rows, size_t k, const std::string& mission,
+                const maps::ZonePresenceSums& expected) {
+  ASSERT_LT(k, rows.size());
+  EXPECT_EQ(rows[k].mission_id, mission);
+  EXPECT_EQ(rows[k].slot, 10);  // mon-10, the corridor missions' one slot
+  EXPECT_EQ(rows[k].sums.observed_cells, expected.observed_cells);
+  EXPECT_DOUBLE_EQ(rows[k].sums.observed_seconds, expected.observed_seconds);
+  EXPECT_DOUBLE_EQ(rows[k].sums.presence, expected.presence);
+}
+
+// Per zone, each mission's share is kept as the mission is stored, replaced with it, and
+// recomputed for a zone that is created or changed after the missions; a zone deleted has none.
+TEST_F(MapStoreTest, ZoneSumsFollowTheMissionsAndTheZones) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  const maps::Zone corridor{"corridor", {{-6, 0}, {6, 0}, {6, 2}, {-6, 2}}};
+  const maps::Zone away{"away", {{30, 30}, {32, 30}, {32, 32}}};  // nobody ever sees it
+  store->PutZone("mall", corridor);
+  store->PutZone("mall", away);
+  store->ImportMission(CorridorMission("m1"));
+  maps::MissionData shorter = CorridorMission("m2");
+  shorter.tracks.pop_back();
+  store->ImportMission(shorter);
+  auto sums = store->ReadZoneSums("mall");
+  ASSERT_EQ(sums.size(), 1u);  // "away": no rows
+  ExpectSums(sums["corridor"], 0, "m1", SumsFromLayers(*store, "m1", corridor));
+  ExpectSums(sums["corridor"], 1, "m2", SumsFromLayers(*store, "m2", corridor));
+  EXPECT_GT(sums["corridor"][0].sums.presence, 1.5 * sums["corridor"][1].sums.presence);
+  store->ImportMission(CorridorMission("m2"));  // corrected: both people again
+  sums = store->ReadZoneSums("mall");
+  ASSERT_EQ(sums["corridor"].size(), 2u);
+  EXPECT_DOUBLE_EQ(sums["corridor"][1].sums.presence, sums["corridor"][0].sums.presence);
+  // Zones put after the missions: a new one, and the corridor cut to its left half.
+  const maps::Zone left{"corridor", {{-6, 0}, {0, 0}, {0, 2}, {-6, 2}}};
+  const maps::Zone all{"all", {{-20, -20}, {20, -20}, {20, 20}, {-20, 20}}};
+  store->PutZone("mall", left);
+  store->PutZone("mall", all);
+  sums = store->ReadZoneSums("mall");
+  ExpectSums(sums["corridor"], 1, "m2", SumsFromLayers(*store, "m2", left));
+  ExpectSums(sums["all"], 0, "m1", SumsFromLayers(*store, "m1", all));
+  EXPECT_LT(sums["corridor"][0].sums.observed_cells, sums["all"][0].sums.observed_cells);
+  EXPECT_TRUE(store->DeleteZone("mall", "all"));
+  EXPECT_EQ(store->ReadZoneSums("mall").count("all"), 0u);
+}
+
+// A file whose missions were stored before the sums existed: a read-only store computes them
+// from the missions' layers, and the first writable open stores the same once.
+TEST_F(MapStoreTest, ZoneSumsOfMissionsStoredBeforeAreFilledOnce) {
+  const maps::Zone corridor{"corridor", {{-6, 0}, {6, 0}, {6, 2}, {-6, 2}}};
+  std::map<std::string, std::vector<MissionZoneSums>> kept;
+  {
+    SqliteDb db(config_.path, SqliteOptions{});
+    MigrateSchema(db, 11);
+    db.Exec(
+        "INSERT INTO sites(id, name, timezone, cell_size, slot_minutes, created_at) VALUES"
+        "('mall', 'Mall', 'Europe/Rome', 0.2, 60, 1)");
+  }
+  {
+    auto store = Open();  // 11 -> 12 marks the site pending, and the open fills it (no missions)
+    store->PutZone("mall", corridor);
+    store->ImportMission(CorridorMission("m1"));
+    kept = store->ReadZoneSums("mall");
+  }
+  {
+    SqliteDb db(config_.path, SqliteOptions{});  // as a schema 11 file would be after 11 -> 12
+    db.Exec("DELETE FROM zone_mission_sums; INSERT INTO zone_sums_pending VALUES('mall')");
+  }
+  MapStoreConfig read_only = config_;
+  read_only.read_only = true;
+  const auto computed = MapStore(read_only).ReadZoneSums("mall");
+  ASSERT_EQ(computed.at("corridor").size(), 1u);
+  ExpectSums(computed.at("corridor"), 0, "m1", kept.at("corridor")[0].sums);
+  const auto filled = Open()->ReadZoneSums("mall");
+  ExpectSums(filled.at("corridor"), 0, "m1", kept.at("corridor")[0].sums);
+  SqliteDb db(config_.path, SqliteOptions{});
+  Statement pending = db.Prepare("SELECT count(*) FROM zone_sums_pending");
+  ASSERT_TRUE(pending.Step());
+  EXPECT_EQ(pending.ColumnInt(0), 0);
 }
 
 // A damaged chunk's sample count is any double: outside 1..2^24 (or NaN) it is a StorageError,

@@ -18,6 +18,7 @@
 #include "mapstore/static_map_repository.h"
 #include "mapstore/token_repository.h"
 #include "mapstore/zone_repository.h"
+#include "mapstore/zone_sums_repository.h"
 
 namespace cleanmap::mapstore {
 
@@ -28,6 +29,7 @@ struct MapStore::Repositories {
         samples(db),
         layers(db),
         zones(db),
+        zone_sums(db),
         tokens(db, clock),
         models(db, clock),
         static_maps(db, clock) {}
@@ -38,12 +40,21 @@ struct MapStore::Repositories {
   // Recomputes the mission's contribution from its stored data and the site's static map as it
   // stands now, replaces the stored one by it and bumps the site's data version.
   void RecomputeMission(const std::string& mission_id, const maps::HumanLayerConfig& human);
+  // The zones' shares of one stored mission (maps::ZoneSumsOf over its stored layers).
+  std::vector<maps::ZoneMissionSums> StoredZoneSums(const std::string& mission_id,
+                                                    const std::vector<maps::Zone>& zones,
+                                                    const geometry::GridGeometry& geometry);
+  // Recomputes `zone`'s rows of every mission of the site (after the zone changed).
+  void RecomputeZoneSums(const std::string& site_id, const maps::Zone& zone);
+  // Fills the rows of the sites stored before the table existed.
+  void FillPendingZoneSums();
 
   SiteRepository sites;
   MissionRepository missions;
   SampleRepository samples;
   LayerRepository layers;
   ZoneRepository zones;
+  ZoneSumsRepository zone_sums;
   TokenRepository tokens;
   ModelRepository models;
   StaticMapRepository static_maps;

@@ -183,6 +183,23 @@ ALTER TABLE sites ADD COLUMN opening_hours TEXT;
     R"sql(
 ALTER TABLE static_maps ADD COLUMN column_counts BLOB NOT NULL DEFAULT x'';
 )sql",
+    // 11 -> 12: per zone, mission and slot, the zone's share of the mission's presence layers
+    // (maps/zone_presence.h), written with the mission's layers, so that planning reads these
+    // and not every mission's tiles. The sites stored before are filled once, when a store
+    // opens the file for writing (zone_sums_pending).
+    R"sql(
+CREATE TABLE zone_mission_sums(
+  mission_id TEXT NOT NULL REFERENCES missions(id) ON DELETE CASCADE,
+  zone TEXT NOT NULL,
+  slot INTEGER NOT NULL,
+  observed_cells INTEGER NOT NULL,
+  observed_seconds REAL NOT NULL,
+  presence REAL NOT NULL,
+  PRIMARY KEY(mission_id, zone, slot)
+) WITHOUT ROWID;
+CREATE TABLE zone_sums_pending(site_id TEXT PRIMARY KEY) WITHOUT ROWID;
+INSERT INTO zone_sums_pending(site_id) SELECT id FROM sites;
+)sql",
 };
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "common/errors.h"
 #include "maps/zone_cells.h"
+#include "maps/zone_presence.h"
 #include "mapstore/limits.h"
 #include "mapstore/map_store.h"
 
@@ -45,15 +46,17 @@ class SlotHistogram {
 constexpr size_t kMinTestSamples = 4;
 
 // The zone cells' presence (person-seconds over observed seconds) of one slot layer pair.
+void AddSums(const maps::ZonePresenceSums& sums, ZoneSlotStats* s) {
+  s->observed_cells += sums.observed_cells;
+  s->observed_seconds_sum += sums.observed_seconds;
+  s->presence_sum += sums.presence;
+}
+
 void AddPresence(const std::vector<geometry::CellIndex>& cells, const maps::TiledLayer& observed,
                  const maps::TiledLayer& person_seconds, ZoneSlotStats* s) {
-  for (const geometry::CellIndex& c : cells) {
-    const double obs = observed.Get(c);
-    if (!(obs > 0.0)) continue;
-    ++s->observed_cells;
-    s->observed_seconds_sum += obs;
-    s->presence_sum += person_seconds.Get(c) / obs;
-  }
+  maps::ZonePresenceSums sums;
+  maps::AddZonePresence(cells, observed, person_seconds, &sums);
+  AddSums(sums, s);
 }
 
 // Person-seconds expected in the zone over [a, b) (one slot), nullopt if the chosen model has
@@ -144,12 +147,12 @@ const ZoneModel* SiteModel::FindZone(const std::string& name) const {
 namespace {
 
 using SlotLayers = std::map<int, maps::TiledLayer>;
-using MissionSlotLayers = std::map<std::pair<std::string, int>, maps::TiledLayer>;
 
 // The stored layers a site model is made from, read once for the tiles the zones cover.
 struct SiteLayers {
   SlotLayers person_seconds, observed, dirt_observed, dirt_dirty;
-  MissionSlotLayers mission_person_seconds, mission_observed;
+  // Per zone: each mission's share per slot (mapstore::MapStore::ReadZoneSums).
+  std::map<std::string, std::vector<mapstore::MissionZoneSums>> zone_sums;
   // Where in absolute time each (mission, slot) sample lies: the middle of the mission's time in
   // that slot.
   std::map<std::pair<std::string, int>, double> sample_time;
@@ -190,9 +193,7 @@ SiteLayers ReadSiteLayers(mapstore::MapStore& store, const SiteModel& model, geo
   const std::string& site_id = model.site.id;
   using maps::StoredLayer;
   SiteLayers l;
-  l.mission_person_seconds =
-      store.ReadMissionSlotLayers(site_id, StoredLayer::kPersonSeconds, lo, hi);
-  l.mission_observed = store.ReadMissionSlotLayers(site_id, StoredLayer::kObservedSeconds, lo, hi);
+  l.zone_sums = store.ReadZoneSums(site_id);
   for (const maps::Mission& m : store.ListMissions(site_id)) {
     if (!m.start_t || !m.end_t || !(*m.end_t > *m.start_t)) continue;
     std::map<int, std::pair<double, double>> spans;  // slot -> (weighted time sum, length)
@@ -239,18 +240,14 @@ void AddZoneDirt(const std::vector<geometry::CellIndex>& cells, const SiteLayers
 }
 
 // One presence sample per mission and slot, in time order.
-void AddZoneSamples(const std::vector<geometry::CellIndex>& cells, const SiteLayers& layers,
-                    ZoneModel& zm) {
-  static const maps::TiledLayer kEmpty;
-  for (const auto& [key, obs_layer] : layers.mission_observed) {
-    const auto when = layers.sample_time.find(key);
-    if (when == layers.sample_time.end()) continue;
-    const auto ps_it = layers.mission_person_seconds.find(key);
-    const maps::TiledLayer& ps_layer =
-        ps_it == layers.mission_person_seconds.end() ? kEmpty : ps_it->second;
+void AddZoneSamples(const SiteLayers& layers, ZoneModel& zm) {
+  const auto zone = layers.zone_sums.find(zm.zone.name);
+  if (zone == layers.zone_sums.end() || zm.cell_count == 0) return;
+  for (const mapstore::MissionZoneSums& row : zone->second) {
+    const auto when = layers.sample_time.find({row.mission_id, row.slot});
+    if (when == layers.sample_time.end() || row.sums.observed_cells == 0) continue;
     ZoneSlotStats s;
-    AddPresence(cells, obs_layer, ps_layer, &s);
-    if (s.observed_cells == 0 || zm.cell_count == 0) continue;
+    AddSums(row.sums, &s);
     zm.samples.push_back(
         {when->second, ExpectedPeople(s, zm.cell_count), s.observed_seconds_sum / zm.cell_count});
   }
@@ -300,7 +297,7 @@ void FillZone(const std::vector<geometry::CellIndex>& cells, const SiteLayers& l
     ++observed_slots;
   }
   if (observed_slots > 0) zm.prior_people /= observed_slots;
-  AddZoneSamples(cells, layers, zm);
+  AddZoneSamples(layers, zm);
   ChoosePresenceModel(slots, open_slots, zm);
 }
 

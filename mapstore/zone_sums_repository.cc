@@ -1,0 +1,70 @@
+#include "mapstore/zone_sums_repository.h"
+
+#include "mapstore/sqlite_db.h"
+
+namespace cleanmap::mapstore {
+
+void ZoneSumsRepository::ReplaceMission(const std::string& mission_id,
+                                        const std::vector<maps::ZoneMissionSums>& sums) {
+  db_.Prepare("DELETE FROM zone_mission_sums WHERE mission_id = ?").Bind(1, mission_id).Run();
+  Insert(mission_id, sums);
+}
+
+void ZoneSumsRepository::Insert(const std::string& mission_id,
+                                const std::vector<maps::ZoneMissionSums>& sums) {
+  Statement insert = db_.Prepare(
+      "INSERT INTO zone_mission_sums(mission_id, zone, slot, observed_cells, observed_seconds, "
+      "presence) VALUES(?, ?, ?, ?, ?, ?)");
+  for (const maps::ZoneMissionSums& z : sums) {
+    insert.Bind(1, mission_id).Bind(2, z.zone).Bind(3, z.slot);
+    insert.Bind(4, z.sums.observed_cells).Bind(5, z.sums.observed_seconds);
+    insert.Bind(6, z.sums.presence).Run();
+    insert.Reset();
+  }
+}
+
+void ZoneSumsRepository::DeleteZone(const std::string& site_id, const std::string& zone) {
+  db_.Prepare(
+         "DELETE FROM zone_mission_sums WHERE zone = ? AND mission_id IN "
+         "(SELECT id FROM missions WHERE site_id = ?)")
+      .Bind(1, zone)
+      .Bind(2, site_id)
+      .Run();
+}
+
+std::map<std::string, std::vector<MissionZoneSums>> ZoneSumsRepository::Read(
+    const std::string& site_id) {
+  std::map<std::string, std::vector<MissionZoneSums>> out;
+  Statement s = db_.Prepare(
+      "SELECT z.zone, z.mission_id, z.slot, z.observed_cells, z.observed_seconds, z.presence "
+      "FROM zone_mission_sums z JOIN missions m ON m.id = z.mission_id WHERE m.site_id = ? "
+      "ORDER BY z.zone, z.mission_id, z.slot");
+  s.Bind(1, site_id);
+  while (s.Step()) {
+    MissionZoneSums row;
+    row.mission_id = s.ColumnText(1);
+    row.slot = static_cast<int>(s.ColumnInt(2));
+    row.sums = {static_cast<int>(s.ColumnInt(3)), s.ColumnDouble(4), s.ColumnDouble(5)};
+    out[s.ColumnText(0)].push_back(std::move(row));
+  }
+  return out;
+}
+
+std::vector<std::string> ZoneSumsRepository::PendingSites() {
+  std::vector<std::string> sites;
+  Statement s = db_.Prepare("SELECT site_id FROM zone_sums_pending ORDER BY site_id");
+  while (s.Step()) sites.push_back(s.ColumnText(0));
+  return sites;
+}
+
+bool ZoneSumsRepository::IsPending(const std::string& site_id) {
+  Statement s = db_.Prepare("SELECT 1 FROM zone_sums_pending WHERE site_id = ?");
+  s.Bind(1, site_id);
+  return s.Step();
+}
+
+void ZoneSumsRepository::ClearPending(const std::string& site_id) {
+  db_.Prepare("DELETE FROM zone_sums_pending WHERE site_id = ?").Bind(1, site_id).Run();
+}
+
+}  // namespace cleanmap::mapstore
