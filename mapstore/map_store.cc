@@ -45,7 +45,8 @@ MapStore::MapStore(const MapStoreConfig& config) : config_(config) {
     MigrateSchema(*db_);
   }
   repos_ = std::make_unique<Repositories>(*db_, *config_.clock);
-  if (!config.read_only) {
+  // A write transaction at open only for a file that needs one (stored before schema 12).
+  if (!config.read_only && !repos_->zone_sums.PendingSites().empty()) {
     Transaction tx(*db_);
     repos_->FillPendingZoneSums();
     Commit(tx);

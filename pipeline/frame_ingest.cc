@@ -139,15 +139,8 @@ void FrameIngest::ApplyLidar(const maps::Mission& m, const PerceivedLidarFrame& 
   const maps::Pose robot = maps::Pose::At(frame.t, frame.pose);
   writer_.AddSensorFrame(mission, "lidar", robot, frame.people);
   if (static_maps_.WantsFrame(m.site_id)) {
-    // Every 4th point: the static map's 10 cm voxels are still hit, at a quarter of the rays.
-    std::vector<Eigen::Vector3f> points;
-    points.reserve(frame.cloud.size() / 4 + 1);
-    const Eigen::Isometry3f to_map = frame.map_from_sensor.cast<float>();
-    for (size_t k = 0; k < frame.cloud.size(); k += 4) {
-      const auto& q = frame.cloud[k];
-      points.push_back(to_map * Eigen::Vector3f(q.x, q.y, q.z));
-    }
-    static_maps_.AddScan(m.site_id, std::move(points), frame.map_from_sensor.translation());
+    static_maps_.AddScan(m.site_id, perception::StaticMapPoints(frame.cloud, frame.map_from_sensor),
+                         frame.map_from_sensor.translation());
   }
   tracking_.OnDetections(mission, "lidar", frame.people);
   learner_.AddFrame(mission, frame.t, frame.candidates);

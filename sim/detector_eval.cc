@@ -199,14 +199,9 @@ maps::StructureGrid MappedStructure(const missionlog::MissionLog& log,
   for (size_t f = 0; f < log.lidar.size(); f += static_cast<size_t>(std::max(1, every))) {
     const geometry::Pose2D pose = geometry::PoseAt(log.poses, log.lidar[f].t);
     const auto cloud = perception::ReadCloudFile((log.dir / "lidar" / log.lidar[f].file).string());
-    const Eigen::Isometry3f to_map =
-        geometry::MapFromSensor(pose, log.info.lidar_mount).cast<float>();
-    std::vector<Eigen::Vector3f> points;
-    points.reserve(cloud.size() / 4 + 1);
-    for (size_t k = 0; k < cloud.size(); k += 4) {
-      points.push_back(to_map * Eigen::Vector3f(cloud[k].x, cloud[k].y, cloud[k].z));
-    }
-    builder.AddScan(points, to_map.translation().cast<double>());
+    const Eigen::Isometry3d map_from_sensor = geometry::MapFromSensor(pose, log.info.lidar_mount);
+    builder.AddScan(perception::StaticMapPoints(cloud, map_from_sensor),
+                    map_from_sensor.translation());
   }
   return builder.Structure(min_extent_m, max_free_share);
 }

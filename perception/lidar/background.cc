@@ -16,4 +16,15 @@ LidarCloud WithoutStructure(const LidarCloud& cloud, const Eigen::Isometry3d& ma
   return kept;
 }
 
+std::vector<Eigen::Vector3f> StaticMapPoints(const LidarCloud& cloud,
+                                             const Eigen::Isometry3d& map_from_sensor) {
+  std::vector<Eigen::Vector3f> points;
+  points.reserve(cloud.size() / 4 + 1);
+  const Eigen::Isometry3f to_map = map_from_sensor.cast<float>();
+  for (size_t k = 0; k < cloud.size(); k += 4) {
+    points.push_back(to_map * Eigen::Vector3f(cloud[k].x, cloud[k].y, cloud[k].z));
+  }
+  return points;
+}
+
 }  // namespace cleanmap::perception

@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 #include <functional>
+#include <vector>
 
 #include "perception/lidar/lidar_types.h"
 
@@ -20,5 +21,10 @@ using IsStructure = std::function<bool(double x, double y)>;
 // `cloud` (sensor frame) without the returns whose map-frame position `is_structure` names.
 LidarCloud WithoutStructure(const LidarCloud& cloud, const Eigen::Isometry3d& map_from_sensor,
                             const IsStructure& is_structure);
+
+// Every 4th return of `cloud`, in the map frame: what the site's static map (and so its
+// structure) is built from. Its 10 cm voxels are still hit, at a quarter of the rays.
+std::vector<Eigen::Vector3f> StaticMapPoints(const LidarCloud& cloud,
+                                             const Eigen::Isometry3d& map_from_sensor);
 
 }  // namespace cleanmap::perception
