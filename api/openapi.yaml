@@ -363,7 +363,10 @@ components:
     ModelErrors:
       type: object
       required: [mae, rmse]
-      properties: {mae: {type: number}, rmse: {type: number}}
+      description: >-
+        Weighted errors in expected people. A zone's `model_scores` are cross-validated from sums
+        of squares, which give no mean absolute error: `mae` is null there.
+      properties: {mae: {type: [number, "null"]}, rmse: {type: number}}
     PresenceModel:
       type: string
       enum: [static, histogram, fremen]
@@ -1414,8 +1417,9 @@ paths:
       summary: candidate start times for cleaning a zone, fewest expected people first
       description: >-
         People are predicted by the zone's best presence model (`model`): the slot histogram,
-        FreMEn or the static mean, whichever predicted the zone's latest quarter of samples best
-        from the earlier ones (`model_scores`); the histogram unless another is clearly better.
+        FreMEn or the static mean, whichever predicts the zone's samples best when each of four
+        interleaved sets of days is predicted from the others (`model_scores`); the histogram
+        unless another is clearly better.
         `confidence` shrinks where the zone was observed little.
       parameters:
         - {$ref: "#/components/parameters/site"}

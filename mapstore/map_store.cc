@@ -74,7 +74,13 @@ void MapStore::UpdateSite(const maps::Site& site) {
   ValidateSite(site);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
+  const maps::Site before = repos_->sites.Get(site.id);
   repos_->sites.Update(site);
+  // FreMEn learns the open hours only: its sums are made again from the rows (a write whose
+  // cost grows with history, like PutZone's).
+  if (before.opening_hours != site.opening_hours) {
+    repos_->RebuildZoneMoments(repos_->sites.Get(site.id), repos_->zones.List(site.id));
+  }
   repos_->sites.BumpDataVersion(site.id);
   Commit(tx);
 }
@@ -167,10 +173,9 @@ std::map<std::string, std::vector<MissionZoneSums>> MapStore::ReadZoneSums(
   // computed here, as the rows would be.
   std::map<std::string, std::vector<MissionZoneSums>> out;
   const std::vector<maps::Zone> zone_list = repos_->zones.List(site_id);
-  const geometry::GridGeometry geometry(site.cell_size);
   for (const maps::Mission& m : repos_->missions.List(site_id)) {
-    for (maps::ZoneMissionSums& z : repos_->StoredZoneSums(m.id, zone_list, geometry)) {
-      out[z.zone].push_back({m.id, z.slot, z.sums});
+    for (maps::ZoneMissionSums& z : repos_->StoredZoneSums(m, zone_list, site)) {
+      out[z.zone].push_back({m.id, z.slot, z.sums, z.t});
     }
   }
   for (auto& [zone, rows] : out) {
@@ -179,6 +184,18 @@ std::map<std::string, std::vector<MissionZoneSums>> MapStore::ReadZoneSums(
     });
   }
   return out;
+}
+
+std::map<std::string, maps::PresenceMoments> MapStore::ReadZoneMoments(const std::string& site_id) {
+  {
+    std::lock_guard lock(mutex_);
+    repos_->sites.Get(site_id);
+    if (!repos_->zone_sums.IsPending(site_id)) return repos_->zone_sums.ReadMoments(site_id);
+  }
+  // A read-only store's site not filled yet: from the rows as ReadZoneSums computes them.
+  const auto rows = ReadZoneSums(site_id);
+  std::lock_guard lock(mutex_);
+  return repos_->MomentsFromRows(repos_->sites.Get(site_id), repos_->zones.List(site_id), rows);
 }
 
 // --------------------------------------------------------------------------------- zones
@@ -215,6 +232,7 @@ bool MapStore::DeleteZone(const std::string& site_id, const std::string& name) {
   repos_->sites.Get(site_id);
   const bool deleted = repos_->zones.Delete(site_id, name);
   repos_->zone_sums.DeleteZone(site_id, name);
+  repos_->zone_sums.DeleteMoments(site_id, name);
   if (deleted) repos_->sites.BumpDataVersion(site_id);
   Commit(tx);
   return deleted;

@@ -89,11 +89,13 @@ class LayerSelector {
   Which which_;
 };
 
-// One mission's share of one zone in one slot (maps/zone_presence.h), as kept at its end.
+// One mission's share of one zone in one slot (maps/zone_presence.h), as kept at its end, and
+// when: the middle of the mission's time in the slot.
 struct MissionZoneSums {
   std::string mission_id;
   int slot = 0;
   maps::ZonePresenceSums sums;
+  double t = 0.0;
 };
 
 struct MissionSummary {
@@ -184,6 +186,10 @@ class MapStore {
   // slot), where the mission observed any of it. Kept with the mission's layers and recomputed
   // when the zone changes, so reading it costs a few rows per mission, never their tiles.
   std::map<std::string, std::vector<MissionZoneSums>> ReadZoneSums(const std::string& site_id);
+  // Per zone of the site, by name: the sums of its presence samples the planner fits its models
+  // from (maps/presence_moments.h), kept up to date with the rows above in the same transactions.
+  // Zones no mission observed have none.
+  std::map<std::string, maps::PresenceMoments> ReadZoneMoments(const std::string& site_id);
 
   // Every slot's aggregate of one stored layer, restricted to tiles in [min, max] (inclusive).
   // The per-mission contributions to one slot layer over the tile box, by (mission id, slot):

@@ -6,6 +6,7 @@
 
 #include "common/errors.h"
 #include "common/time_format.h"
+#include "maps/zone_cells.h"
 #include "mapstore/limits.h"
 #include "mapstore/map_store.h"
 #include "mapstore/repositories.h"
@@ -46,6 +47,15 @@ void RequireEndable(SampleRepository& samples, const maps::Mission& m) {
   if (last - first <= kMaxMissionSeconds) return;
   throw InvalidInput("mission '" + m.id + "' would span " + FormatRfc3339(first) + " to " +
                      FormatRfc3339(last) + "; a mission spans at most 48 h");
+}
+
+int SlotCount(const maps::Site& site) { return 7 * 24 * 60 / site.slot_minutes; }
+
+// Per slot the mission spans, when its samples were seen (none for a mission without a span).
+std::map<int, double> SampleTimesOf(const maps::Site& site, const maps::Mission& m) {
+  if (!m.start_t || !m.end_t || !(*m.end_t > *m.start_t)) return {};
+  return maps::SlotSampleTimes(maps::SlotScheme(site.timezone, site.slot_minutes), *m.start_t,
+                               *m.end_t);
 }
 
 }  // namespace
@@ -270,33 +280,90 @@ void MapStore::Repositories::RecomputeMission(const std::string& mission_id,
   const maps::MissionContribution fresh =
       maps::ComputeMissionContribution(mission_id, record, human);
   layers.StoreContribution(site.id, mission_id, fresh);
-  zone_sums.ReplaceMission(
-      mission_id,
-      maps::ZoneSumsOf(zones.List(site.id), geometry::GridGeometry(site.cell_size), fresh));
+  const std::vector<maps::Zone> zone_list = zones.List(site.id);
+  const std::vector<maps::ZoneMissionSums> before = zone_sums.ReadMission(mission_id);
+  const std::vector<maps::ZoneMissionSums> after = maps::ZoneSumsOf(
+      zone_list, geometry::GridGeometry(site.cell_size), fresh, SampleTimesOf(site, m));
+  zone_sums.ReplaceMission(mission_id, after);
+  UpdateZoneMoments(site, zone_list, before, after);
   sites.BumpDataVersion(site.id);
 }
 
 std::vector<maps::ZoneMissionSums> MapStore::Repositories::StoredZoneSums(
-    const std::string& mission_id, const std::vector<maps::Zone>& zone_list,
-    const geometry::GridGeometry& geometry) {
-  return maps::ZoneSumsOf(zone_list, geometry, layers.ReadMissionPresence(mission_id));
+    const maps::Mission& mission, const std::vector<maps::Zone>& zone_list,
+    const maps::Site& site) {
+  return maps::ZoneSumsOf(zone_list, geometry::GridGeometry(site.cell_size),
+                          layers.ReadMissionPresence(mission.id), SampleTimesOf(site, mission));
+}
+
+void MapStore::Repositories::UpdateZoneMoments(const maps::Site& site,
+                                               const std::vector<maps::Zone>& zone_list,
+                                               const std::vector<maps::ZoneMissionSums>& before,
+                                               const std::vector<maps::ZoneMissionSums>& after) {
+  if (before.empty() && after.empty()) return;
+  std::map<std::string, maps::PresenceMoments> moments = zone_sums.ReadMoments(site.id);
+  const std::vector<bool> open = maps::OpenSlotsOf(site);
+  const geometry::GridGeometry geometry(site.cell_size);
+  for (const maps::Zone& zone : zone_list) {
+    const int cells = static_cast<int>(maps::ZoneCells(zone.polygon, geometry).size());
+    auto it = moments.try_emplace(zone.name, SlotCount(site)).first;
+    bool touched = false;
+    for (const auto* rows : {&before, &after}) {
+      const double sign = rows == &before ? -1.0 : 1.0;
+      for (const maps::ZoneMissionSums& row : *rows) {
+        if (row.zone != zone.name) continue;
+        it->second.Add(maps::SampleOf(row.sums, cells, row.slot, row.t),
+                       maps::SlotIsOpen(open, row.slot), sign);
+        touched = true;
+      }
+    }
+    if (touched) zone_sums.WriteMoments(site.id, zone.name, it->second);
+  }
+}
+
+std::map<std::string, maps::PresenceMoments> MapStore::Repositories::MomentsFromRows(
+    const maps::Site& site, const std::vector<maps::Zone>& zone_list,
+    const std::map<std::string, std::vector<MissionZoneSums>>& rows) {
+  std::map<std::string, maps::PresenceMoments> out;
+  const std::vector<bool> open = maps::OpenSlotsOf(site);
+  const geometry::GridGeometry geometry(site.cell_size);
+  for (const maps::Zone& zone : zone_list) {
+    const auto zone_rows = rows.find(zone.name);
+    if (zone_rows == rows.end()) continue;
+    const int cells = static_cast<int>(maps::ZoneCells(zone.polygon, geometry).size());
+    maps::PresenceMoments& m = out.try_emplace(zone.name, SlotCount(site)).first->second;
+    for (const MissionZoneSums& row : zone_rows->second) {
+      m.Add(maps::SampleOf(row.sums, cells, row.slot, row.t), maps::SlotIsOpen(open, row.slot));
+    }
+  }
+  return out;
+}
+
+void MapStore::Repositories::RebuildZoneMoments(const maps::Site& site,
+                                                const std::vector<maps::Zone>& zone_list) {
+  for (const maps::Zone& zone : zone_list) zone_sums.DeleteMoments(site.id, zone.name);
+  for (const auto& [zone, m] : MomentsFromRows(site, zone_list, zone_sums.Read(site.id))) {
+    zone_sums.WriteMoments(site.id, zone, m);
+  }
 }
 
 void MapStore::Repositories::RecomputeZoneSums(const std::string& site_id, const maps::Zone& zone) {
-  const geometry::GridGeometry geometry(sites.Get(site_id).cell_size);
+  const maps::Site site = sites.Get(site_id);
   zone_sums.DeleteZone(site_id, zone.name);
   for (const maps::Mission& m : missions.List(site_id)) {
-    zone_sums.Insert(m.id, StoredZoneSums(m.id, {zone}, geometry));
+    zone_sums.Insert(m.id, StoredZoneSums(m, {zone}, site));
   }
+  RebuildZoneMoments(site, {zone});
 }
 
 void MapStore::Repositories::FillPendingZoneSums() {
   for (const std::string& site_id : zone_sums.PendingSites()) {
+    const maps::Site site = sites.Get(site_id);
     const std::vector<maps::Zone> zone_list = zones.List(site_id);
-    const geometry::GridGeometry geometry(sites.Get(site_id).cell_size);
     for (const maps::Mission& m : missions.List(site_id)) {
-      zone_sums.ReplaceMission(m.id, StoredZoneSums(m.id, zone_list, geometry));
+      zone_sums.ReplaceMission(m.id, StoredZoneSums(m, zone_list, site));
     }
+    RebuildZoneMoments(site, zone_list);
     zone_sums.ClearPending(site_id);
   }
 }

@@ -41,12 +41,22 @@ struct MapStore::Repositories {
   // stands now, replaces the stored one by it and bumps the site's data version.
   void RecomputeMission(const std::string& mission_id, const maps::HumanLayerConfig& human);
   // The zones' shares of one stored mission (maps::ZoneSumsOf over its stored layers).
-  std::vector<maps::ZoneMissionSums> StoredZoneSums(const std::string& mission_id,
+  std::vector<maps::ZoneMissionSums> StoredZoneSums(const maps::Mission& mission,
                                                     const std::vector<maps::Zone>& zones,
-                                                    const geometry::GridGeometry& geometry);
-  // Recomputes `zone`'s rows of every mission of the site (after the zone changed).
+                                                    const maps::Site& site);
+  // Recomputes `zone`'s rows of every mission of the site and its moments (after the zone
+  // changed).
   void RecomputeZoneSums(const std::string& site_id, const maps::Zone& zone);
-  // Fills the rows of the sites stored before the table existed.
+  // Moves the moments of the site's zones from one mission's rows `before` to its rows `after`.
+  void UpdateZoneMoments(const maps::Site& site, const std::vector<maps::Zone>& zones,
+                         const std::vector<maps::ZoneMissionSums>& before,
+                         const std::vector<maps::ZoneMissionSums>& after);
+  // The moments of `zones` from their stored rows (after the zones or opening hours changed).
+  std::map<std::string, maps::PresenceMoments> MomentsFromRows(
+      const maps::Site& site, const std::vector<maps::Zone>& zones,
+      const std::map<std::string, std::vector<MissionZoneSums>>& rows);
+  void RebuildZoneMoments(const maps::Site& site, const std::vector<maps::Zone>& zones);
+  // Fills the rows and moments of the sites stored before the tables existed.
   void FillPendingZoneSums();
 
   SiteRepository sites;

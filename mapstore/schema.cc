@@ -200,6 +200,19 @@ CREATE TABLE zone_mission_sums(
 CREATE TABLE zone_sums_pending(site_id TEXT PRIMARY KEY) WITHOUT ROWID;
 INSERT INTO zone_sums_pending(site_id) SELECT id FROM sites;
 )sql",
+    // 12 -> 13: each row's sample time, and per zone the sums its presence models are fitted
+    // from (maps/presence_moments.h), kept up to date with the rows. Every site is filled again
+    // once, at the first writable open, since the rows had no times.
+    R"sql(
+ALTER TABLE zone_mission_sums ADD COLUMN t REAL NOT NULL DEFAULT 0;
+CREATE TABLE zone_moments(
+  site_id TEXT NOT NULL REFERENCES sites(id) ON DELETE CASCADE,
+  zone TEXT NOT NULL,
+  data BLOB NOT NULL,
+  PRIMARY KEY(site_id, zone)
+) WITHOUT ROWID;
+INSERT OR IGNORE INTO zone_sums_pending(site_id) SELECT id FROM sites;
+)sql",
 };
 
 }  // namespace

@@ -6,7 +6,7 @@ namespace cleanmap::mapstore {
 
 class SqliteDb;
 
-inline constexpr int kSchemaVersion = 12;
+inline constexpr int kSchemaVersion = 13;
 
 // Throws StorageError if the file's schema is newer than kSchemaVersion or a migration fails.
 // target_version < kSchemaVersion is for tests that need an old file.

@@ -14,11 +14,11 @@ void ZoneSumsRepository::Insert(const std::string& mission_id,
                                 const std::vector<maps::ZoneMissionSums>& sums) {
   Statement insert = db_.Prepare(
       "INSERT INTO zone_mission_sums(mission_id, zone, slot, observed_cells, observed_seconds, "
-      "presence) VALUES(?, ?, ?, ?, ?, ?)");
+      "presence, t) VALUES(?, ?, ?, ?, ?, ?, ?)");
   for (const maps::ZoneMissionSums& z : sums) {
     insert.Bind(1, mission_id).Bind(2, z.zone).Bind(3, z.slot);
     insert.Bind(4, z.sums.observed_cells).Bind(5, z.sums.observed_seconds);
-    insert.Bind(6, z.sums.presence).Run();
+    insert.Bind(6, z.sums.presence).Bind(7, z.t).Run();
     insert.Reset();
   }
 }
@@ -32,12 +32,27 @@ void ZoneSumsRepository::DeleteZone(const std::string& site_id, const std::strin
       .Run();
 }
 
+std::vector<maps::ZoneMissionSums> ZoneSumsRepository::ReadMission(const std::string& mission_id) {
+  std::vector<maps::ZoneMissionSums> out;
+  Statement s = db_.Prepare(
+      "SELECT zone, slot, observed_cells, observed_seconds, presence, t FROM zone_mission_sums "
+      "WHERE mission_id = ? ORDER BY zone, slot");
+  s.Bind(1, mission_id);
+  while (s.Step()) {
+    out.push_back({s.ColumnText(0),
+                   static_cast<int>(s.ColumnInt(1)),
+                   {static_cast<int>(s.ColumnInt(2)), s.ColumnDouble(3), s.ColumnDouble(4)},
+                   s.ColumnDouble(5)});
+  }
+  return out;
+}
+
 std::map<std::string, std::vector<MissionZoneSums>> ZoneSumsRepository::Read(
     const std::string& site_id) {
   std::map<std::string, std::vector<MissionZoneSums>> out;
   Statement s = db_.Prepare(
-      "SELECT z.zone, z.mission_id, z.slot, z.observed_cells, z.observed_seconds, z.presence "
-      "FROM zone_mission_sums z JOIN missions m ON m.id = z.mission_id WHERE m.site_id = ? "
+      "SELECT z.zone, z.mission_id, z.slot, z.observed_cells, z.observed_seconds, z.presence, "
+      "z.t FROM zone_mission_sums z JOIN missions m ON m.id = z.mission_id WHERE m.site_id = ? "
       "ORDER BY z.zone, z.mission_id, z.slot");
   s.Bind(1, site_id);
   while (s.Step()) {
@@ -45,9 +60,35 @@ std::map<std::string, std::vector<MissionZoneSums>> ZoneSumsRepository::Read(
     row.mission_id = s.ColumnText(1);
     row.slot = static_cast<int>(s.ColumnInt(2));
     row.sums = {static_cast<int>(s.ColumnInt(3)), s.ColumnDouble(4), s.ColumnDouble(5)};
+    row.t = s.ColumnDouble(6);
     out[s.ColumnText(0)].push_back(std::move(row));
   }
   return out;
+}
+
+std::map<std::string, maps::PresenceMoments> ZoneSumsRepository::ReadMoments(
+    const std::string& site_id) {
+  std::map<std::string, maps::PresenceMoments> out;
+  Statement s = db_.Prepare("SELECT zone, data FROM zone_moments WHERE site_id = ?");
+  s.Bind(1, site_id);
+  while (s.Step()) out.emplace(s.ColumnText(0), maps::PresenceMoments::Decode(s.ColumnBlob(1)));
+  return out;
+}
+
+void ZoneSumsRepository::WriteMoments(const std::string& site_id, const std::string& zone,
+                                      const maps::PresenceMoments& moments) {
+  db_.Prepare("INSERT OR REPLACE INTO zone_moments(site_id, zone, data) VALUES(?, ?, ?)")
+      .Bind(1, site_id)
+      .Bind(2, zone)
+      .BindBlob(3, moments.Encode())
+      .Run();
+}
+
+void ZoneSumsRepository::DeleteMoments(const std::string& site_id, const std::string& zone) {
+  db_.Prepare("DELETE FROM zone_moments WHERE site_id = ? AND zone = ?")
+      .Bind(1, site_id)
+      .Bind(2, zone)
+      .Run();
 }
 
 std::vector<std::string> ZoneSumsRepository::PendingSites() {

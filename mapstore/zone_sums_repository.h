@@ -1,7 +1,9 @@
 // The zone_mission_sums table: per zone, mission and slot, the zone's share of the mission's
-// observed-seconds and person-seconds layers (maps/zone_presence.h), so that planning reads a
-// few rows per mission rather than the mission's tiles. zone_sums_pending lists the sites whose
-// missions were stored before the table existed, until they are filled. mapstore-internal.
+// observed-seconds and person-seconds layers (maps/zone_presence.h) and when it was seen, so that
+// evaluation reads a few rows per mission rather than the mission's tiles; and zone_moments: per
+// zone, the sums of those rows' samples its presence models are fitted from
+// (maps/presence_moments.h), so that planning reads neither. zone_sums_pending lists the sites
+// whose rows or moments are not filled yet (stored before the tables existed). mapstore-internal.
 //
 // Like every repository here, it only runs SQL: the caller (MapStore) holds its mutex and, for
 // writes, an open Transaction; it never locks, opens transactions or calls another repository.
@@ -29,8 +31,16 @@ class ZoneSumsRepository {
   void Insert(const std::string& mission_id, const std::vector<maps::ZoneMissionSums>& sums);
   // Drops the zone's rows of every mission of the site.
   void DeleteZone(const std::string& site_id, const std::string& zone);
+  // The mission's rows, of every zone.
+  std::vector<maps::ZoneMissionSums> ReadMission(const std::string& mission_id);
   // The site's rows by zone name, each zone's by mission id and slot.
   std::map<std::string, std::vector<MissionZoneSums>> Read(const std::string& site_id);
+
+  // The site's zones' moments by zone name (zones without rows have none).
+  std::map<std::string, maps::PresenceMoments> ReadMoments(const std::string& site_id);
+  void WriteMoments(const std::string& site_id, const std::string& zone,
+                    const maps::PresenceMoments& moments);
+  void DeleteMoments(const std::string& site_id, const std::string& zone);
 
   std::vector<std::string> PendingSites();
   bool IsPending(const std::string& site_id);

@@ -5,14 +5,12 @@
 #include <cmath>
 #include <limits>
 
+#include "maps/presence_moments.h"
+
 namespace cleanmap::planning {
 
-// t is reduced modulo the period first so that the phase stays exact for Unix times (k t / P
-// would lose digits at t ~ 1.8e9 s).
 std::complex<double> FremenRotor(double t, double period, int k) {
-  const double cycle = std::fmod(std::fmod(t, period) + period, period) / period;
-  const double angle = 2.0 * M_PI * std::fmod(cycle * k, 1.0);
-  return {std::cos(angle), -std::sin(angle)};
+  return maps::HarmonicRotor(t, period, k);
 }
 
 std::vector<FremenComponent> StrongestComponents(
@@ -93,106 +91,219 @@ void FremenModel::Refresh() {
 }
 
 void FremenModel::FitLeastSquares(const std::vector<PresenceSample>& samples, int order) {
-  order = std::clamp(order, 0, config_.max_order);
-  std::vector<PresenceSample> used;
-  for (const auto& s : samples) {
-    if (s.weight > 0 && std::isfinite(s.value) && std::isfinite(s.t)) used.push_back(s);
-  }
-  order_ = order;
-  Refresh();  // the spectral answer, kept if there is too little data for more
-  if (used.empty()) return;
-  const auto n = static_cast<Eigen::Index>(used.size());
-  Eigen::VectorXd y(n), w(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    y(i) = used[static_cast<size_t>(i)].value;
-    w(i) = used[static_cast<size_t>(i)].weight;
-  }
-  std::vector<int> chosen;  // harmonics k
-  Eigen::VectorXd beta = Eigen::VectorXd::Constant(1, y.dot(w) / w.sum());
-  auto design = [&](const std::vector<int>& ks) {
-    Eigen::MatrixXd x(n, 1 + 2 * static_cast<Eigen::Index>(ks.size()));
-    for (Eigen::Index i = 0; i < n; ++i) {
-      x(i, 0) = 1.0;
-      for (size_t c = 0; c < ks.size(); ++c) {
-        const std::complex<double> r =
-            FremenRotor(used[static_cast<size_t>(i)].t, config_.base_period_s, ks[c]);
-        x(i, 1 + 2 * static_cast<Eigen::Index>(c)) = r.real();   // cos
-        x(i, 2 + 2 * static_cast<Eigen::Index>(c)) = -r.imag();  // sin
-      }
-    }
-    return x;
-  };
-  const int stride = std::max(1, config_.harmonic_step);
-  for (int step = 0; step < order; ++step) {
-    const Eigen::VectorXd residual = y - design(chosen) * beta;
-    int best_k = 0;
-    double best = 0.0;
-    for (int k = stride; k <= config_.harmonics; k += stride) {
-      if (std::find(chosen.begin(), chosen.end(), k) != chosen.end()) continue;
-      std::complex<double> sum = 0.0;
-      for (Eigen::Index i = 0; i < n; ++i) {
-        sum += w(i) * residual(i) *
-               FremenRotor(used[static_cast<size_t>(i)].t, config_.base_period_s, k);
-      }
-      if (std::abs(sum) > best) {
-        best = std::abs(sum);
-        best_k = k;
-      }
-    }
-    if (best_k == 0) break;
-    chosen.push_back(best_k);
-    const Eigen::MatrixXd x = design(chosen);
-    // A little ridge keeps hours the robot never saw from swinging wildly.
-    Eigen::MatrixXd normal = x.transpose() * w.asDiagonal() * x;
-    const double ridge = 1e-3 * w.sum();
-    for (Eigen::Index d = 1; d < normal.rows(); ++d) normal(d, d) += ridge;
-    beta = normal.ldlt().solve(x.transpose() * (w.asDiagonal() * y));
-  }
-  mean_ = beta(0);
-  components_.clear();
-  for (size_t c = 0; c < chosen.size(); ++c) {
-    const double a = beta(1 + 2 * static_cast<Eigen::Index>(c));
-    const double b = beta(2 + 2 * static_cast<Eigen::Index>(c));
-    // a cos(wt) + b sin(wt) = A cos(wt + phase) with A = |(a, b)|, phase = atan2(-b, a).
-    components_.push_back({config_.base_period_s / chosen[c], std::hypot(a, b), std::atan2(-b, a)});
-  }
+  order_ = std::clamp(order, 0, config_.max_order);
+  FremenNormalEquations sums(config_.harmonics);
+  for (const PresenceSample& s : samples) sums.Add(s, config_.base_period_s);
+  Refresh();  // the spectral answer, kept if there is no data
+  if (!(sums.weight() > 0)) return;
+  const FremenModel fit = FitPath(sums, config_)[static_cast<size_t>(order_)];
+  SetFit(fit.mean_, fit.components_);
+}
+
+void FremenModel::SetFit(double mean, std::vector<FremenComponent> components) {
+  mean_ = mean;
+  components_ = std::move(components);
+  order_ = static_cast<int>(components_.size());
 }
 
 double FremenModel::Predict(double t) const {
   return PredictComponents(config_.base_period_s, mean_, components_, t);
 }
 
-FremenModel FitFremen(std::vector<PresenceSample> samples, FremenConfig config,
-                      double holdout_fraction) {
-  std::sort(samples.begin(), samples.end(),
-            [](const PresenceSample& a, const PresenceSample& b) { return a.t < b.t; });
-  constexpr double kDay = 86400.0;
-  const double days_per_base = std::round(config.base_period_s / kDay);
-  if (!samples.empty() && days_per_base > 1 &&
-      samples.back().t - samples.front().t < config.base_period_s - kDay) {
-    config.harmonic_step = static_cast<int>(days_per_base);
+FremenNormalEquations::FremenNormalEquations(int harmonics)
+    : gram(Eigen::MatrixXd::Zero(1 + 2 * harmonics, 1 + 2 * harmonics)),
+      rhs(Eigen::VectorXd::Zero(2 * harmonics + 1)) {}
+
+void FremenNormalEquations::Add(const PresenceSample& s, double base_period_s) {
+  if (!(s.weight > 0) || !std::isfinite(s.value) || !std::isfinite(s.t)) return;
+  Eigen::VectorXd x(rhs.size());
+  x(0) = 1.0;
+  for (int k = 1; k <= harmonics(); ++k) {
+    const std::complex<double> r = FremenRotor(s.t, base_period_s, k);
+    x(2 * k - 1) = r.real();
+    x(2 * k) = -r.imag();
   }
-  const auto split = static_cast<std::ptrdiff_t>(
-      std::floor(static_cast<double>(samples.size()) * (1.0 - holdout_fraction)));
-  int best_order = 0;
-  if (split > 0 && split < static_cast<std::ptrdiff_t>(samples.size())) {
-    const std::vector<PresenceSample> fit(samples.begin(), samples.begin() + split);
-    FremenModel train(config);
-    train.Add(fit);
-    const std::vector<PresenceSample> test(samples.begin() + split, samples.end());
-    double best = std::numeric_limits<double>::infinity();
-    for (int order = 0; order <= config.max_order; ++order) {
-      train.FitLeastSquares(fit, order);
-      const double rmse = Evaluate([&](double t) { return train.Predict(t); }, test).rmse;
-      if (rmse < best - 1e-12) {
-        best = rmse;
-        best_order = order;
-      }
-    }
+  gram.selfadjointView<Eigen::Upper>().rankUpdate(x, s.weight);
+  gram.triangularView<Eigen::StrictlyLower>() = gram.transpose();
+  rhs += s.weight * s.value * x;
+  yy += s.weight * s.value * s.value;
+  ++samples;
+  // 1970-01-01 was a Thursday.
+  const auto day = static_cast<int64_t>(std::floor(s.t / 86400.0));
+  weekday_weight[static_cast<size_t>(((day + 3) % 7 + 7) % 7)] += s.weight;
+}
+
+FremenNormalEquations& FremenNormalEquations::operator+=(const FremenNormalEquations& other) {
+  gram += other.gram;
+  rhs += other.rhs;
+  yy += other.yy;
+  samples += other.samples;
+  for (size_t d = 0; d < 7; ++d) weekday_weight[d] += other.weekday_weight[d];
+  return *this;
+}
+
+FremenNormalEquations& FremenNormalEquations::operator-=(const FremenNormalEquations& other) {
+  gram -= other.gram;
+  rhs -= other.rhs;
+  yy -= other.yy;
+  samples -= other.samples;
+  for (size_t d = 0; d < 7; ++d) weekday_weight[d] -= other.weekday_weight[d];
+  return *this;
+}
+
+namespace {
+
+// The model of a fit: beta over [1, cos, sin of each chosen harmonic].
+FremenModel ModelOf(const FremenConfig& config, const std::vector<int>& chosen,
+                    const Eigen::VectorXd& beta) {
+  std::vector<FremenComponent> components;
+  for (size_t c = 0; c < chosen.size(); ++c) {
+    const double a = beta(1 + 2 * static_cast<Eigen::Index>(c));
+    const double b = beta(2 + 2 * static_cast<Eigen::Index>(c));
+    // a cos(wt) + b sin(wt) = A cos(wt + phase) with A = |(a, b)|, phase = atan2(-b, a).
+    components.push_back({config.base_period_s / chosen[c], std::hypot(a, b), std::atan2(-b, a)});
   }
   FremenModel model(config);
+  model.SetFit(beta(0), std::move(components));
+  return model;
+}
+
+// The feature indices of [1, cos k, sin k for k in chosen].
+std::vector<Eigen::Index> FeaturesOf(const std::vector<int>& chosen) {
+  std::vector<Eigen::Index> idx{0};
+  for (const int k : chosen) {
+    idx.push_back(2 * k - 1);
+    idx.push_back(2 * k);
+  }
+  return idx;
+}
+
+// The candidate harmonic most correlated with the residual of beta over idx; 0 if none is.
+int StrongestResidualHarmonic(const FremenNormalEquations& sums, const FremenConfig& config,
+                              const std::vector<int>& chosen, const std::vector<Eigen::Index>& idx,
+                              const Eigen::VectorXd& beta) {
+  const int stride = std::max(1, config.harmonic_step);
+  const int harmonics = std::min(config.harmonics, sums.harmonics());
+  int best_k = 0;
+  double best = 0.0;
+  for (int k = stride; k <= harmonics; k += stride) {
+    if (std::find(chosen.begin(), chosen.end(), k) != chosen.end()) continue;
+    double c[2];
+    for (int part = 0; part < 2; ++part) {
+      const Eigen::Index j = 2 * k - 1 + part;
+      c[part] = sums.rhs(j);
+      for (size_t i = 0; i < idx.size(); ++i) {
+        c[part] -= sums.gram(j, idx[i]) * beta(static_cast<Eigen::Index>(i));
+      }
+    }
+    const double strength = c[0] * c[0] + c[1] * c[1];
+    if (strength > best * (1 + 1e-12)) {
+      best = strength;
+      best_k = k;
+    }
+  }
+  return best_k;
+}
+
+}  // namespace
+
+std::vector<FremenModel> FitPath(const FremenNormalEquations& sums, const FremenConfig& config) {
+  const int max_order = std::max(0, config.max_order);
+  std::vector<FremenModel> path;
+  std::vector<int> chosen;
+  const double w = sums.weight();
+  Eigen::VectorXd beta = Eigen::VectorXd::Constant(1, w > 0 ? sums.rhs(0) / w : 0.0);
+  path.push_back(ModelOf(config, chosen, beta));
+  while (w > 0 && static_cast<int>(chosen.size()) < max_order) {
+    const int k = StrongestResidualHarmonic(sums, config, chosen, FeaturesOf(chosen), beta);
+    if (k == 0) break;
+    chosen.push_back(k);
+    const std::vector<Eigen::Index> idx = FeaturesOf(chosen);
+    const auto n = static_cast<Eigen::Index>(idx.size());
+    Eigen::MatrixXd normal(n, n);
+    Eigen::VectorXd right(n);
+    for (Eigen::Index r = 0; r < n; ++r) {
+      right(r) = sums.rhs(idx[static_cast<size_t>(r)]);
+      for (Eigen::Index c = 0; c < n; ++c) {
+        normal(r, c) = sums.gram(idx[static_cast<size_t>(r)], idx[static_cast<size_t>(c)]);
+      }
+    }
+    for (Eigen::Index d = 1; d < n; ++d) normal(d, d) += 1e-3 * w;
+    beta = normal.ldlt().solve(right);
+    path.push_back(ModelOf(config, chosen, beta));
+  }
+  while (static_cast<int>(path.size()) <= max_order) path.push_back(path.back());
+  return path;
+}
+
+double SquaredError(const FremenModel& model, const FremenNormalEquations& sums) {
+  Eigen::VectorXd beta = Eigen::VectorXd::Zero(sums.rhs.size());
+  if (beta.size() == 0) return 0.0;
+  beta(0) = model.mean();
+  for (const FremenComponent& c : model.components()) {
+    const auto k = static_cast<Eigen::Index>(std::lround(model.base_period_s() / c.period_s));
+    if (k < 1 || 2 * k >= beta.size()) continue;
+    beta(2 * k - 1) += c.amplitude * std::cos(c.phase);
+    beta(2 * k) -= c.amplitude * std::sin(c.phase);
+  }
+  const double sse = sums.yy - 2.0 * beta.dot(sums.rhs) + beta.dot(sums.gram * beta);
+  return std::max(0.0, sse);
+}
+
+FremenConfig SupportedConfig(FremenConfig config, const FremenNormalEquations& sums) {
+  constexpr double kWeek = 7 * 86400.0;
+  if (std::abs(config.base_period_s - kWeek) > 1.0) return config;
+  const double total = sums.weight();
+  for (const double w : sums.weekday_weight) {
+    if (!(w > 1e-9 * total)) config.harmonic_step = 7;
+  }
+  return config;
+}
+
+FremenCrossValidation CrossValidateOrder(std::span<const FremenNormalEquations> folds,
+                                         const FremenConfig& config) {
+  FremenCrossValidation cv;
+  cv.squared_error.assign(static_cast<size_t>(std::max(0, config.max_order)) + 1, 0.0);
+  if (folds.empty()) return cv;
+  FremenNormalEquations all(folds[0].harmonics());
+  for (const FremenNormalEquations& f : folds) all += f;
+  for (const FremenNormalEquations& test : folds) {
+    FremenNormalEquations train = all;
+    train -= test;
+    // Rounding can leave a sliver of weight where a fold took out all there was.
+    if (!(test.weight() > 1e-9 * all.weight()) || !(train.weight() > 1e-9 * all.weight())) {
+      continue;
+    }
+    const std::vector<FremenModel> path = FitPath(train, SupportedConfig(config, train));
+    for (size_t order = 0; order < path.size(); ++order) {
+      cv.squared_error[order] += SquaredError(path[order], test);
+    }
+    cv.scored_weight += test.weight();
+    cv.scored_samples += test.samples;
+  }
+  if (!(cv.scored_weight > 0)) return cv;
+  for (size_t order = 1; order < cv.squared_error.size(); ++order) {
+    if (cv.squared_error[order] < cv.squared_error[static_cast<size_t>(cv.order)] * (1 - 1e-9)) {
+      cv.order = static_cast<int>(order);
+    }
+  }
+  return cv;
+}
+
+FremenModel FitFremen(const std::vector<PresenceSample>& samples, FremenConfig config) {
+  std::vector<FremenNormalEquations> folds(maps::PresenceMoments::kFolds,
+                                           FremenNormalEquations(config.harmonics));
+  FremenNormalEquations all(config.harmonics);
+  for (const PresenceSample& s : samples) {
+    folds[static_cast<size_t>(maps::PresenceMoments::FoldOf(s.t))].Add(s, config.base_period_s);
+    all.Add(s, config.base_period_s);
+  }
+  config = SupportedConfig(config, all);
+  const int order = CrossValidateOrder(folds, config).order;
+  FremenModel model(config);
   model.Add(samples);
-  model.FitLeastSquares(samples, best_order);
+  const FremenModel fit = FitPath(all, config)[static_cast<size_t>(order)];
+  model.SetFit(fit.mean(), fit.components());
   return model;
 }
 

@@ -7,6 +7,8 @@
 // spectrum is subtracted), which matters for a robot that only looks at certain hours.
 #pragma once
 
+#include <Eigen/Core>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <span>
@@ -63,13 +65,17 @@ class FremenModel {
   void SetOrder(int order);
   // Refines the model on its samples (the running sums cannot do this): components chosen one at
   // a time as the strongest period of what the previous ones left unexplained, and the mean and
-  // all amplitudes refitted by weighted least squares after each choice. With a robot that only
-  // sees certain hours, the plain spectrum's components leak into each other; this does not.
+  // all amplitudes refitted by weighted least squares after each choice (FitPath). With a robot
+  // that only sees certain hours, the plain spectrum's components leak into each other; this
+  // does not.
   void FitLeastSquares(const std::vector<PresenceSample>& samples, int order);
+  // Sets the fitted mean and components (strongest first) a least-squares fit found.
+  void SetFit(double mean, std::vector<FremenComponent> components);
   int order() const { return order_; }
 
   double Predict(double t) const;  // never negative
   double mean() const { return mean_; }
+  double base_period_s() const { return config_.base_period_s; }
   double total_weight() const { return weight_; }
   size_t sample_count() const { return samples_; }
   // The components in use, strongest first.
@@ -111,10 +117,50 @@ PredictionError Evaluate(const Predictor& predict, const std::vector<PresenceSam
   return e;
 }
 
-// Fits on the earlier part of the samples (by time), picks the order with the smallest RMSE on
-// the later `holdout_fraction`, then refits on all samples with that order. Samples spanning less
-// than the base period minus a day use the daily harmonics only (harmonic_step).
-FremenModel FitFremen(std::vector<PresenceSample> samples, FremenConfig config,
-                      double holdout_fraction = 0.25);
+// The weighted least-squares sums of samples over the features x(t) = [1, cos w1 t, sin w1 t,
+// ..., cos wH t, sin wH t] of harmonics 1..H of the base period: sum w x x', sum w y x, sum w y^2
+// and the count, and the weight per day of the week (UTC; the harmonics the samples can
+// support depend on it). Additive: what a model is fitted and scored from without its samples.
+struct FremenNormalEquations {
+  explicit FremenNormalEquations(int harmonics = 0);
+  void Add(const PresenceSample& s, double base_period_s);
+  FremenNormalEquations& operator+=(const FremenNormalEquations& other);
+  FremenNormalEquations& operator-=(const FremenNormalEquations& other);
+  int harmonics() const { return static_cast<int>(rhs.size() / 2); }
+  double weight() const { return gram.size() > 0 ? gram(0, 0) : 0.0; }
+
+  Eigen::MatrixXd gram;
+  Eigen::VectorXd rhs;
+  double yy = 0.0, samples = 0.0;
+  std::array<double, 7> weekday_weight{};  // Monday first
+};
+
+// The greedy least-squares fits of orders 0..config.max_order from the sums: each order adds the
+// harmonic (every harmonic_step-th) most correlated with what the previous fit left, then
+// refits the mean and every amplitude (a little ridge keeps hours never seen from swinging).
+// Orders the data cannot add to repeat the last fit.
+std::vector<FremenModel> FitPath(const FremenNormalEquations& sums, const FremenConfig& config);
+// sum w (model(t) - y)^2 over the samples behind `sums` (not clamped at 0 as Predict is).
+double SquaredError(const FremenModel& model, const FremenNormalEquations& sums);
+// `config` with the daily harmonics only (harmonic_step 7) when the base period is a week and
+// the samples miss a day of the week: the week's longer rhythms cannot be seen then and would
+// only extrapolate into the unseen days.
+FremenConfig SupportedConfig(FremenConfig config, const FremenNormalEquations& sums);
+
+// Cross-validation over folds of samples: every order's path fitted on the other folds predicts
+// each fold; `order` has the least summed squared error (the lower on a tie). Folds without
+// samples, or with none in the others, are not scored; `scored_weight` is the weight scored.
+struct FremenCrossValidation {
+  int order = 0;
+  std::vector<double> squared_error;  // per order, summed over the scored folds
+  double scored_weight = 0.0, scored_samples = 0.0;
+};
+FremenCrossValidation CrossValidateOrder(std::span<const FremenNormalEquations> folds,
+                                         const FremenConfig& config);
+
+// FreMEn fitted to samples: their sums kept by day in maps::PresenceMoments's folds, the order
+// chosen by CrossValidateOrder, the path fitted on all of them (SupportedConfig) at that order.
+// The same fit planning makes from a zone's stored moments.
+FremenModel FitFremen(const std::vector<PresenceSample>& samples, FremenConfig config);
 
 }  // namespace cleanmap::planning

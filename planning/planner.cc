@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "common/errors.h"
+#include "maps/presence_moments.h"
 #include "maps/zone_cells.h"
 #include "maps/zone_presence.h"
 #include "mapstore/limits.h"
@@ -151,11 +152,10 @@ using SlotLayers = std::map<int, maps::TiledLayer>;
 // The stored layers a site model is made from, read once for the tiles the zones cover.
 struct SiteLayers {
   SlotLayers person_seconds, observed, dirt_observed, dirt_dirty;
-  // Per zone: each mission's share per slot (mapstore::MapStore::ReadZoneSums).
+  // Per zone: the sums its presence models are fitted from (mapstore::MapStore::ReadZoneMoments).
+  std::map<std::string, maps::PresenceMoments> moments;
+  // Per zone, when asked for: each mission's share per slot (mapstore::MapStore::ReadZoneSums).
   std::map<std::string, std::vector<mapstore::MissionZoneSums>> zone_sums;
-  // Where in absolute time each (mission, slot) sample lies: the middle of the mission's time in
-  // that slot.
-  std::map<std::pair<std::string, int>, double> sample_time;
 };
 
 const maps::TiledLayer& LayerOrEmpty(const SlotLayers& layers, int slot) {
@@ -189,23 +189,12 @@ std::pair<geometry::TileIndex, geometry::TileIndex> LoadZones(
 }
 
 SiteLayers ReadSiteLayers(mapstore::MapStore& store, const SiteModel& model, geometry::TileIndex lo,
-                          geometry::TileIndex hi) {
+                          geometry::TileIndex hi, ZoneSamples samples) {
   const std::string& site_id = model.site.id;
   using maps::StoredLayer;
   SiteLayers l;
-  l.zone_sums = store.ReadZoneSums(site_id);
-  for (const maps::Mission& m : store.ListMissions(site_id)) {
-    if (!m.start_t || !m.end_t || !(*m.end_t > *m.start_t)) continue;
-    std::map<int, std::pair<double, double>> spans;  // slot -> (weighted time sum, length)
-    model.slots.ForEachPiece(*m.start_t, *m.end_t, [&](int slot, double a, double b) {
-      auto& span = spans[slot];
-      span.first += 0.5 * (a + b) * (b - a);
-      span.second += b - a;
-    });
-    for (const auto& [slot, span] : spans) {
-      if (span.second > 0) l.sample_time[{m.id, slot}] = span.first / span.second;
-    }
-  }
+  l.moments = store.ReadZoneMoments(site_id);
+  if (samples == ZoneSamples::kIncluded) l.zone_sums = store.ReadZoneSums(site_id);
   l.person_seconds = store.ReadSlotLayers(site_id, StoredLayer::kPersonSeconds, lo, hi);
   l.observed = store.ReadSlotLayers(site_id, StoredLayer::kObservedSeconds, lo, hi);
   l.dirt_observed = store.ReadSlotLayers(site_id, StoredLayer::kDirtObserved, lo, hi);
@@ -244,36 +233,123 @@ void AddZoneSamples(const SiteLayers& layers, ZoneModel& zm) {
   const auto zone = layers.zone_sums.find(zm.zone.name);
   if (zone == layers.zone_sums.end() || zm.cell_count == 0) return;
   for (const mapstore::MissionZoneSums& row : zone->second) {
-    const auto when = layers.sample_time.find({row.mission_id, row.slot});
-    if (when == layers.sample_time.end() || row.sums.observed_cells == 0) continue;
-    ZoneSlotStats s;
-    AddSums(row.sums, &s);
-    zm.samples.push_back(
-        {when->second, ExpectedPeople(s, zm.cell_count), s.observed_seconds_sum / zm.cell_count});
+    const maps::ZonePresenceSample s = maps::SampleOf(row.sums, zm.cell_count, row.slot, row.t);
+    if (s.weight > 0) zm.samples.push_back({s.t, s.value, s.weight});
   }
   std::sort(zm.samples.begin(), zm.samples.end(),
             [](const PresenceSample& a, const PresenceSample& b) { return a.t < b.t; });
 }
 
-// The models scored on the latest quarter of the samples. The histogram stays unless another
-// model is clearly better (5 %): it is the one whose figures can be traced back to observed cells.
-void ChoosePresenceModel(const maps::SlotScheme& slots, const std::vector<bool>& open_slots,
-                         ZoneModel& zm) {
-  const size_t split = zm.samples.size() - zm.samples.size() / 4;
-  if (zm.samples.size() - split >= kMinTestSamples) {
-    const std::vector<PresenceSample> train(
-        zm.samples.begin(), zm.samples.begin() + static_cast<std::ptrdiff_t>(split));
-    const std::vector<PresenceSample> test(zm.samples.begin() + static_cast<std::ptrdiff_t>(split),
-                                           zm.samples.end());
-    zm.scores = ScorePresenceModels(train, test, slots, FremenConfig{}, open_slots);
-    const double h = zm.scores.histogram.rmse;
-    if (zm.scores.fremen.rmse < 0.95 * h && zm.scores.fremen.rmse <= zm.scores.static_mean.rmse) {
-      zm.presence_model = PresenceModel::kFremen;
-    } else if (zm.scores.static_mean.rmse < 0.95 * h) {
-      zm.presence_model = PresenceModel::kStatic;
+// FreMEn's sums of one stored fold.
+FremenNormalEquations EquationsOf(const maps::PresenceMoments::Fold& f) {
+  using Moments = maps::PresenceMoments;
+  static_assert(FremenConfig{}.harmonics == Moments::kHarmonics);
+  FremenNormalEquations eq(Moments::kHarmonics);
+  for (int r = 0; r < Moments::kFeatures; ++r) {
+    eq.rhs(r) = f.rhs[static_cast<size_t>(r)];
+    for (int c = r; c < Moments::kFeatures; ++c) {
+      eq.gram(r, c) = eq.gram(c, r) = f.gram[Moments::GramIndex(r, c)];
     }
   }
-  zm.fremen = FitFremen(OpenSamples(zm.samples, slots, open_slots), FremenConfig{});
+  eq.yy = f.open_yy;
+  eq.samples = f.open_samples;
+  eq.weekday_weight = f.open_weekday_w;
+  return eq;
+}
+
+// Weights below this are what rounding leaves of samples taken out.
+constexpr double kNoWeight = 1e-6;
+
+// Squared errors over one fold's samples of the slot histogram and the static mean fitted on the
+// other folds, from the slot sums alone.
+struct SlotModelErrors {
+  double histogram = 0.0, histogram_closed = 0.0, static_mean = 0.0, weight = 0.0, samples = 0.0;
+};
+
+SlotModelErrors ScoreSlotModels(const maps::PresenceMoments& m, int test,
+                                const maps::SlotScheme& slots, const std::vector<bool>& open) {
+  PooledSlotMean histogram(slots.slot_minutes(), open);
+  double train_w = 0.0, train_wy = 0.0;
+  for (int slot = 0; slot < m.slot_count(); ++slot) {
+    double w = 0.0, wy = 0.0;
+    for (int f = 0; f < maps::PresenceMoments::kFolds; ++f) {
+      if (f == test) continue;
+      w += m.fold(f).slot_w[static_cast<size_t>(slot)];
+      wy += m.fold(f).slot_wy[static_cast<size_t>(slot)];
+    }
+    if (!(w > kNoWeight)) continue;
+    histogram.Add(slot, wy, w);
+    train_w += w;
+    train_wy += wy;
+  }
+  SlotModelErrors e;
+  if (!(train_w > kNoWeight)) return e;
+  const double mean = train_wy / train_w;
+  const maps::PresenceMoments::Fold& fold = m.fold(test);
+  auto squared = [&](size_t slot, double p) {
+    return std::max(0.0,
+                    fold.slot_wyy[slot] - 2 * p * fold.slot_wy[slot] + p * p * fold.slot_w[slot]);
+  };
+  for (int slot = 0; slot < m.slot_count(); ++slot) {
+    const auto s = static_cast<size_t>(slot);
+    if (!(fold.slot_w[s] > kNoWeight)) continue;
+    const auto estimate = histogram.At(slot);
+    const double h = squared(s, estimate ? estimate->value : 0.0);
+    e.histogram += h;
+    if (!SlotOpen(open, slot)) e.histogram_closed += h;
+    e.static_mean += squared(s, mean);
+    e.weight += fold.slot_w[s];
+    e.samples += fold.slot_samples[s];
+  }
+  return e;
+}
+
+PredictionError RootMeanSquare(double squared_error, double weight, double samples) {
+  PredictionError e;
+  e.mae = std::numeric_limits<double>::quiet_NaN();  // sums of squares cannot give it
+  e.rmse = weight > 0 ? std::sqrt(squared_error / weight) : 0.0;
+  e.samples = static_cast<size_t>(std::lround(samples));
+  return e;
+}
+
+// The models scored by cross-validation over the moments' folds (each fold predicted by the
+// models fitted on the others). The histogram stays unless another model is clearly better
+// (5 %): it is the one whose figures can be traced back to observed cells.
+void ChoosePresenceModel(const maps::PresenceMoments& m, const maps::SlotScheme& slots,
+                         const std::vector<bool>& open_slots, ZoneModel& zm) {
+  std::vector<FremenNormalEquations> folds;
+  FremenNormalEquations all(maps::PresenceMoments::kHarmonics);
+  for (int f = 0; f < maps::PresenceMoments::kFolds; ++f) {
+    folds.push_back(EquationsOf(m.fold(f)));
+    all += folds.back();
+  }
+  const FremenConfig config = SupportedConfig(FremenConfig{}, all);
+  const FremenCrossValidation cv = CrossValidateOrder(folds, config);
+  zm.fremen = FitPath(all, config)[static_cast<size_t>(cv.order)];
+  SlotModelErrors total;
+  for (int f = 0; f < maps::PresenceMoments::kFolds; ++f) {
+    const SlotModelErrors e = ScoreSlotModels(m, f, slots, open_slots);
+    total.histogram += e.histogram;
+    total.histogram_closed += e.histogram_closed;
+    total.static_mean += e.static_mean;
+    total.weight += e.weight;
+    total.samples += e.samples;
+  }
+  PresenceModelScores& scores = zm.scores;
+  scores.train_samples = scores.test_samples = static_cast<size_t>(std::lround(total.samples));
+  scores.static_mean = RootMeanSquare(total.static_mean, total.weight, total.samples);
+  scores.histogram = RootMeanSquare(total.histogram, total.weight, total.samples);
+  scores.fremen =
+      RootMeanSquare(cv.squared_error[static_cast<size_t>(cv.order)] + total.histogram_closed,
+                     total.weight, total.samples);
+  scores.fremen_order = cv.order;
+  if (total.samples < kMinTestSamples || !(cv.scored_weight > 0)) return;
+  const double h = scores.histogram.rmse;
+  if (scores.fremen.rmse < 0.95 * h && scores.fremen.rmse <= scores.static_mean.rmse) {
+    zm.presence_model = PresenceModel::kFremen;
+  } else if (scores.static_mean.rmse < 0.95 * h) {
+    zm.presence_model = PresenceModel::kStatic;
+  }
 }
 
 void FillZone(const std::vector<geometry::CellIndex>& cells, const SiteLayers& layers,
@@ -298,12 +374,16 @@ void FillZone(const std::vector<geometry::CellIndex>& cells, const SiteLayers& l
   }
   if (observed_slots > 0) zm.prior_people /= observed_slots;
   AddZoneSamples(layers, zm);
-  ChoosePresenceModel(slots, open_slots, zm);
+  const auto moments = layers.moments.find(zm.zone.name);
+  if (moments != layers.moments.end() && zm.cell_count > 0) {
+    ChoosePresenceModel(moments->second, slots, open_slots, zm);
+  }
 }
 
 }  // namespace
 
-SiteModel BuildSiteModel(mapstore::MapStore& store, const std::string& site_id) {
+SiteModel BuildSiteModel(mapstore::MapStore& store, const std::string& site_id,
+                         ZoneSamples samples) {
   SiteModel model;
   model.data_version = store.DataVersion(site_id);  // first: a later change only makes us older
   model.site = store.GetSite(site_id);
@@ -312,7 +392,7 @@ SiteModel BuildSiteModel(mapstore::MapStore& store, const std::string& site_id) 
   std::vector<std::vector<geometry::CellIndex>> zone_cells;
   const auto [lo, hi] = LoadZones(store, model, &zone_cells);
   if (model.zones.empty() || lo.ti > hi.ti) return model;
-  const SiteLayers layers = ReadSiteLayers(store, model, lo, hi);
+  const SiteLayers layers = ReadSiteLayers(store, model, lo, hi, samples);
   for (size_t z = 0; z < model.zones.size(); ++z) {
     FillZone(zone_cells[z], layers, model.slots, model.open_slots, model.zones[z]);
   }

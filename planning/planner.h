@@ -9,8 +9,10 @@
 // (the prior), and how much of a figure rests on observation travels with it.
 //
 // Besides that slot histogram, each zone has a FreMEn model (fremen.h) of its expected people
-// over absolute time, learnt from one sample per mission and slot; the model that predicted the
-// zone's latest quarter of samples best (from the earlier ones) answers its queries.
+// over absolute time, learnt from one sample per mission and slot; the model that predicts the
+// zone's samples best when cross-validated over days (maps/presence_moments.h) answers its
+// queries. Both are fitted from sums kept with the missions, so building a model costs the same
+// after 3 missions as after 3,000.
 #pragma once
 
 #include <array>
@@ -70,11 +72,14 @@ struct ZoneModel {
   // slot_pools.h for slots never observed.
   PooledSlotMean pooled_people{60};
   // Expected people in the zone per mission and slot it observed: t is the middle of the
-  // mission's time in the slot, weight the observed seconds per zone cell.
+  // mission's time in the slot, weight the observed seconds per zone cell. Only with
+  // ZoneSamples::kIncluded.
   std::vector<PresenceSample> samples;
   FremenModel fremen;  // on all samples
   PresenceModel presence_model = PresenceModel::kHistogram;
-  PresenceModelScores scores;  // how the choice was made (latest quarter held out)
+  // How the choice was made: cross-validated over the zone's day folds
+  // (maps/presence_moments.h), root mean square errors only.
+  PresenceModelScores scores;
 
   // Expected people at t (in slot `slot`) by the chosen model. The histogram answers a slot never
   // observed from the same time of day on other days; nullopt when no day was observed then
@@ -93,8 +98,14 @@ struct SiteModel {
   const ZoneModel* FindZone(const std::string& name) const;
 };
 
-// Reads the site's zones and slot layers. Throws NotFound for an unknown site.
-SiteModel BuildSiteModel(mapstore::MapStore& store, const std::string& site_id);
+// Whether a site model keeps each zone's samples (ZoneModel::samples): only evaluation needs
+// them, and reading them costs a row per mission and slot.
+enum class ZoneSamples { kLeftOut, kIncluded };
+
+// Reads the site's zones, slot layers and zone moments, none of which grows with the number of
+// missions. Throws NotFound for an unknown site.
+SiteModel BuildSiteModel(mapstore::MapStore& store, const std::string& site_id,
+                         ZoneSamples samples = ZoneSamples::kLeftOut);
 
 // Per zone: the three presence models trained on the samples before `holdout_from` and scored on
 // those from it on (`cleanmap eval-presence`). Zones without samples on both sides are left out.

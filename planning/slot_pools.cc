@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "maps/weekly_hours.h"
+#include "maps/zone_presence.h"
 
 namespace cleanmap::planning {
 
@@ -23,14 +24,10 @@ const char* ToString(SlotPool pool) {
 }
 
 bool SlotOpen(const std::vector<bool>& open_slots, int slot) {
-  return open_slots.empty() || slot < 0 || static_cast<size_t>(slot) >= open_slots.size() ||
-         open_slots[static_cast<size_t>(slot)];
+  return maps::SlotIsOpen(open_slots, slot);
 }
 
-std::vector<bool> OpenSlots(const maps::Site& site) {
-  if (!site.opening_hours) return {};
-  return maps::SlotsWithin(*site.opening_hours, site.slot_minutes);
-}
+std::vector<bool> OpenSlots(const maps::Site& site) { return maps::OpenSlotsOf(site); }
 
 int SlotsPerDay(int slot_minutes) { return std::max(1, 24 * 60 / std::max(1, slot_minutes)); }
 

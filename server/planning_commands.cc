@@ -26,7 +26,8 @@ int EvalPresenceCommand(const CommandLine& cl, std::ostream& out) {
   if (holdout_days < 1 || holdout_days > 365) throw InvalidInput("--holdout-days must be 1..365");
   mapstore::MapStore store(StoreConfig(cl, StoreAccess::kRead));
   const std::string site = cl.Required("--site");
-  const planning::SiteModel model = planning::BuildSiteModel(store, site);
+  const planning::SiteModel model =
+      planning::BuildSiteModel(store, site, planning::ZoneSamples::kIncluded);
   if (model.zones.empty()) {
     throw InvalidInput("site '" + site + "' has no zones: presence is evaluated per zone");
   }

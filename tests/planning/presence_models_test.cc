@@ -112,8 +112,9 @@ class PresenceModelsTest : public ::testing::Test {
     mapstore::MapStoreConfig config;
     config.path = dir_->File("map.db");
     mapstore::MapStore store(config);
-    return planning::EvaluatePresenceModels(planning::BuildSiteModel(store, site),
-                                            kMonday + 10 * kDay);
+    return planning::EvaluatePresenceModels(
+        planning::BuildSiteModel(store, site, planning::ZoneSamples::kIncluded),
+        kMonday + 10 * kDay);
   }
   static testing::TempDir* dir_;
   static std::vector<sim::PersonTrack>* people_;
@@ -249,7 +250,7 @@ struct HeldOutDays {
 HeldOutDays ScoreHeldOutDays(mapstore::MapStore& store, const std::string& site,
                              const std::string& label) {
   const double thursday_end = kMonday + 4 * kDay;
-  const auto model = planning::BuildSiteModel(store, site);
+  const auto model = planning::BuildSiteModel(store, site, planning::ZoneSamples::kIncluded);
   const auto e = planning::EvaluatePresenceModels(model, thursday_end);
   EXPECT_EQ(e.size(), 4u) << site;
   HeldOutDays h{MeanRmse(e), planning::CellPresenceLayers(store).Evaluate(site, thursday_end), {}};
