@@ -8,7 +8,9 @@
 //                 and a day's schedule: first is the build plus the answer, warm the answer alone;
 //   presence      `layers/presence?at=` first after a mission end (the cells' spectra built) and
 //                 warm;
-//   RSS           the process's resident memory after the checkpoint's answers.
+//   RSS           the process's resident memory after the checkpoint's answers;
+//   zone put      putting a new zone (its rows, sums and moments made from every mission), the
+//                 one write whose cost grows with history; the zone is deleted again after.
 //   build/bench/history_bench [MISSIONS...]    (taskset -c 1 for one core)
 #include <algorithm>
 #include <chrono>
@@ -22,6 +24,7 @@
 #include <vector>
 
 #include "bench/walking_people.h"
+#include "maps/local_time.h"
 #include "mapstore/map_store.h"
 #include "planning/cell_presence_layers.h"
 #include "planning/planner.h"
@@ -64,7 +67,9 @@ double RssMib() {
 // Mission n: 20 minutes at the n % 3-th hour of day n / 3, the robot at the hall's centre seeing
 // all of it, 30 people walking at 1 m/s with slowly turning headings.
 maps::MissionData Mission(int n, std::mt19937& rng) {
-  const double t0 = kMonday + (n / 3) * 86400.0 + kHours[n % 3] * 3600.0, t1 = t0 + 1200.0;
+  // On the site's clocks: across summer time the missions stay in the same slots.
+  const maps::LocalDate day = maps::AddDays(maps::LocalDateAt("Europe/Rome", kMonday), n / 3);
+  const double t0 = maps::LocalToUtc("Europe/Rome", day, kHours[n % 3] * 3600.0), t1 = t0 + 1200.0;
   maps::MissionData m;
   m.mission = {"m" + std::to_string(n), "hall", "robot", t0, t1, true};
   for (double t = t0; t <= t1; t += 5) m.poses.push_back({t, 0, 0, 0});
@@ -90,7 +95,7 @@ struct Checkpoint {
   int missions = 0;
   double mean_import_ms = 0, mission_end_ms = 0, build_ms = 0;
   double when_ms = 0, where_ms = 0, schedule_ms = 0;
-  double presence_first_ms = 0, presence_warm_ms = 0, rss_mib = 0;
+  double presence_first_ms = 0, presence_warm_ms = 0, rss_mib = 0, zone_put_ms = 0;
 };
 
 // The answers after the mission end that made `c.missions` (the day after the last mission).
@@ -117,14 +122,19 @@ void MeasureAnswers(mapstore::MapStore& store, int missions, Checkpoint& c) {
   c.presence_first_ms = MsSince(start);
   c.presence_warm_ms = MedianMs(5, [&] { presence.Query("hall", maps::LayerName::kPresence, at); });
   c.rss_mib = RssMib();
+  start = Clock::now();
+  store.PutZone("hall", {"probe", {{-5, -5}, {5, -5}, {5, 5}, {-5, 5}}});
+  c.zone_put_ms = MsSince(start);
+  store.DeleteZone("hall", "probe");
 }
 
 void Print(const Checkpoint& c) {
   std::printf(
-      "%8d %10.1f %11.1f %11.1f | %9.1f %8.3f | %9.1f %8.3f | %9.1f %8.3f | %9.0f %8.1f | %7.0f\n",
+      "%8d %10.1f %11.1f %11.1f | %9.1f %8.3f | %9.1f %8.3f | %9.1f %8.3f | %9.0f %8.1f | %7.0f | "
+      "%8.0f\n",
       c.missions, c.mean_import_ms, c.mission_end_ms, c.build_ms, c.build_ms + c.when_ms, c.when_ms,
       c.build_ms + c.where_ms, c.where_ms, c.build_ms + c.schedule_ms, c.schedule_ms,
-      c.presence_first_ms, c.presence_warm_ms, c.rss_mib);
+      c.presence_first_ms, c.presence_warm_ms, c.rss_mib, c.zone_put_ms);
   std::fflush(stdout);
 }
 
@@ -133,9 +143,9 @@ int Run(std::vector<int> checkpoints) {
   testing::TempDir dir{"history_bench"};
   auto store = Hall(dir.File("map.db"));
   std::mt19937 rng(1);
-  std::printf("%8s %10s %11s %11s | %18s | %18s | %18s | %18s | %7s\n", "missions", "import ms",
-              "end ms", "build ms", "when first/warm", "where first/warm", "schedule first/warm",
-              "presence first/warm", "RSS MiB");
+  std::printf("%8s %10s %11s %11s | %18s | %18s | %18s | %18s | %7s | %8s\n", "missions",
+              "import ms", "end ms", "build ms", "when first/warm", "where first/warm",
+              "schedule first/warm", "presence first/warm", "RSS MiB", "zone put ms");
   int stored = 0;
   for (const int target : checkpoints) {
     Checkpoint c;

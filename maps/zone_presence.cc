@@ -16,6 +16,16 @@ void AddZonePresence(const std::vector<geometry::CellIndex>& cells, const TiledL
   }
 }
 
+void AddZoneDirt(const std::vector<geometry::CellIndex>& cells, const TiledLayer& dirt_observed,
+                 const TiledLayer& dirt_dirty, ZoneSlotSums* sums) {
+  for (const geometry::CellIndex& c : cells) {
+    const double seen = dirt_observed.Get(c);
+    if (!(seen > 0.0)) continue;
+    ++sums->dirt_observed_cells;
+    sums->dirt_frequency += dirt_dirty.Get(c) / seen;
+  }
+}
+
 std::vector<bool> OpenSlotsOf(const Site& site) {
   if (!site.opening_hours) return {};
   return SlotsWithin(*site.opening_hours, site.slot_minutes);

@@ -26,6 +26,22 @@ struct ZonePresenceSums {
 void AddZonePresence(const std::vector<geometry::CellIndex>& cells, const TiledLayer& observed,
                      const TiledLayer& person_seconds, ZonePresenceSums* sums);
 
+// A zone's share of one slot's aggregates (or, for dirt, of the whole week's): its people as
+// above and its dirt: the zone cells some mission saw the floor of, and the sum over those of
+// the fraction of their missions that found them dirty.
+struct ZoneSlotSums {
+  ZonePresenceSums presence;
+  int dirt_observed_cells = 0;
+  double dirt_frequency = 0.0;
+  bool Empty() const { return presence.observed_cells == 0 && dirt_observed_cells == 0; }
+};
+// The slot ZoneSlotSums of dirt pooled over the week is stored under (the slots count from 0).
+inline constexpr int kWholeWeekSlot = -1;
+
+// Adds `cells`' share of the two dirt layers (missions that saw the floor, found it dirty).
+void AddZoneDirt(const std::vector<geometry::CellIndex>& cells, const TiledLayer& dirt_observed,
+                 const TiledLayer& dirt_dirty, ZoneSlotSums* sums);
+
 // One zone's sums over one mission's contribution to one slot, and when they were seen: the
 // middle of the mission's time in the slot (SlotSampleTimes).
 struct ZoneMissionSums {

@@ -56,10 +56,15 @@ TileDelta ContributionDelta(SqliteDb& db, const std::string& mission_id,
 }
 
 // Moves the site's slot aggregates by `delta`.
-void ApplyToSlotTiles(SqliteDb& db, const std::string& site_id, const TileDelta& delta) {
+LayerRepository::AggregatesMoved ApplyToSlotTiles(SqliteDb& db, const std::string& site_id,
+                                                  const TileDelta& delta) {
+  LayerRepository::AggregatesMoved moved;
   for (const auto& [key, d] : delta) {
     if (AllZero(d)) continue;
     const auto& [layer, slot, ti, tj] = key;
+    moved.slots.insert(slot);
+    moved.dirt = moved.dirt || layer == static_cast<int>(maps::StoredLayer::kDirtObserved) ||
+                 layer == static_cast<int>(maps::StoredLayer::kDirtDirty);
     maps::Tile aggregate{};
     {
       Statement s = db.Prepare(
@@ -85,6 +90,7 @@ void ApplyToSlotTiles(SqliteDb& db, const std::string& site_id, const TileDelta&
         .BindBlob(6, maps::EncodeTile(aggregate))
         .Run();
   }
+  return moved;
 }
 
 // Stores `fresh` as the mission's contribution; all-zero slot tiles are left out, as they add
@@ -107,10 +113,13 @@ void ReplaceMissionTiles(SqliteDb& db, const std::string& mission_id,
 
 }  // namespace
 
-void LayerRepository::StoreContribution(const std::string& site_id, const std::string& mission_id,
-                                        const maps::MissionContribution& fresh) {
-  ApplyToSlotTiles(db_, site_id, ContributionDelta(db_, mission_id, fresh));
+LayerRepository::AggregatesMoved LayerRepository::StoreContribution(
+    const std::string& site_id, const std::string& mission_id,
+    const maps::MissionContribution& fresh) {
+  const AggregatesMoved moved =
+      ApplyToSlotTiles(db_, site_id, ContributionDelta(db_, mission_id, fresh));
   ReplaceMissionTiles(db_, mission_id, fresh);
+  return moved;
 }
 
 maps::TiledLayer LayerRepository::ReadSlotLayer(const std::string& site_id, maps::StoredLayer layer,

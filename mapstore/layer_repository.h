@@ -8,6 +8,7 @@
 #pragma once
 
 #include <map>
+#include <set>
 #include <string>
 #include <utility>
 
@@ -25,9 +26,13 @@ class LayerRepository {
   explicit LayerRepository(SqliteDb& db) : db_(db) {}
 
   // Replaces the mission's stored contribution by `fresh`; the slot aggregates move by exactly
-  // the difference.
-  void StoreContribution(const std::string& site_id, const std::string& mission_id,
-                         const maps::MissionContribution& fresh);
+  // the difference. Returns the slots whose aggregates moved, and whether a dirt layer did.
+  struct AggregatesMoved {
+    std::set<int> slots;
+    bool dirt = false;
+  };
+  AggregatesMoved StoreContribution(const std::string& site_id, const std::string& mission_id,
+                                    const maps::MissionContribution& fresh);
 
   // The aggregate of one stored layer for one slot (fill 0).
   maps::TiledLayer ReadSlotLayer(const std::string& site_id, maps::StoredLayer layer, int slot);

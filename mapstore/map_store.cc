@@ -198,6 +198,20 @@ std::map<std::string, maps::PresenceMoments> MapStore::ReadZoneMoments(const std
   return repos_->MomentsFromRows(repos_->sites.Get(site_id), repos_->zones.List(site_id), rows);
 }
 
+std::map<std::string, std::map<int, maps::ZoneSlotSums>> MapStore::ReadZoneSlotSums(
+    const std::string& site_id) {
+  std::lock_guard lock(mutex_);
+  const maps::Site site = repos_->sites.Get(site_id);
+  if (!repos_->zone_sums.IsPending(site_id)) return repos_->zone_sums.ReadSlotSums(site_id);
+  // A read-only store's site not filled yet: computed as the rows would be.
+  auto sums =
+      repos_->ZoneSlotSumsOf(site, repos_->zones.List(site_id), Repositories::AllSlots(site), true);
+  for (auto& [zone, by_slot] : sums) {
+    std::erase_if(by_slot, [](const auto& entry) { return entry.second.Empty(); });
+  }
+  return sums;
+}
+
 // --------------------------------------------------------------------------------- zones
 
 void MapStore::PutZone(const std::string& site_id, const maps::Zone& zone) {
@@ -233,6 +247,7 @@ bool MapStore::DeleteZone(const std::string& site_id, const std::string& name) {
   const bool deleted = repos_->zones.Delete(site_id, name);
   repos_->zone_sums.DeleteZone(site_id, name);
   repos_->zone_sums.DeleteMoments(site_id, name);
+  repos_->zone_sums.DeleteSlotSums(site_id, name);
   if (deleted) repos_->sites.BumpDataVersion(site_id);
   Commit(tx);
   return deleted;

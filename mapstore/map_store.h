@@ -190,6 +190,11 @@ class MapStore {
   // from (maps/presence_moments.h), kept up to date with the rows above in the same transactions.
   // Zones no mission observed have none.
   std::map<std::string, maps::PresenceMoments> ReadZoneMoments(const std::string& site_id);
+  // Per zone of the site, by name, then slot: its share of the slot's aggregates, and under
+  // maps::kWholeWeekSlot of the dirt pooled over the week; kept with the aggregates. Slots where
+  // the zone was never observed are left out.
+  std::map<std::string, std::map<int, maps::ZoneSlotSums>> ReadZoneSlotSums(
+      const std::string& site_id);
 
   // Every slot's aggregate of one stored layer, restricted to tiles in [min, max] (inclusive).
   // The per-mission contributions to one slot layer over the tile box, by (mission id, slot):

@@ -279,8 +279,10 @@ void MapStore::Repositories::RecomputeMission(const std::string& mission_id,
   if (static_map) record.static_map = &*static_map;
   const maps::MissionContribution fresh =
       maps::ComputeMissionContribution(mission_id, record, human);
-  layers.StoreContribution(site.id, mission_id, fresh);
+  const LayerRepository::AggregatesMoved moved =
+      layers.StoreContribution(site.id, mission_id, fresh);
   const std::vector<maps::Zone> zone_list = zones.List(site.id);
+  UpdateZoneSlotSums(site, zone_list, moved.slots, moved.dirt);
   const std::vector<maps::ZoneMissionSums> before = zone_sums.ReadMission(mission_id);
   const std::vector<maps::ZoneMissionSums> after = maps::ZoneSumsOf(
       zone_list, geometry::GridGeometry(site.cell_size), fresh, SampleTimesOf(site, m));
@@ -347,6 +349,56 @@ void MapStore::Repositories::RebuildZoneMoments(const maps::Site& site,
   }
 }
 
+std::set<int> MapStore::Repositories::AllSlots(const maps::Site& site) {
+  std::set<int> slots;
+  for (int slot = 0; slot < SlotCount(site); ++slot) slots.insert(slot);
+  return slots;
+}
+
+MapStore::Repositories::SlotSumsByZone MapStore::Repositories::ZoneSlotSumsOf(
+    const maps::Site& site, const std::vector<maps::Zone>& zone_list, const std::set<int>& slots,
+    bool whole_week_dirt) {
+  using maps::StoredLayer;
+  SlotSumsByZone out;
+  if (zone_list.empty()) return out;
+  const geometry::GridGeometry geometry(site.cell_size);
+  std::vector<std::vector<geometry::CellIndex>> cells;
+  for (const maps::Zone& zone : zone_list) cells.push_back(maps::ZoneCells(zone.polygon, geometry));
+  for (const int slot : slots) {
+    if (slot < 0) continue;
+    const maps::TiledLayer observed =
+        layers.ReadSlotLayer(site.id, StoredLayer::kObservedSeconds, slot);
+    const maps::TiledLayer people =
+        layers.ReadSlotLayer(site.id, StoredLayer::kPersonSeconds, slot);
+    const maps::TiledLayer floor_seen =
+        layers.ReadSlotLayer(site.id, StoredLayer::kDirtObserved, slot);
+    const maps::TiledLayer dirty = layers.ReadSlotLayer(site.id, StoredLayer::kDirtDirty, slot);
+    for (size_t z = 0; z < zone_list.size(); ++z) {
+      maps::ZoneSlotSums& sums = out[zone_list[z].name][slot];
+      maps::AddZonePresence(cells[z], observed, people, &sums.presence);
+      maps::AddZoneDirt(cells[z], floor_seen, dirty, &sums);
+    }
+  }
+  if (!whole_week_dirt) return out;
+  maps::TiledLayer floor_seen(0.0), dirty(0.0);
+  for (int slot = 0; slot < SlotCount(site); ++slot) {
+    floor_seen.Add(layers.ReadSlotLayer(site.id, StoredLayer::kDirtObserved, slot));
+    dirty.Add(layers.ReadSlotLayer(site.id, StoredLayer::kDirtDirty, slot));
+  }
+  for (size_t z = 0; z < zone_list.size(); ++z) {
+    maps::AddZoneDirt(cells[z], floor_seen, dirty, &out[zone_list[z].name][maps::kWholeWeekSlot]);
+  }
+  return out;
+}
+
+void MapStore::Repositories::UpdateZoneSlotSums(const maps::Site& site,
+                                                const std::vector<maps::Zone>& zone_list,
+                                                const std::set<int>& slots, bool whole_week_dirt) {
+  for (const auto& [zone, by_slot] : ZoneSlotSumsOf(site, zone_list, slots, whole_week_dirt)) {
+    for (const auto& [slot, sums] : by_slot) zone_sums.WriteSlotSums(site.id, zone, slot, sums);
+  }
+}
+
 void MapStore::Repositories::RecomputeZoneSums(const std::string& site_id, const maps::Zone& zone) {
   const maps::Site site = sites.Get(site_id);
   zone_sums.DeleteZone(site_id, zone.name);
@@ -354,6 +406,8 @@ void MapStore::Repositories::RecomputeZoneSums(const std::string& site_id, const
     zone_sums.Insert(m.id, StoredZoneSums(m, {zone}, site));
   }
   RebuildZoneMoments(site, {zone});
+  zone_sums.DeleteSlotSums(site_id, zone.name);
+  UpdateZoneSlotSums(site, {zone}, AllSlots(site), true);
 }
 
 void MapStore::Repositories::FillPendingZoneSums() {
@@ -364,6 +418,8 @@ void MapStore::Repositories::FillPendingZoneSums() {
       zone_sums.ReplaceMission(m.id, StoredZoneSums(m, zone_list, site));
     }
     RebuildZoneMoments(site, zone_list);
+    for (const maps::Zone& zone : zone_list) zone_sums.DeleteSlotSums(site_id, zone.name);
+    UpdateZoneSlotSums(site, zone_list, AllSlots(site), true);
     zone_sums.ClearPending(site_id);
   }
 }

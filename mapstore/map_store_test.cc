@@ -9,6 +9,7 @@
 
 #include "common/errors.h"
 #include "common/time_format.h"
+#include "maps/weekly_hours.h"
 #include "maps/zone_cells.h"
 #include "maps/zone_presence.h"
 #include "mapstore/record_blob.h"
@@ -660,11 +661,107 @@ TEST_F(MapStoreTest, ZoneSumsFollowTheMissionsAndTheZones) {
   EXPECT_EQ(store->ReadZoneSums("mall").count("all"), 0u);
 }
 
+// What a zone's slot sums must be: its share of the slot aggregates as stored.
+maps::ZoneSlotSums SlotSumsFromLayers(MapStore& store, const maps::Zone& zone, int slot) {
+  const auto cells = maps::ZoneCells(zone.polygon, geometry::GridGeometry(0.2));
+  maps::ZoneSlotSums sums;
+  maps::AddZonePresence(
+      cells, store.ReadSlotLayer("mall", maps::StoredLayer::kObservedSeconds, slot),
+      store.ReadSlotLayer("mall", maps::StoredLayer::kPersonSeconds, slot), &sums.presence);
+  maps::AddZoneDirt(cells, store.ReadSlotLayer("mall", maps::StoredLayer::kDirtObserved, slot),
+                    store.ReadSlotLayer("mall", maps::StoredLayer::kDirtDirty, slot), &sums);
+  return sums;
+}
+
+void ExpectSlotSums(const maps::ZoneSlotSums& got, const maps::ZoneSlotSums& expected) {
+  EXPECT_EQ(got.presence.observed_cells, expected.presence.observed_cells);
+  EXPECT_NEAR(got.presence.observed_seconds, expected.presence.observed_seconds, 1e-6);
+  EXPECT_NEAR(got.presence.presence, expected.presence.presence, 1e-9);
+  EXPECT_EQ(got.dirt_observed_cells, expected.dirt_observed_cells);
+  EXPECT_NEAR(got.dirt_frequency, expected.dirt_frequency, 1e-9);
+}
+
+// What a zone's moments must be: the sums of its rows' samples (open: every slot).
+maps::PresenceMoments MomentsFromRows(const std::vector<MissionZoneSums>& rows,
+                                      const maps::Zone& zone, const std::vector<bool>& open) {
+  const int cells =
+      static_cast<int>(maps::ZoneCells(zone.polygon, geometry::GridGeometry(0.2)).size());
+  maps::PresenceMoments m(168);
+  for (const MissionZoneSums& row : rows) {
+    m.Add(maps::SampleOf(row.sums, cells, row.slot, row.t), maps::SlotIsOpen(open, row.slot));
+  }
+  return m;
+}
+
+void ExpectSameMoments(const maps::PresenceMoments& got, const maps::PresenceMoments& expected) {
+  ASSERT_EQ(got.slot_count(), expected.slot_count());
+  for (int f = 0; f < maps::PresenceMoments::kFolds; ++f) {
+    const auto& a = got.fold(f);
+    const auto& b = expected.fold(f);
+    for (size_t i = 0; i < a.gram.size(); ++i)
+      ASSERT_NEAR(a.gram[i], b.gram[i], 1e-6) << f << " " << i;
+    for (size_t i = 0; i < a.slot_wy.size(); ++i)
+      ASSERT_NEAR(a.slot_wy[i], b.slot_wy[i], 1e-6) << i;
+    EXPECT_NEAR(a.open_samples, b.open_samples, 1e-9) << f;
+    EXPECT_NEAR(a.open_yy, b.open_yy, 1e-6) << f;
+  }
+}
+
+// The zones' slot sums follow the aggregates, and their moments the rows, through missions
+// stored, replaced, zones put after them and opening hours changed.
+TEST_F(MapStoreTest, ZoneSlotSumsAndMomentsFollowMissionsZonesAndHours) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  const maps::Zone corridor{"corridor", {{-6, 0}, {6, 0}, {6, 2}, {-6, 2}}};
+  store->PutZone("mall", corridor);
+  store->ImportMission(CorridorMission("m1"));
+  maps::MissionData shorter = CorridorMission("m2");
+  shorter.tracks.pop_back();
+  store->ImportMission(shorter);
+  store->ImportMission(CorridorMission("m2"));  // replaced
+  const maps::Zone all{"all", {{-20, -20}, {20, -20}, {20, 20}, {-20, 20}}};
+  store->PutZone("mall", all);  // after the missions
+  auto slot_sums = store->ReadZoneSlotSums("mall");
+  ASSERT_EQ(slot_sums["corridor"].size(), 1u);  // mon-10; it holds none of the dirt
+  ASSERT_EQ(slot_sums["all"].size(), 2u);       // and the week's dirt
+  for (const maps::Zone& zone : {corridor, all}) {
+    ExpectSlotSums(slot_sums[zone.name][mon10_], SlotSumsFromLayers(*store, zone, mon10_));
+  }
+  EXPECT_GT(slot_sums["all"][mon10_].dirt_observed_cells, 0);
+  EXPECT_EQ(slot_sums["all"][maps::kWholeWeekSlot].dirt_observed_cells,
+            slot_sums["all"][mon10_].dirt_observed_cells);
+  auto rows = store->ReadZoneSums("mall");
+  auto moments = store->ReadZoneMoments("mall");
+  ExpectSameMoments(moments.at("corridor"), MomentsFromRows(rows["corridor"], corridor, {}));
+  ExpectSameMoments(moments.at("all"), MomentsFromRows(rows["all"], all, {}));
+  EXPECT_EQ(moments.at("corridor")
+                .fold(maps::PresenceMoments::FoldOf(rows["corridor"][0].t))
+                .open_samples,
+            2);
+  // Closed on Mondays: FreMEn's sums lose the missions, the slot sums keep them.
+  maps::Site hours = Rome();
+  hours.opening_hours = maps::ParseWeeklyHours({"tue-sun 08:00-20:00"});
+  store->UpdateSite(hours);
+  const std::vector<bool> open = maps::OpenSlotsOf(hours);
+  ASSERT_FALSE(maps::SlotIsOpen(open, mon10_));
+  moments = store->ReadZoneMoments("mall");
+  ExpectSameMoments(moments.at("corridor"), MomentsFromRows(rows["corridor"], corridor, open));
+  EXPECT_EQ(moments.at("corridor")
+                .fold(maps::PresenceMoments::FoldOf(rows["corridor"][0].t))
+                .open_samples,
+            0);
+  EXPECT_TRUE(store->DeleteZone("mall", "all"));
+  EXPECT_EQ(store->ReadZoneSlotSums("mall").count("all"), 0u);
+  EXPECT_EQ(store->ReadZoneMoments("mall").count("all"), 0u);
+}
+
 // A file whose missions were stored before the sums existed: a read-only store computes them
 // from the missions' layers, and the first writable open stores the same once.
 TEST_F(MapStoreTest, ZoneSumsOfMissionsStoredBeforeAreFilledOnce) {
   const maps::Zone corridor{"corridor", {{-6, 0}, {6, 0}, {6, 2}, {-6, 2}}};
   std::map<std::string, std::vector<MissionZoneSums>> kept;
+  std::map<int, maps::ZoneSlotSums> kept_slot_sums;
+  maps::PresenceMoments kept_moments;
   {
     SqliteDb db(config_.path, SqliteOptions{});
     MigrateSchema(db, 11);
@@ -677,18 +774,35 @@ TEST_F(MapStoreTest, ZoneSumsOfMissionsStoredBeforeAreFilledOnce) {
     store->PutZone("mall", corridor);
     store->ImportMission(CorridorMission("m1"));
     kept = store->ReadZoneSums("mall");
+    kept_slot_sums = store->ReadZoneSlotSums("mall").at("corridor");
+    kept_moments = store->ReadZoneMoments("mall").at("corridor");
   }
   {
-    SqliteDb db(config_.path, SqliteOptions{});  // as a schema 11 file would be after 11 -> 12
-    db.Exec("DELETE FROM zone_mission_sums; INSERT INTO zone_sums_pending VALUES('mall')");
+    SqliteDb db(config_.path, SqliteOptions{});  // as a schema 11 file would be after 11 -> 13
+    db.Exec(
+        "DELETE FROM zone_mission_sums; DELETE FROM zone_moments; DELETE FROM zone_slot_sums; "
+        "INSERT INTO zone_sums_pending VALUES('mall')");
   }
   MapStoreConfig read_only = config_;
   read_only.read_only = true;
-  const auto computed = MapStore(read_only).ReadZoneSums("mall");
-  ASSERT_EQ(computed.at("corridor").size(), 1u);
-  ExpectSums(computed.at("corridor"), 0, "m1", kept.at("corridor")[0].sums);
-  const auto filled = Open()->ReadZoneSums("mall");
+  {
+    MapStore store(read_only);
+    const auto computed = store.ReadZoneSums("mall");
+    ASSERT_EQ(computed.at("corridor").size(), 1u);
+    ExpectSums(computed.at("corridor"), 0, "m1", kept.at("corridor")[0].sums);
+    EXPECT_EQ(computed.at("corridor")[0].t, kept.at("corridor")[0].t);
+    ExpectSameMoments(store.ReadZoneMoments("mall").at("corridor"), kept_moments);
+    const auto slot_sums = store.ReadZoneSlotSums("mall").at("corridor");
+    ASSERT_EQ(slot_sums.size(), kept_slot_sums.size());
+    ExpectSlotSums(slot_sums.at(mon10_), kept_slot_sums.at(mon10_));
+  }
+  auto writable = Open();
+  const auto filled = writable->ReadZoneSums("mall");
   ExpectSums(filled.at("corridor"), 0, "m1", kept.at("corridor")[0].sums);
+  ExpectSameMoments(writable->ReadZoneMoments("mall").at("corridor"), kept_moments);
+  ExpectSlotSums(writable->ReadZoneSlotSums("mall").at("corridor").at(mon10_),
+                 kept_slot_sums.at(mon10_));
+  writable.reset();
   SqliteDb db(config_.path, SqliteOptions{});
   Statement pending = db.Prepare("SELECT count(*) FROM zone_sums_pending");
   ASSERT_TRUE(pending.Step());

@@ -4,6 +4,7 @@
 // writes, an open Transaction. mapstore-internal.
 #pragma once
 
+#include <set>
 #include <string>
 
 #include "common/clock.h"
@@ -56,7 +57,17 @@ struct MapStore::Repositories {
       const maps::Site& site, const std::vector<maps::Zone>& zones,
       const std::map<std::string, std::vector<MissionZoneSums>>& rows);
   void RebuildZoneMoments(const maps::Site& site, const std::vector<maps::Zone>& zones);
-  // Fills the rows and moments of the sites stored before the tables existed.
+  // The zones' shares of the given slots' aggregates, and of the whole week's dirt
+  // (maps::kWholeWeekSlot) when `whole_week_dirt`; by zone name, then slot.
+  using SlotSumsByZone = std::map<std::string, std::map<int, maps::ZoneSlotSums>>;
+  SlotSumsByZone ZoneSlotSumsOf(const maps::Site& site, const std::vector<maps::Zone>& zones,
+                                const std::set<int>& slots, bool whole_week_dirt);
+  // Stores them (rows of empty sums are deleted).
+  void UpdateZoneSlotSums(const maps::Site& site, const std::vector<maps::Zone>& zones,
+                          const std::set<int>& slots, bool whole_week_dirt);
+  // Every slot of the site's week.
+  static std::set<int> AllSlots(const maps::Site& site);
+  // Fills the rows, moments and slot sums of the sites stored before the tables existed.
   void FillPendingZoneSums();
 
   SiteRepository sites;

@@ -200,9 +200,10 @@ CREATE TABLE zone_mission_sums(
 CREATE TABLE zone_sums_pending(site_id TEXT PRIMARY KEY) WITHOUT ROWID;
 INSERT INTO zone_sums_pending(site_id) SELECT id FROM sites;
 )sql",
-    // 12 -> 13: each row's sample time, and per zone the sums its presence models are fitted
-    // from (maps/presence_moments.h), kept up to date with the rows. Every site is filled again
-    // once, at the first writable open, since the rows had no times.
+    // 12 -> 13: each row's sample time; per zone the sums its presence models are fitted from
+    // (maps/presence_moments.h), kept up to date with the rows; and per zone and slot its share
+    // of the slot aggregates (maps::ZoneSlotSums; slot -1: dirt over the whole week), kept up to
+    // date with them. Every site is filled again once, at the first writable open.
     R"sql(
 ALTER TABLE zone_mission_sums ADD COLUMN t REAL NOT NULL DEFAULT 0;
 CREATE TABLE zone_moments(
@@ -210,6 +211,17 @@ CREATE TABLE zone_moments(
   zone TEXT NOT NULL,
   data BLOB NOT NULL,
   PRIMARY KEY(site_id, zone)
+) WITHOUT ROWID;
+CREATE TABLE zone_slot_sums(
+  site_id TEXT NOT NULL REFERENCES sites(id) ON DELETE CASCADE,
+  zone TEXT NOT NULL,
+  slot INTEGER NOT NULL,
+  observed_cells INTEGER NOT NULL,
+  observed_seconds REAL NOT NULL,
+  presence REAL NOT NULL,
+  dirt_observed_cells INTEGER NOT NULL,
+  dirt_frequency REAL NOT NULL,
+  PRIMARY KEY(site_id, zone, slot)
 ) WITHOUT ROWID;
 INSERT OR IGNORE INTO zone_sums_pending(site_id) SELECT id FROM sites;
 )sql",

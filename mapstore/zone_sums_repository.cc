@@ -91,6 +91,48 @@ void ZoneSumsRepository::DeleteMoments(const std::string& site_id, const std::st
       .Run();
 }
 
+void ZoneSumsRepository::WriteSlotSums(const std::string& site_id, const std::string& zone,
+                                       int slot, const maps::ZoneSlotSums& sums) {
+  if (sums.Empty()) {
+    db_.Prepare("DELETE FROM zone_slot_sums WHERE site_id = ? AND zone = ? AND slot = ?")
+        .Bind(1, site_id)
+        .Bind(2, zone)
+        .Bind(3, slot)
+        .Run();
+    return;
+  }
+  Statement s = db_.Prepare(
+      "INSERT OR REPLACE INTO zone_slot_sums(site_id, zone, slot, observed_cells, "
+      "observed_seconds, presence, dirt_observed_cells, dirt_frequency) "
+      "VALUES(?, ?, ?, ?, ?, ?, ?, ?)");
+  s.Bind(1, site_id).Bind(2, zone).Bind(3, slot).Bind(4, sums.presence.observed_cells);
+  s.Bind(5, sums.presence.observed_seconds).Bind(6, sums.presence.presence);
+  s.Bind(7, sums.dirt_observed_cells).Bind(8, sums.dirt_frequency).Run();
+}
+
+std::map<std::string, std::map<int, maps::ZoneSlotSums>> ZoneSumsRepository::ReadSlotSums(
+    const std::string& site_id) {
+  std::map<std::string, std::map<int, maps::ZoneSlotSums>> out;
+  Statement s = db_.Prepare(
+      "SELECT zone, slot, observed_cells, observed_seconds, presence, dirt_observed_cells, "
+      "dirt_frequency FROM zone_slot_sums WHERE site_id = ?");
+  s.Bind(1, site_id);
+  while (s.Step()) {
+    maps::ZoneSlotSums& sums = out[s.ColumnText(0)][static_cast<int>(s.ColumnInt(1))];
+    sums.presence = {static_cast<int>(s.ColumnInt(2)), s.ColumnDouble(3), s.ColumnDouble(4)};
+    sums.dirt_observed_cells = static_cast<int>(s.ColumnInt(5));
+    sums.dirt_frequency = s.ColumnDouble(6);
+  }
+  return out;
+}
+
+void ZoneSumsRepository::DeleteSlotSums(const std::string& site_id, const std::string& zone) {
+  db_.Prepare("DELETE FROM zone_slot_sums WHERE site_id = ? AND zone = ?")
+      .Bind(1, site_id)
+      .Bind(2, zone)
+      .Run();
+}
+
 std::vector<std::string> ZoneSumsRepository::PendingSites() {
   std::vector<std::string> sites;
   Statement s = db_.Prepare("SELECT site_id FROM zone_sums_pending ORDER BY site_id");

@@ -53,13 +53,6 @@ void AddSums(const maps::ZonePresenceSums& sums, ZoneSlotStats* s) {
   s->presence_sum += sums.presence;
 }
 
-void AddPresence(const std::vector<geometry::CellIndex>& cells, const maps::TiledLayer& observed,
-                 const maps::TiledLayer& person_seconds, ZoneSlotStats* s) {
-  maps::ZonePresenceSums sums;
-  maps::AddZonePresence(cells, observed, person_seconds, &sums);
-  AddSums(sums, s);
-}
-
 // Person-seconds expected in the zone over [a, b) (one slot), nullopt if the chosen model has
 // nothing to say (histogram, slot never observed). A spectral model is integrated in steps of at
 // most 10 minutes.
@@ -147,91 +140,59 @@ const ZoneModel* SiteModel::FindZone(const std::string& name) const {
 
 namespace {
 
-using SlotLayers = std::map<int, maps::TiledLayer>;
-
-// The stored layers a site model is made from, read once for the tiles the zones cover.
-struct SiteLayers {
-  SlotLayers person_seconds, observed, dirt_observed, dirt_dirty;
+// What a site model is made from, all kept per zone by the store: nothing here grows with the
+// number of missions but the samples, read only when asked for.
+struct SiteSums {
+  // Per zone: its share of each slot's aggregates (mapstore::MapStore::ReadZoneSlotSums).
+  std::map<std::string, std::map<int, maps::ZoneSlotSums>> slot_sums;
   // Per zone: the sums its presence models are fitted from (mapstore::MapStore::ReadZoneMoments).
   std::map<std::string, maps::PresenceMoments> moments;
   // Per zone, when asked for: each mission's share per slot (mapstore::MapStore::ReadZoneSums).
   std::map<std::string, std::vector<mapstore::MissionZoneSums>> zone_sums;
 };
 
-const maps::TiledLayer& LayerOrEmpty(const SlotLayers& layers, int slot) {
-  static const maps::TiledLayer kEmpty;
-  const auto it = layers.find(slot);
-  return it == layers.end() ? kEmpty : it->second;
-}
-
-// The site's zones with their cells; returns the tile range they cover (lo > hi: none).
-std::pair<geometry::TileIndex, geometry::TileIndex> LoadZones(
-    mapstore::MapStore& store, SiteModel& model,
-    std::vector<std::vector<geometry::CellIndex>>* zone_cells) {
+// The site's zones with their cell counts.
+void LoadZones(mapstore::MapStore& store, SiteModel& model) {
   const geometry::GridGeometry geometry(model.site.cell_size);
-  geometry::TileIndex lo{std::numeric_limits<int32_t>::max(), std::numeric_limits<int32_t>::max()};
-  geometry::TileIndex hi{std::numeric_limits<int32_t>::min(), std::numeric_limits<int32_t>::min()};
   for (maps::Zone& zone : store.ListZones(model.site.id)) {
     ZoneModel zm;
-    zone_cells->push_back(maps::ZoneCells(zone.polygon, geometry));
-    for (const geometry::CellIndex& c : zone_cells->back()) {
-      const geometry::TileIndex t = geometry::GridGeometry::TileOf(c);
-      lo = {std::min(lo.ti, t.ti), std::min(lo.tj, t.tj)};
-      hi = {std::max(hi.ti, t.ti), std::max(hi.tj, t.tj)};
-    }
     zm.area_m2 = maps::PolygonArea(zone.polygon);
-    zm.cell_count = static_cast<int>(zone_cells->back().size());
+    zm.cell_count = static_cast<int>(maps::ZoneCells(zone.polygon, geometry).size());
     zm.zone = std::move(zone);
     zm.by_slot.resize(static_cast<size_t>(model.slots.slot_count()));
     model.zones.push_back(std::move(zm));
   }
-  return {lo, hi};
 }
 
-SiteLayers ReadSiteLayers(mapstore::MapStore& store, const SiteModel& model, geometry::TileIndex lo,
-                          geometry::TileIndex hi, ZoneSamples samples) {
-  const std::string& site_id = model.site.id;
-  using maps::StoredLayer;
-  SiteLayers l;
-  l.moments = store.ReadZoneMoments(site_id);
-  if (samples == ZoneSamples::kIncluded) l.zone_sums = store.ReadZoneSums(site_id);
-  l.person_seconds = store.ReadSlotLayers(site_id, StoredLayer::kPersonSeconds, lo, hi);
-  l.observed = store.ReadSlotLayers(site_id, StoredLayer::kObservedSeconds, lo, hi);
-  l.dirt_observed = store.ReadSlotLayers(site_id, StoredLayer::kDirtObserved, lo, hi);
-  l.dirt_dirty = store.ReadSlotLayers(site_id, StoredLayer::kDirtDirty, lo, hi);
-  return l;
+SiteSums ReadSiteSums(mapstore::MapStore& store, const std::string& site_id, ZoneSamples samples) {
+  SiteSums sums;
+  sums.slot_sums = store.ReadZoneSlotSums(site_id);
+  sums.moments = store.ReadZoneMoments(site_id);
+  if (samples == ZoneSamples::kIncluded) sums.zone_sums = store.ReadZoneSums(site_id);
+  return sums;
 }
 
-// Dirt per slot, and pooled over the week per cell.
-void AddZoneDirt(const std::vector<geometry::CellIndex>& cells, const SiteLayers& layers,
-                 int slot_count, ZoneModel& zm) {
-  std::vector<double> pooled_observed(cells.size(), 0.0), pooled_dirty(cells.size(), 0.0);
-  for (const auto& [slot, seen_layer] : layers.dirt_observed) {
-    if (slot < 0 || slot >= slot_count) continue;
-    const maps::TiledLayer& dirty_layer = LayerOrEmpty(layers.dirt_dirty, slot);
-    ZoneSlotStats& s = zm.by_slot[static_cast<size_t>(slot)];
-    for (size_t k = 0; k < cells.size(); ++k) {
-      const double seen = seen_layer.Get(cells[k]);
-      if (!(seen > 0.0)) continue;
-      const double dirty = dirty_layer.Get(cells[k]);
-      ++s.dirt_observed_cells;
-      s.dirt_frequency_sum += dirty / seen;
-      pooled_observed[k] += seen;
-      pooled_dirty[k] += dirty;
+// The zone's per-slot figures and its dirt over the whole week.
+void AddSlotSums(const std::map<int, maps::ZoneSlotSums>& slot_sums, ZoneModel& zm) {
+  for (const auto& [slot, sums] : slot_sums) {
+    ZoneSlotStats* s = nullptr;
+    if (slot == maps::kWholeWeekSlot) {
+      s = &zm.dirt_all_slots;
+    } else if (slot >= 0 && static_cast<size_t>(slot) < zm.by_slot.size()) {
+      s = &zm.by_slot[static_cast<size_t>(slot)];
+    } else {
+      continue;
     }
-  }
-  for (size_t k = 0; k < cells.size(); ++k) {
-    if (pooled_observed[k] > 0.0) {
-      ++zm.dirt_all_slots.dirt_observed_cells;
-      zm.dirt_all_slots.dirt_frequency_sum += pooled_dirty[k] / pooled_observed[k];
-    }
+    if (slot != maps::kWholeWeekSlot) AddSums(sums.presence, s);
+    s->dirt_observed_cells += sums.dirt_observed_cells;
+    s->dirt_frequency_sum += sums.dirt_frequency;
   }
 }
 
 // One presence sample per mission and slot, in time order.
-void AddZoneSamples(const SiteLayers& layers, ZoneModel& zm) {
-  const auto zone = layers.zone_sums.find(zm.zone.name);
-  if (zone == layers.zone_sums.end() || zm.cell_count == 0) return;
+void AddZoneSamples(const SiteSums& site_sums, ZoneModel& zm) {
+  const auto zone = site_sums.zone_sums.find(zm.zone.name);
+  if (zone == site_sums.zone_sums.end() || zm.cell_count == 0) return;
   for (const mapstore::MissionZoneSums& row : zone->second) {
     const maps::ZonePresenceSample s = maps::SampleOf(row.sums, zm.cell_count, row.slot, row.t);
     if (s.weight > 0) zm.samples.push_back({s.t, s.value, s.weight});
@@ -352,14 +313,10 @@ void ChoosePresenceModel(const maps::PresenceMoments& m, const maps::SlotScheme&
   }
 }
 
-void FillZone(const std::vector<geometry::CellIndex>& cells, const SiteLayers& layers,
-              const maps::SlotScheme& slots, const std::vector<bool>& open_slots, ZoneModel& zm) {
-  for (const auto& [slot, obs_layer] : layers.observed) {
-    if (slot < 0 || slot >= slots.slot_count()) continue;
-    AddPresence(cells, obs_layer, LayerOrEmpty(layers.person_seconds, slot),
-                &zm.by_slot[static_cast<size_t>(slot)]);
-  }
-  AddZoneDirt(cells, layers, slots.slot_count(), zm);
+void FillZone(const SiteSums& site_sums, const maps::SlotScheme& slots,
+              const std::vector<bool>& open_slots, ZoneModel& zm) {
+  const auto slot_sums = site_sums.slot_sums.find(zm.zone.name);
+  if (slot_sums != site_sums.slot_sums.end()) AddSlotSums(slot_sums->second, zm);
   int observed_slots = 0;
   zm.pooled_people = PooledSlotMean(slots.slot_minutes(), open_slots);
   for (size_t slot = 0; slot < zm.by_slot.size(); ++slot) {
@@ -373,9 +330,9 @@ void FillZone(const std::vector<geometry::CellIndex>& cells, const SiteLayers& l
     ++observed_slots;
   }
   if (observed_slots > 0) zm.prior_people /= observed_slots;
-  AddZoneSamples(layers, zm);
-  const auto moments = layers.moments.find(zm.zone.name);
-  if (moments != layers.moments.end() && zm.cell_count > 0) {
+  AddZoneSamples(site_sums, zm);
+  const auto moments = site_sums.moments.find(zm.zone.name);
+  if (moments != site_sums.moments.end() && zm.cell_count > 0) {
     ChoosePresenceModel(moments->second, slots, open_slots, zm);
   }
 }
@@ -389,13 +346,10 @@ SiteModel BuildSiteModel(mapstore::MapStore& store, const std::string& site_id,
   model.site = store.GetSite(site_id);
   model.slots = maps::SlotScheme(model.site.timezone, model.site.slot_minutes);
   model.open_slots = OpenSlots(model.site);
-  std::vector<std::vector<geometry::CellIndex>> zone_cells;
-  const auto [lo, hi] = LoadZones(store, model, &zone_cells);
-  if (model.zones.empty() || lo.ti > hi.ti) return model;
-  const SiteLayers layers = ReadSiteLayers(store, model, lo, hi, samples);
-  for (size_t z = 0; z < model.zones.size(); ++z) {
-    FillZone(zone_cells[z], layers, model.slots, model.open_slots, model.zones[z]);
-  }
+  LoadZones(store, model);
+  if (model.zones.empty()) return model;
+  const SiteSums sums = ReadSiteSums(store, site_id, samples);
+  for (ZoneModel& zone : model.zones) FillZone(sums, model.slots, model.open_slots, zone);
   return model;
 }
 

@@ -159,5 +159,57 @@ TEST_F(PlannerTest, DataVersionMovesWithMissionsAndZones) {
   EXPECT_GT(store_->DataVersion("shop"), v1);
 }
 
+// `people` standing in the aisle for 20 minutes from t0.
+maps::MissionData Crowd(const std::string& id, double t0, int people) {
+  maps::MissionData m;
+  m.mission.id = id;
+  m.mission.site_id = "shop";
+  for (int k = 0; k <= 1200; k += 2) m.poses.push_back({t0 + k, 5.0, 1.0, 0.0});
+  for (int p = 0; p < people; ++p) {
+    maps::Track standing{"p" + std::to_string(p), {}};
+    for (int k = 0; k <= 1200; k += 2) standing.points.push_back({t0 + k, 0.5 + p * 0.6, 1.01});
+    standing.points.back().t = t0 + 1200;
+    m.tracks.push_back(standing);
+  }
+  return m;
+}
+
+void ExpectSameFremen(const ZoneModel& zone, const SiteModel& model) {
+  const FremenModel from_samples =
+      FitFremen(OpenSamples(zone.samples, model.slots, model.open_slots), FremenConfig{});
+  EXPECT_EQ(zone.fremen.order(), from_samples.order());
+  for (double t = At("2026-12-16T00:00:00Z"); t < At("2026-12-23T00:00:00Z"); t += 5400) {
+    ASSERT_NEAR(zone.fremen.Predict(t), from_samples.Predict(t), 1e-6) << FormatRfc3339(t);
+  }
+}
+
+// The store keeps each zone's sums as missions end and are replaced; the FreMEn model fitted
+// from them is the one fitted to the zone's samples, and it follows a rhythm (more people in the
+// afternoon) into days never seen.
+TEST_F(PlannerTest, ZoneModelsFromStoredSumsAreThoseOfTheirSamples) {
+  const double monday = At("2026-12-07T00:00:00Z");
+  for (int day = 0; day < 9; ++day) {
+    for (const int hour : {8, 11, 15, 18}) {
+      store_->ImportMission(Crowd("d" + std::to_string(day) + "h" + std::to_string(hour),
+                                  monday + day * 86400.0 + hour * 3600.0, hour >= 15 ? 5 : 1));
+    }
+  }
+  SiteModel model = BuildSiteModel(*store_, "shop", ZoneSamples::kIncluded);
+  const ZoneModel* aisle = model.FindZone("aisle");
+  ASSERT_NE(aisle, nullptr);
+  EXPECT_EQ(aisle->samples.size(), 2u + 9 * 4);
+  EXPECT_EQ(aisle->scores.test_samples, aisle->samples.size());
+  ExpectSameFremen(*aisle, model);
+  // Afternoons are busier than mornings on a day no mission saw.
+  EXPECT_GT(aisle->fremen.Predict(At("2026-12-17T16:10:00Z")),
+            2.0 * aisle->fremen.Predict(At("2026-12-17T08:10:00Z")));
+  // Replaced missions leave the sums as if they had been imported so at first.
+  store_->ImportMission(Crowd("d3h15", monday + 3 * 86400.0 + 15 * 3600.0, 0));
+  store_->ImportMission(Crowd("d4h8", monday + 4 * 86400.0 + 8 * 3600.0, 4));
+  model = BuildSiteModel(*store_, "shop", ZoneSamples::kIncluded);
+  ExpectSameFremen(*model.FindZone("aisle"), model);
+  EXPECT_TRUE(BuildSiteModel(*store_, "shop").FindZone("aisle")->samples.empty());
+}
+
 }  // namespace
 }  // namespace cleanmap::planning
