@@ -84,33 +84,49 @@ HumanSlotLayers& HumanLayerAccumulator::Slot(int slot) {
   return *cached_layers_;
 }
 
-std::vector<bool> HumanLayerAccumulator::InFootprint(const std::vector<TrackPoint>& points,
-                                                     std::span<const Pose> robot) const {
-  std::vector<bool> in(points.size(), robot.empty());
-  if (robot.empty()) return in;
+const Pose* HumanLayerAccumulator::PoseAt(std::span<const Pose> robot, double t) const {
+  auto next = std::upper_bound(robot.begin(), robot.end(), t,
+                               [](double t, const Pose& q) { return t < q.t; });
+  if (next == robot.end() && robot.size() >= 2 && t == robot.back().t) --next;
+  if (next == robot.begin() || next == robot.end()) return nullptr;
+  const Pose& at = *(next - 1);  // the footprint of [at.t, next.t) is the disc around `at`
+  return next->t - at.t > config_.max_pose_gap_s ? nullptr : &at;
+}
+
+std::vector<bool> HumanLayerAccumulator::InFootprint(
+    const std::vector<TrackPoint>& points, const std::vector<std::span<const Pose>>& robots) const {
+  std::vector<bool> in(points.size(), robots.empty());
+  if (robots.empty()) return in;
   const double r2 = config_.footprint_radius_m * config_.footprint_radius_m;
   for (size_t k = 0; k < points.size(); ++k) {
     const TrackPoint& p = points[k];
-    auto next = std::upper_bound(robot.begin(), robot.end(), p.t,
-                                 [](double t, const Pose& q) { return t < q.t; });
-    // The last pose ends the last interval: a point at its time is still in that interval.
-    if (next == robot.end() && robot.size() >= 2 && p.t == robot.back().t) --next;
-    if (next == robot.begin() || next == robot.end()) continue;
-    const Pose& at = *(next - 1);  // the footprint of [at.t, next.t) is the disc around `at`
-    if (next->t - at.t > config_.max_pose_gap_s) continue;
-    const double dx = p.x - at.x, dy = p.y - at.y;
-    in[k] = dx * dx + dy * dy <= r2;
+    for (const std::span<const Pose>& robot : robots) {
+      const Pose* at = PoseAt(robot, p.t);
+      if (at == nullptr) continue;
+      const double dx = p.x - at->x, dy = p.y - at->y;
+      if (dx * dx + dy * dy <= r2) {
+        in[k] = true;
+        break;
+      }
+    }
   }
   return in;
 }
 
 void HumanLayerAccumulator::AddTrack(const std::vector<TrackPoint>& points,
                                      std::span<const Pose> robot) {
+  std::vector<std::span<const Pose>> robots;
+  if (!robot.empty()) robots.push_back(robot);
+  AddTrack(points, robots);
+}
+
+void HumanLayerAccumulator::AddTrack(const std::vector<TrackPoint>& points,
+                                     const std::vector<std::span<const Pose>>& robots) {
   if (points.empty()) return;
   visits_.clear();
   SlotCursor cursor(slots_);
   double piece_end = 0.0;
-  const std::vector<bool> in = InFootprint(points, robot);
+  const std::vector<bool> in = InFootprint(points, robots);
   if (in.front()) {
     visits_.push_back({cursor.At(points.front().t, &piece_end),
                        geometry_.CellOf({points.front().x, points.front().y})});
@@ -242,24 +258,16 @@ bool HumanLayerAccumulator::UseStaticMap(const StaticMap& map) {
   return true;
 }
 
-void HumanLayerAccumulator::StampDisc(TiledLayer& row_diffs, geometry::Position centre,
-                                      int64_t dt_us) {
-  if (dt_us <= 0) return;
-  const double dt = static_cast<double>(dt_us);
+void HumanLayerAccumulator::FootprintRuns(geometry::Position centre, std::vector<CellRun>* runs) {
   if (visibility_) {
-    CellAdder starts(row_diffs), ends(row_diffs);
-    for (const CellRun& run : visibility_->VisibleRuns(geometry_.CellOf(centre))) {
-      starts.Add({run.i_begin, run.j}, dt);
-      ends.Add({run.i_end + 1, run.j}, -dt);
-    }
+    const std::vector<CellRun>& visible = visibility_->VisibleRuns(geometry_.CellOf(centre));
+    runs->insert(runs->end(), visible.begin(), visible.end());
     return;
   }
   const double s = geometry_.cell_size();
   const double r = config_.footprint_radius_m;
   const int32_t j0 = static_cast<int32_t>(std::ceil((centre.y - r) / s - 0.5));
   const int32_t j1 = static_cast<int32_t>(std::floor((centre.y + r) / s - 0.5));
-  // Two adders on one layer: run starts and run ends each stay in their own tile column.
-  CellAdder starts(row_diffs), ends(row_diffs);
   for (int32_t j = j0; j <= j1; ++j) {
     const double dy = (j + 0.5) * s - centre.y;
     const double half2 = r * r - dy * dy;
@@ -268,10 +276,79 @@ void HumanLayerAccumulator::StampDisc(TiledLayer& row_diffs, geometry::Position 
     // Cells whose centre (i + 0.5) * s lies in [x - half, x + half].
     const int32_t i0 = static_cast<int32_t>(std::ceil((centre.x - half) / s - 0.5));
     const int32_t i1 = static_cast<int32_t>(std::floor((centre.x + half) / s - 0.5));
-    if (i1 < i0) continue;
-    starts.Add({i0, j}, dt);
-    ends.Add({i1 + 1, j}, -dt);
+    if (i1 >= i0) runs->push_back({j, i0, i1});
   }
+}
+
+void HumanLayerAccumulator::StampDisc(TiledLayer& row_diffs, geometry::Position centre,
+                                      int64_t dt_us) {
+  if (dt_us <= 0) return;
+  runs_.clear();
+  FootprintRuns(centre, &runs_);
+  StampRuns(row_diffs, runs_, dt_us);
+}
+
+void HumanLayerAccumulator::StampRuns(TiledLayer& row_diffs, const std::vector<CellRun>& runs,
+                                      int64_t dt_us) {
+  if (dt_us <= 0) return;
+  const double dt = static_cast<double>(dt_us);
+  // Two adders on one layer: run starts and run ends each stay in their own tile column.
+  CellAdder starts(row_diffs), ends(row_diffs);
+  for (const CellRun& run : runs) {
+    starts.Add({run.i_begin, run.j}, dt);
+    ends.Add({run.i_end + 1, run.j}, -dt);
+  }
+}
+
+namespace {
+
+// Runs sorted by row then start, overlapping or touching ones merged: each cell once.
+void MergeRuns(std::vector<CellRun>* runs) {
+  std::sort(runs->begin(), runs->end(), [](const CellRun& a, const CellRun& b) {
+    return a.j != b.j ? a.j < b.j : a.i_begin < b.i_begin;
+  });
+  size_t out = 0;
+  for (size_t k = 0; k < runs->size(); ++k) {
+    const CellRun& r = (*runs)[k];
+    if (out > 0 && (*runs)[out - 1].j == r.j && r.i_begin <= (*runs)[out - 1].i_end + 1) {
+      (*runs)[out - 1].i_end = std::max((*runs)[out - 1].i_end, r.i_end);
+    } else {
+      (*runs)[out++] = r;
+    }
+  }
+  runs->resize(out);
+}
+
+}  // namespace
+
+void HumanLayerAccumulator::AddFootprintPaths(const std::vector<std::span<const Pose>>& paths) {
+  std::vector<double> times;
+  for (const auto& path : paths) {
+    for (const Pose& p : path) times.push_back(p.t);
+  }
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  SlotCursor cursor(slots_);
+  std::map<int, TiledLayer> row_diffs;  // per slot
+  // Every interval between consecutive pose times of any robot: the union of the footprints of
+  // the robots whose pose interval holds it.
+  for (size_t k = 0; k + 1 < times.size(); ++k) {
+    runs_.clear();
+    for (const auto& path : paths) {
+      if (path.empty() || times[k] >= path.back().t) continue;  // its last pose ends its path
+      if (const Pose* at = PoseAt(path, times[k])) FootprintRuns({at->x, at->y}, &runs_);
+    }
+    if (runs_.empty()) continue;
+    MergeRuns(&runs_);
+    double t = times[k], piece_end = 0.0;
+    while (t < times[k + 1]) {
+      const int slot = cursor.At(t, &piece_end);
+      const double end = std::min(piece_end, times[k + 1]);
+      StampRuns(row_diffs[slot], runs_, std::llround((end - t) * 1e6));
+      t = end;
+    }
+  }
+  IntegrateRowDiffs(row_diffs);
 }
 
 void HumanLayerAccumulator::IntegrateRowDiffs(const std::map<int, TiledLayer>& row_diffs) {

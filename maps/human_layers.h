@@ -45,12 +45,18 @@ class HumanLayerAccumulator {
   // (a lidar tracks people farther than the footprint reaches, which would otherwise inflate
   // those cells' presence).
   void AddTrack(const std::vector<TrackPoint>& points, std::span<const Pose> robot = {});
+  // The same with several robots at once: a point counts if it is inside any one's footprint.
+  void AddTrack(const std::vector<TrackPoint>& points,
+                const std::vector<std::span<const Pose>>& robots);
   // From now on footprints count only the cells the static map lets the robot see (see
   // visibility.h). The map must outlive the accumulator; one with another cell size is ignored
   // (returns false).
   bool UseStaticMap(const StaticMap& map);
   // poses must be sorted by t. Each interval [t_k, t_k+1) counts the footprint around pose k.
   void AddFootprintPath(const std::vector<Pose>& poses);
+  // Several robots' paths at once (each sorted by t): a cell inside more than one footprint at
+  // the same moment is observed once, for the union of the footprints over time.
+  void AddFootprintPaths(const std::vector<std::span<const Pose>>& paths);
   // Every cell of the inclusive box [min, max] is observed during [t0, t1).
   void AddObservedBox(geometry::CellIndex min, geometry::CellIndex max, double t0, double t1);
 
@@ -70,11 +76,17 @@ class HumanLayerAccumulator {
   void RasteriseSegment(int slot, geometry::Position a, geometry::Position b, double dt);
   // Whether each point is inside the robot's footprint (all of them without poses).
   std::vector<bool> InFootprint(const std::vector<TrackPoint>& points,
-                                std::span<const Pose> robot) const;
+                                const std::vector<std::span<const Pose>>& robots) const;
+  // The pose whose interval [t_k, t_k+1) holds t (the last pose ends the last interval), or
+  // nullptr if none does or the interval is a gap.
+  const Pose* PoseAt(std::span<const Pose> robot, double t) const;
+  // The cells of the footprint around `centre`, as runs along rows.
+  void FootprintRuns(geometry::Position centre, std::vector<CellRun>* runs);
   // Footprints are stamped as run starts and ends per row ("difference rows", in whole
   // microseconds so +dt and -dt cancel exactly) and integrated once per path: the cost of a
   // stamp is its row count, not its area.
   void StampDisc(TiledLayer& row_diffs, geometry::Position centre, int64_t dt_us);
+  void StampRuns(TiledLayer& row_diffs, const std::vector<CellRun>& runs, int64_t dt_us);
   void IntegrateRowDiffs(const std::map<int, TiledLayer>& row_diffs);
 
   geometry::GridGeometry geometry_;
@@ -86,6 +98,7 @@ class HumanLayerAccumulator {
   std::vector<Visit> visits_;  // cells the current track entered, reused between tracks
   double rasterised_track_seconds_ = 0.0;
   std::optional<VisibilityCalculator> visibility_;
+  std::vector<CellRun> runs_;  // scratch of StampDisc and AddFootprintPaths
 };
 
 }  // namespace cleanmap::maps

@@ -19,6 +19,14 @@ int CountNonZero(const TiledLayer& layer) {
   return n;
 }
 
+double Sum(const TiledLayer& layer) {
+  double sum = 0.0;
+  for (const auto& [t, tile] : layer.tiles()) {
+    for (double v : tile) sum += v;
+  }
+  return sum;
+}
+
 class HumanLayersTest : public ::testing::Test {
  protected:
   HumanLayerAccumulator MakeAccumulator(HumanLayerConfig config = {}) {
@@ -176,6 +184,25 @@ TEST_F(HumanLayersTest, FootprintCoversCellsWhoseCentreIsWithinTheRadius) {
     }
   }
   EXPECT_EQ(CountNonZero(observed), inside);
+}
+
+// Two robots whose footprints overlap: a cell both see at the same moment is observed once, one
+// they see at different moments for each; a person in both footprints counts once.
+TEST_F(HumanLayersTest, SeveralRobotsObserveTheUnionOfTheirFootprints) {
+  HumanLayerConfig config;
+  config.footprint_radius_m = 1.0;
+  auto acc = MakeAccumulator(config);
+  // a stands at x = 0 over [0, 10) s; b at x = 1 over [5, 15) s.
+  const std::vector<Pose> a = {{t0_, 0.1, 0.1, 0}, {t0_ + 10, 0.1, 0.1, 0}};
+  const std::vector<Pose> b = {{t0_ + 5, 1.1, 0.1, 0}, {t0_ + 15, 1.1, 0.1, 0}};
+  acc.AddTrack({{t0_ + 6, 0.55, 0.1}, {t0_ + 8, 0.55, 0.1}}, {std::span<const Pose>(a), b});
+  acc.AddFootprintPaths({a, b});
+  const HumanSlotLayers& layers = acc.layers().at(mon10_);
+  const geometry::GridGeometry g(0.2);
+  EXPECT_DOUBLE_EQ(layers.observed_seconds.Get(g.CellOf({0.5, 0.1})), 15.0);   // both: union
+  EXPECT_DOUBLE_EQ(layers.observed_seconds.Get(g.CellOf({-0.5, 0.1})), 10.0);  // a only
+  EXPECT_DOUBLE_EQ(layers.observed_seconds.Get(g.CellOf({1.7, 0.1})), 10.0);   // b only
+  EXPECT_NEAR(Sum(layers.person_seconds), 2.0, 1e-9);
 }
 
 TEST_F(HumanLayersTest, WithAStaticMapOnlyVisibleCellsAreObserved) {

@@ -6,11 +6,22 @@
 #include "common/errors.h"
 #include "maps/dirt_filter.h"
 #include "maps/time_slots.h"
+#include "maps/track_fusion.h"
 
 namespace cleanmap::maps {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+void MoveHumanLayers(HumanLayersBySlot layers_by_slot, MissionContribution* out) {
+  for (auto& [slot, layers] : layers_by_slot) {
+    out->emplace(ContributionKey{StoredLayer::kPasses, slot}, std::move(layers.passes));
+    out->emplace(ContributionKey{StoredLayer::kPersonSeconds, slot},
+                 std::move(layers.person_seconds));
+    out->emplace(ContributionKey{StoredLayer::kObservedSeconds, slot},
+                 std::move(layers.observed_seconds));
+  }
+}
 
 // People and where the robot looked: passes, person-seconds and observed seconds per slot.
 void AddHumanLayers(const std::string& mission_id, const MissionRecord& record,
@@ -47,13 +58,7 @@ void AddHumanLayers(const std::string& mission_id, const MissionRecord& record,
     human.AddObservedBox(box_min, box_max, record.start_t.value_or(track_t0),
                          record.end_t.value_or(track_t1));
   }
-  for (auto& [slot, layers] : human.Release()) {
-    out->emplace(ContributionKey{StoredLayer::kPasses, slot}, std::move(layers.passes));
-    out->emplace(ContributionKey{StoredLayer::kPersonSeconds, slot},
-                 std::move(layers.person_seconds));
-    out->emplace(ContributionKey{StoredLayer::kObservedSeconds, slot},
-                 std::move(layers.observed_seconds));
-  }
+  MoveHumanLayers(human.Release(), out);
 }
 
 // The mission's median-filtered dirt state and score, and per slot which cells it observed and
@@ -78,6 +83,36 @@ void AddDirtLayers(std::vector<DirtObservation> dirt, const geometry::GridGeomet
 }
 
 }  // namespace
+
+bool IsHumanLayer(StoredLayer layer) {
+  return layer == StoredLayer::kPasses || layer == StoredLayer::kPersonSeconds ||
+         layer == StoredLayer::kObservedSeconds;
+}
+
+MissionContribution ComputeJointHumanLayers(const std::vector<const MissionRecord*>& records,
+                                            const HumanLayerConfig& config) {
+  MissionContribution out;
+  if (records.empty()) return out;
+  const Site& site = *records.front()->site;
+  if (records.size() == 1) {  // what the mission adds alone, to the cell
+    AddHumanLayers("", *records.front(), geometry::GridGeometry(site.cell_size),
+                   SlotScheme(site.timezone, site.slot_minutes), config, &out);
+    return out;
+  }
+  HumanLayerAccumulator human(geometry::GridGeometry(site.cell_size),
+                              SlotScheme(site.timezone, site.slot_minutes), config);
+  std::vector<std::span<const Pose>> robots;
+  std::vector<std::vector<std::vector<TrackPoint>>> tracks;
+  for (const MissionRecord* r : records) {
+    robots.emplace_back(r->poses);
+    tracks.push_back(r->tracks);
+  }
+  for (const auto& person : FuseRobotTracks(tracks)) human.AddTrack(person, robots);
+  if (records.front()->static_map) human.UseStaticMap(*records.front()->static_map);
+  human.AddFootprintPaths(robots);
+  MoveHumanLayers(human.Release(), &out);
+  return out;
+}
 
 MissionContribution ComputeMissionContribution(const std::string& mission_id,
                                                const MissionRecord& record,

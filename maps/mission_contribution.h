@@ -43,4 +43,16 @@ MissionContribution ComputeMissionContribution(const std::string& mission_id,
                                                const MissionRecord& record,
                                                const HumanLayerConfig& config);
 
+// The human layers (passes, person-seconds, observed seconds per slot) of missions several
+// robots recorded at one site over overlapping times: the union of their footprints over time
+// (HumanLayerAccumulator::AddFootprintPaths) and their tracks fused across robots
+// (track_fusion.h), so a cell two robots saw at once is observed once and a person both tracked
+// is one person. The records share the site (and its static map, of the first); each must have
+// at least two poses.
+MissionContribution ComputeJointHumanLayers(const std::vector<const MissionRecord*>& records,
+                                            const HumanLayerConfig& config);
+
+// Passes, person-seconds and observed seconds: the layers joint missions share.
+bool IsHumanLayer(StoredLayer layer);
+
 }  // namespace cleanmap::maps

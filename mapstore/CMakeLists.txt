@@ -8,5 +8,5 @@ target_link_libraries(cleanmap_mapstore PUBLIC cleanmap_maps cleanmap_geometry c
                       PRIVATE SQLite::SQLite3 ZLIB::ZLIB cleanmap_warnings)
 
 if(CLEANMAP_BUILD_TESTS)
-  cleanmap_test(mapstore_test SOURCES map_store_test.cc LIBS cleanmap_mapstore SQLite::SQLite3)
+  cleanmap_test(mapstore_test SOURCES map_store_test.cc concurrent_missions_test.cc LIBS cleanmap_mapstore SQLite::SQLite3)
 endif()

@@ -3,6 +3,7 @@
 // replaced together with what it was computed from.
 #include <algorithm>
 #include <limits>
+#include <tuple>
 
 #include "common/errors.h"
 #include "common/time_format.h"
@@ -47,6 +48,11 @@ void RequireEndable(SampleRepository& samples, const maps::Mission& m) {
   if (last - first <= kMaxMissionSeconds) return;
   throw InvalidInput("mission '" + m.id + "' would span " + FormatRfc3339(first) + " to " +
                      FormatRfc3339(last) + "; a mission spans at most 48 h");
+}
+
+std::optional<std::pair<double, double>> SpanOf(const maps::Mission& m) {
+  if (!m.start_t || !m.end_t) return std::nullopt;
+  return std::pair{*m.start_t, *m.end_t};
 }
 
 int SlotCount(const maps::Site& site) { return 7 * 24 * 60 / site.slot_minutes; }
@@ -217,6 +223,7 @@ void MapStore::EndMission(const std::string& mission_id, std::optional<double> e
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
   maps::Mission m = repos_->missions.Get(mission_id);
+  const auto before = m.ended ? SpanOf(m) : std::nullopt;
   if (!tracks.empty()) repos_->samples.MergeTracks(mission_id, tracks);
   if (const auto span = repos_->samples.TimeSpan(mission_id)) {
     // A retried end (no time given) keeps the end the mission got the first time.
@@ -228,7 +235,7 @@ void MapStore::EndMission(const std::string& mission_id, std::optional<double> e
   m.ended = true;
   repos_->missions.Upsert(m);
   if (static_map) repos_->ReplaceStaticMap(m.site_id, *static_map);
-  repos_->RecomputeMission(mission_id, config_.human);
+  repos_->RecomputeMission(mission_id, config_.human, before);
   Commit(tx);
 }
 
@@ -247,6 +254,8 @@ void MapStore::ImportMission(const maps::MissionData& data, const maps::StaticMa
   Transaction tx(*db_);
   repos_->sites.Get(m.site_id);
   repos_->missions.ExistsAtSite(m.id, m.site_id);  // Conflict for a mission of another site
+  const std::optional<maps::Mission> stored = repos_->missions.Find(m.id);
+  const auto before = stored && stored->ended ? SpanOf(*stored) : std::nullopt;
   repos_->missions.Upsert(m);
   SampleRepository& samples = repos_->samples;
   samples.DeleteMissionData(m.id);
@@ -258,35 +267,109 @@ void MapStore::ImportMission(const maps::MissionData& data, const maps::StaticMa
   }
   samples.InsertFloorObjects(m.id, data.floor_objects);
   if (static_map) repos_->ReplaceStaticMap(m.site_id, *static_map);
-  repos_->RecomputeMission(m.id, config_.human);
+  repos_->RecomputeMission(m.id, config_.human, before);
   Commit(tx);
 }
 
-void MapStore::Repositories::RecomputeMission(const std::string& mission_id,
-                                              const maps::HumanLayerConfig& human) {
-  const maps::Mission m = missions.Get(mission_id);
-  const maps::Site site = sites.Get(m.site_id);
+maps::MissionRecord MapStore::Repositories::RecordOf(const maps::Mission& m, const maps::Site& site,
+                                                     const maps::StaticMap* static_map) {
   maps::MissionRecord record;
   record.site = &site;
   record.start_t = m.start_t;
   record.end_t = m.end_t;
-  record.poses = samples.ReadPoses(mission_id);
-  record.tracks = samples.ReadTrackPoints(mission_id);
-  record.dirt = samples.ReadDirt(mission_id);
-  // The site's static map as it stands now decides what the robot could see; missions computed
+  record.poses = samples.ReadPoses(m.id);
+  record.tracks = samples.ReadTrackPoints(m.id);
+  record.dirt = samples.ReadDirt(m.id);
+  record.static_map = static_map;
+  return record;
+}
+
+std::vector<maps::Mission> MapStore::Repositories::ConcurrentMissions(
+    const maps::Mission& mission) {
+  std::vector<maps::Mission> group{mission};
+  for (size_t k = 0; k < group.size() && group.size() < kMaxConcurrentMissions; ++k) {
+    if (!group[k].start_t || !group[k].end_t) continue;
+    for (maps::Mission& other :
+         missions.EndedOverlapping(mission.site_id, *group[k].start_t, *group[k].end_t)) {
+      const bool known = std::any_of(group.begin(), group.end(),
+                                     [&](const maps::Mission& g) { return g.id == other.id; });
+      if (!known && group.size() < kMaxConcurrentMissions) group.push_back(std::move(other));
+    }
+  }
+  std::sort(group.begin(), group.end(), [](const maps::Mission& a, const maps::Mission& b) {
+    return std::tie(a.start_t, a.id) < std::tie(b.start_t, b.id);
+  });
+  return group;
+}
+
+void MapStore::Repositories::RecomputeMission(const std::string& mission_id,
+                                              const maps::HumanLayerConfig& human,
+                                              std::optional<std::pair<double, double>> before) {
+  const maps::Mission m = missions.Get(mission_id);
+  const maps::Site site = sites.Get(m.site_id);
+  const std::vector<maps::Mission> group = ConcurrentMissions(m);
+  StoreConcurrent(site, group, human);
+  if (!before) return;
+  // Robots it no longer overlaps: their share of what they saw with it is made again.
+  std::set<std::string> done;
+  for (const maps::Mission& g : group) done.insert(g.id);
+  for (const maps::Mission& left :
+       missions.EndedOverlapping(site.id, before->first, before->second)) {
+    if (done.count(left.id)) continue;
+    const std::vector<maps::Mission> regrouped = ConcurrentMissions(left);
+    for (const maps::Mission& g : regrouped) done.insert(g.id);
+    StoreConcurrent(site, regrouped, human);
+  }
+}
+
+namespace {
+
+// fresh's human layers replaced by together's minus previous's: what one mission of a group
+// adds to those before it.
+void ReplaceHumanLayers(const maps::MissionContribution& together,
+                        const maps::MissionContribution& previous,
+                        maps::MissionContribution* fresh) {
+  std::erase_if(*fresh, [](const auto& entry) { return maps::IsHumanLayer(entry.first.first); });
+  for (const auto& [key, layer] : together) (*fresh)[key] = layer;
+  for (const auto& [key, layer] : previous) (*fresh)[key].Add(layer, -1.0);
+}
+
+}  // namespace
+
+void MapStore::Repositories::StoreConcurrent(const maps::Site& site,
+                                             const std::vector<maps::Mission>& group,
+                                             const maps::HumanLayerConfig& human) {
+  // The site's static map as it stands now decides what the robots could see; missions computed
   // before the map existed keep their plain footprints until they are recomputed.
-  const std::optional<maps::StaticMap> static_map = static_maps.Find(m.site_id);
-  if (static_map) record.static_map = &*static_map;
-  const maps::MissionContribution fresh =
-      maps::ComputeMissionContribution(mission_id, record, human);
-  const LayerRepository::AggregatesMoved moved =
-      layers.StoreContribution(site.id, mission_id, fresh);
+  const std::optional<maps::StaticMap> static_map = static_maps.Find(site.id);
+  std::vector<maps::MissionRecord> records;
+  for (const maps::Mission& m : group) {
+    records.push_back(RecordOf(m, site, static_map ? &*static_map : nullptr));
+  }
+  std::vector<const maps::MissionRecord*> joint;
+  maps::MissionContribution previous;
+  for (size_t k = 0; k < group.size(); ++k) {
+    maps::MissionContribution fresh =
+        maps::ComputeMissionContribution(group[k].id, records[k], human);
+    if (group.size() > 1 && records[k].poses.size() >= 2) {
+      joint.push_back(&records[k]);
+      maps::MissionContribution together = maps::ComputeJointHumanLayers(joint, human);
+      ReplaceHumanLayers(together, previous, &fresh);
+      previous = std::move(together);
+    }
+    StoreMission(site, group[k], fresh);
+  }
+}
+
+void MapStore::Repositories::StoreMission(const maps::Site& site, const maps::Mission& m,
+                                          const maps::MissionContribution& fresh) {
+  const LayerRepository::AggregatesMoved moved = layers.StoreContribution(site.id, m.id, fresh);
   const std::vector<maps::Zone> zone_list = zones.List(site.id);
   UpdateZoneSlotSums(site, zone_list, moved.slots, moved.dirt);
-  const std::vector<maps::ZoneMissionSums> before = zone_sums.ReadMission(mission_id);
+  const std::vector<maps::ZoneMissionSums> before = zone_sums.ReadMission(m.id);
   const std::vector<maps::ZoneMissionSums> after = maps::ZoneSumsOf(
       zone_list, geometry::GridGeometry(site.cell_size), fresh, SampleTimesOf(site, m));
-  zone_sums.ReplaceMission(mission_id, after);
+  zone_sums.ReplaceMission(m.id, after);
   UpdateZoneMoments(site, zone_list, before, after);
   sites.BumpDataVersion(site.id);
 }

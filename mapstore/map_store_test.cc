@@ -31,8 +31,8 @@ class MapStoreTest : public ::testing::Test {
   std::unique_ptr<MapStore> Open() { return std::make_unique<MapStore>(config_); }
 
   static maps::Site Rome() { return testing::RomeMall(); }
-  static maps::MissionData CorridorMission(const std::string& id) {
-    return testing::CorridorMission(id);
+  static maps::MissionData CorridorMission(const std::string& id, int weeks_later = 0) {
+    return testing::CorridorMission(id, weeks_later);
   }
 
   testing::TempDir dir_{"store_test"};
@@ -97,13 +97,13 @@ TEST_F(MapStoreTest, ReimportDoesNotCountTwiceAndMissionsAddUp) {
       (store->QueryLayer("mall", maps::LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
           .SumKnown(),
       once);
-  store->ImportMission(CorridorMission("m2"));
+  store->ImportMission(CorridorMission("m2", 1));
   EXPECT_DOUBLE_EQ(
       (store->QueryLayer("mall", maps::LayerName::kPersonSeconds, LayerSelector::Slot(mon10_)))
           .SumKnown(),
       2 * once);
   // A corrected re-import replaces the old contribution.
-  maps::MissionData shorter = CorridorMission("m2");
+  maps::MissionData shorter = CorridorMission("m2", 1);
   shorter.tracks.pop_back();
   store->ImportMission(shorter);
   EXPECT_NEAR(
@@ -160,7 +160,7 @@ TEST_F(MapStoreTest, IncrementalIngestEqualsImportAndIgnoresResentData) {
   EXPECT_TRUE(summary.mission.ended);
   EXPECT_DOUBLE_EQ(*summary.mission.end_t, data.poses.back().t);
 
-  store->ImportMission(CorridorMission("batch"));
+  store->ImportMission(CorridorMission("batch", 1));
   for (maps::LayerName layer : {maps::LayerName::kPasses, maps::LayerName::kPersonSeconds,
                                 maps::LayerName::kObservedSeconds, maps::LayerName::kDirt}) {
     EXPECT_DOUBLE_EQ((store->QueryLayer("mall", layer, LayerSelector::Mission("live"))).SumKnown(),
@@ -636,7 +636,7 @@ TEST_F(MapStoreTest, ZoneSumsFollowTheMissionsAndTheZones) {
   store->PutZone("mall", corridor);
   store->PutZone("mall", away);
   store->ImportMission(CorridorMission("m1"));
-  maps::MissionData shorter = CorridorMission("m2");
+  maps::MissionData shorter = CorridorMission("m2", 1);
   shorter.tracks.pop_back();
   store->ImportMission(shorter);
   auto sums = store->ReadZoneSums("mall");
@@ -644,7 +644,7 @@ TEST_F(MapStoreTest, ZoneSumsFollowTheMissionsAndTheZones) {
   ExpectSums(sums["corridor"], 0, "m1", SumsFromLayers(*store, "m1", corridor));
   ExpectSums(sums["corridor"], 1, "m2", SumsFromLayers(*store, "m2", corridor));
   EXPECT_GT(sums["corridor"][0].sums.presence, 1.5 * sums["corridor"][1].sums.presence);
-  store->ImportMission(CorridorMission("m2"));  // corrected: both people again
+  store->ImportMission(CorridorMission("m2", 1));  // corrected: both people again
   sums = store->ReadZoneSums("mall");
   ASSERT_EQ(sums["corridor"].size(), 2u);
   EXPECT_DOUBLE_EQ(sums["corridor"][1].sums.presence, sums["corridor"][0].sums.presence);
@@ -707,6 +707,12 @@ void ExpectSameMoments(const maps::PresenceMoments& got, const maps::PresenceMom
   }
 }
 
+double OpenSamples(const maps::PresenceMoments& m) {
+  double n = 0;
+  for (int f = 0; f < maps::PresenceMoments::kFolds; ++f) n += m.fold(f).open_samples;
+  return n;
+}
+
 // The zones' slot sums follow the aggregates, and their moments the rows, through missions
 // stored, replaced, zones put after them and opening hours changed.
 TEST_F(MapStoreTest, ZoneSlotSumsAndMomentsFollowMissionsZonesAndHours) {
@@ -715,10 +721,10 @@ TEST_F(MapStoreTest, ZoneSlotSumsAndMomentsFollowMissionsZonesAndHours) {
   const maps::Zone corridor{"corridor", {{-6, 0}, {6, 0}, {6, 2}, {-6, 2}}};
   store->PutZone("mall", corridor);
   store->ImportMission(CorridorMission("m1"));
-  maps::MissionData shorter = CorridorMission("m2");
+  maps::MissionData shorter = CorridorMission("m2", 1);
   shorter.tracks.pop_back();
   store->ImportMission(shorter);
-  store->ImportMission(CorridorMission("m2"));  // replaced
+  store->ImportMission(CorridorMission("m2", 1));  // replaced
   const maps::Zone all{"all", {{-20, -20}, {20, -20}, {20, 20}, {-20, 20}}};
   store->PutZone("mall", all);  // after the missions
   auto slot_sums = store->ReadZoneSlotSums("mall");
@@ -734,10 +740,7 @@ TEST_F(MapStoreTest, ZoneSlotSumsAndMomentsFollowMissionsZonesAndHours) {
   auto moments = store->ReadZoneMoments("mall");
   ExpectSameMoments(moments.at("corridor"), MomentsFromRows(rows["corridor"], corridor, {}));
   ExpectSameMoments(moments.at("all"), MomentsFromRows(rows["all"], all, {}));
-  EXPECT_EQ(moments.at("corridor")
-                .fold(maps::PresenceMoments::FoldOf(rows["corridor"][0].t))
-                .open_samples,
-            2);
+  EXPECT_EQ(OpenSamples(moments.at("corridor")), 2);
   // Closed on Mondays: FreMEn's sums lose the missions, the slot sums keep them.
   maps::Site hours = Rome();
   hours.opening_hours = maps::ParseWeeklyHours({"tue-sun 08:00-20:00"});
@@ -746,10 +749,7 @@ TEST_F(MapStoreTest, ZoneSlotSumsAndMomentsFollowMissionsZonesAndHours) {
   ASSERT_FALSE(maps::SlotIsOpen(open, mon10_));
   moments = store->ReadZoneMoments("mall");
   ExpectSameMoments(moments.at("corridor"), MomentsFromRows(rows["corridor"], corridor, open));
-  EXPECT_EQ(moments.at("corridor")
-                .fold(maps::PresenceMoments::FoldOf(rows["corridor"][0].t))
-                .open_samples,
-            0);
+  EXPECT_EQ(OpenSamples(moments.at("corridor")), 0);
   EXPECT_TRUE(store->DeleteZone("mall", "all"));
   EXPECT_EQ(store->ReadZoneSlotSums("mall").count("all"), 0u);
   EXPECT_EQ(store->ReadZoneMoments("mall").count("all"), 0u);

@@ -76,6 +76,18 @@ std::vector<maps::Mission> MissionRepository::List(const std::string& site_id) {
   return missions;
 }
 
+std::vector<maps::Mission> MissionRepository::EndedOverlapping(const std::string& site_id,
+                                                               double from, double to) {
+  std::vector<maps::Mission> missions;
+  // A mission spans at most kMaxMissionSeconds: the start bound keeps this to an index range.
+  Statement s = db_.Prepare(std::string("SELECT ") + kMissionColumns +
+                            " FROM missions WHERE site_id = ? AND start_t > ? AND start_t < ? "
+                            "AND end_t > ? AND ended ORDER BY start_t, id");
+  s.Bind(1, site_id).Bind(2, from - kMaxMissionSeconds - 1.0).Bind(3, to).Bind(4, from);
+  while (s.Step()) missions.push_back(ReadMissionRow(s));
+  return missions;
+}
+
 bool MissionRepository::ExistsAtSite(const std::string& id, const std::string& site_id) {
   Statement s = db_.Prepare("SELECT site_id FROM missions WHERE id = ?");
   s.Bind(1, id);

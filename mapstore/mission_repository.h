@@ -31,6 +31,8 @@ class MissionRepository {
   std::optional<maps::Mission> Find(const std::string& id);
   maps::Mission Get(const std::string& id);                     // NotFound
   std::vector<maps::Mission> List(const std::string& site_id);  // by start_t, id
+  // The site's ended missions whose spans overlap the open interval (from, to), by start_t, id.
+  std::vector<maps::Mission> EndedOverlapping(const std::string& site_id, double from, double to);
   // Whether mission `id` exists at `site_id`; Conflict if it belongs to another site.
   bool ExistsAtSite(const std::string& id, const std::string& site_id);
 

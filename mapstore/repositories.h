@@ -4,6 +4,7 @@
 // writes, an open Transaction. mapstore-internal.
 #pragma once
 
+#include <optional>
 #include <set>
 #include <string>
 
@@ -39,8 +40,25 @@ struct MapStore::Repositories {
   // version.
   void ReplaceStaticMap(const std::string& site_id, const maps::StaticMap& map);
   // Recomputes the mission's contribution from its stored data and the site's static map as it
-  // stands now, replaces the stored one by it and bumps the site's data version.
-  void RecomputeMission(const std::string& mission_id, const maps::HumanLayerConfig& human);
+  // stands now, replaces the stored one by it and bumps the site's data version. Missions of
+  // other robots at the site at the same time (ConcurrentMissions) are recomputed with it: the
+  // human layers of such a group are what all saw together (maps::ComputeJointHumanLayers),
+  // each mission's share what it adds to those before it (by start). `before`: the mission's
+  // span before this change, whose group is recomputed without it.
+  void RecomputeMission(const std::string& mission_id, const maps::HumanLayerConfig& human,
+                        std::optional<std::pair<double, double>> before = std::nullopt);
+  // The ended missions whose spans overlap the mission's, and theirs in turn (at most
+  // kMaxConcurrentMissions), with it, by start_t and id.
+  std::vector<maps::Mission> ConcurrentMissions(const maps::Mission& mission);
+  static constexpr size_t kMaxConcurrentMissions = 8;
+  // What a mission recorded, for its contribution.
+  maps::MissionRecord RecordOf(const maps::Mission& m, const maps::Site& site,
+                               const maps::StaticMap* static_map);
+  void StoreConcurrent(const maps::Site& site, const std::vector<maps::Mission>& group,
+                       const maps::HumanLayerConfig& human);
+  // Stores one mission's contribution with the zones' rows, moments and slot sums it moves.
+  void StoreMission(const maps::Site& site, const maps::Mission& m,
+                    const maps::MissionContribution& fresh);
   // The zones' shares of one stored mission (maps::ZoneSumsOf over its stored layers).
   std::vector<maps::ZoneMissionSums> StoredZoneSums(const maps::Mission& mission,
                                                     const std::vector<maps::Zone>& zones,

@@ -81,8 +81,11 @@ TEST(CellPresenceLayersTest, CellPresenceIsPredictedForAnInstantFromTheSlotLayer
   const double monday = ParseRfc3339("2026-12-14T09:15:00Z").value();
   EXPECT_NEAR(query(monday, maps::CellPresenceModel::kBest).Get(walked),
               drawn(drawn(drawn(cell_mean))), 1e-9);
-  for (int m = 3; m <= 24; ++m)
-    store->ImportMission(testing::CorridorMission("m" + std::to_string(m)));
+  // 21 more Mondays, all in winter time (10:10 in Rome): weeks 1..15 after and 1..6 before.
+  for (int m = 3; m <= 23; ++m) {
+    const int w = m - 2;
+    store->ImportMission(testing::CorridorMission("m" + std::to_string(m), w <= 15 ? w : 15 - w));
+  }
   const double watched =
       store->ReadSlotLayer("mall", maps::StoredLayer::kObservedSeconds, mon10_).Get(walked);
   ASSERT_GE(watched, 3 * k);

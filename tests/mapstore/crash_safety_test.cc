@@ -36,7 +36,10 @@ maps::MissionData MakeMission(int index) {
   maps::MissionData data;
   data.mission.id = "m" + std::to_string(index);
   data.mission.site_id = "site";
-  const double t0 = ParseRfc3339("2026-12-07T10:00:00Z").value() + index * 7.0;
+  // 100 s each, 60 one after another on Mondays 10:00-11:50 (slots 10 and 11): none at the
+  // same time as another (that would be two robots seeing the same people).
+  const double t0 = ParseRfc3339("2026-12-07T10:00:00Z").value() + (index % 60) * 110.0 +
+                    (index / 60) * 7 * 86400.0;
   std::mt19937 rng(static_cast<unsigned>(index));
   std::normal_distribution<double> step(0.0, 0.3);
   for (int p = 0; p < kPeople; ++p) {

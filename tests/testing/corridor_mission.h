@@ -17,13 +17,14 @@ inline maps::Site RomeMall() {
   return s;
 }
 
-// Two people walking across a corridor on Monday 2026-12-07 around 10:00 Rome (09:00Z).
-inline maps::MissionData CorridorMission(const std::string& id) {
+// Two people walking across a corridor on Monday 2026-12-07 around 10:00 Rome (09:00Z), or as
+// many weeks later (the same slot; missions at the same time would be robots there together).
+inline maps::MissionData CorridorMission(const std::string& id, int weeks_later = 0) {
   maps::MissionData data;
   data.mission.id = id;
   data.mission.site_id = "mall";
   data.mission.robot = "flobot-1";
-  const double t0 = ParseRfc3339("2026-12-07T09:10:00Z").value();
+  const double t0 = ParseRfc3339("2026-12-07T09:10:00Z").value() + weeks_later * 7 * 86400.0;
   for (int k = 0; k <= 600; ++k) data.poses.push_back({t0 + k, 0.0, 0.0, 0.0});
   maps::Track a{"a", {}}, b{"b", {}};
   for (int k = 0; k <= 50; ++k) {
