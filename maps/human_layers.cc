@@ -321,11 +321,19 @@ void MergeRuns(std::vector<CellRun>* runs) {
 
 }  // namespace
 
-void HumanLayerAccumulator::AddFootprintPaths(const std::vector<std::span<const Pose>>& paths) {
-  std::vector<double> times;
+void HumanLayerAccumulator::AddFootprintPaths(const std::vector<std::span<const Pose>>& paths,
+                                              double from, double to) {
+  // In whole microseconds: the same stretch of time split at other robots' pose times stamps
+  // exactly the same, so adding a robot changes nothing where it does not look.
+  const auto us = [](double t) { return static_cast<int64_t>(std::llround(t * 1e6)); };
+  std::vector<int64_t> times;
   for (const auto& path : paths) {
-    for (const Pose& p : path) times.push_back(p.t);
+    for (const Pose& p : path) {
+      if (p.t > from && p.t < to) times.push_back(us(p.t));
+    }
   }
+  if (std::isfinite(from)) times.push_back(us(from));
+  if (std::isfinite(to)) times.push_back(us(to));
   std::sort(times.begin(), times.end());
   times.erase(std::unique(times.begin(), times.end()), times.end());
   SlotCursor cursor(slots_);
@@ -333,19 +341,20 @@ void HumanLayerAccumulator::AddFootprintPaths(const std::vector<std::span<const 
   // Every interval between consecutive pose times of any robot: the union of the footprints of
   // the robots whose pose interval holds it.
   for (size_t k = 0; k + 1 < times.size(); ++k) {
+    const double t = static_cast<double>(times[k]) * 1e-6;
     runs_.clear();
     for (const auto& path : paths) {
-      if (path.empty() || times[k] >= path.back().t) continue;  // its last pose ends its path
-      if (const Pose* at = PoseAt(path, times[k])) FootprintRuns({at->x, at->y}, &runs_);
+      if (path.empty() || t >= path.back().t) continue;  // its last pose ends its path
+      if (const Pose* at = PoseAt(path, t)) FootprintRuns({at->x, at->y}, &runs_);
     }
     if (runs_.empty()) continue;
     MergeRuns(&runs_);
-    double t = times[k], piece_end = 0.0;
-    while (t < times[k + 1]) {
-      const int slot = cursor.At(t, &piece_end);
-      const double end = std::min(piece_end, times[k + 1]);
-      StampRuns(row_diffs[slot], runs_, std::llround((end - t) * 1e6));
-      t = end;
+    for (int64_t begin = times[k]; begin < times[k + 1];) {
+      double piece_end = 0.0;
+      const int slot = cursor.At(static_cast<double>(begin) * 1e-6, &piece_end);
+      const int64_t end = std::max(begin + 1, std::min(us(piece_end), times[k + 1]));
+      StampRuns(row_diffs[slot], runs_, end - begin);
+      begin = end;
     }
   }
   IntegrateRowDiffs(row_diffs);

@@ -7,6 +7,7 @@
 // gaps; segments and pose intervals that cross a slot boundary are split between the slots.
 #pragma once
 
+#include <limits>
 #include <map>
 #include <optional>
 #include <span>
@@ -55,8 +56,11 @@ class HumanLayerAccumulator {
   // poses must be sorted by t. Each interval [t_k, t_k+1) counts the footprint around pose k.
   void AddFootprintPath(const std::vector<Pose>& poses);
   // Several robots' paths at once (each sorted by t): a cell inside more than one footprint at
-  // the same moment is observed once, for the union of the footprints over time.
-  void AddFootprintPaths(const std::vector<std::span<const Pose>>& paths);
+  // the same moment is observed once, for the union of the footprints over time. Only the time
+  // within [from, to) counts.
+  void AddFootprintPaths(const std::vector<std::span<const Pose>>& paths,
+                         double from = -std::numeric_limits<double>::infinity(),
+                         double to = std::numeric_limits<double>::infinity());
   // Every cell of the inclusive box [min, max] is observed during [t0, t1).
   void AddObservedBox(geometry::CellIndex min, geometry::CellIndex max, double t0, double t1);
 

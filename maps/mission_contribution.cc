@@ -82,6 +82,24 @@ void AddDirtLayers(std::vector<DirtObservation> dirt, const geometry::GridGeomet
   }
 }
 
+// The part of a track within [from, to], cut where it crosses them.
+std::vector<TrackPoint> ClipTrack(const std::vector<TrackPoint>& points, double from, double to) {
+  std::vector<TrackPoint> out;
+  auto at = [&](size_t k, double t) {
+    const TrackPoint& a = points[k - 1];
+    const TrackPoint& b = points[k];
+    const double f = (t - a.t) / (b.t - a.t);
+    return TrackPoint{t, a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
+  };
+  for (size_t k = 0; k < points.size(); ++k) {
+    const TrackPoint& p = points[k];
+    if (k > 0 && points[k - 1].t < from && p.t > from) out.push_back(at(k, from));
+    if (p.t >= from && p.t <= to) out.push_back(p);
+    if (k > 0 && points[k - 1].t < to && p.t > to) out.push_back(at(k, to));
+  }
+  return out;
+}
+
 }  // namespace
 
 bool IsHumanLayer(StoredLayer layer) {
@@ -90,26 +108,26 @@ bool IsHumanLayer(StoredLayer layer) {
 }
 
 MissionContribution ComputeJointHumanLayers(const std::vector<const MissionRecord*>& records,
-                                            const HumanLayerConfig& config) {
+                                            const HumanLayerConfig& config, double from,
+                                            double to) {
   MissionContribution out;
   if (records.empty()) return out;
   const Site& site = *records.front()->site;
-  if (records.size() == 1) {  // what the mission adds alone, to the cell
-    AddHumanLayers("", *records.front(), geometry::GridGeometry(site.cell_size),
-                   SlotScheme(site.timezone, site.slot_minutes), config, &out);
-    return out;
-  }
   HumanLayerAccumulator human(geometry::GridGeometry(site.cell_size),
                               SlotScheme(site.timezone, site.slot_minutes), config);
   std::vector<std::span<const Pose>> robots;
   std::vector<std::vector<std::vector<TrackPoint>>> tracks;
   for (const MissionRecord* r : records) {
     robots.emplace_back(r->poses);
-    tracks.push_back(r->tracks);
+    tracks.emplace_back();
+    for (const auto& points : r->tracks) {
+      auto clipped = ClipTrack(points, from, to);
+      if (clipped.size() >= 2) tracks.back().push_back(std::move(clipped));
+    }
   }
   for (const auto& person : FuseRobotTracks(tracks)) human.AddTrack(person, robots);
   if (records.front()->static_map) human.UseStaticMap(*records.front()->static_map);
-  human.AddFootprintPaths(robots);
+  human.AddFootprintPaths(robots, from, to);
   MoveHumanLayers(human.Release(), &out);
   return out;
 }

@@ -47,10 +47,10 @@ MissionContribution ComputeMissionContribution(const std::string& mission_id,
 // robots recorded at one site over overlapping times: the union of their footprints over time
 // (HumanLayerAccumulator::AddFootprintPaths) and their tracks fused across robots
 // (track_fusion.h), so a cell two robots saw at once is observed once and a person both tracked
-// is one person. The records share the site (and its static map, of the first); each must have
-// at least two poses.
+// is one person; over the time within [from, to) only. The records share the site (and its
+// static map, of the first); each must have at least two poses.
 MissionContribution ComputeJointHumanLayers(const std::vector<const MissionRecord*>& records,
-                                            const HumanLayerConfig& config);
+                                            const HumanLayerConfig& config, double from, double to);
 
 // Passes, person-seconds and observed seconds: the layers joint missions share.
 bool IsHumanLayer(StoredLayer layer);

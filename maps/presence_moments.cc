@@ -44,6 +44,14 @@ PresenceMoments::PresenceMoments(int slot_count) : slot_count_(std::max(0, slot_
   }
 }
 
+bool PresenceMoments::Empty() const {
+  double samples = 0.0;
+  for (const Fold& f : folds_) {
+    for (const double n : f.slot_samples) samples += n;
+  }
+  return samples < 0.5;
+}
+
 int PresenceMoments::FoldOf(double t) {
   const auto day = static_cast<int64_t>(std::floor(t / 86400.0));
   return static_cast<int>(((day % kFolds) + kFolds) % kFolds);

@@ -61,6 +61,8 @@ class PresenceMoments {
   void Add(const ZonePresenceSample& sample, bool open, double sign = 1.0);
 
   int slot_count() const { return slot_count_; }
+  // No samples left (rounding aside): every one added was taken out again.
+  bool Empty() const;
   const Fold& fold(int f) const { return folds_[static_cast<size_t>(f)]; }
   static int FoldOf(double t);
   // x(t) as above, into kFeatures values.

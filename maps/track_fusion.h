@@ -5,7 +5,8 @@
 // Two tracks of different robots are the same person when they overlap in time for at least
 // min_overlap_s and, over that overlap, lie within max_distance_m of each other on average (the
 // robots' trackers each see the person with their own noise and lag; two people walking side by
-// side are ~0.5-0.7 m apart, shoulder to shoulder). Associations chain (a-b, b-c: one person).
+// side are ~0.5-0.7 m apart, shoulder to shoulder). Associations chain (a-b, b-c: one person),
+// closest pairs first, but never into one person two tracks one robot had at the same time.
 // A fused track has every time of its members; where several cover a time, its position is
 // their mean there.
 #pragma once

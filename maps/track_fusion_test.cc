@@ -42,6 +42,12 @@ TEST(TrackFusionTest, PeopleApartOrOneRobotsTracksAreNotFused) {
       FuseRobotTracks({{Walk(0, 0, 0, 20, 0.03, rng), Walk(0, 0.1, 5, 25, 0.03, rng)},
                        {Walk(0, 0.7, 0, 20, 0.03, rng)}});
   EXPECT_EQ(fused.size(), 3u);
+  // Robot b's track between two of a's people who walk 0.3 m apart: it joins the closer one,
+  // never both into one.
+  const auto between =
+      FuseRobotTracks({{Walk(0, 0, 0, 20, 0.0, rng), Walk(0, 0.3, 0, 20, 0.0, rng)},
+                       {Walk(0, 0.1, 0, 20, 0.0, rng)}});
+  EXPECT_EQ(between.size(), 2u);
   // Seen together for half a second only: too little to say it is the same person.
   const auto brief =
       FuseRobotTracks({{Walk(0, 0, 0, 10, 0.03, rng)}, {Walk(9.6, 0, 9.6, 20, 0.03, rng)}});

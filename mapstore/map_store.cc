@@ -45,6 +45,7 @@ MapStore::MapStore(const MapStoreConfig& config) : config_(config) {
     MigrateSchema(*db_);
   }
   repos_ = std::make_unique<Repositories>(*db_, *config_.clock);
+  repos_->human = config_.human;
   // A write transaction at open only for a file that needs one (stored before schema 12).
   if (!config.read_only && !repos_->zone_sums.PendingSites().empty()) {
     Transaction tx(*db_);

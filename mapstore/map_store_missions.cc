@@ -235,7 +235,7 @@ void MapStore::EndMission(const std::string& mission_id, std::optional<double> e
   m.ended = true;
   repos_->missions.Upsert(m);
   if (static_map) repos_->ReplaceStaticMap(m.site_id, *static_map);
-  repos_->RecomputeMission(mission_id, config_.human, before);
+  repos_->RecomputeMission(mission_id, before);
   Commit(tx);
 }
 
@@ -267,7 +267,7 @@ void MapStore::ImportMission(const maps::MissionData& data, const maps::StaticMa
   }
   samples.InsertFloorObjects(m.id, data.floor_objects);
   if (static_map) repos_->ReplaceStaticMap(m.site_id, *static_map);
-  repos_->RecomputeMission(m.id, config_.human, before);
+  repos_->RecomputeMission(m.id, before);
   Commit(tx);
 }
 
@@ -284,91 +284,95 @@ maps::MissionRecord MapStore::Repositories::RecordOf(const maps::Mission& m, con
   return record;
 }
 
-std::vector<maps::Mission> MapStore::Repositories::ConcurrentMissions(
-    const maps::Mission& mission) {
-  std::vector<maps::Mission> group{mission};
-  for (size_t k = 0; k < group.size() && group.size() < kMaxConcurrentMissions; ++k) {
-    if (!group[k].start_t || !group[k].end_t) continue;
-    for (maps::Mission& other :
-         missions.EndedOverlapping(mission.site_id, *group[k].start_t, *group[k].end_t)) {
-      const bool known = std::any_of(group.begin(), group.end(),
-                                     [&](const maps::Mission& g) { return g.id == other.id; });
-      if (!known && group.size() < kMaxConcurrentMissions) group.push_back(std::move(other));
-    }
-  }
-  std::sort(group.begin(), group.end(), [](const maps::Mission& a, const maps::Mission& b) {
-    return std::tie(a.start_t, a.id) < std::tie(b.start_t, b.id);
-  });
-  return group;
-}
-
-void MapStore::Repositories::RecomputeMission(const std::string& mission_id,
-                                              const maps::HumanLayerConfig& human,
-                                              std::optional<std::pair<double, double>> before) {
-  const maps::Mission m = missions.Get(mission_id);
-  const maps::Site site = sites.Get(m.site_id);
-  const std::vector<maps::Mission> group = ConcurrentMissions(m);
-  StoreConcurrent(site, group, human);
-  if (!before) return;
-  // Robots it no longer overlaps: their share of what they saw with it is made again.
-  std::set<std::string> done;
-  for (const maps::Mission& g : group) done.insert(g.id);
-  for (const maps::Mission& left :
-       missions.EndedOverlapping(site.id, before->first, before->second)) {
-    if (done.count(left.id)) continue;
-    const std::vector<maps::Mission> regrouped = ConcurrentMissions(left);
-    for (const maps::Mission& g : regrouped) done.insert(g.id);
-    StoreConcurrent(site, regrouped, human);
-  }
-}
-
 namespace {
 
-// fresh's human layers replaced by together's minus previous's: what one mission of a group
-// adds to those before it.
-void ReplaceHumanLayers(const maps::MissionContribution& together,
-                        const maps::MissionContribution& previous,
+bool StartsBefore(const maps::Mission& a, const maps::Mission& b) {
+  return std::tie(a.start_t, a.id) < std::tie(b.start_t, b.id);
+}
+
+// fresh's human layers replaced by with's minus without's: what one mission adds to the robots
+// that were there before it.
+void ReplaceHumanLayers(const maps::MissionContribution& with,
+                        const maps::MissionContribution& without,
                         maps::MissionContribution* fresh) {
   std::erase_if(*fresh, [](const auto& entry) { return maps::IsHumanLayer(entry.first.first); });
-  for (const auto& [key, layer] : together) (*fresh)[key] = layer;
-  for (const auto& [key, layer] : previous) (*fresh)[key].Add(layer, -1.0);
+  for (const auto& [key, layer] : with) (*fresh)[key] = layer;
+  for (const auto& [key, layer] : without) (*fresh)[key].Add(layer, -1.0);
 }
 
 }  // namespace
 
-void MapStore::Repositories::StoreConcurrent(const maps::Site& site,
-                                             const std::vector<maps::Mission>& group,
-                                             const maps::HumanLayerConfig& human) {
+std::vector<maps::Mission> MapStore::Repositories::Predecessors(const maps::Mission& mission) {
+  std::vector<maps::Mission> out;
+  if (!mission.start_t || !mission.end_t) return out;
+  for (maps::Mission& other :
+       missions.EndedOverlapping(mission.site_id, *mission.start_t, *mission.end_t)) {
+    if (other.id != mission.id && StartsBefore(other, mission) &&
+        out.size() < kMaxConcurrentMissions) {
+      out.push_back(std::move(other));
+    }
+  }
+  return out;
+}
+
+void MapStore::Repositories::RecomputeMission(const std::string& mission_id,
+                                              std::optional<std::pair<double, double>> before) {
+  const maps::Mission m = missions.Get(mission_id);
+  const maps::Site site = sites.Get(m.site_id);
   // The site's static map as it stands now decides what the robots could see; missions computed
   // before the map existed keep their plain footprints until they are recomputed.
   const std::optional<maps::StaticMap> static_map = static_maps.Find(site.id);
-  std::vector<maps::MissionRecord> records;
-  for (const maps::Mission& m : group) {
-    records.push_back(RecordOf(m, site, static_map ? &*static_map : nullptr));
-  }
-  std::vector<const maps::MissionRecord*> joint;
-  maps::MissionContribution previous;
-  for (size_t k = 0; k < group.size(); ++k) {
-    maps::MissionContribution fresh =
-        maps::ComputeMissionContribution(group[k].id, records[k], human);
-    if (group.size() > 1 && records[k].poses.size() >= 2) {
-      joint.push_back(&records[k]);
-      maps::MissionContribution together = maps::ComputeJointHumanLayers(joint, human);
-      ReplaceHumanLayers(together, previous, &fresh);
-      previous = std::move(together);
+  const maps::StaticMap* map = static_map ? &*static_map : nullptr;
+  StoreWithPredecessors(site, m, map);
+  // The missions that started after it at the same time count what it saw as seen: theirs are
+  // made again, over its span now and before this change.
+  maps::Mission old = m;
+  if (before) std::tie(old.start_t, old.end_t) = *before;
+  std::set<std::string> done{m.id};
+  for (const maps::Mission* span : {&m, static_cast<const maps::Mission*>(&old)}) {
+    if (!span->start_t || !span->end_t || (span == &old && !before)) continue;
+    for (const maps::Mission& z :
+         missions.EndedOverlapping(site.id, *span->start_t, *span->end_t)) {
+      if (done.count(z.id) || !(StartsBefore(m, z) || StartsBefore(old, z))) continue;
+      done.insert(z.id);
+      StoreWithPredecessors(site, z, map);
     }
-    StoreMission(site, group[k], fresh);
   }
 }
 
+void MapStore::Repositories::StoreWithPredecessors(const maps::Site& site, const maps::Mission& m,
+                                                   const maps::StaticMap* static_map) {
+  const maps::MissionRecord record = RecordOf(m, site, static_map);
+  maps::MissionContribution fresh = maps::ComputeMissionContribution(m.id, record, human);
+  const maps::MissionContribution alone = fresh;
+  std::vector<maps::MissionRecord> records;
+  if (record.poses.size() >= 2) {
+    for (const maps::Mission& p : Predecessors(m)) {
+      maps::MissionRecord r = RecordOf(p, site, static_map);
+      if (r.poses.size() >= 2) records.push_back(std::move(r));
+    }
+  }
+  if (!records.empty()) {
+    std::vector<const maps::MissionRecord*> joint;
+    for (const maps::MissionRecord& r : records) joint.push_back(&r);
+    const maps::MissionContribution without =
+        maps::ComputeJointHumanLayers(joint, human, *m.start_t, *m.end_t);
+    joint.push_back(&record);
+    ReplaceHumanLayers(maps::ComputeJointHumanLayers(joint, human, *m.start_t, *m.end_t), without,
+                       &fresh);
+  }
+  StoreMission(site, m, fresh, alone);
+}
+
 void MapStore::Repositories::StoreMission(const maps::Site& site, const maps::Mission& m,
-                                          const maps::MissionContribution& fresh) {
+                                          const maps::MissionContribution& fresh,
+                                          const maps::MissionContribution& alone) {
   const LayerRepository::AggregatesMoved moved = layers.StoreContribution(site.id, m.id, fresh);
   const std::vector<maps::Zone> zone_list = zones.List(site.id);
   UpdateZoneSlotSums(site, zone_list, moved.slots, moved.dirt);
   const std::vector<maps::ZoneMissionSums> before = zone_sums.ReadMission(m.id);
   const std::vector<maps::ZoneMissionSums> after = maps::ZoneSumsOf(
-      zone_list, geometry::GridGeometry(site.cell_size), fresh, SampleTimesOf(site, m));
+      zone_list, geometry::GridGeometry(site.cell_size), alone, SampleTimesOf(site, m));
   zone_sums.ReplaceMission(m.id, after);
   UpdateZoneMoments(site, zone_list, before, after);
   sites.BumpDataVersion(site.id);
@@ -377,8 +381,17 @@ void MapStore::Repositories::StoreMission(const maps::Site& site, const maps::Mi
 std::vector<maps::ZoneMissionSums> MapStore::Repositories::StoredZoneSums(
     const maps::Mission& mission, const std::vector<maps::Zone>& zone_list,
     const maps::Site& site) {
-  return maps::ZoneSumsOf(zone_list, geometry::GridGeometry(site.cell_size),
-                          layers.ReadMissionPresence(mission.id), SampleTimesOf(site, mission));
+  // A mission that shared its time with robots before it stores what it added to theirs; its
+  // samples are what it saw, made again from what it recorded.
+  const std::optional<maps::StaticMap> map =
+      Predecessors(mission).empty() ? std::nullopt : static_maps.Find(site.id);
+  const maps::MissionContribution presence =
+      Predecessors(mission).empty()
+          ? layers.ReadMissionPresence(mission.id)
+          : maps::ComputeMissionContribution(mission.id,
+                                             RecordOf(mission, site, map ? &*map : nullptr), human);
+  return maps::ZoneSumsOf(zone_list, geometry::GridGeometry(site.cell_size), presence,
+                          SampleTimesOf(site, mission));
 }
 
 void MapStore::Repositories::UpdateZoneMoments(const maps::Site& site,
@@ -402,7 +415,12 @@ void MapStore::Repositories::UpdateZoneMoments(const maps::Site& site,
         touched = true;
       }
     }
-    if (touched) zone_sums.WriteMoments(site.id, zone.name, it->second);
+    if (!touched) continue;
+    if (it->second.Empty()) {
+      zone_sums.DeleteMoments(site.id, zone.name);  // not rounding leftovers fitted as data
+    } else {
+      zone_sums.WriteMoments(site.id, zone.name, it->second);
+    }
   }
 }
 
@@ -463,10 +481,24 @@ MapStore::Repositories::SlotSumsByZone MapStore::Repositories::ZoneSlotSumsOf(
     }
   }
   if (!whole_week_dirt) return out;
+  // One read per layer of every slot over the zones' tiles.
+  geometry::TileIndex lo{std::numeric_limits<int32_t>::max(), std::numeric_limits<int32_t>::max()};
+  geometry::TileIndex hi{std::numeric_limits<int32_t>::min(), std::numeric_limits<int32_t>::min()};
+  for (const auto& zone_cells : cells) {
+    for (const geometry::CellIndex& c : zone_cells) {
+      const geometry::TileIndex t = geometry::GridGeometry::TileOf(c);
+      lo = {std::min(lo.ti, t.ti), std::min(lo.tj, t.tj)};
+      hi = {std::max(hi.ti, t.ti), std::max(hi.tj, t.tj)};
+    }
+  }
   maps::TiledLayer floor_seen(0.0), dirty(0.0);
-  for (int slot = 0; slot < SlotCount(site); ++slot) {
-    floor_seen.Add(layers.ReadSlotLayer(site.id, StoredLayer::kDirtObserved, slot));
-    dirty.Add(layers.ReadSlotLayer(site.id, StoredLayer::kDirtDirty, slot));
+  for (const auto& [slot, layer] :
+       layers.ReadSlotLayers(site.id, StoredLayer::kDirtObserved, lo, hi)) {
+    floor_seen.Add(layer);
+  }
+  for (const auto& [slot, layer] :
+       layers.ReadSlotLayers(site.id, StoredLayer::kDirtDirty, lo, hi)) {
+    dirty.Add(layer);
   }
   for (size_t z = 0; z < zone_list.size(); ++z) {
     maps::AddZoneDirt(cells[z], floor_seen, dirty, &out[zone_list[z].name][maps::kWholeWeekSlot]);

@@ -40,25 +40,26 @@ struct MapStore::Repositories {
   // version.
   void ReplaceStaticMap(const std::string& site_id, const maps::StaticMap& map);
   // Recomputes the mission's contribution from its stored data and the site's static map as it
-  // stands now, replaces the stored one by it and bumps the site's data version. Missions of
-  // other robots at the site at the same time (ConcurrentMissions) are recomputed with it: the
-  // human layers of such a group are what all saw together (maps::ComputeJointHumanLayers),
-  // each mission's share what it adds to those before it (by start). `before`: the mission's
-  // span before this change, whose group is recomputed without it.
-  void RecomputeMission(const std::string& mission_id, const maps::HumanLayerConfig& human,
+  // stands now, replaces the stored one by it and bumps the site's data version. Other robots'
+  // missions at the site at the same time count once: a mission's human layers are what it adds,
+  // over its span, to its predecessors' (maps::ComputeJointHumanLayers with and without it), so
+  // at every moment the aggregates hold what the robots there saw together. The missions after
+  // it that share its time (or did before this change: `before`, its old span) are recomputed.
+  void RecomputeMission(const std::string& mission_id,
                         std::optional<std::pair<double, double>> before = std::nullopt);
-  // The ended missions whose spans overlap the mission's, and theirs in turn (at most
-  // kMaxConcurrentMissions), with it, by start_t and id.
-  std::vector<maps::Mission> ConcurrentMissions(const maps::Mission& mission);
-  static constexpr size_t kMaxConcurrentMissions = 8;
+  // The ended missions whose spans overlap the mission's and that started before it (by start_t,
+  // then id), at most kMaxConcurrentMissions.
+  std::vector<maps::Mission> Predecessors(const maps::Mission& mission);
+  static constexpr size_t kMaxConcurrentMissions = 16;
   // What a mission recorded, for its contribution.
   maps::MissionRecord RecordOf(const maps::Mission& m, const maps::Site& site,
                                const maps::StaticMap* static_map);
-  void StoreConcurrent(const maps::Site& site, const std::vector<maps::Mission>& group,
-                       const maps::HumanLayerConfig& human);
-  // Stores one mission's contribution with the zones' rows, moments and slot sums it moves.
+  void StoreWithPredecessors(const maps::Site& site, const maps::Mission& m,
+                             const maps::StaticMap* static_map);
+  // Stores one mission's contribution with the zones' rows (from `alone`: what it saw by
+  // itself), moments and slot sums it moves.
   void StoreMission(const maps::Site& site, const maps::Mission& m,
-                    const maps::MissionContribution& fresh);
+                    const maps::MissionContribution& fresh, const maps::MissionContribution& alone);
   // The zones' shares of one stored mission (maps::ZoneSumsOf over its stored layers).
   std::vector<maps::ZoneMissionSums> StoredZoneSums(const maps::Mission& mission,
                                                     const std::vector<maps::Zone>& zones,
@@ -88,6 +89,8 @@ struct MapStore::Repositories {
   // Fills the rows, moments and slot sums of the sites stored before the tables existed.
   void FillPendingZoneSums();
 
+  // The store's rules for the human layers (MapStoreConfig::human).
+  maps::HumanLayerConfig human;
   SiteRepository sites;
   MissionRepository missions;
   SampleRepository samples;

@@ -211,7 +211,8 @@ std::vector<FremenModel> FitPath(const FremenNormalEquations& sums, const Fremen
   const int max_order = std::max(0, config.max_order);
   std::vector<FremenModel> path;
   std::vector<int> chosen;
-  const double w = sums.weight();
+  // Below a microsecond of looking there is nothing but what rounding left of samples taken out.
+  const double w = sums.weight() > 1e-6 ? sums.weight() : 0.0;
   Eigen::VectorXd beta = Eigen::VectorXd::Constant(1, w > 0 ? sums.rhs(0) / w : 0.0);
   path.push_back(ModelOf(config, chosen, beta));
   while (w > 0 && static_cast<int>(chosen.size()) < max_order) {
@@ -264,10 +265,12 @@ FremenCrossValidation CrossValidateOrder(std::span<const FremenNormalEquations> 
                                          const FremenConfig& config) {
   FremenCrossValidation cv;
   cv.squared_error.assign(static_cast<size_t>(std::max(0, config.max_order)) + 1, 0.0);
+  cv.scored.assign(folds.size(), false);
   if (folds.empty()) return cv;
   FremenNormalEquations all(folds[0].harmonics());
   for (const FremenNormalEquations& f : folds) all += f;
-  for (const FremenNormalEquations& test : folds) {
+  for (size_t f = 0; f < folds.size(); ++f) {
+    const FremenNormalEquations& test = folds[f];
     FremenNormalEquations train = all;
     train -= test;
     // Rounding can leave a sliver of weight where a fold took out all there was.
@@ -280,6 +283,7 @@ FremenCrossValidation CrossValidateOrder(std::span<const FremenNormalEquations> 
     }
     cv.scored_weight += test.weight();
     cv.scored_samples += test.samples;
+    cv.scored[f] = true;
   }
   if (!(cv.scored_weight > 0)) return cv;
   for (size_t order = 1; order < cv.squared_error.size(); ++order) {

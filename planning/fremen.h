@@ -154,6 +154,7 @@ struct FremenCrossValidation {
   int order = 0;
   std::vector<double> squared_error;  // per order, summed over the scored folds
   double scored_weight = 0.0, scored_samples = 0.0;
+  std::vector<bool> scored;  // per fold
 };
 FremenCrossValidation CrossValidateOrder(std::span<const FremenNormalEquations> folds,
                                          const FremenConfig& config);

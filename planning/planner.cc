@@ -120,7 +120,7 @@ std::optional<double> ZoneModel::ExpectedPeopleAt(int slot, double t) const {
     case PresenceModel::kFremen:
       return fremen.Predict(t);
     case PresenceModel::kStatic:
-      return fremen.mean();
+      return static_people;
     case PresenceModel::kHistogram:
       break;
   }
@@ -265,6 +265,18 @@ SlotModelErrors ScoreSlotModels(const maps::PresenceMoments& m, int test,
   return e;
 }
 
+// The weighted mean of all the zone's samples, open hours or not.
+double StaticMean(const maps::PresenceMoments& m) {
+  double w = 0.0, wy = 0.0;
+  for (int f = 0; f < maps::PresenceMoments::kFolds; ++f) {
+    for (size_t slot = 0; slot < m.fold(f).slot_w.size(); ++slot) {
+      w += m.fold(f).slot_w[slot];
+      wy += m.fold(f).slot_wy[slot];
+    }
+  }
+  return w > kNoWeight ? wy / w : 0.0;
+}
+
 PredictionError RootMeanSquare(double squared_error, double weight, double samples) {
   PredictionError e;
   e.mae = std::numeric_limits<double>::quiet_NaN();  // sums of squares cannot give it
@@ -287,8 +299,11 @@ void ChoosePresenceModel(const maps::PresenceMoments& m, const maps::SlotScheme&
   const FremenConfig config = SupportedConfig(FremenConfig{}, all);
   const FremenCrossValidation cv = CrossValidateOrder(folds, config);
   zm.fremen = FitPath(all, config)[static_cast<size_t>(cv.order)];
+  // Every model is scored on the same folds: those FreMEn could be scored on, when any.
+  const bool any_scored = cv.scored_weight > 0;
   SlotModelErrors total;
   for (int f = 0; f < maps::PresenceMoments::kFolds; ++f) {
+    if (any_scored && !cv.scored[static_cast<size_t>(f)]) continue;
     const SlotModelErrors e = ScoreSlotModels(m, f, slots, open_slots);
     total.histogram += e.histogram;
     total.histogram_closed += e.histogram_closed;
@@ -296,6 +311,7 @@ void ChoosePresenceModel(const maps::PresenceMoments& m, const maps::SlotScheme&
     total.weight += e.weight;
     total.samples += e.samples;
   }
+  zm.static_people = StaticMean(m);
   PresenceModelScores& scores = zm.scores;
   scores.train_samples = scores.test_samples = static_cast<size_t>(std::lround(total.samples));
   scores.static_mean = RootMeanSquare(total.static_mean, total.weight, total.samples);

@@ -75,7 +75,8 @@ struct ZoneModel {
   // mission's time in the slot, weight the observed seconds per zone cell. Only with
   // ZoneSamples::kIncluded.
   std::vector<PresenceSample> samples;
-  FremenModel fremen;  // on all samples
+  FremenModel fremen;          // on all samples
+  double static_people = 0.0;  // the static model: the weighted mean of all samples
   PresenceModel presence_model = PresenceModel::kHistogram;
   // How the choice was made: cross-validated over the zone's day folds
   // (maps/presence_moments.h), root mean square errors only.
