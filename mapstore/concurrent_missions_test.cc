@@ -1,6 +1,8 @@
 // Several robots at one site at the same time (issue 21): what they saw together counts once.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -172,6 +174,71 @@ TEST(ConcurrentMissionsTest, TwoRobotsCrossingOneCrowdCountPeopleAndCellsOnce) {
               1e-3 * moved.observed_seconds);
   EXPECT_NEAR(moved.person_seconds, alone.person_seconds + b_alone.person_seconds,
               1e-2 * moved.person_seconds);
+}
+
+// A robot standing at (x, 0) over [t0 + from, t0 + to), seeing nobody.
+maps::MissionData Standing(const std::string& id, double t0, double x, double from, double to) {
+  maps::MissionData m;
+  m.mission = {id, "hall", id, t0 + from, t0 + to, true};
+  for (double t = from; t <= to + 1e-9; t += 0.5) m.poses.push_back({t0 + t, x, 0.0, 0.0});
+  return m;
+}
+
+// Seconds some robot of `robots` (x, from, to) had the cell centre c within its footprint: the
+// union of their intervals, exactly.
+double UnionSeconds(geometry::Position c, const std::vector<std::array<double, 3>>& robots) {
+  std::vector<std::pair<double, double>> spans;
+  for (const auto& [x, from, to] : robots) {
+    if (std::hypot(c.x - x, c.y) <= kRadius) spans.push_back({from, to});
+  }
+  std::sort(spans.begin(), spans.end());
+  double total = 0.0, end = -1e300;
+  for (const auto& [a, b] : spans) {
+    const double from = std::max(a, end);
+    if (b > from) total += b - from;
+    end = std::max(end, b);
+  }
+  return total;
+}
+
+double UnionTruth(const std::vector<std::array<double, 3>>& robots) {
+  const geometry::GridGeometry g(0.2);
+  double total = 0.0;
+  for (int i = -60; i < 160; ++i) {
+    for (int j = -60; j < 60; ++j) total += UnionSeconds(g.CellCentre({i, j}), robots);
+  }
+  return total;
+}
+
+// Robots on staggered shifts make a chain (a with b, b with c, never a with c), stored in any
+// order and one of them moved later: at every moment the site holds what the robots there saw
+// together, once.
+TEST(ConcurrentMissionsTest, AChainOfOverlappingShiftsCountsEachMomentOnce) {
+  testing::TempDir dir{"concurrent_chain"};
+  MapStoreConfig config;
+  config.path = dir.File("map.db");
+  config.synchronous_full = false;
+  MapStore store(config);
+  store.CreateSite({"hall", "hall", "UTC", 0.2, 60});
+  const double t0 = ParseRfc3339("2026-12-07T10:00:00Z").value();
+  std::vector<std::array<double, 3>> robots = {
+      {0, 0, 1000}, {5, 500, 1500}, {10, 1200, 2200}, {15, 1800, 2800}};
+  const char* ids[] = {"a", "b", "c", "d"};
+  for (const int k : {2, 0, 3, 1}) {
+    store.ImportMission(Standing(ids[k], t0, robots[k][0], robots[k][1], robots[k][2]));
+  }
+  auto stored = [&] {
+    double total = 0.0;
+    for (const int slot : {10, 11}) {
+      total += store.ReadSlotLayer("hall", maps::StoredLayer::kObservedSeconds, slot).SumKnown();
+    }
+    return total;
+  };
+  EXPECT_NEAR(stored(), UnionTruth(robots), 1e-6 * UnionTruth(robots));
+  // b moves to start with a: a's, c's and d's shares follow.
+  robots[1] = {5, 0, 1000};
+  store.ImportMission(Standing("b", t0, robots[1][0], robots[1][1], robots[1][2]));
+  EXPECT_NEAR(stored(), UnionTruth(robots), 1e-6 * UnionTruth(robots));
 }
 
 }  // namespace
