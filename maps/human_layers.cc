@@ -86,7 +86,7 @@ HumanSlotLayers& HumanLayerAccumulator::Slot(int slot) {
 
 const Pose* HumanLayerAccumulator::PoseAt(std::span<const Pose> robot, double t) const {
   auto next = std::upper_bound(robot.begin(), robot.end(), t,
-                               [](double t, const Pose& q) { return t < q.t; });
+                               [](double time, const Pose& q) { return time < q.t; });
   if (next == robot.end() && robot.size() >= 2 && t == robot.back().t) --next;
   if (next == robot.begin() || next == robot.end()) return nullptr;
   const Pose& at = *(next - 1);  // the footprint of [at.t, next.t) is the disc around `at`

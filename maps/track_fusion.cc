@@ -18,7 +18,7 @@ struct TrackRef {
 std::optional<TrackPoint> PositionAt(const Points& track, double t) {
   if (track.empty() || t < track.front().t || t > track.back().t) return std::nullopt;
   auto next = std::lower_bound(track.begin(), track.end(), t,
-                               [](const TrackPoint& p, double t) { return p.t < t; });
+                               [](const TrackPoint& p, double time) { return p.t < time; });
   if (next->t == t || next == track.begin()) return *next;
   const TrackPoint& a = *(next - 1);
   const double f = (t - a.t) / (next->t - a.t);
