@@ -476,8 +476,10 @@ MapStore::Repositories::SlotSumsByZone MapStore::Repositories::ZoneSlotSumsOf(
     const maps::TiledLayer dirty = layers.ReadSlotLayer(site.id, StoredLayer::kDirtDirty, slot);
     for (size_t z = 0; z < zone_list.size(); ++z) {
       maps::ZoneSlotSums& sums = out[zone_list[z].name][slot];
-      maps::AddZonePresence(cells[z], observed, people, &sums.presence);
-      maps::AddZoneDirt(cells[z], floor_seen, dirty, &sums);
+      // A slot never observed has nothing to add up: a big zone's cells are not visited for it.
+      if (!observed.tiles().empty())
+        maps::AddZonePresence(cells[z], observed, people, &sums.presence);
+      if (!floor_seen.tiles().empty()) maps::AddZoneDirt(cells[z], floor_seen, dirty, &sums);
     }
   }
   if (!whole_week_dirt) return out;
@@ -501,7 +503,8 @@ MapStore::Repositories::SlotSumsByZone MapStore::Repositories::ZoneSlotSumsOf(
     dirty.Add(layer);
   }
   for (size_t z = 0; z < zone_list.size(); ++z) {
-    maps::AddZoneDirt(cells[z], floor_seen, dirty, &out[zone_list[z].name][maps::kWholeWeekSlot]);
+    maps::ZoneSlotSums& sums = out[zone_list[z].name][maps::kWholeWeekSlot];
+    if (!floor_seen.tiles().empty()) maps::AddZoneDirt(cells[z], floor_seen, dirty, &sums);
   }
   return out;
 }
