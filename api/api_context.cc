@@ -44,6 +44,15 @@ SiteSnapshot SiteCache::Get(const std::string& site_id) {
   // claims, and the next generation change re-reads it.
   SiteSnapshot snapshot;
   snapshot.data_version = store_.DataVersion(site_id);
+  {
+    std::lock_guard lock(mutex_);
+    auto it = entries_.find(site_id);
+    if (it != entries_.end() && it->second.snapshot.data_version == snapshot.data_version) {
+      it->second.generation = generation;  // unchanged: one query, not two
+      it->second.checked = now;
+      return it->second.snapshot;
+    }
+  }
   snapshot.site = store_.GetSite(site_id);
   std::lock_guard lock(mutex_);
   entries_[site_id] = {snapshot, generation, now};

@@ -66,7 +66,9 @@ struct SiteSnapshot {
 
 // Each site and its data version without a database round trip per request: re-read only after
 // this process committed something, or after max_age (for writes by other processes, e.g. a
-// `cleanmap import` next to the server). Hot read paths take no store lock.
+// `cleanmap import` next to the server). Hot read paths take no store lock. A store that other
+// servers share (PostgreSQL) has max_age 0: its data version is read on every request, so a
+// write through one server is seen by the next request to any other.
 class SiteCache {
  public:
   explicit SiteCache(mapstore::MapStore& store,
@@ -120,7 +122,9 @@ class ApiContext {
         config(api_config),
         auth(map_store),
         heatmaps(api_config.heatmap_cache_entries),
-        sites(map_store),
+        sites(map_store, mapstore::IsPostgresUrl(map_store.config().path)
+                             ? std::chrono::milliseconds(0)
+                             : std::chrono::milliseconds(1000)),
         models(map_store),
         writer(map_store),
         ingest(map_store, writer, pipeline_config),

@@ -2,6 +2,7 @@
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SQLite3 REQUIRED)
+find_package(PostgreSQL 15 REQUIRED)  # libpq, for stores shared by several servers
 find_package(ZLIB REQUIRED)
 find_package(date CONFIG REQUIRED)  # Howard Hinnant's date/tz, built against the OS tzdb
 find_package(nlohmann_json 3.11 REQUIRED)

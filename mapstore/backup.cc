@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "common/errors.h"
+#include "mapstore/map_store.h"
 #include "mapstore/schema.h"
 #include "mapstore/sqlite_db.h"
 
@@ -85,6 +86,13 @@ void Fsync(const std::string& path) {
 
 BackupReport Copy(const std::string& source, const std::string& destination, bool restore) {
   const char* source_kind = restore ? "backup" : "database";
+  for (const std::string& path : {source, destination}) {
+    if (IsPostgresUrl(path)) {
+      throw InvalidInput(
+          "backup and restore copy SQLite files; a PostgreSQL store is backed up by PostgreSQL "
+          "(pg_dump, or base backups with WAL archiving)");
+    }
+  }
   if (!std::filesystem::exists(source)) {
     throw StorageError(std::string("no ") + source_kind + " '" + source + "'");
   }

@@ -10,6 +10,7 @@
 #include "common/time_format.h"
 #include "mapstore/map_store.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/test_database.h"
 
 namespace cleanmap::mapstore {
 namespace {
@@ -124,8 +125,9 @@ Totals Stored(MapStore& store, int slot) {
 // fused tracks average it). Stored a week apart, the same recordings add up.
 TEST(ConcurrentMissionsTest, TwoRobotsCrossingOneCrowdCountPeopleAndCellsOnce) {
   testing::TempDir dir{"concurrent_missions"};
+  testing::TestDatabase db(dir);
   MapStoreConfig config;
-  config.path = dir.File("map.db");
+  config.path = db.path();
   config.synchronous_full = false;
   MapStore store(config);
   store.CreateSite({"hall", "hall", "UTC", 0.2, 60});
@@ -215,8 +217,9 @@ double UnionTruth(const std::vector<std::array<double, 3>>& robots) {
 // together, once.
 TEST(ConcurrentMissionsTest, AChainOfOverlappingShiftsCountsEachMomentOnce) {
   testing::TempDir dir{"concurrent_chain"};
+  testing::TestDatabase db(dir);
   MapStoreConfig config;
-  config.path = dir.File("map.db");
+  config.path = db.path();
   config.synchronous_full = false;
   MapStore store(config);
   store.CreateSite({"hall", "hall", "UTC", 0.2, 60});

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <tuple>
 
-#include "mapstore/sqlite_db.h"
+#include "mapstore/database.h"
 #include "mapstore/store_util.h"
 
 namespace cleanmap::mapstore {
@@ -24,7 +24,7 @@ geometry::TileIndex TileAt(const Statement& s, int column) {
 }
 
 // delta = fresh - stored, per slot-layer tile.
-TileDelta ContributionDelta(SqliteDb& db, const std::string& mission_id,
+TileDelta ContributionDelta(Database& db, const std::string& mission_id,
                             const maps::MissionContribution& fresh) {
   TileDelta delta;
   {
@@ -56,7 +56,7 @@ TileDelta ContributionDelta(SqliteDb& db, const std::string& mission_id,
 }
 
 // Moves the site's slot aggregates by `delta`.
-LayerRepository::AggregatesMoved ApplyToSlotTiles(SqliteDb& db, const std::string& site_id,
+LayerRepository::AggregatesMoved ApplyToSlotTiles(Database& db, const std::string& site_id,
                                                   const TileDelta& delta) {
   LayerRepository::AggregatesMoved moved;
   for (const auto& [key, d] : delta) {
@@ -80,8 +80,8 @@ LayerRepository::AggregatesMoved ApplyToSlotTiles(SqliteDb& db, const std::strin
       if (std::abs(aggregate[k]) < 1e-9) aggregate[k] = 0.0;
     }
     db.Prepare(
-          "INSERT OR REPLACE INTO slot_tiles(site_id, layer, slot, ti, tj, data) "
-          "VALUES(?, ?, ?, ?, ?, ?)")
+          "INSERT INTO slot_tiles(site_id, layer, slot, ti, tj, data) VALUES(?, ?, ?, ?, ?, ?) "
+          "ON CONFLICT(site_id, layer, slot, ti, tj) DO UPDATE SET data = excluded.data")
         .Bind(1, site_id)
         .Bind(2, layer)
         .Bind(3, slot)
@@ -95,7 +95,7 @@ LayerRepository::AggregatesMoved ApplyToSlotTiles(SqliteDb& db, const std::strin
 
 // Stores `fresh` as the mission's contribution; all-zero slot tiles are left out, as they add
 // nothing to an aggregate.
-void ReplaceMissionTiles(SqliteDb& db, const std::string& mission_id,
+void ReplaceMissionTiles(Database& db, const std::string& mission_id,
                          const maps::MissionContribution& fresh) {
   db.Prepare("DELETE FROM mission_tiles WHERE mission_id = ?").Bind(1, mission_id).Run();
   Statement insert = db.Prepare(

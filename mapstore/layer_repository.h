@@ -19,11 +19,11 @@
 
 namespace cleanmap::mapstore {
 
-class SqliteDb;
+class Database;
 
 class LayerRepository {
  public:
-  explicit LayerRepository(SqliteDb& db) : db_(db) {}
+  explicit LayerRepository(Database& db) : db_(db) {}
 
   // Replaces the mission's stored contribution by `fresh`; the slot aggregates move by exactly
   // the difference. Returns the slots whose aggregates moved, and whether a dirt layer did.
@@ -52,7 +52,7 @@ class LayerRepository {
       geometry::TileIndex max);
 
  private:
-  SqliteDb& db_;
+  Database& db_;
 };
 
 }  // namespace cleanmap::mapstore

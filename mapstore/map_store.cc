@@ -11,6 +11,7 @@
 #include "maps/time_slots.h"
 #include "maps/zone_cells.h"
 #include "mapstore/layer_queries.h"
+#include "mapstore/postgres_db.h"
 #include "mapstore/repositories.h"
 #include "mapstore/schema.h"
 #include "mapstore/sqlite_db.h"
@@ -29,21 +30,42 @@ void ValidateId(const std::string& id, const char* what) {
   }
 }
 
-MapStore::MapStore(const MapStoreConfig& config) : config_(config) {
+namespace {
+
+// A store opened to write migrates its schema; one opened to read needs the current one.
+template <typename Db>
+std::unique_ptr<Database> Prepared(std::unique_ptr<Db> db, bool read_only, int (*version)(Db&)) {
+  if (!read_only) {
+    MigrateSchema(*db);
+  } else if (const int found = version(*db); found != kSchemaVersion) {
+    throw StorageError("database '" + db->name() + "' has schema version " +
+                       std::to_string(found) + "; expected " + std::to_string(kSchemaVersion));
+  }
+  return db;
+}
+
+std::unique_ptr<Database> OpenSqlite(const MapStoreConfig& config) {
   SqliteOptions options;
   options.read_only = config.read_only;
   options.synchronous_full = config.synchronous_full;
   options.busy_timeout_ms = config.busy_timeout_ms;
-  db_ = std::make_unique<SqliteDb>(config.path, options);
-  if (config.read_only) {
-    if (db_->UserVersion() != kSchemaVersion) {
-      throw StorageError("database '" + config.path + "' has schema version " +
-                         std::to_string(db_->UserVersion()) + "; expected " +
-                         std::to_string(kSchemaVersion));
-    }
-  } else {
-    MigrateSchema(*db_);
-  }
+  return Prepared(std::make_unique<SqliteDb>(config.path, options), config.read_only,
+                  +[](SqliteDb& db) { return db.UserVersion(); });
+}
+
+std::unique_ptr<Database> OpenPostgres(const MapStoreConfig& config) {
+  PostgresOptions options;
+  options.read_only = config.read_only;
+  options.synchronous_full = config.synchronous_full;
+  options.lock_timeout_ms = config.busy_timeout_ms;
+  return Prepared(std::make_unique<PostgresDb>(config.path, options), config.read_only,
+                  +[](PostgresDb& db) { return SchemaVersion(db); });
+}
+
+}  // namespace
+
+MapStore::MapStore(const MapStoreConfig& config) : config_(config) {
+  db_ = IsPostgresUrl(config.path) ? OpenPostgres(config) : OpenSqlite(config);
   repos_ = std::make_unique<Repositories>(*db_, *config_.clock);
   repos_->human = config_.human;
   // A write transaction at open only for a file that needs one (stored before schema 12).
@@ -354,12 +376,15 @@ int MapStore::PruneModels(const std::string& kind, int keep) {
 void MapStore::CheckWritable() {
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);  // BEGIN IMMEDIATE; rolled back on scope exit
-  db_->Exec("UPDATE sites SET data_version = data_version WHERE 0");
+  db_->Exec("UPDATE sites SET data_version = data_version WHERE 1 = 0");
 }
 
 std::string MapStore::IntegrityCheck() {
   std::lock_guard lock(mutex_);
-  Statement s = db_->Prepare("PRAGMA integrity_check");
+  // PostgreSQL checks its pages itself (and amcheck is the administrator's): here the question
+  // is only whether the store answers.
+  Statement s =
+      db_->Prepare(IsPostgresUrl(config_.path) ? "SELECT 'ok'" : "PRAGMA integrity_check");
   std::string report;
   while (s.Step()) {
     if (!report.empty()) report += "\n";

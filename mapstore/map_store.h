@@ -1,5 +1,6 @@
 // The map store: sites, missions and their raw data, and the tiled per-slot layers that
-// accumulate what missions saw, persisted in one SQLite file.
+// accumulate what missions saw, persisted in one SQLite file (the embedded default) or in a
+// PostgreSQL database that several servers share (database.h: the same SQL on both).
 //
 // Durability: every write method returns only after its transaction is committed (WAL mode,
 // synchronous=FULL by default), so an acknowledged write survives kill -9 and power loss.
@@ -7,7 +8,9 @@
 // t and position), and each mission's contribution to the slot layers is stored beside the
 // aggregate; finishing or re-importing a mission replaces its old contribution by the new one in
 // the same transaction, so nothing is counted twice.
-// Threads: one writer; all methods are serialised by an internal mutex.
+// Threads: one writer; all methods are serialised by an internal mutex. Processes: writers take
+// turns (SQLite's write lock, a PostgreSQL advisory lock), so writes are transactional across
+// the servers that share a database; each site's DataVersion is how they see each other's.
 #pragma once
 
 #include <atomic>
@@ -17,6 +20,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -31,11 +35,13 @@
 
 namespace cleanmap::mapstore {
 
-class SqliteDb;
+class Database;
 class Transaction;
 
 struct MapStoreConfig {
-  std::string path;              // SQLite file; created if missing
+  // A SQLite file (created if missing), or a PostgreSQL URL (postgresql://user@host/db; the
+  // schema is created in an empty database) that several servers may share.
+  std::string path;
   bool read_only = false;        // open for queries only
   bool synchronous_full = true;  // fsync each commit (false: survives crashes, not power loss)
   int busy_timeout_ms = 5000;    // wait this long for another process's write lock
@@ -243,7 +249,8 @@ class MapStore {
   // locked by another process, ...). Writes nothing.
   void CheckWritable();
 
-  // Runs PRAGMA integrity_check; returns "ok" or SQLite's report.
+  // Runs PRAGMA integrity_check; returns "ok" or SQLite's report. On PostgreSQL, "ok" if the
+  // database answers (it checks its own pages).
   std::string IntegrityCheck();
 
  private:
@@ -255,10 +262,16 @@ class MapStore {
 
   MapStoreConfig config_;
   std::mutex mutex_;
-  std::unique_ptr<SqliteDb> db_;
+  std::unique_ptr<Database> db_;
   std::unique_ptr<Repositories> repos_;  // uses *db_: declared after it, destroyed before it
   std::atomic<uint64_t> write_generation_{0};
 };
+
+// Whether a MapStoreConfig::path names a PostgreSQL database (postgresql:// or postgres://),
+// which other servers may share.
+bool IsPostgresUrl(std::string_view path);
+// The URL with any password replaced by "***", for messages and logs.
+std::string RedactedUrl(std::string_view url);
 
 // Site and mission ids: 1..64 characters of [A-Za-z0-9._-]. Throws InvalidInput otherwise.
 void ValidateId(const std::string& id, const char* what);

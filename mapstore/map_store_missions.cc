@@ -8,10 +8,10 @@
 #include "common/errors.h"
 #include "common/time_format.h"
 #include "maps/zone_cells.h"
+#include "mapstore/database.h"
 #include "mapstore/limits.h"
 #include "mapstore/map_store.h"
 #include "mapstore/repositories.h"
-#include "mapstore/sqlite_db.h"
 
 namespace cleanmap::mapstore {
 namespace {

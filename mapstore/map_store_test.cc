@@ -12,11 +12,13 @@
 #include "maps/weekly_hours.h"
 #include "maps/zone_cells.h"
 #include "maps/zone_presence.h"
+#include "mapstore/postgres_db.h"
 #include "mapstore/record_blob.h"
 #include "mapstore/schema.h"
 #include "mapstore/sqlite_db.h"
 #include "tests/testing/corridor_mission.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/test_database.h"
 
 namespace cleanmap::mapstore {
 namespace {
@@ -24,7 +26,7 @@ namespace {
 class MapStoreTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    config_.path = dir_.File("map.db");
+    config_.path = db_.path();
     config_.synchronous_full = false;
   }
 
@@ -36,9 +38,14 @@ class MapStoreTest : public ::testing::Test {
   }
 
   testing::TempDir dir_{"store_test"};
+  testing::TestDatabase db_{dir_};
   MapStoreConfig config_;
   const int mon10_ = 10;  // slot mon-10
 };
+
+// Tests of SQLite's files themselves (old schemas written by hand, migrations): not run on
+// PostgreSQL, whose stores begin at the current schema.
+class SqliteFileTest : public MapStoreTest {};
 
 TEST_F(MapStoreTest, SitesAreValidatedAndUnique) {
   auto store = Open();
@@ -231,20 +238,24 @@ TEST_F(MapStoreTest, DataSurvivesReopenAndSchemaIsVersioned) {
     EXPECT_EQ(store->ListZones("mall")[0].polygon[2], (geometry::Position{4, 3}));
     EXPECT_EQ(store->IntegrityCheck(), "ok");
   }
-  // A file written by a newer cleanmap is refused with a clear message.
-  sqlite3* raw = nullptr;
-  ASSERT_EQ(sqlite3_open(config_.path.c_str(), &raw), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(raw, "PRAGMA user_version=99", nullptr, nullptr, nullptr), SQLITE_OK);
-  sqlite3_close(raw);
+  // A store written by a newer cleanmap is refused with a clear message.
+  if (db_.postgres()) {
+    PostgresDb(config_.path, {}).Exec("UPDATE cleanmap_schema SET version = 99");
+  } else {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(config_.path.c_str(), &raw), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(raw, "PRAGMA user_version=99", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(raw);
+  }
   try {
     Open();
     FAIL() << "expected StorageError";
   } catch (const StorageError& e) {
-    EXPECT_NE(std::string(e.what()).find("newer than this cleanmap"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("has schema version 99"), std::string::npos) << e.what();
   }
 }
 
-TEST_F(MapStoreTest, OldSchemaIsMigratedKeepingItsData) {
+TEST_F(SqliteFileTest, OldSchemaIsMigratedKeepingItsData) {
   {
     SqliteDb db(config_.path, SqliteOptions{});
     MigrateSchema(db, 1);
@@ -380,7 +391,7 @@ TEST_F(MapStoreTest, DetectionsAreKeptPerDetectorAndDeduplicated) {
   EXPECT_THROW(store->AddDetections("live", "lidar", frame), Conflict);
 }
 
-TEST_F(MapStoreTest, DetectionsKeepTheirSensorPoseAndV3ChunksStillRead) {
+TEST_F(SqliteFileTest, DetectionsKeepTheirSensorPoseAndV3ChunksStillRead) {
   const double v4[8] = {103.0, 1.7, 2.5, 0.9, 0.9, NAN, NAN, NAN};  // before appearances
   {
     SqliteDb db(config_.path, SqliteOptions{});
@@ -482,7 +493,7 @@ TEST_F(MapStoreTest, FloorFramesStoreCellsObjectsAndPoseTogether) {
 
 // Dirt observations keep the pixels each frame judged, and chunks stored before they did (schema
 // 6: five fields a record) still read, one vote each.
-TEST_F(MapStoreTest, DirtVotesKeepTheirWeightAndSchema6ChunksStillRead) {
+TEST_F(SqliteFileTest, DirtVotesKeepTheirWeightAndSchema6ChunksStillRead) {
   const double t0 = ParseRfc3339("2026-12-01T10:00:00Z").value();
   {
     SqliteDb db(config_.path, SqliteOptions{});
@@ -516,7 +527,7 @@ TEST_F(MapStoreTest, DirtVotesKeepTheirWeightAndSchema6ChunksStillRead) {
 
 // Schema 8 -> 9 rebuilds the tokens table for feed tokens: every token, its scopes and its
 // revocation survive, and a feed token (one site) can be stored after it.
-TEST_F(MapStoreTest, TokensSurviveTheRebuildThatAllowsFeedTokens) {
+TEST_F(SqliteFileTest, TokensSurviveTheRebuildThatAllowsFeedTokens) {
   {
     SqliteDb db(config_.path, SqliteOptions{});
     MigrateSchema(db, 8);
@@ -541,7 +552,7 @@ TEST_F(MapStoreTest, TokensSurviveTheRebuildThatAllowsFeedTokens) {
 // Schema 9 -> 10 adds a site's opening hours: a site made before has none (not known), and they
 // can be set, changed and cleared afterwards; the site's data version moves each time, since
 // the presence models follow them, and nothing else of the site can change.
-TEST_F(MapStoreTest, OpeningHoursAreAddedToOldSitesAndChangeWithTheDataVersion) {
+TEST_F(SqliteFileTest, OpeningHoursAreAddedToOldSitesAndChangeWithTheDataVersion) {
   {
     SqliteDb db(config_.path, SqliteOptions{});
     MigrateSchema(db, 9);
@@ -581,7 +592,7 @@ TEST_F(MapStoreTest, OpeningHoursAreAddedToOldSitesAndChangeWithTheDataVersion) 
   EXPECT_EQ(reopened->GetSite("street").opening_hours, street.opening_hours);
 }
 
-TEST_F(MapStoreTest, StaticMapsKeepTheirColumnCountsAndOldOnesHaveNone) {
+TEST_F(SqliteFileTest, StaticMapsKeepTheirColumnCountsAndOldOnesHaveNone) {
   {
     SqliteDb db(config_.path, SqliteOptions{});
     MigrateSchema(db, 10);
@@ -757,7 +768,7 @@ TEST_F(MapStoreTest, ZoneSlotSumsAndMomentsFollowMissionsZonesAndHours) {
 
 // A file whose missions were stored before the sums existed: a read-only store computes them
 // from the missions' layers, and the first writable open stores the same once.
-TEST_F(MapStoreTest, ZoneSumsOfMissionsStoredBeforeAreFilledOnce) {
+TEST_F(SqliteFileTest, ZoneSumsOfMissionsStoredBeforeAreFilledOnce) {
   const maps::Zone corridor{"corridor", {{-6, 0}, {6, 0}, {6, 2}, {-6, 2}}};
   std::map<std::string, std::vector<MissionZoneSums>> kept;
   std::map<int, maps::ZoneSlotSums> kept_slot_sums;

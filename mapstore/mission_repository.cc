@@ -3,8 +3,8 @@
 #include <cstdint>
 
 #include "common/errors.h"
+#include "mapstore/database.h"
 #include "mapstore/limits.h"
-#include "mapstore/sqlite_db.h"
 
 namespace cleanmap::mapstore {
 namespace {
@@ -70,7 +70,7 @@ maps::Mission MissionRepository::Get(const std::string& id) {
 std::vector<maps::Mission> MissionRepository::List(const std::string& site_id) {
   std::vector<maps::Mission> missions;
   Statement s = db_.Prepare(std::string("SELECT ") + kMissionColumns +
-                            " FROM missions WHERE site_id = ? ORDER BY start_t, id");
+                            " FROM missions WHERE site_id = ? ORDER BY start_t NULLS FIRST, id");
   s.Bind(1, site_id);
   while (s.Step()) missions.push_back(ReadMissionRow(s));
   return missions;
@@ -82,7 +82,7 @@ std::vector<maps::Mission> MissionRepository::EndedOverlapping(const std::string
   // A mission spans at most kMaxMissionSeconds: the start bound keeps this to an index range.
   Statement s = db_.Prepare(std::string("SELECT ") + kMissionColumns +
                             " FROM missions WHERE site_id = ? AND start_t > ? AND start_t < ? "
-                            "AND end_t > ? AND ended ORDER BY start_t, id");
+                            "AND end_t > ? AND ended <> 0 ORDER BY start_t, id");
   s.Bind(1, site_id).Bind(2, from - kMaxMissionSeconds - 1.0).Bind(3, to).Bind(4, from);
   while (s.Step()) missions.push_back(ReadMissionRow(s));
   return missions;

@@ -15,7 +15,7 @@
 
 namespace cleanmap::mapstore {
 
-class SqliteDb;
+class Database;
 
 // Throws InvalidInput if the mission ends before it starts or spans more than 48 h.
 void ValidateSpan(const maps::Mission& m);
@@ -24,7 +24,7 @@ void RequireOpen(const maps::Mission& m);
 
 class MissionRepository {
  public:
-  explicit MissionRepository(SqliteDb& db) : db_(db) {}
+  explicit MissionRepository(Database& db) : db_(db) {}
 
   // Inserts the row, or updates robot, span and ended of an existing one (never its site).
   void Upsert(const maps::Mission& m);
@@ -42,7 +42,7 @@ class MissionRepository {
   MissionSummary Summary(const std::string& id);
 
  private:
-  SqliteDb& db_;
+  Database& db_;
 };
 
 }  // namespace cleanmap::mapstore

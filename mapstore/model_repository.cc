@@ -1,7 +1,7 @@
 #include "mapstore/model_repository.h"
 
 #include "common/errors.h"
-#include "mapstore/sqlite_db.h"
+#include "mapstore/database.h"
 
 namespace cleanmap::mapstore {
 namespace {

@@ -15,7 +15,7 @@
 
 namespace cleanmap::mapstore {
 
-class SqliteDb;
+class Database;
 
 // Throws InvalidInput unless the kind has 1..64 characters and the model 1 byte to 64 MiB (the
 // range file at most 64 MiB).
@@ -23,7 +23,7 @@ void ValidateModel(const ModelRecord& record);
 
 class ModelRepository {
  public:
-  ModelRepository(SqliteDb& db, const Clock& clock) : db_(db), clock_(clock) {}
+  ModelRepository(Database& db, const Clock& clock) : db_(db), clock_(clock) {}
 
   int64_t Add(const ModelRecord& record);                   // the new version, inactive
   void Activate(const std::string& kind, int64_t version);  // NotFound; deactivates the others
@@ -35,7 +35,7 @@ class ModelRepository {
   int Prune(const std::string& kind, int keep);
 
  private:
-  SqliteDb& db_;
+  Database& db_;
   const Clock& clock_;  // stamps created_at unless the record has one
 };
 

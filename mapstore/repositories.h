@@ -25,7 +25,7 @@
 namespace cleanmap::mapstore {
 
 struct MapStore::Repositories {
-  Repositories(SqliteDb& db, const Clock& clock)
+  Repositories(Database& db, const Clock& clock)
       : sites(db, clock),
         missions(db),
         samples(db),

@@ -5,9 +5,9 @@
 #include <map>
 
 #include "common/errors.h"
+#include "mapstore/database.h"
 #include "mapstore/limits.h"
 #include "mapstore/record_blob.h"
-#include "mapstore/sqlite_db.h"
 #include "mapstore/store_util.h"
 
 namespace cleanmap::mapstore {
@@ -151,11 +151,12 @@ void SampleRepository::InsertChunks(const char* table, const std::string& missio
                                     std::span<const T> records, bool record_width) {
   std::vector<T> sorted(records.begin(), records.end());
   std::stable_sort(sorted.begin(), sorted.end(), [](const T& a, const T& b) { return a.t < b.t; });
-  Statement s = db_.Prepare(std::string("INSERT OR IGNORE INTO ") + table +
+  Statement s = db_.Prepare(std::string("INSERT INTO ") + table +
                             (record_width ? "(mission_id, first_t, last_t, count, digest, data, "
                                             "record_fields) VALUES(?, ?, ?, ?, ?, ?, ?)"
                                           : "(mission_id, first_t, last_t, count, digest, data) "
-                                            "VALUES(?, ?, ?, ?, ?, ?)"));
+                                            "VALUES(?, ?, ?, ?, ?, ?)") +
+                            " ON CONFLICT DO NOTHING");
   for (size_t begin = 0; begin < sorted.size(); begin += kChunkRecords) {
     const size_t n = std::min(kChunkRecords, sorted.size() - begin);
     const std::span<const T> chunk(sorted.data() + begin, n);
@@ -226,8 +227,10 @@ void SampleRepository::MergeTracks(const std::string& mission_id,
     merged = NormaliseTrack(std::move(merged));
     if (merged.empty()) continue;
     db_.Prepare(
-           "INSERT OR REPLACE INTO tracks(mission_id, track_id, point_count, t_begin, t_end, "
-           "points) VALUES(?, ?, ?, ?, ?, ?)")
+           "INSERT INTO tracks(mission_id, track_id, point_count, t_begin, t_end, points) "
+           "VALUES(?, ?, ?, ?, ?, ?) ON CONFLICT(mission_id, track_id) DO UPDATE SET "
+           "point_count = excluded.point_count, t_begin = excluded.t_begin, "
+           "t_end = excluded.t_end, points = excluded.points")
         .Bind(1, mission_id)
         .Bind(2, track_id)
         .Bind(3, static_cast<int64_t>(merged.size()))
@@ -251,8 +254,8 @@ void SampleRepository::InsertDetections(const std::string& mission_id, const std
   std::stable_sort(sorted.begin(), sorted.end(),
                    [](const maps::Detection& a, const maps::Detection& b) { return a.t < b.t; });
   Statement s = db_.Prepare(
-      "INSERT OR IGNORE INTO detection_chunks(mission_id, detector, first_t, last_t, count, "
-      "digest, data, record_fields) VALUES(?, ?, ?, ?, ?, ?, ?, ?)");
+      "INSERT INTO detection_chunks(mission_id, detector, first_t, last_t, count, digest, data, "
+      "record_fields) VALUES(?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT DO NOTHING");
   for (size_t begin = 0; begin < sorted.size(); begin += kChunkRecords) {
     const size_t n = std::min(kChunkRecords, sorted.size() - begin);
     const std::span<const maps::Detection> chunk(sorted.data() + begin, n);
@@ -382,7 +385,8 @@ std::optional<std::pair<double, double>> SampleRepository::TimeSpan(const std::s
       "SELECT min(first_t) AS lo, max(last_t) AS hi FROM pose_chunks WHERE mission_id = ?1 "
       "UNION ALL SELECT min(t_begin), max(t_end) FROM tracks WHERE mission_id = ?1 "
       "UNION ALL SELECT min(first_t), max(last_t) FROM dirt_chunks WHERE mission_id = ?1 "
-      "UNION ALL SELECT min(first_t), max(last_t) FROM detection_chunks WHERE mission_id = ?1)");
+      "UNION ALL SELECT min(first_t), max(last_t) FROM detection_chunks WHERE mission_id = ?1) AS "
+      "spans");
   s.Bind(1, mission_id);
   if (!s.Step() || s.IsNull(0)) return std::nullopt;
   return std::pair{s.ColumnDouble(0), s.ColumnDouble(1)};

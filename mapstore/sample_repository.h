@@ -18,7 +18,7 @@
 
 namespace cleanmap::mapstore {
 
-class SqliteDb;
+class Database;
 
 // Each throws InvalidInput naming the first sample out of bounds.
 void ValidatePoses(std::span<const maps::Pose> poses);
@@ -29,7 +29,7 @@ void ValidateFloorObjects(std::span<const maps::FloorObjectSighting> objects);
 
 class SampleRepository {
  public:
-  explicit SampleRepository(SqliteDb& db) : db_(db) {}
+  explicit SampleRepository(Database& db) : db_(db) {}
 
   void InsertPoses(const std::string& mission_id, std::span<const maps::Pose> poses);
   // Merges each track's points into its stored ones (by t, the first stored wins).
@@ -66,7 +66,7 @@ class SampleRepository {
   template <typename T>
   std::vector<T> ReadChunks(const char* table, const std::string& mission_id);
 
-  SqliteDb& db_;
+  Database& db_;
 };
 
 }  // namespace cleanmap::mapstore

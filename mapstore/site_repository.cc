@@ -2,9 +2,9 @@
 
 #include "common/errors.h"
 #include "maps/time_slots.h"
+#include "mapstore/database.h"
 #include "mapstore/limits.h"
 #include "mapstore/map_store.h"
-#include "mapstore/sqlite_db.h"
 #include "mapstore/store_util.h"
 
 namespace cleanmap::mapstore {

@@ -16,7 +16,7 @@
 
 namespace cleanmap::mapstore {
 
-class SqliteDb;
+class Database;
 
 // Throws InvalidInput unless the id, cell size, time zone, slot length and opening hours are
 // acceptable.
@@ -24,7 +24,7 @@ void ValidateSite(const maps::Site& site);
 
 class SiteRepository {
  public:
-  SiteRepository(SqliteDb& db, const Clock& clock) : db_(db), clock_(clock) {}
+  SiteRepository(Database& db, const Clock& clock) : db_(db), clock_(clock) {}
 
   void Insert(const maps::Site& site);  // Conflict if the id exists
   // A site's name and opening hours; NotFound, or Conflict for a change to anything else.
@@ -37,7 +37,7 @@ class SiteRepository {
   int64_t DataVersion(const std::string& site_id);  // NotFound
 
  private:
-  SqliteDb& db_;
+  Database& db_;
   const Clock& clock_;  // stamps created_at
 };
 

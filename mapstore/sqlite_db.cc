@@ -42,72 +42,73 @@ void CheckSqlite(sqlite3* db, int rc, std::string_view what) {
   throw StorageError(message);
 }
 
-Statement::~Statement() {
-  if (stmt_ != nullptr) sqlite3_reset(stmt_);
-}
+namespace {
 
-Statement& Statement::Bind(int index, double value) {
-  CheckSqlite(db_, sqlite3_bind_double(stmt_, index, value), "bind");
-  return *this;
-}
-Statement& Statement::Bind(int index, int64_t value) {
-  CheckSqlite(db_, sqlite3_bind_int64(stmt_, index, value), "bind");
-  return *this;
-}
-Statement& Statement::Bind(int index, std::string_view text) {
-  CheckSqlite(
-      db_,
-      sqlite3_bind_text(stmt_, index, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT),
-      "bind");
-  return *this;
-}
-Statement& Statement::BindBlob(int index, std::string_view bytes) {
-  CheckSqlite(db_,
-              sqlite3_bind_blob(stmt_, index, bytes.data(), static_cast<int>(bytes.size()),
-                                SQLITE_TRANSIENT),
-              "bind");
-  return *this;
-}
-Statement& Statement::BindNull(int index) {
-  CheckSqlite(db_, sqlite3_bind_null(stmt_, index), "bind");
-  return *this;
-}
+// One use of a cached statement; resetting it on destruction releases its read snapshot, so a
+// half-read SELECT never pins an old view of the database.
+class SqliteStatement : public StatementBackend {
+ public:
+  SqliteStatement(sqlite3* db, sqlite3_stmt* stmt) : db_(db), stmt_(stmt) {}
+  ~SqliteStatement() override { sqlite3_reset(stmt_); }
+  SqliteStatement(const SqliteStatement&) = delete;
+  SqliteStatement& operator=(const SqliteStatement&) = delete;
 
-bool Statement::Step() {
-  const int rc = sqlite3_step(stmt_);
-  if (rc == SQLITE_ROW) return true;
-  if (rc == SQLITE_DONE) return false;
-  const std::string sql = sqlite3_sql(stmt_);
-  sqlite3_reset(stmt_);
-  CheckSqlite(db_, rc, "SQL '" + sql.substr(0, 60) + "'");
-  return false;
-}
-
-void Statement::Run() {
-  while (Step()) {
+  void Bind(int index, double value) override {
+    CheckSqlite(db_, sqlite3_bind_double(stmt_, index, value), "bind");
   }
-}
+  void Bind(int index, int64_t value) override {
+    CheckSqlite(db_, sqlite3_bind_int64(stmt_, index, value), "bind");
+  }
+  void BindText(int index, std::string_view text) override {
+    CheckSqlite(db_,
+                sqlite3_bind_text(stmt_, index, text.data(), static_cast<int>(text.size()),
+                                  SQLITE_TRANSIENT),
+                "bind");
+  }
+  void BindBlob(int index, std::string_view bytes) override {
+    CheckSqlite(db_,
+                sqlite3_bind_blob(stmt_, index, bytes.data(), static_cast<int>(bytes.size()),
+                                  SQLITE_TRANSIENT),
+                "bind");
+  }
+  void BindNull(int index) override { CheckSqlite(db_, sqlite3_bind_null(stmt_, index), "bind"); }
 
-void Statement::Reset() {
-  sqlite3_reset(stmt_);
-  sqlite3_clear_bindings(stmt_);
-}
+  bool Step() override {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    const std::string sql = sqlite3_sql(stmt_);
+    sqlite3_reset(stmt_);
+    CheckSqlite(db_, rc, "SQL '" + sql.substr(0, 60) + "'");
+    return false;
+  }
+  void Reset() override {
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+  }
 
-bool Statement::IsNull(int column) const {
-  return sqlite3_column_type(stmt_, column) == SQLITE_NULL;
-}
-double Statement::ColumnDouble(int column) const { return sqlite3_column_double(stmt_, column); }
-int64_t Statement::ColumnInt(int column) const { return sqlite3_column_int64(stmt_, column); }
-std::string Statement::ColumnText(int column) const {
-  const auto* text = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, column));
-  return text == nullptr ? std::string() : std::string(text, sqlite3_column_bytes(stmt_, column));
-}
-std::string_view Statement::ColumnBlob(int column) const {
-  const void* data = sqlite3_column_blob(stmt_, column);
-  const int size = sqlite3_column_bytes(stmt_, column);
-  return data == nullptr ? std::string_view()
-                         : std::string_view(static_cast<const char*>(data), size);
-}
+  bool IsNull(int column) const override {
+    return sqlite3_column_type(stmt_, column) == SQLITE_NULL;
+  }
+  double ColumnDouble(int column) const override { return sqlite3_column_double(stmt_, column); }
+  int64_t ColumnInt(int column) const override { return sqlite3_column_int64(stmt_, column); }
+  std::string ColumnText(int column) const override {
+    const auto* text = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, column));
+    return text == nullptr ? std::string() : std::string(text, sqlite3_column_bytes(stmt_, column));
+  }
+  std::string_view ColumnBlob(int column) const override {
+    const void* data = sqlite3_column_blob(stmt_, column);
+    const int size = sqlite3_column_bytes(stmt_, column);
+    return data == nullptr ? std::string_view()
+                           : std::string_view(static_cast<const char*>(data), size);
+  }
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* stmt_;
+};
+
+}  // namespace
 
 // For a store opened to write: a read-only file or folder is named as such, up front (SQLite would
 // only say it cannot open its journal).
@@ -178,7 +179,7 @@ Statement SqliteDb::Prepare(std::string_view sql) {
   }
   sqlite3_reset(it->second);
   sqlite3_clear_bindings(it->second);
-  return Statement(db_, it->second);
+  return Statement(std::make_unique<SqliteStatement>(db_, it->second));
 }
 
 int64_t SqliteDb::Changes() const { return sqlite3_changes64(db_); }
@@ -193,23 +194,6 @@ int SqliteDb::UserVersion() {
 
 void SqliteDb::SetUserVersion(int version) {
   Exec("PRAGMA user_version=" + std::to_string(version));
-}
-
-Transaction::Transaction(SqliteDb& db) : db_(db) { db_.Exec("BEGIN IMMEDIATE"); }
-
-Transaction::~Transaction() {
-  if (!done_) {
-    try {
-      db_.Exec("ROLLBACK");
-    } catch (...) {
-      // A failed rollback leaves SQLite to roll back on the next open; nothing else to do here.
-    }
-  }
-}
-
-void Transaction::Commit() {
-  db_.Exec("COMMIT");
-  done_ = true;
 }
 
 }  // namespace cleanmap::mapstore

@@ -4,7 +4,7 @@
 #include <string_view>
 
 #include "common/errors.h"
-#include "mapstore/sqlite_db.h"
+#include "mapstore/database.h"
 
 namespace cleanmap::mapstore {
 
@@ -21,8 +21,12 @@ void ValidateStaticMap(const maps::StaticMap& map) {
 void StaticMapRepository::Put(const std::string& site_id, const maps::StaticMap& map) {
   const std::string cells(reinterpret_cast<const char*>(map.cells.data()), map.cells.size());
   db_.Prepare(
-         "INSERT OR REPLACE INTO static_maps(site_id, cell_size, i0, j0, width, height, cells, "
-         "octree, column_counts, updated_at) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+         "INSERT INTO static_maps(site_id, cell_size, i0, j0, width, height, cells, octree, "
+         "column_counts, updated_at) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT(site_id) "
+         "DO UPDATE SET cell_size = excluded.cell_size, i0 = excluded.i0, j0 = excluded.j0, "
+         "width = excluded.width, height = excluded.height, cells = excluded.cells, "
+         "octree = excluded.octree, column_counts = excluded.column_counts, "
+         "updated_at = excluded.updated_at")
       .Bind(1, site_id)
       .Bind(2, map.cell_size)
       .Bind(3, map.i0)

@@ -14,20 +14,20 @@
 
 namespace cleanmap::mapstore {
 
-class SqliteDb;
+class Database;
 
 // Throws InvalidInput unless the map has width x height cells.
 void ValidateStaticMap(const maps::StaticMap& map);
 
 class StaticMapRepository {
  public:
-  StaticMapRepository(SqliteDb& db, const Clock& clock) : db_(db), clock_(clock) {}
+  StaticMapRepository(Database& db, const Clock& clock) : db_(db), clock_(clock) {}
 
   void Put(const std::string& site_id, const maps::StaticMap& map);
   std::optional<maps::StaticMap> Find(const std::string& site_id);
 
  private:
-  SqliteDb& db_;
+  Database& db_;
   const Clock& clock_;  // stamps updated_at
 };
 

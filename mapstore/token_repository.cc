@@ -3,8 +3,8 @@
 #include <algorithm>
 
 #include "common/errors.h"
+#include "mapstore/database.h"
 #include "mapstore/limits.h"
-#include "mapstore/sqlite_db.h"
 #include "mapstore/store_util.h"
 
 namespace cleanmap::mapstore {

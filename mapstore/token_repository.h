@@ -13,7 +13,7 @@
 
 namespace cleanmap::mapstore {
 
-class SqliteDb;
+class Database;
 
 // Throws InvalidInput unless the name has 1..128 characters and the role is robot, operator or
 // viewer.
@@ -21,14 +21,14 @@ void ValidateToken(const TokenRecord& token);
 
 class TokenRepository {
  public:
-  TokenRepository(SqliteDb& db, const Clock& clock) : db_(db), clock_(clock) {}
+  TokenRepository(Database& db, const Clock& clock) : db_(db), clock_(clock) {}
 
   void Insert(const TokenRecord& token);  // Conflict if the name is taken
   bool Revoke(const std::string& name);   // false if unknown or revoked already
   std::vector<TokenRecord> List();        // by name
 
  private:
-  SqliteDb& db_;
+  Database& db_;
   const Clock& clock_;  // stamps created_at and revoked_at
 };
 

@@ -13,21 +13,24 @@
 
 namespace cleanmap::mapstore {
 
-class SqliteDb;
+class Database;
 
 class TokenWatch {
  public:
-  // A read-only connection to the store's file. Throws StorageError if it cannot be opened.
+  // A read-only connection to the store's file or PostgreSQL database. Throws StorageError if it
+  // cannot be opened.
   explicit TokenWatch(const std::string& path);
   ~TokenWatch();
 
   // Whether anything was committed to the file, by any connection, since the last call (SQLite's
-  // data_version: no disk read). The first call answers true.
+  // data_version: no disk read), or on PostgreSQL whether a token was added or revoked. The
+  // first call answers true.
   bool Changed();
   std::vector<TokenRecord> List();
 
  private:
-  std::unique_ptr<SqliteDb> db_;
+  std::unique_ptr<Database> db_;
+  bool postgres_ = false;
   int64_t seen_version_ = -1;
 };
 

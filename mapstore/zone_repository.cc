@@ -5,8 +5,8 @@
 
 #include "common/errors.h"
 #include "maps/zone_cells.h"
+#include "mapstore/database.h"
 #include "mapstore/limits.h"
-#include "mapstore/sqlite_db.h"
 #include "mapstore/store_util.h"
 
 namespace cleanmap::mapstore {
@@ -59,7 +59,9 @@ void ValidateZone(const maps::Zone& zone) {
 }
 
 void ZoneRepository::Put(const std::string& site_id, const maps::Zone& zone) {
-  db_.Prepare("INSERT OR REPLACE INTO zones(site_id, name, polygon) VALUES(?, ?, ?)")
+  db_.Prepare(
+         "INSERT INTO zones(site_id, name, polygon) VALUES(?, ?, ?) ON CONFLICT(site_id, name) "
+         "DO UPDATE SET polygon = excluded.polygon")
       .Bind(1, site_id)
       .Bind(2, zone.name)
       .BindBlob(3, PackPolygon(zone.polygon))

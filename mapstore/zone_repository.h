@@ -13,7 +13,7 @@
 
 namespace cleanmap::mapstore {
 
-class SqliteDb;
+class Database;
 
 // Throws InvalidInput unless the name has 1..128 characters and the polygon at least 3 finite
 // vertices enclosing a non-zero area.
@@ -21,14 +21,14 @@ void ValidateZone(const maps::Zone& zone);
 
 class ZoneRepository {
  public:
-  explicit ZoneRepository(SqliteDb& db) : db_(db) {}
+  explicit ZoneRepository(Database& db) : db_(db) {}
 
   void Put(const std::string& site_id, const maps::Zone& zone);      // replaces one of that name
   std::vector<maps::Zone> List(const std::string& site_id);          // by name
   bool Delete(const std::string& site_id, const std::string& name);  // whether it existed
 
  private:
-  SqliteDb& db_;
+  Database& db_;
 };
 
 }  // namespace cleanmap::mapstore

@@ -1,6 +1,6 @@
 #include "mapstore/zone_sums_repository.h"
 
-#include "mapstore/sqlite_db.h"
+#include "mapstore/database.h"
 
 namespace cleanmap::mapstore {
 
@@ -77,7 +77,9 @@ std::map<std::string, maps::PresenceMoments> ZoneSumsRepository::ReadMoments(
 
 void ZoneSumsRepository::WriteMoments(const std::string& site_id, const std::string& zone,
                                       const maps::PresenceMoments& moments) {
-  db_.Prepare("INSERT OR REPLACE INTO zone_moments(site_id, zone, data) VALUES(?, ?, ?)")
+  db_.Prepare(
+         "INSERT INTO zone_moments(site_id, zone, data) VALUES(?, ?, ?) ON CONFLICT(site_id, zone) "
+         "DO UPDATE SET data = excluded.data")
       .Bind(1, site_id)
       .Bind(2, zone)
       .BindBlob(3, moments.Encode())
@@ -102,9 +104,12 @@ void ZoneSumsRepository::WriteSlotSums(const std::string& site_id, const std::st
     return;
   }
   Statement s = db_.Prepare(
-      "INSERT OR REPLACE INTO zone_slot_sums(site_id, zone, slot, observed_cells, "
-      "observed_seconds, presence, dirt_observed_cells, dirt_frequency) "
-      "VALUES(?, ?, ?, ?, ?, ?, ?, ?)");
+      "INSERT INTO zone_slot_sums(site_id, zone, slot, observed_cells, observed_seconds, "
+      "presence, dirt_observed_cells, dirt_frequency) VALUES(?, ?, ?, ?, ?, ?, ?, ?) "
+      "ON CONFLICT(site_id, zone, slot) DO UPDATE SET observed_cells = excluded.observed_cells, "
+      "observed_seconds = excluded.observed_seconds, presence = excluded.presence, "
+      "dirt_observed_cells = excluded.dirt_observed_cells, "
+      "dirt_frequency = excluded.dirt_frequency");
   s.Bind(1, site_id).Bind(2, zone).Bind(3, slot).Bind(4, sums.presence.observed_cells);
   s.Bind(5, sums.presence.observed_seconds).Bind(6, sums.presence.presence);
   s.Bind(7, sums.dirt_observed_cells).Bind(8, sums.dirt_frequency).Run();

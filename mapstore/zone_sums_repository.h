@@ -20,11 +20,11 @@
 
 namespace cleanmap::mapstore {
 
-class SqliteDb;
+class Database;
 
 class ZoneSumsRepository {
  public:
-  explicit ZoneSumsRepository(SqliteDb& db) : db_(db) {}
+  explicit ZoneSumsRepository(Database& db) : db_(db) {}
 
   // Replaces the mission's rows, of every zone, by `sums`.
   void ReplaceMission(const std::string& mission_id,
@@ -56,7 +56,7 @@ class ZoneSumsRepository {
   void ClearPending(const std::string& site_id);
 
  private:
-  SqliteDb& db_;
+  Database& db_;
 };
 
 }  // namespace cleanmap::mapstore

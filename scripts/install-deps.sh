@@ -10,7 +10,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config ccache clang-format clang libclang-rt-14-dev
   libeigen3-dev libpcl-dev libopencv-dev liboctomap-dev
-  libsqlite3-dev sqlite3 zlib1g-dev libcpp-httplib-dev libssl-dev nlohmann-json3-dev libcli11-dev libsvm-dev
+  libsqlite3-dev sqlite3 libpq-dev zlib1g-dev libcpp-httplib-dev libssl-dev nlohmann-json3-dev libcli11-dev libsvm-dev
   libgtest-dev libgmock-dev libbenchmark-dev libhowardhinnant-date-dev libyaml-cpp-dev tzdata python3
 )
 for option in "$@"; do
@@ -19,7 +19,8 @@ for option in "$@"; do
     --test | --browser)
       # promtool checks the /metrics exposition in the tests; the package's service is not started
       # in a container without an init system, and is not needed.
-      if [[ $option == --test ]]; then packages+=(prometheus); fi
+      # postgresql: the throwaway cluster the map-store tests also run on (scripts/pg-cluster.sh).
+      if [[ $option == --test ]]; then packages+=(prometheus postgresql); fi
       # A machine may carry its own Node.js (npm bundled): Debian's nodejs/npm only when the
       # commands are missing, since they conflict with such an install.
       packages+=(chromium)

@@ -43,7 +43,8 @@ int Serve(const ServerConfig& config, std::ostream& out) {
   api::HttpServer http(*router, config.http);
   const int port = http.Bind();
   out << "cleanmap serving http://" << config.http.bind << ":" << port << "/ (database "
-      << config.store.path << ", data " << DataRoot().string() << ")" << std::endl;
+      << mapstore::RedactedUrl(config.store.path) << ", data " << DataRoot().string() << ")"
+      << std::endl;
 
   std::atomic<int> received{0};
   std::atomic<bool> serving_done{false};

@@ -9,7 +9,8 @@ namespace cleanmap::server {
 mapstore::MapStoreConfig StoreConfig(const CommandLine& cl, StoreAccess access) {
   mapstore::MapStoreConfig config;
   config.path = cl.Required("--db");
-  if (access != StoreAccess::kCreate && !std::filesystem::exists(config.path)) {
+  if (access != StoreAccess::kCreate && !mapstore::IsPostgresUrl(config.path) &&
+      !std::filesystem::exists(config.path)) {
     throw NotFound("no such database '" + config.path + "'");
   }
   config.read_only = access == StoreAccess::kRead;

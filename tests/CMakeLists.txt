@@ -1,9 +1,12 @@
 # Integration tests: real data from ../shared/data, real child processes, the real binary.
+# The map-store suites run on SQLite and on PostgreSQL (postgres.*); backup and restore copy
+# SQLite files only.
 cleanmap_test(mapstore_integration_test
   SOURCES mapstore/trajectory_import_test.cc mapstore/crash_safety_test.cc
-  LIBS cleanmap_server cleanmap_mapstore
+  LIBS cleanmap_server cleanmap_mapstore PostgreSQL::PostgreSQL
   LABELS integration
-  TIMEOUT 600)
+  TIMEOUT 600
+  POSTGRES SQLITE_ONLY "CrashSafetyTest.OnlineBackupWhileWritingAndRestore")
 add_dependencies(mapstore_integration_test cleanmap)
 
 cleanmap_test(server_integration_test

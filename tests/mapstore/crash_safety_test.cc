@@ -21,6 +21,7 @@
 #include "mapstore/map_store.h"
 #include "server/cli.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/test_database.h"
 
 namespace cleanmap {
 namespace {
@@ -67,7 +68,7 @@ double ExpectedPersonSeconds(int index) {
 class CrashSafetyTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    config_.path = dir_.File("map.db");
+    config_.path = db_.path();
     config_.synchronous_full = true;  // the shipped default
     mapstore::MapStore store(config_);
     store.CreateSite({"site", "site", "UTC", 0.2, 60});
@@ -107,6 +108,7 @@ class CrashSafetyTest : public ::testing::Test {
   }
 
   testing::TempDir dir_{"crash_test"};
+  testing::TestDatabase db_{dir_};
   mapstore::MapStoreConfig config_;
 };
 

@@ -17,6 +17,7 @@
 #include "missionlog/mission_files.h"
 #include "server/cli.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/test_database.h"
 
 namespace cleanmap {
 namespace {
@@ -43,7 +44,8 @@ class TrajectoryImportTest : public ::testing::TestWithParam<Dataset> {
   }
 
   testing::TempDir dir_{"trajectory_test"};
-  std::string db_ = dir_.File("map.db");
+  testing::TestDatabase database_{dir_};
+  std::string db_ = database_.path();
 };
 
 TEST_P(TrajectoryImportTest, InvariantsHoldOnRealTrajectories) {
