@@ -38,8 +38,8 @@ std::unique_ptr<Database> Prepared(std::unique_ptr<Db> db, bool read_only, int (
   if (!read_only) {
     MigrateSchema(*db);
   } else if (const int found = version(*db); found != kSchemaVersion) {
-    throw StorageError("database '" + db->name() + "' has schema version " +
-                       std::to_string(found) + "; expected " + std::to_string(kSchemaVersion));
+    throw StorageError("database '" + db->name() + "' has schema version " + std::to_string(found) +
+                       "; expected " + std::to_string(kSchemaVersion));
   }
   return db;
 }
@@ -49,8 +49,9 @@ std::unique_ptr<Database> OpenSqlite(const MapStoreConfig& config) {
   options.read_only = config.read_only;
   options.synchronous_full = config.synchronous_full;
   options.busy_timeout_ms = config.busy_timeout_ms;
-  return Prepared(std::make_unique<SqliteDb>(config.path, options), config.read_only,
-                  +[](SqliteDb& db) { return db.UserVersion(); });
+  return Prepared(
+      std::make_unique<SqliteDb>(config.path, options), config.read_only,
+      +[](SqliteDb& db) { return db.UserVersion(); });
 }
 
 std::unique_ptr<Database> OpenPostgres(const MapStoreConfig& config) {
@@ -58,8 +59,9 @@ std::unique_ptr<Database> OpenPostgres(const MapStoreConfig& config) {
   options.read_only = config.read_only;
   options.synchronous_full = config.synchronous_full;
   options.lock_timeout_ms = config.busy_timeout_ms;
-  return Prepared(std::make_unique<PostgresDb>(config.path, options), config.read_only,
-                  +[](PostgresDb& db) { return SchemaVersion(db); });
+  return Prepared(
+      std::make_unique<PostgresDb>(config.path, options), config.read_only,
+      +[](PostgresDb& db) { return SchemaVersion(db); });
 }
 
 }  // namespace
