@@ -1,12 +1,14 @@
 # Integration tests: real data from ../shared/data, real child processes, the real binary.
 # The map-store suites run on SQLite and on PostgreSQL (postgres.*); backup and restore copy
-# SQLite files only.
+# SQLite files only, and two servers share a database only on PostgreSQL.
 cleanmap_test(mapstore_integration_test
   SOURCES mapstore/trajectory_import_test.cc mapstore/crash_safety_test.cc
-  LIBS cleanmap_server cleanmap_mapstore PostgreSQL::PostgreSQL
+          mapstore/shared_database_test.cc
+  LIBS cleanmap_server cleanmap_mapstore PostgreSQL::PostgreSQL PkgConfig::HTTPLIB
   LABELS integration
   TIMEOUT 600
-  POSTGRES SQLITE_ONLY "CrashSafetyTest.OnlineBackupWhileWritingAndRestore")
+  POSTGRES SQLITE_ONLY "CrashSafetyTest.OnlineBackupWhileWritingAndRestore"
+  POSTGRES_ONLY "SharedDatabaseTest.*")
 add_dependencies(mapstore_integration_test cleanmap)
 
 cleanmap_test(server_integration_test
