@@ -35,6 +35,12 @@ target_link_libraries(load_bench PRIVATE cleanmap_api cleanmap_mapstore PkgConfi
                       cleanmap_warnings)
 add_dependencies(load_bench cleanmap)
 
+# A simulated fleet on two servers sharing one PostgreSQL database (prints its figures).
+add_executable(fleet_bench fleet_bench.cc)
+target_link_libraries(fleet_bench PRIVATE cleanmap_api cleanmap_mapstore PkgConfig::HTTPLIB
+                      PostgreSQL::PostgreSQL cleanmap_warnings)
+add_dependencies(fleet_bench cleanmap)
+
 # Dirt detection accuracy on the generated floor set (prints a table; not Google Benchmark).
 add_executable(dirt_accuracy dirt_accuracy.cc)
 target_link_libraries(dirt_accuracy PRIVATE cleanmap_perception_floor cleanmap_sim cleanmap_warnings)

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "api/auth.h"
+#include "bench/load_stats.h"
 #include "mapstore/map_store.h"
 #include "tests/testing/raw_http.h"
 #include "tests/testing/server_process.h"
@@ -38,27 +39,14 @@
 namespace cleanmap {
 namespace {
 
+using bench::Kind;
+using bench::Ms;
+using bench::Percentile;
+using bench::RssKib;
 using nlohmann::json;
-using Clock = std::chrono::steady_clock;
+using Clock = bench::SteadyClock;
 
 constexpr double kMonday = 1796598000;  // 2026-12-07 00:00 Europe/Rome
-
-double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
-
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(p * static_cast<double>(v.size())))];
-}
-
-long RssKib(pid_t pid) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(status, line)) {
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
-  }
-  return -1;
-}
 
 // Two weeks of a shop: 4 missions a day of 20 minutes with 20 people walking, two zones.
 void Seed(const std::string& db, std::string* robot, std::string* viewer) {
@@ -159,17 +147,6 @@ void SlowClients(int port) {
   for (int fd : sockets) ::close(fd);
 }
 
-struct Kind {
-  std::mutex mutex;
-  std::vector<double> latencies;
-  std::atomic<int> errors{0};
-  void Record(double ms, bool ok) {
-    std::lock_guard lock(mutex);
-    latencies.push_back(ms);
-    if (!ok) ++errors;
-  }
-};
-
 void MixedLoad(int port, pid_t pid, const std::string& robot, const std::string& viewer,
                double seconds) {
   const long rss_start = RssKib(pid);
@@ -233,12 +210,8 @@ void MixedLoad(int port, pid_t pid, const std::string& robot, const std::string&
                                                  {"heatmap png", &heatmaps},
                                                  {"when-to-clean", &when}};
   for (const auto& [name, kind] : kinds) {
-    total += kind->latencies.size();
+    total += kind->Print("mixed load", name, seconds);
     errors += kind->errors;
-    std::printf("mixed load: %-13s %7zu requests, %7.1f/s, p50 %6.2f ms, p99 %7.2f ms, %d errors\n",
-                name, kind->latencies.size(), static_cast<double>(kind->latencies.size()) / seconds,
-                Percentile(kind->latencies, 0.5), Percentile(kind->latencies, 0.99),
-                kind->errors.load());
   }
   std::printf(
       "mixed load: %zu requests in %.0f s = %.0f/s, %d errors; server RSS %ld MiB at start, "

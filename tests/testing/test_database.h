@@ -56,6 +56,8 @@ class TestDatabase {
   // Runs one statement in the server's "postgres" database; throws with its error.
   void Admin(const std::string& sql) const {
     PGconn* conn = PQconnectdb((server_ + "/postgres").c_str());
+    PQsetNoticeProcessor(
+        conn, [](void*, const char*) {}, nullptr);  // "does not exist, skipping"
     PGresult* result = PQstatus(conn) == CONNECTION_OK ? PQexec(conn, sql.c_str()) : nullptr;
     const bool ok = result && PQresultStatus(result) == PGRES_COMMAND_OK;
     const std::string error = PQerrorMessage(conn);
