@@ -1,0 +1,90 @@
+// People's legs in one frame of the forward RGB-D camera: the FLOBOT paper's Algorithm 1.
+//   1. voxel-grid downsampling;
+//   2. the floor: the largest plane within floor_max_tilt_deg of `up`, removed;
+//   3. Euclidean clusters of what stands in the band where legs are;
+//   4. the candidate rules: the foot at most max_foot_height above the floor, an upright box
+//      (taller than upright_ratio times its width), height, width and point-count limits;
+//   5. a 64-bin colour histogram per candidate (4 levels per channel), and pairs of candidates
+//      whose histograms' cosine similarity is at least min_pair_similarity and whose centres are
+//      at most max_pair_distance apart, most similar first, each leg in one pair at most.
+// Frames: points and results are in the camera's optical frame (x right, y down, z forward,
+// metres); heights are above the fitted floor. PCL stays in the .cc.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace cleanmap::perception {
+
+struct ColouredPoint {
+  float x = 0, y = 0, z = 0;  // optical frame, metres; non-finite points are skipped
+  uint8_t r = 0, g = 0, b = 0;
+};
+
+struct RgbdLegConfig {
+  double voxel_size = 0.02;         // m, downsampling leaf
+  Eigen::Vector3d up{0, -1, 0};     // the floor's normal as the camera is mounted (optical: -y)
+  double floor_max_tilt_deg = 30;   // a floor candidate's normal within this of `up`
+  double floor_distance = 0.02;     // m, RANSAC inlier distance of the floor
+  int floor_iterations = 200;       // RANSAC iterations
+  double floor_min_share = 0.05;    // of the downsampled points, or no floor (and no legs)
+  double band_max_height = 1.0;     // m above the floor: what is clustered
+  double cluster_tolerance = 0.05;  // m between neighbours of one cluster
+  int min_cluster_points = 15;
+  int max_cluster_points = 5000;
+  double max_foot_height = 0.2;  // m: the cluster's lowest point above the floor
+  double min_leg_height = 0.3;   // m, the cluster's vertical extent
+  double max_leg_height = 1.0;
+  double max_leg_width = 0.3;        // m, the larger side of its footprint box
+  double upright_ratio = 1.5;        // height over width at least
+  double min_pair_similarity = 0.8;  // cosine of the colour histograms
+  double max_pair_distance = 1.0;    // m between the two legs' centres
+};
+
+inline constexpr int kColourBins = 64;
+using ColourHistogram = std::array<float, kColourBins>;
+
+// The bin of a colour: 4 levels per channel, r major. Every colour has one, 0 (black) to 63
+// (white).
+int ColourBin(uint8_t r, uint8_t g, uint8_t b);
+// The cosine similarity of two histograms; 0 if either is empty.
+double HistogramSimilarity(const ColourHistogram& a, const ColourHistogram& b);
+
+struct LegCandidate {
+  Eigen::Vector3d centre;  // of its points, optical frame
+  double foot_height = 0;  // lowest point above the floor
+  double height = 0;       // vertical extent
+  double width = 0;        // larger side of the footprint box
+  int points = 0;
+  ColourHistogram histogram{};
+};
+
+struct LegPair {
+  int first = 0, second = 0;  // indices into RgbdLegs::legs
+  Eigen::Vector3d position;   // between the two legs, on the floor
+  double similarity = 0;
+};
+
+struct FloorPlane {
+  Eigen::Vector3d normal;  // unit, towards `up`
+  double offset = 0;       // normal.dot(p) + offset is p's height above the floor
+};
+
+struct RgbdLegs {
+  std::optional<FloorPlane> floor;  // none: no legs either
+  int clusters = 0;                 // in the band, before the candidate rules
+  std::vector<LegCandidate> legs;
+  std::vector<LegPair> pairs;
+};
+
+RgbdLegs DetectRgbdLegs(std::span<const ColouredPoint> points, const RgbdLegConfig& config);
+
+// Step 5 alone: the pairs among `legs`.
+std::vector<LegPair> PairLegs(const std::vector<LegCandidate>& legs, const FloorPlane& floor,
+                              const RgbdLegConfig& config);
+
+}  // namespace cleanmap::perception
