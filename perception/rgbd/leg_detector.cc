@@ -9,6 +9,7 @@
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -96,7 +97,7 @@ LegCandidate Describe(const Cloud& band, const pcl::PointIndices& cluster,
     min_uv = min_uv.cwiseMin(on_floor);
     max_uv = max_uv.cwiseMax(on_floor);
     sum += p;
-    leg.histogram[static_cast<size_t>(ColourBin(q.r, q.g, q.b))] += 1.0f;
+    AddColour(leg.histogram, q.r, q.g, q.b);
   }
   leg.points = static_cast<int>(cluster.indices.size());
   leg.centre = sum / leg.points;
@@ -112,11 +113,94 @@ bool IsLeg(const LegCandidate& leg, const RgbdLegConfig& config) {
          leg.height >= config.upright_ratio * leg.width;
 }
 
+// The cluster's points cut in two at the emptiest strip across its widest floor direction, if
+// that strip, in the middle half of the extent, is a gap (see RgbdLegConfig::split_gap_share).
+std::optional<std::pair<pcl::PointIndices, pcl::PointIndices>> SplitAtGap(
+    const Cloud& band, const pcl::PointIndices& cluster, const FloorPlane& floor,
+    const RgbdLegConfig& config) {
+  const auto [u, v] = FloorAxes(floor.normal);
+  std::vector<Eigen::Vector2d> on_floor;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const int index : cluster.indices) {
+    const pcl::PointXYZRGB& q = band[static_cast<size_t>(index)];
+    const Eigen::Vector3d p(q.x, q.y, q.z);
+    on_floor.emplace_back(u.dot(p), v.dot(p));
+    mean += on_floor.back();
+  }
+  mean /= static_cast<double>(on_floor.size());
+  Eigen::Matrix2d spread = Eigen::Matrix2d::Zero();
+  for (const Eigen::Vector2d& q : on_floor) spread += (q - mean) * (q - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(spread);
+  const Eigen::Vector2d axis = solver.eigenvectors().col(1);  // the largest eigenvalue's
+  std::vector<double> s;
+  for (const Eigen::Vector2d& q : on_floor) s.push_back(axis.dot(q - mean));
+  const auto [lo, hi] = std::minmax_element(s.begin(), s.end());
+  const int bins = std::max(1, static_cast<int>(std::ceil((*hi - *lo) / config.split_bin)));
+  std::vector<int> count(static_cast<size_t>(bins), 0);
+  for (const double x : s)
+    ++count[static_cast<size_t>(
+        std::min(bins - 1, static_cast<int>((x - *lo) / config.split_bin)))];
+  int best = -1;
+  for (int b = bins / 4; b < bins - bins / 4; ++b) {
+    if (best < 0 || count[static_cast<size_t>(b)] < count[static_cast<size_t>(best)]) best = b;
+  }
+  const double average = static_cast<double>(s.size()) / bins;
+  if (bins < 4 || best < 0 || count[static_cast<size_t>(best)] > config.split_gap_share * average) {
+    return std::nullopt;
+  }
+  const double cut = *lo + (best + 0.5) * config.split_bin;
+  std::pair<pcl::PointIndices, pcl::PointIndices> halves;
+  for (size_t k = 0; k < s.size(); ++k) {
+    (s[k] < cut ? halves.first : halves.second).indices.push_back(cluster.indices[k]);
+  }
+  return halves;
+}
+
+// The cluster's legs: its two halves if it is wider than one leg and has a gap, else itself.
+void AddLegs(const Cloud& band, const pcl::PointIndices& cluster, const FloorPlane& floor,
+             const RgbdLegConfig& config, std::vector<LegCandidate>* legs) {
+  LegCandidate leg = Describe(band, cluster, floor);
+  const auto halves = leg.width > config.split_min_width && leg.width <= 2 * config.max_leg_width
+                          ? SplitAtGap(band, cluster, floor, config)
+                          : std::nullopt;
+  if (!halves) {
+    if (IsLeg(leg, config)) legs->push_back(std::move(leg));
+    return;
+  }
+  for (const pcl::PointIndices* half : {&halves->first, &halves->second}) {
+    if (static_cast<int>(half->indices.size()) < config.min_cluster_points) continue;
+    LegCandidate part = Describe(band, *half, floor);
+    if (IsLeg(part, config)) legs->push_back(std::move(part));
+  }
+}
+
 }  // namespace
 
 int ColourBin(uint8_t r, uint8_t g, uint8_t b) {
-  // 256 / 4 = 64 values per level: 255 >> 6 is 3, the top level, so no colour falls outside.
-  return (r >> 6) * 16 + (g >> 6) * 4 + (b >> 6);
+  // Levels every 85: (c + 42) / 85 is 0..3 for c in 0..255, so no colour falls outside.
+  auto level = [](uint8_t c) { return (c + 42) / 85; };
+  return level(r) * 16 + level(g) * 4 + level(b);
+}
+
+void AddColour(ColourHistogram& histogram, uint8_t r, uint8_t g, uint8_t b) {
+  // Per channel: the level below (0..2, so the one above is at most 3) and the share above.
+  int low[3];
+  double above[3];
+  const uint8_t channel[3] = {r, g, b};
+  for (int k = 0; k < 3; ++k) {
+    low[k] = std::min(2, channel[k] / 85);
+    above[k] = (channel[k] - 85.0 * low[k]) / 85.0;
+  }
+  for (int corner = 0; corner < 8; ++corner) {
+    double weight = 1.0;
+    int bin = 0;
+    for (int k = 0; k < 3; ++k) {
+      const bool up = (corner >> k) & 1;
+      weight *= up ? above[k] : 1.0 - above[k];
+      bin = bin * 4 + low[k] + (up ? 1 : 0);
+    }
+    histogram[static_cast<size_t>(bin)] += static_cast<float>(weight);
+  }
 }
 
 double HistogramSimilarity(const ColourHistogram& a, const ColourHistogram& b) {
@@ -137,7 +221,8 @@ std::vector<LegPair> PairLegs(const std::vector<LegCandidate>& legs, const Floor
       Eigen::Vector3d between = legs[j].centre - legs[i].centre;
       between -= between.dot(floor.normal) * floor.normal;  // apart along the floor
       const double similarity = HistogramSimilarity(legs[i].histogram, legs[j].histogram);
-      if (between.norm() > config.max_pair_distance || similarity < config.min_pair_similarity) {
+      if (between.norm() > config.max_pair_distance || between.norm() < config.min_pair_distance ||
+          similarity < config.min_pair_similarity) {
         continue;
       }
       const Eigen::Vector3d middle = 0.5 * (legs[i].centre + legs[j].centre);
@@ -168,7 +253,7 @@ RgbdLegs DetectRgbdLegs(std::span<const ColouredPoint> points, const RgbdLegConf
   Cloud::Ptr band(new Cloud);
   for (const pcl::PointXYZRGB& q : *cloud) {
     const double h = floor.normal.dot(Eigen::Vector3d(q.x, q.y, q.z)) + floor.offset;
-    if (h > config.floor_distance && h <= config.band_max_height) band->push_back(q);
+    if (h >= config.band_min_height && h <= config.band_max_height) band->push_back(q);
   }
   if (band->empty()) return result;
   pcl::search::KdTree<pcl::PointXYZRGB>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZRGB>);
@@ -182,10 +267,8 @@ RgbdLegs DetectRgbdLegs(std::span<const ColouredPoint> points, const RgbdLegConf
   std::vector<pcl::PointIndices> clusters;
   clustering.extract(clusters);
   result.clusters = static_cast<int>(clusters.size());
-  for (const pcl::PointIndices& cluster : clusters) {
-    LegCandidate leg = Describe(*band, cluster, floor);
-    if (IsLeg(leg, config)) result.legs.push_back(std::move(leg));
-  }
+  for (const pcl::PointIndices& cluster : clusters)
+    AddLegs(*band, cluster, floor, config, &result.legs);
   result.pairs = PairLegs(result.legs, floor, config);
   return result;
 }

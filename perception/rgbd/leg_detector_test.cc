@@ -34,6 +34,11 @@ class Scene {
       }
     }
   }
+  // A line of points from x0 to x1 at height h: the mixed pixels a depth camera leaves across
+  // the gap between two things close together.
+  void Bridge(double x0, double x1, double z, double h, Rgb colour) {
+    for (double x = x0; x <= x1; x += 0.005) Add(x, kCameraHeight - h, z, colour);
+  }
   // An axis-aligned box standing on the floor.
   void Box(double x, double z, double width, double depth, double height, Rgb colour) {
     for (double h = 0.0; h <= height; h += 0.01) {
@@ -77,6 +82,24 @@ TEST(RgbdLegsTest, EveryColourFallsInABinWhiteAndBlackIncluded) {
     }
   }
   EXPECT_EQ(used.size(), static_cast<size_t>(kColourBins));
+  // Shared between levels, a colour's weights sum to one, inside the histogram.
+  for (const Rgb c : {Rgb{255, 255, 255}, Rgb{0, 0, 0}, Rgb{200, 30, 130}, Rgb{128, 255, 1}}) {
+    ColourHistogram h{};
+    AddColour(h, static_cast<uint8_t>(c.r), static_cast<uint8_t>(c.g), static_cast<uint8_t>(c.b));
+    double sum = 0;
+    for (const float w : h) sum += w;
+    EXPECT_NEAR(sum, 1.0, 1e-6);
+  }
+  ColourHistogram white{}, black{};
+  AddColour(white, 255, 255, 255);
+  AddColour(black, 0, 0, 0);
+  EXPECT_FLOAT_EQ(white[kColourBins - 1], 1.0f);
+  EXPECT_FLOAT_EQ(black[0], 1.0f);
+  // Two shades of one colour on either side of a level still share bins.
+  ColourHistogram light{}, shade{};
+  AddColour(light, 40, 60, 135);
+  AddColour(shade, 40, 60, 120);
+  EXPECT_GT(HistogramSimilarity(light, shade), 0.9);
   // A white and a black leg are legs like any other: their histograms are full, not lost.
   Scene scene;
   scene.Leg(-0.1, 2.0, {255, 255, 255});
@@ -101,9 +124,9 @@ TEST(RgbdLegsTest, APairOfLegsIsFoundAndFurnitureIsNot) {
   EXPECT_NEAR(found.floor->offset, kCameraHeight, 0.02);
   EXPECT_GE(found.clusters, 5);
   ASSERT_EQ(found.legs.size(), 2u);
-  for (const LegCandidate& leg : found.legs) {
-    EXPECT_LE(leg.foot_height, 0.05);
-    EXPECT_NEAR(leg.height, 0.8, 0.05);
+  for (const LegCandidate& leg : found.legs) {  // what of it is in the band, 0.1 to 0.6 m
+    EXPECT_LE(leg.foot_height, 0.12);
+    EXPECT_NEAR(leg.height, 0.5, 0.03);
     EXPECT_NEAR(leg.width, 0.12, 0.04);
   }
   ASSERT_EQ(found.pairs.size(), 1u);
@@ -112,6 +135,23 @@ TEST(RgbdLegsTest, APairOfLegsIsFoundAndFurnitureIsNot) {
   EXPECT_NEAR(pair.position.x(), 0.01, 0.03);
   EXPECT_NEAR(pair.position.y(), kCameraHeight, 0.03);  // on the floor
   EXPECT_NEAR(pair.position.z(), 2.025, 0.03);
+}
+
+TEST(RgbdLegsTest, TwoLegsJoinedByMixedPixelsAreCutApart) {
+  Scene scene;
+  scene.Leg(-0.08, 2.0, kJeans);  // 4 cm apart, farther than the cluster tolerance...
+  scene.Leg(0.08, 2.0, kJeans);
+  scene.Bridge(-0.03, 0.03, 1.97, 0.3, kJeans);  // ...but one cluster through the bridge
+  const RgbdLegs found = DetectRgbdLegs(scene.points(), RgbdLegConfig{});
+  EXPECT_EQ(found.clusters, 1);
+  ASSERT_EQ(found.legs.size(), 2u);
+  ASSERT_EQ(found.pairs.size(), 1u);
+  EXPECT_NEAR(found.pairs[0].position.x(), 0.0, 0.03);
+  RgbdLegConfig whole;
+  whole.split_gap_share = -1;  // never cut: one 0.28 m "leg", and nobody
+  const RgbdLegs uncut = DetectRgbdLegs(scene.points(), whole);
+  EXPECT_EQ(uncut.legs.size(), 1u);
+  EXPECT_TRUE(uncut.pairs.empty());
 }
 
 TEST(RgbdLegsTest, LegsOfOtherColoursOrTooFarApartAreNotPaired) {
@@ -127,6 +167,14 @@ TEST(RgbdLegsTest, LegsOfOtherColoursOrTooFarApartAreNotPaired) {
   const RgbdLegs paired = DetectRgbdLegs(scene.points(), wide);
   ASSERT_EQ(paired.pairs.size(), 1u);
   EXPECT_NEAR(paired.pairs[0].position.x(), 0.75, 0.03);
+  // Two pieces of one post, one above the other (2 cm apart along the floor), are no pair of
+  // legs; 15 cm apart they would be.
+  const FloorPlane floor{{0, -1, 0}, kCameraHeight};
+  auto piece = [](double x, double y, double z) {
+    return LegCandidate{{x, y, z}, 0.1, 0.4, 0.08, 100, {1.0f}};
+  };
+  EXPECT_TRUE(PairLegs({piece(0.5, 0.3, 2.5), piece(0.5, 0.0, 2.52)}, floor, {}).empty());
+  EXPECT_EQ(PairLegs({piece(0.5, 0.3, 2.5), piece(0.65, 0.3, 2.5)}, floor, {}).size(), 1u);
 }
 
 TEST(RgbdLegsTest, WithoutAFloorThereAreNoLegs) {
@@ -170,6 +218,16 @@ TEST(RgbdLegsTest, TheFloorOfARealKinectCloudIsPclsGroundPlane) {
   // The people stand in the band above it; whatever passes as a leg stands on the floor.
   EXPECT_GE(found.clusters, 5);
   for (const LegCandidate& leg : found.legs) EXPECT_LE(leg.foot_height, 0.2);
+  // The five walk away side by side 2 to 3 m from the camera, between x = -1.2 and 1.6 m (read
+  // off the picture): four legs are found there, on three of them (the woman's two, cut apart,
+  // and one each of the men left and centre), though most of their legs still touch too
+  // closely to tell apart.
+  int on_people = 0;
+  for (const LegCandidate& leg : found.legs) {
+    on_people += leg.centre.x() > -1.2 && leg.centre.x() < 1.6 && leg.centre.z() > 1.8 &&
+                 leg.centre.z() < 3.0;
+  }
+  EXPECT_GE(on_people, 4);
 }
 
 }  // namespace
