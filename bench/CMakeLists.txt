@@ -16,6 +16,11 @@ add_executable(tracking_bench tracking_bench.cc)
 target_link_libraries(tracking_bench PRIVATE cleanmap_perception_tracking cleanmap_server
                       benchmark::benchmark cleanmap_warnings)
 
+add_executable(rgbd_bench rgbd_bench.cc)
+target_include_directories(rgbd_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(rgbd_bench PRIVATE cleanmap_perception_rgbd benchmark::benchmark
+                      ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES} cleanmap_warnings)
+
 add_executable(floor_bench floor_bench.cc)
 target_link_libraries(floor_bench PRIVATE cleanmap_perception_floor cleanmap_common
                       benchmark::benchmark cleanmap_warnings)

@@ -19,31 +19,55 @@ namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZRGB>;
 
-Cloud::Ptr Downsampled(std::span<const ColouredPoint> points, double leaf) {
-  Cloud::Ptr raw(new Cloud);
-  raw->reserve(points.size());
-  for (const ColouredPoint& p : points) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-    pcl::PointXYZRGB q;
-    q.x = p.x;
-    q.y = p.y;
-    q.z = p.z;
-    q.r = p.r;
-    q.g = p.g;
-    q.b = p.b;
-    raw->push_back(q);
-  }
+bool Finite(const ColouredPoint& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+
+pcl::PointXYZRGB ToPcl(const ColouredPoint& p) {
+  pcl::PointXYZRGB q;
+  q.x = p.x;
+  q.y = p.y;
+  q.z = p.z;
+  q.r = p.r;
+  q.g = p.g;
+  q.b = p.b;
+  return q;
+}
+
+Cloud::Ptr Downsampled(const Cloud::Ptr& cloud, double leaf) {
   Cloud::Ptr out(new Cloud);
-  if (raw->empty()) return out;
+  if (cloud->empty()) return out;
   pcl::VoxelGrid<pcl::PointXYZRGB> grid;  // averages the colours of a voxel's points too
   const auto l = static_cast<float>(leaf);
   grid.setLeafSize(l, l, l);
-  grid.setInputCloud(raw);
+  grid.setInputCloud(cloud);
   grid.filter(*out);
   return out;
 }
 
-std::optional<FloorPlane> FitFloor(const Cloud::Ptr& cloud, const RgbdLegConfig& config) {
+// About `count` of the finite points at least floor_below_camera below the camera, evenly
+// spread: RANSAC's cost is iterations times points, and it needs a floor that is a good share of
+// its points to draw three of it often (the floor, well below the camera, is most of what is
+// there). Nothing else of a 640x480 frame is copied.
+Cloud::Ptr FloorSample(std::span<const ColouredPoint> points, const RgbdLegConfig& config) {
+  const Eigen::Vector3f up = config.up.normalized().cast<float>();
+  const auto below = [&](const ColouredPoint& p) {
+    return Finite(p) && up.dot(Eigen::Vector3f(p.x, p.y, p.z)) < -config.floor_below_camera;
+  };
+  const auto candidates = static_cast<size_t>(std::count_if(points.begin(), points.end(), below));
+  const size_t step = std::max<size_t>(
+      1, candidates / static_cast<size_t>(std::max(1, config.floor_sample_points)));
+  Cloud::Ptr sample(new Cloud);
+  size_t seen = 0;
+  for (const ColouredPoint& p : points) {
+    if (below(p) && seen++ % step == 0) sample->push_back(ToPcl(p));
+  }
+  return sample;
+}
+
+std::optional<FloorPlane> FitFloor(std::span<const ColouredPoint> points,
+                                   const RgbdLegConfig& config) {
+  const Cloud::Ptr cloud = FloorSample(points, config);
   if (cloud->size() < 3) return std::nullopt;
   pcl::SACSegmentation<pcl::PointXYZRGB> sac;
   sac.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
@@ -52,6 +76,7 @@ std::optional<FloorPlane> FitFloor(const Cloud::Ptr& cloud, const RgbdLegConfig&
   sac.setEpsAngle(config.floor_max_tilt_deg * M_PI / 180.0);
   sac.setDistanceThreshold(config.floor_distance);
   sac.setMaxIterations(config.floor_iterations);
+  sac.setNumberOfThreads(1);  // frames run in parallel already; OpenMP's spinning cost 15 %
   sac.setInputCloud(cloud);
   pcl::PointIndices inliers;
   pcl::ModelCoefficients model;
@@ -69,6 +94,9 @@ std::optional<FloorPlane> FitFloor(const Cloud::Ptr& cloud, const RgbdLegConfig&
     n = -n;
     d = -d;
   }
+  // d is the camera's height above it: the edge of the view (a plane through the camera) where
+  // things are cut off is no floor.
+  if (d < config.floor_below_camera) return std::nullopt;
   return FloorPlane{n, d};
 }
 
@@ -246,15 +274,17 @@ std::vector<LegPair> PairLegs(const std::vector<LegCandidate>& legs, const Floor
 
 RgbdLegs DetectRgbdLegs(std::span<const ColouredPoint> points, const RgbdLegConfig& config) {
   RgbdLegs result;
-  const Cloud::Ptr cloud = Downsampled(points, config.voxel_size);
-  result.floor = FitFloor(cloud, config);
+  // The floor from a sample of every point, then the voxel grid over the band only: the floor,
+  // most of the frame, is never downsampled (a third of the time it took).
+  result.floor = FitFloor(points, config);
   if (!result.floor) return result;
   const FloorPlane& floor = *result.floor;
-  Cloud::Ptr band(new Cloud);
-  for (const pcl::PointXYZRGB& q : *cloud) {
-    const double h = floor.normal.dot(Eigen::Vector3d(q.x, q.y, q.z)) + floor.offset;
-    if (h >= config.band_min_height && h <= config.band_max_height) band->push_back(q);
+  Cloud::Ptr in_band(new Cloud);
+  for (const ColouredPoint& p : points) {
+    const double h = floor.normal.dot(Eigen::Vector3d(p.x, p.y, p.z)) + floor.offset;
+    if (h >= config.band_min_height && h <= config.band_max_height) in_band->push_back(ToPcl(p));
   }
+  const Cloud::Ptr band = Downsampled(in_band, config.voxel_size);
   if (band->empty()) return result;
   pcl::search::KdTree<pcl::PointXYZRGB>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZRGB>);
   tree->setInputCloud(band);

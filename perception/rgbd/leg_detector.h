@@ -1,7 +1,8 @@
 // People's legs in one frame of the forward RGB-D camera: the FLOBOT paper's Algorithm 1.
-//   1. voxel-grid downsampling;
-//   2. the floor: the largest plane within floor_max_tilt_deg of `up`, removed;
-//   3. Euclidean clusters of what stands in the band where legs are;
+//   1. the floor: the largest plane within floor_max_tilt_deg of `up` (RANSAC on an even sample
+//      of the points below the camera), removed;
+//   2. voxel-grid downsampling of what stands in the band where legs are;
+//   3. Euclidean clusters there;
 //   4. the candidate rules: the foot at most max_foot_height above the floor, an upright box
 //      (taller than upright_ratio times its width), height, width and point-count limits; a
 //      cluster as wide as two legs with a gap between them is split in two first;
@@ -27,12 +28,14 @@ struct ColouredPoint {
 };
 
 struct RgbdLegConfig {
-  double voxel_size = 0.02;        // m, downsampling leaf
-  Eigen::Vector3d up{0, -1, 0};    // the floor's normal as the camera is mounted (optical: -y)
-  double floor_max_tilt_deg = 30;  // a floor candidate's normal within this of `up`
-  double floor_distance = 0.02;    // m, RANSAC inlier distance of the floor
-  int floor_iterations = 200;      // RANSAC iterations
-  double floor_min_share = 0.05;   // of the downsampled points, or no floor (and no legs)
+  double voxel_size = 0.02;         // m, downsampling leaf
+  Eigen::Vector3d up{0, -1, 0};     // the floor's normal as the camera is mounted (optical: -y)
+  double floor_max_tilt_deg = 30;   // a floor candidate's normal within this of `up`
+  double floor_distance = 0.02;     // m, RANSAC inlier distance of the floor
+  int floor_iterations = 200;       // RANSAC iterations
+  int floor_sample_points = 3000;   // RANSAC runs on this many of the points, evenly spread...
+  double floor_below_camera = 0.2;  // ...of those at least this far (m) below the camera
+  double floor_min_share = 0.05;    // of those points, or no floor (and no legs)
   // What is clustered, in m above the floor: above the floor's depth noise (which, 2-3 m away,
   // bridges the feet of one person and of neighbours) and below the thighs, where a person's
   // legs join (on PCL's five_people cloud, a band to 1 m made one cluster of every person).

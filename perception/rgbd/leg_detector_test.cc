@@ -178,11 +178,17 @@ TEST(RgbdLegsTest, LegsOfOtherColoursOrTooFarApartAreNotPaired) {
 }
 
 TEST(RgbdLegsTest, WithoutAFloorThereAreNoLegs) {
-  Scene scene(/*floor=*/false);  // the camera sees a wall and two legs, no floor
+  // A wall 4 m off and two legs before it, the camera tilted up so that its view's lower edge
+  // (a plane through the camera) passes above the floor everywhere up to the wall.
+  Scene scene(/*floor=*/false);
   scene.Box(0.0, 4.0, 4.0, 0.0, 1.5, {200, 200, 190});
   scene.Leg(-0.1, 2.0, kJeans);
   scene.Leg(0.1, 2.0, kJeans);
-  const RgbdLegs found = DetectRgbdLegs(scene.points(), RgbdLegConfig{});
+  std::vector<ColouredPoint> in_view;
+  for (const ColouredPoint& p : scene.points()) {
+    if (p.y < 0.1 * p.z) in_view.push_back(p);
+  }
+  const RgbdLegs found = DetectRgbdLegs(in_view, RgbdLegConfig{});
   EXPECT_FALSE(found.floor);
   EXPECT_TRUE(found.legs.empty());
   EXPECT_TRUE(DetectRgbdLegs({}, RgbdLegConfig{}).legs.empty());
