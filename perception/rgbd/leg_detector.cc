@@ -1,18 +1,17 @@
 #include "perception/rgbd/leg_detector.h"
 
-#include <pcl/filters/voxel_grid.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "perception/rgbd/voxel_clusters.h"
 
 namespace cleanmap::perception {
 namespace {
@@ -32,17 +31,6 @@ pcl::PointXYZRGB ToPcl(const ColouredPoint& p) {
   q.g = p.g;
   q.b = p.b;
   return q;
-}
-
-Cloud::Ptr Downsampled(const Cloud::Ptr& cloud, double leaf) {
-  Cloud::Ptr out(new Cloud);
-  if (cloud->empty()) return out;
-  pcl::VoxelGrid<pcl::PointXYZRGB> grid;  // averages the colours of a voxel's points too
-  const auto l = static_cast<float>(leaf);
-  grid.setLeafSize(l, l, l);
-  grid.setInputCloud(cloud);
-  grid.filter(*out);
-  return out;
 }
 
 // About `count` of the finite points at least floor_below_camera below the camera, evenly
@@ -108,16 +96,18 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> FloorAxes(const Eigen::Vector3d& nor
   return {u, normal.cross(u)};
 }
 
-LegCandidate Describe(const Cloud& band, const pcl::PointIndices& cluster,
+using Indices = std::vector<int>;
+
+LegCandidate Describe(const std::vector<Voxel>& band, const Indices& cluster,
                       const FloorPlane& floor) {
   const auto [u, v] = FloorAxes(floor.normal);
   LegCandidate leg;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   Eigen::Vector2d min_uv = Eigen::Vector2d::Constant(lo), max_uv = -min_uv;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (const int index : cluster.indices) {
-    const pcl::PointXYZRGB& q = band[static_cast<size_t>(index)];
-    const Eigen::Vector3d p(q.x, q.y, q.z);
+  for (const int index : cluster) {
+    const Voxel& q = band[static_cast<size_t>(index)];
+    const Eigen::Vector3d p = q.position.cast<double>();
     const double h = floor.normal.dot(p) + floor.offset;
     lo = std::min(lo, h);
     hi = std::max(hi, h);
@@ -127,7 +117,7 @@ LegCandidate Describe(const Cloud& band, const pcl::PointIndices& cluster,
     sum += p;
     AddColour(leg.histogram, q.r, q.g, q.b);
   }
-  leg.points = static_cast<int>(cluster.indices.size());
+  leg.points = static_cast<int>(cluster.size());
   leg.centre = sum / leg.points;
   leg.foot_height = lo;
   leg.height = hi - lo;
@@ -143,15 +133,15 @@ bool IsLeg(const LegCandidate& leg, const RgbdLegConfig& config) {
 
 // The cluster's points cut in two at the emptiest strip across its widest floor direction, if
 // that strip, in the middle half of the extent, is a gap (see RgbdLegConfig::split_gap_share).
-std::optional<std::pair<pcl::PointIndices, pcl::PointIndices>> SplitAtGap(
-    const Cloud& band, const pcl::PointIndices& cluster, const FloorPlane& floor,
-    const RgbdLegConfig& config) {
+std::optional<std::pair<Indices, Indices>> SplitAtGap(const std::vector<Voxel>& band,
+                                                      const Indices& cluster,
+                                                      const FloorPlane& floor,
+                                                      const RgbdLegConfig& config) {
   const auto [u, v] = FloorAxes(floor.normal);
   std::vector<Eigen::Vector2d> on_floor;
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const int index : cluster.indices) {
-    const pcl::PointXYZRGB& q = band[static_cast<size_t>(index)];
-    const Eigen::Vector3d p(q.x, q.y, q.z);
+  for (const int index : cluster) {
+    const Eigen::Vector3d p = band[static_cast<size_t>(index)].position.cast<double>();
     on_floor.emplace_back(u.dot(p), v.dot(p));
     mean += on_floor.back();
   }
@@ -177,15 +167,15 @@ std::optional<std::pair<pcl::PointIndices, pcl::PointIndices>> SplitAtGap(
     return std::nullopt;
   }
   const double cut = *lo + (best + 0.5) * config.split_bin;
-  std::pair<pcl::PointIndices, pcl::PointIndices> halves;
+  std::pair<Indices, Indices> halves;
   for (size_t k = 0; k < s.size(); ++k) {
-    (s[k] < cut ? halves.first : halves.second).indices.push_back(cluster.indices[k]);
+    (s[k] < cut ? halves.first : halves.second).push_back(cluster[k]);
   }
   return halves;
 }
 
 // The cluster's legs: its two halves if it is wider than one leg and has a gap, else itself.
-void AddLegs(const Cloud& band, const pcl::PointIndices& cluster, const FloorPlane& floor,
+void AddLegs(const std::vector<Voxel>& band, const Indices& cluster, const FloorPlane& floor,
              const RgbdLegConfig& config, std::vector<LegCandidate>* legs) {
   LegCandidate leg = Describe(band, cluster, floor);
   const auto halves = leg.width > config.split_min_width && leg.width <= 2 * config.max_leg_width
@@ -195,8 +185,8 @@ void AddLegs(const Cloud& band, const pcl::PointIndices& cluster, const FloorPla
     if (IsLeg(leg, config)) legs->push_back(std::move(leg));
     return;
   }
-  for (const pcl::PointIndices* half : {&halves->first, &halves->second}) {
-    if (static_cast<int>(half->indices.size()) < config.min_cluster_points) continue;
+  for (const Indices* half : {&halves->first, &halves->second}) {
+    if (static_cast<int>(half->size()) < config.min_cluster_points) continue;
     LegCandidate part = Describe(band, *half, floor);
     if (IsLeg(part, config)) legs->push_back(std::move(part));
   }
@@ -279,26 +269,18 @@ RgbdLegs DetectRgbdLegs(std::span<const ColouredPoint> points, const RgbdLegConf
   result.floor = FitFloor(points, config);
   if (!result.floor) return result;
   const FloorPlane& floor = *result.floor;
-  Cloud::Ptr in_band(new Cloud);
+  VoxelGridBuilder grid(config.voxel_size);
   for (const ColouredPoint& p : points) {
     const double h = floor.normal.dot(Eigen::Vector3d(p.x, p.y, p.z)) + floor.offset;
-    if (h >= config.band_min_height && h <= config.band_max_height) in_band->push_back(ToPcl(p));
+    if (h >= config.band_min_height && h <= config.band_max_height) {
+      grid.Add(p.x, p.y, p.z, p.r, p.g, p.b);
+    }
   }
-  const Cloud::Ptr band = Downsampled(in_band, config.voxel_size);
-  if (band->empty()) return result;
-  pcl::search::KdTree<pcl::PointXYZRGB>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZRGB>);
-  tree->setInputCloud(band);
-  pcl::EuclideanClusterExtraction<pcl::PointXYZRGB> clustering;
-  clustering.setClusterTolerance(config.cluster_tolerance);
-  clustering.setMinClusterSize(config.min_cluster_points);
-  clustering.setMaxClusterSize(config.max_cluster_points);
-  clustering.setSearchMethod(tree);
-  clustering.setInputCloud(band);
-  std::vector<pcl::PointIndices> clusters;
-  clustering.extract(clusters);
+  const std::vector<Voxel> band = grid.Voxels();
+  const std::vector<Indices> clusters = EuclideanClusters(
+      band, config.cluster_tolerance, config.min_cluster_points, config.max_cluster_points);
   result.clusters = static_cast<int>(clusters.size());
-  for (const pcl::PointIndices& cluster : clusters)
-    AddLegs(*band, cluster, floor, config, &result.legs);
+  for (const Indices& cluster : clusters) AddLegs(band, cluster, floor, config, &result.legs);
   result.pairs = PairLegs(result.legs, floor, config);
   return result;
 }
