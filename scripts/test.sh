@@ -2,8 +2,10 @@
 # The README's test command: installs what is missing, builds cleanmap with AddressSanitizer and
 # UndefinedBehaviorSanitizer into build-sanitize/ and runs every test through CTest there, so a
 # memory error, leak or undefined behaviour anywhere in the suite fails the test that hit it.
-# The fuzzers (fuzz/, clang) run in the same CTest run. Benchmarks are not built here: their
-# figures come from the plain build (scripts/bench.sh).
+# The fuzzers (fuzz/, clang) run in the same CTest run, and so do the map-store suites' copies on
+# PostgreSQL (postgres.*): CTest's "postgres" fixture starts and removes a throwaway cluster
+# (scripts/pg-cluster.sh). Benchmarks are not built here: their figures come from the plain build
+# (scripts/bench.sh).
 #   scripts/test.sh [ctest options]
 #   CLEANMAP_SANITIZE=0 scripts/test.sh   the same tests on the plain build/ tree (faster)
 set -euo pipefail
