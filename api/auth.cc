@@ -65,10 +65,18 @@ TokenAuthenticator::TokenAuthenticator(mapstore::MapStore& store) : store_(store
 TokenAuthenticator::~TokenAuthenticator() = default;
 
 void TokenAuthenticator::ReloadLocked() {
-  active_.clear();
-  for (auto& t : watch_ ? watch_->List() : store_.ListTokens()) {
-    if (!t.revoked) active_.push_back(std::move(t));
+  // Into a fresh list: if reading fails (a database restart), the tokens known so far stay, and
+  // the next request reads again instead of refusing everyone until the next change.
+  std::vector<mapstore::TokenRecord> active;
+  try {
+    for (auto& t : watch_ ? watch_->List() : store_.ListTokens()) {
+      if (!t.revoked) active.push_back(std::move(t));
+    }
+  } catch (...) {
+    if (watch_) watch_->Forget();
+    throw;
   }
+  active_ = std::move(active);
   loaded_at_ = std::chrono::steady_clock::now();
   loaded_ = true;
 }

@@ -226,8 +226,9 @@ void RunTablet(int tablet, const Fleet& fleet, const std::vector<int>& ports, Lo
 }
 
 // Every acknowledged write, read back from the database.
-void CheckStored(const std::string& db,
-                 const std::vector<std::map<std::string, Acknowledged>>& ledgers) {
+// Returns the number of missions with an acknowledged write not stored.
+size_t CheckStored(const std::string& db,
+                   const std::vector<std::map<std::string, Acknowledged>>& ledgers) {
   mapstore::MapStoreConfig config;
   config.path = db;
   config.read_only = true;
@@ -255,9 +256,11 @@ void CheckStored(const std::string& db,
       "fleet: acknowledged %zu missions (%zu ended), %zu poses, %zu tracks; missions with an "
       "acknowledged write not stored: %zu\n",
       missions, ended, poses, tracks, missing);
+  return missing;
 }
 
-void RunFleet(const std::string& db, const std::string& server_config, double seconds) {
+// Returns whether every request succeeded and every acknowledged write is stored.
+bool RunFleet(const std::string& db, const std::string& server_config, double seconds) {
   const auto seeding = Clock::now();
   const Fleet fleet = Seed(db);
   std::printf("fleet: seeded %d sites, %d robot tokens in %.1f s\n", kSites, kRobots,
@@ -293,7 +296,7 @@ void RunFleet(const std::string& db, const std::string& server_config, double se
       "fleet: %zu requests in %.0f s = %.0f/s over 2 servers, %d errors; RSS %ld + %ld MiB\n",
       total, seconds, static_cast<double>(total) / seconds, errors, bench::RssKib(a.pid()) / 1024,
       bench::RssKib(b.pid()) / 1024);
-  CheckStored(db, ledgers);
+  return CheckStored(db, ledgers) == 0 && errors == 0;
 }
 
 }  // namespace
@@ -319,15 +322,16 @@ int main(int argc, char** argv) {
     server = std::string(url).substr(0, std::string(url).find('\n'));
   }
   ::setenv("CLEANMAP_TEST_POSTGRES", server.c_str(), 1);
+  bool ok = false;
   {
     cleanmap::testing::TempDir dir("fleet_bench");
     cleanmap::testing::TestDatabase db(dir);
     const std::string config = dir.File("config.json");
     std::ofstream(config) << R"({"http": {"access_log": false}})";  // 1,000 lines a second
-    cleanmap::RunFleet(db.path(), config, seconds);
+    ok = cleanmap::RunFleet(db.path(), config, seconds);
   }
   if (own_cluster && std::system(("scripts/pg-cluster.sh stop " + cluster).c_str()) != 0) {
     std::fprintf(stderr, "fleet_bench: could not remove %s\n", cluster.c_str());
   }
-  return 0;
+  return ok ? 0 : 1;
 }

@@ -57,8 +57,7 @@ std::unique_ptr<Database> OpenSqlite(const MapStoreConfig& config) {
 std::unique_ptr<Database> OpenPostgres(const MapStoreConfig& config) {
   PostgresOptions options;
   options.read_only = config.read_only;
-  options.synchronous_full = config.synchronous_full;
-  options.lock_timeout_ms = config.busy_timeout_ms;
+  options.lock_timeout_ms = config.busy_timeout_ms;  // commits are always synchronous
   return Prepared(
       std::make_unique<PostgresDb>(config.path, options), config.read_only,
       +[](PostgresDb& db) { return SchemaVersion(db); });

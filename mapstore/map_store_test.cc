@@ -371,6 +371,15 @@ TEST_F(MapStoreTest, NamesCannotForgeLinesOrPaths) {
   store->PutZone("mall", {"aisle 3 (north)", {{0, 0}, {1, 0}, {0, 1}}});
   store->CreateToken({"robot-7 north", "robot", hash, 0, false, "", {}});
   EXPECT_EQ(store->ListZones("mall").size(), 1u);
+  // A NUL inside a track id or detector name (JSON "\u0000") is refused on both backends;
+  // PostgreSQL's text would have ended there and merged "p\0x" into track "p".
+  store->CreateMission({"m", "mall", "r", std::nullopt, std::nullopt, false});
+  const maps::Track with_nul{std::string("p\0x", 3), {{1.0, 0, 0}, {2.0, 1, 0}}};
+  EXPECT_THROW(store->AddTracks("m", std::span(&with_nul, 1)), InvalidInput);
+  const maps::Detection d{1.0, 0, 0, 1.0, 0.9};
+  EXPECT_THROW(store->AddDetections("m", std::string("lidar\0", 6), std::span(&d, 1)),
+               InvalidInput);
+  EXPECT_TRUE(store->ReadMissionTracks("m").empty());
 }
 
 TEST_F(MapStoreTest, DetectionsAreKeptPerDetectorAndDeduplicated) {

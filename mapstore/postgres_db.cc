@@ -94,7 +94,13 @@ class PostgresStatement : public StatementBackend {
     Set(index, std::string(text, end), 0);
   }
   void Bind(int index, int64_t value) override { Set(index, std::to_string(value), 0); }
-  void BindText(int index, std::string_view text) override { Set(index, std::string(text), 0); }
+  // libpq ends text at a NUL byte: refused, never cut short (SQLite would keep it whole).
+  void BindText(int index, std::string_view text) override {
+    if (text.find('\0') != std::string_view::npos) {
+      throw InvalidInput("text with a NUL character cannot be stored");
+    }
+    Set(index, std::string(text), 0);
+  }
   void BindBlob(int index, std::string_view bytes) override { Set(index, std::string(bytes), 1); }
   void BindNull(int index) override {
     Slot(index);
@@ -188,13 +194,30 @@ bool IsPostgresUrl(std::string_view path) {
   return path.rfind("postgresql://", 0) == 0 || path.rfind("postgres://", 0) == 0;
 }
 
-std::string RedactedUrl(std::string_view url) {
+namespace {
+
+// `user:password@` in the authority.
+std::string RedactAuthority(std::string_view url) {
   const size_t scheme = url.find("://");
   const size_t at = url.find('@');
   if (scheme == std::string_view::npos || at == std::string_view::npos) return std::string(url);
   const size_t colon = url.find(':', scheme + 3);
   if (colon == std::string_view::npos || colon > at) return std::string(url);
   return std::string(url.substr(0, colon + 1)) + "***" + std::string(url.substr(at));
+}
+
+}  // namespace
+
+std::string RedactedUrl(std::string_view url) {
+  std::string out = RedactAuthority(url);
+  // `password=...` among the query parameters.
+  for (size_t at = out.find("password="); at != std::string::npos;
+       at = out.find("password=", at + 1)) {
+    if (at == 0 || (out[at - 1] != '?' && out[at - 1] != '&')) continue;
+    const size_t value = at + 9, end = std::min(out.find('&', value), out.size());
+    out.replace(value, end - value, "***");
+  }
+  return out;
 }
 
 std::string ToPostgresParameters(std::string_view sql, int* parameters) {
@@ -228,12 +251,7 @@ std::string ToPostgresParameters(std::string_view sql, int* parameters) {
 
 PostgresDb::PostgresDb(const std::string& url, const PostgresOptions& options)
     : url_(url), name_(RedactedUrl(url)), options_(options) {
-  try {
-    Connect();
-  } catch (...) {
-    PQfinish(conn_);  // the destructor does not run for a constructor that throws
-    throw;
-  }
+  Connect();  // on failure it closes what it opened: the destructor would not run
 }
 
 PostgresDb::~PostgresDb() { PQfinish(conn_); }
@@ -245,17 +263,28 @@ void PostgresDb::Connect() {
     PQreset(conn_);
   }
   statements_.clear();
-  if (PQstatus(conn_) != CONNECTION_OK) {
-    std::string error = PQerrorMessage(conn_);
-    while (!error.empty() && error.back() == '\n') error.pop_back();
-    throw StorageError("cannot connect to database '" + name_ + "': " + error);
+  try {
+    if (PQstatus(conn_) != CONNECTION_OK) {
+      std::string error = PQerrorMessage(conn_);
+      while (!error.empty() && error.back() == '\n') error.pop_back();
+      throw StorageError("cannot connect to database '" + name_ + "': " + error);
+    }
+    PQsetNoticeProcessor(
+        conn_, [](void*, const char*) {}, nullptr);  // no NOTICEs on stderr
+    // Commits always wait for the server's WAL flush: acknowledged means on its disk.
+    // extra_float_digits 3: every double comes back exactly whatever the server's default
+    // (times are key columns).
+    Exec("SET synchronous_commit = on; SET lock_timeout = " +
+         std::to_string(options_.lock_timeout_ms) +
+         "; SET bytea_output = hex; SET extra_float_digits = 3; SET client_min_messages = warning" +
+         (options_.read_only ? "; SET default_transaction_read_only = on" : ""));
+  } catch (...) {
+    // Never keep a connection without its settings (read-only, timeouts): the next use makes a
+    // fresh one.
+    PQfinish(conn_);
+    conn_ = nullptr;
+    throw;
   }
-  PQsetNoticeProcessor(
-      conn_, [](void*, const char*) {}, nullptr);  // no NOTICEs on stderr
-  Exec(std::string("SET synchronous_commit = ") + (options_.synchronous_full ? "on" : "off") +
-       "; SET lock_timeout = " + std::to_string(options_.lock_timeout_ms) +
-       "; SET bytea_output = hex; SET client_min_messages = warning" +
-       (options_.read_only ? "; SET default_transaction_read_only = on" : ""));
 }
 
 void PostgresDb::EnsureConnected() {

@@ -18,9 +18,8 @@ struct pg_conn;
 namespace cleanmap::mapstore {
 
 struct PostgresOptions {
-  bool read_only = false;        // every transaction READ ONLY
-  bool synchronous_full = true;  // synchronous_commit on (off: a server crash may lose the last)
-  int lock_timeout_ms = 5000;    // how long a writer waits for another process's turn
+  bool read_only = false;      // every transaction READ ONLY
+  int lock_timeout_ms = 5000;  // how long a writer waits for another process's turn
 };
 
 struct PreparedStatement {

@@ -32,6 +32,10 @@ TEST(PostgresSqlTest, PasswordsStayOutOfMessages) {
             "postgresql://fleet:***@db.example:5432/cleanmap");
   EXPECT_EQ(RedactedUrl("postgresql://fleet@db.example/cleanmap"),
             "postgresql://fleet@db.example/cleanmap");
+  EXPECT_EQ(RedactedUrl("postgresql://db.example/cleanmap?user=fleet&password=hunter2&x=1"),
+            "postgresql://db.example/cleanmap?user=fleet&password=***&x=1");
+  EXPECT_EQ(RedactedUrl("postgresql:///cleanmap?password=hunter2"),
+            "postgresql:///cleanmap?password=***");
   MapStoreConfig config;
   config.path = "postgresql://fleet:hunter2@%2Fnonexistent-socket-dir/cleanmap";
   try {

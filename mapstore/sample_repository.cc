@@ -70,6 +70,12 @@ void ValidateTracks(std::span<const maps::Track> tracks) {
     if (track.id.empty() || track.id.size() > 128) {
       throw InvalidInput("track id must be 1..128 characters");
     }
+    if (track.id.find('\0') != std::string::npos) {  // PostgreSQL's text would end there
+      throw InvalidInput("track id must not contain a NUL character");
+    }
+    if (track.id.find('\0') != std::string::npos) {  // PostgreSQL's text would end there
+      throw InvalidInput("track id must not contain a NUL character");
+    }
     for (size_t k = 0; k < track.points.size(); ++k) {
       const maps::TrackPoint& p = track.points[k];
       if (const std::string problem = SampleProblem(p.t, p.x, p.y); !problem.empty()) {
@@ -106,6 +112,12 @@ void ValidateDirt(std::span<const maps::DirtObservation> observations) {
 void ValidateDetections(const std::string& detector, std::span<const maps::Detection> detections) {
   if (detector.empty() || detector.size() > 64) {
     throw InvalidInput("detector name must be 1..64 characters");
+  }
+  if (detector.find('\0') != std::string::npos) {
+    throw InvalidInput("detector name must not contain a NUL character");
+  }
+  if (detector.find('\0') != std::string::npos) {
+    throw InvalidInput("detector name must not contain a NUL character");
   }
   for (size_t k = 0; k < detections.size(); ++k) {
     const maps::Detection& d = detections[k];

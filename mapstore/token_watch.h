@@ -27,6 +27,8 @@ class TokenWatch {
   // first call answers true.
   bool Changed();
   std::vector<TokenRecord> List();
+  // Makes the next Changed() answer true: a List() that failed after a change is tried again.
+  void Forget() { seen_version_ = -1; }
 
  private:
   std::unique_ptr<Database> db_;

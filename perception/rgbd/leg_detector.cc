@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "perception/rgbd/voxel_clusters.h"
 
@@ -18,8 +19,10 @@ namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZRGB>;
 
-bool Finite(const ColouredPoint& p) {
-  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+// In range: finite, and no farther than max_range (which also keeps grid cells from overflowing).
+bool Usable(const ColouredPoint& p, double max_range) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) &&
+         p.x * p.x + p.y * p.y + p.z * p.z <= max_range * max_range;
 }
 
 pcl::PointXYZRGB ToPcl(const ColouredPoint& p) {
@@ -40,7 +43,8 @@ pcl::PointXYZRGB ToPcl(const ColouredPoint& p) {
 Cloud::Ptr FloorSample(std::span<const ColouredPoint> points, const RgbdLegConfig& config) {
   const Eigen::Vector3f up = config.up.normalized().cast<float>();
   const auto below = [&](const ColouredPoint& p) {
-    return Finite(p) && up.dot(Eigen::Vector3f(p.x, p.y, p.z)) < -config.floor_below_camera;
+    return Usable(p, config.max_range) &&
+           up.dot(Eigen::Vector3f(p.x, p.y, p.z)) < -config.floor_below_camera;
   };
   const auto candidates = static_cast<size_t>(std::count_if(points.begin(), points.end(), below));
   const size_t step = std::max<size_t>(
@@ -264,6 +268,10 @@ std::vector<LegPair> PairLegs(const std::vector<LegCandidate>& legs, const Floor
 
 RgbdLegs DetectRgbdLegs(std::span<const ColouredPoint> points, const RgbdLegConfig& config) {
   RgbdLegs result;
+  if (!(config.voxel_size > 0 && config.cluster_tolerance > 0 && config.split_bin > 0 &&
+        config.max_range > 0)) {
+    throw std::invalid_argument("RgbdLegConfig: sizes and the range must be positive");
+  }
   // The floor from a sample of every point, then the voxel grid over the band only: the floor,
   // most of the frame, is never downsampled (a third of the time it took).
   result.floor = FitFloor(points, config);
@@ -272,7 +280,7 @@ RgbdLegs DetectRgbdLegs(std::span<const ColouredPoint> points, const RgbdLegConf
   VoxelGridBuilder grid(config.voxel_size);
   for (const ColouredPoint& p : points) {
     const double h = floor.normal.dot(Eigen::Vector3d(p.x, p.y, p.z)) + floor.offset;
-    if (h >= config.band_min_height && h <= config.band_max_height) {
+    if (h >= config.band_min_height && h <= config.band_max_height && Usable(p, config.max_range)) {
       grid.Add(p.x, p.y, p.z, p.r, p.g, p.b);
     }
   }

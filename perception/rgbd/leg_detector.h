@@ -36,6 +36,7 @@ struct RgbdLegConfig {
   int floor_sample_points = 3000;   // RANSAC runs on this many of the points, evenly spread...
   double floor_below_camera = 0.2;  // ...of those at least this far (m) below the camera
   double floor_min_share = 0.05;    // of those points, or no floor (and no legs)
+  double max_range = 10.0;          // m from the camera: farther points are left out
   // What is clustered, in m above the floor: above the floor's depth noise (which, 2-3 m away,
   // bridges the feet of one person and of neighbours) and below the thighs, where a person's
   // legs join (on PCL's five_people cloud, a band to 1 m made one cluster of every person).
