@@ -1,4 +1,5 @@
-# One static library per sensor pipeline; `cleanmap_perception` bundles them for the server.
+# One static library per sensor pipeline; `cleanmap_perception` bundles those the server uses
+# (rgbd/ joins when the pipeline takes RGB-D frames, issue 22).
 add_subdirectory(floor)
 add_subdirectory(laser)
 add_subdirectory(lidar)
@@ -9,5 +10,4 @@ add_library(cleanmap_perception INTERFACE)
 target_link_libraries(cleanmap_perception INTERFACE cleanmap_perception_floor
                                                     cleanmap_perception_laser
                                                     cleanmap_perception_lidar
-                                                    cleanmap_perception_rgbd
                                                     cleanmap_perception_tracking)

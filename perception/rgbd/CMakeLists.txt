@@ -4,8 +4,9 @@ target_include_directories(cleanmap_perception_rgbd PUBLIC ${PROJECT_SOURCE_DIR}
 target_include_directories(cleanmap_perception_rgbd SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(cleanmap_perception_rgbd
   PUBLIC Eigen3::Eigen
-  PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES}
-          cleanmap_warnings)
+  # Not PCL's segmentation module: it links libpcl_ml, whose own copy of libsvm's symbols would
+  # shadow libsvm's in every binary with the lidar's SVM.
+  PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} cleanmap_warnings)
 
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(perception_rgbd_test
