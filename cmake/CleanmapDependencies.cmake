@@ -10,8 +10,7 @@ find_package(CLI11 2.1 CONFIG REQUIRED)  # the command line (server/cli.cc)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ml)
 find_package(octomap REQUIRED)
 # PCL: only the modules the lidar pipeline uses (each extra module drags in more of VTK).
-find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search sample_consensus segmentation filters
-             features)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search segmentation filters features)
 find_package(PkgConfig REQUIRED)
 find_package(OpenSSL REQUIRED)
 

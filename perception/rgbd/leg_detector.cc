@@ -2,8 +2,9 @@
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/sample_consensus/ransac.h>
-#include <pcl/sample_consensus/sac_model_perpendicular_plane.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/segmentation/sac_segmentation.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -60,30 +61,24 @@ std::optional<FloorPlane> FitFloor(std::span<const ColouredPoint> points,
                                    const RgbdLegConfig& config) {
   const Cloud::Ptr cloud = FloorSample(points, config);
   if (cloud->size() < 3) return std::nullopt;
-  // PCL's sample_consensus directly, not its segmentation module: that one links PCL's own
-  // copy of libsvm, whose symbols then shadow libsvm's in the server (the lidar's SVM).
-  using Model = pcl::SampleConsensusModelPerpendicularPlane<pcl::PointXYZRGB>;
-  const Model::Ptr plane(new Model(cloud));
-  plane->setAxis(config.up.normalized().cast<float>());
-  plane->setEpsAngle(config.floor_max_tilt_deg * M_PI / 180.0);
-  pcl::RandomSampleConsensus<pcl::PointXYZRGB> ransac(plane, config.floor_distance);
-  ransac.setMaxIterations(config.floor_iterations);
-  ransac.setNumberOfThreads(1);  // frames run in parallel already; OpenMP's spinning cost 15 %
-  Eigen::VectorXf coefficients;
-  pcl::Indices inliers;
-  if (!ransac.computeModel()) return std::nullopt;
-  ransac.getInliers(inliers);
-  ransac.getModelCoefficients(coefficients);
-  if (coefficients.size() != 4 || static_cast<double>(inliers.size()) <
+  pcl::SACSegmentation<pcl::PointXYZRGB> sac;
+  sac.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+  sac.setMethodType(pcl::SAC_RANSAC);
+  sac.setAxis(config.up.normalized().cast<float>());
+  sac.setEpsAngle(config.floor_max_tilt_deg * M_PI / 180.0);
+  sac.setDistanceThreshold(config.floor_distance);
+  sac.setMaxIterations(config.floor_iterations);
+  sac.setNumberOfThreads(1);  // frames run in parallel already; OpenMP's spinning cost 15 %
+  sac.setInputCloud(cloud);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients model;
+  sac.segment(inliers, model);
+  if (model.values.size() != 4 || static_cast<double>(inliers.indices.size()) <
                                       config.floor_min_share * static_cast<double>(cloud->size())) {
     return std::nullopt;
   }
-  Eigen::VectorXf refined;  // least squares on the inliers, as PCL's segmentation does
-  plane->optimizeModelCoefficients(inliers, coefficients, refined);
-  if (refined.size() == 4) coefficients = refined;
-  const std::vector<float> values(coefficients.data(), coefficients.data() + 4);
-  Eigen::Vector3d n(values[0], values[1], values[2]);
-  double d = values[3];
+  Eigen::Vector3d n(model.values[0], model.values[1], model.values[2]);
+  double d = model.values[3];
   const double norm = n.norm();
   n /= norm;
   d /= norm;
