@@ -1,11 +1,5 @@
 #include "perception/rgbd/leg_detector.h"
 
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/sample_consensus/method_types.h>
-#include <pcl/sample_consensus/model_types.h>
-#include <pcl/segmentation/sac_segmentation.h>
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -17,79 +11,32 @@
 namespace cleanmap::perception {
 namespace {
 
-using Cloud = pcl::PointCloud<pcl::PointXYZRGB>;
-
 // In range: finite, and no farther than max_range (which also keeps grid cells from overflowing).
 bool Usable(const ColouredPoint& p, double max_range) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) &&
          p.x * p.x + p.y * p.y + p.z * p.z <= max_range * max_range;
 }
 
-pcl::PointXYZRGB ToPcl(const ColouredPoint& p) {
-  pcl::PointXYZRGB q;
-  q.x = p.x;
-  q.y = p.y;
-  q.z = p.z;
-  q.r = p.r;
-  q.g = p.g;
-  q.b = p.b;
-  return q;
-}
-
-// About `count` of the finite points at least floor_below_camera below the camera, evenly
-// spread: RANSAC's cost is iterations times points, and it needs a floor that is a good share of
-// its points to draw three of it often (the floor, well below the camera, is most of what is
-// there). Nothing else of a 640x480 frame is copied.
-Cloud::Ptr FloorSample(std::span<const ColouredPoint> points, const RgbdLegConfig& config) {
-  const Eigen::Vector3f up = config.up.normalized().cast<float>();
-  const auto below = [&](const ColouredPoint& p) {
-    return Usable(p, config.max_range) &&
-           up.dot(Eigen::Vector3f(p.x, p.y, p.z)) < -config.floor_below_camera;
+// About sample_points of the usable points that may be floor, evenly spread: RANSAC's cost is
+// iterations times points, and it needs a floor that is a good share of its points to draw three
+// of it often (the floor, well below the camera, is most of what is there). Nothing else of a
+// 640x480 frame is copied.
+std::vector<Eigen::Vector3f> FloorSample(std::span<const ColouredPoint> points,
+                                         const RgbdLegConfig& config) {
+  const auto may_be_floor = [&](const ColouredPoint& p) {
+    return Usable(p, config.max_range) && MayBeFloor({p.x, p.y, p.z}, config.floor);
   };
-  const auto candidates = static_cast<size_t>(std::count_if(points.begin(), points.end(), below));
+  const auto candidates =
+      static_cast<size_t>(std::count_if(points.begin(), points.end(), may_be_floor));
   const size_t step = std::max<size_t>(
-      1, candidates / static_cast<size_t>(std::max(1, config.floor_sample_points)));
-  Cloud::Ptr sample(new Cloud);
+      1, candidates / static_cast<size_t>(std::max(1, config.floor.sample_points)));
+  std::vector<Eigen::Vector3f> sample;
+  sample.reserve(candidates / step + 1);
   size_t seen = 0;
   for (const ColouredPoint& p : points) {
-    if (below(p) && seen++ % step == 0) sample->push_back(ToPcl(p));
+    if (may_be_floor(p) && seen++ % step == 0) sample.emplace_back(p.x, p.y, p.z);
   }
   return sample;
-}
-
-std::optional<FloorPlane> FitFloor(std::span<const ColouredPoint> points,
-                                   const RgbdLegConfig& config) {
-  const Cloud::Ptr cloud = FloorSample(points, config);
-  if (cloud->size() < 3) return std::nullopt;
-  pcl::SACSegmentation<pcl::PointXYZRGB> sac;
-  sac.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
-  sac.setMethodType(pcl::SAC_RANSAC);
-  sac.setAxis(config.up.normalized().cast<float>());
-  sac.setEpsAngle(config.floor_max_tilt_deg * M_PI / 180.0);
-  sac.setDistanceThreshold(config.floor_distance);
-  sac.setMaxIterations(config.floor_iterations);
-  sac.setNumberOfThreads(1);  // frames run in parallel already; OpenMP's spinning cost 15 %
-  sac.setInputCloud(cloud);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients model;
-  sac.segment(inliers, model);
-  if (model.values.size() != 4 || static_cast<double>(inliers.indices.size()) <
-                                      config.floor_min_share * static_cast<double>(cloud->size())) {
-    return std::nullopt;
-  }
-  Eigen::Vector3d n(model.values[0], model.values[1], model.values[2]);
-  double d = model.values[3];
-  const double norm = n.norm();
-  n /= norm;
-  d /= norm;
-  if (n.dot(config.up) < 0) {  // oriented so that heights grow upwards
-    n = -n;
-    d = -d;
-  }
-  // d is the camera's height above it: the edge of the view (a plane through the camera) where
-  // things are cut off is no floor.
-  if (d < config.floor_below_camera) return std::nullopt;
-  return FloorPlane{n, d};
 }
 
 // Two unit vectors spanning the floor plane.
@@ -274,7 +221,7 @@ RgbdLegs DetectRgbdLegs(std::span<const ColouredPoint> points, const RgbdLegConf
   }
   // The floor from a sample of every point, then the voxel grid over the band only: the floor,
   // most of the frame, is never downsampled (a third of the time it took).
-  result.floor = FitFloor(points, config);
+  result.floor = FitGroundPlane(FloorSample(points, config), config.floor);
   if (!result.floor) return result;
   const FloorPlane& floor = *result.floor;
   VoxelGridBuilder grid(config.voxel_size);

@@ -1,6 +1,5 @@
 // People's legs in one frame of the forward RGB-D camera: the FLOBOT paper's Algorithm 1.
-//   1. the floor: the largest plane within floor_max_tilt_deg of `up` (RANSAC on an even sample
-//      of the points below the camera), removed;
+//   1. the floor (ground_plane.h), removed;
 //   2. voxel-grid downsampling of what stands in the band where legs are;
 //   3. Euclidean clusters there;
 //   4. the candidate rules: the foot at most max_foot_height above the floor, an upright box
@@ -20,6 +19,8 @@
 #include <span>
 #include <vector>
 
+#include "perception/rgbd/ground_plane.h"
+
 namespace cleanmap::perception {
 
 struct ColouredPoint {
@@ -29,13 +30,7 @@ struct ColouredPoint {
 
 struct RgbdLegConfig {
   double voxel_size = 0.02;         // m, downsampling leaf
-  Eigen::Vector3d up{0, -1, 0};     // the floor's normal as the camera is mounted (optical: -y)
-  double floor_max_tilt_deg = 30;   // a floor candidate's normal within this of `up`
-  double floor_distance = 0.02;     // m, RANSAC inlier distance of the floor
-  int floor_iterations = 200;       // RANSAC iterations
-  int floor_sample_points = 3000;   // RANSAC runs on this many of the points, evenly spread...
-  double floor_below_camera = 0.2;  // ...of those at least this far (m) below the camera
-  double floor_min_share = 0.05;    // of those points, or no floor (and no legs)
+  GroundPlaneConfig floor;          // no floor, no legs
   double max_range = 10.0;          // m from the camera: farther points are left out
   // What is clustered, in m above the floor: above the floor's depth noise (which, 2-3 m away,
   // bridges the feet of one person and of neighbours) and below the thighs, where a person's
@@ -88,11 +83,6 @@ struct LegPair {
   int first = 0, second = 0;  // indices into RgbdLegs::legs
   Eigen::Vector3d position;   // between the two legs, on the floor
   double similarity = 0;
-};
-
-struct FloorPlane {
-  Eigen::Vector3d normal;  // unit, towards `up`
-  double offset = 0;       // normal.dot(p) + offset is p's height above the floor
 };
 
 struct RgbdLegs {
