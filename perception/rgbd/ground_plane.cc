@@ -77,8 +77,7 @@ std::optional<FloorPlane> FitGroundPlane(std::span<const Eigen::Vector3f> sample
   }
   if (sample.size() < 3) return std::nullopt;
   const Hypothesis best = Ransac(sample, config);
-  if (best.inliers < 3 ||
-      best.inliers < config.min_share * static_cast<double>(sample.size())) {
+  if (best.inliers < 3 || best.inliers < config.min_share * static_cast<double>(sample.size())) {
     return std::nullopt;
   }
   const FloorPlane plane = Refine(sample, best, config);

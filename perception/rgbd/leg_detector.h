@@ -29,9 +29,9 @@ struct ColouredPoint {
 };
 
 struct RgbdLegConfig {
-  double voxel_size = 0.02;         // m, downsampling leaf
-  GroundPlaneConfig floor;          // no floor, no legs
-  double max_range = 10.0;          // m from the camera: farther points are left out
+  double voxel_size = 0.02;  // m, downsampling leaf
+  GroundPlaneConfig floor;   // no floor, no legs
+  double max_range = 10.0;   // m from the camera: farther points are left out
   // What is clustered, in m above the floor: above the floor's depth noise (which, 2-3 m away,
   // bridges the feet of one person and of neighbours) and below the thighs, where a person's
   // legs join (on PCL's five_people cloud, a band to 1 m made one cluster of every person).
