@@ -6,6 +6,9 @@
 
 namespace cleanmap::sim {
 
+// A body's chin, as a share of its height (world.h).
+constexpr double kChinShare = 0.87;
+
 WorldPerson PersonWithLegs(int id, double x, double y, double heading, double radius, double height,
                            double stance, double swing) {
   WorldPerson p{id, x, y, radius, height};
@@ -102,6 +105,34 @@ std::optional<double> RayVerticalCylinder(const Eigen::Vector3d& o, const Eigen:
   return t;
 }
 
+std::optional<double> RaySolidVerticalCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                               double cx, double cy, double r, double z0,
+                                               double z1) {
+  const double ox = o.x() - cx, oy = o.y() - cy;
+  const double a = d.x() * d.x() + d.y() * d.y();
+  const double c = ox * ox + oy * oy - r * r;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double t_in = -kInf, t_out = kInf;
+  if (a >= 1e-12) {
+    const double b = 2 * (ox * d.x() + oy * d.y());
+    const double disc = b * b - 4 * a * c;
+    if (disc < 0) return std::nullopt;
+    t_in = (-b - std::sqrt(disc)) / (2 * a);
+    t_out = (-b + std::sqrt(disc)) / (2 * a);
+  } else if (c > 0) {
+    return std::nullopt;  // vertical, outside the circle
+  }
+  if (std::abs(d.z()) >= 1e-12) {
+    const double s0 = (z0 - o.z()) / d.z(), s1 = (z1 - o.z()) / d.z();
+    t_in = std::max(t_in, std::min(s0, s1));
+    t_out = std::min(t_out, std::max(s0, s1));
+  } else if (o.z() < z0 || o.z() > z1) {
+    return std::nullopt;
+  }
+  if (t_in > t_out || t_in <= 1e-4) return std::nullopt;
+  return t_in;
+}
+
 std::optional<double> RayVerticalEllipticCylinder(const Eigen::Vector3d& o,
                                                   const Eigen::Vector3d& d, double cx, double cy,
                                                   double heading, double along, double across,
@@ -154,7 +185,7 @@ std::optional<double> RayPerson(const Eigen::Vector3d& o, const Eigen::Vector3d&
                                   p.shoulder_height),
               p.arms_reflectivity);
     }
-    const double chin = 0.87 * p.height;
+    const double chin = kChinShare * p.height;
     nearest(RayVerticalCylinder(o, d, p.x, p.y, 0.55 * p.head_radius, p.shoulder_height, chin),
             p.head_reflectivity);
     nearest(RayVerticalCylinder(o, d, p.x, p.y, p.head_radius, chin, p.height),
@@ -162,6 +193,12 @@ std::optional<double> RayPerson(const Eigen::Vector3d& o, const Eigen::Vector3d&
   }
   if (best && reflectivity) *reflectivity = hit_reflectivity;
   return best;
+}
+
+std::optional<double> RayPersonHead(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                    const WorldPerson& p) {
+  if (!p.body) return std::nullopt;
+  return RaySolidVerticalCylinder(o, d, p.x, p.y, p.head_radius, kChinShare * p.height, p.height);
 }
 
 }  // namespace cleanmap::sim

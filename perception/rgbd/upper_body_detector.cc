@@ -122,7 +122,7 @@ RegionGrid BuildRegions(const cv::Mat& points, const FloorPlane& floor, const Ca
           static_cast<int>(std::floor((axes.right.dot(p) + c.grid_half_width) / c.grid_cell));
       const int row = static_cast<int>(std::floor(axes.ahead.dot(p) / c.grid_cell));
       if (col < 0 || col >= cols || row < 0 || row >= rows) continue;
-      grid.at<float>(row, col) += static_cast<float>(p.z());
+      grid.at<float>(row, col) += static_cast<float>(p.z() * p.z() / c.grid_reference_depth);
       result.cell_of_pixel.at<int>(v, u) = row * cols + col;
     }
   }
@@ -381,9 +381,9 @@ void CheckInputs(const DepthImage& depth, const DepthTemplate& t, const UpperBod
       t.values.size() != static_cast<size_t>(t.width) * static_cast<size_t>(t.height)) {
     throw std::invalid_argument("DetectUpperBodies: the template is empty");
   }
-  if (!(c.grid_cell > 0 && c.grid_half_width > 0 && c.grid_length > 0 && c.template_side_px >= 4 &&
-        c.person_height_px >= c.template_side_px && c.scales >= 1 && c.scale_step > 0 &&
-        c.search_rows >= 1 && c.search_columns >= 1)) {
+  if (!(c.grid_cell > 0 && c.grid_reference_depth > 0 && c.grid_half_width > 0 &&
+        c.grid_length > 0 && c.template_side_px >= 4 && c.person_height_px >= c.template_side_px &&
+        c.scales >= 1 && c.scale_step > 0 && c.search_rows >= 1 && c.search_columns >= 1)) {
     throw std::invalid_argument("UpperBodyConfig: sizes must be positive");
   }
 }

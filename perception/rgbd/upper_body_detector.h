@@ -3,9 +3,9 @@
 // (perception/rgbd/README.md).
 //   1. the floor (ground_plane.h) from the back-projected depth;
 //   2. regions of interest: what stands 0.1-2.5 m above the floor, piled into a floor grid (each
-//      point weighted by its depth, which makes up for far things having fewer pixels), smoothed,
-//      thresholded, split into connected components; one whose top is 1.0-2.1 m above the floor is
-//      a person-sized thing, and its box in the image spans it from the top to the floor;
+//      point weighted by its squared depth, which makes up for far things having fewer pixels),
+//      smoothed, thresholded, split into connected components; one whose top is 1.0-2.1 m above the
+//      floor is a person-sized thing, and its box in the image spans it from the top to the floor;
 //   3. the head-and-shoulders depth template slid over the top of each box, scaled so that the
 //      template is a third of the person's height, near the heads its silhouette shows, with
 //      every window's depth normalised by its centre's median;
@@ -50,8 +50,13 @@ struct UpperBodyConfig {
   double grid_cell = 0.05;       // m
   double grid_sigma_cells = 2.0;
   int grid_kernel_cells = 13;
-  // Of the smoothed depth sum, at the reference's 525 px focal length; scaled with fx * fy, so
-  // that a frame at half the resolution (a quarter of the pixels per person) is judged alike.
+  // Each point adds z^2 / grid_reference_depth to its cell: a surface's pixels thin out with the
+  // square of its distance, so this makes a cell's sum the area standing in it, alike near and
+  // far (the reference adds z, with which a person 5 m off no longer makes a region). At
+  // grid_reference_depth the sum is the reference's.
+  double grid_reference_depth = 2.5;  // m
+  // Of the smoothed sum, at the reference's 525 px focal length; scaled with fx * fy, so that a
+  // frame at half the resolution (a quarter of the pixels per person) is judged alike.
   double grid_threshold = 500;
   int min_region_cells = 10;
   double min_top_height = 1.0;  // m: a person's head is this high above the floor...
