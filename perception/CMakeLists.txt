@@ -1,5 +1,4 @@
-# One static library per sensor pipeline; `cleanmap_perception` bundles those the server uses
-# (rgbd/ joins when the pipeline takes RGB-D frames, issue 22).
+# One static library per sensor pipeline; `cleanmap_perception` bundles them for the server.
 add_subdirectory(floor)
 add_subdirectory(laser)
 add_subdirectory(lidar)
@@ -10,4 +9,5 @@ add_library(cleanmap_perception INTERFACE)
 target_link_libraries(cleanmap_perception INTERFACE cleanmap_perception_floor
                                                     cleanmap_perception_laser
                                                     cleanmap_perception_lidar
+                                                    cleanmap_perception_rgbd
                                                     cleanmap_perception_tracking)

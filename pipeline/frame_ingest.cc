@@ -36,6 +36,7 @@ FrameIngest::FrameIngest(mapstore::MapStore& store, MissionWriter& writer,
 void FrameIngest::CheckDetectors() {
   LidarDetector();
   LegDetector();
+  UpperBodyTemplate();
 }
 
 std::shared_ptr<const perception::HumanDetector> FrameIngest::LidarDetector() {
@@ -53,6 +54,20 @@ std::shared_ptr<const perception::LegDetector> FrameIngest::LegDetector() {
     }
   }
   return leg_detector_;
+}
+
+std::shared_ptr<const perception::DepthTemplate> FrameIngest::UpperBodyTemplate() {
+  std::lock_guard lock(leg_detector_mutex_);
+  if (!upper_body_template_) {
+    try {
+      upper_body_template_ = std::make_shared<const perception::DepthTemplate>(
+          perception::ReadUpperBodyTemplate(config_.upper_body_template));
+    } catch (const InvalidInput& e) {
+      throw ModelUnavailable(std::string("RGB-D upper-body detector: ") + e.what(),
+                             "detector-unavailable");
+    }
+  }
+  return upper_body_template_;
 }
 
 maps::Mission FrameIngest::RequireMission(const std::string& mission) {
@@ -182,6 +197,36 @@ PerceivedScan FrameIngest::LaserScanFrame(const std::string& mission, double t,
   RequireMission(mission);  // before the detector runs
   PerceivedScan out = PerceiveScan(t, pose, scan, config_.laser_mount);
   ApplyScan(mission, out);
+  return out;
+}
+
+PerceivedRgbdFrame FrameIngest::PerceiveRgbd(double t, const geometry::Pose2D& pose,
+                                             const perception::RgbdFrame& frame,
+                                             const geometry::Extrinsics& mount) {
+  PerceivedRgbdFrame out;
+  out.t = t;
+  out.pose = pose;
+  out.map_from_camera = geometry::MapFromSensor(pose, mount);
+  out.people = perception::DetectRgbdPeople(frame, *UpperBodyTemplate(), config_.rgbd);
+  out.detections =
+      RgbdDetectionsInMap(out.people, out.map_from_camera, t, config_.rgbd.upper_body.max_score);
+  return out;
+}
+
+void FrameIngest::ApplyRgbd(const std::string& mission, const PerceivedRgbdFrame& frame) {
+  const maps::Pose robot = maps::Pose::At(frame.t, frame.pose);
+  writer_.AddSensorFrame(mission, "upper_body", robot, frame.detections.upper_bodies);
+  writer_.AddDetections(mission, "rgbd_legs", frame.detections.legs);
+  tracking_.OnDetections(mission, "upper_body", frame.detections.upper_bodies);
+  tracking_.OnDetections(mission, "rgbd_legs", frame.detections.legs);
+}
+
+PerceivedRgbdFrame FrameIngest::RgbdFrame(const std::string& mission, double t,
+                                          const geometry::Pose2D& pose,
+                                          const perception::RgbdFrame& frame) {
+  RequireMission(mission);  // before the detectors run
+  PerceivedRgbdFrame out = PerceiveRgbd(t, pose, frame, config_.rgbd_mount);
+  ApplyRgbd(mission, out);
   return out;
 }
 

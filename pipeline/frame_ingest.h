@@ -29,6 +29,7 @@
 #include "pipeline/mission_writer.h"
 #include "pipeline/online_learning.h"
 #include "pipeline/pipeline_config.h"
+#include "pipeline/rgbd_detections.h"
 #include "pipeline/static_map_updater.h"
 
 namespace cleanmap::pipeline {
@@ -50,6 +51,14 @@ struct PerceivedScan {
   std::vector<maps::Detection> detections;    // map frame, "legs"
 };
 
+struct PerceivedRgbdFrame {
+  double t = 0;
+  geometry::Pose2D pose;
+  Eigen::Isometry3d map_from_camera = Eigen::Isometry3d::Identity();
+  perception::RgbdPeople people;  // camera frame
+  RgbdDetections detections;      // map frame
+};
+
 struct PerceivedFloorFrame {
   double t = 0;
   geometry::Pose2D pose;
@@ -68,6 +77,7 @@ class FrameIngest {
   void CheckDetectors();
   std::shared_ptr<const perception::HumanDetector> LidarDetector();
   std::shared_ptr<const perception::LegDetector> LegDetector();
+  std::shared_ptr<const perception::DepthTemplate> UpperBodyTemplate();
 
   // Raw mission data that needs no perception.
   void AddPoses(const std::string& mission, std::span<const maps::Pose> poses);
@@ -96,6 +106,15 @@ class FrameIngest {
   void ApplyScan(const std::string& mission, const PerceivedScan& scan);
   PerceivedScan LaserScanFrame(const std::string& mission, double t, const geometry::Pose2D& pose,
                                const perception::LaserScan& scan);
+
+  // The forward camera's frame (its colour, if any, is read here and not kept): upper bodies and
+  // leg pairs, stored and tracked as "upper_body" and "rgbd_legs" detections.
+  PerceivedRgbdFrame PerceiveRgbd(double t, const geometry::Pose2D& pose,
+                                  const perception::RgbdFrame& frame,
+                                  const geometry::Extrinsics& mount);
+  void ApplyRgbd(const std::string& mission, const PerceivedRgbdFrame& frame);
+  PerceivedRgbdFrame RgbdFrame(const std::string& mission, double t, const geometry::Pose2D& pose,
+                               const perception::RgbdFrame& frame);
 
   // The floor camera's settings for a mission: the configured camera (or `intrinsics`), the
   // mission's site's cell size. NotFound for an unknown mission.
@@ -144,6 +163,7 @@ class FrameIngest {
   std::map<std::string, std::shared_ptr<const maps::StructureGrid>> backgrounds_;  // by mission
   std::mutex leg_detector_mutex_;
   std::shared_ptr<const perception::LegDetector> leg_detector_;
+  std::shared_ptr<const perception::DepthTemplate> upper_body_template_;
 };
 
 }  // namespace cleanmap::pipeline

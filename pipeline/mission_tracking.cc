@@ -20,11 +20,19 @@ perception::TrackerConfig MissionTrackingConfig::DefaultTrackerConfig() {
   legs.noise_std = {0.1, 0.05};  // m, rad
   legs.seq_size = 4;
   legs.seq_time = 1.0;
+  // The forward camera: range from depth, which is noisy and is measured at the front of the
+  // body (the head, the legs), not its middle; bearing from the image, which is sharp.
   perception::DetectorModel upper_body{"upper_body"};
-  upper_body.noise_std = {0.2, 0.2};
+  upper_body.model = perception::ObservationModel::kPolar;
+  upper_body.noise_std = {0.15, 0.03};
   upper_body.seq_size = 3;
   upper_body.seq_time = 1.5;
-  c.detectors = {lidar, legs, upper_body};
+  perception::DetectorModel rgbd_legs{"rgbd_legs"};
+  rgbd_legs.model = perception::ObservationModel::kPolar;
+  rgbd_legs.noise_std = {0.12, 0.03};
+  rgbd_legs.seq_size = 3;
+  rgbd_legs.seq_time = 1.5;
+  c.detectors = {lidar, legs, upper_body, rgbd_legs};
   return c;
 }
 

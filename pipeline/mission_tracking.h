@@ -56,7 +56,7 @@ struct MissionTrackingConfig {
   int min_track_points = 5;  // shorter trajectories are not kept (a glimpse is not a walk)
 
   // The FLOBOT detectors: the 3D lidar (positions, 10 Hz), the 2D-laser leg detector (range and
-  // bearing) and the RGB-D upper-body detector (positions, noisier).
+  // bearing) and the forward RGB-D camera's upper-body and leg detectors (range and bearing).
   static perception::TrackerConfig DefaultTrackerConfig();
 };
 

@@ -8,6 +8,7 @@
 #include "perception/floor/floor_pipeline.h"
 #include "perception/laser/leg_detector.h"
 #include "perception/lidar/human_detector.h"
+#include "perception/rgbd/rgbd_people.h"
 #include "pipeline/mission_tracking.h"
 #include "pipeline/online_learning.h"
 
@@ -20,10 +21,16 @@ struct PipelineConfig {
   perception::LegDetectorConfig legs;     // the 2D laser's leg detector
   geometry::Extrinsics laser_mount;       // 2D laser pose in the robot frame
   perception::FloorPipelineConfig floor;  // the floor camera and its pipeline
-  MissionTrackingConfig tracking;         // detectors and tracker of the trajectory pipeline
-  OnlineLearningConfig learning;          // off unless configured
-  maps::StaticMapConfig static_map;       // the sites' OctoMaps from lidar frames
-  int static_map_every = 10;              // every n-th lidar frame of a site (0: none)
+  // The forward RGB-D camera: its people detectors, its intrinsics (for frames that do not say)
+  // and its pose in the robot frame (the paper's Xtion looks ahead from 0.55 m).
+  perception::RgbdPeopleConfig rgbd;
+  perception::CameraIntrinsics rgbd_intrinsics;
+  geometry::Extrinsics rgbd_mount{Eigen::Vector3d(0.35, 0.0, 0.55)};
+  std::string upper_body_template = "data/models/rgbd/upper_body_template.yaml";
+  MissionTrackingConfig tracking;    // detectors and tracker of the trajectory pipeline
+  OnlineLearningConfig learning;     // off unless configured
+  maps::StaticMapConfig static_map;  // the sites' OctoMaps from lidar frames
+  int static_map_every = 10;         // every n-th lidar frame of a site (0: none)
   // Lidar returns on the site's mapped structure (tracking.structure's notion of it: columns of
   // the static map, as mapped when the mission's first lidar frame came, so a mission replayed
   // on the same map is perceived the same) are left out before people are looked for

@@ -410,6 +410,32 @@ Keys FloorKeys(ServerConfig* c) {
           {"projection_stride_px", Integer(&fl.projection_stride_px)}};
 }
 
+Keys RgbdKeys(ServerConfig* c, const fs::path& base) {
+  auto& r = c->pipeline.rgbd;
+  auto& k = c->pipeline.rgbd_intrinsics;
+  auto& m = c->pipeline.rgbd_mount;
+  return {{"template", Path(&c->pipeline.upper_body_template, base)},
+          {"fx", Number(&k.fx)},
+          {"fy", Number(&k.fy)},
+          {"cx", Number(&k.cx)},
+          {"cy", Number(&k.cy)},
+          {"mount_x", Number(&m.translation.x())},
+          {"mount_y", Number(&m.translation.y())},
+          {"mount_z", Number(&m.translation.z())},
+          {"mount_roll", Number(&m.roll)},
+          {"mount_pitch", Number(&m.pitch)},
+          {"mount_yaw", Number(&m.yaw)},
+          {"max_depth_m", Number(&r.upper_body.max_depth)},
+          {"upper_body_max_score", Number(&r.upper_body.max_score)},
+          {"min_head_height_m", Number(&r.upper_body.min_top_height)},
+          {"max_head_height_m", Number(&r.upper_body.max_top_height)},
+          {"find_legs", Boolean(&r.find_legs)},
+          {"leg_voxel_m", Number(&r.legs.voxel_size)},
+          {"leg_max_foot_height_m", Number(&r.legs.max_foot_height)},
+          {"leg_min_pair_similarity", Number(&r.legs.min_pair_similarity)},
+          {"leg_max_pair_distance_m", Number(&r.legs.max_pair_distance)}};
+}
+
 Keys StaticMapKeys(ServerConfig* c) {
   return {{"resolution_m", Number(&c->pipeline.static_map.resolution_m)},
           {"max_range_m", Number(&c->pipeline.static_map.max_range_m)},
@@ -428,7 +454,7 @@ std::map<std::string, Keys> ConfigKeys(ServerConfig* c, const fs::path& base) {
           {"human_layers", HumanLayerKeys(c)},  {"tracker", TrackerKeys(c)},
           {"online_learning", LearningKeys(c)}, {"cleaning", CleaningKeys(c)},
           {"legs", LegsKeys(c, base)},          {"floor", FloorKeys(c)},
-          {"static_map", StaticMapKeys(c)}};
+          {"static_map", StaticMapKeys(c)},     {"rgbd", RgbdKeys(c, base)}};
 }
 
 }  // namespace
@@ -438,6 +464,7 @@ ServerConfig DefaultServerConfig() {
   c.pipeline.lidar.model_path = ShippedPath(c.pipeline.lidar.model_path);
   c.pipeline.lidar.range_path = ShippedPath(c.pipeline.lidar.range_path);
   c.pipeline.legs.model_path = ShippedPath(c.pipeline.legs.model_path);
+  c.pipeline.upper_body_template = ShippedPath(c.pipeline.upper_body_template);
   c.http.web_root = ShippedPath("web");
   return c;
 }
@@ -461,6 +488,25 @@ void ApplyConfigFile(const std::string& path, ServerConfig* c) {
 }
 
 namespace {
+
+void ValidateRgbd(const pipeline::PipelineConfig& p) {
+  const auto& r = p.rgbd;
+  const auto& k = p.rgbd_intrinsics;
+  Require(k.fx > 0 && k.fy > 0 && k.cx >= 0 && k.cy >= 0, "rgbd needs fx, fy > 0 and cx, cy >= 0");
+  Require(r.upper_body.max_depth > r.upper_body.min_depth && r.upper_body.max_depth <= 20,
+          "rgbd.max_depth_m must be within (0.1, 20] m");
+  Require(r.upper_body.max_score > 0 && r.upper_body.max_score <= 2,
+          "rgbd.upper_body_max_score must be within (0, 2]");
+  Require(r.upper_body.min_top_height > 0 &&
+              r.upper_body.min_top_height < r.upper_body.max_top_height &&
+              r.upper_body.max_top_height <= 3,
+          "rgbd needs 0 < min_head_height_m < max_head_height_m <= 3");
+  Require(r.legs.voxel_size >= 0.005 && r.legs.voxel_size <= 0.2 && r.legs.max_foot_height >= 0 &&
+              r.legs.max_pair_distance > 0 && r.legs.min_pair_similarity >= 0 &&
+              r.legs.min_pair_similarity <= 1,
+          "rgbd needs leg_voxel_m in [0.005, 0.2], leg_max_foot_height_m >= 0, "
+          "leg_max_pair_distance_m > 0 and leg_min_pair_similarity in [0, 1]");
+}
 
 void ValidateLidar(const perception::HumanDetectorConfig& l) {
   Require(l.threshold >= 0.0 && l.threshold <= 1.0, "lidar.threshold must be within [0, 1]");
@@ -554,6 +600,7 @@ void ValidateConfig(const ServerConfig& c) {
               lg.segmentation.min_points >= 3 && lg.segmentation.max_width_m > 0,
           "legs needs max_pair_distance_m > 0, jump_distance_m > 0, min_points >= 3 and "
           "max_width_m > 0");
+  ValidateRgbd(c.pipeline);
   try {
     perception::ValidateFloorPipelineConfig(c.pipeline.floor);
   } catch (const InvalidInput& e) {

@@ -71,7 +71,14 @@
 //               "jump_distance_m": 0.13, "min_points": 3, "max_width_m": 0.8,
 //               "mount_x": 0, ..., "mount_yaw": 0},   // 2D laser in the robot frame (scan2d route)
 //     "static_map": {"resolution_m": 0.1, "max_range_m": 12, "z_min_m": 0.15, "z_max_m": 1.5,
-//                    "every_nth_frame": 10}   // lidar frames (live and replayed) into the OctoMap
+//                    "every_nth_frame": 10},  // lidar frames (live and replayed) into the OctoMap
+//     "rgbd":  {"template": "data/models/rgbd/upper_body_template.yaml",  // the forward camera
+//               "fx": 525, "fy": 525, "cx": 319.5, "cy": 239.5,    // pixels, 640x480 frames
+//               "mount_x": 0.35, "mount_y": 0, "mount_z": 0.55, "mount_roll": 0, ...,
+//               "max_depth_m": 7, "upper_body_max_score": 0.25,
+//               "min_head_height_m": 1.0, "max_head_height_m": 2.1, "find_legs": true,
+//               "leg_voxel_m": 0.02, "leg_max_foot_height_m": 0.2,
+//               "leg_min_pair_similarity": 0.8, "leg_max_pair_distance_m": 1.0}
 //   }
 #pragma once
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "common/errors.h"
@@ -92,6 +93,27 @@ TEST_F(ServerConfigTest, RejectsUnknownKeysWrongTypesAndRanges) {
       "");
 }
 
+TEST_F(ServerConfigTest, TheForwardCameraSection) {
+  ServerConfig c = DefaultServerConfig();
+  EXPECT_TRUE(std::filesystem::exists(c.pipeline.upper_body_template));  // shipped
+  ApplyConfigFile(Write(R"({"rgbd": {"fx": 262.5, "fy": 262.5, "cx": 159.5, "cy": 119.5,
+                                     "mount_z": 0.6, "find_legs": false,
+                                     "upper_body_max_score": 0.3, "template": "t.yaml"}})"),
+                  &c);
+  EXPECT_DOUBLE_EQ(c.pipeline.rgbd_intrinsics.fx, 262.5);
+  EXPECT_DOUBLE_EQ(c.pipeline.rgbd_mount.translation.z(), 0.6);
+  EXPECT_FALSE(c.pipeline.rgbd.find_legs);
+  EXPECT_DOUBLE_EQ(c.pipeline.rgbd.upper_body.max_score, 0.3);
+  EXPECT_EQ(std::filesystem::path(c.pipeline.upper_body_template).filename(), "t.yaml");
+  EXPECT_TRUE(std::filesystem::path(c.pipeline.upper_body_template).is_absolute());
+  EXPECT_EQ(ErrorOf(R"({"rgbd": {"fx": 0}})"), "config rgbd needs fx, fy > 0 and cx, cy >= 0");
+  EXPECT_NE(ErrorOf(R"({"rgbd": {"leg_min_pair_similarity": 1.5}})").find("rgbd"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"rgbd": {"min_head_height_m": 2.5}})").find("min_head_height_m"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"rgbd": {"colour": true}})").find("colour"), std::string::npos);
+}
+
 TEST_F(ServerConfigTest, TrackerAndOnlineLearningSections) {
   ServerConfig c;
   ApplyConfigFile(Write(R"({"tracker": {"filter": "ekf", "std_limit": 1.5, "reorder_window_s": 0.2,
@@ -116,7 +138,9 @@ TEST_F(ServerConfigTest, TrackerAndOnlineLearningSections) {
   EXPECT_EQ(c.pipeline.learning.max_rounds, 5);
   EXPECT_DOUBLE_EQ(c.pipeline.learning.labels.human_min_path, 2.5);
   // The defaults name the FLOBOT detectors.
-  EXPECT_EQ(ServerConfig{}.pipeline.tracking.tracker.detectors.size(), 3u);
+  std::vector<std::string> names;
+  for (const auto& d : ServerConfig{}.pipeline.tracking.tracker.detectors) names.push_back(d.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"lidar", "legs", "upper_body", "rgbd_legs"}));
 
   EXPECT_NE(ErrorOf(R"({"tracker": {"duplicate_share": 1.5}})").find("duplicate_share"),
             std::string::npos);

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "perception/rgbd/leg_detector.h"
+#include "perception/rgbd/rgbd_people.h"
 #include "perception/rgbd/upper_body_detector.h"
 #include "sim/ray_cast.h"
 
@@ -25,26 +25,6 @@ const perception::DepthTemplate& Template() {
 
 // An optical-frame point of the camera at the origin in the map (x forward, y left).
 Eigen::Vector2d OnMap(const Eigen::Vector3d& optical) { return {optical.z(), -optical.x()}; }
-
-std::vector<perception::ColouredPoint> Points(const ForwardFrame& frame,
-                                              const perception::CameraIntrinsics& k) {
-  std::vector<perception::ColouredPoint> points;
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (int v = 0; v < frame.depth.height; ++v) {
-    for (int u = 0; u < frame.depth.width; ++u) {
-      const uint16_t mm = frame.depth.At(u, v);
-      const Eigen::Vector3d p = perception::BackProject(k, u, v, mm / 1000.0);
-      perception::ColouredPoint q{nan, nan, nan};
-      if (mm > 0)
-        q = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
-      q.r = frame.color.At(u, v, 0);
-      q.g = frame.color.At(u, v, 1);
-      q.b = frame.color.At(u, v, 2);
-      points.push_back(q);
-    }
-  }
-  return points;
-}
 
 // A walker `ahead` m ahead, a pillar of a person's height beside them, a wall behind.
 World WalkerAndPillar(double ahead = 3.0) {
@@ -114,8 +94,9 @@ TEST(ForwardCameraTest, TheUpperBodyDetectorFindsTheWalkerOutToSevenMetres) {
 TEST(ForwardCameraTest, TheLegDetectorPairsTheWalkersLegs) {
   const ForwardCameraConfig config;
   const ForwardFrame frame = RenderForwardCamera(WalkerAndPillar(), CameraAtOrigin(), config, 3);
-  const auto found =
-      perception::DetectRgbdLegs(Points(frame, config.intrinsics), perception::RgbdLegConfig{});
+  const auto found = perception::DetectRgbdLegs(
+      perception::ColouredPoints({frame.depth, frame.color, config.intrinsics}),
+      perception::RgbdLegConfig{});
   ASSERT_TRUE(found.floor);
   ASSERT_EQ(found.pairs.size(), 1u);
   const Eigen::Vector2d at = OnMap(found.pairs[0].position);

@@ -30,6 +30,7 @@ cleanmap_test(tracking_integration_test
 
 cleanmap_test(pipeline_integration_test
   SOURCES pipeline/online_learning_scene_test.cc pipeline/live_replay_equivalence_test.cc
+          pipeline/sensor_fusion_test.cc
   LIBS cleanmap_server cleanmap_pipeline cleanmap_perception_lidar cleanmap_sim
   LABELS integration
   TIMEOUT 600

@@ -44,8 +44,8 @@ Hypothesis Ransac(std::span<const Eigen::Vector3f> sample, const GroundPlaneConf
 
 // The least-squares plane of the hypothesis' inliers: the normal is the direction of least
 // spread. Three points leave the plane tilted by their noise; a thousand do not.
-FloorPlane Refine(std::span<const Eigen::Vector3f> sample, const Hypothesis& h,
-                  const GroundPlaneConfig& config) {
+CameraFloor Refine(std::span<const Eigen::Vector3f> sample, const Hypothesis& h,
+                   const GroundPlaneConfig& config) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   int n = 0;
@@ -70,8 +70,8 @@ bool MayBeFloor(const Eigen::Vector3f& p, const GroundPlaneConfig& config) {
   return config.up.normalized().cast<float>().dot(p) < -config.below_camera;
 }
 
-std::optional<FloorPlane> FitGroundPlane(std::span<const Eigen::Vector3f> sample,
-                                         const GroundPlaneConfig& config) {
+std::optional<CameraFloor> FitGroundPlane(std::span<const Eigen::Vector3f> sample,
+                                          const GroundPlaneConfig& config) {
   if (!(config.distance > 0) || config.iterations < 1 || config.up.norm() == 0) {
     throw std::invalid_argument("GroundPlaneConfig: distance, iterations and up must be set");
   }
@@ -80,7 +80,7 @@ std::optional<FloorPlane> FitGroundPlane(std::span<const Eigen::Vector3f> sample
   if (best.inliers < 3 || best.inliers < config.min_share * static_cast<double>(sample.size())) {
     return std::nullopt;
   }
-  const FloorPlane plane = Refine(sample, best, config);
+  const CameraFloor plane = Refine(sample, best, config);
   const double cos_tilt = plane.normal.dot(config.up.normalized());
   if (cos_tilt < std::cos(config.max_tilt_deg * M_PI / 180.0)) return std::nullopt;
   if (plane.offset < config.below_camera) return std::nullopt;

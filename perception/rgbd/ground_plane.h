@@ -12,7 +12,7 @@
 
 namespace cleanmap::perception {
 
-struct FloorPlane {
+struct CameraFloor {
   Eigen::Vector3d normal;  // unit, towards `up`
   double offset = 0;       // normal.dot(p) + offset is p's height above the floor
   double Height(const Eigen::Vector3d& p) const { return normal.dot(p) + offset; }
@@ -35,7 +35,7 @@ bool MayBeFloor(const Eigen::Vector3f& p, const GroundPlaneConfig& config);
 // `sample`: points that may be floor (an even spread of them, about sample_points). None when
 // no plane within the tilt holds min_share of the sample, or the plane passes closer than
 // below_camera to the camera (the edge of the view, where things are cut off, is no floor).
-std::optional<FloorPlane> FitGroundPlane(std::span<const Eigen::Vector3f> sample,
-                                         const GroundPlaneConfig& config);
+std::optional<CameraFloor> FitGroundPlane(std::span<const Eigen::Vector3f> sample,
+                                          const GroundPlaneConfig& config);
 
 }  // namespace cleanmap::perception

@@ -49,10 +49,9 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> FloorAxes(const Eigen::Vector3d& nor
 
 using Indices = std::vector<int>;
 
-LegCandidate Describe(const std::vector<Voxel>& band, const Indices& cluster,
-                      const FloorPlane& floor) {
+RgbdLeg Describe(const std::vector<Voxel>& band, const Indices& cluster, const CameraFloor& floor) {
   const auto [u, v] = FloorAxes(floor.normal);
-  LegCandidate leg;
+  RgbdLeg leg;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   Eigen::Vector2d min_uv = Eigen::Vector2d::Constant(lo), max_uv = -min_uv;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -76,7 +75,7 @@ LegCandidate Describe(const std::vector<Voxel>& band, const Indices& cluster,
   return leg;
 }
 
-bool IsLeg(const LegCandidate& leg, const RgbdLegConfig& config) {
+bool IsLeg(const RgbdLeg& leg, const RgbdLegConfig& config) {
   return leg.foot_height <= config.max_foot_height && leg.height >= config.min_leg_height &&
          leg.height <= config.max_leg_height && leg.width <= config.max_leg_width &&
          leg.height >= config.upright_ratio * leg.width;
@@ -86,7 +85,7 @@ bool IsLeg(const LegCandidate& leg, const RgbdLegConfig& config) {
 // that strip, in the middle half of the extent, is a gap (see RgbdLegConfig::split_gap_share).
 std::optional<std::pair<Indices, Indices>> SplitAtGap(const std::vector<Voxel>& band,
                                                       const Indices& cluster,
-                                                      const FloorPlane& floor,
+                                                      const CameraFloor& floor,
                                                       const RgbdLegConfig& config) {
   const auto [u, v] = FloorAxes(floor.normal);
   std::vector<Eigen::Vector2d> on_floor;
@@ -126,9 +125,9 @@ std::optional<std::pair<Indices, Indices>> SplitAtGap(const std::vector<Voxel>& 
 }
 
 // The cluster's legs: its two halves if it is wider than one leg and has a gap, else itself.
-void AddLegs(const std::vector<Voxel>& band, const Indices& cluster, const FloorPlane& floor,
-             const RgbdLegConfig& config, std::vector<LegCandidate>* legs) {
-  LegCandidate leg = Describe(band, cluster, floor);
+void AddLegs(const std::vector<Voxel>& band, const Indices& cluster, const CameraFloor& floor,
+             const RgbdLegConfig& config, std::vector<RgbdLeg>* legs) {
+  RgbdLeg leg = Describe(band, cluster, floor);
   const auto halves = leg.width > config.split_min_width && leg.width <= 2 * config.max_leg_width
                           ? SplitAtGap(band, cluster, floor, config)
                           : std::nullopt;
@@ -138,7 +137,7 @@ void AddLegs(const std::vector<Voxel>& band, const Indices& cluster, const Floor
   }
   for (const Indices* half : {&halves->first, &halves->second}) {
     if (static_cast<int>(half->size()) < config.min_cluster_points) continue;
-    LegCandidate part = Describe(band, *half, floor);
+    RgbdLeg part = Describe(band, *half, floor);
     if (IsLeg(part, config)) legs->push_back(std::move(part));
   }
 }
@@ -182,7 +181,7 @@ double HistogramSimilarity(const ColourHistogram& a, const ColourHistogram& b) {
   return aa > 0 && bb > 0 ? dot / std::sqrt(aa * bb) : 0.0;
 }
 
-std::vector<LegPair> PairLegs(const std::vector<LegCandidate>& legs, const FloorPlane& floor,
+std::vector<LegPair> PairLegs(const std::vector<RgbdLeg>& legs, const CameraFloor& floor,
                               const RgbdLegConfig& config) {
   std::vector<LegPair> candidates;
   for (size_t i = 0; i < legs.size(); ++i) {
@@ -223,7 +222,7 @@ RgbdLegs DetectRgbdLegs(std::span<const ColouredPoint> points, const RgbdLegConf
   // most of the frame, is never downsampled (a third of the time it took).
   result.floor = FitGroundPlane(FloorSample(points, config), config.floor);
   if (!result.floor) return result;
-  const FloorPlane& floor = *result.floor;
+  const CameraFloor& floor = *result.floor;
   VoxelGridBuilder grid(config.voxel_size);
   for (const ColouredPoint& p : points) {
     const double h = floor.normal.dot(Eigen::Vector3d(p.x, p.y, p.z)) + floor.offset;

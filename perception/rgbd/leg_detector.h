@@ -70,7 +70,7 @@ void AddColour(ColourHistogram& histogram, uint8_t r, uint8_t g, uint8_t b);
 // The cosine similarity of two histograms; 0 if either is empty.
 double HistogramSimilarity(const ColourHistogram& a, const ColourHistogram& b);
 
-struct LegCandidate {
+struct RgbdLeg {
   Eigen::Vector3d centre;  // of its points, optical frame
   double foot_height = 0;  // lowest point above the floor
   double height = 0;       // vertical extent
@@ -86,16 +86,16 @@ struct LegPair {
 };
 
 struct RgbdLegs {
-  std::optional<FloorPlane> floor;  // none: no legs either
-  int clusters = 0;                 // in the band, before the candidate rules
-  std::vector<LegCandidate> legs;
+  std::optional<CameraFloor> floor;  // none: no legs either
+  int clusters = 0;                  // in the band, before the candidate rules
+  std::vector<RgbdLeg> legs;
   std::vector<LegPair> pairs;
 };
 
 RgbdLegs DetectRgbdLegs(std::span<const ColouredPoint> points, const RgbdLegConfig& config);
 
 // Step 5 alone: the pairs among `legs`.
-std::vector<LegPair> PairLegs(const std::vector<LegCandidate>& legs, const FloorPlane& floor,
+std::vector<LegPair> PairLegs(const std::vector<RgbdLeg>& legs, const CameraFloor& floor,
                               const RgbdLegConfig& config);
 
 }  // namespace cleanmap::perception

@@ -124,7 +124,7 @@ TEST(RgbdLegsTest, APairOfLegsIsFoundAndFurnitureIsNot) {
   EXPECT_NEAR(found.floor->offset, kCameraHeight, 0.02);
   EXPECT_GE(found.clusters, 5);
   ASSERT_EQ(found.legs.size(), 2u);
-  for (const LegCandidate& leg : found.legs) {  // what of it is in the band, 0.1 to 0.6 m
+  for (const RgbdLeg& leg : found.legs) {  // what of it is in the band, 0.1 to 0.6 m
     EXPECT_LE(leg.foot_height, 0.12);
     EXPECT_NEAR(leg.height, 0.5, 0.03);
     EXPECT_NEAR(leg.width, 0.12, 0.04);
@@ -169,9 +169,9 @@ TEST(RgbdLegsTest, LegsOfOtherColoursOrTooFarApartAreNotPaired) {
   EXPECT_NEAR(paired.pairs[0].position.x(), 0.75, 0.03);
   // Two pieces of one post, one above the other (2 cm apart along the floor), are no pair of
   // legs; 15 cm apart they would be.
-  const FloorPlane floor{{0, -1, 0}, kCameraHeight};
+  const CameraFloor floor{{0, -1, 0}, kCameraHeight};
   auto piece = [](double x, double y, double z) {
-    return LegCandidate{{x, y, z}, 0.1, 0.4, 0.08, 100, {1.0f}};
+    return RgbdLeg{{x, y, z}, 0.1, 0.4, 0.08, 100, {1.0f}};
   };
   EXPECT_TRUE(PairLegs({piece(0.5, 0.3, 2.5), piece(0.5, 0.0, 2.52)}, floor, {}).empty());
   EXPECT_EQ(PairLegs({piece(0.5, 0.3, 2.5), piece(0.65, 0.3, 2.5)}, floor, {}).size(), 1u);
@@ -223,13 +223,13 @@ TEST(RgbdLegsTest, TheFloorOfARealKinectCloudIsPclsGroundPlane) {
   EXPECT_NEAR(found.floor->offset, -pcl_plane[3] / norm, 0.06);
   // The people stand in the band above it; whatever passes as a leg stands on the floor.
   EXPECT_GE(found.clusters, 5);
-  for (const LegCandidate& leg : found.legs) EXPECT_LE(leg.foot_height, 0.2);
+  for (const RgbdLeg& leg : found.legs) EXPECT_LE(leg.foot_height, 0.2);
   // The five walk away side by side 2 to 3 m from the camera, between x = -1.2 and 1.6 m (read
   // off the picture): four legs are found there, on three of them (the woman's two, cut apart,
   // and one each of the men left and centre), though most of their legs still touch too
   // closely to tell apart.
   int on_people = 0;
-  for (const LegCandidate& leg : found.legs) {
+  for (const RgbdLeg& leg : found.legs) {
     on_people += leg.centre.x() > -1.2 && leg.centre.x() < 1.6 && leg.centre.z() > 1.8 &&
                  leg.centre.z() < 3.0;
   }

@@ -74,7 +74,7 @@ Eigen::Vector3f At(const cv::Mat& points, int u, int v) {
   return {p[0], p[1], p[2]};
 }
 
-std::optional<FloorPlane> FitFloor(const cv::Mat& points, const UpperBodyConfig& config) {
+std::optional<CameraFloor> FitFloor(const cv::Mat& points, const UpperBodyConfig& config) {
   const int stride = std::max(1, config.floor_stride_px);
   std::vector<Eigen::Vector3f> sample;
   for (int v = stride / 2; v < points.rows; v += stride) {
@@ -92,7 +92,7 @@ struct FloorAxes {
   Eigen::Vector3d ahead, right;  // on the floor: the optical axis and x, projected
 };
 
-FloorAxes AxesOf(const FloorPlane& floor) {
+FloorAxes AxesOf(const CameraFloor& floor) {
   const Eigen::Vector3d& n = floor.normal;
   const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d ahead = (z - z.dot(n) * n).normalized();
@@ -106,7 +106,7 @@ struct RegionGrid {
   std::vector<int> areas;
 };
 
-RegionGrid BuildRegions(const cv::Mat& points, const FloorPlane& floor, const CameraIntrinsics& k,
+RegionGrid BuildRegions(const cv::Mat& points, const CameraFloor& floor, const CameraIntrinsics& k,
                         const UpperBodyConfig& c) {
   const FloorAxes axes = AxesOf(floor);
   const int cols = static_cast<int>(std::ceil(2 * c.grid_half_width / c.grid_cell));
@@ -149,7 +149,7 @@ struct Region {
   int pixels = 0;
 };
 
-std::vector<Region> DescribeRegions(const cv::Mat& points, const FloorPlane& floor,
+std::vector<Region> DescribeRegions(const cv::Mat& points, const CameraFloor& floor,
                                     const RegionGrid& grid) {
   std::vector<Region> regions(static_cast<size_t>(grid.regions));
   const auto* labels = grid.labels.ptr<int>();
@@ -176,7 +176,7 @@ std::vector<Region> DescribeRegions(const cv::Mat& points, const FloorPlane& flo
 }
 
 // The region's box in the image, from its top to where its centre meets the floor, widened.
-std::optional<cv::Rect> RegionBox(const Region& r, const FloorPlane& floor,
+std::optional<cv::Rect> RegionBox(const Region& r, const CameraFloor& floor,
                                   const CameraIntrinsics& k, const cv::Size& image,
                                   const UpperBodyConfig& c) {
   const Eigen::Vector3d centre = r.sum / r.pixels;
@@ -428,7 +428,7 @@ UpperBodies DetectUpperBodies(const DepthImage& depth, const CameraIntrinsics& k
   const cv::Mat points = BackProjectAll(depth, k, c);
   result.floor = FitFloor(points, c);
   if (!result.floor) return result;
-  const FloorPlane& floor = *result.floor;
+  const CameraFloor& floor = *result.floor;
   const RegionGrid grid = BuildRegions(points, floor, k, c);
   const std::vector<Region> regions = DescribeRegions(points, floor, grid);
   std::vector<Window> windows;

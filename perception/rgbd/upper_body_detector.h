@@ -92,8 +92,8 @@ struct UpperBody {
 };
 
 struct UpperBodies {
-  std::optional<FloorPlane> floor;  // none: no regions, no detections
-  int regions = 0;                  // of a person's height, before the template
+  std::optional<CameraFloor> floor;  // none: no regions, no detections
+  int regions = 0;                   // of a person's height, before the template
   std::vector<UpperBody> detections;
 };
 

@@ -1,0 +1,136 @@
+// One person walking across in front of the robot, seen by the 3D lidar, the 2D laser and the
+// forward RGB-D camera, each rendered by the simulator and perceived through the one pipeline's
+// Perceive* stages: tracked from all three, they are one track whose position is surer than any
+// one sensor makes it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "mapstore/map_store.h"
+#include "pipeline/frame_ingest.h"
+#include "pipeline/mission_writer.h"
+#include "sim/forward_camera.h"
+#include "sim/laser_sim.h"
+#include "sim/lidar_sim.h"
+#include "sim/ray_cast.h"
+#include "tests/testing/temp_dir.h"
+
+namespace cleanmap {
+namespace {
+
+using Detections = std::map<std::string, std::vector<maps::Detection>>;
+
+constexpr double kSeconds = 6.0;
+
+// Across the robot's view 4.5 m ahead, at 0.4 m/s, legs swinging.
+sim::World WorldAt(double t) {
+  sim::World world;
+  world.boxes.push_back({{9.0, -10, 0}, {9.4, 10, 3}, 80.0f, true});
+  sim::BodyPose pose;
+  pose.heading = M_PI / 2;
+  pose.swing = 0.25 * std::sin(2 * M_PI * t);
+  pose.stance = 0.2;
+  world.people.push_back(sim::PersonWithBody(1, 4.5, -1.2 + 0.4 * t, 0.21, 1.75, pose));
+  world.people.back().legs_reflectivity = 30;
+  world.people.back().torso_reflectivity = 60;
+  return world;
+}
+
+void Append(Detections& all, const std::string& detector,
+            const std::vector<maps::Detection>& found) {
+  auto& list = all[detector];
+  list.insert(list.end(), found.begin(), found.end());
+}
+
+// Every sensor at 10 Hz but the camera, at 5 Hz; the robot stands at the origin.
+Detections Perceive(pipeline::FrameIngest& ingest, const pipeline::PipelineConfig& c) {
+  const geometry::Pose2D robot{0, 0, 0};
+  Detections all;
+  for (int k = 0; k < static_cast<int>(kSeconds * 10); ++k) {
+    const double t = 0.1 * k;
+    const sim::World world = WorldAt(t);
+    const auto seed = static_cast<unsigned>(k + 1);
+    auto cloud = sim::RenderVlp16(world, geometry::MapFromSensor(robot, c.lidar_mount), {}, seed);
+    Append(all, "lidar", ingest.PerceiveLidar(t, robot, std::move(cloud), c.lidar_mount).people);
+    const auto scan =
+        sim::RenderScan2d(world, geometry::MapFromSensor(robot, c.laser_mount), {}, seed);
+    Append(all, "legs", ingest.PerceiveScan(t, robot, scan, c.laser_mount).detections);
+    if (k % 2 != 0) continue;
+    const sim::ForwardFrame frame =
+        sim::RenderForwardCamera(world, geometry::MapFromSensor(robot, c.rgbd_mount), {}, seed);
+    const auto rgbd =
+        ingest.PerceiveRgbd(t, robot, {frame.depth, frame.color, c.rgbd_intrinsics}, c.rgbd_mount);
+    Append(all, "upper_body", rgbd.detections.upper_bodies);
+    Append(all, "rgbd_legs", rgbd.detections.legs);
+  }
+  return all;
+}
+
+// The tracks of some detectors' detections, as the mission tracker would form them.
+std::vector<perception::FinishedTrack> Track(const Detections& all,
+                                             const std::vector<std::string>& detectors) {
+  const perception::TrackerConfig config = pipeline::MissionTrackingConfig::DefaultTrackerConfig();
+  std::vector<perception::DetectionFrame> frames;
+  for (const auto& model : config.detectors) {
+    if (std::find(detectors.begin(), detectors.end(), model.name) == detectors.end()) continue;
+    const auto found = all.find(model.name);
+    if (found == all.end()) continue;
+    for (auto& f : pipeline::FramesOf(model, found->second)) frames.push_back(std::move(f));
+  }
+  std::stable_sort(frames.begin(), frames.end(),
+                   [](const auto& a, const auto& b) { return a.t < b.t; });
+  perception::PeopleTracker tracker(config);
+  for (const auto& f : frames) tracker.Process(f.detector, f.t, f.z, f.sensor_pose, f.tags);
+  return tracker.TakeFinished(true);
+}
+
+// The mean of var(x) + var(y) over the track's updates in the last two seconds.
+double SteadyVariance(const perception::FinishedTrack& track) {
+  double sum = 0;
+  int n = 0;
+  for (const auto& p : track.points) {
+    if (p.t < kSeconds - 2.0) continue;
+    sum += p.variance;
+    ++n;
+  }
+  return n > 0 ? sum / n : std::numeric_limits<double>::infinity();
+}
+
+TEST(SensorFusionTest, OnePersonSeenByThreeSensorsIsOneSurerTrack) {
+  testing::TempDir dir("fusion");
+  mapstore::MapStoreConfig store_config;
+  store_config.path = dir.File("map.db");
+  mapstore::MapStore store(store_config);
+  pipeline::StoreMissionWriter writer(store);
+  pipeline::PipelineConfig config;
+  config.laser_mount.translation = {0.45, 0.0, 0.15};  // the bumper, at leg height
+  pipeline::FrameIngest ingest(store, writer, config);
+  const Detections all = Perceive(ingest, config);
+  for (const char* d : {"lidar", "legs", "upper_body", "rgbd_legs"}) {
+    EXPECT_GE(all.count(d) ? all.at(d).size() : 0u, 10u) << d << " sees the walker";
+  }
+
+  double best_alone = std::numeric_limits<double>::infinity();
+  for (const std::vector<std::string>& sensor :
+       std::vector<std::vector<std::string>>{{"lidar"}, {"legs"}, {"upper_body", "rgbd_legs"}}) {
+    const auto tracks = Track(all, sensor);
+    ASSERT_EQ(tracks.size(), 1u) << sensor[0] << " alone";
+    best_alone = std::min(best_alone, SteadyVariance(tracks[0]));
+    std::printf("%-10s alone: %zu detections, steady var(x) + var(y) %.5f m^2\n", sensor[0].c_str(),
+                all.at(sensor[0]).size(), SteadyVariance(tracks[0]));
+  }
+  const auto fused = Track(all, {"lidar", "legs", "upper_body", "rgbd_legs"});
+  ASSERT_EQ(fused.size(), 1u) << "one person, one track";
+  std::printf("all three: steady var(x) + var(y) %.5f m^2\n", SteadyVariance(fused[0]));
+  EXPECT_LT(SteadyVariance(fused[0]), best_alone);
+  // And it is where they are.
+  const auto& last = fused[0].points.back();
+  EXPECT_NEAR(last.x, 4.5, 0.25);
+  EXPECT_NEAR(last.y, -1.2 + 0.4 * last.t, 0.25);
+}
+
+}  // namespace
+}  // namespace cleanmap
