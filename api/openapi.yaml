@@ -612,6 +612,63 @@ components:
               y: {type: number}
               legs: {type: integer, minimum: 1, maximum: 2}
               probability: {type: number}
+    RgbdUpload:
+      type: object
+      required: [depth]
+      properties:
+        depth: {type: string, contentMediaType: image/png, description: "16-bit single-channel PNG, millimetres"}
+        color: {type: string, contentMediaType: image/png, description: 8-bit colour PNG, registered to depth; never stored}
+        metadata: {type: string, contentMediaType: application/json}
+    MapDetection:
+      type: object
+      required: [x, y, z, probability]
+      properties:
+        x: {type: number}
+        y: {type: number}
+        z: {type: number}
+        probability: {type: number, minimum: 0, maximum: 1}
+    RgbdPoint:
+      type: object
+      required: [x, y, z]
+      properties: {x: {type: number}, y: {type: number}, z: {type: number}}
+    RgbdPeople:
+      type: object
+      required: [frame, floor, regions, upper_bodies, leg_candidates, leg_pairs]
+      properties:
+        frame: {type: string, enum: [camera_optical]}
+        floor:
+          oneOf:
+            - type: "null"
+            - type: object
+              required: [frame, normal, camera_height_m]
+              properties:
+                frame: {type: string}
+                normal: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
+                camera_height_m: {type: number}
+        regions: {type: integer, minimum: 0}
+        upper_bodies:
+          type: array
+          items:
+            type: object
+            required: [box, score, position, height_m]
+            properties:
+              box:
+                type: object
+                required: [u, v, side]
+                properties: {u: {type: integer}, v: {type: integer}, side: {type: integer}}
+              score: {type: number}
+              position: {$ref: "#/components/schemas/RgbdPoint"}
+              height_m: {type: number}
+        leg_candidates: {type: integer, minimum: 0}
+        leg_pairs:
+          type: array
+          items:
+            type: object
+            required: [position, similarity, legs]
+            properties:
+              position: {$ref: "#/components/schemas/RgbdPoint"}
+              similarity: {type: number}
+              legs: {type: array, minItems: 2, maxItems: 2, items: {type: object}}
     FloorUpload:
       type: object
       required: [color, depth]
@@ -1241,6 +1298,50 @@ paths:
         "413": {$ref: "#/components/responses/PayloadTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
         "503": {$ref: "#/components/responses/Unavailable"}
+  /api/v1/missions/{mission}/frames/rgbd:
+    post:
+      operationId: addRgbdFrame
+      tags: [ingest]
+      summary: a forward RGB-D camera frame of the mission (robot); upper bodies and leg pairs become detections
+      description: >-
+        As /perception/rgbd, with `metadata` required: `t` (RFC 3339 or Unix seconds) and `pose`
+        {x, y, yaw}, the robot pose in the map frame; the camera's mount and intrinsics are
+        configured (`rgbd` section; `metadata.intrinsics` overrides them). Upper bodies are
+        committed as detections of the "upper_body" detector, leg pairs of "rgbd_legs", both with
+        the camera's map pose (the tracker's polar model), and they feed the mission's live
+        tracker. The colour image is used in memory for the legs' colour histograms and is never
+        stored, logged or answered.
+      parameters: [{$ref: "#/components/parameters/mission"}]
+      requestBody:
+        required: true
+        content:
+          multipart/form-data:
+            schema:
+              allOf:
+                - {$ref: "#/components/schemas/RgbdUpload"}
+                - {required: [metadata]}
+      responses:
+        "200":
+          description: the people of the frame in the map frame, committed
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [mission, t, frame, upper_bodies, leg_pairs]
+                properties:
+                  mission: {type: string}
+                  t: {$ref: "#/components/schemas/Time"}
+                  frame: {type: string, enum: [map]}
+                  upper_bodies: {type: array, items: {$ref: "#/components/schemas/MapDetection"}}
+                  leg_pairs: {type: array, items: {$ref: "#/components/schemas/MapDetection"}}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "403": {$ref: "#/components/responses/Forbidden"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
+        "413": {$ref: "#/components/responses/PayloadTooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "503": {$ref: "#/components/responses/Unavailable"}
   /api/v1/sites/{site}/layers/{layer}:
     get:
       operationId: getLayer
@@ -1679,6 +1780,35 @@ paths:
         "403": {$ref: "#/components/responses/Forbidden"}
         "413": {$ref: "#/components/responses/PayloadTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+  /api/v1/perception/rgbd:
+    post:
+      operationId: detectRgbdPeople
+      tags: [perception]
+      summary: one forward RGB-D frame through the upper-body and leg detectors, answered in the camera frame (robot)
+      description: >-
+        multipart/form-data with `depth` (PNG, 16-bit single channel, millimetres), optional
+        `color` (PNG, 8-bit, registered to depth, same size: the legs' colour histograms; without
+        it legs pair by distance alone) and optional `metadata` (JSON; `intrinsics` {fx, fy, cx,
+        cy} overrides the configured camera). Answers the floor, the upper bodies (box in depth
+        pixels, template score, lower is better, and position) and the leg pairs (position,
+        colour similarity, both legs), in the camera's optical frame (x right, y down, z forward).
+      requestBody:
+        required: true
+        content:
+          multipart/form-data:
+            schema: {$ref: "#/components/schemas/RgbdUpload"}
+      responses:
+        "200":
+          description: the people of the frame
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/RgbdPeople"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "403": {$ref: "#/components/responses/Forbidden"}
+        "413": {$ref: "#/components/responses/PayloadTooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "503": {$ref: "#/components/responses/Unavailable"}
   /api/v1/perception/scan2d:
     post:
       operationId: detectLegs

@@ -17,6 +17,7 @@ std::unique_ptr<Router> BuildRouter(ApiContext& context) {
   AddTrackingRoutes(*router, context);
   AddFloorRoutes(*router, context);
   AddLaserRoutes(*router, context);
+  AddRgbdRoutes(*router, context);
   AddReportRoutes(*router, context);
   AddStaticMapRoutes(*router, context);
   AddModelRoutes(*router, context);

@@ -22,6 +22,7 @@ void AddPerceptionRoutes(Router& router, ApiContext& context);  // lidar frames 
 void AddTrackingRoutes(Router& router, ApiContext& context);    // detections and live tracks
 void AddFloorRoutes(Router& router, ApiContext& context);       // floor RGB-D frames
 void AddLaserRoutes(Router& router, ApiContext& context);       // 2D laser scans (legs)
+void AddRgbdRoutes(Router& router, ApiContext& context);        // forward RGB-D frames
 void AddReportRoutes(Router& router, ApiContext& context);      // mission reports
 void AddStaticMapRoutes(Router& router, ApiContext& context);   // the site's static map
 void AddModelRoutes(Router& router, ApiContext& context);       // classifier versions, learning

@@ -1,11 +1,12 @@
 # The forward RGB-D camera: upper bodies from depth, legs from coloured clouds. No PCL here (see
 # ground_plane.h for why); OpenCV only in the .cc files.
 add_library(cleanmap_perception_rgbd STATIC
-  ground_plane.cc leg_detector.cc rgbd_people.cc upper_body_detector.cc voxel_clusters.cc)
+  ground_plane.cc leg_detector.cc rgbd_json.cc rgbd_people.cc upper_body_detector.cc
+  voxel_clusters.cc)
 target_include_directories(cleanmap_perception_rgbd PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(cleanmap_perception_rgbd SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(cleanmap_perception_rgbd
-  PUBLIC Eigen3::Eigen cleanmap_perception_floor
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json cleanmap_perception_floor
   PRIVATE opencv_core opencv_imgproc cleanmap_common cleanmap_warnings)
 
 if(CLEANMAP_BUILD_TESTS)

@@ -757,6 +757,30 @@ async function floorCases(run, ids, images) {
   await run.oversize('POST', path, 'robot', 'multipart/form-data; boundary=x');
 }
 
+// Forward-camera frames: the floor frame's depth stands in (seen through the forward camera's
+// model, its floor is too steep to be one: no floor, no people), with and without colour.
+async function rgbdCases(run, ids, images) {
+  const depth = png('depth', images.depth), color = png('color', images.color);
+  const stateless = { method: 'POST', path: '/api/v1/perception/rgbd', role: 'robot' };
+  await run.guarded({ ...stateless, ...multipart([depth, color]), expect: 200 }, ['robot']);
+  await run.check({ ...stateless, ...multipart([depth]), expect: 200 });
+  await run.check({ ...stateless, ...multipart([color]), expect: 400 });  // no depth
+  await run.check({ ...stateless, ...multipart([png('depth', images.color)]), expect: 400 });
+  const badIntrinsics = metadata({ intrinsics: { fx: 0, fy: 525, cx: 319.5, cy: 239.5 } });
+  await run.check({ ...stateless, ...multipart([depth, badIntrinsics]), expect: 400 });
+  await run.check({ ...stateless, json: {}, expect: 415 });
+  await run.oversize('POST', stateless.path, 'robot', 'multipart/form-data; boundary=x');
+  const path = `/api/v1/missions/${ids.mission}/frames/rgbd`;
+  const mission = { method: 'POST', path, role: 'robot' };
+  const at = (t) => metadata({ t: rfc3339(t), pose: { x: 0, y: 0, yaw: 0 } });
+  await run.guarded({ ...mission, ...multipart([depth, color, at(T0 + 400)]), expect: 200 }, ['robot']);
+  await run.check({ ...mission, ...multipart([depth, metadata({ t: rfc3339(T0 + 401) })]), expect: 400 });
+  await run.check({ ...mission, json: {}, expect: 415 });
+  const nowhere = `/api/v1/missions/${ids.nowhere}/frames/rgbd`;
+  await run.check({ ...mission, path: nowhere, ...multipart([depth, at(T0 + 402)]), expect: 404 });
+  await run.oversize('POST', path, 'robot', 'multipart/form-data; boundary=x');
+}
+
 // Scans last among the tracker's inputs: the person they follow is still a live track after.
 async function scanCases(run, ids) {
   const scan = walkingScan(0, T0 + 700);
@@ -811,6 +835,7 @@ async function endCases(run, ids, images) {
   const late = metadata({ t: T0 + 1600, pose: { x: 0, y: 0, yaw: 0 } });
   const floor = [png('color', images.color), png('depth', images.depth), late];
   await run.check({ ...write, path: `${mission}/frames/floor`, ...multipart(floor) });
+  await run.check({ ...write, path: `${mission}/frames/rgbd`, ...multipart([png('depth', images.depth), late]) });
   await run.check({ ...write, path: `${mission}/frames/scan2d`, json: walkingScan(0, T0 + 1600) });
   await run.check({ path: `${mission}/tracks/live`, role: 'viewer', expect: 200 });  // none live
 }
@@ -970,6 +995,7 @@ async function main() {
   await ingestCases(run, ids);
   await lidarCases(run, ids);
   await floorCases(run, ids, images);
+  await rgbdCases(run, ids, images);
   await scanCases(run, ids);
   await endCases(run, ids, images);
   await layerCases(run, ids);
