@@ -17,6 +17,13 @@ struct FloorUpload {
   nlohmann::json metadata = nlohmann::json::object();
 };
 
+// Shared by the camera uploads (floor and forward): the `metadata` part as a JSON object (empty
+// when absent), and the camera its `intrinsics` name (finite, fx and fy > 0), or `base`.
+// InvalidInput for anything else.
+nlohmann::json MetadataPart(const ApiRequest& request);
+perception::CameraIntrinsics IntrinsicsOf(const nlohmann::json& metadata,
+                                          const perception::CameraIntrinsics& base);
+
 // Throws ApiError 415 for another content type and InvalidInput for a missing or bad part.
 FloorUpload ParseFloorUpload(const ApiRequest& request,
                              const perception::FloorPipelineConfig& base);
