@@ -51,9 +51,10 @@ target_include_directories(fuzz_images PRIVATE ${ROOT})
 target_link_libraries(fuzz_images PRIVATE opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen
                       -fsanitize=fuzzer)
 
-# Frame uploads: our multipart parser and the floor routes' frame parser.
+# Frame uploads: our multipart parser and the camera routes' frame parsers.
 add_executable(fuzz_frame_uploads fuzz_frame_uploads.cc ${ROOT}/api/multipart.cc
-               ${ROOT}/api/floor_upload.cc ${ROOT}/perception/floor/image_io.cc)
+               ${ROOT}/api/floor_upload.cc ${ROOT}/api/rgbd_upload.cc
+               ${ROOT}/perception/floor/image_io.cc)
 target_link_libraries(fuzz_frame_uploads PRIVATE fuzzed_parsers opencv_core opencv_imgproc
                       opencv_imgcodecs -fsanitize=fuzzer)
 

@@ -1,6 +1,6 @@
-// Floor-frame uploads as the router receives them: a multipart/form-data body split into parts
-// (api/multipart.h), then the floor routes' frame parser (api/floor_upload.h: parts, metadata
-// JSON, PNG decoding through OpenCV).
+// Camera-frame uploads as the router receives them: a multipart/form-data body split into parts
+// (api/multipart.h), then the floor routes' and the forward camera's frame parsers
+// (api/floor_upload.h, api/rgbd_upload.h: parts, metadata JSON, PNG decoding through OpenCV).
 //
 // The first byte picks the shape of the input: with its top bit set, the rest starts with a
 // Content-Type line whose boundary parameter is used (the boundary parser is fuzzed too);
@@ -14,6 +14,7 @@
 
 #include "api/floor_upload.h"
 #include "api/multipart.h"
+#include "api/rgbd_upload.h"
 #include "common/errors.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -59,6 +60,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const std::exception& e) {
     // Anything else would reach the client as a 500 without a clear message.
     std::fprintf(stderr, "unexpected exception: %s\n", e.what());
+    std::abort();
+  }
+  try {
+    const auto upload = api::ParseRgbdUpload(request, {});
+    // A forward frame that parses has depth, and colour (if any) of its size.
+    const auto& f = upload.frame;
+    if (f.depth.empty() || (!f.color.empty() &&
+                            (f.color.width != f.depth.width || f.color.height != f.depth.height))) {
+      std::fprintf(stderr, "accepted a forward frame that is not whole\n");
+      std::abort();
+    }
+  } catch (const InvalidInput&) {
+  } catch (const api::ApiError&) {
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "unexpected exception (rgbd): %s\n", e.what());
     std::abort();
   }
   return 0;
