@@ -1,5 +1,6 @@
 add_library(cleanmap_server STATIC
   backup_commands.cc cli.cc command_line.cc data_paths.cc demo_data.cc floor_commands.cc
+  rgbd_commands.cc
   laser_commands.cc lidar_commands.cc map_commands.cc planning_commands.cc replay_commands.cc
   serve.cc server_config.cc sim_commands.cc site_commands.cc store_options.cc token_commands.cc
   tracking_commands.cc)

@@ -13,6 +13,7 @@
 #include "server/map_commands.h"
 #include "server/planning_commands.h"
 #include "server/replay_commands.h"
+#include "server/rgbd_commands.h"
 #include "server/serve.h"
 #include "server/sim_commands.h"
 #include "server/site_commands.h"
@@ -35,9 +36,10 @@ exit:   0 done, 2 bad arguments or input, 3 not found, 4 conflict, 5 database er
 
 std::vector<CommandSpec> AllCommands() {
   std::vector<CommandSpec> all;
-  for (auto group : {SiteCommands(), TokenCommands(), ServeCommands(), ReplayCommands(),
-                     SimCommands(), LidarCommands(), LaserCommands(), TrackingCommands(),
-                     FloorCommands(), MapCommands(), PlanningCommands(), BackupCommands()}) {
+  for (auto group :
+       {SiteCommands(), TokenCommands(), ServeCommands(), ReplayCommands(), SimCommands(),
+        LidarCommands(), LaserCommands(), TrackingCommands(), FloorCommands(), RgbdCommands(),
+        MapCommands(), PlanningCommands(), BackupCommands()}) {
     for (auto& c : group) all.push_back(std::move(c));
   }
   return all;

@@ -202,8 +202,9 @@ TEST_F(CliTest, UnusableFilesAndAddressesAreClearErrorsNotAborts) {
 
 TEST_F(CliTest, HelpAndVersionComeFromTheParser) {
   ASSERT_EQ(Run({"--help"}), 0);
-  for (const char* command : {"site", "import", "layer", "heatmap", "serve", "replay", "sim",
-                              "detect-humans", "track", "detect-floor", "token", "report"}) {
+  for (const char* command :
+       {"site", "import", "layer", "heatmap", "serve", "replay", "sim", "detect-humans", "track",
+        "detect-floor", "detect-rgbd", "token", "report"}) {
     EXPECT_NE(out_.str().find(command), std::string::npos) << command;
   }
   ASSERT_EQ(Run({"heatmap", "--help"}), 0);

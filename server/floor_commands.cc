@@ -19,25 +19,6 @@
 namespace cleanmap::server {
 namespace {
 
-perception::CameraIntrinsics ParseIntrinsics(const std::string& text) {
-  std::vector<double> v;
-  std::string rest = text;
-  while (!rest.empty()) {
-    const size_t comma = rest.find(',');
-    const std::string item = rest.substr(0, comma);
-    try {
-      size_t used = 0;
-      v.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw InvalidInput("--intrinsics must be fx,fy,cx,cy in pixels, got '" + text + "'");
-    }
-    rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
-  }
-  if (v.size() != 4) throw InvalidInput("--intrinsics must be four numbers: fx,fy,cx,cy");
-  return {v[0], v[1], v[2], v[3]};
-}
-
 // The floor section of --config (if given), then --intrinsics over it.
 perception::FloorPipelineConfig FloorConfig(const CommandLine& cl) {
   ServerConfig server = DefaultServerConfig();
@@ -204,6 +185,25 @@ int EvalDirtMapCommand(const CommandLine& cl, std::ostream& out) {
 }
 
 }  // namespace
+
+perception::CameraIntrinsics ParseIntrinsics(const std::string& text) {
+  std::vector<double> v;
+  std::string rest = text;
+  while (!rest.empty()) {
+    const size_t comma = rest.find(',');
+    const std::string item = rest.substr(0, comma);
+    try {
+      size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw InvalidInput("--intrinsics must be fx,fy,cx,cy in pixels, got '" + text + "'");
+    }
+    rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+  }
+  if (v.size() != 4) throw InvalidInput("--intrinsics must be four numbers: fx,fy,cx,cy");
+  return {v[0], v[1], v[2], v[3]};
+}
 
 std::vector<CommandSpec> FloorCommands() {
   const OptionSpec intrinsics = Option("--intrinsics", "fx,fy,cx,cy in pixels");

@@ -3,10 +3,14 @@
 
 #include <vector>
 
+#include "perception/floor/floor_types.h"
 #include "server/command_line.h"
 
 namespace cleanmap::server {
 
 std::vector<CommandSpec> FloorCommands();
+
+// --intrinsics fx,fy,cx,cy (pixels); InvalidInput for anything else.
+perception::CameraIntrinsics ParseIntrinsics(const std::string& text);
 
 }  // namespace cleanmap::server

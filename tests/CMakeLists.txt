@@ -38,6 +38,7 @@ cleanmap_test(pipeline_integration_test
 
 cleanmap_test(floor_integration_test
   SOURCES perception/floor_dirt_map_test.cc perception/floor_cli_test.cc
+          perception/rgbd_cli_test.cc
   LIBS cleanmap_server cleanmap_perception_floor cleanmap_mapstore ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
   LABELS integration)
 target_include_directories(floor_integration_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

@@ -1,12 +1,15 @@
 #include "perception/lidar/cloud_io.h"
 
 #include <gtest/gtest.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
 
 #include <cmath>
 #include <fstream>
 #include <iterator>
 
 #include "common/errors.h"
+#include "perception/lidar/pcd_parser.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap::perception {
@@ -30,6 +33,42 @@ TEST(CloudIoTest, ReadsAllThreePcdEncodings) {
   EXPECT_EQ(lamppost[0].intensity, 0.0f);
   // binary_compressed, x y z.
   EXPECT_EQ(ReadCloudFile(kData + "pcl/car6.pcd").size(), 10031u);
+}
+
+// An organised RGB-D cloud (PCL's five_people: 640x480, x y z rgba, binary_compressed), read by
+// our parser as PCL's own reader reads it: every point's position and colour.
+TEST(CloudIoTest, ReadsOrganisedColouredCloudsAsPclDoes) {
+  const std::string path = kData + "pcl/five_people.pcd";
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const PcdCloud ours = ParseOrganisedPcd(bytes, path);
+  EXPECT_EQ(ours.width, 640u);
+  EXPECT_EQ(ours.height, 480u);
+  EXPECT_TRUE(ours.has_rgb);
+  pcl::PointCloud<pcl::PointXYZRGBA> theirs;
+  ASSERT_EQ(pcl::io::loadPCDFile(path, theirs), 0);
+  ASSERT_EQ(ours.points.size(), theirs.size());
+  size_t same = 0;
+  for (size_t i = 0; i < theirs.size(); ++i) {
+    const auto& a = ours.points[i];
+    const auto& b = theirs[i];
+    const bool position = (std::isnan(a.z) && std::isnan(b.z)) || (a.x == b.x && a.z == b.z);
+    same += position && a.r == b.r && a.g == b.g && a.b == b.b;
+  }
+  EXPECT_EQ(same, theirs.size());
+  // A cloud without colour says so.
+  EXPECT_FALSE(ParseOrganisedPcd("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\n"
+                                 "HEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+                                 "inline")
+                   .has_rgb);
+  // Colour written as text: an unsigned field as the integer.
+  const PcdCloud text = ParseOrganisedPcd(
+      "FIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+      "POINTS 1\nDATA ascii\n1 2 3 16711935\n",
+      "inline");
+  EXPECT_EQ(text.points[0].r, 255);
+  EXPECT_EQ(text.points[0].g, 0);
+  EXPECT_EQ(text.points[0].b, 255);
 }
 
 TEST(CloudIoTest, ReadsKittiBinClouds) {

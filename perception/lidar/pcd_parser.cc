@@ -57,6 +57,13 @@ float Value(const Field& field, const char* p) {
   }
 }
 
+// The four bytes of a packed colour field (PCL: 0x00RRGGBB, or 0xAARRGGBB for rgba).
+uint32_t RawBits(const char* p) {
+  uint32_t bits = 0;
+  std::memcpy(&bits, p, 4);
+  return bits;
+}
+
 }  // namespace
 
 std::string LzfDecompress(std::string_view in, size_t size, const std::string& source) {
@@ -173,13 +180,19 @@ void CheckHeader(PcdHeader& h, const std::string& source) {
   }
 }
 
-// Where x, y, z (and intensity) are: field indexes (-1: absent) and byte offsets in a point.
+// Where x, y, z (and intensity and colour) are: field indexes (-1: absent) and byte offsets in a
+// point.
 struct PointLayout {
-  int ix = -1, iy = -1, iz = -1, ii = -1;
+  int ix = -1, iy = -1, iz = -1, ii = -1, irgb = -1;
   std::vector<size_t> offset;
   size_t step = 0;  // bytes per point
 
-  bool Wanted(int k) const { return k == ix || k == iy || k == iz || k == ii; }
+  bool Wanted(int k) const { return k == ix || k == iy || k == iz || k == ii || k == irgb; }
+  static void SetRgb(PcdPoint& p, uint32_t bits) {
+    p.r = static_cast<uint8_t>(bits >> 16);
+    p.g = static_cast<uint8_t>(bits >> 8);
+    p.b = static_cast<uint8_t>(bits);
+  }
   void Set(PcdPoint& p, int field, float v) const {
     if (field == ix) p.x = v;
     if (field == iy) p.y = v;
@@ -197,6 +210,9 @@ PointLayout LayoutOf(const std::vector<Field>& fields, const std::string& source
     if (name == "y") l.iy = index;
     if (name == "z") l.iz = index;
     if (name == "intensity") l.ii = index;
+    if ((name == "rgb" || name == "rgba") && fields[k].size == 4 && fields[k].count == 1) {
+      l.irgb = index;
+    }
   }
   if (l.ix < 0 || l.iy < 0 || l.iz < 0) throw NotPcd(source, "the PCD file has no x/y/z fields");
   l.offset.resize(fields.size());
@@ -205,6 +221,24 @@ PointLayout LayoutOf(const std::vector<Field>& fields, const std::string& source
     l.step += static_cast<size_t>(fields[k].size) * static_cast<size_t>(fields[k].count);
   }
   return l;
+}
+
+// A colour field written as text: PCL writes a float field's bits as the float they make, an
+// unsigned one as the integer.
+uint32_t AsciiRgb(std::string_view text, const Field& field, const std::string& source) {
+  const char* end = text.data() + text.size();
+  if (field.type == 'F') {
+    float v = 0;
+    const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+    if (ec != std::errc() || ptr != end) throw NotPcd(source, "a PCD colour is not a number");
+    uint32_t bits = 0;
+    std::memcpy(&bits, &v, 4);
+    return bits;
+  }
+  uint32_t v = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (ec != std::errc() || ptr != end) throw NotPcd(source, "a PCD colour is not a number");
+  return v;
 }
 
 void ReadAscii(std::string_view body, const PcdHeader& h, const PointLayout& l,
@@ -217,6 +251,11 @@ void ReadAscii(std::string_view body, const PcdHeader& h, const PointLayout& l,
         size_t end = at;
         while (end < body.size() && !std::isspace(static_cast<unsigned char>(body[end]))) ++end;
         if (end == at) throw NotPcd(source, "the PCD data ends before point " + std::to_string(i));
+        if (static_cast<int>(k) == l.irgb) {
+          l.SetRgb(out[i], AsciiRgb(body.substr(at, end - at), h.fields[k], source));
+          at = end;
+          continue;
+        }
         float v = 0;
         const auto [ptr, ec] = std::from_chars(body.data() + at, body.data() + end, v);
         if (ec == std::errc::result_out_of_range) {
@@ -242,6 +281,10 @@ void ReadBinary(std::string_view body, const PcdHeader& h, const PointLayout& l,
       const auto f = static_cast<size_t>(k);
       l.Set(out[i], k, Value(h.fields[f], body.data() + i * l.step + l.offset[f]));
     }
+    if (l.irgb >= 0) {
+      const auto f = static_cast<size_t>(l.irgb);
+      l.SetRgb(out[i], RawBits(body.data() + i * l.step + l.offset[f]));
+    }
   }
 }
 
@@ -259,7 +302,10 @@ void ReadCompressed(std::string_view body, const PcdHeader& h, const PointLayout
   for (size_t f = 0; f < h.fields.size(); ++f) {
     const size_t stride = static_cast<size_t>(h.fields[f].size) * h.fields[f].count;
     const int k = static_cast<int>(f);
-    if (l.Wanted(k)) {
+    if (k == l.irgb) {
+      for (size_t i = 0; i < h.points; ++i)
+        l.SetRgb(out[i], RawBits(raw.data() + field_start + i * stride));
+    } else if (l.Wanted(k)) {
       for (size_t i = 0; i < h.points; ++i)
         l.Set(out[i], k, Value(h.fields[f], raw.data() + field_start + i * stride));
     }
@@ -270,6 +316,10 @@ void ReadCompressed(std::string_view body, const PcdHeader& h, const PointLayout
 }  // namespace
 
 std::vector<PcdPoint> ParsePcd(std::string_view bytes, const std::string& source) {
+  return ParseOrganisedPcd(bytes, source).points;
+}
+
+PcdCloud ParseOrganisedPcd(std::string_view bytes, const std::string& source) {
   PcdHeader header = ParseHeader(bytes, source);
   CheckHeader(header, source);
   const PointLayout layout = LayoutOf(header.fields, source);
@@ -285,7 +335,7 @@ std::vector<PcdPoint> ParsePcd(std::string_view bytes, const std::string& source
   } else {
     throw NotPcd(source, "unknown PCD DATA encoding '" + header.data + "'");
   }
-  return out;
+  return {header.width, header.height, layout.irgb >= 0, std::move(out)};
 }
 
 }  // namespace cleanmap::perception

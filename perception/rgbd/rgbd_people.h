@@ -6,6 +6,7 @@
 // frame (x right, y down, z forward, metres).
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "perception/floor/floor_types.h"
@@ -34,6 +35,17 @@ struct RgbdPeople {
 // InvalidInput for an empty depth image or a colour image of another size.
 RgbdPeople DetectRgbdPeople(const RgbdFrame& frame, const DepthTemplate& upper_body,
                             const RgbdPeopleConfig& config);
+
+// An organised cloud (row-major, `width` points a row; NaN or z <= 0: no depth) as the frame it
+// came from: depth in mm, colour if `colour`, and the intrinsics fitted to its points (u and v
+// are linear in x / z and y / z). InvalidInput if the sizes disagree or fewer than 100 points
+// have depth.
+RgbdFrame FrameFromOrganisedCloud(std::span<const ColouredPoint> points, int width, int height,
+                                  bool colour);
+
+// A picture of what was found, for people to look at: the depth image in grey (near is light),
+// never the colour image, with each upper body's box and score and each leg pair's mark.
+ColorImage DrawRgbdPeople(const RgbdFrame& frame, const RgbdPeople& people);
 
 // The depth image's pixels as optical-frame points with their colour (black without one),
 // NaN where there is no depth: an organised cloud, row-major.

@@ -4,10 +4,10 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
-#include <Eigen/Dense>
 #include <cmath>
 
 #include "common/errors.h"
+#include "perception/rgbd/rgbd_people.h"
 
 namespace cleanmap::perception {
 namespace {
@@ -19,34 +19,15 @@ const DepthTemplate& Template() {
   return t;
 }
 
-// An organised cloud as the depth image it came from, with the intrinsics fitted to it: u and v
-// are linear in x / z and y / z.
-struct DepthFrame {
-  DepthImage depth;
-  CameraIntrinsics intrinsics;
-};
-
-DepthFrame ReadOrganisedCloud(const std::string& path) {
-  pcl::PointCloud<pcl::PointXYZ> cloud;
+// An organised cloud as the frame it came from (PCL's reader, to check ours against nothing of
+// our own making).
+RgbdFrame ReadOrganisedCloud(const std::string& path) {
+  pcl::PointCloud<pcl::PointXYZRGBA> cloud;
   if (pcl::io::loadPCDFile(path, cloud) != 0 || cloud.height < 2) return {};
-  DepthFrame frame{DepthImage(static_cast<int>(cloud.width), static_cast<int>(cloud.height)), {}};
-  Eigen::Matrix2d au = Eigen::Matrix2d::Zero(), av = au;
-  Eigen::Vector2d bu = Eigen::Vector2d::Zero(), bv = bu;
-  for (int v = 0; v < frame.depth.height; ++v) {
-    for (int u = 0; u < frame.depth.width; ++u) {
-      const pcl::PointXYZ& p = cloud.at(u, v);
-      if (!std::isfinite(p.z) || p.z <= 0) continue;
-      frame.depth.At(u, v) = static_cast<uint16_t>(std::lround(p.z * 1000));
-      const Eigen::Vector2d xu(p.x / p.z, 1), xv(p.y / p.z, 1);
-      au += xu * xu.transpose();
-      bu += xu * u;
-      av += xv * xv.transpose();
-      bv += xv * v;
-    }
-  }
-  const Eigen::Vector2d fu = au.ldlt().solve(bu), fv = av.ldlt().solve(bv);
-  frame.intrinsics = {fu[0], fv[0], fu[1], fv[1]};
-  return frame;
+  std::vector<ColouredPoint> points;
+  for (const auto& q : cloud) points.push_back({q.x, q.y, q.z, q.r, q.g, q.b});
+  return FrameFromOrganisedCloud(points, static_cast<int>(cloud.width),
+                                 static_cast<int>(cloud.height), true);
 }
 
 TEST(UpperBodyTemplateTest, TheReferenceTemplateIsAHeadAndShoulders) {
@@ -76,7 +57,7 @@ TEST(UpperBodyTemplateTest, ItsFileIsCheckedBeforeUse) {
 }
 
 TEST(UpperBodiesTest, FivePeopleInARealKinectCloud) {
-  const DepthFrame frame = ReadOrganisedCloud("../shared/data/pointclouds/pcl/five_people.pcd");
+  const RgbdFrame frame = ReadOrganisedCloud("../shared/data/pointclouds/pcl/five_people.pcd");
   ASSERT_EQ(frame.depth.width, 640);
   EXPECT_NEAR(frame.intrinsics.fx, 525, 30);
   const UpperBodies found =
@@ -110,7 +91,7 @@ namespace {
 
 // PCL's table scene: a mug on a table in front of a wall, from a stereo camera. No one.
 TEST(UpperBodiesTest, NoOneAtARealTable) {
-  const DepthFrame frame =
+  const RgbdFrame frame =
       ReadOrganisedCloud("../shared/data/pointclouds/pcl/table_scene_mug_stereo_textured.pcd");
   ASSERT_EQ(frame.depth.width, 640);
   const UpperBodies found =

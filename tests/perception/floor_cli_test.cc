@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "perception/floor/image_io.h"
-#include "server/cli.h"
 #include "tests/testing/floor_scene.h"
+#include "tests/testing/run_cli.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap {
@@ -18,16 +18,8 @@ void Write(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary) << bytes;
 }
 
-struct Cli {
-  int rc;
-  std::string out, err;
-};
-
-Cli RunCleanmap(const std::vector<std::string>& args) {
-  std::ostringstream o, e;
-  const int rc = server::RunCli(args, o, e);
-  return {rc, o.str(), e.str()};
-}
+using Cli = testing::CliRun;
+using testing::RunCleanmap;
 
 const std::string kIntrinsics = "525,525,319.5,239.5";
 
