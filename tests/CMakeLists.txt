@@ -103,3 +103,9 @@ add_test(NAME InstallTest.InstalledServerRunsFromAnyFolder
          COMMAND ${PROJECT_SOURCE_DIR}/tests/install_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(InstallTest.InstalledServerRunsFromAnyFolder PROPERTIES
                      LABELS integration TIMEOUT 120)
+
+# What the forward camera's colour leaves behind: nothing (docs/privacy.md).
+cleanmap_test(privacy_integration_test
+  SOURCES api/privacy_test.cc
+  LIBS cleanmap_server cleanmap_sim
+  LABELS integration)
