@@ -30,6 +30,9 @@ struct ApiConfig {
   int64_t max_heatmap_pixels = 4096 * 4096;
   planning::CleaningRules cleaning;  // wet or dry, for sites without their own rules
   std::map<std::string, planning::CleaningRules> site_cleaning;  // by site id
+  // Missions' trajectories and detections are deleted this many days after they ended (0: kept);
+  // the server does it (server/raw_data_retention.h), GET /privacy says so.
+  double raw_retention_days = 30;
 
   const planning::CleaningRules& RulesFor(const std::string& site) const {
     const auto it = site_cleaning.find(site);

@@ -884,6 +884,38 @@ paths:
               schema: {type: string}
         "401": {$ref: "#/components/responses/Unauthorized"}
         "403": {$ref: "#/components/responses/Forbidden"}
+  /api/v1/privacy:
+    get:
+      operationId: getPrivacy
+      tags: [service]
+      summary: what the server keeps of the people its robots see, and for how long (operator)
+      description: >-
+        As this server is configured: colour images of the forward camera are never stored,
+        logged or answered; sensor frames are used in memory; people's detections and
+        trajectories are kept per mission for `retention.raw_days` days after it ended (null:
+        kept) and then deleted, while the aggregated layers stay; track ids are per mission.
+        docs/privacy.md says the same for a data-protection officer.
+      responses:
+        "200":
+          description: the statement
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [forward_camera, floor_camera, detections_and_trajectories, aggregated_layers, access_log]
+                properties:
+                  forward_camera: {type: object}
+                  floor_camera: {type: object}
+                  lidar_and_laser: {type: object}
+                  detections_and_trajectories:
+                    type: object
+                    required: [kept_days_after_mission_end]
+                    properties:
+                      kept_days_after_mission_end: {type: [number, "null"]}
+                  aggregated_layers: {type: object}
+                  access_log: {type: object}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "403": {$ref: "#/components/responses/Forbidden"}
   /api/v1/openapi.yaml:
     get:
       operationId: getOpenApi

@@ -19,6 +19,7 @@
 #include "maps/time_slots.h"
 #include "tests/testing/api_matrix.h"
 #include "tests/testing/api_request.h"
+#include "tests/testing/scratch_store.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap::api {
@@ -29,11 +30,7 @@ using nlohmann::json;
 class RoutesTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    mapstore::MapStoreConfig config;
-    config.path = dir_.File("map.db");
-    config.synchronous_full = false;
-    config.clock = clock_;
-    store_ = std::make_unique<mapstore::MapStore>(config);
+    store_ = testing::ScratchStore(dir_, clock_);
     context_ = std::make_unique<ApiContext>(*store_, ApiConfig{});
     router_ = BuildRouter(*context_);
     robot_ = IssueToken(*store_, "robot", Role::kRobot);

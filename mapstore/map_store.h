@@ -112,6 +112,8 @@ struct MissionSummary {
   int64_t dirt_observation_count = 0;
   int64_t detection_count = 0;
   int64_t floor_object_count = 0;
+  // When its trajectories and detections were deleted (MapStore::DeleteRawData), if they were.
+  std::optional<double> raw_deleted_at;
 };
 
 class MapStore {
@@ -173,6 +175,14 @@ class MapStore {
   void EndMission(const std::string& mission_id, std::optional<double> end_t = std::nullopt,
                   std::span<const maps::Track> tracks = {},
                   const maps::StaticMap* static_map = nullptr);
+
+  // Retention: deletes the trajectories and detections of every mission that ended before
+  // `ended_before` (UTC seconds) and marks it (maps::Mission::raw_deleted_at, the store's clock),
+  // in one transaction; poses, dirt, floor objects and every layer stay. Such a mission is not
+  // computed again from what is left: ending it again is a Conflict (re-importing it replaces it
+  // whole), missions that overlap it count it as seen by no one (nor are they made again with
+  // it), and zone sums read its stored presence. Returns how many missions lost their raw data.
+  int DeleteRawData(double ended_before);
 
   // Replaces everything stored for data.mission.id by `data` and recomputes its contribution,
   // all in one transaction: importing the same mission twice stores it once. A static map given

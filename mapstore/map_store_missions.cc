@@ -223,6 +223,12 @@ void MapStore::EndMission(const std::string& mission_id, std::optional<double> e
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
   maps::Mission m = repos_->missions.Get(mission_id);
+  if (repos_->missions.RawDeletedAt(mission_id)) {
+    throw Conflict("mission '" + mission_id +
+                       "' had its trajectories and detections deleted after the retention time; "
+                       "re-import it to change its data",
+                   "mission-ended");
+  }
   const auto before = m.ended ? SpanOf(m) : std::nullopt;
   if (!tracks.empty()) repos_->samples.MergeTracks(mission_id, tracks);
   if (const auto span = repos_->samples.TimeSpan(mission_id)) {
@@ -237,6 +243,19 @@ void MapStore::EndMission(const std::string& mission_id, std::optional<double> e
   if (static_map) repos_->ReplaceStaticMap(m.site_id, *static_map);
   repos_->RecomputeMission(mission_id, before);
   Commit(tx);
+}
+
+int MapStore::DeleteRawData(double ended_before) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  const double now = config_.clock->Now();
+  const std::vector<std::string> ids = repos_->missions.EndedBeforeWithRawData(ended_before);
+  for (const std::string& id : ids) {
+    repos_->samples.DeleteTracksAndDetections(id);
+    repos_->missions.SetRawDeletedAt(id, now);
+  }
+  Commit(tx);
+  return static_cast<int>(ids.size());
 }
 
 void MapStore::ImportMission(const maps::MissionData& data, const maps::StaticMap* static_map) {
@@ -257,6 +276,7 @@ void MapStore::ImportMission(const maps::MissionData& data, const maps::StaticMa
   const std::optional<maps::Mission> stored = repos_->missions.Find(m.id);
   const auto before = stored && stored->ended ? SpanOf(*stored) : std::nullopt;
   repos_->missions.Upsert(m);
+  repos_->missions.SetRawDeletedAt(m.id, std::nullopt);  // whole again
   SampleRepository& samples = repos_->samples;
   samples.DeleteMissionData(m.id);
   samples.InsertPoses(m.id, data.poses);
@@ -383,13 +403,14 @@ std::vector<maps::ZoneMissionSums> MapStore::Repositories::StoredZoneSums(
     const maps::Site& site) {
   // A mission that shared its time with robots before it stores what it added to theirs; its
   // samples are what it saw, made again from what it recorded.
-  const std::optional<maps::StaticMap> map =
-      Predecessors(mission).empty() ? std::nullopt : static_maps.Find(site.id);
+  // (Once its raw data is gone, its stored presence: what it added, not all it saw.)
+  const bool stored =
+      Predecessors(mission).empty() || missions.RawDeletedAt(mission.id).has_value();
+  const std::optional<maps::StaticMap> map = stored ? std::nullopt : static_maps.Find(site.id);
   const maps::MissionContribution presence =
-      Predecessors(mission).empty()
-          ? layers.ReadMissionPresence(mission.id)
-          : maps::ComputeMissionContribution(mission.id,
-                                             RecordOf(mission, site, map ? &*map : nullptr), human);
+      stored ? layers.ReadMissionPresence(mission.id)
+             : maps::ComputeMissionContribution(
+                   mission.id, RecordOf(mission, site, map ? &*map : nullptr), human);
   return maps::ZoneSumsOf(zone_list, geometry::GridGeometry(site.cell_size), presence,
                           SampleTimesOf(site, mission));
 }

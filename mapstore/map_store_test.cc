@@ -255,6 +255,46 @@ TEST_F(MapStoreTest, DataSurvivesReopenAndSchemaIsVersioned) {
   }
 }
 
+// Retention (docs/privacy.md): the trajectories and detections of missions that ended before the
+// cut-off go; what the layers learnt from them stays, and such a mission is not computed again
+// from what is left.
+TEST_F(MapStoreTest, RetentionDeletesTrajectoriesAndDetectionsButKeepsTheLayers) {
+  auto store = Open();
+  store->CreateSite(Rome());
+  maps::MissionData m1 = CorridorMission("m1");
+  const double t0 = m1.poses.front().t;
+  m1.detections["lidar"] = {{t0 + 100, -5.0, 1.05}, {t0 + 101, -4.5, 1.05}};
+  store->ImportMission(m1);
+  store->ImportMission(CorridorMission("m2", 1));
+  store->PutZone("mall", {"corridor", {{-6, 0}, {6, 0}, {6, 2}, {0, 2}}});
+  const auto person_seconds = [&](const LayerSelector& which) {
+    return store->QueryLayer("mall", maps::LayerName::kPersonSeconds, which).SumKnown();
+  };
+  const double slot = person_seconds(LayerSelector::Slot(mon10_));
+  const double of_m1 = person_seconds(LayerSelector::Mission("m1"));
+  ASSERT_GT(of_m1, 0);
+
+  EXPECT_EQ(store->DeleteRawData(t0 + 3600), 1);  // m1 ended before; m2 a week later
+  const MissionSummary gone = store->GetMissionSummary("m1");
+  EXPECT_EQ(gone.track_count, 0);
+  EXPECT_EQ(gone.detection_count, 0);
+  ASSERT_TRUE(gone.raw_deleted_at);
+  EXPECT_EQ(store->ReadMissionPoses("m1").size(), 601u);  // the robot's own path stays
+  EXPECT_EQ(store->GetMissionSummary("m2").track_count, 2);
+  EXPECT_DOUBLE_EQ(person_seconds(LayerSelector::Slot(mon10_)), slot);
+  EXPECT_DOUBLE_EQ(person_seconds(LayerSelector::Mission("m1")), of_m1);
+  EXPECT_EQ(store->DeleteRawData(t0 + 3600), 0);  // once
+  // Nothing is computed again from what is left: ending it again is refused, a zone put after
+  // still counts what it saw, and a re-import brings it back whole.
+  EXPECT_THROW(store->EndMission("m1"), Conflict);
+  store->PutZone("mall", {"corridor", {{-6, 0}, {6, 0}, {6, 2}, {-6, 2}}});
+  EXPECT_DOUBLE_EQ(person_seconds(LayerSelector::Mission("m1")), of_m1);
+  store->ImportMission(m1);
+  EXPECT_FALSE(store->GetMissionSummary("m1").raw_deleted_at);
+  EXPECT_EQ(store->GetMissionSummary("m1").track_count, 2);
+  EXPECT_DOUBLE_EQ(person_seconds(LayerSelector::Slot(mon10_)), slot);
+}
+
 TEST_F(SqliteFileTest, OldSchemaIsMigratedKeepingItsData) {
   {
     SqliteDb db(config_.path, SqliteOptions{});

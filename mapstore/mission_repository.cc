@@ -9,7 +9,7 @@
 namespace cleanmap::mapstore {
 namespace {
 
-constexpr const char* kMissionColumns = "id, site_id, robot, start_t, end_t, ended";
+constexpr const char* kMissionColumns = "id, site_id, robot, start_t, end_t, ended, raw_deleted_at";
 
 maps::Mission ReadMissionRow(Statement& s) {
   maps::Mission m;
@@ -82,10 +82,34 @@ std::vector<maps::Mission> MissionRepository::EndedOverlapping(const std::string
   // A mission spans at most kMaxMissionSeconds: the start bound keeps this to an index range.
   Statement s = db_.Prepare(std::string("SELECT ") + kMissionColumns +
                             " FROM missions WHERE site_id = ? AND start_t > ? AND start_t < ? "
-                            "AND end_t > ? AND ended <> 0 ORDER BY start_t, id");
+                            "AND end_t > ? AND ended <> 0 AND raw_deleted_at IS NULL "
+                            "ORDER BY start_t, id");
   s.Bind(1, site_id).Bind(2, from - kMaxMissionSeconds - 1.0).Bind(3, to).Bind(4, from);
   while (s.Step()) missions.push_back(ReadMissionRow(s));
   return missions;
+}
+
+std::vector<std::string> MissionRepository::EndedBeforeWithRawData(double t) {
+  std::vector<std::string> ids;
+  Statement s = db_.Prepare(
+      "SELECT id FROM missions WHERE ended <> 0 AND end_t < ? AND raw_deleted_at IS NULL "
+      "ORDER BY id");
+  s.Bind(1, t);
+  while (s.Step()) ids.push_back(s.ColumnText(0));
+  return ids;
+}
+
+std::optional<double> MissionRepository::RawDeletedAt(const std::string& id) {
+  Statement s = db_.Prepare("SELECT raw_deleted_at FROM missions WHERE id = ?");
+  s.Bind(1, id);
+  if (!s.Step() || s.IsNull(0)) return std::nullopt;
+  return s.ColumnDouble(0);
+}
+
+void MissionRepository::SetRawDeletedAt(const std::string& id, std::optional<double> t) {
+  Statement s = db_.Prepare("UPDATE missions SET raw_deleted_at = ? WHERE id = ?");
+  t ? s.Bind(1, *t) : s.BindNull(1);
+  s.Bind(2, id).Run();
 }
 
 bool MissionRepository::ExistsAtSite(const std::string& id, const std::string& site_id) {
@@ -102,6 +126,7 @@ bool MissionRepository::ExistsAtSite(const std::string& id, const std::string& s
 MissionSummary MissionRepository::Summary(const std::string& id) {
   MissionSummary summary;
   summary.mission = Get(id);
+  summary.raw_deleted_at = RawDeletedAt(id);
   auto count = [&](const char* sql) {
     Statement s = db_.Prepare(sql);
     s.Bind(1, id);

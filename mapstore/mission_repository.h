@@ -31,8 +31,14 @@ class MissionRepository {
   std::optional<maps::Mission> Find(const std::string& id);
   maps::Mission Get(const std::string& id);                     // NotFound
   std::vector<maps::Mission> List(const std::string& site_id);  // by start_t, id
-  // The site's ended missions whose spans overlap the open interval (from, to), by start_t, id.
+  // The site's ended missions whose spans overlap the open interval (from, to), by start_t, id;
+  // not those whose raw data was deleted (they are never computed again).
   std::vector<maps::Mission> EndedOverlapping(const std::string& site_id, double from, double to);
+  // The ids of missions that ended before t and still have their raw data, by id.
+  std::vector<std::string> EndedBeforeWithRawData(double t);
+  // When the mission's trajectories and detections were deleted (retention), if they were.
+  std::optional<double> RawDeletedAt(const std::string& id);
+  void SetRawDeletedAt(const std::string& id, std::optional<double> t);
   // Whether mission `id` exists at `site_id`; Conflict if it belongs to another site.
   bool ExistsAtSite(const std::string& id, const std::string& site_id);
 

@@ -161,6 +161,10 @@ void MigrateSchema(PostgresDb& db) {
     db.Exec(kSchema13);
     db.Exec("CREATE TABLE cleanmap_schema(version INTEGER NOT NULL)");
     db.Exec("INSERT INTO cleanmap_schema(version) VALUES(13)");
+  }
+  if (version <= 13) {  // 13 -> 14, as SQLite's step (schema.cc)
+    db.Exec("ALTER TABLE missions ADD COLUMN raw_deleted_at DOUBLE PRECISION");
+    db.Exec("UPDATE cleanmap_schema SET version = 14");
   } else if (version != kSchemaVersion) {
     throw StorageError("database '" + db.name() + "' has schema version " +
                        std::to_string(version) + "; this cleanmap reads version " +

@@ -294,6 +294,13 @@ void SampleRepository::DeleteMissionData(const std::string& mission_id) {
   }
 }
 
+void SampleRepository::DeleteTracksAndDetections(const std::string& mission_id) {
+  for (const char* sql : {"DELETE FROM tracks WHERE mission_id = ?",
+                          "DELETE FROM detection_chunks WHERE mission_id = ?"}) {
+    db_.Prepare(sql).Bind(1, mission_id).Run();
+  }
+}
+
 // --------------------------------------------------------------------------------- reads
 
 std::vector<maps::Pose> SampleRepository::ReadPoses(const std::string& mission_id) {

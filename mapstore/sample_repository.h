@@ -42,6 +42,8 @@ class SampleRepository {
                           std::span<const maps::FloorObjectSighting> objects);
   // Everything above stored for the mission (not its row, nor its layers).
   void DeleteMissionData(const std::string& mission_id);
+  // What tells of people (retention): its trajectories and detections.
+  void DeleteTracksAndDetections(const std::string& mission_id);
 
   // By time, without duplicates.
   std::vector<maps::Pose> ReadPoses(const std::string& mission_id);

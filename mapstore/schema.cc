@@ -225,6 +225,11 @@ CREATE TABLE zone_slot_sums(
 ) WITHOUT ROWID;
 INSERT OR IGNORE INTO zone_sums_pending(site_id) SELECT id FROM sites;
 )sql",
+    // 13 -> 14: when a mission's trajectories and detections were deleted after the retention
+    // time (NULL: kept).
+    R"sql(
+ALTER TABLE missions ADD COLUMN raw_deleted_at REAL;
+)sql",
 };
 
 }  // namespace

@@ -1,6 +1,6 @@
 add_library(cleanmap_server STATIC
   backup_commands.cc cli.cc command_line.cc data_paths.cc demo_data.cc floor_commands.cc
-  rgbd_commands.cc
+  raw_data_retention.cc rgbd_commands.cc
   laser_commands.cc lidar_commands.cc map_commands.cc planning_commands.cc replay_commands.cc
   serve.cc server_config.cc sim_commands.cc site_commands.cc store_options.cc token_commands.cc
   tracking_commands.cc)
@@ -29,7 +29,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/models ${PROJECT_SOURCE_DIR}/data/d
         DESTINATION ${CMAKE_INSTALL_DATADIR}/cleanmap/data)
 
 if(CLEANMAP_BUILD_TESTS)
-  cleanmap_test(server_test SOURCES cli_test.cc server_config_test.cc
+  cleanmap_test(server_test SOURCES cli_test.cc raw_data_retention_test.cc server_config_test.cc
                 LIBS cleanmap_server nlohmann_json::nlohmann_json)
   target_compile_definitions(server_test PRIVATE CLEANMAP_TEST_VERSION="${PROJECT_VERSION}")
 endif()

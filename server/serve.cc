@@ -13,6 +13,7 @@
 #include "common/clock.h"
 #include "common/errors.h"
 #include "server/data_paths.h"
+#include "server/raw_data_retention.h"
 #include "server/store_options.h"
 
 namespace cleanmap::server {
@@ -37,6 +38,9 @@ int Serve(const ServerConfig& config, std::ostream& out) {
     std::cerr << "cleanmap serve: cannot start: " << e.what() << std::endl;
     return 6;
   }
+  // The first pass runs now, on its own thread: a large backlog does not delay serving.
+  RawDataRetention retention(store, config.api.raw_retention_days, std::chrono::hours(1),
+                             std::cerr);
   const auto router = api::BuildRouter(context);
   api::AccessLog access_log(std::cerr, DefaultClock());
   if (config.http.access_log) router->SetAccessLog(&access_log);

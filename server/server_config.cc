@@ -449,12 +449,19 @@ Keys StaticMapKeys(ServerConfig* c) {
 // Every section of the file and the keys it may hold. Relative paths in the file are taken
 // relative to the file's folder (`base`), so a config works from any working directory.
 std::map<std::string, Keys> ConfigKeys(ServerConfig* c, const fs::path& base) {
-  return {{"http", HttpKeys(c, base)},          {"api", ApiKeys(c)},
-          {"lidar", LidarKeys(c, base)},        {"store", StoreKeys(c)},
-          {"human_layers", HumanLayerKeys(c)},  {"tracker", TrackerKeys(c)},
-          {"online_learning", LearningKeys(c)}, {"cleaning", CleaningKeys(c)},
-          {"legs", LegsKeys(c, base)},          {"floor", FloorKeys(c)},
-          {"static_map", StaticMapKeys(c)},     {"rgbd", RgbdKeys(c, base)}};
+  return {{"http", HttpKeys(c, base)},
+          {"api", ApiKeys(c)},
+          {"lidar", LidarKeys(c, base)},
+          {"store", StoreKeys(c)},
+          {"human_layers", HumanLayerKeys(c)},
+          {"tracker", TrackerKeys(c)},
+          {"online_learning", LearningKeys(c)},
+          {"cleaning", CleaningKeys(c)},
+          {"legs", LegsKeys(c, base)},
+          {"floor", FloorKeys(c)},
+          {"static_map", StaticMapKeys(c)},
+          {"rgbd", RgbdKeys(c, base)},
+          {"retention", {{"raw_days", Number(&c->api.raw_retention_days)}}}};
 }
 
 }  // namespace
@@ -601,6 +608,8 @@ void ValidateConfig(const ServerConfig& c) {
           "legs needs max_pair_distance_m > 0, jump_distance_m > 0, min_points >= 3 and "
           "max_width_m > 0");
   ValidateRgbd(c.pipeline);
+  Require(c.api.raw_retention_days >= 0 && c.api.raw_retention_days <= 36500,
+          "retention.raw_days must be 0 (keep) or up to 36500 days");
   try {
     perception::ValidateFloorPipelineConfig(c.pipeline.floor);
   } catch (const InvalidInput& e) {

@@ -106,11 +106,11 @@ TEST(PrivacyTest, ForwardColourImagesAreNeverStoredLoggedOrAnswered) {
       const std::string depth = perception::EncodePng(frame.depth);
       const json metadata = {{"t", 1796630001.0 + k}, {"pose", {{"x", 0}, {"y", 0}, {"yaw", 0}}}};
       const std::string type = "multipart/form-data; boundary=privacy-42";
-      const auto found = json::parse(send(
-          "POST", "/api/v1/missions/m1/frames/rgbd",
-          Multipart({{"depth", depth}, {"color", colour}, {"metadata", metadata.dump()}},
-                    "privacy-42"),
-          robot, type));
+      const auto found = json::parse(
+          send("POST", "/api/v1/missions/m1/frames/rgbd",
+               Multipart({{"depth", depth}, {"color", colour}, {"metadata", metadata.dump()}},
+                         "privacy-42"),
+               robot, type));
       upper_bodies += static_cast<int>(found["upper_bodies"].size());
       send("POST", "/api/v1/perception/rgbd",
            Multipart({{"depth", depth}, {"color", colour}}, "privacy-42"), robot, type);
@@ -125,8 +125,8 @@ TEST(PrivacyTest, ForwardColourImagesAreNeverStoredLoggedOrAnswered) {
     kept.emplace_back(entry.path().filename().string(), FileBytes(entry.path()));
   }
   kept.emplace_back("the access log", log_text.str());
-  for (size_t k = 0; k < answers.size(); ++k) kept.emplace_back("answer " + std::to_string(k),
-                                                                 answers[k]);
+  for (size_t k = 0; k < answers.size(); ++k)
+    kept.emplace_back("answer " + std::to_string(k), answers[k]);
   for (const auto& [where, bytes] : kept) {
     for (const std::string& png : colour_pngs) {
       EXPECT_EQ(bytes.find(png.substr(png.size() / 2, 64)), std::string::npos)

@@ -4,15 +4,18 @@
 
 #include <memory>
 
+#include "common/clock.h"
 #include "mapstore/map_store.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap::testing {
 
-inline std::unique_ptr<mapstore::MapStore> ScratchStore(const TempDir& dir) {
+inline std::unique_ptr<mapstore::MapStore> ScratchStore(
+    const TempDir& dir, std::shared_ptr<const Clock> clock = DefaultClock()) {
   mapstore::MapStoreConfig config;
   config.path = dir.File("map.db");
   config.synchronous_full = false;
+  config.clock = std::move(clock);
   return std::make_unique<mapstore::MapStore>(config);
 }
 

@@ -582,6 +582,13 @@ async function serviceCases(run) {
     console.log('info the server serves another openapi.yaml than the one checked here (rebuild it)');
   }
   await run.guarded({ path: '/metrics', role: 'viewer', expect: 200 }, READERS);
+  const retention = (answer) => {
+    if (answer.status !== 200) return [];
+    const days = JSON.parse(answer.body.toString('utf8')).detections_and_trajectories?.kept_days_after_mission_end;
+    return days === 30 ? [] : [`the default retention is 30 days, it says ${days}`];
+  };
+  const privacy = { path: '/api/v1/privacy', role: 'operator', expect: 200, verify: retention };
+  await run.guarded(privacy, ['operator']);
 }
 
 async function siteCases(run, ids) {
