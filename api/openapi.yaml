@@ -617,7 +617,7 @@ components:
       required: [depth]
       properties:
         depth: {type: string, contentMediaType: image/png, description: "16-bit single-channel PNG, millimetres"}
-        color: {type: string, contentMediaType: image/png, description: 8-bit colour PNG, registered to depth; never stored}
+        color: {type: string, contentMediaType: image/png, description: "8-bit colour PNG, registered to depth; never stored"}
         metadata: {type: string, contentMediaType: application/json}
     MapDetection:
       type: object
