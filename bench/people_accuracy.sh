@@ -8,6 +8,8 @@
 # detector frame by frame by `cleanmap eval-lidar` (people within 15 m).
 #   bench/people_accuracy.sh [SITE...]      (default: supermarket warehouse airport)
 # CLEANMAP_CONFIG=FILE replays with a server config file's perception and tracker sections.
+# CLEANMAP_RGBD_HZ=N adds the forward RGB-D camera's depth frames at N Hz (default 0: none), so
+# the upper-body and RGB-D leg detectors are tracked with the lidar and the laser.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${CLEANMAP_BUILD_DIR:-$root/build}
@@ -20,7 +22,8 @@ sites=("$@")
 [ ${#sites[@]} -gt 0 ] || sites=(supermarket warehouse airport)
 for site in "${sites[@]}"; do
   "$build/server/cleanmap" sim --site "$site" --days 1 --mission-hours "${hours[$site]}" --mission-minutes 5 \
-    --lidar-hz 10 --scan-hz 10 --floor-hz 1 --seed "${seed[$site]}" --out "$work/$site" >/dev/null
+    --lidar-hz 10 --scan-hz 10 --floor-hz 1 --rgbd-hz "${CLEANMAP_RGBD_HZ:-0}" \
+    --seed "${seed[$site]}" --out "$work/$site" >/dev/null
   "$build/server/cleanmap" replay --db "$work/$site.db" ${CLEANMAP_CONFIG:+--config "$CLEANMAP_CONFIG"} \
     "$work/$site"/* >/dev/null 2>&1
   "$build/server/cleanmap" eval-people --db "$work/$site.db" "$work/$site"/* >"$work/$site.json"

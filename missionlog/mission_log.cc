@@ -91,6 +91,12 @@ void WriteMissionInfo(const std::filesystem::path& dir, const MissionLogInfo& i)
                 {"cx", i.floor_intrinsics.cx},
                 {"cy", i.floor_intrinsics.cy}}}}}};
   if (i.laser_mount) j["laser2d"] = {{"mount", MountToJson(*i.laser_mount)}};
+  if (i.rgbd_mount) {
+    const auto& k = i.rgbd_intrinsics;
+    j["forward_camera"] = {
+        {"mount", MountToJson(*i.rgbd_mount)},
+        {"intrinsics", {{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}}}};
+  }
   if (i.site.opening_hours) {
     j["site"]["opening_hours"] = maps::FormatWeeklyHours(*i.site.opening_hours);
   }
@@ -195,6 +201,14 @@ MissionLogInfo ReadInfo(const std::filesystem::path& info_path) {
   if (j.contains("laser2d")) {
     i.laser_mount = MountFromJson(Member(j["laser2d"], "mount"), where + ": laser2d.mount");
   }
+  if (j.contains("forward_camera")) {
+    const json& forward = j["forward_camera"];
+    i.rgbd_mount = MountFromJson(Member(forward, "mount"), where + ": forward_camera.mount");
+    const json& fk = Member(forward, "intrinsics");
+    const std::string at = where + ": forward_camera.intrinsics";
+    i.rgbd_intrinsics = {Number(fk, "fx", at), Number(fk, "fy", at), Number(fk, "cx", at),
+                         Number(fk, "cy", at)};
+  }
   return i;
 }
 
@@ -219,6 +233,13 @@ void ReadIndexes(const std::filesystem::path& dir, MissionLog* log) {
     const size_t ft = floor.Column("t"), fc = floor.Column("color"), fd = floor.Column("depth");
     for (size_t r = 0; r < floor.row_count(); ++r) {
       log->floor.push_back({floor.Instant(r, ft), floor.Field(r, fc), floor.Field(r, fd)});
+    }
+  }
+  if (std::filesystem::exists(dir / "rgbd" / "index.csv")) {
+    const CsvTable rgbd = CsvTable::ReadFile((dir / "rgbd" / "index.csv").string());
+    const size_t rt = rgbd.Column("t"), rd = rgbd.Column("depth");
+    for (size_t r = 0; r < rgbd.row_count(); ++r) {
+      log->rgbd.push_back({rgbd.Instant(r, rt), rgbd.Field(r, rd)});
     }
   }
 }
@@ -260,6 +281,10 @@ MissionLog ReadMissionLog(const std::filesystem::path& dir) {
       throw InvalidInput((dir / "mission.json").string() + ": scan2d.csv needs laser2d.mount");
     }
     log.scans = IndexScans(dir / "scan2d.csv");
+  }
+  if (!log.rgbd.empty() && !log.info.rgbd_mount) {
+    throw InvalidInput((dir / "mission.json").string() +
+                       ": rgbd/index.csv needs forward_camera (mount and intrinsics)");
   }
   return log;
 }

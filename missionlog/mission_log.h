@@ -5,7 +5,8 @@
 //   DIR/poses.csv         t,x,y,yaw                         robot poses, map frame
 //   DIR/lidar/index.csv   t,file                            one .bin (float32 x y z i) or .pcd per
 //   frame DIR/floor/index.csv   t,color,depth                     PNG pairs (8-bit colour, 16-bit
-//   depth mm) DIR/truth/people.csv  track_id,t,x,y                    optional ground truth
+//   depth mm) DIR/rgbd/index.csv    t,depth                           forward camera, 16-bit depth
+//   PNGs DIR/truth/people.csv  track_id,t,x,y                    optional ground truth
 //   DIR/truth/dirt.csv    x,y,radius                        spills on the floor during the mission
 //   DIR/truth/walls.csv   min_x,min_y,max_x,max_y,height    fixed structure
 #pragma once
@@ -34,6 +35,9 @@ struct MissionLogInfo {
   geometry::Extrinsics floor_mount;
   perception::CameraIntrinsics floor_intrinsics;
   std::optional<geometry::Extrinsics> laser_mount;  // the 2D laser, when the log has scans
+  // The forward RGB-D camera (`forward_camera`), when the log has its frames.
+  std::optional<geometry::Extrinsics> rgbd_mount;
+  perception::CameraIntrinsics rgbd_intrinsics;
 };
 
 struct LidarFrameRef {
@@ -44,6 +48,13 @@ struct LidarFrameRef {
 struct FloorFrameRef {
   double t = 0;
   std::string color, depth;  // relative to floor/
+};
+
+// A forward-camera frame: its depth only. Its colour is never recorded (docs/privacy.md), so a
+// replay pairs legs by their distance alone.
+struct RgbdFrameRef {
+  double t = 0;
+  std::string depth;  // relative to rgbd/
 };
 
 // A scan's row in scan2d.csv: read when it is replayed, so a long mission's scans are never all
@@ -60,6 +71,7 @@ struct MissionLog {
   std::vector<LidarFrameRef> lidar;
   std::vector<FloorFrameRef> floor;
   std::vector<Scan2dRef> scans;
+  std::vector<RgbdFrameRef> rgbd;
 };
 
 // Reads the index files (not the frames). Throws InvalidInput naming the file and line.

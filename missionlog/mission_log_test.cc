@@ -53,6 +53,13 @@ class MissionLogTest : public ::testing::Test {
     return "(read without an error)";
   }
 
+  MissionLogInfo ReadInfoForTest() {
+    Write("rgbd/index.csv", "t,depth\n");  // readable while the camera is missing
+    MissionLogInfo info = ReadMissionLog(dir_.path()).info;
+    Write("rgbd/index.csv", "t,depth\n1796634000.5,000000.depth.png\n");
+    return info;
+  }
+
   testing::TempDir dir_{"mission_log"};
 };
 
@@ -123,6 +130,27 @@ TEST_F(MissionLogTest, MembersOfTheWrongTypeAreClearErrors) {
   EditInfo([](json& j) { j["site"] = "shop"; });
   EXPECT_NE(ErrorOf().find("site.id must be a string"), std::string::npos) << ErrorOf();
   EXPECT_NE(ErrorOf().find("mission.json"), std::string::npos) << ErrorOf();
+}
+
+// The forward camera's depth frames, and its mount and intrinsics, which they need.
+TEST_F(MissionLogTest, ForwardCameraFramesNeedTheCamera) {
+  EXPECT_FALSE(ReadMissionLog(dir_.path()).info.rgbd_mount.has_value());
+  std::filesystem::create_directories(dir_.path() / "rgbd");
+  Write("rgbd/index.csv", "t,depth\n1796634000.5,000000.depth.png\n");
+  EXPECT_NE(ErrorOf().find("rgbd/index.csv needs forward_camera"), std::string::npos) << ErrorOf();
+  MissionLogInfo info = ReadInfoForTest();
+  info.rgbd_mount = geometry::Extrinsics{Eigen::Vector3d(0.35, 0, 0.55)};
+  info.rgbd_intrinsics = {262.5, 262.5, 159.5, 119.5};
+  WriteMissionInfo(dir_.path(), info);
+  const MissionLog log = ReadMissionLog(dir_.path());
+  ASSERT_EQ(log.rgbd.size(), 1u);
+  EXPECT_EQ(log.rgbd[0].depth, "000000.depth.png");
+  EXPECT_DOUBLE_EQ(log.rgbd[0].t, 1796634000.5);
+  ASSERT_TRUE(log.info.rgbd_mount.has_value());
+  EXPECT_DOUBLE_EQ(log.info.rgbd_mount->translation.z(), 0.55);
+  EXPECT_DOUBLE_EQ(log.info.rgbd_intrinsics.cx, 159.5);
+  EditInfo([](json& j) { j["forward_camera"]["intrinsics"] = "525"; });
+  EXPECT_NE(ErrorOf().find("forward_camera.intrinsics.fx"), std::string::npos) << ErrorOf();
 }
 
 TEST_F(MissionLogTest, BadIndexFilesNameTheFileAndLine) {

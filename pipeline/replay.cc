@@ -40,6 +40,7 @@ struct FrameRef {
   const missionlog::LidarFrameRef* lidar = nullptr;
   const missionlog::FloorFrameRef* floor = nullptr;
   const missionlog::Scan2dRef* scan = nullptr;
+  const missionlog::RgbdFrameRef* rgbd = nullptr;
 };
 
 std::vector<FrameRef> FramesInTimeOrder(const missionlog::MissionLog& log, double until,
@@ -54,6 +55,9 @@ std::vector<FrameRef> FramesInTimeOrder(const missionlog::MissionLog& log, doubl
   for (const auto& f : log.scans) {
     if (f.t <= until) frames.push_back({f.t, nullptr, nullptr, &f});
   }
+  for (const auto& f : log.rgbd) {
+    if (f.t <= until) frames.push_back({f.t, nullptr, nullptr, nullptr, &f});
+  }
   std::stable_sort(frames.begin(), frames.end(),
                    [](const FrameRef& a, const FrameRef& b) { return a.t < b.t; });
   if (static_cast<int>(frames.size()) > max_frames) frames.resize(static_cast<size_t>(max_frames));
@@ -65,6 +69,7 @@ struct Perceived {
   std::optional<PerceivedLidarFrame> lidar;
   std::optional<PerceivedScan> scan;
   std::optional<PerceivedFloorFrame> floor;
+  std::optional<PerceivedRgbdFrame> rgbd;
 };
 
 // A fixed set of threads that run queued tasks in order. Replay used a new std::async thread per
@@ -149,6 +154,13 @@ class Perceiver {
         scan = scans_->Read(*frame.scan);
       }
       out.scan = ingest_.PerceiveScan(frame.t, pose, scan, *log_.info.laser_mount);
+    } else if (frame.rgbd) {
+      const auto depth = missionlog::FramePath(log_, "rgbd", frame.rgbd->depth);
+      const perception::RgbdFrame f{
+          perception::DecodeDepth(perception::ReadFileBytes(depth), depth),
+          {},
+          log_.info.rgbd_intrinsics};
+      out.rgbd = ingest_.PerceiveRgbd(frame.t, pose, f, *log_.info.rgbd_mount);
     } else {
       perception::FloorFrame f;
       const auto color = missionlog::FramePath(log_, "floor", frame.floor->color);
@@ -182,6 +194,11 @@ void Apply(FrameIngest& ingest, const std::string& mission, Perceived& frame, Re
     ingest.ApplyScan(mission, *frame.scan);
     ++stats->laser_scans;
     stats->leg_detections += static_cast<int>(frame.scan->detections.size());
+  } else if (frame.rgbd) {
+    ingest.ApplyRgbd(mission, *frame.rgbd);
+    ++stats->rgbd_frames;
+    stats->rgbd_detections += static_cast<int>(frame.rgbd->detections.upper_bodies.size() +
+                                               frame.rgbd->detections.legs.size());
   } else {
     ingest.ApplyFloor(mission, *frame.floor);
     ++stats->floor_frames;

@@ -27,8 +27,9 @@ struct ReplayOptions {
 
 struct ReplayStats {
   std::string mission;
-  int lidar_frames = 0, floor_frames = 0, laser_scans = 0, skipped_frames = 0;
-  int detections = 0, leg_detections = 0, tracks = 0, dirt_observations = 0, floor_objects = 0;
+  int lidar_frames = 0, floor_frames = 0, laser_scans = 0, rgbd_frames = 0, skipped_frames = 0;
+  int detections = 0, leg_detections = 0, rgbd_detections = 0, tracks = 0, dirt_observations = 0,
+      floor_objects = 0;
   double mission_seconds = 0, wall_seconds = 0;
   std::vector<std::string> problems;  // one line per skipped frame
 };

@@ -41,6 +41,8 @@ int SimCommand(const CommandLine& cl, std::ostream& out) {
   c.lidar_hz = cl.Number("--lidar-hz", c.lidar_hz);
   c.floor_hz = cl.Number("--floor-hz", c.floor_hz);
   c.scan2d_hz = cl.Number("--scan-hz", c.scan2d_hz);
+  c.rgbd_hz = cl.Number("--rgbd-hz", c.rgbd_hz);
+  c.rgbd_width = cl.Integer("--rgbd-width", c.rgbd_width);
   c.azimuth_step_deg = cl.Number("--azimuth-step", c.azimuth_step_deg);
   c.floor_width = cl.Integer("--floor-width", c.floor_width);
   c.spills_per_mission = cl.Integer("--spills", c.spills_per_mission);
@@ -57,6 +59,7 @@ int SimCommand(const CommandLine& cl, std::ostream& out) {
                         {"lidar_frames", summary.lidar_frames},
                         {"floor_frames", summary.floor_frames},
                         {"laser_scans", summary.scans},
+                        {"rgbd_frames", summary.rgbd_frames},
                         {"people", summary.people}}
              .dump()
       << "\n";
@@ -77,6 +80,8 @@ std::vector<CommandSpec> SimCommands() {
             Option("--mission-minutes", "mission length (default 5)"),
             Option("--lidar-hz", "3D lidar rate"), Option("--floor-hz", "floor camera rate"),
             Option("--scan-hz", "2D laser rate"),
+            Option("--rgbd-hz", "forward RGB-D camera rate, depth frames only (default 0: none)"),
+            Option("--rgbd-width", "forward camera image width, pixels (default 320)"),
             Option("--azimuth-step", "lidar azimuth resolution, degrees"),
             Option("--floor-width", "floor camera image width, pixels"),
             Option("--spills", "spills per mission"),

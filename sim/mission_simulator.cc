@@ -18,6 +18,7 @@
 #include "perception/laser/scan_csv.h"
 #include "sim/crowd.h"
 #include "sim/floor_render.h"
+#include "sim/forward_camera.h"
 #include "sim/laser_sim.h"
 #include "sim/lidar_sim.h"
 
@@ -73,7 +74,8 @@ std::string Numbered(int k, const char* suffix) {
 
 // The robot's sensors: where they sit and what the floor camera sees with.
 struct Rig {
-  geometry::Extrinsics lidar_mount, laser_mount;
+  geometry::Extrinsics lidar_mount, laser_mount, rgbd_mount;
+  ForwardCameraConfig forward;
   FloorSceneConfig floor;
   bool glossy_floor = true;
 };
@@ -82,6 +84,10 @@ Rig MakeRig(const SimulationConfig& c) {
   Rig rig;
   rig.lidar_mount.translation = {0.2, 0.0, 0.8};    // the paper's VLP-16 height
   rig.laser_mount.translation = {0.45, 0.0, 0.15};  // on the front bumper, at leg height
+  rig.rgbd_mount.translation = {0.35, 0.0, 0.55};   // the paper's forward Xtion
+  rig.forward.width = c.rgbd_width;
+  rig.forward.height = c.rgbd_width * 3 / 4;
+  rig.forward.intrinsics = ForwardIntrinsics(c.rgbd_width);
   rig.floor.camera.intrinsics = {525.0 * c.floor_width / 640.0, 525.0 * c.floor_width / 640.0,
                                  (c.floor_width - 1) / 2.0, (c.floor_width * 3 / 4 - 1) / 2.0};
   rig.floor.width = c.floor_width;
@@ -259,6 +265,7 @@ class SensorRecorder {
     Open(poses_, dir / "poses.csv", "t,x,y,yaw\n");
     Open(lidar_index_, dir / "lidar" / "index.csv", "t,file\n");
     Open(floor_index_, dir / "floor" / "index.csv", "t,color,depth\n");
+    if (c.rgbd_hz > 0) Open(rgbd_index_, dir / "rgbd" / "index.csv", "t,depth\n");
     if (c.scan2d_hz > 0) {
       scans_.open(dir / "scan2d.csv");
       scans_ << "# 2D laser at leg height (mission.json laser2d.mount); "
@@ -315,7 +322,18 @@ class SensorRecorder {
     floor_index_ << t << "," << color << "," << depth << "\n";
   }
 
+  // Depth only: a real robot's log holds no colour of the people in front of it.
+  void Rgbd(double t, const geometry::Pose2D& pose, const World& world) {
+    const ForwardFrame frame =
+        RenderForwardCamera(world, geometry::MapFromSensor(pose, rig_.rgbd_mount), rig_.forward,
+                            c_.seed * 17u + static_cast<unsigned>(rgbd_k_));
+    const std::string depth = Numbered(rgbd_k_++, ".depth.png");
+    std::ofstream(dir_ / "rgbd" / depth, std::ios::binary) << perception::EncodePng(frame.depth);
+    rgbd_index_ << t << "," << depth << "\n";
+  }
+
   int lidar_frames() const { return lidar_k_; }
+  int rgbd_frames() const { return rgbd_k_; }
   int floor_frames() const { return floor_k_; }
   int scans() const { return scan_k_; }
 
@@ -330,8 +348,8 @@ class SensorRecorder {
   const SimulationConfig& c_;
   const Rig& rig_;
   FloorSceneConfig floor_;
-  std::ofstream poses_, lidar_index_, floor_index_, scans_;
-  int lidar_k_ = 0, floor_k_ = 0, scan_k_ = 0;
+  std::ofstream poses_, lidar_index_, floor_index_, scans_, rgbd_index_;
+  int lidar_k_ = 0, floor_k_ = 0, scan_k_ = 0, rgbd_k_ = 0;
 };
 
 // The world at t: the site and its people, and the lost objects lying about then.
@@ -355,7 +373,11 @@ void DriveMission(const SimulationConfig& c, const SiteLayout& layout,
   const double lidar_dt = c.lidar_hz > 0 ? 1.0 / c.lidar_hz : 1e300;
   const double floor_dt = c.floor_hz > 0 ? 1.0 / c.floor_hz : 1e300;
   const double scan_dt = c.scan2d_hz > 0 ? 1.0 / c.scan2d_hz : 1e300;
-  double next_lidar = t0, next_floor = t0 + 0.05, next_scan = t0 + 0.02;
+  const double rgbd_dt = c.rgbd_hz > 0 ? 1.0 / c.rgbd_hz : 1e300;
+  // A sensor at 0 Hz records nothing, not one frame at the start.
+  const auto first = [](double hz, double t) { return hz > 0 ? t : 1e300; };
+  double next_lidar = first(c.lidar_hz, t0), next_floor = first(c.floor_hz, t0 + 0.05),
+         next_scan = first(c.scan2d_hz, t0 + 0.02), next_rgbd = first(c.rgbd_hz, t0 + 0.07);
   for (double t = t0; t <= t1; t += 0.1) {
     const geometry::Pose2D pose =
         RouteAt(layout.robot_route, s->start_s + c.robot_speed * (t - t0));
@@ -379,6 +401,10 @@ void DriveMission(const SimulationConfig& c, const SiteLayout& layout,
       next_floor += floor_dt;
       recorder->Floor(t, pose, *s, WorldWithObjects(layout, people, *s, t));
     }
+    if (t >= next_rgbd) {
+      next_rgbd += rgbd_dt;
+      recorder->Rgbd(t, pose, WorldWithObjects(layout, people, *s, t));
+    }
   }
 }
 
@@ -395,6 +421,10 @@ missionlog::MissionLogInfo MissionInfo(const SimulationConfig& c, const SiteLayo
   info.floor_mount = rig.floor.camera.extrinsics;
   info.floor_intrinsics = rig.floor.camera.intrinsics;
   if (c.scan2d_hz > 0) info.laser_mount = rig.laser_mount;
+  if (c.rgbd_hz > 0) {
+    info.rgbd_mount = rig.rgbd_mount;
+    info.rgbd_intrinsics = rig.forward.intrinsics;
+  }
   return info;
 }
 
@@ -411,8 +441,9 @@ void ValidateSimulationConfig(const SimulationConfig& c) {
     throw InvalidInput("--mission-minutes must be within (0, 600]");
   }
   if (!(c.lidar_hz >= 0 && c.lidar_hz <= 20) || !(c.floor_hz >= 0 && c.floor_hz <= 30) ||
-      !(c.scan2d_hz >= 0 && c.scan2d_hz <= 40)) {
-    throw InvalidInput("--lidar-hz must be 0..20, --floor-hz 0..30 and --scan-hz 0..40");
+      !(c.scan2d_hz >= 0 && c.scan2d_hz <= 40) || !(c.rgbd_hz >= 0 && c.rgbd_hz <= 30)) {
+    throw InvalidInput(
+        "--lidar-hz must be 0..20, --floor-hz 0..30, --scan-hz 0..40 and --rgbd-hz 0..30");
   }
   if (!(c.azimuth_step_deg >= 0.1 && c.azimuth_step_deg <= 2)) {
     throw InvalidInput("--azimuth-step must be 0.1..2 degrees");
@@ -420,6 +451,9 @@ void ValidateSimulationConfig(const SimulationConfig& c) {
   if (c.spills_per_mission < 0 || c.spills_per_mission > 1000 || c.objects_per_mission < 0 ||
       c.objects_per_mission > 1000) {
     throw InvalidInput("--spills and --objects must be 0..1000");
+  }
+  if (c.rgbd_width < 64 || c.rgbd_width > 1280 || c.rgbd_width % 4 != 0) {
+    throw InvalidInput("--rgbd-width must be 64..1280 and a multiple of 4");
   }
   if (c.floor_width < 64 || c.floor_width > 1280 || c.floor_width % 4 != 0) {
     throw InvalidInput("--floor-width must be 64..1280 and a multiple of 4");
@@ -478,6 +512,7 @@ SimulationSummary Simulate(const SimulationConfig& c, const fs::path& out, std::
       const missionlog::MissionLogInfo info = MissionInfo(c, layout, rig, t0, t1);
       const fs::path dir = out / info.mission_id;
       for (const char* sub : {"lidar", "floor", "truth"}) fs::create_directories(dir / sub);
+      if (c.rgbd_hz > 0) fs::create_directories(dir / "rgbd");
       missionlog::WriteMissionInfo(dir, info);
       const auto people = SimulateCrowd(layout, t0, t1, c.timezone, {},
                                         c.seed * 7919u + static_cast<unsigned>(mission_index));
@@ -492,6 +527,7 @@ SimulationSummary Simulate(const SimulationConfig& c, const fs::path& out, std::
       WriteScenarioTruth(dir, scenario, t1);
       summary.lidar_frames += recorder.lidar_frames();
       summary.floor_frames += recorder.floor_frames();
+      summary.rgbd_frames += recorder.rgbd_frames();
       summary.scans += recorder.scans();
       summary.missions.push_back(dir);
       progress << "simulated " << info.mission_id << ": " << recorder.lidar_frames()

@@ -1,7 +1,8 @@
 // The mission simulator behind `cleanmap sim`: mission logs (docs/mission_log.md) of a robot
 // cleaning a generated site, with the truth beside them. The site's people follow its routines
 // (crowd.h); spills and lost objects are strewn along the stretch of its loop the robot covers;
-// the VLP-16, the 2D laser and the floor camera are rendered from the robot's pose.
+// the VLP-16, the 2D laser, the floor camera and the forward camera are rendered from the
+// robot's pose.
 #pragma once
 
 #include <filesystem>
@@ -24,14 +25,18 @@ struct SimulationConfig {
   double floor_hz = 1;            // 0: no floor frames
   double scan2d_hz = 10;          // 2D laser scans (0: none)
   int floor_width = 640;          // px; height is 3/4 of it, intrinsics scale with it
-  int spills_per_mission = 4;     // spills near the cleaning route, before or during a mission
-  int objects_per_mission = 3;    // things left on the floor near the route, later picked up
+  // The forward RGB-D camera (0.55 m, looking ahead): depth frames only, as FLOBOT recorded
+  // (docs/privacy.md). 0: none; rendering costs about 15 ms a frame at 320 px.
+  double rgbd_hz = 0;
+  int rgbd_width = 320;
+  int spills_per_mission = 4;   // spills near the cleaning route, before or during a mission
+  int objects_per_mission = 3;  // things left on the floor near the route, later picked up
   unsigned seed = 1;
 };
 
 struct SimulationSummary {
   std::vector<std::filesystem::path> missions;
-  int lidar_frames = 0, floor_frames = 0, scans = 0, people = 0;
+  int lidar_frames = 0, floor_frames = 0, scans = 0, rgbd_frames = 0, people = 0;
 };
 
 // Throws InvalidInput naming the option that is out of range.

@@ -7,14 +7,19 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
+#include <sstream>
 
 #include "mapstore/map_store.h"
+#include "missionlog/mission_log.h"
 #include "pipeline/frame_ingest.h"
 #include "pipeline/mission_writer.h"
+#include "pipeline/replay.h"
 #include "sim/forward_camera.h"
 #include "sim/laser_sim.h"
 #include "sim/lidar_sim.h"
+#include "sim/mission_simulator.h"
 #include "sim/ray_cast.h"
 #include "tests/testing/temp_dir.h"
 
@@ -130,6 +135,47 @@ TEST(SensorFusionTest, OnePersonSeenByThreeSensorsIsOneSurerTrack) {
   const auto& last = fused[0].points.back();
   EXPECT_NEAR(last.x, 4.5, 0.25);
   EXPECT_NEAR(last.y, -1.2 + 0.4 * last.t, 0.25);
+}
+
+}  // namespace
+}  // namespace cleanmap
+
+namespace cleanmap {
+namespace {
+
+// The forward camera through the mission log: the simulator writes its depth frames (no colour),
+// replay perceives them, and their people are stored as the mission's upper_body and rgbd_legs
+// detections, with the other sensors off so nothing else finds them.
+TEST(SensorFusionTest, ForwardCameraFramesAreRecordedAndReplayed) {
+  testing::TempDir dir("rgbd_replay");
+  sim::SimulationConfig sim;
+  sim.mission_hours = {12.0};
+  sim.mission_minutes = 1;
+  sim.lidar_hz = 0;
+  sim.scan2d_hz = 0;
+  sim.floor_hz = 0;
+  sim.rgbd_hz = 2;
+  sim.seed = 41;
+  std::ostringstream progress;
+  const sim::SimulationSummary summary = sim::Simulate(sim, dir.File("logs"), progress);
+  ASSERT_EQ(summary.missions.size(), 1u);
+  EXPECT_EQ(summary.rgbd_frames, 120);
+  for (const auto& entry : std::filesystem::directory_iterator(summary.missions[0] / "rgbd")) {
+    EXPECT_NE(entry.path().extension(), ".jpg");
+    EXPECT_EQ(entry.path().string().find("color"), std::string::npos) << "depth only";
+  }
+  mapstore::MapStoreConfig store_config;
+  store_config.path = dir.File("map.db");
+  mapstore::MapStore store(store_config);
+  pipeline::MissionReplayer replayer(store, pipeline::PipelineConfig{});
+  const auto log = missionlog::ReadMissionLog(summary.missions[0]);
+  const pipeline::ReplayStats stats = replayer.Replay(log, {}, progress, false);
+  EXPECT_EQ(stats.rgbd_frames, 120);
+  EXPECT_EQ(stats.lidar_frames + stats.floor_frames + stats.laser_scans, 0);
+  EXPECT_GT(stats.rgbd_detections, 20) << "a supermarket at noon has people in front";
+  const auto upper_bodies = store.ReadDetections(log.info.mission_id, "upper_body");
+  EXPECT_GT(upper_bodies.size(), 10u);
+  for (const auto& d : upper_bodies) EXPECT_TRUE(d.has_sensor());  // the polar model's pose
 }
 
 }  // namespace
