@@ -178,17 +178,16 @@ std::vector<Region> DescribeRegions(const cv::Mat& points, const CameraFloor& fl
 // The region's box in the image, from its top to where its centre meets the floor, widened.
 std::optional<cv::Rect> RegionBox(const Region& r, const CameraFloor& floor,
                                   const CameraIntrinsics& k, const cv::Size& image,
-                                  const UpperBodyConfig& c) {
+                                  double box_widen) {
   const Eigen::Vector3d centre = r.sum / r.pixels;
   const Eigen::Vector3d foot = centre - floor.Height(centre) * floor.normal;
   if (foot.z() <= 0) return std::nullopt;
   const double foot_v = k.fy * foot.y() / foot.z() + k.cy;
-  const double widen = c.box_widen * (r.max_u - r.min_u + 1) / 2;
+  const double widen = box_widen * (r.max_u - r.min_u + 1) / 2;
   const cv::Rect box(cv::Point(static_cast<int>(std::floor(r.min_u - widen)), r.top_v),
                      cv::Point(static_cast<int>(std::ceil(r.max_u + 1 + widen)),
                                static_cast<int>(std::ceil(foot_v))));
   const cv::Rect clipped = box & cv::Rect(cv::Point(0, 0), image);
-  (void)c;
   if (box.height < 10 || clipped.width < 2) return std::nullopt;  // too small to hold a head
   return cv::Rect(clipped.x, box.y, clipped.width, box.height);   // the full height: the scale
 }
@@ -431,17 +430,21 @@ UpperBodies DetectUpperBodies(const DepthImage& depth, const CameraIntrinsics& k
   const CameraFloor& floor = *result.floor;
   const RegionGrid grid = BuildRegions(points, floor, k, c);
   const std::vector<Region> regions = DescribeRegions(points, floor, grid);
+  std::vector<cv::Mat> templates;  // one per scale, the same for every region
+  for (int s = 0; s < c.scales; ++s) {
+    const int side = static_cast<int>(std::round(c.template_side_px * std::pow(c.scale_step, s)));
+    templates.push_back(ResampledTemplate(upper_body, side));
+  }
   std::vector<Window> windows;
   for (int i = 1; i < grid.regions; ++i) {
     const Region& r = regions[static_cast<size_t>(i)];
     if (grid.areas[static_cast<size_t>(i)] < c.min_region_cells || r.pixels == 0) continue;
     if (r.top_height < c.min_top_height || r.top_height > c.max_top_height) continue;
-    const std::optional<cv::Rect> box = RegionBox(r, floor, k, points.size(), c);
+    const std::optional<cv::Rect> box = RegionBox(r, floor, k, points.size(), c.box_widen);
     if (!box) continue;
     ++result.regions;
     for (int s = 0; s < c.scales; ++s) {
-      const int side = static_cast<int>(std::round(c.template_side_px * std::pow(c.scale_step, s)));
-      const cv::Mat templ = ResampledTemplate(upper_body, side);
+      const cv::Mat& templ = templates[static_cast<size_t>(s)];
       const double scale = c.person_height_px * std::pow(c.scale_step, s) / box->height;
       const std::optional<Crop> crop = CropTop(points, *box, r, scale, c);
       if (!crop) continue;

@@ -21,6 +21,7 @@
 #include "sim/lidar_sim.h"
 #include "sim/mission_simulator.h"
 #include "sim/ray_cast.h"
+#include "tests/testing/scratch_store.h"
 #include "tests/testing/temp_dir.h"
 
 namespace cleanmap {
@@ -106,9 +107,8 @@ double SteadyVariance(const perception::FinishedTrack& track) {
 
 TEST(SensorFusionTest, OnePersonSeenByThreeSensorsIsOneSurerTrack) {
   testing::TempDir dir("fusion");
-  mapstore::MapStoreConfig store_config;
-  store_config.path = dir.File("map.db");
-  mapstore::MapStore store(store_config);
+  const auto store_ptr = testing::ScratchStore(dir);
+  mapstore::MapStore& store = *store_ptr;
   pipeline::StoreMissionWriter writer(store);
   pipeline::PipelineConfig config;
   config.laser_mount.translation = {0.45, 0.0, 0.15};  // the bumper, at leg height
@@ -164,9 +164,8 @@ TEST(SensorFusionTest, ForwardCameraFramesAreRecordedAndReplayed) {
     EXPECT_NE(entry.path().extension(), ".jpg");
     EXPECT_EQ(entry.path().string().find("color"), std::string::npos) << "depth only";
   }
-  mapstore::MapStoreConfig store_config;
-  store_config.path = dir.File("map.db");
-  mapstore::MapStore store(store_config);
+  const auto store_ptr = testing::ScratchStore(dir);
+  mapstore::MapStore& store = *store_ptr;
   pipeline::MissionReplayer replayer(store, pipeline::PipelineConfig{});
   const auto log = missionlog::ReadMissionLog(summary.missions[0]);
   const pipeline::ReplayStats stats = replayer.Replay(log, {}, progress, false);
