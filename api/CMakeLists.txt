@@ -9,7 +9,7 @@ add_library(cleanmap_api STATIC
   api_types.cc
   problem_types.cc
   auth.cc
-  floor_routes.cc floor_upload.cc laser_routes.cc privacy_routes.cc rgbd_routes.cc rgbd_upload.cc report_html.cc report_json.cc report_map.cc
+  floor_image_routes.cc floor_routes.cc floor_upload.cc laser_routes.cc privacy_routes.cc rgbd_routes.cc rgbd_upload.cc report_html.cc report_json.cc report_map.cc
   report_routes.cc site_locale.cc
   heatmap_png.cc
   icalendar.cc

@@ -32,7 +32,10 @@ void AddFloorRoutes(Router& router, ApiContext& context) {
          f.frame.pose = {RequireNumber(pose, "x", "/metadata/pose"),
                          RequireNumber(pose, "y", "/metadata/pose"),
                          RequireNumber(pose, "yaw", "/metadata/pose")};
-         const auto frame = context.ingest.FloorFrame(mission, t, f.frame, f.config.intrinsics);
+         // The PNGs as sent: the store keeps them if the site does (maps::Site::floor_image_days).
+         pipeline::FloorPngs pngs{r.parts.at("color").content, r.parts.at("depth").content};
+         const auto frame =
+             context.ingest.FloorFrame(mission, t, f.frame, f.config.intrinsics, std::move(pngs));
          const auto& result = frame.result;  // committed
          context.metrics.CountIngest("floor_frames", 1);
          context.metrics.CountIngest("dirt_observations", static_cast<double>(result.cells.size()));

@@ -212,7 +212,18 @@ maps::Site ParseSite(const json& body) {
     site.slot_minutes = static_cast<int>(v.get<int64_t>());
   }
   if (body.contains("opening_hours")) site.opening_hours = ParseOpeningHours(body["opening_hours"]);
+  if (body.contains("floor_image_days")) site.floor_image_days = ParseFloorImageDays(body);
   return site;
+}
+
+int ParseFloorImageDays(const json& body) {
+  const json& v = body["floor_image_days"];
+  if (!v.is_number_integer() || v.get<int64_t>() < 0 ||
+      v.get<int64_t>() > mapstore::kMaxFloorImageDays) {
+    throw InvalidInput("/floor_image_days must be an integer from 0 (floor images not kept) to " +
+                       std::to_string(mapstore::kMaxFloorImageDays));
+  }
+  return static_cast<int>(v.get<int64_t>());
 }
 
 std::optional<maps::WeeklyHours> ParseOpeningHours(const json& v) {
@@ -244,8 +255,9 @@ json SiteToJson(const maps::Site& site) {
           {"cell_size", site.cell_size},
           {"slot_minutes", site.slot_minutes},
           {"slot_count", maps::kMinutesPerWeek / site.slot_minutes},
-          {"opening_hours", site.opening_hours ? json(maps::FormatWeeklyHours(*site.opening_hours))
-                                               : json(nullptr)}};
+          {"opening_hours",
+           site.opening_hours ? json(maps::FormatWeeklyHours(*site.opening_hours)) : json(nullptr)},
+          {"floor_image_days", site.floor_image_days}};
 }
 
 json MissionToJson(const mapstore::MissionSummary& s) {

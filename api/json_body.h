@@ -37,6 +37,8 @@ maps::Zone ParseZone(const nlohmann::json& body);
 maps::Site ParseSite(const nlohmann::json& body);
 // null, or the lines of maps/weekly_hours.h ("mon-sat 08:00-21:00"); InvalidInput otherwise.
 std::optional<maps::WeeklyHours> ParseOpeningHours(const nlohmann::json& value);
+// The body's floor_image_days: an integer from 0 to mapstore::kMaxFloorImageDays.
+int ParseFloorImageDays(const nlohmann::json& body);
 
 nlohmann::json SiteToJson(const maps::Site& site);
 nlohmann::json MissionToJson(const mapstore::MissionSummary& summary);

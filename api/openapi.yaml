@@ -24,6 +24,7 @@ tags:
   - {name: planning, description: "when and where to clean, schedules"}
   - {name: reports, description: "mission reports"}
   - {name: perception, description: "stateless detectors and models"}
+  - {name: privacy, description: "what is kept of what the robots see, and the floor images a site keeps"}
 components:
   securitySchemes:
     bearer:
@@ -33,6 +34,7 @@ components:
   parameters:
     site: {name: site, in: path, required: true, schema: {type: string}}
     mission: {name: mission, in: path, required: true, schema: {type: string}}
+    floorImage: {name: image, in: path, required: true, description: a kept floor image's id, schema: {type: integer, minimum: 0}}
     layer:
       name: layer
       in: path
@@ -81,6 +83,7 @@ components:
             - /api/v1/problems/mission-not-found
             - /api/v1/problems/zone-not-found
             - /api/v1/problems/model-not-found
+            - /api/v1/problems/floor-image-not-found
             - /api/v1/problems/feed-not-found
             - /api/v1/problems/static-map-not-found
             - /api/v1/problems/layer-not-found
@@ -165,15 +168,55 @@ components:
             type: string
             maxLength: 256
             pattern: "^(mon|tue|wed|thu|fri|sat|sun)(-(mon|tue|wed|thu|fri|sat|sun))? [0-9]{2}:[0-9]{2}-[0-9]{2}:[0-9]{2}(,[0-9]{2}:[0-9]{2}-[0-9]{2}:[0-9]{2})*$"
+        floor_image_days:
+          description: >
+            Floor-camera images are dropped once processed unless the site opts in: then they
+            are kept this many days after they were taken, for operators
+            (/sites/{site}/floor-images). 0 (the default): none is kept. Lowering it deletes the
+            images older than the new time at once.
+          type: integer
+          minimum: 0
+          maximum: 3650
+          default: 0
     SitePatch:
       type: object
       description: >
-        A merge patch: name and opening_hours change; the other fields of a site may be sent
-        unchanged, but not changed (409 site-fixed); data_version is read-only and ignored, so
-        what GET gave may be written back.
+        A merge patch: name, opening_hours and floor_image_days change; the other fields of a
+        site may be sent unchanged, but not changed (409 site-fixed); data_version is read-only
+        and ignored, so what GET gave may be written back.
       properties:
         name: {type: string}
         opening_hours: {$ref: "#/components/schemas/Site/properties/opening_hours"}
+        floor_image_days: {$ref: "#/components/schemas/Site/properties/floor_image_days"}
+    FloorImage:
+      type: object
+      required: [id, mission, t, pose, color_bytes, depth_bytes, expires, color, depth]
+      properties:
+        id: {type: integer}
+        mission: {type: string}
+        t: {type: string, format: date-time, description: when the frame was taken}
+        pose:
+          type: object
+          required: [x, y, yaw]
+          properties:
+            x: {type: number}
+            y: {type: number}
+            yaw: {type: number}
+        color_bytes: {type: integer}
+        depth_bytes: {type: integer}
+        expires: {type: string, format: date-time, description: when retention deletes it}
+        color: {type: string, description: path of its colour PNG}
+        depth: {type: string, description: path of its depth PNG}
+    FloorImageList:
+      type: object
+      required: [site, floor_image_days, images, next_after]
+      properties:
+        site: {type: string}
+        floor_image_days: {type: integer}
+        images: {type: array, items: {$ref: "#/components/schemas/FloorImage"}}
+        next_after:
+          type: [integer, "null"]
+          description: pass as `after` for the next page; null on the last
     SiteList:
       type: object
       required: [sites]
@@ -887,14 +930,16 @@ paths:
   /api/v1/privacy:
     get:
       operationId: getPrivacy
-      tags: [service]
+      tags: [privacy]
       summary: what the server keeps of the people its robots see, and for how long (operator)
       description: >-
         As this server is configured: colour images of the forward camera are never stored,
         logged or answered; sensor frames are used in memory; people's detections and
         trajectories are kept per mission for `retention.raw_days` days after it ended (null:
-        kept) and then deleted, while the aggregated layers stay; track ids are per mission.
-        docs/privacy.md says the same for a data-protection officer.
+        kept) and then deleted, while the aggregated layers stay; track ids are per mission;
+        floor images are dropped unless a site opts in (floor_image_days), and
+        floor_camera.sites_keeping_images lists the sites that do. docs/privacy.md says the same
+        for a data-protection officer.
       responses:
         "200":
           description: the statement
@@ -1014,6 +1059,76 @@ paths:
         "409": {$ref: "#/components/responses/Conflict"}
         "413": {$ref: "#/components/responses/PayloadTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+  /api/v1/sites/{site}/floor-images:
+    get:
+      operationId: listFloorImages
+      tags: [privacy]
+      summary: the floor-camera images the site keeps (operator), oldest first
+      description: >-
+        Only a site whose floor_image_days is above 0 keeps any: each for that many days after it
+        was taken, as the robot sent it. Never cached.
+      parameters:
+        - {$ref: "#/components/parameters/site"}
+        - {name: mission, in: query, description: only this mission's, schema: {type: string}}
+        - {name: after, in: query, description: "ids above this (next_after of the last page)", schema: {type: integer, minimum: 0}}
+        - {name: limit, in: query, schema: {type: integer, minimum: 1, maximum: 1000, default: 1000}}
+      responses:
+        "200":
+          description: the images, without their pixels
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/FloorImageList"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "403": {$ref: "#/components/responses/Forbidden"}
+        "404": {$ref: "#/components/responses/NotFound"}
+  /api/v1/sites/{site}/floor-images/{image}:
+    delete:
+      operationId: deleteFloorImage
+      tags: [privacy]
+      summary: delete one kept floor image now (operator)
+      parameters:
+        - {$ref: "#/components/parameters/site"}
+        - {$ref: "#/components/parameters/floorImage"}
+      responses:
+        "204": {description: deleted}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "403": {$ref: "#/components/responses/Forbidden"}
+        "404": {$ref: "#/components/responses/NotFound"}
+  /api/v1/sites/{site}/floor-images/{image}/color.png:
+    get:
+      operationId: getFloorImageColor
+      tags: [privacy]
+      summary: a kept floor image's colour PNG, as the robot sent it (operator)
+      parameters:
+        - {$ref: "#/components/parameters/site"}
+        - {$ref: "#/components/parameters/floorImage"}
+      responses:
+        "200":
+          description: the PNG; never cached
+          content:
+            image/png:
+              schema: {type: string, contentMediaType: image/png}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "403": {$ref: "#/components/responses/Forbidden"}
+        "404": {$ref: "#/components/responses/NotFound"}
+  /api/v1/sites/{site}/floor-images/{image}/depth.png:
+    get:
+      operationId: getFloorImageDepth
+      tags: [privacy]
+      summary: a kept floor image's depth PNG (16-bit millimetres), as the robot sent it (operator)
+      parameters:
+        - {$ref: "#/components/parameters/site"}
+        - {$ref: "#/components/parameters/floorImage"}
+      responses:
+        "200":
+          description: the PNG; never cached
+          content:
+            image/png:
+              schema: {type: string, contentMediaType: image/png}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "403": {$ref: "#/components/responses/Forbidden"}
+        "404": {$ref: "#/components/responses/NotFound"}
   /api/v1/sites/{site}/missions:
     get:
       operationId: listMissions

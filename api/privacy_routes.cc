@@ -8,7 +8,18 @@ namespace {
 
 using nlohmann::json;
 
-json Statement(const ApiContext& context) {
+// The sites the token may see that keep their floor images, and for how many days.
+json SitesKeepingFloorImages(ApiContext& context, const ApiRequest& r) {
+  json sites = json::array();
+  for (const maps::Site& site : context.store.ListSites()) {
+    if (site.floor_image_days > 0 && r.principal->MayTouchSite(site.id)) {
+      sites.push_back({{"site", site.id}, {"kept_days", site.floor_image_days}});
+    }
+  }
+  return sites;
+}
+
+json Statement(ApiContext& context, const ApiRequest& r) {
   const double days = context.config.raw_retention_days;
   const json raw_kept = days > 0 ? json(days) : json(nullptr);
   return {
@@ -18,7 +29,10 @@ json Statement(const ApiContext& context) {
          "logged or answered"},
         {"depth", "used in memory; the people found in it are kept as detections"}}},
       {"floor_camera",
-       {{"images", "used in memory; only dirt per map cell and floor objects are kept"}}},
+       {{"images",
+         "used in memory; only dirt per map cell and floor objects are kept, unless a site "
+         "opts in (floor_image_days): then its images are kept that many days, for operators"},
+        {"sites_keeping_images", SitesKeepingFloorImages(context, r)}}},
       {"lidar_and_laser", {{"frames", "used in memory; the people found are kept as detections"}}},
       {"detections_and_trajectories",
        {{"what", "positions of people over time, per mission"},
@@ -45,7 +59,7 @@ json Statement(const ApiContext& context) {
 
 void AddPrivacyRoutes(Router& router, ApiContext& context) {
   router.Add({"GET", "/api/v1/privacy", kOperators, 0,
-              [&context](const ApiRequest&) { return JsonResponse(Statement(context)); }});
+              [&context](const ApiRequest& r) { return JsonResponse(Statement(context, r)); }});
 }
 
 }  // namespace cleanmap::api

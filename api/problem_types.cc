@@ -27,6 +27,9 @@ const std::vector<ProblemType>& ProblemTypes() {
       {"zone-not-found", 404, "Not found",
        "The site has no zone of this name. GET /api/v1/sites/{site}/zones lists them."},
       {"model-not-found", 404, "Not found", "No stored model has this version."},
+      {"floor-image-not-found", 404, "Not found",
+       "The site keeps no floor image of this id: it never kept one, or deleted it when its "
+       "time (floor_image_days) was up. GET /api/v1/sites/{site}/floor-images lists those kept."},
       {"feed-not-found", 404, "Not found",
        "No calendar feed has this name or address; it may have been revoked. An operator makes "
        "a new one (POST /api/v1/sites/{site}/calendar-feeds)."},

@@ -18,6 +18,7 @@ std::unique_ptr<Router> BuildRouter(ApiContext& context) {
   AddFloorRoutes(*router, context);
   AddLaserRoutes(*router, context);
   AddRgbdRoutes(*router, context);
+  AddFloorImageRoutes(*router, context);
   AddPrivacyRoutes(*router, context);
   AddReportRoutes(*router, context);
   AddStaticMapRoutes(*router, context);

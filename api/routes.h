@@ -23,6 +23,7 @@ void AddTrackingRoutes(Router& router, ApiContext& context);    // detections an
 void AddFloorRoutes(Router& router, ApiContext& context);       // floor RGB-D frames
 void AddLaserRoutes(Router& router, ApiContext& context);       // 2D laser scans (legs)
 void AddRgbdRoutes(Router& router, ApiContext& context);        // forward RGB-D frames
+void AddFloorImageRoutes(Router& router, ApiContext& context);  // floor images a site keeps
 void AddPrivacyRoutes(Router& router, ApiContext& context);     // what is kept of people
 void AddReportRoutes(Router& router, ApiContext& context);      // mission reports
 void AddStaticMapRoutes(Router& router, ApiContext& context);   // the site's static map

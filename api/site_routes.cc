@@ -39,9 +39,9 @@ json MissionRowToJson(const maps::Mission& m) {
 
 const std::string& MissionOf(const ApiRequest& r) { return r.path_params.at("mission"); }
 
-// A merge patch of a stored site: `name` and `opening_hours` change; the other fields may be
-// sent as they are (a client writing back what it read) but not changed, and the data version
-// that GET adds is read-only: it is ignored.
+// A merge patch of a stored site: `name`, `opening_hours` and `floor_image_days` change; the other
+// fields may be sent as they are (a client writing back what it read) but not changed, and the data
+// version that GET adds is read-only: it is ignored.
 maps::Site PatchSite(maps::Site site, const json& patch) {
   if (!patch.is_object()) throw InvalidInput("the body must be an object");
   const json stored = SiteToJson(site);
@@ -51,6 +51,8 @@ maps::Site PatchSite(maps::Site site, const json& patch) {
       site.name = RequireString(patch, "name", "");
     } else if (key == "opening_hours") {
       site.opening_hours = ParseOpeningHours(value);
+    } else if (key == "floor_image_days") {
+      site.floor_image_days = ParseFloorImageDays(patch);
     } else if (!stored.contains(key)) {
       throw InvalidInput("/" + key + " is not a field of a site");
     } else if (value != stored[key]) {

@@ -24,6 +24,10 @@ struct Site {
   // When the site is open to the public, on its clocks; nullopt: not known (planning then takes
   // every hour as possibly open).
   std::optional<WeeklyHours> opening_hours = std::nullopt;
+  // Floor-camera images are dropped once processed unless the site opts in to keeping them
+  // (to train or audit the dirt detector, say): then they are kept this many days after they were
+  // taken. 0: never kept.
+  int floor_image_days = 0;
 };
 
 // A robot trajectory sample (geometry/pose.h): the store keeps a mission's poses as these.
@@ -95,6 +99,14 @@ struct Zone {
   std::vector<geometry::Position> polygon;  // map frame, at least 3 vertices, implicitly closed
 };
 
+// One floor-camera frame's images as the robot sent them (colour PNG; depth PNG, 16-bit mm), kept
+// only where the site opts in (Site::floor_image_days).
+struct FloorImage {
+  Pose pose;  // the robot's, at the frame's time
+  std::string color_png;
+  std::string depth_png;
+};
+
 // Everything recorded for one mission, as imported from files or replayed.
 struct MissionData {
   Mission mission;
@@ -103,6 +115,7 @@ struct MissionData {
   std::vector<DirtObservation> dirt;
   std::map<std::string, std::vector<Detection>> detections;  // by detector
   std::vector<FloorObjectSighting> floor_objects;
+  std::vector<FloorImage> floor_images;  // stored only if the site keeps floor images
 };
 
 }  // namespace cleanmap::maps

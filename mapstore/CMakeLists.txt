@@ -2,7 +2,7 @@
 add_library(cleanmap_mapstore STATIC backup.cc layer_queries.cc layer_repository.cc map_store.cc
   map_store_missions.cc mission_repository.cc model_repository.cc postgres_db.cc postgres_schema.cc
   sample_repository.cc schema.cc
-  site_repository.cc sqlite_db.cc static_map_repository.cc token_repository.cc token_watch.cc zone_repository.cc
+  site_repository.cc floor_image_repository.cc sqlite_db.cc static_map_repository.cc token_repository.cc token_watch.cc zone_repository.cc
   zone_sums_repository.cc)
 target_include_directories(cleanmap_mapstore PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cleanmap_mapstore PUBLIC cleanmap_maps cleanmap_geometry cleanmap_common

@@ -12,6 +12,9 @@ inline constexpr double kMinInstant = 0.0;                // 1970-01-01
 inline constexpr double kMaxInstant = 253'402'300'800.0;  // 10000-01-01
 inline constexpr double kMaxMissionSeconds = 48 * 3600.0;
 inline constexpr int kMaxDirtSamples = 1 << 24;  // pixels one frame judged in one cell
+inline constexpr int kMaxFloorImageDays = 3650;  // how long a site may keep its floor images
+// One kept floor image's PNGs together (the upload limit bounds them first; this bounds imports).
+inline constexpr size_t kMaxFloorImageBytes = 64u << 20;
 
 inline bool ValidCoordinate(double v) { return std::isfinite(v) && std::abs(v) <= kMaxCoordinate; }
 inline bool ValidInstant(double t) { return t >= kMinInstant && t < kMaxInstant; }

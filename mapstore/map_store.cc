@@ -100,6 +100,10 @@ void MapStore::UpdateSite(const maps::Site& site) {
   Transaction tx(*db_);
   const maps::Site before = repos_->sites.Get(site.id);
   repos_->sites.Update(site);
+  // A site that keeps its floor images for less time, or not at all, loses the older ones now.
+  if (site.floor_image_days < before.floor_image_days) {
+    repos_->floor_images.DeleteExpired(config_.clock->Now());
+  }
   // FreMEn learns the open hours only: its sums are made again from the rows (a write whose
   // cost grows with history, like PutZone's).
   if (before.opening_hours != site.opening_hours) {

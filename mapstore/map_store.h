@@ -156,10 +156,12 @@ class MapStore {
   // The detectors with stored detections for the mission, by name.
   std::vector<std::string> ListDetectors(const std::string& mission_id);
   // One floor-camera frame: the robot pose, one dirt observation per map cell it saw and the
-  // objects on the floor, in one transaction.
+  // objects on the floor, in one transaction; with its images (pose `pose`) if given and the
+  // mission's site keeps floor images (maps::Site::floor_image_days), else they are dropped.
   void AddFloorFrame(const std::string& mission_id, const maps::Pose& pose,
                      std::span<const maps::DirtObservation> cells,
-                     std::span<const maps::FloorObjectSighting> objects);
+                     std::span<const maps::FloorObjectSighting> objects,
+                     const maps::FloorImage* image = nullptr);
   std::vector<maps::FloorObjectSighting> ReadFloorObjects(const std::string& mission_id);
   // The mission's robot poses (by time) and stored trajectories (by track id).
   std::vector<maps::Pose> ReadMissionPoses(const std::string& mission_id);
@@ -183,6 +185,19 @@ class MapStore {
   // whole), missions that overlap it count it as seen by no one (nor are they made again with
   // it), and zone sums read its stored presence. Returns how many missions lost their raw data.
   int DeleteRawData(double ended_before);
+
+  // The floor images a site kept (maps::Site::floor_image_days), in the order they were kept; of
+  // one mission if given; at most `limit`, of ids above `after`.
+  std::vector<FloorImageInfo> ListFloorImages(const std::string& site_id,
+                                              const std::optional<std::string>& mission_id = {},
+                                              int64_t after = 0, int limit = 1000);
+  // One PNG as the robot sent it; nullopt if the site has no image `id`.
+  std::optional<std::string> ReadFloorImage(const std::string& site_id, int64_t id,
+                                            FloorImagePart part);
+  bool DeleteFloorImage(const std::string& site_id, int64_t id);
+  // Retention: deletes every floor image taken longer ago than its site keeps them (the store's
+  // clock), in one transaction; how many.
+  int64_t DeleteExpiredFloorImages();
 
   // Replaces everything stored for data.mission.id by `data` and recomputes its contribution,
   // all in one transaction: importing the same mission twice stores it once. A static map given

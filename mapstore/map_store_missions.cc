@@ -158,10 +158,12 @@ void MapStore::AddDetections(const std::string& mission_id, const std::string& d
 
 void MapStore::AddFloorFrame(const std::string& mission_id, const maps::Pose& pose,
                              std::span<const maps::DirtObservation> cells,
-                             std::span<const maps::FloorObjectSighting> objects) {
+                             std::span<const maps::FloorObjectSighting> objects,
+                             const maps::FloorImage* image) {
   ValidatePoses(std::span<const maps::Pose>(&pose, 1));
   ValidateDirt(cells);
   ValidateFloorObjects(objects);
+  if (image) ValidateFloorImage(*image);
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
   const maps::Mission mission = repos_->missions.Get(mission_id);
@@ -169,8 +171,45 @@ void MapStore::AddFloorFrame(const std::string& mission_id, const maps::Pose& po
   repos_->samples.InsertPoses(mission_id, std::span<const maps::Pose>(&pose, 1));
   repos_->samples.InsertDirt(mission_id, cells);
   repos_->samples.InsertFloorObjects(mission_id, objects);
+  if (image) repos_->KeepFloorImage(mission, *image, config_.clock->Now());
   RequireEndable(repos_->samples, mission);
   Commit(tx);
+}
+
+void MapStore::Repositories::KeepFloorImage(const maps::Mission& mission,
+                                            const maps::FloorImage& image, double now) {
+  const int days = sites.Get(mission.site_id).floor_image_days;
+  if (days > 0 && image.pose.t >= now - days * 86400.0) floor_images.Insert(mission.id, image);
+}
+
+std::vector<FloorImageInfo> MapStore::ListFloorImages(const std::string& site_id,
+                                                      const std::optional<std::string>& mission_id,
+                                                      int64_t after, int limit) {
+  std::lock_guard lock(mutex_);
+  repos_->sites.Get(site_id);  // NotFound
+  return repos_->floor_images.List(site_id, mission_id, after, limit);
+}
+
+std::optional<std::string> MapStore::ReadFloorImage(const std::string& site_id, int64_t id,
+                                                    FloorImagePart part) {
+  std::lock_guard lock(mutex_);
+  return repos_->floor_images.ReadPng(site_id, id, part);
+}
+
+bool MapStore::DeleteFloorImage(const std::string& site_id, int64_t id) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  const bool deleted = repos_->floor_images.Delete(site_id, id);
+  Commit(tx);
+  return deleted;
+}
+
+int64_t MapStore::DeleteExpiredFloorImages() {
+  std::lock_guard lock(mutex_);
+  Transaction tx(*db_);
+  const int64_t deleted = repos_->floor_images.DeleteExpired(config_.clock->Now());
+  Commit(tx);
+  return deleted;
 }
 
 void MapStore::AddSensorFrame(const std::string& mission_id, const std::string& detector,
@@ -267,6 +306,7 @@ void MapStore::ImportMission(const maps::MissionData& data, const maps::StaticMa
   for (const auto& [detector, detections] : data.detections) {
     ValidateDetections(detector, detections);
   }
+  for (const maps::FloorImage& image : data.floor_images) ValidateFloorImage(image);
   const maps::Mission m = ImportedMission(data);
 
   std::lock_guard lock(mutex_);
@@ -286,6 +326,10 @@ void MapStore::ImportMission(const maps::MissionData& data, const maps::StaticMa
     samples.InsertDetections(m.id, detector, detections);
   }
   samples.InsertFloorObjects(m.id, data.floor_objects);
+  repos_->floor_images.DeleteMission(m.id);
+  for (const maps::FloorImage& image : data.floor_images) {
+    repos_->KeepFloorImage(m, image, config_.clock->Now());
+  }
   if (static_map) repos_->ReplaceStaticMap(m.site_id, *static_map);
   repos_->RecomputeMission(m.id, before);
   Commit(tx);

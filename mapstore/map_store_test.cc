@@ -540,6 +540,75 @@ TEST_F(MapStoreTest, FloorFramesStoreCellsObjectsAndPoseTogether) {
   EXPECT_EQ(store->GetMissionSummary("m2").pose_count, 0);  // nothing of it stored
 }
 
+// Floor images are dropped unless the site opts in; one that does keeps them, byte for byte, for
+// floor_image_days after they were taken, and loses them when its time is shortened or is up.
+TEST_F(MapStoreTest, FloorImagesAreKeptOnlyWhereTheSiteOptsInAndOnlyForItsDays) {
+  const double t0 = ParseRfc3339("2026-12-01T10:00:00Z").value();
+  auto clock = std::make_shared<FakeClock>(t0 + 60);
+  config_.clock = clock;
+  auto store = Open();
+  maps::Site keeps = Rome();
+  keeps.id = "keeps";
+  keeps.floor_image_days = 7;
+  store->CreateSite(Rome());  // keeps none, as every site by default
+  store->CreateSite(keeps);
+  EXPECT_EQ(store->GetSite("keeps").floor_image_days, 7);
+  store->CreateMission({"at-mall", "mall", "r", std::nullopt, std::nullopt, false});
+  store->CreateMission({"at-keeps", "keeps", "r", std::nullopt, std::nullopt, false});
+  for (int f = 0; f < 3; ++f) {
+    const maps::Pose pose{t0 + f, 0.5 * f, 1.0, 0.25};
+    const std::vector<maps::DirtObservation> cells = {{pose.t, 1.1, 1.1, 20, true}};
+    const maps::FloorImage image{pose, "colour png " + std::to_string(f), std::string(9, '\0')};
+    store->AddFloorFrame("at-mall", pose, cells, {}, &image);
+    store->AddFloorFrame("at-keeps", pose, cells, {}, &image);
+    store->AddFloorFrame("at-keeps", pose, cells, {}, &image);  // a retry is kept once
+  }
+  EXPECT_TRUE(store->ListFloorImages("mall").empty());
+  const auto kept = store->ListFloorImages("keeps");
+  ASSERT_EQ(kept.size(), 3u);
+  EXPECT_EQ(kept[1].mission_id, "at-keeps");
+  EXPECT_EQ(kept[1].pose.t, t0 + 1);
+  EXPECT_EQ(kept[1].pose.x, 0.5);
+  EXPECT_EQ(kept[1].depth_bytes, 9);
+  EXPECT_EQ(store->ReadFloorImage("keeps", kept[2].id, FloorImagePart::kColor), "colour png 2");
+  EXPECT_EQ(store->ReadFloorImage("keeps", kept[2].id, FloorImagePart::kDepth),
+            std::string(9, '\0'));
+  EXPECT_FALSE(store->ReadFloorImage("mall", kept[2].id, FloorImagePart::kColor));  // not its
+  EXPECT_EQ(store->ListFloorImages("keeps", std::string("at-mall")).size(), 0u);
+  EXPECT_EQ(store->ListFloorImages("keeps", std::nullopt, kept[0].id, 1)[0].id, kept[1].id);
+  EXPECT_TRUE(store->DeleteFloorImage("keeps", kept[0].id));
+  EXPECT_FALSE(store->DeleteFloorImage("keeps", kept[0].id));
+  const maps::FloorImage no_depth{{t0 + 5, 0, 0, 0}, "png", ""};
+  EXPECT_THROW(store->AddFloorFrame("at-keeps", no_depth.pose, {}, {}, &no_depth), InvalidInput);
+
+  clock->Advance(7 * 86400.0 - 60 + 1.5);  // frame 1 is 7 days and half a second old
+  EXPECT_EQ(store->DeleteExpiredFloorImages(), 1);
+  EXPECT_EQ(store->ListFloorImages("keeps").size(), 1u);
+  keeps.floor_image_days = 0;  // the site stops keeping them: the last one goes at once
+  store->UpdateSite(keeps);
+  EXPECT_TRUE(store->ListFloorImages("keeps").empty());
+  EXPECT_EQ(store->GetMissionSummary("at-keeps").dirt_observation_count, 3);  // the dirt stays
+  keeps.floor_image_days = -1;
+  EXPECT_THROW(store->UpdateSite(keeps), InvalidInput);
+}
+
+// An imported mission's floor images replace those it had, where its site keeps them.
+TEST_F(MapStoreTest, ImportedFloorImagesReplaceTheMissionsOwn) {
+  maps::Site keeps = Rome();
+  keeps.floor_image_days = 3650;
+  auto store = Open();
+  store->CreateSite(keeps);
+  maps::MissionData data = CorridorMission("m1");
+  const double t = data.poses.front().t;
+  data.floor_images = {{{t, 0, 0, 0}, "a", "b"}, {{t + 1, 0, 0, 0}, "c", "d"}};
+  store->ImportMission(data);
+  data.floor_images.pop_back();
+  store->ImportMission(data);
+  const auto kept = store->ListFloorImages("mall");
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(store->ReadFloorImage("mall", kept[0].id, FloorImagePart::kDepth), "b");
+}
+
 // Dirt observations keep the pixels each frame judged, and chunks stored before they did (schema
 // 6: five fields a record) still read, one vote each.
 TEST_F(SqliteFileTest, DirtVotesKeepTheirWeightAndSchema6ChunksStillRead) {

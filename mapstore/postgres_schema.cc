@@ -145,6 +145,20 @@ CREATE TABLE zone_slot_sums(
 );
 )sql";
 
+constexpr const char* kStep15 = R"sql(
+ALTER TABLE sites ADD COLUMN floor_image_days BIGINT NOT NULL DEFAULT 0;
+CREATE TABLE floor_images(
+  id BIGSERIAL PRIMARY KEY,
+  mission_id TEXT COLLATE "C" NOT NULL REFERENCES missions(id) ON DELETE CASCADE,
+  t DOUBLE PRECISION NOT NULL, x DOUBLE PRECISION NOT NULL, y DOUBLE PRECISION NOT NULL,
+  yaw DOUBLE PRECISION NOT NULL,
+  color_png BYTEA NOT NULL,
+  depth_png BYTEA NOT NULL,
+  UNIQUE(mission_id, t)
+);
+CREATE INDEX floor_images_by_t ON floor_images(t);
+)sql";
+
 }  // namespace
 
 int SchemaVersion(PostgresDb& db) {
@@ -162,14 +176,17 @@ void MigrateSchema(PostgresDb& db) {
     db.Exec("CREATE TABLE cleanmap_schema(version INTEGER NOT NULL)");
     db.Exec("INSERT INTO cleanmap_schema(version) VALUES(13)");
   }
-  if (version <= 13) {  // 13 -> 14, as SQLite's step (schema.cc)
-    db.Exec("ALTER TABLE missions ADD COLUMN raw_deleted_at DOUBLE PRECISION");
-    db.Exec("UPDATE cleanmap_schema SET version = 14");
-  } else if (version != kSchemaVersion) {
+  if (version > kSchemaVersion) {
     throw StorageError("database '" + db.name() + "' has schema version " +
                        std::to_string(version) + "; this cleanmap reads version " +
                        std::to_string(kSchemaVersion));
   }
+  // The steps after 13, as SQLite's (schema.cc).
+  if (version <= 13) {
+    db.Exec("ALTER TABLE missions ADD COLUMN raw_deleted_at DOUBLE PRECISION");
+  }
+  if (version <= 14) db.Exec(kStep15);
+  db.Exec("UPDATE cleanmap_schema SET version = " + std::to_string(kSchemaVersion));
   tx.Commit();
 }
 

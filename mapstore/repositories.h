@@ -11,6 +11,7 @@
 #include "common/clock.h"
 #include "maps/human_layers.h"
 #include "maps/static_map.h"
+#include "mapstore/floor_image_repository.h"
 #include "mapstore/layer_repository.h"
 #include "mapstore/map_store.h"
 #include "mapstore/mission_repository.h"
@@ -34,7 +35,8 @@ struct MapStore::Repositories {
         zone_sums(db),
         tokens(db, clock),
         models(db, clock),
-        static_maps(db, clock) {}
+        static_maps(db, clock),
+        floor_images(db) {}
 
   // Replaces the site's static map (NotFound if there is no such site) and bumps its data
   // version.
@@ -88,6 +90,8 @@ struct MapStore::Repositories {
   static std::set<int> AllSlots(const maps::Site& site);
   // Fills the rows, moments and slot sums of the sites stored before the tables existed.
   void FillPendingZoneSums();
+  // Keeps the mission's floor image if its site keeps them and it is not already past its time.
+  void KeepFloorImage(const maps::Mission& mission, const maps::FloorImage& image, double now);
 
   // The store's rules for the human layers (MapStoreConfig::human).
   maps::HumanLayerConfig human;
@@ -100,6 +104,7 @@ struct MapStore::Repositories {
   TokenRepository tokens;
   ModelRepository models;
   StaticMapRepository static_maps;
+  FloorImageRepository floor_images;
 };
 
 }  // namespace cleanmap::mapstore

@@ -230,6 +230,20 @@ INSERT OR IGNORE INTO zone_sums_pending(site_id) SELECT id FROM sites;
     R"sql(
 ALTER TABLE missions ADD COLUMN raw_deleted_at REAL;
 )sql",
+    // 14 -> 15: the floor-camera images a site opts in to keeping (maps::Site::floor_image_days,
+    // 0: none), as the robot sent them, one row per mission and frame time.
+    R"sql(
+ALTER TABLE sites ADD COLUMN floor_image_days INTEGER NOT NULL DEFAULT 0;
+CREATE TABLE floor_images(
+  id INTEGER PRIMARY KEY,
+  mission_id TEXT NOT NULL REFERENCES missions(id) ON DELETE CASCADE,
+  t REAL NOT NULL, x REAL NOT NULL, y REAL NOT NULL, yaw REAL NOT NULL,
+  color_png BLOB NOT NULL,
+  depth_png BLOB NOT NULL,
+  UNIQUE(mission_id, t)
+);
+CREATE INDEX floor_images_by_t ON floor_images(t);
+)sql",
 };
 
 }  // namespace

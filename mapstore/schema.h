@@ -10,7 +10,7 @@ namespace cleanmap::mapstore {
 class SqliteDb;
 class PostgresDb;
 
-inline constexpr int kSchemaVersion = 14;
+inline constexpr int kSchemaVersion = 15;
 
 // Throws StorageError if the file's schema is newer than kSchemaVersion or a migration fails.
 // target_version < kSchemaVersion is for tests that need an old file.

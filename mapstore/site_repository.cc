@@ -10,12 +10,14 @@
 namespace cleanmap::mapstore {
 namespace {
 
-constexpr const char* kSiteColumns = "id, name, timezone, cell_size, slot_minutes, opening_hours";
+constexpr const char* kSiteColumns =
+    "id, name, timezone, cell_size, slot_minutes, opening_hours, floor_image_days";
 
 maps::Site ReadSiteRow(const Statement& s) {
   maps::Site site{s.ColumnText(0), s.ColumnText(1), s.ColumnText(2), s.ColumnDouble(3),
                   static_cast<int>(s.ColumnInt(4))};
   if (!s.IsNull(5)) site.opening_hours = maps::ParseWeeklyHours(SplitLines(s.ColumnText(5)));
+  site.floor_image_days = static_cast<int>(s.ColumnInt(6));
   return site;
 }
 
@@ -39,6 +41,10 @@ void ValidateSite(const maps::Site& site) {
   if (site.opening_hours && site.opening_hours->Empty()) {
     throw InvalidInput("opening hours must open on some day; leave them out if not known");
   }
+  if (site.floor_image_days < 0 || site.floor_image_days > kMaxFloorImageDays) {
+    throw InvalidInput("floor_image_days must be 0 (floor images not kept) to " +
+                       std::to_string(kMaxFloorImageDays));
+  }
 }
 
 void SiteRepository::Insert(const maps::Site& site) {
@@ -46,15 +52,15 @@ void SiteRepository::Insert(const maps::Site& site) {
   exists.Bind(1, site.id);
   if (exists.Step()) throw Conflict("site '" + site.id + "' already exists", "site-exists");
   Statement insert = db_.Prepare(
-      "INSERT INTO sites(id, name, timezone, cell_size, slot_minutes, created_at, opening_hours) "
-      "VALUES(?, ?, ?, ?, ?, ?, ?)");
+      "INSERT INTO sites(id, name, timezone, cell_size, slot_minutes, created_at, opening_hours, "
+      "floor_image_days) VALUES(?, ?, ?, ?, ?, ?, ?, ?)");
   insert.Bind(1, site.id)
       .Bind(2, site.name.empty() ? site.id : site.name)
       .Bind(3, site.timezone)
       .Bind(4, site.cell_size)
       .Bind(5, site.slot_minutes)
       .Bind(6, clock_.Now());
-  BindOpeningHours(insert, 7, site).Run();
+  BindOpeningHours(insert, 7, site).Bind(8, site.floor_image_days).Run();
 }
 
 void SiteRepository::Update(const maps::Site& site) {
@@ -65,9 +71,10 @@ void SiteRepository::Update(const maps::Site& site) {
                        "' keeps its time zone, cell size and slot length: its layers are in them",
                    "site-fixed");
   }
-  Statement update = db_.Prepare("UPDATE sites SET name = ?, opening_hours = ? WHERE id = ?");
+  Statement update = db_.Prepare(
+      "UPDATE sites SET name = ?, opening_hours = ?, floor_image_days = ? WHERE id = ?");
   update.Bind(1, site.name.empty() ? site.id : site.name);
-  BindOpeningHours(update, 2, site).Bind(3, site.id).Run();
+  BindOpeningHours(update, 2, site).Bind(3, site.floor_image_days).Bind(4, site.id).Run();
 }
 
 std::optional<maps::Site> SiteRepository::Find(const std::string& id) {

@@ -1,5 +1,5 @@
-// Records only the map store keeps: trained models and API tokens. The mission records are in
-// maps/mission_data.h.
+// Records only the map store keeps: trained models, API tokens and the floor images a site keeps.
+// The mission records are in maps/mission_data.h.
 #pragma once
 
 #include <cstdint>
@@ -34,5 +34,16 @@ struct TokenRecord {
   std::string robot;
   std::vector<std::string> sites;
 };
+
+// A kept floor-camera image (maps::FloorImage) as listed: which frame, not its pixels.
+struct FloorImageInfo {
+  int64_t id = 0;  // unique in the store
+  std::string mission_id;
+  maps::Pose pose;
+  int64_t color_bytes = 0;
+  int64_t depth_bytes = 0;
+};
+
+enum class FloorImagePart { kColor, kDepth };
 
 }  // namespace cleanmap::mapstore

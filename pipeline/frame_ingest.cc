@@ -242,7 +242,7 @@ perception::FloorPipelineConfig FrameIngest::FloorConfig(
 
 PerceivedFloorFrame FrameIngest::PerceiveFloor(double t, const perception::FloorFrame& frame,
                                                const perception::FloorPipelineConfig& config) {
-  return {t, frame.pose, config, perception::PerceiveFloorFrame(frame, config), {}};
+  return {t, frame.pose, config, perception::PerceiveFloorFrame(frame, config), {}, {}};
 }
 
 FrameIngest::SiteFloorModel& FrameIngest::FloorModelOf(const std::string& site) {
@@ -272,13 +272,20 @@ void FrameIngest::ApplyFloor(const std::string& mission, PerceivedFloorFrame& fr
     objects.push_back({frame.t, o.x, o.y, o.width_m, o.length_m, o.height_m});
   }
   const maps::Pose robot = maps::Pose::At(frame.t, frame.pose);
-  writer_.AddFloorFrame(mission, robot, cells, objects);
+  if (frame.pngs.color.empty() || frame.pngs.depth.empty()) {
+    writer_.AddFloorFrame(mission, robot, cells, objects, nullptr);
+    return;
+  }
+  const maps::FloorImage image{robot, std::move(frame.pngs.color), std::move(frame.pngs.depth)};
+  frame.pngs = {};
+  writer_.AddFloorFrame(mission, robot, cells, objects, &image);
 }
 
 PerceivedFloorFrame FrameIngest::FloorFrame(
     const std::string& mission, double t, const perception::FloorFrame& frame,
-    const std::optional<perception::CameraIntrinsics>& intrinsics) {
+    const std::optional<perception::CameraIntrinsics>& intrinsics, FloorPngs pngs) {
   PerceivedFloorFrame out = PerceiveFloor(t, frame, FloorConfig(mission, intrinsics));
+  out.pngs = std::move(pngs);
   ApplyFloor(mission, out);
   return out;
 }

@@ -59,12 +59,20 @@ struct PerceivedRgbdFrame {
   RgbdDetections detections;      // map frame
 };
 
+// A floor frame's images as the robot sent them, for a site that keeps its floor images
+// (maps::Site::floor_image_days); empty when they are not to be kept.
+struct FloorPngs {
+  std::string color;
+  std::string depth;
+};
+
 struct PerceivedFloorFrame {
   double t = 0;
   geometry::Pose2D pose;
   perception::FloorPipelineConfig config;
   perception::PerceivedFloor perceived;  // the pure stage's output, consumed by ApplyFloor
   perception::FloorFrameResult result;   // after ApplyFloor: dirt, cells and objects (map frame)
+  FloorPngs pngs;                        // handed to the writer by ApplyFloor
 };
 
 class FrameIngest {
@@ -124,11 +132,13 @@ class FrameIngest {
   static PerceivedFloorFrame PerceiveFloor(double t, const perception::FloorFrame& frame,
                                            const perception::FloorPipelineConfig& config);
   // Dirt against the floor appearance model of the mission's site (one per site, learnt from all
-  // its floor frames in time order, kept while the server runs), then the writer.
+  // its floor frames in time order, kept while the server runs), then the writer, with the
+  // frame's PNGs if it has both (the store keeps them only if the site does).
   void ApplyFloor(const std::string& mission, PerceivedFloorFrame& frame);
   PerceivedFloorFrame FloorFrame(const std::string& mission, double t,
                                  const perception::FloorFrame& frame,
-                                 const std::optional<perception::CameraIntrinsics>& intrinsics);
+                                 const std::optional<perception::CameraIntrinsics>& intrinsics,
+                                 FloorPngs pngs = {});
 
   // The tracker's trajectories of the mission's detections, the static map its site's scans
   // extended, and the end, in one transaction; then the live tracker and the learner let go of

@@ -35,8 +35,9 @@ void StoreMissionWriter::AddSensorFrame(const std::string& mission, const std::s
 
 void StoreMissionWriter::AddFloorFrame(const std::string& mission, const maps::Pose& pose,
                                        std::span<const maps::DirtObservation> cells,
-                                       std::span<const maps::FloorObjectSighting> objects) {
-  store_.AddFloorFrame(mission, pose, cells, objects);
+                                       std::span<const maps::FloorObjectSighting> objects,
+                                       const maps::FloorImage* image) {
+  store_.AddFloorFrame(mission, pose, cells, objects, image);
 }
 
 std::map<std::string, std::vector<maps::Detection>> StoreMissionWriter::ReadDetections(
@@ -55,7 +56,12 @@ void StoreMissionWriter::EndMission(const std::string& mission, std::optional<do
 }
 
 void BufferedMissionWriter::Begin(const maps::Mission& mission) {
-  store_.GetSite(mission.site_id);  // NotFound now rather than when the mission ends
+  // NotFound now rather than when the mission ends.
+  if (store_.GetSite(mission.site_id).floor_image_days > 0) {
+    keeping_floor_images_.insert(mission.id);
+  } else {
+    keeping_floor_images_.erase(mission.id);
+  }
   maps::MissionData& data = missions_[mission.id];
   data = {};
   data.mission = mission;
@@ -106,8 +112,10 @@ void BufferedMissionWriter::AddSensorFrame(const std::string& mission, const std
 
 void BufferedMissionWriter::AddFloorFrame(const std::string& mission, const maps::Pose& pose,
                                           std::span<const maps::DirtObservation> cells,
-                                          std::span<const maps::FloorObjectSighting> objects) {
+                                          std::span<const maps::FloorObjectSighting> objects,
+                                          const maps::FloorImage* image) {
   maps::MissionData& data = Buffer(mission);
+  if (image && keeping_floor_images_.count(mission)) data.floor_images.push_back(*image);
   data.poses.push_back(pose);
   data.dirt.insert(data.dirt.end(), cells.begin(), cells.end());
   data.floor_objects.insert(data.floor_objects.end(), objects.begin(), objects.end());
@@ -126,6 +134,7 @@ void BufferedMissionWriter::EndMission(const std::string& mission, std::optional
   if (end_t) data.mission.end_t = end_t;
   store_.ImportMission(data, static_map);
   missions_.erase(mission);
+  keeping_floor_images_.erase(mission);
 }
 
 }  // namespace cleanmap::pipeline

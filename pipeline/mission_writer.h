@@ -9,6 +9,7 @@
 
 #include <map>
 #include <optional>
+#include <set>
 #include <span>
 #include <string>
 #include <vector>
@@ -32,9 +33,11 @@ class MissionWriter {
   virtual void AddSensorFrame(const std::string& mission, const std::string& detector,
                               const maps::Pose& pose,
                               std::span<const maps::Detection> detections) = 0;
+  // `image` (may be null): the frame's PNGs, kept if the mission's site keeps floor images.
   virtual void AddFloorFrame(const std::string& mission, const maps::Pose& pose,
                              std::span<const maps::DirtObservation> cells,
-                             std::span<const maps::FloorObjectSighting> objects) = 0;
+                             std::span<const maps::FloorObjectSighting> objects,
+                             const maps::FloorImage* image) = 0;
   // What was written for the mission so far, by detector.
   virtual std::map<std::string, std::vector<maps::Detection>> ReadDetections(
       const std::string& mission) = 0;
@@ -60,7 +63,8 @@ class StoreMissionWriter : public MissionWriter {
                       const maps::Pose& pose, std::span<const maps::Detection> detections) override;
   void AddFloorFrame(const std::string& mission, const maps::Pose& pose,
                      std::span<const maps::DirtObservation> cells,
-                     std::span<const maps::FloorObjectSighting> objects) override;
+                     std::span<const maps::FloorObjectSighting> objects,
+                     const maps::FloorImage* image) override;
   std::map<std::string, std::vector<maps::Detection>> ReadDetections(
       const std::string& mission) override;
   void EndMission(const std::string& mission, std::optional<double> end_t,
@@ -75,7 +79,8 @@ class BufferedMissionWriter : public MissionWriter {
  public:
   explicit BufferedMissionWriter(mapstore::MapStore& store) : store_(store) {}
 
-  // Starts buffering a mission (its site must exist in the store).
+  // Starts buffering a mission (its site must exist in the store). Its floor images are buffered
+  // only if the site keeps them.
   void Begin(const maps::Mission& mission);
 
   std::optional<maps::Mission> FindMission(const std::string& id) override;
@@ -89,7 +94,8 @@ class BufferedMissionWriter : public MissionWriter {
                       const maps::Pose& pose, std::span<const maps::Detection> detections) override;
   void AddFloorFrame(const std::string& mission, const maps::Pose& pose,
                      std::span<const maps::DirtObservation> cells,
-                     std::span<const maps::FloorObjectSighting> objects) override;
+                     std::span<const maps::FloorObjectSighting> objects,
+                     const maps::FloorImage* image) override;
   std::map<std::string, std::vector<maps::Detection>> ReadDetections(
       const std::string& mission) override;
   // Imports the whole mission (MapStore::ImportMission) and forgets it.
@@ -101,6 +107,7 @@ class BufferedMissionWriter : public MissionWriter {
 
   mapstore::MapStore& store_;
   std::map<std::string, maps::MissionData> missions_;
+  std::set<std::string> keeping_floor_images_;  // missions whose site keeps them
 };
 
 }  // namespace cleanmap::pipeline

@@ -127,9 +127,15 @@ class WorkerPool {
 // Reads, decodes and perceives the frames of one log on worker threads.
 class Perceiver {
  public:
+  // `keep_floor_images`: the site keeps them, so the floor frames' PNGs go to the writer too.
   Perceiver(FrameIngest& ingest, const missionlog::MissionLog& log,
-            const perception::FloorPipelineConfig& floor, std::vector<maps::Pose> poses)
-      : ingest_(ingest), log_(log), floor_(floor), poses_(std::move(poses)) {
+            const perception::FloorPipelineConfig& floor, std::vector<maps::Pose> poses,
+            bool keep_floor_images)
+      : ingest_(ingest),
+        log_(log),
+        floor_(floor),
+        poses_(std::move(poses)),
+        keep_floor_images_(keep_floor_images) {
     if (!log.scans.empty()) scans_ = std::make_unique<missionlog::Scan2dReader>(log);
   }
 
@@ -165,10 +171,12 @@ class Perceiver {
       perception::FloorFrame f;
       const auto color = missionlog::FramePath(log_, "floor", frame.floor->color);
       const auto depth = missionlog::FramePath(log_, "floor", frame.floor->depth);
-      f.color = perception::DecodeColor(perception::ReadFileBytes(color), color);
-      f.depth = perception::DecodeDepth(perception::ReadFileBytes(depth), depth);
+      FloorPngs pngs{perception::ReadFileBytes(color), perception::ReadFileBytes(depth)};
+      f.color = perception::DecodeColor(pngs.color, color);
+      f.depth = perception::DecodeDepth(pngs.depth, depth);
       f.pose = pose;
       out.floor = FrameIngest::PerceiveFloor(frame.t, f, floor_);
+      if (keep_floor_images_) out.floor->pngs = std::move(pngs);
     }
     return out;
   }
@@ -177,6 +185,7 @@ class Perceiver {
   const missionlog::MissionLog& log_;
   perception::FloorPipelineConfig floor_;
   std::vector<maps::Pose> poses_;
+  const bool keep_floor_images_;
   std::mutex scans_mutex_;
   std::unique_ptr<missionlog::Scan2dReader> scans_;
   // One thread per core: the store and tracker thread waits on them, and the static map's
@@ -238,7 +247,7 @@ ReplayStats MissionReplayer::Replay(const missionlog::MissionLog& log, const Rep
   ingest_.AddPoses(info.mission_id, poses);
   Perceiver perceiver(ingest_, log,
                       ingest_.FloorConfig(info.mission_id, info.floor_intrinsics, info.floor_mount),
-                      poses);
+                      poses, store_.GetSite(info.site.id).floor_image_days > 0);
   std::deque<std::future<Perceived>> ahead;
   size_t launched = 0;
   Progress progress(progress_out, progress_bar, info.mission_id, frames.size(), "frames");

@@ -7,7 +7,7 @@ namespace cleanmap::server {
 RawDataRetention::RawDataRetention(mapstore::MapStore& store, double raw_days,
                                    std::chrono::seconds every, std::ostream& log)
     : store_(store), raw_days_(raw_days), every_(every), log_(log) {
-  if (raw_days_ > 0) thread_ = std::thread([this] { Loop(); });
+  thread_ = std::thread([this] { Loop(); });
 }
 
 RawDataRetention::~RawDataRetention() {
@@ -19,15 +19,22 @@ RawDataRetention::~RawDataRetention() {
   if (thread_.joinable()) thread_.join();
 }
 
-int RawDataRetention::RunOnce() {
-  if (raw_days_ <= 0) return 0;
-  const double cutoff = store_.config().clock->Now() - raw_days_ * 86400.0;
-  const int missions = store_.DeleteRawData(cutoff);
-  if (missions > 0) {
-    log_ << "cleanmap retention: deleted the trajectories and detections of " << missions
+RawDataRetention::Pass RawDataRetention::RunOnce() {
+  Pass pass;
+  if (raw_days_ > 0) {
+    const double cutoff = store_.config().clock->Now() - raw_days_ * 86400.0;
+    pass.missions = store_.DeleteRawData(cutoff);
+  }
+  if (pass.missions > 0) {
+    log_ << "cleanmap retention: deleted the trajectories and detections of " << pass.missions
          << " mission(s) that ended over " << raw_days_ << " days ago" << std::endl;
   }
-  return missions;
+  pass.floor_images = store_.DeleteExpiredFloorImages();
+  if (pass.floor_images > 0) {
+    log_ << "cleanmap retention: deleted " << pass.floor_images
+         << " floor image(s) kept longer than their site keeps them" << std::endl;
+  }
+  return pass;
 }
 
 void RawDataRetention::Loop() {

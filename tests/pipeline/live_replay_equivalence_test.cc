@@ -1,7 +1,7 @@
 // One simulated mission, sent to the server's routes frame by frame as a robot would and
 // replayed from its mission log: both go through pipeline::FrameIngest, so both stores must hold
-// the same poses, detections, trajectories, dirt, floor objects, layers and static map, and the
-// online learner must have seen the same clusters.
+// the same poses, detections, trajectories, dirt, floor objects, layers, static map and (the site
+// keeping them) floor images, and the online learner must have seen the same clusters.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -106,6 +106,9 @@ json ScanBody(const perception::LaserScan& scan, const geometry::Pose2D& pose) {
           {"ranges", ranges}};
 }
 
+// The site keeps its floor images (for as long as it may), so both keep the same images too.
+constexpr int kFloorImageDays = 3650;
+
 // Every frame of the log in time order over the routes, as replay orders them.
 void SendMission(const missionlog::MissionLog& log, RobotClient& robot) {
   const auto& info = log.info;
@@ -113,7 +116,8 @@ void SendMission(const missionlog::MissionLog& log, RobotClient& robot) {
                      {"name", info.site.name},
                      {"timezone", info.site.timezone},
                      {"cell_size", info.site.cell_size},
-                     {"slot_minutes", info.site.slot_minutes}};
+                     {"slot_minutes", info.site.slot_minutes},
+                     {"floor_image_days", kFloorImageDays}};
   robot.Send("POST", "/api/v1/sites", site.dump(), "application/json", /*as_operator=*/true);
   robot.Send("POST", "/api/v1/sites/" + info.site.id + "/missions",
              json{{"id", info.mission_id}, {"robot", info.robot}, {"start", info.start_t}}.dump());
@@ -169,6 +173,28 @@ void ExpectSameLayer(const maps::TiledLayer& a, const maps::TiledLayer& b,
   EXPECT_EQ(differ, 0) << what;
 }
 
+// Every floor frame's PNGs, as the log holds them, at the frame's time and pose, in both stores.
+void ExpectSameFloorImages(const missionlog::MissionLog& log, mapstore::MapStore& replayed,
+                           mapstore::MapStore& live) {
+  const auto a = replayed.ListFloorImages(log.info.site.id);
+  const auto b = live.ListFloorImages(log.info.site.id);
+  ASSERT_EQ(a.size(), log.floor.size());
+  ASSERT_EQ(b.size(), log.floor.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].pose.t, log.floor[k].t);
+    EXPECT_EQ(b[k].pose.t, log.floor[k].t);
+    EXPECT_EQ(a[k].pose.x, b[k].pose.x);
+    EXPECT_EQ(a[k].pose.yaw, b[k].pose.yaw);
+    const std::string color = FileBytes(log.dir / "floor" / log.floor[k].color);
+    const std::string depth = FileBytes(log.dir / "floor" / log.floor[k].depth);
+    const auto part = mapstore::FloorImagePart::kColor;
+    EXPECT_EQ(replayed.ReadFloorImage(log.info.site.id, a[k].id, part), color);
+    EXPECT_EQ(live.ReadFloorImage(log.info.site.id, b[k].id, part), color);
+    EXPECT_EQ(live.ReadFloorImage(log.info.site.id, b[k].id, mapstore::FloorImagePart::kDepth),
+              depth);
+  }
+}
+
 TEST(LiveReplayEquivalenceTest, ASimulatedMissionGivesTheSameStoreOverHttpAndReplayed) {
   testing::TempDir dir("live_replay");
   sim::SimulationConfig sim;
@@ -193,6 +219,9 @@ TEST(LiveReplayEquivalenceTest, ASimulatedMissionGivesTheSameStoreOverHttpAndRep
   replayed_config.synchronous_full = live_config.synchronous_full = false;
   mapstore::MapStore replayed(replayed_config), live(live_config);
 
+  maps::Site site = log.info.site;
+  site.floor_image_days = kFloorImageDays;
+  replayed.CreateSite(site);
   pipeline::MissionReplayer replayer(replayed, config);
   std::ostringstream replay_progress;
   const auto stats = replayer.Replay(log, {}, replay_progress, false);
@@ -251,6 +280,7 @@ TEST(LiveReplayEquivalenceTest, ASimulatedMissionGivesTheSameStoreOverHttpAndRep
   EXPECT_EQ(learned_a.round_negatives, learned_b.round_negatives);
   EXPECT_EQ(replayed.ListModels(pipeline::kLidarModelKind).size(),
             live.ListModels(pipeline::kLidarModelKind).size());
+  ExpectSameFloorImages(log, replayed, live);
 }
 
 }  // namespace

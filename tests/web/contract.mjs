@@ -764,6 +764,37 @@ async function floorCases(run, ids, images) {
   await run.oversize('POST', path, 'robot', 'multipart/form-data; boundary=x');
 }
 
+// The floor images a site keeps once it opts in: listed, fetched and deleted by operators only.
+async function floorImageCases(run, ids, images) {
+  const site = `/api/v1/sites/${ids.site}`;
+  const optIn = { method: 'PATCH', path: site, role: 'operator', json: { floor_image_days: 3650 } };
+  await run.check({ ...optIn, expect: 200 });
+  await run.check({ ...optIn, json: { floor_image_days: -1 }, expect: 400 });
+  const frame = [png('color', images.color), png('depth', images.depth),
+    metadata({ t: rfc3339(T0 + 310), pose: { x: 0.1, y: 0, yaw: 0 } })];
+  await run.check({ method: 'POST', path: `/api/v1/missions/${ids.mission}/frames/floor`,
+    role: 'robot', ...multipart(frame), expect: 200 });
+  const list = { path: `${site}/floor-images?mission=${ids.mission}`, role: 'operator' };
+  const listed = await run.guarded({ ...list, expect: 200 }, ['operator']);
+  const kept = listed?.status === 200 ? JSON.parse(listed.body.toString('utf8')).images : [];
+  if (kept.length !== 1) run.report('floor images kept', 'list', [`${kept.length} images, not 1`]);
+  await run.check({ ...list, path: `${site}/floor-images?limit=0`, expect: 400 });
+  await run.check({ ...list, path: `/api/v1/sites/${ids.nowhere}/floor-images`, expect: 404 });
+  if (!kept.length) return;
+  for (const part of ['color', 'depth']) {
+    const same = (answer) => {
+      const sent = images[part];
+      return answer.status !== 200 || Buffer.compare(answer.body, sent) === 0 ? [] : [`${part} differs from what was sent`];
+    };
+    await run.guarded({ path: kept[0][part], role: 'operator', expect: 200, verify: same }, ['operator']);
+  }
+  const remove = { method: 'DELETE', path: `${site}/floor-images/${kept[0].id}`, role: 'operator' };
+  await run.guarded({ ...remove, expect: 204 }, ['operator']);
+  await run.check({ ...remove, expect: 404 });
+  await run.check({ path: kept[0].color, role: 'operator', expect: 404 });
+  await run.check({ ...optIn, json: { floor_image_days: 0 }, expect: 200 });
+}
+
 // Forward-camera frames: the floor frame's depth stands in (seen through the forward camera's
 // model, its floor is too steep to be one: no floor, no people), with and without colour.
 async function rgbdCases(run, ids, images) {
@@ -1002,6 +1033,7 @@ async function main() {
   await ingestCases(run, ids);
   await lidarCases(run, ids);
   await floorCases(run, ids, images);
+  await floorImageCases(run, ids, images);
   await rgbdCases(run, ids, images);
   await scanCases(run, ids);
   await endCases(run, ids, images);
