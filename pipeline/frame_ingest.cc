@@ -208,8 +208,7 @@ PerceivedRgbdFrame FrameIngest::PerceiveRgbd(double t, const geometry::Pose2D& p
   out.pose = pose;
   out.map_from_camera = geometry::MapFromSensor(pose, mount);
   out.people = perception::DetectRgbdPeople(frame, *UpperBodyTemplate(), config_.rgbd);
-  out.detections =
-      RgbdDetectionsInMap(out.people, out.map_from_camera, t, config_.rgbd.upper_body.max_score);
+  out.detections = RgbdDetectionsInMap(out.people, out.map_from_camera, t, config_.rgbd);
   return out;
 }
 

@@ -20,16 +20,19 @@ perception::TrackerConfig MissionTrackingConfig::DefaultTrackerConfig() {
   legs.noise_std = {0.1, 0.05};  // m, rad
   legs.seq_size = 4;
   legs.seq_time = 1.0;
-  // The forward camera: range from depth, which is noisy and is measured at the front of the
-  // body (the head, the legs), not its middle; bearing from the image, which is sharp.
+  // The forward camera, polar: bearing from the image, range from depth (moved from the front of
+  // the body to its centre, perception::RgbdPeopleConfig). The spreads are what
+  // bench/rgbd_calibration.sh measured against the simulator's truth (training seeds): upper
+  // bodies 0.044 m and 0.018 rad; leg pairs 0.23 m and 0.075 rad, since a pair is now and then
+  // one leg each of two people walking together.
   perception::DetectorModel upper_body{"upper_body"};
   upper_body.model = perception::ObservationModel::kPolar;
-  upper_body.noise_std = {0.15, 0.03};
+  upper_body.noise_std = {0.05, 0.02};
   upper_body.seq_size = 3;
   upper_body.seq_time = 1.5;
   perception::DetectorModel rgbd_legs{"rgbd_legs"};
   rgbd_legs.model = perception::ObservationModel::kPolar;
-  rgbd_legs.noise_std = {0.12, 0.03};
+  rgbd_legs.noise_std = {0.23, 0.08};
   rgbd_legs.seq_size = 3;
   rgbd_legs.seq_time = 1.5;
   c.detectors = {lidar, legs, upper_body, rgbd_legs};

@@ -16,9 +16,10 @@ struct RgbdDetections {
   std::vector<maps::Detection> legs;          // "rgbd_legs"; z 0, between the feet
 };
 
-// map_from_camera: the camera's body frame (x forward, y left, z up) in the map.
+// map_from_camera: the camera's body frame (x forward, y left, z up) in the map. Each person is
+// put config.*_centre_behind_m behind what the camera saw, along its horizontal ray.
 RgbdDetections RgbdDetectionsInMap(const perception::RgbdPeople& people,
                                    const Eigen::Isometry3d& map_from_camera, double t,
-                                   double max_upper_body_score);
+                                   const perception::RgbdPeopleConfig& config);
 
 }  // namespace cleanmap::pipeline

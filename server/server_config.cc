@@ -1,6 +1,7 @@
 #include "server/server_config.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -433,7 +434,9 @@ Keys RgbdKeys(ServerConfig* c, const fs::path& base) {
           {"leg_voxel_m", Number(&r.legs.voxel_size)},
           {"leg_max_foot_height_m", Number(&r.legs.max_foot_height)},
           {"leg_min_pair_similarity", Number(&r.legs.min_pair_similarity)},
-          {"leg_max_pair_distance_m", Number(&r.legs.max_pair_distance)}};
+          {"leg_max_pair_distance_m", Number(&r.legs.max_pair_distance)},
+          {"upper_body_centre_behind_m", Number(&r.upper_body_centre_behind_m)},
+          {"leg_centre_behind_m", Number(&r.legs_centre_behind_m)}};
 }
 
 Keys StaticMapKeys(ServerConfig* c) {
@@ -513,6 +516,8 @@ void ValidateRgbd(const pipeline::PipelineConfig& p) {
               r.legs.min_pair_similarity <= 1,
           "rgbd needs leg_voxel_m in [0.005, 0.2], leg_max_foot_height_m >= 0, "
           "leg_max_pair_distance_m > 0 and leg_min_pair_similarity in [0, 1]");
+  Require(std::abs(r.upper_body_centre_behind_m) <= 0.5 && std::abs(r.legs_centre_behind_m) <= 0.5,
+          "rgbd.upper_body_centre_behind_m and leg_centre_behind_m must be within [-0.5, 0.5] m");
 }
 
 void ValidateLidar(const perception::HumanDetectorConfig& l) {

@@ -78,7 +78,8 @@
 //               "max_depth_m": 7, "upper_body_max_score": 0.25,
 //               "min_head_height_m": 1.0, "max_head_height_m": 2.1, "find_legs": true,
 //               "leg_voxel_m": 0.02, "leg_max_foot_height_m": 0.2,
-//               "leg_min_pair_similarity": 0.8, "leg_max_pair_distance_m": 1.0},
+//               "leg_min_pair_similarity": 0.8, "leg_max_pair_distance_m": 1.0,
+//               "upper_body_centre_behind_m": 0.1, "leg_centre_behind_m": 0.03},
 //     "retention": {"raw_days": 30}   // trajectories and detections deleted after (0: kept)
 //   }
 #pragma once

@@ -1,5 +1,5 @@
 # The simulator's world: site layouts, people, the VLP-16 ray-cast and floor RGB-D frames.
-add_library(cleanmap_sim STATIC crowd.cc crowd_space.cc detector_eval.cc forward_camera.cc laser_sim.cc lidar_sim.cc mission_simulator.cc
+add_library(cleanmap_sim STATIC crowd.cc crowd_space.cc detector_eval.cc forward_camera.cc rgbd_eval.cc laser_sim.cc lidar_sim.cc mission_simulator.cc
   dirt_map_eval.cc
   people_eval.cc
   ray_cast.cc

@@ -19,6 +19,12 @@ struct RgbdPeopleConfig {
   UpperBodyConfig upper_body;
   RgbdLegConfig legs;
   bool find_legs = true;
+  // How far behind what the camera sees a person's centre is, along its ray: an upper body's
+  // depth is the front of the head and shoulders, a leg pair's the front of the legs. Measured
+  // against the simulator's truth on training seeds (bench/rgbd_calibration.sh); applied where
+  // detections become people in the map (pipeline/rgbd_detections.h).
+  double upper_body_centre_behind_m = 0.10;
+  double legs_centre_behind_m = 0.03;
 };
 
 struct RgbdFrame {

@@ -21,6 +21,7 @@
 #include "sim/lidar_sim.h"
 #include "sim/mission_simulator.h"
 #include "sim/ray_cast.h"
+#include "sim/rgbd_eval.h"
 #include "tests/testing/scratch_store.h"
 #include "tests/testing/temp_dir.h"
 
@@ -175,6 +176,31 @@ TEST(SensorFusionTest, ForwardCameraFramesAreRecordedAndReplayed) {
   const auto upper_bodies = store.ReadDetections(log.info.mission_id, "upper_body");
   EXPECT_GT(upper_bodies.size(), 10u);
   for (const auto& d : upper_bodies) EXPECT_TRUE(d.has_sensor());  // the polar model's pose
+
+  // Against the truth: the detections are on people, centred on them (not on the front of their
+  // heads) and as spread as the tracker's noise model for them says.
+  const auto perceive = [&](double t, const geometry::Pose2D& robot,
+                            const perception::RgbdFrame& frame) {
+    const auto found = replayer.ingest().PerceiveRgbd(t, robot, frame, *log.info.rgbd_mount);
+    return Detections{{"upper_body", found.detections.upper_bodies},
+                      {"rgbd_legs", found.detections.legs}};
+  };
+  const auto eval = sim::EvaluateRgbdDetectors(log, perceive, {});
+  const sim::RgbdDetectorEval& heads = eval.at("upper_body");
+  std::printf(
+      "upper_body: %d detections, precision %.2f, range error %+.3f m (std %.3f), bearing "
+      "error std %.4f rad\n",
+      heads.detections, heads.precision(), heads.range_bias(), heads.range_std(),
+      heads.bearing_std());
+  ASSERT_GE(heads.on_people, 10);
+  EXPECT_GE(heads.precision(), 0.7);  // 0.93 over the training seeds' 1431
+  EXPECT_LT(std::abs(heads.range_bias()), 0.05);
+  const auto models = pipeline::MissionTrackingConfig::DefaultTrackerConfig().detectors;
+  const auto model = std::find_if(models.begin(), models.end(),
+                                  [](const auto& m) { return m.name == "upper_body"; });
+  ASSERT_NE(model, models.end());
+  EXPECT_LT(heads.range_std(), 2 * model->noise_std.x());
+  EXPECT_LT(heads.bearing_std(), 2 * model->noise_std.y());
 }
 
 }  // namespace
