@@ -21,19 +21,22 @@ perception::TrackerConfig MissionTrackingConfig::DefaultTrackerConfig() {
   legs.seq_size = 4;
   legs.seq_time = 1.0;
   // The forward camera, polar: bearing from the image, range from depth (moved from the front of
-  // the body to its centre, perception::RgbdPeopleConfig). The spreads are what
-  // bench/rgbd_calibration.sh measured against the simulator's truth (training seeds): upper
-  // bodies 0.044 m and 0.018 rad; leg pairs 0.23 m and 0.075 rad, since a pair is now and then
-  // one leg each of two people walking together.
+  // the body to its centre, perception::RgbdPeopleConfig). bench/rgbd_calibration.sh measured
+  // the spreads against the simulator's truth (training seeds): upper bodies 0.044 m and
+  // 0.018 rad, leg pairs 0.23 m and 0.075 rad (a pair is now and then one leg each of two people
+  // walking together). An upper body's noise is about twice its spread: the head sways about the
+  // body's centre, which the lidar's cluster follows, and with the spread alone one person seen
+  // by both made two tracks more often (on training seeds airport 33 and supermarket 11, 2 and 4
+  // more ID switches). At 5 Hz, a track starts from a second of the camera's detections.
   perception::DetectorModel upper_body{"upper_body"};
   upper_body.model = perception::ObservationModel::kPolar;
-  upper_body.noise_std = {0.05, 0.02};
-  upper_body.seq_size = 3;
+  upper_body.noise_std = {0.1, 0.03};
+  upper_body.seq_size = 5;
   upper_body.seq_time = 1.5;
   perception::DetectorModel rgbd_legs{"rgbd_legs"};
   rgbd_legs.model = perception::ObservationModel::kPolar;
   rgbd_legs.noise_std = {0.23, 0.08};
-  rgbd_legs.seq_size = 3;
+  rgbd_legs.seq_size = 6;
   rgbd_legs.seq_time = 1.5;
   c.detectors = {lidar, legs, upper_body, rgbd_legs};
   return c;

@@ -195,12 +195,10 @@ TEST(SensorFusionTest, ForwardCameraFramesAreRecordedAndReplayed) {
   ASSERT_GE(heads.on_people, 10);
   EXPECT_GE(heads.precision(), 0.7);  // 0.93 over the training seeds' 1431
   EXPECT_LT(std::abs(heads.range_bias()), 0.05);
-  const auto models = pipeline::MissionTrackingConfig::DefaultTrackerConfig().detectors;
-  const auto model = std::find_if(models.begin(), models.end(),
-                                  [](const auto& m) { return m.name == "upper_body"; });
-  ASSERT_NE(model, models.end());
-  EXPECT_LT(heads.range_std(), 2 * model->noise_std.x());
-  EXPECT_LT(heads.bearing_std(), 2 * model->noise_std.y());
+  // Training seeds' spreads: 0.044 m, 0.018 rad (the tracker's noise is wider,
+  // mission_tracking.cc).
+  EXPECT_LT(heads.range_std(), 0.08);
+  EXPECT_LT(heads.bearing_std(), 0.04);
 }
 
 }  // namespace
