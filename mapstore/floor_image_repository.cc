@@ -94,12 +94,4 @@ int64_t FloorImageRepository::DeleteExpired(double now) {
   return db_.Changes();
 }
 
-int64_t FloorImageRepository::DeleteSite(const std::string& site_id) {
-  db_.Prepare(
-         "DELETE FROM floor_images WHERE mission_id IN (SELECT id FROM missions WHERE site_id = ?)")
-      .Bind(1, site_id)
-      .Run();
-  return db_.Changes();
-}
-
 }  // namespace cleanmap::mapstore

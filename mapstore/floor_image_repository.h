@@ -36,8 +36,6 @@ class FloorImageRepository {
   // Every image taken before `now` less its site's floor_image_days (all of a site that keeps
   // none); how many were deleted.
   int64_t DeleteExpired(double now);
-  // All images of the site.
-  int64_t DeleteSite(const std::string& site_id);
 
  private:
   Database& db_;

@@ -171,15 +171,18 @@ void MapStore::AddFloorFrame(const std::string& mission_id, const maps::Pose& po
   repos_->samples.InsertPoses(mission_id, std::span<const maps::Pose>(&pose, 1));
   repos_->samples.InsertDirt(mission_id, cells);
   repos_->samples.InsertFloorObjects(mission_id, objects);
-  if (image) repos_->KeepFloorImage(mission, *image, config_.clock->Now());
+  if (image) {
+    repos_->KeepFloorImage(repos_->sites.Get(mission.site_id), mission_id, *image,
+                           config_.clock->Now());
+  }
   RequireEndable(repos_->samples, mission);
   Commit(tx);
 }
 
-void MapStore::Repositories::KeepFloorImage(const maps::Mission& mission,
+void MapStore::Repositories::KeepFloorImage(const maps::Site& site, const std::string& mission_id,
                                             const maps::FloorImage& image, double now) {
-  const int days = sites.Get(mission.site_id).floor_image_days;
-  if (days > 0 && image.pose.t >= now - days * 86400.0) floor_images.Insert(mission.id, image);
+  const int days = site.floor_image_days;
+  if (days > 0 && image.pose.t >= now - days * 86400.0) floor_images.Insert(mission_id, image);
 }
 
 std::vector<FloorImageInfo> MapStore::ListFloorImages(const std::string& site_id,
@@ -311,7 +314,7 @@ void MapStore::ImportMission(const maps::MissionData& data, const maps::StaticMa
 
   std::lock_guard lock(mutex_);
   Transaction tx(*db_);
-  repos_->sites.Get(m.site_id);
+  const maps::Site site = repos_->sites.Get(m.site_id);
   repos_->missions.ExistsAtSite(m.id, m.site_id);  // Conflict for a mission of another site
   const std::optional<maps::Mission> stored = repos_->missions.Find(m.id);
   const auto before = stored && stored->ended ? SpanOf(*stored) : std::nullopt;
@@ -328,7 +331,7 @@ void MapStore::ImportMission(const maps::MissionData& data, const maps::StaticMa
   samples.InsertFloorObjects(m.id, data.floor_objects);
   repos_->floor_images.DeleteMission(m.id);
   for (const maps::FloorImage& image : data.floor_images) {
-    repos_->KeepFloorImage(m, image, config_.clock->Now());
+    repos_->KeepFloorImage(site, m.id, image, config_.clock->Now());
   }
   if (static_map) repos_->ReplaceStaticMap(m.site_id, *static_map);
   repos_->RecomputeMission(m.id, before);

@@ -91,7 +91,8 @@ struct MapStore::Repositories {
   // Fills the rows, moments and slot sums of the sites stored before the tables existed.
   void FillPendingZoneSums();
   // Keeps the mission's floor image if its site keeps them and it is not already past its time.
-  void KeepFloorImage(const maps::Mission& mission, const maps::FloorImage& image, double now);
+  void KeepFloorImage(const maps::Site& site, const std::string& mission_id,
+                      const maps::FloorImage& image, double now);
 
   // The store's rules for the human layers (MapStoreConfig::human).
   maps::HumanLayerConfig human;

@@ -56,12 +56,7 @@ void StoreMissionWriter::EndMission(const std::string& mission, std::optional<do
 }
 
 void BufferedMissionWriter::Begin(const maps::Mission& mission) {
-  // NotFound now rather than when the mission ends.
-  if (store_.GetSite(mission.site_id).floor_image_days > 0) {
-    keeping_floor_images_.insert(mission.id);
-  } else {
-    keeping_floor_images_.erase(mission.id);
-  }
+  store_.GetSite(mission.site_id);  // NotFound now rather than when the mission ends
   maps::MissionData& data = missions_[mission.id];
   data = {};
   data.mission = mission;
@@ -115,7 +110,7 @@ void BufferedMissionWriter::AddFloorFrame(const std::string& mission, const maps
                                           std::span<const maps::FloorObjectSighting> objects,
                                           const maps::FloorImage* image) {
   maps::MissionData& data = Buffer(mission);
-  if (image && keeping_floor_images_.count(mission)) data.floor_images.push_back(*image);
+  if (image) data.floor_images.push_back(*image);
   data.poses.push_back(pose);
   data.dirt.insert(data.dirt.end(), cells.begin(), cells.end());
   data.floor_objects.insert(data.floor_objects.end(), objects.begin(), objects.end());
@@ -134,7 +129,6 @@ void BufferedMissionWriter::EndMission(const std::string& mission, std::optional
   if (end_t) data.mission.end_t = end_t;
   store_.ImportMission(data, static_map);
   missions_.erase(mission);
-  keeping_floor_images_.erase(mission);
 }
 
 }  // namespace cleanmap::pipeline

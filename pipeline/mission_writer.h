@@ -9,7 +9,6 @@
 
 #include <map>
 #include <optional>
-#include <set>
 #include <span>
 #include <string>
 #include <vector>
@@ -79,8 +78,9 @@ class BufferedMissionWriter : public MissionWriter {
  public:
   explicit BufferedMissionWriter(mapstore::MapStore& store) : store_(store) {}
 
-  // Starts buffering a mission (its site must exist in the store). Its floor images are buffered
-  // only if the site keeps them.
+  // Starts buffering a mission (its site must exist in the store). Floor images it is given are
+  // kept with it (the store drops them at the end unless the site keeps them; replay hands over
+  // none for a site that does not).
   void Begin(const maps::Mission& mission);
 
   std::optional<maps::Mission> FindMission(const std::string& id) override;
@@ -107,7 +107,6 @@ class BufferedMissionWriter : public MissionWriter {
 
   mapstore::MapStore& store_;
   std::map<std::string, maps::MissionData> missions_;
-  std::set<std::string> keeping_floor_images_;  // missions whose site keeps them
 };
 
 }  // namespace cleanmap::pipeline
