@@ -53,4 +53,12 @@ class ModelUnavailable : public Error {
   using Error::Error;
 };
 
+// A recording (a ROS bag, a capture) cannot be read: truncated, unindexed or corrupt. A replay
+// ends with nothing of the mission stored; unlike InvalidInput, which a replay reports for one
+// frame and skips.
+class UnreadableRecording : public Error {
+ public:
+  using Error::Error;
+};
+
 }  // namespace cleanmap

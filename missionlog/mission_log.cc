@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -68,7 +69,7 @@ double Instant(const json& j, const char* key, const std::string& where) {
 
 }  // namespace
 
-void WriteMissionInfo(const std::filesystem::path& dir, const MissionLogInfo& i) {
+std::string MissionInfoJson(const MissionLogInfo& i) {
   json j = {{"format", "cleanmap-mission-log"},
             {"version", 1},
             {"site",
@@ -105,23 +106,24 @@ void WriteMissionInfo(const std::filesystem::path& dir, const MissionLogInfo& i)
     for (const auto& p : z.polygon) polygon.push_back({p.x, p.y});
     j["site"]["zones"].push_back({{"name", z.name}, {"polygon", polygon}});
   }
+  return j.dump(2) + "\n";
+}
+
+void WriteMissionInfo(const std::filesystem::path& dir, const MissionLogInfo& i) {
   std::ofstream out(dir / "mission.json");
-  out << j.dump(2) << "\n";
+  out << MissionInfoJson(i);
   if (!out) throw InvalidInput((dir / "mission.json").string() + ": cannot write");
 }
 
 namespace {
 
-json ReadInfoJson(const std::filesystem::path& info_path) {
-  std::ifstream in(info_path);
-  if (!in) throw InvalidInput(info_path.string() + ": cannot read (not a mission log?)");
+json ParseInfoJson(const std::string& text, const std::string& where) {
   json j;
   try {
-    j = json::parse(in);
+    j = json::parse(text);
   } catch (const json::exception& e) {
-    throw InvalidInput(info_path.string() + ": not valid JSON: " + e.what());
+    throw InvalidInput(where + ": not valid JSON: " + e.what());
   }
-  const std::string where = info_path.string();
   if (!j.is_object() || !j.contains("format") || j["format"] != "cleanmap-mission-log") {
     throw InvalidInput(where + ": \"format\" must be \"cleanmap-mission-log\"");
   }
@@ -179,10 +181,11 @@ std::vector<maps::Zone> ZonesFromJson(const json& zones, const std::string& wher
   return out;
 }
 
+}  // namespace
+
 // mission.json: the site, the mission and the sensors' mounts.
-MissionLogInfo ReadInfo(const std::filesystem::path& info_path) {
-  const json j = ReadInfoJson(info_path);
-  const std::string where = info_path.string();
+MissionLogInfo ParseMissionInfo(const std::string& text, const std::string& where) {
+  const json j = ParseInfoJson(text, where);
   MissionLogInfo i;
   i.site = SiteFromJson(Member(j, "site"), where + ": site");
   i.zones = ZonesFromJson(Member(Member(j, "site"), "zones"), where + ": site.zones");
@@ -210,6 +213,15 @@ MissionLogInfo ReadInfo(const std::filesystem::path& info_path) {
                          Number(fk, "cy", at)};
   }
   return i;
+}
+
+namespace {
+
+MissionLogInfo ReadInfo(const std::filesystem::path& info_path) {
+  std::ifstream in(info_path);
+  if (!in) throw InvalidInput(info_path.string() + ": cannot read (not a mission log?)");
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return ParseMissionInfo(text, info_path.string());
 }
 
 // poses.csv, and the lidar and floor-camera frame indexes where the log has them.

@@ -94,5 +94,9 @@ class Scan2dReader {
 };
 
 void WriteMissionInfo(const std::filesystem::path& dir, const MissionLogInfo& info);
+// mission.json's text, and back: how a ROS bag written by cleanmap carries the same facts.
+// InvalidInput naming `where`.
+std::string MissionInfoJson(const MissionLogInfo& info);
+MissionLogInfo ParseMissionInfo(const std::string& text, const std::string& where);
 
 }  // namespace cleanmap::missionlog

@@ -15,51 +15,32 @@
 #include "common/progress.h"
 #include "common/time_format.h"
 #include "geometry/pose.h"
-#include "perception/floor/image_io.h"
-#include "perception/lidar/cloud_io.h"
+#include "missionlog/mission_log_recording.h"
 
 namespace cleanmap::pipeline {
 namespace {
 
 using SteadyClock = std::chrono::steady_clock;
 
-std::vector<maps::Pose> PosesUntil(const missionlog::MissionLog& log, double until) {
+std::vector<maps::Pose> PosesUntil(const missionlog::Recording& recording, double until) {
   std::vector<maps::Pose> poses;
-  for (const auto& p : log.poses) {
+  for (const auto& p : recording.poses()) {
     if (p.t <= until) poses.push_back(p);
   }
   std::sort(poses.begin(), poses.end(),
             [](const maps::Pose& a, const maps::Pose& b) { return a.t < b.t; });
-  if (poses.empty()) throw InvalidInput(log.dir.string() + ": no robot poses before --until");
+  if (poses.empty()) throw InvalidInput(recording.Name() + ": no robot poses before --until");
   return poses;
 }
 
-// One recorded frame of any sensor.
-struct FrameRef {
-  double t;
-  const missionlog::LidarFrameRef* lidar = nullptr;
-  const missionlog::FloorFrameRef* floor = nullptr;
-  const missionlog::Scan2dRef* scan = nullptr;
-  const missionlog::RgbdFrameRef* rgbd = nullptr;
-};
-
-std::vector<FrameRef> FramesInTimeOrder(const missionlog::MissionLog& log, double until,
-                                        int max_frames) {
-  std::vector<FrameRef> frames;
-  for (const auto& f : log.lidar) {
-    if (f.t <= until) frames.push_back({f.t, &f, nullptr, nullptr});
-  }
-  for (const auto& f : log.floor) {
-    if (f.t <= until) frames.push_back({f.t, nullptr, &f, nullptr});
-  }
-  for (const auto& f : log.scans) {
-    if (f.t <= until) frames.push_back({f.t, nullptr, nullptr, &f});
-  }
-  for (const auto& f : log.rgbd) {
-    if (f.t <= until) frames.push_back({f.t, nullptr, nullptr, nullptr, &f});
+std::vector<missionlog::RecordedFrame> FramesInTimeOrder(const missionlog::Recording& recording,
+                                                         double until, int max_frames) {
+  std::vector<missionlog::RecordedFrame> frames;
+  for (const auto& f : recording.Frames()) {
+    if (f.t <= until) frames.push_back(f);
   }
   std::stable_sort(frames.begin(), frames.end(),
-                   [](const FrameRef& a, const FrameRef& b) { return a.t < b.t; });
+                   [](const auto& a, const auto& b) { return a.t < b.t; });
   if (static_cast<int>(frames.size()) > max_frames) frames.resize(static_cast<size_t>(max_frames));
   return frames;
 }
@@ -124,70 +105,63 @@ class WorkerPool {
   std::vector<std::thread> workers_;
 };
 
-// Reads, decodes and perceives the frames of one log on worker threads.
+// Reads, decodes and perceives the frames of one recording on worker threads.
 class Perceiver {
  public:
   // `keep_floor_images`: the site keeps them, so the floor frames' PNGs go to the writer too.
-  Perceiver(FrameIngest& ingest, const missionlog::MissionLog& log,
+  Perceiver(FrameIngest& ingest, missionlog::Recording& recording,
             const perception::FloorPipelineConfig& floor, std::vector<maps::Pose> poses,
             bool keep_floor_images)
       : ingest_(ingest),
-        log_(log),
+        recording_(recording),
+        info_(recording.info()),
         floor_(floor),
         poses_(std::move(poses)),
-        keep_floor_images_(keep_floor_images) {
-    if (!log.scans.empty()) scans_ = std::make_unique<missionlog::Scan2dReader>(log);
-  }
+        keep_floor_images_(keep_floor_images) {}
 
-  std::future<Perceived> Launch(const FrameRef& frame) {
+  std::future<Perceived> Launch(const missionlog::RecordedFrame& frame) {
     return pool_.Submit([this, frame] { return Perceive(frame); });
   }
 
  private:
-  Perceived Perceive(const FrameRef& frame) {
+  Perceived Perceive(const missionlog::RecordedFrame& frame) {
+    using missionlog::Sensor;
     const geometry::Pose2D pose = geometry::PoseAt(poses_, frame.t);
     Perceived out;
-    if (frame.lidar) {
-      auto cloud =
-          perception::ReadCloudFile(missionlog::FramePath(log_, "lidar", frame.lidar->file));
-      const auto structure = ingest_.LidarBackground(log_.info.mission_id, log_.info.site.id);
-      out.lidar = ingest_.PerceiveLidar(frame.t, pose, std::move(cloud), log_.info.lidar_mount,
+    if (frame.sensor == Sensor::kLidar) {
+      auto cloud = recording_.ReadLidar(frame.index);
+      const auto structure = ingest_.LidarBackground(info_.mission_id, info_.site.id);
+      out.lidar = ingest_.PerceiveLidar(frame.t, pose, std::move(cloud), info_.lidar_mount,
                                         structure.get());
-    } else if (frame.scan) {
-      perception::LaserScan scan;
-      {
-        std::lock_guard lock(scans_mutex_);  // one file, read by offset
-        scan = scans_->Read(*frame.scan);
-      }
-      out.scan = ingest_.PerceiveScan(frame.t, pose, scan, *log_.info.laser_mount);
-    } else if (frame.rgbd) {
-      const auto depth = missionlog::FramePath(log_, "rgbd", frame.rgbd->depth);
-      const perception::RgbdFrame f{
-          perception::DecodeDepth(perception::ReadFileBytes(depth), depth),
-          {},
-          log_.info.rgbd_intrinsics};
-      out.rgbd = ingest_.PerceiveRgbd(frame.t, pose, f, *log_.info.rgbd_mount);
+    } else if (frame.sensor == Sensor::kLaser) {
+      out.scan =
+          ingest_.PerceiveScan(frame.t, pose, recording_.ReadScan(frame.index), *info_.laser_mount);
+    } else if (frame.sensor == Sensor::kRgbd) {
+      missionlog::RecordedRgbdImages images = recording_.ReadRgbd(frame.index);
+      const perception::RgbdFrame f{std::move(images.depth), std::move(images.color),
+                                    info_.rgbd_intrinsics};
+      out.rgbd = ingest_.PerceiveRgbd(frame.t, pose, f, *info_.rgbd_mount);
     } else {
+      missionlog::RecordedFloorImages images =
+          recording_.ReadFloor(frame.index, keep_floor_images_);
       perception::FloorFrame f;
-      const auto color = missionlog::FramePath(log_, "floor", frame.floor->color);
-      const auto depth = missionlog::FramePath(log_, "floor", frame.floor->depth);
-      FloorPngs pngs{perception::ReadFileBytes(color), perception::ReadFileBytes(depth)};
-      f.color = perception::DecodeColor(pngs.color, color);
-      f.depth = perception::DecodeDepth(pngs.depth, depth);
+      f.color = std::move(images.color);
+      f.depth = std::move(images.depth);
       f.pose = pose;
       out.floor = FrameIngest::PerceiveFloor(frame.t, f, floor_);
-      if (keep_floor_images_) out.floor->pngs = std::move(pngs);
+      if (keep_floor_images_) {
+        out.floor->pngs = {std::move(images.color_png), std::move(images.depth_png)};
+      }
     }
     return out;
   }
 
   FrameIngest& ingest_;
-  const missionlog::MissionLog& log_;
+  missionlog::Recording& recording_;
+  const missionlog::MissionLogInfo& info_;
   perception::FloorPipelineConfig floor_;
   std::vector<maps::Pose> poses_;
   const bool keep_floor_images_;
-  std::mutex scans_mutex_;
-  std::unique_ptr<missionlog::Scan2dReader> scans_;
   // One thread per core: the store and tracker thread waits on them, and the static map's
   // ray casting runs beside them at every tenth lidar frame. Last member: its threads stop
   // (finishing what is queued) before the rest of the perceiver goes.
@@ -232,20 +206,26 @@ void MissionReplayer::AddMissingZones(const missionlog::MissionLogInfo& info) {
 
 ReplayStats MissionReplayer::Replay(const missionlog::MissionLog& log, const ReplayOptions& options,
                                     std::ostream& progress_out, bool progress_bar) {
+  missionlog::MissionLogRecording recording(log);
+  return Replay(recording, options, progress_out, progress_bar);
+}
+
+ReplayStats MissionReplayer::Replay(missionlog::Recording& recording, const ReplayOptions& options,
+                                    std::ostream& progress_out, bool progress_bar) {
   const auto started = SteadyClock::now();
-  const missionlog::MissionLogInfo& info = log.info;
+  const missionlog::MissionLogInfo& info = recording.info();
   ReplayStats stats;
   stats.mission = info.mission_id;
   if (!store_.FindSite(info.site.id)) store_.CreateSite(info.site);
   AddMissingZones(info);
   const double until = options.until.value_or(info.end_t);
-  const std::vector<maps::Pose> poses = PosesUntil(log, until);
-  const std::vector<FrameRef> frames =
-      FramesInTimeOrder(log, until, options.max_frames.value_or(1 << 30));
+  const std::vector<maps::Pose> poses = PosesUntil(recording, until);
+  const std::vector<missionlog::RecordedFrame> frames =
+      FramesInTimeOrder(recording, until, options.max_frames.value_or(1 << 30));
 
   writer_.Begin({info.mission_id, info.site.id, info.robot, info.start_t, std::nullopt, false});
   ingest_.AddPoses(info.mission_id, poses);
-  Perceiver perceiver(ingest_, log,
+  Perceiver perceiver(ingest_, recording,
                       ingest_.FloorConfig(info.mission_id, info.floor_intrinsics, info.floor_mount),
                       poses, store_.GetSite(info.site.id).floor_image_days > 0);
   std::deque<std::future<Perceived>> ahead;

@@ -1,8 +1,9 @@
-// Recorded missions (missionlog/) through the one ingest pipeline (frame_ingest.h), into the map
-// store. A mission is buffered and stored in one transaction when its replay ends, replacing what
-// was stored for it: replaying twice counts it once, and an interrupted replay leaves nothing
-// half-done. Frames are read, decoded and perceived on worker threads a few frames ahead; the
-// store, the tracker, online learning and the static map take them in time order.
+// Recorded missions (missionlog/recording.h: mission logs, ROS bags, VLP-16 captures) through the
+// one ingest pipeline (frame_ingest.h), into the map store. A mission is buffered and stored in one
+// transaction when its replay ends, replacing what was stored for it: replaying twice counts it
+// once, and an interrupted replay leaves nothing half-done. Frames are read, decoded and perceived
+// on worker threads a few frames ahead; the store, the tracker, online learning and the static map
+// take them in time order.
 #pragma once
 
 #include <optional>
@@ -13,6 +14,7 @@
 
 #include "mapstore/map_store.h"
 #include "missionlog/mission_log.h"
+#include "missionlog/recording.h"
 #include "pipeline/frame_ingest.h"
 #include "pipeline/mission_writer.h"
 #include "pipeline/pipeline_config.h"
@@ -40,7 +42,11 @@ class MissionReplayer {
  public:
   MissionReplayer(mapstore::MapStore& store, const PipelineConfig& config);
 
-  // Sensor mounts and camera intrinsics come from the log.
+  // Sensor mounts and camera intrinsics come from the recording. InvalidInput from one frame
+  // skips it; any other error (UnreadableRecording, say) ends the replay with nothing of the
+  // mission stored.
+  ReplayStats Replay(missionlog::Recording& recording, const ReplayOptions& options,
+                     std::ostream& progress, bool progress_bar);
   ReplayStats Replay(const missionlog::MissionLog& log, const ReplayOptions& options,
                      std::ostream& progress, bool progress_bar);
   FrameIngest& ingest() { return ingest_; }

@@ -12,6 +12,10 @@ packages=(
   libeigen3-dev libpcl-dev libopencv-dev liboctomap-dev
   libsqlite3-dev sqlite3 libpq-dev zlib1g-dev libcpp-httplib-dev libssl-dev nlohmann-json3-dev libcli11-dev libsvm-dev
   libgtest-dev libgmock-dev libbenchmark-dev libhowardhinnant-date-dev libyaml-cpp-dev tzdata python3
+  # ROS 1 bags (recordings/): rosbag_storage with its lz4 and bz2 chunks, the message headers,
+  # tf2's transform tree and cv_bridge; libpcap for raw VLP-16 captures.
+  librosbag-storage-dev libroslz4-dev libroscpp-core-dev libsensor-msgs-dev libnav-msgs-dev
+  libtf2-msgs-dev libtf2-dev libcv-bridge-dev libstd-msgs-dev libgeometry-msgs-dev libpcap-dev
 )
 for option in "$@"; do
   case "$option" in

@@ -6,7 +6,7 @@ add_library(cleanmap_server STATIC
   tracking_commands.cc)
 target_include_directories(cleanmap_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cleanmap_server PUBLIC cleanmap_api cleanmap_mapstore cleanmap_perception
-                      cleanmap_sim cleanmap_missionlog
+                      cleanmap_sim cleanmap_missionlog cleanmap_recordings
                       PRIVATE nlohmann_json::nlohmann_json date::date-tz Threads::Threads
                       CLI11::CLI11 cleanmap_warnings)
 # `cleanmap --version` prints the project's version.

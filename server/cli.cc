@@ -145,6 +145,8 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
     return chosen->spec->run(chosen->ToCommandLine(), out);
   } catch (const InvalidInput& e) {
     return Fail(err, name, e.what(), 2);
+  } catch (const UnreadableRecording& e) {
+    return Fail(err, name, e.what(), 2);
   } catch (const ModelUnavailable& e) {
     return Fail(err, name, e.what(), 2);
   } catch (const NotFound& e) {

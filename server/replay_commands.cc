@@ -2,13 +2,18 @@
 
 #include <unistd.h>
 
+#include <filesystem>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "common/errors.h"
 #include "common/time_format.h"
 #include "missionlog/mission_log.h"
+#include "missionlog/mission_log_recording.h"
 #include "pipeline/replay.h"
+#include "recordings/bag_recording.h"
+#include "recordings/pcap_recording.h"
 #include "server/command_line.h"
 #include "server/server_config.h"
 
@@ -33,11 +38,66 @@ nlohmann::json StatsToJson(const pipeline::ReplayStats& s) {
           {"real_time_factor", s.wall_seconds > 0 ? s.mission_seconds / s.wall_seconds : 0.0}};
 }
 
-int ReplayCommand(const CommandLine& cl, std::ostream& out) {
-  if (cl.positional().empty()) throw InvalidInput("give one or more mission log folders");
+ServerConfig ConfigOf(const CommandLine& cl) {
   ServerConfig server = DefaultServerConfig();
   if (const auto path = cl.Optional("--config")) ApplyConfigFile(*path, &server);
   ValidateConfig(server);
+  return server;
+}
+
+// What a bag does not say for itself: the topics file, the named site, robot and mission, and the
+// configured mounts and cameras.
+recordings::BagOptions BagOptionsOf(const CommandLine& cl, const ServerConfig& server) {
+  recordings::BagOptions o;
+  if (const auto topics = cl.Optional("--topics")) o.topics = recordings::ReadBagTopics(*topics);
+  o.site_id = cl.Optional("--site").value_or(o.site_id);
+  o.robot = cl.Optional("--robot").value_or(o.robot);
+  o.mission_id = cl.Optional("--mission").value_or("");
+  const pipeline::PipelineConfig& p = server.pipeline;
+  o.lidar_mount = p.lidar_mount;
+  o.laser_mount = p.laser_mount;
+  o.floor_mount = p.floor.extrinsics;
+  o.floor_intrinsics = p.floor.intrinsics;
+  o.rgbd_mount = p.rgbd_mount;
+  o.rgbd_intrinsics = p.rgbd_intrinsics;
+  return o;
+}
+
+recordings::PcapOptions PcapOptionsOf(const CommandLine& cl, const ServerConfig& server) {
+  recordings::PcapOptions o;
+  if (const auto path = cl.Optional("--calibration")) {
+    o.calibration = recordings::ReadVelodyneCalibration(*path);
+  }
+  o.site_id = cl.Optional("--site").value_or(o.site_id);
+  o.robot = cl.Optional("--robot").value_or(o.robot);
+  o.mission_id = cl.Optional("--mission").value_or("");
+  o.lidar_mount = server.pipeline.lidar_mount;
+  if (const auto cut = cl.Optional("--cut-azimuth")) {
+    o.decoder.cut_azimuth_deg = cl.Number("--cut-azimuth", 0);
+    if (!(o.decoder.cut_azimuth_deg >= 0 && o.decoder.cut_azimuth_deg < 360)) {
+      throw InvalidInput("--cut-azimuth must be in [0, 360) degrees");
+    }
+  }
+  return o;
+}
+
+// A file is a recording (a bag); a folder is a mission log.
+std::unique_ptr<missionlog::Recording> OpenRecording(const std::string& path, const CommandLine& cl,
+                                                     const ServerConfig& server,
+                                                     std::unique_ptr<missionlog::MissionLog>* log) {
+  if (std::filesystem::is_regular_file(path)) {
+    return std::make_unique<recordings::BagRecording>(path, BagOptionsOf(cl, server));
+  }
+  *log = std::make_unique<missionlog::MissionLog>(missionlog::ReadMissionLog(path));
+  return std::make_unique<missionlog::MissionLogRecording>(**log);
+}
+
+int ReplayCommand(const CommandLine& cl, std::ostream& out) {
+  const auto pcap = cl.Optional("--pcap");
+  if (cl.positional().empty() && !pcap) {
+    throw InvalidInput("give one or more mission log folders or ROS 1 bags, or --pcap");
+  }
+  const ServerConfig server = ConfigOf(cl);
   pipeline::ReplayOptions options;
   if (const auto until = cl.Optional("--until")) {
     const auto t = ParseInstant(*until);
@@ -54,25 +114,68 @@ int ReplayCommand(const CommandLine& cl, std::ostream& out) {
   pipeline::MissionReplayer replayer(store, server.pipeline);
   const bool bar = ::isatty(STDERR_FILENO) == 1;
   nlohmann::json missions = nlohmann::json::array();
-  for (const std::string& dir : cl.positional()) {
-    const missionlog::MissionLog log = missionlog::ReadMissionLog(dir);
-    missions.push_back(StatsToJson(replayer.Replay(log, options, std::cerr, bar)));
+  if (pcap) {
+    recordings::PcapRecording capture(*pcap, PcapOptionsOf(cl, server));
+    missions.push_back(StatsToJson(replayer.Replay(capture, options, std::cerr, bar)));
+  }
+  for (const std::string& path : cl.positional()) {
+    std::unique_ptr<missionlog::MissionLog> log;
+    const auto recording = OpenRecording(path, cl, server, &log);
+    missions.push_back(StatsToJson(replayer.Replay(*recording, options, std::cerr, bar)));
   }
   out << nlohmann::json{{"missions", missions}}.dump() << "\n";
+  return 0;
+}
+
+int BagInfoCommand(const CommandLine& cl, std::ostream& out) {
+  if (cl.positional().size() != 1) throw InvalidInput("give one ROS 1 bag");
+  const recordings::BagRecording bag(cl.positional()[0], BagOptionsOf(cl, ConfigOf(cl)));
+  out << bag.DescribeJson() << "\n";
+  return 0;
+}
+
+int PcapInfoCommand(const CommandLine& cl, std::ostream& out) {
+  if (cl.positional().size() != 1) throw InvalidInput("give one pcap capture");
+  out << recordings::DescribeCaptureJson(cl.positional()[0], PcapOptionsOf(cl, ConfigOf(cl)))
+      << "\n";
   return 0;
 }
 
 }  // namespace
 
 std::vector<CommandSpec> ReplayCommands() {
+  const std::vector<OptionSpec> bag_options = {
+      Option("--config",
+             "a server config file: its perception and tracker sections, and the "
+             "mounts of sensors a bag's tf tree does not place"),
+      Option("--topics", "a JSON file naming the bag's topics and frames (docs/recordings.md)"),
+      Option("--site", "for a bag without cleanmap's mission record: its site (default: default)"),
+      Option("--robot", "... its robot (default: robot)"),
+      Option("--mission", "... its mission id (default: the bag's file name)")};
+  std::vector<OptionSpec> replay = {
+      RequiredOption("--db", "the map store (SQLite file; created when missing)"),
+      Option("--until", "stop at this time (RFC 3339 or Unix seconds)"),
+      Option("--frames", "stop after this many sensor frames"),
+      Option("--pcap", "a raw VLP-16 capture (libpcap) to replay, each revolution a lidar frame"),
+      Option("--calibration",
+             "the VLP-16's calibration (velodyne_pointcloud YAML) for --pcap; "
+             "the manual's angles without it")};
+  replay.insert(replay.end(), bag_options.begin(), bag_options.end());
   return {{"replay",
-           "Replay mission logs through the perception and tracking pipeline into the store",
-           {RequiredOption("--db", "the map store (SQLite file; created when missing)"),
-            Option("--config", "a server config file: its perception and tracker sections"),
-            Option("--until", "stop at this time (RFC 3339 or Unix seconds)"),
-            Option("--frames", "stop after this many sensor frames")},
-           "mission log folders",
-           ReplayCommand}};
+           "Replay mission logs and ROS 1 bags through the perception and tracking pipeline "
+           "into the store",
+           replay, "mission log folders and .bag files", ReplayCommand},
+          {"bag-info",
+           "A ROS 1 bag's topics, types, counts and times, and how replay would read it (JSON)",
+           bag_options, "a .bag file", BagInfoCommand},
+          {"pcap-info",
+           "A raw VLP-16 capture's packets, revolutions, points per revolution and ring ids (JSON)",
+           {Option("--calibration", "the VLP-16's calibration (velodyne_pointcloud YAML)"),
+            Option("--cut-azimuth",
+                   "where one revolution ends and the next begins, degrees "
+                   "(default 0)")},
+           "a .pcap file",
+           PcapInfoCommand}};
 }
 
 }  // namespace cleanmap::server

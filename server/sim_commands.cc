@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "missionlog/mission_log.h"
+#include "recordings/mission_bag.h"
 #include "server/command_line.h"
 #include "sim/mission_simulator.h"
 
@@ -55,6 +57,14 @@ int SimCommand(const CommandLine& cl, std::ostream& out) {
   // Progress and the size warning on stderr, like replay; the summary stays alone on stdout.
   const auto summary =
       sim::Simulate(c, cl.Required("--out"), std::cerr, ::isatty(STDERR_FILENO) == 1);
+  // The same missions as the ROS 1 bags a robot would have recorded (recordings/mission_bag.h).
+  if (const auto compression = cl.Optional("--bag")) {
+    recordings::MissionBagOptions bag;
+    bag.compression = *compression;
+    for (const auto& dir : summary.missions) {
+      recordings::WriteMissionBag(missionlog::ReadMissionLog(dir), dir.string() + ".bag", bag);
+    }
+  }
   out << nlohmann::json{{"missions", summary.missions.size()},
                         {"lidar_frames", summary.lidar_frames},
                         {"floor_frames", summary.floor_frames},
@@ -85,7 +95,10 @@ std::vector<CommandSpec> SimCommands() {
             Option("--azimuth-step", "lidar azimuth resolution, degrees"),
             Option("--floor-width", "floor camera image width, pixels"),
             Option("--spills", "spills per mission"),
-            Option("--objects", "objects on the floor per mission")},
+            Option("--objects", "objects on the floor per mission"),
+            Option("--bag",
+                   "also write each mission as a ROS 1 bag, LOG.bag beside its log, "
+                   "with chunks compressed by none, bz2 or lz4")},
            "",
            SimCommand}};
 }

@@ -36,6 +36,13 @@ cleanmap_test(pipeline_integration_test
   TIMEOUT 600
   COST 60)
 
+cleanmap_test(bag_replay_test
+  SOURCES pipeline/bag_replay_test.cc
+  LIBS cleanmap_server cleanmap_recordings cleanmap_pipeline cleanmap_sim nlohmann_json::nlohmann_json
+  LABELS integration
+  TIMEOUT 600
+  COST 20)
+
 cleanmap_test(floor_integration_test
   SOURCES perception/floor_dirt_map_test.cc perception/floor_cli_test.cc
           perception/rgbd_cli_test.cc

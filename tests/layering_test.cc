@@ -31,10 +31,11 @@ const std::map<std::string, std::set<std::string>>& MayInclude() {
       {"planning", with(base, {"maps", "mapstore"})},
       {"missionlog", with(base, {"perception", "maps", "mapstore"})},
       {"sim", with(base, {"perception", "maps", "mapstore", "missionlog"})},
+      {"recordings", with(base, {"perception", "maps", "mapstore", "missionlog"})},
       {"pipeline", with(base, {"perception", "maps", "mapstore", "planning", "missionlog"})},
       {"api", with(base, {"perception", "maps", "mapstore", "planning", "missionlog", "pipeline"})},
       {"server", with(base, {"perception", "maps", "mapstore", "planning", "missionlog", "sim",
-                             "pipeline", "api"})},
+                             "recordings", "pipeline", "api"})},
   };
   return rules;
 }
