@@ -49,3 +49,9 @@ add_dependencies(fleet_bench cleanmap)
 # Dirt detection accuracy on the generated floor set (prints a table; not Google Benchmark).
 add_executable(dirt_accuracy dirt_accuracy.cc)
 target_link_libraries(dirt_accuracy PRIVATE cleanmap_perception_floor cleanmap_sim cleanmap_warnings)
+
+# Replay from ROS 1 bags against the mission log of the same mission, and VLP-16 decoding
+# (prints a table; not Google Benchmark).
+add_executable(recordings_bench recordings_bench.cc)
+target_link_libraries(recordings_bench PRIVATE cleanmap_recordings cleanmap_pipeline cleanmap_sim
+                      cleanmap_warnings)

@@ -98,6 +98,8 @@ class BufferedMissionWriter : public MissionWriter {
                      const maps::FloorImage* image) override;
   std::map<std::string, std::vector<maps::Detection>> ReadDetections(
       const std::string& mission) override;
+  // Forgets a mission begun, storing nothing of it (a replay that could not finish).
+  void Discard(const std::string& mission) { missions_.erase(mission); }
   // Imports the whole mission (MapStore::ImportMission) and forgets it.
   void EndMission(const std::string& mission, std::optional<double> end_t,
                   std::span<const maps::Track> tracks, const maps::StaticMap* static_map) override;

@@ -247,6 +247,11 @@ ReplayStats MissionReplayer::Replay(missionlog::Recording& recording, const Repl
       stats.problems.push_back(FormatRfc3339(frames[done].t) + ": " + e.what());
       progress_out << (progress_bar ? "\n" : "") << info.mission_id
                    << ": skipped a frame: " << e.what() << "\n";
+    } catch (...) {
+      // The recording cannot be read on (UnreadableRecording) or the store failed: nothing of
+      // the mission is kept.
+      writer_.Discard(info.mission_id);
+      throw;
     }
     progress.Update(done + 1);
   }

@@ -38,6 +38,6 @@ target_link_libraries(cleanmap_recordings
 
 if(CLEANMAP_BUILD_TESTS)
   cleanmap_test(recordings_test
-    SOURCES velodyne_decoder_test.cc bag_recording_test.cc
+    SOURCES velodyne_decoder_test.cc bag_recording_test.cc pcap_recording_test.cc
     LIBS cleanmap_recordings cleanmap_recordings_ros)
 endif()

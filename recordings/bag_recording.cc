@@ -17,12 +17,21 @@ namespace {
 using missionlog::RecordedFrame;
 using missionlog::Sensor;
 
-std::string FirstPresent(const RosBagFile& bag, const std::vector<std::string>& candidates) {
+// The first candidate the bag has with a message type the sensor takes.
+std::string FirstPresent(const RosBagFile& bag, const std::vector<std::string>& candidates,
+                         std::initializer_list<const char*> types) {
   for (const std::string& topic : candidates) {
-    if (!bag.TypeOf(topic).empty()) return topic;
+    const std::string type = bag.TypeOf(topic);
+    for (const char* accepted : types) {
+      if (type == accepted) return topic;
+    }
   }
   return "";
 }
+
+constexpr const char* kImage = "sensor_msgs/Image";
+constexpr const char* kCompressed = "sensor_msgs/CompressedImage";
+constexpr const char* kCameraInfo = "sensor_msgs/CameraInfo";
 
 std::string FirstFrame(const RosBagFile& bag, const std::vector<std::string>& candidates) {
   for (const std::string& frame : candidates) {
@@ -44,8 +53,15 @@ geometry::Extrinsics ToExtrinsics(const Eigen::Isometry3d& m) {
   geometry::Extrinsics e;
   e.translation = m.translation();
   e.pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
-  e.roll = std::atan2(r(2, 1), r(2, 2));
-  e.yaw = std::atan2(r(1, 0), r(0, 0));
+  if (std::abs(r(2, 0)) > 1.0 - 1e-9) {
+    // Looking straight down or up (a floor camera): roll and yaw turn about the same axis, so
+    // all of it is yaw.
+    e.roll = 0;
+    e.yaw = std::atan2(-r(0, 1), r(1, 1));
+  } else {
+    e.roll = std::atan2(r(2, 1), r(2, 2));
+    e.yaw = std::atan2(r(1, 0), r(0, 0));
+  }
   return e;
 }
 
@@ -54,19 +70,29 @@ double YawOf(const RosTransform& t) {
 }
 
 // For each message of `first`, the nearest message of `second` within `window` seconds (-1 for
-// none); both are in time order.
+// none), one to one: where two messages of `first` have the same nearest partner (a colour stream
+// twice as fast as its depth), the closer one gets it. Both are in time order.
 std::vector<long> NearestPartners(const std::vector<BagMessage>& first,
                                   const std::vector<BagMessage>& second, double window) {
   std::vector<long> partners(first.size(), -1);
+  std::vector<long> taken_by(second.size(), -1);
   size_t j = 0;
   for (size_t i = 0; i < first.size(); ++i) {
     while (j + 1 < second.size() &&
            std::abs(second[j + 1].t - first[i].t) <= std::abs(second[j].t - first[i].t)) {
       ++j;
     }
-    if (j < second.size() && std::abs(second[j].t - first[i].t) <= window) {
-      partners[i] = static_cast<long>(j);
+    if (j >= second.size() || std::abs(second[j].t - first[i].t) > window) continue;
+    const long rival = taken_by[j];
+    if (rival >= 0) {
+      if (std::abs(first[static_cast<size_t>(rival)].t - second[j].t) <=
+          std::abs(first[i].t - second[j].t)) {
+        continue;
+      }
+      partners[static_cast<size_t>(rival)] = -1;
     }
+    partners[i] = static_cast<long>(j);
+    taken_by[j] = static_cast<long>(i);
   }
   return partners;
 }
@@ -78,8 +104,10 @@ BagRecording::BagRecording(const std::string& path, const BagOptions& options)
   ChooseTopics();
   if (chosen_.lidar.empty() && chosen_.laser.empty() && chosen_.rgbd_depth.empty() &&
       (chosen_.floor_color.empty() || chosen_.floor_depth.empty())) {
-    throw InvalidInput(path + ": the bag has none of the sensor topics cleanmap reads " +
-                       "(cleanmap bag-info lists its topics; --topics maps them)");
+    problem_ =
+        "the bag has none of the sensor topics cleanmap reads (bag-info lists its "
+        "topics; --topics maps them)";
+    if (options.require_sensor_topic) throw InvalidInput(path + ": " + problem_);
   }
   Index();
   PairFrames();
@@ -93,11 +121,16 @@ BagRecording::~BagRecording() = default;
 void BagRecording::ChooseTopics() {
   const BagTopics& t = options_.topics;
   const RosBagFile& bag = *bag_;
-  chosen_ = {FirstPresent(bag, t.lidar),       FirstPresent(bag, t.laser),
-             FirstPresent(bag, t.rgbd_depth),  FirstPresent(bag, t.rgbd_color),
-             FirstPresent(bag, t.rgbd_info),   FirstPresent(bag, t.floor_color),
-             FirstPresent(bag, t.floor_depth), FirstPresent(bag, t.floor_info),
-             FirstPresent(bag, t.odometry),    FirstPresent(bag, t.mission)};
+  chosen_ = {FirstPresent(bag, t.lidar, {"sensor_msgs/PointCloud2"}),
+             FirstPresent(bag, t.laser, {"sensor_msgs/LaserScan"}),
+             FirstPresent(bag, t.rgbd_depth, {kImage, kCompressed}),
+             FirstPresent(bag, t.rgbd_color, {kImage, kCompressed}),
+             FirstPresent(bag, t.rgbd_info, {kCameraInfo}),
+             FirstPresent(bag, t.floor_color, {kImage, kCompressed}),
+             FirstPresent(bag, t.floor_depth, {kImage, kCompressed}),
+             FirstPresent(bag, t.floor_info, {kCameraInfo}),
+             FirstPresent(bag, t.odometry, {"nav_msgs/Odometry"}),
+             FirstPresent(bag, t.mission, {"std_msgs/String"})};
 }
 
 void BagRecording::Index() {
@@ -153,6 +186,12 @@ void BagRecording::ReadInfo() {
       first = std::min(first, f.t);
       last = std::max(last, f.t);
     }
+    if (!std::isfinite(first) && !options_.require_sensor_topic) {
+      for (const BagTopicStats& t : bag_->Topics()) {  // what bag-info can still say
+        first = std::min(first, t.first);
+        last = std::max(last, t.last);
+      }
+    }
     if (!std::isfinite(first)) throw InvalidInput(path_ + ": the bag's sensor topics are empty");
     info_.start_t = first;
     info_.end_t = last;
@@ -169,7 +208,15 @@ void BagRecording::ReadPoses() {
   map_frame_ = FirstFrame(*bag_, options_.topics.map_frames);
   base_frame_ = FirstFrame(*bag_, options_.topics.base_frames);
   if (!map_frame_.empty() && !base_frame_.empty()) {
-    for (const double t : bag_->TfTimes(base_frame_)) {
+    // A pose at each time the robot moved in the tree: the nearest link above the base that is
+    // published over time (base_footprint -> base_link is often static).
+    std::string moving = base_frame_;
+    while (bag_->TfTimes(moving).empty() && moving != map_frame_) {
+      const auto parent = bag_->Parent(moving);
+      if (!parent) break;
+      moving = *parent;
+    }
+    for (const double t : bag_->TfTimes(moving)) {
       if (const auto m = bag_->Lookup(map_frame_, base_frame_, t)) {
         poses_.push_back({t, m->x, m->y, YawOf(*m)});
       }
@@ -197,7 +244,7 @@ geometry::Extrinsics BagRecording::MountOf(const std::string& sensor, const std:
                                            const geometry::Extrinsics& recorded, bool has_record,
                                            const geometry::Extrinsics& fallback) {
   if (!base_frame_.empty() && !frame.empty() && bag_->HasFrame(frame)) {
-    if (const auto m = bag_->Lookup(base_frame_, frame, info_.start_t)) {
+    if (const auto m = bag_->Lookup(base_frame_, frame, 0)) {  // mounts stay put: the latest
       Eigen::Isometry3d robot_from_sensor = ToIsometry(*m);
       if (frame.find("optical") != std::string::npos) {
         // The image's frame is the optical one (z forward); cleanmap's mount is the body's.
@@ -299,6 +346,7 @@ std::string BagRecording::DescribeJson() const {
               {"mission", info_.mission_id},
               {"site", info_.site.id},
               {"mission_record", has_mission_record_},
+              {"problem", problem_.empty() ? json(nullptr) : json(problem_)},
               {"start", FormatRfc3339(info_.start_t)},
               {"end", FormatRfc3339(info_.end_t)},
               {"seconds", info_.end_t - info_.start_t},

@@ -34,6 +34,8 @@ struct BagOptions {
   geometry::Extrinsics lidar_mount, laser_mount, floor_mount, rgbd_mount;
   perception::CameraIntrinsics floor_intrinsics, rgbd_intrinsics;
   double pairing_window_s = 0.05;  // a colour frame and a depth frame this close are one frame
+  // Off for bag-info: a bag with no sensor topic cleanmap reads is still described.
+  bool require_sensor_topic = true;
 };
 
 class BagRecording : public missionlog::Recording {
@@ -82,6 +84,7 @@ class BagRecording : public missionlog::Recording {
   std::unique_ptr<RosBagFile> bag_;
   Chosen chosen_;
   std::string map_frame_, base_frame_, pose_source_;
+  std::string problem_;  // why the bag would not replay, for bag-info
   std::vector<std::pair<std::string, std::string>> mount_sources_;  // sensor, where from
   missionlog::MissionLogInfo info_;
   bool has_mission_record_ = false;

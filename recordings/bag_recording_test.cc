@@ -12,6 +12,7 @@
 #include <iterator>
 #include <sstream>
 
+#include "geometry/frames.h"
 #include "perception/floor/image_io.h"
 #include "recordings/ros_bag_writer.h"
 #include "tests/testing/leg_tracker_csv.h"
@@ -81,7 +82,8 @@ perception::ColorImage SomeColor() {
 }
 
 // A robot's bag without cleanmap's record: a float64 cloud without intensity on the FLOBOT topic,
-// padded; bgr8 and 32FC1 forward-camera images; PNG colour and compressedDepth floor images;
+// padded; bgr8 and 32FC1 forward-camera images; rgb8 or PNG colour and compressedDepth floor
+// images;
 // poses from odometry only; the mounts on /tf_static, cameras in optical frames.
 void WriteRobotBag(const std::string& path, BagCompression compression) {
   RosBagWriter bag(path, compression);
@@ -107,8 +109,12 @@ void WriteRobotBag(const std::string& path, BagCompression compression) {
     bag.Scan("/scan", t, "laser", scan);
     bag.Depth("/camera_2/depth/image", t + 0.01, "cam_optical", SomeDepth(), true);
     bag.Color("/camera_2/rgb/image_rect_color", t + 0.012, "cam_optical", SomeColor(), true);
-    bag.Compressed("/floor_camera/rgb/image_raw/compressed", t, "floor", "png",
-                   perception::EncodePng(SomeColor()));
+    if (compression == BagCompression::kNone) {  // raw rgb8 here, PNG in the compressed bags
+      bag.Color("/floor_camera/rgb/image_raw", t, "floor", SomeColor(), false);
+    } else {
+      bag.Compressed("/floor_camera/rgb/image_raw/compressed", t, "floor", "png",
+                     perception::EncodePng(SomeColor()));
+    }
     bag.Compressed("/floor_camera/depth/image_raw/compressedDepth", t + 0.001, "floor",
                    "16UC1; compressedDepth",
                    std::string(12, '\0') + perception::EncodePng(SomeDepth()));
@@ -204,6 +210,75 @@ TEST(BagRecordingTest, PosesComposeTheTfTreeInterpolatedInTime) {
   EXPECT_NE(bag.DescribeJson().find("\"tf map -> base_link\""), std::string::npos);
 }
 
+TEST(BagRecordingTest, PosesComeFromTheMovingLinkBelowAStaticBaseLink) {
+  testing::TempDir dir("static_base");
+  const std::string path = dir.File("tf.bag");
+  {
+    RosBagWriter bag(path, BagCompression::kLz4);
+    const double t0 = 1.7e9;
+    bag.Transforms("/tf_static", t0, {{"base_footprint", "base_link", Yawed(0, 0, 0.1, 0)}});
+    for (int k = 0; k <= 10; ++k) {
+      bag.Transforms("/tf", t0 + 0.1 * k, {{"map", "base_footprint", Yawed(0.2 * k, 0, 0, 0)}});
+    }
+    perception::LaserScan s;
+    s.angle_increment = 0.1;
+    s.range_max = 5;
+    s.ranges.assign(10, 1.0f);
+    bag.Scan("/scan", t0 + 0.5, "base_link", s);
+  }
+  BagRecording bag(path, BagOptions{});
+  ASSERT_EQ(bag.poses().size(), 11u);
+  EXPECT_NEAR(bag.poses()[5].x, 1.0, 1e-9);
+  EXPECT_NE(bag.DescribeJson().find("\"tf map -> base_link\""), std::string::npos);
+}
+
+TEST(BagRecordingTest, AFloorCameraLookingStraightDownKeepsItsHeading) {
+  testing::TempDir dir("down");
+  const std::string path = dir.File("down.bag");
+  geometry::Extrinsics down;
+  down.translation = {0.4, -0.1, 0.5};
+  down.pitch = M_PI / 2;
+  down.yaw = 0.3;
+  const Eigen::Isometry3d expected = geometry::RobotFromSensor(down);
+  {
+    RosBagWriter bag(path, BagCompression::kNone);
+    const Eigen::Quaterniond q(expected.linear());
+    bag.Transforms("/tf_static", 1.7e9,
+                   {{"base_link", "floor", {0.4, -0.1, 0.5, q.x(), q.y(), q.z(), q.w()}}});
+    // Colour at 10 Hz, depth at 5 Hz: each depth image makes one floor frame, not two.
+    for (int k = 0; k < 10; ++k) {
+      bag.Color("/floor_camera/rgb/image_raw", 1.7e9 + 0.1 * k, "floor", SomeColor(), false);
+      if (k % 2 == 0)
+        bag.Depth("/floor_camera/depth/image_raw", 1.7e9 + 0.1 * k + 0.004, "floor", SomeDepth(),
+                  false);
+    }
+  }
+  BagRecording bag(path, BagOptions{});
+  EXPECT_EQ(bag.Frames().size(), 5u);
+  const Eigen::Isometry3d got = geometry::RobotFromSensor(bag.info().floor_mount);
+  EXPECT_TRUE(got.isApprox(expected, 1e-9)) << got.matrix() << "\n" << expected.matrix();
+}
+
+TEST(BagRecordingTest, ATopicOfTheWrongTypeIsNotASensor) {
+  testing::TempDir dir("wrong_type");
+  const std::string path = dir.File("wrong.bag");
+  {
+    RosBagWriter bag(path, BagCompression::kNone);
+    bag.String("/scan", 1.7e9, "a laser this is not");
+  }
+  try {
+    BagRecording bag(path, BagOptions{});
+    ADD_FAILURE() << "a bag of no sensor was read";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("none of the sensor topics"), std::string::npos);
+  }
+  BagOptions describe;
+  describe.require_sensor_topic = false;
+  BagRecording bag(path, describe);
+  EXPECT_NE(bag.DescribeJson().find("\"laser\": null"), std::string::npos) << bag.DescribeJson();
+  EXPECT_NE(bag.DescribeJson().find("std_msgs/String"), std::string::npos);
+}
+
 std::string Bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -229,6 +304,14 @@ TEST(BagRecordingTest, TruncatedUnindexedAndCorruptBagsSayWhatIsWrong) {
   for (size_t k = chunk + 40; k < chunk + 240; ++k)
     corrupt[k] = static_cast<char>(corrupt[k] ^ 0x5a);
   Write(dir.File("corrupt.bag"), corrupt);
+  WriteRobotBag(dir.File("lz4.bag"), BagCompression::kLz4);
+  std::string corrupt_lz4 = Bytes(dir.File("lz4.bag"));
+  const size_t lz4_chunk = corrupt_lz4.find("compression=lz4");
+  ASSERT_NE(lz4_chunk, std::string::npos);
+  for (size_t k = lz4_chunk + 200; k < lz4_chunk + 600; ++k) {
+    corrupt_lz4[k] = static_cast<char>(corrupt_lz4[k] ^ 0x33);
+  }
+  Write(dir.File("corrupt_lz4.bag"), corrupt_lz4);
   Write(dir.File("text.bag"), "not a bag at all\n");
 
   auto error_of = [&](const std::string& name) -> std::string {
@@ -241,7 +324,11 @@ TEST(BagRecordingTest, TruncatedUnindexedAndCorruptBagsSayWhatIsWrong) {
   };
   EXPECT_NE(error_of("truncated.bag").find("truncated.bag: "), std::string::npos);
   EXPECT_NE(error_of("unindexed.bag").find("no index"), std::string::npos);
-  EXPECT_NE(error_of("corrupt.bag").find("corrupt"), std::string::npos) << error_of("corrupt.bag");
+  // Found by the whole-bag read on opening, not later.
+  EXPECT_NE(error_of("corrupt.bag").find("corrupt.bag: corrupt bag: "), std::string::npos)
+      << error_of("corrupt.bag");
+  EXPECT_NE(error_of("corrupt_lz4.bag").find("corrupt"), std::string::npos)
+      << error_of("corrupt_lz4.bag");
   EXPECT_NE(error_of("text.bag").find("not a readable ROS 1 bag"), std::string::npos);
   EXPECT_NE(error_of("missing.bag").find("no such bag file"), std::string::npos);
 }

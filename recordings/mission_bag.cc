@@ -113,6 +113,8 @@ void WriteForwardCamera(const missionlog::MissionLog& log, RosBagWriter& bag) {
 
 }  // namespace
 
+void CheckBagCompression(const std::string& compression) { ParseCompression(compression); }
+
 void WriteMissionBag(const missionlog::MissionLog& log, const std::string& path,
                      const MissionBagOptions& options) {
   RosBagWriter bag(path, ParseCompression(options.compression));
@@ -134,6 +136,7 @@ void WriteMissionBag(const missionlog::MissionLog& log, const std::string& path,
   }
   WriteFloor(log, bag);
   WriteForwardCamera(log, bag);
+  bag.Close();
 }
 
 }  // namespace cleanmap::recordings

@@ -20,6 +20,9 @@ struct MissionBagOptions {
   bool mission_record = true;        // /cleanmap/mission
 };
 
+// InvalidInput unless `compression` is none, bz2 or lz4.
+void CheckBagCompression(const std::string& compression);
+
 // InvalidInput for an unknown compression or a file that cannot be written.
 void WriteMissionBag(const missionlog::MissionLog& log, const std::string& path,
                      const MissionBagOptions& options = {});

@@ -32,8 +32,8 @@ PcapRecording::~PcapRecording() = default;
 void PcapRecording::Rewind() {
   reader_ = std::make_unique<PcapReader>(path_);
   decoder_ = std::make_unique<Vlp16Decoder>(options_.calibration, options_.decoder);
-  decoded_.clear();
-  next_ = 0;
+  pending_.clear();
+  decoded_ = 0;
   flushed_ = false;
 }
 
@@ -46,29 +46,36 @@ std::vector<missionlog::RecordedFrame> PcapRecording::Frames() const {
 }
 
 perception::LidarCloud PcapRecording::ReadLidar(size_t index) {
+  constexpr size_t kMaxPending = 64;
   std::lock_guard lock(mutex_);
   if (index >= times_.size())
     throw InvalidInput(path_ + ": no revolution " + std::to_string(index));
-  if (index < next_) Rewind();
-  while (next_ + decoded_.size() <= index) {
+  if (index < decoded_ && !pending_.count(index)) Rewind();  // asked for again
+  while (decoded_ <= index) {
     if (flushed_) throw UnreadableRecording(path_ + ": the capture changed while replayed");
-    if (auto packet = reader_->NextVelodynePacket()) {
-      for (Revolution& r : decoder_->AddPacket(packet->payload, packet->t)) {
-        decoded_.push_back(std::move(r));
+    std::vector<Revolution> done;
+    try {
+      if (auto packet = reader_->NextVelodynePacket()) {
+        done = decoder_->AddPacket(packet->payload, packet->t);
+      } else if (auto last = decoder_->Flush()) {
+        done.push_back(std::move(*last));
+        flushed_ = true;
+      } else {
+        flushed_ = true;
       }
-    } else {
-      if (auto last = decoder_->Flush()) decoded_.push_back(std::move(*last));
-      flushed_ = true;
+    } catch (const InvalidInput& e) {
+      // The capture read whole when it was opened: it cannot be read any further now.
+      throw UnreadableRecording(e.what());
     }
+    for (Revolution& r : done) pending_.emplace(decoded_++, std::move(r));
+    while (pending_.size() > kMaxPending) pending_.erase(pending_.begin());
   }
-  // Revolutions before the one asked for are dropped: replay asks for each once, nearly in order.
-  while (next_ < index) {
-    decoded_.pop_front();
-    ++next_;
+  const auto found = pending_.find(index);
+  if (found == pending_.end()) {
+    throw UnreadableRecording(path_ + ": revolution " + std::to_string(index) + " is gone");
   }
-  perception::LidarCloud cloud = ToLidarCloud(decoded_.front());
-  decoded_.pop_front();
-  ++next_;
+  perception::LidarCloud cloud = ToLidarCloud(found->second);
+  pending_.erase(found);
   return cloud;
 }
 

@@ -5,7 +5,7 @@
 // long capture never sits in memory decoded.
 #pragma once
 
-#include <deque>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -53,8 +53,10 @@ class PcapRecording : public missionlog::Recording {
   std::mutex mutex_;
   std::unique_ptr<PcapReader> reader_;
   std::unique_ptr<Vlp16Decoder> decoder_;
-  std::deque<Revolution> decoded_;  // revolutions next_ onwards, decoded ahead
-  size_t next_ = 0;                 // index of decoded_.front()
+  // Revolutions decoded but not yet asked for: replay's workers ask a few frames ahead and not
+  // quite in order. Bounded: the oldest go first.
+  std::map<size_t, Revolution> pending_;
+  size_t decoded_ = 0;  // revolutions decoded since the start
   bool flushed_ = false;
 };
 

@@ -216,10 +216,20 @@ perception::ColorImage ToColor(const sensor_msgs::Image& msg, const std::string&
 // then a PNG of the 16-bit depth.
 constexpr size_t kCompressedDepthHeader = 12;
 
-std::string CompressedBytes(const sensor_msgs::CompressedImage& msg, bool depth) {
+// The largest message read: a 4096 x 3072 float image is 50 MB; a VLP-32's cloud a few.
+constexpr uint32_t kMaxMessageBytes = 256u << 20;
+
+std::string CompressedBytes(const sensor_msgs::CompressedImage& msg, bool depth,
+                            const std::string& what) {
   const bool with_header = msg.format.find("compressedDepth") != std::string::npos;
+  // A 32FC1 compressedDepth PNG holds quantised inverse depth, and RVL is another codec: neither
+  // is millimetres, so neither is guessed at.
+  if (depth && with_header && msg.format.rfind("16UC1", 0) != 0) {
+    throw InvalidInput(what + ": compressed depth \"" + msg.format +
+                       "\" is not read (16UC1 compressedDepth or PNG is)");
+  }
   const size_t skip = with_header && depth ? kCompressedDepthHeader : 0;
-  if (msg.data.size() < skip) return {};
+  if (msg.data.size() < skip) throw InvalidInput(what + ": a compressed image without data");
   return {reinterpret_cast<const char*>(msg.data.data()) + skip, msg.data.size() - skip};
 }
 
@@ -244,15 +254,43 @@ struct RosBagFile::Impl {
     if (found == instances.end() || index >= found->second.size()) {
       throw InvalidInput(path + ": no message " + std::to_string(index) + " on " + topic);
     }
-    std::lock_guard lock(bag_mutex);
+    const rosbag::MessageInstance& m = found->second[index];
+    std::lock_guard lock(bag_mutex);  // even size() reads the chunk
     try {
-      auto message = found->second[index].instantiate<T>();
+      if (m.size() > kMaxMessageBytes) {
+        throw InvalidInput(path + ": a message of " + std::to_string(m.size()) + " bytes on " +
+                           topic + " (at most " + std::to_string(kMaxMessageBytes) + ")");
+      }
+      auto message = m.instantiate<T>();
       if (!message) throw InvalidInput(path + ": " + topic + " is not of the expected type");
       return message;
     } catch (const rosbag::BagException& e) {
       throw UnreadableRecording(path + ": cannot read a message on " + topic + ": " + e.what());
     } catch (const ros::Exception& e) {
       throw InvalidInput(path + ": a corrupt message on " + topic + ": " + e.what());
+    } catch (const std::length_error&) {
+      // roscpp sizes a vector from its length field before checking it against the message.
+      throw InvalidInput(path + ": a corrupt message on " + topic + ": a length past its end");
+    } catch (const std::bad_alloc&) {
+      throw InvalidInput(path + ": a corrupt message on " + topic + ": a length past its end");
+    }
+  }
+
+  // Messages are recorded as they arrived; frames go by their header stamps.
+  void SortByTime() {
+    for (auto& [topic, list] : messages) {
+      std::vector<size_t> order(list.size());
+      for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+      std::stable_sort(order.begin(), order.end(),
+                       [&](size_t a, size_t b) { return list[a].t < list[b].t; });
+      std::vector<BagMessage> sorted;
+      std::vector<rosbag::MessageInstance> sorted_instances;
+      for (const size_t k : order) {
+        sorted.push_back(list[k]);
+        sorted_instances.push_back(instances.at(topic)[k]);
+      }
+      list = std::move(sorted);
+      instances.at(topic) = std::move(sorted_instances);
     }
   }
 
@@ -324,6 +362,7 @@ std::vector<BagTopicStats> RosBagFile::Topics() const {
 std::string RosBagFile::TypeOf(const std::string& topic) const {
   const auto indexed = impl_->types.find(topic);
   if (indexed != impl_->types.end()) return indexed->second;
+  std::lock_guard lock(impl_->bag_mutex);
   rosbag::View view(impl_->bag, rosbag::TopicQuery(topic));
   const auto connections = view.getConnections();
   return connections.empty() ? "" : connections.front()->datatype;
@@ -360,7 +399,10 @@ void RosBagFile::Index(const BagIndexRequest& request) {
     throw UnreadableRecording(path_ + ": corrupt bag: " + e.what());
   } catch (const ros::Exception& e) {
     throw UnreadableRecording(path_ + ": corrupt message in the bag: " + e.what());
+  } catch (const std::runtime_error& e) {  // a decompressor's own error
+    throw UnreadableRecording(path_ + ": corrupt bag: " + e.what());
   }
+  impl_->SortByTime();
   for (auto& [child, times] : impl_->tf_times) {
     std::sort(times.begin(), times.end());
     times.erase(std::unique(times.begin(), times.end()), times.end());
@@ -388,6 +430,12 @@ std::optional<perception::CameraIntrinsics> RosBagFile::Intrinsics(const std::st
 std::vector<BagPose> RosBagFile::Odometry(const std::string& topic) const {
   const auto found = impl_->odometry.find(topic);
   return found == impl_->odometry.end() ? std::vector<BagPose>{} : found->second;
+}
+
+std::optional<std::string> RosBagFile::Parent(const std::string& frame) const {
+  std::string parent;
+  if (!impl_->tf._getParent(frame, ros::Time(0), parent) || parent.empty()) return std::nullopt;
+  return parent;
 }
 
 bool RosBagFile::HasFrame(const std::string& frame) const { return impl_->tf._frameExists(frame); }
@@ -424,7 +472,7 @@ perception::DepthImage RosBagFile::ReadDepth(const std::string& topic, size_t in
   const std::string what = path_ + ": " + topic;
   if (TypeOf(topic) == "sensor_msgs/CompressedImage") {
     const auto msg = impl_->Instantiate<sensor_msgs::CompressedImage>(topic, index, path_);
-    return perception::DecodeDepth(CompressedBytes(*msg, true), what);
+    return perception::DecodeDepth(CompressedBytes(*msg, true, what), what);
   }
   return ToDepth(*impl_->Instantiate<sensor_msgs::Image>(topic, index, path_), what);
 }
@@ -434,7 +482,7 @@ perception::ColorImage RosBagFile::ReadColor(const std::string& topic, size_t in
   const std::string what = path_ + ": " + topic;
   if (TypeOf(topic) == "sensor_msgs/CompressedImage") {
     const auto msg = impl_->Instantiate<sensor_msgs::CompressedImage>(topic, index, path_);
-    std::string bytes = CompressedBytes(*msg, false);
+    std::string bytes = CompressedBytes(*msg, false, what);
     perception::ColorImage color = perception::DecodeColor(bytes, what);
     if (compressed) *compressed = std::move(bytes);
     return color;

@@ -75,8 +75,11 @@ class RosBagFile {
 
   // The tf tree as the bag published it.
   bool HasFrame(const std::string& frame) const;
+  // `frame`'s parent in the tf tree, if it has one.
+  std::optional<std::string> Parent(const std::string& frame) const;
   // Times at which `child`'s transform to its parent was published (not a static one).
   std::vector<double> TfTimes(const std::string& child) const;
+  // At `t`, or the latest when `t` is 0.
   std::optional<RosTransform> Lookup(const std::string& target, const std::string& source,
                                      double t) const;
 

@@ -45,14 +45,21 @@ void Put(uint8_t* p, T value) {
 struct RosBagWriter::Impl {
   rosbag::Bag bag;
 
+  std::string path;
+
   template <typename T>
   void Write(const std::string& topic, double t, const T& msg) {
-    bag.write(topic, ros::Time(t), msg);
+    try {
+      bag.write(topic, ros::Time(t), msg);
+    } catch (const rosbag::BagException& e) {
+      throw InvalidInput(path + ": cannot write " + topic + ": " + e.what());
+    }
   }
 };
 
 RosBagWriter::RosBagWriter(const std::string& path, BagCompression compression)
     : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
   try {
     impl_->bag.open(path, rosbag::bagmode::Write);
   } catch (const rosbag::BagException& e) {
@@ -64,7 +71,21 @@ RosBagWriter::RosBagWriter(const std::string& path, BagCompression compression)
                                 : rosbag::compression::Uncompressed);
 }
 
-RosBagWriter::~RosBagWriter() { impl_->bag.close(); }
+void RosBagWriter::Close() {
+  try {
+    impl_->bag.close();
+  } catch (const rosbag::BagException& e) {
+    throw InvalidInput(impl_->path + ": cannot finish the bag: " + e.what());
+  }
+}
+
+RosBagWriter::~RosBagWriter() {
+  try {
+    impl_->bag.close();  // a second close does nothing
+  } catch (const rosbag::BagException&) {
+    // Close() reports it; a destructor must not throw.
+  }
+}
 
 void RosBagWriter::String(const std::string& topic, double t, const std::string& text) {
   std_msgs::String msg;

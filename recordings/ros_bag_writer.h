@@ -32,7 +32,9 @@ class RosBagWriter {
  public:
   // InvalidInput if the file cannot be created.
   RosBagWriter(const std::string& path, BagCompression compression);
-  ~RosBagWriter();  // closes the bag, writing its index
+  ~RosBagWriter();  // closes the bag if Close() was not called
+  // Writes the bag's index; InvalidInput if it cannot.
+  void Close();
   RosBagWriter(const RosBagWriter&) = delete;
   RosBagWriter& operator=(const RosBagWriter&) = delete;
 

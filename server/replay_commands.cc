@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -81,15 +83,30 @@ recordings::PcapOptions PcapOptionsOf(const CommandLine& cl, const ServerConfig&
   return o;
 }
 
-// A file is a recording (a bag); a folder is a mission log.
-std::unique_ptr<missionlog::Recording> OpenRecording(const std::string& path, const CommandLine& cl,
-                                                     const ServerConfig& server,
-                                                     std::unique_ptr<missionlog::MissionLog>* log) {
+// libpcap's capture files, classic (either byte order, micro- or nanosecond stamps) and pcapng.
+bool IsCapture(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  uint8_t magic[4] = {};
+  in.read(reinterpret_cast<char*>(magic), sizeof magic);
+  const uint32_t m = static_cast<uint32_t>(magic[0]) << 24 | static_cast<uint32_t>(magic[1]) << 16 |
+                     static_cast<uint32_t>(magic[2]) << 8 | magic[3];
+  return in && (m == 0xa1b2c3d4 || m == 0xd4c3b2a1 || m == 0xa1b23c4d || m == 0x4d3cb2a1 ||
+                m == 0x0a0d0d0a);
+}
+
+// One positional argument: a folder is a mission log, a file a bag or (by its first bytes) a
+// capture.
+std::unique_ptr<missionlog::Recording> OpenRecording(
+    const std::string& path, const CommandLine& cl, const ServerConfig& server,
+    std::vector<std::unique_ptr<missionlog::MissionLog>>* logs) {
   if (std::filesystem::is_regular_file(path)) {
+    if (IsCapture(path)) {
+      return std::make_unique<recordings::PcapRecording>(path, PcapOptionsOf(cl, server));
+    }
     return std::make_unique<recordings::BagRecording>(path, BagOptionsOf(cl, server));
   }
-  *log = std::make_unique<missionlog::MissionLog>(missionlog::ReadMissionLog(path));
-  return std::make_unique<missionlog::MissionLogRecording>(**log);
+  logs->push_back(std::make_unique<missionlog::MissionLog>(missionlog::ReadMissionLog(path)));
+  return std::make_unique<missionlog::MissionLogRecording>(*logs->back());
 }
 
 int ReplayCommand(const CommandLine& cl, std::ostream& out) {
@@ -108,19 +125,26 @@ int ReplayCommand(const CommandLine& cl, std::ostream& out) {
     options.max_frames = cl.Integer("--frames", 0);
     if (*options.max_frames < 0) throw InvalidInput("--frames must be >= 0");
   }
+  // Every recording is opened, and so checked, before the store is opened: a corrupt bag
+  // named last stores nothing either.
+  std::vector<std::unique_ptr<missionlog::MissionLog>> logs;
+  std::vector<std::unique_ptr<missionlog::Recording>> opened;
+  if (pcap) {
+    opened.push_back(std::make_unique<recordings::PcapRecording>(*pcap, PcapOptionsOf(cl, server)));
+  }
+  for (const std::string& path : cl.positional()) {
+    opened.push_back(OpenRecording(path, cl, server, &logs));
+  }
+  if (cl.Optional("--mission") && opened.size() > 1) {
+    throw InvalidInput("--mission names one mission: give one recording with it");
+  }
   mapstore::MapStoreConfig store_config = server.store;
   store_config.path = cl.Required("--db");
   mapstore::MapStore store(store_config);
   pipeline::MissionReplayer replayer(store, server.pipeline);
   const bool bar = ::isatty(STDERR_FILENO) == 1;
   nlohmann::json missions = nlohmann::json::array();
-  if (pcap) {
-    recordings::PcapRecording capture(*pcap, PcapOptionsOf(cl, server));
-    missions.push_back(StatsToJson(replayer.Replay(capture, options, std::cerr, bar)));
-  }
-  for (const std::string& path : cl.positional()) {
-    std::unique_ptr<missionlog::MissionLog> log;
-    const auto recording = OpenRecording(path, cl, server, &log);
+  for (const auto& recording : opened) {
     missions.push_back(StatsToJson(replayer.Replay(*recording, options, std::cerr, bar)));
   }
   out << nlohmann::json{{"missions", missions}}.dump() << "\n";
@@ -129,7 +153,9 @@ int ReplayCommand(const CommandLine& cl, std::ostream& out) {
 
 int BagInfoCommand(const CommandLine& cl, std::ostream& out) {
   if (cl.positional().size() != 1) throw InvalidInput("give one ROS 1 bag");
-  const recordings::BagRecording bag(cl.positional()[0], BagOptionsOf(cl, ConfigOf(cl)));
+  recordings::BagOptions options = BagOptionsOf(cl, ConfigOf(cl));
+  options.require_sensor_topic = false;  // say what the bag has, even if replay would refuse it
+  const recordings::BagRecording bag(cl.positional()[0], options);
   out << bag.DescribeJson() << "\n";
   return 0;
 }
@@ -159,7 +185,10 @@ std::vector<CommandSpec> ReplayCommands() {
       Option("--pcap", "a raw VLP-16 capture (libpcap) to replay, each revolution a lidar frame"),
       Option("--calibration",
              "the VLP-16's calibration (velodyne_pointcloud YAML) for --pcap; "
-             "the manual's angles without it")};
+             "the manual's angles without it"),
+      Option("--cut-azimuth",
+             "for --pcap: where one revolution ends and the next begins, "
+             "degrees (default 0)")};
   replay.insert(replay.end(), bag_options.begin(), bag_options.end());
   return {{"replay",
            "Replay mission logs and ROS 1 bags through the perception and tracking pipeline "

@@ -54,13 +54,15 @@ int SimCommand(const CommandLine& cl, std::ostream& out) {
   } catch (const std::exception&) {
     throw InvalidInput("unknown time zone '" + c.timezone + "'");
   }
+  const auto bag_compression = cl.Optional("--bag");
+  if (bag_compression) recordings::CheckBagCompression(*bag_compression);
   // Progress and the size warning on stderr, like replay; the summary stays alone on stdout.
   const auto summary =
       sim::Simulate(c, cl.Required("--out"), std::cerr, ::isatty(STDERR_FILENO) == 1);
   // The same missions as the ROS 1 bags a robot would have recorded (recordings/mission_bag.h).
-  if (const auto compression = cl.Optional("--bag")) {
+  if (bag_compression) {
     recordings::MissionBagOptions bag;
-    bag.compression = *compression;
+    bag.compression = *bag_compression;
     for (const auto& dir : summary.missions) {
       recordings::WriteMissionBag(missionlog::ReadMissionLog(dir), dir.string() + ".bag", bag);
     }

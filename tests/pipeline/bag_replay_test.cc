@@ -200,10 +200,18 @@ TEST(BagCliTest, BagInfoListsTopicsAndTheMappingItWouldUse) {
   EXPECT_EQ(info["frames"]["laser"], 197);
   EXPECT_EQ(info["poses"]["source"], "none: the robot stands at the map origin");
   EXPECT_EQ(info["mounts"]["laser"], "the configuration");
-  // Without the topics file the bag has no topic cleanmap reads, and says so.
+  // Without the topics file the bag has no topic cleanmap reads: bag-info says so, and still
+  // lists the topics, so the user can write the file.
   const auto bare = testing::RunCleanmap({"bag-info", kLegBag});
-  EXPECT_EQ(bare.rc, 2);
-  EXPECT_NE(bare.err.find("none of the sensor topics"), std::string::npos) << bare.err;
+  ASSERT_EQ(bare.rc, 0) << bare.err;
+  const json described = json::parse(bare.out);
+  EXPECT_TRUE(described["mapping"]["laser"].is_null());
+  EXPECT_NE(described["problem"].get<std::string>().find("none of the sensor topics"),
+            std::string::npos);
+  EXPECT_EQ(described["topics"].size(), 3u);
+  const auto refused = testing::RunCleanmap({"replay", kLegBag, "--db", dir.File("x.db")});
+  EXPECT_EQ(refused.rc, 2);
+  EXPECT_NE(refused.err.find("none of the sensor topics"), std::string::npos) << refused.err;
 }
 
 TEST(BagCliTest, ACorruptBagIsRefusedAndNothingIsStored) {
@@ -221,6 +229,87 @@ TEST(BagCliTest, ACorruptBagIsRefusedAndNothingIsStored) {
   config.path = db;
   mapstore::MapStore store(config);
   EXPECT_TRUE(store.ListSites().empty());
+}
+
+TEST(BagCliTest, SimWritesEachMissionAsABagBesideItsLog) {
+  testing::TempDir dir("sim_bag");
+  const auto run = testing::RunCleanmap(
+      {"sim", "--out", dir.File("logs"), "--mission-hours", "9", "--mission-minutes", "0.1",
+       "--lidar-hz", "2", "--azimuth-step", "1", "--floor-width", "160", "--bag", "bz2"});
+  ASSERT_EQ(run.rc, 0) << run.err;
+  std::vector<std::filesystem::path> bags;
+  for (const auto& e : std::filesystem::directory_iterator(dir.File("logs"))) {
+    if (e.path().extension() == ".bag") bags.push_back(e.path());
+  }
+  ASSERT_EQ(bags.size(), 1u);
+  const auto info = testing::RunCleanmap({"bag-info", bags[0].string()});
+  ASSERT_EQ(info.rc, 0) << info.err;
+  const json j = json::parse(info.out);
+  EXPECT_TRUE(j["mission_record"]);
+  EXPECT_EQ(j["mission"], bags[0].stem().string());
+  EXPECT_EQ(j["mapping"]["lidar"], "/scan_float_intensity");
+  EXPECT_EQ(j["mapping"]["map_frame"], "world");
+  EXPECT_EQ(j["mapping"]["base_frame"], "vehicle");
+  EXPECT_EQ(j["poses"]["source"], "tf world -> vehicle");
+  EXPECT_EQ(j["mounts"]["floor_camera"], "tf vehicle -> floor_camera_optical_frame");
+  EXPECT_GT(j["frames"]["lidar"].get<int>(), 5);
+  const auto bad = testing::RunCleanmap(
+      {"sim", "--out", dir.File("more"), "--mission-minutes", "0.1", "--bag", "gzip"});
+  EXPECT_EQ(bad.rc, 2);
+  EXPECT_NE(bad.err.find("none, bz2 or lz4"), std::string::npos) << bad.err;
+}
+
+// A recording that cannot be read past its third frame, as a bag whose chunk goes bad mid-replay.
+class FailingRecording : public missionlog::Recording {
+ public:
+  FailingRecording() {
+    info_.site.id = "lab";
+    info_.mission_id = "cut-short";
+    info_.start_t = 1.7e9;
+    info_.end_t = 1.7e9 + 1;
+    info_.laser_mount = geometry::Extrinsics{};
+    poses_ = {{info_.start_t, 0, 0, 0}, {info_.end_t, 0, 0, 0}};
+  }
+  const missionlog::MissionLogInfo& info() const override { return info_; }
+  const std::vector<maps::Pose>& poses() const override { return poses_; }
+  std::vector<missionlog::RecordedFrame> Frames() const override {
+    std::vector<missionlog::RecordedFrame> frames;
+    for (size_t k = 0; k < 10; ++k) {
+      frames.push_back(
+          {info_.start_t + 0.1 * static_cast<double>(k), missionlog::Sensor::kLaser, k});
+    }
+    return frames;
+  }
+  perception::LaserScan ReadScan(size_t index) override {
+    if (index == 3) throw UnreadableRecording("cut-short.bag: corrupt bag: a chunk");
+    perception::LaserScan scan;
+    scan.angle_min = -1;
+    scan.angle_increment = 0.01;
+    scan.range_max = 10;
+    scan.ranges.assign(200, 3.0f);
+    return scan;
+  }
+  perception::LidarCloud ReadLidar(size_t) override { return {}; }
+  missionlog::RecordedRgbdImages ReadRgbd(size_t) override { return {}; }
+  missionlog::RecordedFloorImages ReadFloor(size_t, bool) override { return {}; }
+  std::string Name() const override { return "cut-short.bag"; }
+
+ private:
+  missionlog::MissionLogInfo info_;
+  std::vector<maps::Pose> poses_;
+};
+
+TEST(BagReplayTest, ARecordingThatBreaksMidReplayStoresNothingOfItsMission) {
+  testing::TempDir dir("cut_short");
+  mapstore::MapStoreConfig config;
+  config.path = dir.File("store.db");
+  mapstore::MapStore store(config);
+  pipeline::MissionReplayer replayer(store, pipeline::PipelineConfig{});
+  FailingRecording recording;
+  std::ostringstream progress;
+  EXPECT_THROW(replayer.Replay(recording, {}, progress, false), UnreadableRecording);
+  EXPECT_FALSE(store.FindMission("cut-short"));
+  EXPECT_TRUE(store.ReadDetections("cut-short", "legs").empty());
 }
 
 constexpr const char* kCapture = "../shared/data/velodyne/velodyne_vlp16.pcap";
