@@ -4,6 +4,7 @@
 // into a fresh store. Then VLP-16 packet decoding of the real capture in points per second.
 // Prints a table; not Google Benchmark.
 //   build/bench/recordings_bench [--minutes M]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -36,7 +37,10 @@ double Seconds(Clock::time_point since) {
 double ReadAll(missionlog::Recording& recording) {
   const auto started = Clock::now();
   size_t bytes = 0;
-  for (const missionlog::RecordedFrame& f : recording.Frames()) {
+  std::vector<missionlog::RecordedFrame> frames = recording.Frames();
+  std::stable_sort(frames.begin(), frames.end(),
+                   [](const auto& a, const auto& b) { return a.t < b.t; });
+  for (const missionlog::RecordedFrame& f : frames) {
     switch (f.sensor) {
       case missionlog::Sensor::kLidar:
         bytes += recording.ReadLidar(f.index).size();
@@ -70,8 +74,9 @@ double Replay(missionlog::Recording& recording, const std::filesystem::path& db)
 }
 
 void Row(const char* source, uintmax_t bytes, double mission_s, double read_s, double replay_s) {
-  std::printf("| %-22s | %8.0f MB | %6.2f s (%6.1fx) | %6.2f s (%5.1fx) |\n", source, bytes / 1e6,
-              read_s, mission_s / read_s, replay_s, mission_s / replay_s);
+  std::printf("| %-22s | %8.0f MB | %6.2f s (%6.1fx) | %6.2f s (%5.1fx) |\n", source,
+              static_cast<double>(bytes) / 1e6, read_s, mission_s / read_s, replay_s,
+              mission_s / replay_s);
 }
 
 uintmax_t FolderBytes(const std::filesystem::path& dir) {
@@ -152,8 +157,9 @@ void BenchVlp16Decoding() {
       "\nVLP-16 decoding, the real capture (%zu packets) %d times: %.1f M points/s "
       "(%.0f packets/s); from the pcap file: %.1f M points/s. A VLP-16 makes at most "
       "0.3 M points/s.\n",
-      packets.size(), rounds, points / decode_s / 1e6,
-      static_cast<double>(packets.size()) * rounds / decode_s, file_points / file_s / 1e6);
+      packets.size(), rounds, static_cast<double>(points) / decode_s / 1e6,
+      static_cast<double>(packets.size()) * rounds / decode_s,
+      static_cast<double>(file_points) / file_s / 1e6);
 }
 
 }  // namespace
